@@ -1,0 +1,148 @@
+//! Every tunable number of senka, with the reason it has the value it has.
+//!
+//! This file is plain Rust with no dependencies: `build.rs` includes it with `#[path]`
+//! and hands [`glsl_macros`] to shaderc, so GLSL and Rust read the same constants and
+//! cannot drift apart.
+
+/// Lights one frame can hold. The lights live in a storage buffer that the lighting
+/// shader loops over, so this bounds buffer size and the `--debug-light` index, not
+/// shader variants: no light count recompiles a shader.
+pub const MAX_LIGHTS: u32 = 256;
+
+/// Everitt-Kilgard epsilon of the infinite far-plane camera projection:
+/// z_clip = (1 - eps) * (-z_view) - near, so a vertex at infinity (w = 0) lands at
+/// depth 1 - eps, strictly in front of the cleared depth 1.0 (16 ULPs of a 24-bit or
+/// float depth near 1), and far caps of shadow volumes are never clipped.
+pub const INFINITE_PROJECTION_EPSILON: f32 = 1.0 / (1u32 << 20) as f32;
+
+/// Bias, in normalised depth units, added to the w = 1 vertices of shadow volumes
+/// (near caps and the near edges of walls). Near caps coincide with caster surfaces;
+/// pushing them slightly away from the camera makes every tie count as depth fail
+/// (D3), which is what keeps lit surfaces lit. 8 ULPs of depth near 1: larger than the
+/// rounding difference of a re-wound triangle, far smaller than any real gap.
+pub const VOLUME_CAP_DEPTH_BIAS: f32 = 8.0 / (1u32 << 24) as f32;
+
+/// Stencil bits are shared: the low bits hold shadow-volume counts (INCREMENT/
+/// DECREMENT_AND_WRAP only wrap correctly in the low bits), the high bits are owned
+/// by planar receivers and mirrors.
+pub const STENCIL_VOLUME_COUNT_MASK: u32 = 0x3f;
+/// Stencil bit marking receivers of planar projective shadows (D1).
+pub const STENCIL_PLANAR_RECEIVER_BIT: u32 = 0x40;
+/// Stencil bit marking mirror surfaces (L1 reflections).
+pub const STENCIL_MIRROR_BIT: u32 = 0x80;
+
+/// Shadow-map constant depth bias, in units of the smallest resolvable depth step.
+/// With the slope term below it removes acne on surfaces facing the light.
+pub const SHADOW_MAP_DEPTH_BIAS_CONSTANT: f32 = 1.5;
+/// Shadow-map slope-scaled bias: grows with the depth slope of the caster so that
+/// grazing surfaces, whose depth changes by more than a texel across a texel, stay lit.
+pub const SHADOW_MAP_DEPTH_BIAS_SLOPE: f32 = 1.75;
+/// Normal offset of the lookup position, in shadow-map texels (world size of one texel
+/// at the lookup point), scaled by sin(angle between N and L): moves the lookup off the
+/// surface along its normal so grazing receivers do not self-shadow.
+pub const SHADOW_MAP_NORMAL_OFFSET_TEXELS: f32 = 1.5;
+/// Near plane of the shadow-map projections of point and spot lights, as a fraction of
+/// the distance to the farthest caster: keeps depth precision where the casters are.
+pub const SHADOW_MAP_NEAR_FRACTION: f32 = 1.0 / 512.0;
+/// Half-angle above which a spot light's map is a cube map: a single perspective map
+/// wider than this spends most of its texels at the rim.
+pub const SHADOW_MAP_SPOT_MAX_CUTOFF_DEG: f32 = 75.0;
+
+/// Smallest roughness the microfacet models accept (L11): below it GGX and Beckmann
+/// are numerically a delta and their highlights alias to single pixels.
+pub const MICROFACET_MIN_ROUGHNESS: f32 = 0.05;
+/// Oren-Nayar qualitative model constants (INTERFACE.md).
+pub const OREN_NAYAR_A_DENOM: f32 = 0.33;
+pub const OREN_NAYAR_B_SCALE: f32 = 0.45;
+pub const OREN_NAYAR_B_DENOM: f32 = 0.09;
+
+/// Positions closer than this are welded when building mesh adjacency, so split normals
+/// or UVs do not open a closed mesh (relative to the mesh's bounding-box diagonal).
+pub const WELD_EPSILON: f32 = 1e-5;
+/// Normals generated for meshes without them are smoothed across edges whose dihedral
+/// angle is below this, so boxes keep flat faces and scanned models stay smooth.
+pub const CREASE_ANGLE_DEG: f32 = 45.0;
+
+/// Offset of shadow-ray origins in the reference backend, relative to the scene's
+/// bounding-box diagonal: enough to leave the surface in f32, far below any feature.
+pub const REFERENCE_RAY_EPSILON: f32 = 1e-4;
+
+/// Vulkan's standard 4-sample positions, y down (Vulkan spec, "Multisampling").
+pub const MSAA4_POSITIONS: [[f32; 2]; 4] = [[0.375, 0.125], [0.875, 0.375], [0.125, 0.625], [0.625, 0.875]];
+
+/// Codes shared with GLSL. Kept as plain integers so shaders can switch on them.
+pub mod code {
+    pub const LIGHT_POINT: u32 = 0;
+    pub const LIGHT_SPOT: u32 = 1;
+    pub const LIGHT_DIRECTIONAL: u32 = 2;
+
+    pub const BRDF_LAMBERT: u32 = 0;
+    pub const BRDF_PHONG: u32 = 1;
+    pub const BRDF_BLINN_PHONG: u32 = 2;
+    pub const BRDF_COOK_TORRANCE: u32 = 3;
+    pub const BRDF_OREN_NAYAR: u32 = 4;
+    pub const BRDF_TORRANCE_SPARROW: u32 = 5;
+
+    pub const SHADING_FLAT: u32 = 0;
+    pub const SHADING_GOURAUD: u32 = 1;
+    pub const SHADING_PHONG: u32 = 2;
+
+    pub const SHADOW_NONE: u32 = 0;
+    pub const SHADOW_PLANAR: u32 = 1;
+    pub const SHADOW_MAP: u32 = 2;
+    pub const SHADOW_PCF: u32 = 3;
+    pub const SHADOW_VOLUME: u32 = 4;
+
+    pub const TONEMAP_CLAMP: u32 = 0;
+    pub const TONEMAP_REINHARD: u32 = 1;
+    pub const TONEMAP_ACES: u32 = 2;
+
+    pub const ENCODING_SRGB: u32 = 0;
+    pub const ENCODING_LINEAR: u32 = 1;
+
+    pub const DEBUG_NONE: u32 = 0;
+    pub const DEBUG_NORMALS: u32 = 1;
+    pub const DEBUG_SHADOW_MASK: u32 = 2;
+}
+
+/// `(name, value)` pairs that build.rs defines for every shader.
+pub fn glsl_macros() -> Vec<(&'static str, String)> {
+    use code::*;
+    let f = |v: f32| format!("{v:?}");
+    let u = |v: u32| format!("{v}u");
+    vec![
+        ("MAX_LIGHTS", u(MAX_LIGHTS)),
+        ("INFINITE_PROJECTION_EPSILON", f(INFINITE_PROJECTION_EPSILON)),
+        ("VOLUME_CAP_DEPTH_BIAS", f(VOLUME_CAP_DEPTH_BIAS)),
+        ("SHADOW_MAP_NORMAL_OFFSET_TEXELS", f(SHADOW_MAP_NORMAL_OFFSET_TEXELS)),
+        ("MICROFACET_MIN_ROUGHNESS", f(MICROFACET_MIN_ROUGHNESS)),
+        ("OREN_NAYAR_A_DENOM", f(OREN_NAYAR_A_DENOM)),
+        ("OREN_NAYAR_B_SCALE", f(OREN_NAYAR_B_SCALE)),
+        ("OREN_NAYAR_B_DENOM", f(OREN_NAYAR_B_DENOM)),
+        ("LIGHT_POINT", u(LIGHT_POINT)),
+        ("LIGHT_SPOT", u(LIGHT_SPOT)),
+        ("LIGHT_DIRECTIONAL", u(LIGHT_DIRECTIONAL)),
+        ("BRDF_LAMBERT", u(BRDF_LAMBERT)),
+        ("BRDF_PHONG", u(BRDF_PHONG)),
+        ("BRDF_BLINN_PHONG", u(BRDF_BLINN_PHONG)),
+        ("BRDF_COOK_TORRANCE", u(BRDF_COOK_TORRANCE)),
+        ("BRDF_OREN_NAYAR", u(BRDF_OREN_NAYAR)),
+        ("BRDF_TORRANCE_SPARROW", u(BRDF_TORRANCE_SPARROW)),
+        ("SHADING_FLAT", u(SHADING_FLAT)),
+        ("SHADING_GOURAUD", u(SHADING_GOURAUD)),
+        ("SHADING_PHONG", u(SHADING_PHONG)),
+        ("SHADOW_NONE", u(SHADOW_NONE)),
+        ("SHADOW_PLANAR", u(SHADOW_PLANAR)),
+        ("SHADOW_MAP", u(SHADOW_MAP)),
+        ("SHADOW_PCF", u(SHADOW_PCF)),
+        ("SHADOW_VOLUME", u(SHADOW_VOLUME)),
+        ("TONEMAP_CLAMP", u(TONEMAP_CLAMP)),
+        ("TONEMAP_REINHARD", u(TONEMAP_REINHARD)),
+        ("TONEMAP_ACES", u(TONEMAP_ACES)),
+        ("ENCODING_SRGB", u(ENCODING_SRGB)),
+        ("ENCODING_LINEAR", u(ENCODING_LINEAR)),
+        ("DEBUG_NONE", u(DEBUG_NONE)),
+        ("DEBUG_NORMALS", u(DEBUG_NORMALS)),
+        ("DEBUG_SHADOW_MASK", u(DEBUG_SHADOW_MASK)),
+    ]
+}

@@ -1,0 +1,12 @@
+//! senka: a Vulkan-native reference renderer of the lecture "Lighting and shading".
+//!
+//! Layers, top to bottom: `render` (frame orchestration, one file per pass) on top of
+//! `vk` (the only module that names `ash` types), `scene` + `geometry` (plain Rust) and
+//! `reference` (the CPU ray caster every GPU pixel is checked against).
+
+pub mod config;
+pub mod error;
+pub mod geometry;
+pub mod lighting;
+pub mod scene;
+pub use error::{Error, Result};

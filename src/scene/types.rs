@@ -1,0 +1,219 @@
+use glam::Vec3;
+
+/// S1-S3.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Shading {
+    /// S1: once per triangle, at its centroid, with the face normal.
+    Flat,
+    /// S2: per vertex with vertex normals, colour interpolated.
+    Gouraud,
+    /// S3: normal interpolated and renormalised, lighting per pixel.
+    #[default]
+    Phong,
+}
+
+/// The reflection models: L2, L8/L9, L10 in the lecture's convention and L11's
+/// physically based ones (INTERFACE.md "Lighting, exactly").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Brdf {
+    Lambert,
+    #[default]
+    Phong,
+    BlinnPhong,
+    CookTorrance,
+    OrenNayar,
+    TorranceSparrow,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ShadowTechnique {
+    #[default]
+    None,
+    /// D1: projective shadows onto receiver planes.
+    Planar,
+    /// D2: one binary shadow-map test.
+    Map,
+    /// D2: the test averaged over a `pcf_kernel`^2 neighbourhood.
+    Pcf,
+    /// D3: depth-fail stencil shadow volumes.
+    Volume,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Encoding {
+    #[default]
+    Srgb,
+    Linear,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Tonemap {
+    #[default]
+    Clamp,
+    Reinhard,
+    Aces,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum VolumeMethod {
+    ZPass,
+    #[default]
+    ZFail,
+    Auto,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum TransparencyOrder {
+    #[default]
+    Sorted,
+    Exact,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum PlanarStyle {
+    #[default]
+    Mask,
+    Darken,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Transparency {
+    /// T2: I = (1 - k_t) I' + k_t I''.
+    #[default]
+    Interpolated,
+    /// T3: I = I' + k_t O_t I''.
+    Filtered,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderSettings {
+    pub width: u32,
+    pub height: u32,
+    pub shading: Shading,
+    pub background: Vec3,
+    /// 1 or 4.
+    pub msaa: u32,
+    pub encoding: Encoding,
+    pub tonemap: Tonemap,
+    pub shadow_volume_method: VolumeMethod,
+    pub transparency_order: TransparencyOrder,
+    pub planar_style: PlanarStyle,
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        RenderSettings {
+            width: 640,
+            height: 480,
+            shading: Shading::Phong,
+            background: Vec3::ZERO,
+            msaa: 1,
+            encoding: Encoding::Srgb,
+            tonemap: Tonemap::Clamp,
+            shadow_volume_method: VolumeMethod::ZFail,
+            transparency_order: TransparencyOrder::Sorted,
+            planar_style: PlanarStyle::Mask,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LightKind {
+    Point { position: Vec3 },
+    /// Lit iff angle(direction, x - position) <= cutoff; smoothstep from `inner_deg`.
+    Spot { position: Vec3, direction: Vec3, cutoff_deg: f32, inner_deg: f32 },
+    /// `direction` is the travel direction of the light (unit).
+    Directional { direction: Vec3 },
+}
+
+/// f_att of L6 / L7.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub enum Attenuation {
+    #[default]
+    None,
+    /// L6: 1 / d^2, not clamped.
+    InverseSquare,
+    /// L7: min(1 / (c1 + c2 d + c3 d^2), 1).
+    Heuristic { c1: f32, c2: f32, c3: f32 },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Light {
+    pub kind: LightKind,
+    /// I_p.
+    pub intensity: Vec3,
+    pub attenuation: Attenuation,
+    /// The light adds nothing beyond this distance.
+    pub range: Option<f32>,
+    pub shadow: ShadowTechnique,
+    pub shadow_map_size: u32,
+    /// Odd kernel width in texels.
+    pub pcf_kernel: u32,
+}
+
+impl Light {
+    pub fn new(kind: LightKind) -> Light {
+        Light {
+            kind,
+            intensity: Vec3::ONE,
+            attenuation: Attenuation::None,
+            range: None,
+            shadow: ShadowTechnique::None,
+            shadow_map_size: 2048,
+            pcf_kernel: 3,
+        }
+    }
+
+    pub fn position(&self) -> Option<Vec3> {
+        match self.kind {
+            LightKind::Point { position } | LightKind::Spot { position, .. } => Some(position),
+            LightKind::Directional { .. } => None,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Material {
+    pub name: String,
+    pub brdf: Brdf,
+    pub ka: Vec3,
+    pub kd: Vec3,
+    pub ks: Vec3,
+    /// s of L8 / L10, > 0.
+    pub shininess: f32,
+    /// In [0, 1]; sigma in radians for Oren-Nayar, alpha = roughness^2 for microfacets.
+    pub roughness: f32,
+    pub f0: Vec3,
+    /// k_t of T2 / T3; 0 is opaque.
+    pub transmission: f32,
+    /// O_t of T3.
+    pub filter: Vec3,
+    pub transparency: Transparency,
+    /// T1.
+    pub ior: f32,
+    pub emissive: Vec3,
+    pub two_sided: bool,
+    pub mirror: bool,
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Material {
+            name: String::new(),
+            brdf: Brdf::Phong,
+            ka: Vec3::splat(0.8),
+            kd: Vec3::splat(0.8),
+            ks: Vec3::ZERO,
+            shininess: 32.0,
+            roughness: 0.5,
+            f0: Vec3::splat(0.04),
+            transmission: 0.0,
+            filter: Vec3::ONE,
+            transparency: Transparency::Interpolated,
+            ior: 1.5,
+            emissive: Vec3::ZERO,
+            two_sided: false,
+            mirror: false,
+        }
+    }
+}
