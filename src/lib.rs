@@ -8,5 +8,6 @@ pub mod config;
 pub mod error;
 pub mod geometry;
 pub mod lighting;
+pub mod reference;
 pub mod scene;
 pub use error::{Error, Result};

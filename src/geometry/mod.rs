@@ -1,9 +1,11 @@
 //! Pure-CPU geometry: triangle meshes, the scene primitives, bounds, and the edge
 //! structures shadow volumes are built from. Nothing here knows about Vulkan.
 
+pub mod adjacency;
 mod bounds;
 mod mesh;
 pub mod primitives;
+pub mod volume;
 
 pub use bounds::Aabb;
 pub use mesh::Mesh;

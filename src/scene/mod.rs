@@ -3,7 +3,12 @@
 //! are what every backend reads. Plain Rust, no Vulkan.
 
 mod camera;
+mod file;
+mod names;
+pub mod obj;
 mod types;
+
+pub use file::{load, parse};
 
 pub use camera::Camera;
 pub use types::*;

@@ -194,6 +194,8 @@ pub struct Material {
     pub emissive: Vec3,
     pub two_sided: bool,
     pub mirror: bool,
+    /// map_Kd: an sRGB texture that multiplies kd (bilinear, mipmapped).
+    pub kd_texture: Option<std::path::PathBuf>,
 }
 
 impl Default for Material {
@@ -214,6 +216,7 @@ impl Default for Material {
             emissive: Vec3::ZERO,
             two_sided: false,
             mirror: false,
+            kd_texture: None,
         }
     }
 }

@@ -1,0 +1,1 @@
+//! Mesh adjacency: welded edges, boundary and non-manifold counts. (Stub.)

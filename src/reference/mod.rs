@@ -1,0 +1,1 @@
+//! The CPU reference backend: a ray caster evaluating the same equations. (Stub.)

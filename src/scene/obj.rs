@@ -1,0 +1,1 @@
+//! OBJ + MTL meshes to objects and materials (INTERFACE.md "MTL mapping"). (Stub.)
