@@ -68,7 +68,12 @@ pub const CREASE_ANGLE_DEG: f32 = 45.0;
 pub const REFERENCE_RAY_EPSILON: f32 = 1e-4;
 
 /// Vulkan's standard 4-sample positions, y down (Vulkan spec, "Multisampling").
-pub const MSAA4_POSITIONS: [[f32; 2]; 4] = [[0.375, 0.125], [0.875, 0.375], [0.125, 0.625], [0.625, 0.875]];
+pub const MSAA4_POSITIONS: [[f32; 2]; 4] = [
+    [0.375, 0.125],
+    [0.875, 0.375],
+    [0.125, 0.625],
+    [0.625, 0.875],
+];
 
 /// Codes shared with GLSL. Kept as plain integers so shaders can switch on them.
 pub mod code {
@@ -112,9 +117,15 @@ pub fn glsl_macros() -> Vec<(&'static str, String)> {
     let u = |v: u32| format!("{v}u");
     vec![
         ("MAX_LIGHTS", u(MAX_LIGHTS)),
-        ("INFINITE_PROJECTION_EPSILON", f(INFINITE_PROJECTION_EPSILON)),
+        (
+            "INFINITE_PROJECTION_EPSILON",
+            f(INFINITE_PROJECTION_EPSILON),
+        ),
         ("VOLUME_CAP_DEPTH_BIAS", f(VOLUME_CAP_DEPTH_BIAS)),
-        ("SHADOW_MAP_NORMAL_OFFSET_TEXELS", f(SHADOW_MAP_NORMAL_OFFSET_TEXELS)),
+        (
+            "SHADOW_MAP_NORMAL_OFFSET_TEXELS",
+            f(SHADOW_MAP_NORMAL_OFFSET_TEXELS),
+        ),
         ("MICROFACET_MIN_ROUGHNESS", f(MICROFACET_MIN_ROUGHNESS)),
         ("OREN_NAYAR_A_DENOM", f(OREN_NAYAR_A_DENOM)),
         ("OREN_NAYAR_B_SCALE", f(OREN_NAYAR_B_SCALE)),

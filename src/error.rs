@@ -7,7 +7,11 @@ use std::path::{Path, PathBuf};
 pub enum Error {
     /// Bad user input: scene, mesh, material or arguments. `line` is 1-based.
     #[error("{}{}: {message}", file.display(), line.map(|l| format!(":{l}")).unwrap_or_default())]
-    Input { file: PathBuf, line: Option<usize>, message: String },
+    Input {
+        file: PathBuf,
+        line: Option<usize>,
+        message: String,
+    },
 
     #[error("no Vulkan device found ({0}); install a driver, e.g. `apt-get install mesa-vulkan-drivers` for lavapipe")]
     NoDevice(String),
@@ -25,16 +29,26 @@ pub enum Error {
     Vulkan { call: &'static str, code: String },
 
     #[error("{}: {source}", path.display())]
-    Io { path: PathBuf, source: std::io::Error },
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
 }
 
 impl Error {
     pub fn input(file: impl AsRef<Path>, line: Option<usize>, message: impl Into<String>) -> Error {
-        Error::Input { file: file.as_ref().to_path_buf(), line, message: message.into() }
+        Error::Input {
+            file: file.as_ref().to_path_buf(),
+            line,
+            message: message.into(),
+        }
     }
 
     pub fn io(path: impl AsRef<Path>, source: std::io::Error) -> Error {
-        Error::Io { path: path.as_ref().to_path_buf(), source }
+        Error::Io {
+            path: path.as_ref().to_path_buf(),
+            source,
+        }
     }
 
     /// True for input the user can fix (exit status 2).

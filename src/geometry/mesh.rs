@@ -18,7 +18,11 @@ impl Mesh {
     }
 
     pub fn triangle(&self, t: usize) -> [u32; 3] {
-        [self.indices[3 * t], self.indices[3 * t + 1], self.indices[3 * t + 2]]
+        [
+            self.indices[3 * t],
+            self.indices[3 * t + 1],
+            self.indices[3 * t + 2],
+        ]
     }
 
     pub fn triangle_positions(&self, t: usize) -> [Vec3; 3] {
@@ -94,12 +98,27 @@ mod tests {
     #[test]
     fn crease_normals_keep_a_box_corner_flat() {
         // Two faces of a cube meeting at 90 degrees: no smoothing across the crease.
-        let p = [Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y, Vec3::new(0.0, 0.0, -1.0), Vec3::new(1.0, 0.0, -1.0)];
+        let p = [
+            Vec3::ZERO,
+            Vec3::X,
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::Y,
+            Vec3::new(0.0, 0.0, -1.0),
+            Vec3::new(1.0, 0.0, -1.0),
+        ];
         let tris = [[0, 1, 2], [0, 2, 3], [0, 4, 5], [0, 5, 1]];
         let m = Mesh::with_crease_normals(&p, &tris);
-        for (t, want) in [(0, Vec3::Z), (1, Vec3::Z), (2, Vec3::NEG_Y), (3, Vec3::NEG_Y)] {
+        for (t, want) in [
+            (0, Vec3::Z),
+            (1, Vec3::Z),
+            (2, Vec3::NEG_Y),
+            (3, Vec3::NEG_Y),
+        ] {
             for v in m.triangle(t) {
-                assert!((m.normals[v as usize] - want).length() < 1e-6, "triangle {t}");
+                assert!(
+                    (m.normals[v as usize] - want).length() < 1e-6,
+                    "triangle {t}"
+                );
             }
         }
     }
@@ -108,7 +127,12 @@ mod tests {
     fn crease_normals_smooth_a_shallow_fold() {
         // Two triangles at 10 degrees: the shared corners get the average normal.
         let a = 10f32.to_radians();
-        let p = [Vec3::ZERO, Vec3::X, Vec3::new(0.0, 0.0, -1.0), Vec3::new(-a.cos(), -a.sin(), 0.0)];
+        let p = [
+            Vec3::ZERO,
+            Vec3::X,
+            Vec3::new(0.0, 0.0, -1.0),
+            Vec3::new(-a.cos(), -a.sin(), 0.0),
+        ];
         let m = Mesh::with_crease_normals(&p, &[[0, 1, 2], [0, 2, 3]]);
         let n0 = m.normals[m.triangle(0)[0] as usize];
         let n1 = m.normals[m.triangle(1)[0] as usize];

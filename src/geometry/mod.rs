@@ -3,6 +3,7 @@
 
 pub mod adjacency;
 mod bounds;
+pub mod light_space;
 mod mesh;
 pub mod primitives;
 pub mod volume;

@@ -8,7 +8,12 @@ use std::f32::consts::{PI, TAU};
 pub fn plane(size: Vec2) -> Mesh {
     let (hx, hz) = (size.x * 0.5, size.y * 0.5);
     Mesh {
-        positions: vec![Vec3::new(-hx, 0.0, -hz), Vec3::new(-hx, 0.0, hz), Vec3::new(hx, 0.0, hz), Vec3::new(hx, 0.0, -hz)],
+        positions: vec![
+            Vec3::new(-hx, 0.0, -hz),
+            Vec3::new(-hx, 0.0, hz),
+            Vec3::new(hx, 0.0, hz),
+            Vec3::new(hx, 0.0, -hz),
+        ],
         normals: vec![Vec3::Y; 4],
         indices: vec![0, 1, 2, 0, 2, 3],
     }
@@ -21,14 +26,21 @@ pub fn cube() -> Mesh {
         for sign in [-1.0f32, 1.0] {
             let n = Vec3::from_array(std::array::from_fn(|i| if i == axis { sign } else { 0.0 }));
             // u x v = n, so the corners below run counter-clockwise seen from outside.
-            let u = Vec3::from_array(std::array::from_fn(|i| if i == (axis + 1) % 3 { 1.0 } else { 0.0 })) * sign;
+            let u = Vec3::from_array(std::array::from_fn(|i| {
+                if i == (axis + 1) % 3 {
+                    1.0
+                } else {
+                    0.0
+                }
+            })) * sign;
             let v = n.cross(u);
             let base = m.positions.len() as u32;
             for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
                 m.positions.push(0.5 * (n + a * u + b * v));
                 m.normals.push(n);
             }
-            m.indices.extend([base, base + 1, base + 2, base, base + 2, base + 3]);
+            m.indices
+                .extend([base, base + 1, base + 2, base, base + 2, base + 3]);
         }
     }
     m
@@ -41,7 +53,11 @@ pub fn sphere(segments: u32, rings: u32) -> Mesh {
     let at = |ring: u32, seg: u32| {
         let theta = PI * ring as f32 / rings as f32;
         let phi = TAU * (seg % segments) as f32 / segments as f32;
-        Vec3::new(theta.sin() * phi.cos(), theta.cos(), -theta.sin() * phi.sin())
+        Vec3::new(
+            theta.sin() * phi.cos(),
+            theta.cos(),
+            -theta.sin() * phi.sin(),
+        )
     };
     m.positions.push(Vec3::Y);
     for ring in 1..rings {
@@ -55,11 +71,17 @@ pub fn sphere(segments: u32, rings: u32) -> Mesh {
     let idx = |ring: u32, seg: u32| 1 + (ring - 1) * segments + seg % segments;
     for seg in 0..segments {
         m.indices.extend([0, idx(1, seg), idx(1, seg + 1)]);
-        m.indices.extend([south, idx(rings - 1, seg + 1), idx(rings - 1, seg)]);
+        m.indices
+            .extend([south, idx(rings - 1, seg + 1), idx(rings - 1, seg)]);
     }
     for ring in 1..rings - 1 {
         for seg in 0..segments {
-            let (a, b, c, d) = (idx(ring, seg), idx(ring + 1, seg), idx(ring + 1, seg + 1), idx(ring, seg + 1));
+            let (a, b, c, d) = (
+                idx(ring, seg),
+                idx(ring + 1, seg),
+                idx(ring + 1, seg + 1),
+                idx(ring, seg + 1),
+            );
             m.indices.extend([a, b, c, a, c, d]);
         }
     }
@@ -82,7 +104,12 @@ pub fn torus(major: f32, minor: f32, segments: u32, rings: u32) -> Mesh {
     let idx = |seg: u32, ring: u32| (seg % segments) * rings + ring % rings;
     for seg in 0..segments {
         for ring in 0..rings {
-            let (a, b, c, d) = (idx(seg, ring), idx(seg + 1, ring), idx(seg + 1, ring + 1), idx(seg, ring + 1));
+            let (a, b, c, d) = (
+                idx(seg, ring),
+                idx(seg + 1, ring),
+                idx(seg + 1, ring + 1),
+                idx(seg, ring + 1),
+            );
             m.indices.extend([a, b, c, a, c, d]);
         }
     }
@@ -99,7 +126,10 @@ mod tests {
             let n = m.face_normal(t);
             assert!(n.length() > 0.5, "degenerate triangle {t}");
             for v in m.triangle(t) {
-                assert!(n.dot(m.normals[v as usize]) > 0.0, "triangle {t} wound inward");
+                assert!(
+                    n.dot(m.normals[v as usize]) > 0.0,
+                    "triangle {t} wound inward"
+                );
             }
         }
     }
@@ -114,7 +144,10 @@ mod tests {
 
     #[test]
     fn sphere_and_cube_have_the_stated_size() {
-        assert!(sphere(64, 32).positions.iter().all(|p| (p.length() - 1.0).abs() < 1e-6));
+        assert!(sphere(64, 32)
+            .positions
+            .iter()
+            .all(|p| (p.length() - 1.0).abs() < 1e-6));
         let b = cube().bounds();
         assert_eq!((b.min, b.max), (Vec3::splat(-0.5), Vec3::splat(0.5)));
         assert_eq!(sphere(64, 32).triangle_count(), 2 * 64 * 31);

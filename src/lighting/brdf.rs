@@ -3,7 +3,9 @@
 //! white Lambertian f_r = kd / pi agrees with the lecture's Lambert exactly.
 //! All vectors are unit length: `n` the normal, `l` toward the light, `v` toward the viewer.
 
-use crate::config::{MICROFACET_MIN_ROUGHNESS, OREN_NAYAR_A_DENOM, OREN_NAYAR_B_DENOM, OREN_NAYAR_B_SCALE};
+use crate::config::{
+    MICROFACET_MIN_ROUGHNESS, OREN_NAYAR_A_DENOM, OREN_NAYAR_B_DENOM, OREN_NAYAR_B_SCALE,
+};
 use crate::scene::{Brdf, Material};
 use glam::Vec3;
 use std::f32::consts::PI;
@@ -27,7 +29,9 @@ pub fn reflectance_term(m: &Material, n: Vec3, l: Vec3, v: Vec3) -> Vec3 {
             let h = (l + v).normalize_or_zero();
             m.kd * n_dot_l + m.ks * n.dot(h).max(0.0).powf(m.shininess)
         }
-        Brdf::CookTorrance | Brdf::TorranceSparrow | Brdf::OrenNayar => PI * f_r(m, n, l, v) * n_dot_l,
+        Brdf::CookTorrance | Brdf::TorranceSparrow | Brdf::OrenNayar => {
+            PI * f_r(m, n, l, v) * n_dot_l
+        }
     }
 }
 
@@ -66,8 +70,14 @@ pub fn microfacet_lobe(m: &Material, n: Vec3, l: Vec3, v: Vec3, model: Microface
     let (n_dot_h, v_dot_h) = (n.dot(h).max(0.0), v.dot(h).max(0.0));
     let alpha = microfacet_alpha(m.roughness);
     let (d, g) = match model {
-        Microfacet::Ggx => (ggx_d(n_dot_h, alpha), smith_schlick_ggx_g(n_dot_l, n_dot_v, alpha)),
-        Microfacet::Beckmann => (beckmann_d(n_dot_h, alpha), v_cavity_g(n_dot_h, n_dot_l, n_dot_v, v_dot_h)),
+        Microfacet::Ggx => (
+            ggx_d(n_dot_h, alpha),
+            smith_schlick_ggx_g(n_dot_l, n_dot_v, alpha),
+        ),
+        Microfacet::Beckmann => (
+            beckmann_d(n_dot_h, alpha),
+            v_cavity_g(n_dot_h, n_dot_l, n_dot_v, v_dot_h),
+        ),
     };
     schlick_f(m.f0, v_dot_h) * (d * g / (4.0 * n_dot_l * n_dot_v))
 }
@@ -102,7 +112,8 @@ pub fn v_cavity_g(n_dot_h: f32, n_dot_l: f32, n_dot_v: f32, v_dot_h: f32) -> f32
     if v_dot_h <= 0.0 {
         return 0.0;
     }
-    1f32.min(2.0 * n_dot_h * n_dot_v / v_dot_h).min(2.0 * n_dot_h * n_dot_l / v_dot_h)
+    1f32.min(2.0 * n_dot_h * n_dot_v / v_dot_h)
+        .min(2.0 * n_dot_h * n_dot_l / v_dot_h)
 }
 
 /// Schlick's Fresnel approximation.
@@ -119,7 +130,10 @@ pub fn oren_nayar_factor(sigma: f32, n: Vec3, l: Vec3, v: Vec3) -> f32 {
     let (n_dot_l, n_dot_v) = (n.dot(l).clamp(0.0, 1.0), n.dot(v).clamp(0.0, 1.0));
     let (theta_i, theta_o) = (n_dot_l.acos(), n_dot_v.acos());
     // cos(phi_i - phi_o): the angle between L and V projected onto the tangent plane.
-    let (lt, vt) = ((l - n * n_dot_l).normalize_or_zero(), (v - n * n_dot_v).normalize_or_zero());
+    let (lt, vt) = (
+        (l - n * n_dot_l).normalize_or_zero(),
+        (v - n * n_dot_v).normalize_or_zero(),
+    );
     let cos_phi = lt.dot(vt).max(0.0);
     let (alpha, beta) = (theta_i.max(theta_o), theta_i.min(theta_o));
     a + b * cos_phi * alpha.sin() * beta.tan()

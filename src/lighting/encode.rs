@@ -43,7 +43,11 @@ pub fn encode_channel(v: f32, e: Encoding) -> u8 {
 
 pub fn encode_pixel(c: Vec3, t: Tonemap, e: Encoding) -> [u8; 3] {
     let c = tonemap(c.max(Vec3::ZERO), t);
-    [encode_channel(c.x, e), encode_channel(c.y, e), encode_channel(c.z, e)]
+    [
+        encode_channel(c.x, e),
+        encode_channel(c.y, e),
+        encode_channel(c.z, e),
+    ]
 }
 
 #[cfg(test)]
@@ -65,9 +69,15 @@ mod tests {
 
     #[test]
     fn tonemaps_follow_their_formulas() {
-        assert_eq!(tonemap(Vec3::splat(1.0), Tonemap::Reinhard), Vec3::splat(0.5));
+        assert_eq!(
+            tonemap(Vec3::splat(1.0), Tonemap::Reinhard),
+            Vec3::splat(0.5)
+        );
         let a = tonemap(Vec3::splat(1.0), Tonemap::Aces).x;
         assert!((a - 2.54 / 3.16).abs() < 1e-6);
-        assert_eq!(encode_pixel(Vec3::new(2.0, -1.0, 0.5), Tonemap::Clamp, Encoding::Linear), [255, 0, 128]);
+        assert_eq!(
+            encode_pixel(Vec3::new(2.0, -1.0, 0.5), Tonemap::Clamp, Encoding::Linear),
+            [255, 0, 128]
+        );
     }
 }

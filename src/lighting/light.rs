@@ -47,18 +47,37 @@ pub fn spot_factor(cos_angle: f32, cutoff_deg: f32, inner_deg: f32) -> f32 {
 /// L and the attenuation/spot factor of `light` at `p`; `None` where it adds nothing.
 pub fn incidence(light: &Light, p: Vec3) -> Option<Incidence> {
     let (to_light, distance, spot) = match light.kind {
-        LightKind::Directional { direction } => return Some(Incidence { l: -direction, factor: 1.0, distance: f32::INFINITY }),
+        LightKind::Directional { direction } => {
+            return Some(Incidence {
+                l: -direction,
+                factor: 1.0,
+                distance: f32::INFINITY,
+            })
+        }
         LightKind::Point { position } => (position - p, (position - p).length(), 1.0),
-        LightKind::Spot { position, direction, cutoff_deg, inner_deg } => {
+        LightKind::Spot {
+            position,
+            direction,
+            cutoff_deg,
+            inner_deg,
+        } => {
             let d = (position - p).length();
             let cos_angle = direction.dot((p - position) / d);
-            (position - p, d, spot_factor(cos_angle, cutoff_deg, inner_deg))
+            (
+                position - p,
+                d,
+                spot_factor(cos_angle, cutoff_deg, inner_deg),
+            )
         }
     };
     if light.range.is_some_and(|r| distance > r) || spot == 0.0 || distance == 0.0 {
         return None;
     }
-    Some(Incidence { l: to_light / distance, factor: attenuation(light.attenuation, distance) * spot, distance })
+    Some(Incidence {
+        l: to_light / distance,
+        factor: attenuation(light.attenuation, distance) * spot,
+        distance,
+    })
 }
 
 #[cfg(test)]
@@ -67,7 +86,11 @@ mod tests {
 
     #[test]
     fn heuristic_attenuation_is_clamped_at_one() {
-        let a = Attenuation::Heuristic { c1: 0.25, c2: 0.0, c3: 1.0 };
+        let a = Attenuation::Heuristic {
+            c1: 0.25,
+            c2: 0.0,
+            c3: 1.0,
+        };
         assert_eq!(attenuation(a, 0.5), 1.0); // 1 / 0.5 = 2, clamped (L7)
         assert!((attenuation(a, 2.0) - 1.0 / 4.25).abs() < 1e-7);
         assert_eq!(attenuation(Attenuation::InverseSquare, 0.5), 4.0); // L6 is not clamped
@@ -85,7 +108,9 @@ mod tests {
 
     #[test]
     fn range_cuts_the_light_off() {
-        let mut l = Light::new(LightKind::Point { position: Vec3::ZERO });
+        let mut l = Light::new(LightKind::Point {
+            position: Vec3::ZERO,
+        });
         l.range = Some(2.0);
         assert!(incidence(&l, Vec3::new(0.0, 1.9, 0.0)).is_some());
         assert!(incidence(&l, Vec3::new(0.0, 2.1, 0.0)).is_none());

@@ -28,7 +28,12 @@ impl Camera {
             Some(far) => (far / (n - far), n * far / (n - far)),
             None => (INFINITE_PROJECTION_EPSILON - 1.0, -n),
         };
-        Mat4::from_cols(Vec4::new(f / aspect, 0.0, 0.0, 0.0), Vec4::new(0.0, -f, 0.0, 0.0), Vec4::new(0.0, 0.0, zz, -1.0), Vec4::new(0.0, 0.0, zw, 0.0))
+        Mat4::from_cols(
+            Vec4::new(f / aspect, 0.0, 0.0, 0.0),
+            Vec4::new(0.0, -f, 0.0, 0.0),
+            Vec4::new(0.0, 0.0, zz, -1.0),
+            Vec4::new(0.0, 0.0, zw, 0.0),
+        )
     }
 
     pub fn view_projection(&self, aspect: f32) -> Mat4 {
@@ -38,7 +43,10 @@ impl Camera {
     /// The unit direction of the primary ray through the point `pixel` (in pixels, x right,
     /// y down from the top-left; a pixel's centre is at +0.5).
     pub fn ray_direction(&self, pixel: Vec2, width: u32, height: u32) -> Vec3 {
-        let ndc = Vec2::new(2.0 * pixel.x / width as f32 - 1.0, 1.0 - 2.0 * pixel.y / height as f32);
+        let ndc = Vec2::new(
+            2.0 * pixel.x / width as f32 - 1.0,
+            1.0 - 2.0 * pixel.y / height as f32,
+        );
         let forward = (self.target - self.position).normalize();
         let right = forward.cross(self.up).normalize();
         let up = right.cross(forward);
@@ -53,7 +61,14 @@ mod tests {
     use super::*;
 
     fn camera() -> Camera {
-        Camera { position: Vec3::new(1.0, 2.0, 6.0), target: Vec3::new(0.0, 0.5, 0.0), up: Vec3::Y, fov_y_deg: 45.0, near: 0.05, far: None }
+        Camera {
+            position: Vec3::new(1.0, 2.0, 6.0),
+            target: Vec3::new(0.0, 0.5, 0.0),
+            up: Vec3::Y,
+            fov_y_deg: 45.0,
+            near: 0.05,
+            far: None,
+        }
     }
 
     #[test]
@@ -61,12 +76,19 @@ mod tests {
         let c = camera();
         let (w, h) = (64, 48);
         let vp = c.view_projection(w as f32 / h as f32);
-        for pixel in [Vec2::new(0.5, 0.5), Vec2::new(10.5, 40.5), Vec2::new(63.5, 20.5)] {
+        for pixel in [
+            Vec2::new(0.5, 0.5),
+            Vec2::new(10.5, 40.5),
+            Vec2::new(63.5, 20.5),
+        ] {
             let p = c.position + c.ray_direction(pixel, w, h) * 3.7;
             let clip = vp * p.extend(1.0);
             let ndc = clip.truncate() / clip.w;
             // Vulkan: ndc y = -1 is the top row.
-            let back = Vec2::new((ndc.x + 1.0) * 0.5 * w as f32, (ndc.y + 1.0) * 0.5 * h as f32);
+            let back = Vec2::new(
+                (ndc.x + 1.0) * 0.5 * w as f32,
+                (ndc.y + 1.0) * 0.5 * h as f32,
+            );
             assert!((back - pixel).length() < 1e-3, "{pixel} -> {back}");
             assert!(ndc.z > 0.0 && ndc.z < 1.0);
         }
@@ -78,7 +100,10 @@ mod tests {
         let vp = c.view_projection(1.0);
         let clip = vp * (c.target - c.position).extend(0.0);
         let depth = clip.z / clip.w;
-        assert!(depth < 1.0 && depth > 1.0 - 2.0 * INFINITE_PROJECTION_EPSILON, "{depth}");
+        assert!(
+            depth < 1.0 && depth > 1.0 - 2.0 * INFINITE_PROJECTION_EPSILON,
+            "{depth}"
+        );
     }
 
     #[test]

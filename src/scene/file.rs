@@ -11,5 +11,9 @@ pub fn load(path: &Path) -> Result<Scene> {
 
 /// Parses scene TOML as if read from `path` (which names it in errors and anchors relative paths).
 pub fn parse(_text: &str, path: &Path) -> Result<Scene> {
-    Err(crate::Error::input(path, None, "scene loading is not written yet"))
+    Err(crate::Error::input(
+        path,
+        None,
+        "scene loading is not written yet",
+    ))
 }

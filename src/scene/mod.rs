@@ -67,12 +67,19 @@ impl Scene {
 
     /// World-space bounds of every object.
     pub fn bounds(&self) -> Aabb {
-        self.objects.iter().fold(Aabb::EMPTY, |b, o| b.union(o.mesh.bounds().transformed(&o.model)))
+        self.objects.iter().fold(Aabb::EMPTY, |b, o| {
+            b.union(o.mesh.bounds().transformed(&o.model))
+        })
     }
 
     /// World-space bounds of the objects that cast shadows.
     pub fn caster_bounds(&self) -> Aabb {
-        self.objects.iter().filter(|o| o.casts_shadows).fold(Aabb::EMPTY, |b, o| b.union(o.mesh.bounds().transformed(&o.model)))
+        self.objects
+            .iter()
+            .filter(|o| o.casts_shadows)
+            .fold(Aabb::EMPTY, |b, o| {
+                b.union(o.mesh.bounds().transformed(&o.model))
+            })
     }
 
     pub fn apply(&mut self, o: &Overrides) {

@@ -119,11 +119,20 @@ impl Default for RenderSettings {
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LightKind {
-    Point { position: Vec3 },
+    Point {
+        position: Vec3,
+    },
     /// Lit iff angle(direction, x - position) <= cutoff; smoothstep from `inner_deg`.
-    Spot { position: Vec3, direction: Vec3, cutoff_deg: f32, inner_deg: f32 },
+    Spot {
+        position: Vec3,
+        direction: Vec3,
+        cutoff_deg: f32,
+        inner_deg: f32,
+    },
     /// `direction` is the travel direction of the light (unit).
-    Directional { direction: Vec3 },
+    Directional {
+        direction: Vec3,
+    },
 }
 
 /// f_att of L6 / L7.

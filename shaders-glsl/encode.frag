@@ -1,0 +1,12 @@
+#version 450
+#extension GL_EXT_samplerless_texture_functions : require
+// Resolve (nothing to average at 1 sample), tone map, encode.
+#include "scene.glsl"
+#include "encode.glsl"
+
+layout(set = 0, binding = 10) uniform texture2D hdr;
+layout(location = 0) out uvec4 out_code;
+
+void main() {
+    out_code = encode_pixel(texelFetch(hdr, ivec2(gl_FragCoord.xy), 0).rgb, pc.mode);
+}

@@ -1,0 +1,141 @@
+// The lecture's lighting equations, line for line as src/lighting/{light,brdf}.rs
+// (INTERFACE.md "Lighting, exactly"); constants come from src/config.rs as macros.
+
+const float PI = 3.14159265358979;
+
+// ---- light sources (src/lighting/light.rs) ----
+
+// L6 / L7: f_att at distance d; attenuation.w selects the clamp of L7.
+float attenuation(vec4 a, float d) {
+    float f = 1.0 / (a.x + a.y * d + a.z * d * d);
+    return a.w > 0.5 ? min(f, 1.0) : f; // L7: the clamp keeps f_att <= 1 near the light
+}
+
+// 1 inside the cone, 0 beyond the cut-off, smoothstep between inner and cut-off.
+float spot_factor(float cos_angle, float cos_cutoff, float cos_inner) {
+    if (cos_angle < cos_cutoff) return 0.0;
+    if (cos_inner > cos_cutoff) return smoothstep(cos_cutoff, cos_inner, cos_angle);
+    return 1.0;
+}
+
+// L (unit, toward the light) and f_att * spot at p; factor 0 where the light adds nothing.
+float incidence(Light light, vec3 p, out vec3 l) {
+    uint kind = light.info.x;
+    if (kind == LIGHT_DIRECTIONAL) {
+        l = -light.direction_cos_cutoff.xyz;
+        return 1.0; // a directional light never attenuates
+    }
+    vec3 to_light = light.position_range.xyz - p;
+    float d = length(to_light);
+    if (d > light.position_range.w || d == 0.0) {
+        l = vec3(0.0);
+        return 0.0;
+    }
+    l = to_light / d;
+    float spot = 1.0;
+    if (kind == LIGHT_SPOT) {
+        spot = spot_factor(dot(light.direction_cos_cutoff.xyz, -l), light.direction_cos_cutoff.w, light.intensity_cos_inner.w);
+    }
+    return spot == 0.0 ? 0.0 : attenuation(light.attenuation, d) * spot;
+}
+
+// ---- reflection models (src/lighting/brdf.rs) ----
+
+float microfacet_alpha(float roughness) {
+    float r = max(roughness, MICROFACET_MIN_ROUGHNESS);
+    return r * r;
+}
+
+float ggx_d(float n_dot_h, float alpha) {
+    float a2 = alpha * alpha;
+    float t = n_dot_h * n_dot_h * (a2 - 1.0) + 1.0;
+    return a2 / (PI * t * t);
+}
+
+float beckmann_d(float n_dot_h, float alpha) {
+    float c2 = n_dot_h * n_dot_h;
+    if (c2 <= 0.0) return 0.0;
+    float a2 = alpha * alpha;
+    float tan2 = (1.0 - c2) / c2;
+    return exp(-tan2 / a2) / (PI * a2 * c2 * c2);
+}
+
+float smith_schlick_ggx_g(float n_dot_l, float n_dot_v, float alpha) {
+    float k = alpha * 0.5;
+    return (n_dot_l / (n_dot_l * (1.0 - k) + k)) * (n_dot_v / (n_dot_v * (1.0 - k) + k));
+}
+
+float v_cavity_g(float n_dot_h, float n_dot_l, float n_dot_v, float v_dot_h) {
+    if (v_dot_h <= 0.0) return 0.0;
+    return min(min(1.0, 2.0 * n_dot_h * n_dot_v / v_dot_h), 2.0 * n_dot_h * n_dot_l / v_dot_h);
+}
+
+vec3 schlick_f(vec3 f0, float v_dot_h) {
+    return f0 + (vec3(1.0) - f0) * pow(clamp(1.0 - v_dot_h, 0.0, 1.0), 5.0);
+}
+
+// D G F / (4 (N.L)(N.V)); 0 where N.L <= 0 or N.V <= 0.
+vec3 microfacet_lobe(Material m, vec3 n, vec3 l, vec3 v, bool ggx) {
+    float n_dot_l = dot(n, l);
+    float n_dot_v = dot(n, v);
+    if (n_dot_l <= 0.0 || n_dot_v <= 0.0) return vec3(0.0);
+    vec3 h = normalize(l + v);
+    float n_dot_h = max(dot(n, h), 0.0);
+    float v_dot_h = max(dot(v, h), 0.0);
+    float alpha = microfacet_alpha(m.ks_roughness.w);
+    float d = ggx ? ggx_d(n_dot_h, alpha) : beckmann_d(n_dot_h, alpha);
+    float g = ggx ? smith_schlick_ggx_g(n_dot_l, n_dot_v, alpha) : v_cavity_g(n_dot_h, n_dot_l, n_dot_v, v_dot_h);
+    return schlick_f(m.f0_transmission.xyz, v_dot_h) * (d * g / (4.0 * n_dot_l * n_dot_v));
+}
+
+float oren_nayar_factor(float sigma, vec3 n, vec3 l, vec3 v) {
+    float s2 = sigma * sigma;
+    float a = 1.0 - 0.5 * s2 / (s2 + OREN_NAYAR_A_DENOM);
+    float b = OREN_NAYAR_B_SCALE * s2 / (s2 + OREN_NAYAR_B_DENOM);
+    float n_dot_l = clamp(dot(n, l), 0.0, 1.0);
+    float n_dot_v = clamp(dot(n, v), 0.0, 1.0);
+    float theta_i = acos(n_dot_l);
+    float theta_o = acos(n_dot_v);
+    vec3 lt = l - n * n_dot_l;
+    vec3 vt = v - n * n_dot_v;
+    float cos_phi = 0.0; // cos(phi_i - phi_o) of L and V projected onto the tangent plane
+    if (dot(lt, lt) > 0.0 && dot(vt, vt) > 0.0) cos_phi = max(dot(normalize(lt), normalize(vt)), 0.0);
+    return a + b * cos_phi * sin(max(theta_i, theta_o)) * tan(min(theta_i, theta_o));
+}
+
+// The "term" of INTERFACE.md: the lecture's models without 1/pi (L2, L9, L10), the
+// physically based ones as pi * f_r * (N.L) (L11).
+vec3 reflectance_term(Material m, vec3 n, vec3 l, vec3 v) {
+    float n_dot_l = dot(n, l);
+    if (n_dot_l <= 0.0) return vec3(0.0);
+    vec3 kd = m.kd_shininess.xyz;
+    vec3 ks = m.ks_roughness.xyz;
+    float s = m.kd_shininess.w;
+    switch (m.info.x) {
+    case BRDF_LAMBERT: // L2
+        return kd * n_dot_l;
+    case BRDF_PHONG: { // L9, R from L1
+        vec3 r = 2.0 * n_dot_l * n - l;
+        return kd * n_dot_l + ks * pow(max(dot(r, v), 0.0), s);
+    }
+    case BRDF_BLINN_PHONG: { // L10
+        vec3 h = l + v;
+        h = dot(h, h) > 0.0 ? normalize(h) : vec3(0.0);
+        return kd * n_dot_l + ks * pow(max(dot(n, h), 0.0), s);
+    }
+    case BRDF_COOK_TORRANCE:
+        return PI * (kd / PI + microfacet_lobe(m, n, l, v, true)) * n_dot_l;
+    case BRDF_TORRANCE_SPARROW:
+        return PI * (kd / PI + microfacet_lobe(m, n, l, v, false)) * n_dot_l;
+    default: // BRDF_OREN_NAYAR
+        return PI * (kd / PI * oren_nayar_factor(m.ks_roughness.w, n, l, v)) * n_dot_l;
+    }
+}
+
+// f_att * spot * I_p * term: one light at a surface point, before visibility.
+vec3 unshadowed(Light light, Material m, vec3 p, vec3 n, vec3 v) {
+    vec3 l;
+    float factor = incidence(light, p, l);
+    if (factor == 0.0) return vec3(0.0);
+    return factor * light.intensity_cos_inner.xyz * reflectance_term(m, n, l, v);
+}

@@ -1,0 +1,57 @@
+// D2: shadow-map lookup. A point is lit when its depth in light space is not greater than
+// the depth stored in the map (compare op LESS_OR_EQUAL). Layers: one per 2D map (spot,
+// directional), six per cube map (point lights, wide spots) in the order of Vulkan's
+// cube-map face table (+X, -X, +Y, -Y, +Z, -Z); each face's projection divides by the major
+// axis, so the stored and compared depth is perspective depth along that axis.
+
+layout(set = 0, binding = 7) uniform texture2DArray shadow_atlas;
+layout(set = 0, binding = 8) uniform samplerShadow shadow_nearest; // one binary test
+layout(set = 0, binding = 9) uniform samplerShadow shadow_linear;  // 2x2 bilinear of tests
+
+// Vulkan's cube-map face for direction r: the major axis decides.
+uint cube_face(vec3 r) {
+    vec3 a = abs(r);
+    if (a.x >= a.y && a.x >= a.z) return r.x >= 0.0 ? 0u : 1u;
+    if (a.y >= a.z) return r.y >= 0.0 ? 2u : 3u;
+    return r.z >= 0.0 ? 4u : 5u;
+}
+
+// Visibility in [0, 1] of `light` at world point p with (unit) surface normal n.
+float shadow_map_visibility(Light light, vec3 p, vec3 n) {
+    uint layer = light.shadow.x;
+    if (light.shadow.y == 6u) layer += cube_face(p - light.position_range.xyz);
+    ShadowLayer s = shadow_layers[layer];
+
+    // Normal offset: move the lookup off the surface by a few texels' world size, more at
+    // grazing angles (sin of the angle between N and L), so surfaces do not shadow themselves.
+    vec3 l = light.info.x == LIGHT_DIRECTIONAL ? -light.direction_cos_cutoff.xyz : normalize(light.position_range.xyz - p);
+    float n_dot_l = clamp(dot(n, l), 0.0, 1.0);
+    vec4 clip = s.view_proj * vec4(p, 1.0);
+    float texel = s.params.w > 0.5 ? s.params.z * clip.w : s.params.z;
+    p += n * (SHADOW_MAP_NORMAL_OFFSET_TEXELS * texel * sqrt(1.0 - n_dot_l * n_dot_l));
+    clip = s.view_proj * vec4(p, 1.0);
+
+    vec3 ndc = clip.xyz / clip.w;
+    vec2 uv = ndc.xy * 0.5 + 0.5; // y-down clip space: ndc y = -1 is the map's first row
+    // Outside the light's frustum nothing was rendered: lit.
+    if (clip.w <= 0.0 || any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || ndc.z > 1.0) return 1.0;
+    float depth = max(ndc.z, 0.0);
+    float scale = s.params.x;
+    float size = s.params.y;
+    if (light.info.y == SHADOW_MAP) {
+        return texture(sampler2DArrayShadow(shadow_atlas, shadow_nearest), vec4(uv * scale, float(layer), depth));
+    }
+    // PCF: the average of a kernel x kernel grid of bilinear compare taps, one texel apart.
+    // Taps stay inside this light's part of the atlas (clamped half a texel from its rim), so
+    // at a cube-face seam the kernel repeats the face's edge texels instead of crossing over.
+    int radius = int(light.shadow.z) / 2;
+    float sum = 0.0;
+    for (int j = -radius; j <= radius; ++j) {
+        for (int i = -radius; i <= radius; ++i) {
+            vec2 t = clamp(uv + vec2(i, j) / size, vec2(0.5 / size), vec2(1.0 - 0.5 / size));
+            sum += texture(sampler2DArrayShadow(shadow_atlas, shadow_linear), vec4(t * scale, float(layer), depth));
+        }
+    }
+    float taps = float((2 * radius + 1) * (2 * radius + 1));
+    return sum / taps;
+}

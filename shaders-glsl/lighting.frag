@@ -1,0 +1,35 @@
+#version 450
+// Additive lighting: the lights [first_light, first_light + light_count) looped in one
+// shader (all lights that need no stencil share one pass; a stencilled light gets a pass
+// of its own after its stencil is written). Depth EQUAL: only the visible surface is lit.
+#include "scene.glsl"
+#include "position.glsl"
+#include "lighting.glsl"
+#include "shading.glsl"
+#include "shadow_map.glsl"
+
+layout(location = 0) in vec3 v_world;
+layout(location = 1) in vec3 v_normal;
+layout(location = 2) flat in uint v_object;
+layout(location = 0) out vec4 out_color;
+
+// pc.mode: 0 lit colour; 1 the shadow-mask debug view (visibility as grey).
+void main() {
+    Surface s = make_surface(v_object, uint(gl_PrimitiveID), v_world, v_normal, gl_FrontFacing);
+    vec3 n_visibility = normalize(v_normal) * (gl_FrontFacing ? 1.0 : -1.0);
+    vec3 total = vec3(0.0);
+    for (uint i = pc.first_light; i < pc.first_light + pc.light_count; ++i) {
+        Light light = lights[i];
+        uint technique = light.info.y;
+        float visibility = 1.0; // volume and planar lights are masked by the stencil
+        if (technique == SHADOW_MAP || technique == SHADOW_PCF) {
+            visibility = shadow_map_visibility(light, v_world, n_visibility);
+        }
+        if (pc.mode == 1u) {
+            total += vec3(visibility);
+        } else if (visibility > 0.0) {
+            total += visibility * shade(s, light);
+        }
+    }
+    out_color = vec4(total, 0.0);
+}

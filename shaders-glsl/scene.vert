@@ -1,0 +1,23 @@
+#version 450
+// Scene geometry for the depth + ambient pass and every lighting pass.
+#include "scene.glsl"
+#include "position.glsl"
+
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+
+layout(location = 0) out vec3 v_world;
+layout(location = 1) out vec3 v_normal;
+layout(location = 2) flat out uint v_object;
+
+invariant gl_Position;
+
+void main() {
+    // firstInstance carries the object's index (one draw per object).
+    Object o = objects[gl_InstanceIndex];
+    vec4 world = object_to_world(o.model, a_position);
+    v_world = world.xyz;
+    v_normal = mat3(o.normal_matrix) * a_normal;
+    v_object = gl_InstanceIndex;
+    gl_Position = scene_clip_position(o.model, a_position);
+}

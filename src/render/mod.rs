@@ -1,0 +1,133 @@
+//! Frame orchestration: uploads a scene, builds the passes once per sample count, and
+//! records one frame (`frame.rs`) pass after pass (`passes/`).
+
+mod frame;
+pub mod gpu;
+mod gpu_scene;
+pub mod passes;
+mod shaders;
+
+pub use gpu_scene::GpuScene;
+
+use crate::scene::Scene;
+use crate::vk::{
+    raw, Context, DescriptorSetLayout, PipelineLayout, Recorder, Sampler, SamplerDesc, Timestamps,
+};
+use crate::Result;
+use passes::{
+    depth_ambient::DepthAmbientPass, encode::EncodePass, lighting::LightingPass,
+    shadow_map::ShadowMapPass,
+};
+use std::collections::HashMap;
+
+/// Diagnostic images instead of the lit image (INTERFACE.md `--debug`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DebugView {
+    /// min(64 * count, 255) grey: the shadow-volume stencil count of one light.
+    Stencil,
+    /// round(255 * (n * 0.5 + 0.5)).
+    Normals,
+    /// 255 lit, 0 shadowed, PCF values between, for one light.
+    ShadowMask,
+}
+
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RenderOptions {
+    pub debug: Option<DebugView>,
+    /// Scene index of the light the debug views show.
+    pub debug_light: usize,
+}
+
+/// What one frame measured: GPU time per pass (timestamps), CPU time per step, counts.
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct Stats {
+    pub gpu_ms: Vec<(String, f64)>,
+    pub cpu_ms: Vec<(String, f64)>,
+    pub counts: Vec<(String, u64)>,
+}
+
+/// The finished image: 8-bit RGB, row-major from the top-left.
+pub struct RenderOutput {
+    pub width: u32,
+    pub height: u32,
+    pub pixels: Vec<[u8; 3]>,
+    pub stats: Stats,
+}
+
+/// The passes of one sample count.
+pub(crate) struct Passes {
+    pub depth_ambient: DepthAmbientPass,
+    pub lighting: LightingPass,
+    pub encode: EncodePass,
+}
+
+/// The ash backend: owns the pipelines and the per-frame command recorder.
+pub struct Renderer {
+    ctx: Context,
+    set_layout: DescriptorSetLayout,
+    pipeline_layout: PipelineLayout,
+    samplers: [Sampler; 2],
+    shadow_map: ShadowMapPass,
+    passes: HashMap<u32, Passes>,
+    recorder: Recorder,
+    timestamps: Timestamps,
+}
+
+impl Renderer {
+    pub fn new(ctx: &Context) -> Result<Renderer> {
+        let set_layout =
+            DescriptorSetLayout::new(ctx, &gpu_scene::SCENE_BINDINGS, "scene set layout")?;
+        let pipeline_layout = PipelineLayout::new(ctx, &[&set_layout], "scene pipeline layout")?;
+        let samplers = [
+            Sampler::new(
+                ctx,
+                SamplerDesc::shadow_compare(raw::Filter::NEAREST),
+                "shadow compare nearest",
+            )?,
+            Sampler::new(
+                ctx,
+                SamplerDesc::shadow_compare(raw::Filter::LINEAR),
+                "shadow compare linear",
+            )?,
+        ];
+        Ok(Renderer {
+            shadow_map: ShadowMapPass::new(ctx, &pipeline_layout)?,
+            ctx: ctx.clone(),
+            set_layout,
+            pipeline_layout,
+            samplers,
+            passes: HashMap::new(),
+            recorder: Recorder::new(ctx, "frame")?,
+            timestamps: Timestamps::new(ctx, 256)?,
+        })
+    }
+
+    pub fn context(&self) -> &Context {
+        &self.ctx
+    }
+
+    /// Uploads `scene` (meshes, materials, lights, targets): done once, drawn many times.
+    pub fn prepare(&mut self, scene: &Scene) -> Result<GpuScene> {
+        let samples = scene.render.msaa;
+        if !self.passes.contains_key(&samples) {
+            let (ctx, layout) = (&self.ctx, &self.pipeline_layout);
+            let passes = Passes {
+                depth_ambient: DepthAmbientPass::new(ctx, layout, samples)?,
+                lighting: LightingPass::new(ctx, layout, samples)?,
+                encode: EncodePass::new(ctx, layout, samples)?,
+            };
+            self.passes.insert(samples, passes);
+        }
+        GpuScene::new(&self.ctx, &self.set_layout, &self.samplers, scene)
+    }
+
+    /// Uploads and draws one frame.
+    pub fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<RenderOutput> {
+        let t = std::time::Instant::now();
+        let mut gpu = self.prepare(scene)?;
+        let upload_ms = t.elapsed().as_secs_f64() * 1e3;
+        let mut out = self.draw(scene, &mut gpu, options)?;
+        out.stats.cpu_ms.insert(0, ("upload".into(), upload_ms));
+        Ok(out)
+    }
+}

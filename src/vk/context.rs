@@ -1,0 +1,321 @@
+//! Instance, debug messenger, physical-device choice, logical device, queue and memory
+//! allocator: everything a frame needs once.
+
+use super::{check, debug::Messenger};
+use crate::{Error, Result};
+use ash::vk;
+use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
+use std::ffi::CStr;
+use std::mem::ManuallyDrop;
+use std::sync::{Arc, Mutex};
+
+#[derive(Clone, Debug, Default)]
+pub struct ContextOptions {
+    /// Enable VK_LAYER_KHRONOS_validation and collect its messages. Also enabled by
+    /// the environment variable SENKA_VALIDATION=1.
+    pub validation: bool,
+}
+
+/// What `senka info` prints.
+#[derive(Clone, Debug)]
+pub struct DeviceInfo {
+    pub name: String,
+    pub kind: String,
+    pub driver: String,
+    pub api_version: String,
+    pub depth_stencil_format: String,
+    pub timestamp_period_ns: f32,
+    pub validation: bool,
+}
+
+/// The device and what hangs off it. Dropped last: the allocator, then the device,
+/// the messenger and the instance, in that order.
+pub(crate) struct Shared {
+    /// Keeps libvulkan loaded for as long as any handle lives.
+    #[allow(dead_code)]
+    pub entry: ash::Entry,
+    pub instance: ash::Instance,
+    pub messenger: Option<Messenger>,
+    #[allow(dead_code)] // window surfaces query it
+    pub physical: vk::PhysicalDevice,
+    pub device: ash::Device,
+    pub queue: vk::Queue,
+    pub queue_family: u32,
+    pub allocator: ManuallyDrop<Mutex<Allocator>>,
+    pub debug_utils: Option<ash::ext::debug_utils::Device>,
+    pub depth_stencil_format: vk::Format,
+    pub timestamp_period_ns: f32,
+    pub properties: vk::PhysicalDeviceProperties,
+}
+
+impl Drop for Shared {
+    fn drop(&mut self) {
+        // SAFETY: every resource holds an Arc<Shared>, so none is alive here; the device is
+        // idle after wait; the allocator's memory belongs to this device and goes first.
+        unsafe {
+            let _ = self.device.device_wait_idle();
+            ManuallyDrop::drop(&mut self.allocator);
+            self.device.destroy_device(None);
+            self.messenger.take();
+            self.instance.destroy_instance(None);
+        }
+    }
+}
+
+/// A Vulkan device ready to render: cheap to clone (an `Arc`).
+#[derive(Clone)]
+pub struct Context {
+    pub(crate) shared: Arc<Shared>,
+}
+
+const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
+
+impl Context {
+    pub fn new(options: &ContextOptions) -> Result<Context> {
+        let validation =
+            options.validation || std::env::var("SENKA_VALIDATION").is_ok_and(|v| v == "1");
+        // SAFETY: loading the system Vulkan loader; failure is reported, not assumed.
+        let entry = unsafe { ash::Entry::load() }
+            .map_err(|e| Error::NoDevice(format!("cannot load libvulkan: {e}")))?;
+        let instance = create_instance(&entry, validation)?;
+        let messenger = if validation {
+            Some(Messenger::new(&entry, &instance)?)
+        } else {
+            None
+        };
+        let (physical, queue_family, properties) = match choose_physical_device(&instance) {
+            Ok(p) => p,
+            Err(e) => {
+                drop(messenger);
+                // SAFETY: nothing else was created from this instance.
+                unsafe { instance.destroy_instance(None) };
+                return Err(e);
+            }
+        };
+        let depth_stencil_format = choose_depth_stencil_format(&instance, physical)?;
+        let device = create_device(&instance, physical, queue_family)?;
+        // SAFETY: queue 0 of the family was requested at device creation.
+        let queue = unsafe { device.get_device_queue(queue_family, 0) };
+        let allocator = Allocator::new(&AllocatorCreateDesc {
+            instance: instance.clone(),
+            device: device.clone(),
+            physical_device: physical,
+            debug_settings: Default::default(),
+            buffer_device_address: false,
+            allocation_sizes: Default::default(),
+        })
+        .map_err(|e| Error::OutOfMemory(format!("allocator: {e}")))?;
+        let debug_utils =
+            validation.then(|| ash::ext::debug_utils::Device::new(&instance, &device));
+        let ctx = Context {
+            shared: Arc::new(Shared {
+                entry,
+                instance,
+                messenger,
+                physical,
+                device,
+                queue,
+                queue_family,
+                allocator: ManuallyDrop::new(Mutex::new(allocator)),
+                debug_utils,
+                depth_stencil_format,
+                timestamp_period_ns: properties.limits.timestamp_period,
+                properties,
+            }),
+        };
+        ctx.name(ctx.shared.queue, "senka queue");
+        Ok(ctx)
+    }
+
+    pub(crate) fn device(&self) -> &ash::Device {
+        &self.shared.device
+    }
+
+    pub fn depth_stencil_format(&self) -> vk::Format {
+        self.shared.depth_stencil_format
+    }
+
+    /// Validation messages (warnings and errors) collected since the last call.
+    pub fn take_validation_messages(&self) -> Vec<String> {
+        self.shared
+            .messenger
+            .as_ref()
+            .map(|m| m.take())
+            .unwrap_or_default()
+    }
+
+    pub fn validation_enabled(&self) -> bool {
+        self.shared.messenger.is_some()
+    }
+
+    pub fn info(&self) -> DeviceInfo {
+        let p = &self.shared.properties;
+        let v = p.api_version;
+        DeviceInfo {
+            name: p
+                .device_name_as_c_str()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+            kind: format!("{:?}", p.device_type),
+            driver: format!("{:#x}", p.driver_version),
+            api_version: format!(
+                "{}.{}.{}",
+                vk::api_version_major(v),
+                vk::api_version_minor(v),
+                vk::api_version_patch(v)
+            ),
+            depth_stencil_format: format!("{:?}", self.shared.depth_stencil_format),
+            timestamp_period_ns: self.shared.timestamp_period_ns,
+            validation: self.validation_enabled(),
+        }
+    }
+
+    /// Waits until the GPU has finished everything submitted.
+    pub fn wait_idle(&self) -> Result<()> {
+        // SAFETY: the device is alive for as long as self.
+        check("vkDeviceWaitIdle", unsafe {
+            self.device().device_wait_idle()
+        })
+    }
+}
+
+fn create_instance(entry: &ash::Entry, validation: bool) -> Result<ash::Instance> {
+    let app = vk::ApplicationInfo::default()
+        .application_name(c"senka")
+        .engine_name(c"senka")
+        .api_version(vk::API_VERSION_1_3);
+    let mut layers = vec![];
+    let mut extensions = vec![];
+    if validation {
+        // SAFETY: plain enumeration through a loaded entry.
+        let available = unsafe { entry.enumerate_instance_layer_properties() }.unwrap_or_default();
+        if !available
+            .iter()
+            .any(|l| l.layer_name_as_c_str() == Ok(VALIDATION_LAYER))
+        {
+            return Err(Error::MissingFeature(
+                "VK_LAYER_KHRONOS_validation (validation was requested: `apt-get install vulkan-validationlayers`)".into(),
+            ));
+        }
+        layers.push(VALIDATION_LAYER.as_ptr());
+        extensions.push(ash::ext::debug_utils::NAME.as_ptr());
+    }
+    let info = vk::InstanceCreateInfo::default()
+        .application_info(&app)
+        .enabled_layer_names(&layers)
+        .enabled_extension_names(&extensions);
+    // SAFETY: every pointer in `info` outlives the call.
+    unsafe { entry.create_instance(&info, None) }.map_err(|e| match e {
+        vk::Result::ERROR_INCOMPATIBLE_DRIVER => Error::NoDevice("no Vulkan 1.3 driver".into()),
+        e => Error::Vulkan {
+            call: "vkCreateInstance",
+            code: format!("{e:?}"),
+        },
+    })
+}
+
+/// Discrete GPU first, then integrated, virtual, CPU (lavapipe); Vulkan 1.3 and a
+/// graphics queue required.
+fn choose_physical_device(
+    instance: &ash::Instance,
+) -> Result<(vk::PhysicalDevice, u32, vk::PhysicalDeviceProperties)> {
+    // SAFETY: enumeration on a live instance.
+    let devices = unsafe { instance.enumerate_physical_devices() }.unwrap_or_default();
+    let rank = |t: vk::PhysicalDeviceType| match t {
+        vk::PhysicalDeviceType::DISCRETE_GPU => 0,
+        vk::PhysicalDeviceType::INTEGRATED_GPU => 1,
+        vk::PhysicalDeviceType::VIRTUAL_GPU => 2,
+        vk::PhysicalDeviceType::CPU => 3,
+        _ => 4,
+    };
+    let mut best = None;
+    for pd in devices {
+        // SAFETY: pd comes from this instance.
+        let props = unsafe { instance.get_physical_device_properties(pd) };
+        if props.api_version < vk::API_VERSION_1_3 {
+            continue;
+        }
+        // SAFETY: as above.
+        let families = unsafe { instance.get_physical_device_queue_family_properties(pd) };
+        let Some(family) = families.iter().position(|f| {
+            f.queue_flags.contains(vk::QueueFlags::GRAPHICS) && f.timestamp_valid_bits > 0
+        }) else {
+            continue;
+        };
+        if best
+            .as_ref()
+            .is_none_or(|(_, _, p): &(_, _, vk::PhysicalDeviceProperties)| {
+                rank(props.device_type) < rank(p.device_type)
+            })
+        {
+            best = Some((pd, family as u32, props));
+        }
+    }
+    best.ok_or_else(|| Error::NoDevice("no device with Vulkan 1.3 and a graphics queue".into()))
+}
+
+fn choose_depth_stencil_format(
+    instance: &ash::Instance,
+    pd: vk::PhysicalDevice,
+) -> Result<vk::Format> {
+    let needed =
+        vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT | vk::FormatFeatureFlags::TRANSFER_SRC;
+    [
+        vk::Format::D32_SFLOAT_S8_UINT,
+        vk::Format::D24_UNORM_S8_UINT,
+    ]
+    .into_iter()
+    // SAFETY: a property query on a live physical device.
+    .find(|&f| {
+        unsafe { instance.get_physical_device_format_properties(pd, f) }
+            .optimal_tiling_features
+            .contains(needed)
+    })
+    .ok_or_else(|| {
+        Error::MissingFeature(
+            "a depth-stencil format (D32_SFLOAT_S8_UINT or D24_UNORM_S8_UINT)".into(),
+        )
+    })
+}
+
+fn create_device(
+    instance: &ash::Instance,
+    pd: vk::PhysicalDevice,
+    family: u32,
+) -> Result<ash::Device> {
+    // SAFETY: a feature query on a live physical device.
+    let supported = unsafe { instance.get_physical_device_features(pd) };
+    // depthClamp: shadow-map passes and finite-far volumes; geometryShader: gl_PrimitiveID
+    // in fragment shaders (flat and Gouraud shading read their triangle by it).
+    for (ok, name) in [
+        (supported.depth_clamp, "depthClamp"),
+        (
+            supported.geometry_shader,
+            "geometryShader (for gl_PrimitiveID)",
+        ),
+    ] {
+        if ok == vk::FALSE {
+            return Err(Error::MissingFeature(name.into()));
+        }
+    }
+    let features = vk::PhysicalDeviceFeatures::default()
+        .depth_clamp(true)
+        .geometry_shader(true)
+        .sampler_anisotropy(supported.sampler_anisotropy == vk::TRUE)
+        .shader_clip_distance(supported.shader_clip_distance == vk::TRUE);
+    let mut v13 = vk::PhysicalDeviceVulkan13Features::default()
+        .dynamic_rendering(true)
+        .synchronization2(true);
+    let priorities = [1.0];
+    let queues = [vk::DeviceQueueCreateInfo::default()
+        .queue_family_index(family)
+        .queue_priorities(&priorities)];
+    let info = vk::DeviceCreateInfo::default()
+        .queue_create_infos(&queues)
+        .enabled_features(&features)
+        .push_next(&mut v13);
+    // SAFETY: every pointer in `info` outlives the call.
+    check("vkCreateDevice", unsafe {
+        instance.create_device(pd, &info, None)
+    })
+}

@@ -1,0 +1,106 @@
+//! The validation layer's messenger and debug names for every GPU object.
+
+use super::Context;
+use crate::Result;
+use ash::vk;
+use std::ffi::{c_void, CStr, CString};
+use std::sync::Mutex;
+
+/// Collects validation warnings and errors; tests fail when any arrived.
+pub(crate) struct Messenger {
+    loader: ash::ext::debug_utils::Instance,
+    raw: vk::DebugUtilsMessengerEXT,
+    // Boxed so the pointer handed to the layer stays put.
+    messages: Box<Mutex<Vec<String>>>,
+}
+
+impl Messenger {
+    pub fn new(entry: &ash::Entry, instance: &ash::Instance) -> Result<Messenger> {
+        let loader = ash::ext::debug_utils::Instance::new(entry, instance);
+        let messages: Box<Mutex<Vec<String>>> = Box::default();
+        let info = vk::DebugUtilsMessengerCreateInfoEXT::default()
+            .message_severity(
+                vk::DebugUtilsMessageSeverityFlagsEXT::WARNING
+                    | vk::DebugUtilsMessageSeverityFlagsEXT::ERROR,
+            )
+            .message_type(
+                vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION
+                    | vk::DebugUtilsMessageTypeFlagsEXT::GENERAL,
+            )
+            .pfn_user_callback(Some(callback))
+            .user_data(&*messages as *const Mutex<Vec<String>> as *mut c_void);
+        // SAFETY: `messages` lives in a Box owned by the returned Messenger, which destroys
+        // the messenger before the box is freed.
+        let raw = super::check("vkCreateDebugUtilsMessengerEXT", unsafe {
+            loader.create_debug_utils_messenger(&info, None)
+        })?;
+        Ok(Messenger {
+            loader,
+            raw,
+            messages,
+        })
+    }
+
+    pub fn take(&self) -> Vec<String> {
+        std::mem::take(&mut *self.messages.lock().unwrap())
+    }
+}
+
+impl Drop for Messenger {
+    fn drop(&mut self) {
+        // SAFETY: created from this loader; no callback can run after destruction.
+        unsafe { self.loader.destroy_debug_utils_messenger(self.raw, None) };
+    }
+}
+
+/// Notes a driver (not the validation layer) sends through the messenger as GENERAL
+/// messages about valid SPIR-V, each with the reason it is not a defect:
+/// - Mesa 22.3's SPIR-V front end (lavapipe) says it ignores `Invariant` on the
+///   gl_PerVertex member that glslang decorates for `invariant gl_Position`. The decoration
+///   is valid SPIR-V (and honoured by other drivers); llvmpipe compiles the shared position
+///   function identically in every pass, which the depth-EQUAL tests check pixel by pixel.
+const KNOWN_DRIVER_NOTES: &[&str] =
+    &["Decoration not allowed on struct members: SpvDecorationInvariant"];
+
+unsafe extern "system" fn callback(
+    severity: vk::DebugUtilsMessageSeverityFlagsEXT,
+    types: vk::DebugUtilsMessageTypeFlagsEXT,
+    data: *const vk::DebugUtilsMessengerCallbackDataEXT<'_>,
+    user: *mut c_void,
+) -> vk::Bool32 {
+    // SAFETY: the layer passes valid callback data; `user` is the Mutex boxed by Messenger::new.
+    let (data, messages) = unsafe { (&*data, &*(user as *const Mutex<Vec<String>>)) };
+    let text = if data.p_message.is_null() {
+        String::from("(no message)")
+    } else {
+        // SAFETY: a NUL-terminated string owned by the layer for the duration of the call.
+        unsafe { CStr::from_ptr(data.p_message) }
+            .to_string_lossy()
+            .into_owned()
+    };
+    if types == vk::DebugUtilsMessageTypeFlagsEXT::GENERAL
+        && KNOWN_DRIVER_NOTES.iter().any(|n| text.contains(n))
+    {
+        log::debug!("driver note: {text}");
+        return vk::FALSE;
+    }
+    log::warn!("vulkan {severity:?}: {text}");
+    if let Ok(mut m) = messages.lock() {
+        m.push(format!("{severity:?} {types:?}: {text}"));
+    }
+    vk::FALSE
+}
+
+impl Context {
+    /// Gives a GPU object a name that validation messages and GPU debuggers show.
+    pub(crate) fn name<H: vk::Handle>(&self, handle: H, name: &str) {
+        if let Some(utils) = &self.shared.debug_utils {
+            let name = CString::new(name).unwrap_or_default();
+            let info = vk::DebugUtilsObjectNameInfoEXT::default()
+                .object_handle(handle)
+                .object_name(&name);
+            // SAFETY: the handle belongs to this device; naming is best effort.
+            let _ = unsafe { utils.set_debug_utils_object_name(&info) };
+        }
+    }
+}

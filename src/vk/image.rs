@@ -1,0 +1,288 @@
+//! Images, their views and samplers, described as values and freed by ownership.
+
+use super::{check, context::Shared, Context};
+use crate::{Error, Result};
+use ash::vk;
+use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
+use gpu_allocator::MemoryLocation;
+use std::sync::Arc;
+
+#[derive(Clone, Copy, Debug)]
+pub struct ImageDesc {
+    pub format: vk::Format,
+    pub width: u32,
+    pub height: u32,
+    pub layers: u32,
+    pub samples: u32,
+    pub usage: vk::ImageUsageFlags,
+    pub aspect: vk::ImageAspectFlags,
+    /// View all layers as a 2D array (also when there is one), plus one 2D view per layer.
+    pub array: bool,
+}
+
+impl ImageDesc {
+    /// The linear HDR target every lighting pass adds into (16-bit float: about 0.1/255
+    /// of rounding after many additive passes).
+    pub fn hdr_color(width: u32, height: u32, samples: u32) -> ImageDesc {
+        ImageDesc {
+            format: vk::Format::R16G16B16A16_SFLOAT,
+            width,
+            height,
+            layers: 1,
+            samples,
+            usage: vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED,
+            aspect: vk::ImageAspectFlags::COLOR,
+            array: false,
+        }
+    }
+
+    /// Scene depth plus the stencil that shadow volumes count in. TRANSFER_SRC so the
+    /// stencil debug view can read the counts back.
+    pub fn depth_stencil(width: u32, height: u32, samples: u32, format: vk::Format) -> ImageDesc {
+        ImageDesc {
+            format,
+            width,
+            height,
+            layers: 1,
+            samples,
+            usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT
+                | vk::ImageUsageFlags::TRANSFER_SRC,
+            aspect: vk::ImageAspectFlags::DEPTH | vk::ImageAspectFlags::STENCIL,
+            array: false,
+        }
+    }
+
+    /// The finished 8-bit image: the encode pass writes exact integers (a UINT format, so
+    /// no float-to-unorm rounding rule of the driver stands between the formula and the PNG).
+    pub fn encoded_color(width: u32, height: u32) -> ImageDesc {
+        ImageDesc {
+            format: vk::Format::R8G8B8A8_UINT,
+            width,
+            height,
+            layers: 1,
+            samples: 1,
+            usage: vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+            aspect: vk::ImageAspectFlags::COLOR,
+            array: false,
+        }
+    }
+
+    /// Shadow maps (D2): one layer per 2D map, six per cube map.
+    pub fn shadow_atlas(size: u32, layers: u32) -> ImageDesc {
+        ImageDesc {
+            format: vk::Format::D32_SFLOAT,
+            width: size,
+            height: size,
+            layers,
+            samples: 1,
+            usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::SAMPLED,
+            aspect: vk::ImageAspectFlags::DEPTH,
+            array: true,
+        }
+    }
+}
+
+pub struct Image {
+    shared: Arc<Shared>,
+    pub(crate) raw: vk::Image,
+    /// All layers (2D, or 2D array when layers > 1).
+    pub(crate) view: vk::ImageView,
+    /// One 2D view per layer of an array image, for rendering into a single layer.
+    pub(crate) layer_views: Vec<vk::ImageView>,
+    allocation: Option<Allocation>,
+    pub desc: ImageDesc,
+}
+
+impl Image {
+    pub fn new(ctx: &Context, desc: ImageDesc, name: &str) -> Result<Image> {
+        let device = ctx.device();
+        let info = vk::ImageCreateInfo::default()
+            .image_type(vk::ImageType::TYPE_2D)
+            .format(desc.format)
+            .extent(vk::Extent3D {
+                width: desc.width,
+                height: desc.height,
+                depth: 1,
+            })
+            .mip_levels(1)
+            .array_layers(desc.layers)
+            .samples(sample_count(desc.samples))
+            .tiling(vk::ImageTiling::OPTIMAL)
+            .usage(desc.usage)
+            .initial_layout(vk::ImageLayout::UNDEFINED);
+        // SAFETY: valid create info on a live device.
+        let raw = check("vkCreateImage", unsafe { device.create_image(&info, None) })?;
+        // SAFETY: raw was just created on this device.
+        let requirements = unsafe { device.get_image_memory_requirements(raw) };
+        let allocation = ctx
+            .shared
+            .allocator
+            .lock()
+            .unwrap()
+            .allocate(&AllocationCreateDesc {
+                name,
+                requirements,
+                location: MemoryLocation::GpuOnly,
+                linear: false,
+                allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+            });
+        let allocation = match allocation {
+            Ok(a) => a,
+            Err(e) => {
+                // SAFETY: not bound, not in use.
+                unsafe { device.destroy_image(raw, None) };
+                return Err(Error::OutOfMemory(format!("{name}: {e}")));
+            }
+        };
+        // SAFETY: the allocation satisfies the image's requirements.
+        check("vkBindImageMemory", unsafe {
+            device.bind_image_memory(raw, allocation.memory(), allocation.offset())
+        })?;
+        ctx.name(raw, name);
+        let view_type = if desc.array {
+            vk::ImageViewType::TYPE_2D_ARRAY
+        } else {
+            vk::ImageViewType::TYPE_2D
+        };
+        let mut image = Image {
+            shared: ctx.shared.clone(),
+            raw,
+            view: vk::ImageView::null(),
+            layer_views: vec![],
+            allocation: Some(allocation),
+            desc,
+        };
+        image.view = image.create_view(ctx, view_type, 0, desc.layers, &format!("{name} view"))?;
+        if desc.array {
+            for layer in 0..desc.layers {
+                let v = image.create_view(
+                    ctx,
+                    vk::ImageViewType::TYPE_2D,
+                    layer,
+                    1,
+                    &format!("{name} layer {layer}"),
+                )?;
+                image.layer_views.push(v);
+            }
+        }
+        Ok(image)
+    }
+
+    fn create_view(
+        &self,
+        ctx: &Context,
+        ty: vk::ImageViewType,
+        layer: u32,
+        count: u32,
+        name: &str,
+    ) -> Result<vk::ImageView> {
+        let info = vk::ImageViewCreateInfo::default()
+            .image(self.raw)
+            .view_type(ty)
+            .format(self.desc.format)
+            .subresource_range(self.range_of(layer, count));
+        // SAFETY: a view of a live image with a subresource range inside it.
+        let view = check("vkCreateImageView", unsafe {
+            ctx.device().create_image_view(&info, None)
+        })?;
+        ctx.name(view, name);
+        Ok(view)
+    }
+
+    pub(crate) fn range_of(&self, layer: u32, count: u32) -> vk::ImageSubresourceRange {
+        vk::ImageSubresourceRange {
+            aspect_mask: self.desc.aspect,
+            base_mip_level: 0,
+            level_count: 1,
+            base_array_layer: layer,
+            layer_count: count,
+        }
+    }
+
+    pub(crate) fn full_range(&self) -> vk::ImageSubresourceRange {
+        self.range_of(0, self.desc.layers)
+    }
+
+    pub fn extent(&self) -> vk::Extent2D {
+        vk::Extent2D {
+            width: self.desc.width,
+            height: self.desc.height,
+        }
+    }
+}
+
+impl Drop for Image {
+    fn drop(&mut self) {
+        // SAFETY: the owner guarantees the GPU is done with this image and its views.
+        unsafe {
+            for v in self.layer_views.drain(..).chain([self.view]) {
+                self.shared.device.destroy_image_view(v, None);
+            }
+        }
+        if let Some(a) = self.allocation.take() {
+            let _ = self.shared.allocator.lock().unwrap().free(a);
+        }
+        // SAFETY: as above; memory is freed and the image is unused.
+        unsafe { self.shared.device.destroy_image(self.raw, None) };
+    }
+}
+
+pub(crate) fn sample_count(samples: u32) -> vk::SampleCountFlags {
+    match samples {
+        4 => vk::SampleCountFlags::TYPE_4,
+        _ => vk::SampleCountFlags::TYPE_1,
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct SamplerDesc {
+    pub filter: vk::Filter,
+    pub compare: Option<vk::CompareOp>,
+}
+
+impl SamplerDesc {
+    /// D2's depth comparison: result 1 where the reference depth is <= the stored one.
+    /// NEAREST is one binary test; LINEAR is already a 2x2 PCF (bilinear of four tests).
+    pub fn shadow_compare(filter: vk::Filter) -> SamplerDesc {
+        SamplerDesc {
+            filter,
+            compare: Some(vk::CompareOp::LESS_OR_EQUAL),
+        }
+    }
+}
+
+pub struct Sampler {
+    shared: Arc<Shared>,
+    pub(crate) raw: vk::Sampler,
+}
+
+impl Sampler {
+    pub fn new(ctx: &Context, desc: SamplerDesc, name: &str) -> Result<Sampler> {
+        let info = vk::SamplerCreateInfo::default()
+            .mag_filter(desc.filter)
+            .min_filter(desc.filter)
+            .mipmap_mode(vk::SamplerMipmapMode::NEAREST)
+            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .compare_enable(desc.compare.is_some())
+            .compare_op(desc.compare.unwrap_or(vk::CompareOp::ALWAYS))
+            .max_lod(0.0);
+        // SAFETY: valid create info on a live device.
+        let raw = check("vkCreateSampler", unsafe {
+            ctx.device().create_sampler(&info, None)
+        })?;
+        ctx.name(raw, name);
+        Ok(Sampler {
+            shared: ctx.shared.clone(),
+            raw,
+        })
+    }
+}
+
+impl Drop for Sampler {
+    fn drop(&mut self) {
+        // SAFETY: owners drop samplers only after the GPU is done with them.
+        unsafe { self.shared.device.destroy_sampler(self.raw, None) };
+    }
+}

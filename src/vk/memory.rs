@@ -1,0 +1,157 @@
+//! Buffers, described as values and freed by ownership.
+
+use super::{check, context::Shared, Context};
+use crate::{Error, Result};
+use ash::vk;
+use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
+use gpu_allocator::MemoryLocation;
+use std::sync::Arc;
+
+/// What a buffer is for and where it lives.
+#[derive(Clone, Copy, Debug)]
+pub struct BufferDesc {
+    pub size: u64,
+    pub usage: vk::BufferUsageFlags,
+    pub location: MemoryLocation,
+}
+
+impl BufferDesc {
+    /// Device-local data filled once through a staging copy (meshes, materials).
+    pub fn gpu_only(size: u64, usage: vk::BufferUsageFlags) -> BufferDesc {
+        BufferDesc {
+            size,
+            usage: usage | vk::BufferUsageFlags::TRANSFER_DST,
+            location: MemoryLocation::GpuOnly,
+        }
+    }
+
+    /// Written by the CPU every frame (lights, shadow-volume indices).
+    pub fn host_to_gpu(size: u64, usage: vk::BufferUsageFlags) -> BufferDesc {
+        BufferDesc {
+            size,
+            usage,
+            location: MemoryLocation::CpuToGpu,
+        }
+    }
+
+    /// Read back by the CPU (the finished image).
+    pub fn readback(size: u64) -> BufferDesc {
+        BufferDesc {
+            size,
+            usage: vk::BufferUsageFlags::TRANSFER_DST,
+            location: MemoryLocation::GpuToCpu,
+        }
+    }
+
+    /// A staging buffer for uploads.
+    pub fn staging(size: u64) -> BufferDesc {
+        BufferDesc {
+            size,
+            usage: vk::BufferUsageFlags::TRANSFER_SRC,
+            location: MemoryLocation::CpuToGpu,
+        }
+    }
+}
+
+pub struct Buffer {
+    shared: Arc<Shared>,
+    pub(crate) raw: vk::Buffer,
+    allocation: Option<Allocation>,
+    pub size: u64,
+}
+
+impl Buffer {
+    pub fn new(ctx: &Context, desc: BufferDesc, name: &str) -> Result<Buffer> {
+        let device = ctx.device();
+        // Zero-sized buffers are invalid in Vulkan; an empty list still gets a buffer.
+        let size = desc.size.max(16);
+        let info = vk::BufferCreateInfo::default()
+            .size(size)
+            .usage(desc.usage)
+            .sharing_mode(vk::SharingMode::EXCLUSIVE);
+        // SAFETY: valid create info on a live device.
+        let raw = check("vkCreateBuffer", unsafe {
+            device.create_buffer(&info, None)
+        })?;
+        // SAFETY: raw was just created on this device.
+        let requirements = unsafe { device.get_buffer_memory_requirements(raw) };
+        let allocation = ctx
+            .shared
+            .allocator
+            .lock()
+            .unwrap()
+            .allocate(&AllocationCreateDesc {
+                name,
+                requirements,
+                location: desc.location,
+                linear: true,
+                allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+            });
+        let allocation = match allocation {
+            Ok(a) => a,
+            Err(e) => {
+                // SAFETY: not bound, not in use.
+                unsafe { device.destroy_buffer(raw, None) };
+                return Err(Error::OutOfMemory(format!("{name}: {e}")));
+            }
+        };
+        // SAFETY: the allocation satisfies the requirements of `raw` and is not bound elsewhere.
+        check("vkBindBufferMemory", unsafe {
+            device.bind_buffer_memory(raw, allocation.memory(), allocation.offset())
+        })?;
+        ctx.name(raw, name);
+        Ok(Buffer {
+            shared: ctx.shared.clone(),
+            raw,
+            allocation: Some(allocation),
+            size: desc.size,
+        })
+    }
+
+    /// A device-local buffer holding `data`, uploaded through a staging buffer.
+    pub fn with_data<T: bytemuck::Pod>(
+        ctx: &Context,
+        usage: vk::BufferUsageFlags,
+        data: &[T],
+        name: &str,
+    ) -> Result<Buffer> {
+        let bytes: &[u8] = bytemuck::cast_slice(data);
+        let buffer = Buffer::new(ctx, BufferDesc::gpu_only(bytes.len() as u64, usage), name)?;
+        if !bytes.is_empty() {
+            let mut staging = Buffer::new(
+                ctx,
+                BufferDesc::staging(bytes.len() as u64),
+                &format!("{name} staging"),
+            )?;
+            staging.write(0, bytes);
+            ctx.one_shot(|cmd| cmd.copy_buffer(&staging, &buffer, bytes.len() as u64))?;
+        }
+        Ok(buffer)
+    }
+
+    /// The mapped bytes of a host-visible buffer.
+    pub fn mapped(&self) -> &[u8] {
+        let a = self.allocation.as_ref().unwrap();
+        &a.mapped_slice().expect("buffer is not host visible")[..self.size as usize]
+    }
+
+    /// Writes `bytes` at `offset` into a host-visible buffer (host-coherent memory:
+    /// gpu-allocator picks HOST_COHERENT for CpuToGpu, so no flush is needed).
+    pub fn write<T: bytemuck::Pod>(&mut self, offset: usize, data: &[T]) {
+        let bytes: &[u8] = bytemuck::cast_slice(data);
+        let a = self.allocation.as_mut().unwrap();
+        a.mapped_slice_mut().expect("buffer is not host visible")[offset..offset + bytes.len()]
+            .copy_from_slice(bytes);
+    }
+}
+
+impl Drop for Buffer {
+    fn drop(&mut self) {
+        if let Some(a) = self.allocation.take() {
+            let _ = self.shared.allocator.lock().unwrap().free(a);
+        }
+        // SAFETY: the owner guarantees the GPU no longer uses this buffer (frames wait on
+        // their fence before dropping what they recorded).
+        unsafe { self.shared.device.destroy_buffer(self.raw, None) };
+    }
+}

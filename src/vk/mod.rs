@@ -1,0 +1,43 @@
+//! The Vulkan layer: the only module whose signatures name `ash` types. Everything
+//! else in senka asks it for resources described as values (`ImageDesc`, `BufferDesc`,
+//! `PipelineDesc`) and records commands through [`Cmd`].
+//!
+//! Ownership frees: every resource holds an `Arc` of the device it came from and
+//! destroys itself on drop; the device outlives them all.
+
+mod commands;
+mod context;
+mod debug;
+mod descriptor;
+mod image;
+mod memory;
+mod pipeline;
+mod query;
+
+pub use ash::vk as raw;
+pub use commands::{attachment, Cmd, ImageBarrier, Recorder};
+pub use context::{Context, ContextOptions, DeviceInfo};
+pub use descriptor::{Binding, DescriptorSet, DescriptorSetLayout};
+pub use image::{Image, ImageDesc, Sampler, SamplerDesc};
+pub use memory::{Buffer, BufferDesc};
+pub use pipeline::{
+    Blend, ColorTarget, Pipeline, PipelineDesc, PipelineLayout, StencilFaces, VertexInput,
+    PUSH_CONSTANT_BYTES,
+};
+pub use query::Timestamps;
+
+use crate::Error;
+
+/// Maps a Vulkan result to senka's error, naming the call that failed.
+pub(crate) fn check<T>(call: &'static str, r: Result<T, raw::Result>) -> crate::Result<T> {
+    r.map_err(|code| match code {
+        raw::Result::ERROR_DEVICE_LOST => Error::DeviceLost,
+        raw::Result::ERROR_OUT_OF_DEVICE_MEMORY | raw::Result::ERROR_OUT_OF_HOST_MEMORY => {
+            Error::OutOfMemory(call.to_string())
+        }
+        code => Error::Vulkan {
+            call,
+            code: format!("{code:?}"),
+        },
+    })
+}

@@ -1,0 +1,492 @@
+//! Graphics pipelines described as values. The named presets below carry the fixed
+//! state of each technique (depth test, stencil ops, blending); passes pick a preset,
+//! add their shaders and attachment formats, and build it once.
+
+use super::{check, context::Shared, image::sample_count, Context, DescriptorSetLayout};
+use crate::config::STENCIL_VOLUME_COUNT_MASK;
+use crate::Result;
+use ash::vk;
+use std::sync::Arc;
+
+/// Vertex layouts the passes use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VertexInput {
+    /// No vertex buffer (full-screen triangle from gl_VertexIndex).
+    None,
+    /// Scene meshes: vec3 position, vec3 normal, 24 bytes per vertex.
+    PositionNormal,
+    /// Shadow volumes: vec4 (xyz, w = 1 on the mesh, 0 at infinity), 16 bytes.
+    Homogeneous,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Blend {
+    /// Overwrite.
+    None,
+    /// dst + src: every light adds its term onto what the passes before wrote.
+    Additive,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct ColorTarget {
+    pub format: vk::Format,
+    pub blend: Blend,
+    /// False: depth/stencil-only draws that leave colour untouched.
+    pub write: bool,
+}
+
+/// Stencil state for front- and back-facing triangles.
+#[derive(Clone, Copy, Debug)]
+pub struct StencilFaces {
+    pub front: vk::StencilOpState,
+    pub back: vk::StencilOpState,
+}
+
+#[derive(Clone, Debug)]
+pub struct PipelineDesc {
+    pub name: String,
+    pub vertex_shader: &'static [u8],
+    pub fragment_shader: Option<&'static [u8]>,
+    pub vertex_input: VertexInput,
+    pub depth_test: Option<vk::CompareOp>,
+    pub depth_write: bool,
+    /// Clamp instead of clipping at the far plane (shadow maps; volumes with a finite far).
+    pub depth_clamp: bool,
+    /// Slope-scaled depth bias: (constant factor, slope factor).
+    pub depth_bias: Option<(f32, f32)>,
+    pub stencil: Option<StencilFaces>,
+    pub color: Option<ColorTarget>,
+    pub depth_format: Option<vk::Format>,
+    pub stencil_format: Option<vk::Format>,
+    pub samples: u32,
+}
+
+impl PipelineDesc {
+    fn base(name: &str) -> PipelineDesc {
+        PipelineDesc {
+            name: name.to_string(),
+            vertex_shader: &[],
+            fragment_shader: None,
+            vertex_input: VertexInput::PositionNormal,
+            depth_test: None,
+            depth_write: false,
+            depth_clamp: false,
+            depth_bias: None,
+            stencil: None,
+            color: None,
+            depth_format: None,
+            stencil_format: None,
+            samples: 1,
+        }
+    }
+
+    /// Depth + ambient/emissive pass of opaque geometry: LESS, writes depth and colour.
+    pub fn opaque() -> PipelineDesc {
+        PipelineDesc {
+            depth_test: Some(vk::CompareOp::LESS),
+            depth_write: true,
+            ..Self::base("opaque")
+        }
+    }
+
+    /// One light (or a loop of lights) added onto the opaque pass: depth EQUAL so only the
+    /// visible surface is shaded, no depth writes, additive blending.
+    pub fn additive_light() -> PipelineDesc {
+        PipelineDesc {
+            depth_test: Some(vk::CompareOp::EQUAL),
+            ..Self::base("additive light")
+        }
+    }
+
+    /// `additive_light` where the stencil says the pixel is lit: the volume count bits
+    /// must be 0 (D3 pass 3). Other stencil bits are ignored by the compare mask.
+    pub fn additive_light_stencilled() -> PipelineDesc {
+        let lit = vk::StencilOpState {
+            fail_op: vk::StencilOp::KEEP,
+            pass_op: vk::StencilOp::KEEP,
+            depth_fail_op: vk::StencilOp::KEEP,
+            compare_op: vk::CompareOp::EQUAL,
+            compare_mask: STENCIL_VOLUME_COUNT_MASK,
+            write_mask: 0,
+            reference: 0,
+        };
+        PipelineDesc {
+            stencil: Some(StencilFaces {
+                front: lit,
+                back: lit,
+            }),
+            ..Self::additive_light()
+        }
+    }
+
+    /// The depth pass from a light (D2): depth only, clamped so casters in front of the
+    /// light's near plane still land in the map, with slope-scaled bias against acne.
+    pub fn shadow_depth(constant_bias: f32, slope_bias: f32) -> PipelineDesc {
+        PipelineDesc {
+            depth_test: Some(vk::CompareOp::LESS),
+            depth_write: true,
+            depth_clamp: true,
+            depth_bias: Some((constant_bias, slope_bias)),
+            ..Self::base("shadow depth")
+        }
+    }
+
+    /// D3, depth-fail ("Carmack's reverse"): draw the volumes with depth test LESS and no
+    /// depth or colour writes; where a volume face is *behind* the visible surface (the
+    /// depth test fails) back faces increment and front faces decrement, wrapping. A pixel
+    /// is in shadow iff its count ends non-zero. Cull none: both faces count.
+    pub fn stencil_volume_depth_fail() -> PipelineDesc {
+        let count = |depth_fail_op| vk::StencilOpState {
+            fail_op: vk::StencilOp::KEEP,
+            pass_op: vk::StencilOp::KEEP,
+            depth_fail_op,
+            compare_op: vk::CompareOp::ALWAYS,
+            compare_mask: STENCIL_VOLUME_COUNT_MASK,
+            write_mask: STENCIL_VOLUME_COUNT_MASK,
+            reference: 0,
+        };
+        PipelineDesc {
+            vertex_input: VertexInput::Homogeneous,
+            depth_test: Some(vk::CompareOp::LESS),
+            depth_clamp: true,
+            stencil: Some(StencilFaces {
+                front: count(vk::StencilOp::DECREMENT_AND_WRAP),
+                back: count(vk::StencilOp::INCREMENT_AND_WRAP),
+            }),
+            ..Self::base("stencil volume depth-fail")
+        }
+    }
+
+    /// D3, depth-pass: count the volume faces *in front of* the visible surface, front
+    /// faces +1 and back faces -1. Cheaper to reason about, but wrong when the camera
+    /// sits inside a volume (the near plane cuts it open); `auto` only picks it when that
+    /// cannot happen.
+    pub fn stencil_volume_depth_pass() -> PipelineDesc {
+        let count = |pass_op| vk::StencilOpState {
+            fail_op: vk::StencilOp::KEEP,
+            pass_op,
+            depth_fail_op: vk::StencilOp::KEEP,
+            compare_op: vk::CompareOp::ALWAYS,
+            compare_mask: STENCIL_VOLUME_COUNT_MASK,
+            write_mask: STENCIL_VOLUME_COUNT_MASK,
+            reference: 0,
+        };
+        PipelineDesc {
+            stencil: Some(StencilFaces {
+                front: count(vk::StencilOp::INCREMENT_AND_WRAP),
+                back: count(vk::StencilOp::DECREMENT_AND_WRAP),
+            }),
+            ..Self::stencil_volume_depth_fail()
+        }
+        .named("stencil volume depth-pass")
+    }
+
+    /// Zeroes the volume-count bits and nothing else: vkCmdClearAttachments ignores the
+    /// stencil write mask, so a full-screen draw with op ZERO under the count mask clears
+    /// between lights while planar and mirror bits survive.
+    pub fn stencil_clear_counts() -> PipelineDesc {
+        let zero = vk::StencilOpState {
+            fail_op: vk::StencilOp::ZERO,
+            pass_op: vk::StencilOp::ZERO,
+            depth_fail_op: vk::StencilOp::ZERO,
+            compare_op: vk::CompareOp::ALWAYS,
+            compare_mask: 0,
+            write_mask: STENCIL_VOLUME_COUNT_MASK,
+            reference: 0,
+        };
+        PipelineDesc {
+            vertex_input: VertexInput::None,
+            depth_test: Some(vk::CompareOp::ALWAYS),
+            stencil: Some(StencilFaces {
+                front: zero,
+                back: zero,
+            }),
+            ..Self::base("stencil clear counts")
+        }
+    }
+
+    /// A full-screen triangle with no depth: resolve, tone map, encode.
+    pub fn fullscreen() -> PipelineDesc {
+        PipelineDesc {
+            vertex_input: VertexInput::None,
+            ..Self::base("fullscreen")
+        }
+    }
+
+    pub fn named(mut self, name: impl Into<String>) -> PipelineDesc {
+        self.name = name.into();
+        self
+    }
+
+    pub fn shaders(
+        mut self,
+        vertex: &'static [u8],
+        fragment: Option<&'static [u8]>,
+    ) -> PipelineDesc {
+        self.vertex_shader = vertex;
+        self.fragment_shader = fragment;
+        self
+    }
+
+    /// Attachment formats and sample count of the rendering it is used in.
+    pub fn targets(
+        mut self,
+        color: Option<ColorTarget>,
+        depth_stencil: Option<vk::Format>,
+        samples: u32,
+    ) -> PipelineDesc {
+        self.color = color;
+        self.depth_format = depth_stencil;
+        self.stencil_format = depth_stencil.filter(|f| has_stencil(*f));
+        self.samples = samples;
+        self
+    }
+}
+
+pub(crate) fn has_stencil(f: vk::Format) -> bool {
+    matches!(
+        f,
+        vk::Format::D24_UNORM_S8_UINT
+            | vk::Format::D32_SFLOAT_S8_UINT
+            | vk::Format::S8_UINT
+            | vk::Format::D16_UNORM_S8_UINT
+    )
+}
+
+pub struct PipelineLayout {
+    shared: Arc<Shared>,
+    pub(crate) raw: vk::PipelineLayout,
+}
+
+/// Push constants every pipeline may use: 32 bytes, all graphics stages.
+pub const PUSH_CONSTANT_BYTES: u32 = 32;
+
+impl PipelineLayout {
+    pub fn new(ctx: &Context, sets: &[&DescriptorSetLayout], name: &str) -> Result<PipelineLayout> {
+        let layouts: Vec<_> = sets.iter().map(|s| s.raw).collect();
+        let ranges = [vk::PushConstantRange {
+            stage_flags: vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
+            offset: 0,
+            size: PUSH_CONSTANT_BYTES,
+        }];
+        let info = vk::PipelineLayoutCreateInfo::default()
+            .set_layouts(&layouts)
+            .push_constant_ranges(&ranges);
+        // SAFETY: valid create info on a live device.
+        let raw = check("vkCreatePipelineLayout", unsafe {
+            ctx.device().create_pipeline_layout(&info, None)
+        })?;
+        ctx.name(raw, name);
+        Ok(PipelineLayout {
+            shared: ctx.shared.clone(),
+            raw,
+        })
+    }
+}
+
+impl Drop for PipelineLayout {
+    fn drop(&mut self) {
+        // SAFETY: dropped after the pipelines built on it and after the last frame.
+        unsafe { self.shared.device.destroy_pipeline_layout(self.raw, None) };
+    }
+}
+
+pub struct Pipeline {
+    shared: Arc<Shared>,
+    pub(crate) raw: vk::Pipeline,
+    pub(crate) layout: vk::PipelineLayout,
+}
+
+impl Pipeline {
+    pub fn new(ctx: &Context, layout: &PipelineLayout, desc: &PipelineDesc) -> Result<Pipeline> {
+        let device = ctx.device();
+        let vs = shader_module(ctx, desc.vertex_shader, &format!("{} vs", desc.name))?;
+        let fs = match desc.fragment_shader {
+            Some(code) => Some(shader_module(ctx, code, &format!("{} fs", desc.name))?),
+            None => None,
+        };
+        let result = build(ctx, layout, desc, vs, fs);
+        // SAFETY: modules are only needed during pipeline creation.
+        unsafe {
+            device.destroy_shader_module(vs, None);
+            if let Some(fs) = fs {
+                device.destroy_shader_module(fs, None);
+            }
+        }
+        let raw = result?;
+        ctx.name(raw, &desc.name);
+        Ok(Pipeline {
+            shared: ctx.shared.clone(),
+            raw,
+            layout: layout.raw,
+        })
+    }
+}
+
+impl Drop for Pipeline {
+    fn drop(&mut self) {
+        // SAFETY: owners drop pipelines after the last frame that used them.
+        unsafe { self.shared.device.destroy_pipeline(self.raw, None) };
+    }
+}
+
+fn shader_module(ctx: &Context, spirv: &[u8], name: &str) -> Result<vk::ShaderModule> {
+    let words = ash::util::read_spv(&mut std::io::Cursor::new(spirv)).map_err(|e| {
+        crate::Error::Vulkan {
+            call: "read_spv",
+            code: e.to_string(),
+        }
+    })?;
+    let info = vk::ShaderModuleCreateInfo::default().code(&words);
+    // SAFETY: SPIR-V produced by build.rs from the shaders in this crate.
+    let m = check("vkCreateShaderModule", unsafe {
+        ctx.device().create_shader_module(&info, None)
+    })?;
+    ctx.name(m, name);
+    Ok(m)
+}
+
+fn build(
+    ctx: &Context,
+    layout: &PipelineLayout,
+    d: &PipelineDesc,
+    vs: vk::ShaderModule,
+    fs: Option<vk::ShaderModule>,
+) -> Result<vk::Pipeline> {
+    let mut stages = vec![vk::PipelineShaderStageCreateInfo::default()
+        .stage(vk::ShaderStageFlags::VERTEX)
+        .module(vs)
+        .name(c"main")];
+    if let Some(fs) = fs {
+        stages.push(
+            vk::PipelineShaderStageCreateInfo::default()
+                .stage(vk::ShaderStageFlags::FRAGMENT)
+                .module(fs)
+                .name(c"main"),
+        );
+    }
+    let (bindings, attributes): (Vec<_>, Vec<_>) = match d.vertex_input {
+        VertexInput::None => (vec![], vec![]),
+        VertexInput::PositionNormal => (
+            vec![vk::VertexInputBindingDescription {
+                binding: 0,
+                stride: 24,
+                input_rate: vk::VertexInputRate::VERTEX,
+            }],
+            vec![
+                vk::VertexInputAttributeDescription {
+                    location: 0,
+                    binding: 0,
+                    format: vk::Format::R32G32B32_SFLOAT,
+                    offset: 0,
+                },
+                vk::VertexInputAttributeDescription {
+                    location: 1,
+                    binding: 0,
+                    format: vk::Format::R32G32B32_SFLOAT,
+                    offset: 12,
+                },
+            ],
+        ),
+        VertexInput::Homogeneous => (
+            vec![vk::VertexInputBindingDescription {
+                binding: 0,
+                stride: 16,
+                input_rate: vk::VertexInputRate::VERTEX,
+            }],
+            vec![vk::VertexInputAttributeDescription {
+                location: 0,
+                binding: 0,
+                format: vk::Format::R32G32B32A32_SFLOAT,
+                offset: 0,
+            }],
+        ),
+    };
+    let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
+        .vertex_binding_descriptions(&bindings)
+        .vertex_attribute_descriptions(&attributes);
+    let assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
+        .topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+    let viewport = vk::PipelineViewportStateCreateInfo::default()
+        .viewport_count(1)
+        .scissor_count(1);
+    let (bias_constant, bias_slope) = d.depth_bias.unwrap_or((0.0, 0.0));
+    let raster = vk::PipelineRasterizationStateCreateInfo::default()
+        .depth_clamp_enable(d.depth_clamp)
+        .polygon_mode(vk::PolygonMode::FILL)
+        .line_width(1.0)
+        .depth_bias_enable(d.depth_bias.is_some())
+        .depth_bias_constant_factor(bias_constant)
+        .depth_bias_slope_factor(bias_slope);
+    let multisample = vk::PipelineMultisampleStateCreateInfo::default()
+        .rasterization_samples(sample_count(d.samples));
+    let stencil = d.stencil.unwrap_or(StencilFaces {
+        front: Default::default(),
+        back: Default::default(),
+    });
+    let depth = vk::PipelineDepthStencilStateCreateInfo::default()
+        .depth_test_enable(d.depth_test.is_some())
+        .depth_write_enable(d.depth_write)
+        .depth_compare_op(d.depth_test.unwrap_or(vk::CompareOp::ALWAYS))
+        .stencil_test_enable(d.stencil.is_some())
+        .front(stencil.front)
+        .back(stencil.back);
+    let attachments: Vec<_> = d
+        .color
+        .iter()
+        .map(|c| {
+            let a = vk::PipelineColorBlendAttachmentState::default().color_write_mask(if c.write {
+                vk::ColorComponentFlags::RGBA
+            } else {
+                vk::ColorComponentFlags::empty()
+            });
+            match c.blend {
+                Blend::None => a,
+                Blend::Additive => a
+                    .blend_enable(true)
+                    .src_color_blend_factor(vk::BlendFactor::ONE)
+                    .dst_color_blend_factor(vk::BlendFactor::ONE)
+                    .color_blend_op(vk::BlendOp::ADD)
+                    .src_alpha_blend_factor(vk::BlendFactor::ZERO)
+                    .dst_alpha_blend_factor(vk::BlendFactor::ONE)
+                    .alpha_blend_op(vk::BlendOp::ADD),
+            }
+        })
+        .collect();
+    let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&attachments);
+    // Cull mode and front face are dynamic: two-sided materials draw with cull none, and
+    // mirrored (det < 0) transforms flip the front face, without more pipelines.
+    let dynamic_states = [
+        vk::DynamicState::VIEWPORT,
+        vk::DynamicState::SCISSOR,
+        vk::DynamicState::CULL_MODE,
+        vk::DynamicState::FRONT_FACE,
+    ];
+    let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+    let color_formats: Vec<_> = d.color.iter().map(|c| c.format).collect();
+    let mut rendering = vk::PipelineRenderingCreateInfo::default()
+        .color_attachment_formats(&color_formats)
+        .depth_attachment_format(d.depth_format.unwrap_or(vk::Format::UNDEFINED))
+        .stencil_attachment_format(d.stencil_format.unwrap_or(vk::Format::UNDEFINED));
+    let info = vk::GraphicsPipelineCreateInfo::default()
+        .stages(&stages)
+        .vertex_input_state(&vertex_input)
+        .input_assembly_state(&assembly)
+        .viewport_state(&viewport)
+        .rasterization_state(&raster)
+        .multisample_state(&multisample)
+        .depth_stencil_state(&depth)
+        .color_blend_state(&blend)
+        .dynamic_state(&dynamic)
+        .layout(layout.raw)
+        .push_next(&mut rendering);
+    // SAFETY: every pointer in `info` outlives the call; dynamic rendering is enabled.
+    let pipelines = unsafe {
+        ctx.device()
+            .create_graphics_pipelines(vk::PipelineCache::null(), &[info], None)
+    };
+    check(
+        "vkCreateGraphicsPipelines",
+        pipelines.map(|p| p[0]).map_err(|(_, e)| e),
+    )
+}

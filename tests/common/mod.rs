@@ -1,0 +1,60 @@
+//! Shared by the GPU tests: one renderer per test binary with the validation layer on
+//! (a test fails on any validation message), scene builders, and image comparison.
+#![allow(dead_code)]
+
+pub mod scenes;
+
+use senka::render::{RenderOptions, RenderOutput, Renderer};
+use senka::scene::Scene;
+use senka::vk::{Context, ContextOptions};
+use std::sync::{Mutex, OnceLock};
+
+static RENDERER: OnceLock<Mutex<Renderer>> = OnceLock::new();
+
+/// The test binary's renderer. No Vulkan device is a failure with the fix, never a skip.
+fn renderer() -> &'static Mutex<Renderer> {
+    RENDERER.get_or_init(|| {
+        let ctx = Context::new(&ContextOptions { validation: true }).unwrap_or_else(|e| {
+            panic!("GPU tests need a Vulkan device and the validation layer: {e}\nfix: apt-get install mesa-vulkan-drivers vulkan-validationlayers")
+        });
+        Mutex::new(Renderer::new(&ctx).expect("renderer"))
+    })
+}
+
+/// Renders with the ash backend and fails on any validation message.
+pub fn render_with(scene: &Scene, options: &RenderOptions) -> RenderOutput {
+    let mut r = renderer().lock().unwrap_or_else(|p| p.into_inner());
+    let _ = r.context().take_validation_messages();
+    let out = r.render(scene, options).expect("ash render");
+    let messages = r.context().take_validation_messages();
+    assert!(
+        messages.is_empty(),
+        "{} validation message(s):\n{}",
+        messages.len(),
+        messages.join("\n")
+    );
+    out
+}
+
+pub fn render(scene: &Scene) -> RenderOutput {
+    render_with(scene, &RenderOptions::default())
+}
+
+pub fn pixel(out: &RenderOutput, x: u32, y: u32) -> [u8; 3] {
+    out.pixels[(y * out.width + x) as usize]
+}
+
+/// round(255 * clamp(v)): the linear encoding of INTERFACE.md.
+pub fn linear_code(v: f32) -> u8 {
+    (255.0 * v.clamp(0.0, 1.0)).round() as u8
+}
+
+pub fn assert_close(actual: [u8; 3], expected: [u8; 3], tolerance: u8, what: &str) {
+    for c in 0..3 {
+        let d = (actual[c] as i32 - expected[c] as i32).unsigned_abs();
+        assert!(
+            d <= tolerance as u32,
+            "{what}: got {actual:?}, expected {expected:?} (tolerance {tolerance})"
+        );
+    }
+}
