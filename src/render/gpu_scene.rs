@@ -81,6 +81,8 @@ pub struct GpuScene {
     pub meshes: Vec<Arc<Mesh>>,
     /// For each object, its index in `meshes`.
     pub object_mesh: Vec<usize>,
+    /// Shadow-volume geometry, when a light uses volumes.
+    pub volumes: Option<super::volumes::Volumes>,
 }
 
 /// Whether a light's shadows are resolved by the stencil, in a pass of its own.
@@ -292,6 +294,7 @@ impl GpuScene {
             set,
             meshes,
             object_mesh,
+            volumes: None,
         })
     }
 

@@ -6,6 +6,7 @@ pub mod gpu;
 mod gpu_scene;
 pub mod passes;
 mod shaders;
+mod volumes;
 
 pub use gpu_scene::GpuScene;
 
@@ -58,6 +59,7 @@ pub struct RenderOutput {
 pub(crate) struct Passes {
     pub depth_ambient: DepthAmbientPass,
     pub lighting: LightingPass,
+    pub shadow_volume: ShadowVolumePass,
     pub encode: EncodePass,
 }
 
@@ -114,15 +116,29 @@ impl Renderer {
             let passes = Passes {
                 depth_ambient: DepthAmbientPass::new(ctx, layout, samples)?,
                 lighting: LightingPass::new(ctx, layout, samples)?,
+                shadow_volume: ShadowVolumePass::new(ctx, layout, samples)?,
                 encode: EncodePass::new(ctx, layout, samples)?,
             };
             self.passes.insert(samples, passes);
         }
-        GpuScene::new(&self.ctx, &self.set_layout, &self.samplers, scene)
+        if scene.lights.iter().any(|l| l.shadow == crate::scene::ShadowTechnique::Planar) {
+            return Err(crate::Error::MissingFeature("planar shadows: not implemented yet (use map, pcf or volume)".into()));
+        }
+        let mut gpu = GpuScene::new(&self.ctx, &self.set_layout, &self.samplers, scene)?;
+        gpu.volumes = volumes::Volumes::new(&self.ctx, scene, &gpu)?;
+        Ok(gpu)
     }
 
     /// Uploads and draws one frame.
     pub fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<RenderOutput> {
+        // Multisampled images cannot be copied to a buffer: the stencil view reads 1 sample.
+        let single;
+        let scene = if options.debug == Some(DebugView::Stencil) && scene.render.msaa != 1 {
+            single = Scene { render: crate::scene::RenderSettings { msaa: 1, ..scene.render.clone() }, ..scene.clone() };
+            &single
+        } else {
+            scene
+        };
         let t = std::time::Instant::now();
         let mut gpu = self.prepare(scene)?;
         let upload_ms = t.elapsed().as_secs_f64() * 1e3;

@@ -5,6 +5,7 @@ pub mod depth_ambient;
 pub mod encode;
 pub mod lighting;
 pub mod shadow_map;
+pub mod shadow_volume;
 
 use super::gpu::Push;
 use super::gpu_scene::{Draw, GpuScene};

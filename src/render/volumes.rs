@@ -1,0 +1,134 @@
+//! The CPU half of D3: per caster mesh a static vertex buffer (welded positions at w = 1
+//! and again at w = 0), per frame the index lists of every (volume light, caster) pair,
+//! extracted on the CPU from mesh adjacency (`geometry::volume`) and written into one
+//! host-visible index buffer.
+
+use super::gpu_scene::GpuScene;
+use crate::geometry::volume::{camera_may_be_in_volume, VolumeLight, VolumeMesh};
+use crate::scene::{LightKind, Scene, ShadowTechnique, VolumeMethod};
+use crate::vk::{raw, Buffer, BufferDesc, Context};
+use crate::Result;
+use std::time::Instant;
+
+/// One caster's volume for one light.
+#[derive(Clone, Copy, Debug)]
+pub struct VolumeDraw {
+    pub object: u32,
+    pub first_index: u32,
+    pub index_count: u32,
+    pub base_vertex: i32,
+    pub mirrored: bool,
+}
+
+/// Everything one volume light draws into the stencil, and what it cost.
+#[derive(Clone, Debug)]
+pub struct LightVolumes {
+    pub scene_light: usize,
+    pub draws: Vec<VolumeDraw>,
+    /// Depth-pass counting is exact here (`auto` proved the camera outside every volume).
+    pub depth_pass: bool,
+    pub silhouette_edges: usize,
+    pub volume_triangles: usize,
+    pub baseline_triangles: usize,
+    pub extract_ms: f64,
+}
+
+pub struct Volumes {
+    /// Per unique mesh of the scene (GpuScene::meshes order), when some object of it casts.
+    meshes: Vec<Option<(VolumeMesh, i32)>>,
+    pub vertices: Buffer,
+    pub indices: Buffer,
+    scratch: Vec<u32>,
+    /// For each object, its mesh's index in `meshes`.
+    object_mesh: Vec<usize>,
+    pub lights: Vec<LightVolumes>,
+}
+
+impl Volumes {
+    /// Builds the per-mesh data once; `None` when no light uses volumes.
+    pub fn new(ctx: &Context, scene: &Scene, gpu: &GpuScene) -> Result<Option<Volumes>> {
+        let volume_lights = scene.lights.iter().filter(|l| l.shadow == ShadowTechnique::Volume).count();
+        if volume_lights == 0 {
+            return Ok(None);
+        }
+        let casting: Vec<bool> = (0..gpu.meshes.len()).map(|m| scene.objects.iter().enumerate().any(|(i, o)| o.casts_shadows && gpu.object_mesh[i] == m)).collect();
+        let mut vertex_data: Vec<[f32; 4]> = vec![];
+        let mut max_indices = 0;
+        let mut meshes = vec![];
+        for (m, mesh) in gpu.meshes.iter().enumerate() {
+            if !casting[m] {
+                meshes.push(None);
+                continue;
+            }
+            let vm = VolumeMesh::new(mesh);
+            let base = vertex_data.len() as i32;
+            vertex_data.extend_from_slice(vm.vertices());
+            let users = scene.objects.iter().enumerate().filter(|(i, o)| o.casts_shadows && gpu.object_mesh[*i] == m).count();
+            max_indices += vm.max_indices() * users * volume_lights;
+            meshes.push(Some((vm, base)));
+        }
+        let vertices = Buffer::with_data(ctx, raw::BufferUsageFlags::VERTEX_BUFFER, &vertex_data, "shadow volume vertices")?;
+        let indices = Buffer::new(ctx, BufferDesc::host_to_gpu(4 * max_indices as u64, raw::BufferUsageFlags::INDEX_BUFFER), "shadow volume indices")?;
+        Ok(Some(Volumes { meshes, vertices, indices, scratch: vec![], object_mesh: gpu.object_mesh.clone(), lights: vec![] }))
+    }
+
+    /// Extracts every volume light's volumes for this frame into the index buffer.
+    pub fn update(&mut self, scene: &Scene) {
+        self.lights.clear();
+        let mut written = 0usize;
+        let caster_bounds = scene.caster_bounds();
+        let near_plane = near_plane_corners(scene);
+        for (li, light) in scene.lights.iter().enumerate().filter(|(_, l)| l.shadow == ShadowTechnique::Volume) {
+            let started = Instant::now();
+            let mut lv = LightVolumes {
+                scene_light: li,
+                draws: vec![],
+                depth_pass: false,
+                silhouette_edges: 0,
+                volume_triangles: 0,
+                baseline_triangles: 0,
+                extract_ms: 0.0,
+            };
+            let world_light = match light.kind {
+                LightKind::Directional { direction } => VolumeLight::Directional(direction),
+                LightKind::Point { position } | LightKind::Spot { position, .. } => VolumeLight::Point(position),
+            };
+            lv.depth_pass = match scene.render.shadow_volume_method {
+                VolumeMethod::ZPass => true,
+                VolumeMethod::ZFail => false,
+                VolumeMethod::Auto => !camera_may_be_in_volume(near_plane, world_light, caster_bounds),
+            };
+            for (oi, o) in scene.objects.iter().enumerate().filter(|(_, o)| o.casts_shadows) {
+                let Some((vm, base)) = &self.meshes[self.object_mesh[oi]] else { continue };
+                // The light in the caster's object space: volumes are built there and placed
+                // by the same model matrix as the caster itself.
+                let inverse = o.model.inverse();
+                let local = match world_light {
+                    VolumeLight::Point(p) => VolumeLight::Point(inverse.transform_point3(p)),
+                    VolumeLight::Directional(d) => VolumeLight::Directional(inverse.transform_vector3(d)),
+                };
+                let stats = vm.extract(local, &mut self.scratch);
+                lv.silhouette_edges += stats.silhouette_edges;
+                lv.volume_triangles += stats.volume_triangles;
+                lv.baseline_triangles += vm.baseline_triangles();
+                self.indices.write(4 * written, &self.scratch);
+                lv.draws.push(VolumeDraw {
+                    object: oi as u32,
+                    first_index: written as u32,
+                    index_count: self.scratch.len() as u32,
+                    base_vertex: *base,
+                    mirrored: o.model.determinant() < 0.0,
+                });
+                written += self.scratch.len();
+            }
+            lv.extract_ms = started.elapsed().as_secs_f64() * 1e3;
+            self.lights.push(lv);
+        }
+    }
+}
+
+/// The camera's near-plane rectangle in the world.
+fn near_plane_corners(scene: &Scene) -> [glam::Vec3; 4] {
+    let inv = scene.camera.view_projection(scene.aspect()).inverse();
+    [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)].map(|(x, y)| inv.project_point3(glam::Vec3::new(x, y, 0.0)))
+}
