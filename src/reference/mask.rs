@@ -1,0 +1,110 @@
+//! The discontinuity mask: pixels where f32 GPU arithmetic and the reference may
+//! legitimately land on different sides of a hard edge in the image.
+//!
+//! Every primary ray leaves a small key (a few `u32` words):
+//! - word 0: the object hit + 1 (0 for a miss): silhouettes and object boundaries;
+//! - word 1: the triangle hit + 1 when that object is flat-shaded (S1 facets), else 0;
+//! - then 4 bits per light at the shading point: inside the spot cone (spot factor > 0),
+//!   inside `range`, N.L > 0 with the shading model's normal (the face normal for flat),
+//!   and hard visibility (shadow edges; always set for lights without shadows).
+//!
+//! A pixel is masked when its centre key differs from the centre key of any of its 8
+//! neighbours, or (MSAA 4) when one of its own sample rays has a different key than its
+//! centre. Keys are compared as whole words, so the cost is a handful of integer
+//! compares per pixel pair.
+
+/// Light bit: inside the spot cone (always set for point and directional lights).
+pub const IN_CONE: u32 = 1;
+/// Light bit: within `range` (always set without one).
+pub const IN_RANGE: u32 = 2;
+/// Light bit: N.L > 0 at the shading point.
+pub const FACING: u32 = 4;
+/// Light bit: the shadow ray reaches the light.
+pub const VISIBLE: u32 = 8;
+const BITS_PER_LIGHT: usize = 4;
+const HEADER: usize = 2;
+
+/// `u32` words in the key of a scene with `lights` lights.
+pub fn stride(lights: usize) -> usize {
+    HEADER + (BITS_PER_LIGHT * lights).div_ceil(32)
+}
+
+/// Starts a key: clears it and records what was hit.
+pub fn begin(key: &mut [u32], object: Option<u32>, flat_triangle: Option<u32>) {
+    key.fill(0);
+    key[0] = object.map_or(0, |o| o + 1);
+    key[1] = flat_triangle.map_or(0, |t| t + 1);
+}
+
+/// Records light `light`'s bits (4 bits per light; 32 is a multiple of 4, no straddling).
+pub fn set_light(key: &mut [u32], light: usize, bits: u32) {
+    let bit = BITS_PER_LIGHT * light;
+    key[HEADER + bit / 32] |= (bits & 0xf) << (bit % 32);
+}
+
+/// The mask from the centre keys (`stride` words per pixel, row-major) and the pixels
+/// whose own MSAA samples disagree with their centre.
+pub fn discontinuity(
+    width: u32,
+    height: u32,
+    keys: &[u32],
+    stride: usize,
+    own: &[bool],
+) -> Vec<bool> {
+    let (w, h) = (width as usize, height as usize);
+    debug_assert_eq!(keys.len(), w * h * stride);
+    let mut mask = own.to_vec();
+    let key = |x: usize, y: usize| &keys[(y * w + x) * stride..(y * w + x + 1) * stride];
+    for y in 0..h {
+        for x in 0..w {
+            let here = key(x, y);
+            // Each unordered pair once: right, and the three below.
+            for (nx, ny) in [
+                (x + 1, y),
+                (x.wrapping_sub(1), y + 1),
+                (x, y + 1),
+                (x + 1, y + 1),
+            ] {
+                if nx < w && ny < h && key(nx, ny) != here {
+                    mask[y * w + x] = true;
+                    mask[ny * w + nx] = true;
+                }
+            }
+        }
+    }
+    mask
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keys_pack_four_bits_per_light() {
+        assert_eq!(stride(0), 2);
+        assert_eq!(stride(8), 3);
+        assert_eq!(stride(9), 4);
+        let mut k = vec![0; stride(9)];
+        begin(&mut k, Some(3), None);
+        set_light(&mut k, 0, VISIBLE | FACING);
+        set_light(&mut k, 8, IN_CONE);
+        assert_eq!(k, vec![4, 0, 0xc, 1]);
+    }
+
+    #[test]
+    fn a_single_different_pixel_masks_its_neighbourhood() {
+        let (w, h) = (5, 4);
+        let mut keys = vec![0u32; w * h * 2];
+        keys[(2 * w + 1) * 2] = 1; // pixel (1, 2)
+        let m = discontinuity(w as u32, h as u32, &keys, 2, &vec![false; w * h]);
+        for y in 0..h {
+            for x in 0..w {
+                let near = x.abs_diff(1) <= 1 && y.abs_diff(2) <= 1;
+                assert_eq!(m[y * w + x], near, "({x}, {y})");
+            }
+        }
+        let mut own = vec![false; w * h];
+        own[0] = true;
+        assert!(discontinuity(w as u32, h as u32, &vec![0; w * h * 2], 2, &own)[0]);
+    }
+}

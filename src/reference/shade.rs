@@ -1,0 +1,222 @@
+//! One primary ray: the nearest surface, its colour by INTERFACE.md "Lighting, exactly",
+//! the hard visibility of every light at the hit point and the ray's mask key.
+//!
+//! I = emissive + I_a k_a + sum over lights of unshadowed(light, P_s, N_s, V_s) * visibility(P)
+//! - S3 Phong: P_s = P, N_s = the vertex normals interpolated with the hit's barycentrics
+//!   and renormalised, V_s = normalize(eye - P).
+//! - S2 Gouraud: `unshadowed` at each vertex (its position, normal and direction to the
+//!   eye), interpolated with the barycentrics, per light, so visibility stays per pixel.
+//! - S1 flat: `unshadowed` once at the centroid, with the face normal, V from the centroid.
+//! - Two-sided back faces flip every normal (vertex, interpolated, face) toward the viewer.
+//! - visibility(P) is always evaluated at the hit point itself: 1 for lights without
+//!   shadows, otherwise a shadow ray toward the light, blocked by any caster triangle
+//!   (no culling), leaving from P offset by the shadow-ray epsilon along the geometric
+//!   normal, on the light's side.
+
+use super::bvh::{Hit, Ray, CASTS_SHADOWS, CULL_BACK};
+use super::{mask, Reference};
+use crate::lighting::{self, light::spot_factor};
+use crate::scene::{Light, LightKind, Shading, ShadowTechnique};
+use glam::{Vec2, Vec3};
+
+/// Per-ray results that depend on the number of lights, reused between rays.
+#[derive(Clone, Debug)]
+pub(super) struct Scratch {
+    pub color: Vec3,
+    pub visibility: Vec<f32>,
+    pub n_dot_l: Vec<f32>,
+    pub key: Vec<u32>,
+}
+
+impl Scratch {
+    pub fn new(lights: usize) -> Scratch {
+        Scratch {
+            color: Vec3::ZERO,
+            visibility: vec![1.0; lights],
+            n_dot_l: vec![0.0; lights],
+            key: vec![0; mask::stride(lights)],
+        }
+    }
+}
+
+/// What a primary ray hit, without the per-light values (those are in [`Scratch`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Surface {
+    pub object: usize,
+    pub triangle: usize,
+    pub position: Vec3,
+    pub normal: Vec3,
+    pub geometric_normal: Vec3,
+    pub barycentrics: [f32; 3],
+    pub distance: f32,
+    pub view_depth: f32,
+    pub back_face: bool,
+}
+
+impl Reference<'_> {
+    /// Traces the primary ray through `pixel` (pixel units, y down; centres at +0.5) and
+    /// fills `s`; returns the surface it hit.
+    pub(super) fn trace(&self, pixel: Vec2, s: &mut Scratch) -> Option<Surface> {
+        let camera = &self.scene.camera;
+        let dir = camera.ray_direction(pixel, self.scene.render.width, self.scene.render.height);
+        // Near and far planes clip view depth t * cos, as the GPU's clip planes do.
+        let cos = dir.dot(self.forward);
+        let hit = if cos > 0.0 {
+            let (t_min, t_max) = (
+                camera.near / cos,
+                camera.far.map_or(f32::INFINITY, |f| f / cos),
+            );
+            let ray = Ray::new(camera.position, dir);
+            // Opaque surfaces only: transparency (T2-T4) will collect the transparent hits in
+            // front of this one here and composite them far to near over its colour.
+            self.world
+                .bvh
+                .closest(&ray, t_min, t_max, |t| {
+                    t.flags & CULL_BACK == 0 || t.ng.dot(dir) < 0.0
+                })
+                .map(|h| (ray, h, cos))
+        } else {
+            None
+        };
+        match hit {
+            Some((ray, h, cos)) => Some(self.shade(&ray, &h, cos, s)),
+            None => {
+                s.color = self.scene.render.background;
+                s.visibility.fill(1.0);
+                s.n_dot_l.fill(0.0);
+                mask::begin(&mut s.key, None, None);
+                None
+            }
+        }
+    }
+
+    fn shade(&self, ray: &Ray, hit: &Hit, cos_forward: f32, s: &mut Scratch) -> Surface {
+        let scene = self.scene;
+        let tri = &self.world.bvh.tris[hit.index];
+        let object = &scene.objects[tri.object as usize];
+        let world = &self.world.objects[tri.object as usize];
+        let material = scene.material_of(object);
+        let model = scene.shading_of(object);
+        let b = hit.bary;
+        let position = tri.v[0] * b[0] + tri.v[1] * b[1] + tri.v[2] * b[2];
+        // One-sided back faces were culled; a back face here is two-sided: face the viewer.
+        let back_face = tri.ng.dot(ray.dir) > 0.0;
+        let side = if back_face { -1.0 } else { 1.0 };
+        let face_normal = tri.ng * side;
+        let vertex_normals = object
+            .mesh
+            .triangle(tri.triangle as usize)
+            .map(|i| world.normals[i as usize].normalize_or(tri.ng) * side);
+        let interpolated =
+            (vertex_normals[0] * b[0] + vertex_normals[1] * b[1] + vertex_normals[2] * b[2])
+                .normalize_or(face_normal);
+        let eye = scene.camera.position;
+        // The point and normal the lighting is evaluated with (Gouraud's only for the mask).
+        let (p, n) = match model {
+            Shading::Flat => ((tri.v[0] + tri.v[1] + tri.v[2]) / 3.0, face_normal),
+            Shading::Gouraud | Shading::Phong => (position, interpolated),
+        };
+        let v = (eye - p).normalize_or_zero();
+
+        let mut color = lighting::ambient_and_emissive(scene.ambient, material);
+        mask::begin(
+            &mut s.key,
+            Some(tri.object),
+            (model == Shading::Flat).then_some(tri.triangle),
+        );
+        for (i, light) in scene.lights.iter().enumerate() {
+            let visible =
+                light.shadow == ShadowTechnique::None || self.unblocked(position, tri.ng, light);
+            if visible {
+                color += match model {
+                    Shading::Gouraud => (0..3)
+                        .map(|k| {
+                            let vk = (eye - tri.v[k]).normalize_or_zero();
+                            b[k] * lighting::unshadowed(
+                                light,
+                                material,
+                                tri.v[k],
+                                vertex_normals[k],
+                                vk,
+                            )
+                        })
+                        .sum(),
+                    Shading::Flat | Shading::Phong => {
+                        lighting::unshadowed(light, material, p, n, v)
+                    }
+                };
+            }
+            s.visibility[i] = if visible { 1.0 } else { 0.0 };
+            s.n_dot_l[i] = lighting::incidence(light, p).map_or(0.0, |inc| n.dot(inc.l));
+            let bits = light_bits(light, p, n) | if visible { mask::VISIBLE } else { 0 };
+            mask::set_light(&mut s.key, i, bits);
+        }
+        s.color = color;
+        Surface {
+            object: tri.object as usize,
+            triangle: tri.triangle as usize,
+            position,
+            normal: n,
+            geometric_normal: tri.ng,
+            barycentrics: b,
+            distance: hit.t * ray.dir.length(),
+            view_depth: hit.t * cos_forward,
+            back_face,
+        }
+    }
+
+    /// Hard visibility of `light` from the surface point `p` with geometric normal `ng`.
+    pub(super) fn unblocked(&self, p: Vec3, ng: Vec3, light: &Light) -> bool {
+        let toward = match light.kind {
+            LightKind::Directional { direction } => -direction,
+            LightKind::Point { position } | LightKind::Spot { position, .. } => position - p,
+        };
+        // Leave the surface on the light's side so it cannot shadow itself (acne), by an
+        // amount far below any feature so contact shadows stay.
+        let origin = p + if ng.dot(toward) >= 0.0 { ng } else { -ng } * self.epsilon;
+        let (dir, t_max) = match light.position() {
+            Some(position) => (position - origin, 1.0),
+            None => (toward, f32::INFINITY),
+        };
+        !self.world.bvh.any(&Ray::new(origin, dir), 0.0, t_max, |t| {
+            t.flags & CASTS_SHADOWS != 0
+        })
+    }
+}
+
+/// The mask bits of a light at the shading point `p` with normal `n` (all but visibility).
+fn light_bits(light: &Light, p: Vec3, n: Vec3) -> u32 {
+    let (l, distance, in_cone) = match light.kind {
+        LightKind::Directional { direction } => (-direction, f32::INFINITY, true),
+        LightKind::Point { position } => (
+            (position - p).normalize_or_zero(),
+            (position - p).length(),
+            true,
+        ),
+        LightKind::Spot {
+            position,
+            direction,
+            cutoff_deg,
+            inner_deg,
+        } => {
+            let l = (position - p).normalize_or_zero();
+            (
+                l,
+                (position - p).length(),
+                spot_factor(direction.dot(-l), cutoff_deg, inner_deg) > 0.0,
+            )
+        }
+    };
+    let in_range = light.range.is_none_or(|r| distance <= r);
+    let mut bits = 0;
+    if in_cone {
+        bits |= mask::IN_CONE;
+    }
+    if in_range {
+        bits |= mask::IN_RANGE;
+    }
+    if n.dot(l) > 0.0 {
+        bits |= mask::FACING;
+    }
+    bits
+}
