@@ -10,7 +10,10 @@
 //!
 //! A pixel is masked when its centre key differs from the centre key of any of its 8
 //! neighbours, or (MSAA 4) when one of its own sample rays has a different key than its
-//! centre. Keys are compared as whole words, so the cost is a handful of integer
+//! centre, or when one of its rays hit a "fragile" facet: flat and Gouraud shading decide
+//! cone, range and N.L sign once per triangle or vertex, so a decision within a tolerance
+//! of its threshold (with a visible jump across it) may flip a whole facet on the GPU, far
+//! from any neighbour difference (`shade::fragile`). Keys are compared as whole words, so the cost is a handful of integer
 //! compares per pixel pair.
 
 /// Light bit: inside the spot cone (always set for point and directional lights).

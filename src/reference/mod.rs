@@ -160,13 +160,13 @@ impl<'a> Reference<'a> {
             for x in 0..width {
                 let (fx, fy) = (x as f32, y as f32);
                 let hit = self.trace(Vec2::new(fx + 0.5, fy + 0.5), &mut centre);
-                let (mut color, mut disagree) = (centre.color, false);
+                let (mut color, mut disagree) = (centre.color, centre.fragile);
                 if msaa4 {
                     color = Vec3::ZERO;
                     for [dx, dy] in MSAA4_POSITIONS {
                         self.trace(Vec2::new(fx + dx, fy + dy), &mut sub);
                         color += sub.color;
-                        disagree |= sub.key != centre.key;
+                        disagree |= sub.key != centre.key || sub.fragile;
                     }
                     color *= 0.25;
                 }

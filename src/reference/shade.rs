@@ -15,8 +15,11 @@
 
 use super::bvh::{Hit, Ray, CASTS_SHADOWS, CULL_BACK};
 use super::{mask, Reference};
-use crate::lighting::{self, light::spot_factor};
-use crate::scene::{Light, LightKind, Shading, ShadowTechnique};
+use crate::lighting::{
+    self,
+    light::{attenuation, spot_factor},
+};
+use crate::scene::{Light, LightKind, Material, Shading, ShadowTechnique};
 use glam::{Vec2, Vec3};
 
 /// Per-ray results that depend on the number of lights, reused between rays.
@@ -26,7 +29,22 @@ pub(super) struct Scratch {
     pub visibility: Vec<f32>,
     pub n_dot_l: Vec<f32>,
     pub key: Vec<u32>,
+    /// A per-triangle (flat) or per-vertex (Gouraud) decision lies within
+    /// [`FRAGILE_TOLERANCE`] of its threshold: the GPU may decide the other way for the
+    /// whole facet, so the pixel is masked whatever its neighbours show.
+    pub fragile: bool,
 }
+
+/// How close (in cosine, N.L and relative distance) to a cone, terminator or range
+/// threshold a flat or Gouraud evaluation point must lie to count as undecidable in f32.
+pub(super) const FRAGILE_TOLERANCE: f32 = 1e-4;
+/// Linear intensity below one 8-bit code of either encoding (sRGB's steepest step near
+/// black is 1 / (255 * 12.92) = 3e-4): a threshold whose two sides differ by less than
+/// this changes no pixel.
+pub(super) const FRAGILE_JUMP: f32 = 1e-4;
+/// How far onto the lit side of a threshold (in cosine and N.L) the jump is measured:
+/// its limit at the threshold, not the value a tolerance away.
+const LIT_SIDE: f32 = 1e-6;
 
 impl Scratch {
     pub fn new(lights: usize) -> Scratch {
@@ -35,6 +53,7 @@ impl Scratch {
             visibility: vec![1.0; lights],
             n_dot_l: vec![0.0; lights],
             key: vec![0; mask::stride(lights)],
+            fragile: false,
         }
     }
 }
@@ -85,6 +104,7 @@ impl Reference<'_> {
                 s.visibility.fill(1.0);
                 s.n_dot_l.fill(0.0);
                 mask::begin(&mut s.key, None, None);
+                s.fragile = false;
                 None
             }
         }
@@ -124,6 +144,7 @@ impl Reference<'_> {
             Some(tri.object),
             (model == Shading::Flat).then_some(tri.triangle),
         );
+        s.fragile = false;
         for (i, light) in scene.lights.iter().enumerate() {
             let visible =
                 light.shadow == ShadowTechnique::None || self.unblocked(position, tri.ng, light);
@@ -150,6 +171,14 @@ impl Reference<'_> {
             s.n_dot_l[i] = lighting::incidence(light, p).map_or(0.0, |inc| n.dot(inc.l));
             let bits = light_bits(light, p, n) | if visible { mask::VISIBLE } else { 0 };
             mask::set_light(&mut s.key, i, bits);
+            s.fragile |= match model {
+                Shading::Flat => fragile(light, material, p, n, v),
+                Shading::Gouraud => (0..3).any(|k| {
+                    let vk = (eye - tri.v[k]).normalize_or_zero();
+                    fragile(light, material, tri.v[k], vertex_normals[k], vk)
+                }),
+                Shading::Phong => false,
+            };
         }
         s.color = color;
         Surface {
@@ -182,6 +211,63 @@ impl Reference<'_> {
             t.flags & CASTS_SHADOWS != 0
         })
     }
+}
+
+/// Whether a flat or Gouraud evaluation of `light` at `p` (normal `n`, viewer `v`) could
+/// land on the other side of a hard threshold on the GPU and visibly change the facet:
+/// the cone edge (hard spots only), the range, or the sign of N.L lies within
+/// [`FRAGILE_TOLERANCE`], and what the light adds just on the lit side of that threshold
+/// exceeds [`FRAGILE_JUMP`].
+pub(super) fn fragile(light: &Light, material: &Material, p: Vec3, n: Vec3, v: Vec3) -> bool {
+    let near = |a: f32, b: f32| (a - b).abs() <= FRAGILE_TOLERANCE * b.abs().max(1.0);
+    let (l, distance) = match light.kind {
+        LightKind::Directional { direction } => (-direction, f32::INFINITY),
+        LightKind::Point { position } | LightKind::Spot { position, .. } => {
+            ((position - p).normalize_or_zero(), (position - p).length())
+        }
+    };
+    let n_dot_l = n.dot(l);
+    let near_facing = near(n_dot_l, 0.0);
+    let (near_range, in_range) = match light.range {
+        Some(r) => (near(distance, r), distance <= r),
+        None => (false, true),
+    };
+    let (near_cone, spot) = match light.kind {
+        LightKind::Spot {
+            direction,
+            cutoff_deg,
+            inner_deg,
+            ..
+        } => {
+            let (cos, cos_cutoff) = (direction.dot(-l), cutoff_deg.to_radians().cos());
+            let near_cone = near(cos, cos_cutoff);
+            // Just inside the cut-off: 1 for a hard edge, about 0 for a smoothstep one.
+            let cos = if near_cone {
+                cos_cutoff + LIT_SIDE
+            } else {
+                cos
+            };
+            (near_cone, spot_factor(cos, cutoff_deg, inner_deg))
+        }
+        _ => (false, 1.0),
+    };
+    if !(near_facing || near_range || near_cone) || !(in_range || near_range) {
+        return false;
+    }
+    // The same equations, evaluated on the lit side of every threshold that is close.
+    let n_lit = if near_facing {
+        (n + l * (LIT_SIDE - n_dot_l)).normalize()
+    } else {
+        n
+    };
+    let f_att = if distance.is_finite() {
+        attenuation(light.attenuation, distance)
+    } else {
+        1.0
+    };
+    let lit_side =
+        light.intensity * f_att * spot * lighting::reflectance_term(material, n_lit, l, v);
+    lit_side.max_element() > FRAGILE_JUMP
 }
 
 /// The mask bits of a light at the shading point `p` with normal `n` (all but visibility).
