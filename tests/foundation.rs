@@ -94,3 +94,18 @@ fn srgb_ramp_follows_the_iec_curve() {
         }
     }
 }
+
+/// L9 with Phong shading (S3) on a sphere: the ash backend against the reference backend.
+#[test]
+fn phong_sphere_matches_the_reference() {
+    let mut s = empty(96, 96, camera(Vec3::new(0.0, 0.5, 4.0), Vec3::ZERO));
+    s.ambient = Vec3::splat(0.1);
+    let m = add_material(
+        &mut s,
+        Material { ka: Vec3::new(0.3, 0.2, 0.2), kd: Vec3::new(0.7, 0.35, 0.3), ks: Vec3::splat(0.5), shininess: 32.0, ..Material::default() },
+    );
+    add_object(&mut s, primitives::sphere(64, 32), Mat4::IDENTITY, m);
+    s.lights.push(point(Vec3::new(2.0, 3.0, 4.0)));
+    let (_, _, c) = compare::assert_matches_reference("phong sphere", &s, 2, 3000);
+    assert!(c.masked < c.compared / 4, "the mask should only cover the rim: {c:?}");
+}

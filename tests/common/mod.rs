@@ -2,7 +2,9 @@
 //! (a test fails on any validation message), scene builders, and image comparison.
 #![allow(dead_code)]
 
+pub mod compare;
 pub mod scenes;
+pub mod shadows;
 
 use senka::render::{RenderOptions, RenderOutput, Renderer};
 use senka::scene::Scene;

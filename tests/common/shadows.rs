@@ -1,0 +1,71 @@
+//! Shadow agreement figures: the GPU's shadow-mask view of one light against the
+//! reference's shadow rays, on the receiver's pixels.
+
+use senka::reference::Frame;
+use senka::render::{DebugView, RenderOptions, RenderOutput};
+use senka::scene::Scene;
+
+#[derive(Debug, Clone, Copy)]
+pub struct Agreement {
+    pub receiver: usize,
+    pub masked: usize,
+    pub true_shadow: usize,
+    pub false_shadow: usize,
+    pub missed_shadow: usize,
+    /// Fraction of the (unmasked) receiver pixels in shadow by the reference.
+    pub coverage: f64,
+    pub precision: f64,
+    pub recall: f64,
+}
+
+/// The GPU's visibility of `light` per pixel as 0..=255 (255 lit).
+pub fn shadow_mask(scene: &Scene, light: usize) -> RenderOutput {
+    super::render_with(scene, &RenderOptions { debug: Some(DebugView::ShadowMask), debug_light: light })
+}
+
+/// Precision and recall of the shadowed class on the pixels of object `receiver` (by the
+/// reference's primary rays), outside the reference's discontinuity mask. A GPU pixel is
+/// shadowed when its mask value is below 128.
+pub fn agreement(gpu_mask: &RenderOutput, reference: &Frame, light: usize, receiver: usize) -> Agreement {
+    let mut a = Agreement { receiver: 0, masked: 0, true_shadow: 0, false_shadow: 0, missed_shadow: 0, coverage: 0.0, precision: 0.0, recall: 0.0 };
+    let mut ref_shadow = 0;
+    for (i, hit) in reference.hits.iter().enumerate() {
+        if hit.as_ref().is_none_or(|h| h.object != receiver) {
+            continue;
+        }
+        if reference.discontinuity[i] {
+            a.masked += 1;
+            continue;
+        }
+        a.receiver += 1;
+        let r = reference.light_visibility[light][i] < 0.5;
+        let g = gpu_mask.pixels[i][0] < 128;
+        ref_shadow += r as usize;
+        match (r, g) {
+            (true, true) => a.true_shadow += 1,
+            (false, true) => a.false_shadow += 1,
+            (true, false) => a.missed_shadow += 1,
+            _ => {}
+        }
+    }
+    a.coverage = ref_shadow as f64 / a.receiver.max(1) as f64;
+    a.precision = a.true_shadow as f64 / (a.true_shadow + a.false_shadow).max(1) as f64;
+    a.recall = a.true_shadow as f64 / (a.true_shadow + a.missed_shadow).max(1) as f64;
+    a
+}
+
+impl std::fmt::Display for Agreement {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "precision {:.2}%, recall {:.2}% ({} receiver px compared, {} masked, shadow covers {:.1}%; {} false, {} missed)",
+            100.0 * self.precision,
+            100.0 * self.recall,
+            self.receiver,
+            self.masked,
+            100.0 * self.coverage,
+            self.false_shadow,
+            self.missed_shadow
+        )
+    }
+}

@@ -1,0 +1,144 @@
+//! D2: shadow maps, hard and PCF, for every light kind, against the reference's shadow rays.
+
+mod common;
+
+use common::scenes::*;
+use common::shadows::{agreement, shadow_mask};
+use glam::{Mat4, Vec2, Vec3};
+use senka::geometry::primitives;
+use senka::scene::*;
+
+const KINDS: [&str; 3] = ["directional", "spot", "point"];
+
+/// Hard shadows: precision and recall of the shadowed class >= 99%, no acne on the lit
+/// floor, no peter-panning gap wider than 2 pixels where the cube meets the floor.
+#[test]
+fn hard_shadow_maps_agree_with_shadow_rays() {
+    for kind in KINDS {
+        let mut s = shadow_stage(192, false);
+        s.lights.push(stage_light(kind, ShadowTechnique::Map));
+        let gpu = shadow_mask(&s, 0);
+        let reference = senka::reference::render(&s);
+        let a = agreement(&gpu, &reference, 0, 0);
+        println!("map, {kind}: {a}");
+        assert!(a.coverage >= 0.15, "{kind}: the shadow covers {:.1}% of the floor", 100.0 * a.coverage);
+        assert!(a.precision >= 0.99 && a.recall >= 0.99, "{kind}: {a}");
+
+        // Acne: no shadowed pixel where the reference says lit and N.L > 0.2.
+        let mut acne = 0;
+        for (i, hit) in reference.hits.iter().enumerate() {
+            let Some(h) = hit else { continue };
+            if !reference.discontinuity[i] && reference.light_visibility[0][i] > 0.5 && h.n_dot_l[0] > 0.2 && gpu.pixels[i][0] < 128 {
+                acne += 1;
+            }
+        }
+        assert_eq!(acne, 0, "{kind}: {acne} acne pixels");
+        let gap = contact_gap(&gpu, &reference, 0, 1);
+        println!("map, {kind}: widest contact gap {gap} px");
+        assert!(gap <= 2, "{kind}: peter-panning gap of {gap} px at the cube's contact");
+    }
+}
+
+/// The widest run of floor pixels next to the cube that the reference shadows and the GPU
+/// lights (walking away from the cube along rows and columns).
+fn contact_gap(gpu: &senka::render::RenderOutput, reference: &senka::reference::Frame, receiver: usize, caster: usize) -> usize {
+    let (w, h) = (gpu.width as i32, gpu.height as i32);
+    let object = |x: i32, y: i32| reference.hits[(y * w + x) as usize].as_ref().map(|h| h.object);
+    let missed = |x: i32, y: i32| {
+        let i = (y * w + x) as usize;
+        object(x, y) == Some(receiver) && reference.light_visibility[0][i] < 0.5 && gpu.pixels[i][0] >= 128
+    };
+    let mut widest = 0;
+    for y in 1..h - 1 {
+        for x in 1..w - 1 {
+            if object(x, y) != Some(caster) {
+                continue;
+            }
+            for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
+                let (mut px, mut py, mut run) = (x + dx, y + dy, 0);
+                while px >= 0 && py >= 0 && px < w && py < h && missed(px, py) {
+                    run += 1;
+                    px += dx;
+                    py += dy;
+                }
+                widest = widest.max(run);
+            }
+        }
+    }
+    widest
+}
+
+/// PCF: across a straight shadow edge the visibility rises monotonically, the penumbra is
+/// wider for a wider kernel, and far from the edge it equals the hard result.
+#[test]
+fn pcf_penumbra_is_monotone_and_grows_with_the_kernel() {
+    // Seen from straight above (image x = world x): a slab over x < 0 at height 0.8, lit
+    // along (1, -1, 0), throws a straight shadow edge across the floor at x = 0.8.
+    let size = 160;
+    let mut s = empty(size, size, camera(Vec3::new(0.0, 5.0, 0.0), Vec3::ZERO));
+    s.ambient = Vec3::splat(0.2);
+    let m = add_material(&mut s, lambert(0.7, 0.5));
+    add_object(&mut s, primitives::plane(Vec2::splat(8.0)), Mat4::IDENTITY, m);
+    add_object(&mut s, primitives::cube(), Mat4::from_translation(Vec3::new(-2.0, 0.8, 0.0)) * Mat4::from_scale(Vec3::new(4.0, 0.1, 8.0)), m);
+    let reference = senka::reference::render(&s);
+    // The floor pixels of the centre row right of the slab: x from about 0.1 to 2.
+    let row = size / 2;
+    let columns: Vec<u32> = (0..size).filter(|&x| reference.hits[(row * size + x) as usize].as_ref().is_some_and(|h| h.object == 0 && h.position.x > 0.1)).collect();
+    assert!(columns.len() > 60);
+    let mut widths = vec![];
+    let mut hard: Option<Vec<u8>> = None;
+    for (technique, kernel) in [(ShadowTechnique::Map, 1), (ShadowTechnique::Pcf, 3), (ShadowTechnique::Pcf, 7)] {
+        let mut l = directional(Vec3::new(1.0, -1.0, 0.0));
+        l.shadow = technique;
+        l.pcf_kernel = kernel;
+        l.shadow_map_size = 256;
+        let mut s = s.clone();
+        s.lights = vec![l];
+        let gpu = shadow_mask(&s, 0);
+        let profile: Vec<u8> = columns.iter().map(|&x| gpu.pixels[(row * size + x) as usize][0]).collect();
+        for pair in profile.windows(2) {
+            assert!(pair[1] as i32 >= pair[0] as i32 - 1, "{technique:?} {kernel}: not monotone across the edge: {profile:?}");
+        }
+        let penumbra = profile.iter().filter(|v| **v > 4 && **v < 251).count();
+        println!("{technique:?} kernel {kernel}: penumbra {penumbra} px: {profile:?}");
+        assert!(profile[0] < 5 && *profile.last().unwrap() > 250, "{technique:?} {kernel}: shadowed at x = 0.1, lit at x = 2");
+        widths.push(penumbra);
+        match &hard {
+            None => hard = Some(profile),
+            Some(h) => {
+                let edge = h.iter().position(|v| *v > 128).unwrap();
+                for i in (0..profile.len()).filter(|&i| i + 20 < edge || i > edge + 20) {
+                    assert_eq!(profile[i], h[i], "{technique:?} {kernel}: far from the edge, sample {i}");
+                }
+            }
+        }
+    }
+    assert!(widths[1] > widths[0] && widths[2] > widths[1], "penumbra widths {widths:?} must grow with the kernel");
+}
+
+/// The lecture's aliasing figure: with the camera much closer than the light, a 256 map
+/// shows stair steps along the shadow edge that a 2048 map reduces.
+#[test]
+fn larger_maps_reduce_shadow_aliasing() {
+    let mut errors = vec![];
+    for size in [256, 2048] {
+        let mut s = empty(128, 128, camera(Vec3::new(0.3, 0.8, 1.2), Vec3::new(0.0, 0.0, 0.0)));
+        s.ambient = Vec3::splat(0.2);
+        let m = add_material(&mut s, lambert(0.7, 0.5));
+        add_object(&mut s, primitives::plane(Vec2::splat(40.0)), Mat4::IDENTITY, m);
+        add_object(&mut s, primitives::cube(), Mat4::from_translation(Vec3::new(-0.3, 0.5, -0.5)) * Mat4::from_rotation_y(0.3), m);
+        let mut l = Light::new(LightKind::Spot { position: Vec3::new(-6.0, 12.0, -6.0), direction: Vec3::new(0.45, -0.8, 0.4).normalize(), cutoff_deg: 20.0, inner_deg: 20.0 });
+        l.shadow = ShadowTechnique::Map;
+        l.shadow_map_size = size;
+        s.lights.push(l);
+        let gpu = shadow_mask(&s, 0);
+        let reference = senka::reference::render(&s);
+        let a = agreement(&gpu, &reference, 0, 0);
+        // Edge error: misclassified floor pixels (the mask keeps only one pixel of slack).
+        let err = a.false_shadow + a.missed_shadow;
+        println!("map {size}: {err} misclassified floor px; {a}");
+        errors.push(err);
+    }
+    assert!(errors[0] > 20, "a 256 map aliases visibly: {} px", errors[0]);
+    assert!(errors[1] * 3 <= errors[0], "a 2048 map must cut the edge error: {errors:?}");
+}
