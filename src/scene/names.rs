@@ -1,1 +1,155 @@
-//! Names of the scene enums, shared by the scene file and the command line. (Stub.)
+//! Names of the scene enums, shared by the scene file and the command line.
+//!
+//! This is the one table of the names a user can write. Every enum gets `NAMES` (in
+//! declaration order), `ALL`, `name()`, [`Display`](std::fmt::Display) (the same name) and
+//! [`FromStr`] whose error lists the valid names:
+//! `unknown "sopt" (expected point, spot or directional)`. The error type is `String`, so
+//! clap's `value_parser!` picks the `FromStr` parser for a field of these types
+//! (`#[arg(long)] shading: Option<Shading>`); `NAMES` can feed `PossibleValuesParser`.
+
+use super::{
+    Brdf, Encoding, LightKind, PlanarStyle, ShadowTechnique, Shading, Tonemap, Transparency,
+    TransparencyOrder, VolumeMethod,
+};
+use std::str::FromStr;
+
+/// `unknown "x" (expected a, b or c)`: the message every name parser returns.
+pub fn unknown_name(got: &str, names: &[&str]) -> String {
+    format!("unknown \"{}\" (expected {})", got.escape_debug(), one_of(names))
+}
+
+/// `a, b or c`.
+pub fn one_of(names: &[&str]) -> String {
+    match names {
+        [] => String::new(),
+        [one] => (*one).to_string(),
+        [init @ .., last] => format!("{} or {last}", init.join(", ")),
+    }
+}
+
+macro_rules! names {
+    ($ty:ident { $($variant:ident = $name:literal),+ $(,)? }) => {
+        impl $ty {
+            /// Every value, in the order of [`Self::NAMES`].
+            #[allow(dead_code)] // not every enum here is public outside the crate
+            pub const ALL: &'static [$ty] = &[$($ty::$variant),+];
+            /// The names a user writes, in declaration order.
+            pub const NAMES: &'static [&'static str] = &[$($name),+];
+
+            /// The name a user writes for this value (what `from_str` accepts).
+            pub fn name(self) -> &'static str {
+                match self {
+                    $($ty::$variant => $name,)+
+                }
+            }
+        }
+
+        impl FromStr for $ty {
+            type Err = String;
+
+            fn from_str(s: &str) -> Result<Self, String> {
+                match s {
+                    $($name => Ok($ty::$variant),)+
+                    _ => Err(unknown_name(s, Self::NAMES)),
+                }
+            }
+        }
+
+        impl std::fmt::Display for $ty {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(self.name())
+            }
+        }
+    };
+}
+
+/// The `kind` of a light, without its parameters (see [`LightKind::tag`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LightKindName {
+    Point,
+    Spot,
+    Directional,
+}
+
+/// The scene file's `primitive` shapes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum PrimitiveName {
+    Plane,
+    Cube,
+    Sphere,
+    Torus,
+}
+
+names!(Shading { Flat = "flat", Gouraud = "gouraud", Phong = "phong" });
+names!(Brdf {
+    Lambert = "lambert",
+    Phong = "phong",
+    BlinnPhong = "blinn-phong",
+    CookTorrance = "cook-torrance",
+    OrenNayar = "oren-nayar",
+    TorranceSparrow = "torrance-sparrow",
+});
+names!(ShadowTechnique { None = "none", Planar = "planar", Map = "map", Pcf = "pcf", Volume = "volume" });
+names!(Encoding { Srgb = "srgb", Linear = "linear" });
+names!(Tonemap { Clamp = "clamp", Reinhard = "reinhard", Aces = "aces" });
+names!(VolumeMethod { ZPass = "zpass", ZFail = "zfail", Auto = "auto" });
+names!(TransparencyOrder { Sorted = "sorted", Exact = "exact" });
+names!(PlanarStyle { Mask = "mask", Darken = "darken" });
+names!(Transparency { Interpolated = "interpolated", Filtered = "filtered" });
+names!(LightKindName { Point = "point", Spot = "spot", Directional = "directional" });
+names!(PrimitiveName { Plane = "plane", Cube = "cube", Sphere = "sphere", Torus = "torus" });
+
+impl LightKind {
+    pub fn tag(&self) -> LightKindName {
+        match self {
+            LightKind::Point { .. } => LightKindName::Point,
+            LightKind::Spot { .. } => LightKindName::Spot,
+            LightKind::Directional { .. } => LightKindName::Directional,
+        }
+    }
+
+    /// `point`, `spot` or `directional`.
+    pub fn name(&self) -> &'static str {
+        self.tag().name()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn round_trip<T: FromStr<Err = String> + Copy + PartialEq + std::fmt::Debug>(all: &[T], names: &[&str], name: fn(T) -> &'static str) {
+        assert_eq!(all.len(), names.len());
+        for (&v, &n) in all.iter().zip(names) {
+            assert_eq!(name(v), n);
+            assert_eq!(n.parse::<T>(), Ok(v));
+        }
+    }
+
+    #[test]
+    fn every_name_round_trips() {
+        round_trip(Shading::ALL, Shading::NAMES, Shading::name);
+        round_trip(Brdf::ALL, Brdf::NAMES, Brdf::name);
+        round_trip(ShadowTechnique::ALL, ShadowTechnique::NAMES, ShadowTechnique::name);
+        round_trip(Encoding::ALL, Encoding::NAMES, Encoding::name);
+        round_trip(Tonemap::ALL, Tonemap::NAMES, Tonemap::name);
+        round_trip(VolumeMethod::ALL, VolumeMethod::NAMES, VolumeMethod::name);
+        round_trip(TransparencyOrder::ALL, TransparencyOrder::NAMES, TransparencyOrder::name);
+        round_trip(PlanarStyle::ALL, PlanarStyle::NAMES, PlanarStyle::name);
+        round_trip(Transparency::ALL, Transparency::NAMES, Transparency::name);
+        round_trip(LightKindName::ALL, LightKindName::NAMES, LightKindName::name);
+        round_trip(PrimitiveName::ALL, PrimitiveName::NAMES, PrimitiveName::name);
+    }
+
+    #[test]
+    fn errors_list_the_valid_names() {
+        assert_eq!("sopt".parse::<LightKindName>(), Err("unknown \"sopt\" (expected point, spot or directional)".to_string()));
+        assert_eq!("sRGB".parse::<Encoding>(), Err("unknown \"sRGB\" (expected srgb or linear)".to_string()));
+        assert_eq!(
+            "blinn".parse::<Brdf>().unwrap_err(),
+            "unknown \"blinn\" (expected lambert, phong, blinn-phong, cook-torrance, oren-nayar or torrance-sparrow)"
+        );
+        assert_eq!(Brdf::BlinnPhong.to_string(), "blinn-phong");
+        assert_eq!(LightKind::Directional { direction: glam::Vec3::Y }.name(), "directional");
+    }
+}

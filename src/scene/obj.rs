@@ -1,1 +1,397 @@
-//! OBJ + MTL meshes to objects and materials (INTERFACE.md "MTL mapping"). (Stub.)
+//! OBJ + MTL meshes to objects and materials (INTERFACE.md "MTL mapping").
+//!
+//! tobj (`triangulate`, `single_index`) does the parsing. Before it, one pass over the
+//! file checks every statement tobj would reject, panic on or silently misread (face
+//! indices out of range, unparsable or non-finite numbers, unknown `usemtl` names,
+//! unreadable `mtllib` files), so that every error names the OBJ or MTL file and the
+//! line. The result is one [`Part`] per (model, material), each with its own [`Mesh`].
+//!
+//! Texture coordinates are read by tobj but not kept: [`Mesh`] has no UVs yet, so a
+//! `map_Kd` texture is recorded in [`Material::kd_texture`] only.
+
+mod mtl;
+
+use super::{Brdf, Material, Transparency};
+use crate::geometry::Mesh;
+use crate::{Error, Result};
+use glam::Vec3;
+use std::collections::HashMap;
+use std::path::Path;
+use std::sync::Arc;
+
+/// A loaded OBJ: its parts and the materials they use.
+#[derive(Clone, Debug)]
+pub struct ObjFile {
+    pub parts: Vec<Part>,
+    /// The MTL materials (and the default one for faces without `usemtl`), mapped to
+    /// senka's model. A material of illum 3/5 used by a plane and by something else
+    /// appears twice, with and without `mirror`.
+    pub materials: Vec<Material>,
+}
+
+/// The faces of one OBJ model (`o` / `g`) that use one material.
+#[derive(Clone, Debug)]
+pub struct Part {
+    /// The model's name in the OBJ (`unnamed_object` where it has none).
+    pub name: String,
+    pub mesh: Arc<Mesh>,
+    /// Index into [`ObjFile::materials`].
+    pub material: usize,
+    /// See [`is_plane`].
+    pub is_plane: bool,
+}
+
+impl ObjFile {
+    pub fn triangle_count(&self) -> usize {
+        self.parts.iter().map(|p| p.mesh.triangle_count()).sum()
+    }
+}
+
+/// Reads an OBJ and the MTL files it names (relative to the OBJ's directory).
+pub fn load(path: &Path) -> Result<ObjFile> {
+    let bytes = std::fs::read(path).map_err(|e| Error::input(path, None, format!("cannot read: {e}")))?;
+    parse(&bytes, path)
+}
+
+/// Tolerances of [`is_plane`].
+const PLANE_NORMAL_EPSILON: f32 = 1e-4;
+const PLANE_FLATNESS_EPSILON: f32 = 1e-4;
+
+/// True when every vertex normal equals the first within 1e-4 and every position lies
+/// within 1e-4 of the bounding-box diagonal of the plane they define: the meshes that
+/// can be L1 mirrors and planar-shadow receivers.
+pub fn is_plane(mesh: &Mesh) -> bool {
+    let (Some(&n), Some(&p0)) = (mesh.normals.first(), mesh.positions.first()) else {
+        return false;
+    };
+    if mesh.triangle_count() == 0 || mesh.normals.iter().any(|m| (*m - n).length() > PLANE_NORMAL_EPSILON) {
+        return false;
+    }
+    let b = mesh.bounds();
+    let eps = PLANE_FLATNESS_EPSILON * (b.max - b.min).length();
+    mesh.positions.iter().all(|p| (*p - p0).dot(n).abs() <= eps)
+}
+
+/// Parses OBJ text as if read from `path` (which names it in errors and anchors the
+/// `mtllib` paths).
+pub fn parse(bytes: &[u8], path: &Path) -> Result<ObjFile> {
+    let checked = check(bytes, path)?;
+    let libs = checked.libs;
+    let options = tobj::LoadOptions { triangulate: true, single_index: true, ignore_points: true, ignore_lines: true, ..Default::default() };
+    let mut cursor = std::io::Cursor::new(checked.text.as_bytes());
+    let loaded = tobj::load_obj_buf(&mut cursor, &options, |p| {
+        libs.iter().find(|(name, _)| Path::new(name) == p).map(|(_, lib)| Ok((lib.materials.clone(), lib.names.iter().map(|(k, &v)| (k.clone(), v)).collect()))).unwrap_or(Err(tobj::LoadError::OpenFileFailed))
+    });
+    let (models, _) = loaded.map_err(|e| {
+        // The check above should leave tobj nothing to reject; if it does, the cursor
+        // stands after the line tobj failed on (or after an `o`/`usemtl` ending a model).
+        let read = &checked.text.as_bytes()[..cursor.position() as usize];
+        let line = read.iter().filter(|&&b| b == b'\n').count() + usize::from(read.last().is_some_and(|&b| b != b'\n'));
+        Error::input(path, Some(line.max(1)), format!("{e}"))
+    })?;
+
+    // tobj numbers materials across all mtllib files in the order they were read.
+    let extras: Vec<(&mtl::Extra, &tobj::Material)> = libs.iter().flat_map(|(_, lib)| lib.extras.iter().zip(&lib.materials)).collect();
+    let mut materials: Vec<Material> = extras.iter().map(|(x, m)| map_material(m, x)).collect();
+    let illum: Vec<Option<u8>> = extras.iter().map(|(_, m)| m.illumination_model).collect();
+    let mut default_material = None;
+    let mut mirror_of: HashMap<usize, usize> = HashMap::new();
+
+    // One part per (model name, material), in order of first appearance.
+    let mut keys: Vec<(String, Option<usize>)> = Vec::new();
+    let mut meshes: Vec<Mesh> = Vec::new();
+    for model in &models {
+        let mesh = convert(&model.mesh);
+        if mesh.triangle_count() == 0 {
+            continue;
+        }
+        let key = (model.name.clone(), model.mesh.material_id);
+        match keys.iter().position(|k| *k == key) {
+            Some(i) => meshes[i].append(&mesh),
+            None => {
+                keys.push(key);
+                meshes.push(mesh);
+            }
+        }
+    }
+    let mut parts = Vec::with_capacity(meshes.len());
+    for ((name, material_id), mesh) in keys.into_iter().zip(meshes) {
+        let plane = is_plane(&mesh);
+        let material = match material_id {
+            Some(id) if id < materials.len() => {
+                // illum 3 / 5: a mirror when the object is a plane (INTERFACE.md).
+                if plane && matches!(illum[id], Some(3 | 5)) {
+                    *mirror_of.entry(id).or_insert_with(|| {
+                        let mirrored = Material { mirror: true, ..materials[id].clone() };
+                        materials.push(mirrored);
+                        materials.len() - 1
+                    })
+                } else {
+                    id
+                }
+            }
+            _ => *default_material.get_or_insert_with(|| {
+                materials.push(Material { name: "default".into(), ..Material::default() });
+                materials.len() - 1
+            }),
+        };
+        parts.push(Part { name, mesh: Arc::new(mesh), material, is_plane: plane });
+    }
+    Ok(ObjFile { parts, materials })
+}
+
+/// INTERFACE.md "MTL mapping", with the scene defaults for what the MTL leaves out.
+fn map_material(m: &tobj::Material, x: &mtl::Extra) -> Material {
+    let v3 = |a: [f32; 3]| Vec3::from_array(a);
+    let defaults = Material::default();
+    let kd = m.diffuse.map(v3).unwrap_or(defaults.kd);
+    let mut out = Material {
+        name: m.name.clone(),
+        brdf: Brdf::Phong,
+        ka: m.ambient.map(v3).unwrap_or(kd),
+        kd,
+        ks: m.specular.map(v3).unwrap_or(Vec3::ZERO),
+        shininess: m.shininess.unwrap_or(defaults.shininess),
+        emissive: m.emissive.map(v3).unwrap_or(Vec3::ZERO),
+        ior: m.optical_density.unwrap_or(defaults.ior),
+        filter: x.tf.unwrap_or(Vec3::ONE),
+        transparency: if x.tf.is_some() { Transparency::Filtered } else { Transparency::Interpolated },
+        kd_texture: x.kd_texture.clone(),
+        ..defaults
+    };
+    // d (opacity) wins over Tr (transparency) whichever comes first in the file.
+    let from_d_or_tr = m.dissolve.map(|d| 1.0 - d).or(x.tr);
+    out.transmission = match m.illumination_model {
+        Some(4 | 6 | 7 | 9) => from_d_or_tr.or(x.tf.map(|f| f.max_element())).unwrap_or(0.0),
+        _ => from_d_or_tr.unwrap_or(0.0),
+    }
+    .clamp(0.0, 1.0);
+    match m.illumination_model {
+        // Unlit: the colour is shown as emission.
+        Some(0) => {
+            out.brdf = Brdf::Lambert;
+            out.emissive += out.kd;
+            out.ka = Vec3::ZERO;
+            out.kd = Vec3::ZERO;
+            out.ks = Vec3::ZERO;
+        }
+        Some(1) => out.brdf = Brdf::Lambert,
+        _ => {}
+    }
+    out
+}
+
+/// tobj's mesh to senka's: normals from the file where every vertex has a usable one,
+/// else [`Mesh::with_crease_normals`] over the welded positions.
+fn convert(m: &tobj::Mesh) -> Mesh {
+    let positions: Vec<Vec3> = m.positions.chunks_exact(3).map(|p| Vec3::new(p[0], p[1], p[2])).collect();
+    let normals: Vec<Vec3> = m.normals.chunks_exact(3).map(|n| Vec3::new(n[0], n[1], n[2])).collect();
+    let indices: Vec<u32> = m.indices.chunks_exact(3).flatten().copied().collect();
+    let usable = normals.len() == positions.len() && normals.iter().all(|n| n.is_finite() && n.length_squared() > 1e-20);
+    if usable {
+        return Mesh { positions, normals: normals.iter().map(|n| n.normalize()).collect(), indices };
+    }
+    // Corners split by texture coordinates share a position: weld them so smoothing
+    // sees the surface, not the UV layout.
+    let mut welded: Vec<Vec3> = Vec::new();
+    let mut at: HashMap<[u32; 3], u32> = HashMap::new();
+    let remap: Vec<u32> = positions
+        .iter()
+        .map(|p| {
+            *at.entry(p.to_array().map(f32::to_bits)).or_insert_with(|| {
+                welded.push(*p);
+                welded.len() as u32 - 1
+            })
+        })
+        .collect();
+    let triangles: Vec<[u32; 3]> = indices.chunks_exact(3).map(|t| [remap[t[0] as usize], remap[t[1] as usize], remap[t[2] as usize]]).collect();
+    Mesh::with_crease_normals(&welded, &triangles)
+}
+
+/// The OBJ after checking: the text for tobj (one line per input line) and the MTL
+/// files in `mtllib` order, keyed by the name as written.
+struct Checked {
+    text: String,
+    libs: Vec<(String, mtl::MtlLib)>,
+}
+
+fn check(bytes: &[u8], path: &Path) -> Result<Checked> {
+    let dir = path.parent().unwrap_or(Path::new(""));
+    let err = |line: usize, msg: String| Error::input(path, Some(line), msg);
+    let mut text = String::with_capacity(bytes.len() + 64);
+    let mut libs: Vec<(String, mtl::MtlLib)> = Vec::new();
+    let (mut positions, mut texcoords, mut normals) = (0usize, 0usize, 0usize);
+    // Whether the vertices carry colours (`v x y z r g b`): all or none.
+    let mut coloured: Option<bool> = None;
+
+    for (i, raw) in bytes.split(|&b| b == b'\n').enumerate() {
+        let line_no = i + 1;
+        let raw = raw.strip_suffix(b"\r").unwrap_or(raw);
+        let line = std::str::from_utf8(raw).map_err(|_| err(line_no, "not UTF-8 text".into()))?;
+        let Some(key) = line.split_whitespace().next() else {
+            text.push('\n');
+            continue;
+        };
+        let args: Vec<&str> = line.split('#').next().unwrap_or("").split_whitespace().skip(1).collect();
+        let rest = line.trim_start()[key.len()..].trim();
+        let number = |s: &str| -> Result<f32> {
+            let v: f32 = s.parse().map_err(|_| err(line_no, format!("{key}: \"{}\" is not a number", s.escape_debug())))?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(err(line_no, format!("{key}: \"{s}\" is not a finite number")))
+            }
+        };
+        let canonical = match key {
+            k if k.starts_with('#') => String::new(),
+            "v" => {
+                let v: Vec<f32> = args.iter().map(|s| number(s)).collect::<Result<_>>()?;
+                let has_colour = match v.len() {
+                    3 => false,
+                    4 if v[3] == 0.0 => return Err(err(line_no, "v: w is 0".into())),
+                    4 => false,
+                    6 => true,
+                    n => return Err(err(line_no, format!("v: expected x y z, x y z w or x y z r g b, found {n} numbers"))),
+                };
+                if *coloured.get_or_insert(has_colour) != has_colour {
+                    return Err(err(line_no, "v: vertex colours on some vertices only".into()));
+                }
+                positions += 1;
+                format!("v {}", args.join(" "))
+            }
+            "vt" => {
+                if !(1..=3).contains(&args.len()) {
+                    return Err(err(line_no, format!("vt: expected 1 to 3 numbers, found {}", args.len())));
+                }
+                let uv: Vec<f32> = args.iter().map(|s| number(s)).collect::<Result<_>>()?;
+                texcoords += 1;
+                format!("vt {} {}", uv[0], uv.get(1).copied().unwrap_or(0.0))
+            }
+            "vn" => {
+                if args.len() != 3 {
+                    return Err(err(line_no, format!("vn: expected 3 numbers, found {}", args.len())));
+                }
+                for s in &args {
+                    number(s)?;
+                }
+                normals += 1;
+                format!("vn {}", args.join(" "))
+            }
+            "f" => {
+                if args.len() < 3 {
+                    return Err(err(line_no, format!("f: a face needs at least 3 vertices, found {}", args.len())));
+                }
+                for corner in &args {
+                    let refs: Vec<&str> = corner.split('/').collect();
+                    if refs.len() > 3 || refs[0].is_empty() {
+                        return Err(err(line_no, format!("f: \"{}\" is not v, v/vt, v//vn or v/vt/vn", corner.escape_debug())));
+                    }
+                    for (r, (what, count)) in refs.iter().zip([("vertex", positions), ("texcoord", texcoords), ("normal", normals)]) {
+                        if r.is_empty() {
+                            continue;
+                        }
+                        let index: i64 = r.parse().map_err(|_| err(line_no, format!("f: \"{}\" is not an index", r.escape_debug())))?;
+                        // OBJ indices start at 1; negative ones count back from the last
+                        // element declared so far.
+                        let count = count as i64;
+                        if index == 0 || index > count || index < -count {
+                            let plural = if what == "vertex" { "vertices" } else { &format!("{what}s") };
+                            return Err(err(line_no, format!("f: {what} index {index} is out of range ({count} {plural} so far)")));
+                        }
+                    }
+                }
+                format!("f {}", args.join(" "))
+            }
+            // Points and polylines are not surfaces; tobj would read `l a b c` as a face.
+            "l" | "p" => String::new(),
+            "mtllib" => {
+                if rest.is_empty() {
+                    return Err(err(line_no, "mtllib: missing file name".into()));
+                }
+                // One file name (which may contain spaces), or several separated by spaces.
+                let whole = dir.join(rest);
+                let files: Vec<std::path::PathBuf> = if whole.is_file() || args.len() < 2 { vec![whole] } else { args.iter().map(|a| dir.join(a)).collect() };
+                let mut lib = mtl::MtlLib::default();
+                for file in files {
+                    let mtl_bytes = std::fs::read(&file).map_err(|e| err(line_no, format!("mtllib: cannot read \"{}\": {e}", file.display())))?;
+                    lib.append(mtl::parse(&mtl_bytes, &file)?);
+                }
+                libs.push((rest.to_owned(), lib));
+                format!("mtllib {rest}")
+            }
+            "usemtl" => {
+                if rest.is_empty() {
+                    return Err(err(line_no, "usemtl: missing material name".into()));
+                }
+                if !libs.iter().any(|(_, lib)| lib.names.contains_key(rest)) {
+                    let hint = if libs.is_empty() { "no mtllib before this line".to_string() } else { format!("not in {}", libs.iter().map(|(n, _)| n.as_str()).collect::<Vec<_>>().join(", ")) };
+                    return Err(err(line_no, format!("usemtl: unknown material \"{}\" ({hint})", rest.escape_debug())));
+                }
+                format!("usemtl {rest}")
+            }
+            "o" | "g" => format!("{key} {rest}"),
+            // s, vp, cstype, ... : tobj ignores them; so does senka.
+            _ => String::new(),
+        };
+        text.push_str(&canonical);
+        text.push('\n');
+    }
+    Ok(Checked { text, libs })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse_str(s: &str) -> Result<ObjFile> {
+        parse(s.as_bytes(), Path::new("t.obj"))
+    }
+
+    const QUAD: &str = "v 0 0 0\nv 1 0 0\nv 1 0 -1\nv 0 0 -1\n";
+
+    #[test]
+    fn a_quad_without_normals_is_a_flat_plane() {
+        let obj = parse_str(&format!("{QUAD}f 1 2 3 4\n")).unwrap();
+        assert_eq!(obj.parts.len(), 1);
+        let part = &obj.parts[0];
+        assert_eq!(part.mesh.triangle_count(), 2);
+        assert!(part.is_plane);
+        assert!(part.mesh.normals.iter().all(|n| (*n - Vec3::Y).length() < 1e-6));
+        assert_eq!(obj.materials[part.material].name, "default");
+    }
+
+    #[test]
+    fn relative_indices_and_normals_are_read() {
+        let obj = parse_str(&format!("{QUAD}vn 0 2 0\nf -4//-1 -3//-1 -2//-1\n")).unwrap();
+        assert_eq!(obj.parts[0].mesh.normals, vec![Vec3::Y; 3]);
+    }
+
+    #[test]
+    fn bad_faces_name_their_line() {
+        let msg = |s: &str| parse_str(s).unwrap_err().to_string();
+        assert_eq!(msg(&format!("{QUAD}f 1 2 3\n\nf 1 2 5\n")), "t.obj:7: f: vertex index 5 is out of range (4 vertices so far)");
+        assert_eq!(msg(&format!("{QUAD}f 1 2 0\n")), "t.obj:5: f: vertex index 0 is out of range (4 vertices so far)");
+        assert_eq!(msg(&format!("{QUAD}f 1 2 -5\n")), "t.obj:5: f: vertex index -5 is out of range (4 vertices so far)");
+        assert_eq!(msg(&format!("{QUAD}f 1//1 2//1 3//1\n")), "t.obj:5: f: normal index 1 is out of range (0 normals so far)");
+        assert_eq!(msg(&format!("{QUAD}f 1/1 2/1 3/1\n")), "t.obj:5: f: texcoord index 1 is out of range (0 texcoords so far)");
+        assert_eq!(msg(&format!("{QUAD}f 1 2 x\n")), "t.obj:5: f: \"x\" is not an index");
+        assert_eq!(msg("v 0 0\n"), "t.obj:1: v: expected x y z, x y z w or x y z r g b, found 2 numbers");
+        assert_eq!(msg("v 0 0 1e999\n"), "t.obj:1: v: \"1e999\" is not a finite number");
+        assert_eq!(msg("v 0 0 zero\n"), "t.obj:1: v: \"zero\" is not a number");
+        assert_eq!(msg(&format!("{QUAD}usemtl red\nf 1 2 3\n")), "t.obj:5: usemtl: unknown material \"red\" (no mtllib before this line)");
+        assert!(msg("mtllib none.mtl\n").starts_with("t.obj:1: mtllib: cannot read \"none.mtl\": "));
+        assert_eq!(msg("v 0 0 0\nv 0 0 0 1 1 1\n"), "t.obj:2: v: vertex colours on some vertices only");
+    }
+
+    #[test]
+    fn comments_lines_and_points_are_not_faces() {
+        let obj = parse_str(&format!("{QUAD}# c\nl 1 2 3\np 1\nf 1 2 3 # tri\n")).unwrap();
+        assert_eq!(obj.triangle_count(), 1);
+    }
+
+    #[test]
+    fn a_bent_quad_is_not_a_plane() {
+        let obj = parse_str("v 0 0 0\nv 1 0 0\nv 1 0.5 -1\nv 0 0 -1\nf 1 2 3\nf 1 3 4\n").unwrap();
+        assert!(!obj.parts[0].is_plane);
+    }
+}
