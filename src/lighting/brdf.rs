@@ -69,7 +69,13 @@ pub fn microfacet_lobe(m: &Material, n: Vec3, l: Vec3, v: Vec3, model: Microface
         Microfacet::Ggx => (ggx_d(n_dot_h, alpha), smith_schlick_ggx_g(n_dot_l, n_dot_v, alpha)),
         Microfacet::Beckmann => (beckmann_d(n_dot_h, alpha), v_cavity_g(n_dot_h, n_dot_l, n_dot_v, v_dot_h)),
     };
-    schlick_f(m.f0, v_dot_h) * (d * g / (4.0 * n_dot_l * n_dot_v))
+    let denominator = 4.0 * n_dot_l * n_dot_v;
+    if denominator < f32::MIN_POSITIVE {
+        // Grazing on both sides (N.L * N.V < ~3e-39): the product has underflowed and
+        // D * G / it is 0 / 0; the term, f_r * N.L, is far below anything visible.
+        return Vec3::ZERO;
+    }
+    schlick_f(m.f0, v_dot_h) * (d * g / denominator)
 }
 
 /// GGX / Trowbridge-Reitz normal distribution.
@@ -87,7 +93,12 @@ pub fn beckmann_d(n_dot_h: f32, alpha: f32) -> f32 {
     }
     let a2 = alpha * alpha;
     let tan2 = (1.0 - c2) / c2;
-    (-tan2 / a2).exp() / (PI * a2 * c2 * c2)
+    let e = (-tan2 / a2).exp();
+    if e == 0.0 {
+        // Far down the tail (N.H < ~1e-10) c2 * c2 underflows too: 0 / 0 would be NaN.
+        return 0.0;
+    }
+    e / (PI * a2 * c2 * c2)
 }
 
 /// Smith's G with the Schlick-GGX form per direction, k = alpha / 2.
