@@ -9,7 +9,14 @@ use senka::scene::{Brdf, Material};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 fn material(brdf: Brdf, roughness: f32) -> Material {
-    Material { brdf, roughness, kd: Vec3::new(0.8, 0.5, 0.2), ks: Vec3::ZERO, f0: Vec3::new(0.04, 0.5, 0.9), ..Material::default() }
+    Material {
+        brdf,
+        roughness,
+        kd: Vec3::new(0.8, 0.5, 0.2),
+        ks: Vec3::ZERO,
+        f0: Vec3::new(0.04, 0.5, 0.9),
+        ..Material::default()
+    }
 }
 
 /// An orthonormal frame around a normal that is not axis-aligned, so nothing relies on
@@ -24,11 +31,19 @@ impl Frame {
     fn tilted() -> Frame {
         let n = Vec3::new(0.3, 0.2, 0.93).normalize();
         let t = n.cross(Vec3::X).normalize();
-        Frame { t, b: n.cross(t), n }
+        Frame {
+            t,
+            b: n.cross(t),
+            n,
+        }
     }
 
     fn z() -> Frame {
-        Frame { t: Vec3::X, b: Vec3::Y, n: Vec3::Z }
+        Frame {
+            t: Vec3::X,
+            b: Vec3::Y,
+            n: Vec3::Z,
+        }
     }
 
     /// The unit direction at polar angle `theta` from n and azimuth `phi`, in degrees.
@@ -56,14 +71,23 @@ const PAIRS: &[(f32, f32, f32, f32)] = &[
 fn helmholtz_reciprocity() {
     let f = Frame::tilted();
     let mut checked = 0;
-    for brdf in [Brdf::Lambert, Brdf::CookTorrance, Brdf::TorranceSparrow, Brdf::OrenNayar] {
+    for brdf in [
+        Brdf::Lambert,
+        Brdf::CookTorrance,
+        Brdf::TorranceSparrow,
+        Brdf::OrenNayar,
+    ] {
         for roughness in [0.0, 0.1, 0.3, 0.6, 1.0] {
             let m = material(brdf, roughness);
             for &(ti, pi, to, po) in PAIRS {
                 let (l, v) = (f.dir(ti, pi), f.dir(to, po));
                 let (a, b) = (f_r(&m, f.n, l, v), f_r(&m, f.n, v, l));
                 let scale = a.abs().max_element().max(1.0);
-                assert!((a - b).abs().max_element() <= 1e-5 * scale, "{brdf:?} roughness {roughness} at {:?}: {a} vs {b}", (ti, pi, to, po));
+                assert!(
+                    (a - b).abs().max_element() <= 1e-5 * scale,
+                    "{brdf:?} roughness {roughness} at {:?}: {a} vs {b}",
+                    (ti, pi, to, po)
+                );
                 assert!(a.min_element() >= 0.0 && a.is_finite(), "{brdf:?}: {a}");
                 checked += 1;
             }
@@ -82,7 +106,14 @@ fn integrate_theta(alpha: f64, g: impl Fn(f64) -> f64) -> f64 {
         .map(|i| {
             let u = i as f64 * h;
             let t = if i == N { f64::INFINITY } else { u.tan() };
-            let (theta, dtheta_du) = if t.is_infinite() { (FRAC_PI_2, 1.0 / alpha) } else { ((alpha * t).atan(), alpha * (1.0 + t * t) / (1.0 + alpha * alpha * t * t)) };
+            let (theta, dtheta_du) = if t.is_infinite() {
+                (FRAC_PI_2, 1.0 / alpha)
+            } else {
+                (
+                    (alpha * t).atan(),
+                    alpha * (1.0 + t * t) / (1.0 + alpha * alpha * t * t),
+                )
+            };
             let w = if i == 0 || i == N {
                 1.0
             } else if i % 2 == 1 {
@@ -101,15 +132,29 @@ fn integrate_theta(alpha: f64, g: impl Fn(f64) -> f64) -> f64 {
 fn normal_distributions_integrate_to_one() {
     for roughness in [0.1f32, 0.5, 1.0] {
         let alpha = microfacet_alpha(roughness);
-        for (name, d) in [("GGX", ggx_d as fn(f32, f32) -> f32), ("Beckmann", beckmann_d)] {
+        for (name, d) in [
+            ("GGX", ggx_d as fn(f32, f32) -> f32),
+            ("Beckmann", beckmann_d),
+        ] {
             // integral of D(h) (N.h) d omega_h = 2 pi integral of D(cos t) cos t sin t dt.
-            let total = 2.0 * PI * integrate_theta(alpha as f64, |t| d(t.cos() as f32, alpha) as f64 * t.cos() * t.sin());
+            let total = 2.0
+                * PI
+                * integrate_theta(alpha as f64, |t| {
+                    d(t.cos() as f32, alpha) as f64 * t.cos() * t.sin()
+                });
             println!("{name} roughness {roughness}: {total:.6}");
-            assert!((total - 1.0).abs() < 0.01, "{name} at roughness {roughness} (alpha {alpha}) integrates to {total}");
+            assert!(
+                (total - 1.0).abs() < 0.01,
+                "{name} at roughness {roughness} (alpha {alpha}) integrates to {total}"
+            );
         }
     }
     // The check has teeth: a D off by a factor would fail it.
-    let half = 2.0 * PI * integrate_theta(0.25, |t| 0.5 * ggx_d(t.cos() as f32, 0.25) as f64 * t.cos() * t.sin());
+    let half = 2.0
+        * PI
+        * integrate_theta(0.25, |t| {
+            0.5 * ggx_d(t.cos() as f32, 0.25) as f64 * t.cos() * t.sin()
+        });
     assert!((half - 0.5).abs() < 0.005);
 }
 
@@ -121,8 +166,14 @@ fn oren_nayar_with_sigma_zero_is_lambert() {
     for &(ti, pi, to, po) in PAIRS {
         let (l, v) = (f.dir(ti, pi), f.dir(to, po));
         let a = f_r(&on, f.n, l, v);
-        assert!((a - on.kd / std::f32::consts::PI).abs().max_element() < 1e-6, "{a}");
-        let (ta, tb) = (reflectance_term(&on, f.n, l, v), reflectance_term(&lambert, f.n, l, v));
+        assert!(
+            (a - on.kd / std::f32::consts::PI).abs().max_element() < 1e-6,
+            "{a}"
+        );
+        let (ta, tb) = (
+            reflectance_term(&on, f.n, l, v),
+            reflectance_term(&lambert, f.n, l, v),
+        );
         assert!((ta - tb).abs().max_element() < 1e-6, "{ta} vs {tb}");
     }
     // With sigma > 0 it is not Lambert: backscatter (l = v) brightens.
@@ -135,7 +186,13 @@ fn oren_nayar_with_sigma_zero_is_lambert() {
 /// with kd = 0 and f0 = 1 (a white furnace). Integrated over the half vector h, where
 /// the lobe is compact: wi = reflect(wo about h), d omega_i = 4 (wo.h) d omega_h.
 fn furnace_albedo(brdf: Brdf, roughness: f32, theta_o_deg: f32) -> f64 {
-    let m = Material { brdf, roughness, kd: Vec3::ZERO, f0: Vec3::ONE, ..Material::default() };
+    let m = Material {
+        brdf,
+        roughness,
+        kd: Vec3::ZERO,
+        f0: Vec3::ONE,
+        ..Material::default()
+    };
     let frame = Frame::z();
     let wo = frame.dir(theta_o_deg, 0.0).as_dvec3();
     let alpha = microfacet_alpha(roughness) as f64;
@@ -170,8 +227,13 @@ fn white_furnace_reflects_at_most_what_arrives() {
         for roughness in [0.1f32, 0.5, 1.0] {
             for theta_o in [0.0f32, 30.0, 60.0, 80.0] {
                 let albedo = furnace_albedo(brdf, roughness, theta_o);
-                report.push(format!("{brdf:?} r={roughness} theta_o={theta_o}: {albedo:.4}"));
-                assert!(albedo <= 1.005, "{brdf:?} roughness {roughness}, view {theta_o} deg: albedo {albedo}");
+                report.push(format!(
+                    "{brdf:?} r={roughness} theta_o={theta_o}: {albedo:.4}"
+                ));
+                assert!(
+                    albedo <= 1.005,
+                    "{brdf:?} roughness {roughness}, view {theta_o} deg: albedo {albedo}"
+                );
                 assert!(albedo > 0.0);
             }
         }
@@ -198,7 +260,12 @@ fn lambert_is_the_lectures_l2() {
     // A physically based model's diffuse part agrees: pi * (kd / pi) * N.L.
     let on = material(Brdf::OrenNayar, 0.0);
     let l = f.dir(50.0, 10.0);
-    assert!((reflectance_term(&on, f.n, l, f.n) - m.kd * f.n.dot(l)).abs().max_element() < 1e-6);
+    assert!(
+        (reflectance_term(&on, f.n, l, f.n) - m.kd * f.n.dot(l))
+            .abs()
+            .max_element()
+            < 1e-6
+    );
 }
 
 #[test]
@@ -208,25 +275,60 @@ fn phong_is_cos_delta_to_the_s() {
     // R = 2 (N.L) N - L, mirrored about the normal.
     let r = frame.dir(30.0, 180.0);
     for s in [1.0f32, 2.0, 10.0, 1000.0] {
-        let m = Material { brdf: Brdf::Phong, kd: Vec3::ZERO, ks: Vec3::ONE, shininess: s, ..Material::default() };
+        let m = Material {
+            brdf: Brdf::Phong,
+            kd: Vec3::ZERO,
+            ks: Vec3::ONE,
+            shininess: s,
+            ..Material::default()
+        };
         for delta_deg in [0.0f32, 1.0, 2.0, 5.0, 10.0, 30.0, 60.0] {
             // V at angle delta from R, turned out of the plane of incidence.
             let delta = delta_deg.to_radians();
             let v = (r * delta.cos() + Vec3::Y * delta.sin()).normalize();
             let got = reflectance_term(&m, frame.n, l, v).x as f64;
             let want = (delta as f64).cos().powf(s as f64);
-            let tolerance = if s >= 1000.0 { 1e-3 * want + 1e-6 } else { 1e-5 * want + 1e-7 };
-            assert!((got - want).abs() <= tolerance, "s = {s}, delta = {delta_deg}: {got} vs cos^s = {want}");
+            let tolerance = if s >= 1000.0 {
+                1e-3 * want + 1e-6
+            } else {
+                1e-5 * want + 1e-7
+            };
+            assert!(
+                (got - want).abs() <= tolerance,
+                "s = {s}, delta = {delta_deg}: {got} vs cos^s = {want}"
+            );
         }
         // Beyond 90 degrees from R there is no highlight.
         let v = (r * (-0.5) + Vec3::Y * 0.75f32.sqrt()).normalize();
         assert_eq!(reflectance_term(&m, frame.n, l, v), Vec3::ZERO);
     }
     // Known values: cos(10 deg)^10 = 0.85805, cos(2 deg)^1000 = 0.54370.
-    let m = |s: f32| Material { brdf: Brdf::Phong, kd: Vec3::ZERO, ks: Vec3::ONE, shininess: s, ..Material::default() };
-    let at = |s: f32, d: f32| reflectance_term(&m(s), frame.n, l, (r * d.to_radians().cos() + Vec3::Y * d.to_radians().sin()).normalize()).x;
-    assert!((at(10.0, 10.0) - 0.85805).abs() < 1e-5, "{}", at(10.0, 10.0));
-    assert!((at(1000.0, 2.0) - 0.54370).abs() < 1e-3, "{}", at(1000.0, 2.0));
+    let m = |s: f32| Material {
+        brdf: Brdf::Phong,
+        kd: Vec3::ZERO,
+        ks: Vec3::ONE,
+        shininess: s,
+        ..Material::default()
+    };
+    let at = |s: f32, d: f32| {
+        reflectance_term(
+            &m(s),
+            frame.n,
+            l,
+            (r * d.to_radians().cos() + Vec3::Y * d.to_radians().sin()).normalize(),
+        )
+        .x
+    };
+    assert!(
+        (at(10.0, 10.0) - 0.85805).abs() < 1e-5,
+        "{}",
+        at(10.0, 10.0)
+    );
+    assert!(
+        (at(1000.0, 2.0) - 0.54370).abs() < 1e-3,
+        "{}",
+        at(1000.0, 2.0)
+    );
 }
 
 #[test]
@@ -234,19 +336,31 @@ fn grazing_angles_give_numbers_not_nan() {
     // Found by the D quadrature above, which evaluates D at N.H = cos(pi/2) ~ 6e-17.
     for n_dot_h in [1e-3f32, 1e-10, 1e-12, 1e-17, 1e-30, 0.0] {
         for alpha in [0.0025f32, 0.01, 0.25, 1.0] {
-            assert!(beckmann_d(n_dot_h, alpha).is_finite(), "Beckmann D({n_dot_h}, {alpha})");
-            assert!(ggx_d(n_dot_h, alpha).is_finite(), "GGX D({n_dot_h}, {alpha})");
+            assert!(
+                beckmann_d(n_dot_h, alpha).is_finite(),
+                "Beckmann D({n_dot_h}, {alpha})"
+            );
+            assert!(
+                ggx_d(n_dot_h, alpha).is_finite(),
+                "GGX D({n_dot_h}, {alpha})"
+            );
         }
     }
     // Light and viewer both a hair above the horizon.
     let n = Vec3::Z;
     for e in [1e-8f32, 1e-15, 1e-20, 1e-24, 1e-30] {
-        let (l, v) = (Vec3::new(1.0, 0.0, e).normalize(), Vec3::new(-0.6, 0.8, e).normalize());
+        let (l, v) = (
+            Vec3::new(1.0, 0.0, e).normalize(),
+            Vec3::new(-0.6, 0.8, e).normalize(),
+        );
         for brdf in [Brdf::CookTorrance, Brdf::TorranceSparrow, Brdf::OrenNayar] {
             for roughness in [0.05f32, 0.3, 1.0] {
                 let m = material(brdf, roughness);
                 let (f, t) = (f_r(&m, n, l, v), reflectance_term(&m, n, l, v));
-                assert!(f.is_finite() && t.is_finite(), "{brdf:?} roughness {roughness}, N.L = N.V = {e}: f_r {f}, term {t}");
+                assert!(
+                    f.is_finite() && t.is_finite(),
+                    "{brdf:?} roughness {roughness}, N.L = N.V = {e}: f_r {f}, term {t}"
+                );
                 assert!(t.max_element() <= 1e-6, "{t}");
             }
         }

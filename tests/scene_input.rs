@@ -5,8 +5,8 @@
 
 use glam::{Mat4, Vec3};
 use senka::scene::{
-    self, obj, Attenuation, Brdf, Encoding, LightKind, Material, PlanarStyle, RenderSettings, Scene, ShadowTechnique, Shading, Tonemap, Transparency,
-    TransparencyOrder, VolumeMethod,
+    self, obj, Attenuation, Brdf, Encoding, LightKind, Material, PlanarStyle, RenderSettings,
+    Scene, Shading, ShadowTechnique, Tonemap, Transparency, TransparencyOrder, VolumeMethod,
 };
 use senka::Error;
 use std::path::Path;
@@ -26,7 +26,10 @@ fn error(text: &str) -> String {
 fn error_of<T: std::fmt::Debug>(r: senka::Result<T>) -> String {
     let e = r.expect_err("this input must be rejected");
     assert!(e.is_bad_input(), "not an input error: {e:?}");
-    assert!(matches!(e, Error::Input { line: Some(_), .. }), "no line: {e:?}");
+    assert!(
+        matches!(e, Error::Input { line: Some(_), .. }),
+        "no line: {e:?}"
+    );
     let s = e.to_string();
     assert!(!s.contains('\n'), "not one line: {s:?}");
     s
@@ -45,108 +48,251 @@ fn assert_close(a: Vec3, b: Vec3) {
 
 #[test]
 fn an_unknown_light_kind_names_the_light_and_lists_the_kinds() {
-    let text = with_camera("\n[[light]]\nkind = \"point\"\n\n[[light]]\nkind = \"sopt\"\ncutoff_deg = 30.0\n");
-    assert_eq!(error(&text), "scene.toml:9: light[1].kind: unknown \"sopt\" (expected point, spot or directional)");
+    let text = with_camera(
+        "\n[[light]]\nkind = \"point\"\n\n[[light]]\nkind = \"sopt\"\ncutoff_deg = 30.0\n",
+    );
+    assert_eq!(
+        error(&text),
+        "scene.toml:9: light[1].kind: unknown \"sopt\" (expected point, spot or directional)"
+    );
 }
 
 #[test]
 fn unknown_keys_are_errors_at_their_line() {
-    assert_eq!(error(&format!("[render]\nwidth = 640\nwidht = 3\n{CAMERA}")), "scene.toml:3: render.widht: unknown key (did you mean width?)");
+    assert_eq!(
+        error(&format!("[render]\nwidth = 640\nwidht = 3\n{CAMERA}")),
+        "scene.toml:3: render.widht: unknown key (did you mean width?)"
+    );
     assert_eq!(error(&format!("colour = 1\n{CAMERA}")), "scene.toml:1: colour: unknown key (expected render, camera, ambient, light, material or object)");
     assert_eq!(error(&with_camera("colour = 1\n")), "scene.toml:4: camera.colour: unknown key (expected position, target, up, fov_y_deg, near or far)");
-    assert_eq!(error(&with_camera("[[object]]\nprimitive = \"cube\"\nmaterail = \"red\"\n")), "scene.toml:6: object[0].materail: unknown key (did you mean material?)");
     assert_eq!(
-        error(&with_camera("[[light]]\nkind = \"point\"\nattenuation = { c1 = 1.0, c4 = 2.0 }\n")),
+        error(&with_camera(
+            "[[object]]\nprimitive = \"cube\"\nmaterail = \"red\"\n"
+        )),
+        "scene.toml:6: object[0].materail: unknown key (did you mean material?)"
+    );
+    assert_eq!(
+        error(&with_camera(
+            "[[light]]\nkind = \"point\"\nattenuation = { c1 = 1.0, c4 = 2.0 }\n"
+        )),
         "scene.toml:6: light[0].attenuation.c4: unknown key (did you mean c1?)"
     );
     // A key that exists, on a light it means nothing for.
     assert_eq!(
-        error(&with_camera("[[light]]\nkind = \"directional\"\nposition = [1.0, 2.0, 3.0]\n")),
+        error(&with_camera(
+            "[[light]]\nkind = \"directional\"\nposition = [1.0, 2.0, 3.0]\n"
+        )),
         "scene.toml:6: light[0].position: not used by a directional light"
     );
-    assert_eq!(error(&with_camera("[[object]]\nprimitive = \"cube\"\nsegments = 8\n")), "scene.toml:6: object[0].segments: not used by a cube");
+    assert_eq!(
+        error(&with_camera(
+            "[[object]]\nprimitive = \"cube\"\nsegments = 8\n"
+        )),
+        "scene.toml:6: object[0].segments: not used by a cube"
+    );
 }
 
 #[test]
 fn toml_syntax_errors_give_their_line() {
-    assert_eq!(error(&with_camera("[render\nwidth = 3\n")), "scene.toml:4: TOML: invalid table header; expected `.`, `]`");
+    assert_eq!(
+        error(&with_camera("[render\nwidth = 3\n")),
+        "scene.toml:4: TOML: invalid table header; expected `.`, `]`"
+    );
     let e = error(&with_camera("[render]\nwidth = 3\nwidth = 4\n"));
-    assert!(e.starts_with("scene.toml:6: TOML: duplicate key `width`"), "{e}");
+    assert!(
+        e.starts_with("scene.toml:6: TOML: duplicate key `width`"),
+        "{e}"
+    );
     let e = error("[camera]\nposition = [0, 0,\n");
-    assert!(e.starts_with("scene.toml:2: TOML: ") || e.starts_with("scene.toml:3: TOML: "), "{e}");
+    assert!(
+        e.starts_with("scene.toml:2: TOML: ") || e.starts_with("scene.toml:3: TOML: "),
+        "{e}"
+    );
 }
 
 #[test]
 fn wrong_types_say_what_was_expected() {
-    assert_eq!(error(&format!("[render]\nwidth = \"big\"\n{CAMERA}")), "scene.toml:2: render.width: expected a whole number, found a string");
-    assert_eq!(error(&format!("[render]\nwidth = 640.0\n{CAMERA}")), "scene.toml:2: render.width: expected a whole number, found a float");
-    assert_eq!(error(&format!("[render]\nwidth = -1\n{CAMERA}")), "scene.toml:2: render.width: expected a whole number >= 0, found -1");
-    assert_eq!(error("[camera]\nposition = [0.0, 2.0]\ntarget = [0, 0, 0]\n"), "scene.toml:2: camera.position: expected an array of 3 numbers, found 2 elements");
+    assert_eq!(
+        error(&format!("[render]\nwidth = \"big\"\n{CAMERA}")),
+        "scene.toml:2: render.width: expected a whole number, found a string"
+    );
+    assert_eq!(
+        error(&format!("[render]\nwidth = 640.0\n{CAMERA}")),
+        "scene.toml:2: render.width: expected a whole number, found a float"
+    );
+    assert_eq!(
+        error(&format!("[render]\nwidth = -1\n{CAMERA}")),
+        "scene.toml:2: render.width: expected a whole number >= 0, found -1"
+    );
+    assert_eq!(
+        error("[camera]\nposition = [0.0, 2.0]\ntarget = [0, 0, 0]\n"),
+        "scene.toml:2: camera.position: expected an array of 3 numbers, found 2 elements"
+    );
     // An element on a later line of a multi-line array is found on its own line.
-    assert_eq!(error("[camera]\nposition = [\n  0.0,\n  \"two\",\n  6.0,\n]\ntarget = [0, 0, 0]\n"), "scene.toml:4: camera.position[1]: expected a number, found a string");
-    assert_eq!(error(&with_camera("[[material]]\nname = \"m\"\nkd = nan\n")), "scene.toml:6: material[0].kd: expected a finite number, found NaN");
-    assert_eq!(error(&with_camera("[[material]]\nname = \"m\"\ntwo_sided = 1\n")), "scene.toml:6: material[0].two_sided: expected true or false, found an integer");
-    assert_eq!(error(&with_camera("[light]\nkind = \"point\"\n")), "scene.toml:4: light: expected [[light]] tables, found a table");
-    assert_eq!(error(&format!("[render]\nshading = \"smooth\"\n{CAMERA}")), "scene.toml:2: render.shading: unknown \"smooth\" (expected flat, gouraud or phong)");
+    assert_eq!(
+        error("[camera]\nposition = [\n  0.0,\n  \"two\",\n  6.0,\n]\ntarget = [0, 0, 0]\n"),
+        "scene.toml:4: camera.position[1]: expected a number, found a string"
+    );
+    assert_eq!(
+        error(&with_camera("[[material]]\nname = \"m\"\nkd = nan\n")),
+        "scene.toml:6: material[0].kd: expected a finite number, found NaN"
+    );
+    assert_eq!(
+        error(&with_camera("[[material]]\nname = \"m\"\ntwo_sided = 1\n")),
+        "scene.toml:6: material[0].two_sided: expected true or false, found an integer"
+    );
+    assert_eq!(
+        error(&with_camera("[light]\nkind = \"point\"\n")),
+        "scene.toml:4: light: expected [[light]] tables, found a table"
+    );
+    assert_eq!(
+        error(&format!("[render]\nshading = \"smooth\"\n{CAMERA}")),
+        "scene.toml:2: render.shading: unknown \"smooth\" (expected flat, gouraud or phong)"
+    );
 }
 
 #[test]
 fn required_keys() {
-    assert_eq!(error("[render]\nwidth = 3\n"), "scene.toml:1: camera: missing (a [camera] table with position and target is required)");
-    assert_eq!(error("\n[camera]\ntarget = [0, 0, 0]\n"), "scene.toml:2: camera.position: missing (the camera's position is required)");
-    assert_eq!(error("[camera]\nposition = [0, 0, 1]\n"), "scene.toml:1: camera.target: missing (the point the camera looks at is required)");
-    assert_eq!(error(&with_camera("\n[[light]]\nposition = [0, 1, 0]\n")), "scene.toml:5: light[0].kind: missing (point, spot or directional)");
     assert_eq!(
-        error(&with_camera("[[light]]\nkind = \"spot\"\nposition = [0, 1, 0]\n")),
+        error("[render]\nwidth = 3\n"),
+        "scene.toml:1: camera: missing (a [camera] table with position and target is required)"
+    );
+    assert_eq!(
+        error("\n[camera]\ntarget = [0, 0, 0]\n"),
+        "scene.toml:2: camera.position: missing (the camera's position is required)"
+    );
+    assert_eq!(
+        error("[camera]\nposition = [0, 0, 1]\n"),
+        "scene.toml:1: camera.target: missing (the point the camera looks at is required)"
+    );
+    assert_eq!(
+        error(&with_camera("\n[[light]]\nposition = [0, 1, 0]\n")),
+        "scene.toml:5: light[0].kind: missing (point, spot or directional)"
+    );
+    assert_eq!(
+        error(&with_camera(
+            "[[light]]\nkind = \"spot\"\nposition = [0, 1, 0]\n"
+        )),
         "scene.toml:4: light[0].cutoff_deg: missing (a spot light's cone half-angle is required)"
     );
 }
 
 #[test]
 fn material_ranges() {
-    let m = |body: &str| error(&with_camera(&format!("[[material]]\nname = \"m\"\n{body}\n")));
-    assert_eq!(m("shininess = 0.0"), "scene.toml:6: material[0].shininess: must be > 0 (got 0)");
-    assert_eq!(m("shininess = -4"), "scene.toml:6: material[0].shininess: must be > 0 (got -4)");
-    assert_eq!(m("roughness = 1.5"), "scene.toml:6: material[0].roughness: must be in [0, 1] (got 1.5)");
-    assert_eq!(m("roughness = -0.1"), "scene.toml:6: material[0].roughness: must be in [0, 1] (got -0.1)");
-    assert_eq!(m("transmission = 2"), "scene.toml:6: material[0].transmission: must be in [0, 1] (got 2)");
-    assert_eq!(m("ior = 0"), "scene.toml:6: material[0].ior: must be > 0 (got 0)");
+    let m = |body: &str| {
+        error(&with_camera(&format!(
+            "[[material]]\nname = \"m\"\n{body}\n"
+        )))
+    };
+    assert_eq!(
+        m("shininess = 0.0"),
+        "scene.toml:6: material[0].shininess: must be > 0 (got 0)"
+    );
+    assert_eq!(
+        m("shininess = -4"),
+        "scene.toml:6: material[0].shininess: must be > 0 (got -4)"
+    );
+    assert_eq!(
+        m("roughness = 1.5"),
+        "scene.toml:6: material[0].roughness: must be in [0, 1] (got 1.5)"
+    );
+    assert_eq!(
+        m("roughness = -0.1"),
+        "scene.toml:6: material[0].roughness: must be in [0, 1] (got -0.1)"
+    );
+    assert_eq!(
+        m("transmission = 2"),
+        "scene.toml:6: material[0].transmission: must be in [0, 1] (got 2)"
+    );
+    assert_eq!(
+        m("ior = 0"),
+        "scene.toml:6: material[0].ior: must be > 0 (got 0)"
+    );
     assert_eq!(m("brdf = \"cook_torrance\""), "scene.toml:6: material[0].brdf: unknown \"cook_torrance\" (expected lambert, phong, blinn-phong, cook-torrance, oren-nayar or torrance-sparrow)");
     assert_eq!(
-        error(&with_camera("[[material]]\nname = \"m\"\n\n[[material]]\nname = \"m\"\n")),
+        error(&with_camera(
+            "[[material]]\nname = \"m\"\n\n[[material]]\nname = \"m\"\n"
+        )),
         "scene.toml:8: material[1].name: material \"m\" is already defined on line 5"
     );
 }
 
 #[test]
 fn spot_light_cone_ranges() {
-    let spot = |body: &str| error(&with_camera(&format!("[[light]]\nkind = \"spot\"\nposition = [0, 4, 0]\n{body}\n")));
-    assert_eq!(spot("cutoff_deg = 30.0\ninner_deg = 31.0"), "scene.toml:8: light[0].inner_deg: must be <= cutoff_deg (30) (got 31)");
-    assert_eq!(spot("cutoff_deg = 90.0"), "scene.toml:7: light[0].cutoff_deg: must be in (0, 90) (got 90)");
-    assert_eq!(spot("cutoff_deg = 120"), "scene.toml:7: light[0].cutoff_deg: must be in (0, 90) (got 120)");
-    assert_eq!(spot("cutoff_deg = 0"), "scene.toml:7: light[0].cutoff_deg: must be in (0, 90) (got 0)");
-    assert_eq!(spot("cutoff_deg = 30\ninner_deg = -1"), "scene.toml:8: light[0].inner_deg: must be >= 0 (got -1)");
-    assert_eq!(spot("cutoff_deg = 30\ndirection = [0, 0, 0]"), "scene.toml:8: light[0].direction: zero-length vector (a direction is needed)");
+    let spot = |body: &str| {
+        error(&with_camera(&format!(
+            "[[light]]\nkind = \"spot\"\nposition = [0, 4, 0]\n{body}\n"
+        )))
+    };
+    assert_eq!(
+        spot("cutoff_deg = 30.0\ninner_deg = 31.0"),
+        "scene.toml:8: light[0].inner_deg: must be <= cutoff_deg (30) (got 31)"
+    );
+    assert_eq!(
+        spot("cutoff_deg = 90.0"),
+        "scene.toml:7: light[0].cutoff_deg: must be in (0, 90) (got 90)"
+    );
+    assert_eq!(
+        spot("cutoff_deg = 120"),
+        "scene.toml:7: light[0].cutoff_deg: must be in (0, 90) (got 120)"
+    );
+    assert_eq!(
+        spot("cutoff_deg = 0"),
+        "scene.toml:7: light[0].cutoff_deg: must be in (0, 90) (got 0)"
+    );
+    assert_eq!(
+        spot("cutoff_deg = 30\ninner_deg = -1"),
+        "scene.toml:8: light[0].inner_deg: must be >= 0 (got -1)"
+    );
+    assert_eq!(
+        spot("cutoff_deg = 30\ndirection = [0, 0, 0]"),
+        "scene.toml:8: light[0].direction: zero-length vector (a direction is needed)"
+    );
 }
 
 #[test]
 fn light_ranges_and_shadow_settings() {
-    let light = |body: &str| error(&with_camera(&format!("[[light]]\nkind = \"point\"\n{body}\n")));
-    assert_eq!(light("shadow_map_size = 8"), "scene.toml:6: light[0].shadow_map_size: must be in 16..=8192 (got 8)");
-    assert_eq!(light("shadow_map_size = 16384"), "scene.toml:6: light[0].shadow_map_size: must be in 16..=8192 (got 16384)");
-    assert_eq!(light("pcf_kernel = 4"), "scene.toml:6: light[0].pcf_kernel: must be an odd number of texels in 1..=63 (got 4)");
-    assert_eq!(light("pcf_kernel = 0"), "scene.toml:6: light[0].pcf_kernel: must be an odd number of texels in 1..=63 (got 0)");
-    assert_eq!(light("shadow = \"shadowmap\""), "scene.toml:6: light[0].shadow: unknown \"shadowmap\" (expected none, planar, map, pcf or volume)");
-    assert_eq!(light("range = 0"), "scene.toml:6: light[0].range: must be > 0 (got 0)");
+    let light = |body: &str| {
+        error(&with_camera(&format!(
+            "[[light]]\nkind = \"point\"\n{body}\n"
+        )))
+    };
     assert_eq!(
-        error(&with_camera("[[light]]\nkind = \"directional\"\ndirection = [0.0, 0.0, 0.0]\n")),
+        light("shadow_map_size = 8"),
+        "scene.toml:6: light[0].shadow_map_size: must be in 16..=8192 (got 8)"
+    );
+    assert_eq!(
+        light("shadow_map_size = 16384"),
+        "scene.toml:6: light[0].shadow_map_size: must be in 16..=8192 (got 16384)"
+    );
+    assert_eq!(
+        light("pcf_kernel = 4"),
+        "scene.toml:6: light[0].pcf_kernel: must be an odd number of texels in 1..=63 (got 4)"
+    );
+    assert_eq!(
+        light("pcf_kernel = 0"),
+        "scene.toml:6: light[0].pcf_kernel: must be an odd number of texels in 1..=63 (got 0)"
+    );
+    assert_eq!(light("shadow = \"shadowmap\""), "scene.toml:6: light[0].shadow: unknown \"shadowmap\" (expected none, planar, map, pcf or volume)");
+    assert_eq!(
+        light("range = 0"),
+        "scene.toml:6: light[0].range: must be > 0 (got 0)"
+    );
+    assert_eq!(
+        error(&with_camera(
+            "[[light]]\nkind = \"directional\"\ndirection = [0.0, 0.0, 0.0]\n"
+        )),
         "scene.toml:6: light[0].direction: zero-length vector (a direction is needed)"
     );
 }
 
 #[test]
 fn attenuation_forms() {
-    let light = |att: &str| error(&with_camera(&format!("[[light]]\nkind = \"point\"\nattenuation = {att}\n")));
+    let light = |att: &str| {
+        error(&with_camera(&format!(
+            "[[light]]\nkind = \"point\"\nattenuation = {att}\n"
+        )))
+    };
     assert_eq!(light("\"quadratic\""), "scene.toml:6: light[0].attenuation: unknown \"quadratic\" (expected inverse-square, none or a table { c1, c2, c3 })");
     assert_eq!(light("2.0"), "scene.toml:6: light[0].attenuation: expected \"inverse-square\", \"none\" or a table { c1, c2, c3 }, found a float");
     assert_eq!(
@@ -162,50 +308,135 @@ fn attenuation_forms() {
         "scene.toml:6: light[0].attenuation: c1 + c2 d + c3 d^2 must be > 0 for every distance d >= 0 (got c1 = -1, c2 = 1, c3 = 1)"
     );
     // Negative c2 is fine while the quadratic stays above 0: 1 - d + d^2 >= 0.75.
-    let s = parse(&with_camera("[[light]]\nkind = \"point\"\nattenuation = { c1 = 1.0, c2 = -1.0, c3 = 1.0 }\n")).unwrap();
-    assert_eq!(s.lights[0].attenuation, Attenuation::Heuristic { c1: 1.0, c2: -1.0, c3: 1.0 });
+    let s = parse(&with_camera(
+        "[[light]]\nkind = \"point\"\nattenuation = { c1 = 1.0, c2 = -1.0, c3 = 1.0 }\n",
+    ))
+    .unwrap();
+    assert_eq!(
+        s.lights[0].attenuation,
+        Attenuation::Heuristic {
+            c1: 1.0,
+            c2: -1.0,
+            c3: 1.0
+        }
+    );
 }
 
 #[test]
 fn camera_ranges() {
-    let cam = |body: &str| error(&format!("[camera]\nposition = [0, 2, 6]\ntarget = [0, 0.5, 0]\n{body}\n"));
+    let cam = |body: &str| {
+        error(&format!(
+            "[camera]\nposition = [0, 2, 6]\ntarget = [0, 0.5, 0]\n{body}\n"
+        ))
+    };
     assert_eq!(error("[camera]\nposition = [1, 2, 3]\ntarget = [1, 2, 3]\n"), "scene.toml:3: camera.target: equals camera.position (the camera needs a direction to look in)");
-    assert_eq!(cam("up = [0, 0, 0]"), "scene.toml:4: camera.up: zero-length vector (a direction is needed)");
-    assert_eq!(error("[camera]\nposition = [0, 5, 0]\ntarget = [0, 0, 0]\n"), "scene.toml:3: camera.target: straight above or below the camera (give camera.up)");
-    assert_eq!(cam("up = [0, 0.25, 1]"), "scene.toml:4: camera.up: parallel to the view direction");
-    assert_eq!(cam("fov_y_deg = 0"), "scene.toml:4: camera.fov_y_deg: must be in (0, 180) (got 0)");
-    assert_eq!(cam("fov_y_deg = 180.0"), "scene.toml:4: camera.fov_y_deg: must be in (0, 180) (got 180)");
-    assert_eq!(cam("near = 0"), "scene.toml:4: camera.near: must be > 0 (got 0)");
-    assert_eq!(cam("near = -0.1"), "scene.toml:4: camera.near: must be > 0 (got -0.1)");
-    assert_eq!(cam("near = 1.0\nfar = 1.0"), "scene.toml:5: camera.far: must be > near (1) (got 1)");
-    assert_eq!(cam("far = 0.01"), "scene.toml:4: camera.far: must be > near (0.05) (got 0.01)");
+    assert_eq!(
+        cam("up = [0, 0, 0]"),
+        "scene.toml:4: camera.up: zero-length vector (a direction is needed)"
+    );
+    assert_eq!(
+        error("[camera]\nposition = [0, 5, 0]\ntarget = [0, 0, 0]\n"),
+        "scene.toml:3: camera.target: straight above or below the camera (give camera.up)"
+    );
+    assert_eq!(
+        cam("up = [0, 0.25, 1]"),
+        "scene.toml:4: camera.up: parallel to the view direction"
+    );
+    assert_eq!(
+        cam("fov_y_deg = 0"),
+        "scene.toml:4: camera.fov_y_deg: must be in (0, 180) (got 0)"
+    );
+    assert_eq!(
+        cam("fov_y_deg = 180.0"),
+        "scene.toml:4: camera.fov_y_deg: must be in (0, 180) (got 180)"
+    );
+    assert_eq!(
+        cam("near = 0"),
+        "scene.toml:4: camera.near: must be > 0 (got 0)"
+    );
+    assert_eq!(
+        cam("near = -0.1"),
+        "scene.toml:4: camera.near: must be > 0 (got -0.1)"
+    );
+    assert_eq!(
+        cam("near = 1.0\nfar = 1.0"),
+        "scene.toml:5: camera.far: must be > near (1) (got 1)"
+    );
+    assert_eq!(
+        cam("far = 0.01"),
+        "scene.toml:4: camera.far: must be > near (0.05) (got 0.01)"
+    );
 }
 
 #[test]
 fn render_ranges() {
     let render = |body: &str| error(&format!("[render]\n{body}\n{CAMERA}"));
-    assert_eq!(render("width = 0"), "scene.toml:2: render.width: must be in 1..=16384 (got 0)");
-    assert_eq!(render("height = 16385"), "scene.toml:2: render.height: must be in 1..=16384 (got 16385)");
-    assert_eq!(render("msaa = 2"), "scene.toml:2: render.msaa: must be 1 or 4 (got 2)");
-    assert_eq!(render("msaa = 8"), "scene.toml:2: render.msaa: must be 1 or 4 (got 8)");
-    assert_eq!(render("encoding = \"gamma\""), "scene.toml:2: render.encoding: unknown \"gamma\" (expected srgb or linear)");
-    assert_eq!(render("tonemap = \"filmic\""), "scene.toml:2: render.tonemap: unknown \"filmic\" (expected clamp, reinhard or aces)");
+    assert_eq!(
+        render("width = 0"),
+        "scene.toml:2: render.width: must be in 1..=16384 (got 0)"
+    );
+    assert_eq!(
+        render("height = 16385"),
+        "scene.toml:2: render.height: must be in 1..=16384 (got 16385)"
+    );
+    assert_eq!(
+        render("msaa = 2"),
+        "scene.toml:2: render.msaa: must be 1 or 4 (got 2)"
+    );
+    assert_eq!(
+        render("msaa = 8"),
+        "scene.toml:2: render.msaa: must be 1 or 4 (got 8)"
+    );
+    assert_eq!(
+        render("encoding = \"gamma\""),
+        "scene.toml:2: render.encoding: unknown \"gamma\" (expected srgb or linear)"
+    );
+    assert_eq!(
+        render("tonemap = \"filmic\""),
+        "scene.toml:2: render.tonemap: unknown \"filmic\" (expected clamp, reinhard or aces)"
+    );
     assert_eq!(render("shadow_volume_method = \"z-fail\""), "scene.toml:2: render.shadow_volume_method: unknown \"z-fail\" (expected zpass, zfail or auto)");
-    assert_eq!(render("transparency_order = \"none\""), "scene.toml:2: render.transparency_order: unknown \"none\" (expected sorted or exact)");
-    assert_eq!(render("planar_style = \"dark\""), "scene.toml:2: render.planar_style: unknown \"dark\" (expected mask or darken)");
+    assert_eq!(
+        render("transparency_order = \"none\""),
+        "scene.toml:2: render.transparency_order: unknown \"none\" (expected sorted or exact)"
+    );
+    assert_eq!(
+        render("planar_style = \"dark\""),
+        "scene.toml:2: render.planar_style: unknown \"dark\" (expected mask or darken)"
+    );
 }
 
 #[test]
 fn objects_need_exactly_one_of_mesh_and_primitive() {
     assert_eq!(
-        error(&with_camera("[[object]]\nmesh = \"tests/data/models/cornell_box.obj\"\nprimitive = \"sphere\"\n")),
+        error(&with_camera(
+            "[[object]]\nmesh = \"tests/data/models/cornell_box.obj\"\nprimitive = \"sphere\"\n"
+        )),
         "scene.toml:6: object[0].primitive: an object has a mesh or a primitive, not both"
     );
-    assert_eq!(error(&with_camera("\n[[object]]\ntranslate = [0, 1, 0]\n")), "scene.toml:5: object[0]: missing mesh or primitive (one is required)");
+    assert_eq!(
+        error(&with_camera("\n[[object]]\ntranslate = [0, 1, 0]\n")),
+        "scene.toml:5: object[0]: missing mesh or primitive (one is required)"
+    );
     assert_eq!(error(&with_camera("[[object]]\nprimitive = \"teapot\"\n")), "scene.toml:5: object[0].primitive: unknown \"teapot\" (expected plane, cube, sphere or torus)");
-    assert_eq!(error(&with_camera("[[object]]\nprimitive = \"plane\"\nsize = [1, 0]\n")), "scene.toml:6: object[0].size: must be two sizes > 0 (got [1, 0])");
-    assert_eq!(error(&with_camera("[[object]]\nprimitive = \"sphere\"\nsegments = 2\n")), "scene.toml:6: object[0].segments: must be in 3..=4096 (got 2)");
-    assert_eq!(error(&with_camera("[[object]]\nprimitive = \"cube\"\nscale = [1, 0, 1]\n")), "scene.toml:6: object[0].scale: must not be 0 (a flattened object has no normals)");
+    assert_eq!(
+        error(&with_camera(
+            "[[object]]\nprimitive = \"plane\"\nsize = [1, 0]\n"
+        )),
+        "scene.toml:6: object[0].size: must be two sizes > 0 (got [1, 0])"
+    );
+    assert_eq!(
+        error(&with_camera(
+            "[[object]]\nprimitive = \"sphere\"\nsegments = 2\n"
+        )),
+        "scene.toml:6: object[0].segments: must be in 3..=4096 (got 2)"
+    );
+    assert_eq!(
+        error(&with_camera(
+            "[[object]]\nprimitive = \"cube\"\nscale = [1, 0, 1]\n"
+        )),
+        "scene.toml:6: object[0].scale: must not be 0 (a flattened object has no normals)"
+    );
     assert_eq!(
         error(&with_camera("[[object]]\nprimitive = \"cube\"\nreceives_planar_shadows = true\n")),
         "scene.toml:6: object[0].receives_planar_shadows: only planes receive planar shadows, and this object has none"
@@ -215,13 +446,23 @@ fn objects_need_exactly_one_of_mesh_and_primitive() {
 #[test]
 fn unknown_material_names_list_the_defined_ones() {
     let text = with_camera("[[material]]\nname = \"red\"\n[[material]]\nname = \"glass\"\n\n[[object]]\nprimitive = \"sphere\"\nmaterial = \"blue\"\n");
-    assert_eq!(error(&text), "scene.toml:11: object[0].material: unknown material \"blue\" (defined: red, glass)");
-    assert_eq!(error(&with_camera("[[object]]\nprimitive = \"cube\"\nmaterial = \"red\"\n")), "scene.toml:6: object[0].material: unknown material \"red\" (no [[material]] is defined)");
+    assert_eq!(
+        error(&text),
+        "scene.toml:11: object[0].material: unknown material \"blue\" (defined: red, glass)"
+    );
+    assert_eq!(
+        error(&with_camera(
+            "[[object]]\nprimitive = \"cube\"\nmaterial = \"red\"\n"
+        )),
+        "scene.toml:6: object[0].material: unknown material \"red\" (no [[material]] is defined)"
+    );
 }
 
 #[test]
 fn mesh_files_that_cannot_be_read_name_the_scene_line_and_the_file() {
-    let text = with_camera("[[object]]\nprimitive = \"cube\"\n\n[[object]]\nmesh = \"no_such_model.obj\"\n");
+    let text = with_camera(
+        "[[object]]\nprimitive = \"cube\"\n\n[[object]]\nmesh = \"no_such_model.obj\"\n",
+    );
     let e = error_of(scene::parse(&text, Path::new("tests/data/scene.toml")));
     assert!(e.starts_with("tests/data/scene.toml:8: object[1].mesh: cannot read \"tests/data/no_such_model.obj\": "), "{e}");
     assert!(e.contains("No such file or directory"), "{e}");
@@ -229,13 +470,27 @@ fn mesh_files_that_cannot_be_read_name_the_scene_line_and_the_file() {
 
 #[test]
 fn errors_inside_obj_and_mtl_files_name_that_file_and_line() {
-    let scene_with = |mesh: &str| error_of(scene::parse(&with_camera(&format!("[[object]]\nmesh = \"{mesh}\"\n")), Path::new("tests/data/scene.toml")));
+    let scene_with = |mesh: &str| {
+        error_of(scene::parse(
+            &with_camera(&format!("[[object]]\nmesh = \"{mesh}\"\n")),
+            Path::new("tests/data/scene.toml"),
+        ))
+    };
     assert_eq!(scene_with("bad/face_out_of_range.obj"), "tests/data/bad/face_out_of_range.obj:6: f: vertex index 4 is out of range (3 vertices so far)");
-    assert_eq!(scene_with("bad/bad_number.obj"), "tests/data/bad/bad_number.obj:3: v: \"1,5\" is not a number");
-    assert_eq!(scene_with("bad/bad_mtl.obj"), "tests/data/bad/bad.mtl:3: Ns: \"high\" is not a number");
+    assert_eq!(
+        scene_with("bad/bad_number.obj"),
+        "tests/data/bad/bad_number.obj:3: v: \"1,5\" is not a number"
+    );
+    assert_eq!(
+        scene_with("bad/bad_mtl.obj"),
+        "tests/data/bad/bad.mtl:3: Ns: \"high\" is not a number"
+    );
     let e = scene_with("bad/missing_mtl.obj");
     assert!(e.starts_with("tests/data/bad/missing_mtl.obj:2: mtllib: cannot read \"tests/data/bad/not_there.mtl\": "), "{e}");
-    assert_eq!(scene_with("bad/empty.obj"), "tests/data/scene.toml:5: object[0].mesh: \"tests/data/bad/empty.obj\" has no faces");
+    assert_eq!(
+        scene_with("bad/empty.obj"),
+        "tests/data/scene.toml:5: object[0].mesh: \"tests/data/bad/empty.obj\" has no faces"
+    );
     // Straight from obj::load too.
     assert_eq!(error_of(obj::load(Path::new("tests/data/bad/face_out_of_range.obj"))), "tests/data/bad/face_out_of_range.obj:6: f: vertex index 4 is out of range (3 vertices so far)");
 }
@@ -244,13 +499,23 @@ fn errors_inside_obj_and_mtl_files_name_that_file_and_line() {
 fn a_scene_file_that_cannot_be_read_is_bad_input() {
     let e = scene::load(Path::new("tests/data/no_such_scene.toml")).unwrap_err();
     assert!(e.is_bad_input());
-    assert!(e.to_string().starts_with("tests/data/no_such_scene.toml: cannot read: "), "{e}");
+    assert!(
+        e.to_string()
+            .starts_with("tests/data/no_such_scene.toml: cannot read: "),
+        "{e}"
+    );
 }
 
 #[test]
 fn too_many_lights() {
     let lights: String = (0..257).map(|_| "[[light]]\nkind = \"point\"\n").collect();
-    assert_eq!(error(&with_camera(&lights)), format!("scene.toml:{}: light[256]: too many lights (at most 256)", 4 + 2 * 256));
+    assert_eq!(
+        error(&with_camera(&lights)),
+        format!(
+            "scene.toml:{}: light[256]: too many lights (at most 256)",
+            4 + 2 * 256
+        )
+    );
 }
 
 // ---------------------------------------------------------------- values and defaults
@@ -369,22 +634,56 @@ fn a_scene_with_every_key_reads_every_value() {
         }
     );
     let c = s.camera;
-    assert_eq!((c.position, c.target, c.up), (Vec3::new(1.0, 2.0, 6.0), Vec3::new(0.0, 0.5, 0.0), Vec3::Y));
+    assert_eq!(
+        (c.position, c.target, c.up),
+        (Vec3::new(1.0, 2.0, 6.0), Vec3::new(0.0, 0.5, 0.0), Vec3::Y)
+    );
     assert_eq!((c.fov_y_deg, c.near, c.far), (60.0, 0.1, Some(100.0)));
     assert_eq!(s.ambient, Vec3::new(0.1, 0.2, 0.3));
 
     assert_eq!(s.lights.len(), 3);
     let p = &s.lights[0];
-    assert_eq!(p.kind, LightKind::Point { position: Vec3::new(2.0, 4.0, 2.0) });
+    assert_eq!(
+        p.kind,
+        LightKind::Point {
+            position: Vec3::new(2.0, 4.0, 2.0)
+        }
+    );
     assert_eq!(p.intensity, Vec3::new(1.0, 0.5, 0.25));
-    assert_eq!(p.attenuation, Attenuation::Heuristic { c1: 1.0, c2: 0.1, c3: 0.01 });
-    assert_eq!((p.range, p.shadow, p.shadow_map_size, p.pcf_kernel), (Some(20.0), ShadowTechnique::Volume, 1024, 5));
+    assert_eq!(
+        p.attenuation,
+        Attenuation::Heuristic {
+            c1: 1.0,
+            c2: 0.1,
+            c3: 0.01
+        }
+    );
+    assert_eq!(
+        (p.range, p.shadow, p.shadow_map_size, p.pcf_kernel),
+        (Some(20.0), ShadowTechnique::Volume, 1024, 5)
+    );
     let spot = &s.lights[1];
-    assert_eq!(spot.kind, LightKind::Spot { position: Vec3::new(0.0, 5.0, 0.0), direction: Vec3::NEG_Y, cutoff_deg: 30.0, inner_deg: 20.0 });
-    assert_eq!((spot.attenuation, spot.shadow), (Attenuation::InverseSquare, ShadowTechnique::Pcf));
-    let LightKind::Directional { direction } = s.lights[2].kind else { panic!("{:?}", s.lights[2].kind) };
+    assert_eq!(
+        spot.kind,
+        LightKind::Spot {
+            position: Vec3::new(0.0, 5.0, 0.0),
+            direction: Vec3::NEG_Y,
+            cutoff_deg: 30.0,
+            inner_deg: 20.0
+        }
+    );
+    assert_eq!(
+        (spot.attenuation, spot.shadow),
+        (Attenuation::InverseSquare, ShadowTechnique::Pcf)
+    );
+    let LightKind::Directional { direction } = s.lights[2].kind else {
+        panic!("{:?}", s.lights[2].kind)
+    };
     assert_close(direction, Vec3::new(1.0, -1.0, 0.0).normalize());
-    assert_eq!((s.lights[2].intensity, s.lights[2].shadow), (Vec3::splat(0.5), ShadowTechnique::Map));
+    assert_eq!(
+        (s.lights[2].intensity, s.lights[2].shadow),
+        (Vec3::splat(0.5), ShadowTechnique::Map)
+    );
 
     let red = &s.materials[0];
     assert_eq!(
@@ -416,14 +715,23 @@ fn a_scene_with_every_key_reads_every_value() {
     // Explicit casts_shadows wins over the transparent material's default.
     assert!(plane.casts_shadows && plane.receives_planar_shadows);
     let b = plane.mesh.bounds();
-    assert_eq!((b.min, b.max), (Vec3::new(-2.0, 0.0, -1.0), Vec3::new(2.0, 0.0, 1.0)));
+    assert_eq!(
+        (b.min, b.max),
+        (Vec3::new(-2.0, 0.0, -1.0), Vec3::new(2.0, 0.0, 1.0))
+    );
     // M = T * Ry(90) * S(2, 1, 1): x -> 2x -> -2z, then + (1, 0, 0).
-    assert_close(plane.model.transform_point3(Vec3::X), Vec3::new(1.0, 0.0, -2.0));
+    assert_close(
+        plane.model.transform_point3(Vec3::X),
+        Vec3::new(1.0, 0.0, -2.0),
+    );
 
     let torus = &s.objects[1];
     assert_eq!(torus.mesh.positions.len(), 16 * 8);
     let b = torus.mesh.bounds();
-    assert!((b.max.x - 2.5).abs() < 1e-5 && (b.max.y - 0.5).abs() < 1e-5, "{b:?}");
+    assert!(
+        (b.max.x - 2.5).abs() < 1e-5 && (b.max.y - 0.5).abs() < 1e-5,
+        "{b:?}"
+    );
     assert_eq!(torus.model, Mat4::from_scale(Vec3::splat(3.0)));
     assert_eq!(s.materials[torus.material].name, "default");
     assert_eq!(s.shading_of(torus), Shading::Gouraud);
@@ -461,14 +769,52 @@ fn defaults_are_the_interface_defaults() {
             planar_style: PlanarStyle::Mask,
         }
     );
-    assert_eq!((s.camera.up, s.camera.fov_y_deg, s.camera.near, s.camera.far), (Vec3::Y, 45.0, 0.05, None));
+    assert_eq!(
+        (s.camera.up, s.camera.fov_y_deg, s.camera.near, s.camera.far),
+        (Vec3::Y, 45.0, 0.05, None)
+    );
     assert_eq!(s.ambient, Vec3::ZERO);
     for l in &s.lights {
-        assert_eq!((l.intensity, l.attenuation, l.shadow, l.shadow_map_size, l.pcf_kernel, l.range), (Vec3::ONE, Attenuation::None, ShadowTechnique::None, 2048, 3, None));
+        assert_eq!(
+            (
+                l.intensity,
+                l.attenuation,
+                l.shadow,
+                l.shadow_map_size,
+                l.pcf_kernel,
+                l.range
+            ),
+            (
+                Vec3::ONE,
+                Attenuation::None,
+                ShadowTechnique::None,
+                2048,
+                3,
+                None
+            )
+        );
     }
-    assert_eq!(s.lights[0].kind, LightKind::Point { position: Vec3::ZERO });
-    assert_eq!(s.lights[1].kind, LightKind::Spot { position: Vec3::ZERO, direction: Vec3::NEG_Y, cutoff_deg: 25.0, inner_deg: 25.0 });
-    assert_eq!(s.lights[2].kind, LightKind::Directional { direction: Vec3::NEG_Y });
+    assert_eq!(
+        s.lights[0].kind,
+        LightKind::Point {
+            position: Vec3::ZERO
+        }
+    );
+    assert_eq!(
+        s.lights[1].kind,
+        LightKind::Spot {
+            position: Vec3::ZERO,
+            direction: Vec3::NEG_Y,
+            cutoff_deg: 25.0,
+            inner_deg: 25.0
+        }
+    );
+    assert_eq!(
+        s.lights[2].kind,
+        LightKind::Directional {
+            direction: Vec3::NEG_Y
+        }
+    );
 
     let plain = &s.materials[0];
     assert_eq!(
@@ -495,24 +841,48 @@ fn defaults_are_the_interface_defaults() {
     // ka = kd.
     assert_eq!(s.materials[1].ka, Vec3::new(0.1, 0.7, 0.2));
 
-    let [plane, sphere, torus] = &s.objects[..] else { panic!("{} objects", s.objects.len()) };
+    let [plane, sphere, torus] = &s.objects[..] else {
+        panic!("{} objects", s.objects.len())
+    };
     assert_eq!(plane.model, Mat4::IDENTITY);
-    assert_eq!((plane.shading, plane.casts_shadows, plane.receives_planar_shadows), (None, true, false));
+    assert_eq!(
+        (
+            plane.shading,
+            plane.casts_shadows,
+            plane.receives_planar_shadows
+        ),
+        (None, true, false)
+    );
     let b = plane.mesh.bounds();
-    assert_eq!((b.min, b.max), (Vec3::new(-0.5, 0.0, -0.5), Vec3::new(0.5, 0.0, 0.5)));
+    assert_eq!(
+        (b.min, b.max),
+        (Vec3::new(-0.5, 0.0, -0.5), Vec3::new(0.5, 0.0, 0.5))
+    );
     // Transparent materials cast no shadow unless asked to.
     assert!(!sphere.casts_shadows);
     assert_eq!(sphere.mesh.triangle_count(), 2 * 64 * 31);
     assert_eq!(torus.mesh.positions.len(), 64 * 32);
     let b = torus.mesh.bounds();
-    assert!((b.max.x - 1.25).abs() < 1e-5 && (b.max.y - 0.25).abs() < 1e-5, "{b:?}");
-    assert_eq!(s.materials[torus.material], Material { name: "default".into(), ..Material::default() });
+    assert!(
+        (b.max.x - 1.25).abs() < 1e-5 && (b.max.y - 0.25).abs() < 1e-5,
+        "{b:?}"
+    );
+    assert_eq!(
+        s.materials[torus.material],
+        Material {
+            name: "default".into(),
+            ..Material::default()
+        }
+    );
 }
 
 #[test]
 fn grey_colours_and_integer_numbers_are_accepted() {
-    let s = parse(&format!("[render]\nbackground = 0.5\n[ambient]\nintensity = 1\n[camera]\nposition = [0, 2, 6]\ntarget = [0, 0, 0]\nfov_y_deg = 30\n")).unwrap();
-    assert_eq!((s.render.background, s.ambient, s.camera.fov_y_deg), (Vec3::splat(0.5), Vec3::ONE, 30.0));
+    let s = parse("[render]\nbackground = 0.5\n[ambient]\nintensity = 1\n[camera]\nposition = [0, 2, 6]\ntarget = [0, 0, 0]\nfov_y_deg = 30\n").unwrap();
+    assert_eq!(
+        (s.render.background, s.ambient, s.camera.fov_y_deg),
+        (Vec3::splat(0.5), Vec3::ONE, 30.0)
+    );
     // Dotted keys make implicit tables; they read like the others.
     let s = parse(&format!("render.width = 100\n{CAMERA}")).unwrap();
     assert_eq!(s.render.width, 100);
@@ -537,13 +907,24 @@ fn a_scene_file_resolves_mesh_paths_against_its_directory_and_shares_meshes() {
     let triangles: usize = a.iter().map(|o| o.mesh.triangle_count()).sum();
     assert_eq!(triangles, 38);
     for (x, y) in a.iter().zip(b) {
-        assert!(Arc::ptr_eq(&x.mesh, &y.mesh), "{} and {} do not share their mesh", x.name, y.name);
+        assert!(
+            Arc::ptr_eq(&x.mesh, &y.mesh),
+            "{} and {} do not share their mesh",
+            x.name,
+            y.name
+        );
         assert_eq!(x.material, y.material);
     }
-    assert_close(b[0].model.transform_point3(Vec3::ZERO), Vec3::new(600.0, 0.0, 0.0));
+    assert_close(
+        b[0].model.transform_point3(Vec3::ZERO),
+        Vec3::new(600.0, 0.0, 0.0),
+    );
     // Each MTL material is in the scene once: white, light, green, red, then the mirror file's.
     let names: Vec<&str> = s.materials.iter().map(|m| m.name.as_str()).collect();
-    assert_eq!(names, ["white", "light", "green", "red", "chrome", "chrome", "sign", "glass"]);
+    assert_eq!(
+        names,
+        ["white", "light", "green", "red", "chrome", "chrome", "sign", "glass"]
+    );
     let names: Vec<&str> = a.iter().map(|o| o.name.as_str()).collect();
     assert_eq!(
         names,
@@ -575,12 +956,28 @@ fn an_object_material_overrides_the_mtl() {
 
 #[test]
 fn planar_shadows_are_received_by_the_flat_parts_of_a_mesh() {
-    let text = with_camera("[[object]]\nmesh = \"models/cornell_box.obj\"\nreceives_planar_shadows = true\n");
+    let text = with_camera(
+        "[[object]]\nmesh = \"models/cornell_box.obj\"\nreceives_planar_shadows = true\n",
+    );
     let s = scene::parse(&text, Path::new("tests/data/inline.toml")).unwrap();
-    let receivers: Vec<&str> = s.objects.iter().filter(|o| o.receives_planar_shadows).map(|o| o.name.as_str()).collect();
+    let receivers: Vec<&str> = s
+        .objects
+        .iter()
+        .filter(|o| o.receives_planar_shadows)
+        .map(|o| o.name.as_str())
+        .collect();
     // The floor, ceiling, light and two walls are planes; the blocks are not, nor is the
     // red wall of the published data (3 mm out of plane, see cornell_box_obj).
-    assert_eq!(receivers, ["object[0]/floor", "object[0]/ceiling", "object[0]/light", "object[0]/back_wall", "object[0]/right_wall_green"]);
+    assert_eq!(
+        receivers,
+        [
+            "object[0]/floor",
+            "object[0]/ceiling",
+            "object[0]/light",
+            "object[0]/back_wall",
+            "object[0]/right_wall_green"
+        ]
+    );
 }
 
 fn load_obj(path: &str) -> obj::ObjFile {
@@ -588,13 +985,19 @@ fn load_obj(path: &str) -> obj::ObjFile {
 }
 
 fn material<'a>(o: &'a obj::ObjFile, name: &str) -> &'a Material {
-    o.materials.iter().find(|m| m.name == name).unwrap_or_else(|| panic!("no material {name}"))
+    o.materials
+        .iter()
+        .find(|m| m.name == name)
+        .unwrap_or_else(|| panic!("no material {name}"))
 }
 
 /// Triangles a fan triangulation of the file's `f` lines makes.
 fn fan_triangles(path: &str) -> usize {
     let text = std::fs::read_to_string(path).unwrap();
-    text.lines().filter(|l| l.starts_with("f ")).map(|l| l.split_whitespace().count() - 3).sum()
+    text.lines()
+        .filter(|l| l.starts_with("f "))
+        .map(|l| l.split_whitespace().count() - 3)
+        .sum()
 }
 
 #[test]
@@ -615,7 +1018,11 @@ fn cornell_box_obj() {
                 let dot = p.mesh.normals[v as usize].dot(n);
                 assert!(dot > 0.9999, "{}: smoothed across a crease ({dot})", p.name);
                 if p.name != "left_wall_red" {
-                    assert!((p.mesh.normals[v as usize] - n).length() < 1e-5, "{}: not flat", p.name);
+                    assert!(
+                        (p.mesh.normals[v as usize] - n).length() < 1e-5,
+                        "{}: not flat",
+                        p.name
+                    );
                 }
             }
         }
@@ -628,9 +1035,15 @@ fn cornell_box_obj() {
     let light = material(&o, "light");
     assert_eq!(light.emissive, Vec3::new(17.0, 11.76, 3.96));
     assert_eq!(light.brdf, Brdf::Lambert); // illum 1
-    assert_eq!((light.ka, light.kd, light.ks), (Vec3::ZERO, Vec3::new(0.734, 0.736, 0.698), Vec3::ZERO));
+    assert_eq!(
+        (light.ka, light.kd, light.ks),
+        (Vec3::ZERO, Vec3::new(0.734, 0.736, 0.698), Vec3::ZERO)
+    );
     let red = material(&o, "red");
-    assert_eq!((red.kd, red.emissive, red.transmission, red.mirror), (Vec3::new(0.576, 0.083, 0.056), Vec3::ZERO, 0.0, false));
+    assert_eq!(
+        (red.kd, red.emissive, red.transmission, red.mirror),
+        (Vec3::new(0.576, 0.083, 0.056), Vec3::ZERO, 0.0, false)
+    );
 }
 
 #[test]
@@ -640,9 +1053,15 @@ fn transparent_scene_mtl() {
     let ground = material(&o, "ground");
     assert_eq!((ground.transmission, ground.brdf), (0.0, Brdf::Lambert));
     let red = material(&o, "opaque_red");
-    assert_eq!((red.brdf, red.shininess, red.ks, red.transmission), (Brdf::Phong, 32.0, Vec3::splat(0.2), 0.0));
+    assert_eq!(
+        (red.brdf, red.shininess, red.ks, red.transmission),
+        (Brdf::Phong, 32.0, Vec3::splat(0.2), 0.0)
+    );
     let glass = material(&o, "glass_d050");
-    assert_eq!((glass.transmission, glass.transparency, glass.shininess), (0.5, Transparency::Interpolated, 96.0));
+    assert_eq!(
+        (glass.transmission, glass.transparency, glass.shininess),
+        (0.5, Transparency::Interpolated, 96.0)
+    );
     // Tr alone: transmission = Tr.
     let tinted = material(&o, "tinted_Tr060");
     assert!((tinted.transmission - 0.6).abs() < 1e-6);
@@ -650,9 +1069,15 @@ fn transparent_scene_mtl() {
     // illum 7 with Tf, Ni and d 0.3: transmission = 1 - d, filtered by Tf.
     let tf = material(&o, "filter_Tf");
     assert!((tf.transmission - 0.7).abs() < 1e-6);
-    assert_eq!((tf.filter, tf.transparency, tf.ior, tf.shininess), (Vec3::new(0.2, 0.9, 0.3), Transparency::Filtered, 1.5, 256.0));
+    assert_eq!(
+        (tf.filter, tf.transparency, tf.ior, tf.shininess),
+        (Vec3::new(0.2, 0.9, 0.3), Transparency::Filtered, 1.5, 256.0)
+    );
     // Normals come from the file.
-    assert!(o.parts.iter().all(|p| p.mesh.normals.iter().all(|n| *n == Vec3::Z)));
+    assert!(o
+        .parts
+        .iter()
+        .all(|p| p.mesh.normals.iter().all(|n| *n == Vec3::Z)));
 }
 
 #[test]
@@ -674,21 +1099,49 @@ fn mcguire_sphere_box_tf_ni_and_illum_7() {
     let o = load_obj(path);
     assert_eq!(o.triangle_count(), fan_triangles(path));
     let names: Vec<&str> = o.parts.iter().map(|p| p.name.as_str()).collect();
-    assert_eq!(names, ["leftSphere", "rightSphere", "floor", "ceiling", "backWall", "rightWall", "leftWall", "light"]);
+    assert_eq!(
+        names,
+        [
+            "leftSphere",
+            "rightSphere",
+            "floor",
+            "ceiling",
+            "backWall",
+            "rightWall",
+            "leftWall",
+            "light"
+        ]
+    );
     // illum 7, Tf 0.1, no d or Tr: transmission = the largest component of Tf.
     let glass = material(&o, "rightSphere");
     assert!((glass.transmission - 0.1).abs() < 1e-6);
-    assert_eq!((glass.filter, glass.transparency, glass.ior, glass.shininess), (Vec3::splat(0.1), Transparency::Filtered, 2.5, 200.0));
+    assert_eq!(
+        (glass.filter, glass.transparency, glass.ior, glass.shininess),
+        (Vec3::splat(0.1), Transparency::Filtered, 2.5, 200.0)
+    );
     assert_eq!(glass.ks, Vec3::splat(0.3));
     // illum 5 on a sphere: phong, and no mirror (it is not a plane).
     let chrome = material(&o, "leftSphere");
-    assert_eq!((chrome.brdf, chrome.mirror, chrome.shininess), (Brdf::Phong, false, 1000.0));
+    assert_eq!(
+        (chrome.brdf, chrome.mirror, chrome.shininess),
+        (Brdf::Phong, false, 1000.0)
+    );
     // d 1 with Tr 0 and Tf 1: opaque.
     let light = material(&o, "light");
-    assert_eq!((light.transmission, light.emissive), (0.0, Vec3::splat(10.0)));
+    assert_eq!(
+        (light.transmission, light.emissive),
+        (0.0, Vec3::splat(10.0))
+    );
     // The file's normals are unit length.
     for p in &o.parts {
-        assert!(p.mesh.normals.iter().all(|n| (n.length() - 1.0).abs() < 1e-5), "{}", p.name);
+        assert!(
+            p.mesh
+                .normals
+                .iter()
+                .all(|n| (n.length() - 1.0).abs() < 1e-5),
+            "{}",
+            p.name
+        );
     }
     assert!(o.parts[2].is_plane, "floor");
 }
@@ -696,15 +1149,29 @@ fn mcguire_sphere_box_tf_ni_and_illum_7() {
 #[test]
 fn illum_3_5_mirror_only_on_planes_illum_0_unlit_illum_4_transparent() {
     let o = load_obj("tests/data/models/mirror.obj");
-    let [floor, tetra, sign, pane] = &o.parts[..] else { panic!("{} parts", o.parts.len()) };
+    let [floor, tetra, sign, pane] = &o.parts[..] else {
+        panic!("{} parts", o.parts.len())
+    };
     assert!(floor.is_plane && !tetra.is_plane);
     let (f, t) = (&o.materials[floor.material], &o.materials[tetra.material]);
     assert_eq!((f.name.as_str(), f.mirror), ("chrome", true));
     assert_eq!((t.name.as_str(), t.mirror), ("chrome", false));
-    assert_eq!(Material { mirror: false, ..f.clone() }, *t);
+    assert_eq!(
+        Material {
+            mirror: false,
+            ..f.clone()
+        },
+        *t
+    );
     let s = &o.materials[sign.material];
-    assert_eq!((s.emissive, s.ka, s.kd, s.ks), (Vec3::new(0.9, 0.5, 0.1), Vec3::ZERO, Vec3::ZERO, Vec3::ZERO));
+    assert_eq!(
+        (s.emissive, s.ka, s.kd, s.ks),
+        (Vec3::new(0.9, 0.5, 0.1), Vec3::ZERO, Vec3::ZERO, Vec3::ZERO)
+    );
     let g = &o.materials[pane.material];
     assert!((g.transmission - 0.6).abs() < 1e-6);
-    assert_eq!((g.filter, g.transparency, g.ior), (Vec3::new(0.2, 0.4, 0.6), Transparency::Filtered, 1.45));
+    assert_eq!(
+        (g.filter, g.transparency, g.ior),
+        (Vec3::new(0.2, 0.4, 0.6), Transparency::Filtered, 1.45)
+    );
 }

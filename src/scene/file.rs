@@ -24,7 +24,8 @@ use std::sync::Arc;
 /// Reads and validates the scene file at `path`; meshes are resolved relative to it.
 /// A file that cannot be read is bad input (exit status 2), like one that does not parse.
 pub fn load(path: &Path) -> Result<Scene> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::input(path, None, format!("cannot read: {e}")))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::input(path, None, format!("cannot read: {e}")))?;
     parse(&text, path)
 }
 
@@ -33,10 +34,20 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene> {
     let cx = Cx::new(text, path);
     let doc = node::parse_document(text).map_err(|e| {
         let line = e.span().map_or(1, |s| cx.line(s.start));
-        let message: Vec<&str> = e.message().lines().map(str::trim).filter(|l| !l.is_empty()).collect();
+        let message: Vec<&str> = e
+            .message()
+            .lines()
+            .map(str::trim)
+            .filter(|l| !l.is_empty())
+            .collect();
         Error::input(path, Some(line), format!("TOML: {}", message.join("; ")))
     })?;
-    Loader { cx: &cx, meshes: HashMap::new(), objs: HashMap::new() }.scene(&doc)
+    Loader {
+        cx: &cx,
+        meshes: HashMap::new(),
+        objs: HashMap::new(),
+    }
+    .scene(&doc)
 }
 
 /// The largest render size, and the largest tessellation a primitive may ask for.
@@ -46,12 +57,51 @@ const MAX_SEGMENTS: u32 = 4096;
 const MAX_PCF_KERNEL: u32 = 63;
 
 const ROOT_KEYS: &[&str] = &["render", "camera", "ambient", "light", "material", "object"];
-const RENDER_KEYS: &[&str] = &["width", "height", "shading", "background", "msaa", "encoding", "tonemap", "shadow_volume_method", "transparency_order", "planar_style"];
+const RENDER_KEYS: &[&str] = &[
+    "width",
+    "height",
+    "shading",
+    "background",
+    "msaa",
+    "encoding",
+    "tonemap",
+    "shadow_volume_method",
+    "transparency_order",
+    "planar_style",
+];
 const CAMERA_KEYS: &[&str] = &["position", "target", "up", "fov_y_deg", "near", "far"];
 const AMBIENT_KEYS: &[&str] = &["intensity"];
-const LIGHT_KEYS: &[&str] = &["kind", "position", "direction", "intensity", "attenuation", "cutoff_deg", "inner_deg", "range", "shadow", "shadow_map_size", "pcf_kernel"];
+const LIGHT_KEYS: &[&str] = &[
+    "kind",
+    "position",
+    "direction",
+    "intensity",
+    "attenuation",
+    "cutoff_deg",
+    "inner_deg",
+    "range",
+    "shadow",
+    "shadow_map_size",
+    "pcf_kernel",
+];
 const ATTENUATION_KEYS: &[&str] = &["c1", "c2", "c3"];
-const MATERIAL_KEYS: &[&str] = &["name", "brdf", "ka", "kd", "ks", "shininess", "roughness", "f0", "transmission", "filter", "transparency", "ior", "emissive", "two_sided", "mirror"];
+const MATERIAL_KEYS: &[&str] = &[
+    "name",
+    "brdf",
+    "ka",
+    "kd",
+    "ks",
+    "shininess",
+    "roughness",
+    "f0",
+    "transmission",
+    "filter",
+    "transparency",
+    "ior",
+    "emissive",
+    "two_sided",
+    "mirror",
+];
 const OBJECT_KEYS: &[&str] = &[
     "mesh",
     "primitive",
@@ -78,8 +128,14 @@ struct Cx<'a> {
 
 impl<'a> Cx<'a> {
     fn new(text: &str, file: &'a Path) -> Cx<'a> {
-        let line_starts = std::iter::once(0).chain(text.match_indices('\n').map(|(i, _)| i + 1)).collect();
-        Cx { file, dir: file.parent().map(Path::to_path_buf).unwrap_or_default(), line_starts }
+        let line_starts = std::iter::once(0)
+            .chain(text.match_indices('\n').map(|(i, _)| i + 1))
+            .collect();
+        Cx {
+            file,
+            dir: file.parent().map(Path::to_path_buf).unwrap_or_default(),
+            line_starts,
+        }
     }
 
     /// 1-based line of a byte offset.
@@ -130,20 +186,43 @@ fn distance(a: &str, b: &str) -> usize {
 
 impl<'a> Tab<'a> {
     /// `node` as a table whose keys must be among `allowed`.
-    fn new(cx: &'a Cx<'a>, path: String, node: &'a Node, fallback_line: usize, allowed: &[&str]) -> Result<Tab<'a>> {
+    fn new(
+        cx: &'a Cx<'a>,
+        path: String,
+        node: &'a Node,
+        fallback_line: usize,
+        allowed: &[&str],
+    ) -> Result<Tab<'a>> {
         let line = line_of(cx, &node.span, fallback_line);
         let Value::Table(entries) = &node.value else {
-            return Err(cx.err(line, &path, format!("expected a table, found {}", node.value.kind())));
+            return Err(cx.err(
+                line,
+                &path,
+                format!("expected a table, found {}", node.value.kind()),
+            ));
         };
-        let tab = Tab { cx, path, line, entries };
+        let tab = Tab {
+            cx,
+            path,
+            line,
+            entries,
+        };
         for (key, _) in entries {
             if !allowed.contains(&key.name.as_str()) {
-                let near = allowed.iter().copied().filter(|a| distance(a, &key.name) <= 2).min_by_key(|a| distance(a, &key.name));
+                let near = allowed
+                    .iter()
+                    .copied()
+                    .filter(|a| distance(a, &key.name) <= 2)
+                    .min_by_key(|a| distance(a, &key.name));
                 let hint = match near {
                     Some(n) => format!("did you mean {n}?"),
                     None => format!("expected {}", one_of(allowed)),
                 };
-                return Err(cx.err(line_of(cx, &key.span, tab.line), &tab.child(&key.name), format!("unknown key ({hint})")));
+                return Err(cx.err(
+                    line_of(cx, &key.span, tab.line),
+                    &tab.child(&key.name),
+                    format!("unknown key ({hint})"),
+                ));
             }
         }
         Ok(tab)
@@ -158,14 +237,25 @@ impl<'a> Tab<'a> {
     }
 
     fn get(&self, key: &str) -> Option<Field<'a>> {
-        self.entries.iter().find(|(k, _)| k.name == key).map(|(k, v)| {
-            let key_line = line_of(self.cx, &k.span, self.line);
-            Field { cx: self.cx, path: self.child(key), line: line_of(self.cx, &v.span, key_line), node: v }
-        })
+        self.entries
+            .iter()
+            .find(|(k, _)| k.name == key)
+            .map(|(k, v)| {
+                let key_line = line_of(self.cx, &k.span, self.line);
+                Field {
+                    cx: self.cx,
+                    path: self.child(key),
+                    line: line_of(self.cx, &v.span, key_line),
+                    node: v,
+                }
+            })
     }
 
     fn required(&self, key: &str, what: &str) -> Result<Field<'a>> {
-        self.get(key).ok_or_else(|| self.cx.err(self.line, &self.child(key), format!("missing ({what})")))
+        self.get(key).ok_or_else(|| {
+            self.cx
+                .err(self.line, &self.child(key), format!("missing ({what})"))
+        })
     }
 
     /// An error if `key` is present: it means nothing here.
@@ -177,16 +267,27 @@ impl<'a> Tab<'a> {
     }
 
     fn sub(&self, key: &str, allowed: &[&str]) -> Result<Option<Tab<'a>>> {
-        self.get(key).map(|f| Tab::new(self.cx, f.path, f.node, f.line, allowed)).transpose()
+        self.get(key)
+            .map(|f| Tab::new(self.cx, f.path, f.node, f.line, allowed))
+            .transpose()
     }
 
     /// `[[key]]`: the array of tables under `key`.
     fn array_of_tables(&self, key: &str, allowed: &[&str]) -> Result<Vec<Tab<'a>>> {
-        let Some(f) = self.get(key) else { return Ok(Vec::new()) };
-        let Value::Array(items) = &f.node.value else {
-            return Err(f.err(format!("expected [[{key}]] tables, found {}", f.node.value.kind())));
+        let Some(f) = self.get(key) else {
+            return Ok(Vec::new());
         };
-        items.iter().enumerate().map(|(i, item)| Tab::new(self.cx, format!("{key}[{i}]"), item, f.line, allowed)).collect()
+        let Value::Array(items) = &f.node.value else {
+            return Err(f.err(format!(
+                "expected [[{key}]] tables, found {}",
+                f.node.value.kind()
+            )));
+        };
+        items
+            .iter()
+            .enumerate()
+            .map(|(i, item)| Tab::new(self.cx, format!("{key}[{i}]"), item, f.line, allowed))
+            .collect()
     }
 
     fn err(&self, message: impl Display) -> Error {
@@ -225,7 +326,12 @@ impl<'a> Field<'a> {
     }
 
     fn element(&self, i: usize, node: &'a Node) -> Field<'a> {
-        Field { cx: self.cx, path: format!("{}[{i}]", self.path), line: line_of(self.cx, &node.span, self.line), node }
+        Field {
+            cx: self.cx,
+            path: format!("{}[{i}]", self.path),
+            line: line_of(self.cx, &node.span, self.line),
+            node,
+        }
     }
 
     fn f32(&self) -> Result<f32> {
@@ -243,7 +349,8 @@ impl<'a> Field<'a> {
 
     fn u32(&self) -> Result<u32> {
         match self.node.value {
-            Value::Int(i) => u32::try_from(i).map_err(|_| self.err(format!("expected a whole number >= 0, found {i}"))),
+            Value::Int(i) => u32::try_from(i)
+                .map_err(|_| self.err(format!("expected a whole number >= 0, found {i}"))),
             _ => Err(self.expected("a whole number")),
         }
     }
@@ -351,7 +458,13 @@ impl Loader<'_> {
         };
         let camera = match root.sub("camera", CAMERA_KEYS)? {
             Some(t) => camera(&t)?,
-            None => return Err(cx.err(1, "camera", "missing (a [camera] table with position and target is required)")),
+            None => {
+                return Err(cx.err(
+                    1,
+                    "camera",
+                    "missing (a [camera] table with position and target is required)",
+                ))
+            }
         };
         let ambient = match root.sub("ambient", AMBIENT_KEYS)? {
             Some(t) => t.colour("intensity")?.unwrap_or(Vec3::ZERO),
@@ -366,18 +479,36 @@ impl Loader<'_> {
         }
         let mut materials: Vec<Material> = Vec::new();
         let mut material_lines: HashMap<String, usize> = HashMap::new();
-        for (i, t) in root.array_of_tables("material", MATERIAL_KEYS)?.iter().enumerate() {
+        for (i, t) in root
+            .array_of_tables("material", MATERIAL_KEYS)?
+            .iter()
+            .enumerate()
+        {
             let m = material(t, i)?;
             if let Some(&line) = material_lines.get(&m.name) {
                 let f = t.get("name").expect("a duplicate name was written");
-                return Err(f.err(format!("material \"{}\" is already defined on line {line}", m.name)));
+                return Err(f.err(format!(
+                    "material \"{}\" is already defined on line {line}",
+                    m.name
+                )));
             }
             material_lines.insert(m.name.clone(), t.get("name").map_or(t.line, |f| f.line));
             materials.push(m);
         }
         let declared = materials.len();
-        let mut scene = Scene { render, camera, ambient, lights, materials, objects: Vec::new() };
-        for (i, t) in root.array_of_tables("object", OBJECT_KEYS)?.iter().enumerate() {
+        let mut scene = Scene {
+            render,
+            camera,
+            ambient,
+            lights,
+            materials,
+            objects: Vec::new(),
+        };
+        for (i, t) in root
+            .array_of_tables("object", OBJECT_KEYS)?
+            .iter()
+            .enumerate()
+        {
             self.object(&mut scene, declared, t, i)?;
         }
         Ok(scene)
@@ -390,12 +521,25 @@ impl Loader<'_> {
         let named = match t.get("material") {
             Some(f) => {
                 let want = f.str()?;
-                match scene.materials[..declared].iter().position(|m| m.name == want) {
+                match scene.materials[..declared]
+                    .iter()
+                    .position(|m| m.name == want)
+                {
                     Some(i) => Some(i),
                     None => {
-                        let defined: Vec<&str> = scene.materials[..declared].iter().map(|m| m.name.as_str()).collect();
-                        let hint = if defined.is_empty() { "no [[material]] is defined".to_string() } else { format!("defined: {}", defined.join(", ")) };
-                        return Err(f.err(format!("unknown material \"{}\" ({hint})", want.escape_debug())));
+                        let defined: Vec<&str> = scene.materials[..declared]
+                            .iter()
+                            .map(|m| m.name.as_str())
+                            .collect();
+                        let hint = if defined.is_empty() {
+                            "no [[material]] is defined".to_string()
+                        } else {
+                            format!("defined: {}", defined.join(", "))
+                        };
+                        return Err(f.err(format!(
+                            "unknown material \"{}\" ({hint})",
+                            want.escape_debug()
+                        )));
                     }
                 }
             }
@@ -405,12 +549,18 @@ impl Loader<'_> {
         let shading = t.name("shading")?;
         let casts = t.bool("casts_shadows")?;
         let receives = t.get("receives_planar_shadows");
-        let receives_value = receives.as_ref().map(|f| f.bool()).transpose()?.unwrap_or(false);
+        let receives_value = receives
+            .as_ref()
+            .map(|f| f.bool())
+            .transpose()?
+            .unwrap_or(false);
 
         // (mesh, material, is a plane, part name)
         let mut parts: Vec<(Arc<Mesh>, usize, bool, String)> = Vec::new();
         match (t.get("mesh"), t.get("primitive")) {
-            (Some(_), Some(p)) => return Err(p.err("an object has a mesh or a primitive, not both")),
+            (Some(_), Some(p)) => {
+                return Err(p.err("an object has a mesh or a primitive, not both"))
+            }
             (None, None) => return Err(t.err("missing mesh or primitive (one is required)")),
             (None, Some(p)) => {
                 let kind: PrimitiveName = p.name()?;
@@ -425,7 +575,8 @@ impl Loader<'_> {
                 let file = self.cx.dir.join(m.str()?);
                 let key = file.canonicalize().unwrap_or_else(|_| file.clone());
                 if !self.objs.contains_key(&key) {
-                    let bytes = std::fs::read(&file).map_err(|e| m.err(format!("cannot read \"{}\": {e}", file.display())))?;
+                    let bytes = std::fs::read(&file)
+                        .map_err(|e| m.err(format!("cannot read \"{}\": {e}", file.display())))?;
                     let loaded = obj::parse(&bytes, &file)?;
                     if loaded.parts.is_empty() {
                         return Err(m.err(format!("\"{}\" has no faces", file.display())));
@@ -438,11 +589,18 @@ impl Loader<'_> {
                     let material = match named {
                         Some(i) => i,
                         None => *mapped[part.material].get_or_insert_with(|| {
-                            scene.materials.push(loaded.materials[part.material].clone());
+                            scene
+                                .materials
+                                .push(loaded.materials[part.material].clone());
                             scene.materials.len() - 1
                         }),
                     };
-                    parts.push((part.mesh.clone(), material, part.is_plane, format!("{name}/{}", part.name)));
+                    parts.push((
+                        part.mesh.clone(),
+                        material,
+                        part.is_plane,
+                        format!("{name}/{}", part.name),
+                    ));
                 }
             }
         }
@@ -454,7 +612,15 @@ impl Loader<'_> {
         }
         for (mesh, material, plane, part_name) in parts {
             let casts_shadows = casts.unwrap_or(scene.materials[material].transmission <= 0.0);
-            scene.objects.push(Object { name: part_name, mesh, model, material, shading, casts_shadows, receives_planar_shadows: receives_value && plane });
+            scene.objects.push(Object {
+                name: part_name,
+                mesh,
+                model,
+                material,
+                shading,
+                casts_shadows,
+                receives_planar_shadows: receives_value && plane,
+            });
         }
         Ok(())
     }
@@ -474,14 +640,24 @@ impl Loader<'_> {
                 t.reject(key, &not_for)?;
             }
         }
-        let count = |key: &str, default: u32, min: u32| tab_u32(t, key, default, |v| (min..=MAX_SEGMENTS).contains(&v), &format!("in {min}..={MAX_SEGMENTS}"));
+        let count = |key: &str, default: u32, min: u32| {
+            tab_u32(
+                t,
+                key,
+                default,
+                |v| (min..=MAX_SEGMENTS).contains(&v),
+                &format!("in {min}..={MAX_SEGMENTS}"),
+            )
+        };
         let params: [f32; 4] = match kind {
             PrimitiveName::Plane => {
                 let size = match t.get("size") {
                     Some(f) => {
                         let s = Vec2::from_array(f.floats::<2>()?);
                         if s.min_element() <= 0.0 {
-                            return Err(f.err(format!("must be two sizes > 0 (got [{}, {}])", s.x, s.y)));
+                            return Err(
+                                f.err(format!("must be two sizes > 0 (got [{}, {}])", s.x, s.y))
+                            );
                         }
                         s
                     }
@@ -490,7 +666,12 @@ impl Loader<'_> {
                 [size.x, size.y, 0.0, 0.0]
             }
             PrimitiveName::Cube => [0.0; 4],
-            PrimitiveName::Sphere => [count("segments", 64, 3)? as f32, count("rings", 32, 2)? as f32, 0.0, 0.0],
+            PrimitiveName::Sphere => [
+                count("segments", 64, 3)? as f32,
+                count("rings", 32, 2)? as f32,
+                0.0,
+                0.0,
+            ],
             PrimitiveName::Torus => [
                 count("segments", 64, 3)? as f32,
                 count("rings", 32, 3)? as f32,
@@ -506,7 +687,9 @@ impl Loader<'_> {
                     PrimitiveName::Plane => primitives::plane(Vec2::new(params[0], params[1])),
                     PrimitiveName::Cube => primitives::cube(),
                     PrimitiveName::Sphere => primitives::sphere(params[0] as u32, params[1] as u32),
-                    PrimitiveName::Torus => primitives::torus(params[2], params[3], params[0] as u32, params[1] as u32),
+                    PrimitiveName::Torus => {
+                        primitives::torus(params[2], params[3], params[0] as u32, params[1] as u32)
+                    }
                 })
             })
             .clone();
@@ -517,13 +700,26 @@ impl Loader<'_> {
 /// The material of objects that name none: the scene's `default` if it defines one,
 /// else the INTERFACE.md defaults (added once).
 fn default_material(scene: &mut Scene, declared: usize) -> usize {
-    if let Some(i) = scene.materials[..declared].iter().position(|m| m.name == "default") {
+    if let Some(i) = scene.materials[..declared]
+        .iter()
+        .position(|m| m.name == "default")
+    {
         return i;
     }
-    if let Some(i) = scene.materials[declared..].iter().position(|m| m.name == "default" && *m == Material { name: "default".into(), ..Material::default() }) {
+    if let Some(i) = scene.materials[declared..].iter().position(|m| {
+        m.name == "default"
+            && *m
+                == Material {
+                    name: "default".into(),
+                    ..Material::default()
+                }
+    }) {
         return declared + i;
     }
-    scene.materials.push(Material { name: "default".into(), ..Material::default() });
+    scene.materials.push(Material {
+        name: "default".into(),
+        ..Material::default()
+    });
     scene.materials.len() - 1
 }
 
@@ -531,31 +727,60 @@ fn render(t: &Tab) -> Result<RenderSettings> {
     let d = RenderSettings::default();
     let size_rule = format!("in 1..={MAX_SIZE}");
     Ok(RenderSettings {
-        width: tab_u32(t, "width", d.width, |v| (1..=MAX_SIZE).contains(&v), &size_rule)?,
-        height: tab_u32(t, "height", d.height, |v| (1..=MAX_SIZE).contains(&v), &size_rule)?,
+        width: tab_u32(
+            t,
+            "width",
+            d.width,
+            |v| (1..=MAX_SIZE).contains(&v),
+            &size_rule,
+        )?,
+        height: tab_u32(
+            t,
+            "height",
+            d.height,
+            |v| (1..=MAX_SIZE).contains(&v),
+            &size_rule,
+        )?,
         shading: t.name("shading")?.unwrap_or(d.shading),
         background: t.colour("background")?.unwrap_or(d.background),
         msaa: tab_u32(t, "msaa", d.msaa, |v| v == 1 || v == 4, "1 or 4")?,
         encoding: t.name("encoding")?.unwrap_or(d.encoding),
         tonemap: t.name("tonemap")?.unwrap_or(d.tonemap),
-        shadow_volume_method: t.name("shadow_volume_method")?.unwrap_or(d.shadow_volume_method),
-        transparency_order: t.name("transparency_order")?.unwrap_or(d.transparency_order),
+        shadow_volume_method: t
+            .name("shadow_volume_method")?
+            .unwrap_or(d.shadow_volume_method),
+        transparency_order: t
+            .name("transparency_order")?
+            .unwrap_or(d.transparency_order),
         planar_style: t.name("planar_style")?.unwrap_or(d.planar_style),
     })
 }
 
 fn camera(t: &Tab) -> Result<Camera> {
-    let position = t.required("position", "the camera's position is required")?.vec3()?;
+    let position = t
+        .required("position", "the camera's position is required")?
+        .vec3()?;
     let target_field = t.required("target", "the point the camera looks at is required")?;
     let target = target_field.vec3()?;
     if position == target {
-        return Err(target_field.err("equals camera.position (the camera needs a direction to look in)"));
+        return Err(
+            target_field.err("equals camera.position (the camera needs a direction to look in)")
+        );
     }
     let up = t.direction("up")?.unwrap_or(Vec3::Y);
     if (target - position).normalize().cross(up).length() < 1e-6 {
-        return Err(t.get("up").map_or_else(|| target_field.err("straight above or below the camera (give camera.up)"), |f| f.err("parallel to the view direction")));
+        return Err(t.get("up").map_or_else(
+            || target_field.err("straight above or below the camera (give camera.up)"),
+            |f| f.err("parallel to the view direction"),
+        ));
     }
-    let fov_y_deg = tab_f32(t, "fov_y_deg", 45.0, |v| v > 0.0 && v < 180.0, "in (0, 180)")?;
+    let fov_y_deg = tab_f32(
+        t,
+        "fov_y_deg",
+        45.0,
+        |v| v > 0.0 && v < 180.0,
+        "in (0, 180)",
+    )?;
     let near = tab_f32(t, "near", 0.05, |v| v > 0.0, "> 0")?;
     let far = match t.get("far") {
         Some(f) => {
@@ -564,7 +789,14 @@ fn camera(t: &Tab) -> Result<Camera> {
         }
         None => None,
     };
-    Ok(Camera { position, target, up, fov_y_deg, near, far })
+    Ok(Camera {
+        position,
+        target,
+        up,
+        fov_y_deg,
+        near,
+        far,
+    })
 }
 
 fn light(t: &Tab) -> Result<Light> {
@@ -576,26 +808,51 @@ fn light(t: &Tab) -> Result<Light> {
             for key in ["direction", "cutoff_deg", "inner_deg"] {
                 t.reject(key, &not_for)?;
             }
-            LightKind::Point { position: t.vec3("position")?.unwrap_or(Vec3::ZERO) }
+            LightKind::Point {
+                position: t.vec3("position")?.unwrap_or(Vec3::ZERO),
+            }
         }
         LightKindName::Spot => {
             let position = t.vec3("position")?.unwrap_or(Vec3::ZERO);
             let direction = t.direction("direction")?.unwrap_or(Vec3::NEG_Y);
             let cutoff = t.required("cutoff_deg", "a spot light's cone half-angle is required")?;
             let cutoff_deg = cutoff.f32()?;
-            cutoff.check(cutoff_deg, cutoff_deg > 0.0 && cutoff_deg < 90.0, "in (0, 90)")?;
+            cutoff.check(
+                cutoff_deg,
+                cutoff_deg > 0.0 && cutoff_deg < 90.0,
+                "in (0, 90)",
+            )?;
             let inner_deg = tab_f32(t, "inner_deg", cutoff_deg, |v| v >= 0.0, ">= 0")?;
             if inner_deg > cutoff_deg {
-                let f = t.get("inner_deg").expect("only a written inner_deg differs");
-                f.check(inner_deg, false, format_args!("<= cutoff_deg ({cutoff_deg})"))?;
+                let f = t
+                    .get("inner_deg")
+                    .expect("only a written inner_deg differs");
+                f.check(
+                    inner_deg,
+                    false,
+                    format_args!("<= cutoff_deg ({cutoff_deg})"),
+                )?;
             }
-            LightKind::Spot { position, direction, cutoff_deg, inner_deg }
+            LightKind::Spot {
+                position,
+                direction,
+                cutoff_deg,
+                inner_deg,
+            }
         }
         LightKindName::Directional => {
-            for key in ["position", "cutoff_deg", "inner_deg", "attenuation", "range"] {
+            for key in [
+                "position",
+                "cutoff_deg",
+                "inner_deg",
+                "attenuation",
+                "range",
+            ] {
                 t.reject(key, &not_for)?;
             }
-            LightKind::Directional { direction: t.direction("direction")?.unwrap_or(Vec3::NEG_Y) }
+            LightKind::Directional {
+                direction: t.direction("direction")?.unwrap_or(Vec3::NEG_Y),
+            }
         }
     };
     let mut light = Light::new(kind);
@@ -608,8 +865,20 @@ fn light(t: &Tab) -> Result<Light> {
         light.range = Some(f.check(v, v > 0.0, "> 0")?);
     }
     light.shadow = t.name("shadow")?.unwrap_or(light.shadow);
-    light.shadow_map_size = tab_u32(t, "shadow_map_size", light.shadow_map_size, |v| (16..=8192).contains(&v), "in 16..=8192")?;
-    light.pcf_kernel = tab_u32(t, "pcf_kernel", light.pcf_kernel, |v| v % 2 == 1 && v <= MAX_PCF_KERNEL, &format!("an odd number of texels in 1..={MAX_PCF_KERNEL}"))?;
+    light.shadow_map_size = tab_u32(
+        t,
+        "shadow_map_size",
+        light.shadow_map_size,
+        |v| (16..=8192).contains(&v),
+        "in 16..=8192",
+    )?;
+    light.pcf_kernel = tab_u32(
+        t,
+        "pcf_kernel",
+        light.pcf_kernel,
+        |v| v % 2 == 1 && v <= MAX_PCF_KERNEL,
+        &format!("an odd number of texels in 1..={MAX_PCF_KERNEL}"),
+    )?;
     Ok(light)
 }
 
@@ -627,13 +896,17 @@ fn attenuation(f: &Field) -> Result<Attenuation> {
             let (c1, c2, c3) = (c("c1")?, c("c2")?, c("c3")?);
             // c1 + c2 d + c3 d^2 > 0 for every d >= 0: positive at 0, not falling
             // forever, and a minimum (if any at d > 0) above 0.
-            let positive = c1 > 0.0 && c3 >= 0.0 && (c2 >= 0.0 || (c3 > 0.0 && c2 * c2 < 4.0 * c1 * c3));
+            let positive =
+                c1 > 0.0 && c3 >= 0.0 && (c2 >= 0.0 || (c3 > 0.0 && c2 * c2 < 4.0 * c1 * c3));
             if !positive {
                 return Err(f.err(format!("c1 + c2 d + c3 d^2 must be > 0 for every distance d >= 0 (got c1 = {c1}, c2 = {c2}, c3 = {c3})")));
             }
             Ok(Attenuation::Heuristic { c1, c2, c3 })
         }
-        _ => Err(f.err(format!("expected \"inverse-square\", \"none\" or a table {{ c1, c2, c3 }}, found {}", f.node.value.kind()))),
+        _ => Err(f.err(format!(
+            "expected \"inverse-square\", \"none\" or a table {{ c1, c2, c3 }}, found {}",
+            f.node.value.kind()
+        ))),
     }
 }
 
@@ -657,9 +930,21 @@ fn material(t: &Tab, index: usize) -> Result<Material> {
         kd,
         ks: t.colour("ks")?.unwrap_or(d.ks),
         shininess: tab_f32(t, "shininess", d.shininess, |v| v > 0.0, "> 0")?,
-        roughness: tab_f32(t, "roughness", d.roughness, |v| (0.0..=1.0).contains(&v), "in [0, 1]")?,
+        roughness: tab_f32(
+            t,
+            "roughness",
+            d.roughness,
+            |v| (0.0..=1.0).contains(&v),
+            "in [0, 1]",
+        )?,
         f0: t.colour("f0")?.unwrap_or(d.f0),
-        transmission: tab_f32(t, "transmission", d.transmission, |v| (0.0..=1.0).contains(&v), "in [0, 1]")?,
+        transmission: tab_f32(
+            t,
+            "transmission",
+            d.transmission,
+            |v| (0.0..=1.0).contains(&v),
+            "in [0, 1]",
+        )?,
         filter: t.colour("filter")?.unwrap_or(d.filter),
         transparency: t.name("transparency")?.unwrap_or(d.transparency),
         ior: tab_f32(t, "ior", d.ior, |v| v > 0.0, "> 0")?,
@@ -719,10 +1004,22 @@ mod tests {
 
     #[test]
     fn errors_point_at_the_line_and_key() {
-        assert_eq!(message(&format!("{CAMERA}\n[[light]]\nkind = \"sopt\"\n")), "scene.toml:6: light[0].kind: unknown \"sopt\" (expected point, spot or directional)");
-        assert_eq!(message(&format!("[render]\nwidht = 3\n{CAMERA}")), "scene.toml:2: render.widht: unknown key (did you mean width?)");
-        assert_eq!(message("[camera\n"), "scene.toml:1: TOML: invalid table header; expected `.`, `]`");
-        assert_eq!(message(""), "scene.toml:1: camera: missing (a [camera] table with position and target is required)");
+        assert_eq!(
+            message(&format!("{CAMERA}\n[[light]]\nkind = \"sopt\"\n")),
+            "scene.toml:6: light[0].kind: unknown \"sopt\" (expected point, spot or directional)"
+        );
+        assert_eq!(
+            message(&format!("[render]\nwidht = 3\n{CAMERA}")),
+            "scene.toml:2: render.widht: unknown key (did you mean width?)"
+        );
+        assert_eq!(
+            message("[camera\n"),
+            "scene.toml:1: TOML: invalid table header; expected `.`, `]`"
+        );
+        assert_eq!(
+            message(""),
+            "scene.toml:1: camera: missing (a [camera] table with position and target is required)"
+        );
     }
 
     #[test]

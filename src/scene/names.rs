@@ -8,14 +8,18 @@
 //! (`#[arg(long)] shading: Option<Shading>`); `NAMES` can feed `PossibleValuesParser`.
 
 use super::{
-    Brdf, Encoding, LightKind, PlanarStyle, ShadowTechnique, Shading, Tonemap, Transparency,
+    Brdf, Encoding, LightKind, PlanarStyle, Shading, ShadowTechnique, Tonemap, Transparency,
     TransparencyOrder, VolumeMethod,
 };
 use std::str::FromStr;
 
 /// `unknown "x" (expected a, b or c)`: the message every name parser returns.
 pub fn unknown_name(got: &str, names: &[&str]) -> String {
-    format!("unknown \"{}\" (expected {})", got.escape_debug(), one_of(names))
+    format!(
+        "unknown \"{}\" (expected {})",
+        got.escape_debug(),
+        one_of(names)
+    )
 }
 
 /// `a, b or c`.
@@ -118,7 +122,11 @@ impl LightKind {
 mod tests {
     use super::*;
 
-    fn round_trip<T: FromStr<Err = String> + Copy + PartialEq + std::fmt::Debug>(all: &[T], names: &[&str], name: fn(T) -> &'static str) {
+    fn round_trip<T: FromStr<Err = String> + Copy + PartialEq + std::fmt::Debug>(
+        all: &[T],
+        names: &[&str],
+        name: fn(T) -> &'static str,
+    ) {
         assert_eq!(all.len(), names.len());
         for (&v, &n) in all.iter().zip(names) {
             assert_eq!(name(v), n);
@@ -130,26 +138,54 @@ mod tests {
     fn every_name_round_trips() {
         round_trip(Shading::ALL, Shading::NAMES, Shading::name);
         round_trip(Brdf::ALL, Brdf::NAMES, Brdf::name);
-        round_trip(ShadowTechnique::ALL, ShadowTechnique::NAMES, ShadowTechnique::name);
+        round_trip(
+            ShadowTechnique::ALL,
+            ShadowTechnique::NAMES,
+            ShadowTechnique::name,
+        );
         round_trip(Encoding::ALL, Encoding::NAMES, Encoding::name);
         round_trip(Tonemap::ALL, Tonemap::NAMES, Tonemap::name);
         round_trip(VolumeMethod::ALL, VolumeMethod::NAMES, VolumeMethod::name);
-        round_trip(TransparencyOrder::ALL, TransparencyOrder::NAMES, TransparencyOrder::name);
+        round_trip(
+            TransparencyOrder::ALL,
+            TransparencyOrder::NAMES,
+            TransparencyOrder::name,
+        );
         round_trip(PlanarStyle::ALL, PlanarStyle::NAMES, PlanarStyle::name);
         round_trip(Transparency::ALL, Transparency::NAMES, Transparency::name);
-        round_trip(LightKindName::ALL, LightKindName::NAMES, LightKindName::name);
-        round_trip(PrimitiveName::ALL, PrimitiveName::NAMES, PrimitiveName::name);
+        round_trip(
+            LightKindName::ALL,
+            LightKindName::NAMES,
+            LightKindName::name,
+        );
+        round_trip(
+            PrimitiveName::ALL,
+            PrimitiveName::NAMES,
+            PrimitiveName::name,
+        );
     }
 
     #[test]
     fn errors_list_the_valid_names() {
-        assert_eq!("sopt".parse::<LightKindName>(), Err("unknown \"sopt\" (expected point, spot or directional)".to_string()));
-        assert_eq!("sRGB".parse::<Encoding>(), Err("unknown \"sRGB\" (expected srgb or linear)".to_string()));
+        assert_eq!(
+            "sopt".parse::<LightKindName>(),
+            Err("unknown \"sopt\" (expected point, spot or directional)".to_string())
+        );
+        assert_eq!(
+            "sRGB".parse::<Encoding>(),
+            Err("unknown \"sRGB\" (expected srgb or linear)".to_string())
+        );
         assert_eq!(
             "blinn".parse::<Brdf>().unwrap_err(),
             "unknown \"blinn\" (expected lambert, phong, blinn-phong, cook-torrance, oren-nayar or torrance-sparrow)"
         );
         assert_eq!(Brdf::BlinnPhong.to_string(), "blinn-phong");
-        assert_eq!(LightKind::Directional { direction: glam::Vec3::Y }.name(), "directional");
+        assert_eq!(
+            LightKind::Directional {
+                direction: glam::Vec3::Y
+            }
+            .name(),
+            "directional"
+        );
     }
 }

@@ -49,7 +49,8 @@ impl ObjFile {
 
 /// Reads an OBJ and the MTL files it names (relative to the OBJ's directory).
 pub fn load(path: &Path) -> Result<ObjFile> {
-    let bytes = std::fs::read(path).map_err(|e| Error::input(path, None, format!("cannot read: {e}")))?;
+    let bytes =
+        std::fs::read(path).map_err(|e| Error::input(path, None, format!("cannot read: {e}")))?;
     parse(&bytes, path)
 }
 
@@ -64,7 +65,12 @@ pub fn is_plane(mesh: &Mesh) -> bool {
     let (Some(&n), Some(&p0)) = (mesh.normals.first(), mesh.positions.first()) else {
         return false;
     };
-    if mesh.triangle_count() == 0 || mesh.normals.iter().any(|m| (*m - n).length() > PLANE_NORMAL_EPSILON) {
+    if mesh.triangle_count() == 0
+        || mesh
+            .normals
+            .iter()
+            .any(|m| (*m - n).length() > PLANE_NORMAL_EPSILON)
+    {
         return false;
     }
     let b = mesh.bounds();
@@ -77,21 +83,41 @@ pub fn is_plane(mesh: &Mesh) -> bool {
 pub fn parse(bytes: &[u8], path: &Path) -> Result<ObjFile> {
     let checked = check(bytes, path)?;
     let libs = checked.libs;
-    let options = tobj::LoadOptions { triangulate: true, single_index: true, ignore_points: true, ignore_lines: true, ..Default::default() };
+    // tobj's `merging` and `reordering` features add fields; keep their defaults.
+    #[allow(clippy::needless_update)]
+    let options = tobj::LoadOptions {
+        triangulate: true,
+        single_index: true,
+        ignore_points: true,
+        ignore_lines: true,
+        ..Default::default()
+    };
     let mut cursor = std::io::Cursor::new(checked.text.as_bytes());
     let loaded = tobj::load_obj_buf(&mut cursor, &options, |p| {
-        libs.iter().find(|(name, _)| Path::new(name) == p).map(|(_, lib)| Ok((lib.materials.clone(), lib.names.iter().map(|(k, &v)| (k.clone(), v)).collect()))).unwrap_or(Err(tobj::LoadError::OpenFileFailed))
+        libs.iter()
+            .find(|(name, _)| Path::new(name) == p)
+            .map(|(_, lib)| {
+                Ok((
+                    lib.materials.clone(),
+                    lib.names.iter().map(|(k, &v)| (k.clone(), v)).collect(),
+                ))
+            })
+            .unwrap_or(Err(tobj::LoadError::OpenFileFailed))
     });
     let (models, _) = loaded.map_err(|e| {
         // The check above should leave tobj nothing to reject; if it does, the cursor
         // stands after the line tobj failed on (or after an `o`/`usemtl` ending a model).
         let read = &checked.text.as_bytes()[..cursor.position() as usize];
-        let line = read.iter().filter(|&&b| b == b'\n').count() + usize::from(read.last().is_some_and(|&b| b != b'\n'));
+        let line = read.iter().filter(|&&b| b == b'\n').count()
+            + usize::from(read.last().is_some_and(|&b| b != b'\n'));
         Error::input(path, Some(line.max(1)), format!("{e}"))
     })?;
 
     // tobj numbers materials across all mtllib files in the order they were read.
-    let extras: Vec<(&mtl::Extra, &tobj::Material)> = libs.iter().flat_map(|(_, lib)| lib.extras.iter().zip(&lib.materials)).collect();
+    let extras: Vec<(&mtl::Extra, &tobj::Material)> = libs
+        .iter()
+        .flat_map(|(_, lib)| lib.extras.iter().zip(&lib.materials))
+        .collect();
     let mut materials: Vec<Material> = extras.iter().map(|(x, m)| map_material(m, x)).collect();
     let illum: Vec<Option<u8>> = extras.iter().map(|(_, m)| m.illumination_model).collect();
     let mut default_material = None;
@@ -122,7 +148,10 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<ObjFile> {
                 // illum 3 / 5: a mirror when the object is a plane (INTERFACE.md).
                 if plane && matches!(illum[id], Some(3 | 5)) {
                     *mirror_of.entry(id).or_insert_with(|| {
-                        let mirrored = Material { mirror: true, ..materials[id].clone() };
+                        let mirrored = Material {
+                            mirror: true,
+                            ..materials[id].clone()
+                        };
                         materials.push(mirrored);
                         materials.len() - 1
                     })
@@ -131,11 +160,19 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<ObjFile> {
                 }
             }
             _ => *default_material.get_or_insert_with(|| {
-                materials.push(Material { name: "default".into(), ..Material::default() });
+                materials.push(Material {
+                    name: "default".into(),
+                    ..Material::default()
+                });
                 materials.len() - 1
             }),
         };
-        parts.push(Part { name, mesh: Arc::new(mesh), material, is_plane: plane });
+        parts.push(Part {
+            name,
+            mesh: Arc::new(mesh),
+            material,
+            is_plane: plane,
+        });
     }
     Ok(ObjFile { parts, materials })
 }
@@ -155,14 +192,20 @@ fn map_material(m: &tobj::Material, x: &mtl::Extra) -> Material {
         emissive: m.emissive.map(v3).unwrap_or(Vec3::ZERO),
         ior: m.optical_density.unwrap_or(defaults.ior),
         filter: x.tf.unwrap_or(Vec3::ONE),
-        transparency: if x.tf.is_some() { Transparency::Filtered } else { Transparency::Interpolated },
+        transparency: if x.tf.is_some() {
+            Transparency::Filtered
+        } else {
+            Transparency::Interpolated
+        },
         kd_texture: x.kd_texture.clone(),
         ..defaults
     };
     // d (opacity) wins over Tr (transparency) whichever comes first in the file.
     let from_d_or_tr = m.dissolve.map(|d| 1.0 - d).or(x.tr);
     out.transmission = match m.illumination_model {
-        Some(4 | 6 | 7 | 9) => from_d_or_tr.or(x.tf.map(|f| f.max_element())).unwrap_or(0.0),
+        Some(4 | 6 | 7 | 9) => from_d_or_tr
+            .or(x.tf.map(|f| f.max_element()))
+            .unwrap_or(0.0),
         _ => from_d_or_tr.unwrap_or(0.0),
     }
     .clamp(0.0, 1.0);
@@ -184,12 +227,27 @@ fn map_material(m: &tobj::Material, x: &mtl::Extra) -> Material {
 /// tobj's mesh to senka's: normals from the file where every vertex has a usable one,
 /// else [`Mesh::with_crease_normals`] over the welded positions.
 fn convert(m: &tobj::Mesh) -> Mesh {
-    let positions: Vec<Vec3> = m.positions.chunks_exact(3).map(|p| Vec3::new(p[0], p[1], p[2])).collect();
-    let normals: Vec<Vec3> = m.normals.chunks_exact(3).map(|n| Vec3::new(n[0], n[1], n[2])).collect();
+    let positions: Vec<Vec3> = m
+        .positions
+        .chunks_exact(3)
+        .map(|p| Vec3::new(p[0], p[1], p[2]))
+        .collect();
+    let normals: Vec<Vec3> = m
+        .normals
+        .chunks_exact(3)
+        .map(|n| Vec3::new(n[0], n[1], n[2]))
+        .collect();
     let indices: Vec<u32> = m.indices.chunks_exact(3).flatten().copied().collect();
-    let usable = normals.len() == positions.len() && normals.iter().all(|n| n.is_finite() && n.length_squared() > 1e-20);
+    let usable = normals.len() == positions.len()
+        && normals
+            .iter()
+            .all(|n| n.is_finite() && n.length_squared() > 1e-20);
     if usable {
-        return Mesh { positions, normals: normals.iter().map(|n| n.normalize()).collect(), indices };
+        return Mesh {
+            positions,
+            normals: normals.iter().map(|n| n.normalize()).collect(),
+            indices,
+        };
     }
     // Corners split by texture coordinates share a position: weld them so smoothing
     // sees the surface, not the UV layout.
@@ -204,7 +262,16 @@ fn convert(m: &tobj::Mesh) -> Mesh {
             })
         })
         .collect();
-    let triangles: Vec<[u32; 3]> = indices.chunks_exact(3).map(|t| [remap[t[0] as usize], remap[t[1] as usize], remap[t[2] as usize]]).collect();
+    let triangles: Vec<[u32; 3]> = indices
+        .chunks_exact(3)
+        .map(|t| {
+            [
+                remap[t[0] as usize],
+                remap[t[1] as usize],
+                remap[t[2] as usize],
+            ]
+        })
+        .collect();
     Mesh::with_crease_normals(&welded, &triangles)
 }
 
@@ -232,14 +299,28 @@ fn check(bytes: &[u8], path: &Path) -> Result<Checked> {
             text.push('\n');
             continue;
         };
-        let args: Vec<&str> = line.split('#').next().unwrap_or("").split_whitespace().skip(1).collect();
+        let args: Vec<&str> = line
+            .split('#')
+            .next()
+            .unwrap_or("")
+            .split_whitespace()
+            .skip(1)
+            .collect();
         let rest = line.trim_start()[key.len()..].trim();
         let number = |s: &str| -> Result<f32> {
-            let v: f32 = s.parse().map_err(|_| err(line_no, format!("{key}: \"{}\" is not a number", s.escape_debug())))?;
+            let v: f32 = s.parse().map_err(|_| {
+                err(
+                    line_no,
+                    format!("{key}: \"{}\" is not a number", s.escape_debug()),
+                )
+            })?;
             if v.is_finite() {
                 Ok(v)
             } else {
-                Err(err(line_no, format!("{key}: \"{s}\" is not a finite number")))
+                Err(err(
+                    line_no,
+                    format!("{key}: \"{s}\" is not a finite number"),
+                ))
             }
         };
         let canonical = match key {
@@ -251,17 +332,28 @@ fn check(bytes: &[u8], path: &Path) -> Result<Checked> {
                     4 if v[3] == 0.0 => return Err(err(line_no, "v: w is 0".into())),
                     4 => false,
                     6 => true,
-                    n => return Err(err(line_no, format!("v: expected x y z, x y z w or x y z r g b, found {n} numbers"))),
+                    n => {
+                        return Err(err(
+                            line_no,
+                            format!("v: expected x y z, x y z w or x y z r g b, found {n} numbers"),
+                        ))
+                    }
                 };
                 if *coloured.get_or_insert(has_colour) != has_colour {
-                    return Err(err(line_no, "v: vertex colours on some vertices only".into()));
+                    return Err(err(
+                        line_no,
+                        "v: vertex colours on some vertices only".into(),
+                    ));
                 }
                 positions += 1;
                 format!("v {}", args.join(" "))
             }
             "vt" => {
                 if !(1..=3).contains(&args.len()) {
-                    return Err(err(line_no, format!("vt: expected 1 to 3 numbers, found {}", args.len())));
+                    return Err(err(
+                        line_no,
+                        format!("vt: expected 1 to 3 numbers, found {}", args.len()),
+                    ));
                 }
                 let uv: Vec<f32> = args.iter().map(|s| number(s)).collect::<Result<_>>()?;
                 texcoords += 1;
@@ -269,7 +361,10 @@ fn check(bytes: &[u8], path: &Path) -> Result<Checked> {
             }
             "vn" => {
                 if args.len() != 3 {
-                    return Err(err(line_no, format!("vn: expected 3 numbers, found {}", args.len())));
+                    return Err(err(
+                        line_no,
+                        format!("vn: expected 3 numbers, found {}", args.len()),
+                    ));
                 }
                 for s in &args {
                     number(s)?;
@@ -279,23 +374,45 @@ fn check(bytes: &[u8], path: &Path) -> Result<Checked> {
             }
             "f" => {
                 if args.len() < 3 {
-                    return Err(err(line_no, format!("f: a face needs at least 3 vertices, found {}", args.len())));
+                    return Err(err(
+                        line_no,
+                        format!("f: a face needs at least 3 vertices, found {}", args.len()),
+                    ));
                 }
                 for corner in &args {
                     let refs: Vec<&str> = corner.split('/').collect();
                     if refs.len() > 3 || refs[0].is_empty() {
-                        return Err(err(line_no, format!("f: \"{}\" is not v, v/vt, v//vn or v/vt/vn", corner.escape_debug())));
+                        return Err(err(
+                            line_no,
+                            format!(
+                                "f: \"{}\" is not v, v/vt, v//vn or v/vt/vn",
+                                corner.escape_debug()
+                            ),
+                        ));
                     }
-                    for (r, (what, count)) in refs.iter().zip([("vertex", positions), ("texcoord", texcoords), ("normal", normals)]) {
+                    for (r, (what, count)) in refs.iter().zip([
+                        ("vertex", positions),
+                        ("texcoord", texcoords),
+                        ("normal", normals),
+                    ]) {
                         if r.is_empty() {
                             continue;
                         }
-                        let index: i64 = r.parse().map_err(|_| err(line_no, format!("f: \"{}\" is not an index", r.escape_debug())))?;
+                        let index: i64 = r.parse().map_err(|_| {
+                            err(
+                                line_no,
+                                format!("f: \"{}\" is not an index", r.escape_debug()),
+                            )
+                        })?;
                         // OBJ indices start at 1; negative ones count back from the last
                         // element declared so far.
                         let count = count as i64;
                         if index == 0 || index > count || index < -count {
-                            let plural = if what == "vertex" { "vertices" } else { &format!("{what}s") };
+                            let plural = if what == "vertex" {
+                                "vertices"
+                            } else {
+                                &format!("{what}s")
+                            };
                             return Err(err(line_no, format!("f: {what} index {index} is out of range ({count} {plural} so far)")));
                         }
                     }
@@ -310,10 +427,19 @@ fn check(bytes: &[u8], path: &Path) -> Result<Checked> {
                 }
                 // One file name (which may contain spaces), or several separated by spaces.
                 let whole = dir.join(rest);
-                let files: Vec<std::path::PathBuf> = if whole.is_file() || args.len() < 2 { vec![whole] } else { args.iter().map(|a| dir.join(a)).collect() };
+                let files: Vec<std::path::PathBuf> = if whole.is_file() || args.len() < 2 {
+                    vec![whole]
+                } else {
+                    args.iter().map(|a| dir.join(a)).collect()
+                };
                 let mut lib = mtl::MtlLib::default();
                 for file in files {
-                    let mtl_bytes = std::fs::read(&file).map_err(|e| err(line_no, format!("mtllib: cannot read \"{}\": {e}", file.display())))?;
+                    let mtl_bytes = std::fs::read(&file).map_err(|e| {
+                        err(
+                            line_no,
+                            format!("mtllib: cannot read \"{}\": {e}", file.display()),
+                        )
+                    })?;
                     lib.append(mtl::parse(&mtl_bytes, &file)?);
                 }
                 libs.push((rest.to_owned(), lib));
@@ -324,8 +450,24 @@ fn check(bytes: &[u8], path: &Path) -> Result<Checked> {
                     return Err(err(line_no, "usemtl: missing material name".into()));
                 }
                 if !libs.iter().any(|(_, lib)| lib.names.contains_key(rest)) {
-                    let hint = if libs.is_empty() { "no mtllib before this line".to_string() } else { format!("not in {}", libs.iter().map(|(n, _)| n.as_str()).collect::<Vec<_>>().join(", ")) };
-                    return Err(err(line_no, format!("usemtl: unknown material \"{}\" ({hint})", rest.escape_debug())));
+                    let hint = if libs.is_empty() {
+                        "no mtllib before this line".to_string()
+                    } else {
+                        format!(
+                            "not in {}",
+                            libs.iter()
+                                .map(|(n, _)| n.as_str())
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        )
+                    };
+                    return Err(err(
+                        line_no,
+                        format!(
+                            "usemtl: unknown material \"{}\" ({hint})",
+                            rest.escape_debug()
+                        ),
+                    ));
                 }
                 format!("usemtl {rest}")
             }
@@ -356,7 +498,11 @@ mod tests {
         let part = &obj.parts[0];
         assert_eq!(part.mesh.triangle_count(), 2);
         assert!(part.is_plane);
-        assert!(part.mesh.normals.iter().all(|n| (*n - Vec3::Y).length() < 1e-6));
+        assert!(part
+            .mesh
+            .normals
+            .iter()
+            .all(|n| (*n - Vec3::Y).length() < 1e-6));
         assert_eq!(obj.materials[part.material].name, "default");
     }
 
@@ -369,18 +515,48 @@ mod tests {
     #[test]
     fn bad_faces_name_their_line() {
         let msg = |s: &str| parse_str(s).unwrap_err().to_string();
-        assert_eq!(msg(&format!("{QUAD}f 1 2 3\n\nf 1 2 5\n")), "t.obj:7: f: vertex index 5 is out of range (4 vertices so far)");
-        assert_eq!(msg(&format!("{QUAD}f 1 2 0\n")), "t.obj:5: f: vertex index 0 is out of range (4 vertices so far)");
-        assert_eq!(msg(&format!("{QUAD}f 1 2 -5\n")), "t.obj:5: f: vertex index -5 is out of range (4 vertices so far)");
-        assert_eq!(msg(&format!("{QUAD}f 1//1 2//1 3//1\n")), "t.obj:5: f: normal index 1 is out of range (0 normals so far)");
-        assert_eq!(msg(&format!("{QUAD}f 1/1 2/1 3/1\n")), "t.obj:5: f: texcoord index 1 is out of range (0 texcoords so far)");
-        assert_eq!(msg(&format!("{QUAD}f 1 2 x\n")), "t.obj:5: f: \"x\" is not an index");
-        assert_eq!(msg("v 0 0\n"), "t.obj:1: v: expected x y z, x y z w or x y z r g b, found 2 numbers");
-        assert_eq!(msg("v 0 0 1e999\n"), "t.obj:1: v: \"1e999\" is not a finite number");
+        assert_eq!(
+            msg(&format!("{QUAD}f 1 2 3\n\nf 1 2 5\n")),
+            "t.obj:7: f: vertex index 5 is out of range (4 vertices so far)"
+        );
+        assert_eq!(
+            msg(&format!("{QUAD}f 1 2 0\n")),
+            "t.obj:5: f: vertex index 0 is out of range (4 vertices so far)"
+        );
+        assert_eq!(
+            msg(&format!("{QUAD}f 1 2 -5\n")),
+            "t.obj:5: f: vertex index -5 is out of range (4 vertices so far)"
+        );
+        assert_eq!(
+            msg(&format!("{QUAD}f 1//1 2//1 3//1\n")),
+            "t.obj:5: f: normal index 1 is out of range (0 normals so far)"
+        );
+        assert_eq!(
+            msg(&format!("{QUAD}f 1/1 2/1 3/1\n")),
+            "t.obj:5: f: texcoord index 1 is out of range (0 texcoords so far)"
+        );
+        assert_eq!(
+            msg(&format!("{QUAD}f 1 2 x\n")),
+            "t.obj:5: f: \"x\" is not an index"
+        );
+        assert_eq!(
+            msg("v 0 0\n"),
+            "t.obj:1: v: expected x y z, x y z w or x y z r g b, found 2 numbers"
+        );
+        assert_eq!(
+            msg("v 0 0 1e999\n"),
+            "t.obj:1: v: \"1e999\" is not a finite number"
+        );
         assert_eq!(msg("v 0 0 zero\n"), "t.obj:1: v: \"zero\" is not a number");
-        assert_eq!(msg(&format!("{QUAD}usemtl red\nf 1 2 3\n")), "t.obj:5: usemtl: unknown material \"red\" (no mtllib before this line)");
+        assert_eq!(
+            msg(&format!("{QUAD}usemtl red\nf 1 2 3\n")),
+            "t.obj:5: usemtl: unknown material \"red\" (no mtllib before this line)"
+        );
         assert!(msg("mtllib none.mtl\n").starts_with("t.obj:1: mtllib: cannot read \"none.mtl\": "));
-        assert_eq!(msg("v 0 0 0\nv 0 0 0 1 1 1\n"), "t.obj:2: v: vertex colours on some vertices only");
+        assert_eq!(
+            msg("v 0 0 0\nv 0 0 0 1 1 1\n"),
+            "t.obj:2: v: vertex colours on some vertices only"
+        );
     }
 
     #[test]

@@ -100,7 +100,9 @@ impl<'de> Visitor<'de> for NodeVisitor {
         Ok(bare(Value::Int(v)))
     }
     fn visit_u64<E: de::Error>(self, v: u64) -> Result<Node, E> {
-        i64::try_from(v).map(|v| bare(Value::Int(v))).map_err(|_| E::custom("integer out of range"))
+        i64::try_from(v)
+            .map(|v| bare(Value::Int(v)))
+            .map_err(|_| E::custom("integer out of range"))
     }
     fn visit_f64<E>(self, v: f64) -> Result<Node, E> {
         Ok(bare(Value::Float(v)))
@@ -162,10 +164,16 @@ impl<'de> Visitor<'de> for KeyVisitor {
     }
 
     fn visit_str<E>(self, v: &str) -> Result<Key, E> {
-        Ok(Key { name: v.to_owned(), span: None })
+        Ok(Key {
+            name: v.to_owned(),
+            span: None,
+        })
     }
     fn visit_string<E>(self, v: String) -> Result<Key, E> {
-        Ok(Key { name: v, span: None })
+        Ok(Key {
+            name: v,
+            span: None,
+        })
     }
 
     fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Key, A::Error> {
@@ -175,7 +183,10 @@ impl<'de> Visitor<'de> for KeyVisitor {
         let end: usize = map.next_value()?;
         let _: Option<String> = map.next_key()?;
         let name: String = map.next_value()?;
-        Ok(Key { name, span: Some(start..end) })
+        Ok(Key {
+            name,
+            span: Some(start..end),
+        })
     }
 }
 
@@ -201,7 +212,9 @@ mod tests {
         assert_eq!(&text[k.span.clone().unwrap()], "width");
         assert_eq!(&text[v.span.clone().unwrap()], "800");
         assert_eq!(v.value, Value::Int(800));
-        let Value::Array(lights) = &root[1].1.value else { panic!() };
+        let Value::Array(lights) = &root[1].1.value else {
+            panic!()
+        };
         let (k, v) = &table(&lights[0])[0];
         assert_eq!(&text[k.span.clone().unwrap()], "kind");
         assert_eq!(v.value, Value::Str("spot".into()));

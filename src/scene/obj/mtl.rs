@@ -35,7 +35,8 @@ impl MtlLib {
     /// Appends `other`'s materials; its names win, as in tobj's merge.
     pub fn append(&mut self, other: MtlLib) {
         let base = self.materials.len();
-        self.names.extend(other.names.into_iter().map(|(k, i)| (k, i + base)));
+        self.names
+            .extend(other.names.into_iter().map(|(k, i)| (k, i + base)));
         self.materials.extend(other.materials);
         self.extras.extend(other.extras);
     }
@@ -68,16 +69,27 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MtlLib> {
         let args: Vec<&str> = numbers_text.split_whitespace().skip(1).collect();
         let rest = line.trim_start()[key.len()..].trim();
         let number = |s: &str| -> Result<f32> {
-            let v: f32 = s.parse().map_err(|_| err(line_no, format!("{key}: \"{}\" is not a number", s.escape_debug())))?;
+            let v: f32 = s.parse().map_err(|_| {
+                err(
+                    line_no,
+                    format!("{key}: \"{}\" is not a number", s.escape_debug()),
+                )
+            })?;
             if v.is_finite() {
                 Ok(v)
             } else {
-                Err(err(line_no, format!("{key}: \"{s}\" is not a finite number")))
+                Err(err(
+                    line_no,
+                    format!("{key}: \"{s}\" is not a finite number"),
+                ))
             }
         };
         let one = |min_exclusive: Option<f32>, unit: bool| -> Result<f32> {
             let [s] = args[..] else {
-                return Err(err(line_no, format!("{key}: expected one number, found {}", args.len())));
+                return Err(err(
+                    line_no,
+                    format!("{key}: expected one number, found {}", args.len()),
+                ));
             };
             let v = number(s)?;
             if let Some(min) = min_exclusive {
@@ -97,24 +109,50 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MtlLib> {
                 if rest.is_empty() {
                     return Err(err(line_no, "newmtl: missing material name".into()));
                 }
-                extras.push(Extra { name: rest.to_owned(), ..Extra::default() });
+                extras.push(Extra {
+                    name: rest.to_owned(),
+                    ..Extra::default()
+                });
                 format!("newmtl {rest}")
             }
             k if COLOURS.contains(&k) => {
                 if matches!(args.first(), Some(&"spectral") | Some(&"xyz")) {
-                    return Err(err(line_no, format!("{key}: {} colours are not supported (use r g b)", args[0])));
+                    return Err(err(
+                        line_no,
+                        format!("{key}: {} colours are not supported (use r g b)", args[0]),
+                    ));
                 }
                 let rgb = match args[..] {
                     [g] => Vec3::splat(number(g)?),
                     [r, g, b] => Vec3::new(number(r)?, number(g)?, number(b)?),
-                    _ => return Err(err(line_no, format!("{key}: expected 3 numbers (r g b) or 1, found {}", args.len()))),
+                    _ => {
+                        return Err(err(
+                            line_no,
+                            format!(
+                                "{key}: expected 3 numbers (r g b) or 1, found {}",
+                                args.len()
+                            ),
+                        ))
+                    }
                 };
                 if rgb.min_element() < 0.0 {
-                    return Err(err(line_no, format!("{key}: components must be >= 0 (got {} {} {})", rgb.x, rgb.y, rgb.z)));
+                    return Err(err(
+                        line_no,
+                        format!(
+                            "{key}: components must be >= 0 (got {} {} {})",
+                            rgb.x, rgb.y, rgb.z
+                        ),
+                    ));
                 }
                 if key == "Tf" {
                     if rgb.max_element() > 1.0 {
-                        return Err(err(line_no, format!("Tf: components must be in [0, 1] (got {} {} {})", rgb.x, rgb.y, rgb.z)));
+                        return Err(err(
+                            line_no,
+                            format!(
+                                "Tf: components must be in [0, 1] (got {} {} {})",
+                                rgb.x, rgb.y, rgb.z
+                            ),
+                        ));
                     }
                     if let Some(m) = current {
                         m.tf = Some(rgb);
@@ -138,25 +176,50 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MtlLib> {
             }
             "illum" => {
                 let [s] = args[..] else {
-                    return Err(err(line_no, format!("illum: expected one number, found {}", args.len())));
+                    return Err(err(
+                        line_no,
+                        format!("illum: expected one number, found {}", args.len()),
+                    ));
                 };
                 match s.parse::<u8>() {
                     Ok(v) if v <= 10 => format!("illum {v}"),
-                    _ => return Err(err(line_no, format!("illum: expected a model from 0 to 10, found \"{}\"", s.escape_debug()))),
+                    _ => {
+                        return Err(err(
+                            line_no,
+                            format!(
+                                "illum: expected a model from 0 to 10, found \"{}\"",
+                                s.escape_debug()
+                            ),
+                        ))
+                    }
                 }
             }
             "map_Kd" => {
                 // Options (`-s 1 1 1 file.png`) precede the file name; a name without
                 // options may contain spaces.
-                let file = if rest.starts_with('-') { rest.split_whitespace().last().unwrap_or("") } else { rest };
+                let file = if rest.starts_with('-') {
+                    rest.split_whitespace().last().unwrap_or("")
+                } else {
+                    rest
+                };
                 if file.is_empty() || file.starts_with('-') {
                     return Err(err(line_no, "map_Kd: missing file name".into()));
                 }
                 let resolved = dir.join(file);
                 match std::fs::metadata(&resolved) {
                     Ok(m) if m.is_file() => {}
-                    Ok(_) => return Err(err(line_no, format!("map_Kd: \"{}\" is not a file", resolved.display()))),
-                    Err(e) => return Err(err(line_no, format!("map_Kd: cannot read \"{}\": {e}", resolved.display()))),
+                    Ok(_) => {
+                        return Err(err(
+                            line_no,
+                            format!("map_Kd: \"{}\" is not a file", resolved.display()),
+                        ))
+                    }
+                    Err(e) => {
+                        return Err(err(
+                            line_no,
+                            format!("map_Kd: cannot read \"{}\": {e}", resolved.display()),
+                        ))
+                    }
                 }
                 if let Some(m) = current {
                     m.kd_texture = Some(resolved);
@@ -164,7 +227,12 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MtlLib> {
                 format!("map_Kd {file}")
             }
             // tobj fails on the other maps without a file name; senka does not use them.
-            k if k.starts_with("map_") || k == "bump" || k == "disp" || k == "decal" || k == "refl" => {
+            k if k.starts_with("map_")
+                || k == "bump"
+                || k == "disp"
+                || k == "decal"
+                || k == "refl" =>
+            {
                 if rest.is_empty() {
                     String::new()
                 } else {
@@ -178,11 +246,29 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MtlLib> {
     }
 
     let (materials, names) = tobj::load_mtl_buf(&mut std::io::Cursor::new(out.as_bytes()))
-        .map_err(|e| Error::input(path, None, format!("tobj could not read the normalised MTL: {e}")))?;
+        .map_err(|e| {
+            Error::input(
+                path,
+                None,
+                format!("tobj could not read the normalised MTL: {e}"),
+            )
+        })?;
     if materials.len() != extras.len() {
-        return Err(Error::input(path, None, format!("tobj read {} materials, senka {}", materials.len(), extras.len())));
+        return Err(Error::input(
+            path,
+            None,
+            format!(
+                "tobj read {} materials, senka {}",
+                materials.len(),
+                extras.len()
+            ),
+        ));
     }
-    Ok(MtlLib { materials, names: names.into_iter().collect(), extras })
+    Ok(MtlLib {
+        materials,
+        names: names.into_iter().collect(),
+        extras,
+    })
 }
 
 #[cfg(test)]
@@ -206,19 +292,47 @@ mod tests {
         assert_eq!(lib.materials[0].illumination_model, Some(7));
         assert_eq!(lib.extras[0].tr, Some(0.25));
         assert_eq!(lib.extras[0].tf, Some(Vec3::new(0.1, 0.2, 0.3)));
-        assert_eq!(lib.extras[1], Extra { name: "b".into(), ..Extra::default() });
+        assert_eq!(
+            lib.extras[1],
+            Extra {
+                name: "b".into(),
+                ..Extra::default()
+            }
+        );
         assert_eq!(lib.names["b"], 1);
     }
 
     #[test]
     fn errors_name_the_line() {
-        assert_eq!(message("newmtl a\nKd 0.5 0.5\n"), "t.mtl:2: Kd: expected 3 numbers (r g b) or 1, found 2");
-        assert_eq!(message("newmtl a\n\nNs zero\n"), "t.mtl:3: Ns: \"zero\" is not a number");
-        assert_eq!(message("newmtl a\nNs 0\n"), "t.mtl:2: Ns: must be > 0 (got 0)");
-        assert_eq!(message("newmtl a\nd 1.5\n"), "t.mtl:2: d: must be in [0, 1] (got 1.5)");
-        assert_eq!(message("newmtl a\nKd nan 0 0\n"), "t.mtl:2: Kd: \"nan\" is not a finite number");
-        assert_eq!(message("newmtl\n"), "t.mtl:1: newmtl: missing material name");
-        assert_eq!(message("newmtl a\nillum 12\n"), "t.mtl:2: illum: expected a model from 0 to 10, found \"12\"");
-        assert!(message("newmtl a\nmap_Kd nowhere.png\n").starts_with("t.mtl:2: map_Kd: cannot read \"nowhere.png\": "));
+        assert_eq!(
+            message("newmtl a\nKd 0.5 0.5\n"),
+            "t.mtl:2: Kd: expected 3 numbers (r g b) or 1, found 2"
+        );
+        assert_eq!(
+            message("newmtl a\n\nNs zero\n"),
+            "t.mtl:3: Ns: \"zero\" is not a number"
+        );
+        assert_eq!(
+            message("newmtl a\nNs 0\n"),
+            "t.mtl:2: Ns: must be > 0 (got 0)"
+        );
+        assert_eq!(
+            message("newmtl a\nd 1.5\n"),
+            "t.mtl:2: d: must be in [0, 1] (got 1.5)"
+        );
+        assert_eq!(
+            message("newmtl a\nKd nan 0 0\n"),
+            "t.mtl:2: Kd: \"nan\" is not a finite number"
+        );
+        assert_eq!(
+            message("newmtl\n"),
+            "t.mtl:1: newmtl: missing material name"
+        );
+        assert_eq!(
+            message("newmtl a\nillum 12\n"),
+            "t.mtl:2: illum: expected a model from 0 to 10, found \"12\""
+        );
+        assert!(message("newmtl a\nmap_Kd nowhere.png\n")
+            .starts_with("t.mtl:2: map_Kd: cannot read \"nowhere.png\": "));
     }
 }
