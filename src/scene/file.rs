@@ -3,8 +3,11 @@
 //! Every error is an [`Error::Input`] naming the scene file and the 1-based line, with a
 //! message that starts with the key path: `scene.toml:12: light[1].kind: unknown "sopt"
 //! (expected point, spot or directional)`. Array indices in key paths count from 0, as
-//! `--debug-light` does. Unknown keys, and keys that mean nothing for the kind of light
-//! or object they are on, are errors. Mesh files are read relative to the scene file.
+//! `--debug-light` does. Unknown keys are errors (with a "did you mean"). A key of
+//! INTERFACE.md that does not apply to the kind of light or shape it is on (`cutoff_deg`
+//! on a point light, `segments` on a cube) is checked like any other and then unused:
+//! the INTERFACE.md example lists every light key on one point light. Mesh files are
+//! read relative to the scene file.
 
 mod node;
 
@@ -252,18 +255,13 @@ impl<'a> Tab<'a> {
     }
 
     fn required(&self, key: &str, what: &str) -> Result<Field<'a>> {
-        self.get(key).ok_or_else(|| {
-            self.cx
-                .err(self.line, &self.child(key), format!("missing ({what})"))
-        })
+        self.get(key).ok_or_else(|| self.missing(key, what))
     }
 
-    /// An error if `key` is present: it means nothing here.
-    fn reject(&self, key: &str, why: &str) -> Result<()> {
-        match self.get(key) {
-            Some(f) => Err(f.err(why)),
-            None => Ok(()),
-        }
+    /// `{path}.{key}: missing ({what})`, at the table's line.
+    fn missing(&self, key: &str, what: &str) -> Error {
+        self.cx
+            .err(self.line, &self.child(key), format!("missing ({what})"))
     }
 
     fn sub(&self, key: &str, allowed: &[&str]) -> Result<Option<Tab<'a>>> {
@@ -486,11 +484,12 @@ impl Loader<'_> {
         {
             let m = material(t, i)?;
             if let Some(&line) = material_lines.get(&m.name) {
-                let f = t.get("name").expect("a duplicate name was written");
-                return Err(f.err(format!(
-                    "material \"{}\" is already defined on line {line}",
-                    m.name
-                )));
+                // An unnamed material is called material[i], which a user may have taken.
+                let message = format!("material \"{}\" is already defined on line {line}", m.name);
+                return Err(match t.get("name") {
+                    Some(f) => f.err(message),
+                    None => t.err(message),
+                });
             }
             material_lines.insert(m.name.clone(), t.get("name").map_or(t.line, |f| f.line));
             materials.push(m);
@@ -555,6 +554,8 @@ impl Loader<'_> {
             .transpose()?
             .unwrap_or(false);
 
+        // Read (and checked) whatever the shape; each primitive uses its own.
+        let shape = Shape::read(t)?;
         // (mesh, material, is a plane, part name)
         let mut parts: Vec<(Arc<Mesh>, usize, bool, String)> = Vec::new();
         match (t.get("mesh"), t.get("primitive")) {
@@ -564,14 +565,11 @@ impl Loader<'_> {
             (None, None) => return Err(t.err("missing mesh or primitive (one is required)")),
             (None, Some(p)) => {
                 let kind: PrimitiveName = p.name()?;
-                let (mesh, plane) = self.primitive(t, kind)?;
+                let (mesh, plane) = self.primitive(kind, &shape)?;
                 let material = named.unwrap_or_else(|| default_material(scene, declared));
                 parts.push((mesh, material, plane, name.clone()));
             }
             (Some(m), None) => {
-                for key in ["size", "segments", "rings", "major_radius", "minor_radius"] {
-                    t.reject(key, "not used by a mesh (only by primitives)")?;
-                }
                 let file = self.cx.dir.join(m.str()?);
                 let key = file.canonicalize().unwrap_or_else(|_| file.clone());
                 if !self.objs.contains_key(&key) {
@@ -627,56 +625,16 @@ impl Loader<'_> {
 
     /// The primitive's mesh (shared between objects with the same parameters) and
     /// whether it is a plane.
-    fn primitive(&mut self, t: &Tab, kind: PrimitiveName) -> Result<(Arc<Mesh>, bool)> {
-        let not_for = format!("not used by a {}", kind.name());
-        let allowed: &[&str] = match kind {
-            PrimitiveName::Plane => &["size"],
-            PrimitiveName::Cube => &[],
-            PrimitiveName::Sphere => &["segments", "rings"],
-            PrimitiveName::Torus => &["segments", "rings", "major_radius", "minor_radius"],
-        };
-        for key in ["size", "segments", "rings", "major_radius", "minor_radius"] {
-            if !allowed.contains(&key) {
-                t.reject(key, &not_for)?;
-            }
-        }
-        let count = |key: &str, default: u32, min: u32| {
-            tab_u32(
-                t,
-                key,
-                default,
-                |v| (min..=MAX_SEGMENTS).contains(&v),
-                &format!("in {min}..={MAX_SEGMENTS}"),
-            )
-        };
+    fn primitive(&mut self, kind: PrimitiveName, shape: &Shape) -> Result<(Arc<Mesh>, bool)> {
         let params: [f32; 4] = match kind {
-            PrimitiveName::Plane => {
-                let size = match t.get("size") {
-                    Some(f) => {
-                        let s = Vec2::from_array(f.floats::<2>()?);
-                        if s.min_element() <= 0.0 {
-                            return Err(
-                                f.err(format!("must be two sizes > 0 (got [{}, {}])", s.x, s.y))
-                            );
-                        }
-                        s
-                    }
-                    None => Vec2::ONE,
-                };
-                [size.x, size.y, 0.0, 0.0]
-            }
+            PrimitiveName::Plane => [shape.size.x, shape.size.y, 0.0, 0.0],
             PrimitiveName::Cube => [0.0; 4],
-            PrimitiveName::Sphere => [
-                count("segments", 64, 3)? as f32,
-                count("rings", 32, 2)? as f32,
-                0.0,
-                0.0,
-            ],
+            PrimitiveName::Sphere => [shape.segments as f32, shape.rings as f32, 0.0, 0.0],
             PrimitiveName::Torus => [
-                count("segments", 64, 3)? as f32,
-                count("rings", 32, 3)? as f32,
-                tab_f32(t, "major_radius", 1.0, |v| v > 0.0, "> 0")?,
-                tab_f32(t, "minor_radius", 0.25, |v| v > 0.0, "> 0")?,
+                shape.segments as f32,
+                shape.rings as f32,
+                shape.major_radius,
+                shape.minor_radius,
             ],
         };
         let mesh = self
@@ -694,6 +652,49 @@ impl Loader<'_> {
             })
             .clone();
         Ok((mesh, kind == PrimitiveName::Plane))
+    }
+}
+
+/// The parameters of the primitives, with their defaults.
+struct Shape {
+    /// plane: [sx, sz].
+    size: Vec2,
+    /// sphere, torus.
+    segments: u32,
+    rings: u32,
+    /// torus.
+    major_radius: f32,
+    minor_radius: f32,
+}
+
+impl Shape {
+    fn read(t: &Tab) -> Result<Shape> {
+        let count = |key: &str, default: u32, min: u32| {
+            tab_u32(
+                t,
+                key,
+                default,
+                |v| (min..=MAX_SEGMENTS).contains(&v),
+                &format!("in {min}..={MAX_SEGMENTS}"),
+            )
+        };
+        let size = match t.get("size") {
+            Some(f) => {
+                let s = Vec2::from_array(f.floats::<2>()?);
+                if s.min_element() <= 0.0 {
+                    return Err(f.err(format!("must be two sizes > 0 (got [{}, {}])", s.x, s.y)));
+                }
+                s
+            }
+            None => Vec2::ONE,
+        };
+        Ok(Shape {
+            size,
+            segments: count("segments", 64, 3)?,
+            rings: count("rings", 32, 2)?,
+            major_radius: tab_f32(t, "major_radius", 1.0, |v| v > 0.0, "> 0")?,
+            minor_radius: tab_f32(t, "minor_radius", 0.25, |v| v > 0.0, "> 0")?,
+        })
     }
 }
 
@@ -800,60 +801,48 @@ fn camera(t: &Tab) -> Result<Camera> {
 }
 
 fn light(t: &Tab) -> Result<Light> {
-    let kind_field = t.required("kind", "point, spot or directional")?;
-    let kind: LightKindName = kind_field.name()?;
-    let not_for = format!("not used by a {} light", kind.name());
-    let kind = match kind {
-        LightKindName::Point => {
-            for key in ["direction", "cutoff_deg", "inner_deg"] {
-                t.reject(key, &not_for)?;
-            }
-            LightKind::Point {
-                position: t.vec3("position")?.unwrap_or(Vec3::ZERO),
-            }
+    let kind: LightKindName = t.required("kind", "point, spot or directional")?.name()?;
+    // Every key is read and checked whatever the kind (the INTERFACE.md example lists
+    // them all on one point light); the kind decides which are used.
+    let position = t.vec3("position")?.unwrap_or(Vec3::ZERO);
+    let direction = t.direction("direction")?.unwrap_or(Vec3::NEG_Y);
+    let cutoff_deg = match t.get("cutoff_deg") {
+        Some(f) => {
+            let v = f.f32()?;
+            Some(f.check(v, v > 0.0 && v < 90.0, "in (0, 90)")?)
         }
-        LightKindName::Spot => {
-            let position = t.vec3("position")?.unwrap_or(Vec3::ZERO);
-            let direction = t.direction("direction")?.unwrap_or(Vec3::NEG_Y);
-            let cutoff = t.required("cutoff_deg", "a spot light's cone half-angle is required")?;
-            let cutoff_deg = cutoff.f32()?;
-            cutoff.check(
-                cutoff_deg,
-                cutoff_deg > 0.0 && cutoff_deg < 90.0,
-                "in (0, 90)",
-            )?;
-            let inner_deg = tab_f32(t, "inner_deg", cutoff_deg, |v| v >= 0.0, ">= 0")?;
-            if inner_deg > cutoff_deg {
-                let f = t
-                    .get("inner_deg")
-                    .expect("only a written inner_deg differs");
-                f.check(
-                    inner_deg,
-                    false,
-                    format_args!("<= cutoff_deg ({cutoff_deg})"),
-                )?;
+        None => None,
+    };
+    let inner_deg = match t.get("inner_deg") {
+        Some(f) => {
+            let v = f.f32()?;
+            f.check(v, v >= 0.0, ">= 0")?;
+            if let Some(c) = cutoff_deg {
+                f.check(v, v <= c, format_args!("<= cutoff_deg ({c})"))?;
             }
+            Some(v)
+        }
+        None => None,
+    };
+    let kind = match kind {
+        LightKindName::Point => LightKind::Point { position },
+        LightKindName::Spot => {
+            let cutoff_deg = match cutoff_deg {
+                Some(c) => c,
+                None => {
+                    return Err(
+                        t.missing("cutoff_deg", "a spot light's cone half-angle is required")
+                    )
+                }
+            };
             LightKind::Spot {
                 position,
                 direction,
                 cutoff_deg,
-                inner_deg,
+                inner_deg: inner_deg.unwrap_or(cutoff_deg),
             }
         }
-        LightKindName::Directional => {
-            for key in [
-                "position",
-                "cutoff_deg",
-                "inner_deg",
-                "attenuation",
-                "range",
-            ] {
-                t.reject(key, &not_for)?;
-            }
-            LightKind::Directional {
-                direction: t.direction("direction")?.unwrap_or(Vec3::NEG_Y),
-            }
-        }
+        LightKindName::Directional => LightKind::Directional { direction },
     };
     let mut light = Light::new(kind);
     light.intensity = t.colour("intensity")?.unwrap_or(light.intensity);
