@@ -347,8 +347,10 @@ impl<'a> Field<'a> {
 
     fn u32(&self) -> Result<u32> {
         match self.node.value {
-            Value::Int(i) => u32::try_from(i)
-                .map_err(|_| self.err(format!("expected a whole number >= 0, found {i}"))),
+            Value::Int(i) if i < 0 => {
+                Err(self.err(format!("expected a whole number >= 0, found {i}")))
+            }
+            Value::Int(i) => u32::try_from(i).map_err(|_| self.err(format!("{i} is too large"))),
             _ => Err(self.expected("a whole number")),
         }
     }
