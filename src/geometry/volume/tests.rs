@@ -343,15 +343,24 @@ struct Oracle {
 }
 
 impl Oracle {
-    fn new(vm: &VolumeMesh, frame: &Frame) -> Oracle {
+    /// The expected rule per triangle comes from the adjacency alone, not from the
+    /// volume mesh under test.
+    fn new(mesh: &Mesh, frame: &Frame) -> Oracle {
+        let adj = crate::geometry::adjacency::Adjacency::new(mesh);
+        let closed_component = adj.closed_components();
         let mut tris = Vec::new();
         let mut closed = Vec::new();
-        for (t, tri) in vm.tris.iter().enumerate() {
-            if vm.plane_x[t] == 0.0 && vm.plane_y[t] == 0.0 && vm.plane_z[t] == 0.0 {
+        for (t, tri) in adj.triangles().iter().enumerate() {
+            if adj.is_degenerate(t) {
+                continue;
+            }
+            let corners = tri.map(|i| frame.p(adj.positions()[i as usize]));
+            let [a, b, c] = corners;
+            if (b - a).cross(c - a) == DVec3::ZERO {
                 continue; // casts nothing
             }
-            tris.push(tri.map(|i| frame.vertex(vm, i)));
-            closed.push(vm.general[t] == 0);
+            tris.push(corners);
+            closed.push(closed_component[t]);
         }
         Oracle {
             bvh: Bvh::new(tris),
@@ -523,7 +532,7 @@ fn check_mesh(
 ) -> VolumeMesh {
     let vm = VolumeMesh::new(mesh);
     let frame = Frame::of(&vm);
-    let oracle = Oracle::new(&vm, &frame);
+    let oracle = Oracle::new(mesh, &frame);
     let b = vm.bounds();
     let mut indices = Vec::new();
     let mut rng = Rng::new(name.len() as u64 * 7919 + 17);
