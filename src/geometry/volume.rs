@@ -69,7 +69,7 @@
 use super::adjacency::{Adjacency, EdgeKind, EdgeStats};
 use super::{Aabb, Mesh};
 use glam::Vec3;
-use std::sync::Mutex;
+use std::sync::{Mutex, TryLockError};
 
 mod zpass;
 pub use zpass::camera_may_be_in_volume;
@@ -295,16 +295,21 @@ impl VolumeMesh {
 
     /// An upper bound of `indices.len()` for any light (for sizing a GPU buffer once).
     pub fn max_indices(&self) -> usize {
-        let caps = self.tris.len();
-        let walls = self.pair_tris.len() + self.other_uses.len();
-        3 * (2 * caps + 2 * walls)
+        // Caps: at most 2 triangles per triangle. Walls: |m| <= 2 on a manifold edge
+        // (both triangles oriented the same way along it), <= 1 per use elsewhere.
+        let quads = 2 * self.pair_tris.len() + self.other_uses.len();
+        6 * self.tris.len() + 6 * quads
     }
 
     /// Writes the volume for `light` (object space) into `out` as a triangle list
     /// (`out` is cleared first; its capacity is reused).
     pub fn extract(&self, light: VolumeLight, out: &mut Vec<u32>) -> ExtractStats {
         let mut own;
-        let mut guard = self.scratch.try_lock().ok();
+        let mut guard = match self.scratch.try_lock() {
+            Ok(g) => Some(g),
+            Err(TryLockError::Poisoned(p)) => Some(p.into_inner()),
+            Err(TryLockError::WouldBlock) => None,
+        };
         let facing: &mut Vec<i8> = match guard.as_deref_mut() {
             Some(v) => v,
             None => {

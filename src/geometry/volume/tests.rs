@@ -548,6 +548,7 @@ fn check_mesh(
         let stats = vm.extract(vl, &mut indices);
         let what = format!("{name} {light:?}");
         assert_eq!(stats.volume_triangles * 3, indices.len());
+        assert!(indices.len() <= vm.max_indices());
         assert_closed_and_outward(&vm, &frame, light, vl, &indices, &what);
         let prepared = prepare(&vm, &frame, light, &indices);
         let mut s = Summary::default();
