@@ -945,3 +945,9 @@ fn extract_is_usable_from_several_threads() {
         }
     });
 }
+
+#[test]
+fn volume_mesh_is_send_and_sync() {
+    fn assert_send_sync<T: Send + Sync>() {}
+    assert_send_sync::<VolumeMesh>();
+}
