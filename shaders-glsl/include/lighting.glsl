@@ -57,7 +57,9 @@ float beckmann_d(float n_dot_h, float alpha) {
     if (c2 <= 0.0) return 0.0;
     float a2 = alpha * alpha;
     float tan2 = (1.0 - c2) / c2;
-    return exp(-tan2 / a2) / (PI * a2 * c2 * c2);
+    float e = exp(-tan2 / a2);
+    if (e == 0.0) return 0.0; // far down the tail c2 * c2 underflows too: no 0 / 0
+    return e / (PI * a2 * c2 * c2);
 }
 
 float smith_schlick_ggx_g(float n_dot_l, float n_dot_v, float alpha) {
@@ -85,7 +87,9 @@ vec3 microfacet_lobe(Material m, vec3 n, vec3 l, vec3 v, bool ggx) {
     float alpha = microfacet_alpha(m.ks_roughness.w);
     float d = ggx ? ggx_d(n_dot_h, alpha) : beckmann_d(n_dot_h, alpha);
     float g = ggx ? smith_schlick_ggx_g(n_dot_l, n_dot_v, alpha) : v_cavity_g(n_dot_h, n_dot_l, n_dot_v, v_dot_h);
-    return schlick_f(m.f0_transmission.xyz, v_dot_h) * (d * g / (4.0 * n_dot_l * n_dot_v));
+    float denominator = 4.0 * n_dot_l * n_dot_v;
+    if (denominator < 1.17549435e-38) return vec3(0.0); // grazing on both sides: underflow
+    return schlick_f(m.f0_transmission.xyz, v_dot_h) * (d * g / denominator);
 }
 
 float oren_nayar_factor(float sigma, vec3 n, vec3 l, vec3 v) {

@@ -17,7 +17,7 @@ use crate::vk::{
 use crate::Result;
 use passes::{
     depth_ambient::DepthAmbientPass, encode::EncodePass, lighting::LightingPass,
-    shadow_map::ShadowMapPass,
+    shadow_map::ShadowMapPass, shadow_volume::ShadowVolumePass,
 };
 use std::collections::HashMap;
 
