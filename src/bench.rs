@@ -42,10 +42,20 @@ pub fn median(mut v: Vec<f64>) -> f64 {
 }
 
 pub fn run(args: &BenchArgs) -> Result<()> {
-    let overrides = Overrides { width: args.width, height: args.height, ..Overrides::default() };
+    let overrides = Overrides {
+        width: args.width,
+        height: args.height,
+        ..Overrides::default()
+    };
     let scene = crate::load_scene(&args.scene, &overrides)?;
     let mut report = serde_json::Map::new();
-    println!("scene {} at {}x{}, {} timed frames", args.scene.display(), scene.render.width, scene.render.height, args.frames);
+    println!(
+        "scene {} at {}x{}, {} timed frames",
+        args.scene.display(),
+        scene.render.width,
+        scene.render.height,
+        args.frames
+    );
     for backend in args.backends.split(',').map(str::trim) {
         let mut frame_ms = vec![];
         let mut passes: BTreeMap<String, Vec<f64>> = BTreeMap::new();
@@ -73,10 +83,15 @@ pub fn run(args: &BenchArgs) -> Result<()> {
                     frame_ms.push(t.elapsed().as_secs_f64() * 1e3);
                 }
             }
-            other => bail!("--backends: unknown backend {other:?} (this build has ash and reference)"),
+            other => {
+                bail!("--backends: unknown backend {other:?} (this build has ash and reference)")
+            }
         }
         let frame = median(frame_ms.clone());
-        println!("{backend:>10}: median frame {frame:.2} ms over {} frames", frame_ms.len());
+        println!(
+            "{backend:>10}: median frame {frame:.2} ms over {} frames",
+            frame_ms.len()
+        );
         let mut entry = serde_json::Map::new();
         entry.insert("median_frame_ms".into(), frame.into());
         for (label, v) in passes {

@@ -11,7 +11,11 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "senka", version, about = "A Vulkan reference renderer of the lecture \"Lighting and shading\"")]
+#[command(
+    name = "senka",
+    version,
+    about = "A Vulkan reference renderer of the lecture \"Lighting and shading\""
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -83,7 +87,11 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            let bad_input = e.chain().any(|c| c.downcast_ref::<senka::Error>().is_some_and(senka::Error::is_bad_input) || c.is::<BadArgs>());
+            let bad_input = e.chain().any(|c| {
+                c.downcast_ref::<senka::Error>()
+                    .is_some_and(senka::Error::is_bad_input)
+                    || c.is::<BadArgs>()
+            });
             eprintln!("senka: {}", one_line(&e));
             ExitCode::from(if bad_input { 2 } else { 1 })
         }
@@ -96,7 +104,11 @@ fn main() -> ExitCode {
 struct BadArgs(String);
 
 fn one_line(e: &anyhow::Error) -> String {
-    e.chain().map(|c| c.to_string()).collect::<Vec<_>>().join(": ").replace('\n', " ")
+    e.chain()
+        .map(|c| c.to_string())
+        .collect::<Vec<_>>()
+        .join(": ")
+        .replace('\n', " ")
 }
 
 impl RenderArgs {
@@ -128,7 +140,14 @@ fn info() -> Result<()> {
     println!("HDR target:           R16G16B16A16_SFLOAT; encoded target R8G8B8A8_UINT; shadow maps D32_SFLOAT");
     println!("features in use:      dynamicRendering, synchronization2, depthClamp, geometryShader (gl_PrimitiveID)");
     println!("timestamp period:     {} ns", i.timestamp_period_ns);
-    println!("validation:           {}", if i.validation { "on" } else { "off (SENKA_VALIDATION=1 turns it on)" });
+    println!(
+        "validation:           {}",
+        if i.validation {
+            "on"
+        } else {
+            "off (SENKA_VALIDATION=1 turns it on)"
+        }
+    );
     Ok(())
 }
 
@@ -155,15 +174,27 @@ fn render(args: &RenderArgs) -> Result<()> {
         _ => None,
     };
     if debug.is_some() && args.debug_light >= scene.lights.len().max(1) {
-        bail!(BadArgs(format!("--debug-light {}: the scene has {} light(s)", args.debug_light, scene.lights.len())));
+        bail!(BadArgs(format!(
+            "--debug-light {}: the scene has {} light(s)",
+            args.debug_light,
+            scene.lights.len()
+        )));
     }
-    let options = RenderOptions { debug, debug_light: args.debug_light };
+    let options = RenderOptions {
+        debug,
+        debug_light: args.debug_light,
+    };
     let (width, height, pixels, stats) = match args.backend.as_str() {
         "ash" => {
             let ctx = Context::new(&ContextOptions::default())?;
             let mut renderer = Renderer::new(&ctx)?;
             let out = renderer.render(&scene, &options)?;
-            (out.width, out.height, out.pixels, serde_json::to_value(&out.stats)?)
+            (
+                out.width,
+                out.height,
+                out.pixels,
+                serde_json::to_value(&out.stats)?,
+            )
         }
         "reference" => {
             let started = std::time::Instant::now();
@@ -172,12 +203,21 @@ fn render(args: &RenderArgs) -> Result<()> {
                 None => frame.encode(scene.render.tonemap, scene.render.encoding),
                 Some(DebugView::Normals) => frame.debug_normals(),
                 Some(DebugView::ShadowMask) => frame.debug_shadow_mask(args.debug_light),
-                Some(DebugView::Stencil) => bail!(BadArgs("--debug stencil shows the GPU's stencil: use --backend ash".into())),
+                Some(DebugView::Stencil) => bail!(BadArgs(
+                    "--debug stencil shows the GPU's stencil: use --backend ash".into()
+                )),
             };
             let ms = started.elapsed().as_secs_f64() * 1e3;
-            (frame.width, frame.height, pixels, serde_json::json!({ "cpu_ms": [["reference render", ms]] }))
+            (
+                frame.width,
+                frame.height,
+                pixels,
+                serde_json::json!({ "cpu_ms": [["reference render", ms]] }),
+            )
         }
-        other => bail!(BadArgs(format!("--backend {other}: this build has no {other} backend"))),
+        other => bail!(BadArgs(format!(
+            "--backend {other}: this build has no {other} backend"
+        ))),
     };
     let srgb = debug.is_none() && scene.render.encoding == Encoding::Srgb;
     senka::output::write_png(&args.out, width, height, &pixels, srgb)?;

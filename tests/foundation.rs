@@ -102,10 +102,19 @@ fn phong_sphere_matches_the_reference() {
     s.ambient = Vec3::splat(0.1);
     let m = add_material(
         &mut s,
-        Material { ka: Vec3::new(0.3, 0.2, 0.2), kd: Vec3::new(0.7, 0.35, 0.3), ks: Vec3::splat(0.5), shininess: 32.0, ..Material::default() },
+        Material {
+            ka: Vec3::new(0.3, 0.2, 0.2),
+            kd: Vec3::new(0.7, 0.35, 0.3),
+            ks: Vec3::splat(0.5),
+            shininess: 32.0,
+            ..Material::default()
+        },
     );
     add_object(&mut s, primitives::sphere(64, 32), Mat4::IDENTITY, m);
     s.lights.push(point(Vec3::new(2.0, 3.0, 4.0)));
     let (_, _, c) = compare::assert_matches_reference("phong sphere", &s, 2, 3000);
-    assert!(c.masked < c.compared / 4, "the mask should only cover the rim: {c:?}");
+    assert!(
+        c.masked < c.compared / 4,
+        "the mask should only cover the rim: {c:?}"
+    );
 }

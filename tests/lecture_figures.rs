@@ -17,19 +17,33 @@ fn spot_cutoff_gives_ambient_only_outside_the_cone() {
     let mut s = plane_from_above(97, 8.0, 6.0, lambert(0.8, 0.5));
     s.ambient = Vec3::splat(0.2);
     let apex = Vec3::new(0.3, 3.0, -0.2);
-    s.lights.push(Light::new(LightKind::Spot { position: apex, direction: Vec3::NEG_Y, cutoff_deg: cutoff, inner_deg: cutoff }));
+    s.lights.push(Light::new(LightKind::Spot {
+        position: apex,
+        direction: Vec3::NEG_Y,
+        cutoff_deg: cutoff,
+        inner_deg: cutoff,
+    }));
     let (gpu, reference, _) = assert_matches_reference("spot cone", &s, 2, 4000);
     let (mut outside, mut inside) = (0, 0);
     for (i, hit) in reference.hits.iter().enumerate() {
         let Some(h) = hit else { continue };
         let angle = Vec3::NEG_Y.angle_between(h.position - apex).to_degrees();
         if angle > cutoff + 0.5 {
-            assert_eq!(gpu.pixels[i], [linear_code(0.1); 3], "outside the cone at {angle} deg");
+            assert_eq!(
+                gpu.pixels[i],
+                [linear_code(0.1); 3],
+                "outside the cone at {angle} deg"
+            );
             outside += 1;
         } else if angle < cutoff - 0.5 {
             let l = (apex - h.position).normalize();
             let full = linear_code(0.1 + 0.8 * l.y);
-            assert_close(gpu.pixels[i], [full; 3], 1, &format!("inside the cone at {angle} deg"));
+            assert_close(
+                gpu.pixels[i],
+                [full; 3],
+                1,
+                &format!("inside the cone at {angle} deg"),
+            );
             inside += 1;
         }
     }
@@ -66,28 +80,59 @@ fn specular_profile_is_cos_to_the_s() {
     let light_dir = Vec3::new(0.0, -0.5, 0.75f32.sqrt()); // travel direction
     for shininess in [1.0f32, 2.0, 10.0, 1000.0] {
         let eye = Vec3::new(0.0, 1.5, 2.0);
-        let mut s = empty(width, height, camera(eye, Vec3::new(0.0, 0.0, 2.0 - 1.5 * 3f32.sqrt())));
-        let m = add_material(&mut s, Material { brdf: Brdf::Phong, ka: Vec3::ZERO, kd: Vec3::ZERO, ks: Vec3::splat(ks), shininess, ..Material::default() });
-        add_object(&mut s, primitives::plane(Vec2::splat(20.0)), Mat4::IDENTITY, m);
+        let mut s = empty(
+            width,
+            height,
+            camera(eye, Vec3::new(0.0, 0.0, 2.0 - 1.5 * 3f32.sqrt())),
+        );
+        let m = add_material(
+            &mut s,
+            Material {
+                brdf: Brdf::Phong,
+                ka: Vec3::ZERO,
+                kd: Vec3::ZERO,
+                ks: Vec3::splat(ks),
+                shininess,
+                ..Material::default()
+            },
+        );
+        add_object(
+            &mut s,
+            primitives::plane(Vec2::splat(20.0)),
+            Mat4::IDENTITY,
+            m,
+        );
         s.lights.push(directional(light_dir));
         let gpu = render(&s);
         // The row through the highlight: the mirror point of the light seen from the eye.
         let (l, n) = (-light_dir, Vec3::Y);
         let r = 2.0 * n.dot(l) * n - l;
         let mut peak = 0u8;
-        let y = (0..height).max_by_key(|&y| pixel(&gpu, width / 2, y)[0]).unwrap();
+        let y = (0..height)
+            .max_by_key(|&y| pixel(&gpu, width / 2, y)[0])
+            .unwrap();
         for x in 0..width {
-            let dir = s.camera.ray_direction(Vec2::new(x as f32 + 0.5, y as f32 + 0.5), width, height);
+            let dir =
+                s.camera
+                    .ray_direction(Vec2::new(x as f32 + 0.5, y as f32 + 0.5), width, height);
             let t = -eye.y / dir.y;
             let p = eye + dir * t;
             let v = (eye - p).normalize();
             let expected = linear_code(ks * r.dot(v).max(0.0).powf(shininess));
             let got = pixel(&gpu, x, y);
             peak = peak.max(got[0]);
-            assert_close(got, [expected; 3], 2, &format!("s = {shininess}, pixel ({x}, {y})"));
+            assert_close(
+                got,
+                [expected; 3],
+                2,
+                &format!("s = {shininess}, pixel ({x}, {y})"),
+            );
         }
         println!("s = {shininess}: row {y}, peak {peak}");
-        assert!(peak as f32 >= 255.0 * ks * 0.9, "the row passes through the highlight");
+        assert!(
+            peak as f32 >= 255.0 * ks * 0.9,
+            "the row passes through the highlight"
+        );
     }
 }
 
@@ -97,7 +142,19 @@ fn specular_profile_is_cos_to_the_s() {
 fn gouraud_misses_the_highlight_that_phong_shows() {
     let mut peaks = vec![];
     for shading in [Shading::Phong, Shading::Gouraud] {
-        let mut s = plane_from_above(65, 6.0, 3.0, Material { brdf: Brdf::Phong, ka: Vec3::ZERO, kd: Vec3::splat(0.2), ks: Vec3::splat(0.8), shininess: 50.0, ..Material::default() });
+        let mut s = plane_from_above(
+            65,
+            6.0,
+            3.0,
+            Material {
+                brdf: Brdf::Phong,
+                ka: Vec3::ZERO,
+                kd: Vec3::splat(0.2),
+                ks: Vec3::splat(0.8),
+                shininess: 50.0,
+                ..Material::default()
+            },
+        );
         s.render.shading = shading;
         s.lights.push(point(Vec3::new(0.0, 3.0, 0.0)));
         let (gpu, _, _) = assert_matches_reference(&format!("highlight {shading:?}"), &s, 2, 2000);
@@ -117,13 +174,23 @@ fn flat_shading_gives_one_colour_per_triangle() {
     let mut s = empty(128, 128, camera(Vec3::new(0.0, 0.8, 3.5), Vec3::ZERO));
     s.render.shading = Shading::Flat;
     s.ambient = Vec3::splat(0.1);
-    let m = add_material(&mut s, Material { ka: Vec3::splat(0.3), kd: Vec3::new(0.6, 0.5, 0.4), ks: Vec3::splat(0.3), shininess: 8.0, ..Material::default() });
+    let m = add_material(
+        &mut s,
+        Material {
+            ka: Vec3::splat(0.3),
+            kd: Vec3::new(0.6, 0.5, 0.4),
+            ks: Vec3::splat(0.3),
+            shininess: 8.0,
+            ..Material::default()
+        },
+    );
     add_object(&mut s, primitives::sphere(10, 6), Mat4::IDENTITY, m);
     s.lights.push(point(Vec3::new(2.0, 2.0, 3.0)));
     let gpu = render(&s);
     let reference = senka::reference::render(&s);
     let mesh = &s.objects[0].mesh;
-    let mut colours: std::collections::HashMap<usize, (std::collections::HashSet<[u8; 3]>, usize)> = Default::default();
+    let mut colours: std::collections::HashMap<usize, (std::collections::HashSet<[u8; 3]>, usize)> =
+        Default::default();
     for (i, hit) in reference.hits.iter().enumerate() {
         let Some(h) = hit else { continue };
         if reference.discontinuity[i] {
@@ -135,14 +202,25 @@ fn flat_shading_gives_one_colour_per_triangle() {
     }
     let mut checked = 0;
     for (t, (set, count)) in &colours {
-        assert_eq!(set.len(), 1, "triangle {t}: {count} px in {} colours {set:?}", set.len());
+        assert_eq!(
+            set.len(),
+            1,
+            "triangle {t}: {count} px in {} colours {set:?}",
+            set.len()
+        );
         let [a, b, c] = mesh.triangle_positions(*t);
         let centroid = (a + b + c) / 3.0;
         let n = mesh.face_normal(*t);
         let v = (s.camera.position - centroid).normalize();
-        let lit = senka::lighting::ambient_and_emissive(s.ambient, &s.materials[0]) + senka::lighting::unshadowed(&s.lights[0], &s.materials[0], centroid, n, v);
+        let lit = senka::lighting::ambient_and_emissive(s.ambient, &s.materials[0])
+            + senka::lighting::unshadowed(&s.lights[0], &s.materials[0], centroid, n, v);
         let expected = [linear_code(lit.x), linear_code(lit.y), linear_code(lit.z)];
-        assert_close(*set.iter().next().unwrap(), expected, 1, &format!("triangle {t} at its centroid"));
+        assert_close(
+            *set.iter().next().unwrap(),
+            expected,
+            1,
+            &format!("triangle {t} at its centroid"),
+        );
         checked += 1;
     }
     println!("flat: {checked} triangles, each one colour equal to its centroid's");
@@ -155,22 +233,47 @@ fn msaa_edge_pixels_average_the_four_sample_rays() {
     let mut s = empty(64, 64, camera(Vec3::new(0.0, 0.0, 4.0), Vec3::ZERO));
     s.render.msaa = 4;
     s.render.background = Vec3::new(0.1, 0.2, 0.3);
-    let m = add_material(&mut s, Material { ka: Vec3::ZERO, kd: Vec3::ZERO, emissive: Vec3::new(0.9, 0.6, 0.3), ..Material::default() });
+    let m = add_material(
+        &mut s,
+        Material {
+            ka: Vec3::ZERO,
+            kd: Vec3::ZERO,
+            emissive: Vec3::new(0.9, 0.6, 0.3),
+            ..Material::default()
+        },
+    );
     // A square turned 20 degrees: its edges cross pixels at every coverage.
-    add_object(&mut s, primitives::plane(Vec2::splat(2.0)), Mat4::from_rotation_z(0.35) * Mat4::from_rotation_x(std::f32::consts::FRAC_PI_2), m);
+    add_object(
+        &mut s,
+        primitives::plane(Vec2::splat(2.0)),
+        Mat4::from_rotation_z(0.35) * Mat4::from_rotation_x(std::f32::consts::FRAC_PI_2),
+        m,
+    );
     let gpu = render(&s);
     let reference = senka::reference::Reference::new(&s);
     let mut edges = 0;
     for y in 0..64 {
         for x in 0..64 {
-            let samples: Vec<_> = senka::config::MSAA4_POSITIONS.iter().map(|o| reference.sample(Vec2::new(x as f32 + o[0], y as f32 + o[1]))).collect();
+            let samples: Vec<_> = senka::config::MSAA4_POSITIONS
+                .iter()
+                .map(|o| reference.sample(Vec2::new(x as f32 + o[0], y as f32 + o[1])))
+                .collect();
             let covered = samples.iter().filter(|s| s.hit.is_some()).count();
             if covered == 0 || covered == 4 {
                 continue;
             }
             let mean = samples.iter().map(|s| s.color).sum::<Vec3>() / 4.0;
-            let expected = [linear_code(mean.x), linear_code(mean.y), linear_code(mean.z)];
-            assert_close(pixel(&gpu, x, y), expected, 2, &format!("edge pixel ({x}, {y}) with {covered}/4 samples covered"));
+            let expected = [
+                linear_code(mean.x),
+                linear_code(mean.y),
+                linear_code(mean.z),
+            ];
+            assert_close(
+                pixel(&gpu, x, y),
+                expected,
+                2,
+                &format!("edge pixel ({x}, {y}) with {covered}/4 samples covered"),
+            );
             edges += 1;
         }
     }

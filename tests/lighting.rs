@@ -11,14 +11,25 @@ use glam::{Mat4, Vec2, Vec3};
 use senka::geometry::primitives;
 use senka::scene::*;
 
-const BRDFS: [Brdf; 6] = [Brdf::Lambert, Brdf::Phong, Brdf::BlinnPhong, Brdf::CookTorrance, Brdf::OrenNayar, Brdf::TorranceSparrow];
+const BRDFS: [Brdf; 6] = [
+    Brdf::Lambert,
+    Brdf::Phong,
+    Brdf::BlinnPhong,
+    Brdf::CookTorrance,
+    Brdf::OrenNayar,
+    Brdf::TorranceSparrow,
+];
 
 fn material(brdf: Brdf) -> Material {
     Material {
         brdf,
         ka: Vec3::new(0.5, 0.4, 0.3),
         kd: Vec3::new(0.7, 0.5, 0.3),
-        ks: if brdf == Brdf::Lambert { Vec3::ZERO } else { Vec3::splat(0.4) },
+        ks: if brdf == Brdf::Lambert {
+            Vec3::ZERO
+        } else {
+            Vec3::splat(0.4)
+        },
         shininess: 24.0,
         roughness: 0.35,
         f0: Vec3::new(0.5, 0.4, 0.3),
@@ -28,11 +39,25 @@ fn material(brdf: Brdf) -> Material {
 
 /// A sphere resting on a floor, seen from the front and above.
 fn sphere_on_floor(size: u32, brdf: Brdf) -> Scene {
-    let mut s = empty(size, size, camera(Vec3::new(0.0, 2.5, 5.0), Vec3::new(0.0, 0.6, 0.0)));
+    let mut s = empty(
+        size,
+        size,
+        camera(Vec3::new(0.0, 2.5, 5.0), Vec3::new(0.0, 0.6, 0.0)),
+    );
     s.ambient = Vec3::splat(0.05);
     let m = add_material(&mut s, material(brdf));
-    add_object(&mut s, primitives::sphere(48, 24), Mat4::from_translation(Vec3::Y), m);
-    add_object(&mut s, primitives::plane(Vec2::splat(8.0)), Mat4::IDENTITY, m);
+    add_object(
+        &mut s,
+        primitives::sphere(48, 24),
+        Mat4::from_translation(Vec3::Y),
+        m,
+    );
+    add_object(
+        &mut s,
+        primitives::plane(Vec2::splat(8.0)),
+        Mat4::IDENTITY,
+        m,
+    );
     s
 }
 
@@ -53,9 +78,18 @@ fn light(kind: &str) -> Light {
 #[test]
 fn every_light_attenuation_and_brdf_matches_the_reference() {
     for kind in ["point", "spot", "directional"] {
-        for (att_name, attenuation) in
-            [("none", Attenuation::None), ("inverse-square", Attenuation::InverseSquare), ("L7", Attenuation::Heuristic { c1: 0.3, c2: 0.1, c3: 0.02 })]
-        {
+        for (att_name, attenuation) in [
+            ("none", Attenuation::None),
+            ("inverse-square", Attenuation::InverseSquare),
+            (
+                "L7",
+                Attenuation::Heuristic {
+                    c1: 0.3,
+                    c2: 0.1,
+                    c3: 0.02,
+                },
+            ),
+        ] {
             for brdf in BRDFS {
                 let mut s = sphere_on_floor(64, brdf);
                 let mut l = light(kind);
@@ -96,7 +130,11 @@ fn twenty_lights_in_one_pass_match_the_reference() {
     for i in 0..20 {
         let a = i as f32 * 0.314;
         let mut l = match i % 3 {
-            0 => point(Vec3::new(3.0 * a.cos(), 2.0 + (i % 4) as f32, 3.0 * a.sin())),
+            0 => point(Vec3::new(
+                3.0 * a.cos(),
+                2.0 + (i % 4) as f32,
+                3.0 * a.sin(),
+            )),
             1 => Light::new(LightKind::Spot {
                 position: Vec3::new(2.0 * a.cos(), 4.0, 2.0 * a.sin()),
                 direction: Vec3::new(-0.3 * a.cos(), -1.0, -0.3 * a.sin()).normalize(),
@@ -141,7 +179,11 @@ fn range_cuts_the_light_off_exactly() {
     for (i, hit) in reference.hits.iter().enumerate() {
         if let Some(h) = hit {
             if h.position.distance(Vec3::Y) > 2.05 {
-                assert_eq!(gpu.pixels[i], [ambient; 3], "beyond the range at {}", h.position);
+                assert_eq!(
+                    gpu.pixels[i], [ambient; 3],
+                    "beyond the range at {}",
+                    h.position
+                );
                 outside += 1;
             }
         }
@@ -156,8 +198,19 @@ fn two_sided_materials_are_lit_from_behind() {
     for two_sided in [false, true] {
         let mut s = empty(64, 64, camera(Vec3::new(0.0, -3.0, 0.5), Vec3::ZERO));
         s.ambient = Vec3::splat(0.2);
-        let m = add_material(&mut s, Material { two_sided, ..material(Brdf::Phong) });
-        add_object(&mut s, primitives::plane(Vec2::splat(3.0)), Mat4::IDENTITY, m);
+        let m = add_material(
+            &mut s,
+            Material {
+                two_sided,
+                ..material(Brdf::Phong)
+            },
+        );
+        add_object(
+            &mut s,
+            primitives::plane(Vec2::splat(3.0)),
+            Mat4::IDENTITY,
+            m,
+        );
         s.lights.push(point(Vec3::new(0.5, -2.0, 1.0)));
         let gpu = render(&s);
         let visible = gpu.pixels.iter().filter(|p| **p != [0, 0, 0]).count();

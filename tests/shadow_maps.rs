@@ -21,32 +21,54 @@ fn hard_shadow_maps_agree_with_shadow_rays() {
         let reference = senka::reference::render(&s);
         let a = agreement(&gpu, &reference, 0, 0);
         println!("map, {kind}: {a}");
-        assert!(a.coverage >= 0.15, "{kind}: the shadow covers {:.1}% of the floor", 100.0 * a.coverage);
+        assert!(
+            a.coverage >= 0.15,
+            "{kind}: the shadow covers {:.1}% of the floor",
+            100.0 * a.coverage
+        );
         assert!(a.precision >= 0.99 && a.recall >= 0.99, "{kind}: {a}");
 
         // Acne: no shadowed pixel where the reference says lit and N.L > 0.2.
         let mut acne = 0;
         for (i, hit) in reference.hits.iter().enumerate() {
             let Some(h) = hit else { continue };
-            if !reference.discontinuity[i] && reference.light_visibility[0][i] > 0.5 && h.n_dot_l[0] > 0.2 && gpu.pixels[i][0] < 128 {
+            if !reference.discontinuity[i]
+                && reference.light_visibility[0][i] > 0.5
+                && h.n_dot_l[0] > 0.2
+                && gpu.pixels[i][0] < 128
+            {
                 acne += 1;
             }
         }
         assert_eq!(acne, 0, "{kind}: {acne} acne pixels");
         let gap = contact_gap(&gpu, &reference, 0, 1);
         println!("map, {kind}: widest contact gap {gap} px");
-        assert!(gap <= 2, "{kind}: peter-panning gap of {gap} px at the cube's contact");
+        assert!(
+            gap <= 2,
+            "{kind}: peter-panning gap of {gap} px at the cube's contact"
+        );
     }
 }
 
 /// The widest run of floor pixels next to the cube that the reference shadows and the GPU
 /// lights (walking away from the cube along rows and columns).
-fn contact_gap(gpu: &senka::render::RenderOutput, reference: &senka::reference::Frame, receiver: usize, caster: usize) -> usize {
+fn contact_gap(
+    gpu: &senka::render::RenderOutput,
+    reference: &senka::reference::Frame,
+    receiver: usize,
+    caster: usize,
+) -> usize {
     let (w, h) = (gpu.width as i32, gpu.height as i32);
-    let object = |x: i32, y: i32| reference.hits[(y * w + x) as usize].as_ref().map(|h| h.object);
+    let object = |x: i32, y: i32| {
+        reference.hits[(y * w + x) as usize]
+            .as_ref()
+            .map(|h| h.object)
+    };
     let missed = |x: i32, y: i32| {
         let i = (y * w + x) as usize;
-        object(x, y) == Some(receiver) && reference.light_visibility[0][i] < 0.5 && gpu.pixels[i][0] >= 128
+        object(x, y) == Some(receiver)
+            && reference.light_visibility[0][i] < 0.5
+            && gpu.pixels[i][0] >= 128
     };
     let mut widest = 0;
     for y in 1..h - 1 {
@@ -78,16 +100,37 @@ fn pcf_penumbra_is_monotone_and_grows_with_the_kernel() {
     let mut s = empty(size, size, camera(Vec3::new(0.0, 5.0, 0.0), Vec3::ZERO));
     s.ambient = Vec3::splat(0.2);
     let m = add_material(&mut s, lambert(0.7, 0.5));
-    add_object(&mut s, primitives::plane(Vec2::splat(8.0)), Mat4::IDENTITY, m);
-    add_object(&mut s, primitives::cube(), Mat4::from_translation(Vec3::new(-2.0, 0.8, 0.0)) * Mat4::from_scale(Vec3::new(4.0, 0.1, 8.0)), m);
+    add_object(
+        &mut s,
+        primitives::plane(Vec2::splat(8.0)),
+        Mat4::IDENTITY,
+        m,
+    );
+    add_object(
+        &mut s,
+        primitives::cube(),
+        Mat4::from_translation(Vec3::new(-2.0, 0.8, 0.0))
+            * Mat4::from_scale(Vec3::new(4.0, 0.1, 8.0)),
+        m,
+    );
     let reference = senka::reference::render(&s);
     // The floor pixels of the centre row right of the slab: x from about 0.1 to 2.
     let row = size / 2;
-    let columns: Vec<u32> = (0..size).filter(|&x| reference.hits[(row * size + x) as usize].as_ref().is_some_and(|h| h.object == 0 && h.position.x > 0.1)).collect();
+    let columns: Vec<u32> = (0..size)
+        .filter(|&x| {
+            reference.hits[(row * size + x) as usize]
+                .as_ref()
+                .is_some_and(|h| h.object == 0 && h.position.x > 0.1)
+        })
+        .collect();
     assert!(columns.len() > 60);
     let mut widths = vec![];
     let mut hard: Option<Vec<u8>> = None;
-    for (technique, kernel) in [(ShadowTechnique::Map, 1), (ShadowTechnique::Pcf, 3), (ShadowTechnique::Pcf, 7)] {
+    for (technique, kernel) in [
+        (ShadowTechnique::Map, 1),
+        (ShadowTechnique::Pcf, 3),
+        (ShadowTechnique::Pcf, 7),
+    ] {
         let mut l = directional(Vec3::new(1.0, -1.0, 0.0));
         l.shadow = technique;
         l.pcf_kernel = kernel;
@@ -95,25 +138,40 @@ fn pcf_penumbra_is_monotone_and_grows_with_the_kernel() {
         let mut s = s.clone();
         s.lights = vec![l];
         let gpu = shadow_mask(&s, 0);
-        let profile: Vec<u8> = columns.iter().map(|&x| gpu.pixels[(row * size + x) as usize][0]).collect();
+        let profile: Vec<u8> = columns
+            .iter()
+            .map(|&x| gpu.pixels[(row * size + x) as usize][0])
+            .collect();
         for pair in profile.windows(2) {
-            assert!(pair[1] as i32 >= pair[0] as i32 - 1, "{technique:?} {kernel}: not monotone across the edge: {profile:?}");
+            assert!(
+                pair[1] as i32 >= pair[0] as i32 - 1,
+                "{technique:?} {kernel}: not monotone across the edge: {profile:?}"
+            );
         }
         let penumbra = profile.iter().filter(|v| **v > 4 && **v < 251).count();
         println!("{technique:?} kernel {kernel}: penumbra {penumbra} px: {profile:?}");
-        assert!(profile[0] < 5 && *profile.last().unwrap() > 250, "{technique:?} {kernel}: shadowed at x = 0.1, lit at x = 2");
+        assert!(
+            profile[0] < 5 && *profile.last().unwrap() > 250,
+            "{technique:?} {kernel}: shadowed at x = 0.1, lit at x = 2"
+        );
         widths.push(penumbra);
         match &hard {
             None => hard = Some(profile),
             Some(h) => {
                 let edge = h.iter().position(|v| *v > 128).unwrap();
                 for i in (0..profile.len()).filter(|&i| i + 20 < edge || i > edge + 20) {
-                    assert_eq!(profile[i], h[i], "{technique:?} {kernel}: far from the edge, sample {i}");
+                    assert_eq!(
+                        profile[i], h[i],
+                        "{technique:?} {kernel}: far from the edge, sample {i}"
+                    );
                 }
             }
         }
     }
-    assert!(widths[1] > widths[0] && widths[2] > widths[1], "penumbra widths {widths:?} must grow with the kernel");
+    assert!(
+        widths[1] > widths[0] && widths[2] > widths[1],
+        "penumbra widths {widths:?} must grow with the kernel"
+    );
 }
 
 /// The lecture's aliasing figure: with the camera much closer than the light, a 256 map
@@ -122,12 +180,31 @@ fn pcf_penumbra_is_monotone_and_grows_with_the_kernel() {
 fn larger_maps_reduce_shadow_aliasing() {
     let mut errors = vec![];
     for size in [256, 2048] {
-        let mut s = empty(128, 128, camera(Vec3::new(0.3, 0.8, 1.2), Vec3::new(0.0, 0.0, 0.0)));
+        let mut s = empty(
+            128,
+            128,
+            camera(Vec3::new(0.3, 0.8, 1.2), Vec3::new(0.0, 0.0, 0.0)),
+        );
         s.ambient = Vec3::splat(0.2);
         let m = add_material(&mut s, lambert(0.7, 0.5));
-        add_object(&mut s, primitives::plane(Vec2::splat(40.0)), Mat4::IDENTITY, m);
-        add_object(&mut s, primitives::cube(), Mat4::from_translation(Vec3::new(-0.3, 0.5, -0.5)) * Mat4::from_rotation_y(0.3), m);
-        let mut l = Light::new(LightKind::Spot { position: Vec3::new(-6.0, 12.0, -6.0), direction: Vec3::new(0.45, -0.8, 0.4).normalize(), cutoff_deg: 20.0, inner_deg: 20.0 });
+        add_object(
+            &mut s,
+            primitives::plane(Vec2::splat(40.0)),
+            Mat4::IDENTITY,
+            m,
+        );
+        add_object(
+            &mut s,
+            primitives::cube(),
+            Mat4::from_translation(Vec3::new(-0.3, 0.5, -0.5)) * Mat4::from_rotation_y(0.3),
+            m,
+        );
+        let mut l = Light::new(LightKind::Spot {
+            position: Vec3::new(-6.0, 12.0, -6.0),
+            direction: Vec3::new(0.45, -0.8, 0.4).normalize(),
+            cutoff_deg: 20.0,
+            inner_deg: 20.0,
+        });
         l.shadow = ShadowTechnique::Map;
         l.shadow_map_size = size;
         s.lights.push(l);
@@ -139,6 +216,13 @@ fn larger_maps_reduce_shadow_aliasing() {
         println!("map {size}: {err} misclassified floor px; {a}");
         errors.push(err);
     }
-    assert!(errors[0] > 20, "a 256 map aliases visibly: {} px", errors[0]);
-    assert!(errors[1] * 3 <= errors[0], "a 2048 map must cut the edge error: {errors:?}");
+    assert!(
+        errors[0] > 20,
+        "a 256 map aliases visibly: {} px",
+        errors[0]
+    );
+    assert!(
+        errors[1] * 3 <= errors[0],
+        "a 2048 map must cut the edge error: {errors:?}"
+    );
 }

@@ -22,7 +22,11 @@ fn volumes_agree_with_shadow_rays_for_every_light_kind() {
         s.lights.push(stage_light(kind, ShadowTechnique::Volume));
         let a = agreement(&shadow_mask(&s, 0), &senka::reference::render(&s), 0, 0);
         println!("volume, {kind}: {a}");
-        assert!(a.coverage >= 0.15, "{kind}: the shadow covers {:.1}% of the floor", 100.0 * a.coverage);
+        assert!(
+            a.coverage >= 0.15,
+            "{kind}: the shadow covers {:.1}% of the floor",
+            100.0 * a.coverage
+        );
         assert!(a.precision >= 0.995 && a.recall >= 0.995, "{kind}: {a}");
         // And the lit image itself matches the reference.
         assert_matches_reference(&format!("volume-lit stage, {kind}"), &s, 2, 10000);
@@ -33,13 +37,31 @@ fn volumes_agree_with_shadow_rays_for_every_light_kind() {
 /// agrees; depth-pass, whose counts the near plane cuts open, is shown to fail there.
 #[test]
 fn depth_fail_survives_the_camera_inside_a_volume_and_depth_pass_does_not() {
-    let mut s = empty(128, 128, camera(Vec3::new(0.0, 1.0, 2.5), Vec3::new(0.0, 0.0, -0.5)));
+    let mut s = empty(
+        128,
+        128,
+        camera(Vec3::new(0.0, 1.0, 2.5), Vec3::new(0.0, 0.0, -0.5)),
+    );
     s.ambient = Vec3::splat(0.2);
     let m = add_material(&mut s, lambert(0.7, 0.5));
-    add_object(&mut s, primitives::plane(Vec2::splat(20.0)), Mat4::IDENTITY, m);
+    add_object(
+        &mut s,
+        primitives::plane(Vec2::splat(20.0)),
+        Mat4::IDENTITY,
+        m,
+    );
     // A roof high above the camera, covering it and the near half of the floor it sees.
-    add_object(&mut s, primitives::cube(), Mat4::from_translation(Vec3::new(0.0, 3.0, 2.0)) * Mat4::from_scale(Vec3::new(8.0, 0.2, 4.0)), m);
-    s.lights.push(Light { shadow: ShadowTechnique::Volume, ..directional(Vec3::new(0.0, -1.0, 0.0)) });
+    add_object(
+        &mut s,
+        primitives::cube(),
+        Mat4::from_translation(Vec3::new(0.0, 3.0, 2.0))
+            * Mat4::from_scale(Vec3::new(8.0, 0.2, 4.0)),
+        m,
+    );
+    s.lights.push(Light {
+        shadow: ShadowTechnique::Volume,
+        ..directional(Vec3::new(0.0, -1.0, 0.0))
+    });
     let reference = senka::reference::render(&s);
     let mut figures = vec![];
     for method in [VolumeMethod::ZFail, VolumeMethod::ZPass, VolumeMethod::Auto] {
@@ -47,42 +69,102 @@ fn depth_fail_survives_the_camera_inside_a_volume_and_depth_pass_does_not() {
         s.render.shadow_volume_method = method;
         let a = agreement(&shadow_mask(&s, 0), &reference, 0, 0);
         println!("camera inside the volume, {method:?}: {a}");
-        assert!(a.coverage > 0.15 && a.coverage < 0.85, "both lit and shadowed floor in view: {a}");
+        assert!(
+            a.coverage > 0.15 && a.coverage < 0.85,
+            "both lit and shadowed floor in view: {a}"
+        );
         figures.push(a);
     }
-    assert!(figures[0].precision >= 0.995 && figures[0].recall >= 0.995, "depth-fail: {}", figures[0]);
+    assert!(
+        figures[0].precision >= 0.995 && figures[0].recall >= 0.995,
+        "depth-fail: {}",
+        figures[0]
+    );
     let zpass = figures[1];
-    assert!(zpass.precision < 0.9 || zpass.recall < 0.9, "depth-pass must fail with the camera inside a volume: {zpass}");
+    assert!(
+        zpass.precision < 0.9 || zpass.recall < 0.9,
+        "depth-pass must fail with the camera inside a volume: {zpass}"
+    );
     // auto must notice the camera may be inside and count depth-fail.
-    assert!(figures[2].precision >= 0.995 && figures[2].recall >= 0.995, "auto: {}", figures[2]);
+    assert!(
+        figures[2].precision >= 0.995 && figures[2].recall >= 0.995,
+        "auto: {}",
+        figures[2]
+    );
 }
 
 /// The stencil debug view: count 1 behind one closed convex occluder, 2 where two overlap.
 #[test]
 fn stencil_counts_are_one_behind_one_occluder_and_two_behind_two() {
-    let mut s = empty(128, 128, camera(Vec3::new(0.0, 6.0, 4.0), Vec3::new(0.5, 0.0, 0.0)));
+    let mut s = empty(
+        128,
+        128,
+        camera(Vec3::new(0.0, 6.0, 4.0), Vec3::new(0.5, 0.0, 0.0)),
+    );
     let m = add_material(&mut s, lambert(0.7, 0.5));
-    add_object(&mut s, primitives::plane(Vec2::splat(12.0)), Mat4::IDENTITY, m);
-    let cubes = [(Vec3::new(-0.6, 1.0, 0.0), 1.0), (Vec3::new(-0.1, 2.5, 0.0), 1.0)];
+    add_object(
+        &mut s,
+        primitives::plane(Vec2::splat(12.0)),
+        Mat4::IDENTITY,
+        m,
+    );
+    let cubes = [
+        (Vec3::new(-0.6, 1.0, 0.0), 1.0),
+        (Vec3::new(-0.1, 2.5, 0.0), 1.0),
+    ];
     for (c, size) in cubes {
-        add_object(&mut s, primitives::cube(), Mat4::from_translation(c) * Mat4::from_scale(Vec3::splat(size)), m);
+        add_object(
+            &mut s,
+            primitives::cube(),
+            Mat4::from_translation(c) * Mat4::from_scale(Vec3::splat(size)),
+            m,
+        );
     }
     let travel = Vec3::new(0.6, -1.0, 0.0).normalize();
-    s.lights.push(Light { shadow: ShadowTechnique::Volume, ..directional(travel) });
-    let stencil = render_with(&s, &RenderOptions { debug: Some(DebugView::Stencil), debug_light: 0 });
+    s.lights.push(Light {
+        shadow: ShadowTechnique::Volume,
+        ..directional(travel)
+    });
+    let stencil = render_with(
+        &s,
+        &RenderOptions {
+            debug: Some(DebugView::Stencil),
+            debug_light: 0,
+        },
+    );
     let reference = senka::reference::render(&s);
     let mut seen = [0usize; 3];
     for (i, hit) in reference.hits.iter().enumerate() {
-        let Some(h) = hit.as_ref().filter(|h| h.object == 0) else { continue };
+        let Some(h) = hit.as_ref().filter(|h| h.object == 0) else {
+            continue;
+        };
         if reference.discontinuity[i] {
             continue;
         }
         // How many cubes the ray from this floor point toward the light passes through.
-        let count = cubes.iter().filter(|(c, size)| ray_hits_box(h.position, -travel, *c - Vec3::splat(size * 0.5), *c + Vec3::splat(size * 0.5))).count();
-        assert_eq!(stencil.pixels[i][0] as usize, 64 * count, "floor at {} behind {count} cube(s)", h.position);
+        let count = cubes
+            .iter()
+            .filter(|(c, size)| {
+                ray_hits_box(
+                    h.position,
+                    -travel,
+                    *c - Vec3::splat(size * 0.5),
+                    *c + Vec3::splat(size * 0.5),
+                )
+            })
+            .count();
+        assert_eq!(
+            stencil.pixels[i][0] as usize,
+            64 * count,
+            "floor at {} behind {count} cube(s)",
+            h.position
+        );
         seen[count] += 1;
     }
-    println!("stencil: {} px lit (0), {} px behind one cube (1), {} px behind both (2)", seen[0], seen[1], seen[2]);
+    println!(
+        "stencil: {} px lit (0), {} px behind one cube (1), {} px behind both (2)",
+        seen[0], seen[1], seen[2]
+    );
     assert!(seen.iter().all(|n| *n > 100), "{seen:?}");
 }
 
@@ -100,15 +182,24 @@ fn ray_hits_box(origin: Vec3, dir: Vec3, lo: Vec3, hi: Vec3) -> bool {
 fn msaa_shadow_edges_average_the_four_sample_rays() {
     let mut s = shadow_stage(96, false);
     s.render.msaa = 4;
-    s.lights.push(Light { shadow: ShadowTechnique::Volume, ..directional(Vec3::new(0.45, -1.0, 0.3)) });
+    s.lights.push(Light {
+        shadow: ShadowTechnique::Volume,
+        ..directional(Vec3::new(0.45, -1.0, 0.3))
+    });
     let gpu = render(&s);
     let reference = senka::reference::Reference::new(&s);
     let mut edges = 0;
     for y in 0..96 {
         for x in 0..96 {
-            let samples: Vec<_> = senka::config::MSAA4_POSITIONS.iter().map(|o| reference.sample(Vec2::new(x as f32 + o[0], y as f32 + o[1]))).collect();
+            let samples: Vec<_> = senka::config::MSAA4_POSITIONS
+                .iter()
+                .map(|o| reference.sample(Vec2::new(x as f32 + o[0], y as f32 + o[1])))
+                .collect();
             // Only shadow edges: every sample on the floor, visibility split between them.
-            if !samples.iter().all(|s| s.hit.as_ref().is_some_and(|h| h.object == 0)) {
+            if !samples
+                .iter()
+                .all(|s| s.hit.as_ref().is_some_and(|h| h.object == 0))
+            {
                 continue;
             }
             let lit = samples.iter().filter(|s| s.visibility[0] > 0.5).count();
@@ -116,8 +207,17 @@ fn msaa_shadow_edges_average_the_four_sample_rays() {
                 continue;
             }
             let mean = samples.iter().map(|s| s.color).sum::<Vec3>() / 4.0;
-            let expected = [linear_code(mean.x), linear_code(mean.y), linear_code(mean.z)];
-            assert_close(pixel(&gpu, x, y), expected, 2, &format!("shadow-edge pixel ({x}, {y}), {lit}/4 samples lit"));
+            let expected = [
+                linear_code(mean.x),
+                linear_code(mean.y),
+                linear_code(mean.z),
+            ];
+            assert_close(
+                pixel(&gpu, x, y),
+                expected,
+                2,
+                &format!("shadow-edge pixel ({x}, {y}), {lit}/4 samples lit"),
+            );
             edges += 1;
         }
     }
@@ -130,8 +230,16 @@ fn msaa_shadow_edges_average_the_four_sample_rays() {
 #[test]
 fn two_volume_lights_give_four_regions() {
     let mut s = shadow_stage(128, false);
-    s.lights.push(Light { shadow: ShadowTechnique::Volume, intensity: Vec3::new(0.6, 0.5, 0.4), ..directional(Vec3::new(0.6, -1.0, 0.2)) });
-    s.lights.push(Light { shadow: ShadowTechnique::Volume, intensity: Vec3::new(0.3, 0.4, 0.6), ..point(Vec3::new(-0.8, 2.8, 1.5)) });
+    s.lights.push(Light {
+        shadow: ShadowTechnique::Volume,
+        intensity: Vec3::new(0.6, 0.5, 0.4),
+        ..directional(Vec3::new(0.6, -1.0, 0.2))
+    });
+    s.lights.push(Light {
+        shadow: ShadowTechnique::Volume,
+        intensity: Vec3::new(0.3, 0.4, 0.6),
+        ..point(Vec3::new(-0.8, 2.8, 1.5))
+    });
     let (_, reference, _) = assert_matches_reference("two volume lights", &s, 2, 8000);
     let mut regions = [0usize; 4];
     for (i, hit) in reference.hits.iter().enumerate() {

@@ -17,7 +17,12 @@ use std::time::Instant;
 
 impl Renderer {
     /// Records, submits and waits for one frame of an uploaded scene.
-    pub fn draw(&mut self, scene: &Scene, gpu: &mut GpuScene, options: &RenderOptions) -> Result<RenderOutput> {
+    pub fn draw(
+        &mut self,
+        scene: &Scene,
+        gpu: &mut GpuScene,
+        options: &RenderOptions,
+    ) -> Result<RenderOutput> {
         let started = Instant::now();
         if let Some(v) = gpu.volumes.as_mut() {
             v.update(scene);
@@ -31,7 +36,11 @@ impl Renderer {
         };
         gpu.set_debug(debug_mode, debug_gpu_light);
         let stencil_readback = match options.debug {
-            Some(DebugView::Stencil) => Some(Buffer::new(&self.ctx, BufferDesc::readback(gpu.width as u64 * gpu.height as u64), "stencil readback")?),
+            Some(DebugView::Stencil) => Some(Buffer::new(
+                &self.ctx,
+                BufferDesc::readback(gpu.width as u64 * gpu.height as u64),
+                "stencil readback",
+            )?),
             _ => None,
         };
         let passes = &self.passes[&scene.render.msaa];
@@ -57,28 +66,75 @@ impl Renderer {
         let frame_ms = started.elapsed().as_secs_f64() * 1e3;
 
         let pixels = match &stencil_readback {
-            Some(buffer) => buffer.mapped().iter().map(|s| [(64 * (*s as u32 & STENCIL_VOLUME_COUNT_MASK)).min(255) as u8; 3]).collect(),
-            None => gpu.targets.readback.mapped().chunks_exact(4).map(|p| [p[0], p[1], p[2]]).collect(),
+            Some(buffer) => buffer
+                .mapped()
+                .iter()
+                .map(|s| [(64 * (*s as u32 & STENCIL_VOLUME_COUNT_MASK)).min(255) as u8; 3])
+                .collect(),
+            None => gpu
+                .targets
+                .readback
+                .mapped()
+                .chunks_exact(4)
+                .map(|p| [p[0], p[1], p[2]])
+                .collect(),
         };
         let mut stats = Stats {
-            gpu_ms: self.timestamps.read()?.into_iter().map(|(l, ns)| (l, ns * 1e-6)).collect(),
-            cpu_ms: vec![("shadow-volume extraction".into(), extract_ms), ("frame (extract + record + submit + wait)".into(), frame_ms)],
-            counts: vec![("objects".into(), gpu.draws.len() as u64), ("lights".into(), scene.lights.len() as u64)],
+            gpu_ms: self
+                .timestamps
+                .read()?
+                .into_iter()
+                .map(|(l, ns)| (l, ns * 1e-6))
+                .collect(),
+            cpu_ms: vec![
+                ("shadow-volume extraction".into(), extract_ms),
+                ("frame (extract + record + submit + wait)".into(), frame_ms),
+            ],
+            counts: vec![
+                ("objects".into(), gpu.draws.len() as u64),
+                ("lights".into(), scene.lights.len() as u64),
+            ],
         };
         for lv in gpu.volumes.iter().flat_map(|v| &v.lights) {
             let l = lv.scene_light;
-            stats.cpu_ms.push((format!("light {l}: volume extraction"), lv.extract_ms));
-            stats.counts.push((format!("light {l}: silhouette edges"), lv.silhouette_edges as u64));
-            stats.counts.push((format!("light {l}: volume triangles"), lv.volume_triangles as u64));
-            stats.counts.push((format!("light {l}: per-triangle baseline triangles"), lv.baseline_triangles as u64));
-            stats.counts.push((format!("light {l}: depth-pass counting"), lv.depth_pass as u64));
+            stats
+                .cpu_ms
+                .push((format!("light {l}: volume extraction"), lv.extract_ms));
+            stats.counts.push((
+                format!("light {l}: silhouette edges"),
+                lv.silhouette_edges as u64,
+            ));
+            stats.counts.push((
+                format!("light {l}: volume triangles"),
+                lv.volume_triangles as u64,
+            ));
+            stats.counts.push((
+                format!("light {l}: per-triangle baseline triangles"),
+                lv.baseline_triangles as u64,
+            ));
+            stats.counts.push((
+                format!("light {l}: depth-pass counting"),
+                lv.depth_pass as u64,
+            ));
         }
-        Ok(RenderOutput { width: gpu.width, height: gpu.height, pixels, stats })
+        Ok(RenderOutput {
+            width: gpu.width,
+            height: gpu.height,
+            pixels,
+            stats,
+        })
     }
 }
 
 /// Passes 2-4 inside one dynamic rendering over the HDR target and the depth-stencil.
-fn record_scene(cmd: &Cmd, scene: &Scene, gpu: &GpuScene, passes: &Passes, options: &RenderOptions, timestamps: &mut Timestamps) {
+fn record_scene(
+    cmd: &Cmd,
+    scene: &Scene,
+    gpu: &GpuScene,
+    passes: &Passes,
+    options: &RenderOptions,
+    timestamps: &mut Timestamps,
+) {
     let t = &gpu.targets;
     cmd.barriers(&[
         ImageBarrier {
@@ -86,28 +142,40 @@ fn record_scene(cmd: &Cmd, scene: &Scene, gpu: &GpuScene, passes: &Passes, optio
             src_stage: raw::PipelineStageFlags2::FRAGMENT_SHADER,
             src_access: raw::AccessFlags2::NONE,
             dst_stage: raw::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT,
-            dst_access: raw::AccessFlags2::COLOR_ATTACHMENT_WRITE | raw::AccessFlags2::COLOR_ATTACHMENT_READ,
+            dst_access: raw::AccessFlags2::COLOR_ATTACHMENT_WRITE
+                | raw::AccessFlags2::COLOR_ATTACHMENT_READ,
             old_layout: raw::ImageLayout::UNDEFINED,
             new_layout: raw::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
         },
         ImageBarrier {
             image: &t.depth,
-            src_stage: raw::PipelineStageFlags2::LATE_FRAGMENT_TESTS | raw::PipelineStageFlags2::COPY,
+            src_stage: raw::PipelineStageFlags2::LATE_FRAGMENT_TESTS
+                | raw::PipelineStageFlags2::COPY,
             src_access: raw::AccessFlags2::NONE,
-            dst_stage: raw::PipelineStageFlags2::EARLY_FRAGMENT_TESTS | raw::PipelineStageFlags2::LATE_FRAGMENT_TESTS,
-            dst_access: raw::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE | raw::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_READ,
+            dst_stage: raw::PipelineStageFlags2::EARLY_FRAGMENT_TESTS
+                | raw::PipelineStageFlags2::LATE_FRAGMENT_TESTS,
+            dst_access: raw::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE
+                | raw::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_READ,
             old_layout: raw::ImageLayout::UNDEFINED,
             new_layout: raw::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
         },
     ]);
     let bg = scene.render.background;
-    let background = if options.debug.is_some() { [0.0; 4] } else { [bg.x, bg.y, bg.z, 1.0] };
+    let background = if options.debug.is_some() {
+        [0.0; 4]
+    } else {
+        [bg.x, bg.y, bg.z, 1.0]
+    };
     let color = attachment(
         t.hdr.view,
         raw::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
         raw::AttachmentLoadOp::CLEAR,
         raw::AttachmentStoreOp::STORE,
-        raw::ClearValue { color: raw::ClearColorValue { float32: background } },
+        raw::ClearValue {
+            color: raw::ClearColorValue {
+                float32: background,
+            },
+        },
     );
     // Depth and stencil live only inside this rendering: cleared on load (depth 1, stencil 0)
     // and not stored, except for the stencil view, which copies the counts out afterwards.
@@ -116,37 +184,67 @@ fn record_scene(cmd: &Cmd, scene: &Scene, gpu: &GpuScene, passes: &Passes, optio
         t.depth.view,
         raw::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
         raw::AttachmentLoadOp::CLEAR,
-        if keep { raw::AttachmentStoreOp::STORE } else { raw::AttachmentStoreOp::DONT_CARE },
-        raw::ClearValue { depth_stencil: raw::ClearDepthStencilValue { depth: 1.0, stencil: 0 } },
+        if keep {
+            raw::AttachmentStoreOp::STORE
+        } else {
+            raw::AttachmentStoreOp::DONT_CARE
+        },
+        raw::ClearValue {
+            depth_stencil: raw::ClearDepthStencilValue {
+                depth: 1.0,
+                stencil: 0,
+            },
+        },
     );
     cmd.begin_rendering(t.hdr.extent(), Some(color), Some(depth), true);
     passes.depth_ambient.record(cmd, gpu);
     timestamps.mark(cmd, "depth + ambient");
 
     let debug_light = gpu.gpu_light.get(options.debug_light).copied();
-    let output = if options.debug == Some(DebugView::ShadowMask) { LightingOutput::ShadowMask } else { LightingOutput::Lit };
+    let output = if options.debug == Some(DebugView::ShadowMask) {
+        LightingOutput::ShadowMask
+    } else {
+        LightingOutput::Lit
+    };
     match options.debug {
         None if gpu.plain_lights > 0 => {
-            passes.lighting.record(cmd, gpu, 0, gpu.plain_lights, false, output);
-            timestamps.mark(cmd, format!("lighting: {} lights in one pass", gpu.plain_lights));
+            passes
+                .lighting
+                .record(cmd, gpu, 0, gpu.plain_lights, false, output);
+            timestamps.mark(
+                cmd,
+                format!("lighting: {} lights in one pass", gpu.plain_lights),
+            );
         }
         Some(DebugView::ShadowMask) if debug_light.is_some_and(|l| l < gpu.plain_lights) => {
-            passes.lighting.record(cmd, gpu, debug_light.unwrap(), 1, false, output);
+            passes
+                .lighting
+                .record(cmd, gpu, debug_light.unwrap(), 1, false, output);
         }
         _ => {}
     }
     if options.debug != Some(DebugView::Normals) {
-        for (i, lv) in gpu.volumes.iter().flat_map(|v| v.lights.iter().map(move |lv| (v, lv))).enumerate() {
+        for (i, lv) in gpu
+            .volumes
+            .iter()
+            .flat_map(|v| v.lights.iter().map(move |lv| (v, lv)))
+            .enumerate()
+        {
             let (volumes, lv) = lv;
             let gpu_light = gpu.gpu_light[lv.scene_light];
             if options.debug.is_some() && Some(gpu_light) != debug_light {
                 continue;
             }
-            passes.shadow_volume.record(cmd, gpu, volumes, lv, i > 0 && options.debug.is_none());
+            passes
+                .shadow_volume
+                .record(cmd, gpu, volumes, lv, i > 0 && options.debug.is_none());
             timestamps.mark(cmd, format!("light {}: stencil volumes", lv.scene_light));
             if options.debug != Some(DebugView::Stencil) {
                 passes.lighting.record(cmd, gpu, gpu_light, 1, true, output);
-                timestamps.mark(cmd, format!("light {}: lighting where stencil = 0", lv.scene_light));
+                timestamps.mark(
+                    cmd,
+                    format!("light {}: lighting where stencil = 0", lv.scene_light),
+                );
             }
         }
     }
@@ -158,7 +256,8 @@ fn copy_stencil(cmd: &Cmd, gpu: &GpuScene, buffer: &Buffer) {
     let depth = &gpu.targets.depth;
     cmd.barriers(&[ImageBarrier {
         image: depth,
-        src_stage: raw::PipelineStageFlags2::EARLY_FRAGMENT_TESTS | raw::PipelineStageFlags2::LATE_FRAGMENT_TESTS,
+        src_stage: raw::PipelineStageFlags2::EARLY_FRAGMENT_TESTS
+            | raw::PipelineStageFlags2::LATE_FRAGMENT_TESTS,
         src_access: raw::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE,
         dst_stage: raw::PipelineStageFlags2::COPY,
         dst_access: raw::AccessFlags2::TRANSFER_READ,

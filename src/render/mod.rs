@@ -121,8 +121,14 @@ impl Renderer {
             };
             self.passes.insert(samples, passes);
         }
-        if scene.lights.iter().any(|l| l.shadow == crate::scene::ShadowTechnique::Planar) {
-            return Err(crate::Error::MissingFeature("planar shadows: not implemented yet (use map, pcf or volume)".into()));
+        if scene
+            .lights
+            .iter()
+            .any(|l| l.shadow == crate::scene::ShadowTechnique::Planar)
+        {
+            return Err(crate::Error::MissingFeature(
+                "planar shadows: not implemented yet (use map, pcf or volume)".into(),
+            ));
         }
         let mut gpu = GpuScene::new(&self.ctx, &self.set_layout, &self.samplers, scene)?;
         gpu.volumes = volumes::Volumes::new(&self.ctx, scene, &gpu)?;
@@ -134,7 +140,13 @@ impl Renderer {
         // Multisampled images cannot be copied to a buffer: the stencil view reads 1 sample.
         let single;
         let scene = if options.debug == Some(DebugView::Stencil) && scene.render.msaa != 1 {
-            single = Scene { render: crate::scene::RenderSettings { msaa: 1, ..scene.render.clone() }, ..scene.clone() };
+            single = Scene {
+                render: crate::scene::RenderSettings {
+                    msaa: 1,
+                    ..scene.render.clone()
+                },
+                ..scene.clone()
+            };
             &single
         } else {
             scene

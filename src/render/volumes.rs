@@ -47,11 +47,23 @@ pub struct Volumes {
 impl Volumes {
     /// Builds the per-mesh data once; `None` when no light uses volumes.
     pub fn new(ctx: &Context, scene: &Scene, gpu: &GpuScene) -> Result<Option<Volumes>> {
-        let volume_lights = scene.lights.iter().filter(|l| l.shadow == ShadowTechnique::Volume).count();
+        let volume_lights = scene
+            .lights
+            .iter()
+            .filter(|l| l.shadow == ShadowTechnique::Volume)
+            .count();
         if volume_lights == 0 {
             return Ok(None);
         }
-        let casting: Vec<bool> = (0..gpu.meshes.len()).map(|m| scene.objects.iter().enumerate().any(|(i, o)| o.casts_shadows && gpu.object_mesh[i] == m)).collect();
+        let casting: Vec<bool> = (0..gpu.meshes.len())
+            .map(|m| {
+                scene
+                    .objects
+                    .iter()
+                    .enumerate()
+                    .any(|(i, o)| o.casts_shadows && gpu.object_mesh[i] == m)
+            })
+            .collect();
         let mut vertex_data: Vec<[f32; 4]> = vec![];
         let mut max_indices = 0;
         let mut meshes = vec![];
@@ -63,13 +75,34 @@ impl Volumes {
             let vm = VolumeMesh::new(mesh);
             let base = vertex_data.len() as i32;
             vertex_data.extend_from_slice(vm.vertices());
-            let users = scene.objects.iter().enumerate().filter(|(i, o)| o.casts_shadows && gpu.object_mesh[*i] == m).count();
+            let users = scene
+                .objects
+                .iter()
+                .enumerate()
+                .filter(|(i, o)| o.casts_shadows && gpu.object_mesh[*i] == m)
+                .count();
             max_indices += vm.max_indices() * users * volume_lights;
             meshes.push(Some((vm, base)));
         }
-        let vertices = Buffer::with_data(ctx, raw::BufferUsageFlags::VERTEX_BUFFER, &vertex_data, "shadow volume vertices")?;
-        let indices = Buffer::new(ctx, BufferDesc::host_to_gpu(4 * max_indices as u64, raw::BufferUsageFlags::INDEX_BUFFER), "shadow volume indices")?;
-        Ok(Some(Volumes { meshes, vertices, indices, scratch: vec![], object_mesh: gpu.object_mesh.clone(), lights: vec![] }))
+        let vertices = Buffer::with_data(
+            ctx,
+            raw::BufferUsageFlags::VERTEX_BUFFER,
+            &vertex_data,
+            "shadow volume vertices",
+        )?;
+        let indices = Buffer::new(
+            ctx,
+            BufferDesc::host_to_gpu(4 * max_indices as u64, raw::BufferUsageFlags::INDEX_BUFFER),
+            "shadow volume indices",
+        )?;
+        Ok(Some(Volumes {
+            meshes,
+            vertices,
+            indices,
+            scratch: vec![],
+            object_mesh: gpu.object_mesh.clone(),
+            lights: vec![],
+        }))
     }
 
     /// Extracts every volume light's volumes for this frame into the index buffer.
@@ -78,7 +111,12 @@ impl Volumes {
         let mut written = 0usize;
         let caster_bounds = scene.caster_bounds();
         let near_plane = near_plane_corners(scene);
-        for (li, light) in scene.lights.iter().enumerate().filter(|(_, l)| l.shadow == ShadowTechnique::Volume) {
+        for (li, light) in scene
+            .lights
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| l.shadow == ShadowTechnique::Volume)
+        {
             let started = Instant::now();
             let mut lv = LightVolumes {
                 scene_light: li,
@@ -91,21 +129,34 @@ impl Volumes {
             };
             let world_light = match light.kind {
                 LightKind::Directional { direction } => VolumeLight::Directional(direction),
-                LightKind::Point { position } | LightKind::Spot { position, .. } => VolumeLight::Point(position),
+                LightKind::Point { position } | LightKind::Spot { position, .. } => {
+                    VolumeLight::Point(position)
+                }
             };
             lv.depth_pass = match scene.render.shadow_volume_method {
                 VolumeMethod::ZPass => true,
                 VolumeMethod::ZFail => false,
-                VolumeMethod::Auto => !camera_may_be_in_volume(near_plane, world_light, caster_bounds),
+                VolumeMethod::Auto => {
+                    !camera_may_be_in_volume(near_plane, world_light, caster_bounds)
+                }
             };
-            for (oi, o) in scene.objects.iter().enumerate().filter(|(_, o)| o.casts_shadows) {
-                let Some((vm, base)) = &self.meshes[self.object_mesh[oi]] else { continue };
+            for (oi, o) in scene
+                .objects
+                .iter()
+                .enumerate()
+                .filter(|(_, o)| o.casts_shadows)
+            {
+                let Some((vm, base)) = &self.meshes[self.object_mesh[oi]] else {
+                    continue;
+                };
                 // The light in the caster's object space: volumes are built there and placed
                 // by the same model matrix as the caster itself.
                 let inverse = o.model.inverse();
                 let local = match world_light {
                     VolumeLight::Point(p) => VolumeLight::Point(inverse.transform_point3(p)),
-                    VolumeLight::Directional(d) => VolumeLight::Directional(inverse.transform_vector3(d)),
+                    VolumeLight::Directional(d) => {
+                        VolumeLight::Directional(inverse.transform_vector3(d))
+                    }
                 };
                 let stats = vm.extract(local, &mut self.scratch);
                 lv.silhouette_edges += stats.silhouette_edges;
@@ -130,5 +181,6 @@ impl Volumes {
 /// The camera's near-plane rectangle in the world.
 fn near_plane_corners(scene: &Scene) -> [glam::Vec3; 4] {
     let inv = scene.camera.view_projection(scene.aspect()).inverse();
-    [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)].map(|(x, y)| inv.project_point3(glam::Vec3::new(x, y, 0.0)))
+    [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+        .map(|(x, y)| inv.project_point3(glam::Vec3::new(x, y, 0.0)))
 }

@@ -27,9 +27,20 @@ pub fn output_dir() -> PathBuf {
 }
 
 /// Compares `gpu` with the encoded reference frame; `tolerance` in 8-bit codes.
-pub fn compare(gpu: &RenderOutput, reference: &Frame, expected: &[[u8; 3]], tolerance: u8) -> Comparison {
+pub fn compare(
+    gpu: &RenderOutput,
+    reference: &Frame,
+    expected: &[[u8; 3]],
+    tolerance: u8,
+) -> Comparison {
     assert_eq!((gpu.width, gpu.height), (reference.width, reference.height));
-    let mut c = Comparison { compared: 0, masked: 0, max_diff: 0, over: 0, worst: None };
+    let mut c = Comparison {
+        compared: 0,
+        masked: 0,
+        max_diff: 0,
+        over: 0,
+        worst: None,
+    };
     for y in 0..gpu.height {
         for x in 0..gpu.width {
             let i = (y * gpu.width + x) as usize;
@@ -42,7 +53,10 @@ pub fn compare(gpu: &RenderOutput, reference: &Frame, expected: &[[u8; 3]], tole
             }
             c.compared += 1;
             let (a, b) = (gpu.pixels[i], expected[i]);
-            let d = (0..3).map(|k| (a[k] as i32 - b[k] as i32).unsigned_abs() as u8).max().unwrap();
+            let d = (0..3)
+                .map(|k| (a[k] as i32 - b[k] as i32).unsigned_abs() as u8)
+                .max()
+                .unwrap();
             if d > tolerance {
                 c.over += 1;
             }
@@ -57,7 +71,12 @@ pub fn compare(gpu: &RenderOutput, reference: &Frame, expected: &[[u8; 3]], tole
 
 /// Renders `scene` on both backends and asserts agreement within `tolerance` codes outside
 /// the mask, with at least `min_compared` compared pixels. Prints the figures.
-pub fn assert_matches_reference(name: &str, scene: &Scene, tolerance: u8, min_compared: usize) -> (RenderOutput, Frame, Comparison) {
+pub fn assert_matches_reference(
+    name: &str,
+    scene: &Scene,
+    tolerance: u8,
+    min_compared: usize,
+) -> (RenderOutput, Frame, Comparison) {
     let gpu = super::render(scene);
     let reference = senka::reference::render(scene);
     let expected = reference.encode(scene.render.tonemap, scene.render.encoding);
@@ -84,8 +103,15 @@ pub fn assert_matches_reference(name: &str, scene: &Scene, tolerance: u8, min_co
 /// Writes actual, expected and an amplified diff (masked pixels blue) and returns their paths.
 pub fn write_images(name: &str, gpu: &RenderOutput, expected: &[[u8; 3]], mask: &[bool]) -> String {
     let dir = output_dir();
-    let safe: String = name.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
-    let paths = [dir.join(format!("{safe}.gpu.png")), dir.join(format!("{safe}.expected.png")), dir.join(format!("{safe}.diff.png"))];
+    let safe: String = name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
+    let paths = [
+        dir.join(format!("{safe}.gpu.png")),
+        dir.join(format!("{safe}.expected.png")),
+        dir.join(format!("{safe}.diff.png")),
+    ];
     let diff: Vec<[u8; 3]> = gpu
         .pixels
         .iter()
@@ -95,12 +121,19 @@ pub fn write_images(name: &str, gpu: &RenderOutput, expected: &[[u8; 3]], mask: 
             if *m {
                 return [0, 0, 96];
             }
-            let d = (0..3).map(|k| (a[k] as i32 - b[k] as i32).unsigned_abs()).max().unwrap();
+            let d = (0..3)
+                .map(|k| (a[k] as i32 - b[k] as i32).unsigned_abs())
+                .max()
+                .unwrap();
             [(d * 32).min(255) as u8; 3]
         })
         .collect();
     for (path, px) in paths.iter().zip([&gpu.pixels, &expected.to_vec(), &diff]) {
         senka::output::write_png(path, gpu.width, gpu.height, px, false).unwrap();
     }
-    paths.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+    paths
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
 }

@@ -95,15 +95,58 @@ pub fn point(position: Vec3) -> Light {
 /// The shadow tests' stage: a floor (object 0) with a cube resting on it (object 1), a
 /// sphere (2) and, when `torus`, a torus (3) floating above it, framed closely from above.
 pub fn shadow_stage(size: u32, torus: bool) -> Scene {
-    let mut s = empty(size, size, camera(Vec3::new(0.0, 4.2, 3.6), Vec3::new(0.0, 0.0, 0.2)));
+    let mut s = empty(
+        size,
+        size,
+        camera(Vec3::new(0.0, 4.2, 3.6), Vec3::new(0.0, 0.0, 0.2)),
+    );
     s.ambient = Vec3::splat(0.2);
-    let floor = add_material(&mut s, Material { brdf: Brdf::Lambert, ka: Vec3::splat(0.5), kd: Vec3::splat(0.7), ks: Vec3::ZERO, ..Material::default() });
-    let solid = add_material(&mut s, Material { ka: Vec3::new(0.5, 0.3, 0.2), kd: Vec3::new(0.7, 0.4, 0.3), ks: Vec3::splat(0.3), ..Material::default() });
-    add_object(&mut s, primitives::plane(Vec2::splat(12.0)), Mat4::IDENTITY, floor);
-    add_object(&mut s, primitives::cube(), Mat4::from_translation(Vec3::new(-1.0, 0.5, 0.0)) * Mat4::from_rotation_y(0.4), solid);
-    add_object(&mut s, primitives::sphere(48, 24), Mat4::from_translation(Vec3::new(0.9, 1.1, 0.4)) * Mat4::from_scale(Vec3::splat(0.55)), solid);
+    let floor = add_material(
+        &mut s,
+        Material {
+            brdf: Brdf::Lambert,
+            ka: Vec3::splat(0.5),
+            kd: Vec3::splat(0.7),
+            ks: Vec3::ZERO,
+            ..Material::default()
+        },
+    );
+    let solid = add_material(
+        &mut s,
+        Material {
+            ka: Vec3::new(0.5, 0.3, 0.2),
+            kd: Vec3::new(0.7, 0.4, 0.3),
+            ks: Vec3::splat(0.3),
+            ..Material::default()
+        },
+    );
+    add_object(
+        &mut s,
+        primitives::plane(Vec2::splat(12.0)),
+        Mat4::IDENTITY,
+        floor,
+    );
+    add_object(
+        &mut s,
+        primitives::cube(),
+        Mat4::from_translation(Vec3::new(-1.0, 0.5, 0.0)) * Mat4::from_rotation_y(0.4),
+        solid,
+    );
+    add_object(
+        &mut s,
+        primitives::sphere(48, 24),
+        Mat4::from_translation(Vec3::new(0.9, 1.1, 0.4)) * Mat4::from_scale(Vec3::splat(0.55)),
+        solid,
+    );
     if torus {
-        add_object(&mut s, primitives::torus(1.0, 0.25, 48, 24), Mat4::from_translation(Vec3::new(0.1, 0.8, -1.2)) * Mat4::from_rotation_x(0.5) * Mat4::from_scale(Vec3::splat(0.7)), solid);
+        add_object(
+            &mut s,
+            primitives::torus(1.0, 0.25, 48, 24),
+            Mat4::from_translation(Vec3::new(0.1, 0.8, -1.2))
+                * Mat4::from_rotation_x(0.5)
+                * Mat4::from_scale(Vec3::splat(0.7)),
+            solid,
+        );
     }
     s
 }

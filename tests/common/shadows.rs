@@ -20,14 +20,34 @@ pub struct Agreement {
 
 /// The GPU's visibility of `light` per pixel as 0..=255 (255 lit).
 pub fn shadow_mask(scene: &Scene, light: usize) -> RenderOutput {
-    super::render_with(scene, &RenderOptions { debug: Some(DebugView::ShadowMask), debug_light: light })
+    super::render_with(
+        scene,
+        &RenderOptions {
+            debug: Some(DebugView::ShadowMask),
+            debug_light: light,
+        },
+    )
 }
 
 /// Precision and recall of the shadowed class on the pixels of object `receiver` (by the
 /// reference's primary rays), outside the reference's discontinuity mask. A GPU pixel is
 /// shadowed when its mask value is below 128.
-pub fn agreement(gpu_mask: &RenderOutput, reference: &Frame, light: usize, receiver: usize) -> Agreement {
-    let mut a = Agreement { receiver: 0, masked: 0, true_shadow: 0, false_shadow: 0, missed_shadow: 0, coverage: 0.0, precision: 0.0, recall: 0.0 };
+pub fn agreement(
+    gpu_mask: &RenderOutput,
+    reference: &Frame,
+    light: usize,
+    receiver: usize,
+) -> Agreement {
+    let mut a = Agreement {
+        receiver: 0,
+        masked: 0,
+        true_shadow: 0,
+        false_shadow: 0,
+        missed_shadow: 0,
+        coverage: 0.0,
+        precision: 0.0,
+        recall: 0.0,
+    };
     let mut ref_shadow = 0;
     for (i, hit) in reference.hits.iter().enumerate() {
         if hit.as_ref().is_none_or(|h| h.object != receiver) {

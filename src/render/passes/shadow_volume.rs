@@ -12,7 +12,7 @@ use crate::render::gpu::Push;
 use crate::render::gpu_scene::GpuScene;
 use crate::render::shaders;
 use crate::render::volumes::{LightVolumes, Volumes};
-use crate::vk::{Blend, ColorTarget, Cmd, Context, Pipeline, PipelineDesc, PipelineLayout};
+use crate::vk::{Blend, Cmd, ColorTarget, Context, Pipeline, PipelineDesc, PipelineLayout};
 use crate::Result;
 
 pub struct ShadowVolumePass {
@@ -24,28 +24,65 @@ pub struct ShadowVolumePass {
 impl ShadowVolumePass {
     pub fn new(ctx: &Context, layout: &PipelineLayout, samples: u32) -> Result<ShadowVolumePass> {
         // Colour is attached (the rendering's) but never written by these pipelines.
-        let color = Some(ColorTarget { format: shaders::HDR_FORMAT, blend: Blend::None, write: false });
+        let color = Some(ColorTarget {
+            format: shaders::HDR_FORMAT,
+            blend: Blend::None,
+            write: false,
+        });
         let ds = Some(ctx.depth_stencil_format());
-        let build = |desc: PipelineDesc, vs| Pipeline::new(ctx, layout, &desc.shaders(vs, None).targets(color, ds, samples));
+        let build = |desc: PipelineDesc, vs| {
+            Pipeline::new(
+                ctx,
+                layout,
+                &desc.shaders(vs, None).targets(color, ds, samples),
+            )
+        };
         Ok(ShadowVolumePass {
-            clear_counts: build(PipelineDesc::stencil_clear_counts(), shaders::FULLSCREEN_VERT)?,
-            depth_fail: build(PipelineDesc::stencil_volume_depth_fail(), shaders::VOLUME_VERT)?,
-            depth_pass: build(PipelineDesc::stencil_volume_depth_pass(), shaders::VOLUME_VERT)?,
+            clear_counts: build(
+                PipelineDesc::stencil_clear_counts(),
+                shaders::FULLSCREEN_VERT,
+            )?,
+            depth_fail: build(
+                PipelineDesc::stencil_volume_depth_fail(),
+                shaders::VOLUME_VERT,
+            )?,
+            depth_pass: build(
+                PipelineDesc::stencil_volume_depth_pass(),
+                shaders::VOLUME_VERT,
+            )?,
         })
     }
 
     /// Leaves in the count bits, per pixel (per sample with msaa), the signed number of
     /// volume surfaces between the visible surface and the light.
-    pub fn record(&self, cmd: &Cmd, gpu: &GpuScene, volumes: &Volumes, light: &LightVolumes, clear_first: bool) {
+    pub fn record(
+        &self,
+        cmd: &Cmd,
+        gpu: &GpuScene,
+        volumes: &Volumes,
+        light: &LightVolumes,
+        clear_first: bool,
+    ) {
         if clear_first {
             cmd.bind_pipeline(&self.clear_counts);
             cmd.set_faces(true, false);
             cmd.draw(3);
         }
-        let pipeline = if light.depth_pass { &self.depth_pass } else { &self.depth_fail };
+        let pipeline = if light.depth_pass {
+            &self.depth_pass
+        } else {
+            &self.depth_fail
+        };
         cmd.bind_pipeline(pipeline);
         cmd.bind_set(pipeline, 0, &gpu.set);
-        cmd.push(pipeline, &Push { first_light: gpu.gpu_light[light.scene_light], light_count: 1, ..Push::default() });
+        cmd.push(
+            pipeline,
+            &Push {
+                first_light: gpu.gpu_light[light.scene_light],
+                light_count: 1,
+                ..Push::default()
+            },
+        );
         cmd.bind_vertex_buffer(&volumes.vertices);
         cmd.bind_index_buffer(&volumes.indices, 0);
         for d in &light.draws {
