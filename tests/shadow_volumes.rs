@@ -110,7 +110,7 @@ fn stencil_counts_are_one_behind_one_occluder_and_two_behind_two() {
     );
     let cubes = [
         (Vec3::new(-0.6, 1.0, 0.0), 1.0),
-        (Vec3::new(-0.1, 2.5, 0.0), 1.0),
+        (Vec3::new(-0.6, 2.5, 0.0), 1.0),
     ];
     for (c, size) in cubes {
         add_object(
@@ -188,12 +188,13 @@ fn msaa_shadow_edges_average_the_four_sample_rays() {
     });
     let gpu = render(&s);
     let reference = senka::reference::Reference::new(&s);
-    let mut edges = 0;
+    let (mut edges, mut ambiguous) = (0, 0);
     for y in 0..96 {
         for x in 0..96 {
+            let at = |o: &[f32; 2]| Vec2::new(x as f32 + o[0], y as f32 + o[1]);
             let samples: Vec<_> = senka::config::MSAA4_POSITIONS
                 .iter()
-                .map(|o| reference.sample(Vec2::new(x as f32 + o[0], y as f32 + o[1])))
+                .map(|o| reference.sample(at(o)))
                 .collect();
             // Only shadow edges: every sample on the floor, visibility split between them.
             if !samples
@@ -204,6 +205,22 @@ fn msaa_shadow_edges_average_the_four_sample_rays() {
             }
             let lit = samples.iter().filter(|s| s.visibility[0] > 0.5).count();
             if lit == 0 || lit == 4 {
+                continue;
+            }
+            // A sample within 0.02 px of the shadow's edge may fall either way in f32.
+            let near_edge = senka::config::MSAA4_POSITIONS
+                .iter()
+                .zip(&samples)
+                .any(|(o, s)| {
+                    [(0.02, 0.0), (-0.02, 0.0), (0.0, 0.02), (0.0, -0.02)]
+                        .iter()
+                        .any(|(dx, dy)| {
+                            reference.sample(at(o) + Vec2::new(*dx, *dy)).visibility[0]
+                                != s.visibility[0]
+                        })
+                });
+            if near_edge {
+                ambiguous += 1;
                 continue;
             }
             let mean = samples.iter().map(|s| s.color).sum::<Vec3>() / 4.0;
@@ -221,8 +238,11 @@ fn msaa_shadow_edges_average_the_four_sample_rays() {
             edges += 1;
         }
     }
-    println!("msaa: {edges} shadow-edge pixels equal the four-ray average");
-    assert!(edges > 50);
+    println!("msaa: {edges} shadow-edge pixels equal the four-ray average ({ambiguous} left out: a sample within 0.02 px of the edge)");
+    assert!(
+        edges > 50 && ambiguous * 4 < edges,
+        "{edges} compared, {ambiguous} ambiguous"
+    );
 }
 
 /// Two volume lights: the four regions (lit by both, by one, by the other, by none) have

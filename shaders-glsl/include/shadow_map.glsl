@@ -16,6 +16,25 @@ uint cube_face(vec3 r) {
     return r.z >= 0.0 ? 4u : 5u;
 }
 
+vec3 light_ndc(ShadowLayer s, vec3 p) {
+    vec4 c = s.view_proj * vec4(p, 1.0);
+    return c.xyz / c.w;
+}
+
+// Receiver-plane depth bias for PCF: a tap k texels from the lookup point must compare the
+// depth of the receiver's own plane there, not the centre's depth, or a wide kernel on a
+// slanted receiver shadows itself. Returns d(depth) / d(ndc.xy) along the plane with normal
+// n through p, from two tangent steps of `step` world units projected into the map.
+vec2 receiver_plane_gradient(ShadowLayer s, vec3 p, vec3 n, vec3 ndc, float step) {
+    vec3 t1 = normalize(cross(n, abs(n.y) < 0.9 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0)));
+    vec3 t2 = cross(n, t1);
+    vec3 a = light_ndc(s, p + t1 * step) - ndc;
+    vec3 b = light_ndc(s, p + t2 * step) - ndc;
+    float det = a.x * b.y - a.y * b.x;
+    if (abs(det) < 1e-20) return vec2(0.0); // the receiver is edge-on to the light
+    return vec2(a.z * b.y - b.z * a.y, b.z * a.x - a.z * b.x) / det;
+}
+
 // Visibility in [0, 1] of `light` at world point p with (unit) surface normal n.
 float shadow_map_visibility(Light light, vec3 p, vec3 n) {
     uint layer = light.shadow.x;
@@ -41,15 +60,18 @@ float shadow_map_visibility(Light light, vec3 p, vec3 n) {
     if (light.info.y == SHADOW_MAP) {
         return texture(sampler2DArrayShadow(shadow_atlas, shadow_nearest), vec4(uv * scale, float(layer), depth));
     }
-    // PCF: the average of a kernel x kernel grid of bilinear compare taps, one texel apart.
+    // PCF: the average of a kernel x kernel grid of bilinear compare taps, one texel apart,
+    // each compared at the receiver plane's depth under it.
     // Taps stay inside this light's part of the atlas (clamped half a texel from its rim), so
     // at a cube-face seam the kernel repeats the face's edge texels instead of crossing over.
     int radius = int(light.shadow.z) / 2;
+    vec2 gradient = receiver_plane_gradient(s, p, n, ndc, texel);
     float sum = 0.0;
     for (int j = -radius; j <= radius; ++j) {
         for (int i = -radius; i <= radius; ++i) {
             vec2 t = clamp(uv + vec2(i, j) / size, vec2(0.5 / size), vec2(1.0 - 0.5 / size));
-            sum += texture(sampler2DArrayShadow(shadow_atlas, shadow_linear), vec4(t * scale, float(layer), depth));
+            float tap_depth = max(depth + dot(gradient, vec2(i, j) * (2.0 / size)), 0.0);
+            sum += texture(sampler2DArrayShadow(shadow_atlas, shadow_linear), vec4(t * scale, float(layer), tap_depth));
         }
     }
     float taps = float((2 * radius + 1) * (2 * radius + 1));

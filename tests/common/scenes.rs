@@ -98,7 +98,7 @@ pub fn shadow_stage(size: u32, torus: bool) -> Scene {
     let mut s = empty(
         size,
         size,
-        camera(Vec3::new(0.0, 4.2, 3.6), Vec3::new(0.0, 0.0, 0.2)),
+        camera(Vec3::new(0.0, 3.4, 3.0), Vec3::new(0.0, 0.0, 0.0)),
     );
     s.ambient = Vec3::splat(0.2);
     let floor = add_material(
@@ -129,13 +129,15 @@ pub fn shadow_stage(size: u32, torus: bool) -> Scene {
     add_object(
         &mut s,
         primitives::cube(),
-        Mat4::from_translation(Vec3::new(-1.0, 0.5, 0.0)) * Mat4::from_rotation_y(0.4),
+        Mat4::from_translation(Vec3::new(-0.9, 0.6, 0.0))
+            * Mat4::from_rotation_y(0.4)
+            * Mat4::from_scale(Vec3::splat(1.2)),
         solid,
     );
     add_object(
         &mut s,
         primitives::sphere(48, 24),
-        Mat4::from_translation(Vec3::new(0.9, 1.1, 0.4)) * Mat4::from_scale(Vec3::splat(0.55)),
+        Mat4::from_translation(Vec3::new(0.9, 1.1, 0.4)) * Mat4::from_scale(Vec3::splat(0.65)),
         solid,
     );
     if torus {
@@ -154,14 +156,14 @@ pub fn shadow_stage(size: u32, torus: bool) -> Scene {
 /// One light of each kind, placed for `shadow_stage`.
 pub fn stage_light(kind: &str, shadow: ShadowTechnique) -> Light {
     let mut l = match kind {
-        "directional" => directional(Vec3::new(0.45, -1.0, 0.3)),
+        "directional" => directional(Vec3::new(0.7, -1.0, 0.45)),
         "spot" => Light::new(LightKind::Spot {
-            position: Vec3::new(-0.6, 3.2, 1.2),
-            direction: (Vec3::new(0.0, 0.0, -0.2) - Vec3::new(-0.6, 3.2, 1.2)).normalize(),
-            cutoff_deg: 55.0,
-            inner_deg: 55.0,
+            position: Vec3::new(-0.1, 1.7, 1.3),
+            direction: (Vec3::new(0.1, 0.0, -0.8) - Vec3::new(-0.1, 1.7, 1.3)).normalize(),
+            cutoff_deg: 60.0,
+            inner_deg: 60.0,
         }),
-        _ => point(Vec3::new(0.3, 2.6, 1.0)),
+        _ => point(Vec3::new(0.3, 2.1, 0.9)),
     };
     l.shadow = shadow;
     l
