@@ -5,7 +5,11 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn senka(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_senka")).args(args).current_dir(env!("CARGO_MANIFEST_DIR")).output().expect("run senka")
+    Command::new(env!("CARGO_BIN_EXE_senka"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run senka")
 }
 
 fn scratch(name: &str) -> PathBuf {
@@ -21,9 +25,16 @@ fn stderr(o: &Output) -> String {
 /// Exit 2 with exactly one line on stderr that contains `expected`.
 fn assert_bad_input(o: &Output, expected: &str) {
     let err = stderr(o);
-    assert_eq!(o.status.code(), Some(2), "exit status for bad input; stderr: {err}");
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "exit status for bad input; stderr: {err}"
+    );
     assert_eq!(err.trim_end().lines().count(), 1, "one line: {err:?}");
-    assert!(err.contains(expected), "{err:?} should contain {expected:?}");
+    assert!(
+        err.contains(expected),
+        "{err:?} should contain {expected:?}"
+    );
     assert!(!err.contains("panicked"), "{err}");
 }
 
@@ -54,9 +65,19 @@ fn render_writes_a_png_and_prints_its_path() {
     for backend in ["ash", "reference"] {
         let out = scratch(&format!("good-{backend}.png"));
         let _ = std::fs::remove_file(&out);
-        let o = senka(&["render", scene.to_str().unwrap(), "--out", out.to_str().unwrap(), "--backend", backend]);
+        let o = senka(&[
+            "render",
+            scene.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--backend",
+            backend,
+        ]);
         assert!(o.status.success(), "{backend}: {}", stderr(&o));
-        assert_eq!(String::from_utf8_lossy(&o.stdout).trim(), out.display().to_string());
+        assert_eq!(
+            String::from_utf8_lossy(&o.stdout).trim(),
+            out.display().to_string()
+        );
         let (w, h, _) = senka::output::read_png(&out).unwrap();
         assert_eq!((w, h), (32, 24));
     }
@@ -68,26 +89,66 @@ fn stats_and_debug_views_are_written() {
     let out = scratch("stats.png");
     let stats = scratch("stats.json");
     for debug in ["stencil", "normals", "shadow-mask"] {
-        let o = senka(&["render", scene.to_str().unwrap(), "--out", out.to_str().unwrap(), "--debug", debug, "--stats", stats.to_str().unwrap()]);
+        let o = senka(&[
+            "render",
+            scene.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--debug",
+            debug,
+            "--stats",
+            stats.to_str().unwrap(),
+        ]);
         assert!(o.status.success(), "{debug}: {}", stderr(&o));
     }
-    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
-    assert!(json["gpu_ms"].as_array().is_some_and(|a| !a.is_empty()), "{json}");
-    assert!(json["counts"].to_string().contains("silhouette edges"), "{json}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
+    assert!(
+        json["gpu_ms"].as_array().is_some_and(|a| !a.is_empty()),
+        "{json}"
+    );
+    assert!(
+        json["counts"].to_string().contains("silhouette edges"),
+        "{json}"
+    );
 }
 
 #[test]
 fn a_bad_scene_names_its_file_and_line_and_exits_2() {
-    let bad = write_scene("bad_kind.toml", &GOOD.replace("kind = \"point\"", "kind = \"sopt\""));
+    let bad = write_scene(
+        "bad_kind.toml",
+        &GOOD.replace("kind = \"point\"", "kind = \"sopt\""),
+    );
     let out = scratch("never.png");
     let _ = std::fs::remove_file(&out);
-    let o = senka(&["render", bad.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let o = senka(&[
+        "render",
+        bad.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_bad_input(&o, "bad_kind.toml:9: light[0].kind: unknown \"sopt\"");
     assert!(!out.exists(), "nothing is written for bad input");
-    let missing = senka(&["render", "no/such/scene.toml", "--out", out.to_str().unwrap()]);
+    let missing = senka(&[
+        "render",
+        "no/such/scene.toml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_bad_input(&missing, "no/such/scene.toml");
-    let range = write_scene("bad_shininess.toml", &format!("{GOOD}\n[[material]]\nname = \"m\"\nshininess = 0.0\n"));
-    assert_bad_input(&senka(&["render", range.to_str().unwrap(), "--out", out.to_str().unwrap()]), "shininess");
+    let range = write_scene(
+        "bad_shininess.toml",
+        &format!("{GOOD}\n[[material]]\nname = \"m\"\nshininess = 0.0\n"),
+    );
+    assert_bad_input(
+        &senka(&[
+            "render",
+            range.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]),
+        "shininess",
+    );
 }
 
 #[test]
@@ -96,11 +157,36 @@ fn bad_arguments_exit_2() {
     let s = scene.to_str().unwrap();
     let out = scratch("args.png");
     let o = out.to_str().unwrap();
-    assert_eq!(senka(&["render", s, "--out", o, "--shading", "smooth"]).status.code(), Some(2));
-    assert_eq!(senka(&["render", s, "--out", o, "--width", "0"]).status.code(), Some(2));
+    assert_eq!(
+        senka(&["render", s, "--out", o, "--shading", "smooth"])
+            .status
+            .code(),
+        Some(2)
+    );
+    assert_eq!(
+        senka(&["render", s, "--out", o, "--width", "0"])
+            .status
+            .code(),
+        Some(2)
+    );
     assert_eq!(senka(&["render", s]).status.code(), Some(2));
-    assert_bad_input(&senka(&["render", s, "--out", o, "--debug", "stencil", "--debug-light", "3"]), "--debug-light 3");
-    assert_bad_input(&senka(&["render", s, "--out", o, "--backend", "wgpu"]), "wgpu");
+    assert_bad_input(
+        &senka(&[
+            "render",
+            s,
+            "--out",
+            o,
+            "--debug",
+            "stencil",
+            "--debug-light",
+            "3",
+        ]),
+        "--debug-light 3",
+    );
+    assert_bad_input(
+        &senka(&["render", s, "--out", o, "--backend", "wgpu"]),
+        "wgpu",
+    );
 }
 
 #[test]
@@ -109,10 +195,19 @@ fn an_unwritable_output_exits_1_and_leaves_nothing() {
     // A directory where the file should go: the rename fails after the PNG was encoded.
     let dir = scratch("is_a_directory.png");
     std::fs::create_dir_all(&dir).unwrap();
-    let o = senka(&["render", scene.to_str().unwrap(), "--out", dir.to_str().unwrap()]);
+    let o = senka(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert_eq!(stderr(&o).trim_end().lines().count(), 1);
-    let leftovers: Vec<_> = std::fs::read_dir(dir.parent().unwrap()).unwrap().filter_map(|e| e.ok()).filter(|e| e.file_name().to_string_lossy().contains("partial")).collect();
+    let leftovers: Vec<_> = std::fs::read_dir(dir.parent().unwrap())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains("partial"))
+        .collect();
     assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
 }
 

@@ -272,3 +272,52 @@ fn two_volume_lights_give_four_regions() {
     println!("regions (none, second only, first only, both): {regions:?}");
     assert!(regions.iter().all(|n| *n > 50), "{regions:?}");
 }
+
+/// Open and non-manifold casters (the teapot's 192 and the bunny's 223 boundary edges, the
+/// res2 dragon's duplicate opposite-winding pairs and 4-8-triangle edges): no light leaks
+/// through, precision and recall >= 99% against shadow rays, for a point and a directional
+/// light.
+#[test]
+fn open_and_non_manifold_meshes_cast_shadows_without_leaks() {
+    for (file, height) in [
+        ("utah_teapot_bezier.obj", 1.5),
+        ("stanford_bunny.obj", 1.5),
+        ("stanford_dragon_vrip_res2.obj", 1.4),
+    ] {
+        for light in [
+            point(Vec3::new(-0.6, 2.0, -0.8)),
+            directional(Vec3::new(0.9, -1.0, 0.6)),
+        ] {
+            let mut s = empty(
+                160,
+                160,
+                camera(Vec3::new(0.0, 2.6, 2.6), Vec3::new(0.4, 0.2, -0.4)),
+            );
+            s.ambient = Vec3::splat(0.2);
+            let m = add_material(&mut s, lambert(0.7, 0.5));
+            add_object(
+                &mut s,
+                primitives::plane(Vec2::splat(12.0)),
+                Mat4::IDENTITY,
+                m,
+            );
+            add_model(&mut s, file, height, Vec3::ZERO, m);
+            s.lights.push(Light {
+                shadow: ShadowTechnique::Volume,
+                ..light
+            });
+            let a = agreement(&shadow_mask(&s, 0), &senka::reference::render(&s), 0, 0);
+            let kind = if light.position().is_some() {
+                "point"
+            } else {
+                "directional"
+            };
+            println!("{file}, {kind}: {a}");
+            assert!(a.coverage > 0.05, "{file}: the shadow is in view: {a}");
+            assert!(
+                a.precision >= 0.99 && a.recall >= 0.99,
+                "{file}, {kind}: {a}"
+            );
+        }
+    }
+}

@@ -38,17 +38,25 @@ vec2 receiver_plane_gradient(ShadowLayer s, vec3 p, vec3 n, vec3 ndc, float step
 // Visibility in [0, 1] of `light` at world point p with (unit) surface normal n.
 float shadow_map_visibility(Light light, vec3 p, vec3 n) {
     uint layer = light.shadow.x;
-    if (light.shadow.y == 6u) layer += cube_face(p - light.position_range.xyz);
+    bool cube = light.shadow.y == 6u;
+    // The world size of a texel at p: every cube face has the same projection, whose clip w
+    // is the distance along the major axis.
     ShadowLayer s = shadow_layers[layer];
+    vec3 r = p - light.position_range.xyz;
+    float w = cube ? max(max(abs(r.x), abs(r.y)), abs(r.z)) : (s.view_proj * vec4(p, 1.0)).w;
+    float texel = s.params.w > 0.5 ? s.params.z * w : s.params.z;
 
     // Normal offset: move the lookup off the surface by a few texels' world size, more at
     // grazing angles (sin of the angle between N and L), so surfaces do not shadow themselves.
-    vec3 l = light.info.x == LIGHT_DIRECTIONAL ? -light.direction_cos_cutoff.xyz : normalize(light.position_range.xyz - p);
+    vec3 l = light.info.x == LIGHT_DIRECTIONAL ? -light.direction_cos_cutoff.xyz : normalize(-r);
     float n_dot_l = clamp(dot(n, l), 0.0, 1.0);
-    vec4 clip = s.view_proj * vec4(p, 1.0);
-    float texel = s.params.w > 0.5 ? s.params.z * clip.w : s.params.z;
     p += n * (SHADOW_MAP_NORMAL_OFFSET_TEXELS * texel * sqrt(1.0 - n_dot_l * n_dot_l));
-    clip = s.view_proj * vec4(p, 1.0);
+    // A cube map's face is chosen for the offset point, so the lookup never leaves its face.
+    if (cube) {
+        layer += cube_face(p - light.position_range.xyz);
+        s = shadow_layers[layer];
+    }
+    vec4 clip = s.view_proj * vec4(p, 1.0);
 
     vec3 ndc = clip.xyz / clip.w;
     vec2 uv = ndc.xy * 0.5 + 0.5; // y-down clip space: ndc y = -1 is the map's first row

@@ -293,9 +293,14 @@ impl Frame {
 
     /// `--debug shadow-mask`: grey 255 where `light` is visible, 0 where shadowed.
     pub fn debug_shadow_mask(&self, light: usize) -> Vec<[u8; 3]> {
+        // Background (no surface) is 0, as on the GPU, whose debug target is cleared to 0.
         self.light_visibility[light]
             .iter()
-            .map(|&v| [(255.0 * v.clamp(0.0, 1.0)).round() as u8; 3])
+            .zip(&self.hits)
+            .map(|(&v, hit)| match hit {
+                Some(_) => [(255.0 * v.clamp(0.0, 1.0)).round() as u8; 3],
+                None => [0; 3],
+            })
             .collect()
     }
 }

@@ -168,3 +168,33 @@ pub fn stage_light(kind: &str, shadow: ShadowTechnique) -> Light {
     l.shadow = shadow;
     l
 }
+
+/// Loads an OBJ from assets/models, scales it to `height`, stands it on y = 0 centred at
+/// `at`, with `material`. Returns the index of its first object.
+pub fn add_model(scene: &mut Scene, file: &str, height: f32, at: Vec3, material: usize) -> usize {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("assets/models")
+        .join(file);
+    let obj = senka::scene::obj::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let bounds = obj.parts.iter().fold(senka::geometry::Aabb::EMPTY, |b, p| {
+        b.union(p.mesh.bounds())
+    });
+    let scale = height / (bounds.max.y - bounds.min.y);
+    let base = Vec3::new(bounds.center().x, bounds.min.y, bounds.center().z);
+    let model = Mat4::from_translation(at)
+        * Mat4::from_scale(Vec3::splat(scale))
+        * Mat4::from_translation(-base);
+    let first = scene.objects.len();
+    for part in &obj.parts {
+        scene.objects.push(Object {
+            name: part.name.clone(),
+            mesh: part.mesh.clone(),
+            model,
+            material,
+            shading: None,
+            casts_shadows: true,
+            receives_planar_shadows: false,
+        });
+    }
+    first
+}
