@@ -4,6 +4,7 @@
 //! `vk` (the only module that names `ash` types), `scene` + `geometry` (plain Rust) and
 //! `reference` (the CPU ray caster every GPU pixel is checked against).
 
+pub mod backend;
 pub mod config;
 pub mod error;
 pub mod geometry;

@@ -4,6 +4,7 @@ mod bench;
 
 use anyhow::{bail, Context as _, Result};
 use clap::{Parser, Subcommand};
+use senka::backend::{Backend, ReferenceBackend};
 use senka::render::{DebugView, RenderOptions, Renderer};
 use senka::scene::{Brdf, Encoding, Overrides, Scene, Shading, ShadowTechnique};
 use senka::vk::{Context, ContextOptions};
@@ -184,45 +185,18 @@ fn render(args: &RenderArgs) -> Result<()> {
         debug,
         debug_light: args.debug_light,
     };
-    let (width, height, pixels, stats) = match args.backend.as_str() {
-        "ash" => {
-            let ctx = Context::new(&ContextOptions::default())?;
-            let mut renderer = Renderer::new(&ctx)?;
-            let out = renderer.render(&scene, &options)?;
-            (
-                out.width,
-                out.height,
-                out.pixels,
-                serde_json::to_value(&out.stats)?,
-            )
-        }
-        "reference" => {
-            let started = std::time::Instant::now();
-            let frame = senka::reference::render(&scene);
-            let pixels = match debug {
-                None => frame.encode(scene.render.tonemap, scene.render.encoding),
-                Some(DebugView::Normals) => frame.debug_normals(),
-                Some(DebugView::ShadowMask) => frame.debug_shadow_mask(args.debug_light),
-                Some(DebugView::Stencil) => bail!(BadArgs(
-                    "--debug stencil shows the GPU's stencil: use --backend ash".into()
-                )),
-            };
-            let ms = started.elapsed().as_secs_f64() * 1e3;
-            (
-                frame.width,
-                frame.height,
-                pixels,
-                serde_json::json!({ "cpu_ms": [["reference render", ms]] }),
-            )
-        }
+    let mut backend: Box<dyn Backend> = match args.backend.as_str() {
+        "ash" => Box::new(Renderer::new(&Context::new(&ContextOptions::default())?)?),
+        "reference" => Box::new(ReferenceBackend),
         other => bail!(BadArgs(format!(
             "--backend {other}: this build has no {other} backend"
         ))),
     };
+    let out = backend.render(&scene, &options)?;
     let srgb = debug.is_none() && scene.render.encoding == Encoding::Srgb;
-    senka::output::write_png(&args.out, width, height, &pixels, srgb)?;
+    senka::output::write_png(&args.out, out.width, out.height, &out.pixels, srgb)?;
     if let Some(path) = &args.stats {
-        let text = serde_json::to_string_pretty(&stats)?;
+        let text = serde_json::to_string_pretty(&out.stats)?;
         std::fs::write(path, text).with_context(|| format!("{}", path.display()))?;
     }
     println!("{}", args.out.display());

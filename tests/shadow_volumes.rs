@@ -321,3 +321,40 @@ fn open_and_non_manifold_meshes_cast_shadows_without_leaks() {
         }
     }
 }
+
+/// A volume light with a `range` is scissored to its screen bounds (stencil clear, volumes
+/// and lighting), and the next volume light still clears and counts the whole screen.
+#[test]
+fn ranged_volume_lights_are_scissored_and_exact() {
+    let mut s = shadow_stage(128, true);
+    // Far from the camera, reaching the floor around the torus.
+    let mut ranged = Light {
+        shadow: ShadowTechnique::Volume,
+        ..point(Vec3::new(0.8, 1.3, -1.8))
+    };
+    ranged.range = Some(1.8);
+    s.lights.push(ranged);
+    s.lights.push(Light {
+        intensity: Vec3::splat(0.4),
+        ..stage_light("directional", ShadowTechnique::Volume)
+    });
+    let (gpu, _, _) = assert_matches_reference("ranged volume light", &s, 2, 8000);
+    let count = |label: &str| {
+        gpu.stats
+            .counts
+            .iter()
+            .find(|(l, _)| l == label)
+            .map(|(_, v)| *v)
+            .unwrap()
+    };
+    let (scissored, full) = (
+        count("light 0: stencil pixels (scissor)"),
+        count("light 1: stencil pixels (scissor)"),
+    );
+    println!("stencil pixels: light 0 (range 1.8) {scissored}, light 1 (no range) {full}");
+    assert_eq!(full, 128 * 128);
+    assert!(
+        scissored < full * 9 / 10,
+        "the ranged light is scissored: {scissored} of {full}"
+    );
+}

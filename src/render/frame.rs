@@ -116,6 +116,11 @@ impl Renderer {
                 format!("light {l}: depth-pass counting"),
                 lv.depth_pass as u64,
             ));
+            let full = gpu.width as u64 * gpu.height as u64;
+            let area = lv.scissor.map_or(full, |[_, _, w, h]| w as u64 * h as u64);
+            stats
+                .counts
+                .push((format!("light {l}: stencil pixels (scissor)"), area));
         }
         Ok(RenderOutput {
             width: gpu.width,
@@ -235,16 +240,22 @@ fn record_scene(
             if options.debug.is_some() && Some(gpu_light) != debug_light {
                 continue;
             }
+            if let Some([x, y, w, h]) = lv.scissor {
+                cmd.set_scissor(x as i32, y as i32, w, h);
+            }
+            // The first light's counts start at the rendering's clear.
+            let clear_counts = i > 0 && options.debug.is_none();
             passes
                 .shadow_volume
-                .record(cmd, gpu, volumes, lv, i > 0 && options.debug.is_none());
+                .record(cmd, gpu, volumes, lv, clear_counts);
             timestamps.mark(cmd, format!("light {}: stencil volumes", lv.scene_light));
             if options.debug != Some(DebugView::Stencil) {
                 passes.lighting.record(cmd, gpu, gpu_light, 1, true, output);
-                timestamps.mark(
-                    cmd,
-                    format!("light {}: lighting where stencil = 0", lv.scene_light),
-                );
+                let label = format!("light {}: lighting where stencil = 0", lv.scene_light);
+                timestamps.mark(cmd, label);
+            }
+            if lv.scissor.is_some() {
+                cmd.set_viewport(t.hdr.extent());
             }
         }
     }

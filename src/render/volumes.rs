@@ -27,6 +27,9 @@ pub struct LightVolumes {
     pub draws: Vec<VolumeDraw>,
     /// Depth-pass counting is exact here (`auto` proved the camera outside every volume).
     pub depth_pass: bool,
+    /// The light's screen bounds (x, y, width, height) when it has a `range`: its stencil
+    /// clear, volumes and lighting pass are scissored to them.
+    pub scissor: Option<[u32; 4]>,
     pub silhouette_edges: usize,
     pub volume_triangles: usize,
     pub baseline_triangles: usize,
@@ -122,6 +125,7 @@ impl Volumes {
                 scene_light: li,
                 draws: vec![],
                 depth_pass: false,
+                scissor: light_screen_bounds(scene, light),
                 silhouette_edges: 0,
                 volume_triangles: 0,
                 baseline_triangles: 0,
@@ -176,6 +180,52 @@ impl Volumes {
             self.lights.push(lv);
         }
     }
+}
+
+/// Pixels a light with a `range` can reach: the screen rectangle of its sphere's bounding
+/// box in view space, or `None` (the whole screen) when that box reaches behind the near
+/// plane. Only where every object is Phong-shaded: flat and Gouraud evaluate the range at
+/// centroids and vertices, so their light can reach pixels outside the sphere.
+fn light_screen_bounds(scene: &Scene, light: &crate::scene::Light) -> Option<[u32; 4]> {
+    let (centre, range) = (light.position()?, light.range?);
+    if scene
+        .objects
+        .iter()
+        .any(|o| scene.shading_of(o) != crate::scene::Shading::Phong)
+    {
+        return None;
+    }
+    let view = scene.camera.view();
+    let proj = scene.camera.projection(scene.aspect());
+    let c = view.transform_point3(centre);
+    // View space looks down -z: the box's nearest face is at c.z + range.
+    if c.z + range > -scene.camera.near {
+        return None;
+    }
+    let (w, h) = (scene.render.width as f32, scene.render.height as f32);
+    let (mut lo, mut hi) = (
+        glam::Vec2::splat(f32::INFINITY),
+        glam::Vec2::splat(f32::NEG_INFINITY),
+    );
+    for corner in (crate::geometry::Aabb {
+        min: c - range,
+        max: c + range,
+    })
+    .corners()
+    {
+        let clip = proj * corner.extend(1.0);
+        let px = glam::Vec2::new(
+            (clip.x / clip.w + 1.0) * 0.5 * w,
+            (clip.y / clip.w + 1.0) * 0.5 * h,
+        );
+        lo = lo.min(px);
+        hi = hi.max(px);
+    }
+    let x0 = lo.x.floor().clamp(0.0, w) as u32;
+    let y0 = lo.y.floor().clamp(0.0, h) as u32;
+    let x1 = hi.x.ceil().clamp(0.0, w) as u32;
+    let y1 = hi.y.ceil().clamp(0.0, h) as u32;
+    Some([x0, y0, x1.saturating_sub(x0), y1.saturating_sub(y0)])
 }
 
 /// The camera's near-plane rectangle in the world.

@@ -156,6 +156,16 @@ impl Cmd<'_> {
         }
     }
 
+    /// Restricts the following draws to a rectangle of the render area (in pixels).
+    pub fn set_scissor(&self, x: i32, y: i32, width: u32, height: u32) {
+        let rect = vk::Rect2D {
+            offset: vk::Offset2D { x, y },
+            extent: vk::Extent2D { width, height },
+        };
+        // SAFETY: recording state; scissor is dynamic in every pipeline.
+        unsafe { self.device.cmd_set_scissor(self.raw, 0, &[rect]) };
+    }
+
     pub fn bind_pipeline(&self, p: &Pipeline) {
         // SAFETY: recording state; the pipeline outlives the submission.
         unsafe {
