@@ -77,7 +77,7 @@ impl Context {
         // SAFETY: loading the system Vulkan loader; failure is reported, not assumed.
         let entry = unsafe { ash::Entry::load() }
             .map_err(|e| Error::NoDevice(format!("cannot load libvulkan: {e}")))?;
-        let instance = create_instance(&entry, validation)?;
+        let (instance, names) = create_instance(&entry, validation)?;
         let messenger = if validation {
             Some(Messenger::new(&entry, &instance)?)
         } else {
@@ -105,8 +105,7 @@ impl Context {
             allocation_sizes: Default::default(),
         })
         .map_err(|e| Error::OutOfMemory(format!("allocator: {e}")))?;
-        let debug_utils =
-            validation.then(|| ash::ext::debug_utils::Device::new(&instance, &device));
+        let debug_utils = names.then(|| ash::ext::debug_utils::Device::new(&instance, &device));
         let ctx = Context {
             shared: Arc::new(Shared {
                 entry,
@@ -179,7 +178,10 @@ impl Context {
     }
 }
 
-fn create_instance(entry: &ash::Entry, validation: bool) -> Result<ash::Instance> {
+/// The instance, with VK_EXT_debug_utils whenever the loader offers it (object names for
+/// debuggers and validation messages) and the validation layer when asked for.
+/// Returns whether debug_utils is enabled.
+fn create_instance(entry: &ash::Entry, validation: bool) -> Result<(ash::Instance, bool)> {
     let app = vk::ApplicationInfo::default()
         .application_name(c"senka")
         .engine_name(c"senka")
@@ -198,20 +200,33 @@ fn create_instance(entry: &ash::Entry, validation: bool) -> Result<ash::Instance
             ));
         }
         layers.push(VALIDATION_LAYER.as_ptr());
+    }
+    // SAFETY: plain enumeration through a loaded entry.
+    let offered =
+        unsafe { entry.enumerate_instance_extension_properties(None) }.unwrap_or_default();
+    let debug_utils = offered
+        .iter()
+        .any(|e| e.extension_name_as_c_str() == Ok(ash::ext::debug_utils::NAME));
+    if debug_utils {
         extensions.push(ash::ext::debug_utils::NAME.as_ptr());
+    } else if validation {
+        return Err(Error::MissingFeature(
+            "VK_EXT_debug_utils (for validation messages)".into(),
+        ));
     }
     let info = vk::InstanceCreateInfo::default()
         .application_info(&app)
         .enabled_layer_names(&layers)
         .enabled_extension_names(&extensions);
     // SAFETY: every pointer in `info` outlives the call.
-    unsafe { entry.create_instance(&info, None) }.map_err(|e| match e {
+    let instance = unsafe { entry.create_instance(&info, None) }.map_err(|e| match e {
         vk::Result::ERROR_INCOMPATIBLE_DRIVER => Error::NoDevice("no Vulkan 1.3 driver".into()),
         e => Error::Vulkan {
             call: "vkCreateInstance",
             code: format!("{e:?}"),
         },
-    })
+    })?;
+    Ok((instance, debug_utils))
 }
 
 /// Discrete GPU first, then integrated, virtual, CPU (lavapipe); Vulkan 1.3 and a
