@@ -1,0 +1,143 @@
+//! `[[material]]`: the lecture's material parameters with the INTERFACE.md defaults,
+//! unique names, the `default` material of objects that name none, and the lookup of
+//! the material an object names.
+
+use super::field::{tab_f32, Field};
+use super::table::Tab;
+use crate::scene::{Material, Scene};
+use crate::Result;
+use std::collections::HashMap;
+
+const MATERIAL_KEYS: &[&str] = &[
+    "name",
+    "brdf",
+    "ka",
+    "kd",
+    "ks",
+    "shininess",
+    "roughness",
+    "f0",
+    "transmission",
+    "filter",
+    "transparency",
+    "ior",
+    "emissive",
+    "two_sided",
+    "mirror",
+];
+
+/// The `[[material]]` tables; names are unique (an unnamed one is `material[i]`).
+pub(super) fn materials(root: &Tab) -> Result<Vec<Material>> {
+    let mut materials: Vec<Material> = Vec::new();
+    let mut material_lines: HashMap<String, usize> = HashMap::new();
+    for (i, t) in root
+        .array_of_tables("material", MATERIAL_KEYS)?
+        .iter()
+        .enumerate()
+    {
+        let m = material(t, i)?;
+        if let Some(&line) = material_lines.get(&m.name) {
+            // An unnamed material is called material[i], which a user may have taken.
+            let message = format!("material \"{}\" is already defined on line {line}", m.name);
+            return Err(match t.get("name") {
+                Some(f) => f.err(message),
+                None => t.err(message),
+            });
+        }
+        material_lines.insert(m.name.clone(), t.get("name").map_or(t.line, |f| f.line));
+        materials.push(m);
+    }
+    Ok(materials)
+}
+
+fn material(t: &Tab, index: usize) -> Result<Material> {
+    let d = Material::default();
+    let name = match t.get("name") {
+        Some(f) => {
+            let s = f.str()?;
+            if s.is_empty() {
+                return Err(f.err("must not be empty"));
+            }
+            s.to_string()
+        }
+        None => format!("material[{index}]"),
+    };
+    let kd = t.colour("kd")?.unwrap_or(d.kd);
+    Ok(Material {
+        name,
+        brdf: t.name("brdf")?.unwrap_or(d.brdf),
+        ka: t.colour("ka")?.unwrap_or(kd),
+        kd,
+        ks: t.colour("ks")?.unwrap_or(d.ks),
+        shininess: tab_f32(t, "shininess", d.shininess, |v| v > 0.0, "> 0")?,
+        roughness: tab_f32(
+            t,
+            "roughness",
+            d.roughness,
+            |v| (0.0..=1.0).contains(&v),
+            "in [0, 1]",
+        )?,
+        f0: t.colour("f0")?.unwrap_or(d.f0),
+        transmission: tab_f32(
+            t,
+            "transmission",
+            d.transmission,
+            |v| (0.0..=1.0).contains(&v),
+            "in [0, 1]",
+        )?,
+        filter: t.colour("filter")?.unwrap_or(d.filter),
+        transparency: t.name("transparency")?.unwrap_or(d.transparency),
+        ior: tab_f32(t, "ior", d.ior, |v| v > 0.0, "> 0")?,
+        emissive: t.colour("emissive")?.unwrap_or(d.emissive),
+        two_sided: t.bool("two_sided")?.unwrap_or(d.two_sided),
+        mirror: t.bool("mirror")?.unwrap_or(d.mirror),
+        kd_texture: None,
+    })
+}
+
+/// The material of objects that name none: the scene's `default` if it defines one,
+/// else the INTERFACE.md defaults (added once).
+pub(super) fn default_material(scene: &mut Scene, declared: usize) -> usize {
+    if let Some(i) = scene.materials[..declared]
+        .iter()
+        .position(|m| m.name == "default")
+    {
+        return i;
+    }
+    if let Some(i) = scene.materials[declared..].iter().position(|m| {
+        m.name == "default"
+            && *m
+                == Material {
+                    name: "default".into(),
+                    ..Material::default()
+                }
+    }) {
+        return declared + i;
+    }
+    scene.materials.push(Material {
+        name: "default".into(),
+        ..Material::default()
+    });
+    scene.materials.len() - 1
+}
+
+/// The index of the material an object's `material = "name"` names among the
+/// `declared` `[[material]]`s (OBJ materials cannot be named).
+pub(super) fn named(declared: &[Material], f: &Field) -> Result<usize> {
+    let want = f.str()?;
+    match declared.iter().position(|m| m.name == want) {
+        Some(i) => Ok(i),
+        None => {
+            let defined: Vec<&str> = declared.iter().map(|m| m.name.as_str()).collect();
+            let hint = if defined.is_empty() {
+                "no [[material]] is defined".to_string()
+            } else {
+                format!("defined: {}", defined.join(", "))
+            };
+            Err(f.err(format!(
+                "unknown material \"{}\" ({hint})",
+                want.escape_debug()
+            )))
+        }
+    }
+}

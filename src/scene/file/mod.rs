@@ -1,0 +1,142 @@
+//! Scene files (TOML, INTERFACE.md) to a validated [`Scene`].
+//!
+//! Every error is an [`Error::Input`] naming the scene file and the 1-based line, with a
+//! message that starts with the key path: `scene.toml:12: light[1].kind: unknown "sopt"
+//! (expected point, spot or directional)`. Array indices in key paths count from 0, as
+//! `--debug-light` does. Unknown keys are errors (with a "did you mean"). A key of
+//! INTERFACE.md that does not apply to the kind of light or shape it is on (`cutoff_deg`
+//! on a point light, `segments` on a cube) is checked like any other and then unused:
+//! the INTERFACE.md example lists every light key on one point light. Mesh files are
+//! read relative to the scene file.
+//!
+//! How a file becomes a [`Scene`]: `node` parses the TOML into a tree that keeps every
+//! key's byte span; `source` turns spans into lines and errors; `table` and `field` read
+//! tables and values with their key paths, types and ranges. `Loader::scene` (below)
+//! then reads the sections in file order, each in the module named after it: `settings`
+//! (`[render]`, `[camera]`, `[ambient]`), `light`, `material`, and `object`, which
+//! builds meshes through `primitive` or reads OBJ files through `scene::obj`.
+
+mod field;
+mod light;
+mod material;
+mod node;
+mod object;
+mod primitive;
+mod settings;
+mod source;
+mod table;
+
+use super::{obj, Material, Scene};
+use crate::geometry::Mesh;
+use crate::{Error, Result};
+use node::Node;
+use source::Cx;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use table::Tab;
+
+/// Reads and validates the scene file at `path`; meshes are resolved relative to it.
+/// A file that cannot be read is bad input (exit status 2), like one that does not parse.
+pub fn load(path: &Path) -> Result<Scene> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::input(path, None, format!("cannot read: {e}")))?;
+    parse(&text, path)
+}
+
+/// Parses scene TOML as if read from `path` (which names it in errors and anchors relative paths).
+pub fn parse(text: &str, path: &Path) -> Result<Scene> {
+    let cx = Cx::new(text, path);
+    let doc = node::parse_document(text).map_err(|e| {
+        let line = e.span().map_or(1, |s| cx.line(s.start));
+        let message: Vec<&str> = e
+            .message()
+            .lines()
+            .map(str::trim)
+            .filter(|l| !l.is_empty())
+            .collect();
+        Error::input(path, Some(line), format!("TOML: {}", message.join("; ")))
+    })?;
+    Loader {
+        cx: &cx,
+        meshes: HashMap::new(),
+        objs: HashMap::new(),
+    }
+    .scene(&doc)
+}
+
+const ROOT_KEYS: &[&str] = &["render", "camera", "ambient", "light", "material", "object"];
+
+/// Meshes shared between objects: primitives by their parameters, OBJs by file.
+struct Loader<'a> {
+    cx: &'a Cx<'a>,
+    meshes: HashMap<(super::names::PrimitiveName, [u32; 4]), Arc<Mesh>>,
+    /// An OBJ's parts and, per OBJ material, its index in `Scene::materials` once used.
+    objs: HashMap<PathBuf, (obj::ObjFile, Vec<Option<usize>>)>,
+}
+
+impl Loader<'_> {
+    fn scene(mut self, doc: &Node) -> Result<Scene> {
+        let root = Tab::new(self.cx, String::new(), doc, 1, ROOT_KEYS)?;
+        let render = settings::render(&root)?;
+        let camera = settings::camera(&root)?;
+        let ambient = settings::ambient(&root)?;
+        let lights = light::lights(&root)?;
+        let materials: Vec<Material> = material::materials(&root)?;
+        let declared = materials.len();
+        let mut scene = Scene {
+            render,
+            camera,
+            ambient,
+            lights,
+            materials,
+            objects: Vec::new(),
+        };
+        self.objects(&mut scene, declared, &root)?;
+        Ok(scene)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::RenderSettings;
+
+    pub(super) fn parse_str(text: &str) -> Result<Scene> {
+        parse(text, Path::new("scene.toml"))
+    }
+
+    fn message(text: &str) -> String {
+        parse_str(text).unwrap_err().to_string()
+    }
+
+    pub(super) const CAMERA: &str = "[camera]\nposition = [0, 2, 6]\ntarget = [0, 0.5, 0]\n";
+
+    #[test]
+    fn a_minimal_scene_takes_the_defaults() {
+        let s = parse_str(CAMERA).unwrap();
+        assert_eq!(s.render, RenderSettings::default());
+        assert_eq!(s.camera.fov_y_deg, 45.0);
+        assert!(s.lights.is_empty() && s.objects.is_empty() && s.materials.is_empty());
+    }
+
+    #[test]
+    fn errors_point_at_the_line_and_key() {
+        assert_eq!(
+            message(&format!("{CAMERA}\n[[light]]\nkind = \"sopt\"\n")),
+            "scene.toml:6: light[0].kind: unknown \"sopt\" (expected point, spot or directional)"
+        );
+        assert_eq!(
+            message(&format!("[render]\nwidht = 3\n{CAMERA}")),
+            "scene.toml:2: render.widht: unknown key (did you mean width?)"
+        );
+        assert_eq!(
+            message("[camera\n"),
+            "scene.toml:1: TOML: invalid table header; expected `.`, `]`"
+        );
+        assert_eq!(
+            message(""),
+            "scene.toml:1: camera: missing (a [camera] table with position and target is required)"
+        );
+    }
+}

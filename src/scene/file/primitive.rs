@@ -1,0 +1,94 @@
+//! `primitive = "plane" | "cube" | "sphere" | "torus"`: the shape parameters with their
+//! defaults and ranges, and one mesh per distinct set of parameters.
+
+use super::field::{tab_f32, tab_u32};
+use super::table::Tab;
+use super::Loader;
+use crate::geometry::{primitives, Mesh};
+use crate::scene::names::PrimitiveName;
+use crate::Result;
+use glam::Vec2;
+use std::sync::Arc;
+
+/// The largest tessellation a primitive may ask for.
+const MAX_SEGMENTS: u32 = 4096;
+
+/// The parameters of the primitives, with their defaults.
+pub(super) struct Shape {
+    /// plane: [sx, sz].
+    size: Vec2,
+    /// sphere, torus.
+    segments: u32,
+    rings: u32,
+    /// torus.
+    major_radius: f32,
+    minor_radius: f32,
+}
+
+impl Shape {
+    pub(super) fn read(t: &Tab) -> Result<Shape> {
+        let count = |key: &str, default: u32, min: u32| {
+            tab_u32(
+                t,
+                key,
+                default,
+                |v| (min..=MAX_SEGMENTS).contains(&v),
+                &format!("in {min}..={MAX_SEGMENTS}"),
+            )
+        };
+        let size = match t.get("size") {
+            Some(f) => {
+                let s = Vec2::from_array(f.floats::<2>()?);
+                if s.min_element() <= 0.0 {
+                    return Err(f.err(format!("must be two sizes > 0 (got [{}, {}])", s.x, s.y)));
+                }
+                s
+            }
+            None => Vec2::ONE,
+        };
+        Ok(Shape {
+            size,
+            segments: count("segments", 64, 3)?,
+            rings: count("rings", 32, 2)?,
+            major_radius: tab_f32(t, "major_radius", 1.0, |v| v > 0.0, "> 0")?,
+            minor_radius: tab_f32(t, "minor_radius", 0.25, |v| v > 0.0, "> 0")?,
+        })
+    }
+}
+
+impl Loader<'_> {
+    /// The primitive's mesh (shared between objects with the same parameters) and
+    /// whether it is a plane.
+    pub(super) fn primitive(
+        &mut self,
+        kind: PrimitiveName,
+        shape: &Shape,
+    ) -> Result<(Arc<Mesh>, bool)> {
+        let params: [f32; 4] = match kind {
+            PrimitiveName::Plane => [shape.size.x, shape.size.y, 0.0, 0.0],
+            PrimitiveName::Cube => [0.0; 4],
+            PrimitiveName::Sphere => [shape.segments as f32, shape.rings as f32, 0.0, 0.0],
+            PrimitiveName::Torus => [
+                shape.segments as f32,
+                shape.rings as f32,
+                shape.major_radius,
+                shape.minor_radius,
+            ],
+        };
+        let mesh = self
+            .meshes
+            .entry((kind, params.map(f32::to_bits)))
+            .or_insert_with(|| {
+                Arc::new(match kind {
+                    PrimitiveName::Plane => primitives::plane(Vec2::new(params[0], params[1])),
+                    PrimitiveName::Cube => primitives::cube(),
+                    PrimitiveName::Sphere => primitives::sphere(params[0] as u32, params[1] as u32),
+                    PrimitiveName::Torus => {
+                        primitives::torus(params[2], params[3], params[0] as u32, params[1] as u32)
+                    }
+                })
+            })
+            .clone();
+        Ok((mesh, kind == PrimitiveName::Plane))
+    }
+}

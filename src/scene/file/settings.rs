@@ -1,0 +1,122 @@
+//! The scene-wide tables: `[render]` (image size, shading, MSAA, encoding and the
+//! technique switches), `[camera]` (the one required table) and `[ambient]`.
+
+use super::field::{tab_f32, tab_u32};
+use super::table::Tab;
+use crate::scene::{Camera, RenderSettings};
+use crate::Result;
+use glam::Vec3;
+
+/// The largest render size.
+const MAX_SIZE: u32 = 16384;
+
+const RENDER_KEYS: &[&str] = &[
+    "width",
+    "height",
+    "shading",
+    "background",
+    "msaa",
+    "encoding",
+    "tonemap",
+    "shadow_volume_method",
+    "transparency_order",
+    "planar_style",
+];
+const CAMERA_KEYS: &[&str] = &["position", "target", "up", "fov_y_deg", "near", "far"];
+const AMBIENT_KEYS: &[&str] = &["intensity"];
+
+/// `[render]`, or the defaults without one.
+pub(super) fn render(root: &Tab) -> Result<RenderSettings> {
+    let d = RenderSettings::default();
+    let Some(t) = root.sub("render", RENDER_KEYS)? else {
+        return Ok(d);
+    };
+    let size_rule = format!("in 1..={MAX_SIZE}");
+    Ok(RenderSettings {
+        width: tab_u32(
+            &t,
+            "width",
+            d.width,
+            |v| (1..=MAX_SIZE).contains(&v),
+            &size_rule,
+        )?,
+        height: tab_u32(
+            &t,
+            "height",
+            d.height,
+            |v| (1..=MAX_SIZE).contains(&v),
+            &size_rule,
+        )?,
+        shading: t.name("shading")?.unwrap_or(d.shading),
+        background: t.colour("background")?.unwrap_or(d.background),
+        msaa: tab_u32(&t, "msaa", d.msaa, |v| v == 1 || v == 4, "1 or 4")?,
+        encoding: t.name("encoding")?.unwrap_or(d.encoding),
+        tonemap: t.name("tonemap")?.unwrap_or(d.tonemap),
+        shadow_volume_method: t
+            .name("shadow_volume_method")?
+            .unwrap_or(d.shadow_volume_method),
+        transparency_order: t
+            .name("transparency_order")?
+            .unwrap_or(d.transparency_order),
+        planar_style: t.name("planar_style")?.unwrap_or(d.planar_style),
+    })
+}
+
+/// `[camera]`, which every scene needs.
+pub(super) fn camera(root: &Tab) -> Result<Camera> {
+    let Some(t) = root.sub("camera", CAMERA_KEYS)? else {
+        return Err(root.cx.err(
+            1,
+            "camera",
+            "missing (a [camera] table with position and target is required)",
+        ));
+    };
+    let position = t
+        .required("position", "the camera's position is required")?
+        .vec3()?;
+    let target_field = t.required("target", "the point the camera looks at is required")?;
+    let target = target_field.vec3()?;
+    if position == target {
+        return Err(
+            target_field.err("equals camera.position (the camera needs a direction to look in)")
+        );
+    }
+    let up = t.direction("up")?.unwrap_or(Vec3::Y);
+    if (target - position).normalize().cross(up).length() < 1e-6 {
+        return Err(t.get("up").map_or_else(
+            || target_field.err("straight above or below the camera (give camera.up)"),
+            |f| f.err("parallel to the view direction"),
+        ));
+    }
+    let fov_y_deg = tab_f32(
+        &t,
+        "fov_y_deg",
+        45.0,
+        |v| v > 0.0 && v < 180.0,
+        "in (0, 180)",
+    )?;
+    let near = tab_f32(&t, "near", 0.05, |v| v > 0.0, "> 0")?;
+    let far = match t.get("far") {
+        Some(f) => {
+            let v = f.f32()?;
+            Some(f.check(v, v > near, format_args!("> near ({near})"))?)
+        }
+        None => None,
+    };
+    Ok(Camera {
+        position,
+        target,
+        up,
+        fov_y_deg,
+        near,
+        far,
+    })
+}
+
+/// `[ambient]` I_a, black without one.
+pub(super) fn ambient(root: &Tab) -> Result<Vec3> {
+    Ok(match root.sub("ambient", AMBIENT_KEYS)? {
+        Some(t) => t.colour("intensity")?.unwrap_or(Vec3::ZERO),
+        None => Vec3::ZERO,
+    })
+}
