@@ -26,6 +26,7 @@ mod settings;
 mod source;
 mod table;
 
+use super::names::PrimitiveName;
 use super::{obj, Material, Scene};
 use crate::geometry::Mesh;
 use crate::{Error, Result};
@@ -70,7 +71,7 @@ const ROOT_KEYS: &[&str] = &["render", "camera", "ambient", "light", "material",
 /// Meshes shared between objects: primitives by their parameters, OBJs by file.
 struct Loader<'a> {
     cx: &'a Cx<'a>,
-    meshes: HashMap<(super::names::PrimitiveName, [u32; 4]), Arc<Mesh>>,
+    meshes: HashMap<(PrimitiveName, [u32; 4]), Arc<Mesh>>,
     /// An OBJ's parts and, per OBJ material, its index in `Scene::materials` once used.
     objs: HashMap<PathBuf, (obj::ObjFile, Vec<Option<usize>>)>,
 }
