@@ -12,7 +12,7 @@
 //! How a file becomes a [`Scene`]: `node` parses the TOML into a tree that keeps every
 //! key's byte span; `source` turns spans into lines and errors; `table` and `field` read
 //! tables and values with their key paths, types and ranges. `Loader::scene` (below)
-//! then reads the sections in file order, each in the module named after it: `settings`
+//! then reads the sections in a fixed order, each in the module named after it: `settings`
 //! (`[render]`, `[camera]`, `[ambient]`), `light`, `material`, and `object`, which
 //! builds meshes through `primitive` or reads OBJ files through `scene::obj`.
 
