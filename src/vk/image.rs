@@ -1,9 +1,9 @@
 //! Images, their views and samplers, described as values and freed by ownership.
 
-use super::{check, context::Shared, Context};
-use crate::{Error, Result};
+use super::{check, context::Shared, memory::allocate, Context};
+use crate::Result;
 use ash::vk;
-use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
+use gpu_allocator::vulkan::Allocation;
 use gpu_allocator::MemoryLocation;
 use std::sync::Arc;
 
@@ -114,24 +114,12 @@ impl Image {
         let raw = check("vkCreateImage", unsafe { device.create_image(&info, None) })?;
         // SAFETY: raw was just created on this device.
         let requirements = unsafe { device.get_image_memory_requirements(raw) };
-        let allocation = ctx
-            .shared
-            .allocator
-            .lock()
-            .unwrap()
-            .allocate(&AllocationCreateDesc {
-                name,
-                requirements,
-                location: MemoryLocation::GpuOnly,
-                linear: false,
-                allocation_scheme: AllocationScheme::GpuAllocatorManaged,
-            });
-        let allocation = match allocation {
+        let allocation = match allocate(ctx, requirements, MemoryLocation::GpuOnly, false, name) {
             Ok(a) => a,
             Err(e) => {
                 // SAFETY: not bound, not in use.
                 unsafe { device.destroy_image(raw, None) };
-                return Err(Error::OutOfMemory(format!("{name}: {e}")));
+                return Err(e);
             }
         };
         // SAFETY: the allocation satisfies the image's requirements.

@@ -75,24 +75,12 @@ impl Buffer {
         })?;
         // SAFETY: raw was just created on this device.
         let requirements = unsafe { device.get_buffer_memory_requirements(raw) };
-        let allocation = ctx
-            .shared
-            .allocator
-            .lock()
-            .unwrap()
-            .allocate(&AllocationCreateDesc {
-                name,
-                requirements,
-                location: desc.location,
-                linear: true,
-                allocation_scheme: AllocationScheme::GpuAllocatorManaged,
-            });
-        let allocation = match allocation {
+        let allocation = match allocate(ctx, requirements, desc.location, true, name) {
             Ok(a) => a,
             Err(e) => {
                 // SAFETY: not bound, not in use.
                 unsafe { device.destroy_buffer(raw, None) };
-                return Err(Error::OutOfMemory(format!("{name}: {e}")));
+                return Err(e);
             }
         };
         // SAFETY: the allocation satisfies the requirements of `raw` and is not bound elsewhere.
@@ -143,6 +131,29 @@ impl Buffer {
         a.mapped_slice_mut().expect("buffer is not host visible")[offset..offset + bytes.len()]
             .copy_from_slice(bytes);
     }
+}
+
+/// Memory for a buffer (`linear`) or an optimally tiled image, from the device's allocator.
+pub(crate) fn allocate(
+    ctx: &Context,
+    requirements: vk::MemoryRequirements,
+    location: MemoryLocation,
+    linear: bool,
+    name: &str,
+) -> Result<Allocation> {
+    let desc = AllocationCreateDesc {
+        name,
+        requirements,
+        location,
+        linear,
+        allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+    };
+    ctx.shared
+        .allocator
+        .lock()
+        .unwrap()
+        .allocate(&desc)
+        .map_err(|e| Error::OutOfMemory(format!("{name}: {e}")))
 }
 
 impl Drop for Buffer {
