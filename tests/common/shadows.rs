@@ -16,6 +16,10 @@ pub struct Agreement {
     pub coverage: f64,
     pub precision: f64,
     pub recall: f64,
+    /// The same two figures over every receiver pixel, the masked ones included (for the
+    /// record: the pass/fail figures are the unmasked ones).
+    pub precision_all: f64,
+    pub recall_all: f64,
 }
 
 /// The GPU's visibility of `light` per pixel as 0..=255 (255 lit).
@@ -47,12 +51,22 @@ pub fn agreement(
         coverage: 0.0,
         precision: 0.0,
         recall: 0.0,
+        precision_all: 0.0,
+        recall_all: 0.0,
     };
     let mut ref_shadow = 0;
+    let [mut tp, mut fp, mut fn_] = [0usize; 3];
     for (i, hit) in reference.hits.iter().enumerate() {
         if hit.as_ref().is_none_or(|h| h.object != receiver) {
             continue;
         }
+        let (r, g) = (
+            reference.light_visibility[light][i] < 0.5,
+            gpu_mask.pixels[i][0] < 128,
+        );
+        tp += (r && g) as usize;
+        fp += (!r && g) as usize;
+        fn_ += (r && !g) as usize;
         if reference.discontinuity[i] {
             a.masked += 1;
             continue;
@@ -71,6 +85,8 @@ pub fn agreement(
     a.coverage = ref_shadow as f64 / a.receiver.max(1) as f64;
     a.precision = a.true_shadow as f64 / (a.true_shadow + a.false_shadow).max(1) as f64;
     a.recall = a.true_shadow as f64 / (a.true_shadow + a.missed_shadow).max(1) as f64;
+    a.precision_all = tp as f64 / (tp + fp).max(1) as f64;
+    a.recall_all = tp as f64 / (tp + fn_).max(1) as f64;
     a
 }
 
@@ -78,14 +94,16 @@ impl std::fmt::Display for Agreement {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "precision {:.2}%, recall {:.2}% ({} receiver px compared, {} masked, shadow covers {:.1}%; {} false, {} missed)",
+            "precision {:.2}%, recall {:.2}% ({} receiver px compared, {} masked, shadow covers {:.1}%; {} false, {} missed); with the masked px: precision {:.2}%, recall {:.2}%",
             100.0 * self.precision,
             100.0 * self.recall,
             self.receiver,
             self.masked,
             100.0 * self.coverage,
             self.false_shadow,
-            self.missed_shadow
+            self.missed_shadow,
+            100.0 * self.precision_all,
+            100.0 * self.recall_all
         )
     }
 }
