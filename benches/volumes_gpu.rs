@@ -282,15 +282,12 @@ fn main() {
         println!("{}", rule(&header));
         let dragon = cases.iter().position(|c| c.name == "dragon res2").unwrap();
         for c in std::iter::once(&cases[dragon]).chain(&cases[volume_cases..]) {
-            let layers = c
-                .frames
-                .last()
-                .map_or(0, |s| {
-                    s.gpu_ms
-                        .iter()
-                        .filter(|(l, _)| l.starts_with("shadow map:"))
-                        .count()
-                });
+            let layers = c.frames.last().map_or(0, |s| {
+                s.gpu_ms
+                    .iter()
+                    .filter(|(l, _)| l.starts_with("shadow map:"))
+                    .count()
+            });
             let depth = c.gpu("shadow map:");
             let stencil = c.gpu("light 0: stencil volumes");
             let lighting = if stencil.is_nan() {

@@ -158,18 +158,21 @@ impl Case {
 
     /// Median GPU time from the first to the last timestamp (every pass of the frame).
     pub fn gpu_total(&self) -> f64 {
-        median_of(&self.frames, |s| Some(s.gpu_ms.iter().map(|(_, v)| v).sum()))
+        median_of(&self.frames, |s| {
+            Some(s.gpu_ms.iter().map(|(_, v)| v).sum())
+        })
     }
 
     /// Every label seen, with its median (for a `SENKA_BENCH_VERBOSE=1` dump).
     pub fn all_labels(&self) -> BTreeMap<String, f64> {
         let mut m: BTreeMap<String, Vec<f64>> = BTreeMap::new();
         for s in &self.frames {
-            for (l, v) in s.gpu_ms.iter().map(|(l, v)| (format!("gpu  {l}"), v)).chain(
-                s.cpu_ms
-                    .iter()
-                    .map(|(l, v)| (format!("cpu  {l}"), v)),
-            ) {
+            for (l, v) in s
+                .gpu_ms
+                .iter()
+                .map(|(l, v)| (format!("gpu  {l}"), v))
+                .chain(s.cpu_ms.iter().map(|(l, v)| (format!("cpu  {l}"), v)))
+            {
                 m.entry(l).or_default().push(*v);
             }
         }
@@ -196,10 +199,22 @@ fn median_of(frames: &[Stats], f: impl Fn(&Stats) -> Option<f64>) -> f64 {
 /// Draws `warmup` untimed and then `frames` timed frames of every case, one frame of
 /// each case per round.
 pub fn run_interleaved(renderer: &mut Renderer, cases: &mut [Case], args: &Args) {
+    run_interleaved_with(renderer, cases, args, |_| {});
+}
+
+/// [`run_interleaved`], calling `extra(timed)` once per round after the cases (for
+/// measurements that do not go through the renderer).
+pub fn run_interleaved_with(
+    renderer: &mut Renderer,
+    cases: &mut [Case],
+    args: &Args,
+    mut extra: impl FnMut(bool),
+) {
     for round in 0..args.warmup + args.frames {
         for case in cases.iter_mut() {
             case.draw(renderer, round >= args.warmup);
         }
+        extra(round >= args.warmup);
     }
     if std::env::var("SENKA_BENCH_VERBOSE").is_ok_and(|v| v == "1") {
         for case in cases.iter() {

@@ -209,6 +209,12 @@ impl Image {
             height: self.desc.height,
         }
     }
+
+    /// The view of all layers, for [`attachment`](super::attachment) outside the crate
+    /// (the benchmarks' own floor passes).
+    pub fn view(&self) -> vk::ImageView {
+        self.view
+    }
 }
 
 impl Drop for Image {
