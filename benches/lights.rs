@@ -342,16 +342,17 @@ fn main() {
     let l16 = lighting(c16);
     let f16 = here("loop 16");
     println!(
-        "\nthis run's floors [h]: trivial full-screen shader {:.2} ms (TOOLCHAIN 1.8 ms: this run's machine is \
-         {:.1}x slower); Phong loop over 1 / 4 / 16 / 32 lights {:.2} / {:.2} / {:.2} / {:.2} ms \
-         (TOOLCHAIN 8.4 / 13.5 / 39 / -); 16 one-light draws in one rendering {:.2} ms",
-        here("trivial"),
-        here("trivial") / 1.8,
+        "\nthis run's floors [h]: Phong loop over 1 / 4 / 16 / 32 lights {:.2} / {:.2} / {:.2} / {:.2} ms \
+         (TOOLCHAIN 8.4 / 13.5 / 39 / -: this run's machine is {:.2}x TOOLCHAIN's at 16 lights); \
+         16 one-light draws in one rendering {:.2} ms; a constant-colour draw {:.2} ms \
+         (all additive into RGBA16F, clear excluded)",
         here("loop 1"),
         here("loop 4"),
         f16,
         here("loop 32"),
+        f16 / 39.0,
         here("16 passes"),
+        here("trivial"),
     );
     println!(
         "one pass per light in the renderer: the 16 lights as 16 one-light scenes, lighting pass each \

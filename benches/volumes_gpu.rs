@@ -9,7 +9,9 @@
 //! volumes") and of the stencilled lighting pass ("light 0: lighting where stencil = 0"),
 //! and the frame. The dragon (res2) is also rendered with `shadow = Map` and `Pcf`
 //! (2048^2 maps; a point light renders six cube faces) to put the stencil cost next to
-//! shadow-map depth passes. All cases are drawn interleaved, frame by frame.
+//! shadow-map depth passes, and with volumes at 640x360 (a quarter of the pixels) to
+//! tell the stencil pass's fill cost from its geometry cost. All cases are drawn
+//! interleaved, frame by frame.
 //!
 //! The light sits where `benches/volume_extraction.rs` puts it: bounds centre +
 //! (0.05, 1.2, 0.1) x bounds diagonal, so the counts can be checked against that bench.
@@ -34,6 +36,7 @@ const HEIGHT: u32 = 720;
 const EXTRACT_GOAL_MS: f64 = 10.0;
 const CLOSED_GOAL: f64 = 0.25;
 const OPEN_GOAL: f64 = 0.35;
+const QUARTER: &str = "dragon res2, volume @ 640x360";
 
 enum Source {
     Obj(&'static str),
@@ -201,6 +204,11 @@ fn main() {
         ] {
             cases.push(Case::new(&mut renderer, label, scene(parts, shadow)));
         }
+        // The stencil pass at a quarter of the pixels: what of it is fill, what geometry.
+        let mut quarter = scene(parts, ShadowTechnique::Volume);
+        quarter.render.width = WIDTH / 2;
+        quarter.render.height = HEIGHT / 2;
+        cases.push(Case::new(&mut renderer, QUARTER, quarter));
     }
     common::run_interleaved(&mut renderer, &mut cases, &args);
 
@@ -265,8 +273,9 @@ fn main() {
 
     if dragon_parts.is_some() {
         let header = format!(
-            "| {:<20} | {:>12} | {:>10} | {:>8} | {:>8} | {:>8} | {:>8} |",
+            "| {:<29} | {:>8} | {:>12} | {:>10} | {:>8} | {:>8} | {:>8} | {:>8} |",
             "dragon res2 (202k T)",
+            "size",
             "shadow depth",
             "per face",
             "stencil",
@@ -300,8 +309,9 @@ fn main() {
             } else {
                 &c.name
             };
+            let size = format!("{}x{}", c.scene.render.width, c.scene.render.height);
             println!(
-                "| {name:<20} | {:>12} | {:>10} | {:>8} | {lighting:>8.2} | {:>8.2} | {:>8.2} |",
+                "| {name:<29} | {size:>8} | {:>12} | {:>10} | {:>8} | {lighting:>8.2} | {:>8.2} | {:>8.2} |",
                 dash(depth),
                 if layers > 0 {
                     format!("{:.2}", depth / layers as f64)
