@@ -4,10 +4,12 @@
 //! and hands [`glsl_macros`] to shaderc, so GLSL and Rust read the same constants and
 //! cannot drift apart.
 
-/// Lights one frame can hold. The lights live in a storage buffer that the lighting
-/// shader loops over, so this bounds buffer size and the `--debug-light` index, not
-/// shader variants: no light count recompiles a shader.
-pub const MAX_LIGHTS: u32 = 256;
+/// Lights one frame can hold. They live in a uniform buffer that the lighting shader loops
+/// over (no light count recompiles a shader); 128 x 96 bytes stays within the 16 KiB that
+/// every Vulkan device (and wgpu's downlevel limits) offers for a uniform binding. A uniform
+/// buffer, not a storage buffer: llvmpipe reads it per light as one scalar load, not a
+/// gather per pixel.
+pub const MAX_LIGHTS: u32 = 128;
 
 /// Everitt-Kilgard epsilon of the infinite far-plane camera projection:
 /// z_clip = (1 - eps) * (-z_view) - near, so a vertex at infinity (w = 0) lands at
@@ -92,6 +94,9 @@ pub mod code {
     pub const SHADING_GOURAUD: u32 = 1;
     pub const SHADING_PHONG: u32 = 2;
 
+    /// A specialisation constant's "not fixed: decide at run time".
+    pub const ANY: u32 = 0xffff_ffff;
+
     pub const SHADOW_NONE: u32 = 0;
     pub const SHADOW_PLANAR: u32 = 1;
     pub const SHADOW_MAP: u32 = 2;
@@ -155,5 +160,6 @@ pub fn glsl_macros() -> Vec<(&'static str, String)> {
         ("DEBUG_NONE", u(DEBUG_NONE)),
         ("DEBUG_NORMALS", u(DEBUG_NORMALS)),
         ("DEBUG_SHADOW_MASK", u(DEBUG_SHADOW_MASK)),
+        ("ANY", u(ANY)),
     ]
 }

@@ -1,5 +1,6 @@
 // The lecture's lighting equations, line for line as src/lighting/{light,brdf}.rs
-// (INTERFACE.md "Lighting, exactly"); constants come from src/config.rs as macros.
+// (INTERFACE.md "Lighting, exactly"); constants come from src/config.rs as macros, the
+// variant (which BRDF, which light kinds) from variant.glsl.
 
 const float PI = 3.14159265358979;
 
@@ -21,7 +22,7 @@ float spot_factor(float cos_angle, float cos_cutoff, float cos_inner) {
 // L (unit, toward the light) and f_att * spot at p; factor 0 where the light adds nothing.
 float incidence(Light light, vec3 p, out vec3 l) {
     uint kind = light.info.x;
-    if (kind == LIGHT_DIRECTIONAL) {
+    if (variant_has_kind(LIGHT_DIRECTIONAL) && kind == LIGHT_DIRECTIONAL) {
         l = -light.direction_cos_cutoff.xyz;
         return 1.0; // a directional light never attenuates
     }
@@ -33,7 +34,7 @@ float incidence(Light light, vec3 p, out vec3 l) {
     }
     l = to_light / d;
     float spot = 1.0;
-    if (kind == LIGHT_SPOT) {
+    if (variant_has_kind(LIGHT_SPOT) && kind == LIGHT_SPOT) {
         spot = spot_factor(dot(light.direction_cos_cutoff.xyz, -l), light.direction_cos_cutoff.w, light.intensity_cos_inner.w);
     }
     return spot == 0.0 ? 0.0 : attenuation(light.attenuation, d) * spot;
@@ -115,7 +116,7 @@ vec3 reflectance_term(Material m, vec3 n, vec3 l, vec3 v) {
     vec3 kd = m.kd_shininess.xyz;
     vec3 ks = m.ks_roughness.xyz;
     float s = m.kd_shininess.w;
-    switch (m.info.x) {
+    switch (VARIANT_BRDF == ANY ? m.info.x : VARIANT_BRDF) {
     case BRDF_LAMBERT: // L2
         return kd * n_dot_l;
     case BRDF_PHONG: { // L9, R from L1

@@ -43,7 +43,7 @@ layout(std140, set = 0, binding = 0) uniform FrameBlock {
 
 layout(std430, set = 0, binding = 1) readonly buffer Objects { Object objects[]; };
 layout(std430, set = 0, binding = 2) readonly buffer Materials { Material materials[]; };
-layout(std430, set = 0, binding = 3) readonly buffer Lights { Light lights[]; };
+layout(std140, set = 0, binding = 3) uniform Lights { Light lights[MAX_LIGHTS]; };
 // Every mesh's vertices, 6 floats each (position, normal), and indices: flat and Gouraud
 // shading fetch their triangle's corners by gl_PrimitiveID.
 layout(std430, set = 0, binding = 4) readonly buffer Vertices { float vertex_data[]; };

@@ -54,7 +54,7 @@ Surface make_surface(uint object, uint primitive, vec3 world, vec3 normal, bool 
     Object o = objects[object];
     Surface s;
     s.material = materials[o.info.x];
-    s.shading = o.info.y;
+    s.shading = VARIANT_SHADING == ANY ? o.info.y : VARIANT_SHADING;
     s.position = world;
     float side = front ? 1.0 : -1.0;
     s.normal = side * normalize(normal);
@@ -76,10 +76,11 @@ vec3 toward_camera(vec3 p) {
     return normalize(frame.camera_position.xyz - p);
 }
 
-// f_att * spot * I_p * term of one light for the surface's shading model.
-vec3 shade(Surface s, Light light) {
+// f_att * spot * I_p * term of one light for the surface's shading model. `v` is the unit
+// direction to the camera from s.position (the same for every light: computed once).
+vec3 shade(Surface s, Light light, vec3 v) {
     if (s.shading == SHADING_PHONG) {
-        return unshadowed(light, s.material, s.position, s.normal, toward_camera(s.position));
+        return unshadowed(light, s.material, s.position, s.normal, v);
     }
     if (s.shading == SHADING_FLAT) {
         vec3 c = (s.corners[0].position + s.corners[1].position + s.corners[2].position) / 3.0;

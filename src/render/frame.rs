@@ -7,7 +7,7 @@
 //! 5. resolve, tone map and encode; copy to the host.
 
 use super::gpu_scene::GpuScene;
-use super::passes::lighting::LightingOutput;
+use super::passes::lighting::{LightSet, LightingOutput};
 use super::{DebugView, Passes, RenderOptions, RenderOutput, Renderer, Stats};
 use crate::config::{code, STENCIL_VOLUME_COUNT_MASK};
 use crate::scene::{Encoding, Scene, Tonemap};
@@ -16,6 +16,24 @@ use crate::Result;
 use std::time::Instant;
 
 impl Renderer {
+    /// The frame's lighting passes, with their shader variants built (a no-op after the
+    /// first frame: `prepare` already built the variants of a frame without debug views).
+    pub(super) fn plan_lighting(
+        &mut self,
+        gpu: &GpuScene,
+        options: &RenderOptions,
+    ) -> Result<FramePlan> {
+        let plan = FramePlan::new(gpu, options);
+        let passes = self
+            .passes
+            .get_mut(&gpu.targets.samples)
+            .expect("passes are built by prepare");
+        passes
+            .lighting
+            .prepare(&self.ctx, &self.pipeline_layout, gpu, &plan.sets())?;
+        Ok(plan)
+    }
+
     /// Records, submits and waits for one frame of an uploaded scene.
     pub fn draw(
         &mut self,
@@ -43,7 +61,8 @@ impl Renderer {
             )?),
             _ => None,
         };
-        let passes = &self.passes[&scene.render.msaa];
+        let plan = self.plan_lighting(gpu, options)?;
+        let passes = &self.passes[&gpu.targets.samples];
         let shadow_map = &self.shadow_map;
         let timestamps = &mut self.timestamps;
         let gpu = &*gpu;
@@ -51,7 +70,7 @@ impl Renderer {
             timestamps.reset(cmd);
             timestamps.mark(cmd, "start");
             shadow_map.record(cmd, gpu, timestamps);
-            record_scene(cmd, scene, gpu, passes, options, timestamps);
+            record_scene(cmd, scene, gpu, passes, &plan, options, timestamps);
             if let Some(buffer) = &stencil_readback {
                 copy_stencil(cmd, gpu, buffer);
             }
@@ -131,12 +150,64 @@ impl Renderer {
     }
 }
 
+/// Which lighting passes a frame draws: the one pass over the lights that need no stencil,
+/// and for each volume light (its index in `Volumes::lights`) its own stencilled pass. A
+/// debug view keeps only the light it shows.
+pub(super) struct FramePlan {
+    plain: Option<LightSet>,
+    stencilled: Vec<(usize, LightSet)>,
+    output: LightingOutput,
+}
+
+impl FramePlan {
+    fn new(gpu: &GpuScene, options: &RenderOptions) -> FramePlan {
+        let debug_light = gpu.gpu_light.get(options.debug_light).copied();
+        let plain = match options.debug {
+            None if gpu.plain_lights > 0 => Some(gpu.light_set(0, gpu.plain_lights, false)),
+            Some(DebugView::ShadowMask) => debug_light
+                .filter(|l| *l < gpu.plain_lights)
+                .map(|l| gpu.light_set(l, 1, false)),
+            _ => None,
+        };
+        let stencilled = match options.debug {
+            Some(DebugView::Normals) => vec![],
+            _ => gpu
+                .volumes
+                .iter()
+                .flat_map(|v| v.lights.iter().enumerate())
+                .map(|(i, lv)| (i, gpu.gpu_light[lv.scene_light]))
+                .filter(|(_, l)| options.debug.is_none() || Some(*l) == debug_light)
+                .map(|(i, l)| (i, gpu.light_set(l, 1, true)))
+                .collect(),
+        };
+        let output = if options.debug == Some(DebugView::ShadowMask) {
+            LightingOutput::ShadowMask
+        } else {
+            LightingOutput::Lit
+        };
+        FramePlan {
+            plain,
+            stencilled,
+            output,
+        }
+    }
+
+    fn sets(&self) -> Vec<LightSet> {
+        self.plain
+            .iter()
+            .copied()
+            .chain(self.stencilled.iter().map(|(_, s)| *s))
+            .collect()
+    }
+}
+
 /// Passes 2-4 inside one dynamic rendering over the HDR target and the depth-stencil.
 fn record_scene(
     cmd: &Cmd,
     scene: &Scene,
     gpu: &GpuScene,
     passes: &Passes,
+    plan: &FramePlan,
     options: &RenderOptions,
     timestamps: &mut Timestamps,
 ) {
@@ -205,58 +276,28 @@ fn record_scene(
     passes.depth_ambient.record(cmd, gpu);
     timestamps.mark(cmd, "depth + ambient");
 
-    let debug_light = gpu.gpu_light.get(options.debug_light).copied();
-    let output = if options.debug == Some(DebugView::ShadowMask) {
-        LightingOutput::ShadowMask
-    } else {
-        LightingOutput::Lit
-    };
-    match options.debug {
-        None if gpu.plain_lights > 0 => {
-            passes
-                .lighting
-                .record(cmd, gpu, 0, gpu.plain_lights, false, output);
+    if let Some(set) = &plan.plain {
+        passes.lighting.record(cmd, gpu, set, plan.output);
+        timestamps.mark(cmd, format!("lighting: {} lights in one pass", set.count));
+    }
+    let volumes = gpu.volumes.as_ref();
+    for (n, (i, set)) in plan.stencilled.iter().enumerate() {
+        let (volumes, lv) = (volumes.unwrap(), &volumes.unwrap().lights[*i]);
+        if let Some([x, y, w, h]) = lv.scissor {
+            cmd.set_scissor(x as i32, y as i32, w, h);
+        }
+        // The first light's counts start at the rendering's clear.
+        passes.shadow_volume.record(cmd, gpu, volumes, lv, n > 0);
+        timestamps.mark(cmd, format!("light {}: stencil volumes", lv.scene_light));
+        if options.debug != Some(DebugView::Stencil) {
+            passes.lighting.record(cmd, gpu, set, plan.output);
             timestamps.mark(
                 cmd,
-                format!("lighting: {} lights in one pass", gpu.plain_lights),
+                format!("light {}: lighting where stencil = 0", lv.scene_light),
             );
         }
-        Some(DebugView::ShadowMask) if debug_light.is_some_and(|l| l < gpu.plain_lights) => {
-            passes
-                .lighting
-                .record(cmd, gpu, debug_light.unwrap(), 1, false, output);
-        }
-        _ => {}
-    }
-    if options.debug != Some(DebugView::Normals) {
-        for (i, lv) in gpu
-            .volumes
-            .iter()
-            .flat_map(|v| v.lights.iter().map(move |lv| (v, lv)))
-            .enumerate()
-        {
-            let (volumes, lv) = lv;
-            let gpu_light = gpu.gpu_light[lv.scene_light];
-            if options.debug.is_some() && Some(gpu_light) != debug_light {
-                continue;
-            }
-            if let Some([x, y, w, h]) = lv.scissor {
-                cmd.set_scissor(x as i32, y as i32, w, h);
-            }
-            // The first light's counts start at the rendering's clear.
-            let clear_counts = i > 0 && options.debug.is_none();
-            passes
-                .shadow_volume
-                .record(cmd, gpu, volumes, lv, clear_counts);
-            timestamps.mark(cmd, format!("light {}: stencil volumes", lv.scene_light));
-            if options.debug != Some(DebugView::Stencil) {
-                passes.lighting.record(cmd, gpu, gpu_light, 1, true, output);
-                let label = format!("light {}: lighting where stencil = 0", lv.scene_light);
-                timestamps.mark(cmd, label);
-            }
-            if lv.scissor.is_some() {
-                cmd.set_viewport(t.hdr.extent());
-            }
+        if lv.scissor.is_some() {
+            cmd.set_viewport(t.hdr.extent());
         }
     }
     cmd.end_rendering();

@@ -2,6 +2,8 @@
 //! the frame's targets and the one descriptor set every pass binds.
 
 use super::gpu::{GpuFrame, GpuLight, GpuMaterial, GpuObject, GpuShadowLayer};
+use super::passes::lighting::LightSet;
+use crate::config::code;
 use crate::config::SHADOW_MAP_SPOT_MAX_CUTOFF_DEG;
 use crate::geometry::{light_space, Mesh};
 use crate::scene::{LightKind, Scene, ShadowTechnique};
@@ -19,7 +21,7 @@ pub const SCENE_BINDINGS: [Binding; 11] = [
     Binding::Uniform, // 0 frame
     Binding::Storage, // 1 objects
     Binding::Storage, // 2 materials
-    Binding::Storage, // 3 lights
+    Binding::Uniform, // 3 lights (MAX_LIGHTS of them)
     Binding::Storage, // 4 vertices
     Binding::Storage, // 5 indices
     Binding::Storage, // 6 shadow layers
@@ -39,6 +41,10 @@ pub struct Draw {
     pub two_sided: bool,
     pub mirrored: bool,
     pub casts_shadows: bool,
+    /// The material's BRDF code and the object's shading code: the lighting pass draws
+    /// objects grouped by them, each group with its own shader variant.
+    pub brdf: u32,
+    pub shading: u32,
 }
 
 /// A shadow-map layer to render: which light, at what size.
@@ -71,6 +77,10 @@ pub struct GpuScene {
     pub atlas: Image,
     pub layer_jobs: Vec<ShadowLayerJob>,
     pub draws: Vec<Draw>,
+    /// The distinct (BRDF, shading) pairs of `draws`: the lighting pass's shader variants.
+    pub draw_groups: Vec<(u32, u32)>,
+    /// The lights in GPU order, as uploaded.
+    pub light_data: Vec<GpuLight>,
     /// GPU light index of each scene light: lights that need no stencil come first, so one
     /// pass loops over `0..plain_lights`; each stencilled light follows with a pass of its own.
     pub gpu_light: Vec<u32>,
@@ -131,8 +141,13 @@ impl GpuScene {
                 two_sided: scene.material_of(o).two_sided,
                 mirrored: o.model.determinant() < 0.0,
                 casts_shadows: o.casts_shadows,
+                brdf: super::gpu::brdf_code(scene.material_of(o).brdf),
+                shading: super::gpu::shading_code(scene.shading_of(o)),
             });
         }
+        let mut draw_groups: Vec<(u32, u32)> = draws.iter().map(|d| (d.brdf, d.shading)).collect();
+        draw_groups.sort_unstable();
+        draw_groups.dedup();
         let vertices = Buffer::with_data(
             ctx,
             usage | raw::BufferUsageFlags::VERTEX_BUFFER,
@@ -217,7 +232,18 @@ impl GpuScene {
             .iter()
             .map(|&i| GpuLight::new(&scene.lights[i], light_layers[i].0, light_layers[i].1))
             .collect();
-        let lights = Buffer::with_data(ctx, usage, &gpu_lights, "scene lights")?;
+        let light_data = gpu_lights.clone();
+        let mut gpu_lights = gpu_lights;
+        gpu_lights.resize(
+            crate::config::MAX_LIGHTS as usize,
+            bytemuck::Zeroable::zeroed(),
+        );
+        let lights = Buffer::with_data(
+            ctx,
+            raw::BufferUsageFlags::UNIFORM_BUFFER,
+            &gpu_lights,
+            "scene lights",
+        )?;
         let shadow_layers = Buffer::with_data(ctx, usage, &layers, "shadow layers")?;
         let atlas = Image::new(
             ctx,
@@ -287,7 +313,9 @@ impl GpuScene {
             shadow_layers,
             atlas,
             layer_jobs,
+            draw_groups,
             draws,
+            light_data,
             gpu_light,
             plain_lights,
             targets,
@@ -296,6 +324,22 @@ impl GpuScene {
             object_mesh,
             volumes: None,
         })
+    }
+
+    /// The set of GPU lights `first..first + count` for a lighting pass.
+    pub fn light_set(&self, first: u32, count: u32, stencilled: bool) -> LightSet {
+        let lights = &self.light_data[first as usize..(first + count) as usize];
+        let technique = |l: &GpuLight| l.info[1];
+        LightSet {
+            first,
+            count,
+            kinds: lights.iter().fold(0, |k, l| k | 1 << l.info[0]),
+            shadow_maps: lights
+                .iter()
+                .any(|l| matches!(technique(l), code::SHADOW_MAP | code::SHADOW_PCF)),
+            shadows: lights.iter().any(|l| technique(l) != code::SHADOW_NONE),
+            stencilled,
+        }
     }
 
     /// Rewrites the frame block (debug mode and light).

@@ -115,7 +115,7 @@ impl Renderer {
             let (ctx, layout) = (&self.ctx, &self.pipeline_layout);
             let passes = Passes {
                 depth_ambient: DepthAmbientPass::new(ctx, layout, samples)?,
-                lighting: LightingPass::new(ctx, layout, samples)?,
+                lighting: LightingPass::new(samples),
                 shadow_volume: ShadowVolumePass::new(ctx, layout, samples)?,
                 encode: EncodePass::new(ctx, layout, samples)?,
             };
@@ -132,6 +132,10 @@ impl Renderer {
         }
         let mut gpu = GpuScene::new(&self.ctx, &self.set_layout, &self.samplers, scene)?;
         gpu.volumes = volumes::Volumes::new(&self.ctx, scene, &gpu)?;
+        if let Some(v) = gpu.volumes.as_mut() {
+            v.update(scene); // so the plan below sees the volume lights
+        }
+        self.plan_lighting(&gpu, &RenderOptions::default())?;
         Ok(gpu)
     }
 

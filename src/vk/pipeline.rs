@@ -59,6 +59,9 @@ pub struct PipelineDesc {
     pub depth_format: Option<vk::Format>,
     pub stencil_format: Option<vk::Format>,
     pub samples: u32,
+    /// Values of the fragment shader's specialisation constants 0, 1, 2, ... (32 bits each;
+    /// a bool is 0 or 1).
+    pub specialization: Vec<u32>,
 }
 
 impl PipelineDesc {
@@ -77,6 +80,7 @@ impl PipelineDesc {
             depth_format: None,
             stencil_format: None,
             samples: 1,
+            specialization: vec![],
         }
     }
 
@@ -211,6 +215,12 @@ impl PipelineDesc {
             vertex_input: VertexInput::None,
             ..Self::base("fullscreen")
         }
+    }
+
+    /// Fixes the fragment shader's specialisation constants (see `specialization`).
+    pub fn specialized(mut self, values: &[u32]) -> PipelineDesc {
+        self.specialization = values.to_vec();
+        self
     }
 
     pub fn named(mut self, name: impl Into<String>) -> PipelineDesc {
@@ -353,6 +363,16 @@ fn build(
     vs: vk::ShaderModule,
     fs: Option<vk::ShaderModule>,
 ) -> Result<vk::Pipeline> {
+    let entries: Vec<_> = (0..d.specialization.len() as u32)
+        .map(|i| vk::SpecializationMapEntry {
+            constant_id: i,
+            offset: 4 * i,
+            size: 4,
+        })
+        .collect();
+    let specialization = vk::SpecializationInfo::default()
+        .map_entries(&entries)
+        .data(bytemuck::cast_slice(&d.specialization));
     let mut stages = vec![vk::PipelineShaderStageCreateInfo::default()
         .stage(vk::ShaderStageFlags::VERTEX)
         .module(vs)
@@ -362,7 +382,8 @@ fn build(
             vk::PipelineShaderStageCreateInfo::default()
                 .stage(vk::ShaderStageFlags::FRAGMENT)
                 .module(fs)
-                .name(c"main"),
+                .name(c"main")
+                .specialization_info(&specialization),
         );
     }
     let (bindings, attributes): (Vec<_>, Vec<_>) = match d.vertex_input {

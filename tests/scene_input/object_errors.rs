@@ -108,12 +108,10 @@ fn a_scene_file_that_cannot_be_read_is_bad_input() {
 
 #[test]
 fn too_many_lights() {
-    let lights: String = (0..257).map(|_| "[[light]]\nkind = \"point\"\n").collect();
+    let max = senka::config::MAX_LIGHTS as usize;
+    let lights: String = (0..=max).map(|_| "[[light]]\nkind = \"point\"\n").collect();
     assert_eq!(
         error(&with_camera(&lights)),
-        format!(
-            "scene.toml:{}: light[256]: too many lights (at most 256)",
-            4 + 2 * 256
-        )
+        format!("scene.toml:{}: light[{max}]: too many lights (at most {max})", 4 + 2 * max)
     );
 }
