@@ -26,18 +26,20 @@ float incidence(Light light, vec3 p, out vec3 l) {
         l = -light.direction_cos_cutoff.xyz;
         return 1.0; // a directional light never attenuates
     }
+    // One inverse square root gives both L and d: llvmpipe divides slowly, per lane.
     vec3 to_light = light.position_range.xyz - p;
-    float d = length(to_light);
-    if (d > light.position_range.w || d == 0.0) {
-        l = vec3(0.0);
-        return 0.0;
-    }
-    l = to_light / d;
+    float d2 = dot(to_light, to_light);
+    float inv_d = inversesqrt(d2);
+    float d = d2 * inv_d;
+    l = to_light * inv_d;
     float spot = 1.0;
     if (variant_has_kind(LIGHT_SPOT) && kind == LIGHT_SPOT) {
         spot = spot_factor(dot(light.direction_cos_cutoff.xyz, -l), light.direction_cos_cutoff.w, light.intensity_cos_inner.w);
     }
-    return spot == 0.0 ? 0.0 : attenuation(light.attenuation, d) * spot;
+    // Beyond the range (or at the light itself) the light adds nothing.
+    bool reaches = d <= light.position_range.w && d2 > 0.0;
+    float f_att = VARIANT_ATTENUATION ? attenuation(light.attenuation, d) : 1.0;
+    return reaches ? f_att * spot : 0.0;
 }
 
 // ---- reflection models (src/lighting/brdf.rs) ----

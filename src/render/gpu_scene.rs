@@ -334,6 +334,10 @@ impl GpuScene {
             first,
             count,
             kinds: lights.iter().fold(0, |k, l| k | 1 << l.info[0]),
+            // "none" is stored as 1 / (1 + 0 d + 0 d^2), clamped (gpu.rs).
+            attenuation: lights
+                .iter()
+                .any(|l| l.attenuation != glam::Vec4::new(1.0, 0.0, 0.0, 1.0)),
             shadow_maps: lights
                 .iter()
                 .any(|l| matches!(technique(l), code::SHADOW_MAP | code::SHADOW_PCF)),

@@ -112,6 +112,9 @@ fn too_many_lights() {
     let lights: String = (0..=max).map(|_| "[[light]]\nkind = \"point\"\n").collect();
     assert_eq!(
         error(&with_camera(&lights)),
-        format!("scene.toml:{}: light[{max}]: too many lights (at most {max})", 4 + 2 * max)
+        format!(
+            "scene.toml:{}: light[{max}]: too many lights (at most {max})",
+            4 + 2 * max
+        )
     );
 }

@@ -24,6 +24,8 @@ pub struct LightSet {
     pub count: u32,
     /// Bit (1 << kind code) for each light kind in the set.
     pub kinds: u32,
+    /// Some light attenuates with distance (L6 or L7).
+    pub attenuation: bool,
     /// Some light uses a shadow map (map or pcf).
     pub shadow_maps: bool,
     /// Some light has shadows of any technique.
@@ -45,6 +47,7 @@ struct Variant {
     brdf: u32,
     shading: u32,
     kinds: u32,
+    attenuation: bool,
     shadow_maps: bool,
     shadows: bool,
     stencilled: bool,
@@ -54,6 +57,7 @@ impl Variant {
     fn of(set: &LightSet, brdf: u32, shading: u32) -> Variant {
         let LightSet {
             kinds,
+            attenuation,
             shadow_maps,
             shadows,
             stencilled,
@@ -63,6 +67,7 @@ impl Variant {
             brdf,
             shading,
             kinds,
+            attenuation,
             shadow_maps,
             shadows,
             stencilled,
@@ -70,13 +75,15 @@ impl Variant {
     }
 
     /// The constants of variant.glsl, in constant_id order.
-    fn constants(&self) -> [u32; 5] {
+    fn constants(&self) -> [u32; 6] {
+        let flags = [self.shadow_maps, self.shadows, self.attenuation].map(u32::from);
         [
             self.brdf,
             self.shading,
             self.kinds,
-            self.shadow_maps as u32,
-            self.shadows as u32,
+            flags[0],
+            flags[1],
+            flags[2],
         ]
     }
 }
