@@ -260,7 +260,7 @@ impl Floor {
     }
 
     fn get(&self, name: &str) -> f64 {
-        self.ms.get(name).map_or(f64::NAN, |v| median(v.clone()))
+        self.ms.get(name).map_or(f64::NAN, |v| median(v))
     }
 }
 
@@ -357,7 +357,7 @@ fn main() {
     println!(
         "one pass per light in the renderer: the 16 lights as 16 one-light scenes, lighting pass each \
          median {:.2} ms (min {:.2}, max {:.2}), sum {sum16:.2} ms",
-        median(per_light.clone()),
+        median(&per_light),
         per_light.iter().copied().fold(f64::INFINITY, f64::min),
         per_light.iter().copied().fold(0.0, f64::max),
     );

@@ -88,9 +88,9 @@ fn scene(name: &str) -> Scene {
     }
 }
 
-fn median(mut v: Vec<Duration>) -> Duration {
-    v.sort();
-    v[v.len() / 2]
+/// The median of `v` in milliseconds.
+fn median_ms(v: &[Duration]) -> f64 {
+    senka::measure::median(&v.iter().map(|d| ms(*d)).collect::<Vec<_>>())
 }
 
 fn ms(d: Duration) -> f64 {
@@ -138,9 +138,9 @@ fn main() {
             let total: Vec<Duration> = build.iter().zip(&render).map(|(b, r)| *b + *r).collect();
             println!(
                 "| {short:<13} | {triangles:>9} | {msaa:>4} | {:>9.1} | {:>9.1} | {:>9.1} | {masked:>6} |",
-                ms(median(build)),
-                ms(median(render)),
-                ms(median(total)),
+                median_ms(&build),
+                median_ms(&render),
+                median_ms(&total),
             );
         }
     }

@@ -26,36 +26,12 @@ const MESHES: [&str; 7] = [
 
 fn load(name: &str) -> Mesh {
     let path = format!("{}/assets/models/{name}", env!("CARGO_MANIFEST_DIR"));
-    let opts = tobj::LoadOptions {
-        triangulate: true,
-        single_index: true,
-        ..Default::default()
-    };
-    let (models, _) = tobj::load_obj(&path, &opts).unwrap_or_else(|e| panic!("{path}: {e}"));
-    let mut mesh = Mesh::default();
-    for m in models {
-        mesh.append(&Mesh {
-            positions: m
-                .mesh
-                .positions
-                .chunks_exact(3)
-                .map(|c| Vec3::new(c[0], c[1], c[2]))
-                .collect(),
-            normals: m
-                .mesh
-                .normals
-                .chunks_exact(3)
-                .map(|c| Vec3::new(c[0], c[1], c[2]))
-                .collect(),
-            indices: m.mesh.indices,
-        });
-    }
-    mesh
+    senka::scene::obj::load_mesh(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{e}"))
 }
 
-fn median(mut v: Vec<Duration>) -> Duration {
-    v.sort();
-    v[v.len() / 2]
+/// The median of `v` in milliseconds.
+fn median_ms(v: &[Duration]) -> f64 {
+    senka::measure::median(&v.iter().map(|d| ms(*d)).collect::<Vec<_>>())
 }
 
 fn ms(d: Duration) -> f64 {
@@ -95,7 +71,7 @@ fn main() {
             }
             let stats = stats.unwrap();
             let best = *times.iter().min().unwrap();
-            let med = median(times);
+            let med = median_ms(&times);
             let base = vm.baseline_triangles();
             let short = name
                 .trim_end_matches(".obj")
@@ -111,7 +87,7 @@ fn main() {
                     s.non_manifold_edges + s.inconsistent_edges,
                     vm.rule().to_string(),
                     ms(build),
-                    ms(med),
+                    med,
                     ms(best),
                     stats.silhouette_edges,
                     stats.volume_triangles,

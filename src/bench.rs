@@ -2,6 +2,7 @@
 //! machines are shared and noisy: compare ratios from one run, not absolute numbers).
 
 use anyhow::{bail, Result};
+use senka::measure::median;
 use senka::render::{RenderOptions, Renderer};
 use senka::scene::Overrides;
 use senka::vk::{Context, ContextOptions};
@@ -26,19 +27,6 @@ pub struct BenchArgs {
     /// Writes the medians as JSON.
     #[arg(long)]
     json: Option<PathBuf>,
-}
-
-pub fn median(mut v: Vec<f64>) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    v.sort_by(|a, b| a.total_cmp(b));
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
 }
 
 pub fn run(args: &BenchArgs) -> Result<()> {
@@ -87,7 +75,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
                 bail!("--backends: unknown backend {other:?} (this build has ash and reference)")
             }
         }
-        let frame = median(frame_ms.clone());
+        let frame = median(&frame_ms);
         println!(
             "{backend:>10}: median frame {frame:.2} ms over {} frames",
             frame_ms.len()
@@ -95,7 +83,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         let mut entry = serde_json::Map::new();
         entry.insert("median_frame_ms".into(), frame.into());
         for (label, v) in passes {
-            let m = median(v);
+            let m = median(&v);
             println!("{:>10}  {label}: {m:.3} ms", "");
             entry.insert(label, m.into());
         }

@@ -9,6 +9,7 @@ pub mod config;
 pub mod error;
 pub mod geometry;
 pub mod lighting;
+pub mod measure;
 pub mod output;
 pub mod reference;
 pub mod render;

@@ -255,23 +255,14 @@ fn msaa_edge_pixels_average_the_four_sample_rays() {
     let mut edges = 0;
     for y in 0..64 {
         for x in 0..64 {
-            let samples: Vec<_> = senka::config::MSAA4_POSITIONS
-                .iter()
-                .map(|o| reference.sample(Vec2::new(x as f32 + o[0], y as f32 + o[1])))
-                .collect();
+            let samples = msaa_samples(&reference, x, y);
             let covered = samples.iter().filter(|s| s.hit.is_some()).count();
             if covered == 0 || covered == 4 {
                 continue;
             }
-            let mean = samples.iter().map(|s| s.color).sum::<Vec3>() / 4.0;
-            let expected = [
-                linear_code(mean.x),
-                linear_code(mean.y),
-                linear_code(mean.z),
-            ];
             assert_close(
                 pixel(&gpu, x, y),
-                expected,
+                resolved_code(&samples),
                 2,
                 &format!("edge pixel ({x}, {y}) with {covered}/4 samples covered"),
             );

@@ -192,10 +192,7 @@ fn msaa_shadow_edges_average_the_four_sample_rays() {
     for y in 0..96 {
         for x in 0..96 {
             let at = |o: &[f32; 2]| Vec2::new(x as f32 + o[0], y as f32 + o[1]);
-            let samples: Vec<_> = senka::config::MSAA4_POSITIONS
-                .iter()
-                .map(|o| reference.sample(at(o)))
-                .collect();
+            let samples = msaa_samples(&reference, x, y);
             // Only shadow edges: every sample on the floor, visibility split between them.
             if !samples
                 .iter()
@@ -223,15 +220,9 @@ fn msaa_shadow_edges_average_the_four_sample_rays() {
                 ambiguous += 1;
                 continue;
             }
-            let mean = samples.iter().map(|s| s.color).sum::<Vec3>() / 4.0;
-            let expected = [
-                linear_code(mean.x),
-                linear_code(mean.y),
-                linear_code(mean.z),
-            ];
             assert_close(
                 pixel(&gpu, x, y),
-                expected,
+                resolved_code(&samples),
                 2,
                 &format!("shadow-edge pixel ({x}, {y}), {lit}/4 samples lit"),
             );

@@ -47,18 +47,7 @@ impl Args {
     }
 }
 
-pub fn median(mut v: Vec<f64>) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    v.sort_by(|a, b| a.total_cmp(b));
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
-}
+pub use senka::measure::median;
 
 /// A Vulkan context (validation off unless SENKA_VALIDATION=1) and its renderer.
 pub fn renderer() -> (Context, Renderer) {
@@ -153,7 +142,7 @@ impl Case {
     }
 
     pub fn wall(&self) -> f64 {
-        median(self.wall_ms.clone())
+        median(&self.wall_ms)
     }
 
     /// Median GPU time from the first to the last timestamp (every pass of the frame).
@@ -176,7 +165,7 @@ impl Case {
                 m.entry(l).or_default().push(*v);
             }
         }
-        m.into_iter().map(|(l, v)| (l, median(v))).collect()
+        m.into_iter().map(|(l, v)| (l, median(&v))).collect()
     }
 }
 
@@ -193,7 +182,7 @@ fn sum_prefix(entries: &[(String, f64)], prefix: &str) -> Option<f64> {
 }
 
 fn median_of(frames: &[Stats], f: impl Fn(&Stats) -> Option<f64>) -> f64 {
-    median(frames.iter().filter_map(f).collect())
+    median(&frames.iter().filter_map(f).collect::<Vec<_>>())
 }
 
 /// Draws `warmup` untimed and then `frames` timed frames of every case, one frame of

@@ -54,6 +54,15 @@ pub fn load(path: &Path) -> Result<ObjFile> {
     parse(&bytes, path)
 }
 
+/// Every face of an OBJ as one mesh, materials ignored (benchmarks and geometry tests).
+pub fn load_mesh(path: &Path) -> Result<Mesh> {
+    let mut mesh = Mesh::default();
+    for part in load(path)?.parts {
+        mesh.append(&part.mesh);
+    }
+    Ok(mesh)
+}
+
 /// Tolerances of [`is_plane`].
 const PLANE_NORMAL_EPSILON: f32 = 1e-4;
 const PLANE_FLATNESS_EPSILON: f32 = 1e-4;

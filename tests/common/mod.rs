@@ -60,3 +60,25 @@ pub fn assert_close(actual: [u8; 3], expected: [u8; 3], tolerance: u8, what: &st
         );
     }
 }
+
+/// round(255 * clamp(c)) per channel.
+pub fn linear_codes(c: glam::Vec3) -> [u8; 3] {
+    [linear_code(c.x), linear_code(c.y), linear_code(c.z)]
+}
+
+/// The reference's rays through the four MSAA sample positions of pixel (x, y).
+pub fn msaa_samples(
+    reference: &senka::reference::Reference,
+    x: u32,
+    y: u32,
+) -> Vec<senka::reference::Sample> {
+    senka::config::MSAA4_POSITIONS
+        .iter()
+        .map(|o| reference.sample(glam::Vec2::new(x as f32 + o[0], y as f32 + o[1])))
+        .collect()
+}
+
+/// The linear code of the four samples' average colour: what msaa = 4 resolves to.
+pub fn resolved_code(samples: &[senka::reference::Sample]) -> [u8; 3] {
+    linear_codes(samples.iter().map(|s| s.color).sum::<glam::Vec3>() / samples.len() as f32)
+}
