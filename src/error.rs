@@ -19,6 +19,10 @@ pub enum Error {
     #[error("the Vulkan device lacks {0}")]
     MissingFeature(String),
 
+    /// Valid input that this build cannot draw yet.
+    #[error("{0}")]
+    Unsupported(String),
+
     #[error("GPU out of memory: {0}")]
     OutOfMemory(String),
 

@@ -55,6 +55,41 @@ pub struct RenderOutput {
     pub stats: Stats,
 }
 
+/// What the scene format describes but this renderer does not draw yet: planar shadows are
+/// refused (a light without its shadows would be a wrong image); transparency, mirrors and
+/// textures draw as opaque, unmirrored, untextured surfaces, with a warning.
+fn refuse_or_warn_unbuilt(scene: &Scene) -> Result<()> {
+    if scene
+        .lights
+        .iter()
+        .any(|l| l.shadow == crate::scene::ShadowTechnique::Planar)
+    {
+        return Err(crate::Error::Unsupported(
+            "planar shadows (D1) are not built yet: use map, pcf or volume".into(),
+        ));
+    }
+    let used = || scene.objects.iter().map(|o| scene.material_of(o));
+    for (unbuilt, what) in [
+        (
+            used().any(|m| m.transmission > 0.0),
+            "transparent materials (T2/T3) are drawn opaque",
+        ),
+        (
+            used().any(|m| m.mirror),
+            "mirrors (L1) are drawn as plain surfaces",
+        ),
+        (
+            used().any(|m| m.kd_texture.is_some()),
+            "map_Kd textures are ignored (kd alone)",
+        ),
+    ] {
+        if unbuilt {
+            log::warn!("{what}: not built yet");
+        }
+    }
+    Ok(())
+}
+
 /// The passes of one sample count.
 pub(crate) struct Passes {
     pub depth_ambient: DepthAmbientPass,
@@ -121,15 +156,7 @@ impl Renderer {
             };
             self.passes.insert(samples, passes);
         }
-        if scene
-            .lights
-            .iter()
-            .any(|l| l.shadow == crate::scene::ShadowTechnique::Planar)
-        {
-            return Err(crate::Error::MissingFeature(
-                "planar shadows: not implemented yet (use map, pcf or volume)".into(),
-            ));
-        }
+        refuse_or_warn_unbuilt(scene)?;
         let mut gpu = GpuScene::new(&self.ctx, &self.set_layout, &self.samplers, scene)?;
         gpu.volumes = volumes::Volumes::new(&self.ctx, scene, &gpu)?;
         if let Some(v) = gpu.volumes.as_mut() {
