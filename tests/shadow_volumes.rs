@@ -349,3 +349,37 @@ fn ranged_volume_lights_are_scissored_and_exact() {
         "the ranged light is scissored: {scissored} of {full}"
     );
 }
+
+/// `auto` counts depth-pass where the camera provably sits outside every volume (and is
+/// exact there), depth-fail where it may not (see the camera-inside test); a finite `far`
+/// plane clamps the volumes' far caps instead of clipping them.
+#[test]
+fn auto_picks_depth_pass_outside_and_a_finite_far_plane_still_works() {
+    let mut s = shadow_stage(128, true);
+    s.render.shadow_volume_method = VolumeMethod::Auto;
+    s.lights.push(stage_light("point", ShadowTechnique::Volume));
+    let out = render(&s);
+    let depth_pass = out
+        .stats
+        .counts
+        .iter()
+        .find(|(l, _)| l == "light 0: depth-pass counting")
+        .unwrap()
+        .1;
+    assert_eq!(
+        depth_pass, 1,
+        "the camera is above the light and outside every volume"
+    );
+    let a = agreement(&shadow_mask(&s, 0), &senka::reference::render(&s), 0, 0);
+    println!("auto (depth-pass chosen): {a}");
+    assert!(a.precision >= 0.995 && a.recall >= 0.995, "{a}");
+
+    let mut s = shadow_stage(128, true);
+    s.camera.far = Some(9.0);
+    s.lights
+        .push(stage_light("directional", ShadowTechnique::Volume));
+    let a = agreement(&shadow_mask(&s, 0), &senka::reference::render(&s), 0, 0);
+    println!("finite far plane: {a}");
+    assert!(a.precision >= 0.995 && a.recall >= 0.995, "{a}");
+    assert_matches_reference("finite far plane", &s, 2, 8000);
+}
