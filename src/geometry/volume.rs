@@ -34,22 +34,62 @@
 //! The drawn surface is the boundary of the sum of the prisms, closed and outward for
 //! *any* choice of participating triangles; the two rules only choose `f`:
 //!
-//! - **Closed rule** (components whose edges are all manifold: exactly two triangles
-//!   with opposite directions; the classic silhouette volume, as in Doom 3 BFG): only
-//!   the triangles facing *away* from the light take part (`f = -1`), so `m` is ±1 on
-//!   silhouette edges (one away-facing, one not) and 0 elsewhere; both caps come from
-//!   the away-facing triangles; the count is the number of away-facing surfaces between
-//!   the point and the light (1 behind a convex occluder).
-//! - **General rule** (components with a boundary, inconsistent or non-manifold edge):
-//!   every triangle takes part, oriented toward the light (`f = sign`), walls `|m|`
-//!   times, caps from every triangle. The count is the number of surfaces between the
-//!   point and the light (2 behind a closed part, 1 behind a single sheet), and a
-//!   boundary edge gets its wall, so holes do not leak light.
+//! - **Closed rule** (components that are closed oriented surfaces: no boundary edge,
+//!   and every edge *balanced*, run by as many triangles one way as the other; the
+//!   manifold case, exactly two opposite triangles per edge, is the classic silhouette
+//!   volume as in Doom 3 BFG): only the triangles facing *away* from the light take part
+//!   (`f = -1`), so `m` is minus the signed sum over the edge's away-facing uses: ±1 on
+//!   manifold silhouette edges (one away-facing, one not), 0 where all the triangles of
+//!   an edge face the same way; both caps come from the away-facing triangles; the
+//!   count is the number of away-facing triangles between the point and the light (1
+//!   behind a convex occluder or a two-sided sheet).
+//! - **General rule** (components with a boundary edge or an unbalanced edge: an
+//!   orientation flip, or a non-manifold edge run more often one way): every triangle
+//!   takes part, oriented toward the light (`f = sign`), walls `|m|` times, caps from
+//!   every triangle. The count is the number of surfaces between the point and the
+//!   light (2 behind a closed part, 1 behind a single sheet), and a boundary edge gets
+//!   its wall, so holes do not leak light.
 //!
 //! The rule is picked per connected component (triangles joined by shared welded
 //! edges), so a mesh that combines a closed solid and an open sheet uses the cheap rule
 //! for the solid; [`VolumeMesh::rule`] reports `Closed`, `General` or `Mixed`. The
 //! counts of both rules are never negative, so they cannot cancel each other.
+//!
+//! # Why away-facing triangles suffice on a closed component
+//! For any choice of `f` the count at a point `P` is the number of participating
+//! triangles that the segment from `P` to the light crosses (a prism holds exactly the
+//! points whose shadow ray crosses its triangle). Under the closed rule that is the
+//! number of *away-facing* triangles crossed, so the rule is right wherever "an
+//! away-facing triangle is crossed" and "a triangle is crossed" agree. On a component
+//! whose every edge is balanced the triangles form a 2-cycle (the directed uses of each
+//! edge cancel), so its winding number `w(x)` is well defined: 0 far away, +1 across a
+//! triangle from its front (the side its winding's normal points to) to its back,
+//! summed over coincident triangles. Along the segment from the light `L` to `P` a
+//! light-facing triangle is crossed front to back (+1) and an away-facing one back to
+//! front (-1); which side of a triangle's plane the light is on does not depend on
+//! where the plane is crossed, so facing judged at the centroid holds for every
+//! crossing. Hence `w(P) - w(L)` = (light-facing crossed) - (away-facing crossed). For
+//! a light and a point outside the solid (`w = 0`, the assumption the classic rule has
+//! always made: the light and the camera-visible points are outside) the two numbers
+//! are equal, so the count is half the triangles crossed, and not 0 exactly when the
+//! segment is blocked. Nothing here needs two triangles per edge, only the balance of
+//! every edge, which is why balanced non-manifold components (the Stanford dragons:
+//! edges with 4-8 triangles, duplicate pairs of opposite windings) use this rule.
+//! Inside the solid (`w(P) != w(L)`) the count can be 0 behind surfaces, as for any
+//! closed mesh with this rule; the general rule's components are unaffected (their
+//! counts add, and are never negative).
+//!
+//! Two cases deserve a word:
+//! - A duplicate pair of opposite windings (a two-sided sheet, or a zero-thickness fin
+//!   on a solid) is balanced, and exactly one of the two faces away from a light that
+//!   is not in their plane, so behind the pair the count is 1 (the general rule
+//!   counts 2). The planes are computed so that the two are bitwise opposite (corners
+//!   rotated to start at the smallest welded index, the centroid summed in index
+//!   order), so rounding can never make both or neither of them face away.
+//! - Exactly edge-on triangles (the plane holds the point light, or is parallel to the
+//!   directional light) are crossed by no shadow ray except in their own plane, so
+//!   leaving them out (`f = 0`, as if lit-side) changes no count; the walls of their
+//!   edges come from the other triangles' `m`, and the surface stays closed.
 //!
 //! A triangle faces the light when `dot(n, light_pos - p) > 0` (directional:
 //! `dot(n, -travel_direction) > 0`), `n` its face normal by winding, `p` its centroid.
@@ -141,13 +181,15 @@ pub struct VolumeMesh {
     plane_y: Vec<f32>,
     plane_z: Vec<f32>,
     plane_w: Vec<f32>,
-    /// 1 for triangles of components that use the general rule, 0 for closed ones.
+    /// 1 for triangles of components that use the general rule, 0 for closed ones
+    /// (closed: every edge of the component balanced, see the module documentation).
     general: Vec<i8>,
     /// Manifold edges: the two triangles, and the corners in the direction the first
     /// triangle runs them (the second runs them backwards).
     pair_tris: Vec<[u32; 2]>,
     pair_verts: Vec<[u32; 2]>,
-    /// All other edges (boundary, inconsistent, non-manifold): corners `v0 < v1`, and
+    /// All other edges (boundary, inconsistent, non-manifold, balanced or not): corners
+    /// `v0 < v1`, and
     /// uses `other_uses[other_start[e]..other_start[e + 1]]` as `triangle << 1 | (sign < 0)`.
     other_verts: Vec<[u32; 2]>,
     other_start: Vec<u32>,
@@ -157,6 +199,24 @@ pub struct VolumeMesh {
     casters: usize,
     bounds: Aabb,
     scratch: Mutex<Vec<i8>>,
+}
+
+/// The plane `(n, w)` of a triangle (`dot(n, x) + w = 0`, `n` unit by winding, through
+/// the centroid), computed so that the same corners in the opposite winding give
+/// bitwise `(-n, -w)`: the corners are rotated to start at the smallest index (the
+/// opposite winding is then `(a, c, b)` for `(a, b, c)`, and the cross product of the
+/// swapped edges is the exact negation), and the centroid is summed in index order.
+/// Every later step (normalising, the dot products of `classify`) is odd in `n` and
+/// `w` under round-to-nearest, so a duplicate pair of opposite windings always gets
+/// opposite signs, or 0 for both.
+fn plane(tri: [u32; 3], pos: &[Vec3]) -> (Vec3, f32) {
+    let r = (0..3).min_by_key(|&k| tri[k]).unwrap_or(0);
+    let [a, b, c] = [0, 1, 2].map(|k| pos[tri[(r + k) % 3] as usize]);
+    let normal = (b - a).cross(c - a).normalize_or_zero();
+    let mut sorted = tri;
+    sorted.sort_unstable();
+    let [p, q, s] = sorted.map(|i| pos[i as usize]);
+    (normal, -normal.dot((p + q + s) / 3.0))
 }
 
 impl VolumeMesh {
@@ -189,9 +249,7 @@ impl VolumeMesh {
             let takes_part = !adj.is_degenerate(t) && !adj.is_zero_area(t);
             let (mut normal, mut w) = (Vec3::ZERO, 0.0);
             if takes_part {
-                let [a, b, c] = tri.map(|i| pos[i as usize]);
-                normal = (b - a).cross(c - a).normalize_or_zero();
-                w = -normal.dot((a + b + c) / 3.0);
+                (normal, w) = plane(tri, pos);
                 if normal != Vec3::ZERO {
                     casters += 1;
                     if closed[t] {

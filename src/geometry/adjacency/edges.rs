@@ -18,6 +18,12 @@ pub struct EdgeStats {
     pub inconsistent_edges: usize,
     /// Edges used by three or more triangles.
     pub non_manifold_edges: usize,
+    /// Edges whose signed direction sum ([`balance`]) is not 0: every boundary and
+    /// inconsistent edge, and the non-manifold edges run more often one way than the
+    /// other. A mesh without them is a closed oriented surface (see [`is_closed`]).
+    ///
+    /// [`is_closed`]: EdgeStats::is_closed
+    pub unbalanced_edges: usize,
     /// Triangles with two equal welded corners (dropped from the edge map).
     pub degenerate_triangles: usize,
     /// Triangles with three distinct welded corners but a zero cross product (kept in
@@ -26,12 +32,21 @@ pub struct EdgeStats {
 }
 
 impl EdgeStats {
-    /// True when every edge is a manifold edge (exactly two triangles, opposite
-    /// directions) and there is at least one edge. Degenerate triangles do not matter:
-    /// they are not part of the edge map. A closed mesh in this sense is the boundary of
-    /// a solid (possibly several, possibly inside out), which is what the classic
-    /// silhouette volume needs.
+    /// True when there is at least one edge and every edge is *balanced*: run as often
+    /// in one direction as in the other ([`balance`] 0). Such a mesh is a closed oriented
+    /// surface in the sense of a 2-cycle (no boundary, no orientation flip), the boundary
+    /// of a solid counted with multiplicity (possibly several, possibly inside out),
+    /// which is what the classic silhouette volume needs (see `geometry::volume`). It
+    /// includes the manifold case ([`is_manifold`](Self::is_manifold)) and non-manifold
+    /// edges whose triangles balance, such as a duplicate pair of opposite windings.
+    /// Degenerate triangles do not matter: they are not part of the edge map.
     pub fn is_closed(&self) -> bool {
+        self.edges > 0 && self.unbalanced_edges == 0
+    }
+
+    /// True when every edge is a manifold edge (exactly two triangles, opposite
+    /// directions) and there is at least one edge: a closed 2-manifold.
+    pub fn is_manifold(&self) -> bool {
         self.edges > 0
             && self.boundary_edges == 0
             && self.inconsistent_edges == 0
@@ -43,8 +58,8 @@ impl std::fmt::Display for EdgeStats {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "{} triangles, {} welded vertices, {} edges: {} manifold, {} boundary, {} inconsistent, {} non-manifold; \
-             {} degenerate and {} zero-area triangles; {}",
+            "{} triangles, {} welded vertices, {} edges: {} manifold, {} boundary, {} inconsistent, {} non-manifold, \
+             {} unbalanced; {} degenerate and {} zero-area triangles; {}",
             self.triangles,
             self.welded_vertices,
             self.edges,
@@ -52,9 +67,14 @@ impl std::fmt::Display for EdgeStats {
             self.boundary_edges,
             self.inconsistent_edges,
             self.non_manifold_edges,
+            self.unbalanced_edges,
             self.degenerate_triangles,
             self.zero_area_triangles,
-            if self.is_closed() { "closed" } else { "not closed" }
+            match (self.is_manifold(), self.is_closed()) {
+                (true, _) => "closed manifold",
+                (false, true) => "closed, non-manifold (every edge balanced)",
+                (false, false) => "not closed",
+            }
         )
     }
 }
@@ -74,6 +94,12 @@ pub enum EdgeKind {
 pub struct EdgeUse {
     pub triangle: u32,
     pub sign: i8,
+}
+
+/// The signed direction sum of an edge's uses: triangles running it `v0 -> v1` minus
+/// those running it `v1 -> v0`. 0 for a *balanced* edge.
+pub fn balance(uses: &[EdgeUse]) -> i32 {
+    uses.iter().map(|u| u.sign as i32).sum()
 }
 
 pub(super) fn kind_of(uses: &[EdgeUse]) -> EdgeKind {

@@ -13,6 +13,14 @@
 //!   orientation flips across it),
 //! - a *non-manifold* edge (3 or more triangles).
 //!
+//! Independently of the kind, an edge is *balanced* when as many of its triangles run
+//! it one way as the other (the signed direction sum, [`balance`], is 0): manifold
+//! edges are, boundary and inconsistent edges are not, a non-manifold edge may be
+//! either (two triangles each way, as where a duplicate pair of opposite windings
+//! meets the rest of the surface, is balanced). A set of triangles whose edges are all
+//! balanced is a closed oriented surface (a 2-cycle), which is what the closed volume
+//! rule needs ([`Adjacency::closed_components`], `geometry::volume`).
+//!
 //! Triangles with two equal welded corners are *degenerate*: they are left out of the
 //! edge map (their edges cancel: `a->b` and `b->a`). Triangles with three distinct
 //! corners but zero area (collinear corners) stay in the map, so a sliver that fills a
@@ -29,7 +37,7 @@ pub(crate) mod test_meshes;
 mod tests;
 mod weld;
 
-pub use edges::{EdgeKind, EdgeStats, EdgeUse};
+pub use edges::{balance, EdgeKind, EdgeStats, EdgeUse};
 pub use weld::weld;
 
 use super::Mesh;
@@ -137,6 +145,7 @@ impl Adjacency {
             }
             edges.push([(key >> 32) as u32, key as u32]);
             use_start.push(uses.len() as u32);
+            stats.unbalanced_edges += (balance(&uses[i..j]) != 0) as usize;
             match kind_of(&uses[i..j]) {
                 EdgeKind::Boundary => stats.boundary_edges += 1,
                 EdgeKind::Manifold => stats.manifold_edges += 1,
@@ -205,8 +214,17 @@ impl Adjacency {
         kind_of(self.edge_uses(e))
     }
 
+    /// The signed direction sum of edge `e` ([`balance`]); 0 for a balanced edge.
+    pub fn edge_balance(&self, e: usize) -> i32 {
+        balance(self.edge_uses(e))
+    }
+
     /// Per triangle: whether its connected component (triangles joined through shared
-    /// edges of any kind) has manifold edges only, i.e. is a closed surface on its own.
+    /// edges of any kind) is a closed surface on its own: every edge of the component
+    /// is balanced ([`Adjacency::edge_balance`] 0), so it has no boundary edge and no
+    /// orientation flip, though edges may carry more than two triangles (manifold
+    /// components are the special case of exactly two per edge). Every use of an edge
+    /// lies in one component, so each closed component is a 2-cycle by itself.
     /// Degenerate triangles read `false`.
     pub fn closed_components(&self) -> Vec<bool> {
         let mut parent: Vec<u32> = (0..self.triangles.len() as u32).collect();
@@ -230,7 +248,7 @@ impl Adjacency {
         }
         let mut open = vec![false; self.triangles.len()];
         for e in 0..self.edges.len() {
-            if self.edge_kind(e) != EdgeKind::Manifold {
+            if self.edge_balance(e) != 0 {
                 let r = find(&mut parent, self.edge_uses(e)[0].triangle);
                 open[r as usize] = true;
             }

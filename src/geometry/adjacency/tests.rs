@@ -1,4 +1,4 @@
-use super::test_meshes::load;
+use super::test_meshes::{cube_with_doubled_face, cube_with_fin, load, two_sided_plane};
 use super::*;
 use crate::geometry::primitives;
 use std::collections::HashMap;
@@ -39,7 +39,8 @@ fn flipped_face_and_degenerate_triangles_are_reported() {
     let s = Adjacency::new(&cube).stats();
     // The flipped triangle's three edges now run the same way as their neighbours'.
     assert_eq!((s.inconsistent_edges, s.manifold_edges), (3, 15));
-    assert!(!s.is_closed());
+    assert_eq!(s.unbalanced_edges, 3);
+    assert!(!s.is_closed() && !s.is_manifold());
 
     let mut cube = primitives::cube();
     let v = cube.indices[0];
@@ -76,8 +77,130 @@ fn zero_area_sliver_keeps_a_t_junction_closed() {
     let a = Adjacency::from_indexed(&p, &idx, 1e-6);
     let s = a.stats();
     assert_eq!((s.zero_area_triangles, s.degenerate_triangles), (1, 0));
-    assert!(s.is_closed(), "{s}");
+    assert!(s.is_closed() && s.is_manifold(), "{s}");
     assert!(a.closed_components().iter().all(|&c| c));
+}
+
+#[test]
+fn balanced_non_manifold_meshes_are_closed() {
+    let a = Adjacency::new(&two_sided_plane());
+    let s = a.stats();
+    assert_eq!(
+        (
+            s.edges,
+            s.manifold_edges,
+            s.non_manifold_edges,
+            s.unbalanced_edges
+        ),
+        (5, 4, 1, 0),
+        "{s}"
+    );
+    assert!(s.is_closed() && !s.is_manifold(), "{s}");
+    assert!(a.closed_components().iter().all(|&c| c));
+
+    let a = Adjacency::new(&cube_with_fin());
+    let s = a.stats();
+    // The cube edge under the fin and the fin's diagonal carry four triangles each.
+    assert_eq!(
+        (
+            s.edges,
+            s.non_manifold_edges,
+            s.boundary_edges,
+            s.unbalanced_edges
+        ),
+        (18 + 4, 2, 0, 0),
+        "{s}"
+    );
+    assert!(s.is_closed() && !s.is_manifold(), "{s}");
+    assert!(a.closed_components().iter().all(|&c| c));
+
+    // The same structure with one winding repeated instead: unbalanced, not closed.
+    let a = Adjacency::new(&cube_with_doubled_face());
+    let s = a.stats();
+    assert_eq!(
+        (s.boundary_edges, s.non_manifold_edges, s.unbalanced_edges),
+        (0, 5, 4),
+        "{s}"
+    );
+    assert!(!s.is_closed(), "{s}");
+    assert!(a.closed_components().iter().all(|&c| !c));
+}
+
+/// `closed_components` recomputed from the triangles alone, without the edge map:
+/// components by flood fill over shared undirected edges, closed when every edge of
+/// the component is run as often in each direction.
+fn closed_by_directed_edges(a: &Adjacency) -> Vec<bool> {
+    let tris = a.triangles();
+    let live = |t: usize| !a.is_degenerate(t);
+    let key = |x: u32, y: u32| (x.min(y), x.max(y));
+    let mut net: HashMap<(u32, u32), i32> = HashMap::new();
+    let mut users: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
+    for (t, tri) in tris.iter().enumerate().filter(|&(t, _)| live(t)) {
+        for k in 0..3 {
+            let (x, y) = (tri[k], tri[(k + 1) % 3]);
+            *net.entry(key(x, y)).or_default() += if x < y { 1 } else { -1 };
+            users.entry(key(x, y)).or_default().push(t);
+        }
+    }
+    let mut closed = vec![false; tris.len()];
+    let mut seen = vec![false; tris.len()];
+    for start in (0..tris.len()).filter(|&t| live(t)) {
+        if seen[start] {
+            continue;
+        }
+        seen[start] = true;
+        let (mut stack, mut component, mut balanced) = (vec![start], Vec::new(), true);
+        while let Some(t) = stack.pop() {
+            component.push(t);
+            for k in 0..3 {
+                let e = key(tris[t][k], tris[t][(k + 1) % 3]);
+                balanced &= net[&e] == 0;
+                for &u in &users[&e] {
+                    if !seen[u] {
+                        seen[u] = true;
+                        stack.push(u);
+                    }
+                }
+            }
+        }
+        for t in component {
+            closed[t] = balanced;
+        }
+    }
+    closed
+}
+
+#[test]
+fn closed_components_agree_with_a_count_of_directed_edges() {
+    let mut mixed = cube_with_fin();
+    let mut sheet = primitives::plane(glam::Vec2::splat(1.0));
+    for p in &mut sheet.positions {
+        p.y -= 2.0;
+    }
+    mixed.append(&sheet);
+    mixed.append(&cube_with_doubled_face());
+    let built = [
+        two_sided_plane(),
+        cube_with_fin(),
+        cube_with_doubled_face(),
+        mixed,
+    ];
+    let loaded = [
+        "torus.obj",
+        "utah_teapot_bezier.obj",
+        "stanford_bunny.obj",
+        "stanford_dragon_vrip_res4.obj",
+        "stanford_dragon_vrip_res3.obj",
+        "stanford_dragon_vrip_res2.obj",
+    ]
+    .map(load);
+    for (k, m) in built.iter().chain(loaded).enumerate() {
+        let a = Adjacency::new(m);
+        let closed = a.closed_components();
+        assert_eq!(closed, closed_by_directed_edges(&a), "mesh {k}");
+        let all = (0..closed.len()).all(|t| a.is_degenerate(t) || closed[t]);
+        assert_eq!(all, a.is_closed(), "mesh {k}");
+    }
 }
 
 #[test]
@@ -113,11 +236,26 @@ fn real_meshes_have_the_documented_edge_structure() {
     assert_eq!(s.boundary_edges, 192, "{s}");
     let (_, s) = stats_of("stanford_bunny.obj");
     assert_eq!(s.boundary_edges, 223, "{s}");
+    // The dragons: no boundary, non-manifold edges, but every edge balanced (a closed
+    // oriented surface, so the closed volume rule applies).
     for name in [
         "stanford_dragon_vrip_res4.obj",
         "stanford_dragon_vrip_res3.obj",
+        "stanford_dragon_vrip_res2.obj",
     ] {
-        stats_of(name);
+        let (a, s) = stats_of(name);
+        assert!(s.non_manifold_edges > 0, "{name}: {s}");
+        assert_eq!(
+            (s.boundary_edges, s.unbalanced_edges),
+            (0, 0),
+            "{name}: {s}"
+        );
+        assert!(s.is_closed() && !s.is_manifold(), "{name}: {s}");
+        let closed = a.closed_components();
+        assert!(
+            (0..closed.len()).all(|t| a.is_degenerate(t) || closed[t]),
+            "{name}: a component is not closed"
+        );
     }
 }
 

@@ -96,7 +96,14 @@ struct Summary {
     samples: usize,
     shadowed: usize,
     inside_solid: usize,
+    /// Samples outside every closed solid whose shadow ray is blocked: those where the
+    /// closed rule's "count != 0" is checked against "blocked" and is not trivially 0.
+    blocked_outside: usize,
+    /// Of those, samples with count 1.
+    closed_count_one: usize,
     max_count: i32,
+    /// Range of the closed winding number (relative to the light) over the samples.
+    winding: (i32, i32),
     skipped_points: usize,
     ambiguous_rays: usize,
 }
@@ -130,6 +137,14 @@ pub(super) fn check_mesh(
         assert_eq!(stats.volume_triangles * 3, indices.len());
         assert!(indices.len() <= vm.max_indices());
         assert_closed_and_outward(&vm, &frame, light, vl, &indices, &what);
+        if let TestLight::Point(l) = light {
+            // The closed rule assumes the light outside every closed solid.
+            assert_eq!(
+                oracle.closed_winding_at(l, &mut rng, 20),
+                Some(0),
+                "{what}: the light is inside a closed solid (or every ray is ambiguous)"
+            );
+        }
         let prepared = prepare(&vm, &frame, light, &indices);
         let mut s = Summary::default();
         let mut done = 0;
@@ -184,14 +199,20 @@ pub(super) fn check_mesh(
                     .map(|&(_, sign)| sign)
                     .sum();
                 assert_eq!(count, truth.count, "{what}: stencil count at {p} (camera {camera}) is {count}, {} surfaces toward the light", truth.count);
-                if truth.inside_closed {
+                s.winding = (
+                    s.winding.0.min(truth.winding),
+                    s.winding.1.max(truth.winding),
+                );
+                if truth.inside_closed() {
                     s.inside_solid += 1;
                 } else {
                     assert_eq!(
                         count != 0,
                         truth.blocked,
-                        "{what}: shadowed-iff-count at {p}"
+                        "{what}: shadowed-iff-count at {p} (count {count})"
                     );
+                    s.blocked_outside += truth.blocked as usize;
+                    s.closed_count_one += (truth.blocked && count == 1) as usize;
                 }
                 s.samples += 1;
                 s.shadowed += (count != 0) as usize;
@@ -205,8 +226,10 @@ pub(super) fn check_mesh(
             "{what}: too many skipped samples: {s:?}"
         );
         assert!(
-            s.shadowed * 40 >= s.samples && (s.samples - s.shadowed) * 40 >= s.samples,
-            "{what}: samples not mixed: {s:?}"
+            s.shadowed * 40 >= s.samples
+                && (s.samples - s.shadowed) * 40 >= s.samples
+                && s.blocked_outside * 50 >= s.samples,
+            "{what}: samples not mixed (or too few blocked outside the solids): {s:?}"
         );
     }
     vm

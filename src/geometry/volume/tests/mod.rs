@@ -15,8 +15,13 @@
 //! Truth. For the same `P`, the triangles crossed by the segment from `P` to the light
 //! (directional: the ray toward the light) are found with a BVH: the count must equal
 //! their number for general-rule triangles and the number of away-facing ones for
-//! closed-rule triangles, and for points outside closed solids "count != 0" must equal
-//! "the segment is blocked".
+//! closed-rule triangles (the rule per triangle comes from the adjacency: closed when
+//! every edge of its component is balanced, manifold or not), and for points outside
+//! closed solids "count != 0" must equal "the segment is blocked". Outside means the
+//! winding number of the closed components is the light's (light-facing and
+//! away-facing closed-rule triangles crossed equally often), and every test's point
+//! light is checked to be outside, so this is the closed rule's own claim, nested and
+//! non-manifold parts included.
 //!
 //! Samples whose answer depends on rounding (a ray through a volume edge, a point on a
 //! volume face, a shadow ray grazing a triangle or through its edge) are skipped and
@@ -24,9 +29,10 @@
 //!
 //! Here: the random numbers, the mesh-sized frame and the test lights shared by the
 //! files below. `emulation` counts what the stencil would, `truth` finds what blocks
-//! each shadow ray, and `check` compares them; the tests are `closed` (closed meshes),
-//! `open` (open, inconsistent and non-manifold meshes) and `contract` (edge cases and
-//! the buffer contract).
+//! each shadow ray, and `check` compares them; the tests are `closed` (closed meshes,
+//! manifold or balanced non-manifold: two-sided sheets, a fin, the dragons), `open`
+//! (open, inconsistent and unbalanced meshes) and `contract` (edge cases and the buffer
+//! contract).
 
 mod check;
 mod closed;

@@ -1,9 +1,9 @@
-//! Open, inconsistent and non-manifold meshes: the general rule counts the surfaces
-//! crossed.
+//! Open, inconsistent and unbalanced non-manifold meshes: the general rule counts the
+//! surfaces crossed.
 
 use super::check::check_mesh;
 use super::*;
-use crate::geometry::adjacency::test_meshes::load;
+use crate::geometry::adjacency::test_meshes::{cube_with_doubled_face, load};
 use crate::geometry::primitives;
 use glam::Vec2;
 
@@ -63,17 +63,24 @@ fn cube_with_a_flipped_triangle_uses_the_general_rule() {
 }
 
 #[test]
-fn two_sided_plane_is_non_manifold_and_counts_two() {
-    let mut m = primitives::plane(Vec2::splat(1.0));
-    let back: Vec<u32> = m
-        .indices
-        .chunks_exact(3)
-        .flat_map(|c| [c[0], c[2], c[1]])
-        .collect();
-    m.indices.extend(back);
-    let vm = check_mesh("two-sided plane", &m, &standard_lights()[..3], 30, 40);
+fn cube_with_a_doubled_face_is_unbalanced_and_uses_the_general_rule() {
+    // No boundary edge, but the doubled face's outer edges are run twice one way and
+    // once the other: not a closed oriented surface, so every triangle's prism.
+    let vm = check_mesh(
+        "cube, one face doubled",
+        &cube_with_doubled_face(),
+        &standard_lights(),
+        30,
+        40,
+    );
     assert_eq!(vm.rule(), VolumeRule::General);
-    assert_eq!(vm.edge_stats().non_manifold_edges, 1);
+    assert_eq!(
+        (
+            vm.edge_stats().boundary_edges,
+            vm.edge_stats().unbalanced_edges
+        ),
+        (0, 4)
+    );
 }
 
 #[test]
@@ -104,22 +111,5 @@ fn bunny_general_rule() {
         directional(0.6, -1.0, 0.35),
     ];
     let vm = check_mesh("bunny", load("stanford_bunny.obj"), &lights, 30, 60);
-    assert_ne!(vm.rule(), VolumeRule::Closed);
-}
-
-#[test]
-fn dragon_res2_non_manifold() {
-    let lights = [
-        point(0.05, 1.2, 0.1),
-        point(0.9, 0.5, -0.6),
-        directional(0.6, -1.0, 0.35),
-    ];
-    let vm = check_mesh(
-        "dragon res2",
-        load("stanford_dragon_vrip_res2.obj"),
-        &lights,
-        30,
-        60,
-    );
     assert_ne!(vm.rule(), VolumeRule::Closed);
 }

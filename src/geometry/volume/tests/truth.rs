@@ -96,8 +96,20 @@ pub(super) struct Truth {
     /// closed-rule triangles.
     pub(super) count: i32,
     pub(super) blocked: bool,
-    /// Odd number of closed-rule crossings: the point is inside a closed solid.
-    pub(super) inside_closed: bool,
+    /// Winding number of the closed-rule components around the point minus the one
+    /// around the light: crossed light-facing minus crossed away-facing closed-rule
+    /// triangles (each closed component is a 2-cycle, so this does not depend on the
+    /// path). With the light outside every solid (checked by `check`), not 0 exactly
+    /// when the point is inside a closed solid; parity would miss nested or
+    /// overlapping parts (winding 2), whose shadow rays can cross light-facing
+    /// triangles only.
+    pub(super) winding: i32,
+}
+
+impl Truth {
+    pub(super) fn inside_closed(&self) -> bool {
+        self.winding != 0
+    }
 }
 
 pub(super) struct Oracle {
@@ -107,7 +119,9 @@ pub(super) struct Oracle {
 
 impl Oracle {
     /// The expected rule per triangle comes from the adjacency alone, not from the
-    /// volume mesh under test.
+    /// volume mesh under test: `Adjacency::closed_components` (every edge of the
+    /// component balanced), itself checked against a separate count of directed edges
+    /// in the adjacency tests.
     pub(super) fn new(mesh: &Mesh, frame: &Frame) -> Oracle {
         let adj = crate::geometry::adjacency::Adjacency::new(mesh);
         let closed_component = adj.closed_components();
@@ -131,18 +145,11 @@ impl Oracle {
         }
     }
 
-    /// None when the answer depends on rounding.
-    pub(super) fn truth(&self, p: DVec3, light: TestLight) -> Option<Truth> {
-        let (d, tmax) = match light {
-            TestLight::Point(l) => (l - p, 1.0),
-            TestLight::Dir(dir) => (-dir, f64::INFINITY),
-        };
+    /// Calls `f(k, dot(n, d))` for every triangle `k` the segment `p + t d`,
+    /// `0 <= t <= tmax`, crosses. False when the answer depends on rounding (through an
+    /// edge, grazing, or an end point on a triangle).
+    fn crossings(&self, p: DVec3, d: DVec3, tmax: f64, mut f: impl FnMut(usize, f64)) -> bool {
         let len = d.length();
-        let mut out = Truth {
-            count: 0,
-            blocked: false,
-            inside_closed: false,
-        };
         let mut ambiguous = false;
         self.bvh.visit(p, d, tmax, |k| {
             let [a, b, c] = self.bvh.tris[k];
@@ -170,18 +177,51 @@ impl Oracle {
                 ambiguous = true;
                 return;
             }
+            f(k, n.dot(d));
+        });
+        !ambiguous
+    }
+
+    /// None when the answer depends on rounding.
+    pub(super) fn truth(&self, p: DVec3, light: TestLight) -> Option<Truth> {
+        let (d, tmax) = match light {
+            TestLight::Point(l) => (l - p, 1.0),
+            TestLight::Dir(dir) => (-dir, f64::INFINITY),
+        };
+        let mut out = Truth {
+            count: 0,
+            blocked: false,
+            winding: 0,
+        };
+        let exact = self.crossings(p, d, tmax, |k, n_dot_d| {
             out.blocked = true;
             if self.closed[k] {
-                out.inside_closed = !out.inside_closed;
-                let away = match light {
-                    TestLight::Point(l) => n.dot(l - (a + b + c) / 3.0) < 0.0,
-                    TestLight::Dir(dir) => n.dot(dir) > 0.0,
-                };
+                // The shadow ray runs from P toward the light, so a triangle whose
+                // normal points along it faces the light.
+                let away = n_dot_d < 0.0;
+                out.winding += if away { -1 } else { 1 };
                 out.count += away as i32;
             } else {
                 out.count += 1;
             }
         });
-        (!ambiguous).then_some(out)
+        exact.then_some(out)
+    }
+
+    /// Winding number of the closed-rule components around `p`, from rays to infinity
+    /// (the first of `tries` random directions whose answer does not depend on rounding).
+    pub(super) fn closed_winding_at(&self, p: DVec3, rng: &mut Rng, tries: usize) -> Option<i32> {
+        (0..tries).find_map(|_| {
+            let d = rng.dir();
+            let mut w = 0;
+            let exact = self.crossings(p, d, f64::INFINITY, |k, n_dot_d| {
+                if self.closed[k] {
+                    // Going outward, a crossing toward a triangle's front (normal
+                    // along the ray) leaves its solid: w(p) = exits - entries.
+                    w += if n_dot_d > 0.0 { 1 } else { -1 };
+                }
+            });
+            exact.then_some(w)
+        })
     }
 }
