@@ -424,21 +424,22 @@ impl VolumeMesh {
         let n = self.welded;
         let mut stats = ExtractStats::default();
 
-        // Caps.
+        // Caps. Written for every triangle and dropped again for those that do not take
+        // part: under the closed rule about half the triangles do, in no predictable
+        // order, and a branch per triangle would mispredict on every other one.
+        let per = if point { 6 } else { 3 };
         for (tri, &f) in self.tris.iter().zip(facing) {
-            if f == 0 {
-                continue;
-            }
             let [a, b, c] = *tri;
             let (b, c) = if f > 0 { (b, c) } else { (c, b) };
             if point {
                 out.extend_from_slice(&[a, b, c, a + n, c + n, b + n]);
-                stats.cap_triangles += 2;
             } else {
                 out.extend_from_slice(&[a, b, c]);
-                stats.cap_triangles += 1;
             }
+            let keep = out.len() - per * (f == 0) as usize;
+            out.truncate(keep);
         }
+        stats.cap_triangles = out.len() / 3;
 
         // Walls: for `m` participating t' running u -> v: (v, u, u∞), (v, u∞, v∞).
         let mut wall = |u: u32, v: u32, m: i32, out: &mut Vec<u32>| {
