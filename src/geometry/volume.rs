@@ -85,7 +85,10 @@
 //!   is not in their plane, so behind the pair the count is 1 (the general rule
 //!   counts 2). The planes are computed so that the two are bitwise opposite (corners
 //!   rotated to start at the smallest welded index, the centroid summed in index
-//!   order), so rounding can never make both or neither of them face away.
+//!   order), so rounding can never make both or neither of them face away. Seen from
+//!   the light's side, the away-facing twin's near cap lies exactly on the lit,
+//!   visible twin; the cap depth bias of `volume.vert` makes that tie a depth fail,
+//!   as for every cap of the general rule, so the lit side stays lit.
 //! - Exactly edge-on triangles (the plane holds the point light, or is parallel to the
 //!   directional light) are crossed by no shadow ray except in their own plane, so
 //!   leaving them out (`f = 0`, as if lit-side) changes no count; the walls of their
