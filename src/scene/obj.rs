@@ -63,6 +63,23 @@ pub fn load_mesh(path: &Path) -> Result<Mesh> {
     Ok(mesh)
 }
 
+/// A number statement's argument: finite f32, or an error naming the file, line and key.
+fn finite_number(path: &Path, line: usize, key: &str, s: &str) -> Result<f32> {
+    match s.parse::<f32>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(_) => Err(Error::input(
+            path,
+            Some(line),
+            format!("{key}: \"{s}\" is not a finite number"),
+        )),
+        Err(_) => Err(Error::input(
+            path,
+            Some(line),
+            format!("{key}: \"{}\" is not a number", s.escape_debug()),
+        )),
+    }
+}
+
 /// Tolerances of [`is_plane`].
 const PLANE_NORMAL_EPSILON: f32 = 1e-4;
 const PLANE_FLATNESS_EPSILON: f32 = 1e-4;
@@ -316,22 +333,7 @@ fn check(bytes: &[u8], path: &Path) -> Result<Checked> {
             .skip(1)
             .collect();
         let rest = line.trim_start()[key.len()..].trim();
-        let number = |s: &str| -> Result<f32> {
-            let v: f32 = s.parse().map_err(|_| {
-                err(
-                    line_no,
-                    format!("{key}: \"{}\" is not a number", s.escape_debug()),
-                )
-            })?;
-            if v.is_finite() {
-                Ok(v)
-            } else {
-                Err(err(
-                    line_no,
-                    format!("{key}: \"{s}\" is not a finite number"),
-                ))
-            }
-        };
+        let number = |s: &str| finite_number(path, line_no, key, s);
         let canonical = match key {
             k if k.starts_with('#') => String::new(),
             "v" => {

@@ -6,6 +6,7 @@
 //! strings in `unknown_param`. This pass reads those itself and rewrites each line
 //! into the form tobj reads (one output line per input line, so line numbers hold).
 
+use super::finite_number;
 use crate::{Error, Result};
 use glam::Vec3;
 use std::collections::HashMap;
@@ -68,22 +69,7 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MtlLib> {
         let numbers_text = line.split('#').next().unwrap_or("");
         let args: Vec<&str> = numbers_text.split_whitespace().skip(1).collect();
         let rest = line.trim_start()[key.len()..].trim();
-        let number = |s: &str| -> Result<f32> {
-            let v: f32 = s.parse().map_err(|_| {
-                err(
-                    line_no,
-                    format!("{key}: \"{}\" is not a number", s.escape_debug()),
-                )
-            })?;
-            if v.is_finite() {
-                Ok(v)
-            } else {
-                Err(err(
-                    line_no,
-                    format!("{key}: \"{s}\" is not a finite number"),
-                ))
-            }
-        };
+        let number = |s: &str| finite_number(path, line_no, key, s);
         let one = |min_exclusive: Option<f32>, unit: bool| -> Result<f32> {
             let [s] = args[..] else {
                 return Err(err(
