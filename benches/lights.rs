@@ -83,13 +83,14 @@ fn scene(lights: Vec<Light>) -> Scene {
             ..Material::default()
         }],
         objects: vec![Object {
-            name: "plane".into(),
-            mesh: Arc::new(primitives::plane(Vec2::splat(40.0))),
-            model: Mat4::IDENTITY,
-            material: 0,
             shading: Some(Shading::Phong),
             casts_shadows: false,
-            receives_planar_shadows: false,
+            ..Object::new(
+                "plane",
+                Arc::new(primitives::plane(Vec2::splat(40.0))),
+                Mat4::IDENTITY,
+                0,
+            )
         }],
     }
 }

@@ -36,15 +36,7 @@ fn scene(name: &str) -> Scene {
     let fit =
         Mat4::from_scale(Vec3::splat(2.0 / b.diagonal())) * Mat4::from_translation(-b.center());
     let floor = Mat4::from_translation(Vec3::new(0.0, -(b.max.y - b.min.y) / b.diagonal(), 0.0));
-    let object = |name: String, mesh, model| Object {
-        name,
-        mesh,
-        model,
-        material: 0,
-        shading: None,
-        casts_shadows: true,
-        receives_planar_shadows: false,
-    };
+    let object = |name: String, mesh, model| Object::new(name, mesh, model, 0);
     let mut objects: Vec<Object> = file
         .parts
         .iter()
@@ -88,14 +80,7 @@ fn scene(name: &str) -> Scene {
     }
 }
 
-/// The median of `v` in milliseconds.
-fn median_ms(v: &[Duration]) -> f64 {
-    senka::measure::median(&v.iter().map(|d| ms(*d)).collect::<Vec<_>>())
-}
-
-fn ms(d: Duration) -> f64 {
-    d.as_secs_f64() * 1e3
-}
+use senka::measure::median_ms;
 
 fn main() {
     // `cargo bench` passes `--bench`; a further argument filters mesh names.

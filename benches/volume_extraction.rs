@@ -29,10 +29,7 @@ fn load(name: &str) -> Mesh {
     senka::scene::obj::load_mesh(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// The median of `v` in milliseconds.
-fn median_ms(v: &[Duration]) -> f64 {
-    senka::measure::median(&v.iter().map(|d| ms(*d)).collect::<Vec<_>>())
-}
+use senka::measure::median_ms;
 
 fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1e3

@@ -114,25 +114,13 @@ fn scene(parts: &[Arc<Mesh>], shadow: ShadowTechnique) -> Scene {
     light.shadow_map_size = 2048;
     light.pcf_kernel = 3;
     let h = world.max.y;
+    let floor = Arc::new(primitives::plane(Vec2::splat(12.0)));
     let mut objects = vec![Object {
-        name: "floor".into(),
-        mesh: Arc::new(primitives::plane(Vec2::splat(12.0))),
-        model: Mat4::IDENTITY,
-        material: 0,
-        shading: None,
         casts_shadows: false,
-        receives_planar_shadows: false,
+        ..Object::new("floor", floor, Mat4::IDENTITY, 0)
     }];
     for (i, m) in parts.iter().enumerate() {
-        objects.push(Object {
-            name: format!("part {i}"),
-            mesh: m.clone(),
-            model,
-            material: 1,
-            shading: None,
-            casts_shadows: true,
-            receives_planar_shadows: false,
-        });
+        objects.push(Object::new(format!("part {i}"), m.clone(), model, 1));
     }
     Scene {
         render: RenderSettings {

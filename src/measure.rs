@@ -16,6 +16,16 @@ pub fn median(values: &[f64]) -> f64 {
     }
 }
 
+/// The median of `durations`, in milliseconds.
+pub fn median_ms(durations: &[std::time::Duration]) -> f64 {
+    median(
+        &durations
+            .iter()
+            .map(|d| d.as_secs_f64() * 1e3)
+            .collect::<Vec<_>>(),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     #[test]

@@ -108,9 +108,10 @@ impl Volumes {
         }))
     }
 
-    /// Extracts every volume light's volumes for this frame into the index buffer.
+    /// Extracts every volume light's volumes for this frame into the index buffer. Last
+    /// frame's per-light lists are reused, so a steady scene allocates nothing here.
     pub fn update(&mut self, scene: &Scene) {
-        self.lights.clear();
+        let mut kept = 0;
         let mut written = 0usize;
         let caster_bounds = scene.caster_bounds();
         let near_plane = near_plane_corners(scene);
@@ -121,9 +122,15 @@ impl Volumes {
             .filter(|(_, l)| l.shadow == ShadowTechnique::Volume)
         {
             let started = Instant::now();
+            let mut draws = self
+                .lights
+                .get_mut(kept)
+                .map(|l| std::mem::take(&mut l.draws))
+                .unwrap_or_default();
+            draws.clear();
             let mut lv = LightVolumes {
                 scene_light: li,
-                draws: vec![],
+                draws,
                 depth_pass: false,
                 scissor: light_screen_bounds(scene, light),
                 silhouette_edges: 0,
@@ -177,8 +184,13 @@ impl Volumes {
                 written += self.scratch.len();
             }
             lv.extract_ms = started.elapsed().as_secs_f64() * 1e3;
-            self.lights.push(lv);
+            match self.lights.get_mut(kept) {
+                Some(slot) => *slot = lv,
+                None => self.lights.push(lv),
+            }
+            kept += 1;
         }
+        self.lights.truncate(kept);
     }
 }
 

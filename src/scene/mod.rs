@@ -44,6 +44,22 @@ pub struct Object {
     pub receives_planar_shadows: bool,
 }
 
+impl Object {
+    /// An opaque object with the scene's shading that casts shadows and receives no planar
+    /// ones (the scene file's defaults for a mesh with an opaque material).
+    pub fn new(name: impl Into<String>, mesh: Arc<Mesh>, model: Mat4, material: usize) -> Object {
+        Object {
+            name: name.into(),
+            mesh,
+            model,
+            material,
+            shading: None,
+            casts_shadows: true,
+            receives_planar_shadows: false,
+        }
+    }
+}
+
 /// What the command line overrides for every object, material or light.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Overrides {

@@ -43,15 +43,10 @@ pub fn add_material(scene: &mut Scene, m: Material) -> usize {
 }
 
 pub fn add_object(scene: &mut Scene, mesh: Mesh, model: Mat4, material: usize) -> usize {
-    scene.objects.push(Object {
-        name: format!("object {}", scene.objects.len()),
-        mesh: Arc::new(mesh),
-        model,
-        material,
-        shading: None,
-        casts_shadows: true,
-        receives_planar_shadows: false,
-    });
+    let name = format!("object {}", scene.objects.len());
+    scene
+        .objects
+        .push(Object::new(name, Arc::new(mesh), model, material));
     scene.objects.len() - 1
 }
 
@@ -186,15 +181,12 @@ pub fn add_model(scene: &mut Scene, file: &str, height: f32, at: Vec3, material:
         * Mat4::from_translation(-base);
     let first = scene.objects.len();
     for part in &obj.parts {
-        scene.objects.push(Object {
-            name: part.name.clone(),
-            mesh: part.mesh.clone(),
+        scene.objects.push(Object::new(
+            part.name.clone(),
+            part.mesh.clone(),
             model,
             material,
-            shading: None,
-            casts_shadows: true,
-            receives_planar_shadows: false,
-        });
+        ));
     }
     first
 }

@@ -26,15 +26,7 @@ pub(super) fn camera(position: Vec3, target: Vec3) -> Camera {
 }
 
 pub(super) fn object(mesh: Mesh, model: Mat4, material: usize) -> Object {
-    Object {
-        name: String::new(),
-        mesh: Arc::new(mesh),
-        model,
-        material,
-        shading: None,
-        casts_shadows: true,
-        receives_planar_shadows: false,
-    }
+    Object::new("", Arc::new(mesh), model, material)
 }
 
 pub(super) fn scene(
