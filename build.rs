@@ -1,7 +1,11 @@
 //! Compiles every shader in shaders-glsl/ to SPIR-V in OUT_DIR with shaderc (glslang).
-//! The constants of src/config.rs are passed as macros so GLSL and Rust share them;
+//! The constants of src/config.rs and the GPU codes of src/codes.rs are passed as macros
+//! so GLSL and Rust share them;
 //! a GLSL error fails the build with `file:line: message`.
 
+#[path = "src/codes.rs"]
+#[allow(dead_code)]
+mod codes;
 #[path = "src/config.rs"]
 #[allow(dead_code)]
 mod config;
@@ -12,6 +16,7 @@ fn main() {
     let src = Path::new("shaders-glsl");
     let out = PathBuf::from(std::env::var("OUT_DIR").unwrap());
     println!("cargo:rerun-if-changed=src/config.rs");
+    println!("cargo:rerun-if-changed=src/codes.rs");
     println!("cargo:rerun-if-changed={}", src.display());
 
     let compiler = shaderc::Compiler::new().expect("shaderc compiler");
@@ -25,6 +30,9 @@ fn main() {
     options.set_generate_debug_info();
     for (name, value) in config::glsl_macros() {
         options.add_macro_definition(name, Some(&value));
+    }
+    for (name, value) in codes::glsl_macros() {
+        options.add_macro_definition(&name, Some(&value));
     }
     let include_dir = src.join("include");
     options.set_include_callback(move |name, _kind, from, _depth| {

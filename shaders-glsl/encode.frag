@@ -4,9 +4,9 @@
 #include "scene.glsl"
 #include "encode.glsl"
 
-layout(set = 0, binding = 10) uniform texture2D hdr;
+layout(set = 2, binding = 0) uniform texture2D hdr;
 layout(location = 0) out uvec4 out_code;
 
 void main() {
-    out_code = encode_pixel(texelFetch(hdr, ivec2(gl_FragCoord.xy), 0).rgb, pc.mode);
+    out_code = encode_pixel(texelFetch(hdr, ivec2(gl_FragCoord.xy), 0).rgb);
 }

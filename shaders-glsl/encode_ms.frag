@@ -4,12 +4,12 @@
 #include "scene.glsl"
 #include "encode.glsl"
 
-layout(set = 0, binding = 10) uniform texture2DMS hdr;
+layout(set = 2, binding = 0) uniform texture2DMS hdr;
 layout(location = 0) out uvec4 out_code;
 
 void main() {
     ivec2 p = ivec2(gl_FragCoord.xy);
     vec3 sum = vec3(0.0);
     for (int i = 0; i < 4; ++i) sum += texelFetch(hdr, p, i).rgb;
-    out_code = encode_pixel(sum * 0.25, pc.mode);
+    out_code = encode_pixel(sum * 0.25);
 }

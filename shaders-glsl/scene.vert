@@ -1,5 +1,5 @@
 #version 450
-// Scene geometry for the depth + ambient pass and every lighting pass.
+// Scene geometry seen from view pc.view: every step that draws the scene's surfaces.
 #include "scene.glsl"
 #include "position.glsl"
 
@@ -11,6 +11,7 @@ layout(location = 1) out vec3 v_normal;
 layout(location = 2) flat out uint v_object;
 
 invariant gl_Position;
+out float gl_ClipDistance[1];
 
 void main() {
     // firstInstance carries the object's index (one draw per object).
@@ -20,4 +21,5 @@ void main() {
     v_normal = mat3(o.normal_matrix) * a_normal;
     v_object = gl_InstanceIndex;
     gl_Position = scene_clip_position(o.model, a_position);
+    gl_ClipDistance[0] = dot(views[pc.view].clip_plane, world);
 }

@@ -1,5 +1,5 @@
 #version 450
-// D2 pass 1: casters' depth as seen from a light, into shadow layer pc.shadow_layer.
+// D2 pass 1: casters' depth as seen from a light, for the shadow layer whose view is pc.view.
 #include "scene.glsl"
 #include "position.glsl"
 
@@ -8,5 +8,5 @@ layout(location = 1) in vec3 a_normal;
 
 void main() {
     Object o = objects[gl_InstanceIndex];
-    gl_Position = shadow_layers[pc.shadow_layer].view_proj * object_to_world(o.model, a_position);
+    gl_Position = scene_clip_position(o.model, a_position);
 }

@@ -2,7 +2,8 @@
 //!
 //! This file is plain Rust with no dependencies: `build.rs` includes it with `#[path]`
 //! and hands [`glsl_macros`] to shaderc, so GLSL and Rust read the same constants and
-//! cannot drift apart.
+//! cannot drift apart. The GPU interface (the codes of enums the shaders see) is in
+//! `codes.rs`; facts of the Vulkan specification are in `spec.rs`.
 
 /// Lights one frame can hold. They live in a uniform buffer that the lighting shader loops
 /// over (no light count recompiles a shader); 128 x 96 bytes stays within the 16 KiB that
@@ -69,55 +70,9 @@ pub const CREASE_ANGLE_DEG: f32 = 45.0;
 /// bounding-box diagonal: enough to leave the surface in f32, far below any feature.
 pub const REFERENCE_RAY_EPSILON: f32 = 1e-4;
 
-/// Vulkan's standard 4-sample positions, y down (Vulkan spec, "Multisampling").
-pub const MSAA4_POSITIONS: [[f32; 2]; 4] = [
-    [0.375, 0.125],
-    [0.875, 0.375],
-    [0.125, 0.625],
-    [0.625, 0.875],
-];
-
-/// Codes shared with GLSL. Kept as plain integers so shaders can switch on them.
-pub mod code {
-    pub const LIGHT_POINT: u32 = 0;
-    pub const LIGHT_SPOT: u32 = 1;
-    pub const LIGHT_DIRECTIONAL: u32 = 2;
-
-    pub const BRDF_LAMBERT: u32 = 0;
-    pub const BRDF_PHONG: u32 = 1;
-    pub const BRDF_BLINN_PHONG: u32 = 2;
-    pub const BRDF_COOK_TORRANCE: u32 = 3;
-    pub const BRDF_OREN_NAYAR: u32 = 4;
-    pub const BRDF_TORRANCE_SPARROW: u32 = 5;
-
-    pub const SHADING_FLAT: u32 = 0;
-    pub const SHADING_GOURAUD: u32 = 1;
-    pub const SHADING_PHONG: u32 = 2;
-
-    /// A specialisation constant's "not fixed: decide at run time".
-    pub const ANY: u32 = 0xffff_ffff;
-
-    pub const SHADOW_NONE: u32 = 0;
-    pub const SHADOW_PLANAR: u32 = 1;
-    pub const SHADOW_MAP: u32 = 2;
-    pub const SHADOW_PCF: u32 = 3;
-    pub const SHADOW_VOLUME: u32 = 4;
-
-    pub const TONEMAP_CLAMP: u32 = 0;
-    pub const TONEMAP_REINHARD: u32 = 1;
-    pub const TONEMAP_ACES: u32 = 2;
-
-    pub const ENCODING_SRGB: u32 = 0;
-    pub const ENCODING_LINEAR: u32 = 1;
-
-    pub const DEBUG_NONE: u32 = 0;
-    pub const DEBUG_NORMALS: u32 = 1;
-    pub const DEBUG_SHADOW_MASK: u32 = 2;
-}
-
-/// `(name, value)` pairs that build.rs defines for every shader.
+/// `(name, value)` pairs that build.rs defines for every shader, besides the codes of
+/// `codes.rs`.
 pub fn glsl_macros() -> Vec<(&'static str, String)> {
-    use code::*;
     let f = |v: f32| format!("{v:?}");
     let u = |v: u32| format!("{v}u");
     vec![
@@ -135,31 +90,5 @@ pub fn glsl_macros() -> Vec<(&'static str, String)> {
         ("OREN_NAYAR_A_DENOM", f(OREN_NAYAR_A_DENOM)),
         ("OREN_NAYAR_B_SCALE", f(OREN_NAYAR_B_SCALE)),
         ("OREN_NAYAR_B_DENOM", f(OREN_NAYAR_B_DENOM)),
-        ("LIGHT_POINT", u(LIGHT_POINT)),
-        ("LIGHT_SPOT", u(LIGHT_SPOT)),
-        ("LIGHT_DIRECTIONAL", u(LIGHT_DIRECTIONAL)),
-        ("BRDF_LAMBERT", u(BRDF_LAMBERT)),
-        ("BRDF_PHONG", u(BRDF_PHONG)),
-        ("BRDF_BLINN_PHONG", u(BRDF_BLINN_PHONG)),
-        ("BRDF_COOK_TORRANCE", u(BRDF_COOK_TORRANCE)),
-        ("BRDF_OREN_NAYAR", u(BRDF_OREN_NAYAR)),
-        ("BRDF_TORRANCE_SPARROW", u(BRDF_TORRANCE_SPARROW)),
-        ("SHADING_FLAT", u(SHADING_FLAT)),
-        ("SHADING_GOURAUD", u(SHADING_GOURAUD)),
-        ("SHADING_PHONG", u(SHADING_PHONG)),
-        ("SHADOW_NONE", u(SHADOW_NONE)),
-        ("SHADOW_PLANAR", u(SHADOW_PLANAR)),
-        ("SHADOW_MAP", u(SHADOW_MAP)),
-        ("SHADOW_PCF", u(SHADOW_PCF)),
-        ("SHADOW_VOLUME", u(SHADOW_VOLUME)),
-        ("TONEMAP_CLAMP", u(TONEMAP_CLAMP)),
-        ("TONEMAP_REINHARD", u(TONEMAP_REINHARD)),
-        ("TONEMAP_ACES", u(TONEMAP_ACES)),
-        ("ENCODING_SRGB", u(ENCODING_SRGB)),
-        ("ENCODING_LINEAR", u(ENCODING_LINEAR)),
-        ("DEBUG_NONE", u(DEBUG_NONE)),
-        ("DEBUG_NORMALS", u(DEBUG_NORMALS)),
-        ("DEBUG_SHADOW_MASK", u(DEBUG_SHADOW_MASK)),
-        ("ANY", u(ANY)),
     ]
 }

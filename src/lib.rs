@@ -5,14 +5,17 @@
 //! `reference` (the CPU ray caster every GPU pixel is checked against).
 
 pub mod backend;
+pub mod codes;
 pub mod config;
 pub mod error;
 pub mod geometry;
 pub mod lighting;
 pub mod measure;
 pub mod output;
+pub mod plan;
 pub mod reference;
 pub mod render;
 pub mod scene;
+pub mod spec;
 pub mod vk;
 pub use error::{Error, Result};

@@ -205,7 +205,7 @@ fn msaa_shadow_edges_average_the_four_sample_rays() {
                 continue;
             }
             // A sample within 0.02 px of the shadow's edge may fall either way in f32.
-            let near_edge = senka::config::MSAA4_POSITIONS
+            let near_edge = senka::spec::MSAA4_POSITIONS
                 .iter()
                 .zip(&samples)
                 .any(|(o, s)| {

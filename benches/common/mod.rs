@@ -4,7 +4,7 @@
 //! run compare like with like. Every figure is a median over the timed frames.
 #![allow(dead_code)]
 
-use senka::render::{GpuScene, RenderOptions, Renderer, Stats};
+use senka::render::{PreparedScene, RenderOptions, Renderer, Stats};
 use senka::scene::Scene;
 use senka::vk::{Context, ContextOptions};
 use std::collections::BTreeMap;
@@ -82,7 +82,7 @@ pub fn print_machine(ctx: &Context, args: &Args) {
 pub struct Case {
     pub name: String,
     pub scene: Scene,
-    pub gpu: GpuScene,
+    pub gpu: PreparedScene,
     /// Wall time of `Renderer::draw` measured here, per timed frame.
     pub wall_ms: Vec<f64>,
     pub frames: Vec<Stats>,

@@ -1,6 +1,6 @@
 // Linear intensity to the 8-bit code of the PNG, as src/lighting/encode.rs: tone map,
 // clamp, then the exact IEC 61966-2-1 sRGB curve or no curve (linear).
-// Set 0 binding 10 is the HDR target; push constants: mode = tonemap | encoding << 8.
+// The frame block says which tone map and encoding.
 
 vec3 tonemap(vec3 c, uint op) {
     if (op == TONEMAP_REINHARD) return c / (vec3(1.0) + c);
@@ -12,8 +12,8 @@ float srgb_encode(float v) {
     return v <= 0.0031308 ? 12.92 * v : 1.055 * pow(v, 1.0 / 2.4) - 0.055;
 }
 
-uvec4 encode_pixel(vec3 c, uint mode) {
-    c = clamp(tonemap(max(c, vec3(0.0)), mode & 0xffu), 0.0, 1.0);
-    if (((mode >> 8) & 0xffu) == ENCODING_SRGB) c = vec3(srgb_encode(c.r), srgb_encode(c.g), srgb_encode(c.b));
+uvec4 encode_pixel(vec3 c) {
+    c = clamp(tonemap(max(c, vec3(0.0)), frame.info.z), 0.0, 1.0);
+    if (frame.info.w == ENCODING_SRGB) c = vec3(srgb_encode(c.r), srgb_encode(c.g), srgb_encode(c.b));
     return uvec4(uvec3(round(255.0 * c)), 255u);
 }

@@ -1,15 +1,18 @@
 // The lecture's lighting equations, line for line as src/lighting/{light,brdf}.rs
-// (INTERFACE.md "Lighting, exactly"); constants come from src/config.rs as macros, the
-// variant (which BRDF, which light kinds) from variant.glsl.
+// (docs/interface.md "Lighting, exactly"); constants come from src/config.rs and codes from
+// src/codes.rs as macros, the variant (which BRDFs, which light kinds) from variant.glsl.
 
 const float PI = 3.14159265358979;
 
 // ---- light sources (src/lighting/light.rs) ----
 
-// L6 / L7: f_att at distance d; attenuation.w selects the clamp of L7.
-float attenuation(vec4 a, float d) {
+// L6 / L7: f_att at distance d; the light's coefficients (L6 as 0 + 0 d + 1 d^2) and mode.
+float attenuation(Light light, float d) {
+    uint mode = light.info.z;
+    if (mode == ATTENUATION_NONE) return 1.0;
+    vec4 a = light.attenuation;
     float f = 1.0 / (a.x + a.y * d + a.z * d * d);
-    return a.w > 0.5 ? min(f, 1.0) : f; // L7: the clamp keeps f_att <= 1 near the light
+    return mode == ATTENUATION_HEURISTIC ? min(f, 1.0) : f; // L7: the clamp keeps f_att <= 1 near the light
 }
 
 // 1 inside the cone, 0 beyond the cut-off, smoothstep between inner and cut-off.
@@ -38,7 +41,7 @@ float incidence(Light light, vec3 p, out vec3 l) {
     }
     // Beyond the range (or at the light itself) the light adds nothing.
     bool reaches = d <= light.position_range.w && d2 > 0.0;
-    float f_att = VARIANT_ATTENUATION ? attenuation(light.attenuation, d) : 1.0;
+    float f_att = VARIANT_ATTENUATION ? attenuation(light, d) : 1.0;
     return reaches ? f_att * spot : 0.0;
 }
 
@@ -118,25 +121,21 @@ vec3 reflectance_term(Material m, vec3 n, vec3 l, vec3 v) {
     vec3 kd = m.kd_shininess.xyz;
     vec3 ks = m.ks_roughness.xyz;
     float s = m.kd_shininess.w;
-    switch (VARIANT_BRDF == ANY ? m.info.x : VARIANT_BRDF) {
-    case BRDF_LAMBERT: // L2
-        return kd * n_dot_l;
-    case BRDF_PHONG: { // L9, R from L1
+    uint brdf = m.info.x;
+    if (is_brdf(BRDF_LAMBERT, brdf)) return kd * n_dot_l; // L2
+    if (is_brdf(BRDF_PHONG, brdf)) { // L9, R from L1
         vec3 r = 2.0 * n_dot_l * n - l;
         return kd * n_dot_l + ks * pow(max(dot(r, v), 0.0), s);
     }
-    case BRDF_BLINN_PHONG: { // L10
+    if (is_brdf(BRDF_BLINN_PHONG, brdf)) { // L10
         vec3 h = l + v;
         h = dot(h, h) > 0.0 ? normalize(h) : vec3(0.0);
         return kd * n_dot_l + ks * pow(max(dot(n, h), 0.0), s);
     }
-    case BRDF_COOK_TORRANCE:
-        return PI * (kd / PI + microfacet_lobe(m, n, l, v, true)) * n_dot_l;
-    case BRDF_TORRANCE_SPARROW:
-        return PI * (kd / PI + microfacet_lobe(m, n, l, v, false)) * n_dot_l;
-    default: // BRDF_OREN_NAYAR
-        return PI * (kd / PI * oren_nayar_factor(m.ks_roughness.w, n, l, v)) * n_dot_l;
-    }
+    if (is_brdf(BRDF_COOK_TORRANCE, brdf)) return PI * (kd / PI + microfacet_lobe(m, n, l, v, true)) * n_dot_l;
+    if (is_brdf(BRDF_TORRANCE_SPARROW, brdf)) return PI * (kd / PI + microfacet_lobe(m, n, l, v, false)) * n_dot_l;
+    if (is_brdf(BRDF_OREN_NAYAR, brdf)) return PI * (kd / PI * oren_nayar_factor(m.ks_roughness.w, n, l, v)) * n_dot_l;
+    return vec3(0.0); // a BRDF outside the variant: never drawn with it
 }
 
 // f_att * spot * I_p * term: one light at a surface point, before visibility.

@@ -1,6 +1,6 @@
 // The one position function of every pass that writes or tests scene depth. Together
 // with `invariant gl_Position` in each of those shaders it makes the depth of a vertex
-// bit-identical across passes, so depth EQUAL in the lighting passes never speckles and
+// bit-identical across passes, so depth EQUAL in forward lighting never speckles and
 // shadow-volume caps tie exactly with the surfaces they start on.
 
 vec4 object_to_world(mat4 model, vec3 p) {
@@ -8,7 +8,7 @@ vec4 object_to_world(mat4 model, vec3 p) {
 }
 
 vec4 world_to_clip(vec4 world) {
-    return frame.view_proj * world;
+    return views[pc.view].view_proj * world;
 }
 
 vec4 scene_clip_position(mat4 model, vec3 p) {

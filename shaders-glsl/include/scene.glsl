@@ -1,12 +1,14 @@
-// The scene as the GPU sees it: std430 mirrors of src/render/gpu.rs (sizes asserted there).
-// Set 0 holds everything; every pass includes this file.
+// The scene as the GPU sees it: mirrors of src/plan/gpu_layout.rs (sizes asserted there).
+// Every member is a vec4, uvec4 or mat4, so std140 and std430 agree on the offsets.
+// Set 0: the scene (uploaded once per scene); set 1: the frame (one per frame in flight);
+// set 2: the targets (one per output size). Every shader includes this file.
 
 struct Light {
     vec4 position_range;        // xyz position (point, spot); w range (3.4e38: none)
     vec4 direction_cos_cutoff;  // xyz unit spot axis / travel direction; w cos(cut-off)
     vec4 intensity_cos_inner;   // rgb I_p; w cos(inner)
-    vec4 attenuation;           // c1 c2 c3 of L7; w 1: clamp at 1 (L7), 0: no clamp (L6)
-    uvec4 info;                 // x kind, y shadow technique
+    vec4 attenuation;           // c1 c2 c3 of L7 (L6: 0 0 1)
+    uvec4 info;                 // x kind (LIGHT_*), y shadow technique (SHADOW_*), z ATTENUATION_*
     uvec4 shadow;               // x first shadow layer, y layers (6: a cube map), z pcf kernel
 };
 
@@ -24,7 +26,7 @@ struct Object {
     mat4 model;
     mat4 normal_matrix;         // inverse transpose of the model's 3x3, in a mat4
     uvec4 info;                 // x material, y shading, z first index, w base vertex
-    uvec4 flags;                // x 1 when det(model) < 0 (windings flip in the world)
+    uvec4 flags;                // x 1 when det(model) < 0 (windings flip), y 1 when it casts shadows
 };
 
 struct ShadowLayer {
@@ -34,27 +36,31 @@ struct ShadowLayer {
                                 // w 1 perspective, 0 orthographic
 };
 
-layout(std140, set = 0, binding = 0) uniform FrameBlock {
-    mat4 view_proj;
-    vec4 camera_position;
-    vec4 ambient;               // rgb I_a
-    uvec4 counts;               // x lights, y debug mode, z debug light
-} frame;
+struct View {
+    mat4 view_proj;             // world -> clip space
+    vec4 eye;                   // xyz: V points toward it
+    vec4 clip_plane;            // dot(clip_plane, (p, 1)) < 0 is clipped
+};
 
-layout(std430, set = 0, binding = 1) readonly buffer Objects { Object objects[]; };
-layout(std430, set = 0, binding = 2) readonly buffer Materials { Material materials[]; };
-layout(std140, set = 0, binding = 3) uniform Lights { Light lights[MAX_LIGHTS]; };
 // Every mesh's vertices, 6 floats each (position, normal), and indices: flat and Gouraud
 // shading fetch their triangle's corners by gl_PrimitiveID.
-layout(std430, set = 0, binding = 4) readonly buffer Vertices { float vertex_data[]; };
-layout(std430, set = 0, binding = 5) readonly buffer Indices { uint index_data[]; };
-layout(std430, set = 0, binding = 6) readonly buffer ShadowLayers { ShadowLayer shadow_layers[]; };
+layout(std430, set = 0, binding = 0) readonly buffer Vertices { float vertex_data[]; };
+layout(std430, set = 0, binding = 1) readonly buffer Indices { uint index_data[]; };
+layout(std430, set = 0, binding = 2) readonly buffer Materials { Material materials[]; };
 
-// Per-draw constants: which lights a lighting pass loops over, which shadow layer a
-// depth pass renders.
+layout(std140, set = 1, binding = 0) uniform FrameBlock {
+    vec4 ambient;               // rgb I_a (L3)
+    uvec4 info;                 // x lights, y debug view (DEBUG_*), z TONEMAP_*, w ENCODING_*
+} frame;
+layout(std430, set = 1, binding = 1) readonly buffer Views { View views[]; };
+layout(std140, set = 1, binding = 2) uniform Lights { Light lights[MAX_LIGHTS]; };
+layout(std430, set = 1, binding = 3) readonly buffer Objects { Object objects[]; };
+layout(std430, set = 1, binding = 4) readonly buffer ShadowLayers { ShadowLayer shadow_layers[]; };
+
+// Per-draw constants: the view drawn from, and the lights a lighting step loops over.
 layout(push_constant) uniform Push {
+    uint view;
     uint first_light;
     uint light_count;
-    uint shadow_layer;
-    uint mode;
+    uint reserved;
 } pc;

@@ -46,6 +46,7 @@ struct Surface {
     vec3 normal;          // Phong: interpolated normal; flat: face normal; Gouraud: interpolated
     Corner corners[3];    // flat, Gouraud: the triangle (normals flipped like `normal`)
     vec3 weights;         // Gouraud: barycentrics of `position`
+    bool casts_shadows;   // the object's own flag
 };
 
 // `front` is gl_FrontFacing: two-sided surfaces seen from behind are lit on that side,
@@ -54,16 +55,17 @@ Surface make_surface(uint object, uint primitive, vec3 world, vec3 normal, bool 
     Object o = objects[object];
     Surface s;
     s.material = materials[o.info.x];
-    s.shading = VARIANT_SHADING == ANY ? o.info.y : VARIANT_SHADING;
+    s.shading = o.info.y;
+    s.casts_shadows = o.flags.y != 0u;
     s.position = world;
     float side = front ? 1.0 : -1.0;
     s.normal = side * normalize(normal);
-    if (s.shading != SHADING_PHONG) {
+    if (!is_shading(SHADING_PHONG, s.shading)) {
         for (uint k = 0u; k < 3u; ++k) {
             s.corners[k] = fetch_corner(o, primitive, k);
             s.corners[k].normal *= side;
         }
-        if (s.shading == SHADING_FLAT) {
+        if (is_shading(SHADING_FLAT, s.shading)) {
             s.normal = side * face_normal(o, s.corners[0], s.corners[1], s.corners[2]);
         } else {
             s.weights = barycentrics(world, s.corners[0], s.corners[1], s.corners[2]);
@@ -72,24 +74,27 @@ Surface make_surface(uint object, uint primitive, vec3 world, vec3 normal, bool 
     return s;
 }
 
-vec3 toward_camera(vec3 p) {
-    return normalize(frame.camera_position.xyz - p);
+// The unit direction from p to the eye of the view being drawn.
+vec3 toward_eye(vec3 p) {
+    return normalize(views[pc.view].eye.xyz - p);
 }
 
 // f_att * spot * I_p * term of one light for the surface's shading model. `v` is the unit
-// direction to the camera from s.position (the same for every light: computed once).
+// direction to the eye from s.position (the same for every light: computed once).
 vec3 shade(Surface s, Light light, vec3 v) {
-    if (s.shading == SHADING_PHONG) {
+    if (is_shading(SHADING_PHONG, s.shading)) {
         return unshadowed(light, s.material, s.position, s.normal, v);
     }
-    if (s.shading == SHADING_FLAT) {
+    if (is_shading(SHADING_FLAT, s.shading)) {
         vec3 c = (s.corners[0].position + s.corners[1].position + s.corners[2].position) / 3.0;
-        return unshadowed(light, s.material, c, s.normal, toward_camera(c));
+        return unshadowed(light, s.material, c, s.normal, toward_eye(c));
     }
     vec3 sum = vec3(0.0);
-    for (uint k = 0u; k < 3u; ++k) {
-        Corner c = s.corners[k];
-        sum += s.weights[k] * unshadowed(light, s.material, c.position, c.normal, toward_camera(c.position));
+    if (is_shading(SHADING_GOURAUD, s.shading)) {
+        for (uint k = 0u; k < 3u; ++k) {
+            Corner c = s.corners[k];
+            sum += s.weights[k] * unshadowed(light, s.material, c.position, c.normal, toward_eye(c.position));
+        }
     }
     return sum;
 }

@@ -4,9 +4,9 @@
 // cube-map face table (+X, -X, +Y, -Y, +Z, -Z); each face's projection divides by the major
 // axis, so the stored and compared depth is perspective depth along that axis.
 
-layout(set = 0, binding = 7) uniform texture2DArray shadow_atlas;
-layout(set = 0, binding = 8) uniform samplerShadow shadow_nearest; // one binary test
-layout(set = 0, binding = 9) uniform samplerShadow shadow_linear;  // 2x2 bilinear of tests
+layout(set = 1, binding = 5) uniform texture2DArray shadow_atlas;
+layout(set = 1, binding = 6) uniform samplerShadow shadow_nearest; // one binary test
+layout(set = 1, binding = 7) uniform samplerShadow shadow_linear;  // 2x2 bilinear of tests
 
 // Vulkan's cube-map face for direction r: the major axis decides.
 uint cube_face(vec3 r) {
@@ -59,7 +59,9 @@ float shadow_map_visibility(Light light, vec3 p, vec3 n) {
     vec4 clip = s.view_proj * vec4(p, 1.0);
 
     vec3 ndc = clip.xyz / clip.w;
-    vec2 uv = ndc.xy * 0.5 + 0.5; // y-down clip space: ndc y = -1 is the map's first row
+    // The layer's matrix is in the backend's clip space, as it was rendered with: ndc xy
+    // runs over the map as the rasterizer filled it (Vulkan: ndc y = -1 is the first row).
+    vec2 uv = ndc.xy * 0.5 + 0.5;
     // Outside the light's frustum nothing was rendered: lit.
     if (clip.w <= 0.0 || any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || ndc.z > 1.0) return 1.0;
     float depth = max(ndc.z, 0.0);

@@ -1,6 +1,8 @@
 //! The views a light renders its shadow maps from (D2): orthographic for directional
-//! lights, perspective for spots, six cube faces for point lights. Vulkan clip space
-//! (y down, depth in [0, 1]) like the camera.
+//! lights, perspective for spots, six cube faces for point lights. Clip space like the
+//! camera's (y up, depth in [0, 1]); a map's texel row 0 is its top edge, ndc y = +1, so a
+//! backend that flips y for its clip space (Vulkan) also flips it for the lookup and the
+//! texels stay where they are.
 
 use super::Aabb;
 use crate::config::SHADOW_MAP_NEAR_FRACTION;
@@ -37,12 +39,12 @@ fn depth_range(eye: Vec3, bounds: &Aabb) -> (f32, f32) {
     (far * SHADOW_MAP_NEAR_FRACTION, far)
 }
 
-/// Vulkan perspective with a finite far plane (depth 0 at `near`, 1 at `far`).
+/// A perspective with a finite far plane (depth 0 at `near`, 1 at `far`).
 fn perspective(fov_y: f32, near: f32, far: f32) -> Mat4 {
     let f = 1.0 / (fov_y * 0.5).tan();
     Mat4::from_cols(
         Vec4::new(f, 0.0, 0.0, 0.0),
-        Vec4::new(0.0, -f, 0.0, 0.0),
+        Vec4::new(0.0, f, 0.0, 0.0),
         Vec4::new(0.0, 0.0, far / (near - far), -1.0),
         Vec4::new(0.0, 0.0, near * far / (near - far), 0.0),
     )
@@ -72,7 +74,7 @@ pub fn directional(direction: Vec3, bounds: &Aabb, size: u32) -> ShadowView {
     let depth = (far - near).max(1e-3);
     let proj = Mat4::from_cols(
         Vec4::new(1.0 / half, 0.0, 0.0, 0.0),
-        Vec4::new(0.0, -1.0 / half, 0.0, 0.0),
+        Vec4::new(0.0, 1.0 / half, 0.0, 0.0),
         Vec4::new(0.0, 0.0, -1.0 / depth, 0.0),
         Vec4::new(0.0, 0.0, -near / depth, 1.0),
     );
@@ -118,8 +120,9 @@ const CUBE_FACES: [(Vec3, Vec3, Vec3); 6] = [
 ];
 
 /// A point light's six cube faces. Face f maps r = p - position to clip
-/// (sc . r, tc . r, A (ma . r) + B, ma . r): ndc x, y are the table's s, t in [-1, 1] and
-/// the depth is perspective depth along the major axis, 0 at `near`, 1 at `far`.
+/// (sc . r, -tc . r, A (ma . r) + B, ma . r): ndc x and -y are the table's s, t in [-1, 1]
+/// (t runs down the texels, y up the clip space) and the depth is perspective depth along
+/// the major axis, 0 at `near`, 1 at `far`.
 pub fn cube(position: Vec3, bounds: &Aabb, size: u32) -> [ShadowView; 6] {
     let (near, far) = depth_range(position, bounds);
     let a = far / (far - near);
@@ -127,7 +130,7 @@ pub fn cube(position: Vec3, bounds: &Aabb, size: u32) -> [ShadowView; 6] {
     CUBE_FACES.map(|(ma, sc, tc)| {
         let rows = [
             sc.extend(0.0),
-            tc.extend(0.0),
+            (-tc).extend(0.0),
             (ma * a).extend(b),
             ma.extend(0.0),
         ];
@@ -161,12 +164,12 @@ mod tests {
             max: Vec3::splat(10.0),
         };
         let faces = cube(Vec3::ZERO, &bounds, 512);
-        // +X face: s = 0.5(-rz/|rx| + 1), t = 0.5(-ry/|rx| + 1).
+        // +X face: s = 0.5(-rz/|rx| + 1), t = 0.5(-ry/|rx| + 1); ndc y = -t in [-1, 1].
         let n = ndc(&faces[0], Vec3::new(2.0, 1.0, 0.5));
-        assert!((n.x - (-0.25)).abs() < 1e-6 && (n.y - (-0.5)).abs() < 1e-6);
+        assert!((n.x - (-0.25)).abs() < 1e-6 && (n.y - 0.5).abs() < 1e-6);
         // -Y face: sc = +rx, tc = -rz.
         let n = ndc(&faces[3], Vec3::new(0.5, -2.0, 1.0));
-        assert!((n.x - 0.25).abs() < 1e-6 && (n.y - (-0.5)).abs() < 1e-6);
+        assert!((n.x - 0.25).abs() < 1e-6 && (n.y - 0.5).abs() < 1e-6);
         // Depth along the major axis: a point nearer on the axis has smaller depth.
         assert!(
             ndc(&faces[4], Vec3::new(0.0, 0.0, 1.0)).z < ndc(&faces[4], Vec3::new(3.0, 3.0, 2.0)).z

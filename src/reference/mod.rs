@@ -15,7 +15,7 @@
 //!   [near, far]. Back faces (by winding; a mirroring model flips it) of one-sided
 //!   materials are culled, as the rasteriser culls them.
 //! - With `render.msaa == 4` a pixel's colour is the average of four fully shaded rays
-//!   at `config::MSAA4_POSITIONS`; hits, visibility, normals and n_dot_l come from the
+//!   at `spec::MSAA4_POSITIONS`; hits, visibility, normals and n_dot_l come from the
 //!   pixel-centre ray. Any other value renders one ray per pixel.
 //! - Shading, shadows and the shadow-ray epsilon: see `shade.rs`; the epsilon is
 //!   `config::REFERENCE_RAY_EPSILON` times the diagonal of the scene's bounding box.
@@ -31,9 +31,10 @@ mod shade;
 mod tests;
 mod world;
 
-use crate::config::{MSAA4_POSITIONS, REFERENCE_RAY_EPSILON};
+use crate::config::REFERENCE_RAY_EPSILON;
 use crate::lighting::encode::encode_pixel;
 use crate::scene::{Encoding, Scene, Tonemap};
+use crate::spec::MSAA4_POSITIONS;
 use glam::{Vec2, Vec3};
 use shade::{Scratch, Surface};
 use std::sync::atomic::{AtomicU32, Ordering};

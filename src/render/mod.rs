@@ -1,45 +1,44 @@
-//! Frame orchestration: uploads a scene, builds the passes once per sample count, and
-//! records one frame (`frame.rs`) pass after pass (`passes/`).
+//! The ash backend: executes the frame plan of `plan/` on Vulkan. Resources live as long as
+//! what they hold (`resources.rs`: the scene's buffers, the targets of one output size, the
+//! shadow atlas), per-frame data lives in one of [`FRAMES_IN_FLIGHT`] slots (`frames.rs`),
+//! pipelines are built the first time a plan needs them (`pipelines.rs`), and each step of
+//! the plan is one pass (`execute.rs`, `passes/`).
+//!
+//! [`Renderer::render`] draws a scene and waits for its image. A caller that draws many
+//! frames of one scene prepares it once ([`Renderer::prepare`]) and submits frames
+//! ([`Renderer::submit`]) that do not wait unless read back ([`Renderer::finish`]).
 
-mod frame;
-pub mod gpu;
-mod gpu_scene;
+mod clip;
+mod execute;
+mod frames;
+mod layout;
 pub mod passes;
+mod pipelines;
+mod resources;
 mod shaders;
-mod volumes;
 
-pub use gpu_scene::GpuScene;
+pub use crate::plan::{DebugView, RenderOptions};
 
-use crate::scene::Scene;
-use crate::vk::{
-    raw, Context, DescriptorSetLayout, PipelineLayout, Recorder, Sampler, SamplerDesc, Timestamps,
+use crate::lighting::encode::encode_pixel;
+use crate::plan::{
+    refuse_or_warn_unbuilt, AtlasDesc, FramePacket, FramePlan, SceneData, Step, VolumeGeometry,
 };
-use crate::Result;
-use passes::{
-    depth_ambient::DepthAmbientPass, encode::EncodePass, lighting::LightingPass,
-    shadow_map::ShadowMapPass, shadow_volume::ShadowVolumePass,
-};
-use std::collections::HashMap;
+use crate::scene::{Scene, ShadowTechnique};
+use crate::vk::{Context, Image};
+use crate::{Error, Result};
+use clip::VULKAN_CLIP;
+use frames::FrameSlot;
+use layout::Layouts;
+use pipelines::Pipelines;
+use resources::{SceneBuffers, TargetSize, Targets, VolumeBuffers};
+use std::collections::VecDeque;
+use std::sync::Arc;
+use std::time::Instant;
 
-/// Diagnostic images instead of the lit image (INTERFACE.md `--debug`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum DebugView {
-    /// min(64 * count, 255) grey: the shadow-volume stencil count of one light.
-    Stencil,
-    /// round(255 * (n * 0.5 + 0.5)).
-    Normals,
-    /// 255 lit, 0 shadowed, PCF values between, for one light.
-    ShadowMask,
-}
+/// Frames the CPU may record ahead of the GPU.
+pub const FRAMES_IN_FLIGHT: usize = 2;
 
-#[derive(Clone, Copy, Debug, Default)]
-pub struct RenderOptions {
-    pub debug: Option<DebugView>,
-    /// Scene index of the light the debug views show.
-    pub debug_light: usize,
-}
-
-/// What one frame measured: GPU time per pass (timestamps), CPU time per step, counts.
+/// What one frame measured: GPU time per step (timestamps), CPU time per stage, counts.
 #[derive(Clone, Debug, Default, serde::Serialize)]
 pub struct Stats {
     pub gpu_ms: Vec<(String, f64)>,
@@ -47,7 +46,8 @@ pub struct Stats {
     pub counts: Vec<(String, u64)>,
 }
 
-/// The finished image: 8-bit RGB, row-major from the top-left.
+/// The finished image: 8-bit RGB, row-major from the top-left (empty when the frame was
+/// not read back).
 pub struct RenderOutput {
     pub width: u32,
     pub height: u32,
@@ -55,87 +55,88 @@ pub struct RenderOutput {
     pub stats: Stats,
 }
 
-/// What the scene format describes but this renderer does not draw yet: planar shadows are
-/// refused (a light without its shadows would be a wrong image); transparency, mirrors and
-/// textures draw as opaque, unmirrored, untextured surfaces, with a warning.
-fn refuse_or_warn_unbuilt(scene: &Scene) -> Result<()> {
-    if scene
-        .lights
-        .iter()
-        .any(|l| l.shadow == crate::scene::ShadowTechnique::Planar)
-    {
-        return Err(crate::Error::Unsupported(
-            "planar shadows (D1) are not built yet: use map, pcf or volume".into(),
-        ));
-    }
-    let used = || scene.objects.iter().map(|o| scene.material_of(o));
-    for (unbuilt, what) in [
-        (
-            used().any(|m| m.transmission > 0.0),
-            "transparent materials (T2/T3) are drawn opaque",
-        ),
-        (
-            used().any(|m| m.mirror),
-            "mirrors (L1) are drawn as plain surfaces",
-        ),
-        (
-            used().any(|m| m.kd_texture.is_some()),
-            "map_Kd textures are ignored (kd alone)",
-        ),
-    ] {
-        if unbuilt {
-            log::warn!("{what}: not built yet");
-        }
-    }
-    Ok(())
+/// A submitted frame, to [`Renderer::finish`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[must_use]
+pub struct FrameTicket(u64);
+
+/// What the renderer has created since it was made: a test of resource lifetimes reads them.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Counters {
+    pub frames: u64,
+    /// Scenes whose meshes and materials were uploaded.
+    pub scene_uploads: u64,
+    /// Volume vertex buffers uploaded (once per scene, when a light first uses volumes).
+    pub volume_uploads: u64,
+    /// Target sets (HDR, depth-stencil, G-buffer, encoded) created.
+    pub target_builds: u64,
+    pub atlas_builds: u64,
 }
 
-/// The passes of one sample count.
-pub(crate) struct Passes {
-    pub depth_ambient: DepthAmbientPass,
-    pub lighting: LightingPass,
-    pub shadow_volume: ShadowVolumePass,
-    pub encode: EncodePass,
+/// A scene uploaded for drawing: its meshes and materials, and what its frames reuse.
+pub struct PreparedScene {
+    data: SceneData,
+    buffers: Arc<SceneBuffers>,
+    volume_geometry: Option<VolumeGeometry>,
+    volume_buffers: Option<Arc<VolumeBuffers>>,
+    targets: Option<Arc<Targets>>,
+    atlas: Option<(AtlasDesc, Arc<Image>)>,
+    packet: FramePacket,
 }
 
-/// The ash backend: owns the pipelines and the per-frame command recorder.
+impl PreparedScene {
+    /// Whether `scene` can be drawn with this upload (the same meshes and materials).
+    pub fn matches(&self, scene: &Scene) -> bool {
+        self.data.matches(scene)
+    }
+}
+
+/// A frame whose fence has not been waited for.
+struct InFlight {
+    frame: u64,
+    width: u32,
+    height: u32,
+    readback: bool,
+    stencil: bool,
+    started: Instant,
+    cpu_ms: Vec<(String, f64)>,
+    counts: Vec<(String, u64)>,
+}
+
 pub struct Renderer {
+    // First, so dropping the renderer waits for every frame before anything else goes.
+    slots: Vec<FrameSlot>,
+    in_flight: Vec<Option<InFlight>>,
+    /// Outputs of frames whose slot was reused before `finish` asked for them.
+    finished: VecDeque<(u64, RenderOutput)>,
+    pipelines: Pipelines,
+    layouts: Layouts,
     ctx: Context,
-    set_layout: DescriptorSetLayout,
-    pipeline_layout: PipelineLayout,
-    samplers: [Sampler; 2],
-    shadow_map: ShadowMapPass,
-    passes: HashMap<u32, Passes>,
-    recorder: Recorder,
-    timestamps: Timestamps,
+    next_frame: u64,
+    /// `render`'s upload, reused while the scene's meshes and materials stay the same.
+    cached: Option<PreparedScene>,
+    counters: Counters,
 }
+
+/// How many finished outputs are kept for `finish` after their slot was reused.
+const KEPT_OUTPUTS: usize = 16;
 
 impl Renderer {
     pub fn new(ctx: &Context) -> Result<Renderer> {
-        let set_layout =
-            DescriptorSetLayout::new(ctx, &gpu_scene::SCENE_BINDINGS, "scene set layout")?;
-        let pipeline_layout = PipelineLayout::new(ctx, &[&set_layout], "scene pipeline layout")?;
-        let samplers = [
-            Sampler::new(
-                ctx,
-                SamplerDesc::shadow_compare(raw::Filter::NEAREST),
-                "shadow compare nearest",
-            )?,
-            Sampler::new(
-                ctx,
-                SamplerDesc::shadow_compare(raw::Filter::LINEAR),
-                "shadow compare linear",
-            )?,
-        ];
+        let layouts = Layouts::new(ctx)?;
+        let slots = (0..FRAMES_IN_FLIGHT)
+            .map(|i| FrameSlot::new(ctx, &layouts, i))
+            .collect::<Result<_>>()?;
         Ok(Renderer {
-            shadow_map: ShadowMapPass::new(ctx, &pipeline_layout)?,
+            slots,
+            in_flight: (0..FRAMES_IN_FLIGHT).map(|_| None).collect(),
+            finished: VecDeque::new(),
+            pipelines: Pipelines::new(ctx, &layouts.pipeline)?,
+            layouts,
             ctx: ctx.clone(),
-            set_layout,
-            pipeline_layout,
-            samplers,
-            passes: HashMap::new(),
-            recorder: Recorder::new(ctx, "frame")?,
-            timestamps: Timestamps::new(ctx, 256)?,
+            next_frame: 0,
+            cached: None,
+            counters: Counters::default(),
         })
     }
 
@@ -143,31 +144,71 @@ impl Renderer {
         &self.ctx
     }
 
-    /// Uploads `scene` (meshes, materials, lights, targets): done once, drawn many times.
-    pub fn prepare(&mut self, scene: &Scene) -> Result<GpuScene> {
-        let samples = scene.render.msaa;
-        if !self.passes.contains_key(&samples) {
-            let (ctx, layout) = (&self.ctx, &self.pipeline_layout);
-            let passes = Passes {
-                depth_ambient: DepthAmbientPass::new(ctx, layout, samples)?,
-                lighting: LightingPass::new(samples),
-                shadow_volume: ShadowVolumePass::new(ctx, layout, samples)?,
-                encode: EncodePass::new(ctx, layout, samples)?,
-            };
-            self.passes.insert(samples, passes);
-        }
-        refuse_or_warn_unbuilt(scene)?;
-        let mut gpu = GpuScene::new(&self.ctx, &self.set_layout, &self.samplers, scene)?;
-        gpu.volumes = volumes::Volumes::new(&self.ctx, scene, &gpu)?;
-        if let Some(v) = gpu.volumes.as_mut() {
-            v.update(scene); // so the plan below sees the volume lights
-        }
-        self.plan_lighting(&gpu, &RenderOptions::default())?;
-        Ok(gpu)
+    pub fn counters(&self) -> Counters {
+        self.counters
     }
 
-    /// Uploads and draws one frame.
+    /// Uploads `scene`'s meshes and materials: done once, drawn many times.
+    pub fn prepare(&mut self, scene: &Scene) -> Result<PreparedScene> {
+        refuse_or_warn_unbuilt(scene)?;
+        let data = SceneData::new(scene);
+        let buffers = Arc::new(SceneBuffers::new(&self.ctx, &self.layouts, &data)?);
+        self.counters.scene_uploads += 1;
+        Ok(PreparedScene {
+            data,
+            buffers,
+            volume_geometry: None,
+            volume_buffers: None,
+            targets: None,
+            atlas: None,
+            packet: FramePacket::default(),
+        })
+    }
+
+    /// Draws one frame of `scene` and waits for its image. The upload of the previous call
+    /// is reused when the scene has the same meshes and materials (only lights, camera,
+    /// transforms or the output size changed).
     pub fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<RenderOutput> {
+        let t = Instant::now();
+        let mut prepared = match self.cached.take() {
+            Some(p) if p.matches(scene) => p,
+            _ => self.prepare(scene)?,
+        };
+        let upload_ms = t.elapsed().as_secs_f64() * 1e3;
+        let out = self.draw(scene, &mut prepared, options);
+        self.cached = Some(prepared);
+        let mut out = out?;
+        out.stats.cpu_ms.insert(0, ("upload".into(), upload_ms));
+        Ok(out)
+    }
+
+    /// Submits one frame of a prepared scene and waits for its image.
+    pub fn draw(
+        &mut self,
+        scene: &Scene,
+        prepared: &mut PreparedScene,
+        options: &RenderOptions,
+    ) -> Result<RenderOutput> {
+        let ticket = self.submit(prepared, scene, options, true)?;
+        self.finish(ticket)
+    }
+
+    /// Records and submits one frame. It waits only for the frame that last used its slot
+    /// ([`FRAMES_IN_FLIGHT`] frames ago); `readback`: its image is copied for `finish`.
+    pub fn submit(
+        &mut self,
+        prepared: &mut PreparedScene,
+        scene: &Scene,
+        options: &RenderOptions,
+        readback: bool,
+    ) -> Result<FrameTicket> {
+        let started = Instant::now();
+        if !prepared.matches(scene) {
+            return Err(Error::Unsupported(
+                "the scene's meshes or materials changed since it was prepared: prepare it again"
+                    .into(),
+            ));
+        }
         // Multisampled images cannot be copied to a buffer: the stencil view reads 1 sample.
         let single;
         let scene = if options.debug == Some(DebugView::Stencil) && scene.render.msaa != 1 {
@@ -182,11 +223,256 @@ impl Renderer {
         } else {
             scene
         };
-        let t = std::time::Instant::now();
-        let mut gpu = self.prepare(scene)?;
+        let index = (self.next_frame % FRAMES_IN_FLIGHT as u64) as usize;
+        self.collect(index)?;
+        let waited_ms = started.elapsed().as_secs_f64() * 1e3;
+
+        let t = Instant::now();
+        let needs_volumes = scene
+            .lights
+            .iter()
+            .any(|l| l.shadow == ShadowTechnique::Volume);
+        if needs_volumes && prepared.volume_geometry.is_none() {
+            let geometry = VolumeGeometry::new(&prepared.data);
+            prepared.volume_buffers = Some(Arc::new(VolumeBuffers::new(&self.ctx, &geometry)?));
+            prepared.volume_geometry = Some(geometry);
+            self.counters.volume_uploads += 1;
+        }
+        let volumes = prepared.volume_geometry.as_ref().filter(|_| needs_volumes);
+        prepared
+            .packet
+            .build(scene, &prepared.data, volumes, options, VULKAN_CLIP);
+        let packet = &prepared.packet;
+        let plan = FramePlan::new(packet, options);
+        let plan_ms = t.elapsed().as_secs_f64() * 1e3;
+
+        let t = Instant::now();
+        let output = packet.output();
+        let size = TargetSize {
+            width: output.width,
+            height: output.height,
+            samples: output.samples,
+            gbuffer: plan.needs_gbuffer(),
+        };
+        // A G-buffer once made stays (a debug view's frame must not rebuild the targets).
+        let fits = |t: &Targets| {
+            (t.size.width, t.size.height, t.size.samples) == (size.width, size.height, size.samples)
+                && (t.size.gbuffer || !size.gbuffer)
+        };
+        if !prepared.targets.as_deref().is_some_and(fits) {
+            prepared.targets = Some(Arc::new(Targets::new(&self.ctx, &self.layouts, size)?));
+            self.counters.target_builds += 1;
+        }
+        if let Some(desc) = packet.atlas {
+            if prepared.atlas.as_ref().is_none_or(|(d, _)| *d != desc) {
+                let atlas = resources::atlas(&self.ctx, desc).map_err(|e| match e {
+                    Error::OutOfMemory(what) => Error::OutOfMemory(format!(
+                        "{what} (the shadow atlas: {} layers of {}^2 D32 texels; lower \
+                         shadow_map_size or use fewer shadow-mapped lights)",
+                        desc.layers, desc.size
+                    )),
+                    e => e,
+                })?;
+                prepared.atlas = Some((desc, Arc::new(atlas)));
+                self.counters.atlas_builds += 1;
+            }
+        }
+        self.pipelines
+            .prepare(&self.layouts.pipeline, &plan, packet)?;
+        let pipelines_ms = t.elapsed().as_secs_f64() * 1e3;
+
+        let t = Instant::now();
+        let slot = &mut self.slots[index];
+        let atlas: &Image = match (&packet.atlas, &prepared.atlas) {
+            (Some(_), Some((_, a))) => a,
+            _ => &self.layouts.no_atlas,
+        };
+        slot.upload(&self.ctx, &self.layouts, packet, VULKAN_CLIP, atlas)?;
+        let pixels = output.width as u64 * output.height as u64;
+        let stencil = plan.steps.contains(&Step::ReadStencil);
+        if readback {
+            slot.readback_buffer(&self.ctx, 4 * pixels, false)?;
+        }
+        if stencil {
+            slot.readback_buffer(&self.ctx, pixels, true)?;
+        }
         let upload_ms = t.elapsed().as_secs_f64() * 1e3;
-        let mut out = self.draw(scene, &mut gpu, options)?;
-        out.stats.cpu_ms.insert(0, ("upload".into(), upload_ms));
-        Ok(out)
+
+        let t = Instant::now();
+        let targets = prepared.targets.clone().expect("targets were made above");
+        let bg = encode_pixel(output.background, output.tonemap, output.encoding);
+        let resources = execute::FrameResources {
+            layout: &self.layouts.pipeline,
+            frame_set: &slot.set,
+            pipelines: &self.pipelines,
+            scene: &prepared.buffers,
+            volumes: prepared.volume_buffers.as_deref(),
+            volume_indices: &slot.volume_indices,
+            targets: &targets,
+            atlas,
+            readback: slot.readback.as_ref().filter(|_| readback),
+            stencil_readback: slot.stencil_readback.as_ref().filter(|_| stencil),
+            background_code: [bg[0] as u32, bg[1] as u32, bg[2] as u32, 255],
+        };
+        let timestamps = &mut slot.timestamps;
+        slot.recorder
+            .submit(|cmd| execute::record(cmd, &plan, packet, &resources, timestamps))?;
+        let record_ms = t.elapsed().as_secs_f64() * 1e3;
+        slot.keep(prepared.buffers.clone());
+        slot.keep(targets);
+        if let (Some(_), Some((_, a))) = (&packet.atlas, &prepared.atlas) {
+            slot.keep(a.clone());
+        }
+        if let Some(v) = &prepared.volume_buffers {
+            slot.keep(v.clone());
+        }
+
+        let frame = self.next_frame;
+        self.next_frame += 1;
+        self.counters.frames += 1;
+        self.in_flight[index] = Some(InFlight {
+            frame,
+            width: output.width,
+            height: output.height,
+            readback,
+            stencil,
+            started,
+            cpu_ms: vec![
+                ("wait for the slot".into(), waited_ms),
+                ("plan (packet + volume extraction)".into(), plan_ms),
+                (
+                    "shadow-volume extraction".into(),
+                    packet.volume_lights.iter().map(|l| l.extract_ms).sum(),
+                ),
+                ("pipelines".into(), pipelines_ms),
+                ("upload".into(), upload_ms),
+                ("record + submit".into(), record_ms),
+            ],
+            counts: frame_counts(scene, packet),
+        });
+        if let Some(f) = self.in_flight[index].as_mut() {
+            for lv in &packet.volume_lights {
+                f.cpu_ms.push((
+                    format!("light {}: volume extraction", lv.scene_light),
+                    lv.extract_ms,
+                ));
+            }
+        }
+        Ok(FrameTicket(frame))
     }
+
+    /// Waits for a submitted frame and returns its image (when it was read back) and stats.
+    pub fn finish(&mut self, ticket: FrameTicket) -> Result<RenderOutput> {
+        if let Some(i) = (0..FRAMES_IN_FLIGHT).find(|&i| {
+            self.in_flight[i]
+                .as_ref()
+                .is_some_and(|f| f.frame == ticket.0)
+        }) {
+            self.collect(i)?;
+        }
+        match self.finished.iter().position(|(f, _)| *f == ticket.0) {
+            Some(k) => Ok(self.finished.remove(k).expect("found").1),
+            None => Err(Error::Unsupported(format!(
+                "frame {} finished long ago: its output was not kept",
+                ticket.0
+            ))),
+        }
+    }
+
+    /// Waits for every submitted frame.
+    pub fn wait_idle(&mut self) -> Result<()> {
+        (0..FRAMES_IN_FLIGHT).try_for_each(|i| self.collect(i))
+    }
+
+    /// Waits for slot `index`'s frame, if one is in flight, and keeps its output.
+    fn collect(&mut self, index: usize) -> Result<()> {
+        let slot = &mut self.slots[index];
+        slot.wait()?;
+        let Some(f) = self.in_flight[index].take() else {
+            return Ok(());
+        };
+        let mut cpu_ms = f.cpu_ms;
+        cpu_ms.push((
+            "frame (extract + record + submit + wait)".into(),
+            f.started.elapsed().as_secs_f64() * 1e3,
+        ));
+        let pixels = match (&slot.stencil_readback, &slot.readback) {
+            (Some(b), _) if f.stencil => b
+                .mapped()
+                .iter()
+                .map(|s| {
+                    [(64 * (*s as u32 & crate::config::STENCIL_VOLUME_COUNT_MASK)).min(255) as u8;
+                        3]
+                })
+                .collect(),
+            (_, Some(b)) if f.readback => b
+                .mapped()
+                .chunks_exact(4)
+                .take((f.width * f.height) as usize)
+                .map(|p| [p[0], p[1], p[2]])
+                .collect(),
+            _ => vec![],
+        };
+        let gpu_ms = slot
+            .timestamps
+            .read()?
+            .into_iter()
+            .map(|(l, ns)| (l, ns * 1e-6))
+            .collect();
+        let output = RenderOutput {
+            width: f.width,
+            height: f.height,
+            pixels,
+            stats: Stats {
+                gpu_ms,
+                cpu_ms,
+                counts: f.counts,
+            },
+        };
+        if self.finished.len() == KEPT_OUTPUTS {
+            self.finished.pop_front();
+        }
+        self.finished.push_back((f.frame, output));
+        Ok(())
+    }
+}
+
+impl Drop for Renderer {
+    fn drop(&mut self) {
+        for slot in &mut self.slots {
+            let _ = slot.wait();
+        }
+    }
+}
+
+/// The counts `--stats` reports for a frame.
+fn frame_counts(scene: &Scene, packet: &FramePacket) -> Vec<(String, u64)> {
+    let mut counts = vec![
+        ("objects".into(), packet.draws.len() as u64),
+        ("lights".into(), scene.lights.len() as u64),
+    ];
+    let output = packet.output();
+    let full = output.width as u64 * output.height as u64;
+    for lv in &packet.volume_lights {
+        let l = lv.scene_light;
+        counts.push((
+            format!("light {l}: silhouette edges"),
+            lv.silhouette_edges as u64,
+        ));
+        counts.push((
+            format!("light {l}: volume triangles"),
+            lv.volume_triangles as u64,
+        ));
+        counts.push((
+            format!("light {l}: per-triangle baseline triangles"),
+            lv.baseline_triangles as u64,
+        ));
+        counts.push((
+            format!("light {l}: depth-pass counting"),
+            lv.depth_pass as u64,
+        ));
+        let area = lv.scissor.map_or(full, |[_, _, w, h]| w as u64 * h as u64);
+        counts.push((format!("light {l}: stencil pixels (scissor)"), area));
+    }
+    counts
 }

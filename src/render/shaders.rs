@@ -1,6 +1,4 @@
-//! The SPIR-V that build.rs compiled from shaders-glsl/, and the formats the shaders write.
-
-use crate::vk::raw;
+//! The SPIR-V that build.rs compiled from shaders-glsl/.
 
 macro_rules! spirv {
     ($file:literal) => {
@@ -9,14 +7,14 @@ macro_rules! spirv {
 }
 
 pub const SCENE_VERT: &[u8] = spirv!("scene.vert");
-pub const OPAQUE_FRAG: &[u8] = spirv!("opaque.frag");
-pub const LIGHTING_FRAG: &[u8] = spirv!("lighting.frag");
 pub const SHADOW_DEPTH_VERT: &[u8] = spirv!("shadow_depth.vert");
 pub const VOLUME_VERT: &[u8] = spirv!("volume.vert");
 pub const FULLSCREEN_VERT: &[u8] = spirv!("fullscreen.vert");
+pub const DEPTH_AMBIENT_FRAG: &[u8] = spirv!("depth_ambient.frag");
+pub const GBUFFER_FRAG: &[u8] = spirv!("gbuffer.frag");
+pub const FORWARD_LIGHTING_FRAG: &[u8] = spirv!("forward_lighting.frag");
+pub const FORWARD_ENCODED_FRAG: &[u8] = spirv!("forward_encoded.frag");
+pub const DEFERRED_LIGHTING_FRAG: &[u8] = spirv!("deferred_lighting.frag");
+pub const DEFERRED_ENCODE_FRAG: &[u8] = spirv!("deferred_encode.frag");
 pub const ENCODE_FRAG: &[u8] = spirv!("encode.frag");
 pub const ENCODE_MS_FRAG: &[u8] = spirv!("encode_ms.frag");
-
-pub const HDR_FORMAT: raw::Format = raw::Format::R16G16B16A16_SFLOAT;
-pub const ENCODED_FORMAT: raw::Format = raw::Format::R8G8B8A8_UINT;
-pub const SHADOW_FORMAT: raw::Format = raw::Format::D32_SFLOAT;

@@ -18,9 +18,10 @@ impl Camera {
         glam::camera::rh::view::look_at_mat4(self.position, self.target, self.up)
     }
 
-    /// Vulkan clip space (y down, depth in [0, 1], conventional LESS depth). With no
-    /// `far` this is the Everitt-Kilgard infinite projection: z_clip = (1 - eps)(-z) - n,
-    /// so w = 0 vertices land at depth 1 - eps, in front of the cleared 1.0.
+    /// Clip space with y up and depth in [0, 1] (conventional LESS depth); the backend applies
+    /// its own convention on top (Vulkan's y points down: `render/clip.rs`). With no `far`
+    /// this is the Everitt-Kilgard infinite projection: z_clip = (1 - eps)(-z) - n, so w = 0
+    /// vertices land at depth 1 - eps, in front of the cleared 1.0.
     pub fn projection(&self, aspect: f32) -> Mat4 {
         let f = 1.0 / (self.fov_y_deg.to_radians() * 0.5).tan();
         let n = self.near;
@@ -30,7 +31,7 @@ impl Camera {
         };
         Mat4::from_cols(
             Vec4::new(f / aspect, 0.0, 0.0, 0.0),
-            Vec4::new(0.0, -f, 0.0, 0.0),
+            Vec4::new(0.0, f, 0.0, 0.0),
             Vec4::new(0.0, 0.0, zz, -1.0),
             Vec4::new(0.0, 0.0, zw, 0.0),
         )
@@ -84,10 +85,10 @@ mod tests {
             let p = c.position + c.ray_direction(pixel, w, h) * 3.7;
             let clip = vp * p.extend(1.0);
             let ndc = clip.truncate() / clip.w;
-            // Vulkan: ndc y = -1 is the top row.
+            // y up: ndc y = +1 is the top row.
             let back = Vec2::new(
                 (ndc.x + 1.0) * 0.5 * w as f32,
-                (ndc.y + 1.0) * 0.5 * h as f32,
+                (1.0 - ndc.y) * 0.5 * h as f32,
             );
             assert!((back - pixel).length() < 1e-3, "{pixel} -> {back}");
             assert!(ndc.z > 0.0 && ndc.z < 1.0);

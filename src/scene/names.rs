@@ -7,6 +7,7 @@
 //! clap's `value_parser!` picks the `FromStr` parser for a field of these types
 //! (`#[arg(long)] shading: Option<Shading>`); `NAMES` can feed `PossibleValuesParser`.
 
+pub use super::LightKindName;
 use super::{
     Brdf, Encoding, LightKind, PlanarStyle, Shading, ShadowTechnique, Tonemap, Transparency,
     TransparencyOrder, VolumeMethod,
@@ -65,14 +66,6 @@ macro_rules! names {
             }
         }
     };
-}
-
-/// The `kind` of a light, without its parameters (see [`LightKind::tag`]).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LightKindName {
-    Point,
-    Spot,
-    Directional,
 }
 
 /// The scene file's `primitive` shapes.

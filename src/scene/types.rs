@@ -1,58 +1,8 @@
 use glam::Vec3;
 
-/// S1-S3.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Shading {
-    /// S1: once per triangle, at its centroid, with the face normal.
-    Flat,
-    /// S2: per vertex with vertex normals, colour interpolated.
-    Gouraud,
-    /// S3: normal interpolated and renormalised, lighting per pixel.
-    #[default]
-    Phong,
-}
-
-/// The reflection models: L2, L8/L9, L10 in the lecture's convention and L11's
-/// physically based ones (INTERFACE.md "Lighting, exactly").
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Brdf {
-    Lambert,
-    #[default]
-    Phong,
-    BlinnPhong,
-    CookTorrance,
-    OrenNayar,
-    TorranceSparrow,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum ShadowTechnique {
-    #[default]
-    None,
-    /// D1: projective shadows onto receiver planes.
-    Planar,
-    /// D2: one binary shadow-map test.
-    Map,
-    /// D2: the test averaged over a `pcf_kernel`^2 neighbourhood.
-    Pcf,
-    /// D3: depth-fail stencil shadow volumes.
-    Volume,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Encoding {
-    #[default]
-    Srgb,
-    Linear,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Tonemap {
-    #[default]
-    Clamp,
-    Reinhard,
-    Aces,
-}
+pub use crate::codes::{
+    AttenuationMode, Brdf, Encoding, LightKindName, Shading, ShadowTechnique, Tonemap,
+};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum VolumeMethod {
@@ -144,6 +94,17 @@ pub enum Attenuation {
     InverseSquare,
     /// L7: min(1 / (c1 + c2 d + c3 d^2), 1).
     Heuristic { c1: f32, c2: f32, c3: f32 },
+}
+
+impl Attenuation {
+    /// The mode the GPU switches on, and the (c1, c2, c3) it reads beside it.
+    pub fn mode(&self) -> (AttenuationMode, [f32; 3]) {
+        match *self {
+            Attenuation::None => (AttenuationMode::None, [0.0; 3]),
+            Attenuation::InverseSquare => (AttenuationMode::InverseSquare, [0.0, 0.0, 1.0]),
+            Attenuation::Heuristic { c1, c2, c3 } => (AttenuationMode::Heuristic, [c1, c2, c3]),
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]

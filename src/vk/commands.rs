@@ -1,8 +1,9 @@
-//! Command recording: [`Cmd`] wraps a command buffer with the calls the passes make,
-//! barriers are synchronization2 image barriers written out in full, and
-//! [`Context::one_shot`] submits setup work and waits for it.
+//! Command recording: [`Cmd`] wraps a command buffer with the calls the passes make;
+//! [`ImageUse`] names what an image is used for next and [`Cmd::use_image`] records the
+//! synchronization2 barrier from its previous use; [`Rendering`] describes a dynamic
+//! rendering as values; [`Recorder`] submits a command buffer with its own fence.
 
-use super::{check, Buffer, Context, DescriptorSet, Image, Pipeline};
+use super::{check, Buffer, Context, DescriptorSet, Image, Pipeline, PipelineLayout};
 use crate::Result;
 use ash::vk;
 
@@ -12,40 +13,225 @@ pub struct Cmd<'a> {
     pub(crate) raw: vk::CommandBuffer,
 }
 
-/// One image layout transition with the stages and accesses it orders.
+/// What an image is used for: each use has the stages and accesses it happens in and the
+/// layout it needs. An image remembers its last recorded use (commands are recorded in
+/// submission order), so a pass states only the use it needs next.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+pub enum ImageUse {
+    /// Not used yet: a new image.
+    Undefined,
+    /// Written and blended as a colour attachment.
+    ColorAttachment,
+    /// Depth and stencil tested and written (scene depth-stencil).
+    DepthStencilAttachment,
+    /// Depth only tested and written (shadow maps).
+    DepthAttachment,
+    /// Sampled or fetched by fragment shaders.
+    FragmentRead,
+    /// Copied from.
+    TransferSrc,
+}
+
+/// Whether the contents of an image must survive into its next use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Contents {
+    Keep,
+    /// The next use overwrites everything (or clears it): the old layout may be dropped.
+    Discard,
+}
+
+struct UseInfo {
+    stages: vk::PipelineStageFlags2,
+    reads: vk::AccessFlags2,
+    writes: vk::AccessFlags2,
+    layout: vk::ImageLayout,
+}
+
+impl ImageUse {
+    fn info(self) -> UseInfo {
+        use vk::AccessFlags2 as A;
+        use vk::PipelineStageFlags2 as S;
+        let tests = S::EARLY_FRAGMENT_TESTS | S::LATE_FRAGMENT_TESTS;
+        let (stages, reads, writes, layout) = match self {
+            ImageUse::Undefined => (S::NONE, A::NONE, A::NONE, vk::ImageLayout::UNDEFINED),
+            ImageUse::ColorAttachment => (
+                S::COLOR_ATTACHMENT_OUTPUT,
+                A::COLOR_ATTACHMENT_READ,
+                A::COLOR_ATTACHMENT_WRITE,
+                vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+            ),
+            ImageUse::DepthStencilAttachment => (
+                tests,
+                A::DEPTH_STENCIL_ATTACHMENT_READ,
+                A::DEPTH_STENCIL_ATTACHMENT_WRITE,
+                vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
+            ),
+            ImageUse::DepthAttachment => (
+                tests,
+                A::DEPTH_STENCIL_ATTACHMENT_READ,
+                A::DEPTH_STENCIL_ATTACHMENT_WRITE,
+                vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL,
+            ),
+            ImageUse::FragmentRead => (
+                S::FRAGMENT_SHADER,
+                A::SHADER_SAMPLED_READ,
+                A::NONE,
+                vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+            ),
+            ImageUse::TransferSrc => (
+                S::COPY,
+                A::TRANSFER_READ,
+                A::NONE,
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            ),
+        };
+        UseInfo {
+            stages,
+            reads,
+            writes,
+            layout,
+        }
+    }
+
+    pub(crate) fn layout(self) -> vk::ImageLayout {
+        self.info().layout
+    }
+
+    pub(crate) fn from_u8(v: u8) -> ImageUse {
+        [
+            ImageUse::Undefined,
+            ImageUse::ColorAttachment,
+            ImageUse::DepthStencilAttachment,
+            ImageUse::DepthAttachment,
+            ImageUse::FragmentRead,
+            ImageUse::TransferSrc,
+        ][v as usize]
+    }
+}
+
+/// How an attachment starts a rendering.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Load {
+    /// As the previous use left it.
+    Keep,
+    /// Cleared to a float colour.
+    Color([f32; 4]),
+    /// Cleared to an integer colour (UINT formats).
+    Uint([u32; 4]),
+    /// Depth and stencil cleared.
+    DepthStencil { depth: f32, stencil: u32 },
+}
+
+/// One attachment of a rendering: an image (or one layer of an array image) in the use
+/// the caller made it ready for with [`Cmd::use_image`].
 #[derive(Clone, Copy)]
-pub struct ImageBarrier<'a> {
+pub struct Attachment<'a> {
     pub image: &'a Image,
-    pub src_stage: vk::PipelineStageFlags2,
-    pub src_access: vk::AccessFlags2,
-    pub dst_stage: vk::PipelineStageFlags2,
-    pub dst_access: vk::AccessFlags2,
-    pub old_layout: vk::ImageLayout,
-    pub new_layout: vk::ImageLayout,
+    pub layer: Option<u32>,
+    pub load: Load,
+    /// False: the contents are not needed after the rendering.
+    pub store: bool,
+}
+
+impl<'a> Attachment<'a> {
+    pub fn new(image: &'a Image, load: Load) -> Attachment<'a> {
+        Attachment {
+            image,
+            layer: None,
+            load,
+            store: true,
+        }
+    }
+
+    pub fn layer(mut self, layer: u32) -> Attachment<'a> {
+        self.layer = Some(layer);
+        self
+    }
+
+    pub fn discard_after(mut self) -> Attachment<'a> {
+        self.store = false;
+        self
+    }
+
+    fn raw(&self) -> vk::RenderingAttachmentInfo<'static> {
+        let view = match self.layer {
+            Some(l) => self.image.layer_views[l as usize],
+            None => self.image.view,
+        };
+        let (load, clear) = match self.load {
+            Load::Keep => (vk::AttachmentLoadOp::LOAD, vk::ClearValue::default()),
+            Load::Color(float32) => (
+                vk::AttachmentLoadOp::CLEAR,
+                vk::ClearValue {
+                    color: vk::ClearColorValue { float32 },
+                },
+            ),
+            Load::Uint(uint32) => (
+                vk::AttachmentLoadOp::CLEAR,
+                vk::ClearValue {
+                    color: vk::ClearColorValue { uint32 },
+                },
+            ),
+            Load::DepthStencil { depth, stencil } => (
+                vk::AttachmentLoadOp::CLEAR,
+                vk::ClearValue {
+                    depth_stencil: vk::ClearDepthStencilValue { depth, stencil },
+                },
+            ),
+        };
+        vk::RenderingAttachmentInfo::default()
+            .image_view(view)
+            .image_layout(self.image.current_use().layout())
+            .load_op(load)
+            .store_op(if self.store {
+                vk::AttachmentStoreOp::STORE
+            } else {
+                vk::AttachmentStoreOp::DONT_CARE
+            })
+            .clear_value(clear)
+    }
+}
+
+/// A dynamic rendering: its colour attachments, its depth (and stencil, when the format has
+/// one) attachment, and the area drawn (the whole first attachment unless given).
+#[derive(Clone, Copy)]
+pub struct Rendering<'a> {
+    pub colors: &'a [Attachment<'a>],
+    pub depth: Option<Attachment<'a>>,
+    pub size: Option<(u32, u32)>,
 }
 
 impl Cmd<'_> {
-    pub fn barriers(&self, images: &[ImageBarrier]) {
-        let raw: Vec<_> = images
-            .iter()
-            .map(|b| {
-                vk::ImageMemoryBarrier2::default()
-                    .image(b.image.raw)
-                    .subresource_range(b.image.full_range())
-                    .src_stage_mask(b.src_stage)
-                    .src_access_mask(b.src_access)
-                    .dst_stage_mask(b.dst_stage)
-                    .dst_access_mask(b.dst_access)
-                    .old_layout(b.old_layout)
-                    .new_layout(b.new_layout)
-            })
-            .collect();
-        let dep = vk::DependencyInfo::default().image_memory_barriers(&raw);
-        // SAFETY: recording state; images are alive for the recording's duration.
+    /// Makes `image` ready for `next`, ordering it after its previous recorded use (a
+    /// barrier is recorded unless both are reads in the same layout).
+    pub fn use_image(&self, image: &Image, next: ImageUse, contents: Contents) {
+        let prev = image.current_use();
+        let (a, b) = (prev.info(), next.info());
+        if prev == next && a.writes == vk::AccessFlags2::NONE {
+            return;
+        }
+        let old_layout = match contents {
+            Contents::Keep => a.layout,
+            Contents::Discard => vk::ImageLayout::UNDEFINED,
+        };
+        let barrier = vk::ImageMemoryBarrier2::default()
+            .image(image.raw)
+            .subresource_range(image.full_range())
+            .src_stage_mask(a.stages)
+            .src_access_mask(a.writes)
+            .dst_stage_mask(b.stages)
+            .dst_access_mask(b.reads | b.writes)
+            .old_layout(old_layout)
+            .new_layout(b.layout);
+        let barriers = [barrier];
+        let dep = vk::DependencyInfo::default().image_memory_barriers(&barriers);
+        // SAFETY: recording state; the image is alive for the recording's duration.
         unsafe { self.device.cmd_pipeline_barrier2(self.raw, &dep) };
+        image.set_use(next);
     }
 
-    /// Makes transfer writes to `buffer` visible to the host (before mapping it).
+    /// Makes transfer writes to host-visible buffers visible to the host (before mapping).
     pub fn host_read_barrier(&self) {
         let mem = [vk::MemoryBarrier2::default()
             .src_stage_mask(vk::PipelineStageFlags2::COPY)
@@ -70,8 +256,15 @@ impl Cmd<'_> {
         };
     }
 
-    /// Copies one aspect of layer 0 (in TRANSFER_SRC_OPTIMAL) into a tightly packed buffer.
-    pub fn copy_image_to_buffer(&self, image: &Image, aspect: vk::ImageAspectFlags, dst: &Buffer) {
+    /// Copies layer 0 of `image` (colour, or the stencil of a depth-stencil image) into a
+    /// tightly packed buffer; the image must be in [`ImageUse::TransferSrc`].
+    pub fn copy_image_to_buffer(&self, image: &Image, stencil: bool, dst: &Buffer) {
+        assert_eq!(image.current_use(), ImageUse::TransferSrc);
+        let aspect = if stencil {
+            vk::ImageAspectFlags::STENCIL
+        } else {
+            vk::ImageAspectFlags::COLOR
+        };
         let region = [vk::BufferImageCopy {
             buffer_offset: 0,
             buffer_row_length: 0,
@@ -89,7 +282,8 @@ impl Cmd<'_> {
                 depth: 1,
             },
         }];
-        // SAFETY: the image is in TRANSFER_SRC_OPTIMAL (the caller's barrier) and dst is large enough.
+        assert!(dst.size >= image.desc.width as u64 * image.desc.height as u64);
+        // SAFETY: the image is in TRANSFER_SRC_OPTIMAL (asserted) and dst is large enough.
         unsafe {
             self.device.cmd_copy_image_to_buffer(
                 self.raw,
@@ -101,31 +295,34 @@ impl Cmd<'_> {
         };
     }
 
-    /// Begins dynamic rendering over the whole `extent`; viewport and scissor are set to it.
-    pub fn begin_rendering(
-        &self,
-        extent: vk::Extent2D,
-        color: Option<vk::RenderingAttachmentInfo>,
-        depth_stencil: Option<vk::RenderingAttachmentInfo>,
-        stencil: bool,
-    ) {
-        let colors: Vec<_> = color.into_iter().collect();
+    /// Begins a dynamic rendering; viewport and scissor are set to its whole area.
+    pub fn begin_rendering(&self, r: &Rendering) {
+        let colors: Vec<_> = r.colors.iter().map(Attachment::raw).collect();
+        let depth = r.depth.as_ref().map(Attachment::raw);
+        let (width, height) = r.size.unwrap_or_else(|| {
+            let first = r
+                .colors
+                .first()
+                .or(r.depth.as_ref())
+                .expect("an attachment");
+            (first.image.desc.width, first.image.desc.height)
+        });
         let mut info = vk::RenderingInfo::default()
             .render_area(vk::Rect2D {
                 offset: Default::default(),
-                extent,
+                extent: vk::Extent2D { width, height },
             })
             .layer_count(1)
             .color_attachments(&colors);
-        if let Some(ds) = depth_stencil.as_ref() {
-            info = info.depth_attachment(ds);
-            if stencil {
-                info = info.stencil_attachment(ds);
+        if let (Some(d), Some(a)) = (depth.as_ref(), r.depth.as_ref()) {
+            info = info.depth_attachment(d);
+            if super::pipeline::has_stencil(a.image.desc.format) {
+                info = info.stencil_attachment(d);
             }
         }
-        // SAFETY: attachments are in the layouts named in their infos (the caller's barriers).
+        // SAFETY: attachments are in the layouts their images' uses name (use_image).
         unsafe { self.device.cmd_begin_rendering(self.raw, &info) };
-        self.set_viewport(extent);
+        self.set_viewport(width, height);
     }
 
     pub fn end_rendering(&self) {
@@ -133,33 +330,30 @@ impl Cmd<'_> {
         unsafe { self.device.cmd_end_rendering(self.raw) };
     }
 
-    pub fn set_viewport(&self, extent: vk::Extent2D) {
+    /// Viewport and scissor over `width` x `height` pixels from the top-left.
+    pub fn set_viewport(&self, width: u32, height: u32) {
         let viewport = vk::Viewport {
             x: 0.0,
             y: 0.0,
-            width: extent.width as f32,
-            height: extent.height as f32,
+            width: width as f32,
+            height: height as f32,
             min_depth: 0.0,
             max_depth: 1.0,
         };
         // SAFETY: recording state; viewport and scissor are dynamic in every pipeline.
         unsafe {
             self.device.cmd_set_viewport(self.raw, 0, &[viewport]);
-            self.device.cmd_set_scissor(
-                self.raw,
-                0,
-                &[vk::Rect2D {
-                    offset: Default::default(),
-                    extent,
-                }],
-            );
         }
+        self.set_scissor([0, 0, width, height]);
     }
 
-    /// Restricts the following draws to a rectangle of the render area (in pixels).
-    pub fn set_scissor(&self, x: i32, y: i32, width: u32, height: u32) {
+    /// Restricts the following draws to a rectangle (x, y, width, height) in pixels.
+    pub fn set_scissor(&self, [x, y, width, height]: [u32; 4]) {
         let rect = vk::Rect2D {
-            offset: vk::Offset2D { x, y },
+            offset: vk::Offset2D {
+                x: x as i32,
+                y: y as i32,
+            },
             extent: vk::Extent2D { width, height },
         };
         // SAFETY: recording state; scissor is dynamic in every pipeline.
@@ -174,26 +368,31 @@ impl Cmd<'_> {
         };
     }
 
-    pub fn bind_set(&self, p: &Pipeline, index: u32, set: &DescriptorSet) {
-        // SAFETY: the set matches the pipeline layout's set `index`.
+    /// Binds `sets` as sets 0, 1, ... of `layout`; they stay bound across pipelines of
+    /// that layout.
+    pub fn bind_sets(&self, layout: &PipelineLayout, sets: &[&DescriptorSet]) {
+        let raw: Vec<_> = sets.iter().map(|s| s.raw).collect();
+        // SAFETY: the sets match the layout's set layouts in order.
         unsafe {
             self.device.cmd_bind_descriptor_sets(
                 self.raw,
                 vk::PipelineBindPoint::GRAPHICS,
-                p.layout,
-                index,
-                &[set.raw],
+                layout.raw,
+                0,
+                &raw,
                 &[],
             )
         };
     }
 
-    pub fn push<T: bytemuck::Pod>(&self, p: &Pipeline, data: &T) {
-        // SAFETY: every layout declares PUSH_CONSTANT_BYTES for vertex + fragment.
+    /// Push constants for the draws of `pipeline` (and of every pipeline of its layout).
+    pub fn push<T: bytemuck::Pod>(&self, pipeline: &Pipeline, data: &T) {
+        assert!(std::mem::size_of::<T>() <= super::PUSH_CONSTANT_BYTES as usize);
+        // SAFETY: every layout declares PUSH_CONSTANT_BYTES for vertex + fragment (asserted).
         unsafe {
             self.device.cmd_push_constants(
                 self.raw,
-                p.layout,
+                pipeline.layout,
                 vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
                 0,
                 bytemuck::bytes_of(data),
@@ -201,15 +400,15 @@ impl Cmd<'_> {
         };
     }
 
-    /// Back faces are culled unless `two_sided`; `mirrored` transforms (det < 0) flip
-    /// which winding is front.
-    pub fn set_faces(&self, two_sided: bool, mirrored: bool) {
+    /// Back faces are culled unless `two_sided`; `clockwise` makes clockwise windings (in
+    /// framebuffer space) the front ones, for mirroring transforms and views.
+    pub fn set_faces(&self, two_sided: bool, clockwise: bool) {
         let cull = if two_sided {
             vk::CullModeFlags::NONE
         } else {
             vk::CullModeFlags::BACK
         };
-        let front = if mirrored {
+        let front = if clockwise {
             vk::FrontFace::CLOCKWISE
         } else {
             vk::FrontFace::COUNTER_CLOCKWISE
@@ -229,14 +428,15 @@ impl Cmd<'_> {
         };
     }
 
-    pub fn bind_index_buffer(&self, buffer: &Buffer, offset: u64) {
+    pub fn bind_index_buffer(&self, buffer: &Buffer) {
         // SAFETY: recording state; u32 indices.
         unsafe {
             self.device
-                .cmd_bind_index_buffer(self.raw, buffer.raw, offset, vk::IndexType::UINT32)
+                .cmd_bind_index_buffer(self.raw, buffer.raw, 0, vk::IndexType::UINT32)
         };
     }
 
+    /// A non-indexed draw of `vertices` vertices (full-screen triangles: 3).
     pub fn draw(&self, vertices: u32) {
         // SAFETY: recording state inside a rendering.
         unsafe { self.device.cmd_draw(self.raw, vertices, 1, 0, 0) };
@@ -252,12 +452,15 @@ impl Cmd<'_> {
     }
 }
 
-/// A command pool + buffer + fence, reused frame after frame.
+/// A command pool and buffer with their fence: recorded, submitted, and waited for when
+/// its results are needed or it is to be recorded again.
 pub struct Recorder {
     ctx: Context,
     pool: vk::CommandPool,
     buffer: vk::CommandBuffer,
     fence: vk::Fence,
+    /// A submission not yet waited for.
+    pending: bool,
 }
 
 impl Recorder {
@@ -298,12 +501,38 @@ impl Recorder {
                 pool,
                 buffer,
                 fence,
+                pending: false,
             })
         }
     }
 
-    /// Records with `f`, submits, and waits for the GPU to finish.
-    pub fn submit_and_wait<R>(&mut self, f: impl FnOnce(&Cmd) -> R) -> Result<R> {
+    /// Waits for the last submission, if any is pending.
+    pub fn wait(&mut self) -> Result<()> {
+        if !self.pending {
+            return Ok(());
+        }
+        let device = self.ctx.device();
+        // SAFETY: the fence belongs to this device and was submitted with the buffer.
+        unsafe {
+            check(
+                "vkWaitForFences",
+                device.wait_for_fences(&[self.fence], true, u64::MAX),
+            )?;
+            check("vkResetFences", device.reset_fences(&[self.fence]))?;
+        }
+        self.pending = false;
+        Ok(())
+    }
+
+    /// Whether a submission is pending (not yet waited for).
+    pub fn is_pending(&self) -> bool {
+        self.pending
+    }
+
+    /// Records with `f` and submits, without waiting. Waits first for the previous
+    /// submission, whose command buffer this one reuses.
+    pub fn submit<R>(&mut self, f: impl FnOnce(&Cmd) -> R) -> Result<R> {
+        self.wait()?;
         let device = self.ctx.device();
         // SAFETY: the previous submission was waited for, so the pool is idle.
         unsafe {
@@ -331,19 +560,25 @@ impl Recorder {
                 "vkQueueSubmit2",
                 device.queue_submit2(self.ctx.shared.queue, &[submit], self.fence),
             )?;
-            check(
-                "vkWaitForFences",
-                device.wait_for_fences(&[self.fence], true, u64::MAX),
-            )?;
-            check("vkResetFences", device.reset_fences(&[self.fence]))?;
         }
+        self.pending = true;
+        Ok(out)
+    }
+
+    /// Records with `f`, submits, and waits for the GPU to finish.
+    pub fn submit_and_wait<R>(&mut self, f: impl FnOnce(&Cmd) -> R) -> Result<R> {
+        let out = self.submit(f)?;
+        self.wait()?;
         Ok(out)
     }
 }
 
 impl Drop for Recorder {
     fn drop(&mut self) {
-        // SAFETY: submit_and_wait always waits, so nothing is pending.
+        // A pending submission still reads the buffer: wait for it (errors mean the device
+        // is lost, when nothing runs any more).
+        let _ = self.wait();
+        // SAFETY: nothing is pending, so the pool and fence are idle.
         unsafe {
             self.ctx.device().destroy_fence(self.fence, None);
             self.ctx.device().destroy_command_pool(self.pool, None);
@@ -356,20 +591,4 @@ impl Context {
     pub fn one_shot<R>(&self, f: impl FnOnce(&Cmd) -> R) -> Result<R> {
         Recorder::new(self, "one-shot")?.submit_and_wait(f)
     }
-}
-
-/// A rendering attachment; `clear` is used when `load` is CLEAR.
-pub fn attachment(
-    view: vk::ImageView,
-    layout: vk::ImageLayout,
-    load: vk::AttachmentLoadOp,
-    store: vk::AttachmentStoreOp,
-    clear: vk::ClearValue,
-) -> vk::RenderingAttachmentInfo<'static> {
-    vk::RenderingAttachmentInfo::default()
-        .image_view(view)
-        .image_layout(layout)
-        .load_op(load)
-        .store_op(store)
-        .clear_value(clear)
 }

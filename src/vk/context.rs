@@ -301,12 +301,17 @@ fn create_device(
     // SAFETY: a feature query on a live physical device.
     let supported = unsafe { instance.get_physical_device_features(pd) };
     // depthClamp: shadow-map passes and finite-far volumes; geometryShader: gl_PrimitiveID
-    // in fragment shaders (flat and Gouraud shading read their triangle by it).
+    // in fragment shaders (flat and Gouraud shading read their triangle by it);
+    // shaderClipDistance: a view's clip plane (a mirror's reflected view).
     for (ok, name) in [
         (supported.depth_clamp, "depthClamp"),
         (
             supported.geometry_shader,
             "geometryShader (for gl_PrimitiveID)",
+        ),
+        (
+            supported.shader_clip_distance,
+            "shaderClipDistance (a view's clip plane)",
         ),
     ] {
         if ok == vk::FALSE {
@@ -317,7 +322,7 @@ fn create_device(
         .depth_clamp(true)
         .geometry_shader(true)
         .sampler_anisotropy(supported.sampler_anisotropy == vk::TRUE)
-        .shader_clip_distance(supported.shader_clip_distance == vk::TRUE);
+        .shader_clip_distance(true);
     let mut v13 = vk::PhysicalDeviceVulkan13Features::default()
         .dynamic_rendering(true)
         .synchronization2(true);

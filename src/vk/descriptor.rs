@@ -1,10 +1,10 @@
-//! Descriptor sets: a layout is a list of bindings, a set owns its pool, writes name
-//! the resource. All bindings are visible to the vertex and fragment stages.
+//! Descriptor sets: a layout is a list of bindings, sets come from shared pools, writes
+//! name the resource. All bindings are visible to the vertex and fragment stages.
 
 use super::{check, context::Shared, Buffer, Context, Image, Sampler};
 use crate::Result;
 use ash::vk;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 /// What binding `i` of a set holds (binding numbers are list positions).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -72,48 +72,114 @@ impl Drop for DescriptorSetLayout {
     }
 }
 
-/// One descriptor set with a pool of its own, so it is freed by dropping it.
+/// Descriptor pools shared by every set: sets are allocated from the newest pool, a new
+/// pool is made when it runs out, and a dropped set returns to the pool it came from.
+#[derive(Clone)]
+pub struct DescriptorPool {
+    inner: Arc<Mutex<Pools>>,
+}
+
+struct Pools {
+    shared: Arc<Shared>,
+    pools: Vec<vk::DescriptorPool>,
+}
+
+/// Sets per pool, and descriptors of each type per pool: a frame holds a handful of sets,
+/// so one pool serves many scenes before a second is made.
+const SETS_PER_POOL: u32 = 64;
+const DESCRIPTORS_PER_TYPE: u32 = 512;
+
+impl Pools {
+    fn grow(&mut self, ctx_name: &dyn Fn(vk::DescriptorPool, &str)) -> Result<vk::DescriptorPool> {
+        let sizes = [
+            vk::DescriptorType::UNIFORM_BUFFER,
+            vk::DescriptorType::STORAGE_BUFFER,
+            vk::DescriptorType::SAMPLED_IMAGE,
+            vk::DescriptorType::SAMPLER,
+        ]
+        .map(|ty| vk::DescriptorPoolSize {
+            ty,
+            descriptor_count: DESCRIPTORS_PER_TYPE,
+        });
+        let info = vk::DescriptorPoolCreateInfo::default()
+            .flags(vk::DescriptorPoolCreateFlags::FREE_DESCRIPTOR_SET)
+            .max_sets(SETS_PER_POOL)
+            .pool_sizes(&sizes);
+        // SAFETY: valid create info on a live device; destroyed in Drop.
+        let pool = check("vkCreateDescriptorPool", unsafe {
+            self.shared.device.create_descriptor_pool(&info, None)
+        })?;
+        ctx_name(pool, &format!("descriptor pool {}", self.pools.len()));
+        self.pools.push(pool);
+        Ok(pool)
+    }
+}
+
+impl Drop for Pools {
+    fn drop(&mut self) {
+        // SAFETY: every set holds an Arc of these pools, so none is alive (or in use) here.
+        unsafe {
+            for p in self.pools.drain(..) {
+                self.shared.device.destroy_descriptor_pool(p, None);
+            }
+        }
+    }
+}
+
+impl DescriptorPool {
+    pub fn new(ctx: &Context) -> DescriptorPool {
+        DescriptorPool {
+            inner: Arc::new(Mutex::new(Pools {
+                shared: ctx.shared.clone(),
+                pools: vec![],
+            })),
+        }
+    }
+}
+
+/// One descriptor set from a shared [`DescriptorPool`], freed into it when dropped.
 pub struct DescriptorSet {
     shared: Arc<Shared>,
+    pools: Arc<Mutex<Pools>>,
     pool: vk::DescriptorPool,
     pub(crate) raw: vk::DescriptorSet,
     bindings: Vec<Binding>,
 }
 
 impl DescriptorSet {
-    pub fn new(ctx: &Context, layout: &DescriptorSetLayout, name: &str) -> Result<DescriptorSet> {
-        let sizes: Vec<_> = layout
-            .bindings
-            .iter()
-            .map(|b| vk::DescriptorPoolSize {
-                ty: b.raw(),
-                descriptor_count: 1,
-            })
-            .collect();
-        let info = vk::DescriptorPoolCreateInfo::default()
-            .max_sets(1)
-            .pool_sizes(&sizes);
-        // SAFETY: valid create info on a live device.
-        let pool = check("vkCreateDescriptorPool", unsafe {
-            ctx.device().create_descriptor_pool(&info, None)
-        })?;
+    pub fn new(
+        ctx: &Context,
+        pool: &DescriptorPool,
+        layout: &DescriptorSetLayout,
+        name: &str,
+    ) -> Result<DescriptorSet> {
+        let mut pools = pool.inner.lock().unwrap_or_else(|p| p.into_inner());
         let layouts = [layout.raw];
-        let alloc = vk::DescriptorSetAllocateInfo::default()
-            .descriptor_pool(pool)
-            .set_layouts(&layouts);
-        // SAFETY: the pool was sized for exactly this layout.
-        let raw = match unsafe { ctx.device().allocate_descriptor_sets(&alloc) } {
-            Ok(sets) => sets[0],
-            Err(e) => {
-                // SAFETY: the pool is unused.
-                unsafe { ctx.device().destroy_descriptor_pool(pool, None) };
-                return check("vkAllocateDescriptorSets", Err(e));
+        let name_pool = |p: vk::DescriptorPool, n: &str| ctx.name(p, n);
+        let mut target = match pools.pools.last() {
+            Some(p) => *p,
+            None => pools.grow(&name_pool)?,
+        };
+        let raw = loop {
+            let alloc = vk::DescriptorSetAllocateInfo::default()
+                .descriptor_pool(target)
+                .set_layouts(&layouts);
+            // SAFETY: the pool belongs to this device; access to it is serialised by the lock.
+            match unsafe { ctx.device().allocate_descriptor_sets(&alloc) } {
+                Ok(sets) => break sets[0],
+                Err(vk::Result::ERROR_OUT_OF_POOL_MEMORY | vk::Result::ERROR_FRAGMENTED_POOL)
+                    if pools.pools.last() == Some(&target) =>
+                {
+                    target = pools.grow(&name_pool)?;
+                }
+                Err(e) => return check("vkAllocateDescriptorSets", Err(e)),
             }
         };
         ctx.name(raw, name);
         Ok(DescriptorSet {
             shared: ctx.shared.clone(),
-            pool,
+            pools: pool.inner.clone(),
+            pool: target,
             raw,
             bindings: layout.bindings.clone(),
         })
@@ -130,7 +196,8 @@ impl DescriptorSet {
             .dst_binding(binding)
             .descriptor_type(self.bindings[binding as usize].raw())
             .buffer_info(&info);
-        // SAFETY: the set is not in use by a pending command buffer (sets are written at setup).
+        // SAFETY: the set is not in use by a pending command buffer (sets are written before
+        // the frame that binds them is recorded, after the previous one finished).
         unsafe { self.shared.device.update_descriptor_sets(&[write], &[]) };
     }
 
@@ -168,7 +235,14 @@ impl DescriptorSet {
 
 impl Drop for DescriptorSet {
     fn drop(&mut self) {
-        // SAFETY: destroying the pool frees the set; owners drop sets after their last frame.
-        unsafe { self.shared.device.destroy_descriptor_pool(self.pool, None) };
+        let _pools = self.pools.lock().unwrap_or_else(|p| p.into_inner());
+        // SAFETY: owners drop sets only after the last frame that bound them finished (the
+        // frames keep what they used alive); the lock serialises access to the pool.
+        unsafe {
+            let _ = self
+                .shared
+                .device
+                .free_descriptor_sets(self.pool, &[self.raw]);
+        }
     }
 }

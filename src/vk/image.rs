@@ -1,11 +1,32 @@
 //! Images, their views and samplers, described as values and freed by ownership.
 
-use super::{check, context::Shared, memory::allocate, Context};
+use super::{check, context::Shared, memory::allocate, Context, ImageUse};
 use crate::Result;
 use ash::vk;
 use gpu_allocator::vulkan::Allocation;
 use gpu_allocator::MemoryLocation;
+use std::sync::atomic::{AtomicU8, Ordering};
 use std::sync::Arc;
+
+pub use vk::Format;
+
+/// The formats senka renders into, by role.
+pub mod formats {
+    use super::Format;
+    /// The linear HDR target every lighting step adds into. 16-bit float: about 0.1/255 of
+    /// rounding after many additive passes, at half the memory traffic of 32-bit.
+    pub const HDR: Format = Format::R16G16B16A16_SFLOAT;
+    /// G-buffer world positions (xyz) and normals (xyz), each with one float of the plane
+    /// normal in w: full f32, so a deferred light sees the numbers a forward one would.
+    pub const GBUFFER_VECTORS: Format = Format::R32G32B32A32_SFLOAT;
+    /// G-buffer integers: object, primitive, the plane normal's z bits, front facing.
+    pub const GBUFFER_IDS: Format = Format::R32G32B32A32_UINT;
+    /// The finished 8-bit image: the encode step writes exact integers (a UINT format, so
+    /// no float-to-unorm rounding rule of the driver stands between the formula and the PNG).
+    pub const ENCODED: Format = Format::R8G8B8A8_UINT;
+    /// Shadow maps (D2).
+    pub const SHADOW_DEPTH: Format = Format::D32_SFLOAT;
+}
 
 #[derive(Clone, Copy, Debug)]
 pub struct ImageDesc {
@@ -21,11 +42,10 @@ pub struct ImageDesc {
 }
 
 impl ImageDesc {
-    /// The linear HDR target every lighting pass adds into (16-bit float: about 0.1/255
-    /// of rounding after many additive passes).
+    /// The linear HDR target every lighting step adds into ([`formats::HDR`]).
     pub fn hdr_color(width: u32, height: u32, samples: u32) -> ImageDesc {
         ImageDesc {
-            format: vk::Format::R16G16B16A16_SFLOAT,
+            format: formats::HDR,
             width,
             height,
             layers: 1,
@@ -52,11 +72,24 @@ impl ImageDesc {
         }
     }
 
-    /// The finished 8-bit image: the encode pass writes exact integers (a UINT format, so
-    /// no float-to-unorm rounding rule of the driver stands between the formula and the PNG).
+    /// One G-buffer target of the depth step, read back by deferred lighting steps.
+    pub fn gbuffer(width: u32, height: u32, format: Format) -> ImageDesc {
+        ImageDesc {
+            format,
+            width,
+            height,
+            layers: 1,
+            samples: 1,
+            usage: vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED,
+            aspect: vk::ImageAspectFlags::COLOR,
+            array: false,
+        }
+    }
+
+    /// The finished 8-bit image ([`formats::ENCODED`]).
     pub fn encoded_color(width: u32, height: u32) -> ImageDesc {
         ImageDesc {
-            format: vk::Format::R8G8B8A8_UINT,
+            format: formats::ENCODED,
             width,
             height,
             layers: 1,
@@ -70,7 +103,7 @@ impl ImageDesc {
     /// Shadow maps (D2): one layer per 2D map, six per cube map.
     pub fn shadow_atlas(size: u32, layers: u32) -> ImageDesc {
         ImageDesc {
-            format: vk::Format::D32_SFLOAT,
+            format: formats::SHADOW_DEPTH,
             width: size,
             height: size,
             layers,
@@ -91,6 +124,8 @@ pub struct Image {
     pub(crate) layer_views: Vec<vk::ImageView>,
     allocation: Option<Allocation>,
     pub desc: ImageDesc,
+    /// The last recorded use ([`ImageUse`] as u8), for the next barrier.
+    last_use: AtomicU8,
 }
 
 impl Image {
@@ -139,6 +174,7 @@ impl Image {
             layer_views: vec![],
             allocation: Some(allocation),
             desc,
+            last_use: AtomicU8::new(ImageUse::Undefined as u8),
         };
         image.view = image.create_view(ctx, view_type, 0, desc.layers, &format!("{name} view"))?;
         if desc.array {
@@ -191,17 +227,13 @@ impl Image {
         self.range_of(0, self.desc.layers)
     }
 
-    pub fn extent(&self) -> vk::Extent2D {
-        vk::Extent2D {
-            width: self.desc.width,
-            height: self.desc.height,
-        }
+    /// The use recorded last (see [`Cmd::use_image`](super::Cmd::use_image)).
+    pub fn current_use(&self) -> ImageUse {
+        ImageUse::from_u8(self.last_use.load(Ordering::Relaxed))
     }
 
-    /// The view of all layers, for [`attachment`](super::attachment) outside the crate
-    /// (the benchmarks' own floor passes).
-    pub fn view(&self) -> vk::ImageView {
-        self.view
+    pub(crate) fn set_use(&self, next: ImageUse) {
+        self.last_use.store(next as u8, Ordering::Relaxed);
     }
 }
 
@@ -242,6 +274,16 @@ impl SamplerDesc {
             filter,
             compare: Some(vk::CompareOp::LESS_OR_EQUAL),
         }
+    }
+
+    /// `map`: one binary test.
+    pub fn shadow_nearest() -> SamplerDesc {
+        Self::shadow_compare(vk::Filter::NEAREST)
+    }
+
+    /// `pcf`'s taps: each a bilinear of four tests.
+    pub fn shadow_linear() -> SamplerDesc {
+        Self::shadow_compare(vk::Filter::LINEAR)
     }
 }
 

@@ -25,6 +25,23 @@ impl BufferDesc {
         }
     }
 
+    /// A scene's meshes: read as vertex and index buffers and, by flat and Gouraud
+    /// shading, as storage buffers (a triangle's corners fetched by gl_PrimitiveID).
+    pub fn geometry(size: u64) -> BufferDesc {
+        use vk::BufferUsageFlags as U;
+        Self::gpu_only(size, U::STORAGE_BUFFER | U::VERTEX_BUFFER | U::INDEX_BUFFER)
+    }
+
+    /// Static storage data (materials).
+    pub fn storage(size: u64) -> BufferDesc {
+        Self::gpu_only(size, vk::BufferUsageFlags::STORAGE_BUFFER)
+    }
+
+    /// Static vertices (shadow-volume meshes).
+    pub fn vertices(size: u64) -> BufferDesc {
+        Self::gpu_only(size, vk::BufferUsageFlags::VERTEX_BUFFER)
+    }
+
     /// Written by the CPU every frame (lights, shadow-volume indices).
     pub fn host_to_gpu(size: u64, usage: vk::BufferUsageFlags) -> BufferDesc {
         BufferDesc {
@@ -32,6 +49,21 @@ impl BufferDesc {
             usage,
             location: MemoryLocation::CpuToGpu,
         }
+    }
+
+    /// A uniform block the CPU writes every frame.
+    pub fn frame_uniform(size: u64) -> BufferDesc {
+        Self::host_to_gpu(size, vk::BufferUsageFlags::UNIFORM_BUFFER)
+    }
+
+    /// A storage buffer the CPU writes every frame.
+    pub fn frame_storage(size: u64) -> BufferDesc {
+        Self::host_to_gpu(size, vk::BufferUsageFlags::STORAGE_BUFFER)
+    }
+
+    /// An index buffer the CPU writes every frame (shadow volumes).
+    pub fn frame_indices(size: u64) -> BufferDesc {
+        Self::host_to_gpu(size, vk::BufferUsageFlags::INDEX_BUFFER)
     }
 
     /// Read back by the CPU (the finished image).
@@ -96,15 +128,16 @@ impl Buffer {
         })
     }
 
-    /// A device-local buffer holding `data`, uploaded through a staging buffer.
+    /// A device-local buffer holding `data`, uploaded through a staging buffer; `desc`
+    /// gives the description for a size (`BufferDesc::geometry`, ...).
     pub fn with_data<T: bytemuck::Pod>(
         ctx: &Context,
-        usage: vk::BufferUsageFlags,
+        desc: fn(u64) -> BufferDesc,
         data: &[T],
         name: &str,
     ) -> Result<Buffer> {
         let bytes: &[u8] = bytemuck::cast_slice(data);
-        let buffer = Buffer::new(ctx, BufferDesc::gpu_only(bytes.len() as u64, usage), name)?;
+        let buffer = Buffer::new(ctx, desc(bytes.len() as u64), name)?;
         if !bytes.is_empty() {
             let mut staging = Buffer::new(
                 ctx,

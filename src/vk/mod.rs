@@ -15,10 +15,10 @@ mod pipeline;
 mod query;
 
 pub use ash::vk as raw;
-pub use commands::{attachment, Cmd, ImageBarrier, Recorder};
+pub use commands::{Attachment, Cmd, Contents, ImageUse, Load, Recorder, Rendering};
 pub use context::{Context, ContextOptions, DeviceInfo};
-pub use descriptor::{Binding, DescriptorSet, DescriptorSetLayout};
-pub use image::{Image, ImageDesc, Sampler, SamplerDesc};
+pub use descriptor::{Binding, DescriptorPool, DescriptorSet, DescriptorSetLayout};
+pub use image::{formats, Format, Image, ImageDesc, Sampler, SamplerDesc};
 pub use memory::{Buffer, BufferDesc};
 pub use pipeline::{
     Blend, ColorTarget, Pipeline, PipelineDesc, PipelineLayout, StencilFaces, VertexInput,

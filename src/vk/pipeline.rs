@@ -23,7 +23,7 @@ pub enum VertexInput {
 pub enum Blend {
     /// Overwrite.
     None,
-    /// dst + src: every light adds its term onto what the passes before wrote.
+    /// dst + src: every light adds its term onto what the steps before wrote.
     Additive,
 }
 
@@ -33,6 +33,26 @@ pub struct ColorTarget {
     pub blend: Blend,
     /// False: depth/stencil-only draws that leave colour untouched.
     pub write: bool,
+}
+
+impl ColorTarget {
+    /// Written (or blended) by the pipeline.
+    pub fn written(format: vk::Format, blend: Blend) -> ColorTarget {
+        ColorTarget {
+            format,
+            blend,
+            write: true,
+        }
+    }
+
+    /// Attached to the rendering but left as it is.
+    pub fn untouched(format: vk::Format) -> ColorTarget {
+        ColorTarget {
+            format,
+            blend: Blend::None,
+            write: false,
+        }
+    }
 }
 
 /// Stencil state for front- and back-facing triangles.
@@ -55,7 +75,7 @@ pub struct PipelineDesc {
     /// Slope-scaled depth bias: (constant factor, slope factor).
     pub depth_bias: Option<(f32, f32)>,
     pub stencil: Option<StencilFaces>,
-    pub color: Option<ColorTarget>,
+    pub colors: Vec<ColorTarget>,
     pub depth_format: Option<vk::Format>,
     pub stencil_format: Option<vk::Format>,
     pub samples: u32,
@@ -76,7 +96,7 @@ impl PipelineDesc {
             depth_clamp: false,
             depth_bias: None,
             stencil: None,
-            color: None,
+            colors: vec![],
             depth_format: None,
             stencil_format: None,
             samples: 1,
@@ -217,6 +237,26 @@ impl PipelineDesc {
         }
     }
 
+    /// A full-screen triangle at depth 1 (fullscreen.vert) tested GREATER against the scene's
+    /// depth: it shades exactly the pixels some surface covers (the background keeps its
+    /// cleared 1.0 and fails), with no geometry drawn again. Deferred lighting steps.
+    pub fn fullscreen_over_surfaces() -> PipelineDesc {
+        PipelineDesc {
+            vertex_input: VertexInput::None,
+            depth_test: Some(vk::CompareOp::GREATER),
+            ..Self::base("fullscreen over surfaces")
+        }
+    }
+
+    /// `fullscreen_over_surfaces` where the stencil says the pixel is lit (D3 pass 3).
+    pub fn fullscreen_over_surfaces_stencilled() -> PipelineDesc {
+        PipelineDesc {
+            stencil: Self::additive_light_stencilled().stencil,
+            ..Self::fullscreen_over_surfaces()
+        }
+        .named("fullscreen over surfaces, stencil = 0")
+    }
+
     /// Fixes the fragment shader's specialisation constants (see `specialization`).
     pub fn specialized(mut self, values: &[u32]) -> PipelineDesc {
         self.specialization = values.to_vec();
@@ -241,11 +281,11 @@ impl PipelineDesc {
     /// Attachment formats and sample count of the rendering it is used in.
     pub fn targets(
         mut self,
-        color: Option<ColorTarget>,
+        colors: &[ColorTarget],
         depth_stencil: Option<vk::Format>,
         samples: u32,
     ) -> PipelineDesc {
-        self.color = color;
+        self.colors = colors.to_vec();
         self.depth_format = depth_stencil;
         self.stencil_format = depth_stencil.filter(|f| has_stencil(*f));
         self.samples = samples;
@@ -453,7 +493,7 @@ fn build(
         .front(stencil.front)
         .back(stencil.back);
     let attachments: Vec<_> = d
-        .color
+        .colors
         .iter()
         .map(|c| {
             let a = vk::PipelineColorBlendAttachmentState::default().color_write_mask(if c.write {
@@ -484,7 +524,7 @@ fn build(
         vk::DynamicState::FRONT_FACE,
     ];
     let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
-    let color_formats: Vec<_> = d.color.iter().map(|c| c.format).collect();
+    let color_formats: Vec<_> = d.colors.iter().map(|c| c.format).collect();
     let mut rendering = vk::PipelineRenderingCreateInfo::default()
         .color_attachment_formats(&color_formats)
         .depth_attachment_format(d.depth_format.unwrap_or(vk::Format::UNDEFINED))

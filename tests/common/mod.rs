@@ -72,7 +72,7 @@ pub fn msaa_samples(
     x: u32,
     y: u32,
 ) -> Vec<senka::reference::Sample> {
-    senka::config::MSAA4_POSITIONS
+    senka::spec::MSAA4_POSITIONS
         .iter()
         .map(|o| reference.sample(glam::Vec2::new(x as f32 + o[0], y as f32 + o[1])))
         .collect()

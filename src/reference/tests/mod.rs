@@ -84,7 +84,7 @@ pub(super) fn pixel_of(s: &Scene, p: Vec3) -> (u32, u32) {
     let (w, h) = (s.render.width as f32, s.render.height as f32);
     (
         ((ndc.x + 1.0) * 0.5 * w) as u32,
-        ((ndc.y + 1.0) * 0.5 * h) as u32,
+        ((1.0 - ndc.y) * 0.5 * h) as u32,
     )
 }
 

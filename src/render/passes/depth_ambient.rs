@@ -1,37 +1,72 @@
-//! Pass 1 of every frame: scene depth, and emissive + I_a k_a (L3) in colour. Every later
-//! scene pass tests against this depth with EQUAL.
+//! The depth step: the opaque scene's depth (LESS, written) seen from a view, with what
+//! every surface shows lit or shadowed, emissive + I_a k_a (L3), into the HDR target; with
+//! a G-buffer also each pixel's surface (position, normal, object, primitive, plane) for
+//! the deferred lighting steps. Clears depth and stencil (count 0 everywhere).
 
-use super::draw_objects;
-use crate::render::gpu::Push;
-use crate::render::gpu_scene::GpuScene;
-use crate::render::shaders;
-use crate::vk::{Blend, Cmd, ColorTarget, Context, Pipeline, PipelineDesc, PipelineLayout};
-use crate::Result;
+use super::{draw_objects, Culling, Geometry};
+use crate::plan::{Draw, FrontFace, Push};
+use crate::render::resources::GBuffer;
+use crate::vk::{Attachment, Cmd, Contents, Image, ImageUse, Load, Pipeline, Rendering};
 
-pub struct DepthAmbientPass {
-    pipeline: Pipeline,
+/// What the depth step writes besides depth and stencil.
+pub struct Outputs<'a> {
+    pub hdr: &'a Image,
+    pub depth: &'a Image,
+    pub gbuffer: Option<&'a GBuffer>,
+    /// The HDR target's clear value: the background's linear intensity.
+    pub background: [f32; 4],
 }
 
-impl DepthAmbientPass {
-    pub fn new(ctx: &Context, layout: &PipelineLayout, samples: u32) -> Result<DepthAmbientPass> {
-        let desc = PipelineDesc::opaque()
-            .named("depth + ambient")
-            .shaders(shaders::SCENE_VERT, Some(shaders::OPAQUE_FRAG))
-            .targets(
-                Some(ColorTarget {
-                    format: shaders::HDR_FORMAT,
-                    blend: Blend::None,
-                    write: true,
-                }),
-                Some(ctx.depth_stencil_format()),
-                samples,
-            );
-        Ok(DepthAmbientPass {
-            pipeline: Pipeline::new(ctx, layout, &desc)?,
-        })
+#[allow(clippy::too_many_arguments)]
+pub fn record(
+    cmd: &Cmd,
+    pipeline: &Pipeline,
+    geometry: Geometry,
+    draws: &[Draw],
+    view: u32,
+    view_front: FrontFace,
+    out: &Outputs,
+) {
+    let mut colors = vec![Attachment::new(out.hdr, Load::Color(out.background))];
+    if let Some(g) = out.gbuffer {
+        // Background pixels keep object !0 and are never read (deferred steps test depth).
+        for image in [&g.position, &g.normal] {
+            colors.push(Attachment::new(image, Load::Color([0.0; 4])));
+        }
+        colors.push(Attachment::new(&g.ids, Load::Uint([!0, 0, 0, 0])));
     }
-
-    pub fn record(&self, cmd: &Cmd, gpu: &GpuScene) {
-        draw_objects(cmd, gpu, &self.pipeline, Push::default(), true, |_| true);
+    for a in &colors {
+        cmd.use_image(a.image, ImageUse::ColorAttachment, Contents::Discard);
     }
+    cmd.use_image(
+        out.depth,
+        ImageUse::DepthStencilAttachment,
+        Contents::Discard,
+    );
+    let depth = Attachment::new(
+        out.depth,
+        Load::DepthStencil {
+            depth: 1.0,
+            stencil: 0,
+        },
+    );
+    cmd.begin_rendering(&Rendering {
+        colors: &colors,
+        depth: Some(depth),
+        size: None,
+    });
+    let push = Push {
+        view,
+        ..Push::default()
+    };
+    draw_objects(
+        cmd,
+        geometry,
+        draws.iter(),
+        &|_| pipeline,
+        push,
+        view_front,
+        Culling::BackFaces,
+    );
+    cmd.end_rendering();
 }

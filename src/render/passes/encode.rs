@@ -1,62 +1,68 @@
-//! The last pass: average the samples of the linear HDR target (msaa = 4), tone map,
-//! clamp and encode (INTERFACE.md) into exact 8-bit integers.
+//! The HDR target into exact 8-bit codes: resolved (the samples' linear values averaged at
+//! msaa 4), tone-mapped and encoded (encode.frag, encode_ms.frag). In a deferred frame the
+//! step also adds the lights that need no stencil, from the G-buffer, before encoding
+//! (deferred_encode.frag): one full-screen pass instead of two, tested GREATER against the
+//! scene's depth so only covered pixels are shaded; the rest keep the background's code
+//! the target was cleared to.
 
-use crate::config::code;
-use crate::render::gpu::Push;
-use crate::render::gpu_scene::GpuScene;
-use crate::render::shaders;
-use crate::scene::{Encoding, Tonemap};
-use crate::vk::{Blend, Cmd, ColorTarget, Context, Pipeline, PipelineDesc, PipelineLayout};
-use crate::Result;
+use crate::plan::{LightSet, Push};
+use crate::render::resources::GBuffer;
+use crate::vk::{Attachment, Cmd, Contents, Image, ImageUse, Load, Pipeline, Rendering};
 
-pub struct EncodePass {
-    pipeline: Pipeline,
+/// A deferred frame's last step: its plain lights, the G-buffer and the depth to test.
+pub struct DeferredLights<'a> {
+    pub lights: Option<&'a LightSet>,
+    pub gbuffer: &'a GBuffer,
+    pub depth: &'a Image,
+    pub atlas: &'a Image,
+    pub background_code: [u32; 4],
 }
 
-impl EncodePass {
-    pub fn new(ctx: &Context, layout: &PipelineLayout, samples: u32) -> Result<EncodePass> {
-        let fragment = if samples == 4 {
-            shaders::ENCODE_MS_FRAG
-        } else {
-            shaders::ENCODE_FRAG
-        };
-        let desc = PipelineDesc::fullscreen()
-            .named("encode")
-            .shaders(shaders::FULLSCREEN_VERT, Some(fragment))
-            .targets(
-                Some(ColorTarget {
-                    format: shaders::ENCODED_FORMAT,
-                    blend: Blend::None,
-                    write: true,
-                }),
-                None,
-                1,
-            );
-        Ok(EncodePass {
-            pipeline: Pipeline::new(ctx, layout, &desc)?,
-        })
+pub fn record(
+    cmd: &Cmd,
+    pipeline: &Pipeline,
+    hdr: &Image,
+    encoded: &Image,
+    view: u32,
+    deferred: Option<DeferredLights>,
+) {
+    cmd.use_image(hdr, ImageUse::FragmentRead, Contents::Keep);
+    cmd.use_image(encoded, ImageUse::ColorAttachment, Contents::Discard);
+    let mut push = Push {
+        view,
+        ..Push::default()
+    };
+    match &deferred {
+        Some(d) => {
+            for g in [
+                &d.gbuffer.position,
+                &d.gbuffer.normal,
+                &d.gbuffer.ids,
+                d.atlas,
+            ] {
+                cmd.use_image(g, ImageUse::FragmentRead, Contents::Keep);
+            }
+            cmd.use_image(d.depth, ImageUse::DepthStencilAttachment, Contents::Keep);
+            cmd.begin_rendering(&Rendering {
+                colors: &[Attachment::new(encoded, Load::Uint(d.background_code))],
+                depth: Some(Attachment::new(d.depth, Load::Keep).discard_after()),
+                size: None,
+            });
+            if let Some(set) = d.lights {
+                push.first_light = set.first;
+                push.light_count = set.count;
+            }
+        }
+        // Every pixel is written: nothing to clear.
+        None => cmd.begin_rendering(&Rendering {
+            colors: &[Attachment::new(encoded, Load::Keep)],
+            depth: None,
+            size: None,
+        }),
     }
-
-    pub fn record(&self, cmd: &Cmd, gpu: &GpuScene, tonemap: Tonemap, encoding: Encoding) {
-        let tonemap = match tonemap {
-            Tonemap::Clamp => code::TONEMAP_CLAMP,
-            Tonemap::Reinhard => code::TONEMAP_REINHARD,
-            Tonemap::Aces => code::TONEMAP_ACES,
-        };
-        let encoding = match encoding {
-            Encoding::Srgb => code::ENCODING_SRGB,
-            Encoding::Linear => code::ENCODING_LINEAR,
-        };
-        cmd.bind_pipeline(&self.pipeline);
-        cmd.bind_set(&self.pipeline, 0, &gpu.set);
-        cmd.push(
-            &self.pipeline,
-            &Push {
-                mode: tonemap | encoding << 8,
-                ..Push::default()
-            },
-        );
-        cmd.set_faces(true, false);
-        cmd.draw(3);
-    }
+    cmd.bind_pipeline(pipeline);
+    cmd.push(pipeline, &push);
+    cmd.set_faces(true, false);
+    cmd.draw(3);
+    cmd.end_rendering();
 }

@@ -1,33 +1,57 @@
-//! One pass per file. Each builds its pipelines once (`new`) and records its draws into
-//! a frame's command buffer (`record`); the order of passes is in `render::frame`.
+//! One pass per file. Each takes what it draws (its pipelines, the packet's draws, the view
+//! it is drawn from, the images it renders into) and records the barriers its images need
+//! (`Cmd::use_image`); the order of the steps is the frame plan's (`render/execute.rs`).
 
 pub mod depth_ambient;
 pub mod encode;
+pub mod forward_encoded;
 pub mod lighting;
+pub mod readback;
 pub mod shadow_map;
 pub mod shadow_volume;
 
-use super::gpu::Push;
-use super::gpu_scene::{Draw, GpuScene};
-use crate::vk::{Cmd, Pipeline};
+use crate::plan::{Draw, FrontFace, Push};
+use crate::vk::{Buffer, Cmd, Pipeline};
 
-/// Draws every object with `pipeline`, one indexed draw each; the object's index rides
-/// in firstInstance (gl_InstanceIndex). `keep` filters the draws.
-pub(crate) fn draw_objects(
+/// The scene's packed meshes, bound for indexed draws.
+#[derive(Clone, Copy)]
+pub struct Geometry<'a> {
+    pub vertices: &'a Buffer,
+    pub indices: &'a Buffer,
+}
+
+/// How draws are culled: back faces of one-sided materials, or (`CullNone`) neither face,
+/// as casters are drawn into shadow maps (each caster triangle blocks light either way).
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum Culling {
+    BackFaces,
+    None,
+}
+
+/// Draws `draws` seen from `view`, one indexed draw each with the pipeline `pipeline_of`
+/// gives it (bound only when it changes); the object's index rides in firstInstance
+/// (gl_InstanceIndex).
+pub fn draw_objects<'p>(
     cmd: &Cmd,
-    gpu: &GpuScene,
-    pipeline: &Pipeline,
+    geometry: Geometry,
+    draws: impl Iterator<Item = &'p Draw>,
+    pipeline_of: &dyn Fn(&Draw) -> &'p Pipeline,
     push: Push,
-    cull_back: bool,
-    keep: impl Fn(&Draw) -> bool,
+    view_front: FrontFace,
+    culling: Culling,
 ) {
-    cmd.bind_pipeline(pipeline);
-    cmd.bind_set(pipeline, 0, &gpu.set);
-    cmd.push(pipeline, &push);
-    cmd.bind_vertex_buffer(&gpu.vertices);
-    cmd.bind_index_buffer(&gpu.indices, 0);
-    for d in gpu.draws.iter().filter(|d| keep(d)) {
-        cmd.set_faces(d.two_sided || !cull_back, d.mirrored);
+    cmd.bind_vertex_buffer(geometry.vertices);
+    cmd.bind_index_buffer(geometry.indices);
+    let mut bound: Option<*const Pipeline> = None;
+    for d in draws {
+        let pipeline = pipeline_of(d);
+        if bound != Some(pipeline as *const Pipeline) {
+            cmd.bind_pipeline(pipeline);
+            cmd.push(pipeline, &push);
+            bound = Some(pipeline);
+        }
+        let clockwise = d.mirrored != (view_front == FrontFace::Clockwise);
+        cmd.set_faces(d.two_sided || culling == Culling::None, clockwise);
         cmd.draw_indexed(d.index_count, d.first_index, d.base_vertex, d.object);
     }
 }

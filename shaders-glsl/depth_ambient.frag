@@ -1,0 +1,14 @@
+#version 450
+// The depth step of forward (multisampled) frames: depth, plus what every surface shows
+// lit or shadowed (ambient.glsl).
+#include "scene.glsl"
+#include "ambient.glsl"
+
+layout(location = 0) in vec3 v_world;
+layout(location = 1) in vec3 v_normal;
+layout(location = 2) flat in uint v_object;
+layout(location = 0) out vec4 out_color;
+
+void main() {
+    out_color = vec4(ambient_term(v_object, v_normal, gl_FrontFacing), 1.0);
+}

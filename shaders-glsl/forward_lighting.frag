@@ -1,0 +1,22 @@
+#version 450
+// Forward lighting (multisampled frames): the step's lights added onto the depth step,
+// the scene drawn again with depth EQUAL so only the visible surface is lit.
+#include "scene.glsl"
+#include "variant.glsl"
+#include "position.glsl"
+#include "lighting.glsl"
+#include "shading.glsl"
+#include "shadow_map.glsl"
+#include "light_sum.glsl"
+
+layout(location = 0) in vec3 v_world;
+layout(location = 1) in vec3 v_normal;
+layout(location = 2) flat in uint v_object;
+layout(location = 0) out vec4 out_color;
+
+void main() {
+    vec3 plane_normal = facing_plane_normal(v_world);
+    Surface s = make_surface(v_object, uint(gl_PrimitiveID), v_world, v_normal, gl_FrontFacing);
+    vec3 n_visibility = normalize(v_normal) * (gl_FrontFacing ? 1.0 : -1.0);
+    out_color = vec4(light_sum(s, plane_normal, n_visibility, pc.first_light, pc.light_count), 0.0);
+}

@@ -1,0 +1,44 @@
+// The sum over a step's lights of visibility * f_att * spot * I_p * term at one surface
+// point (docs/interface.md "Lighting, exactly"), shared by the forward and the deferred
+// lighting steps. Under the shadow-mask debug view it sums visibility alone.
+// Needs scene.glsl, variant.glsl, lighting.glsl, shading.glsl and shadow_map.glsl.
+
+bool faces_light(Light light, vec3 p, vec3 n) {
+    vec3 l = light.info.x == LIGHT_DIRECTIONAL ? -light.direction_cos_cutoff.xyz : light.position_range.xyz - p;
+    return dot(n, l) > 0.0;
+}
+
+// The plane of the polygon a fragment lies on, facing the eye: from the derivatives of its
+// world position, so call it before any branch.
+vec3 facing_plane_normal(vec3 world) {
+    vec3 n = normalize(cross(dFdx(world), dFdy(world)));
+    return dot(n, views[pc.view].eye.xyz - world) < 0.0 ? -n : n;
+}
+
+// Lights [first, first + count) at surface s; `plane_normal` is the polygon's plane facing
+// the eye, `n_visibility` the normal the shadow-map lookup offsets along.
+vec3 light_sum(Surface s, vec3 plane_normal, vec3 n_visibility, uint first, uint count) {
+    bool mask = frame.info.y == DEBUG_SHADOW_MASK;
+    vec3 v = toward_eye(s.position);
+    vec3 total = vec3(0.0);
+    for (uint i = first; i < first + count; ++i) {
+        Light light = lights[i];
+        uint technique = light.info.y;
+        float visibility = 1.0; // volume and planar lights are masked by the stencil
+        if (VARIANT_SHADOWS && technique != SHADOW_NONE && !faces_light(light, s.position, plane_normal)) {
+            // A polygon whose plane faces away from the light lies in its own shadow, as a
+            // shadow ray from it would find; the stencil alone cannot say so here: this
+            // point sits exactly on its own near cap, where the depth-fail count depends on
+            // the view (the terminator band of smooth normals on a tessellated mesh).
+            visibility = 0.0;
+        } else if (VARIANT_SHADOW_MAPS && (technique == SHADOW_MAP || technique == SHADOW_PCF)) {
+            visibility = shadow_map_visibility(light, s.position, n_visibility);
+        }
+        if (mask) {
+            total += vec3(visibility);
+        } else if (visibility > 0.0) {
+            total += visibility * shade(s, light, v);
+        }
+    }
+    return total;
+}

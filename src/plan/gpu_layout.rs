@@ -1,0 +1,172 @@
+//! `#[repr(C)]` mirrors of the structs in shaders-glsl/include/scene.glsl (std430 in
+//! storage buffers, std140 in the two uniform blocks; every member is a vec4, uvec4 or mat4,
+//! so both rules give the same offsets), with compile-time size checks, and their packing
+//! from the scene's types. Any backend uploads these bytes as they are.
+
+use crate::scene::{Light, LightKind, Material, Object, Scene};
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat4, Vec4};
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable, Debug, PartialEq)]
+pub struct GpuLight {
+    pub position_range: Vec4,
+    pub direction_cos_cutoff: Vec4,
+    pub intensity_cos_inner: Vec4,
+    /// c1, c2, c3 of L7 (L6: 0, 0, 1); the mode is `info.z`.
+    pub attenuation: Vec4,
+    /// x kind, y shadow technique, z attenuation mode.
+    pub info: [u32; 4],
+    /// x first shadow layer, y layers (6: a cube map), z pcf kernel.
+    pub shadow: [u32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable, Debug, PartialEq)]
+pub struct GpuMaterial {
+    pub ka: Vec4,
+    pub kd_shininess: Vec4,
+    pub ks_roughness: Vec4,
+    pub f0_transmission: Vec4,
+    pub emissive_ior: Vec4,
+    pub filter_color: Vec4,
+    /// x brdf, y flags (bit 0 two-sided, bit 1 mirror).
+    pub info: [u32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable, Debug, PartialEq)]
+pub struct GpuObject {
+    pub model: Mat4,
+    /// Inverse transpose of the model's 3x3, in a mat4.
+    pub normal_matrix: Mat4,
+    /// x material, y shading, z first index, w base vertex.
+    pub info: [u32; 4],
+    /// x 1 when det(model) < 0 (windings flip in the world), y 1 when it casts shadows.
+    pub flags: [u32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable, Debug, PartialEq)]
+pub struct GpuShadowLayer {
+    /// World to this layer's clip space, in the backend's clip convention.
+    pub view_proj: Mat4,
+    /// x uv scale (map size / atlas size), y map size, z texel world size per unit of clip
+    /// w (perspective) or absolute (orthographic), w 1 perspective, 0 orthographic.
+    pub params: Vec4,
+}
+
+/// A view the scene is drawn from: the camera, a light's shadow-map layer, or (later) a
+/// mirror's reflection.
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable, Debug, PartialEq)]
+pub struct GpuView {
+    /// World to clip space, in the backend's clip convention.
+    pub view_proj: Mat4,
+    /// xyz the eye (V points toward it), w 1.
+    pub eye: Vec4,
+    /// Points p with dot(clip_plane, (p, 1)) < 0 are clipped; (0, 0, 0, 1) clips nothing.
+    pub clip_plane: Vec4,
+}
+
+/// The std140 `FrameBlock`.
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable, Debug, PartialEq)]
+pub struct GpuFrame {
+    /// rgb I_a (L3).
+    pub ambient: Vec4,
+    /// x lights, y debug view code, z tone map code, w encoding code.
+    pub info: [u32; 4],
+}
+
+/// The `Push` block: which view a draw is seen from and which lights it adds.
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable, Debug, Default, PartialEq, Eq)]
+pub struct Push {
+    pub view: u32,
+    pub first_light: u32,
+    pub light_count: u32,
+    pub reserved: u32,
+}
+
+const _: () = assert!(std::mem::size_of::<GpuLight>() == 96);
+const _: () = assert!(std::mem::size_of::<GpuMaterial>() == 112);
+const _: () = assert!(std::mem::size_of::<GpuObject>() == 160);
+const _: () = assert!(std::mem::size_of::<GpuShadowLayer>() == 80);
+const _: () = assert!(std::mem::size_of::<GpuView>() == 96);
+const _: () = assert!(std::mem::size_of::<GpuFrame>() == 32);
+// Vulkan guarantees at least 128 bytes of push constants, wgpu's immediates 128 too.
+const _: () = assert!(std::mem::size_of::<Push>() <= 32);
+
+impl GpuLight {
+    /// `first_layer` / `layers`: where the light's shadow maps sit in the atlas.
+    pub fn new(l: &Light, first_layer: u32, layers: u32) -> GpuLight {
+        let (position, direction, cos_cutoff, cos_inner) = match l.kind {
+            LightKind::Point { position } => (position, glam::Vec3::ZERO, -1.0, -1.0),
+            LightKind::Spot {
+                position,
+                direction,
+                cutoff_deg,
+                inner_deg,
+            } => (
+                position,
+                direction,
+                cutoff_deg.to_radians().cos(),
+                inner_deg.to_radians().cos(),
+            ),
+            LightKind::Directional { direction } => (glam::Vec3::ZERO, direction, -1.0, -1.0),
+        };
+        let (mode, [c1, c2, c3]) = l.attenuation.mode();
+        GpuLight {
+            position_range: position.extend(l.range.unwrap_or(f32::MAX)),
+            direction_cos_cutoff: direction.extend(cos_cutoff),
+            intensity_cos_inner: l.intensity.extend(cos_inner),
+            attenuation: Vec4::new(c1, c2, c3, 0.0),
+            info: [
+                l.kind.tag().gpu_code(),
+                l.shadow.gpu_code(),
+                mode.gpu_code(),
+                0,
+            ],
+            shadow: [first_layer, layers, l.pcf_kernel, 0],
+        }
+    }
+}
+
+impl GpuMaterial {
+    pub fn new(m: &Material) -> GpuMaterial {
+        let flags = m.two_sided as u32 | (m.mirror as u32) << 1;
+        GpuMaterial {
+            ka: m.ka.extend(0.0),
+            kd_shininess: m.kd.extend(m.shininess),
+            ks_roughness: m.ks.extend(m.roughness),
+            f0_transmission: m.f0.extend(m.transmission),
+            emissive_ior: m.emissive.extend(m.ior),
+            filter_color: m.filter.extend(0.0),
+            info: [m.brdf.gpu_code(), flags, 0, 0],
+        }
+    }
+}
+
+impl GpuObject {
+    /// `first_index` / `base_vertex`: where the object's mesh sits in the shared buffers.
+    pub fn new(scene: &Scene, o: &Object, first_index: u32, base_vertex: u32) -> GpuObject {
+        let normal = Mat4::from_mat3(glam::Mat3::from_mat4(o.model).inverse().transpose());
+        GpuObject {
+            model: o.model,
+            normal_matrix: normal,
+            info: [
+                o.material as u32,
+                scene.shading_of(o).gpu_code(),
+                first_index,
+                base_vertex,
+            ],
+            flags: [
+                (o.model.determinant() < 0.0) as u32,
+                o.casts_shadows as u32,
+                0,
+                0,
+            ],
+        }
+    }
+}

@@ -1,0 +1,71 @@
+//! The frame as data, in plain Rust with no backend type: what a scene uploads once
+//! ([`SceneData`]), what one frame draws ([`FramePacket`]: draws with sort keys, lights in
+//! GPU layout, shadow-map layers, volume lights, views) and in which order
+//! ([`FramePlan`]: shadow-map layers, depth + ambient, stencil writers and lighting per
+//! light, encode). A backend (`render/` for ash) executes the plan step by step; the
+//! planner is unit-tested without a GPU (`tests.rs`). docs/architecture.md draws the frame.
+
+mod gpu_layout;
+mod packet;
+mod scene_data;
+mod steps;
+mod volumes;
+
+#[cfg(test)]
+mod tests;
+
+pub use crate::codes::DebugView;
+pub use gpu_layout::{GpuFrame, GpuLight, GpuMaterial, GpuObject, GpuShadowLayer, GpuView, Push};
+pub use packet::{
+    needs_stencil, uses_map, AtlasDesc, Draw, DrawClass, FramePacket, FrontFace, Output,
+    ShadowLayerJob, SortKey, View, CAMERA_VIEW,
+};
+pub use scene_data::{Placement, SceneData, VolumeGeometry, FLOATS_PER_VERTEX};
+pub use steps::{FramePlan, LightSet, Step, StepName, Surfaces};
+pub use volumes::{light_screen_bounds, VolumeDraw, VolumeLightDraws};
+
+use crate::scene::{Scene, ShadowTechnique};
+use crate::{Error, Result};
+
+/// What a frame shows besides the scene itself.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RenderOptions {
+    pub debug: Option<DebugView>,
+    /// Scene index of the light the debug views show.
+    pub debug_light: usize,
+}
+
+/// What the scene format describes but no backend draws yet: planar shadows are refused (a
+/// light without its shadows would be a wrong image); transparency, mirrors and textures
+/// draw as opaque, unmirrored, untextured surfaces, with a warning.
+pub fn refuse_or_warn_unbuilt(scene: &Scene) -> Result<()> {
+    if scene
+        .lights
+        .iter()
+        .any(|l| l.shadow == ShadowTechnique::Planar)
+    {
+        return Err(Error::Unsupported(
+            "planar shadows (D1) are not built yet: use map, pcf or volume".into(),
+        ));
+    }
+    let used = || scene.objects.iter().map(|o| scene.material_of(o));
+    for (unbuilt, what) in [
+        (
+            used().any(|m| m.transmission > 0.0),
+            "transparent materials (T2/T3) are drawn opaque",
+        ),
+        (
+            used().any(|m| m.mirror),
+            "mirrors (L1) are drawn as plain surfaces",
+        ),
+        (
+            used().any(|m| m.kd_texture.is_some()),
+            "map_Kd textures are ignored (kd alone)",
+        ),
+    ] {
+        if unbuilt {
+            log::warn!("{what}: not built yet");
+        }
+    }
+    Ok(())
+}

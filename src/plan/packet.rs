@@ -1,0 +1,359 @@
+//! The frame packet: everything one frame draws, as plain data in GPU layout. Built from a
+//! `Scene` each frame (the lights and the camera may move), read by the planner and by any
+//! backend; no backend type appears here. The only backend fact it takes is the clip-space
+//! convention, as a matrix applied to every view.
+
+use super::gpu_layout::{GpuFrame, GpuLight, GpuObject, GpuShadowLayer, GpuView};
+use super::scene_data::{SceneData, VolumeGeometry};
+use super::volumes::{self, VolumeLightDraws};
+use super::RenderOptions;
+use crate::codes::{Brdf, DebugView, Encoding, Shading, Tonemap};
+use crate::config::SHADOW_MAP_SPOT_MAX_CUTOFF_DEG;
+use crate::geometry::light_space::{self, ShadowView};
+use crate::scene::{LightKind, Scene, ShadowTechnique};
+use glam::{Mat4, Vec3, Vec4};
+
+/// Which winding faces a view (a mirror's reflected view flips it).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FrontFace {
+    CounterClockwise,
+    Clockwise,
+}
+
+/// A view the scene is drawn from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct View {
+    /// World to clip space, y up, depth in [0, 1] (the backend's correction applied later).
+    pub view_proj: Mat4,
+    pub eye: Vec3,
+    pub front_face: FrontFace,
+    /// Points with dot(plane, (p, 1)) < 0 are not drawn; (0, 0, 0, 1) keeps everything.
+    pub clip_plane: Vec4,
+}
+
+impl View {
+    pub const NO_CLIP: Vec4 = Vec4::new(0.0, 0.0, 0.0, 1.0);
+
+    pub fn gpu(&self, clip: Mat4) -> GpuView {
+        GpuView {
+            view_proj: clip * self.view_proj,
+            eye: self.eye.extend(1.0),
+            clip_plane: self.clip_plane,
+        }
+    }
+}
+
+/// The camera's view is always view 0; a shadow layer's view follows the camera's.
+pub const CAMERA_VIEW: u32 = 0;
+
+/// Whether a draw is composited over the opaque scene (T4) or part of it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum DrawClass {
+    Opaque = 0,
+    Transparent = 1,
+}
+
+/// The order draws are issued in: opaque before transparent; opaque grouped by shader
+/// variant (BRDF, shading model) and then near to far (early depth rejects hidden
+/// fragments before they are shaded); transparent far to near (T4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct SortKey(pub u64);
+
+impl SortKey {
+    pub fn new(class: DrawClass, brdf: Brdf, shading: Shading, view_depth: f32) -> SortKey {
+        // Non-negative floats order like their bits; far to near inverts them.
+        let depth = view_depth.max(0.0).to_bits() as u64;
+        let key = match class {
+            DrawClass::Opaque => {
+                (brdf.gpu_code() as u64) << 40 | (shading.gpu_code() as u64) << 36 | depth
+            }
+            DrawClass::Transparent => u32::MAX as u64 - depth,
+        };
+        SortKey((class as u64) << 63 | key)
+    }
+
+    pub fn class(self) -> DrawClass {
+        if self.0 >> 63 == 0 {
+            DrawClass::Opaque
+        } else {
+            DrawClass::Transparent
+        }
+    }
+}
+
+/// One object's draw.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Draw {
+    pub key: SortKey,
+    pub object: u32,
+    pub index_count: u32,
+    pub first_index: u32,
+    pub base_vertex: i32,
+    pub two_sided: bool,
+    /// det(model) < 0: the winding that faces the view flips.
+    pub mirrored: bool,
+    pub casts_shadows: bool,
+    pub brdf: Brdf,
+    pub shading: Shading,
+}
+
+/// A shadow-map layer to render.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ShadowLayerJob {
+    pub scene_light: usize,
+    pub size: u32,
+    /// Index into `FramePacket::views`.
+    pub view: u32,
+}
+
+/// The atlas every shadow-map layer lives in: `layers` square layers of `size` texels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct AtlasDesc {
+    pub size: u32,
+    pub layers: u32,
+}
+
+/// The output image and what it is encoded with.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Output {
+    pub width: u32,
+    pub height: u32,
+    pub samples: u32,
+    /// Diagnostic images are plain values: clamp and linear.
+    pub tonemap: Tonemap,
+    pub encoding: Encoding,
+    /// The background's linear value (black under a debug view).
+    pub background: Vec3,
+}
+
+#[derive(Default)]
+pub struct FramePacket {
+    pub output: Option<Output>,
+    pub frame: Option<GpuFrame>,
+    pub views: Vec<View>,
+    /// The lights in GPU order: those that need no stencil first, so one step loops over
+    /// `0..plain_lights`; each stencilled light follows.
+    pub lights: Vec<GpuLight>,
+    /// GPU index of each scene light.
+    pub gpu_light: Vec<u32>,
+    pub plain_lights: u32,
+    pub objects: Vec<GpuObject>,
+    /// In `SortKey` order.
+    pub draws: Vec<Draw>,
+    /// The distinct (BRDF, shading) pairs of the opaque draws, in draw order.
+    pub draw_groups: Vec<(Brdf, Shading)>,
+    pub shadow_layers: Vec<GpuShadowLayer>,
+    pub layer_jobs: Vec<ShadowLayerJob>,
+    pub atlas: Option<AtlasDesc>,
+    pub volume_lights: Vec<VolumeLightDraws>,
+    pub volume_indices: Vec<u32>,
+    volume_scratch: Vec<u32>,
+}
+
+/// Whether a light's shadows are resolved by the stencil, in steps of its own.
+pub fn needs_stencil(t: ShadowTechnique) -> bool {
+    matches!(t, ShadowTechnique::Volume | ShadowTechnique::Planar)
+}
+
+pub fn uses_map(t: ShadowTechnique) -> bool {
+    matches!(t, ShadowTechnique::Map | ShadowTechnique::Pcf)
+}
+
+impl FramePacket {
+    /// Fills the packet for one frame of `scene`, reusing last frame's allocations.
+    /// `clip` is the backend's clip-space correction, applied to every view and layer.
+    /// `volumes` must be given when a light uses shadow volumes.
+    pub fn build(
+        &mut self,
+        scene: &Scene,
+        data: &SceneData,
+        volumes: Option<&VolumeGeometry>,
+        options: &RenderOptions,
+        clip: Mat4,
+    ) {
+        let debug = options.debug.is_some();
+        let (tonemap, encoding) = if debug {
+            (Tonemap::Clamp, Encoding::Linear)
+        } else {
+            (scene.render.tonemap, scene.render.encoding)
+        };
+        self.output = Some(Output {
+            width: scene.render.width,
+            height: scene.render.height,
+            samples: scene.render.msaa,
+            tonemap,
+            encoding,
+            background: if debug {
+                Vec3::ZERO
+            } else {
+                scene.render.background
+            },
+        });
+        self.views.clear();
+        self.views.push(View {
+            view_proj: scene.camera.view_projection(scene.aspect()),
+            eye: scene.camera.position,
+            front_face: FrontFace::CounterClockwise,
+            clip_plane: View::NO_CLIP,
+        });
+        self.pack_shadow_layers(scene, clip);
+        self.pack_lights(scene);
+        self.pack_objects(scene, data);
+        self.frame = Some(GpuFrame {
+            ambient: scene.ambient.extend(0.0),
+            info: [
+                scene.lights.len() as u32,
+                DebugView::code_of(options.debug),
+                tonemap.gpu_code(),
+                encoding.gpu_code(),
+            ],
+        });
+        match volumes {
+            Some(geometry) => volumes::extract(
+                scene,
+                data,
+                geometry,
+                &mut self.volume_lights,
+                &mut self.volume_indices,
+                &mut self.volume_scratch,
+            ),
+            None => {
+                self.volume_lights.clear();
+                self.volume_indices.clear();
+            }
+        }
+    }
+
+    /// The packed views with the backend's clip correction.
+    pub fn gpu_views(&self, clip: Mat4) -> impl Iterator<Item = GpuView> + '_ {
+        self.views.iter().map(move |v| v.gpu(clip))
+    }
+
+    pub fn output(&self) -> Output {
+        self.output.expect("a built packet")
+    }
+
+    /// D2: one layer per spot or directional map, six per point light (or wide spot), in one
+    /// atlas as large as the largest map; each layer is also a view the casters are drawn from.
+    fn pack_shadow_layers(&mut self, scene: &Scene, clip: Mat4) {
+        self.shadow_layers.clear();
+        self.layer_jobs.clear();
+        let mapped = || {
+            scene
+                .lights
+                .iter()
+                .enumerate()
+                .filter(|(_, l)| uses_map(l.shadow))
+        };
+        let Some(atlas_size) = mapped().map(|(_, l)| l.shadow_map_size).max() else {
+            self.atlas = None;
+            return;
+        };
+        let bounds = scene.bounds();
+        for (i, l) in mapped() {
+            let size = l.shadow_map_size;
+            let layer_views: Vec<ShadowView> = match l.kind {
+                LightKind::Directional { direction } => {
+                    vec![light_space::directional(direction, &bounds, size)]
+                }
+                LightKind::Spot {
+                    position,
+                    direction,
+                    cutoff_deg,
+                    ..
+                } if cutoff_deg <= SHADOW_MAP_SPOT_MAX_CUTOFF_DEG => {
+                    vec![light_space::spot(
+                        position, direction, cutoff_deg, &bounds, size,
+                    )]
+                }
+                LightKind::Spot { position, .. } | LightKind::Point { position } => {
+                    light_space::cube(position, &bounds, size).to_vec()
+                }
+            };
+            for v in layer_views {
+                self.shadow_layers.push(GpuShadowLayer {
+                    view_proj: clip * v.view_proj,
+                    params: Vec4::new(
+                        size as f32 / atlas_size as f32,
+                        size as f32,
+                        v.texel_scale,
+                        v.perspective as u32 as f32,
+                    ),
+                });
+                self.layer_jobs.push(ShadowLayerJob {
+                    scene_light: i,
+                    size,
+                    view: self.views.len() as u32,
+                });
+                self.views.push(View {
+                    view_proj: v.view_proj,
+                    eye: l.position().unwrap_or(Vec3::ZERO),
+                    front_face: FrontFace::CounterClockwise,
+                    clip_plane: View::NO_CLIP,
+                });
+            }
+        }
+        self.atlas = Some(AtlasDesc {
+            size: atlas_size,
+            layers: self.layer_jobs.len() as u32,
+        });
+    }
+
+    fn pack_lights(&mut self, scene: &Scene) {
+        let order = (0..scene.lights.len())
+            .filter(|&i| !needs_stencil(scene.lights[i].shadow))
+            .chain((0..scene.lights.len()).filter(|&i| needs_stencil(scene.lights[i].shadow)));
+        self.lights.clear();
+        self.gpu_light.clear();
+        self.gpu_light.resize(scene.lights.len(), 0);
+        self.plain_lights = 0;
+        for i in order {
+            let l = &scene.lights[i];
+            let first = self.layer_jobs.iter().position(|j| j.scene_light == i);
+            let layers = self
+                .layer_jobs
+                .iter()
+                .filter(|j| j.scene_light == i)
+                .count();
+            self.gpu_light[i] = self.lights.len() as u32;
+            self.lights
+                .push(GpuLight::new(l, first.unwrap_or(0) as u32, layers as u32));
+            self.plain_lights += !needs_stencil(l.shadow) as u32;
+        }
+    }
+
+    fn pack_objects(&mut self, scene: &Scene, data: &SceneData) {
+        self.objects.clear();
+        self.draws.clear();
+        let view = scene.camera.view();
+        for (i, (o, p)) in scene.objects.iter().zip(&data.placements).enumerate() {
+            self.objects
+                .push(GpuObject::new(scene, o, p.first_index, p.base_vertex));
+            let material = scene.material_of(o);
+            let (brdf, shading) = (material.brdf, scene.shading_of(o));
+            // The view depth of the object's centre: enough to order whole objects.
+            let centre = o.mesh.bounds().transformed(&o.model).center();
+            let depth = -view.transform_point3(centre).z;
+            self.draws.push(Draw {
+                // Transparent materials are drawn opaque until T2-T4 are built.
+                key: SortKey::new(DrawClass::Opaque, brdf, shading, depth),
+                object: i as u32,
+                index_count: p.index_count,
+                first_index: p.first_index,
+                base_vertex: p.base_vertex as i32,
+                two_sided: material.two_sided,
+                mirrored: o.model.determinant() < 0.0,
+                casts_shadows: o.casts_shadows,
+                brdf,
+                shading,
+            });
+        }
+        self.draws.sort_by_key(|d| d.key);
+        self.draw_groups.clear();
+        for d in &self.draws {
+            if self.draw_groups.last() != Some(&(d.brdf, d.shading)) {
+                self.draw_groups.push((d.brdf, d.shading));
+            }
+        }
+    }
+}

@@ -1,0 +1,268 @@
+//! The frame plan: the ordered steps of one frame, decided from the packet alone. The
+//! planner drops what a frame does not need: with no stencilled light, ambient, emissive and
+//! every light are one pass that also encodes (at 1 sample); with stencilled lights the
+//! depth step writes a G-buffer once and each light's lighting step reads it instead of
+//! rasterising the scene again (at 1 sample; 4 samples keep forward lighting, which shades
+//! each pixel once per primitive covering it and lets the stencil decide per sample).
+
+use super::packet::{FramePacket, CAMERA_VIEW};
+use super::RenderOptions;
+use crate::codes::{DebugView, LightKindName, ShadowTechnique};
+use std::fmt;
+
+/// The lights one step adds (GPU order `first..first + count`) and what its shader must
+/// be able to do for them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct LightSet {
+    pub first: u32,
+    pub count: u32,
+    /// Bit (1 << kind code) for each light kind in the set.
+    pub kinds: u32,
+    /// Some light attenuates with distance (L6 or L7).
+    pub attenuation: bool,
+    /// Some light uses a shadow map (map or pcf).
+    pub shadow_maps: bool,
+    /// Some light has shadows of any technique.
+    pub shadows: bool,
+}
+
+impl LightSet {
+    pub fn of(packet: &FramePacket, first: u32, count: u32) -> LightSet {
+        let lights = &packet.lights[first as usize..(first + count) as usize];
+        let technique = |info: [u32; 4]| info[1];
+        LightSet {
+            first,
+            count,
+            kinds: lights.iter().fold(0, |k, l| k | 1 << l.info[0]),
+            attenuation: lights
+                .iter()
+                .any(|l| l.info[2] != crate::codes::AttenuationMode::None.gpu_code()),
+            shadow_maps: lights.iter().any(|l| {
+                [ShadowTechnique::Map, ShadowTechnique::Pcf]
+                    .map(ShadowTechnique::gpu_code)
+                    .contains(&technique(l.info))
+            }),
+            shadows: lights
+                .iter()
+                .any(|l| technique(l.info) != ShadowTechnique::None.gpu_code()),
+        }
+    }
+
+    pub fn has_kind(&self, kind: LightKindName) -> bool {
+        self.kinds & 1 << kind.gpu_code() != 0
+    }
+}
+
+/// Where a lighting step finds the surfaces it lights.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Surfaces {
+    /// The scene drawn again with depth EQUAL: the visible surface of each sample.
+    Forward,
+    /// The G-buffer the depth step wrote: one full-screen pass, no geometry.
+    Deferred,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Step {
+    /// D2: the casters' depth into one atlas layer (`FramePacket::layer_jobs[job]`).
+    ShadowMap { job: usize },
+    /// Depth of the opaque scene seen from `view`, emissive + ambient (L3) into the HDR
+    /// target, and with `gbuffer` the surfaces (position, normal, object, primitive) that
+    /// deferred lighting steps read. Clears the stencil.
+    DepthAmbient { view: u32, gbuffer: bool },
+    /// 1 sample and no stencilled light: depth, emissive + ambient and `lights`, encoded to
+    /// 8-bit codes in the same pass (no HDR target, no separate encode).
+    ForwardEncoded { view: u32, lights: Option<LightSet> },
+    /// D3: one light's shadow volumes into the stencil's count bits
+    /// (`FramePacket::volume_lights[volume_light]`); `clear_first` zeroes the counts first.
+    StencilVolumes {
+        volume_light: usize,
+        view: u32,
+        clear_first: bool,
+    },
+    /// Adds `lights` into the HDR target; `stencilled`: only where the count bits are 0.
+    Lighting {
+        view: u32,
+        lights: LightSet,
+        surfaces: Surfaces,
+        stencilled: bool,
+        /// The light's screen bounds, when it has a range.
+        scissor: Option<[u32; 4]>,
+        /// The scene light a stencilled step belongs to (for its name).
+        scene_light: Option<usize>,
+    },
+    /// The HDR target (resolved from its samples) tone-mapped and encoded into 8-bit codes;
+    /// with `lights`, those lights are first added from the G-buffer (a fused step).
+    Encode { lights: Option<LightSet> },
+    /// The debug light's stencil counts copied to the host.
+    ReadStencil,
+    /// The encoded image copied to the host.
+    Readback,
+}
+
+/// A step's name as `--stats` and the benchmarks print it: a step that evaluates lights
+/// starts with `lighting`, a fused step says what it covers.
+pub struct StepName<'a>(pub &'a Step, pub &'a FramePacket);
+
+impl fmt::Display for StepName<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let packet = self.1;
+        match *self.0 {
+            Step::ShadowMap { job } => {
+                let j = &packet.layer_jobs[job];
+                write!(f, "shadow map: light {} layer {job}", j.scene_light)
+            }
+            Step::DepthAmbient { gbuffer: false, .. } => f.write_str("depth + ambient"),
+            Step::DepthAmbient { gbuffer: true, .. } => f.write_str("depth + ambient + G-buffer"),
+            Step::ForwardEncoded {
+                lights: Some(set), ..
+            } => write!(f, "lighting: ambient + {} lights + encode", set.count),
+            Step::ForwardEncoded { lights: None, .. } => f.write_str("depth + ambient + encode"),
+            Step::StencilVolumes { volume_light, .. } => write!(
+                f,
+                "light {}: stencil volumes",
+                packet.volume_lights[volume_light].scene_light
+            ),
+            Step::Lighting {
+                scene_light: Some(l),
+                ..
+            } => write!(f, "lighting: light {l} where stencil = 0"),
+            Step::Lighting { lights, .. } => write!(f, "lighting: {} lights", lights.count),
+            Step::Encode { lights: Some(set) } => {
+                write!(f, "lighting: {} lights + encode", set.count)
+            }
+            Step::Encode { lights: None } if packet.output().samples > 1 => {
+                f.write_str("resolve + encode")
+            }
+            Step::Encode { lights: None } => f.write_str("encode"),
+            Step::ReadStencil => f.write_str("stencil readback copy"),
+            Step::Readback => f.write_str("readback copy"),
+        }
+    }
+}
+
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FramePlan {
+    pub steps: Vec<Step>,
+}
+
+impl FramePlan {
+    pub fn new(packet: &FramePacket, options: &RenderOptions) -> FramePlan {
+        let samples = packet.output().samples;
+        let debug_gpu_light = packet.gpu_light.get(options.debug_light).copied();
+        // Which lights this frame evaluates: all, or the one a debug view shows.
+        let shows = |gpu_light: u32| match options.debug {
+            None => true,
+            Some(DebugView::Normals) => false,
+            Some(DebugView::ShadowMask) | Some(DebugView::Stencil) => {
+                Some(gpu_light) == debug_gpu_light
+            }
+        };
+        let plain = match options.debug {
+            None if packet.plain_lights > 0 => Some(LightSet::of(packet, 0, packet.plain_lights)),
+            Some(DebugView::ShadowMask) => debug_gpu_light
+                .filter(|&l| l < packet.plain_lights)
+                .map(|l| LightSet::of(packet, l, 1)),
+            _ => None,
+        };
+        let stencilled: Vec<usize> = (0..packet.volume_lights.len())
+            .filter(|&i| shows(packet.gpu_light[packet.volume_lights[i].scene_light]))
+            .collect();
+        let stencil_view = options.debug == Some(DebugView::Stencil);
+
+        let mut steps = vec![];
+        let view = CAMERA_VIEW;
+        if samples == 1 && stencilled.is_empty() && !stencil_view {
+            steps.push(Step::ForwardEncoded {
+                view,
+                lights: plain,
+            });
+        } else {
+            let deferred = samples == 1;
+            let surfaces = if deferred {
+                Surfaces::Deferred
+            } else {
+                Surfaces::Forward
+            };
+            steps.push(Step::DepthAmbient {
+                view,
+                gbuffer: deferred && !stencil_view,
+            });
+            if let (Some(set), false) = (plain, deferred) {
+                steps.push(Step::Lighting {
+                    view,
+                    lights: set,
+                    surfaces,
+                    stencilled: false,
+                    scissor: None,
+                    scene_light: None,
+                });
+            }
+            for (n, &i) in stencilled.iter().enumerate() {
+                let lv = &packet.volume_lights[i];
+                steps.push(Step::StencilVolumes {
+                    volume_light: i,
+                    view,
+                    clear_first: n > 0,
+                });
+                if !stencil_view {
+                    steps.push(Step::Lighting {
+                        view,
+                        lights: LightSet::of(packet, packet.gpu_light[lv.scene_light], 1),
+                        surfaces,
+                        stencilled: true,
+                        scissor: lv.scissor,
+                        scene_light: Some(lv.scene_light),
+                    });
+                }
+            }
+            if stencil_view {
+                steps.push(Step::ReadStencil);
+                return FramePlan::with_shadow_maps(packet, steps);
+            }
+            steps.push(Step::Encode {
+                lights: plain.filter(|_| deferred),
+            });
+        }
+        steps.push(Step::Readback);
+        FramePlan::with_shadow_maps(packet, steps)
+    }
+
+    /// Prepends the shadow-map layers of every light a lighting step evaluates.
+    fn with_shadow_maps(packet: &FramePacket, steps: Vec<Step>) -> FramePlan {
+        let lit = |gpu_light: u32| -> bool {
+            steps.iter().any(|s| match s {
+                Step::ForwardEncoded {
+                    lights: Some(set), ..
+                }
+                | Step::Lighting { lights: set, .. }
+                | Step::Encode { lights: Some(set) } => {
+                    (set.first..set.first + set.count).contains(&gpu_light)
+                }
+                _ => false,
+            })
+        };
+        let mut all: Vec<Step> = packet
+            .layer_jobs
+            .iter()
+            .enumerate()
+            .filter(|(_, j)| lit(packet.gpu_light[j.scene_light]))
+            .map(|(job, _)| Step::ShadowMap { job })
+            .collect();
+        all.extend(steps);
+        FramePlan { steps: all }
+    }
+
+    /// Whether a step reads the G-buffer (the targets must have one).
+    pub fn needs_gbuffer(&self) -> bool {
+        self.steps
+            .iter()
+            .any(|s| matches!(s, Step::DepthAmbient { gbuffer: true, .. }))
+    }
+
+    pub fn names<'a>(&'a self, packet: &'a FramePacket) -> impl Iterator<Item = String> + 'a {
+        self.steps
+            .iter()
+            .map(move |s| StepName(s, packet).to_string())
+    }
+}

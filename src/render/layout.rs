@@ -1,0 +1,73 @@
+//! The three descriptor sets every pipeline sees, split by lifetime (shaders-glsl/include/
+//! scene.glsl): set 0 the scene (uploaded once per scene), set 1 the frame (one per frame
+//! in flight), set 2 the targets (one per output size); one pipeline layout over them, the
+//! shadow samplers and the atlas a frame without shadow maps binds.
+
+use crate::vk::{
+    Binding, Context, DescriptorPool, DescriptorSetLayout, Image, ImageDesc, ImageUse,
+    PipelineLayout, Sampler, SamplerDesc,
+};
+use crate::Result;
+
+pub const SCENE_BINDINGS: [Binding; 3] = [
+    Binding::Storage, // 0 vertices
+    Binding::Storage, // 1 indices
+    Binding::Storage, // 2 materials
+];
+
+pub const FRAME_BINDINGS: [Binding; 8] = [
+    Binding::Uniform, // 0 frame block
+    Binding::Storage, // 1 views
+    Binding::Uniform, // 2 lights (MAX_LIGHTS of them)
+    Binding::Storage, // 3 objects
+    Binding::Storage, // 4 shadow layers
+    Binding::Texture, // 5 shadow atlas
+    Binding::Sampler, // 6 compare, nearest
+    Binding::Sampler, // 7 compare, linear
+];
+
+pub const TARGET_BINDINGS: [Binding; 4] = [
+    Binding::Texture, // 0 HDR target
+    Binding::Texture, // 1 G-buffer positions
+    Binding::Texture, // 2 G-buffer normals
+    Binding::Texture, // 3 G-buffer ids
+];
+
+pub struct Layouts {
+    pub scene: DescriptorSetLayout,
+    pub frame: DescriptorSetLayout,
+    pub targets: DescriptorSetLayout,
+    pub pipeline: PipelineLayout,
+    pub pool: DescriptorPool,
+    pub shadow_nearest: Sampler,
+    pub shadow_linear: Sampler,
+    /// What a frame without shadow maps binds as its atlas (never rendered into).
+    pub no_atlas: Image,
+}
+
+impl Layouts {
+    pub fn new(ctx: &Context) -> Result<Layouts> {
+        let scene = DescriptorSetLayout::new(ctx, &SCENE_BINDINGS, "scene set layout")?;
+        let frame = DescriptorSetLayout::new(ctx, &FRAME_BINDINGS, "frame set layout")?;
+        let targets = DescriptorSetLayout::new(ctx, &TARGET_BINDINGS, "target set layout")?;
+        let pipeline = PipelineLayout::new(ctx, &[&scene, &frame, &targets], "pipeline layout")?;
+        let no_atlas = Image::new(ctx, ImageDesc::shadow_atlas(1, 1), "no shadow atlas")?;
+        ctx.one_shot(|cmd| {
+            cmd.use_image(
+                &no_atlas,
+                ImageUse::FragmentRead,
+                crate::vk::Contents::Discard,
+            )
+        })?;
+        Ok(Layouts {
+            scene,
+            frame,
+            targets,
+            pipeline,
+            pool: DescriptorPool::new(ctx),
+            shadow_nearest: Sampler::new(ctx, SamplerDesc::shadow_nearest(), "shadow nearest")?,
+            shadow_linear: Sampler::new(ctx, SamplerDesc::shadow_linear(), "shadow linear")?,
+            no_atlas,
+        })
+    }
+}

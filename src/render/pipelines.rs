@@ -1,0 +1,303 @@
+//! Every pipeline a frame plan can ask for, built the first time a plan needs it and kept
+//! for the renderer's life. Fixed ones per sample count; the shaders that evaluate lights
+//! are specialised per variant (shaders-glsl/include/variant.glsl): the BRDFs and shading
+//! models of the surfaces they draw and what their lights need, so no pixel pays for a
+//! model it does not use.
+
+use super::shaders;
+use crate::codes::{Brdf, Shading};
+use crate::config::{SHADOW_MAP_DEPTH_BIAS_CONSTANT, SHADOW_MAP_DEPTH_BIAS_SLOPE};
+use crate::plan::{FramePacket, FramePlan, LightSet, Step, Surfaces};
+use crate::vk::{
+    formats, Blend, ColorTarget, Context, Format, Pipeline, PipelineDesc, PipelineLayout,
+};
+use crate::Result;
+use std::collections::HashMap;
+
+/// One specialisation of a shader that evaluates lights.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Variant {
+    /// Bit (1 << code) per BRDF and per shading model of the surfaces drawn.
+    pub brdfs: u32,
+    pub shadings: u32,
+    pub kinds: u32,
+    pub attenuation: bool,
+    pub shadow_maps: bool,
+    pub shadows: bool,
+}
+
+impl Variant {
+    /// For `lights` (none: the ambient term alone) on surfaces of these models.
+    pub fn new(lights: Option<&LightSet>, groups: &[(Brdf, Shading)]) -> Variant {
+        let (kinds, attenuation, shadow_maps, shadows) = lights
+            .map_or((0, false, false, false), |s| {
+                (s.kinds, s.attenuation, s.shadow_maps, s.shadows)
+            });
+        Variant {
+            brdfs: groups.iter().fold(0, |m, g| m | 1 << g.0.gpu_code()),
+            shadings: groups.iter().fold(0, |m, g| m | 1 << g.1.gpu_code()),
+            kinds,
+            attenuation,
+            shadow_maps,
+            shadows,
+        }
+    }
+
+    /// The constants of variant.glsl, in constant_id order.
+    fn constants(&self) -> [u32; 6] {
+        let flags = [self.shadow_maps, self.shadows, self.attenuation].map(u32::from);
+        [
+            self.brdfs,
+            self.shadings,
+            self.kinds,
+            flags[0],
+            flags[1],
+            flags[2],
+        ]
+    }
+}
+
+/// The shaders that evaluate lights, by how they find their surfaces and where they write.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum LitPass {
+    /// forward_encoded.frag: the whole frame in one pass (1 sample).
+    ForwardEncoded,
+    /// forward_lighting.frag: the scene again, depth EQUAL, additive.
+    Forward { samples: u32, stencilled: bool },
+    /// deferred_lighting.frag: full-screen over the G-buffer, additive.
+    Deferred { stencilled: bool },
+    /// deferred_encode.frag: full-screen over the G-buffer, then encode.
+    DeferredEncode,
+}
+
+/// The pipelines of one sample count that no variant changes.
+pub struct Fixed {
+    pub depth_ambient: Pipeline,
+    /// 1 sample only: the depth step of deferred frames.
+    pub gbuffer: Option<Pipeline>,
+    pub stencil_clear: Pipeline,
+    pub volume_depth_fail: Pipeline,
+    pub volume_depth_pass: Pipeline,
+    pub encode: Pipeline,
+}
+
+pub struct Pipelines {
+    ctx: Context,
+    pub shadow_depth: Pipeline,
+    fixed: HashMap<u32, Fixed>,
+    lit: HashMap<(LitPass, Variant), Pipeline>,
+}
+
+impl Pipelines {
+    pub fn new(ctx: &Context, layout: &PipelineLayout) -> Result<Pipelines> {
+        let desc =
+            PipelineDesc::shadow_depth(SHADOW_MAP_DEPTH_BIAS_CONSTANT, SHADOW_MAP_DEPTH_BIAS_SLOPE)
+                .shaders(shaders::SHADOW_DEPTH_VERT, None)
+                .targets(&[], Some(formats::SHADOW_DEPTH), 1);
+        Ok(Pipelines {
+            ctx: ctx.clone(),
+            shadow_depth: Pipeline::new(ctx, layout, &desc)?,
+            fixed: HashMap::new(),
+            lit: HashMap::new(),
+        })
+    }
+
+    pub fn fixed(&self, samples: u32) -> &Fixed {
+        &self.fixed[&samples]
+    }
+
+    pub fn lit(&self, pass: LitPass, variant: Variant) -> &Pipeline {
+        &self.lit[&(pass, variant)]
+    }
+
+    /// Builds what `plan` draws with (a no-op once every pipeline exists).
+    pub fn prepare(
+        &mut self,
+        layout: &PipelineLayout,
+        plan: &FramePlan,
+        packet: &FramePacket,
+    ) -> Result<()> {
+        let samples = packet.output().samples;
+        if !self.fixed.contains_key(&samples) {
+            let fixed = Fixed::new(&self.ctx, layout, samples)?;
+            self.fixed.insert(samples, fixed);
+        }
+        for (pass, variant) in lit_pipelines(plan, packet) {
+            if !self.lit.contains_key(&(pass, variant)) {
+                let p = build_lit(&self.ctx, layout, pass, variant)?;
+                self.lit.insert((pass, variant), p);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Each (pass, variant) a plan draws with: forward steps one per draw group, deferred ones
+/// one for all the surfaces in view.
+pub fn lit_pipelines(plan: &FramePlan, packet: &FramePacket) -> Vec<(LitPass, Variant)> {
+    let samples = packet.output().samples;
+    let groups = &packet.draw_groups;
+    let per_group = |pass, lights: Option<LightSet>| {
+        groups
+            .iter()
+            .map(move |g| (pass, Variant::new(lights.as_ref(), std::slice::from_ref(g))))
+    };
+    let mut out = vec![];
+    for step in &plan.steps {
+        match step {
+            Step::ForwardEncoded { lights, .. } => {
+                out.extend(per_group(LitPass::ForwardEncoded, *lights))
+            }
+            Step::Lighting {
+                lights,
+                surfaces: Surfaces::Forward,
+                stencilled,
+                ..
+            } => out.extend(per_group(
+                LitPass::Forward {
+                    samples,
+                    stencilled: *stencilled,
+                },
+                Some(*lights),
+            )),
+            Step::Lighting {
+                lights,
+                surfaces: Surfaces::Deferred,
+                stencilled,
+                ..
+            } => out.push((
+                LitPass::Deferred {
+                    stencilled: *stencilled,
+                },
+                Variant::new(Some(lights), groups),
+            )),
+            Step::Encode { lights } if plan.needs_gbuffer() => out.push((
+                LitPass::DeferredEncode,
+                Variant::new(lights.as_ref(), groups),
+            )),
+            _ => {}
+        }
+    }
+    out
+}
+
+fn build_lit(
+    ctx: &Context,
+    layout: &PipelineLayout,
+    pass: LitPass,
+    variant: Variant,
+) -> Result<Pipeline> {
+    let ds = Some(ctx.depth_stencil_format());
+    let additive = [ColorTarget::written(formats::HDR, Blend::Additive)];
+    let encoded = [ColorTarget::written(formats::ENCODED, Blend::None)];
+    let (desc, colors, samples): (PipelineDesc, &[ColorTarget], u32) = match pass {
+        LitPass::ForwardEncoded => (
+            PipelineDesc::opaque()
+                .shaders(shaders::SCENE_VERT, Some(shaders::FORWARD_ENCODED_FRAG)),
+            &encoded,
+            1,
+        ),
+        LitPass::Forward {
+            samples,
+            stencilled,
+        } => (
+            match stencilled {
+                true => PipelineDesc::additive_light_stencilled(),
+                false => PipelineDesc::additive_light(),
+            }
+            .shaders(shaders::SCENE_VERT, Some(shaders::FORWARD_LIGHTING_FRAG)),
+            &additive,
+            samples,
+        ),
+        LitPass::Deferred { stencilled } => (
+            match stencilled {
+                true => PipelineDesc::fullscreen_over_surfaces_stencilled(),
+                false => PipelineDesc::fullscreen_over_surfaces(),
+            }
+            .shaders(
+                shaders::FULLSCREEN_VERT,
+                Some(shaders::DEFERRED_LIGHTING_FRAG),
+            ),
+            &additive,
+            1,
+        ),
+        LitPass::DeferredEncode => (
+            PipelineDesc::fullscreen_over_surfaces().shaders(
+                shaders::FULLSCREEN_VERT,
+                Some(shaders::DEFERRED_ENCODE_FRAG),
+            ),
+            &encoded,
+            1,
+        ),
+    };
+    let desc = desc
+        .named(format!("{pass:?} {variant:?}"))
+        .specialized(&variant.constants())
+        .targets(colors, ds, samples);
+    Pipeline::new(ctx, layout, &desc)
+}
+
+impl Fixed {
+    fn new(ctx: &Context, layout: &PipelineLayout, samples: u32) -> Result<Fixed> {
+        let ds = Some(ctx.depth_stencil_format());
+        let build = |desc: PipelineDesc, colors: &[ColorTarget]| {
+            Pipeline::new(ctx, layout, &desc.targets(colors, ds, samples))
+        };
+        let hdr = [ColorTarget::written(formats::HDR, Blend::None)];
+        // Stencil writers leave the colour attachment of their rendering untouched.
+        let untouched = [ColorTarget::untouched(formats::HDR)];
+        let gbuffer_targets: [ColorTarget; 4] = [
+            formats::HDR,
+            formats::GBUFFER_VECTORS,
+            formats::GBUFFER_VECTORS,
+            formats::GBUFFER_IDS,
+        ]
+        .map(|f: Format| ColorTarget::written(f, Blend::None));
+        let encode_frag = if samples == 4 {
+            shaders::ENCODE_MS_FRAG
+        } else {
+            shaders::ENCODE_FRAG
+        };
+        Ok(Fixed {
+            depth_ambient: build(
+                PipelineDesc::opaque()
+                    .named("depth + ambient")
+                    .shaders(shaders::SCENE_VERT, Some(shaders::DEPTH_AMBIENT_FRAG)),
+                &hdr,
+            )?,
+            gbuffer: match samples {
+                1 => Some(build(
+                    PipelineDesc::opaque()
+                        .named("depth + ambient + G-buffer")
+                        .shaders(shaders::SCENE_VERT, Some(shaders::GBUFFER_FRAG)),
+                    &gbuffer_targets,
+                )?),
+                _ => None,
+            },
+            stencil_clear: build(
+                PipelineDesc::stencil_clear_counts().shaders(shaders::FULLSCREEN_VERT, None),
+                &untouched,
+            )?,
+            volume_depth_fail: build(
+                PipelineDesc::stencil_volume_depth_fail().shaders(shaders::VOLUME_VERT, None),
+                &untouched,
+            )?,
+            volume_depth_pass: build(
+                PipelineDesc::stencil_volume_depth_pass().shaders(shaders::VOLUME_VERT, None),
+                &untouched,
+            )?,
+            encode: Pipeline::new(
+                ctx,
+                layout,
+                &PipelineDesc::fullscreen()
+                    .named("encode")
+                    .shaders(shaders::FULLSCREEN_VERT, Some(encode_frag))
+                    .targets(
+                        &[ColorTarget::written(formats::ENCODED, Blend::None)],
+                        None,
+                        1,
+                    ),
+            )?,
+        })
+    }
+}

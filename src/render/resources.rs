@@ -1,0 +1,147 @@
+//! GPU resources by lifetime. A frame keeps an `Arc` of each one it uses until its fence
+//! has signalled (`frames.rs`), so replacing one (a new scene, a new output size, a larger
+//! atlas) never frees what the GPU may still read.
+//! - [`SceneBuffers`]: meshes and materials, uploaded once per scene;
+//! - [`VolumeBuffers`]: the casters' volume vertices, uploaded when a light first needs them;
+//! - [`Targets`]: the images one output size renders into;
+//! - the shadow atlas: one image per atlas size and layer count.
+
+use super::layout::Layouts;
+use crate::plan::{AtlasDesc, SceneData, VolumeGeometry};
+use crate::vk::{formats, Buffer, BufferDesc, Context, DescriptorSet, Image, ImageDesc};
+use crate::Result;
+
+/// Set 0: the scene's meshes (vertices, indices) and materials.
+pub struct SceneBuffers {
+    pub vertices: Buffer,
+    pub indices: Buffer,
+    /// Read only through `set`; owned here so it lives as long as the set.
+    _materials: Buffer,
+    pub set: DescriptorSet,
+}
+
+impl SceneBuffers {
+    pub fn new(ctx: &Context, layouts: &Layouts, data: &SceneData) -> Result<SceneBuffers> {
+        let vertices =
+            Buffer::with_data(ctx, BufferDesc::geometry, &data.vertices, "scene vertices")?;
+        let indices = Buffer::with_data(ctx, BufferDesc::geometry, &data.indices, "scene indices")?;
+        let materials =
+            Buffer::with_data(ctx, BufferDesc::storage, &data.materials, "scene materials")?;
+        let set = DescriptorSet::new(ctx, &layouts.pool, &layouts.scene, "scene set")?;
+        set.write_buffer(0, &vertices);
+        set.write_buffer(1, &indices);
+        set.write_buffer(2, &materials);
+        Ok(SceneBuffers {
+            vertices,
+            indices,
+            _materials: materials,
+            set,
+        })
+    }
+}
+
+/// D3's static vertex buffer: every caster mesh welded, at w = 1 and again at w = 0.
+pub struct VolumeBuffers {
+    pub vertices: Buffer,
+}
+
+impl VolumeBuffers {
+    pub fn new(ctx: &Context, geometry: &VolumeGeometry) -> Result<VolumeBuffers> {
+        Ok(VolumeBuffers {
+            vertices: Buffer::with_data(
+                ctx,
+                BufferDesc::vertices,
+                &geometry.vertices,
+                "shadow volume vertices",
+            )?,
+        })
+    }
+}
+
+/// What decides the targets: a change of any of these recreates them, and only them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TargetSize {
+    pub width: u32,
+    pub height: u32,
+    pub samples: u32,
+    pub gbuffer: bool,
+}
+
+/// The G-buffer of deferred frames (shaders-glsl/include/gbuffer.glsl).
+pub struct GBuffer {
+    pub position: Image,
+    pub normal: Image,
+    pub ids: Image,
+}
+
+/// The images one output size renders into, and set 2 that shaders read them through.
+pub struct Targets {
+    pub size: TargetSize,
+    pub hdr: Image,
+    pub depth: Image,
+    pub gbuffer: Option<GBuffer>,
+    pub encoded: Image,
+    pub set: DescriptorSet,
+}
+
+impl Targets {
+    pub fn new(ctx: &Context, layouts: &Layouts, size: TargetSize) -> Result<Targets> {
+        let TargetSize {
+            width,
+            height,
+            samples,
+            ..
+        } = size;
+        let hdr = Image::new(
+            ctx,
+            ImageDesc::hdr_color(width, height, samples),
+            "hdr target",
+        )?;
+        let depth = Image::new(
+            ctx,
+            ImageDesc::depth_stencil(width, height, samples, ctx.depth_stencil_format()),
+            "depth-stencil target",
+        )?;
+        let encoded = Image::new(
+            ctx,
+            ImageDesc::encoded_color(width, height),
+            "encoded target",
+        )?;
+        let gbuffer = match size.gbuffer {
+            true => {
+                let target =
+                    |format, name| Image::new(ctx, ImageDesc::gbuffer(width, height, format), name);
+                Some(GBuffer {
+                    position: target(formats::GBUFFER_VECTORS, "G-buffer positions")?,
+                    normal: target(formats::GBUFFER_VECTORS, "G-buffer normals")?,
+                    ids: target(formats::GBUFFER_IDS, "G-buffer ids")?,
+                })
+            }
+            false => None,
+        };
+        let set = DescriptorSet::new(ctx, &layouts.pool, &layouts.targets, "target set")?;
+        set.write_texture(0, &hdr);
+        if let Some(g) = &gbuffer {
+            set.write_texture(1, &g.position);
+            set.write_texture(2, &g.normal);
+            set.write_texture(3, &g.ids);
+        }
+        Ok(Targets {
+            size,
+            hdr,
+            depth,
+            gbuffer,
+            encoded,
+            set,
+        })
+    }
+}
+
+/// The shadow-map atlas: `layers` square layers of `size` texels (D32).
+pub fn atlas(ctx: &Context, desc: AtlasDesc) -> Result<Image> {
+    Image::new(
+        ctx,
+        ImageDesc::shadow_atlas(desc.size, desc.layers),
+        &format!("shadow atlas ({} layers of {}^2)", desc.layers, desc.size),
+    )
+}
