@@ -112,9 +112,6 @@ fn phong_sphere_matches_the_reference() {
     );
     add_object(&mut s, primitives::sphere(64, 32), Mat4::IDENTITY, m);
     s.lights.push(point(Vec3::new(2.0, 3.0, 4.0)));
-    let (_, _, c) = compare::assert_matches_reference("phong sphere", &s, 2, 2000);
-    assert!(
-        c.masked < c.compared / 2,
-        "the mask should only cover the rim and the terminator: {c:?}"
-    );
+    // Measured: 2372 surface px compared, the mask (rim and terminator) 6.8% of the image.
+    compare::assert_matches_reference("phong sphere", &s, 2, 2000, 0.09);
 }

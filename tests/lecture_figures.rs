@@ -24,7 +24,8 @@ fn spot_cutoff_gives_ambient_only_outside_the_cone() {
         cutoff_deg: cutoff,
         inner_deg: cutoff,
     }));
-    let (gpu, reference, _) = assert_matches_reference("spot cone", &s, 2, 4000);
+    // Measured: 8969 surface px compared, the mask (the cone's edge) 4.7% of the image.
+    let (gpu, reference, _) = assert_matches_reference("spot cone", &s, 2, 7500, 0.06);
     let (mut outside, mut inside) = (0, 0);
     for (i, hit) in reference.hits.iter().enumerate() {
         let Some(h) = hit else { continue };
@@ -158,7 +159,9 @@ fn gouraud_misses_the_highlight_that_phong_shows() {
         );
         s.render.shading = shading;
         s.lights.push(point(Vec3::new(0.0, 3.0, 0.0)));
-        let (gpu, _, _) = assert_matches_reference(&format!("highlight {shading:?}"), &s, 2, 2000);
+        // Measured: all 4225 px compared, none masked (the plane fills the image, all lit).
+        let (gpu, _, _) =
+            assert_matches_reference(&format!("highlight {shading:?}"), &s, 2, 4000, 0.005);
         let peak = gpu.pixels.iter().map(|p| p[0]).max().unwrap();
         println!("{shading:?}: brightest {peak}");
         peaks.push(peak);
@@ -192,9 +195,12 @@ fn flat_shading_gives_one_colour_per_triangle() {
     let mesh = &s.objects[0].mesh;
     let mut colours: std::collections::HashMap<usize, (std::collections::HashSet<[u8; 3]>, usize)> =
         Default::default();
+    let (mut surface, mut masked) = (0, 0);
     for (i, hit) in reference.hits.iter().enumerate() {
         let Some(h) = hit else { continue };
+        surface += 1;
         if reference.discontinuity[i] {
+            masked += 1;
             continue;
         }
         let e = colours.entry(h.triangle).or_default();
@@ -224,8 +230,13 @@ fn flat_shading_gives_one_colour_per_triangle() {
         );
         checked += 1;
     }
-    println!("flat: {checked} triangles, each one colour equal to its centroid's");
+    println!("flat: {checked} triangles, each one colour equal to its centroid's; {masked} of {surface} sphere px masked");
     assert!(checked > 25, "{checked} triangles checked");
+    // Measured: 2293 of 5850 sphere px masked (39.2%: facet edges of a 10 x 6 sphere).
+    assert!(
+        masked * 100 <= surface * 47,
+        "{masked} of {surface} sphere px masked"
+    );
 }
 
 /// msaa = 4: an edge pixel is the average of the reference's four sample rays.

@@ -103,7 +103,16 @@ fn every_light_attenuation_and_brdf_matches_the_reference() {
                         Attenuation::None => 1.0,
                     };
                 s.lights.push(l);
-                assert_matches_reference(&format!("{kind} / {att_name} / {brdf:?}"), &s, 2, 1200);
+                // Measured: 2530 / 2361 / 2539 surface px compared (point / spot /
+                // directional), the mask 9.3% / 13.5% / 9.1% of the image.
+                let max_masked = if kind == "spot" { 0.17 } else { 0.12 };
+                assert_matches_reference(
+                    &format!("{kind} / {att_name} / {brdf:?}"),
+                    &s,
+                    2,
+                    2000,
+                    max_masked,
+                );
             }
         }
     }
@@ -118,7 +127,19 @@ fn flat_and_gouraud_match_the_reference_for_every_brdf() {
             s.render.shading = shading;
             s.lights.push(light("point"));
             s.lights.push(light("spot"));
-            assert_matches_reference(&format!("{shading:?} / {brdf:?}"), &s, 2, 1000);
+            // Measured: flat 1881 surface px compared, the mask (facets) 25.2% of the
+            // image; Gouraud 2300 px, 14.9%.
+            let (min_surface, max_masked) = match shading {
+                Shading::Flat => (1500, 0.30),
+                _ => (1850, 0.19),
+            };
+            assert_matches_reference(
+                &format!("{shading:?} / {brdf:?}"),
+                &s,
+                2,
+                min_surface,
+                max_masked,
+            );
         }
     }
 }
@@ -146,7 +167,9 @@ fn twenty_lights_in_one_pass_match_the_reference() {
         l.intensity = Vec3::new(0.08 + 0.01 * (i % 5) as f32, 0.07, 0.06 + 0.005 * i as f32);
         s.lights.push(l);
     }
-    assert_matches_reference("20 lights", &s, 2, 3000);
+    // Measured: 3559 surface px compared, the mask (20 lights' cone and terminator edges)
+    // 31.9% of the image.
+    assert_matches_reference("20 lights", &s, 2, 3000, 0.38);
 }
 
 /// Tone maps and the sRGB encoding, applied identically by both backends.
@@ -160,7 +183,8 @@ fn tonemaps_and_encodings_match_the_reference() {
             let mut l = light("point");
             l.intensity = Vec3::splat(2.5);
             s.lights.push(l);
-            assert_matches_reference(&format!("{tonemap:?} / {encoding:?}"), &s, 2, 1200);
+            // Measured: 2530 surface px compared, the mask 9.3% of the image.
+            assert_matches_reference(&format!("{tonemap:?} / {encoding:?}"), &s, 2, 2000, 0.12);
         }
     }
 }
@@ -173,7 +197,8 @@ fn range_cuts_the_light_off_exactly() {
     let mut l = point(Vec3::new(0.0, 1.0, 0.0));
     l.range = Some(2.0);
     s.lights.push(l);
-    let (gpu, reference, _) = assert_matches_reference("range", &s, 2, 2000);
+    // Measured: 3785 surface px compared, the mask (the range's edge) 10.4% of the image.
+    let (gpu, reference, _) = assert_matches_reference("range", &s, 2, 3000, 0.13);
     let ambient = linear_code(0.05);
     let mut outside = 0;
     for (i, hit) in reference.hits.iter().enumerate() {
@@ -216,7 +241,8 @@ fn two_sided_materials_are_lit_from_behind() {
         let visible = gpu.pixels.iter().filter(|p| **p != [0, 0, 0]).count();
         if two_sided {
             assert!(visible > 1000, "the two-sided back face shows");
-            assert_matches_reference("two-sided back face", &s, 2, 1000);
+            // Measured: all 4096 px compared, none masked.
+            assert_matches_reference("two-sided back face", &s, 2, 3500, 0.005);
         } else {
             assert_eq!(visible, 0, "a one-sided plane seen from behind is culled");
         }

@@ -27,6 +27,8 @@ fn hard_shadow_maps_agree_with_shadow_rays() {
             100.0 * a.coverage
         );
         assert!(a.precision >= 0.99 && a.recall >= 0.99, "{kind}: {a}");
+        // Measured: the mask covers 6.1% / 6.8% / 5.2% of the floor (directional / spot / point).
+        a.assert_masked_at_most(0.09, kind);
 
         // Acne: no shadowed pixel where the reference says lit and N.L > 0.2.
         let mut acne = 0;
@@ -214,6 +216,8 @@ fn larger_maps_reduce_shadow_aliasing() {
         // Edge error: misclassified floor pixels (the mask keeps only one pixel of slack).
         let err = a.false_shadow + a.missed_shadow;
         println!("map {size}: {err} misclassified floor px; {a}");
+        // Measured: 6.0% of the floor masked (both sizes).
+        a.assert_masked_at_most(0.08, &format!("map {size}"));
         errors.push(err);
     }
     assert!(

@@ -28,8 +28,11 @@ fn volumes_agree_with_shadow_rays_for_every_light_kind() {
             100.0 * a.coverage
         );
         assert!(a.precision >= 0.995 && a.recall >= 0.995, "{kind}: {a}");
+        // Measured: 7.1% / 7.5% / 6.8% of the floor masked (directional / spot / point).
+        a.assert_masked_at_most(0.10, kind);
         // And the lit image itself matches the reference.
-        assert_matches_reference(&format!("volume-lit stage, {kind}"), &s, 2, 10000);
+        // Measured: 33370-33881 surface px compared, the mask 8.1-9.5% of the image.
+        assert_matches_reference(&format!("volume-lit stage, {kind}"), &s, 2, 27_000, 0.12);
     }
 }
 
@@ -69,6 +72,8 @@ fn depth_fail_survives_the_camera_inside_a_volume_and_depth_pass_does_not() {
         s.render.shadow_volume_method = method;
         let a = agreement(&shadow_mask(&s, 0), &reference, 0, 0);
         println!("camera inside the volume, {method:?}: {a}");
+        // Measured: 2.9% of the floor masked.
+        a.assert_masked_at_most(0.04, &format!("{method:?}"));
         assert!(
             a.coverage > 0.15 && a.coverage < 0.85,
             "both lit and shadowed floor in view: {a}"
@@ -133,12 +138,13 @@ fn stencil_counts_are_one_behind_one_occluder_and_two_behind_two() {
         },
     );
     let reference = senka::reference::render(&s);
-    let mut seen = [0usize; 3];
+    let (mut seen, mut masked) = ([0usize; 3], 0);
     for (i, hit) in reference.hits.iter().enumerate() {
         let Some(h) = hit.as_ref().filter(|h| h.object == 0) else {
             continue;
         };
         if reference.discontinuity[i] {
+            masked += 1;
             continue;
         }
         // How many cubes the ray from this floor point toward the light passes through.
@@ -161,11 +167,17 @@ fn stencil_counts_are_one_behind_one_occluder_and_two_behind_two() {
         );
         seen[count] += 1;
     }
+    let floor = seen.iter().sum::<usize>() + masked;
     println!(
-        "stencil: {} px lit (0), {} px behind one cube (1), {} px behind both (2)",
+        "stencil: {} px lit (0), {} px behind one cube (1), {} px behind both (2); {masked} of {floor} floor px masked",
         seen[0], seen[1], seen[2]
     );
     assert!(seen.iter().all(|n| *n > 100), "{seen:?}");
+    // Measured: 480 of 14242 floor px masked (3.4%).
+    assert!(
+        masked * 100 <= floor * 5,
+        "{masked} of {floor} floor px masked"
+    );
 }
 
 fn ray_hits_box(origin: Vec3, dir: Vec3, lo: Vec3, hi: Vec3) -> bool {
@@ -251,7 +263,8 @@ fn two_volume_lights_give_four_regions() {
         intensity: Vec3::new(0.3, 0.4, 0.6),
         ..point(Vec3::new(-0.8, 2.8, 1.5))
     });
-    let (_, reference, _) = assert_matches_reference("two volume lights", &s, 2, 8000);
+    // Measured: 14400 surface px compared, the mask 12.1% of the image.
+    let (_, reference, _) = assert_matches_reference("two volume lights", &s, 2, 11_500, 0.15);
     let mut regions = [0usize; 4];
     for (i, hit) in reference.hits.iter().enumerate() {
         if hit.as_ref().is_some_and(|h| h.object == 0) && !reference.discontinuity[i] {
@@ -304,6 +317,8 @@ fn open_and_non_manifold_meshes_cast_shadows_without_leaks() {
                 "directional"
             };
             println!("{file}, {kind}: {a}");
+            // Measured: 5.4-9.2% of the floor masked (the dragon's point light the most).
+            a.assert_masked_at_most(0.12, &format!("{file}, {kind}"));
             assert!(a.coverage > 0.05, "{file}: the shadow is in view: {a}");
             assert!(
                 a.precision >= 0.99 && a.recall >= 0.99,
@@ -329,7 +344,8 @@ fn ranged_volume_lights_are_scissored_and_exact() {
         intensity: Vec3::splat(0.4),
         ..stage_light("directional", ShadowTechnique::Volume)
     });
-    let (gpu, _, _) = assert_matches_reference("ranged volume light", &s, 2, 8000);
+    // Measured: 13379 surface px compared, the mask 18.3% of the image.
+    let (gpu, _, _) = assert_matches_reference("ranged volume light", &s, 2, 11_000, 0.22);
     let count = |label: &str| {
         gpu.stats
             .counts
@@ -373,6 +389,8 @@ fn auto_picks_depth_pass_outside_and_a_finite_far_plane_still_works() {
     let a = agreement(&shadow_mask(&s, 0), &senka::reference::render(&s), 0, 0);
     println!("auto (depth-pass chosen): {a}");
     assert!(a.precision >= 0.995 && a.recall >= 0.995, "{a}");
+    // Measured: 10.1% of the floor masked.
+    a.assert_masked_at_most(0.13, "auto");
 
     let mut s = shadow_stage(128, true);
     s.camera.far = Some(9.0);
@@ -381,5 +399,8 @@ fn auto_picks_depth_pass_outside_and_a_finite_far_plane_still_works() {
     let a = agreement(&shadow_mask(&s, 0), &senka::reference::render(&s), 0, 0);
     println!("finite far plane: {a}");
     assert!(a.precision >= 0.995 && a.recall >= 0.995, "{a}");
-    assert_matches_reference("finite far plane", &s, 2, 8000);
+    // Measured: 10.6% of the floor masked.
+    a.assert_masked_at_most(0.13, "finite far plane");
+    // Measured: 14228 surface px compared, the mask 13.2% of the image.
+    assert_matches_reference("finite far plane", &s, 2, 11_000, 0.16);
 }

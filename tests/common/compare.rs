@@ -1,23 +1,74 @@
-//! GPU pixels against the reference backend's, outside its discontinuity mask. A failing
-//! comparison writes the GPU image, the reference image and a diff image under
-//! target/test-output/ and names them in the panic message.
+//! GPU pixels against the reference backend's, outside its discontinuity mask. Every pixel
+//! outside the mask is compared, the background included: where the reference's ray hits
+//! nothing the GPU must show the background too, so geometry drawn where there is none
+//! fails. A failing comparison writes the GPU image, the reference image and a diff image
+//! under target/test-output/ and names them in the message.
+//!
+//! Each comparison states three bounds: the tolerance in 8-bit codes, the fewest surface
+//! pixels it must compare (so a frame the mask swallows cannot pass by comparing nothing)
+//! and the largest share of the image the mask may cover (measured per test, with margin).
 
 use senka::reference::Frame;
 use senka::render::RenderOutput;
 use senka::scene::Scene;
 use std::path::PathBuf;
 
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct Comparison {
-    /// Pixels compared (not masked, not background in both).
+    /// Pixels compared: outside the mask, surface and background.
     pub compared: usize,
+    /// Of those, pixels where the reference hits a surface.
+    pub surface: usize,
+    /// Of those, pixels where the reference sees the background.
+    pub background: usize,
     /// Pixels excluded by the discontinuity mask.
     pub masked: usize,
+    /// Every pixel of the image.
+    pub total: usize,
     /// Largest per-channel difference in 8-bit codes among the compared pixels.
     pub max_diff: u8,
     /// Compared pixels whose difference exceeds the tolerance.
     pub over: usize,
+    /// Of those, background pixels (the GPU drew something where the reference sees none).
+    pub over_background: usize,
+    /// The worst pixel: (x, y, gpu, expected).
     pub worst: Option<(u32, u32, [u8; 3], [u8; 3])>,
+}
+
+impl Comparison {
+    /// Masked pixels as a fraction of the image.
+    pub fn masked_share(&self) -> f64 {
+        self.masked as f64 / self.total.max(1) as f64
+    }
+}
+
+impl std::fmt::Display for Comparison {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "compared {} px ({} surface, {} background), masked {} px ({:.1}% of {}), max diff {}/255, over tolerance {} ({} on background)",
+            self.compared,
+            self.surface,
+            self.background,
+            self.masked,
+            100.0 * self.masked_share(),
+            self.total,
+            self.max_diff,
+            self.over,
+            self.over_background
+        )
+    }
+}
+
+/// What a comparison must satisfy.
+#[derive(Debug, Clone, Copy)]
+pub struct Bounds {
+    /// Largest allowed per-channel difference in 8-bit codes.
+    pub tolerance: u8,
+    /// Fewest surface pixels (outside the mask) compared.
+    pub min_surface: usize,
+    /// Largest fraction of the image the mask may cover.
+    pub max_masked: f64,
 }
 
 pub fn output_dir() -> PathBuf {
@@ -26,7 +77,8 @@ pub fn output_dir() -> PathBuf {
     dir
 }
 
-/// Compares `gpu` with the encoded reference frame; `tolerance` in 8-bit codes.
+/// Compares `gpu` with `expected` (an image the size of the reference frame) at every pixel
+/// outside `reference.discontinuity`; `tolerance` in 8-bit codes.
 pub fn compare(
     gpu: &RenderOutput,
     reference: &Frame,
@@ -34,11 +86,16 @@ pub fn compare(
     tolerance: u8,
 ) -> Comparison {
     assert_eq!((gpu.width, gpu.height), (reference.width, reference.height));
+    assert_eq!(gpu.pixels.len(), expected.len());
     let mut c = Comparison {
         compared: 0,
+        surface: 0,
+        background: 0,
         masked: 0,
+        total: gpu.pixels.len(),
         max_diff: 0,
         over: 0,
+        over_background: 0,
         worst: None,
     };
     for y in 0..gpu.height {
@@ -48,10 +105,13 @@ pub fn compare(
                 c.masked += 1;
                 continue;
             }
-            if reference.hits[i].is_none() {
-                continue;
-            }
+            let background = reference.hits[i].is_none();
             c.compared += 1;
+            if background {
+                c.background += 1;
+            } else {
+                c.surface += 1;
+            }
             let (a, b) = (gpu.pixels[i], expected[i]);
             let d = (0..3)
                 .map(|k| (a[k] as i32 - b[k] as i32).unsigned_abs() as u8)
@@ -59,6 +119,7 @@ pub fn compare(
                 .unwrap();
             if d > tolerance {
                 c.over += 1;
+                c.over_background += background as usize;
             }
             if d > c.max_diff {
                 c.max_diff = d;
@@ -69,35 +130,70 @@ pub fn compare(
     c
 }
 
+/// [`compare`], then the bounds: `Err` says which failed (and names the images written).
+pub fn check(
+    name: &str,
+    gpu: &RenderOutput,
+    reference: &Frame,
+    expected: &[[u8; 3]],
+    bounds: Bounds,
+) -> Result<Comparison, String> {
+    let c = compare(gpu, reference, expected, bounds.tolerance);
+    let mut failures = vec![];
+    if c.over > 0 {
+        failures.push(format!(
+            "{} px over {}/255 ({} of them on the reference's background; max {} at {:?}: gpu vs expected)",
+            c.over, bounds.tolerance, c.over_background, c.max_diff, c.worst
+        ));
+    }
+    if c.surface < bounds.min_surface {
+        failures.push(format!(
+            "{} surface px compared (need {})",
+            c.surface, bounds.min_surface
+        ));
+    }
+    if c.masked_share() > bounds.max_masked {
+        failures.push(format!(
+            "the mask covers {:.2}% of the image (at most {:.2}%)",
+            100.0 * c.masked_share(),
+            100.0 * bounds.max_masked
+        ));
+    }
+    if failures.is_empty() {
+        return Ok(c);
+    }
+    let files = write_images(name, gpu, expected, &reference.discontinuity);
+    Err(format!(
+        "{name}: {}; {c}; images: {files}",
+        failures.join("; ")
+    ))
+}
+
 /// Renders `scene` on both backends and asserts agreement within `tolerance` codes outside
-/// the mask, with at least `min_compared` compared pixels. Prints the figures.
+/// the mask, with at least `min_surface` surface pixels compared and the mask covering at
+/// most `max_masked` of the image. Prints the figures.
 pub fn assert_matches_reference(
     name: &str,
     scene: &Scene,
     tolerance: u8,
-    min_compared: usize,
+    min_surface: usize,
+    max_masked: f64,
 ) -> (RenderOutput, Frame, Comparison) {
     let gpu = super::render(scene);
     let reference = senka::reference::render(scene);
     let expected = reference.encode(scene.render.tonemap, scene.render.encoding);
-    let c = compare(&gpu, &reference, &expected, tolerance);
-    println!(
-        "{name}: compared {} px, masked {} px, max diff {}/255, over tolerance {}",
-        c.compared, c.masked, c.max_diff, c.over
-    );
-    if c.over > 0 || c.compared < min_compared {
-        let files = write_images(name, &gpu, &expected, &reference.discontinuity);
-        panic!(
-            "{name}: {} px over {tolerance}/255 (max {} at {:?}: gpu vs reference), {} compared (need {min_compared}), {} masked; images: {}",
-            c.over,
-            c.max_diff,
-            c.worst,
-            c.compared,
-            c.masked,
-            files
-        );
+    let bounds = Bounds {
+        tolerance,
+        min_surface,
+        max_masked,
+    };
+    match check(name, &gpu, &reference, &expected, bounds) {
+        Ok(c) => {
+            println!("{name}: {c}");
+            (gpu, reference, c)
+        }
+        Err(e) => panic!("{e}"),
     }
-    (gpu, reference, c)
 }
 
 /// Writes actual, expected and an amplified diff (masked pixels blue) and returns their paths.

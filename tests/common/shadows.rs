@@ -90,15 +90,34 @@ pub fn agreement(
     a
 }
 
+impl Agreement {
+    /// Masked pixels as a fraction of the receiver's pixels (masked or not).
+    pub fn masked_share(&self) -> f64 {
+        self.masked as f64 / (self.receiver + self.masked).max(1) as f64
+    }
+
+    /// Fails unless the mask covers at most `max_masked` of the receiver's pixels, so a
+    /// mask grown over the shadow cannot make precision and recall pass by comparing little.
+    pub fn assert_masked_at_most(&self, max_masked: f64, what: &str) {
+        assert!(
+            self.masked_share() <= max_masked,
+            "{what}: the mask covers {:.2}% of the receiver (at most {:.2}%): {self}",
+            100.0 * self.masked_share(),
+            100.0 * max_masked
+        );
+    }
+}
+
 impl std::fmt::Display for Agreement {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "precision {:.2}%, recall {:.2}% ({} receiver px compared, {} masked, shadow covers {:.1}%; {} false, {} missed); with the masked px: precision {:.2}%, recall {:.2}%",
+            "precision {:.2}%, recall {:.2}% ({} receiver px compared, {} masked ({:.1}%), shadow covers {:.1}%; {} false, {} missed); with the masked px: precision {:.2}%, recall {:.2}%",
             100.0 * self.precision,
             100.0 * self.recall,
             self.receiver,
             self.masked,
+            100.0 * self.masked_share(),
             100.0 * self.coverage,
             self.false_shadow,
             self.missed_shadow,
