@@ -122,43 +122,145 @@ impl LightKind {
 mod tests {
     use super::*;
 
-    fn round_trip<T: FromStr<Err = String> + Copy + PartialEq + std::fmt::Debug>(
+    /// `pairs` (written out from the documented names) parse to their values and print
+    /// back, and are exactly the names the enum accepts: no documented name missing, no
+    /// undocumented one. (Comparing `ALL` with `NAMES` could not fail: the macro makes both
+    /// from one list.)
+    fn documented<
+        T: FromStr<Err = String> + Copy + PartialEq + std::fmt::Debug + std::fmt::Display,
+    >(
+        pairs: &[(&str, T)],
         all: &[T],
         names: &[&str],
         name: fn(T) -> &'static str,
     ) {
-        assert_eq!(all.len(), names.len());
-        for (&v, &n) in all.iter().zip(names) {
+        assert_eq!(
+            all.len(),
+            pairs.len(),
+            "ALL has every documented value once"
+        );
+        assert!(pairs.iter().all(|(_, v)| all.contains(v)), "{all:?}");
+        for &(n, v) in pairs {
+            assert_eq!(n.parse::<T>(), Ok(v), "{n:?}");
             assert_eq!(name(v), n);
-            assert_eq!(n.parse::<T>(), Ok(v));
+            assert_eq!(v.to_string(), n);
+            // Names are exact: no other case, no padding.
+            for near in [n.to_uppercase(), format!(" {n}"), format!("{n} ")] {
+                assert!(near.parse::<T>().is_err(), "{near:?} must be rejected");
+            }
         }
+        let mut want: Vec<&str> = pairs.iter().map(|p| p.0).collect();
+        let mut got = names.to_vec();
+        want.sort_unstable();
+        got.sort_unstable();
+        assert_eq!(got, want, "the accepted names are the documented ones");
     }
 
     #[test]
-    fn every_name_round_trips() {
-        round_trip(Shading::ALL, Shading::NAMES, Shading::name);
-        round_trip(Brdf::ALL, Brdf::NAMES, Brdf::name);
-        round_trip(
+    fn the_documented_names_parse_to_their_values() {
+        use Brdf as B;
+        documented(
+            &[
+                ("flat", Shading::Flat),
+                ("gouraud", Shading::Gouraud),
+                ("phong", Shading::Phong),
+            ],
+            Shading::ALL,
+            Shading::NAMES,
+            Shading::name,
+        );
+        documented(
+            &[
+                ("lambert", B::Lambert),
+                ("phong", B::Phong),
+                ("blinn-phong", B::BlinnPhong),
+                ("cook-torrance", B::CookTorrance),
+                ("oren-nayar", B::OrenNayar),
+                ("torrance-sparrow", B::TorranceSparrow),
+            ],
+            Brdf::ALL,
+            Brdf::NAMES,
+            Brdf::name,
+        );
+        documented(
+            &[
+                ("none", ShadowTechnique::None),
+                ("planar", ShadowTechnique::Planar),
+                ("map", ShadowTechnique::Map),
+                ("pcf", ShadowTechnique::Pcf),
+                ("volume", ShadowTechnique::Volume),
+            ],
             ShadowTechnique::ALL,
             ShadowTechnique::NAMES,
             ShadowTechnique::name,
         );
-        round_trip(Encoding::ALL, Encoding::NAMES, Encoding::name);
-        round_trip(Tonemap::ALL, Tonemap::NAMES, Tonemap::name);
-        round_trip(VolumeMethod::ALL, VolumeMethod::NAMES, VolumeMethod::name);
-        round_trip(
+        documented(
+            &[("srgb", Encoding::Srgb), ("linear", Encoding::Linear)],
+            Encoding::ALL,
+            Encoding::NAMES,
+            Encoding::name,
+        );
+        documented(
+            &[
+                ("clamp", Tonemap::Clamp),
+                ("reinhard", Tonemap::Reinhard),
+                ("aces", Tonemap::Aces),
+            ],
+            Tonemap::ALL,
+            Tonemap::NAMES,
+            Tonemap::name,
+        );
+        documented(
+            &[
+                ("zfail", VolumeMethod::ZFail),
+                ("zpass", VolumeMethod::ZPass),
+                ("auto", VolumeMethod::Auto),
+            ],
+            VolumeMethod::ALL,
+            VolumeMethod::NAMES,
+            VolumeMethod::name,
+        );
+        documented(
+            &[
+                ("sorted", TransparencyOrder::Sorted),
+                ("exact", TransparencyOrder::Exact),
+            ],
             TransparencyOrder::ALL,
             TransparencyOrder::NAMES,
             TransparencyOrder::name,
         );
-        round_trip(PlanarStyle::ALL, PlanarStyle::NAMES, PlanarStyle::name);
-        round_trip(Transparency::ALL, Transparency::NAMES, Transparency::name);
-        round_trip(
+        documented(
+            &[("mask", PlanarStyle::Mask), ("darken", PlanarStyle::Darken)],
+            PlanarStyle::ALL,
+            PlanarStyle::NAMES,
+            PlanarStyle::name,
+        );
+        documented(
+            &[
+                ("interpolated", Transparency::Interpolated),
+                ("filtered", Transparency::Filtered),
+            ],
+            Transparency::ALL,
+            Transparency::NAMES,
+            Transparency::name,
+        );
+        documented(
+            &[
+                ("point", LightKindName::Point),
+                ("spot", LightKindName::Spot),
+                ("directional", LightKindName::Directional),
+            ],
             LightKindName::ALL,
             LightKindName::NAMES,
             LightKindName::name,
         );
-        round_trip(
+        documented(
+            &[
+                ("plane", PrimitiveName::Plane),
+                ("cube", PrimitiveName::Cube),
+                ("sphere", PrimitiveName::Sphere),
+                ("torus", PrimitiveName::Torus),
+            ],
             PrimitiveName::ALL,
             PrimitiveName::NAMES,
             PrimitiveName::name,

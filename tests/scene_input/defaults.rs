@@ -15,7 +15,8 @@ fn defaults_are_the_interface_defaults() {
          [[object]]\nprimitive = \"plane\"\nmaterial = \"plain\"\n[[object]]\nprimitive = \"sphere\"\nmaterial = \"glass\"\n[[object]]\nprimitive = \"torus\"\n",
     );
     let s = parse(&text).unwrap();
-    assert_eq!(s.render, RenderSettings::default());
+    // Written out: comparing with RenderSettings::default(), the loader's own fallback,
+    // could not fail.
     assert_eq!(
         s.render,
         RenderSettings {

@@ -4,7 +4,8 @@
 //! copies in tests/data.
 //!
 //! Errors: `errors` (keys, syntax, types, required keys), `ranges` (values out of range),
-//! `object_errors` (objects, materials, files). Values: `every_key`, `defaults`,
+//! `object_errors` (objects, materials, files); `warnings` (values the lecture bounds, loaded
+//! with a warning). Values: `every_key`, `defaults`,
 //! `interface_example`, `values`. Meshes: `scene_meshes` (as a scene sees them) and
 //! `obj_mtl` (the files on their own). `mutations`: no input makes the parser panic.
 //! The helpers below are shared by all of them.
@@ -19,6 +20,7 @@ mod object_errors;
 mod ranges;
 mod scene_meshes;
 mod values;
+mod warnings;
 
 use glam::Vec3;
 use senka::scene::{self, Scene};

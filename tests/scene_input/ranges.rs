@@ -130,15 +130,25 @@ fn attenuation_forms() {
     assert_eq!(light("2.0"), "scene.toml:6: light[0].attenuation: expected \"inverse-square\", \"none\" or a table { c1, c2, c3 }, found a float");
     assert_eq!(
         light("{ c1 = 0.0, c2 = 0.0, c3 = 0.0 }"),
-        "scene.toml:6: light[0].attenuation: c1 + c2 d + c3 d^2 must be > 0 for every distance d >= 0 (got c1 = 0, c2 = 0, c3 = 0)"
+        "scene.toml:6: light[0].attenuation: c1 + c2 d + c3 d^2 must be > 0 for every distance d > 0 (got c1 = 0, c2 = 0, c3 = 0)"
     );
     assert_eq!(
         light("{ c1 = 1.0, c2 = -0.5 }"),
-        "scene.toml:6: light[0].attenuation: c1 + c2 d + c3 d^2 must be > 0 for every distance d >= 0 (got c1 = 1, c2 = -0.5, c3 = 0)"
+        "scene.toml:6: light[0].attenuation: c1 + c2 d + c3 d^2 must be > 0 for every distance d > 0 (got c1 = 1, c2 = -0.5, c3 = 0)"
     );
     assert_eq!(
         light("{ c1 = -1.0, c2 = 1.0, c3 = 1.0 }"),
-        "scene.toml:6: light[0].attenuation: c1 + c2 d + c3 d^2 must be > 0 for every distance d >= 0 (got c1 = -1, c2 = 1, c3 = 1)"
+        "scene.toml:6: light[0].attenuation: c1 + c2 d + c3 d^2 must be > 0 for every distance d > 0 (got c1 = -1, c2 = 1, c3 = 1)"
+    );
+    // c1 = 0 with a negative c2: q(d) = -d + d^2 < 0 for d < 1.
+    assert_eq!(
+        light("{ c1 = 0.0, c2 = -1.0, c3 = 1.0 }"),
+        "scene.toml:6: light[0].attenuation: c1 + c2 d + c3 d^2 must be > 0 for every distance d > 0 (got c1 = 0, c2 = -1, c3 = 1)"
+    );
+    // A falling quadratic: q(d) = 1 + d - 0.1 d^2 < 0 beyond d = 10.9.
+    assert_eq!(
+        light("{ c1 = 1.0, c2 = 1.0, c3 = -0.1 }"),
+        "scene.toml:6: light[0].attenuation: c1 + c2 d + c3 d^2 must be > 0 for every distance d > 0 (got c1 = 1, c2 = 1, c3 = -0.1)"
     );
     // Negative c2 is fine while the quadratic stays above 0: 1 - d + d^2 >= 0.75.
     let s = parse(&with_camera(
@@ -237,4 +247,57 @@ fn render_ranges() {
         render("planar_style = \"dark\""),
         "scene.toml:2: render.planar_style: unknown \"dark\" (expected mask or darken)"
     );
+}
+
+/// L7 with c1 = 0 is accepted when c2 or c3 keeps c1 + c2 d + c3 d^2 > 0 at every d > 0
+/// (c2, c3 >= 0, not both 0): f_att = min(1 / (c2 d + c3 d^2), 1), clamped to 1 near the light.
+#[test]
+fn l7_without_a_constant_term_is_accepted() {
+    for (att, (c1, c2, c3)) in [
+        ("{ c2 = 0.5 }", (0.0, 0.5, 0.0)),
+        ("{ c1 = 0.0, c2 = 0.0, c3 = 1.0 }", (0.0, 0.0, 1.0)),
+        ("{ c1 = 0, c2 = 0.2, c3 = 0.05 }", (0.0, 0.2, 0.05)),
+    ] {
+        let s = parse(&with_camera(&format!(
+            "[[light]]\nkind = \"point\"\nattenuation = {att}\n"
+        )))
+        .unwrap_or_else(|e| panic!("{att}: {e}"));
+        assert_eq!(
+            s.lights[0].attenuation,
+            Attenuation::Heuristic { c1, c2, c3 }
+        );
+        // What it means: f_att at d = 4 is 1 / q(4), below 1; near the light the clamp.
+        let q4 = c1 + c2 * 4.0 + c3 * 16.0;
+        let f4 = senka::lighting::light::attenuation(s.lights[0].attenuation, 4.0);
+        assert!((f4 - 1.0 / q4).abs() < 1e-6 && f4 < 1.0, "{att}: {f4}");
+        let near = senka::lighting::light::attenuation(s.lights[0].attenuation, 1e-3);
+        assert_eq!(near, 1.0, "{att}: clamped near the light");
+    }
+}
+
+/// I_p and I_a add light: a negative channel is an error naming the key and its line.
+#[test]
+fn negative_intensities_are_rejected() {
+    assert_eq!(
+        error(&with_camera(
+            "[[light]]\nkind = \"point\"\nintensity = -1\n"
+        )),
+        "scene.toml:6: light[0].intensity: must be >= 0 in every channel (got [-1, -1, -1])"
+    );
+    assert_eq!(
+        error(&with_camera(
+            "[[light]]\nkind = \"point\"\n[[light]]\nkind = \"directional\"\n\nintensity = [1.0, -0.5, 1.0]\n"
+        )),
+        "scene.toml:9: light[1].intensity: must be >= 0 in every channel (got [1, -0.5, 1])"
+    );
+    assert_eq!(
+        error(&with_camera("[ambient]\nintensity = [0.1, 0.1, -0.01]\n")),
+        "scene.toml:5: ambient.intensity: must be >= 0 in every channel (got [0.1, 0.1, -0.01])"
+    );
+    // Zero is a light that adds nothing, and accepted.
+    let s = parse(&with_camera(
+        "[ambient]\nintensity = 0\n[[light]]\nkind = \"point\"\nintensity = [0, 2, 0]\n",
+    ))
+    .unwrap();
+    assert_eq!(s.lights[0].intensity, glam::Vec3::new(0.0, 2.0, 0.0));
 }

@@ -85,7 +85,9 @@ fn light(t: &Tab) -> Result<Light> {
         LightKindName::Directional => LightKind::Directional { direction },
     };
     let mut light = Light::new(kind);
-    light.intensity = t.colour("intensity")?.unwrap_or(light.intensity);
+    if let Some(f) = t.get("intensity") {
+        light.intensity = non_negative_intensity(&f)?;
+    }
     if let Some(f) = t.get("attenuation") {
         light.attenuation = attenuation(&f)?;
     }
@@ -111,6 +113,31 @@ fn light(t: &Tab) -> Result<Light> {
     Ok(light)
 }
 
+/// I_p (or I_a): a light adds energy, so every channel is >= 0 (a negative one would
+/// subtract light, which no light of the lecture does).
+pub(super) fn non_negative_intensity(f: &Field) -> Result<Vec3> {
+    let v = f.colour()?;
+    f.check(v, v.min_element() >= 0.0, ">= 0 in every channel")
+}
+
+/// Whether L7's denominator q(d) = c1 + c2 d + c3 d^2 is > 0 at every distance d > 0, so
+/// f_att = min(1 / q(d), 1) is finite and positive wherever a light can be (d = 0 never
+/// shades: the light adds nothing at its own position). Exactly when:
+/// - c3 >= 0 (else q falls to -infinity), and
+/// - c1 >= 0 (q(d) tends to c1 as d -> 0+), and
+/// - not all three are 0, and
+/// - c2 >= 0 (then q grows on d > 0 from c1 >= 0, and some coefficient is > 0), or
+///   c2 < 0 with c2^2 < 4 c1 c3 (q's minimum at d = -c2 / (2 c3) > 0 is c1 - c2^2 / (4 c3)).
+///
+/// So c1 = 0 is accepted when c2 > 0 or c3 > 0 (with c2 >= 0): q(d) = c2 d + c3 d^2 > 0
+/// for d > 0, and the clamp gives f_att = 1 near the light.
+fn l7_denominator_positive(c1: f32, c2: f32, c3: f32) -> bool {
+    c3 >= 0.0
+        && c1 >= 0.0
+        && (c1, c2, c3) != (0.0, 0.0, 0.0)
+        && (c2 >= 0.0 || c2 * c2 < 4.0 * c1 * c3)
+}
+
 fn attenuation(f: &Field) -> Result<Attenuation> {
     const FORMS: &[&str] = &["inverse-square", "none", "a table { c1, c2, c3 }"];
     match &f.node.value {
@@ -123,12 +150,8 @@ fn attenuation(f: &Field) -> Result<Attenuation> {
             let t = Tab::new(f.cx, f.path.clone(), f.node, f.line, ATTENUATION_KEYS)?;
             let c = |k: &str| t.f32(k).map(|v| v.unwrap_or(0.0));
             let (c1, c2, c3) = (c("c1")?, c("c2")?, c("c3")?);
-            // c1 + c2 d + c3 d^2 > 0 for every d >= 0: positive at 0, not falling
-            // forever, and a minimum (if any at d > 0) above 0.
-            let positive =
-                c1 > 0.0 && c3 >= 0.0 && (c2 >= 0.0 || (c3 > 0.0 && c2 * c2 < 4.0 * c1 * c3));
-            if !positive {
-                return Err(f.err(format!("c1 + c2 d + c3 d^2 must be > 0 for every distance d >= 0 (got c1 = {c1}, c2 = {c2}, c3 = {c3})")));
+            if !l7_denominator_positive(c1, c2, c3) {
+                return Err(f.err(format!("c1 + c2 d + c3 d^2 must be > 0 for every distance d > 0 (got c1 = {c1}, c2 = {c2}, c3 = {c3})")));
             }
             Ok(Attenuation::Heuristic { c1, c2, c3 })
         }
@@ -151,10 +174,57 @@ mod tests {
         };
         assert!(ok(1.0, 0.0, 0.0));
         assert!(ok(1.0, -1.0, 1.0)); // minimum 0.75 at d = 0.5
-        assert!(!ok(1.0, -2.0, 1.0)); // (1 - d)^2 reaches 0
-        assert!(!ok(0.0, 1.0, 0.0));
-        assert!(!ok(1.0, -0.1, 0.0));
+        assert!(!ok(1.0, -2.0, 1.0)); // (1 - d)^2 reaches 0 at d = 1
+        assert!(!ok(1.0, -2.0001, 1.0)); // and below 0 just past it
+        assert!(ok(1.0, -1.999, 1.0)); // minimum 1 - 1.999^2 / 4 > 0
+
+        // c1 = 0: q(d) = c2 d + c3 d^2 is > 0 at every d > 0 when c2, c3 >= 0, not both 0.
+        assert!(ok(0.0, 1.0, 0.0));
+        assert!(ok(0.0, 0.0, 1.0));
+        assert!(ok(0.0, 0.5, 0.25));
+        assert!(!ok(0.0, -0.1, 1.0)); // negative for d < 0.1
+        assert!(!ok(0.0, 1.0, -0.1)); // negative beyond d = 10
+        assert!(!ok(-0.1, 1.0, 1.0)); // negative near the light
+        assert!(!ok(1.0, -0.1, 0.0)); // negative beyond d = 10
         assert!(!ok(1.0, 0.0, -0.1));
         assert!(!ok(0.0, 0.0, 0.0));
+    }
+
+    /// The closed-form rule against q(d) itself over a grid of coefficients: q sampled at d
+    /// from 1e-4 to 1e4 and at its vertex (where a quadratic's minimum over d > 0 lies, if
+    /// not at d -> 0), positive at every sample or not.
+    #[test]
+    fn the_rule_agrees_with_sampling_the_denominator() {
+        let values = [-1.0f32, -0.5, 0.0, 0.3, 1.0, 2.0];
+        let (mut positive, mut not) = (0, 0);
+        for c1 in values {
+            for c2 in values {
+                for c3 in values {
+                    let q = |d: f64| c1 as f64 + c2 as f64 * d + c3 as f64 * d * d;
+                    let mut ds: Vec<f64> = (0..=800)
+                        .map(|i| 10f64.powf(-4.0 + i as f64 * 0.01))
+                        .collect();
+                    if c3 != 0.0 && -c2 / (2.0 * c3) > 0.0 {
+                        ds.push((-c2 / (2.0 * c3)) as f64);
+                    }
+                    let min = ds.iter().map(|&d| q(d)).fold(f64::INFINITY, f64::min);
+                    assert_eq!(
+                        super::l7_denominator_positive(c1, c2, c3),
+                        min > 0.0,
+                        "c1 = {c1}, c2 = {c2}, c3 = {c3}: smallest sampled q {min}"
+                    );
+                    if min > 0.0 {
+                        positive += 1;
+                    } else {
+                        not += 1;
+                    }
+                }
+            }
+        }
+        println!("{positive} triples accepted, {not} rejected");
+        assert!(
+            positive > 50 && not > 50,
+            "{positive} accepted, {not} rejected"
+        );
     }
 }

@@ -6,6 +6,7 @@ use super::field::{tab_f32, Field};
 use super::table::Tab;
 use crate::scene::{Material, Scene};
 use crate::Result;
+use glam::Vec3;
 use std::collections::HashMap;
 
 const MATERIAL_KEYS: &[&str] = &[
@@ -27,7 +28,9 @@ const MATERIAL_KEYS: &[&str] = &[
 ];
 
 /// The `[[material]]` tables; names are unique (an unnamed one is `material[i]`).
-pub(super) fn materials(root: &Tab) -> Result<Vec<Material>> {
+/// `warnings` gets one line per coefficient the lecture would not allow (see
+/// [`coefficient`]).
+pub(super) fn materials(root: &Tab, warnings: &mut Vec<String>) -> Result<Vec<Material>> {
     let mut materials: Vec<Material> = Vec::new();
     let mut material_lines: HashMap<String, usize> = HashMap::new();
     for (i, t) in root
@@ -35,7 +38,7 @@ pub(super) fn materials(root: &Tab) -> Result<Vec<Material>> {
         .iter()
         .enumerate()
     {
-        let m = material(t, i)?;
+        let m = material(t, i, warnings)?;
         if let Some(&line) = material_lines.get(&m.name) {
             // An unnamed material is called material[i], which a user may have taken.
             let message = format!("material \"{}\" is already defined on line {line}", m.name);
@@ -50,7 +53,29 @@ pub(super) fn materials(root: &Tab) -> Result<Vec<Material>> {
     Ok(materials)
 }
 
-fn material(t: &Tab, index: usize) -> Result<Material> {
+/// A reflection coefficient (`ka`, `kd`, `ks`): the lecture defines k_a, k_d and k_s in
+/// [0, 1]. Outside it the value is loaded as given (a user may overdrive a colour on
+/// purpose) with a warning naming the file, line and key, e.g.
+/// `scene.toml:7: material[0].kd: outside [0, 1] (got [1.2, 0.5, 0.5]): the lecture defines
+/// k_d in [0, 1]; loaded as given`.
+fn coefficient(t: &Tab, key: &str, warnings: &mut Vec<String>) -> Result<Option<Vec3>> {
+    let Some(f) = t.get(key) else {
+        return Ok(None);
+    };
+    let v = f.colour()?;
+    if v.min_element() < 0.0 || v.max_element() > 1.0 {
+        let symbol = format!("k_{}", &key[1..]);
+        warnings.push(
+            f.err(format!(
+                "outside [0, 1] (got {v}): the lecture defines {symbol} in [0, 1]; loaded as given"
+            ))
+            .to_string(),
+        );
+    }
+    Ok(Some(v))
+}
+
+fn material(t: &Tab, index: usize, warnings: &mut Vec<String>) -> Result<Material> {
     let d = Material::default();
     let name = match t.get("name") {
         Some(f) => {
@@ -62,13 +87,15 @@ fn material(t: &Tab, index: usize) -> Result<Material> {
         }
         None => format!("material[{index}]"),
     };
-    let kd = t.colour("kd")?.unwrap_or(d.kd);
+    let ka = coefficient(t, "ka", warnings)?;
+    let kd = coefficient(t, "kd", warnings)?.unwrap_or(d.kd);
+    let ks = coefficient(t, "ks", warnings)?.unwrap_or(d.ks);
     Ok(Material {
         name,
         brdf: t.name("brdf")?.unwrap_or(d.brdf),
-        ka: t.colour("ka")?.unwrap_or(kd),
+        ka: ka.unwrap_or(kd),
         kd,
-        ks: t.colour("ks")?.unwrap_or(d.ks),
+        ks,
         shininess: tab_f32(t, "shininess", d.shininess, |v| v > 0.0, "> 0")?,
         roughness: tab_f32(
             t,

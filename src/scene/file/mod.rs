@@ -58,12 +58,18 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene> {
             .collect();
         Error::input(path, Some(line), format!("TOML: {}", message.join("; ")))
     })?;
-    Loader {
+    let mut loader = Loader {
         cx: &cx,
         meshes: HashMap::new(),
         objs: HashMap::new(),
+        warnings: Vec::new(),
+    };
+    let scene = loader.scene(&doc)?;
+    // Only a scene that loads warns: a file that fails shows its one error line alone.
+    for w in &loader.warnings {
+        log::warn!("{w}");
     }
-    .scene(&doc)
+    Ok(scene)
 }
 
 const ROOT_KEYS: &[&str] = &["render", "camera", "ambient", "light", "material", "object"];
@@ -74,16 +80,18 @@ struct Loader<'a> {
     meshes: HashMap<(PrimitiveName, [u32; 4]), Arc<Mesh>>,
     /// An OBJ's parts and, per OBJ material, its index in `Scene::materials` once used.
     objs: HashMap<PathBuf, (obj::ObjFile, Vec<Option<usize>>)>,
+    /// One line each (`file:line: key: message`), logged once the scene has loaded.
+    warnings: Vec<String>,
 }
 
 impl Loader<'_> {
-    fn scene(mut self, doc: &Node) -> Result<Scene> {
+    fn scene(&mut self, doc: &Node) -> Result<Scene> {
         let root = Tab::new(self.cx, String::new(), doc, 1, ROOT_KEYS)?;
         let render = settings::render(&root)?;
         let camera = settings::camera(&root)?;
         let ambient = settings::ambient(&root)?;
         let lights = light::lights(&root)?;
-        let materials: Vec<Material> = material::materials(&root)?;
+        let materials: Vec<Material> = material::materials(&root, &mut self.warnings)?;
         let declared = materials.len();
         let mut scene = Scene {
             render,
@@ -101,7 +109,10 @@ impl Loader<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::RenderSettings;
+    use crate::scene::{
+        Encoding, PlanarStyle, RenderSettings, Shading, Tonemap, TransparencyOrder, VolumeMethod,
+    };
+    use glam::Vec3;
 
     pub(super) fn parse_str(text: &str) -> Result<Scene> {
         parse(text, Path::new("scene.toml"))
@@ -113,12 +124,42 @@ mod tests {
 
     pub(super) const CAMERA: &str = "[camera]\nposition = [0, 2, 6]\ntarget = [0, 0.5, 0]\n";
 
+    /// The documented defaults, written out (not `RenderSettings::default()`, which is what
+    /// the loader falls back to and so would agree with any value it held), with no
+    /// `[render]` table and with an empty one (the two paths through `settings::render`).
     #[test]
     fn a_minimal_scene_takes_the_defaults() {
-        let s = parse_str(CAMERA).unwrap();
-        assert_eq!(s.render, RenderSettings::default());
-        assert_eq!(s.camera.fov_y_deg, 45.0);
-        assert!(s.lights.is_empty() && s.objects.is_empty() && s.materials.is_empty());
+        let documented = RenderSettings {
+            width: 640,
+            height: 480,
+            shading: Shading::Phong,
+            background: Vec3::ZERO,
+            msaa: 1,
+            encoding: Encoding::Srgb,
+            tonemap: Tonemap::Clamp,
+            shadow_volume_method: VolumeMethod::ZFail,
+            transparency_order: TransparencyOrder::Sorted,
+            planar_style: PlanarStyle::Mask,
+        };
+        for text in [CAMERA.to_string(), format!("[render]\n{CAMERA}")] {
+            let s = parse_str(&text).unwrap();
+            assert_eq!(s.render, documented, "{text}");
+            assert_eq!(
+                (s.camera.up, s.camera.fov_y_deg, s.camera.near, s.camera.far),
+                (Vec3::Y, 45.0, 0.05, None)
+            );
+            assert_eq!(s.ambient, Vec3::ZERO);
+            assert!(s.lights.is_empty() && s.objects.is_empty() && s.materials.is_empty());
+        }
+        // One key given, the others stay documented.
+        let s = parse_str(&format!("[render]\nwidth = 32\n{CAMERA}")).unwrap();
+        assert_eq!(
+            s.render,
+            RenderSettings {
+                width: 32,
+                ..documented
+            }
+        );
     }
 
     #[test]

@@ -116,7 +116,10 @@ pub(super) fn camera(root: &Tab) -> Result<Camera> {
 /// `[ambient]` I_a, black without one.
 pub(super) fn ambient(root: &Tab) -> Result<Vec3> {
     Ok(match root.sub("ambient", AMBIENT_KEYS)? {
-        Some(t) => t.colour("intensity")?.unwrap_or(Vec3::ZERO),
+        Some(t) => match t.get("intensity") {
+            Some(f) => super::light::non_negative_intensity(&f)?,
+            None => Vec3::ZERO,
+        },
         None => Vec3::ZERO,
     })
 }
