@@ -1,17 +1,14 @@
-//! The lighting pass against its floor: N point lights on a full-screen plane.
+//! The whole frame against its floor: N point lights on a full-screen plane.
 //!
 //! `cargo bench --bench lights [-- --frames N]` renders, at 1280x720, a large plane seen
 //! from straight above (every pixel is the plane) with N = 1, 4, 16, 32 unshadowed point
-//! lights, Phong BRDF, Phong shading, and prints per N the medians of the frame time
-//! (the renderer's record + submit + wait, and `draw()` wall time measured here) and of
-//! the GPU timestamps of the depth + ambient pass, the lighting pass and encode.
-//!
-//! Floors: TOOLCHAIN.md "lavapipe speed here" measured one full-screen Phong pass looping
-//! over 1 / 4 / 16 point lights at 8.4 / 13.5 / 39 ms on this machine kind; the issue's
-//! goal is 16 lights within 1.25x of 39 ms. The one-pass-per-light alternative is measured
-//! here in the same run: the 16 lights of the 16-light scene rendered as 16 scenes of one
-//! light each, their lighting passes summed (each is one full-screen additive pass).
-//! Every case is drawn interleaved with the others, frame by frame.
+//! lights, Phong BRDF, Phong shading, and prints per N the medians of the frame's GPU time
+//! (first to last timestamp, readback copy included) and of its lighting steps, against
+//! this run's floor: a frame of our own that clears, draws one full-screen pass looping
+//! over the same lights with nothing but the Phong arithmetic, and makes the same copy.
+//! The last line is `whole frame at 16 lights / this run's single-pass floor = R`. It also
+//! prints the default scene and the dragon with two volume lights step by step (they must
+//! not get slower). Every case is drawn interleaved with the others, frame by frame.
 
 mod common;
 
@@ -20,8 +17,9 @@ use glam::{Mat4, Vec2, Vec3};
 use senka::geometry::primitives;
 use senka::scene::*;
 use senka::vk::{
-    attachment, raw, Blend, ColorTarget, Context, Image, ImageBarrier, ImageDesc, Pipeline,
-    PipelineDesc, PipelineLayout, Recorder, Timestamps,
+    formats, Attachment, Blend, Buffer, BufferDesc, ColorTarget, Contents, Context, Image,
+    ImageDesc, ImageUse, Load, Pipeline, PipelineDesc, PipelineLayout, Recorder, Rendering,
+    Timestamps,
 };
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -29,9 +27,9 @@ use std::sync::Arc;
 const WIDTH: u32 = 1280;
 const HEIGHT: u32 = 720;
 const COUNTS: [usize; 4] = [1, 4, 16, 32];
-/// TOOLCHAIN.md: one full-screen pass looping over N point lights, 1280x720, lavapipe.
-const FLOOR_MS: [(usize, f64); 3] = [(1, 8.4), (4, 13.5), (16, 39.0)];
+/// The frame-architecture goals: the whole frame within these factors of its floor.
 const GOAL: f64 = 1.25;
+const GOAL_ONE: f64 = 1.5;
 
 /// `n` point lights 1 unit above the plane, on a grid over the visible rectangle
 /// (about 2.9 x 1.7 units from 2 units up), total intensity 1 so nothing saturates.
@@ -157,6 +155,10 @@ struct Floor {
     pipeline: Pipeline,
     _layout: PipelineLayout,
     target: Image,
+    /// An image of the renderer's encoded format and size: the floor copies it out as the
+    /// renderer's frame copies its image (the same bytes, the same copy).
+    encoded: Image,
+    readback: Buffer,
     recorder: Recorder,
     timestamps: Timestamps,
     /// Median inputs per floor case.
@@ -178,11 +180,7 @@ impl Floor {
             .named("floor: phong loop")
             .shaders(vert, Some(frag))
             .targets(
-                Some(ColorTarget {
-                    format: ImageDesc::hdr_color(WIDTH, HEIGHT, 1).format,
-                    blend: Blend::Additive,
-                    write: true,
-                }),
+                &[ColorTarget::written(formats::HDR, Blend::Additive)],
                 None,
                 1,
             );
@@ -190,6 +188,18 @@ impl Floor {
             pipeline: Pipeline::new(ctx, &layout, &desc).ok()?,
             _layout: layout,
             target: Image::new(ctx, ImageDesc::hdr_color(WIDTH, HEIGHT, 1), "floor target").ok()?,
+            encoded: Image::new(
+                ctx,
+                ImageDesc::encoded_color(WIDTH, HEIGHT),
+                "floor encoded",
+            )
+            .ok()?,
+            readback: Buffer::new(
+                ctx,
+                BufferDesc::readback(4 * WIDTH as u64 * HEIGHT as u64),
+                "floor readback",
+            )
+            .ok()?,
             recorder: Recorder::new(ctx, "floor").ok()?,
             timestamps: Timestamps::new(ctx, 8).ok()?,
             ms: BTreeMap::new(),
@@ -197,36 +207,25 @@ impl Floor {
     }
 
     /// One frame: clear, then `draws` full-screen draws, each looping over `per_draw`
-    /// lights of the `n`-light grid (`mode` 0: the trivial constant shader). Keeps the
-    /// GPU time of the draws (clear excluded, as in the renderer's lighting pass).
+    /// lights of the `n`-light grid (`mode` 0: the trivial constant shader), then the copy
+    /// of a frame's encoded image to the host. Keeps the GPU time of the draws ("name") and
+    /// of the whole floor frame, clear and copy included ("name, frame").
     fn frame(&mut self, name: &str, n: u32, draws: u32, per_draw: u32, mode: u32, keep: bool) {
         let (pipeline, target, ts) = (&self.pipeline, &self.target, &mut self.timestamps);
+        let (encoded, readback) = (&self.encoded, &self.readback);
         self.recorder
             .submit_and_wait(|cmd| {
                 ts.reset(cmd);
-                cmd.barriers(&[ImageBarrier {
-                    image: target,
-                    src_stage: raw::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT,
-                    src_access: raw::AccessFlags2::COLOR_ATTACHMENT_WRITE,
-                    dst_stage: raw::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT,
-                    dst_access: raw::AccessFlags2::COLOR_ATTACHMENT_WRITE
-                        | raw::AccessFlags2::COLOR_ATTACHMENT_READ,
-                    old_layout: raw::ImageLayout::UNDEFINED,
-                    new_layout: raw::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
-                }]);
-                let color = attachment(
-                    target.view(),
-                    raw::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
-                    raw::AttachmentLoadOp::CLEAR,
-                    raw::AttachmentStoreOp::STORE,
-                    raw::ClearValue {
-                        color: raw::ClearColorValue {
-                            float32: [0.05, 0.05, 0.05, 1.0],
-                        },
-                    },
-                );
                 ts.mark(cmd, "start");
-                cmd.begin_rendering(target.extent(), Some(color), None, false);
+                cmd.use_image(target, ImageUse::ColorAttachment, Contents::Discard);
+                cmd.begin_rendering(&Rendering {
+                    colors: &[Attachment::new(
+                        target,
+                        Load::Color([0.05, 0.05, 0.05, 1.0]),
+                    )],
+                    depth: None,
+                    size: None,
+                });
                 ts.mark(cmd, "clear");
                 cmd.bind_pipeline(pipeline);
                 cmd.set_faces(true, false);
@@ -234,20 +233,26 @@ impl Floor {
                     cmd.push(pipeline, &[n, d * per_draw, per_draw, mode]);
                     cmd.draw(3);
                 }
-                ts.mark(cmd, "draws");
                 cmd.end_rendering();
+                ts.mark(cmd, "draws");
+                cmd.use_image(encoded, ImageUse::TransferSrc, Contents::Discard);
+                cmd.copy_image_to_buffer(encoded, false, readback);
+                cmd.host_read_barrier();
+                ts.mark(cmd, "copy");
             })
             .expect("floor frame");
         if keep {
             let t = self.timestamps.read().expect("floor timestamps");
-            let draws_ms = t
-                .iter()
-                .find(|(l, _)| l == "draws")
-                .map_or(f64::NAN, |x| x.1);
+            let get = |label: &str| t.iter().find(|(l, _)| l == label).map_or(f64::NAN, |x| x.1);
+            let total: f64 = t.iter().map(|(_, ns)| ns).sum();
             self.ms
                 .entry(name.to_string())
                 .or_default()
-                .push(draws_ms * 1e-6);
+                .push(get("draws") * 1e-6);
+            self.ms
+                .entry(format!("{name}, frame"))
+                .or_default()
+                .push(total * 1e-6);
         }
     }
 
@@ -274,14 +279,17 @@ fn main() {
         .iter()
         .map(|&n| Case::new(&mut renderer, format!("{n} lights"), scene(lights(n))))
         .collect();
-    // One pass per light: the 16-light scene's lights, one scene each.
-    let singles = cases.len();
-    for (k, l) in lights(16).into_iter().enumerate() {
-        cases.push(Case::new(
-            &mut renderer,
-            format!("light {k} of 16 alone"),
-            scene(vec![l]),
-        ));
+    // The scenes that must not get slower: the default scene and the heavy dragon.
+    for (name, file) in [
+        ("default scene", "assets/scenes/default.toml"),
+        (
+            "dragon, 2 volume lights",
+            "assets/scenes/bench/dragon_volumes.toml",
+        ),
+    ] {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
+        let s = senka::scene::load(&path).unwrap_or_else(|e| panic!("{file}: {e}"));
+        cases.push(Case::new(&mut renderer, name, s));
     }
     let mut floor = Floor::new(&ctx);
     if floor.is_none() {
@@ -294,106 +302,63 @@ fn main() {
     });
     let here = |name: &str| floor.as_ref().map_or(f64::NAN, |f| f.get(name));
 
-    let lighting = |c: &Case| c.gpu("lighting");
-    let one_light = lighting(&cases[0]);
     let header = format!(
-        "| {:>3} | {:>8} | {:>8} | {:>8} | {:>8} | {:>8} | {:>8} | {:>8} | {:>7} | {:>5} | {:>7} | {:>8} | {:>7} |",
-        "N",
-        "frame",
-        "draw()",
-        "GPU all",
-        "depth+a",
-        "encode",
-        "lighting",
-        "floor[h]",
-        "l/fl[h]",
-        "fl[T]",
-        "l/fl[T]",
-        "N x 1-lt",
-        "l/Nx1lt"
+        "| {:>3} | {:>9} | {:>9} | {:>8} | {:>10} | {:>10} | {:>7} | {:>7} | {:>8} |",
+        "N", "GPU frame", "lighting", "copy", "floor loop", "floor frame", "R", "l/loop", "CPU"
     );
     println!(
         "\nN point lights, no shadows, Phong BRDF + Phong shading, full-screen plane, {WIDTH}x{HEIGHT}; ms"
     );
     println!("{header}");
     println!("{}", rule(&header));
-    for (&n, c) in COUNTS.iter().zip(&cases) {
-        let floor_t = FLOOR_MS.iter().find(|(k, _)| *k == n).map(|(_, f)| *f);
-        let floor_h = here(&format!("loop {n}"));
-        let l = lighting(c);
-        let n_x_one = n as f64 * one_light;
+    let mut r = [f64::NAN; 4];
+    for (k, (&n, c)) in COUNTS.iter().zip(&cases).enumerate() {
+        let (loop_ms, floor_ms) = (
+            here(&format!("loop {n}")),
+            here(&format!("loop {n}, frame")),
+        );
+        let (frame, lighting) = (c.gpu_total(), c.gpu("lighting"));
+        r[k] = frame / floor_ms;
         println!(
-            "| {n:>3} | {:>8.2} | {:>8.2} | {:>8.2} | {:>8.2} | {:>8.2} | {l:>8.2} | {floor_h:>8.2} | {:>7.3} | {:>5} | {:>7} | {n_x_one:>8.2} | {:>7.3} |",
-            c.frame(),
-            c.wall(),
-            c.gpu_total(),
-            c.gpu("depth + ambient"),
-            c.gpu("encode"),
-            l / floor_h,
-            floor_t.map_or("-".into(), |f| format!("{f:.1}")),
-            floor_t.map_or("-".into(), |f| format!("{:.3}", l / f)),
-            l / n_x_one,
+            "| {n:>3} | {frame:>9.2} | {lighting:>9.2} | {:>8.2} | {loop_ms:>10.2} | {floor_ms:>11.2} | {:>7.3} | {:>7.3} | {:>8.2} |",
+            c.gpu("readback copy"),
+            r[k],
+            lighting / loop_ms,
+            c.cpu("record + submit") + c.cpu("plan") + c.cpu("upload"),
         );
     }
-
-    // The 16 one-light scenes: per-light lighting passes, summed.
-    let per_light: Vec<f64> = cases[singles..].iter().map(lighting).collect();
-    let sum16: f64 = per_light.iter().sum();
-    let c16 = &cases[2];
-    let l16 = lighting(c16);
-    let f16 = here("loop 16");
     println!(
-        "\nthis run's floors [h]: Phong loop over 1 / 4 / 16 / 32 lights {:.2} / {:.2} / {:.2} / {:.2} ms \
-         (TOOLCHAIN 8.4 / 13.5 / 39 / -: this run's machine is {:.2}x TOOLCHAIN's at 16 lights); \
-         16 one-light draws in one rendering {:.2} ms; a constant-colour draw {:.2} ms \
-         (all additive into RGBA16F, clear excluded)",
-        here("loop 1"),
-        here("loop 4"),
-        f16,
-        here("loop 32"),
-        f16 / 39.0,
+        "\nGPU frame = the frame's first to last timestamp (every step, readback copy included); \
+         lighting = the steps named \"lighting...\" (here the one fused step: ambient + lights + \
+         encode); floor loop = this run's hand-written full-screen pass looping over the same \
+         lights (no depth, no materials, no encode); floor frame = clear + that pass + the same \
+         copy; R = GPU frame / floor frame; CPU = plan + upload + record + submit. \
+         16 one-light draws in one rendering {:.2} ms; a constant-colour draw {:.2} ms.",
         here("16 passes"),
         here("trivial"),
     );
     println!(
-        "one pass per light in the renderer: the 16 lights as 16 one-light scenes, lighting pass each \
-         median {:.2} ms (min {:.2}, max {:.2}), sum {sum16:.2} ms",
-        median(&per_light),
-        per_light.iter().copied().fold(f64::INFINITY, f64::min),
-        per_light.iter().copied().fold(0.0, f64::max),
+        "goals: R <= {GOAL} at 16 lights ({}), <= {GOAL_ONE} at 1 light ({})",
+        met(r[2] <= GOAL),
+        met(r[0] <= GOAL_ONE)
     );
-    println!("\n16 lights, lighting pass {l16:.2} ms:");
+
+    for c in &cases[COUNTS.len()..] {
+        println!(
+            "\n{} ({}x{}): GPU frame {:.2} ms, CPU {:.2} ms; steps:",
+            c.name,
+            c.scene.render.width,
+            c.scene.render.height,
+            c.gpu_total(),
+            c.cpu("record + submit") + c.cpu("plan") + c.cpu("upload"),
+        );
+        for (label, ms) in c.gpu_steps() {
+            println!("  {label}: {ms:.2} ms");
+        }
+    }
     println!(
-        "  / TOOLCHAIN's single-pass floor 39 ms      = {:>7.3}  (goal <= {GOAL}: {})",
-        l16 / 39.0,
-        met(l16 / 39.0 <= GOAL)
-    );
-    println!(
-        "  / this run's single-pass floor {f16:>7.2} ms = {:>7.3}  (goal <= {GOAL}: {})",
-        l16 / f16,
-        met(l16 / f16 <= GOAL)
-    );
-    println!(
-        "  / the 16 one-light passes summed           = {:>7.3}",
-        l16 / sum16
-    );
-    println!(
-        "  / 16 x (1-light pass)                      = {:>7.3}",
-        l16 / (16.0 * one_light)
-    );
-    println!(
-        "16 lights, whole frame {:.2} ms = {:.3} x 39 ms = {:.3} x this run's floor; GPU, all passes {:.2} ms",
-        c16.frame(),
-        c16.frame() / 39.0,
-        c16.frame() / f16,
-        c16.gpu_total()
-    );
-    println!(
-        "\nframe = Stats cpu_ms \"frame (extract + record + submit + wait)\"; draw() = wall time of \
-         Renderer::draw here (adds readback conversion); GPU all = first to last timestamp; \
-         depth+a = \"depth + ambient\"; encode = \"encode + copy\"; lighting = \"lighting: N lights in one pass\"; \
-         floor[h] = this run's own Phong loop pass; fl[T] = TOOLCHAIN.md's measured floor; \
-         N x 1-lt = N times this run's 1-light lighting pass"
+        "\nwhole frame at 16 lights / this run's single-pass floor = {:.3}",
+        r[2]
     );
 }
 

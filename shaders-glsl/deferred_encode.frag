@@ -4,6 +4,7 @@
 // G-buffer's surface, added to what the HDR target holds, tone-mapped and encoded. The depth
 // test keeps it to covered pixels; the encoded target was cleared to the background's code.
 #include "scene.glsl"
+#include "output.glsl"
 #include "variant.glsl"
 #include "position.glsl"
 #include "lighting.glsl"

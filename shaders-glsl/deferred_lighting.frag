@@ -4,6 +4,7 @@
 // added into the HDR target; drawn as one full-screen triangle that the depth test keeps
 // to covered pixels (and the stencil, for a volume light, to lit ones).
 #include "scene.glsl"
+#include "output.glsl"
 #include "variant.glsl"
 #include "position.glsl"
 #include "lighting.glsl"

@@ -2,6 +2,7 @@
 // The depth step of forward (multisampled) frames: depth, plus what every surface shows
 // lit or shadowed (ambient.glsl).
 #include "scene.glsl"
+#include "output.glsl"
 #include "ambient.glsl"
 
 layout(location = 0) in vec3 v_world;

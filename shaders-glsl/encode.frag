@@ -2,6 +2,7 @@
 #extension GL_EXT_samplerless_texture_functions : require
 // Resolve (nothing to average at 1 sample), tone map, encode.
 #include "scene.glsl"
+#include "output.glsl"
 #include "encode.glsl"
 
 layout(set = 2, binding = 0) uniform texture2D hdr;

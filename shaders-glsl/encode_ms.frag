@@ -2,6 +2,7 @@
 #extension GL_EXT_samplerless_texture_functions : require
 // msaa = 4: the samples' linear values averaged, then tone map and encode (INTERFACE.md).
 #include "scene.glsl"
+#include "output.glsl"
 #include "encode.glsl"
 
 layout(set = 2, binding = 0) uniform texture2DMS hdr;

@@ -2,6 +2,7 @@
 // Forward lighting (multisampled frames): the step's lights added onto the depth step,
 // the scene drawn again with depth EQUAL so only the visible surface is lit.
 #include "scene.glsl"
+#include "output.glsl"
 #include "variant.glsl"
 #include "position.glsl"
 #include "lighting.glsl"
@@ -15,8 +16,10 @@ layout(location = 2) flat in uint v_object;
 layout(location = 0) out vec4 out_color;
 
 void main() {
-    vec3 plane_normal = facing_plane_normal(v_world);
+    // Only shadowed lights look at the polygon's plane (the derivatives are taken in uniform
+    // control flow: the condition is a specialisation constant).
+    vec3 plane_normal = VARIANT_SHADOWS ? facing_plane_normal(v_world) : vec3(0.0);
     Surface s = make_surface(v_object, uint(gl_PrimitiveID), v_world, v_normal, gl_FrontFacing);
-    vec3 n_visibility = normalize(v_normal) * (gl_FrontFacing ? 1.0 : -1.0);
+    vec3 n_visibility = VARIANT_SHADOW_MAPS ? normalize(v_normal) * (gl_FrontFacing ? 1.0 : -1.0) : vec3(0.0);
     out_color = vec4(light_sum(s, plane_normal, n_visibility, pc.first_light, pc.light_count), 0.0);
 }

@@ -3,6 +3,7 @@
 // surface (include/gbuffer.glsl) that each later lighting step reads instead of drawing
 // the scene again.
 #include "scene.glsl"
+#include "output.glsl"
 #include "ambient.glsl"
 
 layout(location = 0) in vec3 v_world;

@@ -152,6 +152,22 @@ impl Case {
         })
     }
 
+    /// The GPU steps of the last frame's plan with the median of each.
+    pub fn gpu_steps(&self) -> Vec<(String, f64)> {
+        let Some(last) = self.frames.last() else {
+            return vec![];
+        };
+        last.gpu_ms
+            .iter()
+            .map(|(l, _)| {
+                let ms = median_of(&self.frames, |s| {
+                    s.gpu_ms.iter().find(|(k, _)| k == l).map(|(_, v)| *v)
+                });
+                (l.clone(), ms)
+            })
+            .collect()
+    }
+
     /// Every label seen, with its median (for a `SENKA_BENCH_VERBOSE=1` dump).
     pub fn all_labels(&self) -> BTreeMap<String, f64> {
         let mut m: BTreeMap<String, Vec<f64>> = BTreeMap::new();

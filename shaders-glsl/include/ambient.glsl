@@ -1,14 +1,13 @@
 // What every surface shows lit or shadowed: emissive + I_a k_a (L3); under the normals
 // debug view its normal as a colour, under the shadow-mask view nothing (the lights add
-// their visibility).
+// their visibility). Needs output.glsl.
 
 vec3 ambient_term(uint object, vec3 normal, bool front) {
     Material m = materials[objects[object].info.x];
-    uint debug_view = frame.info.y;
-    if (debug_view == DEBUG_NORMALS) {
+    if (OUTPUT_DEBUG == DEBUG_NORMALS) {
         vec3 n = normalize(normal) * (front ? 1.0 : -1.0);
         return n * 0.5 + 0.5;
     }
-    if (debug_view == DEBUG_SHADOW_MASK) return vec3(0.0);
+    if (OUTPUT_DEBUG == DEBUG_SHADOW_MASK) return vec3(0.0);
     return m.emissive_ior.xyz + frame.ambient.xyz * m.ka.xyz;
 }

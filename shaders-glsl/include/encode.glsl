@@ -1,6 +1,6 @@
 // Linear intensity to the 8-bit code of the PNG, as src/lighting/encode.rs: tone map,
 // clamp, then the exact IEC 61966-2-1 sRGB curve or no curve (linear).
-// The frame block says which tone map and encoding.
+// Which tone map and encoding: output.glsl.
 
 vec3 tonemap(vec3 c, uint op) {
     if (op == TONEMAP_REINHARD) return c / (vec3(1.0) + c);
@@ -13,7 +13,7 @@ float srgb_encode(float v) {
 }
 
 uvec4 encode_pixel(vec3 c) {
-    c = clamp(tonemap(max(c, vec3(0.0)), frame.info.z), 0.0, 1.0);
-    if (frame.info.w == ENCODING_SRGB) c = vec3(srgb_encode(c.r), srgb_encode(c.g), srgb_encode(c.b));
+    c = clamp(tonemap(max(c, vec3(0.0)), OUTPUT_TONEMAP), 0.0, 1.0);
+    if (OUTPUT_ENCODING == ENCODING_SRGB) c = vec3(srgb_encode(c.r), srgb_encode(c.g), srgb_encode(c.b));
     return uvec4(uvec3(round(255.0 * c)), 255u);
 }

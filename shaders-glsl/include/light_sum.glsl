@@ -1,7 +1,7 @@
 // The sum over a step's lights of visibility * f_att * spot * I_p * term at one surface
 // point (docs/interface.md "Lighting, exactly"), shared by the forward and the deferred
 // lighting steps. Under the shadow-mask debug view it sums visibility alone.
-// Needs scene.glsl, variant.glsl, lighting.glsl, shading.glsl and shadow_map.glsl.
+// Needs scene.glsl, variant.glsl, output.glsl, lighting.glsl, shading.glsl and shadow_map.glsl.
 
 bool faces_light(Light light, vec3 p, vec3 n) {
     vec3 l = light.info.x == LIGHT_DIRECTIONAL ? -light.direction_cos_cutoff.xyz : light.position_range.xyz - p;
@@ -18,7 +18,7 @@ vec3 facing_plane_normal(vec3 world) {
 // Lights [first, first + count) at surface s; `plane_normal` is the polygon's plane facing
 // the eye, `n_visibility` the normal the shadow-map lookup offsets along.
 vec3 light_sum(Surface s, vec3 plane_normal, vec3 n_visibility, uint first, uint count) {
-    bool mask = frame.info.y == DEBUG_SHADOW_MASK;
+    bool mask = OUTPUT_DEBUG == DEBUG_SHADOW_MASK;
     vec3 v = toward_eye(s.position);
     vec3 total = vec3(0.0);
     for (uint i = first; i < first + count; ++i) {

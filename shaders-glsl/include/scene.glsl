@@ -50,7 +50,7 @@ layout(std430, set = 0, binding = 2) readonly buffer Materials { Material materi
 
 layout(std140, set = 1, binding = 0) uniform FrameBlock {
     vec4 ambient;               // rgb I_a (L3)
-    uvec4 info;                 // x lights, y debug view (DEBUG_*), z TONEMAP_*, w ENCODING_*
+    uvec4 info;                 // x lights
 } frame;
 layout(std430, set = 1, binding = 1) readonly buffer Views { View views[]; };
 layout(std140, set = 1, binding = 2) uniform Lights { Light lights[MAX_LIGHTS]; };

@@ -75,7 +75,7 @@ pub struct GpuView {
 pub struct GpuFrame {
     /// rgb I_a (L3).
     pub ambient: Vec4,
-    /// x lights, y debug view code, z tone map code, w encoding code.
+    /// x lights (y, z, w reserved: what a frame outputs specialises its pipelines).
     pub info: [u32; 4],
 }
 

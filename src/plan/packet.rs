@@ -116,6 +116,7 @@ pub struct AtlasDesc {
 /// The output image and what it is encoded with.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Output {
+    pub debug: Option<DebugView>,
     pub width: u32,
     pub height: u32,
     pub samples: u32,
@@ -178,6 +179,7 @@ impl FramePacket {
             (scene.render.tonemap, scene.render.encoding)
         };
         self.output = Some(Output {
+            debug: options.debug,
             width: scene.render.width,
             height: scene.render.height,
             samples: scene.render.msaa,
@@ -201,12 +203,7 @@ impl FramePacket {
         self.pack_objects(scene, data);
         self.frame = Some(GpuFrame {
             ambient: scene.ambient.extend(0.0),
-            info: [
-                scene.lights.len() as u32,
-                DebugView::code_of(options.debug),
-                tonemap.gpu_code(),
-                encoding.gpu_code(),
-            ],
+            info: [scene.lights.len() as u32, 0, 0, 0],
         });
         match volumes {
             Some(geometry) => volumes::extract(

@@ -5,7 +5,7 @@
 use super::passes::{
     self, depth_ambient, encode::DeferredLights, lighting, shadow_volume::Volumes, Geometry,
 };
-use super::pipelines::{LitPass, Pipelines, Variant};
+use super::pipelines::{LitPass, OutputVariant, Pipelines, Variant};
 use super::resources::{SceneBuffers, Targets, VolumeBuffers};
 use crate::plan::{Draw, FramePacket, FramePlan, LightSet, Step, StepName, Surfaces};
 use crate::vk::{Buffer, Cmd, DescriptorSet, Image, PipelineLayout, Timestamps};
@@ -37,7 +37,8 @@ pub fn record(
     timestamps.mark(cmd, "start");
     cmd.bind_sets(r.layout, &[&r.scene.set, r.frame_set, &r.targets.set]);
     let samples = packet.output().samples;
-    let fixed = r.pipelines.fixed(samples);
+    let output = OutputVariant::of(&packet.output());
+    let fixed = r.pipelines.fixed(samples, output);
     let geometry = Geometry {
         vertices: &r.scene.vertices,
         indices: &r.scene.indices,
@@ -51,7 +52,11 @@ pub fn record(
         move |d: &Draw| {
             pipelines.lit(
                 pass,
-                Variant::new(lights.as_ref(), std::slice::from_ref(&(d.brdf, d.shading))),
+                Variant::new(
+                    lights.as_ref(),
+                    std::slice::from_ref(&(d.brdf, d.shading)),
+                    output,
+                ),
             )
         }
     };
@@ -166,7 +171,7 @@ pub fn record(
                             LitPass::Deferred {
                                 stencilled: *stencilled,
                             },
-                            Variant::new(Some(lights), groups),
+                            Variant::new(Some(lights), groups, output),
                         );
                         lighting::record(
                             cmd,
@@ -193,7 +198,7 @@ pub fn record(
                 let pipeline = match deferred {
                     Some(_) => r.pipelines.lit(
                         LitPass::DeferredEncode,
-                        Variant::new(lights.as_ref(), groups),
+                        Variant::new(lights.as_ref(), groups, output),
                     ),
                     None => &fixed.encode,
                 };

@@ -1,18 +1,44 @@
 //! Every pipeline a frame plan can ask for, built the first time a plan needs it and kept
-//! for the renderer's life. Fixed ones per sample count; the shaders that evaluate lights
-//! are specialised per variant (shaders-glsl/include/variant.glsl): the BRDFs and shading
-//! models of the surfaces they draw and what their lights need, so no pixel pays for a
-//! model it does not use.
+//! for the renderer's life. Every fragment shader is specialised to what the frame outputs
+//! (shaders-glsl/include/output.glsl: debug view, tone map, encoding); the shaders that
+//! evaluate lights also per variant (variant.glsl): the BRDFs and shading models of the
+//! surfaces they draw and what their lights need, so no pixel pays for a model it does not
+//! use (llvmpipe runs every branch).
 
 use super::shaders;
-use crate::codes::{Brdf, Shading};
+use crate::codes::{Brdf, DebugView, Shading};
 use crate::config::{SHADOW_MAP_DEPTH_BIAS_CONSTANT, SHADOW_MAP_DEPTH_BIAS_SLOPE};
-use crate::plan::{FramePacket, FramePlan, LightSet, Step, Surfaces};
+use crate::plan::{FramePacket, FramePlan, LightSet, Output, Step, Surfaces};
 use crate::vk::{
     formats, Blend, ColorTarget, Context, Format, Pipeline, PipelineDesc, PipelineLayout,
 };
 use crate::Result;
 use std::collections::HashMap;
+
+/// What a frame outputs: output.glsl's constants.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct OutputVariant {
+    pub debug: u32,
+    pub tonemap: u32,
+    pub encoding: u32,
+}
+
+impl OutputVariant {
+    pub fn of(output: &Output) -> OutputVariant {
+        OutputVariant {
+            debug: DebugView::code_of(output.debug),
+            tonemap: output.tonemap.gpu_code(),
+            encoding: output.encoding.gpu_code(),
+        }
+    }
+
+    /// Constants 0-5 (variant.glsl) unset, 6-8 this output's.
+    fn constants(&self) -> [u32; 9] {
+        let mut c = [0; 9];
+        c[6..].copy_from_slice(&[self.debug, self.tonemap, self.encoding]);
+        c
+    }
+}
 
 /// One specialisation of a shader that evaluates lights.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -24,11 +50,16 @@ pub struct Variant {
     pub attenuation: bool,
     pub shadow_maps: bool,
     pub shadows: bool,
+    pub output: OutputVariant,
 }
 
 impl Variant {
     /// For `lights` (none: the ambient term alone) on surfaces of these models.
-    pub fn new(lights: Option<&LightSet>, groups: &[(Brdf, Shading)]) -> Variant {
+    pub fn new(
+        lights: Option<&LightSet>,
+        groups: &[(Brdf, Shading)],
+        output: OutputVariant,
+    ) -> Variant {
         let (kinds, attenuation, shadow_maps, shadows) = lights
             .map_or((0, false, false, false), |s| {
                 (s.kinds, s.attenuation, s.shadow_maps, s.shadows)
@@ -40,20 +71,23 @@ impl Variant {
             attenuation,
             shadow_maps,
             shadows,
+            output,
         }
     }
 
-    /// The constants of variant.glsl, in constant_id order.
-    fn constants(&self) -> [u32; 6] {
+    /// The constants of variant.glsl and output.glsl, in constant_id order.
+    fn constants(&self) -> [u32; 9] {
         let flags = [self.shadow_maps, self.shadows, self.attenuation].map(u32::from);
-        [
+        let mut c = self.output.constants();
+        c[..6].copy_from_slice(&[
             self.brdfs,
             self.shadings,
             self.kinds,
             flags[0],
             flags[1],
             flags[2],
-        ]
+        ]);
+        c
     }
 }
 
@@ -84,7 +118,7 @@ pub struct Fixed {
 pub struct Pipelines {
     ctx: Context,
     pub shadow_depth: Pipeline,
-    fixed: HashMap<u32, Fixed>,
+    fixed: HashMap<(u32, OutputVariant), Fixed>,
     lit: HashMap<(LitPass, Variant), Pipeline>,
 }
 
@@ -102,8 +136,8 @@ impl Pipelines {
         })
     }
 
-    pub fn fixed(&self, samples: u32) -> &Fixed {
-        &self.fixed[&samples]
+    pub fn fixed(&self, samples: u32, output: OutputVariant) -> &Fixed {
+        &self.fixed[&(samples, output)]
     }
 
     pub fn lit(&self, pass: LitPass, variant: Variant) -> &Pipeline {
@@ -118,9 +152,10 @@ impl Pipelines {
         packet: &FramePacket,
     ) -> Result<()> {
         let samples = packet.output().samples;
-        if !self.fixed.contains_key(&samples) {
-            let fixed = Fixed::new(&self.ctx, layout, samples)?;
-            self.fixed.insert(samples, fixed);
+        let output = OutputVariant::of(&packet.output());
+        if !self.fixed.contains_key(&(samples, output)) {
+            let fixed = Fixed::new(&self.ctx, layout, samples, output)?;
+            self.fixed.insert((samples, output), fixed);
         }
         for (pass, variant) in lit_pipelines(plan, packet) {
             if !self.lit.contains_key(&(pass, variant)) {
@@ -136,11 +171,15 @@ impl Pipelines {
 /// one for all the surfaces in view.
 pub fn lit_pipelines(plan: &FramePlan, packet: &FramePacket) -> Vec<(LitPass, Variant)> {
     let samples = packet.output().samples;
+    let output = OutputVariant::of(&packet.output());
     let groups = &packet.draw_groups;
     let per_group = |pass, lights: Option<LightSet>| {
-        groups
-            .iter()
-            .map(move |g| (pass, Variant::new(lights.as_ref(), std::slice::from_ref(g))))
+        groups.iter().map(move |g| {
+            (
+                pass,
+                Variant::new(lights.as_ref(), std::slice::from_ref(g), output),
+            )
+        })
     };
     let mut out = vec![];
     for step in &plan.steps {
@@ -169,11 +208,11 @@ pub fn lit_pipelines(plan: &FramePlan, packet: &FramePacket) -> Vec<(LitPass, Va
                 LitPass::Deferred {
                     stencilled: *stencilled,
                 },
-                Variant::new(Some(lights), groups),
+                Variant::new(Some(lights), groups, output),
             )),
             Step::Encode { lights } if plan.needs_gbuffer() => out.push((
                 LitPass::DeferredEncode,
-                Variant::new(lights.as_ref(), groups),
+                Variant::new(lights.as_ref(), groups, output),
             )),
             _ => {}
         }
@@ -238,10 +277,17 @@ fn build_lit(
 }
 
 impl Fixed {
-    fn new(ctx: &Context, layout: &PipelineLayout, samples: u32) -> Result<Fixed> {
+    fn new(
+        ctx: &Context,
+        layout: &PipelineLayout,
+        samples: u32,
+        output: OutputVariant,
+    ) -> Result<Fixed> {
         let ds = Some(ctx.depth_stencil_format());
+        let constants = output.constants();
         let build = |desc: PipelineDesc, colors: &[ColorTarget]| {
-            Pipeline::new(ctx, layout, &desc.targets(colors, ds, samples))
+            let desc = desc.specialized(&constants).targets(colors, ds, samples);
+            Pipeline::new(ctx, layout, &desc)
         };
         let hdr = [ColorTarget::written(formats::HDR, Blend::None)];
         // Stencil writers leave the colour attachment of their rendering untouched.
@@ -292,6 +338,7 @@ impl Fixed {
                 &PipelineDesc::fullscreen()
                     .named("encode")
                     .shaders(shaders::FULLSCREEN_VERT, Some(encode_frag))
+                    .specialized(&constants)
                     .targets(
                         &[ColorTarget::written(formats::ENCODED, Blend::None)],
                         None,
