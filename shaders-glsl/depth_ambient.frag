@@ -7,9 +7,8 @@
 
 layout(location = 0) in vec3 v_world;
 layout(location = 1) in vec3 v_normal;
-layout(location = 2) flat in uint v_object;
 layout(location = 0) out vec4 out_color;
 
 void main() {
-    out_color = vec4(ambient_term(v_object, v_normal, gl_FrontFacing), 1.0);
+    out_color = vec4(ambient_term(pc.object, v_normal, gl_FrontFacing), 1.0);
 }

@@ -8,7 +8,6 @@
 
 layout(location = 0) in vec3 v_world;
 layout(location = 1) in vec3 v_normal;
-layout(location = 2) flat in uint v_object;
 layout(location = 0) out vec4 out_color;
 layout(location = 1) out vec4 out_position;
 layout(location = 2) out vec4 out_normal;
@@ -18,8 +17,8 @@ void main() {
     // The polygon's plane facing the eye (as light_sum.glsl's facing_plane_normal).
     vec3 plane = normalize(cross(dFdx(v_world), dFdy(v_world)));
     if (dot(plane, views[pc.view].eye.xyz - v_world) < 0.0) plane = -plane;
-    out_color = vec4(ambient_term(v_object, v_normal, gl_FrontFacing), 1.0);
+    out_color = vec4(ambient_term(pc.object, v_normal, gl_FrontFacing), 1.0);
     out_position = vec4(v_world, plane.x);
     out_normal = vec4(v_normal, plane.y);
-    out_ids = uvec4(v_object, uint(gl_PrimitiveID), floatBitsToUint(plane.z), gl_FrontFacing ? 1u : 0u);
+    out_ids = uvec4(pc.object, uint(gl_PrimitiveID), floatBitsToUint(plane.z), gl_FrontFacing ? 1u : 0u);
 }

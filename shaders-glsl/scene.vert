@@ -8,7 +8,6 @@ layout(location = 1) in vec3 a_normal;
 
 layout(location = 0) out vec3 v_world;
 layout(location = 1) out vec3 v_normal;
-layout(location = 2) flat out uint v_object;
 
 invariant gl_Position;
 out float gl_ClipDistance[1];
@@ -19,7 +18,6 @@ void main() {
     vec4 world = object_to_world(o.model, a_position);
     v_world = world.xyz;
     v_normal = mat3(o.normal_matrix) * a_normal;
-    v_object = gl_InstanceIndex;
     gl_Position = scene_clip_position(o.model, a_position);
     gl_ClipDistance[0] = dot(views[pc.view].clip_plane, world);
 }

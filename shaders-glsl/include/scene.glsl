@@ -57,10 +57,11 @@ layout(std140, set = 1, binding = 2) uniform Lights { Light lights[MAX_LIGHTS]; 
 layout(std430, set = 1, binding = 3) readonly buffer Objects { Object objects[]; };
 layout(std430, set = 1, binding = 4) readonly buffer ShadowLayers { ShadowLayer shadow_layers[]; };
 
-// Per-draw constants: the view drawn from, and the lights a lighting step loops over.
+// Per-draw constants: the view drawn from, the lights a lighting step loops over, and the
+// object a scene draw draws (fragment shaders index objects by it: one load for all lanes).
 layout(push_constant) uniform Push {
     uint view;
     uint first_light;
     uint light_count;
-    uint reserved;
+    uint object;
 } pc;

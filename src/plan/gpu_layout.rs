@@ -79,14 +79,16 @@ pub struct GpuFrame {
     pub info: [u32; 4],
 }
 
-/// The `Push` block: which view a draw is seen from and which lights it adds.
+/// The `Push` block: which view a draw is seen from, which lights it adds, and which
+/// object it draws (the fragment shaders read the object's data through this uniform
+/// index: llvmpipe loads it once for all lanes instead of gathering it per pixel).
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable, Debug, Default, PartialEq, Eq)]
 pub struct Push {
     pub view: u32,
     pub first_light: u32,
     pub light_count: u32,
-    pub reserved: u32,
+    pub object: u32,
 }
 
 const _: () = assert!(std::mem::size_of::<GpuLight>() == 96);

@@ -6,6 +6,7 @@
 use super::{check, Buffer, Context, DescriptorSet, Image, Pipeline, PipelineLayout};
 use crate::Result;
 use ash::vk;
+use std::sync::atomic::{AtomicU32, Ordering};
 
 /// A command buffer being recorded.
 pub struct Cmd<'a> {
@@ -202,6 +203,21 @@ pub struct Rendering<'a> {
     pub size: Option<(u32, u32)>,
 }
 
+/// A fault injected on purpose, for the negative control of synchronisation validation
+/// (tests/sync_negative_control.rs): barriers from one use to another keep their layout
+/// transition but order nothing (no stages, no accesses). Packed as `from << 8 | to`, or
+/// `NO_FAULT`.
+static SKIPPED_BARRIER: AtomicU32 = AtomicU32::new(NO_FAULT);
+const NO_FAULT: u32 = u32::MAX;
+
+/// Strips the synchronisation from every barrier from `from` to `to` recorded from now on
+/// (`None`: none). A test's negative control only: a frame recorded with it has a hazard.
+#[doc(hidden)]
+pub fn strip_barriers_for_negative_control(skip: Option<(ImageUse, ImageUse)>) {
+    let packed = skip.map_or(NO_FAULT, |(a, b)| (a as u32) << 8 | b as u32);
+    SKIPPED_BARRIER.store(packed, Ordering::SeqCst);
+}
+
 impl Cmd<'_> {
     /// Makes `image` ready for `next`, ordering it after its previous recorded use (a
     /// barrier is recorded unless both are reads in the same layout).
@@ -211,6 +227,11 @@ impl Cmd<'_> {
         if prev == next && a.writes == vk::AccessFlags2::NONE {
             return;
         }
+        let fault = SKIPPED_BARRIER.load(Ordering::Relaxed) == (prev as u32) << 8 | next as u32;
+        let (src_stages, src_writes, dst_stages, dst_access) = match fault {
+            false => (a.stages, a.writes, b.stages, b.reads | b.writes),
+            true => Default::default(),
+        };
         let old_layout = match contents {
             Contents::Keep => a.layout,
             Contents::Discard => vk::ImageLayout::UNDEFINED,
@@ -218,10 +239,10 @@ impl Cmd<'_> {
         let barrier = vk::ImageMemoryBarrier2::default()
             .image(image.raw)
             .subresource_range(image.full_range())
-            .src_stage_mask(a.stages)
-            .src_access_mask(a.writes)
-            .dst_stage_mask(b.stages)
-            .dst_access_mask(b.reads | b.writes)
+            .src_stage_mask(src_stages)
+            .src_access_mask(src_writes)
+            .dst_stage_mask(dst_stages)
+            .dst_access_mask(dst_access)
             .old_layout(old_layout)
             .new_layout(b.layout);
         let barriers = [barrier];

@@ -15,7 +15,10 @@ mod pipeline;
 mod query;
 
 pub use ash::vk as raw;
-pub use commands::{Attachment, Cmd, Contents, ImageUse, Load, Recorder, Rendering};
+pub use commands::{
+    strip_barriers_for_negative_control, Attachment, Cmd, Contents, ImageUse, Load, Recorder,
+    Rendering,
+};
 pub use context::{Context, ContextOptions, DeviceInfo};
 pub use descriptor::{Binding, DescriptorPool, DescriptorSet, DescriptorSetLayout};
 pub use image::{formats, Format, Image, ImageDesc, Sampler, SamplerDesc};

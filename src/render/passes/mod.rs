@@ -30,7 +30,7 @@ pub enum Culling {
 
 /// Draws `draws` seen from `view`, one indexed draw each with the pipeline `pipeline_of`
 /// gives it (bound only when it changes); the object's index rides in firstInstance
-/// (gl_InstanceIndex).
+/// (gl_InstanceIndex, for the vertex shader) and in the push constants (for fragments).
 pub fn draw_objects<'p>(
     cmd: &Cmd,
     geometry: Geometry,
@@ -47,9 +47,15 @@ pub fn draw_objects<'p>(
         let pipeline = pipeline_of(d);
         if bound != Some(pipeline as *const Pipeline) {
             cmd.bind_pipeline(pipeline);
-            cmd.push(pipeline, &push);
             bound = Some(pipeline);
         }
+        cmd.push(
+            pipeline,
+            &Push {
+                object: d.object,
+                ..push
+            },
+        );
         let clockwise = d.mirrored != (view_front == FrontFace::Clockwise);
         cmd.set_faces(d.two_sided || culling == Culling::None, clockwise);
         cmd.draw_indexed(d.index_count, d.first_index, d.base_vertex, d.object);

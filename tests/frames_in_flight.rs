@@ -1,0 +1,176 @@
+//! Frames in flight and resources by lifetime, with the validation layer's synchronisation
+//! validation on (this test binary turns it on before its first device is made):
+//! - 200 frames of a scene whose shadowed lights move every frame, submitted two ahead,
+//!   each equal byte for byte to a single-frame render of the same state (what a race on a
+//!   per-frame ring would break, and a static scene would hide);
+//! - a resize between two frames rebuilds the targets only, and gives a fresh render's image;
+//! - a second frame of the same scene uploads only per-frame data.
+
+mod common;
+
+use common::scenes::{shadow_stage, stage_light};
+use glam::Vec3;
+use senka::render::{RenderOptions, Renderer};
+use senka::scene::{LightKind, Scene, ShadowTechnique};
+use senka::vk::{Context, ContextOptions};
+use std::collections::VecDeque;
+
+/// A renderer of its own with validation and synchronisation validation on.
+fn renderer() -> Renderer {
+    // The loader reads the variable when an instance is made: set once, before the first.
+    static SYNC_VALIDATION: std::sync::Once = std::sync::Once::new();
+    SYNC_VALIDATION.call_once(|| {
+        std::env::set_var(
+            "VK_LAYER_ENABLES",
+            "VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT",
+        )
+    });
+    let ctx = Context::new(&ContextOptions {
+        validation: true,
+        ..Default::default()
+    })
+    .unwrap_or_else(|e| {
+        panic!("GPU tests need a Vulkan device and the validation layer: {e}\nfix: apt-get install mesa-vulkan-drivers vulkan-validationlayers")
+    });
+    Renderer::new(&ctx).expect("renderer")
+}
+
+fn assert_no_messages(r: &Renderer, what: &str) {
+    let messages = r.context().take_validation_messages();
+    assert!(
+        messages.is_empty(),
+        "{what}: {} validation message(s):\n{}",
+        messages.len(),
+        messages.join("\n")
+    );
+}
+
+/// The stage with a PCF point light and a volume directional light, and a dim unshadowed
+/// fill light, at `size` pixels.
+fn moving_scene(size: u32) -> Scene {
+    let mut s = shadow_stage(size, true);
+    let mut pcf = stage_light("point", ShadowTechnique::Pcf);
+    pcf.shadow_map_size = 256;
+    s.lights.push(pcf);
+    s.lights
+        .push(stage_light("directional", ShadowTechnique::Volume));
+    let mut fill = stage_light("spot", ShadowTechnique::None);
+    fill.intensity = Vec3::splat(0.3);
+    s.lights.push(fill);
+    s
+}
+
+/// Frame `i`'s state: the point light circles the stage, the directional light sweeps.
+fn at_frame(base: &Scene, i: usize) -> Scene {
+    let mut s = base.clone();
+    let t = i as f32 * 0.031;
+    if let LightKind::Point { position } = &mut s.lights[0].kind {
+        *position = Vec3::new(1.2 * t.cos(), 2.1 + 0.3 * (3.0 * t).sin(), 1.2 * t.sin());
+    }
+    if let LightKind::Directional { direction } = &mut s.lights[1].kind {
+        *direction = Vec3::new(0.7 * (2.0 * t).cos(), -1.0, 0.45 + 0.3 * t.sin()).normalize();
+    }
+    s
+}
+
+#[test]
+fn two_hundred_moving_frames_in_flight_equal_single_renders() {
+    let mut stream = renderer();
+    let mut single = Renderer::new(stream.context()).expect("second renderer");
+    let base = moving_scene(72);
+    let options = RenderOptions::default();
+    let mut prepared = stream.prepare(&base).expect("prepare");
+    let mut pending = VecDeque::new();
+    let mut compared = 0;
+    let mut check = |stream: &mut Renderer, (i, state, ticket): (usize, Scene, _)| {
+        let out = stream.finish(ticket).expect("finish");
+        let expected = single.render(&state, &options).expect("single render");
+        assert_eq!(out.pixels.len(), expected.pixels.len());
+        let differing = out
+            .pixels
+            .iter()
+            .zip(&expected.pixels)
+            .filter(|(a, b)| a != b)
+            .count();
+        assert_eq!(
+            differing, 0,
+            "frame {i}: {differing} pixels differ from a single-frame render of its state"
+        );
+        compared += 1;
+    };
+    for i in 0..200 {
+        let state = at_frame(&base, i);
+        let ticket = stream
+            .submit(&mut prepared, &state, &options, true)
+            .expect("submit");
+        pending.push_back((i, state, ticket));
+        // Two frames in flight: collect the older one only once the next is submitted.
+        if pending.len() > 2 {
+            check(&mut stream, pending.pop_front().unwrap());
+        }
+    }
+    while let Some(p) = pending.pop_front() {
+        check(&mut stream, p);
+    }
+    assert_eq!(compared, 200);
+    assert_no_messages(&stream, "200 frames in flight");
+    let c = stream.counters();
+    println!("200 frames in flight: {c:?}");
+    assert_eq!(
+        (
+            c.scene_uploads,
+            c.volume_uploads,
+            c.target_builds,
+            c.atlas_builds
+        ),
+        (1, 1, 1, 1),
+        "one upload of everything a moving light does not change"
+    );
+}
+
+#[test]
+fn a_resize_rebuilds_the_targets_only() {
+    let mut r = renderer();
+    let mut s = moving_scene(64);
+    let first = r.render(&s, &RenderOptions::default()).expect("render");
+    let before = r.counters();
+    s.render.width = 80;
+    s.render.height = 56;
+    let resized = r.render(&s, &RenderOptions::default()).expect("render");
+    let after = r.counters();
+    assert_no_messages(&r, "resize");
+    println!("before the resize {before:?}, after {after:?}");
+    assert_eq!(after.scene_uploads, before.scene_uploads, "no mesh upload");
+    assert_eq!(after.volume_uploads, before.volume_uploads);
+    assert_eq!(after.atlas_builds, before.atlas_builds);
+    assert_eq!(after.target_builds, before.target_builds + 1);
+    assert_eq!((first.width, resized.width, resized.height), (64, 80, 56));
+    let mut fresh = renderer();
+    let expected = fresh.render(&s, &RenderOptions::default()).expect("render");
+    assert!(
+        resized.pixels == expected.pixels,
+        "the resized frame equals a fresh render at the new size"
+    );
+    assert_eq!(fresh.counters().scene_uploads, 1);
+}
+
+#[test]
+fn a_second_frame_uploads_only_per_frame_data() {
+    let mut r = renderer();
+    let s = moving_scene(48);
+    let a = r.render(&s, &RenderOptions::default()).expect("render");
+    let moved = at_frame(&s, 17);
+    let b = r.render(&moved, &RenderOptions::default()).expect("render");
+    let c = r.counters();
+    assert_eq!(
+        (c.frames, c.scene_uploads, c.target_builds),
+        (2, 1, 1),
+        "{c:?}"
+    );
+    assert!(a.pixels != b.pixels, "the moved lights changed the image");
+    // Another scene (a new mesh) is uploaded anew.
+    let other = shadow_stage(48, false);
+    r.render(&other, &RenderOptions::default()).expect("render");
+    assert_eq!(r.counters().scene_uploads, 2);
+    assert_no_messages(&r, "uploads");
+}
