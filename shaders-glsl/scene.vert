@@ -17,7 +17,9 @@ void main() {
     Object o = objects[gl_InstanceIndex];
     vec4 world = object_to_world(o.model, a_position);
     v_world = world.xyz;
-    v_normal = mat3(o.normal_matrix) * a_normal;
+    // S2/S3: normalised per vertex (as the reference does) before it is interpolated; Phong
+    // shading renormalises per pixel, so under a non-uniform scale both see the same normal.
+    v_normal = normalize(mat3(o.normal_matrix) * a_normal);
     gl_Position = scene_clip_position(o.model, a_position);
     gl_ClipDistance[0] = dot(views[pc.view].clip_plane, world);
 }

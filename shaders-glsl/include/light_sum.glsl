@@ -25,11 +25,13 @@ vec3 light_sum(Surface s, vec3 plane_normal, vec3 n_visibility, uint first, uint
         Light light = lights[i];
         uint technique = light.info.y;
         float visibility = 1.0; // volume and planar lights are masked by the stencil
-        if (VARIANT_SHADOWS && technique != SHADOW_NONE && !faces_light(light, s.position, plane_normal)) {
-            // A polygon whose plane faces away from the light lies in its own shadow, as a
-            // shadow ray from it would find; the stencil alone cannot say so here: this
-            // point sits exactly on its own near cap, where the depth-fail count depends on
-            // the view (the terminator band of smooth normals on a tessellated mesh).
+        if (VARIANT_SHADOWS && technique != SHADOW_NONE && s.casts_shadows
+                && !faces_light(light, s.position, plane_normal)) {
+            // A caster's polygon whose plane faces away from the light lies in its own
+            // shadow, as a shadow ray from it would find; the stencil alone cannot say so
+            // here: this point sits exactly on its own near cap, where the depth-fail count
+            // depends on the view (the terminator band of smooth normals on a tessellated
+            // mesh). An object that casts no shadow blocks no light, its own polygons included.
             visibility = 0.0;
         } else if (VARIANT_SHADOW_MAPS && (technique == SHADOW_MAP || technique == SHADOW_PCF)) {
             visibility = shadow_map_visibility(light, s.position, n_visibility);

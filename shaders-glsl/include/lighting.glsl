@@ -40,7 +40,7 @@ float incidence(Light light, vec3 p, out vec3 l) {
         spot = spot_factor(dot(light.direction_cos_cutoff.xyz, -l), light.direction_cos_cutoff.w, light.intensity_cos_inner.w);
     }
     // Beyond the range (or at the light itself) the light adds nothing.
-    bool reaches = d <= light.position_range.w && d2 > 0.0;
+    bool reaches = (!VARIANT_RANGE || d <= light.position_range.w) && d2 > 0.0;
     float f_att = VARIANT_ATTENUATION ? attenuation(light, d) : 1.0;
     return reaches ? f_att * spot : 0.0;
 }
@@ -115,33 +115,37 @@ float oren_nayar_factor(float sigma, vec3 n, vec3 l, vec3 v) {
 
 // The "term" of INTERFACE.md: the lecture's models without 1/pi (L2, L9, L10), the
 // physically based ones as pi * f_r * (N.L) (L11).
+// The lecture's models are written without early returns: llvmpipe executes both sides of
+// a branch anyway, and a select is cheaper than the masks a return needs.
 vec3 reflectance_term(Material m, vec3 n, vec3 l, vec3 v) {
     float n_dot_l = dot(n, l);
-    if (n_dot_l <= 0.0) return vec3(0.0);
+    bool lit = n_dot_l > 0.0;
     vec3 kd = m.kd_shininess.xyz;
     vec3 ks = m.ks_roughness.xyz;
     float s = m.kd_shininess.w;
     uint brdf = m.info.x;
-    if (is_brdf(BRDF_LAMBERT, brdf)) return kd * n_dot_l; // L2
+    if (is_brdf(BRDF_LAMBERT, brdf)) return lit ? kd * n_dot_l : vec3(0.0); // L2
     if (is_brdf(BRDF_PHONG, brdf)) { // L9, R from L1
         vec3 r = 2.0 * n_dot_l * n - l;
-        return kd * n_dot_l + ks * pow(max(dot(r, v), 0.0), s);
+        return lit ? kd * n_dot_l + ks * pow(max(dot(r, v), 0.0), s) : vec3(0.0);
     }
     if (is_brdf(BRDF_BLINN_PHONG, brdf)) { // L10
         vec3 h = l + v;
         h = dot(h, h) > 0.0 ? normalize(h) : vec3(0.0);
-        return kd * n_dot_l + ks * pow(max(dot(n, h), 0.0), s);
+        return lit ? kd * n_dot_l + ks * pow(max(dot(n, h), 0.0), s) : vec3(0.0);
     }
+    if (!lit) return vec3(0.0);
     if (is_brdf(BRDF_COOK_TORRANCE, brdf)) return PI * (kd / PI + microfacet_lobe(m, n, l, v, true)) * n_dot_l;
     if (is_brdf(BRDF_TORRANCE_SPARROW, brdf)) return PI * (kd / PI + microfacet_lobe(m, n, l, v, false)) * n_dot_l;
     if (is_brdf(BRDF_OREN_NAYAR, brdf)) return PI * (kd / PI * oren_nayar_factor(m.ks_roughness.w, n, l, v)) * n_dot_l;
     return vec3(0.0); // a BRDF outside the variant: never drawn with it
 }
 
-// f_att * spot * I_p * term: one light at a surface point, before visibility.
+// f_att * spot * I_p * term: one light at a surface point, before visibility. Where the
+// light adds nothing (factor 0) the term may be NaN (at the light itself): selected away.
 vec3 unshadowed(Light light, Material m, vec3 p, vec3 n, vec3 v) {
     vec3 l;
     float factor = incidence(light, p, l);
-    if (factor == 0.0) return vec3(0.0);
-    return factor * light.intensity_cos_inner.xyz * reflectance_term(m, n, l, v);
+    vec3 lit = factor * light.intensity_cos_inner.xyz * reflectance_term(m, n, l, v);
+    return factor == 0.0 ? vec3(0.0) : lit;
 }

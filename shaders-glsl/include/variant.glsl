@@ -1,6 +1,6 @@
 // Specialisation constants of the shaders that evaluate lights, set per pipeline
 // (src/render/variants.rs): the BRDFs and shading models its surfaces use, the light kinds
-// of its lights, and whether any of them attenuates, has shadow maps or shadows at all.
+// of its lights, and whether any of them attenuates, has a range, shadow maps or shadows.
 // The defaults keep every run-time switch. On lavapipe this matters more than anywhere:
 // llvmpipe runs both sides of every branch under a mask, so each model left in the shader
 // costs every pixel, taken or not.
@@ -11,6 +11,8 @@ layout(constant_id = 2) const uint VARIANT_LIGHT_KINDS = LIGHT_ALL_BITS; // bit 
 layout(constant_id = 3) const bool VARIANT_SHADOW_MAPS = true;
 layout(constant_id = 4) const bool VARIANT_SHADOWS = true;
 layout(constant_id = 5) const bool VARIANT_ATTENUATION = true; // some light attenuates (L6, L7)
+// (ids 6-8: output.glsl)
+layout(constant_id = 9) const bool VARIANT_RANGE = true; // some light has a range
 
 bool variant_has_kind(uint kind) {
     return (VARIANT_LIGHT_KINDS & (1u << kind)) != 0u;

@@ -20,6 +20,8 @@ pub struct LightSet {
     pub kinds: u32,
     /// Some light attenuates with distance (L6 or L7).
     pub attenuation: bool,
+    /// Some light has a range (adds nothing beyond it).
+    pub range: bool,
     /// Some light uses a shadow map (map or pcf).
     pub shadow_maps: bool,
     /// Some light has shadows of any technique.
@@ -37,6 +39,7 @@ impl LightSet {
             attenuation: lights
                 .iter()
                 .any(|l| l.info[2] != crate::codes::AttenuationMode::None.gpu_code()),
+            range: lights.iter().any(|l| l.position_range.w < f32::MAX),
             shadow_maps: lights.iter().any(|l| {
                 [ShadowTechnique::Map, ShadowTechnique::Pcf]
                     .map(ShadowTechnique::gpu_code)

@@ -32,10 +32,10 @@ impl OutputVariant {
         }
     }
 
-    /// Constants 0-5 (variant.glsl) unset, 6-8 this output's.
-    fn constants(&self) -> [u32; 9] {
-        let mut c = [0; 9];
-        c[6..].copy_from_slice(&[self.debug, self.tonemap, self.encoding]);
+    /// Constants 0-5 and 9 (variant.glsl) unset, 6-8 this output's.
+    fn constants(&self) -> [u32; 10] {
+        let mut c = [0; 10];
+        c[6..9].copy_from_slice(&[self.debug, self.tonemap, self.encoding]);
         c
     }
 }
@@ -48,6 +48,7 @@ pub struct Variant {
     pub shadings: u32,
     pub kinds: u32,
     pub attenuation: bool,
+    pub range: bool,
     pub shadow_maps: bool,
     pub shadows: bool,
     pub output: OutputVariant,
@@ -60,23 +61,30 @@ impl Variant {
         groups: &[(Brdf, Shading)],
         output: OutputVariant,
     ) -> Variant {
-        let (kinds, attenuation, shadow_maps, shadows) = lights
-            .map_or((0, false, false, false), |s| {
-                (s.kinds, s.attenuation, s.shadow_maps, s.shadows)
-            });
+        let none = LightSet {
+            first: 0,
+            count: 0,
+            kinds: 0,
+            attenuation: false,
+            range: false,
+            shadow_maps: false,
+            shadows: false,
+        };
+        let s = lights.unwrap_or(&none);
         Variant {
             brdfs: groups.iter().fold(0, |m, g| m | 1 << g.0.gpu_code()),
             shadings: groups.iter().fold(0, |m, g| m | 1 << g.1.gpu_code()),
-            kinds,
-            attenuation,
-            shadow_maps,
-            shadows,
+            kinds: s.kinds,
+            attenuation: s.attenuation,
+            range: s.range,
+            shadow_maps: s.shadow_maps,
+            shadows: s.shadows,
             output,
         }
     }
 
     /// The constants of variant.glsl and output.glsl, in constant_id order.
-    fn constants(&self) -> [u32; 9] {
+    fn constants(&self) -> [u32; 10] {
         let flags = [self.shadow_maps, self.shadows, self.attenuation].map(u32::from);
         let mut c = self.output.constants();
         c[..6].copy_from_slice(&[
@@ -87,6 +95,7 @@ impl Variant {
             flags[1],
             flags[2],
         ]);
+        c[9] = self.range as u32;
         c
     }
 }
