@@ -1,11 +1,12 @@
 //! `senka bench`: frames of one scene timed on each backend, reported as medians (the
 //! machines are shared and noisy: compare ratios from one run, not absolute numbers).
 
+use crate::{BadArgs, DeviceArg};
 use anyhow::{bail, Result};
 use senka::measure::median;
+use senka::output::Output;
 use senka::render::{RenderOptions, Renderer};
 use senka::scene::Overrides;
-use senka::vk::{Context, ContextOptions};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -14,9 +15,9 @@ use std::time::Instant;
 pub struct BenchArgs {
     #[arg(long, default_value = "assets/scenes/default.toml")]
     scene: PathBuf,
-    /// Timed frames per backend (after two warm-up frames).
-    #[arg(long, default_value_t = 30)]
-    frames: usize,
+    /// Timed frames per backend (after two warm-up frames); at least 1.
+    #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    frames: u32,
     /// Comma-separated: ash, reference.
     #[arg(long, default_value = "ash")]
     backends: String,
@@ -27,6 +28,34 @@ pub struct BenchArgs {
     /// Writes the medians as JSON.
     #[arg(long)]
     json: Option<PathBuf>,
+    #[command(flatten)]
+    device: DeviceArg,
+}
+
+const BACKENDS: &[&str] = &["ash", "reference"];
+
+/// The `--backends` list, every entry checked before anything runs.
+fn backends(list: &str) -> Result<Vec<&str>> {
+    let mut out = Vec::new();
+    for entry in list.split(',').map(str::trim) {
+        if entry.is_empty() {
+            bail!(BadArgs(format!(
+                "--backends {list:?}: an empty entry (expected a comma-separated list of {})",
+                BACKENDS.join(", ")
+            )));
+        }
+        if !BACKENDS.contains(&entry) {
+            bail!(BadArgs(format!(
+                "--backends: unknown backend {:?} (this build has {})",
+                senka::error::shorten(entry, 60),
+                BACKENDS.join(" and ")
+            )));
+        }
+        if !out.contains(&entry) {
+            out.push(entry);
+        }
+    }
+    Ok(out)
 }
 
 pub fn run(args: &BenchArgs) -> Result<()> {
@@ -35,6 +64,13 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         height: args.height,
         ..Overrides::default()
     };
+    let backends = backends(&args.backends)?;
+    let frames = args.frames as usize;
+    let mut json = args
+        .json
+        .as_ref()
+        .map(|p| Output::prepare(p, "--json"))
+        .transpose()?;
     let scene = crate::load_scene(&args.scene, &overrides)?;
     let mut report = serde_json::Map::new();
     println!(
@@ -42,17 +78,17 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         args.scene.display(),
         scene.render.width,
         scene.render.height,
-        args.frames
+        frames
     );
-    for backend in args.backends.split(',').map(str::trim) {
+    for backend in backends {
         let mut frame_ms = vec![];
         let mut passes: BTreeMap<String, Vec<f64>> = BTreeMap::new();
         match backend {
             "ash" => {
-                let ctx = Context::new(&ContextOptions::default())?;
+                let ctx = args.device.context()?;
                 let mut renderer = Renderer::new(&ctx)?;
                 let mut gpu = renderer.prepare(&scene)?;
-                for i in 0..args.frames + 2 {
+                for i in 0..frames + 2 {
                     let t = Instant::now();
                     let out = renderer.draw(&scene, &mut gpu, &RenderOptions::default())?;
                     if i >= 2 {
@@ -65,15 +101,13 @@ pub fn run(args: &BenchArgs) -> Result<()> {
                 println!("ash: device {}", ctx.info().name);
             }
             "reference" => {
-                for _ in 0..args.frames.min(3) {
+                for _ in 0..frames.min(3) {
                     let t = Instant::now();
                     let _ = senka::reference::render(&scene);
                     frame_ms.push(t.elapsed().as_secs_f64() * 1e3);
                 }
             }
-            other => {
-                bail!("--backends: unknown backend {other:?} (this build has ash and reference)")
-            }
+            other => unreachable!("checked by backends(): {other}"),
         }
         let frame = median(&frame_ms);
         println!(
@@ -89,8 +123,10 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         }
         report.insert(backend.to_string(), entry.into());
     }
-    if let Some(path) = &args.json {
-        std::fs::write(path, serde_json::to_string_pretty(&report)?)?;
+    if let Some(mut out) = json.take() {
+        let text = serde_json::to_string_pretty(&report)?;
+        out.write_with(|w| w.write_all(text.as_bytes()))?;
+        out.commit()?;
     }
     Ok(())
 }

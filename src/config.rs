@@ -163,3 +163,32 @@ pub fn glsl_macros() -> Vec<(&'static str, String)> {
         ("ANY", u(ANY)),
     ]
 }
+
+// ---------------------------------------------------------------------------------------
+// Input limits. Every input file is read only if it is a regular file no larger than its
+// limit, checked from its metadata before a byte is read (`src/files.rs`); each limit can
+// be raised by the environment variable named with it.
+
+/// Largest scene file, in bytes (`SENKA_MAX_SCENE_BYTES`). Hand-written scenes are a few
+/// KiB and a generated one with thousands of objects and lights well under 1 MiB; 16 MiB
+/// keeps a wrong path (a log, a disk image) from being parsed as TOML, which holds the
+/// text and its tree (about 10x the file) in memory.
+pub const MAX_SCENE_BYTES: u64 = 16 << 20;
+
+/// Largest OBJ file, in bytes (`SENKA_MAX_MESH_BYTES`). OBJ is streamed line by line, so
+/// the file is never held whole; what a loaded mesh costs is about 1 byte per byte of a
+/// `v//vn` OBJ (README, "Memory"), so 2 GiB of OBJ (about 30 million triangles) is
+/// already more than lavapipe's 2 GiB device heap takes.
+pub const MAX_MESH_BYTES: u64 = 2 << 30;
+
+/// Largest MTL file, in bytes (`SENKA_MAX_MTL_BYTES`): an MTL of 16 MiB holds some
+/// 100,000 materials, far more than any model uses.
+pub const MAX_MTL_BYTES: u64 = 16 << 20;
+
+/// Longest line of an OBJ file, in bytes: a polygon of some 60,000 corners. A longer
+/// "line" is binary data or a file without newlines, refused before it fills memory.
+pub const MAX_OBJ_LINE_BYTES: usize = 1 << 20;
+
+/// Longest error message printed, in characters (file name and message each): a 10 MB
+/// string value in a scene is shown by its start and end around an ellipsis.
+pub const MAX_MESSAGE_CHARS: usize = 400;

@@ -7,6 +7,7 @@
 pub mod backend;
 pub mod config;
 pub mod error;
+pub mod files;
 pub mod geometry;
 pub mod lighting;
 pub mod measure;

@@ -2,9 +2,10 @@
 
 mod bench;
 
-use anyhow::{bail, Context as _, Result};
+use anyhow::{bail, Result};
 use clap::{Parser, Subcommand};
 use senka::backend::{Backend, ReferenceBackend};
+use senka::output::Output;
 use senka::render::{DebugView, RenderOptions, Renderer};
 use senka::scene::{Brdf, Encoding, Overrides, Scene, Shading, ShadowTechnique};
 use senka::vk::{Context, ContextOptions};
@@ -24,12 +25,36 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Device, driver, Vulkan version and the formats in use.
-    Info,
+    /// Device, driver, Vulkan version and the formats in use; every device offered.
+    Info(InfoArgs),
     /// Renders a scene to a PNG.
     Render(RenderArgs),
     /// Times frames of a scene (medians) on each backend.
     Bench(bench::BenchArgs),
+}
+
+#[derive(clap::Args)]
+struct InfoArgs {
+    #[command(flatten)]
+    device: DeviceArg,
+}
+
+/// `--device`, shared by every command that opens a Vulkan device.
+#[derive(clap::Args, Clone, Default)]
+pub(crate) struct DeviceArg {
+    /// The Vulkan device: an index from `senka info` or part of its name (case-insensitive).
+    /// Default: the SENKA_DEVICE environment variable, else the best device.
+    #[arg(long, value_name = "NAME|INDEX")]
+    device: Option<String>,
+}
+
+impl DeviceArg {
+    pub(crate) fn context(&self) -> Result<Context> {
+        Ok(Context::new(&ContextOptions {
+            device: self.device.clone(),
+            ..ContextOptions::default()
+        })?)
+    }
 }
 
 #[derive(clap::Args)]
@@ -67,6 +92,8 @@ struct RenderArgs {
     /// The light the debug view shows (scene order, from 0).
     #[arg(long, default_value_t = 0)]
     debug_light: usize,
+    #[command(flatten)]
+    device: DeviceArg,
 }
 
 fn parse<T: std::str::FromStr>(s: &str) -> std::result::Result<T, String>
@@ -79,9 +106,10 @@ where
 fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let cli = Cli::parse();
+    remove_temporary_files_on_signal();
     let result = match cli.command {
         None => render(&RenderArgs::default_scene()),
-        Some(Command::Info) => info(),
+        Some(Command::Info(args)) => info(&args),
         Some(Command::Render(args)) => render(&args),
         Some(Command::Bench(args)) => bench::run(&args),
     };
@@ -99,17 +127,43 @@ fn main() -> ExitCode {
     }
 }
 
+/// On SIGINT, SIGTERM or SIGHUP: removes the temporary output files not yet renamed and
+/// ends the process as the signal would have.
+fn remove_temporary_files_on_signal() {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) else {
+        return;
+    };
+    std::thread::spawn(move || {
+        if let Some(signal) = signals.forever().next() {
+            // Held until the process ends, so no rename can follow the removal.
+            let _registry = senka::output::remove_pending();
+            let _ = signal_hook::low_level::emulate_default_handler(signal);
+            std::process::exit(128 + signal);
+        }
+    });
+}
+
 /// An argument combination that cannot work (exit status 2).
 #[derive(Debug, thiserror::Error)]
 #[error("{0}")]
-struct BadArgs(String);
+pub(crate) struct BadArgs(pub(crate) String);
 
+/// The error and its causes on one line, each cause once (a cause whose text the
+/// message already ends with is not repeated).
 fn one_line(e: &anyhow::Error) -> String {
-    e.chain()
-        .map(|c| c.to_string())
-        .collect::<Vec<_>>()
-        .join(": ")
-        .replace('\n', " ")
+    let mut line = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if line.ends_with(&text) {
+            continue;
+        }
+        if !line.is_empty() {
+            line.push_str(": ");
+        }
+        line.push_str(&text);
+    }
+    line.replace('\n', " ")
 }
 
 impl RenderArgs {
@@ -127,12 +181,13 @@ impl RenderArgs {
             stats: None,
             debug: None,
             debug_light: 0,
+            device: DeviceArg::default(),
         }
     }
 }
 
-fn info() -> Result<()> {
-    let ctx = Context::new(&ContextOptions::default())?;
+fn info(args: &InfoArgs) -> Result<()> {
+    let ctx = args.device.context()?;
     let i = ctx.info();
     println!("device:               {} ({})", i.name, i.kind);
     println!("driver version:       {}", i.driver);
@@ -149,6 +204,11 @@ fn info() -> Result<()> {
             "off (SENKA_VALIDATION=1 turns it on)"
         }
     );
+    for (n, d) in i.devices.iter().enumerate() {
+        let label = if n == 0 { "devices:" } else { "" };
+        let used = if n == i.index { "  (in use)" } else { "" };
+        println!("{label:<22}{d}{used}");
+    }
     Ok(())
 }
 
@@ -159,6 +219,22 @@ pub(crate) fn load_scene(path: &Path, overrides: &Overrides) -> Result<Scene> {
 }
 
 fn render(args: &RenderArgs) -> Result<()> {
+    // Every output path is checked (and its temporary file created) before the scene is
+    // loaded or anything rendered, so a long render cannot fail at its end on a bad path.
+    let mut png = Output::prepare(&args.out, "--out")?;
+    let mut stats = match &args.stats {
+        Some(path) => {
+            let stats = Output::prepare(path, "--stats")?;
+            if stats.target() == png.target() {
+                bail!(BadArgs(format!(
+                    "--stats {} is the --out file: give them different paths",
+                    path.display()
+                )));
+            }
+            Some(stats)
+        }
+        None => None,
+    };
     let overrides = Overrides {
         shading: args.shading,
         brdf: args.brdf,
@@ -181,12 +257,21 @@ fn render(args: &RenderArgs) -> Result<()> {
             scene.lights.len()
         )));
     }
+    if debug == Some(DebugView::Stencil) {
+        let light = &scene.lights[args.debug_light];
+        if light.shadow != ShadowTechnique::Volume {
+            bail!(BadArgs(format!(
+                "--debug stencil: light {} has shadow = \"{}\"; the stencil view shows shadow-volume counts, so it needs shadow = \"volume\" (or --shadows volume)",
+                args.debug_light, light.shadow
+            )));
+        }
+    }
     let options = RenderOptions {
         debug,
         debug_light: args.debug_light,
     };
     let mut backend: Box<dyn Backend> = match args.backend.as_str() {
-        "ash" => Box::new(Renderer::new(&Context::new(&ContextOptions::default())?)?),
+        "ash" => Box::new(Renderer::new(&args.device.context()?)?),
         "reference" => Box::new(ReferenceBackend),
         other => bail!(BadArgs(format!(
             "--backend {other}: this build has no {other} backend"
@@ -194,11 +279,16 @@ fn render(args: &RenderArgs) -> Result<()> {
     };
     let out = backend.render(&scene, &options)?;
     let srgb = debug.is_none() && scene.render.encoding == Encoding::Srgb;
-    senka::output::write_png(&args.out, out.width, out.height, &out.pixels, srgb)?;
-    if let Some(path) = &args.stats {
+    png.write_png(out.width, out.height, &out.pixels, srgb)?;
+    if let Some(stats) = &mut stats {
         let text = serde_json::to_string_pretty(&out.stats)?;
-        std::fs::write(path, text).with_context(|| format!("{}", path.display()))?;
+        stats.write_with(|w| w.write_all(text.as_bytes()))?;
     }
+    // Both files are written whole before either is put in place.
+    if let Some(stats) = stats {
+        stats.commit()?;
+    }
+    png.commit()?;
     println!("{}", args.out.display());
     Ok(())
 }

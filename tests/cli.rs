@@ -8,6 +8,8 @@ fn senka(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_senka"))
         .args(args)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
+        // Tests pin lavapipe: a machine with a GPU must not change them.
+        .env("SENKA_DEVICE", "llvmpipe")
         .output()
         .expect("run senka")
 }
@@ -190,9 +192,9 @@ fn bad_arguments_exit_2() {
 }
 
 #[test]
-fn an_unwritable_output_exits_1_and_leaves_nothing() {
+fn an_unwritable_output_exits_2_before_rendering_and_leaves_nothing() {
     let scene = write_scene("unwritable.toml", GOOD);
-    // A directory where the file should go: the rename fails after the PNG was encoded.
+    // A directory where the file should go: refused when the arguments are checked.
     let dir = scratch("is_a_directory.png");
     std::fs::create_dir_all(&dir).unwrap();
     let o = senka(&[
@@ -201,12 +203,11 @@ fn an_unwritable_output_exits_1_and_leaves_nothing() {
         "--out",
         dir.to_str().unwrap(),
     ]);
-    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    assert_eq!(stderr(&o).trim_end().lines().count(), 1);
+    assert_bad_input(&o, "is_a_directory.png: --out is a directory");
     let leftovers: Vec<_> = std::fs::read_dir(dir.parent().unwrap())
         .unwrap()
         .filter_map(|e| e.ok())
-        .filter(|e| e.file_name().to_string_lossy().contains("partial"))
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
         .collect();
     assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
 }

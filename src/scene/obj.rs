@@ -1,10 +1,11 @@
 //! OBJ + MTL meshes to objects and materials (INTERFACE.md "MTL mapping").
 //!
-//! tobj (`triangulate`, `single_index`) does the parsing. Before it, one pass over the
-//! file checks every statement tobj would reject, panic on or silently misread (face
+//! tobj (`triangulate`, `single_index`) does the parsing. Each line reaches it through a
+//! check of every statement tobj would reject, panic on or silently misread (face
 //! indices out of range, unparsable or non-finite numbers, unknown `usemtl` names,
 //! unreadable `mtllib` files), so that every error names the OBJ or MTL file and the
-//! line. The result is one [`Part`] per (model, material), each with its own [`Mesh`].
+//! line. The file is streamed through that check line by line, never held whole. The
+//! result is one [`Part`] per (model, material), each with its own [`Mesh`].
 //!
 //! Texture coordinates are read by tobj but not kept: [`Mesh`] has no UVs yet, so a
 //! `map_Kd` texture is recorded in [`Material::kd_texture`] only.
@@ -12,11 +13,16 @@
 mod mtl;
 
 use super::{Brdf, Material, Transparency};
+use crate::config::MAX_OBJ_LINE_BYTES;
+use crate::files;
 use crate::geometry::Mesh;
 use crate::{Error, Result};
 use glam::Vec3;
+use std::cell::RefCell;
 use std::collections::HashMap;
+use std::io::{BufRead, Read};
 use std::path::Path;
+use std::rc::Rc;
 use std::sync::Arc;
 
 /// A loaded OBJ: its parts and the materials they use.
@@ -48,10 +54,21 @@ impl ObjFile {
 }
 
 /// Reads an OBJ and the MTL files it names (relative to the OBJ's directory).
+/// Only a regular file within the mesh limit is read (`config::MAX_MESH_BYTES`), and it
+/// is streamed, never held whole.
 pub fn load(path: &Path) -> Result<ObjFile> {
-    let bytes =
-        std::fs::read(path).map_err(|e| Error::input(path, None, format!("cannot read: {e}")))?;
-    parse(&bytes, path)
+    let reader = open(path).map_err(|e| Error::input(path, None, format!("cannot read: {e}")))?;
+    read(reader, path)
+}
+
+/// A buffered reader of the OBJ at `path` if it is a regular file within the mesh limit,
+/// that fails should the file grow past it; else why not.
+pub fn open(path: &Path) -> std::result::Result<impl BufRead, String> {
+    let (file, max) = files::open(path, &files::MESH)?;
+    Ok(std::io::BufReader::with_capacity(
+        1 << 16,
+        files::Bounded::new(file, max, files::MESH),
+    ))
 }
 
 /// Every face of an OBJ as one mesh, materials ignored (benchmarks and geometry tests).
@@ -107,8 +124,29 @@ pub fn is_plane(mesh: &Mesh) -> bool {
 /// Parses OBJ text as if read from `path` (which names it in errors and anchors the
 /// `mtllib` paths).
 pub fn parse(bytes: &[u8], path: &Path) -> Result<ObjFile> {
-    let checked = check(bytes, path)?;
-    let libs = checked.libs;
+    read(bytes, path)
+}
+
+/// Reads an OBJ from `reader`, one line at a time, as if read from `path`.
+pub fn read(reader: impl BufRead, path: &Path) -> Result<ObjFile> {
+    let libs: Libs = Rc::default();
+    let mut lines = CheckedLines {
+        inner: reader,
+        checker: Checker {
+            path,
+            libs: libs.clone(),
+            positions: 0,
+            texcoords: 0,
+            normals: 0,
+            coloured: None,
+        },
+        raw: Vec::new(),
+        out: Vec::new(),
+        pos: 0,
+        line_no: 0,
+        error: None,
+        done: false,
+    };
     // tobj's `merging` and `reordering` features add fields; keep their defaults.
     #[allow(clippy::needless_update)]
     let options = tobj::LoadOptions {
@@ -118,9 +156,9 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<ObjFile> {
         ignore_lines: true,
         ..Default::default()
     };
-    let mut cursor = std::io::Cursor::new(checked.text.as_bytes());
-    let loaded = tobj::load_obj_buf(&mut cursor, &options, |p| {
-        libs.iter()
+    let loaded = tobj::load_obj_buf(&mut lines, &options, |p| {
+        libs.borrow()
+            .iter()
             .find(|(name, _)| Path::new(name) == p)
             .map(|(_, lib)| {
                 Ok((
@@ -130,14 +168,15 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<ObjFile> {
             })
             .unwrap_or(Err(tobj::LoadError::OpenFileFailed))
     });
-    let (models, _) = loaded.map_err(|e| {
-        // The check above should leave tobj nothing to reject; if it does, the cursor
-        // stands after the line tobj failed on (or after an `o`/`usemtl` ending a model).
-        let read = &checked.text.as_bytes()[..cursor.position() as usize];
-        let line = read.iter().filter(|&&b| b == b'\n').count()
-            + usize::from(read.last().is_some_and(|&b| b != b'\n'));
-        Error::input(path, Some(line.max(1)), format!("{e}"))
-    })?;
+    if let Some(e) = lines.error.take() {
+        return Err(e);
+    }
+    // The check should leave tobj nothing to reject; if it does, the last line handed on
+    // is the one tobj failed on (or an `o`/`usemtl` ending a model).
+    let line = lines.line_no.max(1);
+    drop(lines);
+    let (models, _) = loaded.map_err(|e| Error::input(path, Some(line), format!("{e}")))?;
+    let libs = libs.borrow();
 
     // tobj numbers materials across all mtllib files in the order they were read.
     let extras: Vec<(&mtl::Extra, &tobj::Material)> = libs
@@ -152,7 +191,8 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<ObjFile> {
     // One part per (model name, material), in order of first appearance.
     let mut keys: Vec<(String, Option<usize>)> = Vec::new();
     let mut meshes: Vec<Mesh> = Vec::new();
-    for model in &models {
+    // Each tobj model is dropped once converted.
+    for model in models {
         let mesh = convert(&model.mesh);
         if mesh.triangle_count() == 0 {
             continue;
@@ -301,29 +341,38 @@ fn convert(m: &tobj::Mesh) -> Mesh {
     Mesh::with_crease_normals(&welded, &triangles)
 }
 
-/// The OBJ after checking: the text for tobj (one line per input line) and the MTL
-/// files in `mtllib` order, keyed by the name as written.
-struct Checked {
-    text: String,
-    libs: Vec<(String, mtl::MtlLib)>,
+/// The MTL files of an OBJ in `mtllib` order, keyed by the name as written. Shared
+/// between the checker (which reads them as it meets their line) and tobj's material
+/// loader.
+type Libs = Rc<RefCell<Vec<(String, mtl::MtlLib)>>>;
+
+/// The line-by-line check: counts what was declared so far and rewrites each line into
+/// the form tobj reads (an empty string for lines tobj must not see).
+struct Checker<'p> {
+    path: &'p Path,
+    libs: Libs,
+    positions: usize,
+    texcoords: usize,
+    normals: usize,
+    /// Whether the vertices carry colours (`v x y z r g b`): all or none.
+    coloured: Option<bool>,
 }
 
-fn check(bytes: &[u8], path: &Path) -> Result<Checked> {
-    let dir = path.parent().unwrap_or(Path::new(""));
-    let err = |line: usize, msg: String| Error::input(path, Some(line), msg);
-    let mut text = String::with_capacity(bytes.len() + 64);
-    let mut libs: Vec<(String, mtl::MtlLib)> = Vec::new();
-    let (mut positions, mut texcoords, mut normals) = (0usize, 0usize, 0usize);
-    // Whether the vertices carry colours (`v x y z r g b`): all or none.
-    let mut coloured: Option<bool> = None;
-
-    for (i, raw) in bytes.split(|&b| b == b'\n').enumerate() {
-        let line_no = i + 1;
+impl Checker<'_> {
+    fn line(&mut self, line_no: usize, raw: &[u8]) -> Result<String> {
+        let path = self.path;
+        let dir = path.parent().unwrap_or(Path::new(""));
+        let err = |line: usize, msg: String| Error::input(path, Some(line), msg);
         let raw = raw.strip_suffix(b"\r").unwrap_or(raw);
+        if raw.contains(&0) {
+            return Err(err(
+                line_no,
+                "binary data (a NUL byte), not OBJ text".into(),
+            ));
+        }
         let line = std::str::from_utf8(raw).map_err(|_| err(line_no, "not UTF-8 text".into()))?;
         let Some(key) = line.split_whitespace().next() else {
-            text.push('\n');
-            continue;
+            return Ok(String::new());
         };
         let args: Vec<&str> = line
             .split('#')
@@ -350,13 +399,13 @@ fn check(bytes: &[u8], path: &Path) -> Result<Checked> {
                         ))
                     }
                 };
-                if *coloured.get_or_insert(has_colour) != has_colour {
+                if *self.coloured.get_or_insert(has_colour) != has_colour {
                     return Err(err(
                         line_no,
                         "v: vertex colours on some vertices only".into(),
                     ));
                 }
-                positions += 1;
+                self.positions += 1;
                 format!("v {}", args.join(" "))
             }
             "vt" => {
@@ -367,7 +416,7 @@ fn check(bytes: &[u8], path: &Path) -> Result<Checked> {
                     ));
                 }
                 let uv: Vec<f32> = args.iter().map(|s| number(s)).collect::<Result<_>>()?;
-                texcoords += 1;
+                self.texcoords += 1;
                 format!("vt {} {}", uv[0], uv.get(1).copied().unwrap_or(0.0))
             }
             "vn" => {
@@ -380,7 +429,7 @@ fn check(bytes: &[u8], path: &Path) -> Result<Checked> {
                 for s in &args {
                     number(s)?;
                 }
-                normals += 1;
+                self.normals += 1;
                 format!("vn {}", args.join(" "))
             }
             "f" => {
@@ -402,9 +451,9 @@ fn check(bytes: &[u8], path: &Path) -> Result<Checked> {
                         ));
                     }
                     for (r, (what, count)) in refs.iter().zip([
-                        ("vertex", positions),
-                        ("texcoord", texcoords),
-                        ("normal", normals),
+                        ("vertex", self.positions),
+                        ("texcoord", self.texcoords),
+                        ("normal", self.normals),
                     ]) {
                         if r.is_empty() {
                             continue;
@@ -445,7 +494,7 @@ fn check(bytes: &[u8], path: &Path) -> Result<Checked> {
                 };
                 let mut lib = mtl::MtlLib::default();
                 for file in files {
-                    let mtl_bytes = std::fs::read(&file).map_err(|e| {
+                    let mtl_bytes = crate::files::read(&file, &crate::files::MTL).map_err(|e| {
                         err(
                             line_no,
                             format!("mtllib: cannot read \"{}\": {e}", file.display()),
@@ -453,13 +502,14 @@ fn check(bytes: &[u8], path: &Path) -> Result<Checked> {
                     })?;
                     lib.append(mtl::parse(&mtl_bytes, &file)?);
                 }
-                libs.push((rest.to_owned(), lib));
+                self.libs.borrow_mut().push((rest.to_owned(), lib));
                 format!("mtllib {rest}")
             }
             "usemtl" => {
                 if rest.is_empty() {
                     return Err(err(line_no, "usemtl: missing material name".into()));
                 }
+                let libs = self.libs.borrow();
                 if !libs.iter().any(|(_, lib)| lib.names.contains_key(rest)) {
                     let hint = if libs.is_empty() {
                         "no mtllib before this line".to_string()
@@ -486,10 +536,98 @@ fn check(bytes: &[u8], path: &Path) -> Result<Checked> {
             // s, vp, cstype, ... : tobj ignores them; so does senka.
             _ => String::new(),
         };
-        text.push_str(&canonical);
-        text.push('\n');
+        Ok(canonical)
     }
-    Ok(Checked { text, libs })
+}
+
+/// The OBJ as tobj reads it: raw lines from `inner` (each at most
+/// [`MAX_OBJ_LINE_BYTES`]), checked and rewritten one at a time, so the file is never
+/// held whole. The first error stops the stream and is kept in `error`.
+struct CheckedLines<'p, R> {
+    inner: R,
+    checker: Checker<'p>,
+    raw: Vec<u8>,
+    out: Vec<u8>,
+    pos: usize,
+    /// The 1-based number of the last line handed on.
+    line_no: usize,
+    error: Option<Error>,
+    done: bool,
+}
+
+impl<R: BufRead> CheckedLines<'_, R> {
+    fn fail(&mut self, e: Error) -> std::io::Error {
+        self.error = Some(e);
+        self.done = true;
+        std::io::Error::other("the OBJ check failed")
+    }
+}
+
+impl<R: BufRead> BufRead for CheckedLines<'_, R> {
+    fn fill_buf(&mut self) -> std::io::Result<&[u8]> {
+        while self.pos == self.out.len() && !self.done {
+            self.out.clear();
+            self.pos = 0;
+            self.raw.clear();
+            let path = self.checker.path;
+            let limit = MAX_OBJ_LINE_BYTES as u64 + 1;
+            let n = match Read::by_ref(&mut self.inner)
+                .take(limit)
+                .read_until(b'\n', &mut self.raw)
+            {
+                Ok(n) => n,
+                Err(e) => {
+                    let e = Error::input(
+                        path,
+                        None,
+                        format!("cannot read: {}", crate::files::describe(path, &e)),
+                    );
+                    return Err(self.fail(e));
+                }
+            };
+            if n == 0 {
+                self.done = true;
+                break;
+            }
+            self.line_no += 1;
+            let raw = match self.raw.strip_suffix(b"\n") {
+                Some(r) => r,
+                None if self.raw.len() > MAX_OBJ_LINE_BYTES => {
+                    let e = Error::input(
+                        path,
+                        Some(self.line_no),
+                        format!(
+                            "a line longer than {MAX_OBJ_LINE_BYTES} bytes (binary data, not OBJ text?)"
+                        ),
+                    );
+                    return Err(self.fail(e));
+                }
+                None => &self.raw[..],
+            };
+            match self.checker.line(self.line_no, raw) {
+                Ok(text) => {
+                    self.out.extend_from_slice(text.as_bytes());
+                    self.out.push(b'\n');
+                }
+                Err(e) => return Err(self.fail(e)),
+            }
+        }
+        Ok(&self.out[self.pos..])
+    }
+
+    fn consume(&mut self, amt: usize) {
+        self.pos = (self.pos + amt).min(self.out.len());
+    }
+}
+
+impl<R: BufRead> Read for CheckedLines<'_, R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let available = self.fill_buf()?;
+        let n = available.len().min(buf.len());
+        buf[..n].copy_from_slice(&available[..n]);
+        self.consume(n);
+        Ok(n)
+    }
 }
 
 #[cfg(test)]

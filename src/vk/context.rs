@@ -14,7 +14,15 @@ pub struct ContextOptions {
     /// Enable VK_LAYER_KHRONOS_validation and collect its messages. Also enabled by
     /// the environment variable SENKA_VALIDATION=1.
     pub validation: bool,
+    /// The device to use: an index in the loader's order (`senka info` lists them) or a
+    /// name, matched case-insensitively against part of the device name (the first match
+    /// wins). `None` takes the environment variable SENKA_DEVICE, and without it the best
+    /// device (a discrete GPU first, lavapipe last).
+    pub device: Option<String>,
 }
+
+/// The environment variable that picks the device when [`ContextOptions::device`] is `None`.
+pub const DEVICE_ENV: &str = "SENKA_DEVICE";
 
 /// What `senka info` prints.
 #[derive(Clone, Debug)]
@@ -26,6 +34,9 @@ pub struct DeviceInfo {
     pub depth_stencil_format: String,
     pub timestamp_period_ns: f32,
     pub validation: bool,
+    /// Every device the loader offers, `"INDEX: NAME [KIND]"`, and the index of this one.
+    pub devices: Vec<String>,
+    pub index: usize,
 }
 
 /// The device and what hangs off it. Dropped last: the allocator, then the device,
@@ -46,6 +57,11 @@ pub(crate) struct Shared {
     pub depth_stencil_format: vk::Format,
     pub timestamp_period_ns: f32,
     pub properties: vk::PhysicalDeviceProperties,
+    /// The heaps and memory types, to refuse allocations no heap can hold.
+    pub memory_properties: vk::PhysicalDeviceMemoryProperties,
+    /// What [`DeviceInfo::devices`] and [`DeviceInfo::index`] report.
+    pub devices: Vec<String>,
+    pub index: usize,
 }
 
 impl Drop for Shared {
@@ -83,8 +99,18 @@ impl Context {
         } else {
             None
         };
-        let (physical, queue_family, properties) = match choose_physical_device(&instance) {
-            Ok(p) => p,
+        let wanted = options
+            .device
+            .clone()
+            .or_else(|| std::env::var(DEVICE_ENV).ok())
+            .filter(|w| !w.trim().is_empty());
+        let chosen = choose_physical_device(&instance, wanted.as_deref()).and_then(|c| {
+            let format = choose_depth_stencil_format(&instance, c.physical)?;
+            let device = create_device(&instance, c.physical, c.family)?;
+            Ok((c, format, device))
+        });
+        let (chosen, depth_stencil_format, device) = match chosen {
+            Ok(c) => c,
             Err(e) => {
                 drop(messenger);
                 // SAFETY: nothing else was created from this instance.
@@ -92,8 +118,13 @@ impl Context {
                 return Err(e);
             }
         };
-        let depth_stencil_format = choose_depth_stencil_format(&instance, physical)?;
-        let device = create_device(&instance, physical, queue_family)?;
+        let Chosen {
+            physical,
+            family: queue_family,
+            properties,
+            devices,
+            index,
+        } = chosen;
         // SAFETY: queue 0 of the family was requested at device creation.
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
         let allocator = Allocator::new(&AllocatorCreateDesc {
@@ -105,6 +136,8 @@ impl Context {
             allocation_sizes: Default::default(),
         })
         .map_err(|e| Error::OutOfMemory(format!("allocator: {e}")))?;
+        // SAFETY: a property query on a live physical device.
+        let memory_properties = unsafe { instance.get_physical_device_memory_properties(physical) };
         let debug_utils = names.then(|| ash::ext::debug_utils::Device::new(&instance, &device));
         let ctx = Context {
             shared: Arc::new(Shared {
@@ -120,6 +153,9 @@ impl Context {
                 depth_stencil_format,
                 timestamp_period_ns: properties.limits.timestamp_period,
                 properties,
+                memory_properties,
+                devices,
+                index,
             }),
         };
         ctx.name(ctx.shared.queue, "senka queue");
@@ -166,6 +202,8 @@ impl Context {
             depth_stencil_format: format!("{:?}", self.shared.depth_stencil_format),
             timestamp_period_ns: self.shared.timestamp_period_ns,
             validation: self.validation_enabled(),
+            devices: self.shared.devices.clone(),
+            index: self.shared.index,
         }
     }
 
@@ -195,8 +233,8 @@ fn create_instance(entry: &ash::Entry, validation: bool) -> Result<(ash::Instanc
             .iter()
             .any(|l| l.layer_name_as_c_str() == Ok(VALIDATION_LAYER))
         {
-            return Err(Error::MissingFeature(
-                "VK_LAYER_KHRONOS_validation (validation was requested: `apt-get install vulkan-validationlayers`)".into(),
+            return Err(Error::MissingInstanceSupport(
+                "validation was requested (SENKA_VALIDATION=1 or a test) but VK_LAYER_KHRONOS_validation is not installed: `apt-get install vulkan-validationlayers`".into(),
             ));
         }
         layers.push(VALIDATION_LAYER.as_ptr());
@@ -210,8 +248,8 @@ fn create_instance(entry: &ash::Entry, validation: bool) -> Result<(ash::Instanc
     if debug_utils {
         extensions.push(ash::ext::debug_utils::NAME.as_ptr());
     } else if validation {
-        return Err(Error::MissingFeature(
-            "VK_EXT_debug_utils (for validation messages)".into(),
+        return Err(Error::MissingInstanceSupport(
+            "validation was requested but the Vulkan loader lacks VK_EXT_debug_utils (for its messages): update libvulkan1".into(),
         ));
     }
     let info = vk::InstanceCreateInfo::default()
@@ -229,11 +267,19 @@ fn create_instance(entry: &ash::Entry, validation: bool) -> Result<(ash::Instanc
     Ok((instance, debug_utils))
 }
 
-/// Discrete GPU first, then integrated, virtual, CPU (lavapipe); Vulkan 1.3 and a
-/// graphics queue required.
-fn choose_physical_device(
-    instance: &ash::Instance,
-) -> Result<(vk::PhysicalDevice, u32, vk::PhysicalDeviceProperties)> {
+/// The physical device chosen, its graphics queue family and what `senka info` lists.
+struct Chosen {
+    physical: vk::PhysicalDevice,
+    family: u32,
+    properties: vk::PhysicalDeviceProperties,
+    devices: Vec<String>,
+    index: usize,
+}
+
+/// The device `wanted` names (an index, or part of a name, case-insensitive), or else the
+/// best one: discrete GPU first, then integrated, virtual, CPU (lavapipe). Vulkan 1.3 and
+/// a graphics queue with timestamps are required.
+fn choose_physical_device(instance: &ash::Instance, wanted: Option<&str>) -> Result<Chosen> {
     // SAFETY: enumeration on a live instance.
     let devices = unsafe { instance.enumerate_physical_devices() }.unwrap_or_default();
     let rank = |t: vk::PhysicalDeviceType| match t {
@@ -243,30 +289,101 @@ fn choose_physical_device(
         vk::PhysicalDeviceType::CPU => 3,
         _ => 4,
     };
-    let mut best = None;
-    for pd in devices {
-        // SAFETY: pd comes from this instance.
-        let props = unsafe { instance.get_physical_device_properties(pd) };
-        if props.api_version < vk::API_VERSION_1_3 {
-            continue;
-        }
-        // SAFETY: as above.
-        let families = unsafe { instance.get_physical_device_queue_family_properties(pd) };
-        let Some(family) = families.iter().position(|f| {
-            f.queue_flags.contains(vk::QueueFlags::GRAPHICS) && f.timestamp_valid_bits > 0
-        }) else {
-            continue;
-        };
-        if best
-            .as_ref()
-            .is_none_or(|(_, _, p): &(_, _, vk::PhysicalDeviceProperties)| {
-                rank(props.device_type) < rank(p.device_type)
-            })
-        {
-            best = Some((pd, family as u32, props));
-        }
+    struct Candidate {
+        pd: vk::PhysicalDevice,
+        props: vk::PhysicalDeviceProperties,
+        name: String,
+        /// The graphics queue family, or why the device cannot be used.
+        family: std::result::Result<u32, String>,
     }
-    best.ok_or_else(|| Error::NoDevice("no device with Vulkan 1.3 and a graphics queue".into()))
+    let candidates: Vec<Candidate> = devices
+        .into_iter()
+        .map(|pd| {
+            // SAFETY: pd comes from this instance.
+            let props = unsafe { instance.get_physical_device_properties(pd) };
+            // SAFETY: as above.
+            let families = unsafe { instance.get_physical_device_queue_family_properties(pd) };
+            let name = props
+                .device_name_as_c_str()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            let family = if props.api_version < vk::API_VERSION_1_3 {
+                Err(format!(
+                    "Vulkan 1.3 (it offers {}.{}; update its driver)",
+                    vk::api_version_major(props.api_version),
+                    vk::api_version_minor(props.api_version)
+                ))
+            } else {
+                families
+                    .iter()
+                    .position(|f| {
+                        f.queue_flags.contains(vk::QueueFlags::GRAPHICS)
+                            && f.timestamp_valid_bits > 0
+                    })
+                    .map(|f| f as u32)
+                    .ok_or_else(|| "a graphics queue with timestamps".to_string())
+            };
+            Candidate {
+                pd,
+                props,
+                name,
+                family,
+            }
+        })
+        .collect();
+    let listed: Vec<String> = candidates
+        .iter()
+        .enumerate()
+        .map(|(i, c)| format!("{i}: {} [{:?}]", c.name, c.props.device_type))
+        .collect();
+    let index = match wanted.map(str::trim) {
+        Some(w) => {
+            let lower = w.to_lowercase();
+            let found = match w.parse::<usize>() {
+                Ok(i) => (i < candidates.len()).then_some(i),
+                Err(_) => candidates
+                    .iter()
+                    .position(|c| c.name.to_lowercase().contains(&lower)),
+            };
+            let Some(i) = found else {
+                return Err(Error::DeviceNotFound {
+                    wanted: w.to_string(),
+                    available: listed,
+                });
+            };
+            if let Err(why) = &candidates[i].family {
+                return Err(Error::MissingFeature(format!(
+                    "{why} (device {})",
+                    listed[i]
+                )));
+            }
+            i
+        }
+        None => candidates
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| c.family.is_ok())
+            .min_by_key(|(i, c)| (rank(c.props.device_type), *i))
+            .map(|(i, _)| i)
+            .ok_or_else(|| {
+                Error::NoDevice(if candidates.is_empty() {
+                    "the Vulkan loader lists no device".into()
+                } else {
+                    format!(
+                        "no device with Vulkan 1.3 and a graphics queue among {}",
+                        listed.join("; ")
+                    )
+                })
+            })?,
+    };
+    let c = &candidates[index];
+    Ok(Chosen {
+        physical: c.pd,
+        family: *c.family.as_ref().expect("checked above"),
+        properties: c.props,
+        devices: listed,
+        index,
+    })
 }
 
 fn choose_depth_stencil_format(

@@ -1,6 +1,6 @@
 //! Images, their views and samplers, described as values and freed by ownership.
 
-use super::{check, context::Shared, memory::allocate, Context};
+use super::{check, context::Shared, memory::allocate, memory::explain_oom, Context};
 use crate::Result;
 use ash::vk;
 use gpu_allocator::vulkan::Allocation;
@@ -110,8 +110,32 @@ impl Image {
             .tiling(vk::ImageTiling::OPTIMAL)
             .usage(desc.usage)
             .initial_layout(vk::ImageLayout::UNDEFINED);
+        let explain = || {
+            let layers = if desc.layers == 1 {
+                "1 layer".to_string()
+            } else {
+                format!("{} layers", desc.layers)
+            };
+            let lower = if desc.array {
+                "lower shadow_map_size or the number of lights with map/pcf shadows (a point light takes 6 layers)"
+            } else {
+                "lower the render width/height (or msaa)"
+            };
+            format!(
+                "{layers} of {}x{} {:?}{}; {lower}",
+                desc.width,
+                desc.height,
+                desc.format,
+                if desc.samples > 1 {
+                    format!(" at {}x MSAA", desc.samples)
+                } else {
+                    String::new()
+                }
+            )
+        };
         // SAFETY: valid create info on a live device.
-        let raw = check("vkCreateImage", unsafe { device.create_image(&info, None) })?;
+        let raw = check("vkCreateImage", unsafe { device.create_image(&info, None) })
+            .map_err(|e| explain_oom(e, || format!("image \"{name}\": {}", explain())))?;
         // SAFETY: raw was just created on this device.
         let requirements = unsafe { device.get_image_memory_requirements(raw) };
         let allocation = match allocate(ctx, requirements, MemoryLocation::GpuOnly, false, name) {
@@ -119,7 +143,7 @@ impl Image {
             Err(e) => {
                 // SAFETY: not bound, not in use.
                 unsafe { device.destroy_image(raw, None) };
-                return Err(e);
+                return Err(explain_oom(e, explain));
             }
         };
         // SAFETY: the allocation satisfies the image's requirements.

@@ -80,7 +80,12 @@ impl Buffer {
             Err(e) => {
                 // SAFETY: not bound, not in use.
                 unsafe { device.destroy_buffer(raw, None) };
-                return Err(e);
+                return Err(explain_oom(e, || {
+                    format!(
+                        "a buffer of {} bytes; lower the mesh sizes, object count or render size",
+                        desc.size
+                    )
+                }));
             }
         };
         // SAFETY: the allocation satisfies the requirements of `raw` and is not bound elsewhere.
@@ -141,6 +146,23 @@ pub(crate) fn allocate(
     linear: bool,
     name: &str,
 ) -> Result<Allocation> {
+    let mib = requirements.size.div_ceil(1 << 20);
+    // One allocation larger than every heap it may come from cannot succeed (and asking
+    // the driver for it is invalid usage): refuse it with the sizes.
+    let memory = &ctx.shared.memory_properties;
+    let largest_heap = memory.memory_types[..memory.memory_type_count as usize]
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| requirements.memory_type_bits & (1 << i) != 0)
+        .map(|(_, t)| memory.memory_heaps[t.heap_index as usize].size)
+        .max()
+        .unwrap_or(0);
+    if requirements.size > largest_heap {
+        return Err(Error::OutOfMemory(format!(
+            "allocation of {mib} MiB for \"{name}\" is larger than the device's largest heap ({} MiB)",
+            largest_heap >> 20
+        )));
+    }
     let desc = AllocationCreateDesc {
         name,
         requirements,
@@ -151,9 +173,21 @@ pub(crate) fn allocate(
     ctx.shared
         .allocator
         .lock()
-        .unwrap()
+        .unwrap_or_else(|p| p.into_inner())
         .allocate(&desc)
-        .map_err(|e| Error::OutOfMemory(format!("{name}: {e}")))
+        .map_err(|e| {
+            Error::OutOfMemory(format!(
+                "allocation of {mib} MiB for \"{name}\" failed ({e})"
+            ))
+        })
+}
+
+/// Adds what was being made and what to lower to an out-of-memory error.
+pub(crate) fn explain_oom(e: Error, detail: impl FnOnce() -> String) -> Error {
+    match e {
+        Error::OutOfMemory(m) => Error::OutOfMemory(format!("{m}: {}", detail())),
+        e => e,
+    }
 }
 
 impl Drop for Buffer {

@@ -16,7 +16,11 @@ static RENDERER: OnceLock<Mutex<Renderer>> = OnceLock::new();
 /// The test binary's renderer. No Vulkan device is a failure with the fix, never a skip.
 fn renderer() -> &'static Mutex<Renderer> {
     RENDERER.get_or_init(|| {
-        let ctx = Context::new(&ContextOptions { validation: true }).unwrap_or_else(|e| {
+        let ctx = Context::new(&ContextOptions {
+            validation: true,
+            // Tests and goldens pin lavapipe: a machine with a GPU must not change them.
+            device: Some("llvmpipe".into()),
+        }).unwrap_or_else(|e| {
             panic!("GPU tests need a Vulkan device and the validation layer: {e}\nfix: apt-get install mesa-vulkan-drivers vulkan-validationlayers")
         });
         Mutex::new(Renderer::new(&ctx).expect("renderer"))

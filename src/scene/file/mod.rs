@@ -39,9 +39,15 @@ use table::Tab;
 
 /// Reads and validates the scene file at `path`; meshes are resolved relative to it.
 /// A file that cannot be read is bad input (exit status 2), like one that does not parse.
+/// Only a regular file within the scene limit is read (`config::MAX_SCENE_BYTES`).
 pub fn load(path: &Path) -> Result<Scene> {
-    let text = std::fs::read_to_string(path)
+    let bytes = crate::files::read(path, &crate::files::SCENE)
         .map_err(|e| Error::input(path, None, format!("cannot read: {e}")))?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let before = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+        Error::input(path, Some(line), "not UTF-8 text")
+    })?;
     parse(&text, path)
 }
 

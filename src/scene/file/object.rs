@@ -80,9 +80,9 @@ impl Loader<'_> {
                 let file = self.cx.dir.join(m.str()?);
                 let key = file.canonicalize().unwrap_or_else(|_| file.clone());
                 if !self.objs.contains_key(&key) {
-                    let bytes = std::fs::read(&file)
+                    let reader = obj::open(&file)
                         .map_err(|e| m.err(format!("cannot read \"{}\": {e}", file.display())))?;
-                    let loaded = obj::parse(&bytes, &file)?;
+                    let loaded = obj::read(reader, &file)?;
                     if loaded.parts.is_empty() {
                         return Err(m.err(format!("\"{}\" has no faces", file.display())));
                     }

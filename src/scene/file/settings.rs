@@ -81,8 +81,18 @@ pub(super) fn camera(root: &Tab) -> Result<Camera> {
             target_field.err("equals camera.position (the camera needs a direction to look in)")
         );
     }
+    // The view direction must survive 32-bit arithmetic: target - position and its length
+    // overflow f32 beyond about 1.8e19 even where both points are finite.
+    let distance = (target.as_dvec3() - position.as_dvec3()).length();
+    if !(target - position).length().is_finite() {
+        return Err(target_field.err(format!(
+            "is {distance:.3e} from camera.position: farther than 32-bit floats can take the view \
+             direction from (about 1.8e19); bring camera.position and camera.target closer"
+        )));
+    }
     let up = t.direction("up")?.unwrap_or(Vec3::Y);
-    if (target - position).normalize().cross(up).length() < 1e-6 {
+    let forward = (target.as_dvec3() - position.as_dvec3()).normalize();
+    if forward.cross(up.as_dvec3()).length() < 1e-6 {
         return Err(t.get("up").map_or_else(
             || target_field.err("straight above or below the camera (give camera.up)"),
             |f| f.err("parallel to the view direction"),
@@ -103,14 +113,30 @@ pub(super) fn camera(root: &Tab) -> Result<Camera> {
         }
         None => None,
     };
-    Ok(Camera {
+    let camera = Camera {
         position,
         target,
         up,
         fov_y_deg,
         near,
         far,
-    })
+    };
+    // The matrices every backend uses must be finite for every image shape the size
+    // limits allow (aspect 1/16384 to 16384): a finite camera whose position is near
+    // f32::MAX still overflows them.
+    let finite = camera.view().is_finite()
+        && [1.0 / MAX_SIZE as f32, 1.0, MAX_SIZE as f32]
+            .iter()
+            .all(|&aspect| camera.view_projection(aspect).is_finite());
+    if !finite {
+        let position_field = t.get("position").expect("required above");
+        return Err(position_field.err(format!(
+            "the camera's view and projection overflow 32-bit floats at [{}, {}, {}] (fov_y_deg \
+             {fov_y_deg}); bring the camera closer to the origin",
+            position.x, position.y, position.z
+        )));
+    }
+    Ok(camera)
 }
 
 /// `[ambient]` I_a, black without one.
