@@ -127,6 +127,18 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<ObjFile> {
     read(bytes, path)
 }
 
+/// Parses MTL text as if read from `path`: its materials mapped to senka's model (in file
+/// order), as an OBJ that names the file would get them.
+pub fn parse_mtl(bytes: &[u8], path: &Path) -> Result<Vec<Material>> {
+    let lib = mtl::parse(bytes, path)?;
+    Ok(lib
+        .extras
+        .iter()
+        .zip(&lib.materials)
+        .map(|(x, m)| map_material(m, x))
+        .collect())
+}
+
 /// Reads an OBJ from `reader`, one line at a time, as if read from `path`.
 pub fn read(reader: impl BufRead, path: &Path) -> Result<ObjFile> {
     let libs: Libs = Rc::default();
