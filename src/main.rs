@@ -163,7 +163,12 @@ fn one_line(e: &anyhow::Error) -> String {
         }
         line.push_str(&text);
     }
-    line.replace('\n', " ")
+    // Each part is shortened already; this bounds what the parts add up to.
+    senka::error::shorten(
+        &line.replace('\n', " "),
+        3 * senka::config::MAX_MESSAGE_CHARS,
+    )
+    .into_owned()
 }
 
 impl RenderArgs {
