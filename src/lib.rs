@@ -8,6 +8,7 @@ pub mod backend;
 pub mod codes;
 pub mod config;
 pub mod error;
+pub mod files;
 pub mod geometry;
 pub mod lighting;
 pub mod measure;
