@@ -220,10 +220,3 @@ fn no_arguments_render_the_default_scene() {
     assert_eq!(String::from_utf8_lossy(&o.stdout).trim(), "out/default.png");
     assert_eq!(senka::output::read_png(&path).unwrap().0, 640);
 }
-
-#[test]
-fn info_names_the_device() {
-    let o = senka(&["info"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(String::from_utf8_lossy(&o.stdout).contains("Vulkan:"));
-}

@@ -116,7 +116,7 @@ fn l7_with_c1_zero_renders() {
 /// SENKA_VALIDATION=1): each line against `Context::info` in this process.
 #[test]
 fn info_prints_the_device_the_library_opens() {
-    let ctx = senka::vk::Context::new(&senka::vk::ContextOptions { validation: false })
+    let ctx = senka::vk::Context::new(&senka::vk::ContextOptions::default())
         .expect("a Vulkan device (apt-get install mesa-vulkan-drivers)");
     let want = ctx.info();
     let o = senka(&["info"]);

@@ -27,7 +27,8 @@ fn renderer() -> Renderer {
     });
     let ctx = Context::new(&ContextOptions {
         validation: true,
-        ..Default::default()
+        // Tests pin lavapipe: a machine with a GPU must not change them.
+        device: Some("llvmpipe".into()),
     })
     .unwrap_or_else(|e| {
         panic!("GPU tests need a Vulkan device and the validation layer: {e}\nfix: apt-get install mesa-vulkan-drivers vulkan-validationlayers")

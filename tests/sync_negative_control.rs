@@ -42,7 +42,7 @@ fn frames_missing_a_barrier_are_reported() {
     for (from, to, reported) in cases {
         let ctx = Context::new(&ContextOptions {
             validation: true,
-            ..Default::default()
+            device: Some("llvmpipe".into()),
         })
         .expect("a Vulkan device with the validation layer");
         let mut r = Renderer::new(&ctx).expect("renderer");

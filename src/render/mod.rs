@@ -265,14 +265,7 @@ impl Renderer {
         }
         if let Some(desc) = packet.atlas {
             if prepared.atlas.as_ref().is_none_or(|(d, _)| *d != desc) {
-                let atlas = resources::atlas(&self.ctx, desc).map_err(|e| match e {
-                    Error::OutOfMemory(what) => Error::OutOfMemory(format!(
-                        "{what} (the shadow atlas: {} layers of {}^2 D32 texels; lower \
-                         shadow_map_size or use fewer shadow-mapped lights)",
-                        desc.layers, desc.size
-                    )),
-                    e => e,
-                })?;
+                let atlas = resources::atlas(&self.ctx, desc)?;
                 prepared.atlas = Some((desc, Arc::new(atlas)));
                 self.counters.atlas_builds += 1;
             }

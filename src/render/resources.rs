@@ -137,11 +137,12 @@ impl Targets {
     }
 }
 
-/// The shadow-map atlas: `layers` square layers of `size` texels (D32).
+/// The shadow-map atlas: `layers` square layers of `size` texels (D32). Too large for the
+/// device, it fails with what was asked and what to lower (vk/image.rs).
 pub fn atlas(ctx: &Context, desc: AtlasDesc) -> Result<Image> {
     Image::new(
         ctx,
         ImageDesc::shadow_atlas(desc.size, desc.layers),
-        &format!("shadow atlas ({} layers of {}^2)", desc.layers, desc.size),
+        "shadow atlas",
     )
 }
