@@ -63,18 +63,36 @@ fn main() {
         };
         let text = std::fs::read_to_string(path).unwrap();
         let name = path.display().to_string();
-        match compiler.compile_into_spirv(&text, kind, &name, "main", Some(&options)) {
-            Ok(artifact) => {
-                let file = path.file_name().unwrap().to_str().unwrap();
-                std::fs::write(out.join(format!("{file}.spv")), artifact.as_binary_u8()).unwrap();
-            }
-            Err(e) => {
-                // glslang reports "file:line: error: message"; print each on its own line.
-                for line in e.to_string().lines().filter(|l| !l.trim().is_empty()) {
-                    eprintln!("{line}");
-                    println!("cargo:warning={line}");
+        let file = path.file_name().unwrap().to_str().unwrap();
+        // `// build variants: A B` compiles the file again once per name with that name
+        // defined, into `FILE.A.spv`, ...: for code a specialisation constant cannot remove
+        // (a built-in input the driver sets up per primitive even when dead).
+        let variants = text
+            .lines()
+            .find_map(|l| l.strip_prefix("// build variants:"))
+            .map(|v| v.split_whitespace().map(String::from).collect::<Vec<_>>())
+            .unwrap_or_default();
+        for variant in std::iter::once(None).chain(variants.iter().map(Some)) {
+            let mut opts = options.clone();
+            let out_name = match variant {
+                Some(v) => {
+                    opts.add_macro_definition(v, Some("1"));
+                    format!("{file}.{v}.spv")
                 }
-                failed = true;
+                None => format!("{file}.spv"),
+            };
+            match compiler.compile_into_spirv(&text, kind, &name, "main", Some(&opts)) {
+                Ok(artifact) => {
+                    std::fs::write(out.join(out_name), artifact.as_binary_u8()).unwrap();
+                }
+                Err(e) => {
+                    // glslang reports "file:line: error: message"; print each on its own line.
+                    for line in e.to_string().lines().filter(|l| !l.trim().is_empty()) {
+                        eprintln!("{line}");
+                        println!("cargo:warning={line}");
+                    }
+                    failed = true;
+                }
             }
         }
     }

@@ -20,6 +20,7 @@ layout(location = 0) out uvec4 out_code;
 void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
     vec3 total = texelFetch(hdr, pixel, 0).rgb;
-    if (pc.light_count > 0u) total += deferred_light_sum(pixel, pc.first_light, pc.light_count);
+    // Without lights (a variant without light kinds) the G-buffer is not even read.
+    if (VARIANT_LIGHT_KINDS != 0u) total += deferred_light_sum(pixel, pc.first_light, pc.light_count);
     out_code = encode_pixel(total);
 }

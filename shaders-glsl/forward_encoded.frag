@@ -1,7 +1,9 @@
 #version 450
+// build variants: TRIANGLES
 // One pass for a whole frame without stencilled lights (1 sample): depth test LESS, the
 // ambient term plus the step's lights, tone-mapped and encoded into the 8-bit target.
 #include "scene.glsl"
+#include "primitive.glsl"
 #include "output.glsl"
 #include "variant.glsl"
 #include "position.glsl"
@@ -21,8 +23,9 @@ void main() {
     // control flow: the condition is a specialisation constant).
     vec3 plane_normal = VARIANT_SHADOWS ? facing_plane_normal(v_world) : vec3(0.0);
     vec3 total = ambient_term(pc.object, v_normal, gl_FrontFacing);
-    if (pc.light_count > 0u) {
-        Surface s = make_surface(pc.object, uint(gl_PrimitiveID), v_world, v_normal, gl_FrontFacing);
+    // A step without lights has a variant without light kinds: the loop is compiled out.
+    if (VARIANT_LIGHT_KINDS != 0u) {
+        Surface s = make_surface(pc.object, draw_primitive(), v_world, v_normal, gl_FrontFacing);
         vec3 n_visibility = VARIANT_SHADOW_MAPS ? normalize(v_normal) * (gl_FrontFacing ? 1.0 : -1.0) : vec3(0.0);
         total += light_sum(s, plane_normal, n_visibility, pc.first_light, pc.light_count);
     }

@@ -1,8 +1,10 @@
 #version 450
+// build variants: TRIANGLES
 // The depth step of deferred frames: depth, the ambient term into the HDR target, and the
 // surface (include/gbuffer.glsl) that each later lighting step reads instead of drawing
 // the scene again.
 #include "scene.glsl"
+#include "primitive.glsl"
 #include "output.glsl"
 #include "ambient.glsl"
 
@@ -20,5 +22,6 @@ void main() {
     out_color = vec4(ambient_term(pc.object, v_normal, gl_FrontFacing), 1.0);
     out_position = vec4(v_world, plane.x);
     out_normal = vec4(v_normal, plane.y);
-    out_ids = uvec4(pc.object, uint(gl_PrimitiveID), floatBitsToUint(plane.z), gl_FrontFacing ? 1u : 0u);
+    uint primitive = draw_primitive();
+    out_ids = uvec4(pc.object, primitive, floatBitsToUint(plane.z), gl_FrontFacing ? 1u : 0u);
 }

@@ -194,8 +194,9 @@ fn bad_arguments_exit_2() {
 #[test]
 fn an_unwritable_output_exits_2_before_rendering_and_leaves_nothing() {
     let scene = write_scene("unwritable.toml", GOOD);
-    // A directory where the file should go: refused when the arguments are checked.
-    let dir = scratch("is_a_directory.png");
+    // A directory where the file should go: refused when the arguments are checked. In a
+    // directory of its own, so other tests' temporary files cannot be taken for leftovers.
+    let dir = scratch("unwritable/is_a_directory.png");
     std::fs::create_dir_all(&dir).unwrap();
     let o = senka(&[
         "render",

@@ -7,6 +7,7 @@ use super::passes::{
 };
 use super::pipelines::{LitPass, OutputVariant, Pipelines, Variant};
 use super::resources::{SceneBuffers, Targets, VolumeBuffers};
+use crate::codes::Shading;
 use crate::plan::{Draw, FramePacket, FramePlan, LightSet, Step, StepName, Surfaces};
 use crate::vk::{Buffer, Cmd, DescriptorSet, Image, PipelineLayout, Timestamps};
 
@@ -77,14 +78,15 @@ pub fn record(
                 first_layer = false;
             }
             Step::DepthAmbient { view, gbuffer } => {
-                let pipeline = match gbuffer {
-                    true => fixed.gbuffer.as_ref().expect("1 sample"),
-                    false => &fixed.depth_ambient,
+                let pipeline_of = |d: &Draw| match (gbuffer, &fixed.gbuffer) {
+                    (true, Some([phong, _])) if d.shading == Shading::Phong => phong,
+                    (true, Some([_, triangles])) => triangles,
+                    _ => &fixed.depth_ambient,
                 };
                 let bg = packet.output().background;
                 depth_ambient::record(
                     cmd,
-                    pipeline,
+                    &pipeline_of,
                     geometry,
                     draws,
                     *view,

@@ -116,8 +116,9 @@ pub enum LitPass {
 /// The pipelines of one sample count that no variant changes.
 pub struct Fixed {
     pub depth_ambient: Pipeline,
-    /// 1 sample only: the depth step of deferred frames.
-    pub gbuffer: Option<Pipeline>,
+    /// 1 sample only: the depth step of deferred frames, for Phong-shaded draws and for
+    /// flat or Gouraud ones (which also store their triangle: gl_PrimitiveID).
+    pub gbuffer: Option<[Pipeline; 2]>,
     pub stencil_clear: Pipeline,
     pub volume_depth_fail: Pipeline,
     pub volume_depth_pass: Pipeline,
@@ -240,8 +241,14 @@ fn build_lit(
     let encoded = [ColorTarget::written(formats::ENCODED, Blend::None)];
     let (desc, colors, samples): (PipelineDesc, &[ColorTarget], u32) = match pass {
         LitPass::ForwardEncoded => (
-            PipelineDesc::opaque()
-                .shaders(shaders::SCENE_VERT, Some(shaders::FORWARD_ENCODED_FRAG)),
+            PipelineDesc::opaque().shaders(
+                shaders::SCENE_VERT,
+                Some(shaders::for_shadings(
+                    variant.shadings,
+                    shaders::FORWARD_ENCODED_FRAG,
+                    shaders::FORWARD_ENCODED_TRIANGLES_FRAG,
+                )),
+            ),
             &encoded,
             1,
         ),
@@ -253,7 +260,14 @@ fn build_lit(
                 true => PipelineDesc::additive_light_stencilled(),
                 false => PipelineDesc::additive_light(),
             }
-            .shaders(shaders::SCENE_VERT, Some(shaders::FORWARD_LIGHTING_FRAG)),
+            .shaders(
+                shaders::SCENE_VERT,
+                Some(shaders::for_shadings(
+                    variant.shadings,
+                    shaders::FORWARD_LIGHTING_FRAG,
+                    shaders::FORWARD_LIGHTING_TRIANGLES_FRAG,
+                )),
+            ),
             &additive,
             samples,
         ),
@@ -321,12 +335,23 @@ impl Fixed {
                 &hdr,
             )?,
             gbuffer: match samples {
-                1 => Some(build(
-                    PipelineDesc::opaque()
-                        .named("depth + ambient + G-buffer")
-                        .shaders(shaders::SCENE_VERT, Some(shaders::GBUFFER_FRAG)),
-                    &gbuffer_targets,
-                )?),
+                1 => {
+                    let gbuffer = |name: &str, frag| {
+                        build(
+                            PipelineDesc::opaque()
+                                .named(name)
+                                .shaders(shaders::SCENE_VERT, Some(frag)),
+                            &gbuffer_targets,
+                        )
+                    };
+                    Some([
+                        gbuffer("depth + ambient + G-buffer", shaders::GBUFFER_FRAG)?,
+                        gbuffer(
+                            "depth + ambient + G-buffer with triangles",
+                            shaders::GBUFFER_TRIANGLES_FRAG,
+                        )?,
+                    ])
+                }
                 _ => None,
             },
             stencil_clear: build(

@@ -6,6 +6,20 @@ macro_rules! spirv {
     };
 }
 
+/// `plain` or, for surfaces that are flat or Gouraud shaded (`shadings` has a bit other than
+/// Phong's), the build of the same shader that reads their triangle.
+pub fn for_shadings(
+    shadings: u32,
+    plain: &'static [u8],
+    triangles: &'static [u8],
+) -> &'static [u8] {
+    if shadings & !(1 << crate::codes::Shading::Phong.gpu_code()) != 0 {
+        triangles
+    } else {
+        plain
+    }
+}
+
 pub const SCENE_VERT: &[u8] = spirv!("scene.vert");
 pub const SHADOW_DEPTH_VERT: &[u8] = spirv!("shadow_depth.vert");
 pub const VOLUME_VERT: &[u8] = spirv!("volume.vert");
@@ -14,6 +28,10 @@ pub const DEPTH_AMBIENT_FRAG: &[u8] = spirv!("depth_ambient.frag");
 pub const GBUFFER_FRAG: &[u8] = spirv!("gbuffer.frag");
 pub const FORWARD_LIGHTING_FRAG: &[u8] = spirv!("forward_lighting.frag");
 pub const FORWARD_ENCODED_FRAG: &[u8] = spirv!("forward_encoded.frag");
+// The builds that read gl_PrimitiveID, for flat and Gouraud shading (include/primitive.glsl).
+pub const GBUFFER_TRIANGLES_FRAG: &[u8] = spirv!("gbuffer.frag.TRIANGLES");
+pub const FORWARD_LIGHTING_TRIANGLES_FRAG: &[u8] = spirv!("forward_lighting.frag.TRIANGLES");
+pub const FORWARD_ENCODED_TRIANGLES_FRAG: &[u8] = spirv!("forward_encoded.frag.TRIANGLES");
 pub const DEFERRED_LIGHTING_FRAG: &[u8] = spirv!("deferred_lighting.frag");
 pub const DEFERRED_ENCODE_FRAG: &[u8] = spirv!("deferred_encode.frag");
 pub const ENCODE_FRAG: &[u8] = spirv!("encode.frag");

@@ -18,11 +18,11 @@ pub struct Outputs<'a> {
 }
 
 #[allow(clippy::too_many_arguments)]
-pub fn record(
+pub fn record<'p>(
     cmd: &Cmd,
-    pipeline: &Pipeline,
+    pipeline_of: &dyn Fn(&Draw) -> &'p Pipeline,
     geometry: Geometry,
-    draws: &[Draw],
+    draws: &'p [Draw],
     view: u32,
     view_front: FrontFace,
     out: &Outputs,
@@ -63,7 +63,7 @@ pub fn record(
         cmd,
         geometry,
         draws.iter(),
-        &|_| pipeline,
+        pipeline_of,
         push,
         view_front,
         Culling::BackFaces,
