@@ -70,6 +70,19 @@ pub const CREASE_ANGLE_DEG: f32 = 45.0;
 /// bounding-box diagonal: enough to leave the surface in f32, far below any feature.
 pub const REFERENCE_RAY_EPSILON: f32 = 1e-4;
 
+/// The GPU's sRGB curve (shaders-glsl/include/encode.glsl): coefficients c0..c5 of the
+/// degree-5 minimax polynomial in t = c^(1/4) for 1.055 c^(1/2.4) - 0.055 on
+/// [0.0031308, 1], max error 0.0017 of an 8-bit code (f32 evaluation). The CPU (and the
+/// reference backend) evaluate the exact curve.
+pub const SRGB_POLYNOMIAL: [f32; 6] = [
+    -0.061_340_198,
+    0.162_026_18,
+    1.255_404_4,
+    -0.577_482_3,
+    0.289_532_5,
+    -0.068_147_175,
+];
+
 /// `(name, value)` pairs that build.rs defines for every shader, besides the codes of
 /// `codes.rs`.
 pub fn glsl_macros() -> Vec<(&'static str, String)> {
@@ -90,6 +103,12 @@ pub fn glsl_macros() -> Vec<(&'static str, String)> {
         ("OREN_NAYAR_A_DENOM", f(OREN_NAYAR_A_DENOM)),
         ("OREN_NAYAR_B_SCALE", f(OREN_NAYAR_B_SCALE)),
         ("OREN_NAYAR_B_DENOM", f(OREN_NAYAR_B_DENOM)),
+        ("SRGB_C0", f(SRGB_POLYNOMIAL[0])),
+        ("SRGB_C1", f(SRGB_POLYNOMIAL[1])),
+        ("SRGB_C2", f(SRGB_POLYNOMIAL[2])),
+        ("SRGB_C3", f(SRGB_POLYNOMIAL[3])),
+        ("SRGB_C4", f(SRGB_POLYNOMIAL[4])),
+        ("SRGB_C5", f(SRGB_POLYNOMIAL[5])),
     ]
 }
 

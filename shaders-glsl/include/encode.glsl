@@ -1,5 +1,5 @@
 // Linear intensity to the 8-bit code of the PNG, as src/lighting/encode.rs: tone map,
-// clamp, then the exact IEC 61966-2-1 sRGB curve or no curve (linear).
+// clamp, then the IEC 61966-2-1 sRGB curve or no curve (linear).
 // Which tone map and encoding: output.glsl.
 
 vec3 tonemap(vec3 c, uint op) {
@@ -8,12 +8,19 @@ vec3 tonemap(vec3 c, uint op) {
     return c;
 }
 
-float srgb_encode(float v) {
-    return v <= 0.0031308 ? 12.92 * v : 1.055 * pow(v, 1.0 / 2.4) - 0.055;
+// The curve's power segment 1.055 c^(1/2.4) - 0.055 on [0.0031308, 1] as a degree-5
+// minimax polynomial in t = c^(1/4) (two square roots): at most 0.0017 of a code from the
+// exact curve, so the rounded code differs from the exactly rounded one only where the
+// exact value lies that close to a half (0.1% of inputs, by one code), about as often as
+// llvmpipe's own pow() does; a sixth of its cost per channel, which every pixel pays.
+vec3 srgb_encode(vec3 v) {
+    vec3 t = sqrt(sqrt(v));
+    vec3 p = ((((SRGB_C5 * t + SRGB_C4) * t + SRGB_C3) * t + SRGB_C2) * t + SRGB_C1) * t + SRGB_C0;
+    return mix(12.92 * v, p, greaterThan(v, vec3(0.0031308)));
 }
 
 uvec4 encode_pixel(vec3 c) {
     c = clamp(tonemap(max(c, vec3(0.0)), OUTPUT_TONEMAP), 0.0, 1.0);
-    if (OUTPUT_ENCODING == ENCODING_SRGB) c = vec3(srgb_encode(c.r), srgb_encode(c.g), srgb_encode(c.b));
+    if (OUTPUT_ENCODING == ENCODING_SRGB) c = srgb_encode(c);
     return uvec4(uvec3(round(255.0 * c)), 255u);
 }

@@ -125,9 +125,9 @@ vec3 reflectance_term(Material m, vec3 n, vec3 l, vec3 v) {
     float s = m.kd_shininess.w;
     uint brdf = m.info.x;
     if (is_brdf(BRDF_LAMBERT, brdf)) return lit ? kd * n_dot_l : vec3(0.0); // L2
-    if (is_brdf(BRDF_PHONG, brdf)) { // L9, R from L1
-        vec3 r = 2.0 * n_dot_l * n - l;
-        return lit ? kd * n_dot_l + ks * pow(max(dot(r, v), 0.0), s) : vec3(0.0);
+    if (is_brdf(BRDF_PHONG, brdf)) { // L9 with R = 2 (N.L) N - L (L1), so R.V = 2 (N.L)(N.V) - L.V
+        float r_dot_v = 2.0 * n_dot_l * dot(n, v) - dot(l, v); // N.V is the same for every light
+        return lit ? kd * n_dot_l + ks * pow(max(r_dot_v, 0.0), s) : vec3(0.0);
     }
     if (is_brdf(BRDF_BLINN_PHONG, brdf)) { // L10
         vec3 h = l + v;
@@ -143,9 +143,12 @@ vec3 reflectance_term(Material m, vec3 n, vec3 l, vec3 v) {
 
 // f_att * spot * I_p * term: one light at a surface point, before visibility. Where the
 // light adds nothing (factor 0) the term may be NaN (at the light itself): selected away.
+// Without attenuation, spots or ranges the factor is 1 but at the light itself, where
+// N.L is NaN and the term already 0: no product, no select.
 vec3 unshadowed(Light light, Material m, vec3 p, vec3 n, vec3 v) {
     vec3 l;
     float factor = incidence(light, p, l);
-    vec3 lit = factor * light.intensity_cos_inner.xyz * reflectance_term(m, n, l, v);
-    return factor == 0.0 ? vec3(0.0) : lit;
+    vec3 value = light.intensity_cos_inner.xyz * reflectance_term(m, n, l, v);
+    if (!(VARIANT_ATTENUATION || VARIANT_RANGE || variant_has_kind(LIGHT_SPOT))) return value;
+    return factor == 0.0 ? vec3(0.0) : factor * value;
 }
