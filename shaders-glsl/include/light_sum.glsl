@@ -15,32 +15,55 @@ vec3 facing_plane_normal(vec3 world) {
     return dot(n, views[pc.view].eye.xyz - world) < 0.0 ? -n : n;
 }
 
+// One light at surface s, added into `total`.
+void add_light(inout vec3 total, Surface s, vec3 plane_normal, vec3 n_visibility, vec3 v, uint i) {
+    Light light = lights[i];
+    uint technique = light.info.y;
+    float visibility = 1.0; // volume and planar lights are masked by the stencil
+    if (VARIANT_SHADOWS && technique != SHADOW_NONE && s.casts_shadows
+            && !faces_light(light, s.position, plane_normal)) {
+        // A caster's polygon whose plane faces away from the light lies in its own shadow,
+        // as a shadow ray from it would find; the stencil alone cannot say so here: this
+        // point sits exactly on its own near cap, where the depth-fail count depends on the
+        // view (the terminator band of smooth normals on a tessellated mesh). An object that
+        // casts no shadow blocks no light, its own polygons included.
+        visibility = 0.0;
+    } else if (VARIANT_SHADOW_MAPS && (technique == SHADOW_MAP || technique == SHADOW_PCF)) {
+        visibility = shadow_map_visibility(light, s.position, n_visibility);
+    }
+    if (OUTPUT_DEBUG == DEBUG_SHADOW_MASK) {
+        total += vec3(visibility);
+    } else if (visibility > 0.0) {
+        total += visibility * shade(s, light, v);
+    }
+}
+
+// Light k of a step whose count the pipeline fixes: the condition is a constant, so only
+// the lights there are remain, each at a constant offset from pc.first_light.
+#define LIGHT_IF_PRESENT(k) if (k < VARIANT_LIGHT_COUNT) add_light(total, s, plane_normal, n_visibility, v, first + k);
+
 // Lights [first, first + count) at surface s; `plane_normal` is the polygon's plane facing
 // the eye, `n_visibility` the normal the shadow-map lookup offsets along.
+// llvmpipe loads a light once for all lanes only when its address is a constant plus push
+// constants; a loop variable makes every lane gather it (about 2x the cost of a light). So
+// a pipeline whose step has at most 32 lights is specialised to that count and the lights
+// are written out, unrolled; larger steps loop at run time.
 vec3 light_sum(Surface s, vec3 plane_normal, vec3 n_visibility, uint first, uint count) {
-    bool mask = OUTPUT_DEBUG == DEBUG_SHADOW_MASK;
     vec3 v = toward_eye(s.position);
     vec3 total = vec3(0.0);
-    for (uint i = first; i < first + count; ++i) {
-        Light light = lights[i];
-        uint technique = light.info.y;
-        float visibility = 1.0; // volume and planar lights are masked by the stencil
-        if (VARIANT_SHADOWS && technique != SHADOW_NONE && s.casts_shadows
-                && !faces_light(light, s.position, plane_normal)) {
-            // A caster's polygon whose plane faces away from the light lies in its own
-            // shadow, as a shadow ray from it would find; the stencil alone cannot say so
-            // here: this point sits exactly on its own near cap, where the depth-fail count
-            // depends on the view (the terminator band of smooth normals on a tessellated
-            // mesh). An object that casts no shadow blocks no light, its own polygons included.
-            visibility = 0.0;
-        } else if (VARIANT_SHADOW_MAPS && (technique == SHADOW_MAP || technique == SHADOW_PCF)) {
-            visibility = shadow_map_visibility(light, s.position, n_visibility);
+    if (VARIANT_LIGHT_COUNT == 0u) {
+        for (uint i = first; i < first + count; ++i) {
+            add_light(total, s, plane_normal, n_visibility, v, i);
         }
-        if (mask) {
-            total += vec3(visibility);
-        } else if (visibility > 0.0) {
-            total += visibility * shade(s, light, v);
-        }
+        return total;
     }
+    LIGHT_IF_PRESENT(0u) LIGHT_IF_PRESENT(1u) LIGHT_IF_PRESENT(2u) LIGHT_IF_PRESENT(3u)
+    LIGHT_IF_PRESENT(4u) LIGHT_IF_PRESENT(5u) LIGHT_IF_PRESENT(6u) LIGHT_IF_PRESENT(7u)
+    LIGHT_IF_PRESENT(8u) LIGHT_IF_PRESENT(9u) LIGHT_IF_PRESENT(10u) LIGHT_IF_PRESENT(11u)
+    LIGHT_IF_PRESENT(12u) LIGHT_IF_PRESENT(13u) LIGHT_IF_PRESENT(14u) LIGHT_IF_PRESENT(15u)
+    LIGHT_IF_PRESENT(16u) LIGHT_IF_PRESENT(17u) LIGHT_IF_PRESENT(18u) LIGHT_IF_PRESENT(19u)
+    LIGHT_IF_PRESENT(20u) LIGHT_IF_PRESENT(21u) LIGHT_IF_PRESENT(22u) LIGHT_IF_PRESENT(23u)
+    LIGHT_IF_PRESENT(24u) LIGHT_IF_PRESENT(25u) LIGHT_IF_PRESENT(26u) LIGHT_IF_PRESENT(27u)
+    LIGHT_IF_PRESENT(28u) LIGHT_IF_PRESENT(29u) LIGHT_IF_PRESENT(30u) LIGHT_IF_PRESENT(31u)
     return total;
 }

@@ -13,6 +13,7 @@ layout(constant_id = 4) const bool VARIANT_SHADOWS = true;
 layout(constant_id = 5) const bool VARIANT_ATTENUATION = true; // some light attenuates (L6, L7)
 // (ids 6-8: output.glsl)
 layout(constant_id = 9) const bool VARIANT_RANGE = true; // some light has a range
+layout(constant_id = 10) const uint VARIANT_LIGHT_COUNT = 0u; // lights per step; 0: pc.light_count
 
 bool variant_has_kind(uint kind) {
     return (VARIANT_LIGHT_KINDS & (1u << kind)) != 0u;

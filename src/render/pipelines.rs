@@ -32,13 +32,19 @@ impl OutputVariant {
         }
     }
 
-    /// Constants 0-5 and 9 (variant.glsl) unset, 6-8 this output's.
-    fn constants(&self) -> [u32; 10] {
-        let mut c = [0; 10];
+    /// Constants 0-5, 9 and 10 (variant.glsl) unset, 6-8 this output's.
+    fn constants(&self) -> [u32; 11] {
+        let mut c = [0; 11];
         c[6..9].copy_from_slice(&[self.debug, self.tonemap, self.encoding]);
         c
     }
 }
+
+/// Steps with up to this many lights get their count as a constant and the lights written
+/// out (include/light_sum.glsl: every light loaded once for all lanes); more than that loop
+/// at run time, one pipeline for all counts, rather than a shader that grows with the
+/// lights. light_sum.glsl writes out as many.
+const MAX_UNROLLED_LIGHTS: u32 = 32;
 
 /// One specialisation of a shader that evaluates lights.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -51,6 +57,8 @@ pub struct Variant {
     pub range: bool,
     pub shadow_maps: bool,
     pub shadows: bool,
+    /// The step's light count when it is fixed in the shader (0: read at run time).
+    pub count: u32,
     pub output: OutputVariant,
 }
 
@@ -79,12 +87,17 @@ impl Variant {
             range: s.range,
             shadow_maps: s.shadow_maps,
             shadows: s.shadows,
+            count: if s.count <= MAX_UNROLLED_LIGHTS {
+                s.count
+            } else {
+                0
+            },
             output,
         }
     }
 
     /// The constants of variant.glsl and output.glsl, in constant_id order.
-    fn constants(&self) -> [u32; 10] {
+    fn constants(&self) -> [u32; 11] {
         let flags = [self.shadow_maps, self.shadows, self.attenuation].map(u32::from);
         let mut c = self.output.constants();
         c[..6].copy_from_slice(&[
@@ -96,6 +109,7 @@ impl Variant {
             flags[2],
         ]);
         c[9] = self.range as u32;
+        c[10] = self.count;
         c
     }
 }
