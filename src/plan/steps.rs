@@ -256,6 +256,14 @@ impl FramePlan {
         FramePlan { steps: all }
     }
 
+    /// Whether the scene depth needs a stencil: every frame but the one-pass one.
+    pub fn needs_stencil(&self) -> bool {
+        !self
+            .steps
+            .iter()
+            .any(|s| matches!(s, Step::ForwardEncoded { .. }))
+    }
+
     /// Whether a step reads the G-buffer (the targets must have one).
     pub fn needs_gbuffer(&self) -> bool {
         self.steps

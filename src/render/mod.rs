@@ -252,11 +252,15 @@ impl Renderer {
             width: output.width,
             height: output.height,
             samples: output.samples,
+            stencil: plan.needs_stencil(),
             gbuffer: plan.needs_gbuffer(),
         };
         // A G-buffer once made stays (a debug view's frame must not rebuild the targets).
         let fits = |t: &Targets| {
-            (t.size.width, t.size.height, t.size.samples) == (size.width, size.height, size.samples)
+            TargetSize {
+                gbuffer: size.gbuffer,
+                ..t.size
+            } == size
                 && (t.size.gbuffer || !size.gbuffer)
         };
         if !prepared.targets.as_deref().is_some_and(fits) {

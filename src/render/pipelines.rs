@@ -250,7 +250,11 @@ fn build_lit(
     pass: LitPass,
     variant: Variant,
 ) -> Result<Pipeline> {
-    let ds = Some(ctx.depth_stencil_format());
+    // A one-pass frame has no stencil step: its depth has no stencil either.
+    let ds = Some(match pass {
+        LitPass::ForwardEncoded => formats::SCENE_DEPTH,
+        _ => ctx.depth_stencil_format(),
+    });
     let additive = [ColorTarget::written(formats::HDR, Blend::Additive)];
     let encoded = [ColorTarget::written(formats::ENCODED, Blend::None)];
     let (desc, colors, samples): (PipelineDesc, &[ColorTarget], u32) = match pass {

@@ -64,6 +64,8 @@ pub struct TargetSize {
     pub width: u32,
     pub height: u32,
     pub samples: u32,
+    /// The scene depth has stencil (a frame with stencil steps) or not (a one-pass frame).
+    pub stencil: bool,
     pub gbuffer: bool,
 }
 
@@ -97,11 +99,18 @@ impl Targets {
             ImageDesc::hdr_color(width, height, samples),
             "hdr target",
         )?;
-        let depth = Image::new(
-            ctx,
-            ImageDesc::depth_stencil(width, height, samples, ctx.depth_stencil_format()),
-            "depth-stencil target",
-        )?;
+        let depth = match size.stencil {
+            true => Image::new(
+                ctx,
+                ImageDesc::depth_stencil(width, height, samples, ctx.depth_stencil_format()),
+                "depth-stencil target",
+            )?,
+            false => Image::new(
+                ctx,
+                ImageDesc::depth(width, height, samples),
+                "depth target",
+            )?,
+        };
         let encoded = Image::new(
             ctx,
             ImageDesc::encoded_color(width, height),

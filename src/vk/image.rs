@@ -26,6 +26,9 @@ pub mod formats {
     pub const ENCODED: Format = Format::R8G8B8A8_UINT;
     /// Shadow maps (D2).
     pub const SHADOW_DEPTH: Format = Format::D32_SFLOAT;
+    /// Scene depth of frames that need no stencil: half the bytes a pixel of depth-stencil
+    /// takes (llvmpipe keeps D32_S8 in 64 bits), which a one-pass frame pays on every pixel.
+    pub const SCENE_DEPTH: Format = Format::D32_SFLOAT;
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -69,6 +72,16 @@ impl ImageDesc {
                 | vk::ImageUsageFlags::TRANSFER_SRC,
             aspect: vk::ImageAspectFlags::DEPTH | vk::ImageAspectFlags::STENCIL,
             array: false,
+        }
+    }
+
+    /// Scene depth without stencil ([`formats::SCENE_DEPTH`]).
+    pub fn depth(width: u32, height: u32, samples: u32) -> ImageDesc {
+        ImageDesc {
+            format: formats::SCENE_DEPTH,
+            usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
+            aspect: vk::ImageAspectFlags::DEPTH,
+            ..Self::depth_stencil(width, height, samples, formats::SCENE_DEPTH)
         }
     }
 
