@@ -10,5 +10,5 @@ layout(location = 1) in vec3 v_normal;
 layout(location = 0) out vec4 out_color;
 
 void main() {
-    out_color = vec4(ambient_term(pc.object, v_normal, gl_FrontFacing), 1.0);
+    out_color = vec4(ambient_term(draw.material, v_normal, gl_FrontFacing), 1.0);
 }

@@ -22,10 +22,10 @@ void main() {
     // Only shadowed lights look at the polygon's plane (the derivatives are taken in uniform
     // control flow: the condition is a specialisation constant).
     vec3 plane_normal = VARIANT_SHADOWS ? facing_plane_normal(v_world) : vec3(0.0);
-    vec3 total = ambient_term(pc.object, v_normal, gl_FrontFacing);
+    vec3 total = ambient_term(draw.material, v_normal, gl_FrontFacing);
     // A step without lights has a variant without light kinds: the loop is compiled out.
     if (VARIANT_LIGHT_KINDS != 0u) {
-        Surface s = make_surface(pc.object, draw_primitive(), v_world, v_normal, gl_FrontFacing);
+        Surface s = make_surface(draw.object, draw.material, draw_primitive(), v_world, v_normal, gl_FrontFacing);
         vec3 n_visibility = VARIANT_SHADOW_MAPS ? normalize(v_normal) * (gl_FrontFacing ? 1.0 : -1.0) : vec3(0.0);
         total += light_sum(s, plane_normal, n_visibility, pc.first_light, pc.light_count);
     }

@@ -20,7 +20,7 @@ void main() {
     // Only shadowed lights look at the polygon's plane (the derivatives are taken in uniform
     // control flow: the condition is a specialisation constant).
     vec3 plane_normal = VARIANT_SHADOWS ? facing_plane_normal(v_world) : vec3(0.0);
-    Surface s = make_surface(pc.object, draw_primitive(), v_world, v_normal, gl_FrontFacing);
+    Surface s = make_surface(draw.object, draw.material, draw_primitive(), v_world, v_normal, gl_FrontFacing);
     vec3 n_visibility = VARIANT_SHADOW_MAPS ? normalize(v_normal) * (gl_FrontFacing ? 1.0 : -1.0) : vec3(0.0);
     out_color = vec4(light_sum(s, plane_normal, n_visibility, pc.first_light, pc.light_count), 0.0);
 }

@@ -18,10 +18,10 @@ layout(location = 3) out uvec4 out_ids;
 void main() {
     // The polygon's plane facing the eye (as light_sum.glsl's facing_plane_normal).
     vec3 plane = normalize(cross(dFdx(v_world), dFdy(v_world)));
-    if (dot(plane, views[pc.view].eye.xyz - v_world) < 0.0) plane = -plane;
-    out_color = vec4(ambient_term(pc.object, v_normal, gl_FrontFacing), 1.0);
+    if (dot(plane, view.eye.xyz - v_world) < 0.0) plane = -plane;
+    out_color = vec4(ambient_term(draw.material, v_normal, gl_FrontFacing), 1.0);
     out_position = vec4(v_world, plane.x);
     out_normal = vec4(v_normal, plane.y);
     uint primitive = draw_primitive();
-    out_ids = uvec4(pc.object, primitive, floatBitsToUint(plane.z), gl_FrontFacing ? 1u : 0u);
+    out_ids = uvec4(draw.object.flags.z, primitive, floatBitsToUint(plane.z), gl_FrontFacing ? 1u : 0u);
 }

@@ -1,5 +1,5 @@
 #version 450
-// Scene geometry seen from view pc.view: every step that draws the scene's surfaces.
+// Scene geometry seen from the bound view: every step that draws the scene's surfaces.
 #include "scene.glsl"
 #include "position.glsl"
 
@@ -13,13 +13,12 @@ invariant gl_Position;
 out float gl_ClipDistance[1];
 
 void main() {
-    // firstInstance carries the object's index (one draw per object).
-    Object o = objects[gl_InstanceIndex];
+    Object o = draw.object;
     vec4 world = object_to_world(o.model, a_position);
     v_world = world.xyz;
     // S2/S3: normalised per vertex (as the reference does) before it is interpolated; Phong
     // shading renormalises per pixel, so under a non-uniform scale both see the same normal.
     v_normal = normalize(mat3(o.normal_matrix) * a_normal);
     gl_Position = scene_clip_position(o.model, a_position);
-    gl_ClipDistance[0] = dot(views[pc.view].clip_plane, world);
+    gl_ClipDistance[0] = dot(view.clip_plane, world);
 }

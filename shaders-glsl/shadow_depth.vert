@@ -1,5 +1,5 @@
 #version 450
-// D2 pass 1: casters' depth as seen from a light, for the shadow layer whose view is pc.view.
+// D2 pass 1: casters' depth as seen from a light, for the shadow layer whose view is bound.
 #include "scene.glsl"
 #include "position.glsl"
 
@@ -7,6 +7,6 @@ layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 
 void main() {
-    Object o = objects[gl_InstanceIndex];
+    Object o = draw.object;
     gl_Position = scene_clip_position(o.model, a_position);
 }

@@ -11,7 +11,7 @@ layout(location = 0) in vec4 a_position;
 invariant gl_Position;
 
 void main() {
-    Object o = objects[gl_InstanceIndex];
+    Object o = draw.object;
     Light light = lights[pc.first_light];
     vec4 world = object_to_world(o.model, a_position.xyz);
     if (a_position.w == 0.0) {

@@ -2,8 +2,7 @@
 // debug view its normal as a colour, under the shadow-mask view nothing (the lights add
 // their visibility). Needs output.glsl.
 
-vec3 ambient_term(uint object, vec3 normal, bool front) {
-    Material m = materials[objects[object].info.x];
+vec3 ambient_term(Material m, vec3 normal, bool front) {
     if (OUTPUT_DEBUG == DEBUG_NORMALS) {
         vec3 n = normalize(normal) * (front ? 1.0 : -1.0);
         return n * 0.5 + 0.5;

@@ -12,7 +12,7 @@ bool faces_light(Light light, vec3 p, vec3 n) {
 // world position, so call it before any branch.
 vec3 facing_plane_normal(vec3 world) {
     vec3 n = normalize(cross(dFdx(world), dFdy(world)));
-    return dot(n, views[pc.view].eye.xyz - world) < 0.0 ? -n : n;
+    return dot(n, view.eye.xyz - world) < 0.0 ? -n : n;
 }
 
 // One light at surface s, added into `total`.

@@ -8,7 +8,7 @@ vec4 object_to_world(mat4 model, vec3 p) {
 }
 
 vec4 world_to_clip(vec4 world) {
-    return views[pc.view].view_proj * world;
+    return view.view_proj * world;
 }
 
 vec4 scene_clip_position(mat4 model, vec3 p) {

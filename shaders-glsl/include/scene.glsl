@@ -1,7 +1,15 @@
 // The scene as the GPU sees it: mirrors of src/plan/gpu_layout.rs (sizes asserted there).
 // Every member is a vec4, uvec4 or mat4, so std140 and std430 agree on the offsets.
 // Set 0: the scene (uploaded once per scene); set 1: the frame (one per frame in flight);
-// set 2: the targets (one per output size). Every shader includes this file.
+// set 2: the targets (one per output size); set 3: the draw, one record of the object drawn
+// and one of the view it is seen from, bound at dynamic offsets per draw. Every shader
+// includes this file.
+//
+// Why records at dynamic offsets: llvmpipe (Mesa 22.3) loads uniform data at an address
+// made of constants and push constants once for all lanes, but reads a storage buffer lane
+// by lane, whatever the index. A draw's object and material and its view are the same for
+// every pixel, so they come from uniform blocks; the storage buffers (objects, materials)
+// serve the deferred steps, whose surfaces differ per pixel.
 
 struct Light {
     vec4 position_range;        // xyz position (point, spot); w range (3.4e38: none)
@@ -26,7 +34,8 @@ struct Object {
     mat4 model;
     mat4 normal_matrix;         // inverse transpose of the model's 3x3, in a mat4
     uvec4 info;                 // x material, y shading, z first index, w base vertex
-    uvec4 flags;                // x 1 when det(model) < 0 (windings flip), y 1 when it casts shadows
+    uvec4 flags;                // x 1 when det(model) < 0 (windings flip), y 1 when it casts shadows,
+                                // z its index in `objects`
 };
 
 struct ShadowLayer {
@@ -34,12 +43,6 @@ struct ShadowLayer {
     vec4 params;                // x uv scale (map size / atlas size), y map size,
                                 // z texel world size per unit depth (perspective) or absolute (ortho),
                                 // w 1 perspective, 0 orthographic
-};
-
-struct View {
-    mat4 view_proj;             // world -> clip space
-    vec4 eye;                   // xyz: V points toward it
-    vec4 clip_plane;            // dot(clip_plane, (p, 1)) < 0 is clipped
 };
 
 // Every mesh's vertices, 6 floats each (position, normal), and indices: flat and Gouraud
@@ -52,16 +55,22 @@ layout(std140, set = 1, binding = 0) uniform FrameBlock {
     vec4 ambient;               // rgb I_a (L3)
     uvec4 info;                 // x lights
 } frame;
-layout(std430, set = 1, binding = 1) readonly buffer Views { View views[]; };
-layout(std140, set = 1, binding = 2) uniform Lights { Light lights[MAX_LIGHTS]; };
-layout(std430, set = 1, binding = 3) readonly buffer Objects { Object objects[]; };
-layout(std430, set = 1, binding = 4) readonly buffer ShadowLayers { ShadowLayer shadow_layers[]; };
+layout(std140, set = 1, binding = 1) uniform Lights { Light lights[MAX_LIGHTS]; };
+layout(std430, set = 1, binding = 2) readonly buffer Objects { Object objects[]; };
+layout(std430, set = 1, binding = 3) readonly buffer ShadowLayers { ShadowLayer shadow_layers[]; };
 
-// Per-draw constants: the view drawn from, the lights a lighting step loops over, and the
-// object a scene draw draws (fragment shaders index objects by it: one load for all lanes).
+layout(std140, set = 3, binding = 0) uniform DrawBlock {
+    Object object;
+    Material material;          // the object's
+} draw;
+layout(std140, set = 3, binding = 1) uniform ViewBlock {
+    mat4 view_proj;             // world -> clip space
+    vec4 eye;                   // xyz: V points toward it
+    vec4 clip_plane;            // dot(clip_plane, (p, 1)) < 0 is clipped
+} view;
+
+// Per-step constants: the lights a lighting step loops over.
 layout(push_constant) uniform Push {
-    uint view;
     uint first_light;
     uint light_count;
-    uint object;
 } pc;

@@ -51,10 +51,11 @@ struct Surface {
 
 // `front` is gl_FrontFacing: two-sided surfaces seen from behind are lit on that side,
 // their normals flipped toward the viewer.
-Surface make_surface(uint object, uint primitive, vec3 world, vec3 normal, bool front) {
-    Object o = objects[object];
+// `o` and `m` are the object and its material: a draw's uniform record in forward steps
+// (loaded once for all lanes), the storage buffers in deferred ones (a surface per pixel).
+Surface make_surface(Object o, Material m, uint primitive, vec3 world, vec3 normal, bool front) {
     Surface s;
-    s.material = materials[o.info.x];
+    s.material = m;
     s.shading = o.info.y;
     s.casts_shadows = o.flags.y != 0u;
     s.position = world;
@@ -76,7 +77,7 @@ Surface make_surface(uint object, uint primitive, vec3 world, vec3 normal, bool 
 
 // The unit direction from p to the eye of the view being drawn.
 vec3 toward_eye(vec3 p) {
-    return normalize(views[pc.view].eye.xyz - p);
+    return normalize(view.eye.xyz - p);
 }
 
 // f_att * spot * I_p * term of one light for the surface's shading model. `v` is the unit

@@ -4,9 +4,9 @@
 // cube-map face table (+X, -X, +Y, -Y, +Z, -Z); each face's projection divides by the major
 // axis, so the stored and compared depth is perspective depth along that axis.
 
-layout(set = 1, binding = 5) uniform texture2DArray shadow_atlas;
-layout(set = 1, binding = 6) uniform samplerShadow shadow_nearest; // one binary test
-layout(set = 1, binding = 7) uniform samplerShadow shadow_linear;  // 2x2 bilinear of tests
+layout(set = 1, binding = 4) uniform texture2DArray shadow_atlas;
+layout(set = 1, binding = 5) uniform samplerShadow shadow_nearest; // one binary test
+layout(set = 1, binding = 6) uniform samplerShadow shadow_linear;  // 2x2 bilinear of tests
 
 // Vulkan's cube-map face for direction r: the major axis decides.
 uint cube_face(vec3 r) {

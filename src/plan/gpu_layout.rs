@@ -42,8 +42,18 @@ pub struct GpuObject {
     pub normal_matrix: Mat4,
     /// x material, y shading, z first index, w base vertex.
     pub info: [u32; 4],
-    /// x 1 when det(model) < 0 (windings flip in the world), y 1 when it casts shadows.
+    /// x 1 when det(model) < 0 (windings flip in the world), y 1 when it casts shadows,
+    /// z its own index among the objects.
     pub flags: [u32; 4],
+}
+
+/// One draw's record (the `DrawBlock` uniform block at a dynamic offset): its object and
+/// the object's material, which every pixel of the draw reads.
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable, Debug, PartialEq)]
+pub struct GpuDraw {
+    pub object: GpuObject,
+    pub material: GpuMaterial,
 }
 
 #[repr(C)]
@@ -79,21 +89,18 @@ pub struct GpuFrame {
     pub info: [u32; 4],
 }
 
-/// The `Push` block: which view a draw is seen from, which lights it adds, and which
-/// object it draws (the fragment shaders read the object's data through this uniform
-/// index: llvmpipe loads it once for all lanes instead of gathering it per pixel).
+/// The `Push` block: which lights a lighting step adds.
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable, Debug, Default, PartialEq, Eq)]
 pub struct Push {
-    pub view: u32,
     pub first_light: u32,
     pub light_count: u32,
-    pub object: u32,
 }
 
 const _: () = assert!(std::mem::size_of::<GpuLight>() == 96);
 const _: () = assert!(std::mem::size_of::<GpuMaterial>() == 112);
 const _: () = assert!(std::mem::size_of::<GpuObject>() == 160);
+const _: () = assert!(std::mem::size_of::<GpuDraw>() == 272);
 const _: () = assert!(std::mem::size_of::<GpuShadowLayer>() == 80);
 const _: () = assert!(std::mem::size_of::<GpuView>() == 96);
 const _: () = assert!(std::mem::size_of::<GpuFrame>() == 32);
@@ -151,8 +158,10 @@ impl GpuMaterial {
 }
 
 impl GpuObject {
-    /// `first_index` / `base_vertex`: where the object's mesh sits in the shared buffers.
-    pub fn new(scene: &Scene, o: &Object, first_index: u32, base_vertex: u32) -> GpuObject {
+    /// Object `index` of the scene; `first_index` / `base_vertex`: where its mesh sits in the
+    /// shared buffers.
+    pub fn new(scene: &Scene, index: usize, first_index: u32, base_vertex: u32) -> GpuObject {
+        let o: &Object = &scene.objects[index];
         let normal = Mat4::from_mat3(glam::Mat3::from_mat4(o.model).inverse().transpose());
         GpuObject {
             model: o.model,
@@ -166,7 +175,7 @@ impl GpuObject {
             flags: [
                 (o.model.determinant() < 0.0) as u32,
                 o.casts_shadows as u32,
-                0,
+                index as u32,
                 0,
             ],
         }

@@ -15,7 +15,9 @@ mod volumes;
 mod tests;
 
 pub use crate::codes::DebugView;
-pub use gpu_layout::{GpuFrame, GpuLight, GpuMaterial, GpuObject, GpuShadowLayer, GpuView, Push};
+pub use gpu_layout::{
+    GpuDraw, GpuFrame, GpuLight, GpuMaterial, GpuObject, GpuShadowLayer, GpuView, Push,
+};
 pub use packet::{
     needs_stencil, uses_map, AtlasDesc, Draw, DrawClass, FramePacket, FrontFace, Output,
     ShadowLayerJob, SortKey, View, CAMERA_VIEW,

@@ -3,7 +3,7 @@
 //! backend; no backend type appears here. The only backend fact it takes is the clip-space
 //! convention, as a matrix applied to every view.
 
-use super::gpu_layout::{GpuFrame, GpuLight, GpuObject, GpuShadowLayer, GpuView};
+use super::gpu_layout::{GpuDraw, GpuFrame, GpuLight, GpuObject, GpuShadowLayer, GpuView};
 use super::scene_data::{SceneData, VolumeGeometry};
 use super::volumes::{self, VolumeLightDraws};
 use super::RenderOptions;
@@ -139,6 +139,8 @@ pub struct FramePacket {
     pub gpu_light: Vec<u32>,
     pub plain_lights: u32,
     pub objects: Vec<GpuObject>,
+    /// Per object, in object order: what a draw of it binds (the object and its material).
+    pub draw_records: Vec<GpuDraw>,
     /// In `SortKey` order.
     pub draws: Vec<Draw>,
     /// The distinct (BRDF, shading) pairs of the opaque draws, in draw order.
@@ -321,11 +323,16 @@ impl FramePacket {
 
     fn pack_objects(&mut self, scene: &Scene, data: &SceneData) {
         self.objects.clear();
+        self.draw_records.clear();
         self.draws.clear();
         let view = scene.camera.view();
         for (i, (o, p)) in scene.objects.iter().zip(&data.placements).enumerate() {
-            self.objects
-                .push(GpuObject::new(scene, o, p.first_index, p.base_vertex));
+            let object = GpuObject::new(scene, i, p.first_index, p.base_vertex);
+            self.objects.push(object);
+            self.draw_records.push(GpuDraw {
+                object,
+                material: data.materials[o.material],
+            });
             let material = scene.material_of(o);
             let (brdf, shading) = (material.brdf, scene.shading_of(o));
             // The view depth of the object's centre: enough to order whole objects.

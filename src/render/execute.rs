@@ -2,8 +2,10 @@
 //! pass (`passes/`) given exactly the resources it draws with, and one timestamp named as
 //! the step. Nothing here decides what a frame draws: the plan did.
 
+use super::frames::RecordStrides;
 use super::passes::{
-    self, depth_ambient, encode::DeferredLights, lighting, shadow_volume::Volumes, Geometry,
+    self, depth_ambient, encode::DeferredLights, lighting, shadow_volume::Volumes, DrawRecords,
+    Geometry,
 };
 use super::pipelines::{LitPass, OutputVariant, Pipelines, Variant};
 use super::resources::{SceneBuffers, Targets, VolumeBuffers};
@@ -15,6 +17,8 @@ use crate::vk::{Buffer, Cmd, DescriptorSet, Image, PipelineLayout, Timestamps};
 pub struct FrameResources<'a> {
     pub layout: &'a PipelineLayout,
     pub frame_set: &'a DescriptorSet,
+    pub draw_set: &'a DescriptorSet,
+    pub strides: RecordStrides,
     pub pipelines: &'a Pipelines,
     pub scene: &'a SceneBuffers,
     pub volumes: Option<&'a VolumeBuffers>,
@@ -37,6 +41,11 @@ pub fn record(
     timestamps.reset(cmd);
     timestamps.mark(cmd, "start");
     cmd.bind_sets(r.layout, &[&r.scene.set, r.frame_set, &r.targets.set]);
+    let records = DrawRecords {
+        layout: r.layout,
+        set: r.draw_set,
+        strides: r.strides,
+    };
     let samples = packet.output().samples;
     let output = OutputVariant::of(&packet.output());
     let fixed = r.pipelines.fixed(samples, output);
@@ -67,6 +76,7 @@ pub fn record(
             Step::ShadowMap { job } => {
                 passes::shadow_map::record(
                     cmd,
+                    &records,
                     &r.pipelines.shadow_depth,
                     geometry,
                     draws,
@@ -86,6 +96,7 @@ pub fn record(
                 let bg = packet.output().background;
                 depth_ambient::record(
                     cmd,
+                    &records,
                     &pipeline_of,
                     geometry,
                     draws,
@@ -101,6 +112,7 @@ pub fn record(
             }
             Step::ForwardEncoded { view, lights } => passes::forward_encoded::record(
                 cmd,
+                &records,
                 &per_group(LitPass::ForwardEncoded, *lights),
                 geometry,
                 draws,
@@ -120,6 +132,7 @@ pub fn record(
                 let light = &packet.volume_lights[*volume_light];
                 passes::shadow_volume::record(
                     cmd,
+                    &records,
                     fixed,
                     &Volumes {
                         light,
@@ -152,6 +165,7 @@ pub fn record(
                 match surfaces {
                     Surfaces::Forward => lighting::record(
                         cmd,
+                        &records,
                         lighting::Surfaces::Forward {
                             draws,
                             pipeline_of: &per_group(
@@ -177,6 +191,7 @@ pub fn record(
                         );
                         lighting::record(
                             cmd,
+                            &records,
                             lighting::Surfaces::Deferred {
                                 gbuffer: t.gbuffer.as_ref().expect("a G-buffer"),
                                 pipeline,
@@ -206,6 +221,7 @@ pub fn record(
                 };
                 passes::encode::record(
                     cmd,
+                    &records,
                     pipeline,
                     &t.hdr,
                     &t.encoded,

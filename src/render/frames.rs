@@ -1,12 +1,13 @@
 //! Frames in flight. Each [`FrameSlot`] owns what one frame writes from the CPU or reads
-//! back (its uniform and storage rings, its volume index list, its readback buffers, its
-//! command buffer, fence and timestamps, its descriptor set 1) and keeps the shared
-//! resources the frame used alive until its fence has signalled: the deletion queue by
-//! ownership. A slot is reused only after waiting for its previous frame.
+//! back (its uniform and storage rings, its draw and view records, its volume index list,
+//! its readback buffers, its command buffer, fence and timestamps, its descriptor sets 1
+//! and 3) and keeps the shared resources the frame used alive until its fence has
+//! signalled: the deletion queue by ownership. A slot is reused only after waiting for its
+//! previous frame.
 
 use super::layout::Layouts;
 use crate::config::MAX_LIGHTS;
-use crate::plan::{FramePacket, GpuLight};
+use crate::plan::{FramePacket, GpuDraw, GpuLight, GpuView};
 use crate::vk::{Buffer, BufferDesc, Context, DescriptorSet, Image, Recorder, Timestamps};
 use crate::Result;
 use std::any::Any;
@@ -17,8 +18,11 @@ pub struct FrameSlot {
     pub recorder: Recorder,
     pub timestamps: Timestamps,
     pub set: DescriptorSet,
+    /// Set 3: one draw record and one view record, at offsets chosen per draw.
+    pub draw_set: DescriptorSet,
     frame_block: Buffer,
-    views: Buffer,
+    draws: Records,
+    views: Records,
     lights: Buffer,
     objects: Buffer,
     shadow_layers: Buffer,
@@ -32,6 +36,51 @@ pub struct FrameSlot {
 /// Timestamps one frame can take: a mark per step.
 const TIMESTAMPS: u32 = 512;
 
+/// A uniform buffer of equal records, each padded to the device's dynamic-offset alignment.
+struct Records {
+    buffer: Buffer,
+    stride: u64,
+    /// The record's own size: the range a dynamic binding covers.
+    size: u64,
+}
+
+impl Records {
+    fn new<T>(ctx: &Context, name: &str) -> Result<Records> {
+        let size = std::mem::size_of::<T>() as u64;
+        let align = ctx.uniform_offset_alignment().max(1);
+        let stride = size.div_ceil(align) * align;
+        Ok(Records {
+            buffer: Buffer::new(ctx, BufferDesc::frame_uniform(stride * 4), name)?,
+            stride,
+            size,
+        })
+    }
+
+    /// Writes `records`, growing the buffer (twice the size) when they do not fit.
+    fn write<T: bytemuck::Pod>(&mut self, ctx: &Context, records: &[T], name: &str) -> Result<()> {
+        let bytes = self.stride * records.len() as u64;
+        if bytes > self.buffer.size {
+            self.buffer = Buffer::new(
+                ctx,
+                BufferDesc::frame_uniform(bytes.next_power_of_two()),
+                name,
+            )?;
+        }
+        for (i, r) in records.iter().enumerate() {
+            self.buffer
+                .write(i * self.stride as usize, std::slice::from_ref(r));
+        }
+        Ok(())
+    }
+}
+
+/// Where record `i` of each kind is: the dynamic offsets a draw binds set 3 with.
+#[derive(Clone, Copy, Debug)]
+pub struct RecordStrides {
+    pub draw: u32,
+    pub view: u32,
+}
+
 impl FrameSlot {
     pub fn new(ctx: &Context, layouts: &Layouts, index: usize) -> Result<FrameSlot> {
         let name = |what: &str| format!("frame {index} {what}");
@@ -40,12 +89,14 @@ impl FrameSlot {
             recorder: Recorder::new(ctx, &name("commands"))?,
             timestamps: Timestamps::new(ctx, TIMESTAMPS)?,
             set: DescriptorSet::new(ctx, &layouts.pool, &layouts.frame, &name("set"))?,
+            draw_set: DescriptorSet::new(ctx, &layouts.pool, &layouts.draw, &name("draw set"))?,
+            draws: Records::new::<GpuDraw>(ctx, &name("draw records"))?,
+            views: Records::new::<GpuView>(ctx, &name("view records"))?,
             frame_block: Buffer::new(
                 ctx,
                 BufferDesc::frame_uniform(std::mem::size_of::<crate::plan::GpuFrame>() as u64),
                 &name("block"),
             )?,
-            views: storage("views")?,
             lights: Buffer::new(
                 ctx,
                 BufferDesc::frame_uniform(
@@ -91,13 +142,9 @@ impl FrameSlot {
         let frame = [packet.frame.expect("a built packet")];
         self.frame_block.write(0, &frame);
         let views: Vec<_> = packet.gpu_views(clip).collect();
-        write_grown(
-            ctx,
-            &mut self.views,
-            &views,
-            BufferDesc::frame_storage,
-            "views",
-        )?;
+        self.views.write(ctx, &views, "view records")?;
+        self.draws
+            .write(ctx, &packet.draw_records, "draw records")?;
         assert!(packet.lights.len() <= MAX_LIGHTS as usize);
         self.lights.write(0, &packet.lights);
         write_grown(
@@ -123,14 +170,24 @@ impl FrameSlot {
         )?;
         let set = &self.set;
         set.write_buffer(0, &self.frame_block);
-        set.write_buffer(1, &self.views);
-        set.write_buffer(2, &self.lights);
-        set.write_buffer(3, &self.objects);
-        set.write_buffer(4, &self.shadow_layers);
-        set.write_texture(5, atlas);
-        set.write_sampler(6, &layouts.shadow_nearest);
-        set.write_sampler(7, &layouts.shadow_linear);
+        set.write_buffer(1, &self.lights);
+        set.write_buffer(2, &self.objects);
+        set.write_buffer(3, &self.shadow_layers);
+        set.write_texture(4, atlas);
+        set.write_sampler(5, &layouts.shadow_nearest);
+        set.write_sampler(6, &layouts.shadow_linear);
+        self.draw_set
+            .write_buffer_range(0, &self.draws.buffer, self.draws.size);
+        self.draw_set
+            .write_buffer_range(1, &self.views.buffer, self.views.size);
         Ok(())
+    }
+
+    pub fn strides(&self) -> RecordStrides {
+        RecordStrides {
+            draw: self.draws.stride as u32,
+            view: self.views.stride as u32,
+        }
     }
 
     /// A readback buffer of at least `bytes` (`stencil`: the stencil view's).

@@ -1,7 +1,9 @@
-//! The three descriptor sets every pipeline sees, split by lifetime (shaders-glsl/include/
+//! The four descriptor sets every pipeline sees, split by lifetime (shaders-glsl/include/
 //! scene.glsl): set 0 the scene (uploaded once per scene), set 1 the frame (one per frame
-//! in flight), set 2 the targets (one per output size); one pipeline layout over them, the
-//! shadow samplers and the atlas a frame without shadow maps binds.
+//! in flight), set 2 the targets (one per output size), set 3 the draw (a record of the
+//! object and one of the view, at dynamic offsets into the frame's record buffers); one
+//! pipeline layout over them, the shadow samplers and the atlas a frame without shadow maps
+//! binds.
 
 use crate::vk::{
     Binding, Context, DescriptorPool, DescriptorSetLayout, Image, ImageDesc, ImageUse,
@@ -15,15 +17,14 @@ pub const SCENE_BINDINGS: [Binding; 3] = [
     Binding::Storage, // 2 materials
 ];
 
-pub const FRAME_BINDINGS: [Binding; 8] = [
+pub const FRAME_BINDINGS: [Binding; 7] = [
     Binding::Uniform, // 0 frame block
-    Binding::Storage, // 1 views
-    Binding::Uniform, // 2 lights (MAX_LIGHTS of them)
-    Binding::Storage, // 3 objects
-    Binding::Storage, // 4 shadow layers
-    Binding::Texture, // 5 shadow atlas
-    Binding::Sampler, // 6 compare, nearest
-    Binding::Sampler, // 7 compare, linear
+    Binding::Uniform, // 1 lights (MAX_LIGHTS of them)
+    Binding::Storage, // 2 objects (deferred steps)
+    Binding::Storage, // 3 shadow layers
+    Binding::Texture, // 4 shadow atlas
+    Binding::Sampler, // 5 compare, nearest
+    Binding::Sampler, // 6 compare, linear
 ];
 
 pub const TARGET_BINDINGS: [Binding; 4] = [
@@ -33,10 +34,16 @@ pub const TARGET_BINDINGS: [Binding; 4] = [
     Binding::Texture, // 3 G-buffer ids
 ];
 
+pub const DRAW_BINDINGS: [Binding; 2] = [
+    Binding::UniformDynamic, // 0 the draw's object and material
+    Binding::UniformDynamic, // 1 the view it is seen from
+];
+
 pub struct Layouts {
     pub scene: DescriptorSetLayout,
     pub frame: DescriptorSetLayout,
     pub targets: DescriptorSetLayout,
+    pub draw: DescriptorSetLayout,
     pub pipeline: PipelineLayout,
     pub pool: DescriptorPool,
     pub shadow_nearest: Sampler,
@@ -50,7 +57,9 @@ impl Layouts {
         let scene = DescriptorSetLayout::new(ctx, &SCENE_BINDINGS, "scene set layout")?;
         let frame = DescriptorSetLayout::new(ctx, &FRAME_BINDINGS, "frame set layout")?;
         let targets = DescriptorSetLayout::new(ctx, &TARGET_BINDINGS, "target set layout")?;
-        let pipeline = PipelineLayout::new(ctx, &[&scene, &frame, &targets], "pipeline layout")?;
+        let draw = DescriptorSetLayout::new(ctx, &DRAW_BINDINGS, "draw set layout")?;
+        let pipeline =
+            PipelineLayout::new(ctx, &[&scene, &frame, &targets, &draw], "pipeline layout")?;
         let no_atlas = Image::new(ctx, ImageDesc::shadow_atlas(1, 1), "no shadow atlas")?;
         ctx.one_shot(|cmd| {
             cmd.use_image(
@@ -63,6 +72,7 @@ impl Layouts {
             scene,
             frame,
             targets,
+            draw,
             pipeline,
             pool: DescriptorPool::new(ctx),
             shadow_nearest: Sampler::new(ctx, SamplerDesc::shadow_nearest(), "shadow nearest")?,

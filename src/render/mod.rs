@@ -301,6 +301,8 @@ impl Renderer {
         let resources = execute::FrameResources {
             layout: &self.layouts.pipeline,
             frame_set: &slot.set,
+            draw_set: &slot.draw_set,
+            strides: slot.strides(),
             pipelines: &self.pipelines,
             scene: &prepared.buffers,
             volumes: prepared.volume_buffers.as_deref(),

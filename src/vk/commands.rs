@@ -406,6 +406,28 @@ impl Cmd<'_> {
         };
     }
 
+    /// Binds `set` as set `index` of `layout` with the offsets of its dynamic bindings.
+    pub fn bind_set_dynamic(
+        &self,
+        layout: &PipelineLayout,
+        index: u32,
+        set: &DescriptorSet,
+        offsets: &[u32],
+    ) {
+        // SAFETY: the set matches the layout's set `index`; one offset per dynamic binding,
+        // each within the bound buffer (the caller's records).
+        unsafe {
+            self.device.cmd_bind_descriptor_sets(
+                self.raw,
+                vk::PipelineBindPoint::GRAPHICS,
+                layout.raw,
+                index,
+                &[set.raw],
+                offsets,
+            )
+        };
+    }
+
     /// Push constants for the draws of `pipeline` (and of every pipeline of its layout).
     pub fn push<T: bytemuck::Pod>(&self, pipeline: &Pipeline, data: &T) {
         assert!(std::mem::size_of::<T>() <= super::PUSH_CONSTANT_BYTES as usize);

@@ -166,6 +166,14 @@ impl Context {
         &self.shared.device
     }
 
+    /// The alignment of a dynamic uniform buffer offset (records are padded to it).
+    pub fn uniform_offset_alignment(&self) -> u64 {
+        self.shared
+            .properties
+            .limits
+            .min_uniform_buffer_offset_alignment
+    }
+
     pub fn depth_stencil_format(&self) -> vk::Format {
         self.shared.depth_stencil_format
     }

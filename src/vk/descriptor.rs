@@ -10,6 +10,9 @@ use std::sync::{Arc, Mutex};
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Binding {
     Uniform,
+    /// A uniform buffer bound at an offset given when the set is bound (one record of a
+    /// buffer of records: per-draw and per-view data).
+    UniformDynamic,
     Storage,
     /// A sampled image without a sampler (`texture2D`, naga-friendly).
     Texture,
@@ -21,6 +24,7 @@ impl Binding {
     fn raw(self) -> vk::DescriptorType {
         match self {
             Binding::Uniform => vk::DescriptorType::UNIFORM_BUFFER,
+            Binding::UniformDynamic => vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC,
             Binding::Storage => vk::DescriptorType::STORAGE_BUFFER,
             Binding::Texture => vk::DescriptorType::SAMPLED_IMAGE,
             Binding::Sampler => vk::DescriptorType::SAMPLER,
@@ -93,6 +97,7 @@ impl Pools {
     fn grow(&mut self, ctx_name: &dyn Fn(vk::DescriptorPool, &str)) -> Result<vk::DescriptorPool> {
         let sizes = [
             vk::DescriptorType::UNIFORM_BUFFER,
+            vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC,
             vk::DescriptorType::STORAGE_BUFFER,
             vk::DescriptorType::SAMPLED_IMAGE,
             vk::DescriptorType::SAMPLER,
@@ -186,10 +191,16 @@ impl DescriptorSet {
     }
 
     pub fn write_buffer(&self, binding: u32, buffer: &Buffer) {
+        self.write_buffer_range(binding, buffer, vk::WHOLE_SIZE);
+    }
+
+    /// `range` bytes of `buffer` from its start (a dynamic binding's record; the offset
+    /// is given when the set is bound).
+    pub fn write_buffer_range(&self, binding: u32, buffer: &Buffer, range: u64) {
         let info = [vk::DescriptorBufferInfo {
             buffer: buffer.raw,
             offset: 0,
-            range: vk::WHOLE_SIZE,
+            range,
         }];
         let write = vk::WriteDescriptorSet::default()
             .dst_set(self.raw)

@@ -3,7 +3,7 @@
 //! a G-buffer also each pixel's surface (position, normal, object, primitive, plane) for
 //! the deferred lighting steps. Clears depth and stencil (count 0 everywhere).
 
-use super::{draw_objects, Culling, Geometry};
+use super::{draw_objects, Culling, DrawRecords, Geometry};
 use crate::plan::{Draw, FrontFace, Push};
 use crate::render::resources::GBuffer;
 use crate::vk::{Attachment, Cmd, Contents, Image, ImageUse, Load, Pipeline, Rendering};
@@ -20,6 +20,7 @@ pub struct Outputs<'a> {
 #[allow(clippy::too_many_arguments)]
 pub fn record<'p>(
     cmd: &Cmd,
+    records: &DrawRecords,
     pipeline_of: &dyn Fn(&Draw) -> &'p Pipeline,
     geometry: Geometry,
     draws: &'p [Draw],
@@ -55,16 +56,14 @@ pub fn record<'p>(
         depth: Some(depth),
         size: None,
     });
-    let push = Push {
-        view,
-        ..Push::default()
-    };
     draw_objects(
         cmd,
+        records,
+        view,
         geometry,
         draws.iter(),
         pipeline_of,
-        push,
+        Push::default(),
         view_front,
         Culling::BackFaces,
     );

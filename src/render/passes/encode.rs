@@ -5,6 +5,7 @@
 //! scene's depth so only covered pixels are shaded; the rest keep the background's code
 //! the target was cleared to.
 
+use super::DrawRecords;
 use crate::plan::{LightSet, Push};
 use crate::render::resources::GBuffer;
 use crate::vk::{Attachment, Cmd, Contents, Image, ImageUse, Load, Pipeline, Rendering};
@@ -20,6 +21,7 @@ pub struct DeferredLights<'a> {
 
 pub fn record(
     cmd: &Cmd,
+    records: &DrawRecords,
     pipeline: &Pipeline,
     hdr: &Image,
     encoded: &Image,
@@ -28,10 +30,7 @@ pub fn record(
 ) {
     cmd.use_image(hdr, ImageUse::FragmentRead, Contents::Keep);
     cmd.use_image(encoded, ImageUse::ColorAttachment, Contents::Discard);
-    let mut push = Push {
-        view,
-        ..Push::default()
-    };
+    let mut push = Push::default();
     match &deferred {
         Some(d) => {
             for g in [
@@ -60,6 +59,7 @@ pub fn record(
             size: None,
         }),
     }
+    records.bind(cmd, 0, view);
     cmd.bind_pipeline(pipeline);
     cmd.push(pipeline, &push);
     cmd.set_faces(true, false);

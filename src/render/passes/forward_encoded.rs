@@ -3,13 +3,14 @@
 //! and encoded into the 8-bit target (forward_encoded.frag). The target is cleared to the
 //! background's code first, so pixels no surface covers need no shading at all.
 
-use super::{draw_objects, Culling, Geometry};
+use super::{draw_objects, Culling, DrawRecords, Geometry};
 use crate::plan::{Draw, FrontFace, LightSet, Push};
 use crate::vk::{Attachment, Cmd, Contents, Image, ImageUse, Load, Pipeline, Rendering};
 
 #[allow(clippy::too_many_arguments)]
 pub fn record<'p>(
     cmd: &Cmd,
+    records: &DrawRecords,
     pipeline_of: &dyn Fn(&Draw) -> &'p Pipeline,
     geometry: Geometry,
     draws: &'p [Draw],
@@ -38,13 +39,13 @@ pub fn record<'p>(
         size: None,
     });
     let push = Push {
-        view,
         first_light: lights.map_or(0, |s| s.first),
         light_count: lights.map_or(0, |s| s.count),
-        ..Push::default()
     };
     draw_objects(
         cmd,
+        records,
+        view,
         geometry,
         draws.iter(),
         pipeline_of,

@@ -5,7 +5,7 @@
 //! A stencilled step (a volume light's own) is drawn only where the count bits are 0,
 //! within the light's screen bounds when it has a range.
 
-use super::{draw_objects, Culling, Geometry};
+use super::{draw_objects, Culling, DrawRecords, Geometry};
 use crate::plan::{Draw, FrontFace, LightSet, Push};
 use crate::render::resources::GBuffer;
 use crate::vk::{Attachment, Cmd, Contents, Image, ImageUse, Load, Pipeline, Rendering};
@@ -36,6 +36,7 @@ pub struct Target<'a> {
 
 pub fn record(
     cmd: &Cmd,
+    records: &DrawRecords,
     surfaces: Surfaces,
     lights: &LightSet,
     view: u32,
@@ -63,10 +64,8 @@ pub fn record(
         cmd.set_scissor(scissor);
     }
     let push = Push {
-        view,
         first_light: lights.first,
         light_count: lights.count,
-        ..Push::default()
     };
     match surfaces {
         Surfaces::Forward {
@@ -75,6 +74,8 @@ pub fn record(
             geometry,
         } => draw_objects(
             cmd,
+            records,
+            view,
             geometry,
             draws.iter(),
             pipeline_of,
@@ -83,6 +84,7 @@ pub fn record(
             Culling::BackFaces,
         ),
         Surfaces::Deferred { pipeline, .. } => {
+            records.bind(cmd, 0, view);
             cmd.bind_pipeline(pipeline);
             cmd.push(pipeline, &push);
             cmd.set_faces(true, false);

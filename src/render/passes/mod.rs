@@ -11,13 +11,36 @@ pub mod shadow_map;
 pub mod shadow_volume;
 
 use crate::plan::{Draw, FrontFace, Push};
-use crate::vk::{Buffer, Cmd, Pipeline};
+use crate::render::frames::RecordStrides;
+use crate::vk::{Buffer, Cmd, DescriptorSet, Pipeline, PipelineLayout};
 
 /// The scene's packed meshes, bound for indexed draws.
 #[derive(Clone, Copy)]
 pub struct Geometry<'a> {
     pub vertices: &'a Buffer,
     pub indices: &'a Buffer,
+}
+
+/// Set 3 of a draw: the frame's record of the object drawn and of the view it is seen from,
+/// at dynamic offsets (shaders-glsl/include/scene.glsl says why records).
+#[derive(Clone, Copy)]
+pub struct DrawRecords<'a> {
+    pub layout: &'a PipelineLayout,
+    pub set: &'a DescriptorSet,
+    pub strides: RecordStrides,
+}
+
+impl DrawRecords<'_> {
+    /// Binds object `object`'s record (any, for full-screen draws, which read none) and view
+    /// `view`'s.
+    pub fn bind(&self, cmd: &Cmd, object: u32, view: u32) {
+        cmd.bind_set_dynamic(
+            self.layout,
+            3,
+            self.set,
+            &[object * self.strides.draw, view * self.strides.view],
+        );
+    }
 }
 
 /// How draws are culled: back faces of one-sided materials, or (`CullNone`) neither face,
@@ -28,11 +51,13 @@ pub enum Culling {
     None,
 }
 
-/// Draws `draws` seen from `view`, one indexed draw each with the pipeline `pipeline_of`
-/// gives it (bound only when it changes); the object's index rides in firstInstance
-/// (gl_InstanceIndex, for the vertex shader) and in the push constants (for fragments).
+/// Draws `draws` seen from view `view`, one indexed draw each with its object's record and
+/// the pipeline `pipeline_of` gives it (bound only when it changes).
+#[allow(clippy::too_many_arguments)]
 pub fn draw_objects<'p>(
     cmd: &Cmd,
+    records: &DrawRecords,
+    view: u32,
     geometry: Geometry,
     draws: impl Iterator<Item = &'p Draw>,
     pipeline_of: &dyn Fn(&Draw) -> &'p Pipeline,
@@ -47,15 +72,10 @@ pub fn draw_objects<'p>(
         let pipeline = pipeline_of(d);
         if bound != Some(pipeline as *const Pipeline) {
             cmd.bind_pipeline(pipeline);
+            cmd.push(pipeline, &push);
             bound = Some(pipeline);
         }
-        cmd.push(
-            pipeline,
-            &Push {
-                object: d.object,
-                ..push
-            },
-        );
+        records.bind(cmd, d.object, view);
         let clockwise = d.mirrored != (view_front == FrontFace::Clockwise);
         cmd.set_faces(d.two_sided || culling == Culling::None, clockwise);
         cmd.draw_indexed(d.index_count, d.first_index, d.base_vertex, d.object);

@@ -3,7 +3,7 @@
 //! slope-scaled bias (the pipeline's), no culling: every caster triangle blocks light
 //! whichever side faces the light.
 
-use super::{draw_objects, Culling, Geometry};
+use super::{draw_objects, Culling, DrawRecords, Geometry};
 use crate::plan::{Draw, FrontFace, Push, ShadowLayerJob};
 use crate::vk::{Attachment, Cmd, Contents, Image, ImageUse, Load, Pipeline, Rendering};
 
@@ -12,6 +12,7 @@ use crate::vk::{Attachment, Cmd, Contents, Image, ImageUse, Load, Pipeline, Rend
 #[allow(clippy::too_many_arguments)]
 pub fn record(
     cmd: &Cmd,
+    records: &DrawRecords,
     pipeline: &Pipeline,
     geometry: Geometry,
     draws: &[Draw],
@@ -39,16 +40,14 @@ pub fn record(
         depth: Some(depth),
         size: Some((job.size, job.size)),
     });
-    let push = Push {
-        view: job.view,
-        ..Push::default()
-    };
     draw_objects(
         cmd,
+        records,
+        job.view,
         geometry,
         draws.iter().filter(|d| d.casts_shadows),
         &|_| pipeline,
-        push,
+        Push::default(),
         FrontFace::CounterClockwise,
         Culling::None,
     );

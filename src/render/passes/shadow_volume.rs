@@ -7,6 +7,7 @@
 //! `PipelineDesc::stencil_volume_depth_fail` (or depth-pass where `auto` proved it exact).
 //! The light's own lighting step follows with stencil EQUAL 0 (`lighting.rs`).
 
+use super::DrawRecords;
 use crate::plan::{FrontFace, Push, VolumeLightDraws};
 use crate::render::pipelines::Fixed;
 use crate::vk::{Attachment, Buffer, Cmd, Contents, Image, ImageUse, Load, Rendering};
@@ -26,6 +27,7 @@ pub struct Volumes<'a> {
 #[allow(clippy::too_many_arguments)]
 pub fn record(
     cmd: &Cmd,
+    records: &DrawRecords,
     pipelines: &Fixed,
     volumes: &Volumes,
     view: u32,
@@ -58,10 +60,8 @@ pub fn record(
     cmd.push(
         pipeline,
         &Push {
-            view,
             first_light: volumes.gpu_light,
             light_count: 1,
-            ..Push::default()
         },
     );
     cmd.bind_vertex_buffer(volumes.vertices);
@@ -70,6 +70,7 @@ pub fn record(
         // Both faces count; a mirroring model (or view) flips which winding is front.
         let clockwise = d.mirrored != (view_front == FrontFace::Clockwise);
         cmd.set_faces(true, clockwise);
+        records.bind(cmd, d.object, view);
         cmd.draw_indexed(d.index_count, d.first_index, d.base_vertex, d.object);
     }
     cmd.end_rendering();
