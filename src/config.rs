@@ -51,6 +51,14 @@ pub const SHADOW_MAP_NEAR_FRACTION: f32 = 1.0 / 512.0;
 /// wider than this spends most of its texels at the rim.
 pub const SHADOW_MAP_SPOT_MAX_CUTOFF_DEG: f32 = 75.0;
 
+/// A frame with stencilled lights (at one sample) lights them from a G-buffer once the scene
+/// has at least this many triangles per output pixel; below it, drawing the scene again per
+/// light (depth EQUAL) is cheaper on llvmpipe than writing 56 bytes a pixel of G-buffer and
+/// reading them back per light. Measured (lights bench, 1-sample frames): the default
+/// Cornell box (4k triangles at 640x480, 0.013 per pixel) is faster forward, the dragon
+/// (202k at 1280x720, 0.22 per pixel) deferred.
+pub const DEFERRED_MIN_TRIANGLES_PER_PIXEL: f64 = 0.05;
+
 /// Smallest roughness the microfacet models accept (L11): below it GGX and Beckmann
 /// are numerically a delta and their highlights alias to single pixels.
 pub const MICROFACET_MIN_ROUGHNESS: f32 = 0.05;

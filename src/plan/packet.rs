@@ -223,6 +223,16 @@ impl FramePacket {
         }
     }
 
+    /// Whether drawing the scene again for each stencilled light would cost more than
+    /// writing a G-buffer once and reading it per light: by the triangles drawn per pixel
+    /// of the output (config.rs `DEFERRED_MIN_TRIANGLES_PER_PIXEL`).
+    pub fn rasterising_costs_more_than_a_gbuffer(&self) -> bool {
+        let o = self.output();
+        let triangles: u64 = self.draws.iter().map(|d| d.index_count as u64 / 3).sum();
+        triangles as f64
+            >= crate::config::DEFERRED_MIN_TRIANGLES_PER_PIXEL * (o.width as f64 * o.height as f64)
+    }
+
     /// The packed views with the backend's clip correction.
     pub fn gpu_views(&self, clip: Mat4) -> impl Iterator<Item = GpuView> + '_ {
         self.views.iter().map(move |v| v.gpu(clip))

@@ -181,7 +181,7 @@ impl FramePlan {
                 lights: plain,
             });
         } else {
-            let deferred = samples == 1;
+            let deferred = samples == 1 && packet.rasterising_costs_more_than_a_gbuffer();
             let surfaces = if deferred {
                 Surfaces::Deferred
             } else {
