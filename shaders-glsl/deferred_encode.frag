@@ -11,6 +11,7 @@
 #include "shading.glsl"
 #include "shadow_map.glsl"
 #include "light_sum.glsl"
+#include "octahedral.glsl"
 #include "gbuffer.glsl"
 #include "encode.glsl"
 

@@ -11,6 +11,7 @@
 #include "shading.glsl"
 #include "shadow_map.glsl"
 #include "light_sum.glsl"
+#include "octahedral.glsl"
 #include "gbuffer.glsl"
 
 layout(location = 0) out vec4 out_color;

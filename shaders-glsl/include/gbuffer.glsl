@@ -1,12 +1,13 @@
 // The G-buffer the depth step writes (gbuffer.frag) and deferred lighting steps read, one
-// texel per pixel: everything make_surface and light_sum need, at full f32, so a deferred
-// light computes the numbers a forward one would.
-//   position: world xyz, plane normal x      normal: interpolated normal xyz, plane normal y
-//   ids: object, gl_PrimitiveID, plane normal z (bits), 1 when front facing
+// texel per pixel in two RGBA32UI targets: everything make_surface and light_sum need, the
+// position and the normal at full f32, so a deferred light computes the numbers a forward
+// one would (32 bytes a pixel: llvmpipe pays for every target byte the depth step writes).
+//   a: world x, y, z (f32 bits), object | 1 << 31 when front facing
+//   b: unit normal, octahedral (two f32 bits); the polygon's plane facing the eye,
+//      octahedral in two snorm16; gl_PrimitiveID (flat and Gouraud shading)
 
-layout(set = 2, binding = 1) uniform texture2D gbuffer_position;
-layout(set = 2, binding = 2) uniform texture2D gbuffer_normal;
-layout(set = 2, binding = 3) uniform utexture2D gbuffer_ids;
+layout(set = 2, binding = 1) uniform utexture2D gbuffer_a;
+layout(set = 2, binding = 2) uniform utexture2D gbuffer_b;
 
 struct GSample {
     vec3 world;
@@ -18,10 +19,10 @@ struct GSample {
 };
 
 GSample read_gbuffer(ivec2 pixel) {
-    vec4 p = texelFetch(gbuffer_position, pixel, 0);
-    vec4 n = texelFetch(gbuffer_normal, pixel, 0);
-    uvec4 ids = texelFetch(gbuffer_ids, pixel, 0);
-    return GSample(p.xyz, n.xyz, vec3(p.w, n.w, uintBitsToFloat(ids.z)), ids.x, ids.y, ids.w != 0u);
+    uvec4 a = texelFetch(gbuffer_a, pixel, 0);
+    uvec4 b = texelFetch(gbuffer_b, pixel, 0);
+    return GSample(uintBitsToFloat(a.xyz), octahedral_decode(uintBitsToFloat(b.xy)),
+                   octahedral_decode(unpackSnorm2x16(b.z)), a.w & 0x7fffffffu, b.w, (a.w >> 31) != 0u);
 }
 
 // Lights [first, first + count) at the surface the G-buffer holds for `pixel`.

@@ -27,11 +27,10 @@ pub const FRAME_BINDINGS: [Binding; 7] = [
     Binding::Sampler, // 6 compare, linear
 ];
 
-pub const TARGET_BINDINGS: [Binding; 4] = [
+pub const TARGET_BINDINGS: [Binding; 3] = [
     Binding::Texture, // 0 HDR target
-    Binding::Texture, // 1 G-buffer positions
-    Binding::Texture, // 2 G-buffer normals
-    Binding::Texture, // 3 G-buffer ids
+    Binding::Texture, // 1 G-buffer a
+    Binding::Texture, // 2 G-buffer b
 ];
 
 pub const DRAW_BINDINGS: [Binding; 2] = [

@@ -333,13 +333,8 @@ impl Fixed {
         let hdr = [ColorTarget::written(formats::HDR, Blend::None)];
         // Stencil writers leave the colour attachment of their rendering untouched.
         let untouched = [ColorTarget::untouched(formats::HDR)];
-        let gbuffer_targets: [ColorTarget; 4] = [
-            formats::HDR,
-            formats::GBUFFER_VECTORS,
-            formats::GBUFFER_VECTORS,
-            formats::GBUFFER_IDS,
-        ]
-        .map(|f: Format| ColorTarget::written(f, Blend::None));
+        let gbuffer_targets: [ColorTarget; 3] = [formats::HDR, formats::GBUFFER, formats::GBUFFER]
+            .map(|f: Format| ColorTarget::written(f, Blend::None));
         let encode_frag = if samples == 4 {
             shaders::ENCODE_MS_FRAG
         } else {

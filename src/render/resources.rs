@@ -71,9 +71,14 @@ pub struct TargetSize {
 
 /// The G-buffer of deferred frames (shaders-glsl/include/gbuffer.glsl).
 pub struct GBuffer {
-    pub position: Image,
-    pub normal: Image,
-    pub ids: Image,
+    pub a: Image,
+    pub b: Image,
+}
+
+impl GBuffer {
+    pub fn images(&self) -> [&Image; 2] {
+        [&self.a, &self.b]
+    }
 }
 
 /// The images one output size renders into, and set 2 that shaders read them through.
@@ -121,9 +126,8 @@ impl Targets {
                 let target =
                     |format, name| Image::new(ctx, ImageDesc::gbuffer(width, height, format), name);
                 Some(GBuffer {
-                    position: target(formats::GBUFFER_VECTORS, "G-buffer positions")?,
-                    normal: target(formats::GBUFFER_VECTORS, "G-buffer normals")?,
-                    ids: target(formats::GBUFFER_IDS, "G-buffer ids")?,
+                    a: target(formats::GBUFFER, "G-buffer a (position, object)")?,
+                    b: target(formats::GBUFFER, "G-buffer b (normals, primitive)")?,
                 })
             }
             false => None,
@@ -131,9 +135,8 @@ impl Targets {
         let set = DescriptorSet::new(ctx, &layouts.pool, &layouts.targets, "target set")?;
         set.write_texture(0, &hdr);
         if let Some(g) = &gbuffer {
-            set.write_texture(1, &g.position);
-            set.write_texture(2, &g.normal);
-            set.write_texture(3, &g.ids);
+            set.write_texture(1, &g.a);
+            set.write_texture(2, &g.b);
         }
         Ok(Targets {
             size,

@@ -16,11 +16,9 @@ pub mod formats {
     /// The linear HDR target every lighting step adds into. 16-bit float: about 0.1/255 of
     /// rounding after many additive passes, at half the memory traffic of 32-bit.
     pub const HDR: Format = Format::R16G16B16A16_SFLOAT;
-    /// G-buffer world positions (xyz) and normals (xyz), each with one float of the plane
-    /// normal in w: full f32, so a deferred light sees the numbers a forward one would.
-    pub const GBUFFER_VECTORS: Format = Format::R32G32B32A32_SFLOAT;
-    /// G-buffer integers: object, primitive, the plane normal's z bits, front facing.
-    pub const GBUFFER_IDS: Format = Format::R32G32B32A32_UINT;
+    /// The G-buffer's two targets: 32-bit words holding f32 bits and integers
+    /// (shaders-glsl/include/gbuffer.glsl).
+    pub const GBUFFER: Format = Format::R32G32B32A32_UINT;
     /// The finished 8-bit image: the encode step writes exact integers (a UINT format, so
     /// no float-to-unorm rounding rule of the driver stands between the formula and the PNG).
     pub const ENCODED: Format = Format::R8G8B8A8_UINT;

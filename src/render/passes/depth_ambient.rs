@@ -30,11 +30,10 @@ pub fn record<'p>(
 ) {
     let mut colors = vec![Attachment::new(out.hdr, Load::Color(out.background))];
     if let Some(g) = out.gbuffer {
-        // Background pixels keep object !0 and are never read (deferred steps test depth).
-        for image in [&g.position, &g.normal] {
-            colors.push(Attachment::new(image, Load::Color([0.0; 4])));
+        // Background pixels keep zeros and are never read (deferred steps test depth).
+        for image in g.images() {
+            colors.push(Attachment::new(image, Load::Uint([0; 4])));
         }
-        colors.push(Attachment::new(&g.ids, Load::Uint([!0, 0, 0, 0])));
     }
     for a in &colors {
         cmd.use_image(a.image, ImageUse::ColorAttachment, Contents::Discard);

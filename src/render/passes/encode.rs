@@ -33,12 +33,7 @@ pub fn record(
     let mut push = Push::default();
     match &deferred {
         Some(d) => {
-            for g in [
-                &d.gbuffer.position,
-                &d.gbuffer.normal,
-                &d.gbuffer.ids,
-                d.atlas,
-            ] {
+            for g in d.gbuffer.images().into_iter().chain([d.atlas]) {
                 cmd.use_image(g, ImageUse::FragmentRead, Contents::Keep);
             }
             cmd.use_image(d.depth, ImageUse::DepthStencilAttachment, Contents::Keep);

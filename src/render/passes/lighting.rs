@@ -44,7 +44,7 @@ pub fn record(
     target: &Target,
 ) {
     if let Surfaces::Deferred { gbuffer, .. } = &surfaces {
-        for g in [&gbuffer.position, &gbuffer.normal, &gbuffer.ids] {
+        for g in gbuffer.images() {
             cmd.use_image(g, ImageUse::FragmentRead, Contents::Keep);
         }
     }
