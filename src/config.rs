@@ -78,6 +78,40 @@ pub const CREASE_ANGLE_DEG: f32 = 45.0;
 /// bounding-box diagonal: enough to leave the surface in f32, far below any feature.
 pub const REFERENCE_RAY_EPSILON: f32 = 1e-4;
 
+/// The largest tessellation a primitive may ask for: a 4096 x 4096 sphere is 33M
+/// triangles, already beyond what a test render wants and still far inside the mesh limit.
+pub const MAX_PRIMITIVE_SEGMENTS: u32 = 4096;
+/// The largest render width and height: Vulkan guarantees maxImageDimension2D >= 4096 and
+/// every current desktop driver (lavapipe included) gives 16384.
+pub const MAX_RENDER_SIZE: u32 = 16384;
+/// The widest PCF kernel: a wider one is a slide show, not a shadow (and a GPU timeout).
+pub const MAX_PCF_KERNEL: u32 = 63;
+/// How far a vertex normal may stray from the first for a mesh to count as a plane (the
+/// meshes that can be mirrors and planar-shadow receivers): far below any modelled curve,
+/// far above what an exporter's rounding leaves.
+pub const PLANE_NORMAL_EPSILON: f32 = 1e-4;
+/// How far off its plane a vertex of a plane mesh may lie, relative to the bounding-box
+/// diagonal: the same reasoning as [`PLANE_NORMAL_EPSILON`].
+pub const PLANE_FLATNESS_EPSILON: f32 = 1e-4;
+/// How close (in cosine, N.L and relative distance) to a cone, terminator or range
+/// threshold a flat or Gouraud evaluation point must lie to count as undecidable in f32.
+pub const REFERENCE_FRAGILE_TOLERANCE: f32 = 1e-4;
+/// Linear intensity below one 8-bit code of either encoding (sRGB's steepest step near
+/// black is 1 / (255 * 12.92) = 3e-4): a threshold whose two sides differ by less than
+/// this changes no pixel.
+pub const REFERENCE_FRAGILE_JUMP: f32 = 1e-4;
+/// How far onto the lit side of a threshold (in cosine and N.L) the jump is measured:
+/// its limit at the threshold, not the value a tolerance away.
+pub const REFERENCE_LIT_SIDE: f32 = 1e-6;
+/// Bins per axis of the SAH sweep.
+pub const BVH_BINS: usize = 16;
+/// Most triangles a leaf holds unless its centroids cannot be told apart.
+pub const BVH_MAX_LEAF: usize = 8;
+/// Below this depth SAH chooses the splits; deeper nodes split at the median.
+pub const BVH_SAH_MAX_DEPTH: usize = 48;
+/// Traversal stack size: BVH_SAH_MAX_DEPTH plus at most 32 median levels (2^32 triangles).
+pub const BVH_STACK: usize = 96;
+
 /// The GPU's sRGB curve (shaders-glsl/include/encode.glsl): coefficients c0..c5 of the
 /// degree-5 minimax polynomial in t = c^(1/4) for 1.055 c^(1/2.4) - 0.055 on
 /// [0.0031308, 1], max error 0.0017 of an 8-bit code (f32 evaluation). The CPU (and the

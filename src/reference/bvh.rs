@@ -1,13 +1,13 @@
 //! A bounding volume hierarchy over world-space triangles and the watertight ray-triangle
 //! test it is traversed with.
 //!
-//! - Build: binned surface-area heuristic, [`BINS`] bins per axis over the triangle
+//! - Build: binned surface-area heuristic, [`BVH_BINS`] bins per axis over the triangle
 //!   centroids, top-down with an explicit stack. Traversal and intersection both cost
 //!   one unit; a node becomes a leaf when no split is cheaper than intersecting all its
-//!   triangles and it holds at most [`MAX_LEAF`] of them. Larger nodes always split: at
+//!   triangles and it holds at most [`BVH_MAX_LEAF`] of them. Larger nodes always split: at
 //!   the best SAH plane, or at the median centroid along the widest axis where SAH finds
-//!   no plane or the tree is deeper than [`SAH_MAX_DEPTH`] (so the depth stays below the
-//!   traversal stack, [`STACK`]); triangles whose centroids all coincide are halved by index.
+//!   no plane or the tree is deeper than [`BVH_SAH_MAX_DEPTH`] (so the depth stays below the
+//!   traversal stack, [`BVH_STACK`]); triangles whose centroids all coincide are halved by index.
 //! - Traversal: closest hit visits the nearer child first and shrinks `t_max` as it finds
 //!   hits; any hit (shadow rays) stops at the first accepted triangle. Both take a filter,
 //!   which is how primary rays cull back faces and shadow rays skip non-casters.
@@ -18,16 +18,8 @@
 //!   closed mesh. Box tests scale their exit distance by 1 + 2 gamma(3) (Ize, "Robust BVH
 //!   Ray Traversal", JCGT 2013) so rounding never culls a box the ray touches.
 
+use crate::config::{BVH_BINS, BVH_MAX_LEAF, BVH_SAH_MAX_DEPTH, BVH_STACK};
 use glam::Vec3;
-
-/// Bins per axis of the SAH sweep.
-pub const BINS: usize = 16;
-/// Most triangles a leaf holds unless its centroids cannot be told apart.
-pub const MAX_LEAF: usize = 8;
-/// Below this depth SAH chooses the splits; deeper nodes split at the median.
-pub const SAH_MAX_DEPTH: usize = 48;
-/// Traversal stack size: SAH_MAX_DEPTH plus at most 32 median levels (2^32 triangles).
-pub(super) const STACK: usize = 96;
 
 /// One world-space triangle as the BVH stores it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -250,7 +242,7 @@ impl Bvh {
         let root = self.nodes.first()?;
         enter(root.min, root.max, ray, t_min, t_max)?;
         let mut best = None;
-        let (mut stack, mut sp, mut node) = ([0u32; STACK], 0, 0usize);
+        let (mut stack, mut sp, mut node) = ([0u32; BVH_STACK], 0, 0usize);
         loop {
             let n = &self.nodes[node];
             if n.count > 0 {
@@ -303,7 +295,7 @@ impl Bvh {
         if enter(root.min, root.max, ray, t_min, t_max).is_none() {
             return false;
         }
-        let (mut stack, mut sp) = ([0u32; STACK], 1);
+        let (mut stack, mut sp) = ([0u32; BVH_STACK], 1);
         while sp > 0 {
             sp -= 1;
             let n = &self.nodes[stack[sp] as usize];
@@ -365,17 +357,17 @@ fn split(
     let axis = extent.max_position();
     if extent[axis] <= 0.0 {
         // Every centroid coincides: no plane separates them; halve only to bound leaf size.
-        return (count > MAX_LEAF).then_some(count / 2);
+        return (count > BVH_MAX_LEAF).then_some(count / 2);
     }
-    if depth < SAH_MAX_DEPTH {
+    if depth < BVH_SAH_MAX_DEPTH {
         if let Some((axis, bin)) = best_sah_split(prims, min, max, cmin, extent, count) {
-            let scale = BINS as f32 / extent[axis];
+            let scale = BVH_BINS as f32 / extent[axis];
             let left = |p: &PrimRef| bin_of(p.centroid[axis], cmin[axis], scale) <= bin;
             let mid = partition(prims, left);
             if mid > 0 && mid < count {
                 return Some(mid);
             }
-        } else if count <= MAX_LEAF {
+        } else if count <= BVH_MAX_LEAF {
             return None;
         }
     }
@@ -387,7 +379,7 @@ fn split(
 
 #[inline]
 fn bin_of(c: f32, cmin: f32, scale: f32) -> usize {
-    (((c - cmin) * scale) as usize).min(BINS - 1)
+    (((c - cmin) * scale) as usize).min(BVH_BINS - 1)
 }
 
 /// The SAH-cheapest (axis, last left bin), if splitting beats a leaf or the node is too big for one.
@@ -405,21 +397,21 @@ fn best_sah_split(
         if extent[axis] <= 0.0 {
             continue;
         }
-        let scale = BINS as f32 / extent[axis];
-        let mut bins = [(Vec3::INFINITY, Vec3::NEG_INFINITY, 0usize); BINS];
+        let scale = BVH_BINS as f32 / extent[axis];
+        let mut bins = [(Vec3::INFINITY, Vec3::NEG_INFINITY, 0usize); BVH_BINS];
         for p in prims {
             let b = &mut bins[bin_of(p.centroid[axis], cmin[axis], scale)];
             *b = (b.0.min(p.min), b.1.max(p.max), b.2 + 1);
         }
         // right[i]: area and count of bins i+1.. (the right side of a split after bin i).
-        let mut right = [(0.0f32, 0usize); BINS];
+        let mut right = [(0.0f32, 0usize); BVH_BINS];
         let (mut rmin, mut rmax, mut rc) = (Vec3::INFINITY, Vec3::NEG_INFINITY, 0);
-        for i in (1..BINS).rev() {
+        for i in (1..BVH_BINS).rev() {
             (rmin, rmax, rc) = (rmin.min(bins[i].0), rmax.max(bins[i].1), rc + bins[i].2);
             right[i - 1] = (half_area(rmin, rmax), rc);
         }
         let (mut lmin, mut lmax, mut lc) = (Vec3::INFINITY, Vec3::NEG_INFINITY, 0);
-        for i in 0..BINS - 1 {
+        for i in 0..BVH_BINS - 1 {
             (lmin, lmax, lc) = (lmin.min(bins[i].0), lmax.max(bins[i].1), lc + bins[i].2);
             let (ra, rc) = right[i];
             if lc == 0 || rc == 0 {
@@ -432,7 +424,7 @@ fn best_sah_split(
         }
     }
     let (cost, axis, bin) = best?;
-    (cost < count as f32 || count > MAX_LEAF).then_some((axis, bin))
+    (cost < count as f32 || count > BVH_MAX_LEAF).then_some((axis, bin))
 }
 
 /// Moves the prims `left` accepts to the front; returns how many there are.

@@ -15,6 +15,7 @@
 
 use super::bvh::{Hit, Ray, CASTS_SHADOWS, CULL_BACK};
 use super::{mask, Reference};
+use crate::config::{REFERENCE_FRAGILE_JUMP, REFERENCE_FRAGILE_TOLERANCE, REFERENCE_LIT_SIDE};
 use crate::lighting::{
     self,
     light::{attenuation, spot_factor},
@@ -30,21 +31,10 @@ pub(super) struct Scratch {
     pub n_dot_l: Vec<f32>,
     pub key: Vec<u32>,
     /// A per-triangle (flat) or per-vertex (Gouraud) decision lies within
-    /// [`FRAGILE_TOLERANCE`] of its threshold: the GPU may decide the other way for the
+    /// [`REFERENCE_FRAGILE_TOLERANCE`] of its threshold: the GPU may decide the other way for the
     /// whole facet, so the pixel is masked whatever its neighbours show.
     pub fragile: bool,
 }
-
-/// How close (in cosine, N.L and relative distance) to a cone, terminator or range
-/// threshold a flat or Gouraud evaluation point must lie to count as undecidable in f32.
-pub(super) const FRAGILE_TOLERANCE: f32 = 1e-4;
-/// Linear intensity below one 8-bit code of either encoding (sRGB's steepest step near
-/// black is 1 / (255 * 12.92) = 3e-4): a threshold whose two sides differ by less than
-/// this changes no pixel.
-pub(super) const FRAGILE_JUMP: f32 = 1e-4;
-/// How far onto the lit side of a threshold (in cosine and N.L) the jump is measured:
-/// its limit at the threshold, not the value a tolerance away.
-const LIT_SIDE: f32 = 1e-6;
 
 impl Scratch {
     pub fn new(lights: usize) -> Scratch {
@@ -216,10 +206,10 @@ impl Reference<'_> {
 /// Whether a flat or Gouraud evaluation of `light` at `p` (normal `n`, viewer `v`) could
 /// land on the other side of a hard threshold on the GPU and visibly change the facet:
 /// the cone edge (hard spots only), the range, or the sign of N.L lies within
-/// [`FRAGILE_TOLERANCE`], and what the light adds just on the lit side of that threshold
-/// exceeds [`FRAGILE_JUMP`].
+/// [`REFERENCE_FRAGILE_TOLERANCE`], and what the light adds just on the lit side of that threshold
+/// exceeds [`REFERENCE_FRAGILE_JUMP`].
 pub(super) fn fragile(light: &Light, material: &Material, p: Vec3, n: Vec3, v: Vec3) -> bool {
-    let near = |a: f32, b: f32| (a - b).abs() <= FRAGILE_TOLERANCE * b.abs().max(1.0);
+    let near = |a: f32, b: f32| (a - b).abs() <= REFERENCE_FRAGILE_TOLERANCE * b.abs().max(1.0);
     let (l, distance) = match light.kind {
         LightKind::Directional { direction } => (-direction, f32::INFINITY),
         LightKind::Point { position } | LightKind::Spot { position, .. } => {
@@ -243,7 +233,7 @@ pub(super) fn fragile(light: &Light, material: &Material, p: Vec3, n: Vec3, v: V
             let near_cone = near(cos, cos_cutoff);
             // Just inside the cut-off: 1 for a hard edge, about 0 for a smoothstep one.
             let cos = if near_cone {
-                cos_cutoff + LIT_SIDE
+                cos_cutoff + REFERENCE_LIT_SIDE
             } else {
                 cos
             };
@@ -256,7 +246,7 @@ pub(super) fn fragile(light: &Light, material: &Material, p: Vec3, n: Vec3, v: V
     }
     // The same equations, evaluated on the lit side of every threshold that is close.
     let n_lit = if near_facing {
-        (n + l * (LIT_SIDE - n_dot_l)).normalize()
+        (n + l * (REFERENCE_LIT_SIDE - n_dot_l)).normalize()
     } else {
         n
     };
@@ -267,7 +257,7 @@ pub(super) fn fragile(light: &Light, material: &Material, p: Vec3, n: Vec3, v: V
     };
     let lit_side =
         light.intensity * f_att * spot * lighting::reflectance_term(material, n_lit, l, v);
-    lit_side.max_element() > FRAGILE_JUMP
+    lit_side.max_element() > REFERENCE_FRAGILE_JUMP
 }
 
 /// The mask bits of a light at the shading point `p` with normal `n` (all but visibility).

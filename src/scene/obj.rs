@@ -13,7 +13,7 @@
 mod mtl;
 
 use super::{Brdf, Material, Transparency};
-use crate::config::MAX_OBJ_LINE_BYTES;
+use crate::config::{MAX_OBJ_LINE_BYTES, PLANE_FLATNESS_EPSILON, PLANE_NORMAL_EPSILON};
 use crate::files;
 use crate::geometry::Mesh;
 use crate::{Error, Result};
@@ -96,10 +96,6 @@ fn finite_number(path: &Path, line: usize, key: &str, s: &str) -> Result<f32> {
         )),
     }
 }
-
-/// Tolerances of [`is_plane`].
-const PLANE_NORMAL_EPSILON: f32 = 1e-4;
-const PLANE_FLATNESS_EPSILON: f32 = 1e-4;
 
 /// True when every vertex normal equals the first within 1e-4 and every position lies
 /// within 1e-4 of the bounding-box diagonal of the plane they define: the meshes that

@@ -67,7 +67,7 @@ fn bvh_agrees_with_brute_force_on_random_rays() {
         let tris = tris_of(mesh, *model);
         let bvh = Bvh::build(tris.clone());
         assert_eq!(bvh.tris.len(), tris.len());
-        assert!(bvh.depth() < STACK);
+        assert!(bvh.depth() < crate::config::BVH_STACK);
         let mut hits = 0;
         for _ in 0..3000 {
             let origin = rng.signed() * 2.5;

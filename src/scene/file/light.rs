@@ -4,14 +4,11 @@
 use super::field::{tab_u32, Field};
 use super::node::Value;
 use super::table::Tab;
-use crate::config::MAX_LIGHTS;
+use crate::config::{MAX_LIGHTS, MAX_PCF_KERNEL};
 use crate::scene::names::{unknown_name, LightKindName};
 use crate::scene::{Attenuation, Light, LightKind};
 use crate::Result;
 use glam::Vec3;
-
-/// The widest PCF kernel: a wider one is a slide show, not a shadow (and a GPU timeout).
-const MAX_PCF_KERNEL: u32 = 63;
 
 const LIGHT_KEYS: &[&str] = &[
     "kind",

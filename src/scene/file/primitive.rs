@@ -4,14 +4,12 @@
 use super::field::{tab_f32, tab_u32};
 use super::table::Tab;
 use super::Loader;
+use crate::config::MAX_PRIMITIVE_SEGMENTS;
 use crate::geometry::{primitives, Mesh};
 use crate::scene::names::PrimitiveName;
 use crate::Result;
 use glam::Vec2;
 use std::sync::Arc;
-
-/// The largest tessellation a primitive may ask for.
-const MAX_SEGMENTS: u32 = 4096;
 
 /// The parameters of the primitives, with their defaults.
 pub(super) struct Shape {
@@ -32,8 +30,8 @@ impl Shape {
                 t,
                 key,
                 default,
-                |v| (min..=MAX_SEGMENTS).contains(&v),
-                &format!("in {min}..={MAX_SEGMENTS}"),
+                |v| (min..=MAX_PRIMITIVE_SEGMENTS).contains(&v),
+                &format!("in {min}..={MAX_PRIMITIVE_SEGMENTS}"),
             )
         };
         let size = match t.get("size") {

@@ -3,12 +3,10 @@
 
 use super::field::{tab_f32, tab_u32};
 use super::table::Tab;
+use crate::config::MAX_RENDER_SIZE;
 use crate::scene::{Camera, RenderSettings};
 use crate::Result;
 use glam::Vec3;
-
-/// The largest render size.
-const MAX_SIZE: u32 = 16384;
 
 const RENDER_KEYS: &[&str] = &[
     "width",
@@ -31,20 +29,20 @@ pub(super) fn render(root: &Tab) -> Result<RenderSettings> {
     let Some(t) = root.sub("render", RENDER_KEYS)? else {
         return Ok(d);
     };
-    let size_rule = format!("in 1..={MAX_SIZE}");
+    let size_rule = format!("in 1..={MAX_RENDER_SIZE}");
     Ok(RenderSettings {
         width: tab_u32(
             &t,
             "width",
             d.width,
-            |v| (1..=MAX_SIZE).contains(&v),
+            |v| (1..=MAX_RENDER_SIZE).contains(&v),
             &size_rule,
         )?,
         height: tab_u32(
             &t,
             "height",
             d.height,
-            |v| (1..=MAX_SIZE).contains(&v),
+            |v| (1..=MAX_RENDER_SIZE).contains(&v),
             &size_rule,
         )?,
         shading: t.name("shading")?.unwrap_or(d.shading),
@@ -125,7 +123,7 @@ pub(super) fn camera(root: &Tab) -> Result<Camera> {
     // limits allow (aspect 1/16384 to 16384): a finite camera whose position is near
     // f32::MAX still overflows them.
     let finite = camera.view().is_finite()
-        && [1.0 / MAX_SIZE as f32, 1.0, MAX_SIZE as f32]
+        && [1.0 / MAX_RENDER_SIZE as f32, 1.0, MAX_RENDER_SIZE as f32]
             .iter()
             .all(|&aspect| camera.view_projection(aspect).is_finite());
     if !finite {
