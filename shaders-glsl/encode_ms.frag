@@ -1,6 +1,6 @@
 #version 450
 #extension GL_EXT_samplerless_texture_functions : require
-// msaa = 4: the samples' linear values averaged, then tone map and encode (INTERFACE.md).
+// msaa = 4: the samples' linear values averaged, then tone map and encode (docs/interface.md).
 #include "scene.glsl"
 #include "output.glsl"
 #include "encode.glsl"

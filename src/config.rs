@@ -53,16 +53,24 @@ pub const SHADOW_MAP_SPOT_MAX_CUTOFF_DEG: f32 = 75.0;
 
 /// A frame with stencilled lights (at one sample) lights them from a G-buffer once the scene
 /// has at least this many triangles per output pixel; below it, drawing the scene again per
-/// light (depth EQUAL) is cheaper on llvmpipe than writing 56 bytes a pixel of G-buffer and
+/// light (depth EQUAL) is cheaper on llvmpipe than writing 32 bytes a pixel of G-buffer and
 /// reading them back per light. Measured (lights bench, 1-sample frames): the default
 /// Cornell box (4k triangles at 640x480, 0.013 per pixel) is faster forward, the dragon
 /// (202k at 1280x720, 0.22 per pixel) deferred.
 pub const DEFERRED_MIN_TRIANGLES_PER_PIXEL: f64 = 0.05;
 
+/// Lighting steps with up to this many lights get their count as a specialisation constant
+/// and the driver writes their loop out (include/light_sum.glsl): llvmpipe loads a light
+/// once for all lanes only at a constant address, and a loop variable makes every lane
+/// gather it (16 lights on the lights bench: 1.02x the floor written out, 1.26x as a loop).
+/// Larger steps loop at run time with one pipeline for all counts, so that a scene whose
+/// light count changes does not build a pipeline (about 60-90 ms each) for every count.
+pub const MAX_UNROLLED_LIGHTS: u32 = 32;
+
 /// Smallest roughness the microfacet models accept (L11): below it GGX and Beckmann
 /// are numerically a delta and their highlights alias to single pixels.
 pub const MICROFACET_MIN_ROUGHNESS: f32 = 0.05;
-/// Oren-Nayar qualitative model constants (INTERFACE.md).
+/// Oren-Nayar qualitative model constants (docs/interface.md).
 pub const OREN_NAYAR_A_DENOM: f32 = 0.33;
 pub const OREN_NAYAR_B_SCALE: f32 = 0.45;
 pub const OREN_NAYAR_B_DENOM: f32 = 0.09;

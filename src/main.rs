@@ -1,4 +1,4 @@
-//! The `senka` command line (INTERFACE.md "Command line").
+//! The `senka` command line (docs/interface.md "Command line").
 
 mod bench;
 

@@ -1,3 +1,4 @@
+#extension GL_EXT_control_flow_attributes : require
 // The sum over a step's lights of visibility * f_att * spot * I_p * term at one surface
 // point (docs/interface.md "Lighting, exactly"), shared by the forward and the deferred
 // lighting steps. Under the shadow-mask debug view it sums visibility alone.
@@ -38,16 +39,15 @@ void add_light(inout vec3 total, Surface s, vec3 plane_normal, vec3 n_visibility
     }
 }
 
-// Light k of a step whose count the pipeline fixes: the condition is a constant, so only
-// the lights there are remain, each at a constant offset from pc.first_light.
-#define LIGHT_IF_PRESENT(k) if (k < VARIANT_LIGHT_COUNT) add_light(total, s, plane_normal, n_visibility, v, first + k);
-
 // Lights [first, first + count) at surface s; `plane_normal` is the polygon's plane facing
 // the eye, `n_visibility` the normal the shadow-map lookup offsets along.
 // llvmpipe loads a light once for all lanes only when its address is a constant plus push
 // constants; a loop variable makes every lane gather it (about 2x the cost of a light). So
-// a pipeline whose step has at most 32 lights is specialised to that count and the lights
-// are written out, unrolled; larger steps loop at run time.
+// a pipeline whose step has at most MAX_UNROLLED_LIGHTS (config.rs) lights is specialised
+// to that count, and [[unroll]] makes the driver write the loop out once the count is known
+// (Mesa unrolls a loop so marked whatever its size). Unrolled in the source instead, the
+// SPIR-V held 32 inlined copies of add_light and a pipeline took 2 s to build, not 60 ms.
+// Larger steps loop at run time.
 vec3 light_sum(Surface s, vec3 plane_normal, vec3 n_visibility, uint first, uint count) {
     vec3 v = toward_eye(s.position);
     vec3 total = vec3(0.0);
@@ -57,13 +57,8 @@ vec3 light_sum(Surface s, vec3 plane_normal, vec3 n_visibility, uint first, uint
         }
         return total;
     }
-    LIGHT_IF_PRESENT(0u) LIGHT_IF_PRESENT(1u) LIGHT_IF_PRESENT(2u) LIGHT_IF_PRESENT(3u)
-    LIGHT_IF_PRESENT(4u) LIGHT_IF_PRESENT(5u) LIGHT_IF_PRESENT(6u) LIGHT_IF_PRESENT(7u)
-    LIGHT_IF_PRESENT(8u) LIGHT_IF_PRESENT(9u) LIGHT_IF_PRESENT(10u) LIGHT_IF_PRESENT(11u)
-    LIGHT_IF_PRESENT(12u) LIGHT_IF_PRESENT(13u) LIGHT_IF_PRESENT(14u) LIGHT_IF_PRESENT(15u)
-    LIGHT_IF_PRESENT(16u) LIGHT_IF_PRESENT(17u) LIGHT_IF_PRESENT(18u) LIGHT_IF_PRESENT(19u)
-    LIGHT_IF_PRESENT(20u) LIGHT_IF_PRESENT(21u) LIGHT_IF_PRESENT(22u) LIGHT_IF_PRESENT(23u)
-    LIGHT_IF_PRESENT(24u) LIGHT_IF_PRESENT(25u) LIGHT_IF_PRESENT(26u) LIGHT_IF_PRESENT(27u)
-    LIGHT_IF_PRESENT(28u) LIGHT_IF_PRESENT(29u) LIGHT_IF_PRESENT(30u) LIGHT_IF_PRESENT(31u)
+    [[unroll]] for (uint k = 0u; k < VARIANT_LIGHT_COUNT; ++k) {
+        add_light(total, s, plane_normal, n_visibility, v, first + k);
+    }
     return total;
 }

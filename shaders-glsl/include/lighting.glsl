@@ -113,7 +113,7 @@ float oren_nayar_factor(float sigma, vec3 n, vec3 l, vec3 v) {
     return a + b * cos_phi * sin(max(theta_i, theta_o)) * tan(min(theta_i, theta_o));
 }
 
-// The "term" of INTERFACE.md: the lecture's models without 1/pi (L2, L9, L10), the
+// The "term" of docs/interface.md: the lecture's models without 1/pi (L2, L9, L10), the
 // physically based ones as pi * f_r * (N.L) (L11).
 // The lecture's models are written without early returns: llvmpipe executes both sides of
 // a branch anyway, and a select is cheaper than the masks a return needs.

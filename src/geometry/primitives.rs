@@ -1,4 +1,4 @@
-//! The scene file's `primitive` shapes (INTERFACE.md), in object space, CCW outward.
+//! The scene file's `primitive` shapes (docs/interface.md), in object space, CCW outward.
 
 use super::Mesh;
 use glam::{Vec2, Vec3};

@@ -10,7 +10,7 @@ use crate::scene::{Brdf, Material};
 use glam::Vec3;
 use std::f32::consts::PI;
 
-/// The "term" of INTERFACE.md: what I_p * f_att * spot multiplies.
+/// The "term" of docs/interface.md: what I_p * f_att * spot multiplies.
 pub fn reflectance_term(m: &Material, n: Vec3, l: Vec3, v: Vec3) -> Vec3 {
     let n_dot_l = n.dot(l);
     if n_dot_l <= 0.0 {
@@ -48,7 +48,7 @@ pub fn f_r(m: &Material, n: Vec3, l: Vec3, v: Vec3) -> Vec3 {
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 pub enum Microfacet {
-    /// Cook-Torrance as INTERFACE.md pins it: GGX D, Smith / Schlick-GGX G.
+    /// Cook-Torrance as docs/interface.md pins it: GGX D, Smith / Schlick-GGX G.
     Ggx,
     /// Torrance-Sparrow: Beckmann D, V-cavity G.
     Beckmann,

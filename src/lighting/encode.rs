@@ -1,5 +1,5 @@
 //! From linear intensity to the 8-bit values in the PNG: tone map, clamp, encode
-//! (INTERFACE.md). `shaders-glsl/include/encode.glsl` is the GPU twin.
+//! (docs/interface.md). `shaders-glsl/include/encode.glsl` is the GPU twin.
 
 use crate::scene::{Encoding, Tonemap};
 use glam::Vec3;

@@ -1,4 +1,4 @@
-//! The lecture's lighting equations on the CPU, exactly as INTERFACE.md "Lighting,
+//! The lecture's lighting equations on the CPU, exactly as docs/interface.md "Lighting,
 //! exactly" pins them. The reference backend evaluates these; the GLSL in
 //! `shaders-glsl/include/lighting.glsl` is the same code line for line, with the
 //! constants from `config` shared through build.rs.

@@ -1,4 +1,4 @@
-//! One primary ray: the nearest surface, its colour by INTERFACE.md "Lighting, exactly",
+//! One primary ray: the nearest surface, its colour by docs/interface.md "Lighting, exactly",
 //! the hard visibility of every light at the hit point and the ray's mask key.
 //!
 //! I = emissive + I_a k_a + sum over lights of unshadowed(light, P_s, N_s, V_s) * visibility(P)

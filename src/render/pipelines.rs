@@ -7,7 +7,9 @@
 
 use super::shaders;
 use crate::codes::{Brdf, DebugView, Shading};
-use crate::config::{SHADOW_MAP_DEPTH_BIAS_CONSTANT, SHADOW_MAP_DEPTH_BIAS_SLOPE};
+use crate::config::{
+    MAX_UNROLLED_LIGHTS, SHADOW_MAP_DEPTH_BIAS_CONSTANT, SHADOW_MAP_DEPTH_BIAS_SLOPE,
+};
 use crate::plan::{FramePacket, FramePlan, LightSet, Output, Step, Surfaces};
 use crate::vk::{
     formats, Blend, ColorTarget, Context, Format, Pipeline, PipelineDesc, PipelineLayout,
@@ -39,12 +41,6 @@ impl OutputVariant {
         c
     }
 }
-
-/// Steps with up to this many lights get their count as a constant and the lights written
-/// out (include/light_sum.glsl: every light loaded once for all lanes); more than that loop
-/// at run time, one pipeline for all counts, rather than a shader that grows with the
-/// lights. light_sum.glsl writes out as many.
-const MAX_UNROLLED_LIGHTS: u32 = 32;
 
 /// One specialisation of a shader that evaluates lights.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -87,7 +83,7 @@ impl Variant {
             range: s.range,
             shadow_maps: s.shadow_maps,
             shadows: s.shadows,
-            count: if s.count <= MAX_UNROLLED_LIGHTS {
+            count: if s.count <= MAX_UNROLLED_LIGHTS && std::env::var("NOUNROLL").is_err() {
                 s.count
             } else {
                 0

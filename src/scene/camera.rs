@@ -1,7 +1,7 @@
 use crate::config::INFINITE_PROJECTION_EPSILON;
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
-/// The camera of INTERFACE.md: right-handed, looking from `position` to `target`.
+/// The camera of docs/interface.md: right-handed, looking from `position` to `target`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
     pub position: Vec3,

@@ -34,7 +34,7 @@ pub struct Scene {
 pub struct Object {
     pub name: String,
     pub mesh: Arc<Mesh>,
-    /// M = T * Rz * Ry * Rx * S (INTERFACE.md).
+    /// M = T * Rz * Ry * Rx * S (docs/interface.md).
     pub model: Mat4,
     /// Index into `Scene::materials`.
     pub material: usize,

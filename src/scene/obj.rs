@@ -1,4 +1,4 @@
-//! OBJ + MTL meshes to objects and materials (INTERFACE.md "MTL mapping").
+//! OBJ + MTL meshes to objects and materials (docs/interface.md "MTL mapping").
 //!
 //! tobj (`triangulate`, `single_index`) does the parsing. Each line reaches it through a
 //! check of every statement tobj would reject, panic on or silently misread (face
@@ -219,7 +219,7 @@ pub fn read(reader: impl BufRead, path: &Path) -> Result<ObjFile> {
         let plane = is_plane(&mesh);
         let material = match material_id {
             Some(id) if id < materials.len() => {
-                // illum 3 / 5: a mirror when the object is a plane (INTERFACE.md).
+                // illum 3 / 5: a mirror when the object is a plane (docs/interface.md).
                 if plane && matches!(illum[id], Some(3 | 5)) {
                     *mirror_of.entry(id).or_insert_with(|| {
                         let mirrored = Material {
@@ -251,7 +251,7 @@ pub fn read(reader: impl BufRead, path: &Path) -> Result<ObjFile> {
     Ok(ObjFile { parts, materials })
 }
 
-/// INTERFACE.md "MTL mapping", with the scene defaults for what the MTL leaves out.
+/// docs/interface.md "MTL mapping", with the scene defaults for what the MTL leaves out.
 fn map_material(m: &tobj::Material, x: &mtl::Extra) -> Material {
     let v3 = |a: [f32; 3]| Vec3::from_array(a);
     let defaults = Material::default();

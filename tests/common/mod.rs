@@ -50,7 +50,7 @@ pub fn pixel(out: &RenderOutput, x: u32, y: u32) -> [u8; 3] {
     out.pixels[(y * out.width + x) as usize]
 }
 
-/// round(255 * clamp(v)): the linear encoding of INTERFACE.md.
+/// round(255 * clamp(v)): the linear encoding of docs/interface.md.
 pub fn linear_code(v: f32) -> u8 {
     (255.0 * v.clamp(0.0, 1.0)).round() as u8
 }

@@ -1,4 +1,4 @@
-//! A scene that gives no optional key reads the INTERFACE.md defaults.
+//! A scene that gives no optional key reads the docs/interface.md defaults.
 
 use super::{parse, with_camera};
 use glam::{Mat4, Vec3};

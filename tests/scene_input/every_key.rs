@@ -1,4 +1,4 @@
-//! A scene with every key of INTERFACE.md reads every value.
+//! A scene with every key of docs/interface.md reads every value.
 
 use super::{assert_close, parse};
 use glam::{Mat4, Vec3};
@@ -7,7 +7,7 @@ use senka::scene::{
     ShadowTechnique, Tonemap, Transparency, TransparencyOrder, VolumeMethod,
 };
 
-/// Every key of INTERFACE.md, with a value other than its default.
+/// Every key of docs/interface.md, with a value other than its default.
 pub(crate) const FULL: &str = r#"
 [render]
 width = 320

@@ -1,11 +1,11 @@
-//! The example scene of INTERFACE.md loads as documented.
+//! The example scene of docs/interface.md loads as documented.
 
 use super::assert_close;
 use glam::Vec3;
 use senka::scene::{self, Attenuation, LightKind, Shading, ShadowTechnique, VolumeMethod};
 use std::path::Path;
 
-/// The example of INTERFACE.md, verbatim but for the mesh (teapot.obj is not in tests/data).
+/// The example of docs/interface.md, verbatim but for the mesh (teapot.obj is not in tests/data).
 const INTERFACE_EXAMPLE: &str = r#"
 [render]
 width = 640

@@ -1,5 +1,5 @@
 //! Scene files and OBJ/MTL meshes: every error is one line `file:line: key.path: message`
-//! with the right line; every key of INTERFACE.md reads to its value or its default.
+//! with the right line; every key of docs/interface.md reads to its value or its default.
 //! Paths are relative to the package root (where cargo runs tests); the models are the
 //! copies in tests/data.
 //!

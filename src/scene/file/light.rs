@@ -39,7 +39,7 @@ pub(super) fn lights(root: &Tab) -> Result<Vec<Light>> {
 
 fn light(t: &Tab) -> Result<Light> {
     let kind: LightKindName = t.required("kind", "point, spot or directional")?.name()?;
-    // Every key is read and checked whatever the kind (the INTERFACE.md example lists
+    // Every key is read and checked whatever the kind (the docs/interface.md example lists
     // them all on one point light); the kind decides which are used.
     let position = t.vec3("position")?.unwrap_or(Vec3::ZERO);
     let direction = t.direction("direction")?.unwrap_or(Vec3::NEG_Y);

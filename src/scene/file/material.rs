@@ -1,4 +1,4 @@
-//! `[[material]]`: the lecture's material parameters with the INTERFACE.md defaults,
+//! `[[material]]`: the lecture's material parameters with the docs/interface.md defaults,
 //! unique names, the `default` material of objects that name none, and the lookup of
 //! the material an object names.
 
@@ -123,7 +123,7 @@ fn material(t: &Tab, index: usize, warnings: &mut Vec<String>) -> Result<Materia
 }
 
 /// The material of objects that name none: the scene's `default` if it defines one,
-/// else the INTERFACE.md defaults (added once).
+/// else the docs/interface.md defaults (added once).
 pub(super) fn default_material(scene: &mut Scene, declared: usize) -> usize {
     if let Some(i) = scene.materials[..declared]
         .iter()

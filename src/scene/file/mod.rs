@@ -1,12 +1,12 @@
-//! Scene files (TOML, INTERFACE.md) to a validated [`Scene`].
+//! Scene files (TOML, docs/interface.md) to a validated [`Scene`].
 //!
 //! Every error is an [`Error::Input`] naming the scene file and the 1-based line, with a
 //! message that starts with the key path: `scene.toml:12: light[1].kind: unknown "sopt"
 //! (expected point, spot or directional)`. Array indices in key paths count from 0, as
 //! `--debug-light` does. Unknown keys are errors (with a "did you mean"). A key of
-//! INTERFACE.md that does not apply to the kind of light or shape it is on (`cutoff_deg`
+//! docs/interface.md that does not apply to the kind of light or shape it is on (`cutoff_deg`
 //! on a point light, `segments` on a cube) is checked like any other and then unused:
-//! the INTERFACE.md example lists every light key on one point light. Mesh files are
+//! the docs/interface.md example lists every light key on one point light. Mesh files are
 //! read relative to the scene file.
 //!
 //! How a file becomes a [`Scene`]: `node` parses the TOML into a tree that keeps every
