@@ -324,7 +324,7 @@ fn main() {
             c.gpu("readback copy"),
             r[k],
             lighting / loop_ms,
-            c.cpu("record + submit") + c.cpu("plan") + c.cpu("upload"),
+            c.cpu("record + submit") + c.cpu("plan") + c.cpu("frame upload"),
         );
     }
     println!(
@@ -350,7 +350,7 @@ fn main() {
             c.scene.render.width,
             c.scene.render.height,
             c.gpu_total(),
-            c.cpu("record + submit") + c.cpu("plan") + c.cpu("upload"),
+            c.cpu("record + submit") + c.cpu("plan") + c.cpu("frame upload"),
         );
         for (label, ms) in c.gpu_steps() {
             println!("  {label}: {ms:.2} ms");

@@ -1,5 +1,5 @@
 //! `#[repr(C)]` mirrors of the structs in shaders-glsl/include/scene.glsl (std430 in
-//! storage buffers, std140 in the two uniform blocks; every member is a vec4, uvec4 or mat4,
+//! storage buffers, std140 in the uniform blocks; every member is a vec4, uvec4 or mat4,
 //! so both rules give the same offsets), with compile-time size checks, and their packing
 //! from the scene's types. Any backend uploads these bytes as they are.
 

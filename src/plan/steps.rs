@@ -119,7 +119,7 @@ impl fmt::Display for StepName<'_> {
             Step::DepthAmbient { gbuffer: true, .. } => f.write_str("depth + ambient + G-buffer"),
             Step::ForwardEncoded {
                 lights: Some(set), ..
-            } => write!(f, "lighting: ambient + {} lights + encode", set.count),
+            } => write!(f, "lighting: ambient + {} + encode", Lights(set.count)),
             Step::ForwardEncoded { lights: None, .. } => f.write_str("depth + ambient + encode"),
             Step::StencilVolumes { volume_light, .. } => write!(
                 f,
@@ -130,9 +130,9 @@ impl fmt::Display for StepName<'_> {
                 scene_light: Some(l),
                 ..
             } => write!(f, "lighting: light {l} where stencil = 0"),
-            Step::Lighting { lights, .. } => write!(f, "lighting: {} lights", lights.count),
+            Step::Lighting { lights, .. } => write!(f, "lighting: {}", Lights(lights.count)),
             Step::Encode { lights: Some(set) } => {
-                write!(f, "lighting: {} lights + encode", set.count)
+                write!(f, "lighting: {} + encode", Lights(set.count))
             }
             Step::Encode { lights: None } if packet.output().samples > 1 => {
                 f.write_str("resolve + encode")
@@ -140,6 +140,18 @@ impl fmt::Display for StepName<'_> {
             Step::Encode { lights: None } => f.write_str("encode"),
             Step::ReadStencil => f.write_str("stencil readback copy"),
             Step::Readback => f.write_str("readback copy"),
+        }
+    }
+}
+
+/// "1 light", "16 lights".
+struct Lights(u32);
+
+impl fmt::Display for Lights {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.0 {
+            1 => f.write_str("1 light"),
+            n => write!(f, "{n} lights"),
         }
     }
 }

@@ -145,7 +145,7 @@ fn without_stencilled_lights_one_fused_step_lights_and_encodes() {
     let s = scene(vec![light(ShadowTechnique::None, 0.0)], 1);
     assert_eq!(
         names(&s, &RenderOptions::default()),
-        ["lighting: ambient + 1 lights + encode", "readback copy"]
+        ["lighting: ambient + 1 light + encode", "readback copy"]
     );
     let s = scene(vec![], 1);
     assert_eq!(
@@ -168,7 +168,7 @@ fn four_samples_keep_forward_lighting() {
         plan.names(&packet).collect::<Vec<_>>(),
         [
             "depth + ambient",
-            "lighting: 1 lights",
+            "lighting: 1 light",
             "light 1: stencil volumes",
             "lighting: light 1 where stencil = 0",
             "resolve + encode",
@@ -215,7 +215,7 @@ fn debug_views_keep_only_what_they_show() {
     // The shadow mask of the mapped light renders only its map.
     let n = names(&s, &debug(DebugView::ShadowMask, 0));
     assert_eq!(n.len(), 8, "{n:?}");
-    assert_eq!(n[6], "lighting: ambient + 1 lights + encode");
+    assert_eq!(n[6], "lighting: ambient + 1 light + encode");
 }
 
 #[test]

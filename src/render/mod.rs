@@ -178,7 +178,9 @@ impl Renderer {
         let out = self.draw(scene, &mut prepared, options);
         self.cached = Some(prepared);
         let mut out = out?;
-        out.stats.cpu_ms.insert(0, ("upload".into(), upload_ms));
+        out.stats
+            .cpu_ms
+            .insert(0, ("scene upload".into(), upload_ms));
         Ok(out)
     }
 
@@ -344,7 +346,7 @@ impl Renderer {
                     packet.volume_lights.iter().map(|l| l.extract_ms).sum(),
                 ),
                 ("pipelines".into(), pipelines_ms),
-                ("upload".into(), upload_ms),
+                ("frame upload".into(), upload_ms),
                 ("record + submit".into(), record_ms),
             ],
             counts: frame_counts(scene, packet),
