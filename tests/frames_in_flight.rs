@@ -17,14 +17,7 @@ use std::collections::VecDeque;
 
 /// A renderer of its own with validation and synchronisation validation on.
 fn renderer() -> Renderer {
-    // The loader reads the variable when an instance is made: set once, before the first.
-    static SYNC_VALIDATION: std::sync::Once = std::sync::Once::new();
-    SYNC_VALIDATION.call_once(|| {
-        std::env::set_var(
-            "VK_LAYER_ENABLES",
-            "VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT",
-        )
-    });
+    common::enable_sync_validation();
     let ctx = Context::new(&ContextOptions {
         validation: true,
         // Tests pin lavapipe: a machine with a GPU must not change them.

@@ -13,10 +13,7 @@ use senka::vk::{strip_barriers_for_negative_control, Context, ContextOptions, Im
 
 #[test]
 fn frames_missing_a_barrier_are_reported() {
-    std::env::set_var(
-        "VK_LAYER_ENABLES",
-        "VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT",
-    );
+    common::enable_sync_validation();
     let mut s = shadow_stage(64, false);
     let mut map = stage_light("point", ShadowTechnique::Map);
     map.shadow_map_size = 128;

@@ -13,9 +13,24 @@ use std::sync::{Mutex, OnceLock};
 
 static RENDERER: OnceLock<Mutex<Renderer>> = OnceLock::new();
 
-/// The test binary's renderer. No Vulkan device is a failure with the fix, never a skip.
+/// Turns on the validation layer's synchronisation validation for every instance this
+/// process makes from now on: the loader reads the variable when an instance is made, so it
+/// is set once, before the first.
+pub fn enable_sync_validation() {
+    static SYNC_VALIDATION: std::sync::Once = std::sync::Once::new();
+    SYNC_VALIDATION.call_once(|| {
+        std::env::set_var(
+            "VK_LAYER_ENABLES",
+            "VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT",
+        )
+    });
+}
+
+/// The test binary's renderer, with validation and synchronisation validation on. No Vulkan
+/// device is a failure with the fix, never a skip.
 fn renderer() -> &'static Mutex<Renderer> {
     RENDERER.get_or_init(|| {
+        enable_sync_validation();
         let ctx = Context::new(&ContextOptions {
             validation: true,
             // Tests and goldens pin lavapipe: a machine with a GPU must not change them.
