@@ -198,7 +198,16 @@ fn info(args: &InfoArgs) -> Result<()> {
     println!("driver version:       {}", i.driver);
     println!("Vulkan:               {}", i.api_version);
     println!("depth-stencil format: {}", i.depth_stencil_format);
-    println!("HDR target:           R16G16B16A16_SFLOAT; encoded target R8G8B8A8_UINT; shadow maps D32_SFLOAT");
+    {
+        use senka::vk::formats;
+        println!(
+            "targets:              HDR {:?}, G-buffer {:?}, encoded {:?}, shadow maps {:?}",
+            formats::HDR,
+            formats::GBUFFER,
+            formats::ENCODED,
+            formats::SHADOW_DEPTH
+        );
+    }
     println!("features in use:      dynamicRendering, synchronization2, depthClamp, geometryShader (gl_PrimitiveID)");
     println!("timestamp period:     {} ns", i.timestamp_period_ns);
     println!(

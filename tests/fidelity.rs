@@ -1,6 +1,7 @@
 //! Where the lecture and the renderer once disagreed, held to the reference backend:
 //! normals normalised per vertex under a non-uniform scale (Phong and Gouraud shading), and
-//! objects that cast no shadow blocking no light, their own polygons included.
+//! objects that cast no shadow blocking no light, their own polygons included; the sum of
+//! 128 stencilled lights.
 
 mod common;
 
@@ -114,4 +115,37 @@ fn objects_that_cast_no_shadow_do_not_shadow_themselves() {
             0.2,
         );
     }
+}
+
+/// 128 volume-shadow lights, each its own additive lighting step into the HDR target: the
+/// sum of 128 small terms must come out as the reference's (the fidelity review found it up
+/// to 4/255 darker on half the pixels). A floor seen from above; the caster, a cube beside
+/// the view, throws its shadows out of it, so every step draws its volumes and adds its light
+/// nearly everywhere.
+#[test]
+fn a_hundred_and_twenty_eight_volume_lights_add_up_exactly() {
+    let mut s = plane_from_above(96, 4.0, 3.0, lambert(0.8, 1.0));
+    s.ambient = Vec3::splat(0.02);
+    let m = s.objects[0].material;
+    add_object(
+        &mut s,
+        primitives::cube(),
+        Mat4::from_translation(Vec3::new(0.0, 0.5, 9.0)),
+        m,
+    );
+    let n = senka::config::MAX_LIGHTS;
+    for i in 0..n {
+        let a = std::f32::consts::TAU * i as f32 / n as f32;
+        s.lights.push(Light {
+            intensity: Vec3::new(0.012, 0.011, 0.010),
+            shadow: ShadowTechnique::Volume,
+            ..point(Vec3::new(
+                1.5 * a.cos(),
+                2.0 + 0.5 * (3.0 * a).sin(),
+                1.5 * a.sin(),
+            ))
+        });
+    }
+    let (_, _, c) = assert_matches_reference("128 volume lights", &s, 2, 8000, 0.05);
+    assert_eq!(c.surface, 96 * 96 - c.masked, "the floor fills the view");
 }

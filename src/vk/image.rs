@@ -13,9 +13,12 @@ pub use vk::Format;
 /// The formats senka renders into, by role.
 pub mod formats {
     use super::Format;
-    /// The linear HDR target every lighting step adds into. 16-bit float: about 0.1/255 of
-    /// rounding after many additive passes, at half the memory traffic of 32-bit.
-    pub const HDR: Format = Format::R16G16B16A16_SFLOAT;
+    /// The linear HDR target every lighting step adds into. 32-bit float: llvmpipe rounds
+    /// each blend into a 16-bit target to half precision, and 128 volume lights (one
+    /// additive step each) came out up to 7/255 darker than the reference at every pixel;
+    /// at 32 bits 0/255 (tests/fidelity.rs). The extra 8 bytes a pixel were lost in the noise
+    /// of a shared machine on the default scene (33-39 ms GPU a frame at either width).
+    pub const HDR: Format = Format::R32G32B32A32_SFLOAT;
     /// The G-buffer's two targets: 32-bit words holding f32 bits and integers
     /// (shaders-glsl/include/gbuffer.glsl).
     pub const GBUFFER: Format = Format::R32G32B32A32_UINT;
