@@ -1,6 +1,6 @@
 //! Memory a loaded mesh costs, for the README's "bytes per triangle": loads each OBJ
 //! given (default: the bunny and the res2 dragon) with `senka::scene::obj::load` and
-//! prints, per triangle, the bytes the loaded meshes hold (positions, normals, indices),
+//! prints, per triangle, the bytes the loaded meshes hold (positions, normals, indices, polygons),
 //! the growth of resident memory and the peak above the start (Linux, /proc/self/status).
 //!
 //! cargo run --release --example mesh_memory [-- FILE.obj ...]
@@ -38,7 +38,10 @@ fn main() {
             .iter()
             .map(|p| {
                 let m = &p.mesh;
-                m.positions.len() * 12 + m.normals.len() * 12 + m.indices.len() * 4
+                m.positions.len() * 12
+                    + m.normals.len() * 12
+                    + m.indices.len() * 4
+                    + m.triangle_polygon.len() * 4
             })
             .sum();
         let grew = status("VmRSS").saturating_sub(rss);

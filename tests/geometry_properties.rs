@@ -118,6 +118,7 @@ fn present(positions: &[Vec3], tris: &[[u32; 3]], p: &Presentation) -> Mesh {
         normals: vec![Vec3::Y; positions.len()],
         positions,
         indices,
+        ..Mesh::default()
     }
 }
 

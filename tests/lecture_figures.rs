@@ -171,10 +171,10 @@ fn gouraud_misses_the_highlight_that_phong_shows() {
     assert!(peaks[1] < 60, "Gouraud misses it: {}", peaks[1]);
 }
 
-/// S1: each triangle of a coarse sphere covers pixels of exactly one colour, the model at
-/// its centroid with its face normal.
+/// S1: each polygon of a coarse sphere (its quads, the caps' triangles) covers pixels of
+/// exactly one colour, the model at its centroid with its plane's normal.
 #[test]
-fn flat_shading_gives_one_colour_per_triangle() {
+fn flat_shading_gives_one_colour_per_polygon() {
     let mut s = empty(128, 128, camera(Vec3::new(0.0, 0.8, 3.5), Vec3::ZERO));
     s.render.shading = Shading::Flat;
     s.ambient = Vec3::splat(0.1);
@@ -193,8 +193,19 @@ fn flat_shading_gives_one_colour_per_triangle() {
     let gpu = render(&s);
     let reference = senka::reference::render(&s);
     let mesh = &s.objects[0].mesh;
-    let mut colours: std::collections::HashMap<usize, (std::collections::HashSet<[u8; 3]>, usize)> =
+    // Each polygon's loop, from its fan of triangles (a, b, c), (a, c, d), ...
+    let mut loops: std::collections::HashMap<u32, Vec<Vec3>> = Default::default();
+    for t in 0..mesh.triangle_count() {
+        let [a, b, c] = mesh.triangle_positions(t);
+        let l = loops.entry(mesh.polygon(t)).or_default();
+        if l.is_empty() {
+            l.extend([a, b]);
+        }
+        l.push(c);
+    }
+    let mut colours: std::collections::HashMap<u32, (std::collections::HashSet<[u8; 3]>, usize)> =
         Default::default();
+    let mut triangles = std::collections::HashSet::new();
     let (mut surface, mut masked) = (0, 0);
     for (i, hit) in reference.hits.iter().enumerate() {
         let Some(h) = hit else { continue };
@@ -203,21 +214,34 @@ fn flat_shading_gives_one_colour_per_triangle() {
             masked += 1;
             continue;
         }
-        let e = colours.entry(h.triangle).or_default();
+        triangles.insert(h.triangle);
+        let e = colours.entry(mesh.polygon(h.triangle)).or_default();
         e.0.insert(gpu.pixels[i]);
         e.1 += 1;
     }
     let mut checked = 0;
-    for (t, (set, count)) in &colours {
+    for (p, (set, count)) in &colours {
         assert_eq!(
             set.len(),
             1,
-            "triangle {t}: {count} px in {} colours {set:?}",
+            "polygon {p}: {count} px in {} colours {set:?}",
             set.len()
         );
-        let [a, b, c] = mesh.triangle_positions(*t);
-        let centroid = (a + b + c) / 3.0;
-        let n = mesh.face_normal(*t);
+        // The centroid as the average of the vertices; Newell's normal,
+        // n_x = sum (y_i - y_j)(z_i + z_j), ... over the edges i -> j.
+        let l = &loops[p];
+        let centroid = l.iter().sum::<Vec3>() / l.len() as f32;
+        let n = (0..l.len())
+            .map(|i| {
+                let (a, b) = (l[i], l[(i + 1) % l.len()]);
+                Vec3::new(
+                    (a.y - b.y) * (a.z + b.z),
+                    (a.z - b.z) * (a.x + b.x),
+                    (a.x - b.x) * (a.y + b.y),
+                )
+            })
+            .sum::<Vec3>()
+            .normalize();
         let v = (s.camera.position - centroid).normalize();
         let lit = senka::lighting::ambient_and_emissive(s.ambient, &s.materials[0])
             + senka::lighting::unshadowed(&s.lights[0], &s.materials[0], centroid, n, v);
@@ -226,13 +250,22 @@ fn flat_shading_gives_one_colour_per_triangle() {
             *set.iter().next().unwrap(),
             expected,
             1,
-            &format!("triangle {t} at its centroid"),
+            &format!("polygon {p} at its centroid"),
         );
         checked += 1;
     }
-    println!("flat: {checked} triangles, each one colour equal to its centroid's; {masked} of {surface} sphere px masked");
-    assert!(checked > 25, "{checked} triangles checked");
-    // Measured: 2293 of 5850 sphere px masked (39.2%: facet edges of a 10 x 6 sphere).
+    println!(
+        "flat: {checked} polygons ({} triangles), each one colour equal to its centroid's; {masked} of {surface} sphere px masked",
+        triangles.len()
+    );
+    assert!(checked > 15, "{checked} polygons checked");
+    assert!(
+        triangles.len() >= checked + 10,
+        "quads seen whole: {} triangles",
+        triangles.len()
+    );
+    // Measured: 1492 of 5850 sphere px masked (25.5%: polygon edges of a 10 x 6 sphere; 39.2%
+    // when every triangle was a facet of its own).
     assert!(
         masked * 100 <= surface * 47,
         "{masked} of {surface} sphere px masked"

@@ -45,11 +45,14 @@ struct ShadowLayer {
                                 // w 1 perspective, 0 orthographic
 };
 
-// Every mesh's vertices, 6 floats each (position, normal), and indices: flat and Gouraud
-// shading fetch their triangle's corners by gl_PrimitiveID.
+// Every mesh's vertices, 6 floats each (position, normal), and indices: Gouraud shading
+// fetches its triangle's corners by gl_PrimitiveID. Flat shading (S1) fetches the
+// triangle's flat plane, 6 floats per triangle in index order: its polygon's centroid and
+// unit Newell normal in object space (src/plan/scene_data.rs).
 layout(std430, set = 0, binding = 0) readonly buffer Vertices { float vertex_data[]; };
 layout(std430, set = 0, binding = 1) readonly buffer Indices { uint index_data[]; };
 layout(std430, set = 0, binding = 2) readonly buffer Materials { Material materials[]; };
+layout(std430, set = 0, binding = 3) readonly buffer FlatPlanes { float flat_plane_data[]; };
 
 layout(std140, set = 1, binding = 0) uniform FrameBlock {
     vec4 ambient;               // rgb I_a (L3)

@@ -1,12 +1,14 @@
 // S1-S3: where and with which normal the unshadowed term is evaluated. Visibility is the
 // caller's and always per pixel.
-//   flat (S1):    once per triangle, at its centroid, with its face normal;
+//   flat (S1):    once per polygon (the mesh's face before triangulation), at its centroid
+//                 (the average of its vertices), with its plane's (Newell's) normal;
 //   Gouraud (S2): at each vertex with its vertex normal, the three colours interpolated
 //                 with the fragment's perspective-correct barycentrics: the same numbers a
 //                 per-vertex evaluation with interpolated colour gives, while visibility
 //                 stays per pixel for any number of lights (no per-light varyings);
 //   Phong (S3):   per pixel with the interpolated normal, renormalised.
-// Flat and Gouraud fetch their triangle's corners by gl_PrimitiveID from the mesh buffers.
+// Gouraud fetches its triangle's corners by gl_PrimitiveID from the mesh buffers, flat its
+// triangle's polygon (fetch_flat_plane).
 
 struct Corner {
     vec3 position; // world
@@ -20,10 +22,14 @@ Corner fetch_corner(Object o, uint primitive, uint k) {
     return Corner(object_to_world(o.model, p).xyz, normalize(mat3(o.normal_matrix) * n));
 }
 
-// Face normal by winding, in the world (a mirroring model flips the winding back).
-vec3 face_normal(Object o, Corner c0, Corner c1, Corner c2) {
-    vec3 n = normalize(cross(c1.position - c0.position, c2.position - c0.position));
-    return o.flags.x != 0u ? -n : n;
+// The polygon of the draw's triangle `primitive` in the world: its centroid placed like a
+// vertex, its Newell normal (a vector area) by the inverse transpose, which also keeps it on
+// the front side under a mirroring model. The object's triangles start at its first index / 3.
+Corner fetch_flat_plane(Object o, uint primitive) {
+    uint t = 6u * (o.info.z / 3u + primitive);
+    vec3 c = vec3(flat_plane_data[t], flat_plane_data[t + 1u], flat_plane_data[t + 2u]);
+    vec3 n = vec3(flat_plane_data[t + 3u], flat_plane_data[t + 4u], flat_plane_data[t + 5u]);
+    return Corner(object_to_world(o.model, c).xyz, normalize(mat3(o.normal_matrix) * n));
 }
 
 // Perspective-correct barycentrics of world point p in the triangle: the weights the
@@ -43,8 +49,9 @@ struct Surface {
     uint shading;
     Material material;
     vec3 position;        // the fragment's world position (where visibility is taken)
-    vec3 normal;          // Phong: interpolated normal; flat: face normal; Gouraud: interpolated
-    Corner corners[3];    // flat, Gouraud: the triangle (normals flipped like `normal`)
+    vec3 normal;          // Phong: interpolated normal; flat: the polygon's; Gouraud: interpolated
+    vec3 flat_point;      // flat: the polygon's centroid
+    Corner corners[3];    // Gouraud: the triangle (normals flipped like `normal`)
     vec3 weights;         // Gouraud: barycentrics of `position`
     bool casts_shadows;   // the object's own flag
 };
@@ -61,16 +68,16 @@ Surface make_surface(Object o, Material m, uint primitive, vec3 world, vec3 norm
     s.position = world;
     float side = front ? 1.0 : -1.0;
     s.normal = side * normalize(normal);
-    if (!is_shading(SHADING_PHONG, s.shading)) {
+    if (is_shading(SHADING_FLAT, s.shading)) {
+        Corner plane = fetch_flat_plane(o, primitive);
+        s.flat_point = plane.position;
+        s.normal = side * plane.normal;
+    } else if (is_shading(SHADING_GOURAUD, s.shading)) {
         for (uint k = 0u; k < 3u; ++k) {
             s.corners[k] = fetch_corner(o, primitive, k);
             s.corners[k].normal *= side;
         }
-        if (is_shading(SHADING_FLAT, s.shading)) {
-            s.normal = side * face_normal(o, s.corners[0], s.corners[1], s.corners[2]);
-        } else {
-            s.weights = barycentrics(world, s.corners[0], s.corners[1], s.corners[2]);
-        }
+        s.weights = barycentrics(world, s.corners[0], s.corners[1], s.corners[2]);
     }
     return s;
 }
@@ -87,8 +94,7 @@ vec3 shade(Surface s, Light light, vec3 v) {
         return unshadowed(light, s.material, s.position, s.normal, v);
     }
     if (is_shading(SHADING_FLAT, s.shading)) {
-        vec3 c = (s.corners[0].position + s.corners[1].position + s.corners[2].position) / 3.0;
-        return unshadowed(light, s.material, c, s.normal, toward_eye(c));
+        return unshadowed(light, s.material, s.flat_point, s.normal, toward_eye(s.flat_point));
     }
     vec3 sum = vec3(0.0);
     if (is_shading(SHADING_GOURAUD, s.shading)) {

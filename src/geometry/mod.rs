@@ -9,4 +9,4 @@ pub mod primitives;
 pub mod volume;
 
 pub use bounds::Aabb;
-pub use mesh::Mesh;
+pub use mesh::{FlatPlane, Mesh};

@@ -1,4 +1,6 @@
 //! The scene file's `primitive` shapes (docs/interface.md), in object space, CCW outward.
+//! Each records its polygons (`Mesh::triangle_polygon`): the plane's and the cube faces'
+//! quads, the sphere's and the torus's quads, a sphere's pole caps as triangles.
 
 use super::Mesh;
 use glam::{Vec2, Vec3};
@@ -16,6 +18,7 @@ pub fn plane(size: Vec2) -> Mesh {
         ],
         normals: vec![Vec3::Y; 4],
         indices: vec![0, 1, 2, 0, 2, 3],
+        triangle_polygon: vec![0, 0],
     }
 }
 
@@ -41,6 +44,8 @@ pub fn cube() -> Mesh {
             }
             m.indices
                 .extend([base, base + 1, base + 2, base, base + 2, base + 3]);
+            let face = m.triangle_polygon.len() as u32 / 2;
+            m.triangle_polygon.extend([face, face]);
         }
     }
     m
@@ -74,6 +79,8 @@ pub fn sphere(segments: u32, rings: u32) -> Mesh {
         m.indices
             .extend([south, idx(rings - 1, seg + 1), idx(rings - 1, seg)]);
     }
+    // The caps' triangles are polygons of their own, each quad one polygon.
+    m.triangle_polygon = (0..2 * segments).collect();
     for ring in 1..rings - 1 {
         for seg in 0..segments {
             let (a, b, c, d) = (
@@ -83,6 +90,8 @@ pub fn sphere(segments: u32, rings: u32) -> Mesh {
                 idx(ring, seg + 1),
             );
             m.indices.extend([a, b, c, a, c, d]);
+            let quad = m.triangle_polygon.len() as u32 / 2 + segments;
+            m.triangle_polygon.extend([quad, quad]);
         }
     }
     m
@@ -111,6 +120,8 @@ pub fn torus(major: f32, minor: f32, segments: u32, rings: u32) -> Mesh {
                 idx(seg, ring + 1),
             );
             m.indices.extend([a, b, c, a, c, d]);
+            let quad = m.triangle_polygon.len() as u32 / 2;
+            m.triangle_polygon.extend([quad, quad]);
         }
     }
     m

@@ -1,10 +1,11 @@
 //! What a scene uploads once and every frame reuses: its meshes packed into one vertex and
-//! one index list (each mesh once, however many objects use it) and its materials; and,
+//! one index list (each mesh once, however many objects use it), the flat planes of their
+//! triangles and its materials; and,
 //! when a light first needs shadow volumes, the casters' welded volume meshes.
 
 use super::gpu_layout::GpuMaterial;
 use crate::geometry::volume::VolumeMesh;
-use crate::geometry::Mesh;
+use crate::geometry::{FlatPlane, Mesh};
 use crate::scene::{Material, Scene};
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -24,6 +25,10 @@ pub struct SceneData {
     /// Per vertex: position xyz, normal xyz.
     pub vertices: Vec<f32>,
     pub indices: Vec<u32>,
+    /// Per triangle, in index order: its polygon's centroid xyz and unit Newell normal xyz
+    /// in object space ([`Mesh::flat_planes`]), where flat shading (S1) evaluates it.
+    /// Derived here so the loaded mesh keeps only a polygon index per triangle.
+    pub flat_planes: Vec<f32>,
     pub materials: Vec<GpuMaterial>,
     /// The unique meshes in packing order.
     pub meshes: Vec<Arc<Mesh>>,
@@ -47,6 +52,7 @@ impl SceneData {
         let mut data = SceneData {
             vertices: vec![],
             indices: vec![],
+            flat_planes: vec![],
             materials: scene.materials.iter().map(GpuMaterial::new).collect(),
             meshes: vec![],
             placements: vec![],
@@ -67,6 +73,14 @@ impl SceneData {
                         .extend_from_slice(&[p.x, p.y, p.z, n.x, n.y, n.z]);
                 }
                 data.indices.extend_from_slice(&o.mesh.indices);
+                for FlatPlane {
+                    centroid: c,
+                    normal: n,
+                } in o.mesh.flat_planes(&o.mesh.positions)
+                {
+                    data.flat_planes
+                        .extend_from_slice(&[c.x, c.y, c.z, n.x, n.y, n.z]);
+                }
                 data.meshes.push(o.mesh.clone());
                 p
             });

@@ -3,15 +3,15 @@
 //!
 //! Every primary ray leaves a small key (a few `u32` words):
 //! - word 0: the object hit + 1 (0 for a miss): silhouettes and object boundaries;
-//! - word 1: the triangle hit + 1 when that object is flat-shaded (S1 facets), else 0;
+//! - word 1: the polygon hit + 1 when that object is flat-shaded (S1 facets), else 0;
 //! - then 4 bits per light at the shading point: inside the spot cone (spot factor > 0),
-//!   inside `range`, N.L > 0 with the shading model's normal (the face normal for flat),
+//!   inside `range`, N.L > 0 with the shading model's normal (the polygon's for flat),
 //!   and hard visibility (shadow edges; always set for lights without shadows).
 //!
 //! A pixel is masked when its centre key differs from the centre key of any of its 8
 //! neighbours, or (MSAA 4) when one of its own sample rays has a different key than its
 //! centre, or when one of its rays hit a "fragile" facet: flat and Gouraud shading decide
-//! cone, range and N.L sign once per triangle or vertex, so a decision within a tolerance
+//! cone, range and N.L sign once per polygon or vertex, so a decision within a tolerance
 //! of its threshold (with a visible jump across it) may flip a whole facet on the GPU, far
 //! from any neighbour difference (`shade::fragile`). Keys are compared as whole words, so the cost is a handful of integer
 //! compares per pixel pair.
@@ -33,10 +33,10 @@ pub fn stride(lights: usize) -> usize {
 }
 
 /// Starts a key: clears it and records what was hit.
-pub fn begin(key: &mut [u32], object: Option<u32>, flat_triangle: Option<u32>) {
+pub fn begin(key: &mut [u32], object: Option<u32>, flat_polygon: Option<u32>) {
     key.fill(0);
     key[0] = object.map_or(0, |o| o + 1);
-    key[1] = flat_triangle.map_or(0, |t| t + 1);
+    key[1] = flat_polygon.map_or(0, |t| t + 1);
 }
 
 /// Records light `light`'s bits (4 bits per light; 32 is a multiple of 4, no straddling).

@@ -75,7 +75,7 @@ pub struct PixelHit {
     pub triangle: usize,
     /// World-space hit point.
     pub position: Vec3,
-    /// The shading normal, unit: interpolated (Phong, Gouraud) or the face normal (flat),
+    /// The shading normal, unit: interpolated (Phong, Gouraud) or the polygon's Newell normal (flat),
     /// flipped toward the viewer on two-sided back faces.
     pub normal: Vec3,
     /// Unit face normal of the front side by winding, never flipped.
@@ -88,7 +88,7 @@ pub struct PixelHit {
     pub view_depth: f32,
     /// The ray met the back side (only two-sided materials show it).
     pub back_face: bool,
-    /// Per light, N.L at the shading point (the centroid with the face normal for flat,
+    /// Per light, N.L at the shading point (the polygon's centroid and normal for flat,
     /// the hit point with the interpolated normal otherwise), signed; 0 where the light
     /// does not reach that point (outside the cone or the range).
     pub n_dot_l: Vec<f32>,

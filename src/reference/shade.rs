@@ -6,8 +6,9 @@
 //!   and renormalised, V_s = normalize(eye - P).
 //! - S2 Gouraud: `unshadowed` at each vertex (its position, normal and direction to the
 //!   eye), interpolated with the barycentrics, per light, so visibility stays per pixel.
-//! - S1 flat: `unshadowed` once at the centroid, with the face normal, V from the centroid.
-//! - Two-sided back faces flip every normal (vertex, interpolated, face) toward the viewer.
+//! - S1 flat: `unshadowed` once per polygon (the mesh's face before triangulation) at its
+//!   centroid (the average of its vertices), with its Newell normal, V from the centroid.
+//! - Two-sided back faces flip every normal (vertex, interpolated, polygon) toward the viewer.
 //! - visibility(P) is always evaluated at the hit point itself: 1 for lights without
 //!   shadows, otherwise a shadow ray toward the light, blocked by any caster triangle
 //!   (no culling), leaving from P offset by the shadow-ray epsilon along the geometric
@@ -30,7 +31,7 @@ pub(super) struct Scratch {
     pub visibility: Vec<f32>,
     pub n_dot_l: Vec<f32>,
     pub key: Vec<u32>,
-    /// A per-triangle (flat) or per-vertex (Gouraud) decision lies within
+    /// A per-polygon (flat) or per-vertex (Gouraud) decision lies within
     /// [`REFERENCE_FRAGILE_TOLERANCE`] of its threshold: the GPU may decide the other way for the
     /// whole facet, so the pixel is masked whatever its neighbours show.
     pub fragile: bool,
@@ -123,7 +124,10 @@ impl Reference<'_> {
         let eye = scene.camera.position;
         // The point and normal the lighting is evaluated with (Gouraud's only for the mask).
         let (p, n) = match model {
-            Shading::Flat => ((tri.v[0] + tri.v[1] + tri.v[2]) / 3.0, face_normal),
+            Shading::Flat => {
+                let plane = world.flat[tri.triangle as usize];
+                (plane.centroid, plane.normal * side)
+            }
             Shading::Gouraud | Shading::Phong => (position, interpolated),
         };
         let v = (eye - p).normalize_or_zero();
@@ -132,7 +136,7 @@ impl Reference<'_> {
         mask::begin(
             &mut s.key,
             Some(tri.object),
-            (model == Shading::Flat).then_some(tri.triangle),
+            (model == Shading::Flat).then(|| object.mesh.polygon(tri.triangle as usize)),
         );
         s.fragile = false;
         for (i, light) in scene.lights.iter().enumerate() {

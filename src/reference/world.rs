@@ -1,8 +1,10 @@
 //! The scene in world space: every object's vertices placed by its model matrix, normals
-//! by the inverse transpose (renormalised), and one BVH over all triangles.
+//! by the inverse transpose (renormalised), flat-shaded objects' polygons (centroid and
+//! Newell normal of the placed vertices), and one BVH over all triangles.
 
 use super::bvh::{Bvh, Tri, CASTS_SHADOWS, CULL_BACK};
-use crate::scene::Scene;
+use crate::geometry::FlatPlane;
+use crate::scene::{Scene, Shading};
 use glam::{Mat3, Vec3};
 
 /// One object's vertex normals in world space, indexed like its mesh (the positions
@@ -11,6 +13,9 @@ use glam::{Mat3, Vec3};
 pub struct WorldObject {
     /// Unit length, or zero where the mesh has none (callers fall back to the face normal).
     pub normals: Vec<Vec3>,
+    /// Flat-shaded objects only (else empty), per triangle: its polygon's centroid and unit
+    /// Newell normal (S1) from the world positions, on the front side.
+    pub flat: Vec<FlatPlane>,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -65,7 +70,18 @@ impl World {
                     flags,
                 });
             }
-            objects.push(WorldObject { normals });
+            let flat = match scene.shading_of(object) {
+                Shading::Flat => mesh
+                    .flat_planes(&positions)
+                    .into_iter()
+                    .map(|p| FlatPlane {
+                        normal: p.normal * winding,
+                        ..p
+                    })
+                    .collect(),
+                Shading::Gouraud | Shading::Phong => vec![],
+            };
+            objects.push(WorldObject { normals, flat });
         }
         World {
             objects,

@@ -11,10 +11,11 @@ use crate::vk::{
 };
 use crate::Result;
 
-pub const SCENE_BINDINGS: [Binding; 3] = [
+pub const SCENE_BINDINGS: [Binding; 4] = [
     Binding::Storage, // 0 vertices
     Binding::Storage, // 1 indices
     Binding::Storage, // 2 materials
+    Binding::Storage, // 3 flat planes (per triangle)
 ];
 
 pub const FRAME_BINDINGS: [Binding; 7] = [

@@ -11,12 +11,13 @@ use crate::plan::{AtlasDesc, SceneData, VolumeGeometry};
 use crate::vk::{formats, Buffer, BufferDesc, Context, DescriptorSet, Image, ImageDesc};
 use crate::Result;
 
-/// Set 0: the scene's meshes (vertices, indices) and materials.
+/// Set 0: the scene's meshes (vertices, indices, flat planes) and materials.
 pub struct SceneBuffers {
     pub vertices: Buffer,
     pub indices: Buffer,
-    /// Read only through `set`; owned here so it lives as long as the set.
+    /// Read only through `set`; owned here so they live as long as the set.
     _materials: Buffer,
+    _flat_planes: Buffer,
     pub set: DescriptorSet,
 }
 
@@ -27,14 +28,22 @@ impl SceneBuffers {
         let indices = Buffer::with_data(ctx, BufferDesc::geometry, &data.indices, "scene indices")?;
         let materials =
             Buffer::with_data(ctx, BufferDesc::storage, &data.materials, "scene materials")?;
+        let flat_planes = Buffer::with_data(
+            ctx,
+            BufferDesc::storage,
+            &data.flat_planes,
+            "scene flat planes",
+        )?;
         let set = DescriptorSet::new(ctx, &layouts.pool, &layouts.scene, "scene set")?;
         set.write_buffer(0, &vertices);
         set.write_buffer(1, &indices);
         set.write_buffer(2, &materials);
+        set.write_buffer(3, &flat_planes);
         Ok(SceneBuffers {
             vertices,
             indices,
             _materials: materials,
+            _flat_planes: flat_planes,
             set,
         })
     }

@@ -1,6 +1,7 @@
 //! OBJ + MTL meshes to objects and materials (docs/interface.md "MTL mapping").
 //!
-//! tobj (`triangulate`, `single_index`) does the parsing. Each line reaches it through a
+//! tobj (`single_index`) does the parsing; faces come untriangulated and [`convert`] fans
+//! them as tobj would, recording each face as one polygon for flat shading (S1). Each line reaches it through a
 //! check of every statement tobj would reject, panic on or silently misread (face
 //! indices out of range, unparsable or non-finite numbers, unknown `usemtl` names,
 //! unreadable `mtllib` files), so that every error names the OBJ or MTL file and the
@@ -158,7 +159,8 @@ pub fn read(reader: impl BufRead, path: &Path) -> Result<ObjFile> {
     // tobj's `merging` and `reordering` features add fields; keep their defaults.
     #[allow(clippy::needless_update)]
     let options = tobj::LoadOptions {
-        triangulate: true,
+        // Faces whole, with their arities: `convert` triangulates and keeps the polygons.
+        triangulate: false,
         single_index: true,
         ignore_points: true,
         ignore_lines: true,
@@ -298,8 +300,9 @@ fn map_material(m: &tobj::Material, x: &mtl::Extra) -> Material {
     out
 }
 
-/// tobj's mesh to senka's: normals from the file where every vertex has a usable one,
-/// else [`Mesh::with_crease_normals`] over the welded positions.
+/// tobj's mesh to senka's: each face fanned from its first corner into triangles (tobj's own
+/// triangulation) that record the face as their polygon; normals from the file where every
+/// vertex has a usable one, else [`Mesh::with_crease_normals`] over the welded positions.
 fn convert(m: &tobj::Mesh) -> Mesh {
     let positions: Vec<Vec3> = m
         .positions
@@ -311,7 +314,23 @@ fn convert(m: &tobj::Mesh) -> Mesh {
         .chunks_exact(3)
         .map(|n| Vec3::new(n[0], n[1], n[2]))
         .collect();
-    let indices: Vec<u32> = m.indices.chunks_exact(3).flatten().copied().collect();
+    // No arities: every face is a triangle, its own polygon.
+    let (indices, triangle_polygon) = if m.face_arities.is_empty() {
+        let indices: Vec<u32> = m.indices.chunks_exact(3).flatten().copied().collect();
+        (indices, vec![])
+    } else {
+        let (mut indices, mut polygons) = (vec![], vec![]);
+        let mut first = 0;
+        for (face, &arity) in m.face_arities.iter().enumerate() {
+            let corners = &m.indices[first..first + arity as usize];
+            for k in 1..corners.len().saturating_sub(1) {
+                indices.extend([corners[0], corners[k], corners[k + 1]]);
+                polygons.push(face as u32);
+            }
+            first += arity as usize;
+        }
+        (indices, polygons)
+    };
     let usable = normals.len() == positions.len()
         && normals
             .iter()
@@ -321,6 +340,7 @@ fn convert(m: &tobj::Mesh) -> Mesh {
             positions,
             normals: normals.iter().map(|n| n.normalize()).collect(),
             indices,
+            triangle_polygon,
         };
     }
     // Corners split by texture coordinates share a position: weld them so smoothing
@@ -346,7 +366,11 @@ fn convert(m: &tobj::Mesh) -> Mesh {
             ]
         })
         .collect();
-    Mesh::with_crease_normals(&welded, &triangles)
+    // One output triangle per input triangle, in order: the polygons carry over.
+    Mesh {
+        triangle_polygon,
+        ..Mesh::with_crease_normals(&welded, &triangles)
+    }
 }
 
 /// The MTL files of an OBJ in `mtllib` order, keyed by the name as written. Shared
@@ -661,6 +685,28 @@ mod tests {
             .iter()
             .all(|n| (*n - Vec3::Y).length() < 1e-6));
         assert_eq!(obj.materials[part.material].name, "default");
+    }
+
+    #[test]
+    fn faces_keep_their_polygons_through_triangulation() {
+        // A quad and a triangle: the quad's fan of two triangles is one polygon.
+        let mesh = &parse_str(&format!("{QUAD}f 1 2 3 4\nf 1 3 4\n"))
+            .unwrap()
+            .parts[0]
+            .mesh;
+        assert_eq!(mesh.triangle_count(), 3);
+        assert_eq!(mesh.triangle_polygon, vec![0, 0, 1]);
+        // A pentagon with file normals: three triangles, one polygon.
+        let obj = format!("{QUAD}v 0.5 1.5 0\nvn 0 0 1\nf 1//1 2//1 5//1 3//1 4//1\n");
+        let mesh = &parse_str(&obj).unwrap().parts[0].mesh;
+        assert_eq!((mesh.triangle_count(), mesh.polygon_count()), (3, 1));
+        // Triangles only: every triangle its own polygon, nothing stored.
+        let mesh = &parse_str(&format!("{QUAD}f 1 2 3\nf 1 3 4\n"))
+            .unwrap()
+            .parts[0]
+            .mesh;
+        assert!(mesh.triangle_polygon.is_empty());
+        assert_eq!(mesh.polygon_count(), 2);
     }
 
     #[test]

@@ -50,6 +50,7 @@ pub fn cube_with_fin() -> Mesh {
         positions: fin.to_vec(),
         normals: vec![normal; 4],
         indices: vec![0, 1, 2, 0, 2, 3, 0, 2, 1, 0, 3, 2],
+        ..Mesh::default()
     });
     m
 }

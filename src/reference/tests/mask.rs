@@ -134,7 +134,8 @@ fn spot_cone_and_range_edges_are_masked() {
 
 #[test]
 fn a_flat_facet_whose_centroid_sits_on_a_hard_cone_edge_is_masked_whole() {
-    // Triangle 0 of the plane is (-2, 0, -2), (-2, 0, 2), (2, 0, 2): centroid (-2/3, 0, 2/3).
+    // The plane's two triangles as polygons of their own (an OBJ of two triangles).
+    // Triangle 0 is (-2, 0, -2), (-2, 0, 2), (2, 0, 2): centroid (-2/3, 0, 2/3).
     let apex = Vec3::new(0.3, 2.0, 0.1);
     let centroid = Vec3::new(-2.0 / 3.0, 0.0, 2.0 / 3.0);
     let cutoff = (centroid - apex)
@@ -152,7 +153,10 @@ fn a_flat_facet_whose_centroid_sits_on_a_hard_cone_edge_is_masked_whole() {
         32,
         camera(Vec3::new(0.0, 5.0, 0.001), Vec3::ZERO),
         vec![object(
-            primitives::plane(Vec2::splat(4.0)),
+            Mesh {
+                triangle_polygon: vec![],
+                ..primitives::plane(Vec2::splat(4.0))
+            },
             Mat4::IDENTITY,
             0,
         )],
@@ -162,6 +166,20 @@ fn a_flat_facet_whose_centroid_sits_on_a_hard_cone_edge_is_masked_whole() {
     s.render.shading = Shading::Flat;
     let frame = render(&s);
     assert!(on(&frame, 0).count() > 100 && on(&frame, 0).all(|i| frame.discontinuity[i]));
+    // The primitive's quad is one polygon, its centroid (the origin) well inside the cone:
+    // the whole quad is lit and only its silhouette is masked.
+    let mut quad = s.clone();
+    quad.objects[0].mesh = Arc::new(primitives::plane(Vec2::splat(4.0)));
+    let frame_quad = render(&quad);
+    assert!(
+        on(&frame_quad, 0)
+            .filter(|&i| !frame_quad.discontinuity[i])
+            .count()
+            > 100
+    );
+    assert!((0..frame_quad.hits.len())
+        .filter(|&i| frame_quad.hits[i].is_some() && !frame_quad.discontinuity[i])
+        .all(|i| frame_quad.color[i].x > 0.4));
     // Triangle 1's centroid is well inside the cone: only its diagonal edge is masked.
     assert!(on(&frame, 1).filter(|&i| !frame.discontinuity[i]).count() > 100);
     assert!(on(&frame, 1).all(|i| frame.color[i].x > 0.4));

@@ -137,7 +137,7 @@ fn gouraud_misses_the_highlight_inside_a_big_quad_that_phong_shows() {
 }
 
 #[test]
-fn flat_shading_gives_one_colour_per_triangle() {
+fn flat_shading_gives_one_colour_per_polygon() {
     let mut s = scene(
         48,
         camera(Vec3::new(0.0, 1.0, 4.0), Vec3::ZERO),
@@ -153,18 +153,42 @@ fn flat_shading_gives_one_colour_per_triangle() {
     s.ambient = Vec3::splat(0.1);
     s.objects[0].shading = Some(Shading::Flat);
     let frame = render(&s);
+    let mesh = &s.objects[0].mesh;
+    // Each polygon's loop, from its fan of triangles (a, b, c), (a, c, d), ...
+    let mut loops: std::collections::HashMap<u32, Vec<Vec3>> = Default::default();
+    for t in 0..mesh.triangle_count() {
+        let [a, b, c] = mesh
+            .triangle_positions(t)
+            .map(|p| s.objects[0].model.transform_point3(p));
+        let l = loops.entry(mesh.polygon(t)).or_default();
+        if l.is_empty() {
+            l.extend([a, b]);
+        }
+        l.push(c);
+    }
     let mut colours = std::collections::HashMap::new();
+    let mut triangles = std::collections::HashSet::new();
     for (i, h) in frame.hits.iter().enumerate() {
         let Some(h) = h else { continue };
-        let c = *colours.entry(h.triangle).or_insert(frame.color[i]);
-        assert_eq!(c, frame.color[i], "triangle {}", h.triangle);
-        // S1: evaluated once at the centroid with the face normal.
-        let tri = s.objects[0]
-            .mesh
-            .triangle_positions(h.triangle)
-            .map(|p| s.objects[0].model.transform_point3(p));
-        let centroid = (tri[0] + tri[1] + tri[2]) / 3.0;
-        let n = (tri[1] - tri[0]).cross(tri[2] - tri[0]).normalize();
+        let polygon = mesh.polygon(h.triangle);
+        triangles.insert(h.triangle);
+        let c = *colours.entry(polygon).or_insert(frame.color[i]);
+        assert_eq!(c, frame.color[i], "polygon {polygon}");
+        // S1: evaluated once at the polygon's centroid (the average of its vertices) with
+        // Newell's normal: n_x = sum (y_i - y_j)(z_i + z_j), ... over the edges i -> j.
+        let l = &loops[&polygon];
+        let centroid = l.iter().sum::<Vec3>() / l.len() as f32;
+        let n = (0..l.len())
+            .map(|i| {
+                let (p, q) = (l[i], l[(i + 1) % l.len()]);
+                Vec3::new(
+                    (p.y - q.y) * (p.z + q.z),
+                    (p.z - q.z) * (p.x + q.x),
+                    (p.x - q.x) * (p.y + q.y),
+                )
+            })
+            .sum::<Vec3>()
+            .normalize();
         assert!((h.normal - n).length() < 1e-5);
         let want = Vec3::splat(0.1 * 0.8)
             + lighting::unshadowed(
@@ -177,6 +201,8 @@ fn flat_shading_gives_one_colour_per_triangle() {
         assert_close(c, want, 1e-5);
     }
     assert!(colours.len() > 30);
+    // Both triangles of quads were seen, sharing their polygon's colour.
+    assert!(triangles.len() > colours.len() + 10);
     assert!(colours
         .values()
         .collect::<Vec<_>>()

@@ -69,6 +69,7 @@ fn two_sided_triangle_is_closed_and_counts_one() {
         ],
         normals: vec![],
         indices: vec![0, 2, 1],
+        ..Mesh::default()
     };
     m.indices.extend([0, 1, 2]);
     let vm = check_mesh("two-sided triangle", &m, &standard_lights()[..2], 30, 40);

@@ -15,6 +15,7 @@ fn edge_on_and_degenerate_triangles_add_nothing() {
         ],
         normals: vec![],
         indices: vec![0, 2, 1],
+        ..Mesh::default()
     };
     let vm = VolumeMesh::new(&m);
     let mut out = vec![7; 5];

@@ -17,6 +17,7 @@ fn single_triangle_general_rule() {
         ],
         normals: vec![],
         indices: vec![0, 2, 1],
+        ..Mesh::default()
     };
     let vm = check_mesh("triangle", &m, &standard_lights(), 30, 40);
     assert_eq!(vm.rule(), VolumeRule::General);
