@@ -213,8 +213,10 @@ impl Floor {
     fn frame(&mut self, name: &str, n: u32, draws: u32, per_draw: u32, mode: u32, keep: bool) {
         let (pipeline, target, ts) = (&self.pipeline, &self.target, &mut self.timestamps);
         let (encoded, readback) = (&self.encoded, &self.readback);
-        self.recorder
-            .submit_and_wait(|cmd| {
+        // SAFETY: everything recorded is borrowed from `self`, which outlives this call,
+        // and the call waits for the GPU before it returns.
+        unsafe {
+            self.recorder.submit_and_wait(|cmd| {
                 ts.reset(cmd);
                 ts.mark(cmd, "start");
                 cmd.use_image(target, ImageUse::ColorAttachment, Contents::Discard);
@@ -240,7 +242,8 @@ impl Floor {
                 cmd.host_read_barrier();
                 ts.mark(cmd, "copy");
             })
-            .expect("floor frame");
+        }
+        .expect("floor frame");
         if keep {
             let t = self.timestamps.read().expect("floor timestamps");
             let get = |label: &str| t.iter().find(|(l, _)| l == label).map_or(f64::NAN, |x| x.1);

@@ -60,13 +60,16 @@ impl Layouts {
         let pipeline =
             PipelineLayout::new(ctx, &[&scene, &frame, &targets, &draw], "pipeline layout")?;
         let no_atlas = Image::new(ctx, ImageDesc::shadow_atlas(1, 1), "no shadow atlas")?;
-        ctx.one_shot(|cmd| {
-            cmd.use_image(
-                &no_atlas,
-                ImageUse::FragmentRead,
-                crate::vk::Contents::Discard,
-            )
-        })?;
+        // SAFETY: the image is a local of this function, alive until one_shot has waited.
+        unsafe {
+            ctx.one_shot(|cmd| {
+                cmd.use_image(
+                    &no_atlas,
+                    ImageUse::FragmentRead,
+                    crate::vk::Contents::Discard,
+                )
+            })?
+        };
         Ok(Layouts {
             scene,
             frame,

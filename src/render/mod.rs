@@ -316,8 +316,15 @@ impl Renderer {
             background_code: [bg[0] as u32, bg[1] as u32, bg[2] as u32, 255],
         };
         let timestamps = &mut slot.timestamps;
-        slot.recorder
-            .submit(|cmd| execute::record(cmd, &plan, packet, &resources, timestamps))?;
+        // SAFETY: what the frame records is kept until the slot's fence: the scene buffers,
+        // targets, atlas and volume buffers by the `slot.keep` calls just below (before the
+        // slot can be waited for again), the slot's own buffers, sets and query pool by the
+        // slot, and the pipelines, layouts, samplers and `no_atlas` by the renderer, whose
+        // Drop waits for every slot first (and `pipelines.prepare` only adds pipelines).
+        unsafe {
+            slot.recorder
+                .submit(|cmd| execute::record(cmd, &plan, packet, &resources, timestamps))?
+        };
         let record_ms = t.elapsed().as_secs_f64() * 1e3;
         slot.keep(prepared.buffers.clone());
         slot.keep(targets);

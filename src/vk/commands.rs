@@ -3,15 +3,61 @@
 //! synchronization2 barrier from its previous use; [`Rendering`] describes a dynamic
 //! rendering as values; [`Recorder`] submits a command buffer with its own fence.
 
-use super::{check, Buffer, Context, DescriptorSet, Image, Pipeline, PipelineLayout};
+use super::pipeline::RenderTarget;
+use super::{check, live::Kind, Buffer, Context, DescriptorSet, Image, Pipeline, PipelineLayout};
 use crate::Result;
 use ash::vk;
+use std::cell::{Cell, RefCell};
 use std::sync::atomic::{AtomicU32, Ordering};
 
-/// A command buffer being recorded.
+/// A command buffer being recorded. Only [`Recorder`] makes one, inside the unsafe
+/// `submit` calls that carry the duty every recording has: whatever is recorded stays
+/// alive until the GPU is done with it. The other rules of Vulkan that a recording can
+/// break are checked here, as they are cheap to check: a copy's sizes, a rendering begun
+/// once and ended, attachments in attachment layouts, a pipeline built for the rendering
+/// it draws in, sets of the layout they are bound to, dynamic offsets inside their
+/// buffers, indices inside the bound index buffer. A broken rule panics (a bug in the
+/// caller), before the command reaches the driver.
 pub struct Cmd<'a> {
     pub(crate) device: &'a ash::Device,
     pub(crate) raw: vk::CommandBuffer,
+    /// The attachments of the rendering begun and not yet ended.
+    rendering: RefCell<Option<RenderTarget>>,
+    /// The attachments the bound pipeline was built for.
+    pipeline: RefCell<Option<RenderTarget>>,
+    /// Bytes of the bound index buffer.
+    index_bytes: Cell<u64>,
+}
+
+impl<'a> Cmd<'a> {
+    fn new(device: &'a ash::Device, raw: vk::CommandBuffer) -> Cmd<'a> {
+        Cmd {
+            device,
+            raw,
+            rendering: RefCell::new(None),
+            pipeline: RefCell::new(None),
+            index_bytes: Cell::new(0),
+        }
+    }
+
+    pub(crate) fn assert_outside_rendering(&self, what: &str) {
+        assert!(
+            self.rendering.borrow().is_none(),
+            "{what} inside a rendering"
+        );
+    }
+
+    /// A draw's rules: inside a rendering, with a pipeline built for its attachments.
+    fn assert_can_draw(&self) {
+        let rendering = self.rendering.borrow();
+        let rendering = rendering.as_ref().expect("a draw outside a rendering");
+        let pipeline = self.pipeline.borrow();
+        let pipeline = pipeline.as_ref().expect("a draw without a bound pipeline");
+        assert_eq!(
+            pipeline, rendering,
+            "the bound pipeline was built for other attachments than the rendering's"
+        );
+    }
 }
 
 /// What an image is used for: each use has the stages and accesses it happens in and the
@@ -32,6 +78,17 @@ pub enum ImageUse {
     FragmentRead,
     /// Copied from.
     TransferSrc,
+}
+
+/// Bytes per texel of a colour format a copy to a buffer reads (the formats of
+/// [`super::formats`]).
+fn color_texel_bytes(format: vk::Format) -> u64 {
+    match format {
+        vk::Format::R8G8B8A8_UINT | vk::Format::R8G8B8A8_UNORM | vk::Format::R8G8B8A8_SRGB => 4,
+        vk::Format::R16G16B16A16_SFLOAT => 8,
+        vk::Format::R32G32B32A32_UINT | vk::Format::R32G32B32A32_SFLOAT => 16,
+        f => panic!("no texel size for {f:?}: add it"),
+    }
 }
 
 /// Whether the contents of an image must survive into its next use.
@@ -227,6 +284,7 @@ impl Cmd<'_> {
         if prev == next && a.writes == vk::AccessFlags2::NONE {
             return;
         }
+        self.assert_outside_rendering("an image barrier");
         let fault = SKIPPED_BARRIER.load(Ordering::Relaxed) == (prev as u32) << 8 | next as u32;
         let (src_stages, src_writes, dst_stages, dst_access) = match fault {
             false => (a.stages, a.writes, b.stages, b.reads | b.writes),
@@ -247,7 +305,8 @@ impl Cmd<'_> {
             .new_layout(b.layout);
         let barriers = [barrier];
         let dep = vk::DependencyInfo::default().image_memory_barriers(&barriers);
-        // SAFETY: recording state; the image is alive for the recording's duration.
+        // SAFETY: recording state, outside a rendering (asserted); the barrier covers the
+        // image's whole range; its lifetime is the duty of the `submit` this Cmd is from.
         unsafe { self.device.cmd_pipeline_barrier2(self.raw, &dep) };
         image.set_use(next);
     }
@@ -265,12 +324,20 @@ impl Cmd<'_> {
     }
 
     pub fn copy_buffer(&self, src: &Buffer, dst: &Buffer, size: u64) {
+        assert!(
+            size <= src.size && size <= dst.size,
+            "a copy of {size} bytes from {} into {} bytes",
+            src.size,
+            dst.size
+        );
+        self.assert_outside_rendering("a copy");
         let region = [vk::BufferCopy {
             src_offset: 0,
             dst_offset: 0,
             size,
         }];
-        // SAFETY: both buffers are alive and at least `size` long.
+        // SAFETY: both buffers are at least `size` long and no rendering is open (asserted);
+        // their lifetime is the duty of the `submit` this Cmd is from.
         unsafe {
             self.device
                 .cmd_copy_buffer(self.raw, src.raw, dst.raw, &region)
@@ -303,8 +370,26 @@ impl Cmd<'_> {
                 depth: 1,
             },
         }];
-        assert!(dst.size >= image.desc.width as u64 * image.desc.height as u64);
-        // SAFETY: the image is in TRANSFER_SRC_OPTIMAL (asserted) and dst is large enough.
+        let texel = if stencil {
+            1
+        } else {
+            color_texel_bytes(image.desc.format)
+        };
+        let bytes = texel * image.desc.width as u64 * image.desc.height as u64;
+        assert!(
+            dst.size >= bytes,
+            "a copy of {bytes} bytes into {}",
+            dst.size
+        );
+        assert!(stencil || image.desc.aspect == vk::ImageAspectFlags::COLOR);
+        assert!(
+            image.desc.samples == 1,
+            "a multisampled image cannot be copied"
+        );
+        self.assert_outside_rendering("a copy");
+        // SAFETY: the image is single-sampled, in TRANSFER_SRC_OPTIMAL and of the aspect
+        // copied, dst holds the tightly packed texels (all asserted); their lifetime is the
+        // duty of the `submit` this Cmd is from.
         unsafe {
             self.device.cmd_copy_image_to_buffer(
                 self.raw,
@@ -318,6 +403,16 @@ impl Cmd<'_> {
 
     /// Begins a dynamic rendering; viewport and scissor are set to its whole area.
     pub fn begin_rendering(&self, r: &Rendering) {
+        self.assert_outside_rendering("a rendering");
+        for c in r.colors {
+            assert_eq!(c.image.current_use(), ImageUse::ColorAttachment);
+        }
+        if let Some(d) = &r.depth {
+            assert!(matches!(
+                d.image.current_use(),
+                ImageUse::DepthStencilAttachment | ImageUse::DepthAttachment
+            ));
+        }
         let colors: Vec<_> = r.colors.iter().map(Attachment::raw).collect();
         let depth = r.depth.as_ref().map(Attachment::raw);
         let (width, height) = r.size.unwrap_or_else(|| {
@@ -341,13 +436,33 @@ impl Cmd<'_> {
                 info = info.stencil_attachment(d);
             }
         }
-        // SAFETY: attachments are in the layouts their images' uses name (use_image).
+        let depth_format = r
+            .depth
+            .map_or(vk::Format::UNDEFINED, |d| d.image.desc.format);
+        let first = r.colors.first().or(r.depth.as_ref());
+        *self.rendering.borrow_mut() = Some(RenderTarget {
+            colors: r.colors.iter().map(|c| c.image.desc.format).collect(),
+            depth: depth_format,
+            stencil: if super::pipeline::has_stencil(depth_format) {
+                depth_format
+            } else {
+                vk::Format::UNDEFINED
+            },
+            samples: first.map_or(1, |a| a.image.desc.samples),
+        });
+        // SAFETY: no rendering is open and every attachment is in an attachment use
+        // (asserted), whose layout `Attachment::raw` names; their lifetime is the duty of
+        // the `submit` this Cmd is from.
         unsafe { self.device.cmd_begin_rendering(self.raw, &info) };
         self.set_viewport(width, height);
     }
 
     pub fn end_rendering(&self) {
-        // SAFETY: matches a begin_rendering.
+        assert!(
+            self.rendering.take().is_some(),
+            "end_rendering without begin_rendering"
+        );
+        // SAFETY: a rendering is open (asserted).
         unsafe { self.device.cmd_end_rendering(self.raw) };
     }
 
@@ -361,7 +476,8 @@ impl Cmd<'_> {
             min_depth: 0.0,
             max_depth: 1.0,
         };
-        // SAFETY: recording state; viewport and scissor are dynamic in every pipeline.
+        // SAFETY: recording state; viewport and scissor are dynamic in every pipeline
+        // (`pipeline::build` declares them for all).
         unsafe {
             self.device.cmd_set_viewport(self.raw, 0, &[viewport]);
         }
@@ -377,12 +493,16 @@ impl Cmd<'_> {
             },
             extent: vk::Extent2D { width, height },
         };
-        // SAFETY: recording state; scissor is dynamic in every pipeline.
+        // SAFETY: recording state; scissor is dynamic in every pipeline (`pipeline::build`).
         unsafe { self.device.cmd_set_scissor(self.raw, 0, &[rect]) };
     }
 
+    /// Binds `p` for the following draws, each of which checks that `p` was built for the
+    /// attachments of the rendering it draws in.
     pub fn bind_pipeline(&self, p: &Pipeline) {
-        // SAFETY: recording state; the pipeline outlives the submission.
+        *self.pipeline.borrow_mut() = Some(p.target.clone());
+        // SAFETY: recording state; the match with the rendering is checked per draw; the
+        // pipeline's lifetime is the duty of the `submit` this Cmd is from.
         unsafe {
             self.device
                 .cmd_bind_pipeline(self.raw, vk::PipelineBindPoint::GRAPHICS, p.raw)
@@ -392,8 +512,14 @@ impl Cmd<'_> {
     /// Binds `sets` as sets 0, 1, ... of `layout`; they stay bound across pipelines of
     /// that layout.
     pub fn bind_sets(&self, layout: &PipelineLayout, sets: &[&DescriptorSet]) {
+        assert!(sets.len() <= layout.sets.len());
+        for (i, s) in sets.iter().enumerate() {
+            assert_eq!(s.layout, layout.sets[i], "set {i} is of another layout");
+            s.check_dynamic_offsets(&[]);
+        }
         let raw: Vec<_> = sets.iter().map(|s| s.raw).collect();
-        // SAFETY: the sets match the layout's set layouts in order.
+        // SAFETY: the sets match the layout's set layouts in order and have no dynamic
+        // bindings (asserted); their lifetime is the duty of the `submit` this Cmd is from.
         unsafe {
             self.device.cmd_bind_descriptor_sets(
                 self.raw,
@@ -414,8 +540,15 @@ impl Cmd<'_> {
         set: &DescriptorSet,
         offsets: &[u32],
     ) {
-        // SAFETY: the set matches the layout's set `index`; one offset per dynamic binding,
-        // each within the bound buffer (the caller's records).
+        assert_eq!(
+            Some(&set.layout),
+            layout.sets.get(index as usize),
+            "set {index} is of another layout"
+        );
+        set.check_dynamic_offsets(offsets);
+        // SAFETY: the set matches the layout's set `index`, with one offset per dynamic
+        // binding, each keeping its range inside its buffer (asserted); its lifetime is the
+        // duty of the `submit` this Cmd is from.
         unsafe {
             self.device.cmd_bind_descriptor_sets(
                 self.raw,
@@ -431,7 +564,8 @@ impl Cmd<'_> {
     /// Push constants for the draws of `pipeline` (and of every pipeline of its layout).
     pub fn push<T: bytemuck::Pod>(&self, pipeline: &Pipeline, data: &T) {
         assert!(std::mem::size_of::<T>() <= super::PUSH_CONSTANT_BYTES as usize);
-        // SAFETY: every layout declares PUSH_CONSTANT_BYTES for vertex + fragment (asserted).
+        // SAFETY: every layout declares PUSH_CONSTANT_BYTES for vertex + fragment
+        // (`PipelineLayout::new`), and the data fits in them (asserted).
         unsafe {
             self.device.cmd_push_constants(
                 self.raw,
@@ -464,7 +598,8 @@ impl Cmd<'_> {
     }
 
     pub fn bind_vertex_buffer(&self, buffer: &Buffer) {
-        // SAFETY: recording state; the buffer outlives the submission.
+        // SAFETY: recording state; the buffer's lifetime is the duty of the `submit` this
+        // Cmd is from; what a draw reads from it is the duty of `draw_indexed`.
         unsafe {
             self.device
                 .cmd_bind_vertex_buffers(self.raw, 0, &[buffer.raw], &[0])
@@ -472,7 +607,10 @@ impl Cmd<'_> {
     }
 
     pub fn bind_index_buffer(&self, buffer: &Buffer) {
-        // SAFETY: recording state; u32 indices.
+        self.index_bytes.set(buffer.size);
+        // SAFETY: recording state; u32 indices from offset 0, the range of each draw
+        // checked in `draw_indexed`; the buffer's lifetime is the duty of the `submit` this
+        // Cmd is from.
         unsafe {
             self.device
                 .cmd_bind_index_buffer(self.raw, buffer.raw, 0, vk::IndexType::UINT32)
@@ -481,13 +619,33 @@ impl Cmd<'_> {
 
     /// A non-indexed draw of `vertices` vertices (full-screen triangles: 3).
     pub fn draw(&self, vertices: u32) {
-        // SAFETY: recording state inside a rendering.
+        self.assert_can_draw();
+        // SAFETY: inside a rendering whose attachments the bound pipeline was built for
+        // (asserted); the draws this is for have no vertex input.
         unsafe { self.device.cmd_draw(self.raw, vertices, 1, 0, 0) };
     }
 
     /// An indexed draw; `instance` becomes gl_InstanceIndex (the object's index).
-    pub fn draw_indexed(&self, count: u32, first: u32, vertex_offset: i32, instance: u32) {
-        // SAFETY: recording state inside a rendering; indices lie within the bound buffers.
+    ///
+    /// # Safety
+    ///
+    /// Every index in `first..first + count` of the bound index buffer, plus
+    /// `vertex_offset`, names a vertex inside the bound vertex buffer, and every record the
+    /// shaders fetch for it (by `instance` and gl_PrimitiveID) lies inside the storage
+    /// buffers bound: the index *values* are data the GPU reads, which the CPU cannot check
+    /// at recording time without reading them all. (That the index range lies inside the
+    /// index buffer, and the draw inside a matching rendering, is checked here.)
+    pub unsafe fn draw_indexed(&self, count: u32, first: u32, vertex_offset: i32, instance: u32) {
+        self.assert_can_draw();
+        let end = (first as u64 + count as u64) * 4;
+        assert!(
+            end <= self.index_bytes.get(),
+            "indices {first}..{} beyond the bound index buffer's {} bytes",
+            first as u64 + count as u64,
+            self.index_bytes.get()
+        );
+        // SAFETY: inside a matching rendering and within the index buffer (asserted); the
+        // index values are the caller's duty (above).
         unsafe {
             self.device
                 .cmd_draw_indexed(self.raw, count, 1, first, vertex_offset, instance)
@@ -518,6 +676,7 @@ impl Recorder {
                 "vkCreateCommandPool",
                 device.create_command_pool(&info, None),
             )?;
+            ctx.shared.created(Kind::CommandPool);
             let alloc = vk::CommandBufferAllocateInfo::default()
                 .command_pool(pool)
                 .level(vk::CommandBufferLevel::PRIMARY)
@@ -526,6 +685,7 @@ impl Recorder {
                 Ok(b) => b[0],
                 Err(e) => {
                     device.destroy_command_pool(pool, None);
+                    ctx.shared.destroyed(Kind::CommandPool);
                     return check("vkAllocateCommandBuffers", Err(e));
                 }
             };
@@ -533,9 +693,11 @@ impl Recorder {
                 Ok(f) => f,
                 Err(e) => {
                     device.destroy_command_pool(pool, None);
+                    ctx.shared.destroyed(Kind::CommandPool);
                     return check("vkCreateFence", Err(e));
                 }
             };
+            ctx.shared.created(Kind::Fence);
             ctx.name(pool, &format!("{name} pool"));
             ctx.name(buffer, name);
             ctx.name(fence, &format!("{name} fence"));
@@ -574,7 +736,17 @@ impl Recorder {
 
     /// Records with `f` and submits, without waiting. Waits first for the previous
     /// submission, whose command buffer this one reuses.
-    pub fn submit<R>(&mut self, f: impl FnOnce(&Cmd) -> R) -> Result<R> {
+    ///
+    /// # Safety
+    ///
+    /// Every object `f` records (images, buffers, pipelines, layouts, descriptor sets and
+    /// what those sets point at) stays alive, and is not written by the CPU where the GPU
+    /// reads it, until this recorder's submission has finished: until [`Recorder::wait`]
+    /// returns, the next `submit` on this recorder waits for it, or the recorder is
+    /// dropped (which waits). Nothing in a `&Image` or `&Buffer` ties the object to the
+    /// fence, so the caller must: the renderer keeps an `Arc` of every shared resource in
+    /// the frame slot, released only after the slot's wait (`render/frames.rs`).
+    pub unsafe fn submit<R>(&mut self, f: impl FnOnce(&Cmd) -> R) -> Result<R> {
         self.wait()?;
         let device = self.ctx.device();
         // SAFETY: the previous submission was waited for, so the pool is idle.
@@ -590,10 +762,12 @@ impl Recorder {
                 device.begin_command_buffer(self.buffer, &begin),
             )?;
         }
-        let out = f(&Cmd {
-            device,
-            raw: self.buffer,
-        });
+        let cmd = Cmd::new(device, self.buffer);
+        let out = f(&cmd);
+        assert!(
+            cmd.rendering.borrow().is_none(),
+            "a recording ended inside a rendering"
+        );
         // SAFETY: recording ends here; the fence is unsignalled (reset after each wait).
         unsafe {
             check("vkEndCommandBuffer", device.end_command_buffer(self.buffer))?;
@@ -609,8 +783,14 @@ impl Recorder {
     }
 
     /// Records with `f`, submits, and waits for the GPU to finish.
-    pub fn submit_and_wait<R>(&mut self, f: impl FnOnce(&Cmd) -> R) -> Result<R> {
-        let out = self.submit(f)?;
+    ///
+    /// # Safety
+    ///
+    /// Every object `f` records stays alive until this call returns: in particular none
+    /// is created and dropped inside `f` (borrowing it from outside `f` is enough).
+    pub unsafe fn submit_and_wait<R>(&mut self, f: impl FnOnce(&Cmd) -> R) -> Result<R> {
+        // SAFETY: this call waits before it returns, so the caller's duty covers submit's.
+        let out = unsafe { self.submit(f) }?;
         self.wait()?;
         Ok(out)
     }
@@ -626,12 +806,19 @@ impl Drop for Recorder {
             self.ctx.device().destroy_fence(self.fence, None);
             self.ctx.device().destroy_command_pool(self.pool, None);
         }
+        self.ctx.shared.destroyed(Kind::Fence);
+        self.ctx.shared.destroyed(Kind::CommandPool);
     }
 }
 
 impl Context {
     /// Records setup work, submits it and waits.
-    pub fn one_shot<R>(&self, f: impl FnOnce(&Cmd) -> R) -> Result<R> {
-        Recorder::new(self, "one-shot")?.submit_and_wait(f)
+    ///
+    /// # Safety
+    ///
+    /// As [`Recorder::submit_and_wait`]: what `f` records stays alive until this returns.
+    pub unsafe fn one_shot<R>(&self, f: impl FnOnce(&Cmd) -> R) -> Result<R> {
+        // SAFETY: the caller's duty is submit_and_wait's.
+        unsafe { Recorder::new(self, "one-shot")?.submit_and_wait(f) }
     }
 }

@@ -1,7 +1,8 @@
 //! Instance, debug messenger, physical-device choice, logical device, queue and memory
 //! allocator: everything a frame needs once.
 
-use super::{check, debug::Messenger};
+use super::live::{Counts, Kind, Live};
+use super::{check, debug::Messenger, ValidationLog};
 use crate::{Error, Result};
 use ash::vk;
 use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
@@ -62,6 +63,18 @@ pub(crate) struct Shared {
     /// What [`DeviceInfo::devices`] and [`DeviceInfo::index`] report.
     pub devices: Vec<String>,
     pub index: usize,
+    /// Objects created through vk/ and not yet destroyed ([`Context::live`]).
+    pub live: Counts,
+}
+
+impl Shared {
+    pub fn created(&self, kind: Kind) {
+        self.live.created(kind);
+    }
+
+    pub fn destroyed(&self, kind: Kind) {
+        self.live.destroyed(kind);
+    }
 }
 
 impl Drop for Shared {
@@ -156,6 +169,7 @@ impl Context {
                 memory_properties,
                 devices,
                 index,
+                live: Counts::default(),
             }),
         };
         ctx.name(ctx.shared.queue, "senka queue");
@@ -185,6 +199,39 @@ impl Context {
             .as_ref()
             .map(|m| m.take())
             .unwrap_or_default()
+    }
+
+    /// A handle on this context's validation messages that outlives it: what the layer
+    /// reports while the device is destroyed (objects never destroyed) arrives there.
+    /// `None` without validation.
+    pub fn validation_log(&self) -> Option<ValidationLog> {
+        self.shared.messenger.as_ref().map(|m| m.log())
+    }
+
+    /// The Vulkan objects created through this device and not destroyed, and the device
+    /// memory allocated through it, now.
+    pub fn live(&self) -> Live {
+        let report = self
+            .shared
+            .allocator
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .generate_report();
+        self.shared
+            .live
+            .snapshot(report.total_allocated_bytes, report.total_capacity_bytes)
+    }
+
+    /// Destroys the device now if this is the last handle on it; otherwise gives the
+    /// context back (something still holds it: a renderer, a resource).
+    pub fn destroy(self) -> std::result::Result<(), Context> {
+        match Arc::try_unwrap(self.shared) {
+            Ok(shared) => {
+                drop(shared);
+                Ok(())
+            }
+            Err(shared) => Err(Context { shared }),
+        }
     }
 
     pub fn validation_enabled(&self) -> bool {

@@ -4,20 +4,35 @@ use super::Context;
 use crate::Result;
 use ash::vk;
 use std::ffi::{c_void, CStr, CString};
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 /// Collects validation warnings and errors; tests fail when any arrived.
 pub(crate) struct Messenger {
     loader: ash::ext::debug_utils::Instance,
     raw: vk::DebugUtilsMessengerEXT,
-    // Boxed so the pointer handed to the layer stays put.
-    messages: Box<Mutex<Vec<String>>>,
+    // In an Arc so the pointer handed to the layer stays put, and so that a
+    // [`ValidationLog`] can read what the layer says while the device is destroyed (its
+    // report of objects still alive), after the context is gone.
+    messages: Arc<Mutex<Vec<String>>>,
+}
+
+/// The validation messages of one context, readable after the context was dropped.
+#[derive(Clone)]
+pub struct ValidationLog {
+    messages: Arc<Mutex<Vec<String>>>,
+}
+
+impl ValidationLog {
+    /// The messages collected since the last call.
+    pub fn take(&self) -> Vec<String> {
+        std::mem::take(&mut *self.messages.lock().unwrap_or_else(|p| p.into_inner()))
+    }
 }
 
 impl Messenger {
     pub fn new(entry: &ash::Entry, instance: &ash::Instance) -> Result<Messenger> {
         let loader = ash::ext::debug_utils::Instance::new(entry, instance);
-        let messages: Box<Mutex<Vec<String>>> = Box::default();
+        let messages: Arc<Mutex<Vec<String>>> = Arc::default();
         let info = vk::DebugUtilsMessengerCreateInfoEXT::default()
             .message_severity(
                 vk::DebugUtilsMessageSeverityFlagsEXT::WARNING
@@ -28,9 +43,9 @@ impl Messenger {
                     | vk::DebugUtilsMessageTypeFlagsEXT::GENERAL,
             )
             .pfn_user_callback(Some(callback))
-            .user_data(&*messages as *const Mutex<Vec<String>> as *mut c_void);
-        // SAFETY: `messages` lives in a Box owned by the returned Messenger, which destroys
-        // the messenger before the box is freed.
+            .user_data(Arc::as_ptr(&messages) as *mut c_void);
+        // SAFETY: `messages` lives in an Arc held by the returned Messenger, which destroys
+        // the messenger before its reference goes.
         let raw = super::check("vkCreateDebugUtilsMessengerEXT", unsafe {
             loader.create_debug_utils_messenger(&info, None)
         })?;
@@ -42,7 +57,13 @@ impl Messenger {
     }
 
     pub fn take(&self) -> Vec<String> {
-        std::mem::take(&mut *self.messages.lock().unwrap())
+        self.log().take()
+    }
+
+    pub fn log(&self) -> ValidationLog {
+        ValidationLog {
+            messages: self.messages.clone(),
+        }
     }
 }
 
@@ -68,7 +89,8 @@ unsafe extern "system" fn callback(
     data: *const vk::DebugUtilsMessengerCallbackDataEXT<'_>,
     user: *mut c_void,
 ) -> vk::Bool32 {
-    // SAFETY: the layer passes valid callback data; `user` is the Mutex boxed by Messenger::new.
+    // SAFETY: the layer passes valid callback data; `user` is the Mutex of Messenger::new's
+    // Arc, alive until the messenger is destroyed.
     let (data, messages) = unsafe { (&*data, &*(user as *const Mutex<Vec<String>>)) };
     let text = if data.p_message.is_null() {
         String::from("(no message)")

@@ -1,7 +1,7 @@
 //! Descriptor sets: a layout is a list of bindings, sets come from shared pools, writes
 //! name the resource. All bindings are visible to the vertex and fragment stages.
 
-use super::{check, context::Shared, Buffer, Context, Image, Sampler};
+use super::{check, context::Shared, live::Kind, Buffer, Context, Image, Sampler};
 use crate::Result;
 use ash::vk;
 use std::sync::{Arc, Mutex};
@@ -56,6 +56,7 @@ impl DescriptorSetLayout {
         let raw = check("vkCreateDescriptorSetLayout", unsafe {
             ctx.device().create_descriptor_set_layout(&info, None)
         })?;
+        ctx.shared.created(Kind::DescriptorSetLayout);
         ctx.name(raw, name);
         Ok(DescriptorSetLayout {
             shared: ctx.shared.clone(),
@@ -73,6 +74,7 @@ impl Drop for DescriptorSetLayout {
                 .device
                 .destroy_descriptor_set_layout(self.raw, None)
         };
+        self.shared.destroyed(Kind::DescriptorSetLayout);
     }
 }
 
@@ -114,6 +116,7 @@ impl Pools {
         let pool = check("vkCreateDescriptorPool", unsafe {
             self.shared.device.create_descriptor_pool(&info, None)
         })?;
+        self.shared.created(Kind::DescriptorPool);
         ctx_name(pool, &format!("descriptor pool {}", self.pools.len()));
         self.pools.push(pool);
         Ok(pool)
@@ -126,6 +129,7 @@ impl Drop for Pools {
         unsafe {
             for p in self.pools.drain(..) {
                 self.shared.device.destroy_descriptor_pool(p, None);
+                self.shared.destroyed(Kind::DescriptorPool);
             }
         }
     }
@@ -148,7 +152,12 @@ pub struct DescriptorSet {
     pools: Arc<Mutex<Pools>>,
     pool: vk::DescriptorPool,
     pub(crate) raw: vk::DescriptorSet,
+    /// The layout it was allocated with (checked against the pipeline layout it is bound to).
+    pub(crate) layout: vk::DescriptorSetLayout,
     bindings: Vec<Binding>,
+    /// Per binding, the bytes its buffer descriptor covers and the buffer's size: a dynamic
+    /// offset must keep the range inside the buffer.
+    ranges: Mutex<Vec<Option<(u64, u64)>>>,
 }
 
 impl DescriptorSet {
@@ -180,13 +189,16 @@ impl DescriptorSet {
                 Err(e) => return check("vkAllocateDescriptorSets", Err(e)),
             }
         };
+        ctx.shared.created(Kind::DescriptorSet);
         ctx.name(raw, name);
         Ok(DescriptorSet {
             shared: ctx.shared.clone(),
             pools: pool.inner.clone(),
             pool: target,
             raw,
+            layout: layout.raw,
             bindings: layout.bindings.clone(),
+            ranges: Mutex::new(vec![None; layout.bindings.len()]),
         })
     }
 
@@ -197,6 +209,13 @@ impl DescriptorSet {
     /// `range` bytes of `buffer` from its start (a dynamic binding's record; the offset
     /// is given when the set is bound).
     pub fn write_buffer_range(&self, binding: u32, buffer: &Buffer, range: u64) {
+        let covered = if range == vk::WHOLE_SIZE {
+            buffer.size
+        } else {
+            range
+        };
+        self.ranges.lock().unwrap_or_else(|p| p.into_inner())[binding as usize] =
+            Some((covered, buffer.size.max(16)));
         let info = [vk::DescriptorBufferInfo {
             buffer: buffer.raw,
             offset: 0,
@@ -244,6 +263,29 @@ impl DescriptorSet {
     }
 }
 
+impl DescriptorSet {
+    /// Panics unless `offsets` has one offset per dynamic binding, in binding order, each
+    /// keeping that binding's range inside its buffer.
+    pub(crate) fn check_dynamic_offsets(&self, offsets: &[u32]) {
+        let ranges = self.ranges.lock().unwrap_or_else(|p| p.into_inner());
+        let dynamic: Vec<_> = (0..self.bindings.len())
+            .filter(|&i| self.bindings[i] == Binding::UniformDynamic)
+            .collect();
+        assert_eq!(
+            offsets.len(),
+            dynamic.len(),
+            "one dynamic offset per dynamic binding"
+        );
+        for (&i, &offset) in dynamic.iter().zip(offsets) {
+            let (range, size) = ranges[i].expect("a dynamic binding written before it is bound");
+            assert!(
+                offset as u64 + range <= size,
+                "dynamic offset {offset} + range {range} beyond the buffer's {size} bytes (binding {i})"
+            );
+        }
+    }
+}
+
 impl Drop for DescriptorSet {
     fn drop(&mut self) {
         let _pools = self.pools.lock().unwrap_or_else(|p| p.into_inner());
@@ -255,5 +297,6 @@ impl Drop for DescriptorSet {
                 .device
                 .free_descriptor_sets(self.pool, &[self.raw]);
         }
+        self.shared.destroyed(Kind::DescriptorSet);
     }
 }

@@ -1,6 +1,8 @@
 //! Images, their views and samplers, described as values and freed by ownership.
 
-use super::{check, context::Shared, memory::allocate, memory::explain_oom, Context, ImageUse};
+use super::{
+    check, context::Shared, live::Kind, memory::allocate, memory::explain_oom, Context, ImageUse,
+};
 use crate::Result;
 use ash::vk;
 use gpu_allocator::vulkan::Allocation;
@@ -182,6 +184,7 @@ impl Image {
         // SAFETY: valid create info on a live device.
         let raw = check("vkCreateImage", unsafe { device.create_image(&info, None) })
             .map_err(|e| explain_oom(e, || format!("image \"{name}\": {}", explain())))?;
+        ctx.shared.created(Kind::Image);
         // SAFETY: raw was just created on this device.
         let requirements = unsafe { device.get_image_memory_requirements(raw) };
         let allocation = match allocate(ctx, requirements, MemoryLocation::GpuOnly, false, name) {
@@ -189,14 +192,10 @@ impl Image {
             Err(e) => {
                 // SAFETY: not bound, not in use.
                 unsafe { device.destroy_image(raw, None) };
+                ctx.shared.destroyed(Kind::Image);
                 return Err(explain_oom(e, explain));
             }
         };
-        // SAFETY: the allocation satisfies the image's requirements.
-        check("vkBindImageMemory", unsafe {
-            device.bind_image_memory(raw, allocation.memory(), allocation.offset())
-        })?;
-        ctx.name(raw, name);
         let view_type = if desc.array {
             vk::ImageViewType::TYPE_2D_ARRAY
         } else {
@@ -211,6 +210,13 @@ impl Image {
             desc,
             last_use: AtomicU8::new(ImageUse::Undefined as u8),
         };
+        // Owned from here, so a failed bind or view frees what was made in Drop.
+        let a = image.allocation.as_ref().expect("just set");
+        // SAFETY: the allocation satisfies the image's requirements.
+        check("vkBindImageMemory", unsafe {
+            device.bind_image_memory(raw, a.memory(), a.offset())
+        })?;
+        ctx.name(raw, name);
         image.view = image.create_view(ctx, view_type, 0, desc.layers, &format!("{name} view"))?;
         if desc.array {
             for layer in 0..desc.layers {
@@ -244,6 +250,7 @@ impl Image {
         let view = check("vkCreateImageView", unsafe {
             ctx.device().create_image_view(&info, None)
         })?;
+        ctx.shared.created(Kind::ImageView);
         ctx.name(view, name);
         Ok(view)
     }
@@ -276,8 +283,10 @@ impl Drop for Image {
     fn drop(&mut self) {
         // SAFETY: the owner guarantees the GPU is done with this image and its views.
         unsafe {
-            for v in self.layer_views.drain(..).chain([self.view]) {
+            let views = self.layer_views.drain(..).chain([self.view]);
+            for v in views.filter(|v| *v != vk::ImageView::null()) {
                 self.shared.device.destroy_image_view(v, None);
+                self.shared.destroyed(Kind::ImageView);
             }
         }
         if let Some(a) = self.allocation.take() {
@@ -285,6 +294,7 @@ impl Drop for Image {
         }
         // SAFETY: as above; memory is freed and the image is unused.
         unsafe { self.shared.device.destroy_image(self.raw, None) };
+        self.shared.destroyed(Kind::Image);
     }
 }
 
@@ -343,6 +353,7 @@ impl Sampler {
         let raw = check("vkCreateSampler", unsafe {
             ctx.device().create_sampler(&info, None)
         })?;
+        ctx.shared.created(Kind::Sampler);
         ctx.name(raw, name);
         Ok(Sampler {
             shared: ctx.shared.clone(),
@@ -355,5 +366,6 @@ impl Drop for Sampler {
     fn drop(&mut self) {
         // SAFETY: owners drop samplers only after the GPU is done with them.
         unsafe { self.shared.device.destroy_sampler(self.raw, None) };
+        self.shared.destroyed(Kind::Sampler);
     }
 }

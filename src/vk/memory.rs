@@ -1,6 +1,6 @@
 //! Buffers, described as values and freed by ownership.
 
-use super::{check, context::Shared, Context};
+use super::{check, context::Shared, live::Kind, Context};
 use crate::{Error, Result};
 use ash::vk;
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
@@ -105,6 +105,7 @@ impl Buffer {
         let raw = check("vkCreateBuffer", unsafe {
             device.create_buffer(&info, None)
         })?;
+        ctx.shared.created(Kind::Buffer);
         // SAFETY: raw was just created on this device.
         let requirements = unsafe { device.get_buffer_memory_requirements(raw) };
         let allocation = match allocate(ctx, requirements, desc.location, true, name) {
@@ -112,6 +113,7 @@ impl Buffer {
             Err(e) => {
                 // SAFETY: not bound, not in use.
                 unsafe { device.destroy_buffer(raw, None) };
+                ctx.shared.destroyed(Kind::Buffer);
                 return Err(explain_oom(e, || {
                     format!(
                         "a buffer of {} bytes; lower the mesh sizes, object count or render size",
@@ -120,17 +122,20 @@ impl Buffer {
                 }));
             }
         };
-        // SAFETY: the allocation satisfies the requirements of `raw` and is not bound elsewhere.
-        check("vkBindBufferMemory", unsafe {
-            device.bind_buffer_memory(raw, allocation.memory(), allocation.offset())
-        })?;
-        ctx.name(raw, name);
-        Ok(Buffer {
+        // Owned from here, so a failed bind frees the memory and the buffer in Drop.
+        let buffer = Buffer {
             shared: ctx.shared.clone(),
             raw,
             allocation: Some(allocation),
             size: desc.size,
-        })
+        };
+        let a = buffer.allocation.as_ref().expect("just set");
+        // SAFETY: the allocation satisfies the requirements of `raw` and is not bound elsewhere.
+        check("vkBindBufferMemory", unsafe {
+            device.bind_buffer_memory(raw, a.memory(), a.offset())
+        })?;
+        ctx.name(raw, name);
+        Ok(buffer)
     }
 
     /// A device-local buffer holding `data`, uploaded through a staging buffer; `desc`
@@ -150,7 +155,9 @@ impl Buffer {
                 &format!("{name} staging"),
             )?;
             staging.write(0, bytes);
-            ctx.one_shot(|cmd| cmd.copy_buffer(&staging, &buffer, bytes.len() as u64))?;
+            // SAFETY: both buffers are borrowed from outside the closure and outlive the
+            // call, which waits for the copy.
+            unsafe { ctx.one_shot(|cmd| cmd.copy_buffer(&staging, &buffer, bytes.len() as u64))? };
         }
         Ok(buffer)
     }
@@ -231,5 +238,25 @@ impl Drop for Buffer {
         // SAFETY: the owner guarantees the GPU no longer uses this buffer (frames wait on
         // their fence before dropping what they recorded).
         unsafe { self.shared.device.destroy_buffer(self.raw, None) };
+        self.shared.destroyed(Kind::Buffer);
+    }
+}
+
+impl Buffer {
+    /// Drops the wrapper and frees its memory but leaves the Vulkan buffer alive: a leak
+    /// on purpose, for the negative control of the teardown test (tests/soak.rs), which
+    /// must see the validation layer report it when the device is destroyed. The buffer
+    /// stays counted in [`Context::live`], as it is still alive.
+    #[doc(hidden)]
+    pub fn leak_for_negative_control(mut self) {
+        if let Some(a) = self.allocation.take() {
+            let _ = self.shared.allocator.lock().unwrap().free(a);
+        }
+        // Only the device reference may be released: forgetting it too would keep the
+        // device alive, and the layer reports leaks only when the device is destroyed.
+        let this = std::mem::ManuallyDrop::new(self);
+        // SAFETY: `this` is never dropped, so its Arc is moved out exactly once; the other
+        // fields own nothing (the allocation was taken above).
+        drop(unsafe { std::ptr::read(&this.shared) });
     }
 }

@@ -10,6 +10,7 @@ mod context;
 mod debug;
 mod descriptor;
 mod image;
+mod live;
 mod memory;
 mod pipeline;
 mod query;
@@ -20,8 +21,10 @@ pub use commands::{
     Rendering,
 };
 pub use context::{Context, ContextOptions, DeviceInfo};
+pub use debug::ValidationLog;
 pub use descriptor::{Binding, DescriptorPool, DescriptorSet, DescriptorSetLayout};
 pub use image::{formats, Format, Image, ImageDesc, Sampler, SamplerDesc};
+pub use live::Live;
 pub use memory::{Buffer, BufferDesc};
 pub use pipeline::{
     Blend, ColorTarget, Pipeline, PipelineDesc, PipelineLayout, StencilFaces, VertexInput,

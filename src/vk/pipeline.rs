@@ -2,7 +2,9 @@
 //! state of each technique (depth test, stencil ops, blending); passes pick a preset,
 //! add their shaders and attachment formats, and build it once.
 
-use super::{check, context::Shared, image::sample_count, Context, DescriptorSetLayout};
+use super::{
+    check, context::Shared, image::sample_count, live::Kind, Context, DescriptorSetLayout,
+};
 use crate::config::STENCIL_VOLUME_COUNT_MASK;
 use crate::Result;
 use ash::vk;
@@ -306,6 +308,9 @@ pub(crate) fn has_stencil(f: vk::Format) -> bool {
 pub struct PipelineLayout {
     shared: Arc<Shared>,
     pub(crate) raw: vk::PipelineLayout,
+    /// Its set layouts in order, so [`Cmd::bind_sets`](super::Cmd::bind_sets) can check
+    /// that the sets it binds match.
+    pub(crate) sets: Vec<vk::DescriptorSetLayout>,
 }
 
 /// Push constants every pipeline may use: 32 bytes, all graphics stages.
@@ -326,10 +331,12 @@ impl PipelineLayout {
         let raw = check("vkCreatePipelineLayout", unsafe {
             ctx.device().create_pipeline_layout(&info, None)
         })?;
+        ctx.shared.created(Kind::PipelineLayout);
         ctx.name(raw, name);
         Ok(PipelineLayout {
             shared: ctx.shared.clone(),
             raw,
+            sets: layouts,
         })
     }
 }
@@ -338,6 +345,7 @@ impl Drop for PipelineLayout {
     fn drop(&mut self) {
         // SAFETY: dropped after the pipelines built on it and after the last frame.
         unsafe { self.shared.device.destroy_pipeline_layout(self.raw, None) };
+        self.shared.destroyed(Kind::PipelineLayout);
     }
 }
 
@@ -345,30 +353,58 @@ pub struct Pipeline {
     shared: Arc<Shared>,
     pub(crate) raw: vk::Pipeline,
     pub(crate) layout: vk::PipelineLayout,
+    /// The attachments it was built for, which a draw's rendering must have.
+    pub(crate) target: RenderTarget,
+}
+
+/// The attachment formats and sample count of a rendering, or of the rendering a pipeline
+/// was built for (Vulkan requires them to be equal when it draws there).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) struct RenderTarget {
+    pub colors: Vec<vk::Format>,
+    pub depth: vk::Format,
+    pub stencil: vk::Format,
+    pub samples: u32,
 }
 
 impl Pipeline {
     pub fn new(ctx: &Context, layout: &PipelineLayout, desc: &PipelineDesc) -> Result<Pipeline> {
         let device = ctx.device();
         let vs = shader_module(ctx, desc.vertex_shader, &format!("{} vs", desc.name))?;
-        let fs = match desc.fragment_shader {
-            Some(code) => Some(shader_module(ctx, code, &format!("{} fs", desc.name))?),
+        let fs = match desc
+            .fragment_shader
+            .map(|code| shader_module(ctx, code, &format!("{} fs", desc.name)))
+        {
+            Some(Err(e)) => {
+                // SAFETY: a module no pipeline was built from yet.
+                unsafe { device.destroy_shader_module(vs, None) };
+                ctx.shared.destroyed(Kind::ShaderModule);
+                return Err(e);
+            }
+            Some(Ok(m)) => Some(m),
             None => None,
         };
         let result = build(ctx, layout, desc, vs, fs);
         // SAFETY: modules are only needed during pipeline creation.
         unsafe {
-            device.destroy_shader_module(vs, None);
-            if let Some(fs) = fs {
-                device.destroy_shader_module(fs, None);
+            for m in [Some(vs), fs].into_iter().flatten() {
+                device.destroy_shader_module(m, None);
+                ctx.shared.destroyed(Kind::ShaderModule);
             }
         }
         let raw = result?;
+        ctx.shared.created(Kind::Pipeline);
         ctx.name(raw, &desc.name);
         Ok(Pipeline {
             shared: ctx.shared.clone(),
             raw,
             layout: layout.raw,
+            target: RenderTarget {
+                colors: desc.colors.iter().map(|c| c.format).collect(),
+                depth: desc.depth_format.unwrap_or(vk::Format::UNDEFINED),
+                stencil: desc.stencil_format.unwrap_or(vk::Format::UNDEFINED),
+                samples: desc.samples,
+            },
         })
     }
 }
@@ -377,6 +413,7 @@ impl Drop for Pipeline {
     fn drop(&mut self) {
         // SAFETY: owners drop pipelines after the last frame that used them.
         unsafe { self.shared.device.destroy_pipeline(self.raw, None) };
+        self.shared.destroyed(Kind::Pipeline);
     }
 }
 
@@ -392,6 +429,7 @@ fn shader_module(ctx: &Context, spirv: &[u8], name: &str) -> Result<vk::ShaderMo
     let m = check("vkCreateShaderModule", unsafe {
         ctx.device().create_shader_module(&info, None)
     })?;
+    ctx.shared.created(Kind::ShaderModule);
     ctx.name(m, name);
     Ok(m)
 }

@@ -1,6 +1,6 @@
 //! GPU timestamps for `--stats` and the benchmark: labelled marks, read after the fence.
 
-use super::{check, context::Shared, Cmd, Context};
+use super::{check, context::Shared, live::Kind, Cmd, Context};
 use crate::Result;
 use ash::vk;
 use std::sync::Arc;
@@ -21,6 +21,7 @@ impl Timestamps {
         let pool = check("vkCreateQueryPool", unsafe {
             ctx.device().create_query_pool(&info, None)
         })?;
+        ctx.shared.created(Kind::QueryPool);
         ctx.name(pool, "timestamps");
         Ok(Timestamps {
             shared: ctx.shared.clone(),
@@ -33,7 +34,8 @@ impl Timestamps {
     /// Resets the pool at the start of a frame's commands.
     pub fn reset(&mut self, cmd: &Cmd) {
         self.labels.clear();
-        // SAFETY: recording state, outside any rendering.
+        cmd.assert_outside_rendering("a query reset");
+        // SAFETY: recording state, outside any rendering (asserted).
         unsafe {
             cmd.device
                 .cmd_reset_query_pool(cmd.raw, self.pool, 0, self.capacity)
@@ -89,5 +91,6 @@ impl Drop for Timestamps {
     fn drop(&mut self) {
         // SAFETY: no frame using the pool is pending when its owner drops it.
         unsafe { self.shared.device.destroy_query_pool(self.pool, None) };
+        self.shared.destroyed(Kind::QueryPool);
     }
 }

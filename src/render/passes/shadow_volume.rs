@@ -71,7 +71,10 @@ pub fn record(
         let clockwise = d.mirrored != (view_front == FrontFace::Clockwise);
         cmd.set_faces(true, clockwise);
         records.bind(cmd, d.object, view);
-        cmd.draw_indexed(d.index_count, d.first_index, d.base_vertex, d.object);
+        // SAFETY: `d` is a range of this frame's volume indices, extracted for the caster
+        // `d.object` against the welded volume vertices bound here (`plan/volumes.rs`: each
+        // index is below its caster's vertex count, `base_vertex` its first vertex).
+        unsafe { cmd.draw_indexed(d.index_count, d.first_index, d.base_vertex, d.object) };
     }
     cmd.end_rendering();
 }
