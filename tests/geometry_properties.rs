@@ -1,11 +1,13 @@
 //! Properties of mesh adjacency and shadow-volume extraction over random meshes
 //! (proptest): random closed meshes have closed adjacency, whatever their vertex
 //! splitting, corner rotation and triangle order; their silhouettes are closed loops; the
-//! volume of any mesh, closed or open, is a closed surface.
+//! volume of any mesh, closed or open, is a closed surface. D1's planar-shadow matrix puts
+//! every point between a light and a plane onto the plane, on the light's ray through it.
 
 use glam::{Mat4, Quat, Vec3};
 use proptest::prelude::*;
 use senka::geometry::adjacency::Adjacency;
+use senka::geometry::planar;
 use senka::geometry::volume::{VolumeLight, VolumeMesh};
 use senka::geometry::Mesh;
 use std::collections::HashMap;
@@ -283,5 +285,92 @@ proptest! {
         vm.extract(light(&mesh, point, dir, distance), &mut out);
         prop_assert!(!out.is_empty());
         assert_surface_closed(&out, vm.welded_vertex_count(), !point)?;
+    }
+}
+
+/// A random plane `(n k, d k)`: unit normal `n` from a random direction, offset `d`, and a
+/// scale `k` (D1 takes any non-zero multiple of the plane's coefficients).
+fn plane_strategy() -> impl Strategy<Value = (Vec3, f32, f32)> {
+    (
+        prop::array::uniform3(-1.0f32..1.0),
+        -5.0f32..5.0,
+        prop_oneof![0.2f32..4.0, -4.0f32..-0.2],
+    )
+        .prop_filter("a direction", |(v, _, _)| Vec3::from(*v).length() > 0.1)
+        .prop_map(|(v, d, k)| (Vec3::from(v).normalize(), d, k))
+}
+
+/// Two unit vectors spanning the plane with normal `n`.
+fn tangents(n: Vec3) -> (Vec3, Vec3) {
+    let a = if n.x.abs() < 0.9 { Vec3::X } else { Vec3::Y };
+    let t = n.cross(a).normalize();
+    (t, n.cross(t))
+}
+
+/// |p . (y, 1)| within a relative epsilon of the terms' size (f32 rounding of each term).
+fn on_plane(plane: glam::Vec4, y: Vec3) -> Result<(), TestCaseError> {
+    let value = plane.dot(y.extend(1.0));
+    let size = (plane.truncate().abs() * y.abs()).element_sum() + plane.w.abs();
+    prop_assert!(
+        value.abs() <= 1e-4 * size.max(1e-3),
+        "plane value {value} at {y} (terms of size {size})"
+    );
+    Ok(())
+}
+
+/// `a` and `b` parallel within a relative epsilon (their cross product against their lengths).
+fn parallel(a: Vec3, b: Vec3) -> bool {
+    a.cross(b).length() <= 1e-4 * a.length() * b.length() + 1e-6
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(512))]
+
+    /// A point light at height h above the plane and a point strictly between the plane and
+    /// the light's height (a fraction s of it, never at the light): the shadow lies on the
+    /// plane and on the ray from the light through the point, beyond the point.
+    #[test]
+    fn planar_shadows_of_a_point_light_lie_on_the_plane_and_the_ray(
+        (n, d, k) in plane_strategy(),
+        light_uv in prop::array::uniform2(-5.0f32..5.0),
+        point_uv in prop::array::uniform2(-5.0f32..5.0),
+        h in 0.5f32..20.0,
+        s in 0.02f32..0.9,
+    ) {
+        let (t1, t2) = tangents(n);
+        let on = |uv: [f32; 2]| -d * n + uv[0] * t1 + uv[1] * t2;
+        let light = on(light_uv) + h * n;
+        let point = on(point_uv) + s * h * n;
+        let plane = (n * k).extend(d * k);
+        let m = planar::shadow_matrix(plane, planar::point_light(light));
+        let y = planar::project(&m, point);
+        on_plane(plane, y)?;
+        let (to_point, to_shadow) = (point - light, y - light);
+        prop_assert!(parallel(to_point, to_shadow), "{y} is off the ray from {light} through {point}");
+        prop_assert!(to_point.dot(to_shadow) > 0.0, "the shadow is on the point's side of the light");
+        prop_assert!(to_shadow.length() >= to_point.length() * (1.0 - 1e-4), "the shadow is beyond the point");
+    }
+
+    /// A directional light travelling toward the plane (not grazing it) and a point above
+    /// the plane: the shadow lies on the plane, and is the point moved along the travel
+    /// direction.
+    #[test]
+    fn planar_shadows_of_a_directional_light_lie_on_the_plane_along_the_direction(
+        (n, d, k) in plane_strategy(),
+        lateral in prop::array::uniform2(-1.0f32..1.0),
+        steepness in 0.15f32..1.0,
+        point_uv in prop::array::uniform2(-5.0f32..5.0),
+        height in 0.05f32..10.0,
+    ) {
+        let (t1, t2) = tangents(n);
+        let travel = (-steepness * n + lateral[0] * t1 + lateral[1] * t2).normalize();
+        let point = -d * n + point_uv[0] * t1 + point_uv[1] * t2 + height * n;
+        let plane = (n * k).extend(d * k);
+        let m = planar::shadow_matrix(plane, planar::directional_light(travel));
+        let y = planar::project(&m, point);
+        on_plane(plane, y)?;
+        let moved = y - point;
+        prop_assert!(parallel(moved, travel), "{y} is not {point} moved along {travel}");
+        prop_assert!(moved.dot(travel) > 0.0, "the shadow is downstream of the point");
     }
 }

@@ -5,6 +5,7 @@ pub mod adjacency;
 mod bounds;
 pub mod light_space;
 mod mesh;
+pub mod planar;
 pub mod primitives;
 pub mod volume;
 

@@ -8,7 +8,7 @@ use super::{check, live::Kind, Buffer, Context, DescriptorSet, Image, Pipeline, 
 use crate::Result;
 use ash::vk;
 use std::cell::{Cell, RefCell};
-use std::sync::atomic::{AtomicU32, Ordering};
+use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
 
 /// A command buffer being recorded. Only [`Recorder`] makes one, inside the unsafe
 /// `submit` calls that carry the duty every recording has: whatever is recorded stays
@@ -27,7 +27,11 @@ pub struct Cmd<'a> {
     pipeline: RefCell<Option<RenderTarget>>,
     /// Bytes of the bound index buffer.
     index_bytes: Cell<u64>,
+    /// Unique per recording (command buffers are reused, their handles are not unique).
+    pub(crate) recording: u64,
 }
+
+static RECORDINGS: AtomicU64 = AtomicU64::new(1);
 
 impl<'a> Cmd<'a> {
     fn new(device: &'a ash::Device, raw: vk::CommandBuffer) -> Cmd<'a> {
@@ -37,6 +41,7 @@ impl<'a> Cmd<'a> {
             rendering: RefCell::new(None),
             pipeline: RefCell::new(None),
             index_bytes: Cell::new(0),
+            recording: RECORDINGS.fetch_add(1, Ordering::Relaxed),
         }
     }
 

@@ -10,6 +10,9 @@ pub struct Timestamps {
     pool: vk::QueryPool,
     capacity: u32,
     labels: Vec<String>,
+    /// The recording the pool was last reset in ([`Cmd::recording`]): marks are recorded
+    /// only there, so each query is written once after its reset.
+    reset_in: u64,
 }
 
 impl Timestamps {
@@ -28,6 +31,7 @@ impl Timestamps {
             pool,
             capacity,
             labels: vec![],
+            reset_in: 0,
         })
     }
 
@@ -35,6 +39,7 @@ impl Timestamps {
     pub fn reset(&mut self, cmd: &Cmd) {
         self.labels.clear();
         cmd.assert_outside_rendering("a query reset");
+        self.reset_in = cmd.recording;
         // SAFETY: recording state, outside any rendering (asserted).
         unsafe {
             cmd.device
@@ -45,9 +50,14 @@ impl Timestamps {
     /// Marks the moment all earlier commands finished; marks beyond capacity are dropped.
     pub fn mark(&mut self, cmd: &Cmd, label: impl Into<String>) {
         let index = self.labels.len() as u32;
+        assert_eq!(
+            self.reset_in, cmd.recording,
+            "timestamps marked in a recording that did not reset them"
+        );
         if index < self.capacity {
             self.labels.push(label.into());
-            // SAFETY: the query was reset this frame and is written once.
+            // SAFETY: the pool was reset in this recording (asserted) and `index` is
+            // written once since (the labels count up from the reset).
             unsafe {
                 cmd.device.cmd_write_timestamp2(
                     cmd.raw,
