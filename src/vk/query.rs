@@ -1,6 +1,6 @@
 //! GPU timestamps for `--stats` and the benchmark: labelled marks, read after the fence.
 
-use super::{check, context::Shared, Cmd, Context};
+use super::{check, context::Shared, live::Kind, Cmd, Context};
 use crate::Result;
 use ash::vk;
 use std::sync::Arc;
@@ -10,6 +10,9 @@ pub struct Timestamps {
     pool: vk::QueryPool,
     capacity: u32,
     labels: Vec<String>,
+    /// The recording the pool was last reset in ([`Cmd::recording`]): marks are recorded
+    /// only there, so each query is written once after its reset.
+    reset_in: u64,
 }
 
 impl Timestamps {
@@ -21,19 +24,23 @@ impl Timestamps {
         let pool = check("vkCreateQueryPool", unsafe {
             ctx.device().create_query_pool(&info, None)
         })?;
+        ctx.shared.created(Kind::QueryPool);
         ctx.name(pool, "timestamps");
         Ok(Timestamps {
             shared: ctx.shared.clone(),
             pool,
             capacity,
             labels: vec![],
+            reset_in: 0,
         })
     }
 
     /// Resets the pool at the start of a frame's commands.
     pub fn reset(&mut self, cmd: &Cmd) {
         self.labels.clear();
-        // SAFETY: recording state, outside any rendering.
+        cmd.assert_outside_rendering("a query reset");
+        self.reset_in = cmd.recording;
+        // SAFETY: recording state, outside any rendering (asserted).
         unsafe {
             cmd.device
                 .cmd_reset_query_pool(cmd.raw, self.pool, 0, self.capacity)
@@ -43,9 +50,14 @@ impl Timestamps {
     /// Marks the moment all earlier commands finished; marks beyond capacity are dropped.
     pub fn mark(&mut self, cmd: &Cmd, label: impl Into<String>) {
         let index = self.labels.len() as u32;
+        assert_eq!(
+            self.reset_in, cmd.recording,
+            "timestamps marked in a recording that did not reset them"
+        );
         if index < self.capacity {
             self.labels.push(label.into());
-            // SAFETY: the query was reset this frame and is written once.
+            // SAFETY: the pool was reset in this recording (asserted) and `index` is
+            // written once since (the labels count up from the reset).
             unsafe {
                 cmd.device.cmd_write_timestamp2(
                     cmd.raw,
@@ -89,5 +101,6 @@ impl Drop for Timestamps {
     fn drop(&mut self) {
         // SAFETY: no frame using the pool is pending when its owner drops it.
         unsafe { self.shared.device.destroy_query_pool(self.pool, None) };
+        self.shared.destroyed(Kind::QueryPool);
     }
 }
