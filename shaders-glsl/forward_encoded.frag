@@ -1,5 +1,5 @@
 #version 450
-// build variants: TRIANGLES
+// build variants: TRIANGLES PER_VERTEX
 // One pass for a whole frame without stencilled lights (1 sample): depth test LESS, the
 // ambient term plus the step's lights, tone-mapped and encoded into the 8-bit target.
 #include "scene.glsl"
@@ -10,12 +10,20 @@
 #include "lighting.glsl"
 #include "shading.glsl"
 #include "shadow_map.glsl"
+#include "vertex_terms.glsl"
+
+layout(location = 0) in vec3 v_world;
+layout(location = 1) in vec3 v_normal;
+#ifdef PER_VERTEX
+// Flat and Gouraud: the terms evaluated before the fragment stage (vertex_terms.glsl).
+layout(location = 2) in vec3 terms_front[TERM_SLOTS];
+layout(location = 2 + TERM_SLOTS) in vec3 terms_back[TERM_SLOTS];
+#endif
+
 #include "light_sum.glsl"
 #include "ambient.glsl"
 #include "encode.glsl"
 
-layout(location = 0) in vec3 v_world;
-layout(location = 1) in vec3 v_normal;
 layout(location = 0) out uvec4 out_code;
 
 void main() {
@@ -25,9 +33,14 @@ void main() {
     vec3 total = ambient_term(draw.material, v_normal, gl_FrontFacing);
     // A step without lights has a variant without light kinds: the loop is compiled out.
     if (VARIANT_LIGHT_KINDS != 0u) {
-        Surface s = make_surface(draw.object, draw.material, draw_primitive(), v_world, v_normal, gl_FrontFacing);
         vec3 n_visibility = VARIANT_SHADOW_MAPS ? normalize(v_normal) * (gl_FrontFacing ? 1.0 : -1.0) : vec3(0.0);
+#ifdef PER_VERTEX
+        bool casts_shadows = draw.object.flags.y != 0u;
+        total += per_vertex_light_sum(v_world, plane_normal, n_visibility, casts_shadows, gl_FrontFacing);
+#else
+        Surface s = make_surface(draw.object, draw.material, draw_primitive(), v_world, v_normal, gl_FrontFacing);
         total += light_sum(s, plane_normal, n_visibility, pc.first_light, pc.light_count);
+#endif
     }
     out_code = encode_pixel(total);
 }

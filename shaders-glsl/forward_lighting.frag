@@ -1,5 +1,5 @@
 #version 450
-// build variants: TRIANGLES
+// build variants: TRIANGLES PER_VERTEX
 // Forward lighting (multisampled frames): the step's lights added onto the depth step,
 // the scene drawn again with depth EQUAL so only the visible surface is lit.
 #include "scene.glsl"
@@ -10,17 +10,31 @@
 #include "lighting.glsl"
 #include "shading.glsl"
 #include "shadow_map.glsl"
-#include "light_sum.glsl"
+#include "vertex_terms.glsl"
 
 layout(location = 0) in vec3 v_world;
 layout(location = 1) in vec3 v_normal;
+#ifdef PER_VERTEX
+// Flat and Gouraud: the terms evaluated before the fragment stage (vertex_terms.glsl).
+layout(location = 2) in vec3 terms_front[TERM_SLOTS];
+layout(location = 2 + TERM_SLOTS) in vec3 terms_back[TERM_SLOTS];
+#endif
+
+#include "light_sum.glsl"
+
 layout(location = 0) out vec4 out_color;
 
 void main() {
     // Only shadowed lights look at the polygon's plane (the derivatives are taken in uniform
     // control flow: the condition is a specialisation constant).
     vec3 plane_normal = VARIANT_SHADOWS ? facing_plane_normal(v_world) : vec3(0.0);
-    Surface s = make_surface(draw.object, draw.material, draw_primitive(), v_world, v_normal, gl_FrontFacing);
     vec3 n_visibility = VARIANT_SHADOW_MAPS ? normalize(v_normal) * (gl_FrontFacing ? 1.0 : -1.0) : vec3(0.0);
-    out_color = vec4(light_sum(s, plane_normal, n_visibility, pc.first_light, pc.light_count), 0.0);
+#ifdef PER_VERTEX
+    bool casts_shadows = draw.object.flags.y != 0u;
+    vec3 total = per_vertex_light_sum(v_world, plane_normal, n_visibility, casts_shadows, gl_FrontFacing);
+#else
+    Surface s = make_surface(draw.object, draw.material, draw_primitive(), v_world, v_normal, gl_FrontFacing);
+    vec3 total = light_sum(s, plane_normal, n_visibility, pc.first_light, pc.light_count);
+#endif
+    out_color = vec4(total, 0.0);
 }

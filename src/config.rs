@@ -67,6 +67,13 @@ pub const DEFERRED_MIN_TRIANGLES_PER_PIXEL: f64 = 0.05;
 /// light count changes does not build a pipeline (about 60-90 ms each) for every count.
 pub const MAX_UNROLLED_LIGHTS: u32 = 32;
 
+/// Lights with shadows a flat or Gouraud forward step evaluates before the fragment stage
+/// (include/vertex_terms.glsl): each needs its own varying (its term is multiplied by its
+/// visibility per pixel), twice for two-sided surfaces. 2 + 2 x (1 + 4) = 12 vec3 inputs
+/// stay inside the 16 that Vulkan guarantees (maxFragmentInputComponents >= 64); steps with
+/// more shadowed lights evaluate the corners per pixel. Lights without shadows share one.
+pub const MAX_PER_VERTEX_LIGHTS: u32 = 4;
+
 /// Smallest roughness the microfacet models accept (L11): below it GGX and Beckmann
 /// are numerically a delta and their highlights alias to single pixels.
 pub const MICROFACET_MIN_ROUGHNESS: f32 = 0.05;
@@ -140,6 +147,8 @@ pub fn glsl_macros() -> Vec<(&'static str, String)> {
     let u = |v: u32| format!("{v}u");
     vec![
         ("MAX_LIGHTS", u(MAX_LIGHTS)),
+        // A plain integer: it sizes varying arrays and their locations.
+        ("MAX_PER_VERTEX_LIGHTS", MAX_PER_VERTEX_LIGHTS.to_string()),
         (
             "INFINITE_PROJECTION_EPSILON",
             f(INFINITE_PROJECTION_EPSILON),

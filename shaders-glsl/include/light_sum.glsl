@@ -16,22 +16,30 @@ vec3 facing_plane_normal(vec3 world) {
     return dot(n, view.eye.xyz - world) < 0.0 ? -n : n;
 }
 
-// One light at surface s, added into `total`.
-void add_light(inout vec3 total, Surface s, vec3 plane_normal, vec3 n_visibility, vec3 v, uint i) {
-    Light light = lights[i];
+// Light `light`'s visibility at `position` (D2, D3): 0 or 1, or between for PCF.
+// `plane_normal` is the polygon's plane facing the eye, `n_visibility` the normal the
+// shadow-map lookup offsets along, `casts_shadows` the surface's object's flag.
+float light_visibility(Light light, vec3 position, vec3 plane_normal, vec3 n_visibility, bool casts_shadows) {
     uint technique = light.info.y;
-    float visibility = 1.0; // volume and planar lights are masked by the stencil
-    if (VARIANT_SHADOWS && technique != SHADOW_NONE && s.casts_shadows
-            && !faces_light(light, s.position, plane_normal)) {
+    if (VARIANT_SHADOWS && technique != SHADOW_NONE && casts_shadows
+            && !faces_light(light, position, plane_normal)) {
         // A caster's polygon whose plane faces away from the light lies in its own shadow,
         // as a shadow ray from it would find; the stencil alone cannot say so here: this
         // point sits exactly on its own near cap, where the depth-fail count depends on the
         // view (the terminator band of smooth normals on a tessellated mesh). An object that
         // casts no shadow blocks no light, its own polygons included.
-        visibility = 0.0;
-    } else if (VARIANT_SHADOW_MAPS && (technique == SHADOW_MAP || technique == SHADOW_PCF)) {
-        visibility = shadow_map_visibility(light, s.position, n_visibility);
+        return 0.0;
     }
+    if (VARIANT_SHADOW_MAPS && (technique == SHADOW_MAP || technique == SHADOW_PCF)) {
+        return shadow_map_visibility(light, position, n_visibility);
+    }
+    return 1.0; // volume and planar lights are masked by the stencil
+}
+
+// One light at surface s, added into `total`.
+void add_light(inout vec3 total, Surface s, vec3 plane_normal, vec3 n_visibility, vec3 v, uint i) {
+    Light light = lights[i];
+    float visibility = light_visibility(light, s.position, plane_normal, n_visibility, s.casts_shadows);
     if (OUTPUT_DEBUG == DEBUG_SHADOW_MASK) {
         total += vec3(visibility);
     } else if (visibility > 0.0) {
@@ -62,3 +70,21 @@ vec3 light_sum(Surface s, vec3 plane_normal, vec3 n_visibility, uint first, uint
     }
     return total;
 }
+
+#ifdef PER_VERTEX
+// light_sum for a flat or Gouraud forward step whose terms came from the vertex or geometry
+// stage (include/vertex_terms.glsl, the fragment's interpolated `terms_front` and
+// `terms_back`): what is left per pixel is each shadowed light's visibility.
+vec3 per_vertex_light_sum(vec3 world, vec3 plane_normal, vec3 n_visibility, bool casts_shadows, bool front) {
+    vec3 total = front ? terms_front[0] : terms_back[0];
+    if (VARIANT_SHADOWS) {
+        [[unroll]] for (uint k = 0u; k < VARIANT_LIGHT_COUNT; ++k) {
+            uint slot = min(1u + k, uint(TERM_SLOTS - 1));
+            vec3 term = front ? terms_front[slot] : terms_back[slot];
+            Light light = lights[pc.first_light + k];
+            total += light_visibility(light, world, plane_normal, n_visibility, casts_shadows) * term;
+        }
+    }
+    return total;
+}
+#endif

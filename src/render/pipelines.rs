@@ -8,7 +8,8 @@
 use super::shaders;
 use crate::codes::{Brdf, DebugView, Shading};
 use crate::config::{
-    MAX_UNROLLED_LIGHTS, SHADOW_MAP_DEPTH_BIAS_CONSTANT, SHADOW_MAP_DEPTH_BIAS_SLOPE,
+    MAX_PER_VERTEX_LIGHTS, MAX_UNROLLED_LIGHTS, SHADOW_MAP_DEPTH_BIAS_CONSTANT,
+    SHADOW_MAP_DEPTH_BIAS_SLOPE,
 };
 use crate::plan::{FramePacket, FramePlan, LightSet, Output, Step, Surfaces};
 use crate::vk::{
@@ -83,13 +84,28 @@ impl Variant {
             range: s.range,
             shadow_maps: s.shadow_maps,
             shadows: s.shadows,
-            count: if s.count <= MAX_UNROLLED_LIGHTS && std::env::var("NOUNROLL").is_err() {
+            count: if s.count <= MAX_UNROLLED_LIGHTS {
                 s.count
             } else {
                 0
             },
             output,
         }
+    }
+
+    /// The one shading model whose terms a forward step can evaluate before the fragment
+    /// stage (include/vertex_terms.glsl): flat or Gouraud alone, with no more shadowed
+    /// lights than there are varyings for, and not under the shadow-mask view (which sums
+    /// visibility alone). Other variants evaluate the triangle's corners per pixel.
+    pub fn per_vertex(&self) -> Option<Shading> {
+        let only = |s: Shading| self.shadings == 1 << s.gpu_code();
+        let shading = [Shading::Flat, Shading::Gouraud]
+            .into_iter()
+            .find(|&s| only(s))?;
+        let slots = !self.shadows || (1..=MAX_PER_VERTEX_LIGHTS).contains(&self.count);
+        let lights = self.kinds != 0;
+        let debug = self.output.debug == DebugView::code_of(Some(DebugView::ShadowMask));
+        (slots && lights && !debug).then_some(shading)
     }
 
     /// The constants of variant.glsl and output.glsl, in constant_id order.
@@ -255,13 +271,14 @@ fn build_lit(
     let encoded = [ColorTarget::written(formats::ENCODED, Blend::None)];
     let (desc, colors, samples): (PipelineDesc, &[ColorTarget], u32) = match pass {
         LitPass::ForwardEncoded => (
-            PipelineDesc::opaque().shaders(
-                shaders::SCENE_VERT,
-                Some(shaders::for_shadings(
-                    variant.shadings,
+            forward_shaders(
+                PipelineDesc::opaque(),
+                variant,
+                [
                     shaders::FORWARD_ENCODED_FRAG,
                     shaders::FORWARD_ENCODED_TRIANGLES_FRAG,
-                )),
+                    shaders::FORWARD_ENCODED_PER_VERTEX_FRAG,
+                ],
             ),
             &encoded,
             1,
@@ -270,17 +287,17 @@ fn build_lit(
             samples,
             stencilled,
         } => (
-            match stencilled {
-                true => PipelineDesc::additive_light_stencilled(),
-                false => PipelineDesc::additive_light(),
-            }
-            .shaders(
-                shaders::SCENE_VERT,
-                Some(shaders::for_shadings(
-                    variant.shadings,
+            forward_shaders(
+                match stencilled {
+                    true => PipelineDesc::additive_light_stencilled(),
+                    false => PipelineDesc::additive_light(),
+                },
+                variant,
+                [
                     shaders::FORWARD_LIGHTING_FRAG,
                     shaders::FORWARD_LIGHTING_TRIANGLES_FRAG,
-                )),
+                    shaders::FORWARD_LIGHTING_PER_VERTEX_FRAG,
+                ],
             ),
             &additive,
             samples,
@@ -311,6 +328,31 @@ fn build_lit(
         .specialized(&variant.constants())
         .targets(colors, ds, samples);
     Pipeline::new(ctx, layout, &desc)
+}
+
+/// The shaders of a forward step that draws the scene: Phong (and mixed) variants evaluate
+/// per pixel (`fragment[0]`, or `[1]` when a flat or Gouraud surface fetches its triangle);
+/// a flat or Gouraud variant evaluates its terms per vertex (gouraud.vert) or per triangle
+/// (flat.geom) and the fragment stage multiplies by visibility (`[2]`).
+fn forward_shaders(
+    desc: PipelineDesc,
+    variant: Variant,
+    fragment: [&'static [u8]; 3],
+) -> PipelineDesc {
+    match variant.per_vertex() {
+        Some(Shading::Gouraud) => desc.shaders(shaders::GOURAUD_VERT, Some(fragment[2])),
+        Some(_) => desc
+            .shaders(shaders::SCENE_VERT, Some(fragment[2]))
+            .geometry(shaders::FLAT_GEOM),
+        None => desc.shaders(
+            shaders::SCENE_VERT,
+            Some(shaders::for_shadings(
+                variant.shadings,
+                fragment[0],
+                fragment[1],
+            )),
+        ),
+    }
 }
 
 impl Fixed {

@@ -32,6 +32,12 @@ pub const FORWARD_ENCODED_FRAG: &[u8] = spirv!("forward_encoded.frag");
 pub const GBUFFER_TRIANGLES_FRAG: &[u8] = spirv!("gbuffer.frag.TRIANGLES");
 pub const FORWARD_LIGHTING_TRIANGLES_FRAG: &[u8] = spirv!("forward_lighting.frag.TRIANGLES");
 pub const FORWARD_ENCODED_TRIANGLES_FRAG: &[u8] = spirv!("forward_encoded.frag.TRIANGLES");
+// Flat and Gouraud forward steps whose terms come from before the fragment stage
+// (include/vertex_terms.glsl): the vertex stage for Gouraud, the geometry stage for flat.
+pub const GOURAUD_VERT: &[u8] = spirv!("gouraud.vert");
+pub const FLAT_GEOM: &[u8] = spirv!("flat.geom");
+pub const FORWARD_LIGHTING_PER_VERTEX_FRAG: &[u8] = spirv!("forward_lighting.frag.PER_VERTEX");
+pub const FORWARD_ENCODED_PER_VERTEX_FRAG: &[u8] = spirv!("forward_encoded.frag.PER_VERTEX");
 pub const DEFERRED_LIGHTING_FRAG: &[u8] = spirv!("deferred_lighting.frag");
 pub const DEFERRED_ENCODE_FRAG: &[u8] = spirv!("deferred_encode.frag");
 pub const ENCODE_FRAG: &[u8] = spirv!("encode.frag");

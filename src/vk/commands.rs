@@ -575,7 +575,7 @@ impl Cmd<'_> {
             self.device.cmd_push_constants(
                 self.raw,
                 pipeline.layout,
-                vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
+                super::SHADER_STAGES,
                 0,
                 bytemuck::bytes_of(data),
             )

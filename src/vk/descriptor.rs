@@ -48,7 +48,7 @@ impl DescriptorSetLayout {
                     .binding(i as u32)
                     .descriptor_type(b.raw())
                     .descriptor_count(1)
-                    .stage_flags(vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT)
+                    .stage_flags(super::SHADER_STAGES)
             })
             .collect();
         let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&raw_bindings);

@@ -16,6 +16,14 @@ mod pipeline;
 mod query;
 
 pub use ash::vk as raw;
+
+/// The stages every descriptor binding and push constant is visible to: the geometry stage
+/// reads lights and materials for flat shading's per-triangle terms.
+const SHADER_STAGES: ash::vk::ShaderStageFlags = ash::vk::ShaderStageFlags::from_raw(
+    ash::vk::ShaderStageFlags::VERTEX.as_raw()
+        | ash::vk::ShaderStageFlags::GEOMETRY.as_raw()
+        | ash::vk::ShaderStageFlags::FRAGMENT.as_raw(),
+);
 pub use commands::{
     strip_barriers_for_negative_control, Attachment, Cmd, Contents, ImageUse, Load, Recorder,
     Rendering,

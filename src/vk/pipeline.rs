@@ -68,6 +68,8 @@ pub struct StencilFaces {
 pub struct PipelineDesc {
     pub name: String,
     pub vertex_shader: &'static [u8],
+    /// Between the vertex and the fragment stage: flat shading's once-per-triangle terms.
+    pub geometry_shader: Option<&'static [u8]>,
     pub fragment_shader: Option<&'static [u8]>,
     pub vertex_input: VertexInput,
     pub depth_test: Option<vk::CompareOp>,
@@ -81,8 +83,8 @@ pub struct PipelineDesc {
     pub depth_format: Option<vk::Format>,
     pub stencil_format: Option<vk::Format>,
     pub samples: u32,
-    /// Values of the fragment shader's specialisation constants 0, 1, 2, ... (32 bits each;
-    /// a bool is 0 or 1).
+    /// Values of the shaders' specialisation constants 0, 1, 2, ... (32 bits each; a bool
+    /// is 0 or 1), the same for every stage: a stage reads the ones it declares.
     pub specialization: Vec<u32>,
 }
 
@@ -91,6 +93,7 @@ impl PipelineDesc {
         PipelineDesc {
             name: name.to_string(),
             vertex_shader: &[],
+            geometry_shader: None,
             fragment_shader: None,
             vertex_input: VertexInput::PositionNormal,
             depth_test: None,
@@ -280,6 +283,11 @@ impl PipelineDesc {
         self
     }
 
+    pub fn geometry(mut self, geometry: &'static [u8]) -> PipelineDesc {
+        self.geometry_shader = Some(geometry);
+        self
+    }
+
     /// Attachment formats and sample count of the rendering it is used in.
     pub fn targets(
         mut self,
@@ -320,7 +328,7 @@ impl PipelineLayout {
     pub fn new(ctx: &Context, sets: &[&DescriptorSetLayout], name: &str) -> Result<PipelineLayout> {
         let layouts: Vec<_> = sets.iter().map(|s| s.raw).collect();
         let ranges = [vk::PushConstantRange {
-            stage_flags: vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
+            stage_flags: super::SHADER_STAGES,
             offset: 0,
             size: PUSH_CONSTANT_BYTES,
         }];
@@ -370,24 +378,30 @@ pub(crate) struct RenderTarget {
 impl Pipeline {
     pub fn new(ctx: &Context, layout: &PipelineLayout, desc: &PipelineDesc) -> Result<Pipeline> {
         let device = ctx.device();
-        let vs = shader_module(ctx, desc.vertex_shader, &format!("{} vs", desc.name))?;
-        let fs = match desc
-            .fragment_shader
-            .map(|code| shader_module(ctx, code, &format!("{} fs", desc.name)))
-        {
-            Some(Err(e)) => {
-                // SAFETY: a module no pipeline was built from yet.
-                unsafe { device.destroy_shader_module(vs, None) };
-                ctx.shared.destroyed(Kind::ShaderModule);
-                return Err(e);
+        let stages = [
+            (vk::ShaderStageFlags::VERTEX, Some(desc.vertex_shader), "vs"),
+            (vk::ShaderStageFlags::GEOMETRY, desc.geometry_shader, "gs"),
+            (vk::ShaderStageFlags::FRAGMENT, desc.fragment_shader, "fs"),
+        ];
+        let mut modules = vec![];
+        let mut result = Ok(vk::Pipeline::null());
+        for (stage, code, suffix) in stages {
+            let Some(code) = code else { continue };
+            match shader_module(ctx, code, &format!("{} {suffix}", desc.name)) {
+                Ok(m) => modules.push((stage, m)),
+                Err(e) => {
+                    result = Err(e);
+                    break;
+                }
             }
-            Some(Ok(m)) => Some(m),
-            None => None,
-        };
-        let result = build(ctx, layout, desc, vs, fs);
-        // SAFETY: modules are only needed during pipeline creation.
+        }
+        if result.is_ok() {
+            result = build(ctx, layout, desc, &modules);
+        }
+        // SAFETY: modules are only needed during pipeline creation, and no pipeline was
+        // built from them when creating one failed.
         unsafe {
-            for m in [Some(vs), fs].into_iter().flatten() {
+            for (_, m) in modules {
                 device.destroy_shader_module(m, None);
                 ctx.shared.destroyed(Kind::ShaderModule);
             }
@@ -438,8 +452,7 @@ fn build(
     ctx: &Context,
     layout: &PipelineLayout,
     d: &PipelineDesc,
-    vs: vk::ShaderModule,
-    fs: Option<vk::ShaderModule>,
+    modules: &[(vk::ShaderStageFlags, vk::ShaderModule)],
 ) -> Result<vk::Pipeline> {
     let entries: Vec<_> = (0..d.specialization.len() as u32)
         .map(|i| vk::SpecializationMapEntry {
@@ -451,19 +464,16 @@ fn build(
     let specialization = vk::SpecializationInfo::default()
         .map_entries(&entries)
         .data(bytemuck::cast_slice(&d.specialization));
-    let mut stages = vec![vk::PipelineShaderStageCreateInfo::default()
-        .stage(vk::ShaderStageFlags::VERTEX)
-        .module(vs)
-        .name(c"main")];
-    if let Some(fs) = fs {
-        stages.push(
+    let stages: Vec<_> = modules
+        .iter()
+        .map(|&(stage, module)| {
             vk::PipelineShaderStageCreateInfo::default()
-                .stage(vk::ShaderStageFlags::FRAGMENT)
-                .module(fs)
+                .stage(stage)
+                .module(module)
                 .name(c"main")
-                .specialization_info(&specialization),
-        );
-    }
+                .specialization_info(&specialization)
+        })
+        .collect();
     let (bindings, attributes): (Vec<_>, Vec<_>) = match d.vertex_input {
         VertexInput::None => (vec![], vec![]),
         VertexInput::PositionNormal => (
