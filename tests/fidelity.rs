@@ -285,3 +285,56 @@ fn a_flat_primitive_floor_is_one_colour() {
         0.1,
     );
 }
+
+/// S1 and S2 evaluated before the fragment stage (flat once per triangle with its polygon's
+/// centre and normal, Gouraud once per vertex; include/vertex_terms.glsl) give the pixels
+/// the per-pixel evaluation of the triangle's corners gives, with shadowed lights (each
+/// term multiplied by its per-pixel visibility), at 1 and 4 samples. The per-pixel path is
+/// what a step takes with more shadowed lights than MAX_PER_VERTEX_LIGHTS: the same scene
+/// with extra lights of zero intensity renders through it, and must not change a pixel by
+/// more than one code.
+#[test]
+fn terms_before_the_fragment_stage_equal_the_per_pixel_evaluation() {
+    for shading in [Shading::Flat, Shading::Gouraud] {
+        for msaa in [1, 4] {
+            let mut s = shadow_stage(96, false);
+            s.render.shading = shading;
+            s.render.msaa = msaa;
+            s.lights.push(stage_light("point", ShadowTechnique::Pcf));
+            s.lights.push(stage_light("spot", ShadowTechnique::Map));
+            s.lights
+                .push(stage_light("directional", ShadowTechnique::None));
+            for l in &mut s.lights {
+                l.shadow_map_size = 256;
+            }
+            let per_vertex = common::render(&s);
+            let extra = senka::config::MAX_PER_VERTEX_LIGHTS as usize;
+            for _ in 0..extra {
+                s.lights.push(Light {
+                    intensity: Vec3::ZERO,
+                    ..stage_light("point", ShadowTechnique::Pcf)
+                });
+            }
+            let per_pixel = common::render(&s);
+            let what = format!("{shading:?}, msaa {msaa}");
+            let mut worst = 0;
+            for (a, b) in per_vertex.pixels.iter().zip(&per_pixel.pixels) {
+                for c in 0..3 {
+                    worst = worst.max((a[c] as i32 - b[c] as i32).abs());
+                }
+            }
+            assert!(
+                worst <= 1,
+                "{what}: per-vertex and per-pixel differ by {worst}/255"
+            );
+            // The shadows are there: the floor under the cube is darker than the open floor.
+            let lit: Vec<u8> = per_vertex.pixels.iter().map(|p| p[0]).collect();
+            let (min, max) = (lit.iter().min().unwrap(), lit.iter().max().unwrap());
+            assert!(
+                max - min > 60,
+                "{what}: a scene with light and shadow ({min}..{max})"
+            );
+            println!("{what}: max difference {worst}/255");
+        }
+    }
+}

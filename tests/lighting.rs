@@ -241,8 +241,13 @@ fn two_sided_materials_are_lit_from_behind() {
         let visible = gpu.pixels.iter().filter(|p| **p != [0, 0, 0]).count();
         if two_sided {
             assert!(visible > 1000, "the two-sided back face shows");
-            // Measured: all 4096 px compared, none masked.
-            assert_matches_reference("two-sided back face", &s, 2, 3500, 0.005);
+            // Measured: all 4096 px compared, none masked. Flat and Gouraud evaluate the
+            // back side's terms before the fragment stage (include/vertex_terms.glsl).
+            for shading in [Shading::Phong, Shading::Gouraud, Shading::Flat] {
+                s.render.shading = shading;
+                let what = format!("two-sided back face, {shading:?}");
+                assert_matches_reference(&what, &s, 2, 3500, 0.005);
+            }
         } else {
             assert_eq!(visible, 0, "a one-sided plane seen from behind is culled");
         }

@@ -334,17 +334,23 @@ fn build_lit(
 /// per pixel (`fragment[0]`, or `[1]` when a flat or Gouraud surface fetches its triangle);
 /// a flat or Gouraud variant evaluates its terms per vertex (gouraud.vert) or per triangle
 /// (flat.geom) and the fragment stage multiplies by visibility (`[2]`).
+///
+/// A geometry stage moves llvmpipe's vertex pipeline off the path the depth step takes, and
+/// the depth it rasterises is no longer bit-equal to that step's (measured: depth EQUAL then
+/// fails on whole triangles at 4 samples), so flat uses it only in the one-pass frame,
+/// whose own depth test is LESS; steps that test EQUAL evaluate flat per pixel.
 fn forward_shaders(
     desc: PipelineDesc,
     variant: Variant,
     fragment: [&'static [u8]; 3],
 ) -> PipelineDesc {
+    let equal = desc.tests_depth_equal();
     match variant.per_vertex() {
         Some(Shading::Gouraud) => desc.shaders(shaders::GOURAUD_VERT, Some(fragment[2])),
-        Some(_) => desc
+        Some(Shading::Flat) if !equal => desc
             .shaders(shaders::SCENE_VERT, Some(fragment[2]))
             .geometry(shaders::FLAT_GEOM),
-        None => desc.shaders(
+        _ => desc.shaders(
             shaders::SCENE_VERT,
             Some(shaders::for_shadings(
                 variant.shadings,

@@ -283,6 +283,11 @@ impl PipelineDesc {
         self
     }
 
+    /// Whether it draws only where the depth equals an earlier step's.
+    pub fn tests_depth_equal(&self) -> bool {
+        self.depth_test == Some(vk::CompareOp::EQUAL)
+    }
+
     pub fn geometry(mut self, geometry: &'static [u8]) -> PipelineDesc {
         self.geometry_shader = Some(geometry);
         self
