@@ -5,7 +5,8 @@
 //! fills a 512x512 image under 16 unshadowed point lights, and under 4 point lights with
 //! PCF shadow maps, with each shading model, interleaved frame by frame, and prints the
 //! medians of the GPU time of the steps that evaluate lights (`--stats` names starting with
-//! `lighting`) and their ratios to Phong. Goals: with 16 unshadowed lights Gouraud and flat
+//! `lighting`) and their ratios to Phong; and, for scale, the 4 lights without shadows.
+//! Goals: with 16 unshadowed lights Gouraud and flat
 //! <= 0.25x Phong; with 4 PCF lights Gouraud <= 0.8x Phong.
 
 mod common;
@@ -82,6 +83,14 @@ fn main() {
             0.25,
         ),
         ("4 PCF lights", 4, ShadowTechnique::Pcf, 0.8, f64::INFINITY),
+        // No goal: what the 4 PCF lights' terms cost without their visibility.
+        (
+            "4 unshadowed lights",
+            4,
+            ShadowTechnique::None,
+            f64::INFINITY,
+            f64::INFINITY,
+        ),
     ];
     let mut cases = vec![];
     for (name, n, shadow, ..) in setups {
@@ -104,10 +113,12 @@ fn main() {
         let (g, f) = (gouraud / phong, flat / phong);
         println!("| {name} | {phong:.2} | {gouraud:.2} | {flat:.2} | {g:.3} | {f:.3} |");
         let met = |r: f64, goal: f64| if r <= goal { "MET" } else { "MISSED" };
-        verdicts.push(format!(
-            "{name}: Gouraud {g:.3}x Phong (goal <= {gouraud_goal}: {})",
-            met(g, *gouraud_goal)
-        ));
+        if gouraud_goal.is_finite() {
+            verdicts.push(format!(
+                "{name}: Gouraud {g:.3}x Phong (goal <= {gouraud_goal}: {})",
+                met(g, *gouraud_goal)
+            ));
+        }
         if flat_goal.is_finite() {
             verdicts.push(format!(
                 "{name}: flat {f:.3}x Phong (goal <= {flat_goal}: {})",

@@ -76,6 +76,7 @@ vec3 light_sum(Surface s, vec3 plane_normal, vec3 n_visibility, uint first, uint
 // stage (include/vertex_terms.glsl, the fragment's interpolated `terms_front` and
 // `terms_back`): what is left per pixel is each shadowed light's visibility.
 vec3 per_vertex_light_sum(vec3 world, vec3 plane_normal, vec3 n_visibility, bool casts_shadows, bool front) {
+    front = front || !VARIANT_TWO_SIDED; // one-sided: the back is culled
     vec3 total = front ? terms_front[0] : terms_back[0];
     if (VARIANT_SHADOWS) {
         [[unroll]] for (uint k = 0u; k < VARIANT_LIGHT_COUNT; ++k) {

@@ -14,6 +14,7 @@ layout(constant_id = 5) const bool VARIANT_ATTENUATION = true; // some light att
 // (ids 6-8: output.glsl)
 layout(constant_id = 9) const bool VARIANT_RANGE = true; // some light has a range
 layout(constant_id = 10) const uint VARIANT_LIGHT_COUNT = 0u; // lights per step; 0: pc.light_count
+layout(constant_id = 11) const bool VARIANT_TWO_SIDED = true; // some surface is two-sided
 
 bool variant_has_kind(uint kind) {
     return (VARIANT_LIGHT_KINDS & (1u << kind)) != 0u;

@@ -33,10 +33,12 @@ void vertex_terms(vec3 p, vec3 n, out vec3 slots[TERM_SLOTS]) {
 }
 
 // Both sides' terms: the back's only for two-sided materials (a one-sided surface seen from
-// behind is culled), whose normals turn toward the viewer.
+// behind is culled), whose normals turn toward the viewer. The variant says whether any
+// surface it draws is two-sided: llvmpipe would evaluate the back's terms for every vertex,
+// branch or not.
 void vertex_terms_both_sides(vec3 p, vec3 n, out vec3 front[TERM_SLOTS], out vec3 back[TERM_SLOTS]) {
     vertex_terms(p, n, front);
-    if ((draw.material.info.y & 1u) != 0u) {
+    if (VARIANT_TWO_SIDED && (draw.material.info.y & 1u) != 0u) {
         vertex_terms(p, -n, back);
     } else {
         back = front;

@@ -19,7 +19,7 @@ pub use gpu_layout::{
     GpuDraw, GpuFrame, GpuLight, GpuMaterial, GpuObject, GpuShadowLayer, GpuView, Push,
 };
 pub use packet::{
-    needs_stencil, uses_map, AtlasDesc, Draw, DrawClass, FramePacket, FrontFace, Output,
+    needs_stencil, uses_map, AtlasDesc, Draw, DrawClass, DrawGroup, FramePacket, FrontFace, Output,
     ShadowLayerJob, SortKey, View, CAMERA_VIEW,
 };
 pub use scene_data::{Placement, SceneData, VolumeGeometry, FLOATS_PER_VERTEX};

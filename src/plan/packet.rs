@@ -53,19 +53,32 @@ pub enum DrawClass {
     Transparent = 1,
 }
 
+/// The draws one forward pipeline variant serves: its BRDF and shading model, and whether
+/// its materials are two-sided (flat and Gouraud then evaluate both sides' terms before
+/// the fragment stage, include/vertex_terms.glsl).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct DrawGroup {
+    pub brdf: Brdf,
+    pub shading: Shading,
+    pub two_sided: bool,
+}
+
 /// The order draws are issued in: opaque before transparent; opaque grouped by shader
-/// variant (BRDF, shading model) and then near to far (early depth rejects hidden
+/// variant (BRDF, shading model, two-sidedness) and then near to far (early depth rejects hidden
 /// fragments before they are shaded); transparent far to near (T4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct SortKey(pub u64);
 
 impl SortKey {
-    pub fn new(class: DrawClass, brdf: Brdf, shading: Shading, view_depth: f32) -> SortKey {
+    pub fn new(class: DrawClass, group: DrawGroup, view_depth: f32) -> SortKey {
         // Non-negative floats order like their bits; far to near inverts them.
         let depth = view_depth.max(0.0).to_bits() as u64;
         let key = match class {
             DrawClass::Opaque => {
-                (brdf.gpu_code() as u64) << 40 | (shading.gpu_code() as u64) << 36 | depth
+                (group.brdf.gpu_code() as u64) << 40
+                    | (group.shading.gpu_code() as u64) << 36
+                    | (group.two_sided as u64) << 35
+                    | depth
             }
             DrawClass::Transparent => u32::MAX as u64 - depth,
         };
@@ -89,12 +102,10 @@ pub struct Draw {
     pub index_count: u32,
     pub first_index: u32,
     pub base_vertex: i32,
-    pub two_sided: bool,
     /// det(model) < 0: the winding that faces the view flips.
     pub mirrored: bool,
     pub casts_shadows: bool,
-    pub brdf: Brdf,
-    pub shading: Shading,
+    pub group: DrawGroup,
 }
 
 /// A shadow-map layer to render.
@@ -143,8 +154,8 @@ pub struct FramePacket {
     pub draw_records: Vec<GpuDraw>,
     /// In `SortKey` order.
     pub draws: Vec<Draw>,
-    /// The distinct (BRDF, shading) pairs of the opaque draws, in draw order.
-    pub draw_groups: Vec<(Brdf, Shading)>,
+    /// The distinct groups of the opaque draws, in draw order.
+    pub draw_groups: Vec<DrawGroup>,
     pub shadow_layers: Vec<GpuShadowLayer>,
     pub layer_jobs: Vec<ShadowLayerJob>,
     pub atlas: Option<AtlasDesc>,
@@ -344,29 +355,31 @@ impl FramePacket {
                 material: data.materials[o.material],
             });
             let material = scene.material_of(o);
-            let (brdf, shading) = (material.brdf, scene.shading_of(o));
+            let group = DrawGroup {
+                brdf: material.brdf,
+                shading: scene.shading_of(o),
+                two_sided: material.two_sided,
+            };
             // The view depth of the object's centre: enough to order whole objects.
             let centre = o.mesh.bounds().transformed(&o.model).center();
             let depth = -view.transform_point3(centre).z;
             self.draws.push(Draw {
                 // Transparent materials are drawn opaque until T2-T4 are built.
-                key: SortKey::new(DrawClass::Opaque, brdf, shading, depth),
+                key: SortKey::new(DrawClass::Opaque, group, depth),
                 object: i as u32,
                 index_count: p.index_count,
                 first_index: p.first_index,
                 base_vertex: p.base_vertex as i32,
-                two_sided: material.two_sided,
                 mirrored: o.model.determinant() < 0.0,
                 casts_shadows: o.casts_shadows,
-                brdf,
-                shading,
+                group,
             });
         }
         self.draws.sort_by_key(|d| d.key);
         self.draw_groups.clear();
         for d in &self.draws {
-            if self.draw_groups.last() != Some(&(d.brdf, d.shading)) {
-                self.draw_groups.push((d.brdf, d.shading));
+            if self.draw_groups.last() != Some(&d.group) {
+                self.draw_groups.push(d.group);
             }
         }
     }

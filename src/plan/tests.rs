@@ -242,25 +242,30 @@ fn views_and_sort_keys() {
         .all(|d| d.key.class() == DrawClass::Opaque));
     let near = SortKey::new(
         DrawClass::Transparent,
-        crate::codes::Brdf::Phong,
-        crate::codes::Shading::Phong,
+        group(crate::codes::Brdf::Phong, crate::codes::Shading::Phong),
         1.0,
     );
     let far = SortKey::new(
         DrawClass::Transparent,
-        crate::codes::Brdf::Phong,
-        crate::codes::Shading::Phong,
+        group(crate::codes::Brdf::Phong, crate::codes::Shading::Phong),
         9.0,
     );
     assert!(far < near, "transparent draws go far to near");
     let opaque_far = SortKey::new(
         DrawClass::Opaque,
-        crate::codes::Brdf::Lambert,
-        crate::codes::Shading::Flat,
+        group(crate::codes::Brdf::Lambert, crate::codes::Shading::Flat),
         1e9,
     );
     assert!(
         opaque_far < far,
         "every opaque draw before any transparent one"
     );
+}
+
+fn group(brdf: crate::codes::Brdf, shading: crate::codes::Shading) -> super::DrawGroup {
+    super::DrawGroup {
+        brdf,
+        shading,
+        two_sided: false,
+    }
 }

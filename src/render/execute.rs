@@ -62,11 +62,7 @@ pub fn record(
         move |d: &Draw| {
             pipelines.lit(
                 pass,
-                Variant::new(
-                    lights.as_ref(),
-                    std::slice::from_ref(&(d.brdf, d.shading)),
-                    output,
-                ),
+                Variant::new(lights.as_ref(), std::slice::from_ref(&d.group), output),
             )
         }
     };
@@ -89,7 +85,7 @@ pub fn record(
             }
             Step::DepthAmbient { view, gbuffer } => {
                 let pipeline_of = |d: &Draw| match (gbuffer, &fixed.gbuffer) {
-                    (true, Some([phong, _])) if d.shading == Shading::Phong => phong,
+                    (true, Some([phong, _])) if d.group.shading == Shading::Phong => phong,
                     (true, Some([_, triangles])) => triangles,
                     _ => &fixed.depth_ambient,
                 };

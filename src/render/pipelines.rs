@@ -6,12 +6,12 @@
 //! use (llvmpipe runs every branch).
 
 use super::shaders;
-use crate::codes::{Brdf, DebugView, Shading};
+use crate::codes::{DebugView, Shading};
 use crate::config::{
     MAX_PER_VERTEX_LIGHTS, MAX_UNROLLED_LIGHTS, SHADOW_MAP_DEPTH_BIAS_CONSTANT,
     SHADOW_MAP_DEPTH_BIAS_SLOPE,
 };
-use crate::plan::{FramePacket, FramePlan, LightSet, Output, Step, Surfaces};
+use crate::plan::{DrawGroup, FramePacket, FramePlan, LightSet, Output, Step, Surfaces};
 use crate::vk::{
     formats, Blend, ColorTarget, Context, Format, Pipeline, PipelineDesc, PipelineLayout,
 };
@@ -36,8 +36,8 @@ impl OutputVariant {
     }
 
     /// Constants 0-5, 9 and 10 (variant.glsl) unset, 6-8 this output's.
-    fn constants(&self) -> [u32; 11] {
-        let mut c = [0; 11];
+    fn constants(&self) -> [u32; 12] {
+        let mut c = [0; 12];
         c[6..9].copy_from_slice(&[self.debug, self.tonemap, self.encoding]);
         c
     }
@@ -56,16 +56,14 @@ pub struct Variant {
     pub shadows: bool,
     /// The step's light count when it is fixed in the shader (0: read at run time).
     pub count: u32,
+    /// Some surface is two-sided: flat and Gouraud evaluate both sides' terms.
+    pub two_sided: bool,
     pub output: OutputVariant,
 }
 
 impl Variant {
     /// For `lights` (none: the ambient term alone) on surfaces of these models.
-    pub fn new(
-        lights: Option<&LightSet>,
-        groups: &[(Brdf, Shading)],
-        output: OutputVariant,
-    ) -> Variant {
+    pub fn new(lights: Option<&LightSet>, groups: &[DrawGroup], output: OutputVariant) -> Variant {
         let none = LightSet {
             first: 0,
             count: 0,
@@ -77,8 +75,9 @@ impl Variant {
         };
         let s = lights.unwrap_or(&none);
         Variant {
-            brdfs: groups.iter().fold(0, |m, g| m | 1 << g.0.gpu_code()),
-            shadings: groups.iter().fold(0, |m, g| m | 1 << g.1.gpu_code()),
+            brdfs: groups.iter().fold(0, |m, g| m | 1 << g.brdf.gpu_code()),
+            shadings: groups.iter().fold(0, |m, g| m | 1 << g.shading.gpu_code()),
+            two_sided: groups.iter().any(|g| g.two_sided),
             kinds: s.kinds,
             attenuation: s.attenuation,
             range: s.range,
@@ -109,7 +108,7 @@ impl Variant {
     }
 
     /// The constants of variant.glsl and output.glsl, in constant_id order.
-    fn constants(&self) -> [u32; 11] {
+    fn constants(&self) -> [u32; 12] {
         let flags = [self.shadow_maps, self.shadows, self.attenuation].map(u32::from);
         let mut c = self.output.constants();
         c[..6].copy_from_slice(&[
@@ -122,6 +121,7 @@ impl Variant {
         ]);
         c[9] = self.range as u32;
         c[10] = self.count;
+        c[11] = self.two_sided as u32;
         c
     }
 }

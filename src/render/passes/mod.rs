@@ -77,7 +77,7 @@ pub fn draw_objects<'p>(
         }
         records.bind(cmd, d.object, view);
         let clockwise = d.mirrored != (view_front == FrontFace::Clockwise);
-        cmd.set_faces(d.two_sided || culling == Culling::None, clockwise);
+        cmd.set_faces(d.group.two_sided || culling == Culling::None, clockwise);
         // SAFETY: `d` comes from the packet of the scene whose buffers are bound: its range
         // and base vertex are where `SceneData::new` packed the object's mesh, whose
         // indices name its own vertices (`plan/scene_data.rs`), and `d.object` indexes the
