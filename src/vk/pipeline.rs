@@ -389,22 +389,18 @@ impl Pipeline {
             (vk::ShaderStageFlags::FRAGMENT, desc.fragment_shader, "fs"),
         ];
         let mut modules = vec![];
-        let mut result = Ok(vk::Pipeline::null());
-        for (stage, code, suffix) in stages {
-            let Some(code) = code else { continue };
-            match shader_module(ctx, code, &format!("{} {suffix}", desc.name)) {
-                Ok(m) => modules.push((stage, m)),
-                Err(e) => {
-                    result = Err(e);
-                    break;
+        let mut make = || -> Result<vk::Pipeline> {
+            for (stage, code, suffix) in stages {
+                if let Some(code) = code {
+                    let name = format!("{} {suffix}", desc.name);
+                    modules.push((stage, shader_module(ctx, code, &name)?));
                 }
             }
-        }
-        if result.is_ok() {
-            result = build(ctx, layout, desc, &modules);
-        }
-        // SAFETY: modules are only needed during pipeline creation, and no pipeline was
-        // built from them when creating one failed.
+            build(ctx, layout, desc, &modules)
+        };
+        let result = make();
+        // SAFETY: a module is needed only while a pipeline is created from it; the
+        // pipeline (if any was made) does not refer to it afterwards.
         unsafe {
             for (_, m) in modules {
                 device.destroy_shader_module(m, None);
