@@ -14,11 +14,10 @@ mod common;
 #[path = "../tests/common/scenes.rs"]
 mod scenes;
 
-use scenes::{shadow_stage, stage_light};
+use scenes::{moving_stage, moving_stage_at};
 use senka::render::{RenderOptions, Renderer};
-use senka::scene::{LightKind, Scene, ShadowTechnique};
+use senka::scene::Scene;
 use std::collections::VecDeque;
-use std::f32::consts::TAU;
 use std::time::Instant;
 
 const SIZE: u32 = 64;
@@ -40,25 +39,11 @@ fn rss_kib() -> u64 {
 }
 
 fn scene() -> Scene {
-    let mut s = shadow_stage(SIZE, true);
-    let mut pcf = stage_light("point", ShadowTechnique::Pcf);
-    pcf.shadow_map_size = 128;
-    s.lights.push(pcf);
-    s.lights
-        .push(stage_light("directional", ShadowTechnique::Volume));
-    s
+    moving_stage(SIZE, 128)
 }
 
 fn at_frame(base: &Scene, i: usize) -> Scene {
-    let mut s = base.clone();
-    let t = TAU * (i % PERIOD) as f32 / PERIOD as f32;
-    if let LightKind::Point { position } = &mut s.lights[0].kind {
-        *position = glam::Vec3::new(1.2 * t.cos(), 2.1 + 0.3 * (2.0 * t).sin(), 1.2 * t.sin());
-    }
-    if let LightKind::Directional { direction } = &mut s.lights[1].kind {
-        *direction = glam::Vec3::new(0.7 * t.cos(), -1.0, 0.45 + 0.3 * t.sin()).normalize();
-    }
-    s
+    moving_stage_at(base, i, PERIOD)
 }
 
 fn main() {

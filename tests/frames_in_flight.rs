@@ -8,63 +8,33 @@
 
 mod common;
 
-use common::scenes::{shadow_stage, stage_light};
+use common::scenes::{moving_stage, moving_stage_at, shadow_stage, stage_light};
 use glam::Vec3;
 use senka::render::{RenderOptions, Renderer};
-use senka::scene::{LightKind, Scene, ShadowTechnique};
-use senka::vk::{Context, ContextOptions};
+use senka::scene::{Scene, ShadowTechnique};
 use std::collections::VecDeque;
 
 /// A renderer of its own with validation and synchronisation validation on.
 fn renderer() -> Renderer {
-    common::enable_sync_validation();
-    let ctx = Context::new(&ContextOptions {
-        validation: true,
-        // Tests pin lavapipe: a machine with a GPU must not change them.
-        device: Some("llvmpipe".into()),
-    })
-    .unwrap_or_else(|e| {
-        panic!("GPU tests need a Vulkan device and the validation layer: {e}\nfix: apt-get install mesa-vulkan-drivers vulkan-validationlayers")
-    });
-    Renderer::new(&ctx).expect("renderer")
+    Renderer::new(&common::validating_context()).expect("renderer")
 }
 
 fn assert_no_messages(r: &Renderer, what: &str) {
-    let messages = r.context().take_validation_messages();
-    assert!(
-        messages.is_empty(),
-        "{what}: {} validation message(s):\n{}",
-        messages.len(),
-        messages.join("\n")
-    );
+    common::assert_no_messages(r.context().take_validation_messages(), what);
 }
 
-/// The stage with a PCF point light and a volume directional light, and a dim unshadowed
-/// fill light, at `size` pixels.
+/// The moving stage with a dim unshadowed fill light, at `size` pixels.
 fn moving_scene(size: u32) -> Scene {
-    let mut s = shadow_stage(size, true);
-    let mut pcf = stage_light("point", ShadowTechnique::Pcf);
-    pcf.shadow_map_size = 256;
-    s.lights.push(pcf);
-    s.lights
-        .push(stage_light("directional", ShadowTechnique::Volume));
+    let mut s = moving_stage(size, 256);
     let mut fill = stage_light("spot", ShadowTechnique::None);
     fill.intensity = Vec3::splat(0.3);
     s.lights.push(fill);
     s
 }
 
-/// Frame `i`'s state: the point light circles the stage, the directional light sweeps.
+/// Frame `i`'s state: the lights move every frame, one period over the whole run.
 fn at_frame(base: &Scene, i: usize) -> Scene {
-    let mut s = base.clone();
-    let t = i as f32 * 0.031;
-    if let LightKind::Point { position } = &mut s.lights[0].kind {
-        *position = Vec3::new(1.2 * t.cos(), 2.1 + 0.3 * (3.0 * t).sin(), 1.2 * t.sin());
-    }
-    if let LightKind::Directional { direction } = &mut s.lights[1].kind {
-        *direction = Vec3::new(0.7 * (2.0 * t).cos(), -1.0, 0.45 + 0.3 * t.sin()).normalize();
-    }
-    s
+    moving_stage_at(base, i, 200)
 }
 
 #[test]

@@ -867,11 +867,7 @@ fn an_allocation_larger_than_the_heap_says_what_was_asked_and_what_to_lower() {
     );
     assert_eq!(entries(&dir), ["s.toml"], "nothing written");
     // The library reports the same typed error, with validation on and silent.
-    let ctx = senka::vk::Context::new(&senka::vk::ContextOptions {
-        validation: true,
-        device: Some("llvmpipe".into()),
-    })
-    .unwrap();
+    let ctx = common::validating_context();
     let mut renderer = senka::render::Renderer::new(&ctx).unwrap();
     let parsed = senka::scene::parse(HUGE_ATLAS, &scene).unwrap();
     let e = renderer

@@ -10,12 +10,12 @@
 
 mod common;
 
-use common::scenes::{shadow_stage, stage_light};
+use common::assert_no_messages;
+use common::scenes::{moving_stage, moving_stage_at, shadow_stage, stage_light};
 use senka::render::{RenderOptions, RenderOutput, Renderer};
-use senka::scene::{LightKind, Scene, ShadowTechnique};
-use senka::vk::{Buffer, BufferDesc, Context, ContextOptions, Live, ValidationLog};
+use senka::scene::{Scene, ShadowTechnique};
+use senka::vk::{Buffer, BufferDesc, Context, Live, ValidationLog};
 use std::collections::VecDeque;
-use std::f32::consts::TAU;
 use std::time::Instant;
 
 /// The soak's frame count, and the warm-up after which nothing may be created for good.
@@ -28,62 +28,22 @@ const PERIOD: usize = 50;
 const SIZE: u32 = 64;
 
 /// A context of its own with validation and synchronisation validation on, and a handle on
-/// its messages that outlives it. No device is a failure with the fix, never a skip.
+/// its messages that outlives it.
 fn context() -> (Context, ValidationLog) {
-    // The loader reads the variable when an instance is made: set once, before the first.
-    static SYNC_VALIDATION: std::sync::Once = std::sync::Once::new();
-    SYNC_VALIDATION.call_once(|| {
-        std::env::set_var(
-            "VK_LAYER_ENABLES",
-            "VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT",
-        )
-    });
-    let ctx = Context::new(&ContextOptions {
-        validation: true,
-        // Tests pin lavapipe: a machine with a GPU must not change them.
-        device: Some("llvmpipe".into()),
-    })
-    .unwrap_or_else(|e| {
-        panic!("GPU tests need a Vulkan device and the validation layer: {e}\nfix: apt-get install mesa-vulkan-drivers vulkan-validationlayers")
-    });
+    let ctx = common::validating_context();
     let log = ctx.validation_log().expect("validation is on");
     (ctx, log)
 }
 
-fn assert_no_messages(messages: Vec<String>, what: &str) {
-    assert!(
-        messages.is_empty(),
-        "{what}: {} validation message(s):\n{}",
-        messages.len(),
-        messages.join("\n")
-    );
-}
-
-/// The stage at `size` pixels with a PCF point light and a volume directional light: two
-/// shadow techniques, a shadow map and per-frame volume extraction. At 64x64 its 4.6k
-/// triangles make it a G-buffer frame (config.rs, DEFERRED_MIN_TRIANGLES_PER_PIXEL).
+/// The moving stage at `size` pixels. At 64x64 its 4.6k triangles make it a G-buffer
+/// frame (config.rs, DEFERRED_MIN_TRIANGLES_PER_PIXEL).
 fn moving_scene(size: u32) -> Scene {
-    let mut s = shadow_stage(size, true);
-    let mut pcf = stage_light("point", ShadowTechnique::Pcf);
-    pcf.shadow_map_size = 128;
-    s.lights.push(pcf);
-    s.lights
-        .push(stage_light("directional", ShadowTechnique::Volume));
-    s
+    moving_stage(size, 128)
 }
 
-/// Frame `i`'s state: both lights move every frame and return to where they started
-/// every [`PERIOD`] frames.
+/// Frame `i`'s state, back where it started every [`PERIOD`] frames.
 fn at_frame(base: &Scene, i: usize) -> Scene {
-    let mut s = base.clone();
-    let t = TAU * (i % PERIOD) as f32 / PERIOD as f32;
-    if let LightKind::Point { position } = &mut s.lights[0].kind {
-        *position = glam::Vec3::new(1.2 * t.cos(), 2.1 + 0.3 * (2.0 * t).sin(), 1.2 * t.sin());
-    }
-    if let LightKind::Directional { direction } = &mut s.lights[1].kind {
-        *direction = glam::Vec3::new(0.7 * t.cos(), -1.0, 0.45 + 0.3 * t.sin()).normalize();
-    }
-    s
+    moving_stage_at(base, i, PERIOD)
 }
 
 /// Submits frames `range` of `base` two in flight, reading each back, and returns the

@@ -9,11 +9,10 @@ mod common;
 use common::scenes::{shadow_stage, stage_light};
 use senka::render::{RenderOptions, Renderer};
 use senka::scene::ShadowTechnique;
-use senka::vk::{strip_barriers_for_negative_control, Context, ContextOptions, ImageUse};
+use senka::vk::{strip_barriers_for_negative_control, ImageUse};
 
 #[test]
 fn frames_missing_a_barrier_are_reported() {
-    common::enable_sync_validation();
     let mut s = shadow_stage(64, false);
     let mut map = stage_light("point", ShadowTechnique::Map);
     map.shadow_map_size = 128;
@@ -37,11 +36,7 @@ fn frames_missing_a_barrier_are_reported() {
     ];
     let mut report = vec![];
     for (from, to, reported) in cases {
-        let ctx = Context::new(&ContextOptions {
-            validation: true,
-            device: Some("llvmpipe".into()),
-        })
-        .expect("a Vulkan device with the validation layer");
+        let ctx = common::validating_context();
         let mut r = Renderer::new(&ctx).expect("renderer");
         strip_barriers_for_negative_control(Some((from, to)));
         let rendered = r.render(&s, &RenderOptions::default());

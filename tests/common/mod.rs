@@ -26,20 +26,32 @@ pub fn enable_sync_validation() {
     });
 }
 
-/// The test binary's renderer, with validation and synchronisation validation on. No Vulkan
-/// device is a failure with the fix, never a skip.
-fn renderer() -> &'static Mutex<Renderer> {
-    RENDERER.get_or_init(|| {
-        enable_sync_validation();
-        let ctx = Context::new(&ContextOptions {
-            validation: true,
-            // Tests and goldens pin lavapipe: a machine with a GPU must not change them.
-            device: Some("llvmpipe".into()),
-        }).unwrap_or_else(|e| {
-            panic!("GPU tests need a Vulkan device and the validation layer: {e}\nfix: apt-get install mesa-vulkan-drivers vulkan-validationlayers")
-        });
-        Mutex::new(Renderer::new(&ctx).expect("renderer"))
+/// A context of its own with validation and synchronisation validation on, pinned to
+/// lavapipe (a machine with a GPU must not change the tests). No Vulkan device is a
+/// failure with the fix, never a skip.
+pub fn validating_context() -> Context {
+    enable_sync_validation();
+    Context::new(&ContextOptions {
+        validation: true,
+        device: Some("llvmpipe".into()),
+    }).unwrap_or_else(|e| {
+        panic!("GPU tests need a Vulkan device and the validation layer: {e}\nfix: apt-get install mesa-vulkan-drivers vulkan-validationlayers")
     })
+}
+
+/// Fails the test on any validation message, naming what was being done.
+pub fn assert_no_messages(messages: Vec<String>, what: &str) {
+    assert!(
+        messages.is_empty(),
+        "{what}: {} validation message(s):\n{}",
+        messages.len(),
+        messages.join("\n")
+    );
+}
+
+/// The test binary's renderer.
+fn renderer() -> &'static Mutex<Renderer> {
+    RENDERER.get_or_init(|| Mutex::new(Renderer::new(&validating_context()).expect("renderer")))
 }
 
 /// Renders with the ash backend and fails on any validation message.
@@ -47,13 +59,7 @@ pub fn render_with(scene: &Scene, options: &RenderOptions) -> RenderOutput {
     let mut r = renderer().lock().unwrap_or_else(|p| p.into_inner());
     let _ = r.context().take_validation_messages();
     let out = r.render(scene, options).expect("ash render");
-    let messages = r.context().take_validation_messages();
-    assert!(
-        messages.is_empty(),
-        "{} validation message(s):\n{}",
-        messages.len(),
-        messages.join("\n")
-    );
+    assert_no_messages(r.context().take_validation_messages(), "render");
     out
 }
 

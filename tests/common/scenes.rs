@@ -190,3 +190,30 @@ pub fn add_model(scene: &mut Scene, file: &str, height: f32, at: Vec3, material:
     }
     first
 }
+
+/// The stage of the many-frame runs (frames in flight, soak, the RSS benchmark): the shadow
+/// stage with its torus, a PCF point light (a `map_size` cube map) and a volume directional
+/// light: two shadow techniques, a shadow map and per-frame volume extraction each frame.
+pub fn moving_stage(size: u32, map_size: u32) -> Scene {
+    let mut s = shadow_stage(size, true);
+    let mut pcf = stage_light("point", ShadowTechnique::Pcf);
+    pcf.shadow_map_size = map_size;
+    s.lights.push(pcf);
+    s.lights
+        .push(stage_light("directional", ShadowTechnique::Volume));
+    s
+}
+
+/// Frame `i` of [`moving_stage`]: the point light circles the stage and the directional
+/// light sweeps, both moving every frame and back where they started every `period` frames.
+pub fn moving_stage_at(base: &Scene, i: usize, period: usize) -> Scene {
+    let mut s = base.clone();
+    let t = std::f32::consts::TAU * (i % period) as f32 / period as f32;
+    if let LightKind::Point { position } = &mut s.lights[0].kind {
+        *position = Vec3::new(1.2 * t.cos(), 2.1 + 0.3 * (2.0 * t).sin(), 1.2 * t.sin());
+    }
+    if let LightKind::Directional { direction } = &mut s.lights[1].kind {
+        *direction = Vec3::new(0.7 * t.cos(), -1.0, 0.45 + 0.3 * t.sin()).normalize();
+    }
+    s
+}
