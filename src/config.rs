@@ -31,6 +31,11 @@ pub const VOLUME_CAP_DEPTH_BIAS: f32 = 8.0 / (1u32 << 24) as f32;
 pub const STENCIL_VOLUME_COUNT_MASK: u32 = 0x3f;
 /// Stencil bit marking receivers of planar projective shadows (D1).
 pub const STENCIL_PLANAR_RECEIVER_BIT: u32 = 0x40;
+/// D1: a planar light no higher above a receiver's plane than this (world units, or for a
+/// directional light the cosine of its elevation) casts no shadow on it: `M` is singular
+/// when the light is in the plane, and nearly so just off it (the reference's shadow rays
+/// then graze the plane too).
+pub const PLANAR_MIN_LIGHT_HEIGHT: f32 = 1e-4;
 /// Stencil bit marking mirror surfaces (L1 reflections).
 pub const STENCIL_MIRROR_BIT: u32 = 0x80;
 

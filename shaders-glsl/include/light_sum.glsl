@@ -21,7 +21,9 @@ vec3 facing_plane_normal(vec3 world) {
 // shadow-map lookup offsets along, `casts_shadows` the surface's object's flag.
 float light_visibility(Light light, vec3 position, vec3 plane_normal, vec3 n_visibility, bool casts_shadows) {
     uint technique = light.info.y;
-    if (VARIANT_SHADOWS && technique != SHADOW_NONE && casts_shadows
+    // D1 shadows receivers alone, through the stencil: a planar light leaves every other
+    // surface unshadowed, its polygons facing away included, as the reference does.
+    if (VARIANT_SHADOWS && technique != SHADOW_NONE && technique != SHADOW_PLANAR && casts_shadows
             && !faces_light(light, position, plane_normal)) {
         // A caster's polygon whose plane faces away from the light lies in its own shadow,
         // as a shadow ray from it would find; the stencil alone cannot say so here: this

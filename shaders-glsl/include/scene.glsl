@@ -70,6 +70,7 @@ layout(std140, set = 3, binding = 1) uniform ViewBlock {
     mat4 view_proj;             // world -> clip space
     vec4 eye;                   // xyz: V points toward it
     vec4 clip_plane;            // dot(clip_plane, (p, 1)) < 0 is clipped
+    vec4 clip_plane_2;          // a second one: planar-shadow views only (planar.vert)
 } view;
 
 // Per-step constants: the lights a lighting step loops over.

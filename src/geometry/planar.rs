@@ -1,7 +1,7 @@
 //! Planar (projective) shadows, the lecture's D1 (`docs/lecture.md`, section 4, "D1:
 //! projective (planar) shadows"): the matrix that flattens geometry onto a receiver plane
-//! along the rays from a light. Plain math, no renderer state; the ash backend does not
-//! draw planar shadows yet (docs/lecture.md says so under D1).
+//! along the rays from a light. Plain math, no renderer state; `plan/planar.rs` builds each
+//! receiver's view from it and `render/passes/planar_shadow.rs` draws with that view.
 
 use glam::{Mat4, Vec3, Vec4};
 

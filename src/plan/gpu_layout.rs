@@ -66,8 +66,8 @@ pub struct GpuShadowLayer {
     pub params: Vec4,
 }
 
-/// A view the scene is drawn from: the camera, a light's shadow-map layer, or (later) a
-/// mirror's reflection.
+/// A view the scene is drawn from: the camera, a light's shadow-map layer, the camera
+/// through a planar-shadow flattening (D1), or (later) a mirror's reflection.
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable, Debug, PartialEq)]
 pub struct GpuView {
@@ -77,6 +77,9 @@ pub struct GpuView {
     pub eye: Vec4,
     /// Points p with dot(clip_plane, (p, 1)) < 0 are clipped; (0, 0, 0, 1) clips nothing.
     pub clip_plane: Vec4,
+    /// A second such plane: only a planar-shadow view (D1) uses it, to keep caster points
+    /// no farther from the receiver plane than a point light is (planar.vert).
+    pub clip_plane_2: Vec4,
 }
 
 /// The std140 `FrameBlock`.
@@ -102,7 +105,7 @@ const _: () = assert!(std::mem::size_of::<GpuMaterial>() == 112);
 const _: () = assert!(std::mem::size_of::<GpuObject>() == 160);
 const _: () = assert!(std::mem::size_of::<GpuDraw>() == 272);
 const _: () = assert!(std::mem::size_of::<GpuShadowLayer>() == 80);
-const _: () = assert!(std::mem::size_of::<GpuView>() == 96);
+const _: () = assert!(std::mem::size_of::<GpuView>() == 112);
 const _: () = assert!(std::mem::size_of::<GpuFrame>() == 32);
 // Vulkan guarantees at least 128 bytes of push constants, wgpu's immediates 128 too.
 const _: () = assert!(std::mem::size_of::<Push>() <= 32);

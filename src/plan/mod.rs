@@ -7,6 +7,7 @@
 
 mod gpu_layout;
 mod packet;
+mod planar;
 mod scene_data;
 mod steps;
 mod volumes;
@@ -22,12 +23,13 @@ pub use packet::{
     needs_stencil, uses_map, AtlasDesc, Draw, DrawClass, DrawGroup, FramePacket, FrontFace, Output,
     ShadowLayerJob, SortKey, View, CAMERA_VIEW,
 };
+pub use planar::{receiver_plane, PlanarLightDraws, PlanarReceiver};
 pub use scene_data::{Placement, SceneData, VolumeGeometry, FLOATS_PER_VERTEX};
 pub use steps::{FramePlan, LightSet, Step, StepName, Surfaces};
 pub use volumes::{light_screen_bounds, VolumeDraw, VolumeLightDraws};
 
 use crate::scene::{Scene, ShadowTechnique};
-use crate::{Error, Result};
+use crate::Result;
 
 /// What a frame shows besides the scene itself.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -37,18 +39,23 @@ pub struct RenderOptions {
     pub debug_light: usize,
 }
 
-/// What the scene format describes but no backend draws yet: planar shadows are refused (a
-/// light without its shadows would be a wrong image); transparency, mirrors and textures
-/// draw as opaque, unmirrored, untextured surfaces, with a warning.
+/// What the scene format describes but no backend draws yet: transparency, mirrors and
+/// textures draw as opaque, unmirrored, untextured surfaces, and planar shadows in the
+/// `darken` style as `mask`, with a warning; so does a planar light with no receiver
+/// (D1 shadows only receivers: it lights everything, unshadowed). Nothing is refused
+/// today; the `Result` stays for what a later format key may need to refuse.
 pub fn refuse_or_warn_unbuilt(scene: &Scene) -> Result<()> {
-    if scene
+    let planar = scene
         .lights
         .iter()
-        .any(|l| l.shadow == ShadowTechnique::Planar)
-    {
-        return Err(Error::Unsupported(
-            "planar shadows (D1) are not built yet: use map, pcf or volume".into(),
-        ));
+        .any(|l| l.shadow == ShadowTechnique::Planar);
+    if planar && !scene.objects.iter().any(|o| o.receives_planar_shadows) {
+        log::warn!(
+            "a planar light (D1) with no receiver (receives_planar_shadows = true on a plane) shadows nothing"
+        );
+    }
+    if planar && scene.render.planar_style == crate::scene::PlanarStyle::Darken {
+        log::warn!("planar_style = \"darken\" is drawn as \"mask\": not built yet");
     }
     let used = || scene.objects.iter().map(|o| scene.material_of(o));
     for (unbuilt, what) in [

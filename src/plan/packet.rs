@@ -4,6 +4,7 @@
 //! convention, as a matrix applied to every view.
 
 use super::gpu_layout::{GpuDraw, GpuFrame, GpuLight, GpuObject, GpuShadowLayer, GpuView};
+use super::planar::{self, PlanarLightDraws};
 use super::scene_data::{SceneData, VolumeGeometry};
 use super::volumes::{self, VolumeLightDraws};
 use super::RenderOptions;
@@ -29,6 +30,8 @@ pub struct View {
     pub front_face: FrontFace,
     /// Points with dot(plane, (p, 1)) < 0 are not drawn; (0, 0, 0, 1) keeps everything.
     pub clip_plane: Vec4,
+    /// A second such plane, read by planar.vert alone (D1: the far side of a point light).
+    pub clip_plane_2: Vec4,
 }
 
 impl View {
@@ -39,6 +42,7 @@ impl View {
             view_proj: clip * self.view_proj,
             eye: self.eye.extend(1.0),
             clip_plane: self.clip_plane,
+            clip_plane_2: self.clip_plane_2,
         }
     }
 }
@@ -160,6 +164,8 @@ pub struct FramePacket {
     pub layer_jobs: Vec<ShadowLayerJob>,
     pub atlas: Option<AtlasDesc>,
     pub volume_lights: Vec<VolumeLightDraws>,
+    /// D1: each planar light's receivers, with their flattened views in `views`.
+    pub planar_lights: Vec<PlanarLightDraws>,
     pub volume_indices: Vec<u32>,
     volume_scratch: Vec<u32>,
 }
@@ -210,8 +216,11 @@ impl FramePacket {
             eye: scene.camera.position,
             front_face: FrontFace::CounterClockwise,
             clip_plane: View::NO_CLIP,
+            clip_plane_2: View::NO_CLIP,
         });
         self.pack_shadow_layers(scene, clip);
+        let camera = self.views[CAMERA_VIEW as usize];
+        self.planar_lights = planar::extract(scene, &camera, &mut self.views);
         self.pack_lights(scene);
         self.pack_objects(scene, data);
         self.frame = Some(GpuFrame {
@@ -310,6 +319,7 @@ impl FramePacket {
                     eye: l.position().unwrap_or(Vec3::ZERO),
                     front_face: FrontFace::CounterClockwise,
                     clip_plane: View::NO_CLIP,
+                    clip_plane_2: View::NO_CLIP,
                 });
             }
         }

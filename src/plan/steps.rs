@@ -83,6 +83,15 @@ pub enum Step {
         view: u32,
         clear_first: bool,
     },
+    /// D1: one planar light's shadows on its receivers into the stencil's count bits
+    /// (`FramePacket::planar_lights[planar_light]`): per receiver, its visible pixels
+    /// marked with the planar bit, the casters flattened onto its plane counted once where
+    /// the bit is set, the bit cleared again. `clear_first` zeroes the counts first.
+    StencilPlanar {
+        planar_light: usize,
+        view: u32,
+        clear_first: bool,
+    },
     /// Adds `lights` into the HDR target; `stencilled`: only where the count bits are 0.
     Lighting {
         view: u32,
@@ -126,6 +135,11 @@ impl fmt::Display for StepName<'_> {
                 "light {}: stencil volumes",
                 packet.volume_lights[volume_light].scene_light
             ),
+            Step::StencilPlanar { planar_light, .. } => write!(
+                f,
+                "light {}: stencil planar shadows",
+                packet.planar_lights[planar_light].scene_light
+            ),
             Step::Lighting {
                 scene_light: Some(l),
                 ..
@@ -140,6 +154,23 @@ impl fmt::Display for StepName<'_> {
             Step::Encode { lights: None } => f.write_str("encode"),
             Step::ReadStencil => f.write_str("stencil readback copy"),
             Step::Readback => f.write_str("readback copy"),
+        }
+    }
+}
+
+/// A light whose shadows a stencil step of its own resolves: an index into
+/// `FramePacket::volume_lights` (D3) or `planar_lights` (D1).
+#[derive(Clone, Copy)]
+enum Stencilled {
+    Volume(usize),
+    Planar(usize),
+}
+
+impl Stencilled {
+    fn scene_light(self, packet: &FramePacket) -> usize {
+        match self {
+            Stencilled::Volume(i) => packet.volume_lights[i].scene_light,
+            Stencilled::Planar(i) => packet.planar_lights[i].scene_light,
         }
     }
 }
@@ -180,8 +211,12 @@ impl FramePlan {
                 .map(|l| LightSet::of(packet, l, 1)),
             _ => None,
         };
-        let stencilled: Vec<usize> = (0..packet.volume_lights.len())
-            .filter(|&i| shows(packet.gpu_light[packet.volume_lights[i].scene_light]))
+        // The stencilled lights this frame shows: volume lights, then planar ones (each adds
+        // its own light, so the order changes no pixel).
+        let stencilled: Vec<Stencilled> = (0..packet.volume_lights.len())
+            .map(Stencilled::Volume)
+            .chain((0..packet.planar_lights.len()).map(Stencilled::Planar))
+            .filter(|s| shows(packet.gpu_light[s.scene_light(packet)]))
             .collect();
         let stencil_view = options.debug == Some(DebugView::Stencil);
 
@@ -213,21 +248,35 @@ impl FramePlan {
                     scene_light: None,
                 });
             }
-            for (n, &i) in stencilled.iter().enumerate() {
-                let lv = &packet.volume_lights[i];
-                steps.push(Step::StencilVolumes {
-                    volume_light: i,
-                    view,
-                    clear_first: n > 0,
-                });
+            for (n, &light) in stencilled.iter().enumerate() {
+                let clear_first = n > 0;
+                let scene_light = light.scene_light(packet);
+                let scissor = match light {
+                    Stencilled::Volume(i) => {
+                        steps.push(Step::StencilVolumes {
+                            volume_light: i,
+                            view,
+                            clear_first,
+                        });
+                        packet.volume_lights[i].scissor
+                    }
+                    Stencilled::Planar(i) => {
+                        steps.push(Step::StencilPlanar {
+                            planar_light: i,
+                            view,
+                            clear_first,
+                        });
+                        None
+                    }
+                };
                 if !stencil_view {
                     steps.push(Step::Lighting {
                         view,
-                        lights: LightSet::of(packet, packet.gpu_light[lv.scene_light], 1),
+                        lights: LightSet::of(packet, packet.gpu_light[scene_light], 1),
                         surfaces,
                         stencilled: true,
-                        scissor: lv.scissor,
-                        scene_light: Some(lv.scene_light),
+                        scissor,
+                        scene_light: Some(scene_light),
                     });
                 }
             }

@@ -269,3 +269,82 @@ fn group(brdf: crate::codes::Brdf, shading: crate::codes::Shading) -> super::Dra
         two_sided: false,
     }
 }
+
+#[test]
+fn a_planar_light_is_a_stencilled_light_with_one_view_per_receiver() {
+    let mut s = scene(
+        vec![
+            light(ShadowTechnique::Planar, -2.0),
+            light(ShadowTechnique::None, 1.0),
+            light(ShadowTechnique::Volume, 2.0),
+        ],
+        1,
+    );
+    s.objects[0].receives_planar_shadows = true;
+    let (packet, plan) = plan(&s, &RenderOptions::default());
+    let names: Vec<String> = plan.names(&packet).collect();
+    assert_eq!(
+        names,
+        [
+            "depth + ambient + G-buffer",
+            "light 2: stencil volumes",
+            "lighting: light 2 where stencil = 0",
+            "light 0: stencil planar shadows",
+            "lighting: light 0 where stencil = 0",
+            "lighting: 1 light + encode",
+            "readback copy",
+        ]
+    );
+    // The planar step follows a volume light's: it zeroes the counts that light left.
+    assert!(plan.steps.iter().any(|s| matches!(
+        s,
+        Step::StencilPlanar {
+            planar_light: 0,
+            clear_first: true,
+            ..
+        }
+    )));
+    // One receiver (the floor), flattened through a view of its own after the camera's.
+    let pl = &packet.planar_lights[0];
+    assert_eq!(pl.scene_light, 0);
+    assert_eq!(pl.receivers, vec![PlanarReceiver { object: 0, view: 1 }]);
+    let v = packet.views[1];
+    // The floor y = 0 with the light (at y = 4) on its positive side; the far plane keeps
+    // points below the light: 4 - y >= 0.
+    assert!((v.clip_plane - glam::Vec4::new(0.0, 1.0, 0.0, 0.0)).length() < 1e-6);
+    assert!((v.clip_plane_2 - glam::Vec4::new(0.0, -1.0, 0.0, 4.0)).length() < 1e-6);
+    // Through that view a point of the sphere lands where its shadow on the floor is, as
+    // the camera sees it.
+    let x = Vec3::new(0.5, 1.0, 0.5);
+    let shadow = crate::geometry::planar::project(
+        &crate::geometry::planar::shadow_matrix(
+            v.clip_plane,
+            Vec3::new(-2.0, 4.0, 1.0).extend(1.0),
+        ),
+        x,
+    );
+    let via_view = v.view_proj.project_point3(x);
+    let via_camera = packet.views[0].view_proj.project_point3(shadow);
+    assert!(
+        (via_view - via_camera).length() < 1e-4,
+        "{via_view} {via_camera}"
+    );
+}
+
+#[test]
+fn a_planar_light_without_receivers_still_gets_its_steps() {
+    let s = scene(vec![light(ShadowTechnique::Planar, 0.0)], 1);
+    let (packet, plan) = plan(&s, &RenderOptions::default());
+    assert!(packet.planar_lights[0].receivers.is_empty());
+    let names: Vec<String> = plan.names(&packet).collect();
+    assert_eq!(
+        names,
+        [
+            "depth + ambient + G-buffer",
+            "light 0: stencil planar shadows",
+            "lighting: light 0 where stencil = 0",
+            "encode",
+            "readback copy",
+        ]
+    );
+}

@@ -10,8 +10,8 @@
 //!   centroid (the average of its vertices), with its Newell normal, V from the centroid.
 //! - Two-sided back faces flip every normal (vertex, interpolated, polygon) toward the viewer.
 //! - visibility(P) is always evaluated at the hit point itself: 1 for lights without
-//!   shadows, otherwise a shadow ray toward the light, blocked by any caster triangle
-//!   (no culling), leaving from P offset by the shadow-ray epsilon along the geometric
+//!   shadows (and for a planar light on a surface that is no planar receiver), otherwise
+//!   a shadow ray toward the light, blocked by any caster triangle (no culling), leaving from P offset by the shadow-ray epsilon along the geometric
 //!   normal, on the light's side.
 
 use super::bvh::{Hit, Ray, CASTS_SHADOWS, CULL_BACK};
@@ -140,8 +140,11 @@ impl Reference<'_> {
         );
         s.fragile = false;
         for (i, light) in scene.lights.iter().enumerate() {
-            let visible =
-                light.shadow == ShadowTechnique::None || self.unblocked(position, tri.ng, light);
+            // D1 shadows only receivers: on any other surface a planar light is unshadowed,
+            // as the ash backend draws it (docs/interface.md, `receives_planar_shadows`).
+            let unshadowed = light.shadow == ShadowTechnique::None
+                || (light.shadow == ShadowTechnique::Planar && !object.receives_planar_shadows);
+            let visible = unshadowed || self.unblocked(position, tri.ng, light);
             if visible {
                 color += match model {
                     Shading::Gouraud => (0..3)

@@ -143,6 +143,29 @@ pub fn record(
                     *clear_first,
                 );
             }
+            Step::StencilPlanar {
+                planar_light,
+                view,
+                clear_first,
+            } => {
+                let light = &packet.planar_lights[*planar_light];
+                passes::planar_shadow::record(
+                    cmd,
+                    &records,
+                    fixed,
+                    &passes::planar_shadow::Planar {
+                        light,
+                        gpu_light: packet.gpu_light[light.scene_light],
+                        draws,
+                        geometry,
+                    },
+                    *view,
+                    packet.views[*view as usize].front_face,
+                    &t.hdr,
+                    &t.depth,
+                    *clear_first,
+                );
+            }
             Step::Lighting {
                 view,
                 lights,

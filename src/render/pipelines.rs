@@ -148,6 +148,10 @@ pub struct Fixed {
     pub stencil_clear: Pipeline,
     pub volume_depth_fail: Pipeline,
     pub volume_depth_pass: Pipeline,
+    /// D1: the planar bit set and cleared on a receiver's pixels, and the flattened casters.
+    pub planar_mark: Pipeline,
+    pub planar_unmark: Pipeline,
+    pub planar_shadow: Pipeline,
     pub encode: Pipeline,
 }
 
@@ -421,6 +425,18 @@ impl Fixed {
             )?,
             volume_depth_pass: build(
                 PipelineDesc::stencil_volume_depth_pass().shaders(shaders::VOLUME_VERT, None),
+                &untouched,
+            )?,
+            planar_mark: build(
+                PipelineDesc::stencil_planar_receiver(true).shaders(shaders::SCENE_VERT, None),
+                &untouched,
+            )?,
+            planar_unmark: build(
+                PipelineDesc::stencil_planar_receiver(false).shaders(shaders::SCENE_VERT, None),
+                &untouched,
+            )?,
+            planar_shadow: build(
+                PipelineDesc::stencil_planar_shadow().shaders(shaders::PLANAR_VERT, None),
                 &untouched,
             )?,
             encode: Pipeline::new(

@@ -23,6 +23,7 @@ pub fn for_shadings(
 pub const SCENE_VERT: &[u8] = spirv!("scene.vert");
 pub const SHADOW_DEPTH_VERT: &[u8] = spirv!("shadow_depth.vert");
 pub const VOLUME_VERT: &[u8] = spirv!("volume.vert");
+pub const PLANAR_VERT: &[u8] = spirv!("planar.vert");
 pub const FULLSCREEN_VERT: &[u8] = spirv!("fullscreen.vert");
 pub const DEPTH_AMBIENT_FRAG: &[u8] = spirv!("depth_ambient.frag");
 pub const GBUFFER_FRAG: &[u8] = spirv!("gbuffer.frag");

@@ -5,7 +5,7 @@
 use super::{
     check, context::Shared, image::sample_count, live::Kind, Context, DescriptorSetLayout,
 };
-use crate::config::STENCIL_VOLUME_COUNT_MASK;
+use crate::config::{STENCIL_PLANAR_RECEIVER_BIT, STENCIL_VOLUME_COUNT_MASK};
 use crate::Result;
 use ash::vk;
 use std::sync::Arc;
@@ -231,6 +231,60 @@ impl PipelineDesc {
                 back: zero,
             }),
             ..Self::base("stencil clear counts")
+        }
+    }
+
+    /// D1, per receiver: sets (`mark`) or clears the planar bit on the receiver's visible
+    /// pixels, drawn with depth EQUAL against the depth step's depth (the same position
+    /// function, so exactly the pixels where the receiver is the visible surface). No
+    /// colour, no depth writes; other stencil bits untouched.
+    pub fn stencil_planar_receiver(mark: bool) -> PipelineDesc {
+        let set = vk::StencilOpState {
+            fail_op: vk::StencilOp::KEEP,
+            pass_op: vk::StencilOp::REPLACE,
+            depth_fail_op: vk::StencilOp::KEEP,
+            compare_op: vk::CompareOp::ALWAYS,
+            compare_mask: 0,
+            write_mask: STENCIL_PLANAR_RECEIVER_BIT,
+            reference: if mark { STENCIL_PLANAR_RECEIVER_BIT } else { 0 },
+        };
+        PipelineDesc {
+            depth_test: Some(vk::CompareOp::EQUAL),
+            stencil: Some(StencilFaces {
+                front: set,
+                back: set,
+            }),
+            ..Self::base(if mark {
+                "stencil planar mark receiver"
+            } else {
+                "stencil planar unmark receiver"
+            })
+        }
+    }
+
+    /// D1: the casters flattened onto a receiver's plane set the count bits to 1 where
+    /// the planar bit marks the receiver: the stencil clip of the lecture, which also
+    /// counts a pixel once however many flattened triangles cover it (REPLACE, not
+    /// INCREMENT). No depth test at all: the mark already holds the receiver's visible
+    /// pixels, so the flattened shadow has no depth to fight the receiver for (no
+    /// z-fighting, no lift). Cull none: either winding of a flattened triangle shadows.
+    pub fn stencil_planar_shadow() -> PipelineDesc {
+        let count = vk::StencilOpState {
+            fail_op: vk::StencilOp::KEEP,
+            pass_op: vk::StencilOp::REPLACE,
+            depth_fail_op: vk::StencilOp::KEEP,
+            compare_op: vk::CompareOp::EQUAL,
+            compare_mask: STENCIL_PLANAR_RECEIVER_BIT,
+            write_mask: STENCIL_VOLUME_COUNT_MASK,
+            // The planar bit for the compare, a count of 1 for the write.
+            reference: STENCIL_PLANAR_RECEIVER_BIT | 1,
+        };
+        PipelineDesc {
+            stencil: Some(StencilFaces {
+                front: count,
+                back: count,
+            }),
+            ..Self::base("stencil planar shadow")
         }
     }
 

@@ -1,0 +1,121 @@
+//! The CPU half of D1, per frame: for every planar light and every receiver (an object with
+//! `receives_planar_shadows`, a plane), the receiver's world plane and the view the casters
+//! are drawn from when they are flattened onto it: the camera's view times
+//! `M = shadow_matrix(plane, light)` (`geometry::planar`), with the two clip planes that
+//! keep only the caster points between the plane and the light (no anti-shadows).
+
+use super::packet::{FrontFace, View};
+use crate::geometry::planar::{directional_light, point_light, shadow_matrix};
+use crate::scene::{LightKind, Object, Scene, ShadowTechnique};
+use glam::{Mat3, Mat4, Vec4};
+
+/// One receiver of one planar light: the object drawn to mark it, and the view
+/// (`FramePacket::views`) the casters are flattened onto its plane with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PlanarReceiver {
+    pub object: u32,
+    pub view: u32,
+}
+
+/// Everything one planar light draws into the stencil.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanarLightDraws {
+    pub scene_light: usize,
+    /// Receivers whose plane the light is not in (a light in the plane casts nothing on it).
+    pub receivers: Vec<PlanarReceiver>,
+}
+
+/// The world plane of a receiver, `(n, d)` with `|n| = 1` and `n . x + d = 0` on it: its
+/// mesh's first vertex and normal placed by its model (every vertex of a receiver lies in
+/// that plane within `PLANE_FLATNESS_EPSILON`, `scene::obj::is_plane`).
+pub fn receiver_plane(object: &Object) -> Option<Vec4> {
+    let (n, p) = (object.mesh.normals.first()?, object.mesh.positions.first()?);
+    let normal_matrix = Mat3::from_mat4(object.model).inverse().transpose();
+    let n = (normal_matrix * *n).try_normalize()?;
+    let p = object.model.transform_point3(*p);
+    Some(n.extend(-n.dot(p)))
+}
+
+/// Appends each planar light's receivers (and their views, after `views`' current ones) to
+/// `lights`. `camera` is the camera's view, which every flattened view looks through.
+pub fn extract(scene: &Scene, camera: &View, views: &mut Vec<View>) -> Vec<PlanarLightDraws> {
+    let mut lights = vec![];
+    for (li, light) in scene
+        .lights
+        .iter()
+        .enumerate()
+        .filter(|(_, l)| l.shadow == ShadowTechnique::Planar)
+    {
+        let l = match light.kind {
+            LightKind::Directional { direction } => directional_light(direction),
+            LightKind::Point { position } | LightKind::Spot { position, .. } => {
+                point_light(position)
+            }
+        };
+        let mut receivers = vec![];
+        for (oi, o) in scene.objects.iter().enumerate() {
+            if !o.receives_planar_shadows {
+                continue;
+            }
+            let Some(mut plane) = receiver_plane(o) else {
+                continue;
+            };
+            // Orient the plane so the light is on its positive side: then s(x) = p . (x, 1)
+            // is the height of x above the plane toward the light, and h = p . l the
+            // light's own (for a directional light, the cosine of its elevation).
+            let mut h = plane.dot(l);
+            if h < 0.0 {
+                plane = -plane;
+                h = -h;
+            }
+            if h <= crate::config::PLANAR_MIN_LIGHT_HEIGHT {
+                continue;
+            }
+            let m: Mat4 = shadow_matrix(plane, l);
+            // Keep 0 <= s(x) (nothing below the plane projects onto it) and, for a point or
+            // spot light, s(x) <= h (nothing beyond the light: M's w = h - s(x) would turn
+            // negative and the point project through the light onto the plane).
+            let far = if l.w == 0.0 {
+                View::NO_CLIP
+            } else {
+                Vec4::new(-plane.x, -plane.y, -plane.z, h - plane.w)
+            };
+            receivers.push(PlanarReceiver {
+                object: oi as u32,
+                view: views.len() as u32,
+            });
+            views.push(View {
+                view_proj: camera.view_proj * m,
+                eye: camera.eye,
+                front_face: FrontFace::CounterClockwise,
+                clip_plane: plane,
+                clip_plane_2: far,
+            });
+        }
+        lights.push(PlanarLightDraws {
+            scene_light: li,
+            receivers,
+        });
+    }
+    lights
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::primitives;
+    use glam::{Vec2, Vec3};
+    use std::sync::Arc;
+
+    #[test]
+    fn a_lifted_floor_has_its_world_plane() {
+        let o = Object::new(
+            "floor",
+            Arc::new(primitives::plane(Vec2::splat(4.0))),
+            Mat4::from_translation(Vec3::new(0.0, 0.5, 0.0)),
+            0,
+        );
+        let p = receiver_plane(&o).unwrap();
+        assert!((p - Vec4::new(0.0, 1.0, 0.0, -0.5)).length() < 1e-6, "{p}");
+    }
+}

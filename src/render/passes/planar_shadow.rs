@@ -1,0 +1,108 @@
+//! D1: one planar light's projective shadows into the stencil's count bits.
+//!
+//! Over the depth the depth step wrote: zero the count bits unless the step starts from the
+//! depth step's clear (the masked full-screen draw of the volume step), then per receiver
+//! (a plane with `receives_planar_shadows`):
+//! 1. mark: the receiver drawn with depth EQUAL sets the planar bit on the pixels where it
+//!    is the visible surface (`PipelineDesc::stencil_planar_receiver`);
+//! 2. shadow: every other caster drawn through the receiver's planar-shadow view (the
+//!    camera times D1's `M`, planar.vert clipping what lies below the plane or beyond the
+//!    light) sets the count to 1 where the bit is set, with no depth test
+//!    (`PipelineDesc::stencil_planar_shadow`): the lecture's stencil clip, counted once
+//!    however many casters overlap, and no z-fighting since nothing is depth-tested;
+//! 3. unmark: the receiver again clears its bit, so the next receiver's casters land on
+//!    its own pixels only and the next planar light starts from clear bits.
+//! The light's lighting step follows with count EQUAL 0 (`lighting.rs`): shadowed receiver
+//! pixels are skipped, every other surface (count 0) is lit, as the reference does.
+
+use super::{DrawRecords, Geometry};
+use crate::plan::{Draw, FrontFace, PlanarLightDraws, Push};
+use crate::render::pipelines::Fixed;
+use crate::vk::{Attachment, Cmd, Contents, Image, ImageUse, Load, Rendering};
+
+/// The planar step's inputs: the light's receivers, the scene's draws and where their
+/// meshes are.
+pub struct Planar<'a> {
+    pub light: &'a PlanarLightDraws,
+    /// The light's index among the frame's lights.
+    pub gpu_light: u32,
+    pub draws: &'a [Draw],
+    pub geometry: Geometry<'a>,
+}
+
+/// Leaves the count bits 1 on the receivers' pixels in the light's planar shadow, 0
+/// elsewhere, and the planar bit clear everywhere.
+#[allow(clippy::too_many_arguments)]
+pub fn record(
+    cmd: &Cmd,
+    records: &DrawRecords,
+    pipelines: &Fixed,
+    planar: &Planar,
+    view: u32,
+    view_front: FrontFace,
+    hdr: &Image,
+    depth: &Image,
+    clear_first: bool,
+) {
+    cmd.use_image(hdr, ImageUse::ColorAttachment, Contents::Keep);
+    cmd.use_image(depth, ImageUse::DepthStencilAttachment, Contents::Keep);
+    cmd.begin_rendering(&Rendering {
+        colors: &[Attachment::new(hdr, Load::Keep)],
+        depth: Some(Attachment::new(depth, Load::Keep)),
+        size: None,
+    });
+    if clear_first {
+        cmd.bind_pipeline(&pipelines.stencil_clear);
+        cmd.set_faces(true, false);
+        cmd.draw(3);
+    }
+    let push = Push {
+        first_light: planar.gpu_light,
+        light_count: 1,
+    };
+    cmd.bind_vertex_buffer(planar.geometry.vertices);
+    cmd.bind_index_buffer(planar.geometry.indices);
+    let draw = |d: &Draw| {
+        // SAFETY: `d` comes from the packet of the scene whose buffers are bound: its range
+        // and base vertex are where `SceneData::new` packed the object's mesh, whose
+        // indices name its own vertices (`plan/scene_data.rs`), and `d.object` indexes the
+        // packet's objects, which the frame's storage buffer holds.
+        unsafe { cmd.draw_indexed(d.index_count, d.first_index, d.base_vertex, d.object) };
+    };
+    for r in &planar.light.receivers {
+        let Some(receiver) = planar.draws.iter().find(|d| d.object == r.object) else {
+            continue;
+        };
+        // The receiver with the culling the depth step drew it with, so exactly its
+        // visible pixels pass depth EQUAL.
+        let receiver_faces = || {
+            let clockwise = receiver.mirrored != (view_front == FrontFace::Clockwise);
+            cmd.set_faces(receiver.group.two_sided, clockwise);
+        };
+        cmd.bind_pipeline(&pipelines.planar_mark);
+        cmd.push(&pipelines.planar_mark, &push);
+        records.bind(cmd, receiver.object, view);
+        receiver_faces();
+        draw(receiver);
+
+        cmd.bind_pipeline(&pipelines.planar_shadow);
+        cmd.push(&pipelines.planar_shadow, &push);
+        // Flattened, a triangle may face either way: cull none.
+        cmd.set_faces(true, false);
+        for d in planar
+            .draws
+            .iter()
+            .filter(|d| d.casts_shadows && d.object != r.object)
+        {
+            records.bind(cmd, d.object, r.view);
+            draw(d);
+        }
+
+        cmd.bind_pipeline(&pipelines.planar_unmark);
+        cmd.push(&pipelines.planar_unmark, &push);
+        records.bind(cmd, receiver.object, view);
+        receiver_faces();
+        draw(receiver);
+    }
+    cmd.end_rendering();
+}

@@ -1,0 +1,228 @@
+//! D1: projective planar shadows against the reference's shadow rays: point, spot and
+//! directional lights on a receiver plane, the stencil clip at a small receiver's edge,
+//! overlapping casters counted once, no z-fighting from 20 camera positions, and surfaces
+//! that are no receivers left unshadowed.
+
+mod common;
+
+use common::compare::assert_matches_reference;
+use common::scenes::*;
+use common::shadows::{agreement, shadow_mask};
+use common::*;
+use glam::{Mat4, Vec2, Vec3};
+use senka::geometry::primitives;
+use senka::scene::*;
+
+/// The shadow stage (floor 0, cube 1, sphere 2) with the floor a planar receiver.
+fn planar_stage(size: u32) -> Scene {
+    let mut s = shadow_stage(size, false);
+    s.objects[0].receives_planar_shadows = true;
+    s
+}
+
+/// The planar step's GPU time in a frame's stats (ms).
+fn planar_step_ms(out: &senka::render::RenderOutput) -> f64 {
+    out.stats
+        .gpu_ms
+        .iter()
+        .filter(|(name, _)| name.ends_with("stencil planar shadows"))
+        .map(|(_, ms)| ms)
+        .sum()
+}
+
+/// Point, spot and directional: precision and recall of the shadowed class on the floor
+/// >= 99.5%, and the lit image (the cube and sphere too: no receivers, so unshadowed in
+/// both backends) within 2/255 of the reference outside its mask; 1 and 4 samples.
+#[test]
+fn planar_shadows_agree_with_shadow_rays_for_every_light_kind() {
+    for (kind, msaa) in [("directional", 1), ("spot", 1), ("point", 1), ("point", 4)] {
+        let mut s = planar_stage(160);
+        s.render.msaa = msaa;
+        s.lights.push(stage_light(kind, ShadowTechnique::Planar));
+        let mask = shadow_mask(&s, 0);
+        let a = agreement(&mask, &senka::reference::render(&s), 0, 0);
+        println!("planar, {kind}, {msaa} sample(s): {a}");
+        assert!(
+            a.coverage >= 0.15,
+            "{kind}: the shadow covers {:.1}% of the floor",
+            100.0 * a.coverage
+        );
+        assert!(a.precision >= 0.995 && a.recall >= 0.995, "{kind}: {a}");
+        a.assert_masked_at_most(0.10, kind);
+        let (gpu, _, _) = assert_matches_reference(
+            &format!("planar stage, {kind}, {msaa} sample(s)"),
+            &s,
+            2,
+            16_000,
+            0.12,
+        );
+        println!(
+            "planar stage, {kind}, {msaa} sample(s): planar step {:.2} ms",
+            planar_step_ms(&gpu)
+        );
+    }
+}
+
+/// A small receiver (1.6 x 1.6) over a floor that receives nothing, a cube placed so its
+/// flattened shadow falls half off the receiver: nothing outside the receiver is darkened
+/// (the stencil clip), and the image matches the reference.
+#[test]
+fn a_shadow_hanging_over_a_small_receiver_is_clipped_at_its_edge() {
+    let mut s = empty(
+        128,
+        128,
+        camera(Vec3::new(0.0, 3.5, 2.5), Vec3::new(0.0, 0.0, 0.0)),
+    );
+    s.ambient = Vec3::splat(0.2);
+    let m = add_material(&mut s, lambert(0.7, 0.5));
+    let floor = add_object(
+        &mut s,
+        primitives::plane(Vec2::splat(10.0)),
+        Mat4::from_translation(Vec3::new(0.0, -0.5, 0.0)),
+        m,
+    );
+    let receiver = add_object(
+        &mut s,
+        primitives::plane(Vec2::splat(1.6)),
+        Mat4::IDENTITY,
+        m,
+    );
+    s.objects[receiver].receives_planar_shadows = true;
+    add_object(
+        &mut s,
+        primitives::cube(),
+        Mat4::from_translation(Vec3::new(0.5, 1.0, 0.0)) * Mat4::from_scale(Vec3::splat(0.5)),
+        m,
+    );
+    s.lights.push(Light {
+        shadow: ShadowTechnique::Planar,
+        ..point(Vec3::new(-0.3, 3.0, 0.0))
+    });
+    // The shadow does hang over: with the floor a receiver too, the reference shadows both.
+    let mut both = s.clone();
+    both.objects[floor].receives_planar_shadows = true;
+    let r = senka::reference::render(&both);
+    let shadowed_on = |o: usize| {
+        (0..r.hits.len())
+            .filter(|&i| r.hits[i].as_ref().is_some_and(|h| h.object == o))
+            .filter(|&i| r.light_visibility[0][i] < 0.5)
+            .count()
+    };
+    let (on_receiver, off_receiver) = (shadowed_on(receiver), shadowed_on(floor));
+    println!("clip: shadow {on_receiver} px on the receiver, {off_receiver} px beyond it");
+    assert!(on_receiver > 150 && off_receiver > 150);
+
+    let mask = shadow_mask(&s, 0);
+    let reference = senka::reference::render(&s);
+    let a = agreement(&mask, &reference, 0, receiver);
+    println!("clip, on the receiver: {a}");
+    assert!(a.precision >= 0.995 && a.recall >= 0.995, "{a}");
+    let dark_outside = (0..reference.hits.len())
+        .filter(|&i| {
+            reference.hits[i]
+                .as_ref()
+                .is_none_or(|h| h.object != receiver)
+        })
+        .filter(|&i| mask.pixels[i][0] < 255)
+        .count();
+    assert_eq!(dark_outside, 0, "pixels darkened outside the receiver");
+    assert_matches_reference("planar clip at the receiver's edge", &s, 2, 10_000, 0.12);
+}
+
+/// Two cubes whose flattened shadows overlap: the overlap has one intensity, the single
+/// caster's (the count is set, not incremented, and the light is skipped once).
+#[test]
+fn overlapping_casters_darken_once() {
+    let build = |cubes: &[Vec3]| {
+        let mut s = empty(
+            128,
+            128,
+            camera(Vec3::new(0.0, 5.0, 3.0), Vec3::new(0.5, 0.0, 0.0)),
+        );
+        s.ambient = Vec3::splat(0.2);
+        let m = add_material(&mut s, lambert(0.7, 0.5));
+        let floor = add_object(
+            &mut s,
+            primitives::plane(Vec2::splat(12.0)),
+            Mat4::IDENTITY,
+            m,
+        );
+        s.objects[floor].receives_planar_shadows = true;
+        for &c in cubes {
+            add_object(
+                &mut s,
+                primitives::cube(),
+                Mat4::from_translation(c) * Mat4::from_scale(Vec3::splat(0.8)),
+                m,
+            );
+        }
+        s.lights.push(Light {
+            shadow: ShadowTechnique::Planar,
+            ..directional(Vec3::new(0.5, -1.0, 0.2))
+        });
+        s
+    };
+    let (a, b) = (Vec3::new(-0.3, 1.0, 0.0), Vec3::new(-0.5, 1.9, -0.1));
+    let both = build(&[a, b]);
+    let image = render(&both);
+    let (alone_a, alone_b) = (shadow_mask(&build(&[a]), 0), shadow_mask(&build(&[b]), 0));
+    let lit_a = render(&build(&[a]));
+    let reference = senka::reference::render(&both);
+    let mut overlap = 0;
+    for i in 0..image.pixels.len() {
+        let floor = reference.hits[i].as_ref().is_some_and(|h| h.object == 0);
+        if floor && alone_a.pixels[i][0] == 0 && alone_b.pixels[i][0] == 0 {
+            overlap += 1;
+            assert_eq!(image.pixels[i], lit_a.pixels[i], "pixel {i} in the overlap");
+        }
+    }
+    println!("overlap: {overlap} floor px in both casters' shadows, each as one caster's");
+    assert!(overlap > 200, "the shadows overlap on {overlap} px only");
+    assert_matches_reference("planar overlap", &both, 2, 8_000, 0.12);
+}
+
+/// The flattened shadow lies in the receiver's plane; with no depth test it cannot fight
+/// the receiver for depth: agreement >= 99.5% from 20 camera positions, grazing ones too.
+#[test]
+fn no_z_fighting_from_twenty_camera_positions() {
+    let mut worst: Option<common::shadows::Agreement> = None;
+    for k in 0..20 {
+        let angle = k as f32 * std::f32::consts::TAU / 20.0;
+        // Heights from 0.25 (grazing the floor) to 5.
+        let height = 0.25 + 4.75 * (k % 5) as f32 / 4.0;
+        let distance = 3.5 + (k % 3) as f32;
+        let mut s = planar_stage(80);
+        s.camera = camera(
+            Vec3::new(distance * angle.cos(), height, distance * angle.sin()),
+            Vec3::new(0.0, 0.3, 0.0),
+        );
+        s.lights.push(stage_light("point", ShadowTechnique::Planar));
+        let a = agreement(&shadow_mask(&s, 0), &senka::reference::render(&s), 0, 0);
+        println!("camera {k} (height {height:.2}): {a}");
+        assert!(a.precision >= 0.995 && a.recall >= 0.995, "camera {k}: {a}");
+        if worst.is_none_or(|w| a.precision.min(a.recall) < w.precision.min(w.recall)) {
+            worst = Some(a);
+        }
+    }
+    println!("worst camera: {}", worst.expect("20 cameras"));
+}
+
+/// A planar light over a floor that is no receiver: the floor is lit everywhere (its
+/// shadow-mask view all 255, the reference's visibility all 1) and the images agree.
+#[test]
+fn a_surface_that_is_no_receiver_is_unshadowed() {
+    let mut s = planar_stage(96);
+    s.objects[0].receives_planar_shadows = false;
+    s.lights.push(stage_light("point", ShadowTechnique::Planar));
+    let mask = shadow_mask(&s, 0);
+    let reference = senka::reference::render(&s);
+    assert!(
+        mask.pixels.iter().all(|p| p[0] == 255),
+        "a GPU pixel shadowed"
+    );
+    assert!(
+        reference.light_visibility[0].iter().all(|&v| v == 1.0),
+        "a reference pixel shadowed"
+    );
+    assert_matches_reference("planar light, no receiver", &s, 2, 6_000, 0.12);
+}
