@@ -31,7 +31,7 @@ fn planar_step_ms(out: &senka::render::RenderOutput) -> f64 {
 }
 
 /// Point, spot and directional: precision and recall of the shadowed class on the floor
-/// >= 99.5%, and the lit image (the cube and sphere too: no receivers, so unshadowed in
+/// at least 99.5%, and the lit image (the cube and sphere too: no receivers, so unshadowed in
 /// both backends) within 2/255 of the reference outside its mask; 1 and 4 samples.
 #[test]
 fn planar_shadows_agree_with_shadow_rays_for_every_light_kind() {
@@ -182,7 +182,7 @@ fn overlapping_casters_darken_once() {
 }
 
 /// The flattened shadow lies in the receiver's plane; with no depth test it cannot fight
-/// the receiver for depth: agreement >= 99.5% from 20 camera positions, grazing ones too.
+/// the receiver for depth: agreement of at least 99.5% from 20 camera positions, grazing ones too.
 #[test]
 fn no_z_fighting_from_twenty_camera_positions() {
     let mut worst: Option<common::shadows::Agreement> = None;

@@ -12,6 +12,7 @@
 //!    however many casters overlap, and no z-fighting since nothing is depth-tested;
 //! 3. unmark: the receiver again clears its bit, so the next receiver's casters land on
 //!    its own pixels only and the next planar light starts from clear bits.
+//!
 //! The light's lighting step follows with count EQUAL 0 (`lighting.rs`): shadowed receiver
 //! pixels are skipped, every other surface (count 0) is lit, as the reference does.
 
