@@ -226,3 +226,83 @@ fn a_surface_that_is_no_receiver_is_unshadowed() {
     );
     assert_matches_reference("planar light, no receiver", &s, 2, 6_000, 0.12);
 }
+
+/// D1 `planar_style = "darken"` (docs/interface.md): with planar_darken = 0.5 and 0, at
+/// 1 and 4 samples, sRGB and linear, a floor pixel in the shadow is planar_darken times the
+/// same pixel with the light unshadowed (`shadow = "none"`): within 2/255 of
+/// encode(d * decode(lit code)), 1 for the lit code's own rounding (half a code, which
+/// halving the value shrinks in linear but grows by up to 2^(1 - 1/2.4) / 2 = 0.75 code in
+/// sRGB's power segment) and 1 for the two frames' different passes; with d = 0 exactly
+/// black. Lit floor pixels and the cube and sphere (no receivers) equal the unshadowed
+/// image within 1/255, and the image matches the reference within 2/255 outside its mask.
+#[test]
+fn darken_multiplies_shadowed_receiver_pixels_by_planar_darken() {
+    use senka::lighting::encode::{encode_channel, srgb_decode};
+    for (d, msaa, encoding) in [
+        (0.5, 1, Encoding::Srgb),
+        (0.0, 1, Encoding::Linear),
+        (0.5, 4, Encoding::Linear),
+    ] {
+        let code = |v: f32| encode_channel(v, encoding) as i32;
+        let decode = |c: u8| match encoding {
+            Encoding::Srgb => srgb_decode(c as f32 / 255.0),
+            Encoding::Linear => c as f32 / 255.0,
+        };
+        let mut s = planar_stage(128);
+        s.render.msaa = msaa;
+        s.render.encoding = encoding;
+        s.render.planar_style = PlanarStyle::Darken;
+        s.render.planar_darken = d;
+        s.lights.push(stage_light("point", ShadowTechnique::Planar));
+        let mut unshadowed = s.clone();
+        unshadowed.lights[0].shadow = ShadowTechnique::None;
+        let (dark, lit) = (render(&s), render(&unshadowed));
+        let reference = senka::reference::render(&s);
+        let lit_reference = senka::reference::render(&unshadowed);
+        let (mut shadowed, mut max_shadowed, mut max_lit, mut max_other) = (0, 0, 0, 0);
+        for i in 0..dark.pixels.len() {
+            let Some(hit) = reference.hits[i].as_ref() else {
+                continue;
+            };
+            if reference.discontinuity[i] {
+                continue;
+            }
+            let diff = |expected: [i32; 3]| {
+                (0..3)
+                    .map(|c| (dark.pixels[i][c] as i32 - expected[c]).abs())
+                    .max()
+                    .unwrap()
+            };
+            let lit_code = lit.pixels[i].map(|c| c as i32);
+            if hit.object == 0 && reference.light_visibility[0][i] < 0.5 {
+                shadowed += 1;
+                let expected = lit.pixels[i].map(|c| code(d * decode(c)));
+                max_shadowed = max_shadowed.max(diff(expected));
+                if d == 0.0 {
+                    assert_eq!(dark.pixels[i], [0; 3], "pixel {i}: not black");
+                }
+                // The reference's own product: d times its unshadowed value, exactly.
+                let (r, r_lit) = (reference.color[i], lit_reference.color[i]);
+                assert!((r - d * r_lit).abs().max_element() <= 1e-6, "{r} {r_lit}");
+            } else if hit.object == 0 {
+                max_lit = max_lit.max(diff(lit_code));
+            } else {
+                max_other = max_other.max(diff(lit_code));
+            }
+        }
+        println!(
+            "darken {d}, {msaa} sample(s), {encoding:?}: {shadowed} shadowed floor px, max diff from d * lit \
+             {max_shadowed}/255; lit floor {max_lit}/255; cube and sphere {max_other}/255"
+        );
+        assert!(shadowed > 1000, "only {shadowed} shadowed floor px");
+        assert!(max_shadowed <= 2, "shadowed: {max_shadowed}/255");
+        assert!(max_lit <= 1 && max_other <= 1, "{max_lit} {max_other}");
+        assert_matches_reference(
+            &format!("planar darken {d}, {msaa} sample(s), {encoding:?}"),
+            &s,
+            2,
+            14_000,
+            0.12,
+        );
+    }
+}

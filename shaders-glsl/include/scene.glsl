@@ -56,7 +56,7 @@ layout(std430, set = 0, binding = 3) readonly buffer FlatPlanes { float flat_pla
 
 layout(std140, set = 1, binding = 0) uniform FrameBlock {
     vec4 ambient;               // rgb I_a (L3)
-    uvec4 info;                 // x lights
+    uvec4 info;                 // x lights, y planar_darken's bits (darken.frag)
 } frame;
 layout(std140, set = 1, binding = 1) uniform Lights { Light lights[MAX_LIGHTS]; };
 layout(std430, set = 1, binding = 2) readonly buffer Objects { Object objects[]; };

@@ -88,7 +88,8 @@ pub struct GpuView {
 pub struct GpuFrame {
     /// rgb I_a (L3).
     pub ambient: Vec4,
-    /// x lights (y, z, w reserved: what a frame outputs specialises its pipelines).
+    /// x lights, y the bits of D1's `planar_darken` (darken.frag; 1.0 when the frame does
+    /// not darken), z, w reserved (what a frame outputs specialises its pipelines).
     pub info: [u32; 4],
 }
 

@@ -40,9 +40,9 @@ pub struct RenderOptions {
 }
 
 /// What the scene format describes but no backend draws yet: transparency, mirrors and
-/// textures draw as opaque, unmirrored, untextured surfaces, and planar shadows in the
-/// `darken` style as `mask`, with a warning; so does a planar light with no receiver
-/// (D1 shadows only receivers: it lights everything, unshadowed). Nothing is refused
+/// textures draw as opaque, unmirrored, untextured surfaces, with a warning; so does a
+/// planar light with no receiver (D1 shadows only receivers: it lights everything,
+/// unshadowed). Nothing is refused
 /// today; the `Result` stays for what a later format key may need to refuse.
 pub fn refuse_or_warn_unbuilt(scene: &Scene) -> Result<()> {
     let planar = scene
@@ -53,9 +53,6 @@ pub fn refuse_or_warn_unbuilt(scene: &Scene) -> Result<()> {
         log::warn!(
             "a planar light (D1) with no receiver (receives_planar_shadows = true on a plane) shadows nothing"
         );
-    }
-    if planar && scene.render.planar_style == crate::scene::PlanarStyle::Darken {
-        log::warn!("planar_style = \"darken\" is drawn as \"mask\": not built yet");
     }
     let used = || scene.objects.iter().map(|o| scene.material_of(o));
     for (unbuilt, what) in [

@@ -11,7 +11,7 @@ use super::RenderOptions;
 use crate::codes::{Brdf, DebugView, Encoding, Shading, Tonemap};
 use crate::config::SHADOW_MAP_SPOT_MAX_CUTOFF_DEG;
 use crate::geometry::light_space::{self, ShadowView};
-use crate::scene::{LightKind, Scene, ShadowTechnique};
+use crate::scene::{LightKind, PlanarStyle, Scene, ShadowTechnique};
 use glam::{Mat4, Vec3, Vec4};
 
 /// Which winding faces a view (a mirror's reflected view flips it).
@@ -166,6 +166,10 @@ pub struct FramePacket {
     pub volume_lights: Vec<VolumeLightDraws>,
     /// D1: each planar light's receivers, with their flattened views in `views`.
     pub planar_lights: Vec<PlanarLightDraws>,
+    /// D1 `planar_style = "darken"` outside the debug views (which show the shadow test
+    /// itself, as in `mask`): `planar_darken`, the factor a shadowed receiver pixel is
+    /// multiplied by per planar light.
+    pub planar_darken: Option<f32>,
     pub volume_indices: Vec<u32>,
     volume_scratch: Vec<u32>,
 }
@@ -223,9 +227,16 @@ impl FramePacket {
         self.planar_lights = planar::extract(scene, &camera, &mut self.views);
         self.pack_lights(scene);
         self.pack_objects(scene, data);
+        self.planar_darken = (scene.render.planar_style == PlanarStyle::Darken && !debug)
+            .then_some(scene.render.planar_darken);
         self.frame = Some(GpuFrame {
             ambient: scene.ambient.extend(0.0),
-            info: [scene.lights.len() as u32, 0, 0, 0],
+            info: [
+                scene.lights.len() as u32,
+                self.planar_darken.unwrap_or(1.0).to_bits(),
+                0,
+                0,
+            ],
         });
         match volumes {
             Some(geometry) => volumes::extract(

@@ -92,6 +92,10 @@ pub enum Step {
         view: u32,
         clear_first: bool,
     },
+    /// D1 `darken`, after every lighting step: the HDR target multiplied by
+    /// `FramePacket::planar_darken` where the count bits are not 0, i.e. where the
+    /// `StencilPlanar` step just before it counted this planar light's shadow.
+    DarkenPlanar { planar_light: usize },
     /// Adds `lights` into the HDR target; `stencilled`: only where the count bits are 0.
     Lighting {
         view: u32,
@@ -140,10 +144,21 @@ impl fmt::Display for StepName<'_> {
                 "light {}: stencil planar shadows",
                 packet.planar_lights[planar_light].scene_light
             ),
+            Step::DarkenPlanar { planar_light } => write!(
+                f,
+                "light {}: darken planar shadows",
+                packet.planar_lights[planar_light].scene_light
+            ),
             Step::Lighting {
                 scene_light: Some(l),
+                stencilled: true,
                 ..
             } => write!(f, "lighting: light {l} where stencil = 0"),
+            Step::Lighting {
+                scene_light: Some(l),
+                stencilled: false,
+                ..
+            } => write!(f, "lighting: light {l}"),
             Step::Lighting { lights, .. } => write!(f, "lighting: {}", Lights(lights.count)),
             Step::Encode { lights: Some(set) } => {
                 write!(f, "lighting: {} + encode", Lights(set.count))
@@ -211,18 +226,28 @@ impl FramePlan {
                 .map(|l| LightSet::of(packet, l, 1)),
             _ => None,
         };
+        // D1 darken: the planar lights light every pixel (no stencilled lighting step) and
+        // darken their shadows once every light is in the HDR target (`DarkenPlanar`).
+        let darkened: Vec<usize> = match packet.planar_darken {
+            Some(_) => (0..packet.planar_lights.len()).collect(),
+            None => vec![],
+        };
         // The stencilled lights this frame shows: volume lights, then planar ones (each adds
         // its own light, so the order changes no pixel).
         let stencilled: Vec<Stencilled> = (0..packet.volume_lights.len())
             .map(Stencilled::Volume)
-            .chain((0..packet.planar_lights.len()).map(Stencilled::Planar))
+            .chain(
+                (0..packet.planar_lights.len())
+                    .filter(|_| darkened.is_empty())
+                    .map(Stencilled::Planar),
+            )
             .filter(|s| shows(packet.gpu_light[s.scene_light(packet)]))
             .collect();
         let stencil_view = options.debug == Some(DebugView::Stencil);
 
         let mut steps = vec![];
         let view = CAMERA_VIEW;
-        if samples == 1 && stencilled.is_empty() && !stencil_view {
+        if samples == 1 && stencilled.is_empty() && darkened.is_empty() && !stencil_view {
             steps.push(Step::ForwardEncoded {
                 view,
                 lights: plain,
@@ -238,7 +263,10 @@ impl FramePlan {
                 view,
                 gbuffer: deferred && !stencil_view,
             });
-            if let (Some(set), false) = (plain, deferred) {
+            // A deferred frame adds its plain lights in the encode step, unless a darken step
+            // must multiply them first: the product is of the whole lit value.
+            let fuse = deferred && darkened.is_empty();
+            if let (Some(set), false) = (plain, fuse) {
                 steps.push(Step::Lighting {
                     view,
                     lights: set,
@@ -246,6 +274,17 @@ impl FramePlan {
                     stencilled: false,
                     scissor: None,
                     scene_light: None,
+                });
+            }
+            for &i in &darkened {
+                let scene_light = packet.planar_lights[i].scene_light;
+                steps.push(Step::Lighting {
+                    view,
+                    lights: LightSet::of(packet, packet.gpu_light[scene_light], 1),
+                    surfaces,
+                    stencilled: false,
+                    scissor: None,
+                    scene_light: Some(scene_light),
                 });
             }
             for (n, &light) in stencilled.iter().enumerate() {
@@ -284,8 +323,21 @@ impl FramePlan {
                 steps.push(Step::ReadStencil);
                 return FramePlan::with_shadow_maps(packet, steps);
             }
+            // Every light is in the HDR target now: a planar light's shadow multiplies it by
+            // planar_darken, once per light (planar_darken^k), each light's own marking
+            // redone over the depth and its counts zeroed first (the previous stencil step's
+            // counts are spent). Multiplication does not commute with the later additions,
+            // so no darken step may precede a lighting step.
+            for (n, &i) in darkened.iter().enumerate() {
+                steps.push(Step::StencilPlanar {
+                    planar_light: i,
+                    view,
+                    clear_first: n > 0 || !stencilled.is_empty(),
+                });
+                steps.push(Step::DarkenPlanar { planar_light: i });
+            }
             steps.push(Step::Encode {
-                lights: plain.filter(|_| deferred),
+                lights: plain.filter(|_| fuse),
             });
         }
         steps.push(Step::Readback);

@@ -348,3 +348,102 @@ fn a_planar_light_without_receivers_still_gets_its_steps() {
         ]
     );
 }
+
+#[test]
+fn a_darkened_planar_light_lights_everything_then_darkens_after_every_light() {
+    let mut s = scene(
+        vec![
+            light(ShadowTechnique::Planar, -2.0),
+            light(ShadowTechnique::None, 1.0),
+            light(ShadowTechnique::Volume, 2.0),
+        ],
+        1,
+    );
+    s.objects[0].receives_planar_shadows = true;
+    s.render.planar_style = crate::scene::PlanarStyle::Darken;
+    s.render.planar_darken = 0.5;
+    let (packet, frame_plan) = plan(&s, &RenderOptions::default());
+    assert_eq!(packet.planar_darken, Some(0.5));
+    assert_eq!(packet.frame.unwrap().info[1], 0.5f32.to_bits());
+    let names: Vec<String> = frame_plan.names(&packet).collect();
+    // The plain light is no longer fused into the encode (the darken step must multiply
+    // it too), and the darken step follows every lighting step.
+    assert_eq!(
+        names,
+        [
+            "depth + ambient + G-buffer",
+            "lighting: 1 light",
+            "lighting: light 0",
+            "light 2: stencil volumes",
+            "lighting: light 2 where stencil = 0",
+            "light 0: stencil planar shadows",
+            "light 0: darken planar shadows",
+            "encode",
+            "readback copy",
+        ]
+    );
+    // The volume light's counts are zeroed before the planar marking.
+    assert!(frame_plan.steps.iter().any(|s| matches!(
+        s,
+        Step::StencilPlanar {
+            planar_light: 0,
+            clear_first: true,
+            ..
+        }
+    )));
+    assert!(frame_plan.steps.iter().any(|s| matches!(
+        s,
+        Step::Lighting {
+            stencilled: false,
+            scene_light: Some(0),
+            ..
+        }
+    )));
+
+    // Two planar lights alone, 4 samples: each darkens once, the second from zeroed counts.
+    let mut s = scene(
+        vec![
+            light(ShadowTechnique::Planar, -2.0),
+            light(ShadowTechnique::Planar, 2.0),
+        ],
+        4,
+    );
+    s.objects[0].receives_planar_shadows = true;
+    s.render.planar_style = crate::scene::PlanarStyle::Darken;
+    let (packet, frame_plan) = plan(&s, &RenderOptions::default());
+    assert_eq!(
+        frame_plan.names(&packet).collect::<Vec<_>>(),
+        [
+            "depth + ambient",
+            "lighting: light 0",
+            "lighting: light 1",
+            "light 0: stencil planar shadows",
+            "light 0: darken planar shadows",
+            "light 1: stencil planar shadows",
+            "light 1: darken planar shadows",
+            "resolve + encode",
+            "readback copy",
+        ]
+    );
+    let clears: Vec<bool> = frame_plan
+        .steps
+        .iter()
+        .filter_map(|s| match s {
+            Step::StencilPlanar { clear_first, .. } => Some(*clear_first),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(clears, [false, true]);
+
+    // The debug views show the shadow test itself: the mask-style steps.
+    let options = RenderOptions {
+        debug: Some(DebugView::Stencil),
+        debug_light: 0,
+    };
+    let (packet, frame_plan) = plan(&s, &options);
+    assert_eq!(packet.planar_darken, None);
+    assert!(!frame_plan
+        .steps
+        .iter()
+        .any(|s| matches!(s, Step::DarkenPlanar { .. })));
+}

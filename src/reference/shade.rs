@@ -9,6 +9,9 @@
 //! - S1 flat: `unshadowed` once per polygon (the mesh's face before triangulation) at its
 //!   centroid (the average of its vertices), with its Newell normal, V from the centroid.
 //! - Two-sided back faces flip every normal (vertex, interpolated, polygon) toward the viewer.
+//! - D1 `planar_style = "darken"`: a planar light whose shadow falls on a receiver point
+//!   adds its term anyway, and the point's whole I is multiplied by `planar_darken` once
+//!   per such light (planar_darken^k); visibility below stays the shadow test itself.
 //! - visibility(P) is always evaluated at the hit point itself: 1 for lights without
 //!   shadows (and for a planar light on a surface that is no planar receiver), otherwise
 //!   a shadow ray toward the light, blocked by any caster triangle (no culling), leaving from P offset by the shadow-ray epsilon along the geometric
@@ -21,7 +24,7 @@ use crate::lighting::{
     self,
     light::{attenuation, spot_factor},
 };
-use crate::scene::{Light, LightKind, Material, Shading, ShadowTechnique};
+use crate::scene::{Light, LightKind, Material, PlanarStyle, Shading, ShadowTechnique};
 use glam::{Vec2, Vec3};
 
 /// Per-ray results that depend on the number of lights, reused between rays.
@@ -139,13 +142,22 @@ impl Reference<'_> {
             (model == Shading::Flat).then(|| object.mesh.polygon(tri.triangle as usize)),
         );
         s.fragile = false;
+        let darken = scene.render.planar_style == PlanarStyle::Darken;
+        // D1 `darken`: how many planar lights shadow this receiver point; the lit value is
+        // multiplied by planar_darken once per such light (docs/interface.md).
+        let mut darkened = 0;
         for (i, light) in scene.lights.iter().enumerate() {
             // D1 shadows only receivers: on any other surface a planar light is unshadowed,
             // as the ash backend draws it (docs/interface.md, `receives_planar_shadows`).
+            let planar = light.shadow == ShadowTechnique::Planar;
             let unshadowed = light.shadow == ShadowTechnique::None
-                || (light.shadow == ShadowTechnique::Planar && !object.receives_planar_shadows);
+                || (planar && !object.receives_planar_shadows);
             let visible = unshadowed || self.unblocked(position, tri.ng, light);
-            if visible {
+            // In the darken style a planar shadow keeps the light and darkens the whole
+            // pixel instead (below); `visible` stays the shadow test, for the mask key.
+            let darkens = darken && planar && !visible;
+            darkened += darkens as i32;
+            if visible || darkens {
                 color += match model {
                     Shading::Gouraud => (0..3)
                         .map(|k| {
@@ -177,7 +189,7 @@ impl Reference<'_> {
                 Shading::Phong => false,
             };
         }
-        s.color = color;
+        s.color = color * scene.render.planar_darken.powi(darkened);
         Surface {
             object: tri.object as usize,
             triangle: tri.triangle as usize,

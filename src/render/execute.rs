@@ -166,6 +166,9 @@ pub fn record(
                     *clear_first,
                 );
             }
+            Step::DarkenPlanar { .. } => {
+                passes::planar_shadow::darken(cmd, &records, &fixed.planar_darken, &t.hdr, &t.depth)
+            }
             Step::Lighting {
                 view,
                 lights,

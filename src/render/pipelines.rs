@@ -152,6 +152,8 @@ pub struct Fixed {
     pub planar_mark: Pipeline,
     pub planar_unmark: Pipeline,
     pub planar_shadow: Pipeline,
+    /// D1 darken: the HDR target times planar_darken where the counts are not 0.
+    pub planar_darken: Pipeline,
     pub encode: Pipeline,
 }
 
@@ -438,6 +440,11 @@ impl Fixed {
             planar_shadow: build(
                 PipelineDesc::stencil_planar_shadow().shaders(shaders::PLANAR_VERT, None),
                 &untouched,
+            )?,
+            planar_darken: build(
+                PipelineDesc::darken_planar_shadows()
+                    .shaders(shaders::FULLSCREEN_VERT, Some(shaders::DARKEN_FRAG)),
+                &[ColorTarget::written(formats::HDR, Blend::Multiply)],
             )?,
             encode: Pipeline::new(
                 ctx,

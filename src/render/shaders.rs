@@ -42,4 +42,5 @@ pub const FORWARD_ENCODED_PER_VERTEX_FRAG: &[u8] = spirv!("forward_encoded.frag.
 pub const DEFERRED_LIGHTING_FRAG: &[u8] = spirv!("deferred_lighting.frag");
 pub const DEFERRED_ENCODE_FRAG: &[u8] = spirv!("deferred_encode.frag");
 pub const ENCODE_FRAG: &[u8] = spirv!("encode.frag");
+pub const DARKEN_FRAG: &[u8] = spirv!("darken.frag");
 pub const ENCODE_MS_FRAG: &[u8] = spirv!("encode_ms.frag");

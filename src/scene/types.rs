@@ -48,6 +48,9 @@ pub struct RenderSettings {
     pub shadow_volume_method: VolumeMethod,
     pub transparency_order: TransparencyOrder,
     pub planar_style: PlanarStyle,
+    /// D1 `darken`: the factor a receiver pixel is multiplied by per planar light that
+    /// shadows it (docs/interface.md), in [0, 1].
+    pub planar_darken: f32,
 }
 
 impl Default for RenderSettings {
@@ -63,6 +66,7 @@ impl Default for RenderSettings {
             shadow_volume_method: VolumeMethod::ZFail,
             transparency_order: TransparencyOrder::Sorted,
             planar_style: PlanarStyle::Mask,
+            planar_darken: 0.0,
         }
     }
 }

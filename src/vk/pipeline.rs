@@ -27,6 +27,8 @@ pub enum Blend {
     None,
     /// dst + src: every light adds its term onto what the steps before wrote.
     Additive,
+    /// dst * src: D1's darken step scales what every light wrote (alpha kept).
+    Multiply,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -285,6 +287,29 @@ impl PipelineDesc {
                 back: count,
             }),
             ..Self::base("stencil planar shadow")
+        }
+    }
+
+    /// D1 darken: a full-screen triangle, no depth test, drawn where the count bits are not
+    /// 0 (a planar light's shadow on a receiver, `stencil_planar_shadow`), each sample by
+    /// its own stencil; the stencil is left as it is. Colour: `Blend::Multiply`.
+    pub fn darken_planar_shadows() -> PipelineDesc {
+        let shadowed = vk::StencilOpState {
+            fail_op: vk::StencilOp::KEEP,
+            pass_op: vk::StencilOp::KEEP,
+            depth_fail_op: vk::StencilOp::KEEP,
+            compare_op: vk::CompareOp::NOT_EQUAL,
+            compare_mask: STENCIL_VOLUME_COUNT_MASK,
+            write_mask: 0,
+            reference: 0,
+        };
+        PipelineDesc {
+            vertex_input: VertexInput::None,
+            stencil: Some(StencilFaces {
+                front: shadowed,
+                back: shadowed,
+            }),
+            ..Self::base("darken planar shadows")
         }
     }
 
@@ -610,6 +635,14 @@ fn build(
                     .blend_enable(true)
                     .src_color_blend_factor(vk::BlendFactor::ONE)
                     .dst_color_blend_factor(vk::BlendFactor::ONE)
+                    .color_blend_op(vk::BlendOp::ADD)
+                    .src_alpha_blend_factor(vk::BlendFactor::ZERO)
+                    .dst_alpha_blend_factor(vk::BlendFactor::ONE)
+                    .alpha_blend_op(vk::BlendOp::ADD),
+                Blend::Multiply => a
+                    .blend_enable(true)
+                    .src_color_blend_factor(vk::BlendFactor::DST_COLOR)
+                    .dst_color_blend_factor(vk::BlendFactor::ZERO)
                     .color_blend_op(vk::BlendOp::ADD)
                     .src_alpha_blend_factor(vk::BlendFactor::ZERO)
                     .dst_alpha_blend_factor(vk::BlendFactor::ONE)

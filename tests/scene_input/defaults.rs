@@ -30,6 +30,7 @@ fn defaults_are_the_interface_defaults() {
             shadow_volume_method: VolumeMethod::ZFail,
             transparency_order: TransparencyOrder::Sorted,
             planar_style: PlanarStyle::Mask,
+            planar_darken: 0.0,
         }
     );
     assert_eq!(

@@ -20,6 +20,7 @@ tonemap = "aces"
 shadow_volume_method = "auto"
 transparency_order = "exact"
 planar_style = "darken"
+planar_darken = 0.25
 
 [camera]
 position = [1.0, 2.0, 6.0]
@@ -119,6 +120,7 @@ fn a_scene_with_every_key_reads_every_value() {
             shadow_volume_method: VolumeMethod::Auto,
             transparency_order: TransparencyOrder::Exact,
             planar_style: PlanarStyle::Darken,
+            planar_darken: 0.25,
         }
     );
     let c = s.camera;

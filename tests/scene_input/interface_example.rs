@@ -21,6 +21,7 @@ shadow_volume_method = "zfail" # zfail | zpass | auto
 transparency_order = "sorted"  # sorted | exact
 planar_style = "mask"          # mask: planar shadows skip the light like every technique | darken: the
                                #   lecture's dark blended projection (for its figure)
+planar_darken = 0.0            # darken: a shadowed receiver pixel times this per planar light; 0 is black
 
 [camera]
 position = [0.0, 2.0, 6.0]

@@ -247,6 +247,18 @@ fn render_ranges() {
         render("planar_style = \"dark\""),
         "scene.toml:2: render.planar_style: unknown \"dark\" (expected mask or darken)"
     );
+    assert_eq!(
+        render("planar_darken = 1.5"),
+        "scene.toml:2: render.planar_darken: must be in [0, 1] (got 1.5)"
+    );
+    assert_eq!(
+        render("planar_darken = -0.1"),
+        "scene.toml:2: render.planar_darken: must be in [0, 1] (got -0.1)"
+    );
+    assert_eq!(
+        render("planar_darken = \"half\""),
+        "scene.toml:2: render.planar_darken: expected a number, found a string"
+    );
 }
 
 /// L7 with c1 = 0 is accepted when c2 or c3 keeps c1 + c2 d + c3 d^2 > 0 at every d > 0

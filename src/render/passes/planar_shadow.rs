@@ -14,12 +14,14 @@
 //!    its own pixels only and the next planar light starts from clear bits.
 //!
 //! The light's lighting step follows with count EQUAL 0 (`lighting.rs`): shadowed receiver
-//! pixels are skipped, every other surface (count 0) is lit, as the reference does.
+//! pixels are skipped, every other surface (count 0) is lit, as the reference does. In the
+//! `darken` style the light was added everywhere before, and [`darken`] follows instead:
+//! the lecture's darkened projection, the HDR target times planar_darken where counted.
 
 use super::{DrawRecords, Geometry};
 use crate::plan::{Draw, FrontFace, PlanarLightDraws, Push};
 use crate::render::pipelines::Fixed;
-use crate::vk::{Attachment, Cmd, Contents, Image, ImageUse, Load, Rendering};
+use crate::vk::{Attachment, Cmd, Contents, Image, ImageUse, Load, Pipeline, Rendering};
 
 /// The planar step's inputs: the light's receivers, the scene's draws and where their
 /// meshes are.
@@ -105,5 +107,23 @@ pub fn record(
         receiver_faces();
         draw(receiver);
     }
+    cmd.end_rendering();
+}
+
+/// D1 darken: multiplies the HDR target by planar_darken (darken.frag, `Blend::Multiply`)
+/// where the count bits are not 0, sample by sample: the shadow the step before counted.
+pub fn darken(cmd: &Cmd, records: &DrawRecords, pipeline: &Pipeline, hdr: &Image, depth: &Image) {
+    cmd.use_image(hdr, ImageUse::ColorAttachment, Contents::Keep);
+    cmd.use_image(depth, ImageUse::DepthStencilAttachment, Contents::Keep);
+    cmd.begin_rendering(&Rendering {
+        colors: &[Attachment::new(hdr, Load::Keep)],
+        depth: Some(Attachment::new(depth, Load::Keep)),
+        size: None,
+    });
+    records.bind(cmd, 0, crate::plan::CAMERA_VIEW);
+    cmd.bind_pipeline(pipeline);
+    cmd.push(pipeline, &Push::default());
+    cmd.set_faces(true, false);
+    cmd.draw(3);
     cmd.end_rendering();
 }

@@ -146,6 +146,7 @@ mod tests {
             shadow_volume_method: VolumeMethod::ZFail,
             transparency_order: TransparencyOrder::Sorted,
             planar_style: PlanarStyle::Mask,
+            planar_darken: 0.0,
         };
         for text in [CAMERA.to_string(), format!("[render]\n{CAMERA}")] {
             let s = parse_str(&text).unwrap();

@@ -19,6 +19,7 @@ const RENDER_KEYS: &[&str] = &[
     "shadow_volume_method",
     "transparency_order",
     "planar_style",
+    "planar_darken",
 ];
 const CAMERA_KEYS: &[&str] = &["position", "target", "up", "fov_y_deg", "near", "far"];
 const AMBIENT_KEYS: &[&str] = &["intensity"];
@@ -57,6 +58,13 @@ pub(super) fn render(root: &Tab) -> Result<RenderSettings> {
             .name("transparency_order")?
             .unwrap_or(d.transparency_order),
         planar_style: t.name("planar_style")?.unwrap_or(d.planar_style),
+        planar_darken: tab_f32(
+            &t,
+            "planar_darken",
+            d.planar_darken,
+            |v| (0.0..=1.0).contains(&v),
+            "in [0, 1]",
+        )?,
     })
 }
 
