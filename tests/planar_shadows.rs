@@ -1,7 +1,8 @@
 //! D1: projective planar shadows against the reference's shadow rays: point, spot and
 //! directional lights on a receiver plane, the stencil clip at a small receiver's edge,
 //! overlapping casters counted once, no z-fighting from 20 camera positions, and surfaces
-//! that are no receivers left unshadowed.
+//! that are no receivers left unshadowed; the darken style as planar_darken^k times the lit
+//! value, in forward and deferred frames and where two planar lights' shadows overlap.
 
 mod common;
 
@@ -304,5 +305,196 @@ fn darken_multiplies_shadowed_receiver_pixels_by_planar_darken() {
             14_000,
             0.12,
         );
+    }
+}
+
+/// What `check_darken` found: receiver pixels per number of shadowing planar lights k
+/// (index k) and the largest difference from encode(d^k * decode(lit code)) in each class
+/// (k = 0: the lit code itself), then the largest difference on non-receivers.
+struct DarkenClasses {
+    pixels: Vec<usize>,
+    max_diff: Vec<i32>,
+    max_other: i32,
+}
+
+/// Renders `s` (planar style darken, its receiver object 0) and the same scene with every
+/// planar light's shadow set to none, and compares each floor pixel with the closed form of
+/// docs/interface.md §6: its lit code scaled by planar_darken^k in linear, k the planar
+/// lights whose shadow covers it in the reference (visibility < 0.5). Pixels on the
+/// reference's discontinuities are skipped. Also checks the reference's own product,
+/// d^k times its unshadowed value, and that no lit floor channel saturates (the clamp does
+/// not commute with the multiply).
+fn check_darken(s: &Scene) -> DarkenClasses {
+    use senka::lighting::encode::{encode_channel, srgb_decode};
+    let (d, encoding) = (s.render.planar_darken, s.render.encoding);
+    let code = |v: f32| encode_channel(v, encoding) as i32;
+    let decode = |c: u8| match encoding {
+        Encoding::Srgb => srgb_decode(c as f32 / 255.0),
+        Encoding::Linear => c as f32 / 255.0,
+    };
+    let planar: Vec<usize> = (0..s.lights.len())
+        .filter(|&l| s.lights[l].shadow == ShadowTechnique::Planar)
+        .collect();
+    let mut unshadowed = s.clone();
+    for &l in &planar {
+        unshadowed.lights[l].shadow = ShadowTechnique::None;
+    }
+    let (dark, lit) = (render(s), render(&unshadowed));
+    let reference = senka::reference::render(s);
+    let lit_reference = senka::reference::render(&unshadowed);
+    let mut c = DarkenClasses {
+        pixels: vec![0; planar.len() + 1],
+        max_diff: vec![0; planar.len() + 1],
+        max_other: 0,
+    };
+    for i in 0..dark.pixels.len() {
+        let Some(hit) = reference.hits[i].as_ref() else {
+            continue;
+        };
+        if reference.discontinuity[i] {
+            continue;
+        }
+        let diff = |expected: [i32; 3]| {
+            (0..3)
+                .map(|ch| (dark.pixels[i][ch] as i32 - expected[ch]).abs())
+                .max()
+                .unwrap()
+        };
+        if hit.object != 0 {
+            c.max_other = c.max_other.max(diff(lit.pixels[i].map(|v| v as i32)));
+            continue;
+        }
+        assert!(
+            lit.pixels[i].iter().all(|&v| v < 255),
+            "pixel {i}: the lit floor saturates ({:?})",
+            lit.pixels[i]
+        );
+        let k = planar
+            .iter()
+            .filter(|&&l| reference.light_visibility[l][i] < 0.5)
+            .count();
+        let f = d.powi(k as i32);
+        let expected = lit.pixels[i].map(|v| code(f * decode(v)));
+        c.pixels[k] += 1;
+        c.max_diff[k] = c.max_diff[k].max(diff(expected));
+        let (r, r_lit) = (reference.color[i], lit_reference.color[i]);
+        assert!(
+            (r - f * r_lit).abs().max_element() <= 1e-5,
+            "pixel {i}, k = {k}: reference {r}, d^k * unshadowed {}",
+            f * r_lit
+        );
+    }
+    c
+}
+
+/// D1 darken in a deferred frame: the shadow stage at 128 x 128 (about 2,300 triangles, over
+/// DEFERRED_MIN_TRIANGLES_PER_PIXEL) with a planar point light and an unshadowed plain
+/// directional light, planar_darken = 0.5, 1 sample. The frame writes a G-buffer, lights the
+/// plain light in a step of its own before the darken multiply (not fused into the encode),
+/// and a shadowed floor pixel is within 2/255 of encode(0.5 * decode(lit code)): the plain
+/// light's share is darkened too. Lit floor and non-receivers within 1/255 of the unshadowed
+/// frame; the image within 2/255 of the reference outside its mask.
+#[test]
+fn darken_in_a_deferred_frame_multiplies_the_plain_lights_too() {
+    let mut s = planar_stage(128);
+    s.render.planar_style = PlanarStyle::Darken;
+    s.render.planar_darken = 0.5;
+    s.lights.push(Light {
+        intensity: Vec3::splat(0.45),
+        ..stage_light("point", ShadowTechnique::Planar)
+    });
+    s.lights.push(Light {
+        intensity: Vec3::splat(0.3),
+        ..directional(Vec3::new(-0.4, -1.0, -0.3))
+    });
+    let triangles: usize = s.objects.iter().map(|o| o.mesh.indices.len() / 3).sum();
+    assert!(
+        triangles as f64 >= senka::config::DEFERRED_MIN_TRIANGLES_PER_PIXEL * 128.0 * 128.0,
+        "{triangles} triangles: not a deferred frame"
+    );
+    let c = check_darken(&s);
+    println!(
+        "darken, deferred: {} lit floor px (max diff {}/255), {} shadowed (max diff from d * lit {}/255); \
+         non-receivers {}/255",
+        c.pixels[0], c.max_diff[0], c.pixels[1], c.max_diff[1], c.max_other
+    );
+    assert!(c.pixels[1] > 1000, "only {} shadowed floor px", c.pixels[1]);
+    assert!(c.max_diff[1] <= 2, "shadowed: {}/255", c.max_diff[1]);
+    assert!(
+        c.max_diff[0] <= 1 && c.max_other <= 1,
+        "{} {}",
+        c.max_diff[0],
+        c.max_other
+    );
+    let (gpu, _, _) = assert_matches_reference("planar darken, deferred", &s, 2, 14_000, 0.12);
+    let steps: Vec<&str> = gpu.stats.gpu_ms.iter().map(|(n, _)| n.as_str()).collect();
+    println!("darken, deferred: steps {steps:?}");
+    let at = |name: &str| steps.iter().position(|n| *n == name);
+    assert!(
+        at("depth + ambient + G-buffer").is_some(),
+        "not deferred: {steps:?}"
+    );
+    let (plain, darken) = (
+        at("lighting: 1 light"),
+        at("light 0: darken planar shadows"),
+    );
+    assert!(
+        plain.is_some() && darken.is_some() && plain < darken,
+        "no plain lighting step before the darken step: {steps:?}"
+    );
+}
+
+/// D1 darken with two planar point lights whose shadows overlap on the floor, d = 0.5: a
+/// floor pixel in both shadows is within 2/255 of encode(0.25 * decode(lit code)), in one
+/// within 2/255 of encode(0.5 * ...), in none within 1/255 of the unshadowed frame (both
+/// lights' shadows set to none); at 1 sample (deferred, sRGB) and 4 (forward, linear), and
+/// the image within 2/255 of the reference outside its mask.
+#[test]
+fn two_planar_lights_darken_their_overlap_twice() {
+    for (msaa, encoding) in [(1, Encoding::Srgb), (4, Encoding::Linear)] {
+        let mut s = planar_stage(128);
+        s.render.msaa = msaa;
+        s.render.encoding = encoding;
+        s.render.planar_style = PlanarStyle::Darken;
+        s.render.planar_darken = 0.5;
+        for position in [Vec3::new(0.3, 2.1, 0.9), Vec3::new(-0.4, 2.4, 1.3)] {
+            s.lights.push(Light {
+                intensity: Vec3::splat(0.4),
+                shadow: ShadowTechnique::Planar,
+                ..point(position)
+            });
+        }
+        let c = check_darken(&s);
+        println!(
+            "two planar lights, {msaa} sample(s), {encoding:?}: floor px in 0/1/2 shadows {:?}, \
+             max diff from d^k * lit {:?}/255; non-receivers {}/255",
+            c.pixels, c.max_diff, c.max_other
+        );
+        assert!(c.pixels[1] > 500 && c.pixels[2] > 500, "{:?}", c.pixels);
+        assert!(c.max_diff[1] <= 2 && c.max_diff[2] <= 2, "{:?}", c.max_diff);
+        assert!(
+            c.max_diff[0] <= 1 && c.max_other <= 1,
+            "{:?} {}",
+            c.max_diff,
+            c.max_other
+        );
+        let (gpu, _, _) = assert_matches_reference(
+            &format!("two planar lights, darken, {msaa} sample(s), {encoding:?}"),
+            &s,
+            2,
+            14_000,
+            0.12,
+        );
+        let steps: Vec<&str> = gpu.stats.gpu_ms.iter().map(|(n, _)| n.as_str()).collect();
+        let first = if msaa == 1 {
+            "depth + ambient + G-buffer"
+        } else {
+            "depth + ambient"
+        };
+        assert_eq!(steps.first(), Some(&first), "{steps:?}");
+        for l in 0..2 {
+            let name = format!("light {l}: darken planar shadows");
+            assert!(steps.iter().any(|n| *n == name), "no {name}: {steps:?}");
+        }
     }
 }
