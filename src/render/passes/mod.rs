@@ -13,7 +13,31 @@ pub mod shadow_volume;
 
 use crate::plan::{Draw, FrontFace, Push};
 use crate::render::frames::RecordStrides;
-use crate::vk::{Buffer, Cmd, DescriptorSet, Pipeline, PipelineLayout};
+use crate::render::pipelines::Fixed;
+use crate::vk::{
+    Attachment, Buffer, Cmd, Contents, DescriptorSet, Image, ImageUse, Load, Pipeline,
+    PipelineLayout, Rendering,
+};
+
+/// Begins a rendering over the HDR target and the scene's depth-stencil, both kept: the
+/// stencil writers that test against what the depth step left.
+fn begin_over_scene(cmd: &Cmd, hdr: &Image, depth: &Image) {
+    cmd.use_image(hdr, ImageUse::ColorAttachment, Contents::Keep);
+    cmd.use_image(depth, ImageUse::DepthStencilAttachment, Contents::Keep);
+    cmd.begin_rendering(&Rendering {
+        colors: &[Attachment::new(hdr, Load::Keep)],
+        depth: Some(Attachment::new(depth, Load::Keep)),
+        size: None,
+    });
+}
+
+/// Zeroes the stencil's count bits, keeping the others: a masked full-screen draw, because
+/// vkCmdClearAttachments would wipe the planar and mirror bits too.
+fn clear_counts(cmd: &Cmd, pipelines: &Fixed) {
+    cmd.bind_pipeline(&pipelines.stencil_clear);
+    cmd.set_faces(true, false);
+    cmd.draw(3);
+}
 
 /// The scene's packed meshes, bound for indexed draws.
 #[derive(Clone, Copy)]

@@ -18,10 +18,10 @@
 //! `darken` style the light was added everywhere before, and [`darken`] follows instead:
 //! the lecture's darkened projection, the HDR target times planar_darken where counted.
 
-use super::{DrawRecords, Geometry};
+use super::{begin_over_scene, clear_counts, DrawRecords, Geometry};
 use crate::plan::{Draw, FrontFace, PlanarLightDraws, Push};
 use crate::render::pipelines::Fixed;
-use crate::vk::{Attachment, Cmd, Contents, Image, ImageUse, Load, Pipeline, Rendering};
+use crate::vk::{Cmd, Image, Pipeline};
 
 /// The planar step's inputs: the light's receivers, the scene's draws and where their
 /// meshes are.
@@ -47,17 +47,9 @@ pub fn record(
     depth: &Image,
     clear_first: bool,
 ) {
-    cmd.use_image(hdr, ImageUse::ColorAttachment, Contents::Keep);
-    cmd.use_image(depth, ImageUse::DepthStencilAttachment, Contents::Keep);
-    cmd.begin_rendering(&Rendering {
-        colors: &[Attachment::new(hdr, Load::Keep)],
-        depth: Some(Attachment::new(depth, Load::Keep)),
-        size: None,
-    });
+    begin_over_scene(cmd, hdr, depth);
     if clear_first {
-        cmd.bind_pipeline(&pipelines.stencil_clear);
-        cmd.set_faces(true, false);
-        cmd.draw(3);
+        clear_counts(cmd, pipelines);
     }
     let push = Push {
         first_light: planar.gpu_light,
@@ -113,13 +105,7 @@ pub fn record(
 /// D1 darken: multiplies the HDR target by planar_darken (darken.frag, `Blend::Multiply`)
 /// where the count bits are not 0, sample by sample: the shadow the step before counted.
 pub fn darken(cmd: &Cmd, records: &DrawRecords, pipeline: &Pipeline, hdr: &Image, depth: &Image) {
-    cmd.use_image(hdr, ImageUse::ColorAttachment, Contents::Keep);
-    cmd.use_image(depth, ImageUse::DepthStencilAttachment, Contents::Keep);
-    cmd.begin_rendering(&Rendering {
-        colors: &[Attachment::new(hdr, Load::Keep)],
-        depth: Some(Attachment::new(depth, Load::Keep)),
-        size: None,
-    });
+    begin_over_scene(cmd, hdr, depth);
     records.bind(cmd, 0, crate::plan::CAMERA_VIEW);
     cmd.bind_pipeline(pipeline);
     cmd.push(pipeline, &Push::default());

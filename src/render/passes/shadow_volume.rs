@@ -7,10 +7,10 @@
 //! `PipelineDesc::stencil_volume_depth_fail` (or depth-pass where `auto` proved it exact).
 //! The light's own lighting step follows with stencil EQUAL 0 (`lighting.rs`).
 
-use super::DrawRecords;
+use super::{begin_over_scene, clear_counts, DrawRecords};
 use crate::plan::{FrontFace, Push, VolumeLightDraws};
 use crate::render::pipelines::Fixed;
-use crate::vk::{Attachment, Buffer, Cmd, Contents, Image, ImageUse, Load, Rendering};
+use crate::vk::{Buffer, Cmd, Image};
 
 /// The stencil step's inputs: the volumes of one light and the static and per-frame
 /// buffers they index.
@@ -36,20 +36,12 @@ pub fn record(
     depth: &Image,
     clear_first: bool,
 ) {
-    cmd.use_image(hdr, ImageUse::ColorAttachment, Contents::Keep);
-    cmd.use_image(depth, ImageUse::DepthStencilAttachment, Contents::Keep);
-    cmd.begin_rendering(&Rendering {
-        colors: &[Attachment::new(hdr, Load::Keep)],
-        depth: Some(Attachment::new(depth, Load::Keep)),
-        size: None,
-    });
+    begin_over_scene(cmd, hdr, depth);
     if let Some(scissor) = volumes.light.scissor {
         cmd.set_scissor(scissor);
     }
     if clear_first {
-        cmd.bind_pipeline(&pipelines.stencil_clear);
-        cmd.set_faces(true, false);
-        cmd.draw(3);
+        clear_counts(cmd, pipelines);
     }
     let pipeline = if volumes.light.depth_pass {
         &pipelines.volume_depth_pass
