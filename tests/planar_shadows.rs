@@ -43,12 +43,8 @@ fn planar_shadows_agree_with_shadow_rays_for_every_light_kind() {
         let mask = shadow_mask(&s, 0);
         let a = agreement(&mask, &senka::reference::render(&s), 0, 0);
         println!("planar, {kind}, {msaa} sample(s): {a}");
-        assert!(
-            a.coverage >= 0.15,
-            "{kind}: the shadow covers {:.1}% of the floor",
-            100.0 * a.coverage
-        );
-        assert!(a.precision >= 0.995 && a.recall >= 0.995, "{kind}: {a}");
+        a.assert_covers(0.15, kind);
+        a.assert_agrees(0.995, kind);
         a.assert_masked_at_most(0.10, kind);
         let (gpu, _, _) = assert_matches_reference(
             &format!("planar stage, {kind}, {msaa} sample(s)"),
@@ -117,7 +113,7 @@ fn a_shadow_hanging_over_a_small_receiver_is_clipped_at_its_edge() {
     let reference = senka::reference::render(&s);
     let a = agreement(&mask, &reference, 0, receiver);
     println!("clip, on the receiver: {a}");
-    assert!(a.precision >= 0.995 && a.recall >= 0.995, "{a}");
+    a.assert_agrees(0.995, "agreement");
     let dark_outside = (0..reference.hits.len())
         .filter(|&i| {
             reference.hits[i]
@@ -200,7 +196,7 @@ fn no_z_fighting_from_twenty_camera_positions() {
         s.lights.push(stage_light("point", ShadowTechnique::Planar));
         let a = agreement(&shadow_mask(&s, 0), &senka::reference::render(&s), 0, 0);
         println!("camera {k} (height {height:.2}): {a}");
-        assert!(a.precision >= 0.995 && a.recall >= 0.995, "camera {k}: {a}");
+        a.assert_agrees(0.995, &format!("camera {k}"));
         if worst.is_none_or(|w| a.precision.min(a.recall) < w.precision.min(w.recall)) {
             worst = Some(a);
         }
@@ -238,66 +234,35 @@ fn a_surface_that_is_no_receiver_is_unshadowed() {
 /// image within 1/255, and the image matches the reference within 2/255 outside its mask.
 #[test]
 fn darken_multiplies_shadowed_receiver_pixels_by_planar_darken() {
-    use senka::lighting::encode::{encode_channel, srgb_decode};
     for (d, msaa, encoding) in [
         (0.5, 1, Encoding::Srgb),
         (0.0, 1, Encoding::Linear),
         (0.5, 4, Encoding::Linear),
     ] {
-        let code = |v: f32| encode_channel(v, encoding) as i32;
-        let decode = |c: u8| match encoding {
-            Encoding::Srgb => srgb_decode(c as f32 / 255.0),
-            Encoding::Linear => c as f32 / 255.0,
-        };
         let mut s = planar_stage(128);
         s.render.msaa = msaa;
         s.render.encoding = encoding;
         s.render.planar_style = PlanarStyle::Darken;
         s.render.planar_darken = d;
         s.lights.push(stage_light("point", ShadowTechnique::Planar));
-        let mut unshadowed = s.clone();
-        unshadowed.lights[0].shadow = ShadowTechnique::None;
-        let (dark, lit) = (render(&s), render(&unshadowed));
-        let reference = senka::reference::render(&s);
-        let lit_reference = senka::reference::render(&unshadowed);
-        let (mut shadowed, mut max_shadowed, mut max_lit, mut max_other) = (0, 0, 0, 0);
-        for i in 0..dark.pixels.len() {
-            let Some(hit) = reference.hits[i].as_ref() else {
-                continue;
-            };
-            if reference.discontinuity[i] {
-                continue;
-            }
-            let diff = |expected: [i32; 3]| {
-                (0..3)
-                    .map(|c| (dark.pixels[i][c] as i32 - expected[c]).abs())
-                    .max()
-                    .unwrap()
-            };
-            let lit_code = lit.pixels[i].map(|c| c as i32);
-            if hit.object == 0 && reference.light_visibility[0][i] < 0.5 {
-                shadowed += 1;
-                let expected = lit.pixels[i].map(|c| code(d * decode(c)));
-                max_shadowed = max_shadowed.max(diff(expected));
-                if d == 0.0 {
-                    assert_eq!(dark.pixels[i], [0; 3], "pixel {i}: not black");
-                }
-                // The reference's own product: d times its unshadowed value, exactly.
-                let (r, r_lit) = (reference.color[i], lit_reference.color[i]);
-                assert!((r - d * r_lit).abs().max_element() <= 1e-6, "{r} {r_lit}");
-            } else if hit.object == 0 {
-                max_lit = max_lit.max(diff(lit_code));
-            } else {
-                max_other = max_other.max(diff(lit_code));
-            }
-        }
+        let c = check_darken(&s);
+        let (shadowed, max_shadowed) = (c.pixels[1], c.max_diff[1]);
         println!(
             "darken {d}, {msaa} sample(s), {encoding:?}: {shadowed} shadowed floor px, max diff from d * lit \
-             {max_shadowed}/255; lit floor {max_lit}/255; cube and sphere {max_other}/255"
+             {max_shadowed}/255; lit floor {}/255; cube and sphere {}/255",
+            c.max_diff[0], c.max_other
         );
         assert!(shadowed > 1000, "only {shadowed} shadowed floor px");
         assert!(max_shadowed <= 2, "shadowed: {max_shadowed}/255");
-        assert!(max_lit <= 1 && max_other <= 1, "{max_lit} {max_other}");
+        if d == 0.0 {
+            assert_eq!(max_shadowed, 0, "shadowed floor pixels are not black");
+        }
+        assert!(
+            c.max_diff[0] <= 1 && c.max_other <= 1,
+            "{} {}",
+            c.max_diff[0],
+            c.max_other
+        );
         assert_matches_reference(
             &format!("planar darken {d}, {msaa} sample(s), {encoding:?}"),
             &s,
@@ -378,8 +343,10 @@ fn check_darken(s: &Scene) -> DarkenClasses {
         c.pixels[k] += 1;
         c.max_diff[k] = c.max_diff[k].max(diff(expected));
         let (r, r_lit) = (reference.color[i], lit_reference.color[i]);
+        // One rounding per product: 1e-6 for one factor, 1e-5 for d^2 and more.
+        let tolerance = if k <= 1 { 1e-6 } else { 1e-5 };
         assert!(
-            (r - f * r_lit).abs().max_element() <= 1e-5,
+            (r - f * r_lit).abs().max_element() <= tolerance,
             "pixel {i}, k = {k}: reference {r}, d^k * unshadowed {}",
             f * r_lit
         );

@@ -21,12 +21,8 @@ fn hard_shadow_maps_agree_with_shadow_rays() {
         let reference = senka::reference::render(&s);
         let a = agreement(&gpu, &reference, 0, 0);
         println!("map, {kind}: {a}");
-        assert!(
-            a.coverage >= 0.15,
-            "{kind}: the shadow covers {:.1}% of the floor",
-            100.0 * a.coverage
-        );
-        assert!(a.precision >= 0.99 && a.recall >= 0.99, "{kind}: {a}");
+        a.assert_covers(0.15, kind);
+        a.assert_agrees(0.99, kind);
         // Measured: the mask covers 6.1% / 6.8% / 5.2% of the floor (directional / spot / point).
         a.assert_masked_at_most(0.09, kind);
 

@@ -22,12 +22,8 @@ fn volumes_agree_with_shadow_rays_for_every_light_kind() {
         s.lights.push(stage_light(kind, ShadowTechnique::Volume));
         let a = agreement(&shadow_mask(&s, 0), &senka::reference::render(&s), 0, 0);
         println!("volume, {kind}: {a}");
-        assert!(
-            a.coverage >= 0.15,
-            "{kind}: the shadow covers {:.1}% of the floor",
-            100.0 * a.coverage
-        );
-        assert!(a.precision >= 0.995 && a.recall >= 0.995, "{kind}: {a}");
+        a.assert_covers(0.15, kind);
+        a.assert_agrees(0.995, kind);
         // Measured: 7.1% / 7.5% / 6.8% of the floor masked (directional / spot / point).
         a.assert_masked_at_most(0.10, kind);
         // And the lit image itself matches the reference.
@@ -80,22 +76,14 @@ fn depth_fail_survives_the_camera_inside_a_volume_and_depth_pass_does_not() {
         );
         figures.push(a);
     }
-    assert!(
-        figures[0].precision >= 0.995 && figures[0].recall >= 0.995,
-        "depth-fail: {}",
-        figures[0]
-    );
+    figures[0].assert_agrees(0.995, "depth-fail");
     let zpass = figures[1];
     assert!(
         zpass.precision < 0.9 || zpass.recall < 0.9,
         "depth-pass must fail with the camera inside a volume: {zpass}"
     );
     // auto must notice the camera may be inside and count depth-fail.
-    assert!(
-        figures[2].precision >= 0.995 && figures[2].recall >= 0.995,
-        "auto: {}",
-        figures[2]
-    );
+    figures[2].assert_agrees(0.995, "auto");
 }
 
 /// The stencil debug view: count 1 behind one closed convex occluder, 2 where two overlap.
@@ -388,7 +376,7 @@ fn auto_picks_depth_pass_outside_and_a_finite_far_plane_still_works() {
     );
     let a = agreement(&shadow_mask(&s, 0), &senka::reference::render(&s), 0, 0);
     println!("auto (depth-pass chosen): {a}");
-    assert!(a.precision >= 0.995 && a.recall >= 0.995, "{a}");
+    a.assert_agrees(0.995, "agreement");
     // Measured: 10.1% of the floor masked.
     a.assert_masked_at_most(0.13, "auto");
 
@@ -398,7 +386,7 @@ fn auto_picks_depth_pass_outside_and_a_finite_far_plane_still_works() {
         .push(stage_light("directional", ShadowTechnique::Volume));
     let a = agreement(&shadow_mask(&s, 0), &senka::reference::render(&s), 0, 0);
     println!("finite far plane: {a}");
-    assert!(a.precision >= 0.995 && a.recall >= 0.995, "{a}");
+    a.assert_agrees(0.995, "agreement");
     // Measured: 10.6% of the floor masked.
     a.assert_masked_at_most(0.13, "finite far plane");
     // Measured: 14228 surface px compared, the mask 13.2% of the image.

@@ -91,6 +91,24 @@ pub fn agreement(
 }
 
 impl Agreement {
+    /// Fails unless precision and recall of the shadowed class are both at least `min`.
+    pub fn assert_agrees(&self, min: f64, what: &str) {
+        assert!(
+            self.precision >= min && self.recall >= min,
+            "{what}: {self}"
+        );
+    }
+
+    /// Fails unless the reference's shadow covers at least `min` of the receiver, so the
+    /// agreement is measured over a shadow worth the name.
+    pub fn assert_covers(&self, min: f64, what: &str) {
+        assert!(
+            self.coverage >= min,
+            "{what}: the shadow covers {:.1}% of the floor",
+            100.0 * self.coverage
+        );
+    }
+
     /// Masked pixels as a fraction of the receiver's pixels (masked or not).
     pub fn masked_share(&self) -> f64 {
         self.masked as f64 / (self.receiver + self.masked).max(1) as f64
