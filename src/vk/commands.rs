@@ -4,11 +4,13 @@
 //! rendering as values; [`Recorder`] submits a command buffer with its own fence.
 
 use super::pipeline::RenderTarget;
-use super::{check, live::Kind, Buffer, Context, DescriptorSet, Image, Pipeline, PipelineLayout};
-use crate::Result;
+use super::{Buffer, DescriptorSet, Image, Pipeline, PipelineLayout};
 use ash::vk;
 use std::cell::{Cell, RefCell};
 use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
+
+mod recorder;
+pub use recorder::Recorder;
 
 /// A command buffer being recorded. Only [`Recorder`] makes one, inside the unsafe
 /// `submit` calls that carry the duty every recording has: whatever is recorded stays
@@ -655,175 +657,5 @@ impl Cmd<'_> {
             self.device
                 .cmd_draw_indexed(self.raw, count, 1, first, vertex_offset, instance)
         };
-    }
-}
-
-/// A command pool and buffer with their fence: recorded, submitted, and waited for when
-/// its results are needed or it is to be recorded again.
-pub struct Recorder {
-    ctx: Context,
-    pool: vk::CommandPool,
-    buffer: vk::CommandBuffer,
-    fence: vk::Fence,
-    /// A submission not yet waited for.
-    pending: bool,
-}
-
-impl Recorder {
-    pub fn new(ctx: &Context, name: &str) -> Result<Recorder> {
-        let device = ctx.device();
-        let info = vk::CommandPoolCreateInfo::default()
-            .queue_family_index(ctx.shared.queue_family)
-            .flags(vk::CommandPoolCreateFlags::TRANSIENT);
-        // SAFETY: valid create infos on a live device; destroyed in Drop.
-        unsafe {
-            let pool = check(
-                "vkCreateCommandPool",
-                device.create_command_pool(&info, None),
-            )?;
-            ctx.shared.created(Kind::CommandPool);
-            let alloc = vk::CommandBufferAllocateInfo::default()
-                .command_pool(pool)
-                .level(vk::CommandBufferLevel::PRIMARY)
-                .command_buffer_count(1);
-            let buffer = match device.allocate_command_buffers(&alloc) {
-                Ok(b) => b[0],
-                Err(e) => {
-                    device.destroy_command_pool(pool, None);
-                    ctx.shared.destroyed(Kind::CommandPool);
-                    return check("vkAllocateCommandBuffers", Err(e));
-                }
-            };
-            let fence = match device.create_fence(&vk::FenceCreateInfo::default(), None) {
-                Ok(f) => f,
-                Err(e) => {
-                    device.destroy_command_pool(pool, None);
-                    ctx.shared.destroyed(Kind::CommandPool);
-                    return check("vkCreateFence", Err(e));
-                }
-            };
-            ctx.shared.created(Kind::Fence);
-            ctx.name(pool, &format!("{name} pool"));
-            ctx.name(buffer, name);
-            ctx.name(fence, &format!("{name} fence"));
-            Ok(Recorder {
-                ctx: ctx.clone(),
-                pool,
-                buffer,
-                fence,
-                pending: false,
-            })
-        }
-    }
-
-    /// Waits for the last submission, if any is pending.
-    pub fn wait(&mut self) -> Result<()> {
-        if !self.pending {
-            return Ok(());
-        }
-        let device = self.ctx.device();
-        // SAFETY: the fence belongs to this device and was submitted with the buffer.
-        unsafe {
-            check(
-                "vkWaitForFences",
-                device.wait_for_fences(&[self.fence], true, u64::MAX),
-            )?;
-            check("vkResetFences", device.reset_fences(&[self.fence]))?;
-        }
-        self.pending = false;
-        Ok(())
-    }
-
-    /// Whether a submission is pending (not yet waited for).
-    pub fn is_pending(&self) -> bool {
-        self.pending
-    }
-
-    /// Records with `f` and submits, without waiting. Waits first for the previous
-    /// submission, whose command buffer this one reuses.
-    ///
-    /// # Safety
-    ///
-    /// Every object `f` records (images, buffers, pipelines, layouts, descriptor sets and
-    /// what those sets point at) stays alive, and is not written by the CPU where the GPU
-    /// reads it, until this recorder's submission has finished: until [`Recorder::wait`]
-    /// returns, the next `submit` on this recorder waits for it, or the recorder is
-    /// dropped (which waits). Nothing in a `&Image` or `&Buffer` ties the object to the
-    /// fence, so the caller must: the renderer keeps an `Arc` of every shared resource in
-    /// the frame slot, released only after the slot's wait (`render/frames.rs`).
-    pub unsafe fn submit<R>(&mut self, f: impl FnOnce(&Cmd) -> R) -> Result<R> {
-        self.wait()?;
-        let device = self.ctx.device();
-        // SAFETY: the previous submission was waited for, so the pool is idle.
-        unsafe {
-            check(
-                "vkResetCommandPool",
-                device.reset_command_pool(self.pool, vk::CommandPoolResetFlags::empty()),
-            )?;
-            let begin = vk::CommandBufferBeginInfo::default()
-                .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
-            check(
-                "vkBeginCommandBuffer",
-                device.begin_command_buffer(self.buffer, &begin),
-            )?;
-        }
-        let cmd = Cmd::new(device, self.buffer);
-        let out = f(&cmd);
-        assert!(
-            cmd.rendering.borrow().is_none(),
-            "a recording ended inside a rendering"
-        );
-        // SAFETY: recording ends here; the fence is unsignalled (reset after each wait).
-        unsafe {
-            check("vkEndCommandBuffer", device.end_command_buffer(self.buffer))?;
-            let buffers = [vk::CommandBufferSubmitInfo::default().command_buffer(self.buffer)];
-            let submit = vk::SubmitInfo2::default().command_buffer_infos(&buffers);
-            check(
-                "vkQueueSubmit2",
-                device.queue_submit2(self.ctx.shared.queue, &[submit], self.fence),
-            )?;
-        }
-        self.pending = true;
-        Ok(out)
-    }
-
-    /// Records with `f`, submits, and waits for the GPU to finish.
-    ///
-    /// # Safety
-    ///
-    /// Every object `f` records stays alive until this call returns: in particular none
-    /// is created and dropped inside `f` (borrowing it from outside `f` is enough).
-    pub unsafe fn submit_and_wait<R>(&mut self, f: impl FnOnce(&Cmd) -> R) -> Result<R> {
-        // SAFETY: this call waits before it returns, so the caller's duty covers submit's.
-        let out = unsafe { self.submit(f) }?;
-        self.wait()?;
-        Ok(out)
-    }
-}
-
-impl Drop for Recorder {
-    fn drop(&mut self) {
-        // A pending submission still reads the buffer: wait for it (errors mean the device
-        // is lost, when nothing runs any more).
-        let _ = self.wait();
-        // SAFETY: nothing is pending, so the pool and fence are idle.
-        unsafe {
-            self.ctx.device().destroy_fence(self.fence, None);
-            self.ctx.device().destroy_command_pool(self.pool, None);
-        }
-        self.ctx.shared.destroyed(Kind::Fence);
-        self.ctx.shared.destroyed(Kind::CommandPool);
-    }
-}
-
-impl Context {
-    /// Records setup work, submits it and waits.
-    ///
-    /// # Safety
-    ///
-    /// As [`Recorder::submit_and_wait`]: what `f` records stays alive until this returns.
-    pub unsafe fn one_shot<R>(&self, f: impl FnOnce(&Cmd) -> R) -> Result<R> {
-        // SAFETY: the caller's duty is submit_and_wait's.
-        unsafe { Recorder::new(self, "one-shot")?.submit_and_wait(f) }
     }
 }
