@@ -1,7 +1,7 @@
 //! Planar (projective) shadows, the lecture's D1 (`docs/lecture.md`, section 4, "D1:
 //! projective (planar) shadows"): the matrix that flattens geometry onto a receiver plane
-//! along the rays from a light. Plain math, no renderer state; `plan/planar.rs` builds each
-//! receiver's view from it and `render/passes/planar_shadow.rs` draws with that view.
+//! along the rays from a light, and the planar mirror's reflection (L1). Plain math, no
+//! renderer state; `plan/planar.rs` and `plan/mirror.rs` build views from them.
 
 use glam::{Mat4, Vec3, Vec4};
 
@@ -45,6 +45,26 @@ pub fn shadow_matrix(plane: Vec4, light: Vec4) -> Mat4 {
     )
 }
 
+/// L1 applied to points: the reflection about the plane `(n, d)` (`|n| = 1`),
+/// `x' = x - 2 (n . x + d) n`, as a matrix. Its determinant is -1: it turns windings
+/// around, so a view through it sees front faces as clockwise.
+pub fn reflection_matrix(plane: Vec4) -> Mat4 {
+    let n = plane.truncate();
+    // Column j is the image of basis vector j: e_j - 2 n_j n (and -2 d n for the point's w).
+    Mat4::from_cols(
+        (Vec3::X - 2.0 * n.x * n).extend(0.0),
+        (Vec3::Y - 2.0 * n.y * n).extend(0.0),
+        (Vec3::Z - 2.0 * n.z * n).extend(0.0),
+        (-2.0 * plane.w * n).extend(1.0),
+    )
+}
+
+/// L1 for one point: `x - 2 (n . x + d) n`.
+pub fn reflect_point(plane: Vec4, x: Vec3) -> Vec3 {
+    let n = plane.truncate();
+    x - 2.0 * (n.dot(x) + plane.w) * n
+}
+
 /// The shadow of `point` on the plane: `M (point, 1)` after the homogeneous divide.
 pub fn project(m: &Mat4, point: Vec3) -> Vec3 {
     let h = *m * point.extend(1.0);
@@ -62,6 +82,23 @@ mod tests {
         // Halfway down, one unit out: the ray doubles the offset on the floor.
         let s = project(&m, Vec3::new(1.0, 2.0, 0.0));
         assert!((s - Vec3::new(2.0, 0.0, 0.0)).length() < 1e-6, "{s}");
+    }
+
+    #[test]
+    fn the_reflection_matrix_is_l1_and_mirrors_windings() {
+        // A tilted mirror through (0, 1, 0).
+        let n = Vec3::new(0.3, 1.0, -0.2).normalize();
+        let plane = n.extend(-n.dot(Vec3::Y));
+        let r = reflection_matrix(plane);
+        for x in [Vec3::ZERO, Vec3::new(1.0, 2.0, 3.0), Vec3::new(-4.0, 0.5, 2.0)] {
+            let expected = reflect_point(plane, x);
+            assert!((r.transform_point3(x) - expected).length() < 1e-5);
+            // Reflected twice: back where it was; the plane value changes sign.
+            assert!((reflect_point(plane, expected) - x).length() < 1e-5);
+            let s = |p: Vec3| plane.dot(p.extend(1.0));
+            assert!((s(expected) + s(x)).abs() < 1e-5);
+        }
+        assert!((r.determinant() + 1.0).abs() < 1e-5);
     }
 
     #[test]

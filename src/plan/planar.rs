@@ -7,7 +7,7 @@
 use super::packet::{FrontFace, View};
 use crate::geometry::planar::{directional_light, point_light, shadow_matrix};
 use crate::scene::{LightKind, Object, Scene, ShadowTechnique};
-use glam::{Mat3, Mat4, Vec4};
+use glam::{Mat4, Vec4};
 
 /// One receiver of one planar light: the object drawn to mark it, and the view
 /// (`FramePacket::views`) the casters are flattened onto its plane with.
@@ -25,15 +25,10 @@ pub struct PlanarLightDraws {
     pub receivers: Vec<PlanarReceiver>,
 }
 
-/// The world plane of a receiver, `(n, d)` with `|n| = 1` and `n . x + d = 0` on it: its
-/// mesh's first vertex and normal placed by its model (every vertex of a receiver lies in
-/// that plane within `PLANE_FLATNESS_EPSILON`, `scene::obj::is_plane`).
+/// The world plane of a receiver (`Object::world_plane`; every vertex of a receiver lies
+/// in that plane within `PLANE_FLATNESS_EPSILON`, `scene::obj::is_plane`).
 pub fn receiver_plane(object: &Object) -> Option<Vec4> {
-    let (n, p) = (object.mesh.normals.first()?, object.mesh.positions.first()?);
-    let normal_matrix = Mat3::from_mat4(object.model).inverse().transpose();
-    let n = (normal_matrix * *n).try_normalize()?;
-    let p = object.model.transform_point3(*p);
-    Some(n.extend(-n.dot(p)))
+    object.world_plane()
 }
 
 /// Appends each planar light's receivers (and their views, after `views`' current ones) to

@@ -14,7 +14,7 @@ pub use camera::Camera;
 pub use types::*;
 
 use crate::geometry::{Aabb, Mesh};
-use glam::{Mat4, Vec3};
+use glam::{Mat3, Mat4, Vec3, Vec4};
 use std::sync::Arc;
 
 /// A validated scene. Every mesh is in object space; `Object::model` places it.
@@ -58,6 +58,17 @@ impl Object {
             receives_planar_shadows: false,
         }
     }
+
+    /// The world plane `(n, d)`, `|n| = 1` and `n . x + d = 0` on it, of an object whose
+    /// mesh is a plane (`obj::is_plane`): its first vertex and normal placed by its model.
+    /// `n` points to the mesh's front side (the side its normals face).
+    pub fn world_plane(&self) -> Option<Vec4> {
+        let (n, p) = (self.mesh.normals.first()?, self.mesh.positions.first()?);
+        let normal_matrix = Mat3::from_mat4(self.model).inverse().transpose();
+        let n = (normal_matrix * *n).try_normalize()?;
+        let p = self.model.transform_point3(*p);
+        Some(n.extend(-n.dot(p)))
+    }
 }
 
 /// What the command line overrides for every object, material or light.
@@ -79,6 +90,24 @@ impl Scene {
 
     pub fn material_of(&self, o: &Object) -> &Material {
         &self.materials[o.material]
+    }
+
+    /// L1: the world plane of an object drawn as a planar mirror: one whose material is a
+    /// `mirror` and whose mesh is a plane (any other object with a mirror material is drawn
+    /// as a plain surface, docs/interface.md). Oriented as [`Object::world_plane`].
+    pub fn mirror_plane(&self, o: &Object) -> Option<Vec4> {
+        if !self.material_of(o).mirror || !obj::is_plane(&o.mesh) {
+            return None;
+        }
+        o.world_plane()
+    }
+
+    /// The objects drawn as planar mirrors, with their world planes, in object order.
+    pub fn mirrors(&self) -> impl Iterator<Item = (usize, Vec4)> + '_ {
+        self.objects
+            .iter()
+            .enumerate()
+            .filter_map(|(i, o)| Some((i, self.mirror_plane(o)?)))
     }
 
     /// World-space bounds of every object.
