@@ -90,7 +90,11 @@ mod tests {
         let n = Vec3::new(0.3, 1.0, -0.2).normalize();
         let plane = n.extend(-n.dot(Vec3::Y));
         let r = reflection_matrix(plane);
-        for x in [Vec3::ZERO, Vec3::new(1.0, 2.0, 3.0), Vec3::new(-4.0, 0.5, 2.0)] {
+        for x in [
+            Vec3::ZERO,
+            Vec3::new(1.0, 2.0, 3.0),
+            Vec3::new(-4.0, 0.5, 2.0),
+        ] {
             let expected = reflect_point(plane, x);
             assert!((r.transform_point3(x) - expected).length() < 1e-5);
             // Reflected twice: back where it was; the plane value changes sign.

@@ -6,6 +6,7 @@
 //! planner is unit-tested without a GPU (`tests.rs`). docs/architecture.md draws the frame.
 
 mod gpu_layout;
+mod mirror;
 mod packet;
 mod planar;
 mod scene_data;
@@ -19,6 +20,7 @@ pub use crate::codes::DebugView;
 pub use gpu_layout::{
     GpuDraw, GpuFrame, GpuLight, GpuMaterial, GpuObject, GpuShadowLayer, GpuView, Push,
 };
+pub use mirror::MirrorDraws;
 pub use packet::{
     needs_stencil, uses_map, AtlasDesc, Draw, DrawClass, DrawGroup, FramePacket, FrontFace, Output,
     ShadowLayerJob, SortKey, View, CAMERA_VIEW,
@@ -39,10 +41,10 @@ pub struct RenderOptions {
     pub debug_light: usize,
 }
 
-/// What the scene format describes but no backend draws yet: transparency, mirrors and
-/// textures draw as opaque, unmirrored, untextured surfaces, with a warning; so does a
-/// planar light with no receiver (D1 shadows only receivers: it lights everything,
-/// unshadowed). Nothing is refused
+/// What the scene format describes but no backend draws yet: transparency and textures
+/// draw as opaque, untextured surfaces, with a warning; so does a mirror material on an
+/// object that is no plane (drawn as a plain surface), and a planar light with no receiver
+/// (D1 shadows only receivers: it lights everything, unshadowed). Nothing is refused
 /// today; the `Result` stays for what a later format key may need to refuse.
 pub fn refuse_or_warn_unbuilt(scene: &Scene) -> Result<()> {
     let planar = scene
@@ -61,8 +63,11 @@ pub fn refuse_or_warn_unbuilt(scene: &Scene) -> Result<()> {
             "transparent materials (T2/T3) are drawn opaque",
         ),
         (
-            used().any(|m| m.mirror),
-            "mirrors (L1) are drawn as plain surfaces",
+            scene
+                .objects
+                .iter()
+                .any(|o| scene.material_of(o).mirror && scene.mirror_plane(o).is_none()),
+            "a mirror material on an object that is no plane is drawn as a plain surface (L1 mirrors are planar)",
         ),
         (
             used().any(|m| m.kd_texture.is_some()),

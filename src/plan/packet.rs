@@ -4,6 +4,7 @@
 //! convention, as a matrix applied to every view.
 
 use super::gpu_layout::{GpuDraw, GpuFrame, GpuLight, GpuObject, GpuShadowLayer, GpuView};
+use super::mirror::{self, MirrorDraws};
 use super::planar::{self, PlanarLightDraws};
 use super::scene_data::{SceneData, VolumeGeometry};
 use super::volumes::{self, VolumeLightDraws};
@@ -32,6 +33,9 @@ pub struct View {
     pub clip_plane: Vec4,
     /// A second such plane, read by planar.vert alone (D1: the far side of a point light).
     pub clip_plane_2: Vec4,
+    /// A mirror's reflected view (L1, `plan/mirror.rs`): drawn only where the stencil marks
+    /// the mirror, into the reflection target.
+    pub in_mirror: bool,
 }
 
 impl View {
@@ -166,6 +170,9 @@ pub struct FramePacket {
     pub volume_lights: Vec<VolumeLightDraws>,
     /// D1: each planar light's receivers, with their flattened views in `views`.
     pub planar_lights: Vec<PlanarLightDraws>,
+    /// L1: the mirrors the camera sees reflect (none under a debug view, which shows the
+    /// surfaces the camera's rays hit).
+    pub mirrors: Vec<MirrorDraws>,
     /// D1 `planar_style = "darken"` outside the debug views (which show the shadow test
     /// itself, as in `mask`): `planar_darken`, the factor a shadowed receiver pixel is
     /// multiplied by per planar light.
@@ -221,12 +228,19 @@ impl FramePacket {
             front_face: FrontFace::CounterClockwise,
             clip_plane: View::NO_CLIP,
             clip_plane_2: View::NO_CLIP,
+            in_mirror: false,
         });
         self.pack_shadow_layers(scene, clip);
         let camera = self.views[CAMERA_VIEW as usize];
-        self.planar_lights = planar::extract(scene, &camera, &mut self.views);
+        self.mirrors = match debug {
+            false => mirror::extract(scene, &camera, &mut self.views),
+            true => vec![],
+        };
+        let scene_views: Vec<View> = self.scene_views().map(|v| self.views[v as usize]).collect();
+        self.planar_lights = planar::extract(scene, &scene_views, &mut self.views);
         self.pack_lights(scene);
         self.pack_objects(scene, data);
+        mirror::fill_draws(&mut self.mirrors, &self.draws);
         self.planar_darken = (scene.render.planar_style == PlanarStyle::Darken && !debug)
             .then_some(scene.render.planar_darken);
         self.frame = Some(GpuFrame {
@@ -243,6 +257,7 @@ impl FramePacket {
                 scene,
                 data,
                 geometry,
+                &self.mirrors,
                 &mut self.volume_lights,
                 &mut self.volume_indices,
                 &mut self.volume_scratch,
@@ -262,6 +277,27 @@ impl FramePacket {
         let triangles: u64 = self.draws.iter().map(|d| d.index_count as u64 / 3).sum();
         triangles as f64
             >= crate::config::DEFERRED_MIN_TRIANGLES_PER_PIXEL * (o.width as f64 * o.height as f64)
+    }
+
+    /// The views the scene is seen from (the camera's, then each mirror's reflected one),
+    /// as indices into `views`.
+    pub fn scene_views(&self) -> impl Iterator<Item = u32> + '_ {
+        std::iter::once(CAMERA_VIEW).chain(self.mirrors.iter().map(|m| m.view))
+    }
+
+    /// The position of scene view `view` in [`Self::scene_views`].
+    pub fn scene_view_ordinal(&self, view: u32) -> usize {
+        self.scene_views()
+            .position(|v| v == view)
+            .expect("a scene view")
+    }
+
+    /// What scene view `view` draws: every draw, or a mirror's without the mirror.
+    pub fn draws_of(&self, view: u32) -> &[Draw] {
+        match self.mirrors.iter().find(|m| m.view == view) {
+            Some(m) => &m.draws,
+            None => &self.draws,
+        }
     }
 
     /// The packed views with the backend's clip correction.
@@ -331,6 +367,7 @@ impl FramePacket {
                     front_face: FrontFace::CounterClockwise,
                     clip_plane: View::NO_CLIP,
                     clip_plane_2: View::NO_CLIP,
+                    in_mirror: false,
                 });
             }
         }

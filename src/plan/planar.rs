@@ -9,12 +9,21 @@ use crate::geometry::planar::{directional_light, point_light, shadow_matrix};
 use crate::scene::{LightKind, Object, Scene, ShadowTechnique};
 use glam::{Mat4, Vec4};
 
-/// One receiver of one planar light: the object drawn to mark it, and the view
-/// (`FramePacket::views`) the casters are flattened onto its plane with.
+/// One receiver of one planar light: the object drawn to mark it, and the views
+/// (`FramePacket::views`) the casters are flattened onto its plane with, one per scene view
+/// (the camera's, then each mirror's: `FramePacket::scene_views`) from `first_view` on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct PlanarReceiver {
     pub object: u32,
-    pub view: u32,
+    pub first_view: u32,
+}
+
+impl PlanarReceiver {
+    /// The flattened view seen through scene view number `ordinal`
+    /// (`FramePacket::scene_view_ordinal`).
+    pub fn view(&self, ordinal: usize) -> u32 {
+        self.first_view + ordinal as u32
+    }
 }
 
 /// Everything one planar light draws into the stencil.
@@ -31,9 +40,10 @@ pub fn receiver_plane(object: &Object) -> Option<Vec4> {
     object.world_plane()
 }
 
-/// Appends each planar light's receivers (and their views, after `views`' current ones) to
-/// `lights`. `camera` is the camera's view, which every flattened view looks through.
-pub fn extract(scene: &Scene, camera: &View, views: &mut Vec<View>) -> Vec<PlanarLightDraws> {
+/// Each planar light's receivers, their flattened views appended to `views`: one per view
+/// in `seen_from` (the scene views: the camera's, then each mirror's), which it looks
+/// through.
+pub fn extract(scene: &Scene, seen_from: &[View], views: &mut Vec<View>) -> Vec<PlanarLightDraws> {
     let mut lights = vec![];
     for (li, light) in scene
         .lights
@@ -77,15 +87,16 @@ pub fn extract(scene: &Scene, camera: &View, views: &mut Vec<View>) -> Vec<Plana
             };
             receivers.push(PlanarReceiver {
                 object: oi as u32,
-                view: views.len() as u32,
+                first_view: views.len() as u32,
             });
-            views.push(View {
-                view_proj: camera.view_proj * m,
-                eye: camera.eye,
+            views.extend(seen_from.iter().map(|v| View {
+                view_proj: v.view_proj * m,
+                eye: v.eye,
                 front_face: FrontFace::CounterClockwise,
                 clip_plane: plane,
                 clip_plane_2: far,
-            });
+                in_mirror: v.in_mirror,
+            }));
         }
         lights.push(PlanarLightDraws {
             scene_light: li,

@@ -71,7 +71,8 @@ pub enum Step {
     ShadowMap { job: usize },
     /// Depth of the opaque scene seen from `view`, emissive + ambient (L3) into the HDR
     /// target, and with `gbuffer` the surfaces (position, normal, object, primitive) that
-    /// deferred lighting steps read. Clears the stencil.
+    /// deferred lighting steps read. Clears depth and stencil; a mirror's reflected view
+    /// instead draws over the marked pixels alone, into the reflection target.
     DepthAmbient { view: u32, gbuffer: bool },
     /// 1 sample and no stencilled light: depth, emissive + ambient and `lights`, encoded to
     /// 8-bit codes in the same pass (no HDR target, no separate encode).
@@ -82,6 +83,8 @@ pub enum Step {
         volume_light: usize,
         view: u32,
         clear_first: bool,
+        /// The light's screen bounds in this view, when it has a range.
+        scissor: Option<[u32; 4]>,
     },
     /// D1: one planar light's shadows on its receivers into the stencil's count bits
     /// (`FramePacket::planar_lights[planar_light]`): per receiver, its visible pixels
@@ -92,11 +95,19 @@ pub enum Step {
         view: u32,
         clear_first: bool,
     },
-    /// D1 `darken`, after every lighting step: the HDR target multiplied by
+    /// D1 `darken`, after every lighting step of `view`: its HDR target multiplied by
     /// `FramePacket::planar_darken` where the count bits are not 0, i.e. where the
     /// `StencilPlanar` step just before it counted this planar light's shadow.
-    DarkenPlanar { planar_light: usize },
-    /// Adds `lights` into the HDR target; `stencilled`: only where the count bits are 0.
+    DarkenPlanar { planar_light: usize, view: u32 },
+    /// L1: `FramePacket::mirrors[mirror]` drawn with depth EQUAL from the camera sets the
+    /// mirror bit on its visible pixels, whose depth is then reset to the far plane: the
+    /// reflected view's steps that follow draw there alone.
+    MarkMirror { mirror: usize },
+    /// L1: the reflection target times the mirror's ks added to the HDR target where the
+    /// mirror bit is set, which is then cleared.
+    CompositeMirror { mirror: usize },
+    /// Adds `lights` into the view's HDR target; `stencilled`: only where the count bits
+    /// are 0.
     Lighting {
         view: u32,
         lights: LightSet,
@@ -116,12 +127,44 @@ pub enum Step {
     Readback,
 }
 
+impl Step {
+    /// The scene view a step draws from (shadow-map layers have their own; encode and the
+    /// copies draw none).
+    pub fn view(&self) -> Option<u32> {
+        match *self {
+            Step::DepthAmbient { view, .. }
+            | Step::ForwardEncoded { view, .. }
+            | Step::StencilVolumes { view, .. }
+            | Step::StencilPlanar { view, .. }
+            | Step::DarkenPlanar { view, .. }
+            | Step::Lighting { view, .. } => Some(view),
+            _ => None,
+        }
+    }
+}
+
 /// A step's name as `--stats` and the benchmarks print it: a step that evaluates lights
 /// starts with `lighting`, a fused step says what it covers.
 pub struct StepName<'a>(pub &'a Step, pub &'a FramePacket);
 
 impl fmt::Display for StepName<'_> {
+    /// A step of a mirror's reflected view ends with " in mirror N".
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.name(f)?;
+        let packet = self.1;
+        match self
+            .0
+            .view()
+            .filter(|&v| packet.views[v as usize].in_mirror)
+        {
+            Some(v) => write!(f, " in mirror {}", packet.scene_view_ordinal(v) - 1),
+            None => Ok(()),
+        }
+    }
+}
+
+impl StepName<'_> {
+    fn name(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let packet = self.1;
         match *self.0 {
             Step::ShadowMap { job } => {
@@ -144,11 +187,13 @@ impl fmt::Display for StepName<'_> {
                 "light {}: stencil planar shadows",
                 packet.planar_lights[planar_light].scene_light
             ),
-            Step::DarkenPlanar { planar_light } => write!(
+            Step::DarkenPlanar { planar_light, .. } => write!(
                 f,
                 "light {}: darken planar shadows",
                 packet.planar_lights[planar_light].scene_light
             ),
+            Step::MarkMirror { mirror } => write!(f, "mirror {mirror}: mark + reset depth"),
+            Step::CompositeMirror { mirror } => write!(f, "mirror {mirror}: composite"),
             Step::Lighting {
                 scene_light: Some(l),
                 stencilled: true,
@@ -202,6 +247,106 @@ impl fmt::Display for Lights {
     }
 }
 
+/// What every scene view (the camera's, each mirror's) draws after its depth step: the
+/// same lights, shadows and darkening, so a reflection is lit like the world it shows.
+struct ViewLights<'a> {
+    /// The plain lights in one step, unless the encode step adds them.
+    plain: Option<LightSet>,
+    stencilled: &'a [Stencilled],
+    darkened: &'a [usize],
+    surfaces: Surfaces,
+    gbuffer: bool,
+    stencil_view: bool,
+}
+
+impl ViewLights<'_> {
+    /// The steps of one scene view from its depth step to its last darken step.
+    fn push_steps(&self, packet: &FramePacket, view: u32, steps: &mut Vec<Step>) {
+        let surfaces = self.surfaces;
+        // A reflected view starts from the stencil counts the camera's view left.
+        let in_mirror = packet.views[view as usize].in_mirror;
+        steps.push(Step::DepthAmbient {
+            view,
+            gbuffer: self.gbuffer,
+        });
+        if let Some(set) = self.plain {
+            steps.push(Step::Lighting {
+                view,
+                lights: set,
+                surfaces,
+                stencilled: false,
+                scissor: None,
+                scene_light: None,
+            });
+        }
+        for &i in self.darkened {
+            let scene_light = packet.planar_lights[i].scene_light;
+            steps.push(Step::Lighting {
+                view,
+                lights: LightSet::of(packet, packet.gpu_light[scene_light], 1),
+                surfaces,
+                stencilled: false,
+                scissor: None,
+                scene_light: Some(scene_light),
+            });
+        }
+        for (n, &light) in self.stencilled.iter().enumerate() {
+            let clear_first = n > 0 || in_mirror;
+            let scene_light = light.scene_light(packet);
+            // A range's screen bounds are the camera's: a reflection is not scissored.
+            let scissor = match light {
+                Stencilled::Volume(i) => {
+                    let scissor = packet.volume_lights[i].scissor.filter(|_| !in_mirror);
+                    steps.push(Step::StencilVolumes {
+                        volume_light: i,
+                        view,
+                        clear_first,
+                        scissor,
+                    });
+                    scissor
+                }
+                Stencilled::Planar(i) => {
+                    steps.push(Step::StencilPlanar {
+                        planar_light: i,
+                        view,
+                        clear_first,
+                    });
+                    None
+                }
+            };
+            if !self.stencil_view {
+                steps.push(Step::Lighting {
+                    view,
+                    lights: LightSet::of(packet, packet.gpu_light[scene_light], 1),
+                    surfaces,
+                    stencilled: true,
+                    scissor,
+                    scene_light: Some(scene_light),
+                });
+            }
+        }
+        if self.stencil_view {
+            return;
+        }
+        // Every light is in the view's HDR target now: a planar light's shadow multiplies
+        // it by planar_darken, once per light (planar_darken^k), each light's own marking
+        // redone over the depth and its counts zeroed first (the previous stencil step's
+        // counts are spent). Multiplication does not commute with the later additions, so
+        // no darken step may precede a lighting step.
+        for (n, &i) in self.darkened.iter().enumerate() {
+            steps.push(Step::StencilPlanar {
+                planar_light: i,
+                view,
+                clear_first: n > 0 || !self.stencilled.is_empty() || in_mirror,
+            });
+            steps.push(Step::DarkenPlanar {
+                planar_light: i,
+                view,
+            });
+        }
+    }
+}
+
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct FramePlan {
     pub steps: Vec<Step>,
@@ -246,95 +391,43 @@ impl FramePlan {
         let stencil_view = options.debug == Some(DebugView::Stencil);
 
         let mut steps = vec![];
-        let view = CAMERA_VIEW;
-        if samples == 1 && stencilled.is_empty() && darkened.is_empty() && !stencil_view {
+        let mirrors = !packet.mirrors.is_empty();
+        if samples == 1 && stencilled.is_empty() && darkened.is_empty() && !stencil_view && !mirrors
+        {
             steps.push(Step::ForwardEncoded {
-                view,
+                view: CAMERA_VIEW,
                 lights: plain,
             });
         } else {
             let deferred = samples == 1 && packet.rasterising_costs_more_than_a_gbuffer();
-            let surfaces = if deferred {
-                Surfaces::Deferred
-            } else {
-                Surfaces::Forward
-            };
-            steps.push(Step::DepthAmbient {
-                view,
-                gbuffer: deferred && !stencil_view,
-            });
             // A deferred frame adds its plain lights in the encode step, unless a darken step
-            // must multiply them first: the product is of the whole lit value.
-            let fuse = deferred && darkened.is_empty();
-            if let (Some(set), false) = (plain, fuse) {
-                steps.push(Step::Lighting {
-                    view,
-                    lights: set,
-                    surfaces,
-                    stencilled: false,
-                    scissor: None,
-                    scene_light: None,
-                });
-            }
-            for &i in &darkened {
-                let scene_light = packet.planar_lights[i].scene_light;
-                steps.push(Step::Lighting {
-                    view,
-                    lights: LightSet::of(packet, packet.gpu_light[scene_light], 1),
-                    surfaces,
-                    stencilled: false,
-                    scissor: None,
-                    scene_light: Some(scene_light),
-                });
-            }
-            for (n, &light) in stencilled.iter().enumerate() {
-                let clear_first = n > 0;
-                let scene_light = light.scene_light(packet);
-                let scissor = match light {
-                    Stencilled::Volume(i) => {
-                        steps.push(Step::StencilVolumes {
-                            volume_light: i,
-                            view,
-                            clear_first,
-                        });
-                        packet.volume_lights[i].scissor
-                    }
-                    Stencilled::Planar(i) => {
-                        steps.push(Step::StencilPlanar {
-                            planar_light: i,
-                            view,
-                            clear_first,
-                        });
-                        None
-                    }
-                };
-                if !stencil_view {
-                    steps.push(Step::Lighting {
-                        view,
-                        lights: LightSet::of(packet, packet.gpu_light[scene_light], 1),
-                        surfaces,
-                        stencilled: true,
-                        scissor,
-                        scene_light: Some(scene_light),
-                    });
-                }
-            }
+            // must multiply them first (the product is of the whole lit value) or a mirror's
+            // reflection overwrites the G-buffer where it shows.
+            let fuse = deferred && darkened.is_empty() && !mirrors;
+            let lights = ViewLights {
+                plain: plain.filter(|_| !fuse),
+                stencilled: &stencilled,
+                darkened: &darkened,
+                surfaces: if deferred {
+                    Surfaces::Deferred
+                } else {
+                    Surfaces::Forward
+                },
+                gbuffer: deferred && !stencil_view,
+                stencil_view,
+            };
+            lights.push_steps(packet, CAMERA_VIEW, &mut steps);
             if stencil_view {
                 steps.push(Step::ReadStencil);
                 return FramePlan::with_shadow_maps(packet, steps);
             }
-            // Every light is in the HDR target now: a planar light's shadow multiplies it by
-            // planar_darken, once per light (planar_darken^k), each light's own marking
-            // redone over the depth and its counts zeroed first (the previous stencil step's
-            // counts are spent). Multiplication does not commute with the later additions,
-            // so no darken step may precede a lighting step.
-            for (n, &i) in darkened.iter().enumerate() {
-                steps.push(Step::StencilPlanar {
-                    planar_light: i,
-                    view,
-                    clear_first: n > 0 || !stencilled.is_empty(),
-                });
-                steps.push(Step::DarkenPlanar { planar_light: i });
+            // L1, one mirror at a time, once the camera's view is lit: its visible pixels
+            // marked and their depth reset, the scene drawn and lit again from the
+            // reflected view there (into the reflection target), then added to the pixels.
+            for (mirror, m) in packet.mirrors.iter().enumerate() {
+                steps.push(Step::MarkMirror { mirror });
+                lights.push_steps(packet, m.view, &mut steps);
+                steps.push(Step::CompositeMirror { mirror });
             }
             steps.push(Step::Encode {
                 lights: plain.filter(|_| fuse),
@@ -375,6 +468,13 @@ impl FramePlan {
             .steps
             .iter()
             .any(|s| matches!(s, Step::ForwardEncoded { .. }))
+    }
+
+    /// Whether a mirror's reflection is drawn (the targets must have a reflection target).
+    pub fn needs_reflection(&self) -> bool {
+        self.steps
+            .iter()
+            .any(|s| matches!(s, Step::MarkMirror { .. }))
     }
 
     /// Whether a step reads the G-buffer (the targets must have one).

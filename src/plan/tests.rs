@@ -7,7 +7,9 @@ use crate::scene::{Camera, Light, LightKind, Material, Object, RenderSettings};
 use glam::{Mat4, Vec2, Vec3};
 use std::sync::Arc;
 
-fn light(shadow: ShadowTechnique, x: f32) -> Light {
+mod mirror;
+
+pub(super) fn light(shadow: ShadowTechnique, x: f32) -> Light {
     Light {
         shadow,
         shadow_map_size: 64,
@@ -17,7 +19,7 @@ fn light(shadow: ShadowTechnique, x: f32) -> Light {
     }
 }
 
-fn scene(lights: Vec<Light>, msaa: u32) -> Scene {
+pub(super) fn scene(lights: Vec<Light>, msaa: u32) -> Scene {
     let sphere = Arc::new(primitives::sphere(16, 8));
     let floor = Arc::new(primitives::plane(Vec2::splat(10.0)));
     Scene {
@@ -45,7 +47,7 @@ fn scene(lights: Vec<Light>, msaa: u32) -> Scene {
     }
 }
 
-fn plan(scene: &Scene, options: &RenderOptions) -> (FramePacket, FramePlan) {
+pub(super) fn plan(scene: &Scene, options: &RenderOptions) -> (FramePacket, FramePlan) {
     let data = SceneData::new(scene);
     let volumes = VolumeGeometry::new(&data);
     let mut packet = FramePacket::default();
@@ -307,7 +309,13 @@ fn a_planar_light_is_a_stencilled_light_with_one_view_per_receiver() {
     // One receiver (the floor), flattened through a view of its own after the camera's.
     let pl = &packet.planar_lights[0];
     assert_eq!(pl.scene_light, 0);
-    assert_eq!(pl.receivers, vec![PlanarReceiver { object: 0, view: 1 }]);
+    assert_eq!(
+        pl.receivers,
+        vec![PlanarReceiver {
+            object: 0,
+            first_view: 1
+        }]
+    );
     let v = packet.views[1];
     // The floor y = 0 with the light (at y = 4) on its positive side; the far plane keeps
     // points below the light: 4 - y >= 0.

@@ -2,7 +2,9 @@
 //! triangle list, extracted from the caster's welded mesh (`geometry::volume`) in the
 //! caster's object space, appended to one index list that a backend uploads as it is.
 
+use super::mirror::MirrorDraws;
 use super::scene_data::{SceneData, VolumeGeometry};
+use crate::geometry::planar::reflect_point;
 use crate::geometry::volume::{camera_may_be_in_volume, VolumeLight};
 use crate::scene::{Light, LightKind, Scene, Shading, ShadowTechnique, VolumeMethod};
 use glam::{Mat4, Vec2, Vec3};
@@ -25,10 +27,11 @@ pub struct VolumeDraw {
 pub struct VolumeLightDraws {
     pub scene_light: usize,
     pub draws: Vec<VolumeDraw>,
-    /// Depth-pass counting is exact here (`auto` proved the camera outside every volume).
+    /// Depth-pass counting is exact here (`auto` proved the camera, and its reflection in
+    /// every mirror, outside every volume).
     pub depth_pass: bool,
-    /// The light's screen bounds (x, y, width, height) when it has a `range`: its stencil
-    /// clear, volumes and lighting are scissored to them.
+    /// The light's screen bounds (x, y, width, height) in the camera's view when it has a
+    /// `range`: its stencil clear, volumes and lighting there are scissored to them.
     pub scissor: Option<[u32; 4]>,
     pub silhouette_edges: usize,
     pub volume_triangles: usize,
@@ -42,6 +45,7 @@ pub fn extract(
     scene: &Scene,
     data: &SceneData,
     geometry: &VolumeGeometry,
+    mirrors: &[MirrorDraws],
     lights: &mut Vec<VolumeLightDraws>,
     indices: &mut Vec<u32>,
     scratch: &mut Vec<u32>,
@@ -49,7 +53,16 @@ pub fn extract(
     indices.clear();
     let mut kept = 0;
     let caster_bounds = scene.caster_bounds();
-    let near_plane = near_plane_corners(scene);
+    // Depth-pass counting is exact only where no near plane the volumes are seen through
+    // (the camera's, and its reflection in each mirror) can cut one open.
+    let camera_near = near_plane_corners(scene);
+    let near_planes: Vec<[Vec3; 4]> = std::iter::once(camera_near)
+        .chain(
+            mirrors
+                .iter()
+                .map(|m| camera_near.map(|c| reflect_point(m.plane, c))),
+        )
+        .collect();
     for (li, light) in scene
         .lights
         .iter()
@@ -74,9 +87,9 @@ pub fn extract(
             depth_pass: match scene.render.shadow_volume_method {
                 VolumeMethod::ZPass => true,
                 VolumeMethod::ZFail => false,
-                VolumeMethod::Auto => {
-                    !camera_may_be_in_volume(near_plane, world_light, caster_bounds)
-                }
+                VolumeMethod::Auto => near_planes
+                    .iter()
+                    .all(|&near| !camera_may_be_in_volume(near, world_light, caster_bounds)),
             },
             scissor: light_screen_bounds(scene, light),
             silhouette_edges: 0,

@@ -54,11 +54,25 @@ pub fn record(
         indices: &r.scene.indices,
     };
     let t = r.targets;
-    let draws: &[Draw] = &packet.draws;
     let groups = &packet.draw_groups;
+    let mirror_pipelines = r.pipelines.mirror(samples, output);
+    // A reflected view draws into the reflection target, the camera's into the HDR one.
+    let hdr_of = |view: u32| match packet.views[view as usize].in_mirror {
+        true => t.reflection.as_ref().expect("a reflection target"),
+        false => &t.hdr,
+    };
+    let in_mirror = |view: u32| packet.views[view as usize].in_mirror;
+    let mirror_draw = |mirror: usize| {
+        let object = packet.mirrors[mirror].object;
+        packet
+            .draws
+            .iter()
+            .find(|d| d.object == object)
+            .expect("the mirror's draw")
+    };
     // A forward step draws each object with the variant of its (BRDF, shading) group.
     let pipelines = r.pipelines;
-    let per_group = |pass: LitPass, lights: Option<LightSet>| {
+    let per_group = move |pass: LitPass, lights: Option<LightSet>| {
         move |d: &Draw| {
             pipelines.lit(
                 pass,
@@ -75,7 +89,7 @@ pub fn record(
                     &records,
                     &r.pipelines.shadow_depth,
                     geometry,
-                    draws,
+                    &packet.draws,
                     r.atlas,
                     *job as u32,
                     &packet.layer_jobs[*job],
@@ -84,10 +98,15 @@ pub fn record(
                 first_layer = false;
             }
             Step::DepthAmbient { view, gbuffer } => {
-                let pipeline_of = |d: &Draw| match (gbuffer, &fixed.gbuffer) {
+                let (depth_ambient, gbuffers) = match mirror_pipelines.filter(|_| in_mirror(*view))
+                {
+                    Some(m) => (&m.depth_ambient, &m.gbuffer),
+                    None => (&fixed.depth_ambient, &fixed.gbuffer),
+                };
+                let pipeline_of = |d: &Draw| match (gbuffer, gbuffers) {
                     (true, Some([phong, _])) if d.group.shading == Shading::Phong => phong,
                     (true, Some([_, triangles])) => triangles,
-                    _ => &fixed.depth_ambient,
+                    _ => depth_ambient,
                 };
                 let bg = packet.output().background;
                 depth_ambient::record(
@@ -95,14 +114,15 @@ pub fn record(
                     &records,
                     &pipeline_of,
                     geometry,
-                    draws,
+                    packet.draws_of(*view),
                     *view,
                     packet.views[*view as usize].front_face,
                     &depth_ambient::Outputs {
-                        hdr: &t.hdr,
+                        hdr: hdr_of(*view),
                         depth: &t.depth,
                         gbuffer: t.gbuffer.as_ref().filter(|_| *gbuffer),
                         background: [bg.x, bg.y, bg.z, 1.0],
+                        in_mirror: in_mirror(*view),
                     },
                 );
             }
@@ -111,7 +131,7 @@ pub fn record(
                 &records,
                 &per_group(LitPass::ForwardEncoded, *lights),
                 geometry,
-                draws,
+                &packet.draws,
                 *view,
                 packet.views[*view as usize].front_face,
                 lights.as_ref(),
@@ -124,6 +144,7 @@ pub fn record(
                 volume_light,
                 view,
                 clear_first,
+                scissor,
             } => {
                 let light = &packet.volume_lights[*volume_light];
                 passes::shadow_volume::record(
@@ -138,9 +159,10 @@ pub fn record(
                     },
                     *view,
                     packet.views[*view as usize].front_face,
-                    &t.hdr,
+                    hdr_of(*view),
                     &t.depth,
                     *clear_first,
+                    *scissor,
                 );
             }
             Step::StencilPlanar {
@@ -156,19 +178,43 @@ pub fn record(
                     &passes::planar_shadow::Planar {
                         light,
                         gpu_light: packet.gpu_light[light.scene_light],
-                        draws,
+                        draws: packet.draws_of(*view),
+                        casters: &packet.draws,
+                        ordinal: packet.scene_view_ordinal(*view),
                         geometry,
                     },
                     *view,
                     packet.views[*view as usize].front_face,
-                    &t.hdr,
+                    hdr_of(*view),
                     &t.depth,
                     *clear_first,
                 );
             }
-            Step::DarkenPlanar { .. } => {
-                passes::planar_shadow::darken(cmd, &records, &fixed.planar_darken, &t.hdr, &t.depth)
-            }
+            Step::DarkenPlanar { view, .. } => passes::planar_shadow::darken(
+                cmd,
+                &records,
+                &fixed.planar_darken,
+                hdr_of(*view),
+                &t.depth,
+            ),
+            Step::MarkMirror { mirror } => passes::mirror::mark(
+                cmd,
+                &records,
+                mirror_pipelines.expect("mirror pipelines"),
+                mirror_draw(*mirror),
+                geometry,
+                &t.hdr,
+                &t.depth,
+            ),
+            Step::CompositeMirror { mirror } => passes::mirror::composite(
+                cmd,
+                &records,
+                mirror_pipelines.expect("mirror pipelines"),
+                mirror_draw(*mirror),
+                t.reflection.as_ref().expect("a reflection target"),
+                &t.hdr,
+                &t.depth,
+            ),
             Step::Lighting {
                 view,
                 lights,
@@ -178,7 +224,7 @@ pub fn record(
                 ..
             } => {
                 let target = lighting::Target {
-                    hdr: &t.hdr,
+                    hdr: hdr_of(*view),
                     depth: &t.depth,
                     atlas: r.atlas,
                     scissor: *scissor,
@@ -189,11 +235,12 @@ pub fn record(
                         cmd,
                         &records,
                         lighting::Surfaces::Forward {
-                            draws,
+                            draws: packet.draws_of(*view),
                             pipeline_of: &per_group(
                                 LitPass::Forward {
                                     samples,
                                     stencilled: *stencilled,
+                                    in_mirror: in_mirror(*view),
                                 },
                                 Some(*lights),
                             ),
@@ -208,6 +255,7 @@ pub fn record(
                         let pipeline = r.pipelines.lit(
                             LitPass::Deferred {
                                 stencilled: *stencilled,
+                                in_mirror: in_mirror(*view),
                             },
                             Variant::new(Some(lights), groups, output),
                         );

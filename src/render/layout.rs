@@ -28,10 +28,11 @@ pub const FRAME_BINDINGS: [Binding; 7] = [
     Binding::Sampler, // 6 compare, linear
 ];
 
-pub const TARGET_BINDINGS: [Binding; 3] = [
+pub const TARGET_BINDINGS: [Binding; 4] = [
     Binding::Texture, // 0 HDR target
     Binding::Texture, // 1 G-buffer a
     Binding::Texture, // 2 G-buffer b
+    Binding::Texture, // 3 reflection target (L1 mirrors)
 ];
 
 pub const DRAW_BINDINGS: [Binding; 2] = [

@@ -256,14 +256,18 @@ impl Renderer {
             samples: output.samples,
             stencil: plan.needs_stencil(),
             gbuffer: plan.needs_gbuffer(),
+            reflection: plan.needs_reflection(),
         };
-        // A G-buffer once made stays (a debug view's frame must not rebuild the targets).
+        // A G-buffer or reflection target once made stays (a debug view's frame must not
+        // rebuild the targets).
         let fits = |t: &Targets| {
             TargetSize {
                 gbuffer: size.gbuffer,
+                reflection: size.reflection,
                 ..t.size
             } == size
                 && (t.size.gbuffer || !size.gbuffer)
+                && (t.size.reflection || !size.reflection)
         };
         if !prepared.targets.as_deref().is_some_and(fits) {
             prepared.targets = Some(Arc::new(Targets::new(&self.ctx, &self.layouts, size)?));

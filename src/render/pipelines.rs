@@ -131,10 +131,15 @@ impl Variant {
 pub enum LitPass {
     /// forward_encoded.frag: the whole frame in one pass (1 sample).
     ForwardEncoded,
-    /// forward_lighting.frag: the scene again, depth EQUAL, additive.
-    Forward { samples: u32, stencilled: bool },
+    /// forward_lighting.frag: the scene again, depth EQUAL, additive; `in_mirror`: where
+    /// the mirror bit is set (a reflected view's step).
+    Forward {
+        samples: u32,
+        stencilled: bool,
+        in_mirror: bool,
+    },
     /// deferred_lighting.frag: full-screen over the G-buffer, additive.
-    Deferred { stencilled: bool },
+    Deferred { stencilled: bool, in_mirror: bool },
     /// deferred_encode.frag: full-screen over the G-buffer, then encode.
     DeferredEncode,
 }
@@ -157,10 +162,22 @@ pub struct Fixed {
     pub encode: Pipeline,
 }
 
+/// The pipelines of one sample count that L1's mirrors add: marking, the depth reset, the
+/// composite, and the reflected view's depth step (restricted to the marked pixels).
+pub struct MirrorFixed {
+    pub mark: Pipeline,
+    pub reset_depth: Pipeline,
+    pub composite: Pipeline,
+    pub depth_ambient: Pipeline,
+    /// As `Fixed::gbuffer`, in the mirror.
+    pub gbuffer: Option<[Pipeline; 2]>,
+}
+
 pub struct Pipelines {
     ctx: Context,
     pub shadow_depth: Pipeline,
     fixed: HashMap<(u32, OutputVariant), Fixed>,
+    mirror: HashMap<(u32, OutputVariant), MirrorFixed>,
     lit: HashMap<(LitPass, Variant), Pipeline>,
 }
 
@@ -174,12 +191,18 @@ impl Pipelines {
             ctx: ctx.clone(),
             shadow_depth: Pipeline::new(ctx, layout, &desc)?,
             fixed: HashMap::new(),
+            mirror: HashMap::new(),
             lit: HashMap::new(),
         })
     }
 
     pub fn fixed(&self, samples: u32, output: OutputVariant) -> &Fixed {
         &self.fixed[&(samples, output)]
+    }
+
+    /// The mirror pipelines, built when a plan draws a reflection.
+    pub fn mirror(&self, samples: u32, output: OutputVariant) -> Option<&MirrorFixed> {
+        self.mirror.get(&(samples, output))
     }
 
     pub fn lit(&self, pass: LitPass, variant: Variant) -> &Pipeline {
@@ -198,6 +221,10 @@ impl Pipelines {
         if !self.fixed.contains_key(&(samples, output)) {
             let fixed = Fixed::new(&self.ctx, layout, samples, output)?;
             self.fixed.insert((samples, output), fixed);
+        }
+        if plan.needs_reflection() && !self.mirror.contains_key(&(samples, output)) {
+            let mirror = MirrorFixed::new(&self.ctx, layout, samples, output)?;
+            self.mirror.insert((samples, output), mirror);
         }
         for (pass, variant) in lit_pipelines(plan, packet) {
             if !self.lit.contains_key(&(pass, variant)) {
@@ -230,6 +257,7 @@ pub fn lit_pipelines(plan: &FramePlan, packet: &FramePacket) -> Vec<(LitPass, Va
                 out.extend(per_group(LitPass::ForwardEncoded, *lights))
             }
             Step::Lighting {
+                view,
                 lights,
                 surfaces: Surfaces::Forward,
                 stencilled,
@@ -238,10 +266,12 @@ pub fn lit_pipelines(plan: &FramePlan, packet: &FramePacket) -> Vec<(LitPass, Va
                 LitPass::Forward {
                     samples,
                     stencilled: *stencilled,
+                    in_mirror: packet.views[*view as usize].in_mirror,
                 },
                 Some(*lights),
             )),
             Step::Lighting {
+                view,
                 lights,
                 surfaces: Surfaces::Deferred,
                 stencilled,
@@ -249,6 +279,7 @@ pub fn lit_pipelines(plan: &FramePlan, packet: &FramePacket) -> Vec<(LitPass, Va
             } => out.push((
                 LitPass::Deferred {
                     stencilled: *stencilled,
+                    in_mirror: packet.views[*view as usize].in_mirror,
                 },
                 Variant::new(Some(lights), groups, output),
             )),
@@ -292,12 +323,16 @@ fn build_lit(
         LitPass::Forward {
             samples,
             stencilled,
+            in_mirror,
         } => (
             forward_shaders(
-                match stencilled {
-                    true => PipelineDesc::additive_light_stencilled(),
-                    false => PipelineDesc::additive_light(),
-                },
+                where_drawn(
+                    match stencilled {
+                        true => PipelineDesc::additive_light_stencilled(),
+                        false => PipelineDesc::additive_light(),
+                    },
+                    in_mirror,
+                ),
                 variant,
                 [
                     shaders::FORWARD_LIGHTING_FRAG,
@@ -308,11 +343,17 @@ fn build_lit(
             &additive,
             samples,
         ),
-        LitPass::Deferred { stencilled } => (
-            match stencilled {
-                true => PipelineDesc::fullscreen_over_surfaces_stencilled(),
-                false => PipelineDesc::fullscreen_over_surfaces(),
-            }
+        LitPass::Deferred {
+            stencilled,
+            in_mirror,
+        } => (
+            where_drawn(
+                match stencilled {
+                    true => PipelineDesc::fullscreen_over_surfaces_stencilled(),
+                    false => PipelineDesc::fullscreen_over_surfaces(),
+                },
+                in_mirror,
+            )
             .shaders(
                 shaders::FULLSCREEN_VERT,
                 Some(shaders::DEFERRED_LIGHTING_FRAG),
@@ -334,6 +375,14 @@ fn build_lit(
         .specialized(&variant.constants())
         .targets(colors, ds, samples);
     Pipeline::new(ctx, layout, &desc)
+}
+
+/// `desc`, or in a reflected view `desc` where the mirror bit is set.
+fn where_drawn(desc: PipelineDesc, in_mirror: bool) -> PipelineDesc {
+    match in_mirror {
+        true => desc.in_mirror(),
+        false => desc,
+    }
 }
 
 /// The shaders of a forward step that draws the scene: Phong (and mixed) variants evaluate
@@ -459,6 +508,71 @@ impl Fixed {
                         1,
                     ),
             )?,
+        })
+    }
+}
+
+impl MirrorFixed {
+    fn new(
+        ctx: &Context,
+        layout: &PipelineLayout,
+        samples: u32,
+        output: OutputVariant,
+    ) -> Result<MirrorFixed> {
+        let ds = Some(ctx.depth_stencil_format());
+        let constants = output.constants();
+        let build = |desc: PipelineDesc, colors: &[ColorTarget]| {
+            let desc = desc.specialized(&constants).targets(colors, ds, samples);
+            Pipeline::new(ctx, layout, &desc)
+        };
+        let hdr = [ColorTarget::written(formats::HDR, Blend::None)];
+        let untouched = [ColorTarget::untouched(formats::HDR)];
+        let gbuffer_targets: [ColorTarget; 3] = [formats::HDR, formats::GBUFFER, formats::GBUFFER]
+            .map(|f: Format| ColorTarget::written(f, Blend::None));
+        let composite_frag = match samples {
+            1 => shaders::COMPOSITE_MIRROR_FRAG,
+            _ => shaders::COMPOSITE_MIRROR_MULTISAMPLE_FRAG,
+        };
+        let depth_step = |name: &str, frag| {
+            PipelineDesc::opaque()
+                .named(name)
+                .shaders(shaders::SCENE_VERT, Some(frag))
+                .in_mirror()
+        };
+        Ok(MirrorFixed {
+            mark: build(
+                PipelineDesc::stencil_mark_mirror().shaders(shaders::SCENE_VERT, None),
+                &untouched,
+            )?,
+            reset_depth: build(
+                PipelineDesc::reset_depth_in_mirror().shaders(shaders::FULLSCREEN_VERT, None),
+                &untouched,
+            )?,
+            composite: build(
+                PipelineDesc::composite_mirror()
+                    .shaders(shaders::FULLSCREEN_VERT, Some(composite_frag)),
+                &[ColorTarget::written(formats::HDR, Blend::Additive)],
+            )?,
+            depth_ambient: build(
+                depth_step("depth + ambient", shaders::DEPTH_AMBIENT_FRAG),
+                &hdr,
+            )?,
+            gbuffer: match samples {
+                1 => Some([
+                    build(
+                        depth_step("depth + ambient + G-buffer", shaders::GBUFFER_FRAG),
+                        &gbuffer_targets,
+                    )?,
+                    build(
+                        depth_step(
+                            "depth + ambient + G-buffer with triangles",
+                            shaders::GBUFFER_TRIANGLES_FRAG,
+                        ),
+                        &gbuffer_targets,
+                    )?,
+                ]),
+                _ => None,
+            },
         })
     }
 }

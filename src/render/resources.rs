@@ -76,6 +76,8 @@ pub struct TargetSize {
     /// The scene depth has stencil (a frame with stencil steps) or not (a one-pass frame).
     pub stencil: bool,
     pub gbuffer: bool,
+    /// A mirror's reflection is drawn (L1): a second HDR target holds it.
+    pub reflection: bool,
 }
 
 /// The G-buffer of deferred frames (shaders-glsl/include/gbuffer.glsl).
@@ -96,6 +98,8 @@ pub struct Targets {
     pub hdr: Image,
     pub depth: Image,
     pub gbuffer: Option<GBuffer>,
+    /// L1: what a mirror's reflected view draws, before the mirror adds ks times it.
+    pub reflection: Option<Image>,
     pub encoded: Image,
     pub set: DescriptorSet,
 }
@@ -141,17 +145,31 @@ impl Targets {
             }
             false => None,
         };
+        let reflection = size
+            .reflection
+            .then(|| {
+                Image::new(
+                    ctx,
+                    ImageDesc::hdr_color(width, height, samples),
+                    "reflection target",
+                )
+            })
+            .transpose()?;
         let set = DescriptorSet::new(ctx, &layouts.pool, &layouts.targets, "target set")?;
         set.write_texture(0, &hdr);
         if let Some(g) = &gbuffer {
             set.write_texture(1, &g.a);
             set.write_texture(2, &g.b);
         }
+        if let Some(r) = &reflection {
+            set.write_texture(3, r);
+        }
         Ok(Targets {
             size,
             hdr,
             depth,
             gbuffer,
+            reflection,
             encoded,
             set,
         })

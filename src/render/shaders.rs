@@ -44,3 +44,5 @@ pub const DEFERRED_ENCODE_FRAG: &[u8] = spirv!("deferred_encode.frag");
 pub const ENCODE_FRAG: &[u8] = spirv!("encode.frag");
 pub const DARKEN_FRAG: &[u8] = spirv!("darken.frag");
 pub const ENCODE_MS_FRAG: &[u8] = spirv!("encode_ms.frag");
+pub const COMPOSITE_MIRROR_FRAG: &[u8] = spirv!("composite_mirror.frag");
+pub const COMPOSITE_MIRROR_MULTISAMPLE_FRAG: &[u8] = spirv!("composite_mirror.frag.MULTISAMPLE");

@@ -474,7 +474,8 @@ fn create_device(
     let supported = unsafe { instance.get_physical_device_features(pd) };
     // depthClamp: shadow-map passes and finite-far volumes; geometryShader: gl_PrimitiveID
     // in fragment shaders (flat and Gouraud shading read their triangle by it);
-    // shaderClipDistance: a view's clip plane (a mirror's reflected view).
+    // shaderClipDistance: a view's clip plane (a mirror's reflected view); sampleRateShading:
+    // a mirror's composite reads each sample's own reflection (gl_SampleID).
     for (ok, name) in [
         (supported.depth_clamp, "depthClamp"),
         (
@@ -485,6 +486,10 @@ fn create_device(
             supported.shader_clip_distance,
             "shaderClipDistance (a view's clip plane)",
         ),
+        (
+            supported.sample_rate_shading,
+            "sampleRateShading (a mirror's multisampled composite)",
+        ),
     ] {
         if ok == vk::FALSE {
             return Err(Error::MissingFeature(name.into()));
@@ -494,7 +499,8 @@ fn create_device(
         .depth_clamp(true)
         .geometry_shader(true)
         .sampler_anisotropy(supported.sampler_anisotropy == vk::TRUE)
-        .shader_clip_distance(true);
+        .shader_clip_distance(true)
+        .sample_rate_shading(true);
     let mut v13 = vk::PhysicalDeviceVulkan13Features::default()
         .dynamic_rendering(true)
         .synchronization2(true);

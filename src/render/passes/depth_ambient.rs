@@ -1,7 +1,9 @@
 //! The depth step: the opaque scene's depth (LESS, written) seen from a view, with what
 //! every surface shows lit or shadowed, emissive + I_a k_a (L3), into the HDR target; with
 //! a G-buffer also each pixel's surface (position, normal, object, primitive, plane) for
-//! the deferred lighting steps. Clears depth and stencil (count 0 everywhere).
+//! the deferred lighting steps. Clears depth and stencil (count 0 everywhere). A mirror's
+//! reflected view keeps them instead (its pipelines draw where the mirror bit is set, over
+//! the depth `mirror::mark` reset) and writes the reflection target.
 
 use super::{draw_objects, Culling, DrawRecords, Geometry};
 use crate::plan::{Draw, FrontFace, Push};
@@ -15,6 +17,8 @@ pub struct Outputs<'a> {
     pub gbuffer: Option<&'a GBuffer>,
     /// The HDR target's clear value: the background's linear intensity.
     pub background: [f32; 4],
+    /// A reflected view: depth and stencil kept.
+    pub in_mirror: bool,
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -38,18 +42,18 @@ pub fn record<'p>(
     for a in &colors {
         cmd.use_image(a.image, ImageUse::ColorAttachment, Contents::Discard);
     }
-    cmd.use_image(
-        out.depth,
-        ImageUse::DepthStencilAttachment,
-        Contents::Discard,
-    );
-    let depth = Attachment::new(
-        out.depth,
-        Load::DepthStencil {
-            depth: 1.0,
-            stencil: 0,
-        },
-    );
+    let (contents, load) = match out.in_mirror {
+        true => (Contents::Keep, Load::Keep),
+        false => (
+            Contents::Discard,
+            Load::DepthStencil {
+                depth: 1.0,
+                stencil: 0,
+            },
+        ),
+    };
+    cmd.use_image(out.depth, ImageUse::DepthStencilAttachment, contents);
+    let depth = Attachment::new(out.depth, load);
     cmd.begin_rendering(&Rendering {
         colors: &colors,
         depth: Some(depth),

@@ -6,6 +6,7 @@ pub mod depth_ambient;
 pub mod encode;
 pub mod forward_encoded;
 pub mod lighting;
+pub mod mirror;
 pub mod planar_shadow;
 pub mod readback;
 pub mod shadow_map;

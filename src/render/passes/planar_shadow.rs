@@ -29,7 +29,13 @@ pub struct Planar<'a> {
     pub light: &'a PlanarLightDraws,
     /// The light's index among the frame's lights.
     pub gpu_light: u32,
+    /// What the view draws (the receivers it can mark).
     pub draws: &'a [Draw],
+    /// Every caster of the world, also those a reflected view leaves out (its mirror).
+    pub casters: &'a [Draw],
+    /// Which scene view this is (`FramePacket::scene_view_ordinal`): the receivers'
+    /// flattened views for it.
+    pub ordinal: usize,
     pub geometry: Geometry<'a>,
 }
 
@@ -85,11 +91,11 @@ pub fn record(
         // Flattened, a triangle may face either way: cull none.
         cmd.set_faces(true, false);
         for d in planar
-            .draws
+            .casters
             .iter()
             .filter(|d| d.casts_shadows && d.object != r.object)
         {
-            records.bind(cmd, d.object, r.view);
+            records.bind(cmd, d.object, r.view(planar.ordinal));
             draw(d);
         }
 
@@ -104,6 +110,8 @@ pub fn record(
 
 /// D1 darken: multiplies the HDR target by planar_darken (darken.frag, `Blend::Multiply`)
 /// where the count bits are not 0, sample by sample: the shadow the step before counted.
+/// In a reflected view it darkens the whole reflection target: a stencil test cannot ask
+/// for "count not 0 and mirror set" at once, and only the mirror's pixels are composited.
 pub fn darken(cmd: &Cmd, records: &DrawRecords, pipeline: &Pipeline, hdr: &Image, depth: &Image) {
     begin_over_scene(cmd, hdr, depth);
     records.bind(cmd, 0, crate::plan::CAMERA_VIEW);

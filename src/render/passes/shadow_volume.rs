@@ -35,9 +35,10 @@ pub fn record(
     hdr: &Image,
     depth: &Image,
     clear_first: bool,
+    scissor: Option<[u32; 4]>,
 ) {
     begin_over_scene(cmd, hdr, depth);
-    if let Some(scissor) = volumes.light.scissor {
+    if let Some(scissor) = scissor {
         cmd.set_scissor(scissor);
     }
     if clear_first {

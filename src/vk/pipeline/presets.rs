@@ -2,7 +2,7 @@
 //! stencil ops, blending), one function each, named after what it draws.
 
 use super::{PipelineDesc, StencilFaces, VertexInput};
-use crate::config::{STENCIL_PLANAR_RECEIVER_BIT, STENCIL_VOLUME_COUNT_MASK};
+use crate::config::{STENCIL_MIRROR_BIT, STENCIL_PLANAR_RECEIVER_BIT, STENCIL_VOLUME_COUNT_MASK};
 use ash::vk;
 
 impl PipelineDesc {
@@ -234,5 +234,102 @@ impl PipelineDesc {
             ..Self::fullscreen_over_surfaces()
         }
         .named("fullscreen over surfaces, stencil = 0")
+    }
+
+    /// L1: the mirror drawn with depth EQUAL against the camera's depth sets the mirror bit
+    /// on exactly its visible pixels; no colour, no depth writes, other bits untouched.
+    pub fn stencil_mark_mirror() -> PipelineDesc {
+        let set = vk::StencilOpState {
+            fail_op: vk::StencilOp::KEEP,
+            pass_op: vk::StencilOp::REPLACE,
+            depth_fail_op: vk::StencilOp::KEEP,
+            compare_op: vk::CompareOp::ALWAYS,
+            compare_mask: 0,
+            write_mask: STENCIL_MIRROR_BIT,
+            reference: STENCIL_MIRROR_BIT,
+        };
+        PipelineDesc {
+            depth_test: Some(vk::CompareOp::EQUAL),
+            stencil: Some(StencilFaces {
+                front: set,
+                back: set,
+            }),
+            ..Self::base("stencil mark mirror")
+        }
+    }
+
+    /// L1: a full-screen triangle at depth 1 (fullscreen.vert) written with depth ALWAYS
+    /// where the mirror bit is set: the marked pixels' depth back at the far plane, so the
+    /// reflected scene is depth-tested there as if nothing had been drawn.
+    pub fn reset_depth_in_mirror() -> PipelineDesc {
+        PipelineDesc {
+            vertex_input: VertexInput::None,
+            depth_test: Some(vk::CompareOp::ALWAYS),
+            depth_write: true,
+            ..Self::base("reset depth")
+        }
+        .in_mirror()
+    }
+
+    /// L1: a full-screen triangle where the mirror bit is set, the bit zeroed as it passes
+    /// (the next mirror starts from a clear bit). Colour: `Blend::Additive` of ks times the
+    /// reflection (composite_mirror.frag).
+    pub fn composite_mirror() -> PipelineDesc {
+        let composite = vk::StencilOpState {
+            fail_op: vk::StencilOp::KEEP,
+            pass_op: vk::StencilOp::ZERO,
+            depth_fail_op: vk::StencilOp::KEEP,
+            compare_op: vk::CompareOp::EQUAL,
+            compare_mask: STENCIL_MIRROR_BIT,
+            write_mask: STENCIL_MIRROR_BIT,
+            reference: STENCIL_MIRROR_BIT,
+        };
+        PipelineDesc {
+            vertex_input: VertexInput::None,
+            stencil: Some(StencilFaces {
+                front: composite,
+                back: composite,
+            }),
+            ..Self::base("composite mirror")
+        }
+    }
+
+    /// The same draw restricted to the pixels the mirror bit marks: a reflected view's
+    /// steps. The bit joins the compare of an EQUAL stencil test (a stencilled light's
+    /// count = 0 becomes count = 0 and mirror set) or makes the only test.
+    pub fn in_mirror(self) -> PipelineDesc {
+        let marked = |s: vk::StencilOpState| {
+            debug_assert_eq!(s.compare_op, vk::CompareOp::EQUAL, "{}", self.name);
+            vk::StencilOpState {
+                compare_mask: s.compare_mask | STENCIL_MIRROR_BIT,
+                reference: s.reference | STENCIL_MIRROR_BIT,
+                ..s
+            }
+        };
+        let only = vk::StencilOpState {
+            fail_op: vk::StencilOp::KEEP,
+            pass_op: vk::StencilOp::KEEP,
+            depth_fail_op: vk::StencilOp::KEEP,
+            compare_op: vk::CompareOp::EQUAL,
+            compare_mask: STENCIL_MIRROR_BIT,
+            write_mask: 0,
+            reference: STENCIL_MIRROR_BIT,
+        };
+        let stencil = match self.stencil {
+            Some(f) => StencilFaces {
+                front: marked(f.front),
+                back: marked(f.back),
+            },
+            None => StencilFaces {
+                front: only,
+                back: only,
+            },
+        };
+        let name = format!("{} in mirror", self.name);
+        PipelineDesc {
+            stencil: Some(stencil),
+            ..self
+        }
+        .named(name)
     }
 }

@@ -1,0 +1,74 @@
+//! L1: a planar mirror, through the stencil's mirror bit (`plan/mirror.rs` builds its
+//! reflected view).
+//! 1. [`mark`], once the camera's view is lit: the mirror drawn with depth EQUAL sets the
+//!    bit on its visible pixels (`PipelineDesc::stencil_mark_mirror`), and a full-screen
+//!    triangle puts their depth back at the far plane (`reset_depth_in_mirror`);
+//! 2. the reflected view's own steps (depth, stencil writers, lighting, darkening) draw
+//!    into the reflection target where the bit is set (`PipelineDesc::in_mirror`);
+//! 3. [`composite`]: ks times the reflection added onto the mirror's own lit value where
+//!    the bit is set, and the bit cleared for the next mirror.
+//!
+//! The camera's depth outside the mirror is never written by a reflected view, so every
+//! mirror marks its pixels against the same depth, however many came before.
+
+use super::{begin_over_scene, DrawRecords, Geometry};
+use crate::plan::{Draw, Push, CAMERA_VIEW};
+use crate::render::pipelines::MirrorFixed;
+use crate::vk::{Cmd, Contents, Image, ImageUse};
+
+/// Marks `mirror`'s visible pixels and resets their depth.
+pub fn mark(
+    cmd: &Cmd,
+    records: &DrawRecords,
+    pipelines: &MirrorFixed,
+    mirror: &Draw,
+    geometry: Geometry,
+    hdr: &Image,
+    depth: &Image,
+) {
+    begin_over_scene(cmd, hdr, depth);
+    cmd.bind_pipeline(&pipelines.mark);
+    cmd.push(&pipelines.mark, &Push::default());
+    records.bind(cmd, mirror.object, CAMERA_VIEW);
+    // The culling the depth step drew it with (the camera's view winds counter-clockwise),
+    // so exactly its visible pixels pass EQUAL.
+    cmd.set_faces(mirror.group.two_sided, mirror.mirrored);
+    cmd.bind_vertex_buffer(geometry.vertices);
+    cmd.bind_index_buffer(geometry.indices);
+    // SAFETY: `mirror` is a draw of the packet whose scene buffers are bound: its range and
+    // base vertex are where `SceneData::new` packed the object's mesh (`plan/scene_data.rs`).
+    unsafe {
+        cmd.draw_indexed(
+            mirror.index_count,
+            mirror.first_index,
+            mirror.base_vertex,
+            mirror.object,
+        )
+    };
+    cmd.bind_pipeline(&pipelines.reset_depth);
+    cmd.push(&pipelines.reset_depth, &Push::default());
+    cmd.set_faces(true, false);
+    cmd.draw(3);
+    cmd.end_rendering();
+}
+
+/// Adds ks (the mirror's material, read through its draw record) times `reflection` onto
+/// `hdr` where the mirror bit is set, clearing the bit.
+pub fn composite(
+    cmd: &Cmd,
+    records: &DrawRecords,
+    pipelines: &MirrorFixed,
+    mirror: &Draw,
+    reflection: &Image,
+    hdr: &Image,
+    depth: &Image,
+) {
+    cmd.use_image(reflection, ImageUse::FragmentRead, Contents::Keep);
+    begin_over_scene(cmd, hdr, depth);
+    cmd.bind_pipeline(&pipelines.composite);
+    cmd.push(&pipelines.composite, &Push::default());
+    records.bind(cmd, mirror.object, CAMERA_VIEW);
+    cmd.set_faces(true, false);
+    cmd.draw(3);
+    cmd.end_rendering();
+}
