@@ -1,20 +1,26 @@
 //! The discontinuity mask: pixels where f32 GPU arithmetic and the reference may
 //! legitimately land on different sides of a hard edge in the image.
 //!
-//! Every primary ray leaves a small key (a few `u32` words):
+//! Every ray that is shaded leaves a small key ([`stride`] `u32` words):
 //! - word 0: the object hit + 1 (0 for a miss): silhouettes and object boundaries;
 //! - word 1: the polygon hit + 1 when that object is flat-shaded (S1 facets), else 0;
 //! - then 4 bits per light at the shading point: inside the spot cone (spot factor > 0),
 //!   inside `range`, N.L > 0 with the shading model's normal (the polygon's for flat),
 //!   and hard visibility (shadow edges; always set for lights without shadows).
 //!
+//! A primary ray's key is the pixel's key ([`pixel_stride`] words). In a scene with at
+//! least one planar mirror it is twice as long: the first half is the primary hit's key,
+//! the second half the key of the ray the mirror reflects (all zeros where the primary ray
+//! hit no mirror, and for a reflected ray that hits nothing), so the edges seen *inside* a
+//! reflection are masked like those seen directly.
+//!
 //! A pixel is masked when its centre key differs from the centre key of any of its 8
 //! neighbours, or (MSAA 4) when one of its own sample rays has a different key than its
-//! centre, or when one of its rays hit a "fragile" facet: flat and Gouraud shading decide
-//! cone, range and N.L sign once per polygon or vertex, so a decision within a tolerance
-//! of its threshold (with a visible jump across it) may flip a whole facet on the GPU, far
-//! from any neighbour difference (`shade::fragile`). Keys are compared as whole words, so the cost is a handful of integer
-//! compares per pixel pair.
+//! centre, or when one of its rays (or the ray a mirror reflected) hit a "fragile" facet:
+//! flat and Gouraud shading decide cone, range and N.L sign once per polygon or vertex, so
+//! a decision within a tolerance of its threshold (with a visible jump across it) may flip
+//! a whole facet on the GPU, far from any neighbour difference (`shade::fragile`). Keys are
+//! compared as whole words, so the cost is a handful of integer compares per pixel pair.
 
 /// Light bit: inside the spot cone (always set for point and directional lights).
 pub const IN_CONE: u32 = 1;
@@ -27,12 +33,17 @@ pub const VISIBLE: u32 = 8;
 const BITS_PER_LIGHT: usize = 4;
 const HEADER: usize = 2;
 
-/// `u32` words in the key of a scene with `lights` lights.
+/// `u32` words in one ray's key in a scene with `lights` lights.
 pub fn stride(lights: usize) -> usize {
     HEADER + (BITS_PER_LIGHT * lights).div_ceil(32)
 }
 
-/// Starts a key: clears it and records what was hit.
+/// `u32` words in a pixel's key: one ray's, twice over when the scene has `mirrors`.
+pub fn pixel_stride(lights: usize, mirrors: bool) -> usize {
+    stride(lights) * if mirrors { 2 } else { 1 }
+}
+
+/// Starts a key: clears it (a pixel key's reflected half too) and records what was hit.
 pub fn begin(key: &mut [u32], object: Option<u32>, flat_polygon: Option<u32>) {
     key.fill(0);
     key[0] = object.map_or(0, |o| o + 1);
@@ -43,6 +54,12 @@ pub fn begin(key: &mut [u32], object: Option<u32>, flat_polygon: Option<u32>) {
 pub fn set_light(key: &mut [u32], light: usize, bits: u32) {
     let bit = BITS_PER_LIGHT * light;
     key[HEADER + bit / 32] |= (bits & 0xf) << (bit % 32);
+}
+
+/// Records the key of the ray a mirror reflected in the second half of a pixel's key
+/// (`key` is [`pixel_stride`] words of a scene with mirrors, `reflected` [`stride`]).
+pub fn set_reflected(key: &mut [u32], reflected: &[u32]) {
+    key[reflected.len()..].copy_from_slice(reflected);
 }
 
 /// The mask from the centre keys (`stride` words per pixel, row-major) and the pixels
@@ -92,6 +109,11 @@ mod tests {
         set_light(&mut k, 0, VISIBLE | FACING);
         set_light(&mut k, 8, IN_CONE);
         assert_eq!(k, vec![4, 0, 0xc, 1]);
+        assert_eq!(pixel_stride(9, false), 4);
+        let mut pixel = vec![7; pixel_stride(9, true)];
+        begin(&mut pixel, Some(0), Some(2));
+        set_reflected(&mut pixel, &k);
+        assert_eq!(pixel, vec![1, 3, 0, 0, 4, 0, 0xc, 1]);
     }
 
     #[test]

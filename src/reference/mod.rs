@@ -14,6 +14,9 @@
 //!   and keep the nearest hit whose view depth t * dot(dir, forward) lies in
 //!   [near, far]. Back faces (by winding; a mirroring model flips it) of one-sided
 //!   materials are culled, as the rasteriser culls them.
+//! - A primary ray that hits a planar mirror (a `mirror` material on a plane, L1) adds
+//!   ks times the colour of its reflected ray, shaded from the reflected eye, one bounce;
+//!   the pixel's mask key gets the reflected ray's key too: see `mirror.rs`.
 //! - With `render.msaa == 4` a pixel's colour is the average of four fully shaded rays
 //!   at `spec::MSAA4_POSITIONS`; hits, visibility, normals and n_dot_l come from the
 //!   pixel-centre ray. Any other value renders one ray per pixel.
@@ -26,6 +29,7 @@
 
 mod bvh;
 mod mask;
+mod mirror;
 mod shade;
 #[cfg(test)]
 mod tests;
@@ -36,6 +40,7 @@ use crate::lighting::encode::encode_pixel;
 use crate::scene::{Encoding, Scene, Tonemap};
 use crate::spec::MSAA4_POSITIONS;
 use glam::{Vec2, Vec3};
+use mirror::Mirror;
 use shade::{Scratch, Surface};
 use std::sync::atomic::{AtomicU32, Ordering};
 use world::World;
@@ -54,12 +59,15 @@ pub struct Reference<'a> {
     epsilon: f32,
     /// Unit view axis of the camera.
     forward: Vec3,
+    /// Per object, the mirror it is drawn as; empty when the scene has none.
+    mirrors: Vec<Option<Mirror>>,
 }
 
 /// What the primary ray through one point of the image sees.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Sample {
-    /// Linear intensity (the background for a miss).
+    /// Linear intensity (the background for a miss), with ks times the reflection on a
+    /// mirror.
     pub color: Vec3,
     pub hit: Option<PixelHit>,
     /// Hard visibility per light, in scene order: 1 lit, 0 shadowed, 1 for a miss.
@@ -126,7 +134,13 @@ impl<'a> Reference<'a> {
             world: World::new(scene),
             epsilon,
             forward,
+            mirrors: mirror::mirrors(scene),
         }
+    }
+
+    /// Per-ray buffers for this scene's primary rays.
+    fn scratch(&self) -> Scratch {
+        Scratch::new(self.scene.lights.len(), !self.mirrors.is_empty())
     }
 
     pub fn scene(&self) -> &Scene {
@@ -141,7 +155,7 @@ impl<'a> Reference<'a> {
     /// The fully shaded primary ray through `pixel` (pixel units, x right, y down from
     /// the top-left; the centre of pixel (x, y) is (x + 0.5, y + 0.5)).
     pub fn sample(&self, pixel: Vec2) -> Sample {
-        let mut s = Scratch::new(self.scene.lights.len());
+        let mut s = self.scratch();
         let hit = self.trace(pixel, &mut s).map(|h| pixel_hit(h, &s));
         Sample {
             color: s.color,
@@ -153,11 +167,11 @@ impl<'a> Reference<'a> {
     pub fn render(&self) -> Frame {
         let (width, height) = (self.scene.render.width, self.scene.render.height);
         let lights = self.scene.lights.len();
-        let stride = mask::stride(lights);
+        let stride = mask::pixel_stride(lights, !self.mirrors.is_empty());
         let msaa4 = self.scene.render.msaa == 4;
         let rows = parallel_rows(height, |y| {
             let mut row = Row::default();
-            let (mut centre, mut sub) = (Scratch::new(lights), Scratch::new(lights));
+            let (mut centre, mut sub) = (self.scratch(), self.scratch());
             for x in 0..width {
                 let (fx, fy) = (x as f32, y as f32);
                 let hit = self.trace(Vec2::new(fx + 0.5, fy + 0.5), &mut centre);

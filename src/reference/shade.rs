@@ -1,7 +1,11 @@
 //! One primary ray: the nearest surface, its colour by docs/interface.md "Lighting, exactly",
-//! the hard visibility of every light at the hit point and the ray's mask key.
+//! the hard visibility of every light at the hit point and the ray's mask key. On a planar
+//! mirror the colour also gets ks times what the reflected ray sees (`mirror.rs`, L1), which
+//! is shaded by `Reference::shade` too, with the reflected eye in place of the camera.
 //!
 //! I = emissive + I_a k_a + sum over lights of unshadowed(light, P_s, N_s, V_s) * visibility(P)
+//! - `eye` is the camera's position for primary rays and its mirror image e' for a ray a
+//!   mirror reflected.
 //! - S3 Phong: P_s = P, N_s = the vertex normals interpolated with the hit's barycentrics
 //!   and renormalised, V_s = normalize(eye - P).
 //! - S2 Gouraud: `unshadowed` at each vertex (its position, normal and direction to the
@@ -17,7 +21,7 @@
 //!   a shadow ray toward the light, blocked by any caster triangle (no culling), leaving from P offset by the shadow-ray epsilon along the geometric
 //!   normal, on the light's side.
 
-use super::bvh::{Hit, Ray, CASTS_SHADOWS, CULL_BACK};
+use super::bvh::{Hit, Ray, Tri, CASTS_SHADOWS, CULL_BACK};
 use super::{mask, Reference};
 use crate::config::{REFERENCE_FRAGILE_JUMP, REFERENCE_FRAGILE_TOLERANCE, REFERENCE_LIT_SIDE};
 use crate::lighting::{
@@ -38,17 +42,30 @@ pub(super) struct Scratch {
     /// [`REFERENCE_FRAGILE_TOLERANCE`] of its threshold: the GPU may decide the other way for the
     /// whole facet, so the pixel is masked whatever its neighbours show.
     pub fragile: bool,
+    /// The scratch of the ray a mirror reflects, made on the first mirror hit.
+    pub reflected: Option<Box<Scratch>>,
 }
 
 impl Scratch {
-    pub fn new(lights: usize) -> Scratch {
+    /// For primary rays of a scene with `lights` lights and, if `mirrors`, planar mirrors.
+    pub fn new(lights: usize, mirrors: bool) -> Scratch {
         Scratch {
             color: Vec3::ZERO,
             visibility: vec![1.0; lights],
             n_dot_l: vec![0.0; lights],
-            key: vec![0; mask::stride(lights)],
+            key: vec![0; mask::pixel_stride(lights, mirrors)],
             fragile: false,
+            reflected: None,
         }
+    }
+
+    /// A ray that hit nothing: the background, every light visible, an empty key.
+    pub fn miss(&mut self, background: Vec3) {
+        self.color = background;
+        self.visibility.fill(1.0);
+        self.n_dot_l.fill(0.0);
+        mask::begin(&mut self.key, None, None);
+        self.fragile = false;
     }
 }
 
@@ -84,27 +101,33 @@ impl Reference<'_> {
             // front of this one here and composite them far to near over its colour.
             self.world
                 .bvh
-                .closest(&ray, t_min, t_max, |t| {
-                    t.flags & CULL_BACK == 0 || t.ng.dot(dir) < 0.0
-                })
+                .closest(&ray, t_min, t_max, |t| facing(t, dir))
                 .map(|h| (ray, h, cos))
         } else {
             None
         };
-        match hit {
-            Some((ray, h, cos)) => Some(self.shade(&ray, &h, cos, s)),
-            None => {
-                s.color = self.scene.render.background;
-                s.visibility.fill(1.0);
-                s.n_dot_l.fill(0.0);
-                mask::begin(&mut s.key, None, None);
-                s.fragile = false;
-                None
-            }
+        let Some((ray, h, cos)) = hit else {
+            s.miss(self.scene.render.background);
+            return None;
+        };
+        let surface = self.shade(&ray, &h, camera.position, cos, s);
+        if let Some(mirror) = self.mirror(surface.object) {
+            self.add_reflection(mirror, &ray, &h, &surface, cos, s);
         }
+        Some(surface)
     }
 
-    fn shade(&self, ray: &Ray, hit: &Hit, cos_forward: f32, s: &mut Scratch) -> Surface {
+    /// Shades the hit `hit` of `ray` as seen from `eye` into `s` (its key's first
+    /// [`mask::stride`] words; the rest are cleared); `cos_forward` turns the hit's ray
+    /// parameter into view depth.
+    pub(super) fn shade(
+        &self,
+        ray: &Ray,
+        hit: &Hit,
+        eye: Vec3,
+        cos_forward: f32,
+        s: &mut Scratch,
+    ) -> Surface {
         let scene = self.scene;
         let tri = &self.world.bvh.tris[hit.index];
         let object = &scene.objects[tri.object as usize];
@@ -124,7 +147,6 @@ impl Reference<'_> {
         let interpolated =
             (vertex_normals[0] * b[0] + vertex_normals[1] * b[1] + vertex_normals[2] * b[2])
                 .normalize_or(face_normal);
-        let eye = scene.camera.position;
         // The point and normal the lighting is evaluated with (Gouraud's only for the mask).
         let (p, n) = match model {
             Shading::Flat => {
@@ -220,6 +242,12 @@ impl Reference<'_> {
             t.flags & CASTS_SHADOWS != 0
         })
     }
+}
+
+/// Whether a ray along `dir` may hit `t`: one-sided back faces are culled, as the
+/// rasteriser culls them.
+pub(super) fn facing(t: &Tri, dir: Vec3) -> bool {
+    t.flags & CULL_BACK == 0 || t.ng.dot(dir) < 0.0
 }
 
 /// Whether a flat or Gouraud evaluation of `light` at `p` (normal `n`, viewer `v`) could

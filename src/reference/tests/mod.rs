@@ -2,6 +2,7 @@
 
 mod bvh;
 mod mask;
+mod mirror;
 mod shading;
 mod shadows;
 

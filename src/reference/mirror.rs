@@ -1,0 +1,91 @@
+//! Planar mirrors (L1; docs/interface.md: a mirror "shows its own lit intensity plus ks
+//! times the reflected image"), as the ash backend draws them: the scene seen from the
+//! camera reflected in the mirror plane, the mirror itself left out, one bounce.
+//!
+//! A primary ray that hits a mirror object at P (either side of a two-sided one) gets its
+//! ordinary shading plus ks * R, where R is the colour of the reflected ray: from P along
+//! reflect(d, n), the primary direction mirrored in the plane (the line from the reflected
+//! eye e' through P, continued beyond the plane). Its nearest hit, t > 0, on any object but
+//! that mirror, with the primary rays' culling by its own direction, is shaded with the eye
+//! e' and the usual shadow rays; a mirror it meets is a plain surface there. With a far
+//! plane the unfolded ray's view depth (t_primary + t_reflected) * dot(d, forward) must not
+//! exceed it; there is no near limit. A miss shows the background.
+//!
+//! Only the primary hit goes into the frame's hits, visibility and N.L; the reflected
+//! ray's mask key fills the second half of the pixel's key (`mask.rs`) and its `fragile`
+//! flag is the pixel's too.
+
+use super::bvh::{Hit, Ray};
+use super::shade::{facing, Scratch, Surface};
+use super::{mask, Reference};
+use crate::geometry::planar::reflect_point;
+use crate::scene::Scene;
+use glam::{Vec3, Vec4};
+
+/// An object drawn as a planar mirror.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Mirror {
+    /// The world plane (n, d), |n| = 1.
+    pub plane: Vec4,
+    /// The mirror material's `ks`: the weight of the reflected image, per channel.
+    pub ks: Vec3,
+}
+
+/// Per object, its mirror if it is drawn as one; empty when the scene has no mirror, so
+/// that other scenes pay one bounds check per primary hit.
+pub(super) fn mirrors(scene: &Scene) -> Vec<Option<Mirror>> {
+    let mut per_object = vec![];
+    for (object, plane) in scene.mirrors() {
+        per_object.resize(scene.objects.len(), None);
+        let ks = scene.material_of(&scene.objects[object]).ks;
+        per_object[object] = Some(Mirror { plane, ks });
+    }
+    per_object
+}
+
+impl Reference<'_> {
+    /// The mirror that object `object` is drawn as, if any.
+    pub(super) fn mirror(&self, object: usize) -> Option<&Mirror> {
+        self.mirrors.get(object)?.as_ref()
+    }
+
+    /// Adds ks times the reflected image to the primary ray `ray`'s shading of its hit `hit`
+    /// (`surface`) on `mirror`, and records the reflected ray's key and fragility in `s`.
+    pub(super) fn add_reflection(
+        &self,
+        mirror: &Mirror,
+        ray: &Ray,
+        hit: &Hit,
+        surface: &Surface,
+        cos_forward: f32,
+        s: &mut Scratch,
+    ) {
+        let camera = &self.scene.camera;
+        let n = mirror.plane.truncate();
+        // L1: the eye and the ray direction mirrored in the plane; the ray leaves P into the
+        // camera's side, where everything the reflected view shows lies.
+        let eye = reflect_point(mirror.plane, camera.position);
+        let dir = ray.dir - 2.0 * ray.dir.dot(n) * n;
+        let t_max = camera
+            .far
+            .map_or(f32::INFINITY, |f| f / cos_forward - hit.t);
+        let reflected = Ray::new(surface.position, dir);
+        let own = surface.object as u32;
+        let found = self.world.bvh.closest(&reflected, 0.0, t_max, |t| {
+            t.object != own && facing(t, dir)
+        });
+        let lights = self.scene.lights.len();
+        let r = s
+            .reflected
+            .get_or_insert_with(|| Box::new(Scratch::new(lights, false)));
+        match found {
+            Some(h) => {
+                self.shade(&reflected, &h, eye, cos_forward, r);
+            }
+            None => r.miss(self.scene.render.background),
+        }
+        s.color += mirror.ks * r.color;
+        mask::set_reflected(&mut s.key, &r.key);
+        s.fragile |= r.fragile;
+    }
+}
