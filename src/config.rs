@@ -36,6 +36,17 @@ pub const STENCIL_PLANAR_RECEIVER_BIT: u32 = 0x40;
 /// when the light is in the plane, and nearly so just off it (the reference's shadow rays
 /// then graze the plane too).
 pub const PLANAR_MIN_LIGHT_HEIGHT: f32 = 1e-4;
+/// D1 with `planar_clip = false`: nothing marks the receiver's pixels, so the flattened
+/// casters are depth-tested (LESS) against the scene like any object, as the lecture draws
+/// them, and `planar_lift` lifts them toward the camera by a depth bias of this many
+/// smallest depth steps plus the slope term below. A flattened caster lies in its
+/// receiver's plane, so their depths differ only by interpolation rounding, a few steps
+/// where the plane faces the camera; 16 covers that with margin and is still far below the
+/// depth of anything standing on the plane.
+pub const PLANAR_LIFT_DEPTH_BIAS_CONSTANT: f32 = -16.0;
+/// The lift's slope term, times the plane's depth slope: where the plane is seen at a
+/// grazing angle its depth changes fastest across a pixel, and so does the rounding.
+pub const PLANAR_LIFT_DEPTH_BIAS_SLOPE: f32 = -2.0;
 /// Stencil bit marking mirror surfaces (L1 reflections).
 pub const STENCIL_MIRROR_BIT: u32 = 0x80;
 

@@ -465,3 +465,113 @@ fn two_planar_lights_darken_their_overlap_twice() {
         }
     }
 }
+
+/// `planar_clip = false` (the lecture's failure without the stencil clip): the flattened
+/// cube is depth-tested against the scene, lifted toward the camera, so its shadow still
+/// matches the reference on the small receiver, and hangs over its edge onto the floor
+/// half a unit below, exactly where the camera ray's point on the receiver's plane (y = 0)
+/// sees the cube between it and the light (closed form: a ray against the cube's box).
+#[test]
+fn without_the_clip_the_shadow_hangs_over_the_receivers_edge() {
+    let mut s = empty(
+        128,
+        128,
+        camera(Vec3::new(0.0, 3.5, 2.5), Vec3::new(0.0, 0.0, 0.0)),
+    );
+    s.ambient = Vec3::splat(0.2);
+    s.render.planar_clip = false;
+    let m = add_material(&mut s, lambert(0.7, 0.5));
+    add_object(
+        &mut s,
+        primitives::plane(Vec2::splat(10.0)),
+        Mat4::from_translation(Vec3::new(0.0, -0.5, 0.0)),
+        m,
+    );
+    let receiver = add_object(
+        &mut s,
+        primitives::plane(Vec2::splat(1.6)),
+        Mat4::IDENTITY,
+        m,
+    );
+    s.objects[receiver].receives_planar_shadows = true;
+    let (centre, half) = (Vec3::new(0.5, 1.0, 0.0), 0.25);
+    add_object(
+        &mut s,
+        primitives::cube(),
+        Mat4::from_translation(centre) * Mat4::from_scale(Vec3::splat(2.0 * half)),
+        m,
+    );
+    let light = Vec3::new(-0.3, 3.0, 0.0);
+    s.lights.push(Light {
+        shadow: ShadowTechnique::Planar,
+        ..point(light)
+    });
+    let mask = shadow_mask(&s, 0);
+    let reference = senka::reference::render(&s);
+    let a = agreement(&mask, &reference, 0, receiver);
+    println!("unclipped, on the receiver: {a}");
+    a.assert_agrees(0.995, "the lifted shadow on its receiver");
+
+    // Off the receiver: the floor's pixels, each tested in closed form.
+    let blocked = |q: Vec3| {
+        // The segment q -> light against the cube's box (slabs).
+        let d = light - q;
+        let (mut t0, mut t1) = (0.0f32, 1.0f32);
+        for k in 0..3 {
+            let (lo, hi) = (centre[k] - half, centre[k] + half);
+            if d[k].abs() < 1e-9 {
+                if q[k] < lo || q[k] > hi {
+                    return false;
+                }
+                continue;
+            }
+            let (a, b) = ((lo - q[k]) / d[k], (hi - q[k]) / d[k]);
+            t0 = t0.max(a.min(b));
+            t1 = t1.min(a.max(b));
+        }
+        t0 <= t1
+    };
+    let [mut expected, mut agree, mut floor] = [0usize; 3];
+    for y in 0..128 {
+        for x in 0..128 {
+            let i = reference.index(x, y);
+            if reference.discontinuity[i]
+                || reference.hits[i].as_ref().is_none_or(|h| h.object != 0)
+            {
+                continue;
+            }
+            let dir =
+                s.camera
+                    .ray_direction(glam::Vec2::new(x as f32 + 0.5, y as f32 + 0.5), 128, 128);
+            let q = s.camera.position + dir * (-s.camera.position.y / dir.y);
+            let shadowed = blocked(q);
+            floor += 1;
+            expected += shadowed as usize;
+            agree += (shadowed == (mask.pixels[i][0] < 128)) as usize;
+        }
+    }
+    let share = agree as f64 / floor as f64;
+    println!("unclipped, off the receiver: {expected} of {floor} floor px expected in the overhang, {:.2}% agree", 100.0 * share);
+    assert!(expected > 150, "the overhang covers {expected} px");
+    assert!(share >= 0.99, "{:.2}% of floor px agree", 100.0 * share);
+}
+
+/// `planar_lift = false` (the lecture's z-fighting): the clipped shadow is depth-tested
+/// against its own receiver's depth with no offset, and loses pixel by pixel. The lifted
+/// default agrees to 99.5% from the same camera (`no_z_fighting_from_twenty_camera_positions`).
+#[test]
+fn without_the_lift_the_shadow_fights_its_receiver() {
+    let mut s = planar_stage(96);
+    s.lights.push(stage_light("point", ShadowTechnique::Planar));
+    let reference = senka::reference::render(&s);
+    let lifted = agreement(&shadow_mask(&s, 0), &reference, 0, 0);
+    s.render.planar_lift = false;
+    let fighting = agreement(&shadow_mask(&s, 0), &reference, 0, 0);
+    println!("lifted: {lifted}\nunlifted: {fighting}");
+    lifted.assert_agrees(0.995, "lifted");
+    assert!(
+        fighting.recall < 0.9,
+        "without the lift {:.1}% of the shadow survives",
+        100.0 * fighting.recall
+    );
+}

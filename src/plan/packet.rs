@@ -177,6 +177,10 @@ pub struct FramePacket {
     /// itself, as in `mask`): `planar_darken`, the factor a shadowed receiver pixel is
     /// multiplied by per planar light.
     pub planar_darken: Option<f32>,
+    /// D1's `planar_clip` and `planar_lift` (docs/interface.md): off, the lecture's two
+    /// failures are drawn on purpose.
+    pub planar_clip: bool,
+    pub planar_lift: bool,
     pub volume_indices: Vec<u32>,
     volume_scratch: Vec<u32>,
 }
@@ -243,6 +247,8 @@ impl FramePacket {
         mirror::fill_draws(&mut self.mirrors, &self.draws);
         self.planar_darken = (scene.render.planar_style == PlanarStyle::Darken && !debug)
             .then_some(scene.render.planar_darken);
+        self.planar_clip = scene.render.planar_clip;
+        self.planar_lift = scene.render.planar_lift;
         self.frame = Some(GpuFrame {
             ambient: scene.ambient.extend(0.0),
             info: [

@@ -182,6 +182,7 @@ pub fn record(
                         casters: &packet.draws,
                         ordinal: packet.scene_view_ordinal(*view),
                         geometry,
+                        shadow: r.pipelines.planar_shadow(packet, output),
                     },
                     *view,
                     packet.views[*view as usize].front_face,
@@ -275,7 +276,10 @@ pub fn record(
                 }
             }
             Step::Encode { lights } => {
-                let deferred = plan.needs_gbuffer().then(|| DeferredLights {
+                // Only a fused step reads the G-buffer: after a mirror's reflection it holds the
+                // reflected surfaces, and the depth the reflected ones.
+                let fused = plan.needs_gbuffer() && lights.is_some();
+                let deferred = fused.then(|| DeferredLights {
                     lights: lights.as_ref(),
                     gbuffer: t.gbuffer.as_ref().expect("a G-buffer"),
                     depth: &t.depth,

@@ -8,9 +8,15 @@
 use super::shaders;
 use crate::codes::{DebugView, Shading};
 use crate::config::{
-    MAX_PER_VERTEX_LIGHTS, MAX_UNROLLED_LIGHTS, SHADOW_MAP_DEPTH_BIAS_CONSTANT,
-    SHADOW_MAP_DEPTH_BIAS_SLOPE,
+    MAX_PER_VERTEX_LIGHTS, MAX_UNROLLED_LIGHTS, PLANAR_LIFT_DEPTH_BIAS_CONSTANT,
+    PLANAR_LIFT_DEPTH_BIAS_SLOPE, SHADOW_MAP_DEPTH_BIAS_CONSTANT, SHADOW_MAP_DEPTH_BIAS_SLOPE,
 };
+
+/// D1's lift (`planar_lift`), where a flattened caster is depth-tested at all.
+const PLANAR_LIFT: (f32, f32) = (
+    PLANAR_LIFT_DEPTH_BIAS_CONSTANT,
+    PLANAR_LIFT_DEPTH_BIAS_SLOPE,
+);
 use crate::plan::{DrawGroup, FramePacket, FramePlan, LightSet, Output, Step, Surfaces};
 use crate::vk::{
     formats, Blend, ColorTarget, Context, Format, Pipeline, PipelineDesc, PipelineLayout,
@@ -178,6 +184,9 @@ pub struct Pipelines {
     pub shadow_depth: Pipeline,
     fixed: HashMap<(u32, OutputVariant), Fixed>,
     mirror: HashMap<(u32, OutputVariant), MirrorFixed>,
+    /// D1's flattened casters without the clip or the lift (`planar_clip`, `planar_lift`),
+    /// by sample count, clip and lift.
+    planar_without: HashMap<(u32, bool, bool), Pipeline>,
     lit: HashMap<(LitPass, Variant), Pipeline>,
 }
 
@@ -192,6 +201,7 @@ impl Pipelines {
             shadow_depth: Pipeline::new(ctx, layout, &desc)?,
             fixed: HashMap::new(),
             mirror: HashMap::new(),
+            planar_without: HashMap::new(),
             lit: HashMap::new(),
         })
     }
@@ -203,6 +213,15 @@ impl Pipelines {
     /// The mirror pipelines, built when a plan draws a reflection.
     pub fn mirror(&self, samples: u32, output: OutputVariant) -> Option<&MirrorFixed> {
         self.mirror.get(&(samples, output))
+    }
+
+    /// D1's flattened casters as the packet draws them (`planar_clip`, `planar_lift`).
+    pub fn planar_shadow(&self, packet: &FramePacket, output: OutputVariant) -> &Pipeline {
+        let samples = packet.output().samples;
+        match (packet.planar_clip, packet.planar_lift) {
+            (true, true) => &self.fixed(samples, output).planar_shadow,
+            (clip, lift) => &self.planar_without[&(samples, clip, lift)],
+        }
     }
 
     pub fn lit(&self, pass: LitPass, variant: Variant) -> &Pipeline {
@@ -221,6 +240,23 @@ impl Pipelines {
         if !self.fixed.contains_key(&(samples, output)) {
             let fixed = Fixed::new(&self.ctx, layout, samples, output)?;
             self.fixed.insert((samples, output), fixed);
+        }
+        let (clip, lift) = (packet.planar_clip, packet.planar_lift);
+        let planar = plan
+            .steps
+            .iter()
+            .any(|s| matches!(s, Step::StencilPlanar { .. }));
+        let key = (samples, clip, lift);
+        if planar && !(clip && lift) && !self.planar_without.contains_key(&key) {
+            let desc = PipelineDesc::stencil_planar_shadow(clip, lift.then_some(PLANAR_LIFT))
+                .shaders(shaders::PLANAR_VERT, None)
+                .targets(
+                    &[ColorTarget::untouched(formats::HDR)],
+                    Some(self.ctx.depth_stencil_format()),
+                    samples,
+                );
+            let p = Pipeline::new(&self.ctx, layout, &desc)?;
+            self.planar_without.insert(key, p);
         }
         if plan.needs_reflection() && !self.mirror.contains_key(&(samples, output)) {
             let mirror = MirrorFixed::new(&self.ctx, layout, samples, output)?;
@@ -283,7 +319,9 @@ pub fn lit_pipelines(plan: &FramePlan, packet: &FramePacket) -> Vec<(LitPass, Va
                 },
                 Variant::new(Some(lights), groups, output),
             )),
-            Step::Encode { lights } if plan.needs_gbuffer() => out.push((
+            Step::Encode {
+                lights: lights @ Some(_),
+            } if plan.needs_gbuffer() => out.push((
                 LitPass::DeferredEncode,
                 Variant::new(lights.as_ref(), groups, output),
             )),
@@ -487,7 +525,8 @@ impl Fixed {
                 &untouched,
             )?,
             planar_shadow: build(
-                PipelineDesc::stencil_planar_shadow().shaders(shaders::PLANAR_VERT, None),
+                PipelineDesc::stencil_planar_shadow(true, Some(PLANAR_LIFT))
+                    .shaders(shaders::PLANAR_VERT, None),
                 &untouched,
             )?,
             planar_darken: build(

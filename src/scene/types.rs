@@ -51,6 +51,12 @@ pub struct RenderSettings {
     /// D1 `darken`: the factor a receiver pixel is multiplied by per planar light that
     /// shadows it (docs/interface.md), in [0, 1].
     pub planar_darken: f32,
+    /// D1: the flattened casters count only on their receiver's visible pixels (the
+    /// lecture's stencil clip); `false` shows the shadow hanging over the receiver's edge.
+    pub planar_clip: bool,
+    /// D1: the flattened casters do not fight the receiver for depth; `false` shows the
+    /// z-fighting the lecture's lift toward the light avoids.
+    pub planar_lift: bool,
 }
 
 impl Default for RenderSettings {
@@ -67,6 +73,8 @@ impl Default for RenderSettings {
             transparency_order: TransparencyOrder::Sorted,
             planar_style: PlanarStyle::Mask,
             planar_darken: 0.0,
+            planar_clip: true,
+            planar_lift: true,
         }
     }
 }

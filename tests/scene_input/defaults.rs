@@ -31,6 +31,8 @@ fn defaults_are_the_interface_defaults() {
             transparency_order: TransparencyOrder::Sorted,
             planar_style: PlanarStyle::Mask,
             planar_darken: 0.0,
+            planar_clip: true,
+            planar_lift: true,
         }
     );
     assert_eq!(

@@ -21,6 +21,8 @@ shadow_volume_method = "auto"
 transparency_order = "exact"
 planar_style = "darken"
 planar_darken = 0.25
+planar_clip = false
+planar_lift = false
 
 [camera]
 position = [1.0, 2.0, 6.0]
@@ -121,6 +123,8 @@ fn a_scene_with_every_key_reads_every_value() {
             transparency_order: TransparencyOrder::Exact,
             planar_style: PlanarStyle::Darken,
             planar_darken: 0.25,
+            planar_clip: false,
+            planar_lift: false,
         }
     );
     let c = s.camera;

@@ -37,6 +37,9 @@ pub struct Planar<'a> {
     /// flattened views for it.
     pub ordinal: usize,
     pub geometry: Geometry<'a>,
+    /// The flattened casters' pipeline (`Fixed::planar_shadow` unless the scene turns the
+    /// clip or the lift off).
+    pub shadow: &'a Pipeline,
 }
 
 /// Leaves the count bits 1 on the receivers' pixels in the light's planar shadow, 0
@@ -86,8 +89,8 @@ pub fn record(
         receiver_faces();
         draw(receiver);
 
-        cmd.bind_pipeline(&pipelines.planar_shadow);
-        cmd.push(&pipelines.planar_shadow, &push);
+        cmd.bind_pipeline(planar.shadow);
+        cmd.push(planar.shadow, &push);
         // Flattened, a triangle may face either way: cull none.
         cmd.set_faces(true, false);
         for d in planar

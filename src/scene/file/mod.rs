@@ -147,6 +147,8 @@ mod tests {
             transparency_order: TransparencyOrder::Sorted,
             planar_style: PlanarStyle::Mask,
             planar_darken: 0.0,
+            planar_clip: true,
+            planar_lift: true,
         };
         for text in [CAMERA.to_string(), format!("[render]\n{CAMERA}")] {
             let s = parse_str(&text).unwrap();

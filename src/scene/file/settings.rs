@@ -20,6 +20,8 @@ const RENDER_KEYS: &[&str] = &[
     "transparency_order",
     "planar_style",
     "planar_darken",
+    "planar_clip",
+    "planar_lift",
 ];
 const CAMERA_KEYS: &[&str] = &["position", "target", "up", "fov_y_deg", "near", "far"];
 const AMBIENT_KEYS: &[&str] = &["intensity"];
@@ -65,6 +67,8 @@ pub(super) fn render(root: &Tab) -> Result<RenderSettings> {
             |v| (0.0..=1.0).contains(&v),
             "in [0, 1]",
         )?,
+        planar_clip: t.bool("planar_clip")?.unwrap_or(d.planar_clip),
+        planar_lift: t.bool("planar_lift")?.unwrap_or(d.planar_lift),
     })
 }
 

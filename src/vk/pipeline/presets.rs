@@ -165,23 +165,41 @@ impl PipelineDesc {
     /// INCREMENT). No depth test at all: the mark already holds the receiver's visible
     /// pixels, so the flattened shadow has no depth to fight the receiver for (no
     /// z-fighting, no lift). Cull none: either winding of a flattened triangle shadows.
-    pub fn stencil_planar_shadow() -> PipelineDesc {
+    ///
+    /// What goes wrong without the clip or the lift (`planar_clip`, `planar_lift` false):
+    /// unclipped, the count is set wherever a flattened caster is in front of the scene
+    /// (depth LESS, lifted toward the camera by `lift`'s depth bias), also past the
+    /// receiver's edge; unlifted, the clipped shadow is depth-tested LESS against the very
+    /// depth of its receiver and fights it pixel by pixel.
+    pub fn stencil_planar_shadow(clip: bool, lift: Option<(f32, f32)>) -> PipelineDesc {
         let count = vk::StencilOpState {
             fail_op: vk::StencilOp::KEEP,
             pass_op: vk::StencilOp::REPLACE,
             depth_fail_op: vk::StencilOp::KEEP,
-            compare_op: vk::CompareOp::EQUAL,
+            compare_op: if clip {
+                vk::CompareOp::EQUAL
+            } else {
+                vk::CompareOp::ALWAYS
+            },
             compare_mask: STENCIL_PLANAR_RECEIVER_BIT,
             write_mask: STENCIL_VOLUME_COUNT_MASK,
             // The planar bit for the compare, a count of 1 for the write.
             reference: STENCIL_PLANAR_RECEIVER_BIT | 1,
         };
+        let depth_tested = !clip || lift.is_none();
         PipelineDesc {
             stencil: Some(StencilFaces {
                 front: count,
                 back: count,
             }),
-            ..Self::base("stencil planar shadow")
+            depth_test: depth_tested.then_some(vk::CompareOp::LESS),
+            depth_bias: lift.filter(|_| !clip),
+            ..Self::base(match (clip, lift.is_some()) {
+                (true, true) => "stencil planar shadow",
+                (true, false) => "stencil planar shadow, unlifted",
+                (false, true) => "stencil planar shadow, unclipped",
+                (false, false) => "stencil planar shadow, unclipped and unlifted",
+            })
         }
     }
 
