@@ -31,6 +31,43 @@ fn planar_step_ms(out: &senka::render::RenderOutput) -> f64 {
         .sum()
 }
 
+/// A 1.6 x 1.6 receiver at y = 0 over a floor (no receiver) at y = -0.5, and a cube of
+/// side 0.5 at (0.5, 1, 0) whose shadow from a point light at (-0.3, 3, 0) falls half off
+/// the receiver. Returns the scene, the floor and the receiver.
+fn small_receiver_stage() -> (Scene, usize, usize) {
+    let mut s = empty(
+        128,
+        128,
+        camera(Vec3::new(0.0, 3.5, 2.5), Vec3::new(0.0, 0.0, 0.0)),
+    );
+    s.ambient = Vec3::splat(0.2);
+    let m = add_material(&mut s, lambert(0.7, 0.5));
+    let floor = add_object(
+        &mut s,
+        primitives::plane(Vec2::splat(10.0)),
+        Mat4::from_translation(Vec3::new(0.0, -0.5, 0.0)),
+        m,
+    );
+    let receiver = add_object(
+        &mut s,
+        primitives::plane(Vec2::splat(1.6)),
+        Mat4::IDENTITY,
+        m,
+    );
+    s.objects[receiver].receives_planar_shadows = true;
+    add_object(
+        &mut s,
+        primitives::cube(),
+        Mat4::from_translation(Vec3::new(0.5, 1.0, 0.0)) * Mat4::from_scale(Vec3::splat(0.5)),
+        m,
+    );
+    s.lights.push(Light {
+        shadow: ShadowTechnique::Planar,
+        ..point(Vec3::new(-0.3, 3.0, 0.0))
+    });
+    (s, floor, receiver)
+}
+
 /// Point, spot and directional: precision and recall of the shadowed class on the floor
 /// at least 99.5%, and the lit image (the cube and sphere too: no receivers, so unshadowed in
 /// both backends) within 2/255 of the reference outside its mask; 1 and 4 samples.
@@ -65,36 +102,7 @@ fn planar_shadows_agree_with_shadow_rays_for_every_light_kind() {
 /// (the stencil clip), and the image matches the reference.
 #[test]
 fn a_shadow_hanging_over_a_small_receiver_is_clipped_at_its_edge() {
-    let mut s = empty(
-        128,
-        128,
-        camera(Vec3::new(0.0, 3.5, 2.5), Vec3::new(0.0, 0.0, 0.0)),
-    );
-    s.ambient = Vec3::splat(0.2);
-    let m = add_material(&mut s, lambert(0.7, 0.5));
-    let floor = add_object(
-        &mut s,
-        primitives::plane(Vec2::splat(10.0)),
-        Mat4::from_translation(Vec3::new(0.0, -0.5, 0.0)),
-        m,
-    );
-    let receiver = add_object(
-        &mut s,
-        primitives::plane(Vec2::splat(1.6)),
-        Mat4::IDENTITY,
-        m,
-    );
-    s.objects[receiver].receives_planar_shadows = true;
-    add_object(
-        &mut s,
-        primitives::cube(),
-        Mat4::from_translation(Vec3::new(0.5, 1.0, 0.0)) * Mat4::from_scale(Vec3::splat(0.5)),
-        m,
-    );
-    s.lights.push(Light {
-        shadow: ShadowTechnique::Planar,
-        ..point(Vec3::new(-0.3, 3.0, 0.0))
-    });
+    let (s, floor, receiver) = small_receiver_stage();
     // The shadow does hang over: with the floor a receiver too, the reference shadows both.
     let mut both = s.clone();
     both.objects[floor].receives_planar_shadows = true;
@@ -473,39 +481,10 @@ fn two_planar_lights_darken_their_overlap_twice() {
 /// sees the cube between it and the light (closed form: a ray against the cube's box).
 #[test]
 fn without_the_clip_the_shadow_hangs_over_the_receivers_edge() {
-    let mut s = empty(
-        128,
-        128,
-        camera(Vec3::new(0.0, 3.5, 2.5), Vec3::new(0.0, 0.0, 0.0)),
-    );
-    s.ambient = Vec3::splat(0.2);
+    let (mut s, floor, receiver) = small_receiver_stage();
     s.render.planar_clip = false;
-    let m = add_material(&mut s, lambert(0.7, 0.5));
-    add_object(
-        &mut s,
-        primitives::plane(Vec2::splat(10.0)),
-        Mat4::from_translation(Vec3::new(0.0, -0.5, 0.0)),
-        m,
-    );
-    let receiver = add_object(
-        &mut s,
-        primitives::plane(Vec2::splat(1.6)),
-        Mat4::IDENTITY,
-        m,
-    );
-    s.objects[receiver].receives_planar_shadows = true;
     let (centre, half) = (Vec3::new(0.5, 1.0, 0.0), 0.25);
-    add_object(
-        &mut s,
-        primitives::cube(),
-        Mat4::from_translation(centre) * Mat4::from_scale(Vec3::splat(2.0 * half)),
-        m,
-    );
     let light = Vec3::new(-0.3, 3.0, 0.0);
-    s.lights.push(Light {
-        shadow: ShadowTechnique::Planar,
-        ..point(light)
-    });
     let mask = shadow_mask(&s, 0);
     let reference = senka::reference::render(&s);
     let a = agreement(&mask, &reference, 0, receiver);
@@ -531,12 +510,12 @@ fn without_the_clip_the_shadow_hangs_over_the_receivers_edge() {
         }
         t0 <= t1
     };
-    let [mut expected, mut agree, mut floor] = [0usize; 3];
+    let [mut expected, mut agree, mut floor_px] = [0usize; 3];
     for y in 0..128 {
         for x in 0..128 {
             let i = reference.index(x, y);
             if reference.discontinuity[i]
-                || reference.hits[i].as_ref().is_none_or(|h| h.object != 0)
+                || reference.hits[i].as_ref().is_none_or(|h| h.object != floor)
             {
                 continue;
             }
@@ -545,13 +524,13 @@ fn without_the_clip_the_shadow_hangs_over_the_receivers_edge() {
                     .ray_direction(glam::Vec2::new(x as f32 + 0.5, y as f32 + 0.5), 128, 128);
             let q = s.camera.position + dir * (-s.camera.position.y / dir.y);
             let shadowed = blocked(q);
-            floor += 1;
+            floor_px += 1;
             expected += shadowed as usize;
             agree += (shadowed == (mask.pixels[i][0] < 128)) as usize;
         }
     }
-    let share = agree as f64 / floor as f64;
-    println!("unclipped, off the receiver: {expected} of {floor} floor px expected in the overhang, {:.2}% agree", 100.0 * share);
+    let share = agree as f64 / floor_px as f64;
+    println!("unclipped, off the receiver: {expected} of {floor_px} floor px expected in the overhang, {:.2}% agree", 100.0 * share);
     assert!(expected > 150, "the overhang covers {expected} px");
     assert!(share >= 0.99, "{:.2}% of floor px agree", 100.0 * share);
 }

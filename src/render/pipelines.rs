@@ -454,6 +454,65 @@ fn forward_shaders(
     }
 }
 
+/// Builds the fixed pipelines of one sample count and output.
+struct Builder<'a> {
+    ctx: &'a Context,
+    layout: &'a PipelineLayout,
+    samples: u32,
+    constants: [u32; 12],
+}
+
+impl Builder<'_> {
+    fn build(&self, desc: PipelineDesc, colors: &[ColorTarget]) -> Result<Pipeline> {
+        let ds = Some(self.ctx.depth_stencil_format());
+        let desc = desc
+            .specialized(&self.constants)
+            .targets(colors, ds, self.samples);
+        Pipeline::new(self.ctx, self.layout, &desc)
+    }
+
+    /// Stencil writers leave the colour attachment of their rendering untouched.
+    fn stencil_only(&self, desc: PipelineDesc) -> Result<Pipeline> {
+        self.build(desc, &[ColorTarget::untouched(formats::HDR)])
+    }
+
+    /// The depth step's pipelines, the camera's or (`in_mirror`) a reflected view's: depth +
+    /// ambient, and at 1 sample the G-buffer writers for Phong-shaded draws and for flat or
+    /// Gouraud ones.
+    fn depth_steps(&self, in_mirror: bool) -> Result<(Pipeline, Option<[Pipeline; 2]>)> {
+        let desc = |name: &str, frag| {
+            where_drawn(
+                PipelineDesc::opaque()
+                    .named(name)
+                    .shaders(shaders::SCENE_VERT, Some(frag)),
+                in_mirror,
+            )
+        };
+        let hdr = [ColorTarget::written(formats::HDR, Blend::None)];
+        let gbuffer_targets: [ColorTarget; 3] = [formats::HDR, formats::GBUFFER, formats::GBUFFER]
+            .map(|f: Format| ColorTarget::written(f, Blend::None));
+        let depth_ambient =
+            self.build(desc("depth + ambient", shaders::DEPTH_AMBIENT_FRAG), &hdr)?;
+        let gbuffer = match self.samples {
+            1 => Some([
+                self.build(
+                    desc("depth + ambient + G-buffer", shaders::GBUFFER_FRAG),
+                    &gbuffer_targets,
+                )?,
+                self.build(
+                    desc(
+                        "depth + ambient + G-buffer with triangles",
+                        shaders::GBUFFER_TRIANGLES_FRAG,
+                    ),
+                    &gbuffer_targets,
+                )?,
+            ]),
+            _ => None,
+        };
+        Ok((depth_ambient, gbuffer))
+    }
+}
+
 impl Fixed {
     fn new(
         ctx: &Context,
@@ -461,49 +520,24 @@ impl Fixed {
         samples: u32,
         output: OutputVariant,
     ) -> Result<Fixed> {
-        let ds = Some(ctx.depth_stencil_format());
         let constants = output.constants();
-        let build = |desc: PipelineDesc, colors: &[ColorTarget]| {
-            let desc = desc.specialized(&constants).targets(colors, ds, samples);
-            Pipeline::new(ctx, layout, &desc)
+        let b = Builder {
+            ctx,
+            layout,
+            samples,
+            constants,
         };
-        let hdr = [ColorTarget::written(formats::HDR, Blend::None)];
-        // Stencil writers leave the colour attachment of their rendering untouched.
+        let build = |desc: PipelineDesc, colors: &[ColorTarget]| b.build(desc, colors);
         let untouched = [ColorTarget::untouched(formats::HDR)];
-        let gbuffer_targets: [ColorTarget; 3] = [formats::HDR, formats::GBUFFER, formats::GBUFFER]
-            .map(|f: Format| ColorTarget::written(f, Blend::None));
         let encode_frag = if samples == 4 {
             shaders::ENCODE_MS_FRAG
         } else {
             shaders::ENCODE_FRAG
         };
+        let (depth_ambient, gbuffer) = b.depth_steps(false)?;
         Ok(Fixed {
-            depth_ambient: build(
-                PipelineDesc::opaque()
-                    .named("depth + ambient")
-                    .shaders(shaders::SCENE_VERT, Some(shaders::DEPTH_AMBIENT_FRAG)),
-                &hdr,
-            )?,
-            gbuffer: match samples {
-                1 => {
-                    let gbuffer = |name: &str, frag| {
-                        build(
-                            PipelineDesc::opaque()
-                                .named(name)
-                                .shaders(shaders::SCENE_VERT, Some(frag)),
-                            &gbuffer_targets,
-                        )
-                    };
-                    Some([
-                        gbuffer("depth + ambient + G-buffer", shaders::GBUFFER_FRAG)?,
-                        gbuffer(
-                            "depth + ambient + G-buffer with triangles",
-                            shaders::GBUFFER_TRIANGLES_FRAG,
-                        )?,
-                    ])
-                }
-                _ => None,
-            },
+            depth_ambient,
+            gbuffer,
             stencil_clear: build(
                 PipelineDesc::stencil_clear_counts().shaders(shaders::FULLSCREEN_VERT, None),
                 &untouched,
@@ -558,60 +592,31 @@ impl MirrorFixed {
         samples: u32,
         output: OutputVariant,
     ) -> Result<MirrorFixed> {
-        let ds = Some(ctx.depth_stencil_format());
-        let constants = output.constants();
-        let build = |desc: PipelineDesc, colors: &[ColorTarget]| {
-            let desc = desc.specialized(&constants).targets(colors, ds, samples);
-            Pipeline::new(ctx, layout, &desc)
+        let b = Builder {
+            ctx,
+            layout,
+            samples,
+            constants: output.constants(),
         };
-        let hdr = [ColorTarget::written(formats::HDR, Blend::None)];
-        let untouched = [ColorTarget::untouched(formats::HDR)];
-        let gbuffer_targets: [ColorTarget; 3] = [formats::HDR, formats::GBUFFER, formats::GBUFFER]
-            .map(|f: Format| ColorTarget::written(f, Blend::None));
         let composite_frag = match samples {
             1 => shaders::COMPOSITE_MIRROR_FRAG,
             _ => shaders::COMPOSITE_MIRROR_MULTISAMPLE_FRAG,
         };
-        let depth_step = |name: &str, frag| {
-            PipelineDesc::opaque()
-                .named(name)
-                .shaders(shaders::SCENE_VERT, Some(frag))
-                .in_mirror()
-        };
+        let (depth_ambient, gbuffer) = b.depth_steps(true)?;
         Ok(MirrorFixed {
-            mark: build(
+            mark: b.stencil_only(
                 PipelineDesc::stencil_mark_mirror().shaders(shaders::SCENE_VERT, None),
-                &untouched,
             )?,
-            reset_depth: build(
+            reset_depth: b.stencil_only(
                 PipelineDesc::reset_depth_in_mirror().shaders(shaders::FULLSCREEN_VERT, None),
-                &untouched,
             )?,
-            composite: build(
+            composite: b.build(
                 PipelineDesc::composite_mirror()
                     .shaders(shaders::FULLSCREEN_VERT, Some(composite_frag)),
                 &[ColorTarget::written(formats::HDR, Blend::Additive)],
             )?,
-            depth_ambient: build(
-                depth_step("depth + ambient", shaders::DEPTH_AMBIENT_FRAG),
-                &hdr,
-            )?,
-            gbuffer: match samples {
-                1 => Some([
-                    build(
-                        depth_step("depth + ambient + G-buffer", shaders::GBUFFER_FRAG),
-                        &gbuffer_targets,
-                    )?,
-                    build(
-                        depth_step(
-                            "depth + ambient + G-buffer with triangles",
-                            shaders::GBUFFER_TRIANGLES_FRAG,
-                        ),
-                        &gbuffer_targets,
-                    )?,
-                ]),
-                _ => None,
-            },
+            depth_ambient,
+            gbuffer,
         })
     }
 }
