@@ -257,3 +257,56 @@ fn the_mirror_scene_matches_the_reference() {
     assert!(pixels_of(&reference, mirror).len() > 4_000);
     println!("assets/scenes/mirror.toml at 200x150: {c}");
 }
+
+/// MTL `illum 5` on an OBJ part that is a plane makes it a mirror (docs/interface.md
+/// section 5); the same material on the pyramid is a plain surface. Both backends.
+#[test]
+fn an_illum_5_plane_in_an_obj_is_a_mirror() {
+    let text = r#"
+[render]
+width = 128
+height = 128
+encoding = "linear"
+
+[camera]
+position = [0.3, 1.6, 2.6]
+target = [0.0, 0.3, 0.0]
+
+[ambient]
+intensity = [0.2, 0.2, 0.2]
+
+[[light]]
+kind = "point"
+position = [0.8, 2.5, 1.5]
+intensity = [0.8, 0.8, 0.8]
+shadow = "volume"
+
+[[object]]
+mesh = "models/mirror_floor.obj"
+
+[[object]]
+primitive = "sphere"
+translate = [-0.4, 0.35, 0.3]
+scale = 0.3
+"#;
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/scene.toml");
+    let s = senka::scene::parse(text, &dir).expect("the scene parses");
+    let mirrors: Vec<&str> = s
+        .mirrors()
+        .map(|(o, _)| s.objects[o].name.as_str())
+        .collect();
+    assert_eq!(
+        mirrors,
+        ["object[0]/floor"],
+        "the chrome floor alone is a mirror"
+    );
+    let (_, reference, c) = assert_matches_reference("illum 5 plane", &s, 2, 4_000, 0.15);
+    let floor = s
+        .objects
+        .iter()
+        .position(|o| o.name == "object[0]/floor")
+        .unwrap();
+    let mirror_px = pixels_of(&reference, floor).len();
+    assert!(mirror_px > 800, "the mirror covers {mirror_px} px");
+    println!("illum 5 plane: {c}; the mirror covers {mirror_px} px");
+}
