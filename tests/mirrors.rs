@@ -76,8 +76,7 @@ fn a_sphere_and_a_cube_in_a_mirror_match_the_reflected_rays() {
         let tolerance = if msaa == 4 { 3 } else { 2 };
         // Flat shading's facet edges are masked too, in the reflection as well.
         let max_masked = if shading == Shading::Flat { 0.25 } else { 0.18 };
-        let (gpu, reference, c) =
-            assert_matches_reference(&name, &s, tolerance, 12_000, max_masked);
+        let (_, reference, c) = assert_matches_reference(&name, &s, tolerance, 12_000, max_masked);
         // The comparison covered the reflection: many compared mirror pixels differ from
         // the mirror's own lit value (the same scene with `mirror = false`).
         let mut plain = s.clone();
@@ -96,7 +95,6 @@ fn a_sphere_and_a_cube_in_a_mirror_match_the_reflected_rays() {
             reflecting > 1_000,
             "{name}: {reflecting} reflecting mirror px compared"
         );
-        assert_eq!(gpu.pixels.len(), own.color.len());
         println!(
             "{name}: {c}; {} mirror px compared, {reflecting} showing a surface",
             unmasked.len()
@@ -171,7 +169,7 @@ fn a_volume_lights_shadow_is_right_in_the_reflection() {
         front.shadow = ShadowTechnique::Volume;
         s.lights.push(front);
         let name = format!("mirror stage, volume lights, {method:?}");
-        let (gpu, reference, c) = assert_matches_reference(&name, &s, 2, 12_000, 0.18);
+        let (_, reference, c) = assert_matches_reference(&name, &s, 2, 12_000, 0.18);
         // The reflected shadow pixels: mirror pixels the reference shows differently once
         // the lights cast no shadows. The GPU agreed on each outside the mask (above); make
         // sure there were many.
@@ -189,7 +187,6 @@ fn a_volume_lights_shadow_is_right_in_the_reflection() {
             reflected_shadow > 100,
             "{name}: {reflected_shadow} shadowed px in the mirror"
         );
-        assert!(gpu.pixels.len() == reference.color.len());
         println!("{name}: {c}; {reflected_shadow} reflected shadow px compared");
     }
 }

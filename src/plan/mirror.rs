@@ -19,8 +19,8 @@ use glam::Vec4;
 /// One mirror of the frame.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MirrorDraws {
-    /// The mirror's object: marked in the stencil, left out of its own reflection.
-    pub object: u32,
+    /// The mirror's own draw: marked in the stencil, left out of its own reflection.
+    pub draw: Draw,
     /// Index into `FramePacket::views` of the reflected view.
     pub view: u32,
     /// The mirror's plane `(n, d)`, `n` toward the camera (the reflected view's clip plane).
@@ -29,9 +29,14 @@ pub struct MirrorDraws {
     pub draws: Vec<Draw>,
 }
 
-/// The mirrors the camera may see reflect, each with its reflected view appended to `views`
-/// (draws are filled in by [`fill_draws`] once the packet has sorted its own).
-pub fn extract(scene: &Scene, camera: &View, views: &mut Vec<View>) -> Vec<MirrorDraws> {
+/// The mirrors the camera may see reflect, among `draws` (the packet's, sorted), each with
+/// its reflected view appended to `views`.
+pub fn extract(
+    scene: &Scene,
+    camera: &View,
+    draws: &[Draw],
+    views: &mut Vec<View>,
+) -> Vec<MirrorDraws> {
     let mut mirrors = vec![];
     for (object, plane) in scene.mirrors() {
         let side = plane.dot(camera.eye.extend(1.0));
@@ -41,12 +46,19 @@ pub fn extract(scene: &Scene, camera: &View, views: &mut Vec<View>) -> Vec<Mirro
         if side.abs() <= f32::EPSILON || (side < 0.0 && !two_sided) {
             continue;
         }
+        let Some(&draw) = draws.iter().find(|d| d.object == object as u32) else {
+            continue;
+        };
         let plane = if side < 0.0 { -plane } else { plane };
         mirrors.push(MirrorDraws {
-            object: object as u32,
+            draw,
             view: views.len() as u32,
             plane,
-            draws: vec![],
+            draws: draws
+                .iter()
+                .filter(|d| d.object != draw.object)
+                .copied()
+                .collect(),
         });
         views.push(View {
             view_proj: camera.view_proj * reflection_matrix(plane),
@@ -58,13 +70,4 @@ pub fn extract(scene: &Scene, camera: &View, views: &mut Vec<View>) -> Vec<Mirro
         });
     }
     mirrors
-}
-
-/// Each mirror's draws: `draws` without the mirror's own.
-pub fn fill_draws(mirrors: &mut [MirrorDraws], draws: &[Draw]) {
-    for m in mirrors {
-        m.draws.clear();
-        m.draws
-            .extend(draws.iter().filter(|d| d.object != m.object).copied());
-    }
 }

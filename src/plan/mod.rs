@@ -25,7 +25,7 @@ pub use packet::{
     needs_stencil, uses_map, AtlasDesc, Draw, DrawClass, DrawGroup, FramePacket, FrontFace, Output,
     ShadowLayerJob, SortKey, View, CAMERA_VIEW,
 };
-pub use planar::{receiver_plane, PlanarLightDraws, PlanarReceiver};
+pub use planar::{PlanarLightDraws, PlanarReceiver};
 pub use scene_data::{Placement, SceneData, VolumeGeometry, FLOATS_PER_VERTEX};
 pub use steps::{FramePlan, LightSet, Step, StepName, Surfaces};
 pub use volumes::{light_screen_bounds, VolumeDraw, VolumeLightDraws};

@@ -235,16 +235,15 @@ impl FramePacket {
             in_mirror: false,
         });
         self.pack_shadow_layers(scene, clip);
+        self.pack_lights(scene);
+        self.pack_objects(scene, data);
         let camera = self.views[CAMERA_VIEW as usize];
         self.mirrors = match debug {
-            false => mirror::extract(scene, &camera, &mut self.views),
+            false => mirror::extract(scene, &camera, &self.draws, &mut self.views),
             true => vec![],
         };
         let scene_views: Vec<View> = self.scene_views().map(|v| self.views[v as usize]).collect();
         self.planar_lights = planar::extract(scene, &scene_views, &mut self.views);
-        self.pack_lights(scene);
-        self.pack_objects(scene, data);
-        mirror::fill_draws(&mut self.mirrors, &self.draws);
         self.planar_darken = (scene.render.planar_style == PlanarStyle::Darken && !debug)
             .then_some(scene.render.planar_darken);
         self.planar_clip = scene.render.planar_clip;

@@ -6,7 +6,7 @@
 
 use super::packet::{FrontFace, View};
 use crate::geometry::planar::{directional_light, point_light, shadow_matrix};
-use crate::scene::{LightKind, Object, Scene, ShadowTechnique};
+use crate::scene::{LightKind, Scene, ShadowTechnique};
 use glam::{Mat4, Vec4};
 
 /// One receiver of one planar light: the object drawn to mark it, and the views
@@ -34,12 +34,6 @@ pub struct PlanarLightDraws {
     pub receivers: Vec<PlanarReceiver>,
 }
 
-/// The world plane of a receiver (`Object::world_plane`; every vertex of a receiver lies
-/// in that plane within `PLANE_FLATNESS_EPSILON`, `scene::obj::is_plane`).
-pub fn receiver_plane(object: &Object) -> Option<Vec4> {
-    object.world_plane()
-}
-
 /// Each planar light's receivers, their flattened views appended to `views`: one per view
 /// in `seen_from` (the scene views: the camera's, then each mirror's), which it looks
 /// through.
@@ -62,7 +56,8 @@ pub fn extract(scene: &Scene, seen_from: &[View], views: &mut Vec<View>) -> Vec<
             if !o.receives_planar_shadows {
                 continue;
             }
-            let Some(mut plane) = receiver_plane(o) else {
+            // Every vertex of a receiver lies in its plane (`scene::obj::is_plane`).
+            let Some(mut plane) = o.world_plane() else {
                 continue;
             };
             // Orient the plane so the light is on its positive side: then s(x) = p . (x, 1)
@@ -110,6 +105,7 @@ pub fn extract(scene: &Scene, seen_from: &[View], views: &mut Vec<View>) -> Vec<
 mod tests {
     use super::*;
     use crate::geometry::primitives;
+    use crate::scene::Object;
     use glam::{Vec2, Vec3};
     use std::sync::Arc;
 
@@ -121,7 +117,7 @@ mod tests {
             Mat4::from_translation(Vec3::new(0.0, 0.5, 0.0)),
             0,
         );
-        let p = receiver_plane(&o).unwrap();
+        let p = o.world_plane().unwrap();
         assert!((p - Vec4::new(0.0, 1.0, 0.0, -0.5)).length() < 1e-6, "{p}");
     }
 }

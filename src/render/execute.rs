@@ -57,18 +57,10 @@ pub fn record(
     let groups = &packet.draw_groups;
     let mirror_pipelines = r.pipelines.mirror(samples, output);
     // A reflected view draws into the reflection target, the camera's into the HDR one.
-    let hdr_of = |view: u32| match packet.views[view as usize].in_mirror {
+    let in_mirror = |view: u32| packet.views[view as usize].in_mirror;
+    let hdr_of = |view: u32| match in_mirror(view) {
         true => t.reflection.as_ref().expect("a reflection target"),
         false => &t.hdr,
-    };
-    let in_mirror = |view: u32| packet.views[view as usize].in_mirror;
-    let mirror_draw = |mirror: usize| {
-        let object = packet.mirrors[mirror].object;
-        packet
-            .draws
-            .iter()
-            .find(|d| d.object == object)
-            .expect("the mirror's draw")
     };
     // A forward step draws each object with the variant of its (BRDF, shading) group.
     let pipelines = r.pipelines;
@@ -98,10 +90,12 @@ pub fn record(
                 first_layer = false;
             }
             Step::DepthAmbient { view, gbuffer } => {
-                let (depth_ambient, gbuffers) = match mirror_pipelines.filter(|_| in_mirror(*view))
-                {
-                    Some(m) => (&m.depth_ambient, &m.gbuffer),
-                    None => (&fixed.depth_ambient, &fixed.gbuffer),
+                let (depth_ambient, gbuffers) = match in_mirror(*view) {
+                    true => {
+                        let m = mirror_pipelines.expect("mirror pipelines");
+                        (&m.depth_ambient, &m.gbuffer)
+                    }
+                    false => (&fixed.depth_ambient, &fixed.gbuffer),
                 };
                 let pipeline_of = |d: &Draw| match (gbuffer, gbuffers) {
                     (true, Some([phong, _])) if d.group.shading == Shading::Phong => phong,
@@ -202,7 +196,7 @@ pub fn record(
                 cmd,
                 &records,
                 mirror_pipelines.expect("mirror pipelines"),
-                mirror_draw(*mirror),
+                &packet.mirrors[*mirror].draw,
                 geometry,
                 &t.hdr,
                 &t.depth,
@@ -211,7 +205,7 @@ pub fn record(
                 cmd,
                 &records,
                 mirror_pipelines.expect("mirror pipelines"),
-                mirror_draw(*mirror),
+                &packet.mirrors[*mirror].draw,
                 t.reflection.as_ref().expect("a reflection target"),
                 &t.hdr,
                 &t.depth,
@@ -276,11 +270,10 @@ pub fn record(
                 }
             }
             Step::Encode { lights } => {
-                // Only a fused step reads the G-buffer: after a mirror's reflection it holds the
-                // reflected surfaces, and the depth the reflected ones.
-                let fused = plan.needs_gbuffer() && lights.is_some();
-                let deferred = fused.then(|| DeferredLights {
-                    lights: lights.as_ref(),
+                // Only a fused step (the plan's deferred frames without mirrors or darkening)
+                // reads the G-buffer: the encode alone reads the HDR target.
+                let deferred = lights.as_ref().map(|set| DeferredLights {
+                    lights: set,
                     gbuffer: t.gbuffer.as_ref().expect("a G-buffer"),
                     depth: &t.depth,
                     atlas: r.atlas,

@@ -8,21 +8,16 @@
 use super::shaders;
 use crate::codes::{DebugView, Shading};
 use crate::config::{
-    MAX_PER_VERTEX_LIGHTS, MAX_UNROLLED_LIGHTS, PLANAR_LIFT_DEPTH_BIAS_CONSTANT,
-    PLANAR_LIFT_DEPTH_BIAS_SLOPE, SHADOW_MAP_DEPTH_BIAS_CONSTANT, SHADOW_MAP_DEPTH_BIAS_SLOPE,
+    MAX_PER_VERTEX_LIGHTS, MAX_UNROLLED_LIGHTS, SHADOW_MAP_DEPTH_BIAS_CONSTANT,
+    SHADOW_MAP_DEPTH_BIAS_SLOPE,
 };
-
-/// D1's lift (`planar_lift`), where a flattened caster is depth-tested at all.
-const PLANAR_LIFT: (f32, f32) = (
-    PLANAR_LIFT_DEPTH_BIAS_CONSTANT,
-    PLANAR_LIFT_DEPTH_BIAS_SLOPE,
-);
 use crate::plan::{DrawGroup, FramePacket, FramePlan, LightSet, Output, Step, Surfaces};
-use crate::vk::{
-    formats, Blend, ColorTarget, Context, Format, Pipeline, PipelineDesc, PipelineLayout,
-};
+use crate::vk::{formats, Blend, ColorTarget, Context, Pipeline, PipelineDesc, PipelineLayout};
 use crate::Result;
 use std::collections::HashMap;
+
+mod fixed;
+pub use fixed::{Fixed, MirrorFixed};
 
 /// What a frame outputs: output.glsl's constants.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -150,35 +145,6 @@ pub enum LitPass {
     DeferredEncode,
 }
 
-/// The pipelines of one sample count that no variant changes.
-pub struct Fixed {
-    pub depth_ambient: Pipeline,
-    /// 1 sample only: the depth step of deferred frames, for Phong-shaded draws and for
-    /// flat or Gouraud ones (which also store their triangle: gl_PrimitiveID).
-    pub gbuffer: Option<[Pipeline; 2]>,
-    pub stencil_clear: Pipeline,
-    pub volume_depth_fail: Pipeline,
-    pub volume_depth_pass: Pipeline,
-    /// D1: the planar bit set and cleared on a receiver's pixels, and the flattened casters.
-    pub planar_mark: Pipeline,
-    pub planar_unmark: Pipeline,
-    pub planar_shadow: Pipeline,
-    /// D1 darken: the HDR target times planar_darken where the counts are not 0.
-    pub planar_darken: Pipeline,
-    pub encode: Pipeline,
-}
-
-/// The pipelines of one sample count that L1's mirrors add: marking, the depth reset, the
-/// composite, and the reflected view's depth step (restricted to the marked pixels).
-pub struct MirrorFixed {
-    pub mark: Pipeline,
-    pub reset_depth: Pipeline,
-    pub composite: Pipeline,
-    pub depth_ambient: Pipeline,
-    /// As `Fixed::gbuffer`, in the mirror.
-    pub gbuffer: Option<[Pipeline; 2]>,
-}
-
 pub struct Pipelines {
     ctx: Context,
     pub shadow_depth: Pipeline,
@@ -248,14 +214,7 @@ impl Pipelines {
             .any(|s| matches!(s, Step::StencilPlanar { .. }));
         let key = (samples, clip, lift);
         if planar && !(clip && lift) && !self.planar_without.contains_key(&key) {
-            let desc = PipelineDesc::stencil_planar_shadow(clip, lift.then_some(PLANAR_LIFT))
-                .shaders(shaders::PLANAR_VERT, None)
-                .targets(
-                    &[ColorTarget::untouched(formats::HDR)],
-                    Some(self.ctx.depth_stencil_format()),
-                    samples,
-                );
-            let p = Pipeline::new(&self.ctx, layout, &desc)?;
+            let p = fixed::planar_shadow(&self.ctx, layout, samples, output, clip, lift)?;
             self.planar_without.insert(key, p);
         }
         if plan.needs_reflection() && !self.mirror.contains_key(&(samples, output)) {
@@ -321,7 +280,7 @@ pub fn lit_pipelines(plan: &FramePlan, packet: &FramePacket) -> Vec<(LitPass, Va
             )),
             Step::Encode {
                 lights: lights @ Some(_),
-            } if plan.needs_gbuffer() => out.push((
+            } => out.push((
                 LitPass::DeferredEncode,
                 Variant::new(lights.as_ref(), groups, output),
             )),
@@ -451,172 +410,5 @@ fn forward_shaders(
                 fragment[1],
             )),
         ),
-    }
-}
-
-/// Builds the fixed pipelines of one sample count and output.
-struct Builder<'a> {
-    ctx: &'a Context,
-    layout: &'a PipelineLayout,
-    samples: u32,
-    constants: [u32; 12],
-}
-
-impl Builder<'_> {
-    fn build(&self, desc: PipelineDesc, colors: &[ColorTarget]) -> Result<Pipeline> {
-        let ds = Some(self.ctx.depth_stencil_format());
-        let desc = desc
-            .specialized(&self.constants)
-            .targets(colors, ds, self.samples);
-        Pipeline::new(self.ctx, self.layout, &desc)
-    }
-
-    /// Stencil writers leave the colour attachment of their rendering untouched.
-    fn stencil_only(&self, desc: PipelineDesc) -> Result<Pipeline> {
-        self.build(desc, &[ColorTarget::untouched(formats::HDR)])
-    }
-
-    /// The depth step's pipelines, the camera's or (`in_mirror`) a reflected view's: depth +
-    /// ambient, and at 1 sample the G-buffer writers for Phong-shaded draws and for flat or
-    /// Gouraud ones.
-    fn depth_steps(&self, in_mirror: bool) -> Result<(Pipeline, Option<[Pipeline; 2]>)> {
-        let desc = |name: &str, frag| {
-            where_drawn(
-                PipelineDesc::opaque()
-                    .named(name)
-                    .shaders(shaders::SCENE_VERT, Some(frag)),
-                in_mirror,
-            )
-        };
-        let hdr = [ColorTarget::written(formats::HDR, Blend::None)];
-        let gbuffer_targets: [ColorTarget; 3] = [formats::HDR, formats::GBUFFER, formats::GBUFFER]
-            .map(|f: Format| ColorTarget::written(f, Blend::None));
-        let depth_ambient =
-            self.build(desc("depth + ambient", shaders::DEPTH_AMBIENT_FRAG), &hdr)?;
-        let gbuffer = match self.samples {
-            1 => Some([
-                self.build(
-                    desc("depth + ambient + G-buffer", shaders::GBUFFER_FRAG),
-                    &gbuffer_targets,
-                )?,
-                self.build(
-                    desc(
-                        "depth + ambient + G-buffer with triangles",
-                        shaders::GBUFFER_TRIANGLES_FRAG,
-                    ),
-                    &gbuffer_targets,
-                )?,
-            ]),
-            _ => None,
-        };
-        Ok((depth_ambient, gbuffer))
-    }
-}
-
-impl Fixed {
-    fn new(
-        ctx: &Context,
-        layout: &PipelineLayout,
-        samples: u32,
-        output: OutputVariant,
-    ) -> Result<Fixed> {
-        let constants = output.constants();
-        let b = Builder {
-            ctx,
-            layout,
-            samples,
-            constants,
-        };
-        let build = |desc: PipelineDesc, colors: &[ColorTarget]| b.build(desc, colors);
-        let untouched = [ColorTarget::untouched(formats::HDR)];
-        let encode_frag = if samples == 4 {
-            shaders::ENCODE_MS_FRAG
-        } else {
-            shaders::ENCODE_FRAG
-        };
-        let (depth_ambient, gbuffer) = b.depth_steps(false)?;
-        Ok(Fixed {
-            depth_ambient,
-            gbuffer,
-            stencil_clear: build(
-                PipelineDesc::stencil_clear_counts().shaders(shaders::FULLSCREEN_VERT, None),
-                &untouched,
-            )?,
-            volume_depth_fail: build(
-                PipelineDesc::stencil_volume_depth_fail().shaders(shaders::VOLUME_VERT, None),
-                &untouched,
-            )?,
-            volume_depth_pass: build(
-                PipelineDesc::stencil_volume_depth_pass().shaders(shaders::VOLUME_VERT, None),
-                &untouched,
-            )?,
-            planar_mark: build(
-                PipelineDesc::stencil_planar_receiver(true).shaders(shaders::SCENE_VERT, None),
-                &untouched,
-            )?,
-            planar_unmark: build(
-                PipelineDesc::stencil_planar_receiver(false).shaders(shaders::SCENE_VERT, None),
-                &untouched,
-            )?,
-            planar_shadow: build(
-                PipelineDesc::stencil_planar_shadow(true, Some(PLANAR_LIFT))
-                    .shaders(shaders::PLANAR_VERT, None),
-                &untouched,
-            )?,
-            planar_darken: build(
-                PipelineDesc::darken_planar_shadows()
-                    .shaders(shaders::FULLSCREEN_VERT, Some(shaders::DARKEN_FRAG)),
-                &[ColorTarget::written(formats::HDR, Blend::Multiply)],
-            )?,
-            encode: Pipeline::new(
-                ctx,
-                layout,
-                &PipelineDesc::fullscreen()
-                    .named("encode")
-                    .shaders(shaders::FULLSCREEN_VERT, Some(encode_frag))
-                    .specialized(&constants)
-                    .targets(
-                        &[ColorTarget::written(formats::ENCODED, Blend::None)],
-                        None,
-                        1,
-                    ),
-            )?,
-        })
-    }
-}
-
-impl MirrorFixed {
-    fn new(
-        ctx: &Context,
-        layout: &PipelineLayout,
-        samples: u32,
-        output: OutputVariant,
-    ) -> Result<MirrorFixed> {
-        let b = Builder {
-            ctx,
-            layout,
-            samples,
-            constants: output.constants(),
-        };
-        let composite_frag = match samples {
-            1 => shaders::COMPOSITE_MIRROR_FRAG,
-            _ => shaders::COMPOSITE_MIRROR_MULTISAMPLE_FRAG,
-        };
-        let (depth_ambient, gbuffer) = b.depth_steps(true)?;
-        Ok(MirrorFixed {
-            mark: b.stencil_only(
-                PipelineDesc::stencil_mark_mirror().shaders(shaders::SCENE_VERT, None),
-            )?,
-            reset_depth: b.stencil_only(
-                PipelineDesc::reset_depth_in_mirror().shaders(shaders::FULLSCREEN_VERT, None),
-            )?,
-            composite: b.build(
-                PipelineDesc::composite_mirror()
-                    .shaders(shaders::FULLSCREEN_VERT, Some(composite_frag)),
-                &[ColorTarget::written(formats::HDR, Blend::Additive)],
-            )?,
-            depth_ambient,
-            gbuffer,
-        })
     }
 }

@@ -79,7 +79,7 @@ fn a_mirror_adds_a_reflected_view_with_its_own_lit_steps_after_the_cameras() {
 
     // L1: the reflected view sees the world through x' = x - 2 (n . x + d) n.
     let m = &packet.mirrors[0];
-    assert_eq!(m.object, 2);
+    assert_eq!(m.draw.object, 2);
     assert!(
         (m.plane - Vec4::new(0.0, 0.0, 1.0, 2.0)).length() < 1e-6,
         "{}",

@@ -1,6 +1,6 @@
 //! The HDR target into exact 8-bit codes: resolved (the samples' linear values averaged at
-//! msaa 4), tone-mapped and encoded (encode.frag, encode_ms.frag). In a deferred frame the
-//! step also adds the lights that need no stencil, from the G-buffer, before encoding
+//! msaa 4), tone-mapped and encoded (encode.frag, encode_ms.frag). In a fused deferred
+//! frame the step also adds the lights that need no stencil, from the G-buffer, before encoding
 //! (deferred_encode.frag): one full-screen pass instead of two, tested GREATER against the
 //! scene's depth so only covered pixels are shaded; the rest keep the background's code
 //! the target was cleared to.
@@ -12,7 +12,7 @@ use crate::vk::{Attachment, Cmd, Contents, Image, ImageUse, Load, Pipeline, Rend
 
 /// A deferred frame's last step: its plain lights, the G-buffer and the depth to test.
 pub struct DeferredLights<'a> {
-    pub lights: Option<&'a LightSet>,
+    pub lights: &'a LightSet,
     pub gbuffer: &'a GBuffer,
     pub depth: &'a Image,
     pub atlas: &'a Image,
@@ -42,10 +42,8 @@ pub fn record(
                 depth: Some(Attachment::new(d.depth, Load::Keep).discard_after()),
                 size: None,
             });
-            if let Some(set) = d.lights {
-                push.first_light = set.first;
-                push.light_count = set.count;
-            }
+            push.first_light = d.lights.first;
+            push.light_count = d.lights.count;
         }
         // Every pixel is written: nothing to clear.
         None => cmd.begin_rendering(&Rendering {

@@ -11,8 +11,8 @@
 //! The camera's depth outside the mirror is never written by a reflected view, so every
 //! mirror marks its pixels against the same depth, however many came before.
 
-use super::{begin_over_scene, DrawRecords, Geometry};
-use crate::plan::{Draw, Push, CAMERA_VIEW};
+use super::{begin_over_scene, draw_objects, Culling, DrawRecords, Geometry};
+use crate::plan::{Draw, FrontFace, Push, CAMERA_VIEW};
 use crate::render::pipelines::MirrorFixed;
 use crate::vk::{Cmd, Contents, Image, ImageUse};
 
@@ -27,24 +27,18 @@ pub fn mark(
     depth: &Image,
 ) {
     begin_over_scene(cmd, hdr, depth);
-    cmd.bind_pipeline(&pipelines.mark);
-    cmd.push(&pipelines.mark, &Push::default());
-    records.bind(cmd, mirror.object, CAMERA_VIEW);
-    // The culling the depth step drew it with (the camera's view winds counter-clockwise),
-    // so exactly its visible pixels pass EQUAL.
-    cmd.set_faces(mirror.group.two_sided, mirror.mirrored);
-    cmd.bind_vertex_buffer(geometry.vertices);
-    cmd.bind_index_buffer(geometry.indices);
-    // SAFETY: `mirror` is a draw of the packet whose scene buffers are bound: its range and
-    // base vertex are where `SceneData::new` packed the object's mesh (`plan/scene_data.rs`).
-    unsafe {
-        cmd.draw_indexed(
-            mirror.index_count,
-            mirror.first_index,
-            mirror.base_vertex,
-            mirror.object,
-        )
-    };
+    // With the culling the depth step drew it with, so exactly its visible pixels pass EQUAL.
+    draw_objects(
+        cmd,
+        records,
+        CAMERA_VIEW,
+        geometry,
+        std::iter::once(mirror),
+        &|_| &pipelines.mark,
+        Push::default(),
+        FrontFace::CounterClockwise,
+        Culling::BackFaces,
+    );
     cmd.bind_pipeline(&pipelines.reset_depth);
     cmd.push(&pipelines.reset_depth, &Push::default());
     cmd.set_faces(true, false);

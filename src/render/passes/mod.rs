@@ -69,8 +69,9 @@ impl DrawRecords<'_> {
     }
 }
 
-/// How draws are culled: back faces of one-sided materials, or (`CullNone`) neither face,
-/// as casters are drawn into shadow maps (each caster triangle blocks light either way).
+/// How draws are culled: back faces of one-sided materials, or (`None`) neither face, as
+/// casters are drawn into shadow maps and flattened onto planar receivers (each caster
+/// triangle blocks light either way).
 #[derive(Clone, Copy, PartialEq, Eq)]
 pub enum Culling {
     BackFaces,

@@ -18,7 +18,7 @@
 //! `darken` style the light was added everywhere before, and [`darken`] follows instead:
 //! the lecture's darkened projection, the HDR target times planar_darken where counted.
 
-use super::{begin_over_scene, clear_counts, DrawRecords, Geometry};
+use super::{begin_over_scene, clear_counts, draw_objects, Culling, DrawRecords, Geometry};
 use crate::plan::{Draw, FrontFace, PlanarLightDraws, Push};
 use crate::render::pipelines::Fixed;
 use crate::vk::{Cmd, Image, Pipeline};
@@ -64,49 +64,42 @@ pub fn record(
         first_light: planar.gpu_light,
         light_count: 1,
     };
-    cmd.bind_vertex_buffer(planar.geometry.vertices);
-    cmd.bind_index_buffer(planar.geometry.indices);
-    let draw = |d: &Draw| {
-        // SAFETY: `d` comes from the packet of the scene whose buffers are bound: its range
-        // and base vertex are where `SceneData::new` packed the object's mesh, whose
-        // indices name its own vertices (`plan/scene_data.rs`), and `d.object` indexes the
-        // packet's objects, which the frame's storage buffer holds.
-        unsafe { cmd.draw_indexed(d.index_count, d.first_index, d.base_vertex, d.object) };
+    // The receiver, marked and unmarked with the culling the depth step drew it with, so
+    // exactly its visible pixels pass depth EQUAL.
+    let receiver_with = |receiver: &Draw, pipeline: &Pipeline| {
+        draw_objects(
+            cmd,
+            records,
+            view,
+            planar.geometry,
+            std::iter::once(receiver),
+            &|_| pipeline,
+            push,
+            view_front,
+            Culling::BackFaces,
+        )
     };
     for r in &planar.light.receivers {
         let Some(receiver) = planar.draws.iter().find(|d| d.object == r.object) else {
             continue;
         };
-        // The receiver with the culling the depth step drew it with, so exactly its
-        // visible pixels pass depth EQUAL.
-        let receiver_faces = || {
-            let clockwise = receiver.mirrored != (view_front == FrontFace::Clockwise);
-            cmd.set_faces(receiver.group.two_sided, clockwise);
-        };
-        cmd.bind_pipeline(&pipelines.planar_mark);
-        cmd.push(&pipelines.planar_mark, &push);
-        records.bind(cmd, receiver.object, view);
-        receiver_faces();
-        draw(receiver);
-
-        cmd.bind_pipeline(planar.shadow);
-        cmd.push(planar.shadow, &push);
+        receiver_with(receiver, &pipelines.planar_mark);
         // Flattened, a triangle may face either way: cull none.
-        cmd.set_faces(true, false);
-        for d in planar
-            .casters
-            .iter()
-            .filter(|d| d.casts_shadows && d.object != r.object)
-        {
-            records.bind(cmd, d.object, r.view(planar.ordinal));
-            draw(d);
-        }
-
-        cmd.bind_pipeline(&pipelines.planar_unmark);
-        cmd.push(&pipelines.planar_unmark, &push);
-        records.bind(cmd, receiver.object, view);
-        receiver_faces();
-        draw(receiver);
+        draw_objects(
+            cmd,
+            records,
+            r.view(planar.ordinal),
+            planar.geometry,
+            planar
+                .casters
+                .iter()
+                .filter(|d| d.casts_shadows && d.object != r.object),
+            &|_| planar.shadow,
+            push,
+            view_front,
+            Culling::None,
+        );
+        receiver_with(receiver, &pipelines.planar_unmark);
     }
     cmd.end_rendering();
 }

@@ -132,18 +132,32 @@ impl PipelineDesc {
     }
 
     /// D1, per receiver: sets (`mark`) or clears the planar bit on the receiver's visible
-    /// pixels, drawn with depth EQUAL against the depth step's depth (the same position
-    /// function, so exactly the pixels where the receiver is the visible surface). No
-    /// colour, no depth writes; other stencil bits untouched.
+    /// pixels (`set_bit_where_visible`).
     pub fn stencil_planar_receiver(mark: bool) -> PipelineDesc {
+        Self::set_bit_where_visible(
+            STENCIL_PLANAR_RECEIVER_BIT,
+            mark,
+            if mark {
+                "stencil planar mark receiver"
+            } else {
+                "stencil planar unmark receiver"
+            },
+        )
+    }
+
+    /// Sets (`value`) or clears stencil bit `bit` on the pixels where the object drawn is the
+    /// visible surface: depth EQUAL against the depth step's depth (the same position
+    /// function, so exactly those pixels pass). No colour, no depth writes, other stencil
+    /// bits untouched.
+    fn set_bit_where_visible(bit: u32, value: bool, name: &str) -> PipelineDesc {
         let set = vk::StencilOpState {
             fail_op: vk::StencilOp::KEEP,
             pass_op: vk::StencilOp::REPLACE,
             depth_fail_op: vk::StencilOp::KEEP,
             compare_op: vk::CompareOp::ALWAYS,
             compare_mask: 0,
-            write_mask: STENCIL_PLANAR_RECEIVER_BIT,
-            reference: if mark { STENCIL_PLANAR_RECEIVER_BIT } else { 0 },
+            write_mask: bit,
+            reference: if value { bit } else { 0 },
         };
         PipelineDesc {
             depth_test: Some(vk::CompareOp::EQUAL),
@@ -151,11 +165,7 @@ impl PipelineDesc {
                 front: set,
                 back: set,
             }),
-            ..Self::base(if mark {
-                "stencil planar mark receiver"
-            } else {
-                "stencil planar unmark receiver"
-            })
+            ..Self::base(name)
         }
     }
 
@@ -254,26 +264,10 @@ impl PipelineDesc {
         .named("fullscreen over surfaces, stencil = 0")
     }
 
-    /// L1: the mirror drawn with depth EQUAL against the camera's depth sets the mirror bit
-    /// on exactly its visible pixels; no colour, no depth writes, other bits untouched.
+    /// L1: the mirror drawn against the camera's depth sets the mirror bit on exactly its
+    /// visible pixels (`set_bit_where_visible`).
     pub fn stencil_mark_mirror() -> PipelineDesc {
-        let set = vk::StencilOpState {
-            fail_op: vk::StencilOp::KEEP,
-            pass_op: vk::StencilOp::REPLACE,
-            depth_fail_op: vk::StencilOp::KEEP,
-            compare_op: vk::CompareOp::ALWAYS,
-            compare_mask: 0,
-            write_mask: STENCIL_MIRROR_BIT,
-            reference: STENCIL_MIRROR_BIT,
-        };
-        PipelineDesc {
-            depth_test: Some(vk::CompareOp::EQUAL),
-            stencil: Some(StencilFaces {
-                front: set,
-                back: set,
-            }),
-            ..Self::base("stencil mark mirror")
-        }
+        Self::set_bit_where_visible(STENCIL_MIRROR_BIT, true, "stencil mark mirror")
     }
 
     /// L1: a full-screen triangle at depth 1 (fullscreen.vert) written with depth ALWAYS
