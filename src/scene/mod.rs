@@ -42,6 +42,8 @@ pub struct Object {
     pub shading: Option<Shading>,
     pub casts_shadows: bool,
     pub receives_planar_shadows: bool,
+    /// T4: how a transparent object's triangles are ordered (ignored when opaque).
+    pub sort: SortMode,
 }
 
 impl Object {
@@ -56,6 +58,7 @@ impl Object {
             shading: None,
             casts_shadows: true,
             receives_planar_shadows: false,
+            sort: SortMode::Object,
         }
     }
 
@@ -96,7 +99,9 @@ impl Scene {
     /// `mirror` and whose mesh is a plane (any other object with a mirror material is drawn
     /// as a plain surface, docs/interface.md). Oriented as [`Object::world_plane`].
     pub fn mirror_plane(&self, o: &Object) -> Option<Vec4> {
-        if !self.material_of(o).mirror || !obj::is_plane(&o.mesh) {
+        let m = self.material_of(o);
+        // A transparent mirror material is transparent: L1 reflects what an opaque mirror shows.
+        if !m.mirror || m.is_transparent() || !obj::is_plane(&o.mesh) {
             return None;
         }
         o.world_plane()

@@ -9,8 +9,8 @@
 
 pub use super::LightKindName;
 use super::{
-    Brdf, Encoding, LightKind, PlanarStyle, Shading, ShadowTechnique, Tonemap, Transparency,
-    TransparencyOrder, VolumeMethod,
+    Brdf, Encoding, LightKind, PlanarStyle, Shading, ShadowTechnique, SortMode, Tonemap,
+    Transparency, TransparencyOrder, VolumeMethod,
 };
 use std::str::FromStr;
 
@@ -91,6 +91,7 @@ names!(Encoding { Srgb = "srgb", Linear = "linear" });
 names!(Tonemap { Clamp = "clamp", Reinhard = "reinhard", Aces = "aces" });
 names!(VolumeMethod { ZPass = "zpass", ZFail = "zfail", Auto = "auto" });
 names!(TransparencyOrder { Sorted = "sorted", Exact = "exact" });
+names!(SortMode { Object = "object", Triangles = "triangles" });
 names!(PlanarStyle { Mask = "mask", Darken = "darken" });
 names!(Transparency { Interpolated = "interpolated", Filtered = "filtered" });
 names!(LightKindName { Point = "point", Spot = "spot", Directional = "directional" });
@@ -221,6 +222,15 @@ mod tests {
             TransparencyOrder::ALL,
             TransparencyOrder::NAMES,
             TransparencyOrder::name,
+        );
+        documented(
+            &[
+                ("object", SortMode::Object),
+                ("triangles", SortMode::Triangles),
+            ],
+            SortMode::ALL,
+            SortMode::NAMES,
+            SortMode::name,
         );
         documented(
             &[("mask", PlanarStyle::Mask), ("darken", PlanarStyle::Darken)],

@@ -19,6 +19,15 @@ pub enum TransparencyOrder {
     Exact,
 }
 
+/// T4 per object: a transparent object is composited as a whole at its centre's view depth,
+/// or its triangles are also sorted far to near among themselves (self-overlapping meshes).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum SortMode {
+    #[default]
+    Object,
+    Triangles,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum PlanarStyle {
     #[default]
@@ -178,6 +187,13 @@ pub struct Material {
     pub mirror: bool,
     /// map_Kd: an sRGB texture that multiplies kd (bilinear, mipmapped).
     pub kd_texture: Option<std::path::PathBuf>,
+}
+
+impl Material {
+    /// T2/T3: composited over what lies behind it instead of hiding it.
+    pub fn is_transparent(&self) -> bool {
+        self.transmission > 0.0
+    }
 }
 
 impl Default for Material {

@@ -28,6 +28,7 @@ const OBJECT_KEYS: &[&str] = &[
     "shading",
     "casts_shadows",
     "receives_planar_shadows",
+    "sort",
 ];
 
 impl Loader<'_> {
@@ -54,6 +55,7 @@ impl Loader<'_> {
         let model = model_matrix(t)?;
         let shading = t.name("shading")?;
         let casts = t.bool("casts_shadows")?;
+        let sort = t.name("sort")?.unwrap_or_default();
         let receives = t.get("receives_planar_shadows");
         let receives_value = receives
             .as_ref()
@@ -125,6 +127,7 @@ impl Loader<'_> {
                 shading,
                 casts_shadows,
                 receives_planar_shadows: receives_value && plane,
+                sort,
             });
         }
         Ok(())
