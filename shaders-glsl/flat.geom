@@ -25,7 +25,7 @@ invariant gl_Position;
 out float gl_ClipDistance[1];
 
 void main() {
-    Corner plane = fetch_flat_plane(draw.object, uint(gl_PrimitiveIDIn));
+    Corner plane = fetch_flat_plane(draw.object, mesh_triangle(uint(gl_PrimitiveIDIn)));
     vec3 front[TERM_SLOTS];
     vec3 back[TERM_SLOTS];
     vertex_terms_both_sides(plane.position, plane.normal, front, back);

@@ -49,6 +49,12 @@ pub const PLANAR_LIFT_DEPTH_BIAS_CONSTANT: f32 = -16.0;
 pub const PLANAR_LIFT_DEPTH_BIAS_SLOPE: f32 = -2.0;
 /// Stencil bit marking mirror surfaces (L1 reflections).
 pub const STENCIL_MIRROR_BIT: u32 = 0x80;
+/// T4 `transparency_order = "exact"`: the most layers depth peeling separates per pixel,
+/// farthest first (fewer when the view has fewer transparent triangles). Each layer costs
+/// two draws of the transparent surfaces and two full-screen passes; a pixel with more
+/// layers composites the nearest ones in sorted order. Eight covers two intersecting
+/// closed two-sided shapes seen through each other twice over.
+pub const TRANSPARENCY_PEEL_LAYERS: u32 = 8;
 
 /// Shadow-map constant depth bias, in units of the smallest resolvable depth step.
 /// With the slope term below it removes acne on surfaces facing the light.

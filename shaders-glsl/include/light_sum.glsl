@@ -21,6 +21,11 @@ vec3 facing_plane_normal(vec3 world) {
 // shadow-map lookup offsets along, `casts_shadows` the surface's object's flag.
 float light_visibility(Light light, vec3 position, vec3 plane_normal, vec3 n_visibility, bool casts_shadows) {
     uint technique = light.info.y;
+#ifdef TRANSPARENT_SURFACE
+    // The stencil counts these lights' shadows at the opaque surface behind: a transparent
+    // surface is lit by them unshadowed (transparent.frag).
+    if (technique == SHADOW_VOLUME || technique == SHADOW_PLANAR) return 1.0;
+#endif
     // D1 shadows receivers alone, through the stencil: a planar light leaves every other
     // surface unshadowed, its polygons facing away included, as the reference does.
     if (VARIANT_SHADOWS && technique != SHADOW_NONE && technique != SHADOW_PLANAR && casts_shadows

@@ -6,7 +6,7 @@
 
 uint draw_primitive() {
 #ifdef TRIANGLES
-    return uint(gl_PrimitiveID);
+    return mesh_triangle(uint(gl_PrimitiveID));
 #else
     return 0u;
 #endif

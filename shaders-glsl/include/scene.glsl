@@ -61,6 +61,8 @@ layout(std140, set = 1, binding = 0) uniform FrameBlock {
 layout(std140, set = 1, binding = 1) uniform Lights { Light lights[MAX_LIGHTS]; };
 layout(std430, set = 1, binding = 2) readonly buffer Objects { Object objects[]; };
 layout(std430, set = 1, binding = 3) readonly buffer ShadowLayers { ShadowLayer shadow_layers[]; };
+// T4 `sort = "triangles"`: per triangle of the frame's sorted draws, its index in its mesh.
+layout(std430, set = 1, binding = 7) readonly buffer SortedTriangles { uint sorted_triangle_data[]; };
 
 layout(std140, set = 3, binding = 0) uniform DrawBlock {
     Object object;
@@ -73,8 +75,16 @@ layout(std140, set = 3, binding = 1) uniform ViewBlock {
     vec4 clip_plane_2;          // a second one: planar-shadow views only (planar.vert)
 } view;
 
-// Per-step constants: the lights a lighting step loops over.
+// Per-step constants: the lights a lighting step loops over; per transparent draw, where
+// its triangles come from (src/plan/gpu_layout.rs `Push`).
 layout(push_constant) uniform Push {
     uint first_light;
     uint light_count;
+    uint sorted_triangles;
 } pc;
+
+// The mesh triangle of a draw's primitive `p`: the same, unless the draw's triangles were
+// sorted far to near (T4) into the frame's list.
+uint mesh_triangle(uint p) {
+    return pc.sorted_triangles == 0u ? p : sorted_triangle_data[pc.sorted_triangles - 1u + p];
+}

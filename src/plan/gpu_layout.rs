@@ -93,12 +93,16 @@ pub struct GpuFrame {
     pub info: [u32; 4],
 }
 
-/// The `Push` block: which lights a lighting step adds.
+/// The `Push` block: which lights a lighting step adds, and where a transparent draw's
+/// triangles come from.
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable, Debug, Default, PartialEq, Eq)]
 pub struct Push {
     pub first_light: u32,
     pub light_count: u32,
+    /// 0: the draw's primitives are its mesh's triangles in order; k + 1: primitive i is
+    /// triangle `SortedTriangles::triangles[k + i]` (`sort = "triangles"`, T4).
+    pub sorted_triangles: u32,
 }
 
 const _: () = assert!(std::mem::size_of::<GpuLight>() == 96);

@@ -12,6 +12,7 @@
 //! need). One bounce: in a reflection, other mirrors are plain surfaces.
 
 use super::packet::{Draw, FrontFace, View};
+use super::transparency::TransparentDraw;
 use crate::geometry::planar::{reflect_point, reflection_matrix};
 use crate::scene::Scene;
 use glam::Vec4;
@@ -27,6 +28,8 @@ pub struct MirrorDraws {
     pub plane: Vec4,
     /// The reflected view's draws: the packet's, in their order, without the mirror.
     pub draws: Vec<Draw>,
+    /// T4: the transparent draws, far to near from the reflected eye.
+    pub transparent: Vec<TransparentDraw>,
 }
 
 /// The mirrors the camera may see reflect, among `draws` (the packet's, sorted), each with
@@ -59,6 +62,7 @@ pub fn extract(
                 .filter(|d| d.object != draw.object)
                 .copied()
                 .collect(),
+            transparent: vec![],
         });
         views.push(View {
             view_proj: camera.view_proj * reflection_matrix(plane),

@@ -11,6 +11,7 @@ mod packet;
 mod planar;
 mod scene_data;
 mod steps;
+mod transparency;
 mod volumes;
 
 #[cfg(test)]
@@ -28,6 +29,7 @@ pub use packet::{
 pub use planar::{PlanarLightDraws, PlanarReceiver};
 pub use scene_data::{Placement, SceneData, VolumeGeometry, FLOATS_PER_VERTEX};
 pub use steps::{FramePlan, LightSet, Step, StepName, Surfaces};
+pub use transparency::{SortedTriangles, TransparentBlend, TransparentDraw};
 pub use volumes::{light_screen_bounds, VolumeDraw, VolumeLightDraws};
 
 use crate::scene::{Scene, ShadowTechnique};
@@ -41,11 +43,12 @@ pub struct RenderOptions {
     pub debug_light: usize,
 }
 
-/// What the scene format describes but no backend draws yet: transparency and textures
-/// draw as opaque, untextured surfaces, with a warning; so does a mirror material on an
-/// object that is no plane (drawn as a plain surface), and a planar light with no receiver
-/// (D1 shadows only receivers: it lights everything, unshadowed). Nothing is refused
-/// today; the `Result` stays for what a later format key may need to refuse.
+/// What the scene format describes but no backend draws yet: textures draw as untextured
+/// surfaces, with a warning; so does a mirror material on an object that is no plane
+/// (drawn as a plain surface) or that is transparent (drawn as transparent), and a planar
+/// light with no receiver (D1 shadows only receivers: it lights everything, unshadowed).
+/// Nothing is refused today; the `Result` stays for what a later format key may need to
+/// refuse.
 pub fn refuse_or_warn_unbuilt(scene: &Scene) -> Result<()> {
     let planar = scene
         .lights
@@ -59,8 +62,8 @@ pub fn refuse_or_warn_unbuilt(scene: &Scene) -> Result<()> {
     let used = || scene.objects.iter().map(|o| scene.material_of(o));
     for (unbuilt, what) in [
         (
-            used().any(|m| m.transmission > 0.0),
-            "transparent materials (T2/T3) are drawn opaque",
+            used().any(|m| m.mirror && m.is_transparent()),
+            "a transparent mirror material is drawn transparent, reflecting nothing (L1 mirrors are opaque)",
         ),
         (
             scene

@@ -7,12 +7,13 @@ use super::gpu_layout::{GpuDraw, GpuFrame, GpuLight, GpuObject, GpuShadowLayer, 
 use super::mirror::{self, MirrorDraws};
 use super::planar::{self, PlanarLightDraws};
 use super::scene_data::{SceneData, VolumeGeometry};
+use super::transparency::{self, SortedTriangles, TransparentDraw};
 use super::volumes::{self, VolumeLightDraws};
 use super::RenderOptions;
 use crate::codes::{Brdf, DebugView, Encoding, Shading, Tonemap};
-use crate::config::SHADOW_MAP_SPOT_MAX_CUTOFF_DEG;
+use crate::config::{SHADOW_MAP_SPOT_MAX_CUTOFF_DEG, TRANSPARENCY_PEEL_LAYERS};
 use crate::geometry::light_space::{self, ShadowView};
-use crate::scene::{LightKind, PlanarStyle, Scene, ShadowTechnique};
+use crate::scene::{LightKind, PlanarStyle, Scene, ShadowTechnique, TransparencyOrder};
 use glam::{Mat4, Vec3, Vec4};
 
 /// Which winding faces a view (a mirror's reflected view flips it).
@@ -160,8 +161,19 @@ pub struct FramePacket {
     pub objects: Vec<GpuObject>,
     /// Per object, in object order: what a draw of it binds (the object and its material).
     pub draw_records: Vec<GpuDraw>,
-    /// In `SortKey` order.
+    /// The opaque draws (every draw under a debug view, which shows transparent surfaces
+    /// as opaque ones), in `SortKey` order.
     pub draws: Vec<Draw>,
+    /// Every object's draw, opaque or not, in object order: what shadow maps and planar
+    /// shadows draw their casters from (keeping those that cast shadows).
+    pub casters: Vec<Draw>,
+    /// T4: the camera view's transparent draws, far to near (a mirror's are its own).
+    pub transparent: Vec<TransparentDraw>,
+    /// The triangles of every `sort = "triangles"` transparent draw of every view.
+    pub sorted: SortedTriangles,
+    /// `transparency_order = "exact"`: how many layers are peeled per pixel before the rest
+    /// is composited in sorted order (0: `sorted`, or nothing transparent).
+    pub peel_layers: u32,
     /// The distinct groups of the opaque draws, in draw order.
     pub draw_groups: Vec<DrawGroup>,
     pub shadow_layers: Vec<GpuShadowLayer>,
@@ -242,6 +254,7 @@ impl FramePacket {
             false => mirror::extract(scene, &camera, &self.draws, &mut self.views),
             true => vec![],
         };
+        self.sort_transparent(scene);
         let scene_views: Vec<View> = self.scene_views().map(|v| self.views[v as usize]).collect();
         self.planar_lights = planar::extract(scene, &scene_views, &mut self.views);
         self.planar_darken = (scene.render.planar_style == PlanarStyle::Darken && !debug)
@@ -295,6 +308,44 @@ impl FramePacket {
         self.scene_views()
             .position(|v| v == view)
             .expect("a scene view")
+    }
+
+    /// T4: the transparent draws of every scene view, far to near in each, and how many
+    /// layers `exact` peels. Under a debug view there are none (they are in `draws`).
+    fn sort_transparent(&mut self, scene: &Scene) {
+        self.sorted.clear();
+        let camera = self.views[CAMERA_VIEW as usize];
+        let debug = self.output().debug.is_some();
+        self.transparent = match debug {
+            false => transparency::sort(scene, &camera, &self.casters, &mut self.sorted),
+            true => vec![],
+        };
+        for m in &mut self.mirrors {
+            let view = self.views[m.view as usize];
+            m.transparent = transparency::sort(scene, &view, &self.casters, &mut self.sorted);
+        }
+        let triangles: u32 = self
+            .transparent
+            .iter()
+            .map(|t| t.draw.index_count / 3)
+            .sum();
+        self.peel_layers = match scene.render.transparency_order {
+            TransparencyOrder::Exact => triangles.min(TRANSPARENCY_PEEL_LAYERS),
+            TransparencyOrder::Sorted => 0,
+        };
+    }
+
+    /// Whether any scene view composites transparent surfaces.
+    pub fn has_transparency(&self) -> bool {
+        !self.transparent.is_empty()
+    }
+
+    /// The transparent draws of scene view `view`, far to near.
+    pub fn transparent_of(&self, view: u32) -> &[TransparentDraw] {
+        match self.mirrors.iter().find(|m| m.view == view) {
+            Some(m) => &m.transparent,
+            None => &self.transparent,
+        }
     }
 
     /// What scene view `view` draws: every draw, or a mirror's without the mirror.
@@ -409,6 +460,8 @@ impl FramePacket {
         self.objects.clear();
         self.draw_records.clear();
         self.draws.clear();
+        self.casters.clear();
+        let debug = self.output().debug.is_some();
         let view = scene.camera.view();
         for (i, (o, p)) in scene.objects.iter().zip(&data.placements).enumerate() {
             let object = GpuObject::new(scene, i, p.first_index, p.base_vertex);
@@ -426,8 +479,7 @@ impl FramePacket {
             // The view depth of the object's centre: enough to order whole objects.
             let centre = o.mesh.bounds().transformed(&o.model).center();
             let depth = -view.transform_point3(centre).z;
-            self.draws.push(Draw {
-                // Transparent materials are drawn opaque until T2-T4 are built.
+            let draw = Draw {
                 key: SortKey::new(DrawClass::Opaque, group, depth),
                 object: i as u32,
                 index_count: p.index_count,
@@ -436,7 +488,11 @@ impl FramePacket {
                 mirrored: o.model.determinant() < 0.0,
                 casts_shadows: o.casts_shadows,
                 group,
-            });
+            };
+            self.casters.push(draw);
+            if debug || !material.is_transparent() {
+                self.draws.push(draw);
+            }
         }
         self.draws.sort_by_key(|d| d.key);
         self.draw_groups.clear();

@@ -118,6 +118,16 @@ pub enum Step {
         /// The scene light a stencilled step belongs to (for its name).
         scene_light: Option<usize>,
     },
+    /// T2-T4: `view`'s transparent draws (`FramePacket::transparent_of`), each lit by
+    /// `lights` and blended over what its view's HDR target holds, depth-tested against the
+    /// opaque scene without writing depth. `peel_layers` 0: in the packet's far-to-near
+    /// order; otherwise (`exact`) that many layers peeled per pixel, farthest first, and
+    /// whatever lies nearer still in that order.
+    Transparency {
+        view: u32,
+        lights: Option<LightSet>,
+        peel_layers: u32,
+    },
     /// The HDR target (resolved from its samples) tone-mapped and encoded into 8-bit codes;
     /// with `lights`, those lights are first added from the G-buffer (a fused step).
     Encode { lights: Option<LightSet> },
@@ -137,6 +147,7 @@ impl Step {
             | Step::StencilVolumes { view, .. }
             | Step::StencilPlanar { view, .. }
             | Step::DarkenPlanar { view, .. }
+            | Step::Transparency { view, .. }
             | Step::Lighting { view, .. } => Some(view),
             _ => None,
         }
@@ -208,6 +219,22 @@ impl StepName<'_> {
             Step::Encode { lights: Some(set) } => {
                 write!(f, "lighting: {} + encode", Lights(set.count))
             }
+            Step::Transparency {
+                peel_layers: 0,
+                view,
+                ..
+            } => write!(
+                f,
+                "lighting: {} transparent, sorted",
+                packet.transparent_of(view).len()
+            ),
+            Step::Transparency {
+                peel_layers, view, ..
+            } => write!(
+                f,
+                "lighting: {} transparent, {peel_layers} layers peeled",
+                packet.transparent_of(view).len()
+            ),
             Step::Encode { lights: None } if packet.output().samples > 1 => {
                 f.write_str("resolve + encode")
             }
@@ -392,8 +419,10 @@ impl FramePlan {
 
         let mut steps = vec![];
         let mirrors = !packet.mirrors.is_empty();
-        if samples == 1 && stencilled.is_empty() && darkened.is_empty() && !stencil_view && !mirrors
-        {
+        let transparent = packet.has_transparency();
+        // T2-T4 need the opaque scene's value in the HDR target to composite over.
+        let one_pass = !(stencil_view || mirrors || transparent);
+        if samples == 1 && stencilled.is_empty() && darkened.is_empty() && one_pass {
             steps.push(Step::ForwardEncoded {
                 view: CAMERA_VIEW,
                 lights: plain,
@@ -403,7 +432,8 @@ impl FramePlan {
             // A deferred frame adds its plain lights in the encode step, unless a darken step
             // must multiply them first (the product is of the whole lit value) or a mirror's
             // reflection overwrites the G-buffer where it shows.
-            let fuse = deferred && darkened.is_empty() && !mirrors;
+            // Nor may transparency composite before the plain lights are added.
+            let fuse = deferred && darkened.is_empty() && !mirrors && !transparent;
             let lights = ViewLights {
                 plain: plain.filter(|_| !fuse),
                 stencilled: &stencilled,
@@ -424,11 +454,24 @@ impl FramePlan {
             // L1, one mirror at a time, once the camera's view is lit: its visible pixels
             // marked and their depth reset, the scene drawn and lit again from the
             // reflected view there (into the reflection target), then added to the pixels.
+            // T4: each view's transparent surfaces over its lit opaque scene, the camera's
+            // last, over its mirrors' reflections too.
+            let all_lights = (!packet.lights.is_empty())
+                .then(|| LightSet::of(packet, 0, packet.lights.len() as u32));
+            let transparency = |view: u32| {
+                (!packet.transparent_of(view).is_empty()).then_some(Step::Transparency {
+                    view,
+                    lights: all_lights,
+                    peel_layers: packet.peel_layers,
+                })
+            };
             for (mirror, m) in packet.mirrors.iter().enumerate() {
                 steps.push(Step::MarkMirror { mirror });
                 lights.push_steps(packet, m.view, &mut steps);
+                steps.extend(transparency(m.view));
                 steps.push(Step::CompositeMirror { mirror });
             }
+            steps.extend(transparency(CAMERA_VIEW));
             steps.push(Step::Encode {
                 lights: plain.filter(|_| fuse),
             });
@@ -445,6 +488,9 @@ impl FramePlan {
                     lights: Some(set), ..
                 }
                 | Step::Lighting { lights: set, .. }
+                | Step::Transparency {
+                    lights: Some(set), ..
+                }
                 | Step::Encode { lights: Some(set) } => {
                     (set.first..set.first + set.count).contains(&gpu_light)
                 }
@@ -475,6 +521,13 @@ impl FramePlan {
         self.steps
             .iter()
             .any(|s| matches!(s, Step::MarkMirror { .. }))
+    }
+
+    /// Whether transparency is peeled (the targets must have a peel layer).
+    pub fn needs_peel_layer(&self) -> bool {
+        self.steps
+            .iter()
+            .any(|s| matches!(s, Step::Transparency { peel_layers, .. } if *peel_layers > 0))
     }
 
     /// Whether a step reads the G-buffer (the targets must have one).

@@ -10,7 +10,9 @@ use super::passes::{
 use super::pipelines::{LitPass, OutputVariant, Pipelines, Variant};
 use super::resources::{SceneBuffers, Targets, VolumeBuffers};
 use crate::codes::Shading;
-use crate::plan::{Draw, FramePacket, FramePlan, LightSet, Step, StepName, Surfaces};
+use crate::plan::{
+    Draw, FramePacket, FramePlan, LightSet, Step, StepName, Surfaces, TransparentDraw,
+};
 use crate::vk::{Buffer, Cmd, DescriptorSet, Image, PipelineLayout, Timestamps};
 
 /// What a recorded frame draws with.
@@ -23,6 +25,7 @@ pub struct FrameResources<'a> {
     pub scene: &'a SceneBuffers,
     pub volumes: Option<&'a VolumeBuffers>,
     pub volume_indices: &'a Buffer,
+    pub sorted_indices: &'a Buffer,
     pub targets: &'a Targets,
     pub atlas: &'a Image,
     pub readback: Option<&'a Buffer>,
@@ -267,6 +270,51 @@ pub fn record(
                             &target,
                         )
                     }
+                }
+            }
+            Step::Transparency {
+                view,
+                lights,
+                peel_layers,
+            } => {
+                let pass = |t: &TransparentDraw, peeled| LitPass::Transparent {
+                    samples,
+                    in_mirror: in_mirror(*view),
+                    equation: t.blend.equation,
+                    peeled,
+                };
+                let pipeline_of = |t: &TransparentDraw, peeled| {
+                    let group = std::slice::from_ref(&t.draw.group);
+                    pipelines.lit(
+                        pass(t, peeled),
+                        Variant::new(lights.as_ref(), group, output),
+                    )
+                };
+                let transparent = passes::transparency::Transparent {
+                    draws: packet.transparent_of(*view),
+                    pipeline_of: &pipeline_of,
+                    geometry,
+                    sorted_indices: r.sorted_indices,
+                    lights: *lights,
+                    view: *view,
+                    view_front: packet.views[*view as usize].front_face,
+                };
+                let target = passes::transparency::Target {
+                    hdr: hdr_of(*view),
+                    depth: &t.depth,
+                    atlas: r.atlas,
+                };
+                match peel_layers {
+                    0 => passes::transparency::record(cmd, &records, &transparent, &target),
+                    &layers => passes::peel::record(
+                        cmd,
+                        &records,
+                        &transparent,
+                        &target,
+                        r.pipelines.peel(in_mirror(*view), output),
+                        t.peel.as_ref().expect("a peel layer"),
+                        layers,
+                    ),
                 }
             }
             Step::Encode { lights } => {

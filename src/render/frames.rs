@@ -27,6 +27,9 @@ pub struct FrameSlot {
     objects: Buffer,
     shadow_layers: Buffer,
     pub volume_indices: Buffer,
+    /// T4 `sort = "triangles"`: the frame's sorted index list, and each triangle's mesh index.
+    pub sorted_indices: Buffer,
+    sorted_triangles: Buffer,
     pub readback: Option<Buffer>,
     pub stencil_readback: Option<Buffer>,
     /// Shared resources the frame in this slot uses: dropped after its fence.
@@ -111,6 +114,12 @@ impl FrameSlot {
                 BufferDesc::frame_indices(256),
                 &name("volume indices"),
             )?,
+            sorted_indices: Buffer::new(
+                ctx,
+                BufferDesc::frame_indices(256),
+                &name("sorted indices"),
+            )?,
+            sorted_triangles: storage("sorted triangles")?,
             readback: None,
             stencil_readback: None,
             keep_alive: vec![],
@@ -168,6 +177,20 @@ impl FrameSlot {
             BufferDesc::frame_indices,
             "volume indices",
         )?;
+        write_grown(
+            ctx,
+            &mut self.sorted_indices,
+            &packet.sorted.indices,
+            BufferDesc::frame_indices,
+            "sorted indices",
+        )?;
+        write_grown(
+            ctx,
+            &mut self.sorted_triangles,
+            &packet.sorted.triangles,
+            BufferDesc::frame_storage,
+            "sorted triangles",
+        )?;
         let set = &self.set;
         set.write_buffer(0, &self.frame_block);
         set.write_buffer(1, &self.lights);
@@ -176,6 +199,7 @@ impl FrameSlot {
         set.write_texture(4, atlas);
         set.write_sampler(5, &layouts.shadow_nearest);
         set.write_sampler(6, &layouts.shadow_linear);
+        set.write_buffer(7, &self.sorted_triangles);
         self.draw_set
             .write_buffer_range(0, &self.draws.buffer, self.draws.size);
         self.draw_set

@@ -18,7 +18,7 @@ pub const SCENE_BINDINGS: [Binding; 4] = [
     Binding::Storage, // 3 flat planes (per triangle)
 ];
 
-pub const FRAME_BINDINGS: [Binding; 7] = [
+pub const FRAME_BINDINGS: [Binding; 8] = [
     Binding::Uniform, // 0 frame block
     Binding::Uniform, // 1 lights (MAX_LIGHTS of them)
     Binding::Storage, // 2 objects (deferred steps)
@@ -26,13 +26,15 @@ pub const FRAME_BINDINGS: [Binding; 7] = [
     Binding::Texture, // 4 shadow atlas
     Binding::Sampler, // 5 compare, nearest
     Binding::Sampler, // 6 compare, linear
+    Binding::Storage, // 7 sorted triangles' mesh indices (T4)
 ];
 
-pub const TARGET_BINDINGS: [Binding; 4] = [
+pub const TARGET_BINDINGS: [Binding; 5] = [
     Binding::Texture, // 0 HDR target
     Binding::Texture, // 1 G-buffer a
     Binding::Texture, // 2 G-buffer b
     Binding::Texture, // 3 reflection target (L1 mirrors)
+    Binding::Texture, // 4 peel layer (T4 exact)
 ];
 
 pub const DRAW_BINDINGS: [Binding; 2] = [

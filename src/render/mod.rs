@@ -257,17 +257,20 @@ impl Renderer {
             stencil: plan.needs_stencil(),
             gbuffer: plan.needs_gbuffer(),
             reflection: plan.needs_reflection(),
+            peel: plan.needs_peel_layer(),
         };
-        // A G-buffer or reflection target once made stays (a debug view's frame must not
-        // rebuild the targets).
+        // A G-buffer, reflection or peel target once made stays (a debug view's frame must
+        // not rebuild the targets).
         let fits = |t: &Targets| {
             TargetSize {
                 gbuffer: size.gbuffer,
                 reflection: size.reflection,
+                peel: size.peel,
                 ..t.size
             } == size
                 && (t.size.gbuffer || !size.gbuffer)
                 && (t.size.reflection || !size.reflection)
+                && (t.size.peel || !size.peel)
         };
         if !prepared.targets.as_deref().is_some_and(fits) {
             prepared.targets = Some(Arc::new(Targets::new(&self.ctx, &self.layouts, size)?));
@@ -313,6 +316,7 @@ impl Renderer {
             scene: &prepared.buffers,
             volumes: prepared.volume_buffers.as_deref(),
             volume_indices: &slot.volume_indices,
+            sorted_indices: &slot.sorted_indices,
             targets: &targets,
             atlas,
             readback: slot.readback.as_ref().filter(|_| readback),
@@ -460,7 +464,7 @@ impl Drop for Renderer {
 /// The counts `--stats` reports for a frame.
 fn frame_counts(scene: &Scene, packet: &FramePacket) -> Vec<(String, u64)> {
     let mut counts = vec![
-        ("objects".into(), packet.draws.len() as u64),
+        ("objects".into(), packet.objects.len() as u64),
         ("lights".into(), scene.lights.len() as u64),
     ];
     let output = packet.output();

@@ -12,12 +12,13 @@ use crate::config::{
     SHADOW_MAP_DEPTH_BIAS_SLOPE,
 };
 use crate::plan::{DrawGroup, FramePacket, FramePlan, LightSet, Output, Step, Surfaces};
+use crate::scene::Transparency;
 use crate::vk::{formats, Blend, ColorTarget, Context, Pipeline, PipelineDesc, PipelineLayout};
 use crate::Result;
 use std::collections::HashMap;
 
 mod fixed;
-pub use fixed::{Fixed, MirrorFixed};
+pub use fixed::{Fixed, MirrorFixed, PeelFixed};
 
 /// What a frame outputs: output.glsl's constants.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -143,6 +144,15 @@ pub enum LitPass {
     Deferred { stencilled: bool, in_mirror: bool },
     /// deferred_encode.frag: full-screen over the G-buffer, then encode.
     DeferredEncode,
+    /// transparent.frag: T2 or T3 blended over the HDR target, far to near; `peeled`: one
+    /// depth-peeling layer (depth EQUAL to the layer's depth), else depth LESS against the
+    /// opaque scene.
+    Transparent {
+        samples: u32,
+        in_mirror: bool,
+        equation: Transparency,
+        peeled: bool,
+    },
 }
 
 pub struct Pipelines {
@@ -150,6 +160,8 @@ pub struct Pipelines {
     pub shadow_depth: Pipeline,
     fixed: HashMap<(u32, OutputVariant), Fixed>,
     mirror: HashMap<(u32, OutputVariant), MirrorFixed>,
+    /// T4 `exact`, by whether the view is a mirror's.
+    peel: HashMap<(bool, OutputVariant), PeelFixed>,
     /// D1's flattened casters without the clip or the lift (`planar_clip`, `planar_lift`),
     /// by sample count, clip and lift.
     planar_without: HashMap<(u32, bool, bool), Pipeline>,
@@ -167,6 +179,7 @@ impl Pipelines {
             shadow_depth: Pipeline::new(ctx, layout, &desc)?,
             fixed: HashMap::new(),
             mirror: HashMap::new(),
+            peel: HashMap::new(),
             planar_without: HashMap::new(),
             lit: HashMap::new(),
         })
@@ -179,6 +192,11 @@ impl Pipelines {
     /// The mirror pipelines, built when a plan draws a reflection.
     pub fn mirror(&self, samples: u32, output: OutputVariant) -> Option<&MirrorFixed> {
         self.mirror.get(&(samples, output))
+    }
+
+    /// The depth-peeling pipelines, built when a plan peels (`in_mirror`: a reflected view's).
+    pub fn peel(&self, in_mirror: bool, output: OutputVariant) -> &PeelFixed {
+        &self.peel[&(in_mirror, output)]
     }
 
     /// D1's flattened casters as the packet draws them (`planar_clip`, `planar_lift`).
@@ -220,6 +238,20 @@ impl Pipelines {
         if plan.needs_reflection() && !self.mirror.contains_key(&(samples, output)) {
             let mirror = MirrorFixed::new(&self.ctx, layout, samples, output)?;
             self.mirror.insert((samples, output), mirror);
+        }
+        for step in &plan.steps {
+            if let Step::Transparency {
+                view,
+                peel_layers: 1..,
+                ..
+            } = step
+            {
+                let in_mirror = packet.views[*view as usize].in_mirror;
+                if !self.peel.contains_key(&(in_mirror, output)) {
+                    let peel = PeelFixed::new(&self.ctx, layout, output, in_mirror)?;
+                    self.peel.insert((in_mirror, output), peel);
+                }
+            }
         }
         for (pass, variant) in lit_pipelines(plan, packet) {
             if !self.lit.contains_key(&(pass, variant)) {
@@ -284,6 +316,31 @@ pub fn lit_pipelines(plan: &FramePlan, packet: &FramePacket) -> Vec<(LitPass, Va
                 LitPass::DeferredEncode,
                 Variant::new(lights.as_ref(), groups, output),
             )),
+            Step::Transparency {
+                view,
+                lights,
+                peel_layers,
+            } => {
+                let in_mirror = packet.views[*view as usize].in_mirror;
+                for t in packet.transparent_of(*view) {
+                    let variant =
+                        Variant::new(lights.as_ref(), std::slice::from_ref(&t.draw.group), output);
+                    // Exact frames draw both: each peeled layer, then what lies nearer.
+                    let peeled: &[bool] = match peel_layers {
+                        0 => &[false],
+                        _ => &[true, false],
+                    };
+                    for &peeled in peeled {
+                        let pass = LitPass::Transparent {
+                            samples,
+                            in_mirror,
+                            equation: t.blend.equation,
+                            peeled,
+                        };
+                        out.push((pass, variant));
+                    }
+                }
+            }
             _ => {}
         }
     }
@@ -303,6 +360,8 @@ fn build_lit(
     });
     let additive = [ColorTarget::written(formats::HDR, Blend::Additive)];
     let encoded = [ColorTarget::written(formats::ENCODED, Blend::None)];
+    let interpolated = [ColorTarget::written(formats::HDR, Blend::Interpolated)];
+    let filtered = [ColorTarget::written(formats::HDR, Blend::Filtered)];
     let (desc, colors, samples): (PipelineDesc, &[ColorTarget], u32) = match pass {
         LitPass::ForwardEncoded => (
             forward_shaders(
@@ -365,6 +424,27 @@ fn build_lit(
             ),
             &encoded,
             1,
+        ),
+        LitPass::Transparent {
+            samples,
+            in_mirror,
+            equation,
+            peeled,
+        } => (
+            forward_shaders(
+                where_drawn(PipelineDesc::transparent(peeled), in_mirror),
+                variant,
+                [
+                    shaders::TRANSPARENT_FRAG,
+                    shaders::TRANSPARENT_TRIANGLES_FRAG,
+                    shaders::TRANSPARENT_PER_VERTEX_FRAG,
+                ],
+            ),
+            match equation {
+                Transparency::Interpolated => &interpolated,
+                Transparency::Filtered => &filtered,
+            },
+            samples,
         ),
     };
     let desc = desc

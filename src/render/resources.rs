@@ -78,6 +78,8 @@ pub struct TargetSize {
     pub gbuffer: bool,
     /// A mirror's reflection is drawn (L1): a second HDR target holds it.
     pub reflection: bool,
+    /// T4 `exact` peels transparent layers: a peel layer holds one layer's depth.
+    pub peel: bool,
 }
 
 /// The G-buffer of deferred frames (shaders-glsl/include/gbuffer.glsl).
@@ -100,6 +102,8 @@ pub struct Targets {
     pub gbuffer: Option<GBuffer>,
     /// L1: what a mirror's reflected view draws, before the mirror adds ks times it.
     pub reflection: Option<Image>,
+    /// T4 `exact`: the depth of the layer being peeled.
+    pub peel: Option<Image>,
     pub encoded: Image,
     pub set: DescriptorSet,
 }
@@ -155,6 +159,10 @@ impl Targets {
                 )
             })
             .transpose()?;
+        let peel = size
+            .peel
+            .then(|| Image::new(ctx, ImageDesc::peel_layer(width, height), "peel layer"))
+            .transpose()?;
         let set = DescriptorSet::new(ctx, &layouts.pool, &layouts.targets, "target set")?;
         set.write_texture(0, &hdr);
         if let Some(g) = &gbuffer {
@@ -164,12 +172,16 @@ impl Targets {
         if let Some(r) = &reflection {
             set.write_texture(3, r);
         }
+        if let Some(p) = &peel {
+            set.write_texture(4, p);
+        }
         Ok(Targets {
             size,
             hdr,
             depth,
             gbuffer,
             reflection,
+            peel,
             encoded,
             set,
         })

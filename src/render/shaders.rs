@@ -39,6 +39,13 @@ pub const GOURAUD_VERT: &[u8] = spirv!("gouraud.vert");
 pub const FLAT_GEOM: &[u8] = spirv!("flat.geom");
 pub const FORWARD_LIGHTING_PER_VERTEX_FRAG: &[u8] = spirv!("forward_lighting.frag.PER_VERTEX");
 pub const FORWARD_ENCODED_PER_VERTEX_FRAG: &[u8] = spirv!("forward_encoded.frag.PER_VERTEX");
+// T2/T3: a transparent surface's own lit value, blended over what lies behind it.
+pub const TRANSPARENT_FRAG: &[u8] = spirv!("transparent.frag");
+pub const TRANSPARENT_TRIANGLES_FRAG: &[u8] = spirv!("transparent.frag.TRIANGLES");
+pub const TRANSPARENT_PER_VERTEX_FRAG: &[u8] = spirv!("transparent.frag.PER_VERTEX");
+// T4 `exact`: a layer's farthest depth, and that depth stored as the scene's.
+pub const PEEL_DEPTH_FRAG: &[u8] = spirv!("peel_depth.frag");
+pub const PEEL_STORE_FRAG: &[u8] = spirv!("peel_store.frag");
 pub const DEFERRED_LIGHTING_FRAG: &[u8] = spirv!("deferred_lighting.frag");
 pub const DEFERRED_ENCODE_FRAG: &[u8] = spirv!("deferred_encode.frag");
 pub const ENCODE_FRAG: &[u8] = spirv!("encode.frag");

@@ -35,7 +35,7 @@ pub enum PlanarStyle {
     Darken,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum Transparency {
     /// T2: I = (1 - k_t) I' + k_t I''.
     #[default]

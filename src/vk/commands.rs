@@ -407,6 +407,13 @@ impl Cmd<'_> {
         }
     }
 
+    /// The constant C of the pipelines that blend with it (`Blend::Interpolated`,
+    /// `Blend::Filtered`).
+    pub fn set_blend_constants(&self, c: [f32; 4]) {
+        // SAFETY: recording; a pipeline that reads blend constants declares them dynamic.
+        unsafe { self.device.cmd_set_blend_constants(self.raw, &c) };
+    }
+
     pub fn bind_vertex_buffer(&self, buffer: &Buffer) {
         // SAFETY: recording state; the buffer's lifetime is the duty of the `submit` this
         // Cmd is from; what a draw reads from it is the duty of `draw_indexed`.

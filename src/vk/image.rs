@@ -32,6 +32,9 @@ pub mod formats {
     /// Scene depth of frames that need no stencil: half the bytes a pixel of depth-stencil
     /// takes (llvmpipe keeps D32_S8 in 64 bits), which a one-pass frame pays on every pixel.
     pub const SCENE_DEPTH: Format = Format::D32_SFLOAT;
+    /// T4 `exact`: one depth-peeling layer's depth per pixel, as the fragment stage saw it
+    /// (32-bit float: the scene's depth takes it back bit for bit).
+    pub const PEEL: Format = Format::R32_SFLOAT;
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -100,6 +103,11 @@ impl ImageDesc {
             aspect: vk::ImageAspectFlags::COLOR,
             array: false,
         }
+    }
+
+    /// T4 `exact`: one peeled layer's depth ([`formats::PEEL`]), one sample.
+    pub fn peel_layer(width: u32, height: u32) -> ImageDesc {
+        ImageDesc::gbuffer(width, height, formats::PEEL)
     }
 
     /// The finished 8-bit image ([`formats::ENCODED`]).

@@ -30,6 +30,19 @@ pub enum Blend {
     Additive,
     /// dst * src: D1's darken step scales what every light wrote (alpha kept).
     Multiply,
+    /// T2 with the blend constant C = k_t: src (1 - C) + dst C.
+    Interpolated,
+    /// T3 with the blend constant C = k_t O_t: src + dst C.
+    Filtered,
+    /// max(src, dst): T4's depth peeling keeps the farthest depth of a layer.
+    Max,
+}
+
+impl Blend {
+    /// Whether it reads the blend constants (set per draw: dynamic state).
+    fn uses_constants(self) -> bool {
+        matches!(self, Blend::Interpolated | Blend::Filtered)
+    }
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -400,36 +413,42 @@ fn build(
             } else {
                 vk::ColorComponentFlags::empty()
             });
-            match c.blend {
-                Blend::None => a,
-                Blend::Additive => a
-                    .blend_enable(true)
-                    .src_color_blend_factor(vk::BlendFactor::ONE)
-                    .dst_color_blend_factor(vk::BlendFactor::ONE)
-                    .color_blend_op(vk::BlendOp::ADD)
-                    .src_alpha_blend_factor(vk::BlendFactor::ZERO)
-                    .dst_alpha_blend_factor(vk::BlendFactor::ONE)
-                    .alpha_blend_op(vk::BlendOp::ADD),
-                Blend::Multiply => a
-                    .blend_enable(true)
-                    .src_color_blend_factor(vk::BlendFactor::DST_COLOR)
-                    .dst_color_blend_factor(vk::BlendFactor::ZERO)
-                    .color_blend_op(vk::BlendOp::ADD)
-                    .src_alpha_blend_factor(vk::BlendFactor::ZERO)
-                    .dst_alpha_blend_factor(vk::BlendFactor::ONE)
-                    .alpha_blend_op(vk::BlendOp::ADD),
-            }
+            use vk::BlendFactor as F;
+            // Colour factors (src, dst) and operation; alpha is kept as it is.
+            let (src, dst, op) = match c.blend {
+                Blend::None => return a,
+                Blend::Additive => (F::ONE, F::ONE, vk::BlendOp::ADD),
+                Blend::Multiply => (F::DST_COLOR, F::ZERO, vk::BlendOp::ADD),
+                Blend::Interpolated => (
+                    F::ONE_MINUS_CONSTANT_COLOR,
+                    F::CONSTANT_COLOR,
+                    vk::BlendOp::ADD,
+                ),
+                Blend::Filtered => (F::ONE, F::CONSTANT_COLOR, vk::BlendOp::ADD),
+                Blend::Max => (F::ONE, F::ONE, vk::BlendOp::MAX),
+            };
+            a.blend_enable(true)
+                .src_color_blend_factor(src)
+                .dst_color_blend_factor(dst)
+                .color_blend_op(op)
+                .src_alpha_blend_factor(F::ZERO)
+                .dst_alpha_blend_factor(F::ONE)
+                .alpha_blend_op(vk::BlendOp::ADD)
         })
         .collect();
     let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&attachments);
     // Cull mode and front face are dynamic: two-sided materials draw with cull none, and
     // mirrored (det < 0) transforms flip the front face, without more pipelines.
-    let dynamic_states = [
+    // T2/T3's blend constant is per material, so per draw.
+    let mut dynamic_states = vec![
         vk::DynamicState::VIEWPORT,
         vk::DynamicState::SCISSOR,
         vk::DynamicState::CULL_MODE,
         vk::DynamicState::FRONT_FACE,
     ];
+    if d.colors.iter().any(|c| c.blend.uses_constants()) {
+        dynamic_states.push(vk::DynamicState::BLEND_CONSTANTS);
+    }
     let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
     let color_formats: Vec<_> = d.colors.iter().map(|c| c.format).collect();
     let mut rendering = vk::PipelineRenderingCreateInfo::default()

@@ -41,6 +41,7 @@ pub fn record<'p>(
     let push = Push {
         first_light: lights.map_or(0, |s| s.first),
         light_count: lights.map_or(0, |s| s.count),
+        ..Push::default()
     };
     draw_objects(
         cmd,

@@ -66,6 +66,7 @@ pub fn record(
     let push = Push {
         first_light: lights.first,
         light_count: lights.count,
+        ..Push::default()
     };
     match surfaces {
         Surfaces::Forward {

@@ -7,10 +7,12 @@ pub mod encode;
 pub mod forward_encoded;
 pub mod lighting;
 pub mod mirror;
+pub mod peel;
 pub mod planar_shadow;
 pub mod readback;
 pub mod shadow_map;
 pub mod shadow_volume;
+pub mod transparency;
 
 use crate::plan::{Draw, FrontFace, Push};
 use crate::render::frames::RecordStrides;

@@ -63,6 +63,7 @@ pub fn record(
     let push = Push {
         first_light: planar.gpu_light,
         light_count: 1,
+        ..Push::default()
     };
     // The receiver, marked and unmarked with the culling the depth step drew it with, so
     // exactly its visible pixels pass depth EQUAL.

@@ -55,6 +55,7 @@ pub fn record(
         &Push {
             first_light: volumes.gpu_light,
             light_count: 1,
+            ..Push::default()
         },
     );
     cmd.bind_vertex_buffer(volumes.vertices);

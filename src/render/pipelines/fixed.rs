@@ -38,6 +38,7 @@ pub struct Fixed {
 pub struct MirrorFixed {
     pub mark: Pipeline,
     pub reset_depth: Pipeline,
+    pub restore_depth: Pipeline,
     pub composite: Pipeline,
     pub depth_ambient: Pipeline,
     /// As `Fixed::gbuffer`, in the mirror.
@@ -201,6 +202,9 @@ impl MirrorFixed {
             reset_depth: b.stencil_only(
                 PipelineDesc::reset_depth_in_mirror().shaders(shaders::FULLSCREEN_VERT, None),
             )?,
+            restore_depth: b.stencil_only(
+                PipelineDesc::restore_depth_in_mirror().shaders(shaders::SCENE_VERT, None),
+            )?,
             composite: b.build(
                 PipelineDesc::composite_mirror()
                     .shaders(shaders::FULLSCREEN_VERT, Some(composite_frag)),
@@ -208,6 +212,37 @@ impl MirrorFixed {
             )?,
             depth_ambient,
             gbuffer,
+        })
+    }
+}
+
+/// T4 `exact`'s depth peeling (1 sample), the camera's or (`in_mirror`) a reflected view's.
+pub struct PeelFixed {
+    /// Step 1: the layer's farthest depth into the peel layer.
+    pub depth: Pipeline,
+    /// Step 2: the peel layer's depth as the scene's.
+    pub store: Pipeline,
+}
+
+impl PeelFixed {
+    pub(super) fn new(
+        ctx: &Context,
+        layout: &PipelineLayout,
+        output: OutputVariant,
+        in_mirror: bool,
+    ) -> Result<PeelFixed> {
+        let b = Builder::new(ctx, layout, 1, output);
+        Ok(PeelFixed {
+            depth: b.build(
+                where_drawn(PipelineDesc::peel_depth(), in_mirror)
+                    .shaders(shaders::SCENE_VERT, Some(shaders::PEEL_DEPTH_FRAG)),
+                &[ColorTarget::written(formats::PEEL, Blend::Max)],
+            )?,
+            store: b.build(
+                where_drawn(PipelineDesc::peel_store(), in_mirror)
+                    .shaders(shaders::FULLSCREEN_VERT, Some(shaders::PEEL_STORE_FRAG)),
+                &[],
+            )?,
         })
     }
 }

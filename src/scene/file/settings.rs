@@ -4,7 +4,7 @@
 use super::field::{tab_f32, tab_u32};
 use super::table::Tab;
 use crate::config::MAX_RENDER_SIZE;
-use crate::scene::{Camera, RenderSettings};
+use crate::scene::{Camera, RenderSettings, TransparencyOrder};
 use crate::Result;
 use glam::Vec3;
 
@@ -33,7 +33,7 @@ pub(super) fn render(root: &Tab) -> Result<RenderSettings> {
         return Ok(d);
     };
     let size_rule = format!("in 1..={MAX_RENDER_SIZE}");
-    Ok(RenderSettings {
+    let settings = RenderSettings {
         width: tab_u32(
             &t,
             "width",
@@ -69,7 +69,13 @@ pub(super) fn render(root: &Tab) -> Result<RenderSettings> {
         )?,
         planar_clip: t.bool("planar_clip")?.unwrap_or(d.planar_clip),
         planar_lift: t.bool("planar_lift")?.unwrap_or(d.planar_lift),
-    })
+    };
+    // T4 exact peels one depth per pixel; per sample it would need a peel target per sample.
+    if settings.transparency_order == TransparencyOrder::Exact && settings.msaa != 1 {
+        let f = t.get("transparency_order").expect("read above");
+        return Err(f.err("\"exact\" needs msaa = 1 (layers are peeled per pixel, not per sample)"));
+    }
+    Ok(settings)
 }
 
 /// `[camera]`, which every scene needs.

@@ -29,7 +29,10 @@ pub enum ImageUse {
 /// [`super::formats`]).
 pub(super) fn color_texel_bytes(format: vk::Format) -> u64 {
     match format {
-        vk::Format::R8G8B8A8_UINT | vk::Format::R8G8B8A8_UNORM | vk::Format::R8G8B8A8_SRGB => 4,
+        vk::Format::R8G8B8A8_UINT
+        | vk::Format::R8G8B8A8_UNORM
+        | vk::Format::R8G8B8A8_SRGB
+        | vk::Format::R32_SFLOAT => 4,
         vk::Format::R16G16B16A16_SFLOAT => 8,
         vk::Format::R32G32B32A32_UINT | vk::Format::R32G32B32A32_SFLOAT => 16,
         f => panic!("no texel size for {f:?}: add it"),

@@ -45,6 +45,40 @@ impl PipelineDesc {
         }
     }
 
+    /// T2-T4: a transparent surface over the lit opaque scene, depth-tested LESS against
+    /// it (a surface behind an opaque one adds nothing) and writing no depth, so every
+    /// transparent surface in front is blended. `peeled`: EQUAL to the depth the peeling
+    /// step stored for the layer, instead.
+    pub fn transparent(peeled: bool) -> PipelineDesc {
+        PipelineDesc {
+            depth_test: Some(match peeled {
+                true => vk::CompareOp::EQUAL,
+                false => vk::CompareOp::LESS,
+            }),
+            ..Self::base("transparent")
+        }
+    }
+
+    /// T4 `exact` step 1: transparent surfaces nearer than the scene's depth (LESS, no
+    /// writes), their depth into the peel layer with `Blend::Max`.
+    pub fn peel_depth() -> PipelineDesc {
+        PipelineDesc {
+            depth_test: Some(vk::CompareOp::LESS),
+            ..Self::base("peel depth")
+        }
+    }
+
+    /// T4 `exact` step 2: a full-screen triangle that writes the peel layer's depth as the
+    /// scene's (peel_store.frag), whatever was there.
+    pub fn peel_store() -> PipelineDesc {
+        PipelineDesc {
+            vertex_input: VertexInput::None,
+            depth_test: Some(vk::CompareOp::ALWAYS),
+            depth_write: true,
+            ..Self::base("peel store")
+        }
+    }
+
     /// The depth pass from a light (D2): depth only, clamped so casters in front of the
     /// light's near plane still land in the map, with slope-scaled bias against acne.
     pub fn shadow_depth(constant_bias: f32, slope_bias: f32) -> PipelineDesc {
@@ -279,6 +313,18 @@ impl PipelineDesc {
             depth_test: Some(vk::CompareOp::ALWAYS),
             depth_write: true,
             ..Self::base("reset depth")
+        }
+        .in_mirror()
+    }
+
+    /// L1 with transparency: the mirror drawn again with depth ALWAYS where the mirror bit
+    /// is set, its own depth written back over the reflected scene's, so the camera's
+    /// transparent surfaces are depth-tested against the mirror (before the composite).
+    pub fn restore_depth_in_mirror() -> PipelineDesc {
+        PipelineDesc {
+            depth_test: Some(vk::CompareOp::ALWAYS),
+            depth_write: true,
+            ..Self::base("restore mirror depth")
         }
         .in_mirror()
     }

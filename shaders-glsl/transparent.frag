@@ -1,0 +1,48 @@
+#version 450
+// build variants: TRIANGLES PER_VERTEX
+// T2/T3: a transparent surface's own lit intensity I' (ambient, emissive and every light),
+// which the pipeline's blending composites over what lies behind it (Blend::Interpolated
+// or Blend::Filtered with the material's blend constant). Drawn far to near after the
+// opaque scene is lit, depth-tested against it, writing no depth.
+// Volume and planar lights are resolved by the stencil at the opaque surface's depth, so
+// a transparent surface takes no visibility from them (light_sum.glsl, TRANSPARENT_SURFACE);
+// map and pcf lights shadow it as they shadow any surface.
+#define TRANSPARENT_SURFACE 1
+#include "scene.glsl"
+#include "primitive.glsl"
+#include "output.glsl"
+#include "variant.glsl"
+#include "position.glsl"
+#include "lighting.glsl"
+#include "shading.glsl"
+#include "shadow_map.glsl"
+#include "vertex_terms.glsl"
+
+layout(location = 0) in vec3 v_world;
+layout(location = 1) in vec3 v_normal;
+#ifdef PER_VERTEX
+// Flat and Gouraud: the terms evaluated before the fragment stage (vertex_terms.glsl).
+layout(location = 2) in vec3 terms_front[TERM_SLOTS];
+layout(location = 2 + TERM_SLOTS) in vec3 terms_back[TERM_SLOTS];
+#endif
+
+#include "light_sum.glsl"
+#include "ambient.glsl"
+
+layout(location = 0) out vec4 out_color;
+
+void main() {
+    vec3 plane_normal = VARIANT_SHADOWS ? facing_plane_normal(v_world) : vec3(0.0);
+    vec3 total = ambient_term(draw.material, v_normal, gl_FrontFacing);
+    if (VARIANT_LIGHT_KINDS != 0u) {
+        vec3 n_visibility = VARIANT_SHADOW_MAPS ? normalize(v_normal) * (gl_FrontFacing ? 1.0 : -1.0) : vec3(0.0);
+#ifdef PER_VERTEX
+        bool casts_shadows = draw.object.flags.y != 0u;
+        total += per_vertex_light_sum(v_world, plane_normal, n_visibility, casts_shadows, gl_FrontFacing);
+#else
+        Surface s = make_surface(draw.object, draw.material, draw_primitive(), v_world, v_normal, gl_FrontFacing);
+        total += light_sum(s, plane_normal, n_visibility, pc.first_light, pc.light_count);
+#endif
+    }
+    out_color = vec4(total, 0.0);
+}
