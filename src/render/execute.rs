@@ -209,6 +209,8 @@ pub fn record(
                 &records,
                 mirror_pipelines.expect("mirror pipelines"),
                 &packet.mirrors[*mirror].draw,
+                geometry,
+                packet.has_transparency(),
                 t.reflection.as_ref().expect("a reflection target"),
                 &t.hdr,
                 &t.depth,

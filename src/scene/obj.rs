@@ -271,7 +271,8 @@ fn map_material(m: &tobj::Material, x: &mtl::Extra) -> Material {
         emissive: m.emissive.map(v3).unwrap_or(Vec3::ZERO),
         ior: m.optical_density.unwrap_or(defaults.ior),
         filter: x.tf.unwrap_or(Vec3::ONE),
-        transparency: if x.tf.is_some() {
+        // Tf 1 1 1 passes every wavelength alike: interpolated (T2), as the format says.
+        transparency: if x.tf.is_some_and(|f| f != Vec3::ONE) {
             Transparency::Filtered
         } else {
             Transparency::Interpolated

@@ -152,11 +152,11 @@ fn mcguire_sphere_box_tf_ni_and_illum_7() {
         (chrome.brdf, chrome.mirror, chrome.shininess),
         (Brdf::Phong, false, 1000.0)
     );
-    // d 1 with Tr 0 and Tf 1: opaque.
+    // d 1 with Tr 0 and Tf 1: opaque, and a Tf of 1 1 1 filters nothing (interpolated).
     let light = material(&o, "light");
     assert_eq!(
-        (light.transmission, light.emissive),
-        (0.0, Vec3::splat(10.0))
+        (light.transmission, light.emissive, light.transparency),
+        (0.0, Vec3::splat(10.0), Transparency::Interpolated)
     );
     // The file's normals are unit length.
     for p in &o.parts {

@@ -6,7 +6,8 @@
 //! 2. the reflected view's own steps (depth, stencil writers, lighting, darkening) draw
 //!    into the reflection target where the bit is set (`PipelineDesc::in_mirror`);
 //! 3. [`composite`]: ks times the reflection added onto the mirror's own lit value where
-//!    the bit is set, and the bit cleared for the next mirror.
+//!    the bit is set, and the bit cleared for the next mirror; when transparent surfaces
+//!    follow, the mirror's depth is first restored there, for them to be tested against.
 //!
 //! The camera's depth outside the mirror is never written by a reflected view, so every
 //! mirror marks its pixels against the same depth, however many came before.
@@ -47,18 +48,36 @@ pub fn mark(
 }
 
 /// Adds ks (the mirror's material, read through its draw record) times `reflection` onto
-/// `hdr` where the mirror bit is set, clearing the bit.
+/// `hdr` where the mirror bit is set, clearing the bit. With `restore_depth` (the camera's
+/// transparent surfaces are drawn later, T4) the mirror's own depth is first written back
+/// there over the reflected scene's.
+#[allow(clippy::too_many_arguments)]
 pub fn composite(
     cmd: &Cmd,
     records: &DrawRecords,
     pipelines: &MirrorFixed,
     mirror: &Draw,
+    geometry: Geometry,
+    restore_depth: bool,
     reflection: &Image,
     hdr: &Image,
     depth: &Image,
 ) {
     cmd.use_image(reflection, ImageUse::FragmentRead, Contents::Keep);
     begin_over_scene(cmd, hdr, depth);
+    if restore_depth {
+        draw_objects(
+            cmd,
+            records,
+            CAMERA_VIEW,
+            geometry,
+            std::iter::once(mirror),
+            &|_| &pipelines.restore_depth,
+            Push::default(),
+            FrontFace::CounterClockwise,
+            Culling::BackFaces,
+        );
+    }
     cmd.bind_pipeline(&pipelines.composite);
     cmd.push(&pipelines.composite, &Push::default());
     records.bind(cmd, mirror.object, CAMERA_VIEW);
