@@ -9,8 +9,10 @@
 //!   no plane or the tree is deeper than [`BVH_SAH_MAX_DEPTH`] (so the depth stays below the
 //!   traversal stack, [`BVH_STACK`]); triangles whose centroids all coincide are halved by index.
 //! - Traversal: closest hit visits the nearer child first and shrinks `t_max` as it finds
-//!   hits; any hit (shadow rays) stops at the first accepted triangle. Both take a filter,
-//!   which is how primary rays cull back faces and shadow rays skip non-casters.
+//!   hits; any hit (shadow rays) stops at the first accepted triangle; all hits
+//!   (transparent surfaces, T4) visits every box the ray meets in its range and collects
+//!   every accepted triangle, unordered. All three take a filter, which is how primary rays
+//!   cull back faces and skip transparent triangles and shadow rays skip non-casters.
 //! - Ray-triangle: Woop, Benthin and Wald, "Watertight Ray/Triangle Intersection" (JCGT
 //!   2013): the triangle is sheared into ray space and the three edge functions are
 //!   evaluated there (recomputed in f64 when one is exactly 0), so a ray through a shared
@@ -31,7 +33,7 @@ pub struct Tri {
     pub object: u32,
     /// Triangle index within the object's mesh.
     pub triangle: u32,
-    /// [`CULL_BACK`] | [`CASTS_SHADOWS`].
+    /// [`CULL_BACK`] | [`CASTS_SHADOWS`] | [`TRANSPARENT`].
     pub flags: u32,
 }
 
@@ -39,6 +41,8 @@ pub struct Tri {
 pub const CULL_BACK: u32 = 1;
 /// Shadow rays are blocked by this triangle.
 pub const CASTS_SHADOWS: u32 = 2;
+/// The material is transparent (T2, T3): composited over the opaque hit, never the hit.
+pub const TRANSPARENT: u32 = 4;
 
 /// A ray prepared for the watertight test: the axis of the largest direction component
 /// becomes z, and the shear that maps the direction onto +z is precomputed.
@@ -289,6 +293,48 @@ impl Bvh {
 
     /// Whether any triangle that `accept` lets through meets the ray in (t_min, t_max).
     pub fn any(&self, ray: &Ray, t_min: f32, t_max: f32, accept: impl Fn(&Tri) -> bool) -> bool {
+        self.leaves(ray, t_min, t_max, |_, tris| {
+            tris.iter()
+                .any(|tri| accept(tri) && intersect(ray, &tri.v, t_min, t_max).is_some())
+        })
+    }
+
+    /// Appends to `out` every triangle that `accept` lets through and the ray meets in
+    /// (t_min, t_max), in no particular order.
+    pub fn all_hits(
+        &self,
+        ray: &Ray,
+        t_min: f32,
+        t_max: f32,
+        accept: impl Fn(&Tri) -> bool,
+        out: &mut Vec<Hit>,
+    ) {
+        self.leaves(ray, t_min, t_max, |start, tris| {
+            for (i, tri) in tris.iter().enumerate() {
+                if !accept(tri) {
+                    continue;
+                }
+                if let Some((t, bary)) = intersect(ray, &tri.v, t_min, t_max) {
+                    out.push(Hit {
+                        t,
+                        bary,
+                        index: start + i,
+                    });
+                }
+            }
+            false
+        });
+    }
+
+    /// Calls `leaf(first index, triangles)` for every leaf whose box the ray meets in
+    /// [t_min, t_max], in no particular order, until it returns true; returns whether it did.
+    fn leaves(
+        &self,
+        ray: &Ray,
+        t_min: f32,
+        t_max: f32,
+        mut leaf: impl FnMut(usize, &[Tri]) -> bool,
+    ) -> bool {
         let Some(root) = self.nodes.first() else {
             return false;
         };
@@ -300,11 +346,8 @@ impl Bvh {
             sp -= 1;
             let n = &self.nodes[stack[sp] as usize];
             if n.count > 0 {
-                let tris = &self.tris[n.start as usize..(n.start + n.count) as usize];
-                if tris
-                    .iter()
-                    .any(|tri| accept(tri) && intersect(ray, &tri.v, t_min, t_max).is_some())
-                {
+                let start = n.start as usize;
+                if leaf(start, &self.tris[start..start + n.count as usize]) {
                     return true;
                 }
             } else {

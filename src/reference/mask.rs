@@ -12,15 +12,21 @@
 //! least one planar mirror it is twice as long: the first half is the primary hit's key,
 //! the second half the key of the ray the mirror reflects (all zeros where the primary ray
 //! hit no mirror, and for a reflected ray that hits nothing), so the edges seen *inside* a
-//! reflection are masked like those seen directly.
+//! reflection are masked like those seen directly. In a scene with at least one transparent
+//! object one word follows: the FNV-1a hash ([`hash_layer`]) over the keys of every
+//! transparent surface composited into the pixel's ray (T4), in compositing order (those
+//! along the reflected ray, then those along the primary ray, each far to near), or 0 when
+//! there is none, so transparent silhouettes, facets and light and shadow edges are masked
+//! like opaque ones (`transparency.rs`).
 //!
 //! A pixel is masked when its centre key differs from the centre key of any of its 8
 //! neighbours, or (MSAA 4) when one of its own sample rays has a different key than its
-//! centre, or when one of its rays (or the ray a mirror reflected) hit a "fragile" facet:
-//! flat and Gouraud shading decide cone, range and N.L sign once per polygon or vertex, so
-//! a decision within a tolerance of its threshold (with a visible jump across it) may flip
-//! a whole facet on the GPU, far from any neighbour difference (`shade::fragile`). Keys are
-//! compared as whole words, so the cost is a handful of integer compares per pixel pair.
+//! centre, or when one of its rays (or the ray a mirror reflected, or a transparent surface
+//! along either) hit a "fragile" facet: flat and Gouraud shading decide cone, range and N.L
+//! sign once per polygon or vertex, so a decision within a tolerance of its threshold (with
+//! a visible jump across it) may flip a whole facet on the GPU, far from any neighbour
+//! difference (`shade::fragile`). Keys are compared as whole words, so the cost is a handful
+//! of integer compares per pixel pair.
 
 /// Light bit: inside the spot cone (always set for point and directional lights).
 pub const IN_CONE: u32 = 1;
@@ -32,15 +38,18 @@ pub const FACING: u32 = 4;
 pub const VISIBLE: u32 = 8;
 const BITS_PER_LIGHT: usize = 4;
 const HEADER: usize = 2;
+const FNV_OFFSET: u32 = 0x811c_9dc5;
+const FNV_PRIME: u32 = 0x0100_0193;
 
 /// `u32` words in one ray's key in a scene with `lights` lights.
 pub fn stride(lights: usize) -> usize {
     HEADER + (BITS_PER_LIGHT * lights).div_ceil(32)
 }
 
-/// `u32` words in a pixel's key: one ray's, twice over when the scene has `mirrors`.
-pub fn pixel_stride(lights: usize, mirrors: bool) -> usize {
-    stride(lights) * if mirrors { 2 } else { 1 }
+/// `u32` words in a pixel's key: one ray's, twice over when the scene has `mirrors`, and
+/// the transparent surfaces' hash when it has a `transparent` object.
+pub fn pixel_stride(lights: usize, mirrors: bool, transparent: bool) -> usize {
+    stride(lights) * if mirrors { 2 } else { 1 } + transparent as usize
 }
 
 /// Starts a key: clears it (a pixel key's reflected half too) and records what was hit.
@@ -59,7 +68,25 @@ pub fn set_light(key: &mut [u32], light: usize, bits: u32) {
 /// Records the key of the ray a mirror reflected in the second half of a pixel's key
 /// (`key` is [`pixel_stride`] words of a scene with mirrors, `reflected` [`stride`]).
 pub fn set_reflected(key: &mut [u32], reflected: &[u32]) {
-    key[reflected.len()..].copy_from_slice(reflected);
+    key[reflected.len()..2 * reflected.len()].copy_from_slice(reflected);
+}
+
+/// Feeds one transparent surface's key into the pixel's FNV-1a hash (`None`: the first),
+/// byte by byte, little-endian.
+pub fn hash_layer(hash: Option<u32>, key: &[u32]) -> u32 {
+    let bytes = key.iter().flat_map(|w| w.to_le_bytes());
+    bytes.fold(hash.unwrap_or(FNV_OFFSET), |h, b| {
+        (h ^ b as u32).wrapping_mul(FNV_PRIME)
+    })
+}
+
+/// Records the transparent surfaces' hash in the last word of a pixel's key (`key` is
+/// [`pixel_stride`] words of a scene with transparency); `None`, no surface, is 0.
+pub fn set_layers(key: &mut [u32], hash: Option<u32>) {
+    if let Some(last) = key.last_mut() {
+        // A hash of 0 would read as no surface at all.
+        *last = hash.map_or(0, |h| h.max(1));
+    }
 }
 
 /// The mask from the centre keys (`stride` words per pixel, row-major) and the pixels
@@ -109,11 +136,34 @@ mod tests {
         set_light(&mut k, 0, VISIBLE | FACING);
         set_light(&mut k, 8, IN_CONE);
         assert_eq!(k, vec![4, 0, 0xc, 1]);
-        assert_eq!(pixel_stride(9, false), 4);
-        let mut pixel = vec![7; pixel_stride(9, true)];
+        assert_eq!(pixel_stride(9, false, false), 4);
+        let mut pixel = vec![7; pixel_stride(9, true, false)];
         begin(&mut pixel, Some(0), Some(2));
         set_reflected(&mut pixel, &k);
         assert_eq!(pixel, vec![1, 3, 0, 0, 4, 0, 0xc, 1]);
+        let mut pixel = vec![7; pixel_stride(9, true, true)];
+        begin(&mut pixel, Some(0), Some(2));
+        set_reflected(&mut pixel, &k);
+        set_layers(&mut pixel, None);
+        assert_eq!(pixel, vec![1, 3, 0, 0, 4, 0, 0xc, 1, 0]);
+    }
+
+    #[test]
+    fn the_layer_hash_is_fnv1a_and_depends_on_order() {
+        // FNV-1a of the bytes 01 00 00 00 (the published 32-bit parameters).
+        let one = ((FNV_OFFSET ^ 1).wrapping_mul(FNV_PRIME))
+            .wrapping_mul(FNV_PRIME)
+            .wrapping_mul(FNV_PRIME)
+            .wrapping_mul(FNV_PRIME);
+        assert_eq!(hash_layer(None, &[1]), one);
+        let (a, b) = ([1, 0, 8], [2, 0, 8]);
+        let ab = hash_layer(Some(hash_layer(None, &a)), &b);
+        let ba = hash_layer(Some(hash_layer(None, &b)), &a);
+        assert_ne!(ab, ba);
+        assert_ne!(hash_layer(None, &a), hash_layer(None, &b));
+        let mut key = vec![5; 3];
+        set_layers(&mut key, Some(ab));
+        assert_eq!(key, vec![5, 5, ab.max(1)]);
     }
 
     #[test]

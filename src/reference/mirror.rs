@@ -9,14 +9,17 @@
 //! that mirror, with the primary rays' culling by its own direction, is shaded with the eye
 //! e' and the usual shadow rays; a mirror it meets is a plain surface there. With a far
 //! plane the unfolded ray's view depth (t_primary + t_reflected) * dot(d, forward) must not
-//! exceed it; there is no near limit. A miss shows the background.
+//! exceed it; there is no near limit. A miss shows the background. Transparent triangles are
+//! never that hit: those the reflected ray meets before it (or before the far plane) are
+//! composited over R, far to near, as along a primary ray (`transparency.rs`, T2-T4).
 //!
 //! Only the primary hit goes into the frame's hits, visibility and N.L; the reflected
 //! ray's mask key fills the second half of the pixel's key (`mask.rs`) and its `fragile`
 //! flag is the pixel's too.
 
 use super::bvh::{Hit, Ray};
-use super::shade::{facing, Scratch, Surface};
+use super::shade::{facing, opaque, Scratch, Surface};
+use super::transparency::Span;
 use super::{mask, Reference};
 use crate::geometry::planar::reflect_point;
 use crate::scene::Scene;
@@ -72,17 +75,27 @@ impl Reference<'_> {
         let reflected = Ray::new(surface.position, dir);
         let own = surface.object as u32;
         let found = self.world.bvh.closest(&reflected, 0.0, t_max, |t| {
-            t.object != own && facing(t, dir)
+            t.object != own && opaque(t) && facing(t, dir)
         });
         let lights = self.scene.lights.len();
         let r = s
             .reflected
-            .get_or_insert_with(|| Box::new(Scratch::new(lights, false)));
+            .get_or_insert_with(|| Box::new(Scratch::new(lights, false, false)));
         match found {
             Some(h) => {
                 self.shade(&reflected, &h, eye, cos_forward, r);
             }
             None => r.miss(self.scene.render.background),
+        }
+        if let Some(layers) = s.layers.as_deref_mut() {
+            let span = Span {
+                ray: &reflected,
+                t: (0.0, found.map_or(t_max, |h| h.t)),
+                eye,
+                cos_forward,
+                exclude: Some(own),
+            };
+            self.composite(&span, &mut r.color, layers);
         }
         s.color += mirror.ks * r.color;
         mask::set_reflected(&mut s.key, &r.key);

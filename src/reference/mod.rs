@@ -11,21 +11,27 @@
 //! ```
 //!
 //! - Primary rays leave `camera.position` through pixel centres (`Camera::ray_direction`)
-//!   and keep the nearest hit whose view depth t * dot(dir, forward) lies in
+//!   and keep the nearest opaque hit whose view depth t * dot(dir, forward) lies in
 //!   [near, far]. Back faces (by winding; a mirroring model flips it) of one-sided
 //!   materials are culled, as the rasteriser culls them.
 //! - A primary ray that hits a planar mirror (a `mirror` material on a plane, L1) adds
 //!   ks times the colour of its reflected ray, shaded from the reflected eye, one bounce;
 //!   the pixel's mask key gets the reflected ray's key too: see `mirror.rs`.
 //! - With `render.msaa == 4` a pixel's colour is the average of four fully shaded rays
-//!   at `spec::MSAA4_POSITIONS`; hits, visibility, normals and n_dot_l come from the
-//!   pixel-centre ray. Any other value renders one ray per pixel.
+//!   at `spec::MSAA4_POSITIONS`, each compositing its own transparent surfaces; hits,
+//!   visibility, normals and n_dot_l come from the pixel-centre ray. Any other value
+//!   renders one ray per pixel.
 //! - Shading, shadows and the shadow-ray epsilon: see `shade.rs`; the epsilon is
 //!   `config::REFERENCE_RAY_EPSILON` times the diagonal of the scene's bounding box.
 //! - The BVH (binned SAH) and the watertight triangle test: see `bvh.rs`.
 //! - The discontinuity mask: see `mask.rs`.
 //! - Rows are shared out to `std::thread::available_parallelism` threads.
-//! - Every surface is opaque for now (transmission is ignored).
+//! - Transparent surfaces (transmission k_t > 0) are never a ray's hit: every one the ray
+//!   meets in front of its opaque hit (or up to the far plane on a miss), along primary and
+//!   mirror-reflected rays alike, is composited over that hit's colour far to near (T2-T4),
+//!   lit unshadowed by `volume` and `planar` lights; they change `color` alone, while
+//!   `hits`, `light_visibility` and `n_dot_l` stay the opaque hit's; their mask keys go into
+//!   the pixel's: see `transparency.rs`. Refraction is ignored.
 
 mod bvh;
 mod mask;
@@ -33,6 +39,7 @@ mod mirror;
 mod shade;
 #[cfg(test)]
 mod tests;
+mod transparency;
 mod world;
 
 use crate::config::REFERENCE_RAY_EPSILON;
@@ -67,8 +74,9 @@ pub struct Reference<'a> {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Sample {
     /// Linear intensity (the background for a miss), with ks times the reflection on a
-    /// mirror.
+    /// mirror, under the transparent surfaces in front.
     pub color: Vec3,
+    /// The opaque surface the ray hit.
     pub hit: Option<PixelHit>,
     /// Hard visibility per light, in scene order: 1 lit, 0 shadowed, 1 for a miss.
     pub visibility: Vec<f32>,
@@ -112,7 +120,7 @@ pub struct Frame {
     /// Pixels where the GPU may legitimately differ (silhouettes, facets, cone, range
     /// and terminator edges, shadow edges): compare only where this is false.
     pub discontinuity: Vec<bool>,
-    /// The surface the ray through each pixel centre hit.
+    /// The opaque surface the ray through each pixel centre hit.
     pub hits: Vec<Option<PixelHit>>,
     /// `light_visibility[light][pixel]`: hard visibility at the pixel centre's hit, 1 lit,
     /// 0 shadowed, 1 for misses and for lights without shadows. Evaluated wherever the
@@ -140,7 +148,8 @@ impl<'a> Reference<'a> {
 
     /// Per-ray buffers for this scene's primary rays.
     fn scratch(&self) -> Scratch {
-        Scratch::new(self.scene.lights.len(), !self.mirrors.is_empty())
+        let lights = self.scene.lights.len();
+        Scratch::new(lights, !self.mirrors.is_empty(), self.world.transparent)
     }
 
     pub fn scene(&self) -> &Scene {
@@ -167,7 +176,7 @@ impl<'a> Reference<'a> {
     pub fn render(&self) -> Frame {
         let (width, height) = (self.scene.render.width, self.scene.render.height);
         let lights = self.scene.lights.len();
-        let stride = mask::pixel_stride(lights, !self.mirrors.is_empty());
+        let stride = mask::pixel_stride(lights, !self.mirrors.is_empty(), self.world.transparent);
         let msaa4 = self.scene.render.msaa == 4;
         let rows = parallel_rows(height, |y| {
             let mut row = Row::default();

@@ -1,7 +1,9 @@
-//! One primary ray: the nearest surface, its colour by docs/interface.md "Lighting, exactly",
-//! the hard visibility of every light at the hit point and the ray's mask key. On a planar
-//! mirror the colour also gets ks times what the reflected ray sees (`mirror.rs`, L1), which
-//! is shaded by `Reference::shade` too, with the reflected eye in place of the camera.
+//! One primary ray: the nearest opaque surface, its colour by docs/interface.md "Lighting,
+//! exactly", the hard visibility of every light at the hit point and the ray's mask key. On a
+//! planar mirror the colour also gets ks times what the reflected ray sees (`mirror.rs`, L1),
+//! which is shaded by `Reference::shade` too, with the reflected eye in place of the camera.
+//! The transparent surfaces in front are then composited over that colour, far to near
+//! (`transparency.rs`, T2-T4).
 //!
 //! I = emissive + I_a k_a + sum over lights of unshadowed(light, P_s, N_s, V_s) * visibility(P)
 //! - `eye` is the camera's position for primary rays and its mirror image e' for a ray a
@@ -18,10 +20,14 @@
 //!   per such light (planar_darken^k); visibility below stays the shadow test itself.
 //! - visibility(P) is always evaluated at the hit point itself: 1 for lights without
 //!   shadows (and for a planar light on a surface that is no planar receiver), otherwise
-//!   a shadow ray toward the light, blocked by any caster triangle (no culling), leaving from P offset by the shadow-ray epsilon along the geometric
-//!   normal, on the light's side.
+//!   a shadow ray toward the light, blocked by any caster triangle (no culling), leaving
+//!   from P offset by the shadow-ray epsilon along the geometric normal, on the light's side.
+//! - A transparent surface (k_t > 0) is lit unshadowed by `volume` and `planar` lights (so
+//!   never darkened either): those count at the depth of the opaque surface behind it
+//!   (docs/interface.md); `map` and `pcf` lights cast their shadow ray as anywhere else.
 
-use super::bvh::{Hit, Ray, Tri, CASTS_SHADOWS, CULL_BACK};
+use super::bvh::{Hit, Ray, Tri, CASTS_SHADOWS, CULL_BACK, TRANSPARENT};
+use super::transparency::Layers;
 use super::{mask, Reference};
 use crate::config::{REFERENCE_FRAGILE_JUMP, REFERENCE_FRAGILE_TOLERANCE, REFERENCE_LIT_SIDE};
 use crate::lighting::{
@@ -44,18 +50,23 @@ pub(super) struct Scratch {
     pub fragile: bool,
     /// The scratch of the ray a mirror reflects, made on the first mirror hit.
     pub reflected: Option<Box<Scratch>>,
+    /// The transparent surfaces along the pixel's rays; `None` in a scene without any.
+    pub layers: Option<Box<Layers>>,
 }
 
 impl Scratch {
-    /// For primary rays of a scene with `lights` lights and, if `mirrors`, planar mirrors.
-    pub fn new(lights: usize, mirrors: bool) -> Scratch {
+    /// For primary rays of a scene with `lights` lights and, if `mirrors`, planar mirrors
+    /// and, if `transparent`, transparent objects; `Scratch::new(lights, false, false)` is
+    /// one ray's.
+    pub fn new(lights: usize, mirrors: bool, transparent: bool) -> Scratch {
         Scratch {
             color: Vec3::ZERO,
             visibility: vec![1.0; lights],
             n_dot_l: vec![0.0; lights],
-            key: vec![0; mask::pixel_stride(lights, mirrors)],
+            key: vec![0; mask::pixel_stride(lights, mirrors, transparent)],
             fragile: false,
             reflected: None,
+            layers: transparent.then(|| Box::new(Layers::new(lights))),
         }
     }
 
@@ -85,36 +96,51 @@ pub(super) struct Surface {
 
 impl Reference<'_> {
     /// Traces the primary ray through `pixel` (pixel units, y down; centres at +0.5) and
-    /// fills `s`; returns the surface it hit.
+    /// fills `s`; returns the opaque surface it hit.
     pub(super) fn trace(&self, pixel: Vec2, s: &mut Scratch) -> Option<Surface> {
+        let Some((ray, t_min, t_max, cos)) = self.primary_ray(pixel) else {
+            s.miss(self.scene.render.background);
+            return None;
+        };
+        let dir = ray.dir;
+        let hit = self
+            .world
+            .bvh
+            .closest(&ray, t_min, t_max, |t| opaque(t) && facing(t, dir));
+        // Before the mirror's reflected ray, whose transparent surfaces count for the pixel.
+        if let Some(layers) = s.layers.as_deref_mut() {
+            layers.begin();
+        }
+        let surface = match hit {
+            Some(h) => {
+                let surface = self.shade(&ray, &h, self.scene.camera.position, cos, s);
+                if let Some(mirror) = self.mirror(surface.object) {
+                    self.add_reflection(mirror, &ray, &h, &surface, cos, s);
+                }
+                Some(surface)
+            }
+            None => {
+                s.miss(self.scene.render.background);
+                None
+            }
+        };
+        let t_opaque = hit.map_or(t_max, |h| h.t);
+        self.composite_primary(&ray, t_min, t_opaque, cos, s);
+        surface
+    }
+
+    /// The camera's ray through `pixel`, its parameter range and dot(dir, forward); `None`
+    /// where it leaves no further than the camera plane.
+    fn primary_ray(&self, pixel: Vec2) -> Option<(Ray, f32, f32, f32)> {
         let camera = &self.scene.camera;
         let dir = camera.ray_direction(pixel, self.scene.render.width, self.scene.render.height);
         // Near and far planes clip view depth t * cos, as the GPU's clip planes do.
         let cos = dir.dot(self.forward);
-        let hit = if cos > 0.0 {
-            let (t_min, t_max) = (
-                camera.near / cos,
-                camera.far.map_or(f32::INFINITY, |f| f / cos),
-            );
-            let ray = Ray::new(camera.position, dir);
-            // Opaque surfaces only: transparency (T2-T4) will collect the transparent hits in
-            // front of this one here and composite them far to near over its colour.
-            self.world
-                .bvh
-                .closest(&ray, t_min, t_max, |t| facing(t, dir))
-                .map(|h| (ray, h, cos))
-        } else {
-            None
-        };
-        let Some((ray, h, cos)) = hit else {
-            s.miss(self.scene.render.background);
-            return None;
-        };
-        let surface = self.shade(&ray, &h, camera.position, cos, s);
-        if let Some(mirror) = self.mirror(surface.object) {
-            self.add_reflection(mirror, &ray, &h, &surface, cos, s);
-        }
-        Some(surface)
+        (cos > 0.0).then(|| {
+            let t_min = camera.near / cos;
+            let t_max = camera.far.map_or(f32::INFINITY, |f| f / cos);
+            (Ray::new(camera.position, dir), t_min, t_max, cos)
+        })
     }
 
     /// Shades the hit `hit` of `ray` as seen from `eye` into `s` (its key's first
@@ -133,6 +159,7 @@ impl Reference<'_> {
         let object = &scene.objects[tri.object as usize];
         let world = &self.world.objects[tri.object as usize];
         let material = scene.material_of(object);
+        let transparent = material.is_transparent();
         let model = scene.shading_of(object);
         let b = hit.bary;
         let position = tri.v[0] * b[0] + tri.v[1] * b[1] + tri.v[2] * b[2];
@@ -172,8 +199,11 @@ impl Reference<'_> {
             // D1 shadows only receivers: on any other surface a planar light is unshadowed,
             // as the ash backend draws it (docs/interface.md, `receives_planar_shadows`).
             let planar = light.shadow == ShadowTechnique::Planar;
+            // Stencil shadows count at the opaque surface behind a transparent one.
+            let stencil = planar || light.shadow == ShadowTechnique::Volume;
             let unshadowed = light.shadow == ShadowTechnique::None
-                || (planar && !object.receives_planar_shadows);
+                || (planar && !object.receives_planar_shadows)
+                || (transparent && stencil);
             let visible = unshadowed || self.unblocked(position, tri.ng, light);
             // In the darken style a planar shadow keeps the light and darkens the whole
             // pixel instead (below); `visible` stays the shadow test, for the mask key.
@@ -242,6 +272,11 @@ impl Reference<'_> {
             t.flags & CASTS_SHADOWS != 0
         })
     }
+}
+
+/// Whether `t` can be a ray's opaque hit: transparent triangles are composited over it.
+pub(super) fn opaque(t: &Tri) -> bool {
+    t.flags & TRANSPARENT == 0
 }
 
 /// Whether a ray along `dir` may hit `t`: one-sided back faces are culled, as the

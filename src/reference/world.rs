@@ -1,8 +1,9 @@
 //! The scene in world space: every object's vertices placed by its model matrix, normals
 //! by the inverse transpose (renormalised), flat-shaded objects' polygons (centroid and
-//! Newell normal of the placed vertices), and one BVH over all triangles.
+//! Newell normal of the placed vertices), and one BVH over all triangles, flagged by their
+//! material and object (culling, shadow casting, transparency).
 
-use super::bvh::{Bvh, Tri, CASTS_SHADOWS, CULL_BACK};
+use super::bvh::{Bvh, Tri, CASTS_SHADOWS, CULL_BACK, TRANSPARENT};
 use crate::geometry::FlatPlane;
 use crate::scene::{Scene, Shading};
 use glam::{Mat3, Vec3};
@@ -22,6 +23,8 @@ pub struct WorldObject {
 pub struct World {
     pub objects: Vec<WorldObject>,
     pub bvh: Bvh,
+    /// Some triangle is [`TRANSPARENT`]: only then are transparent hits collected.
+    pub transparent: bool,
 }
 
 impl World {
@@ -58,6 +61,11 @@ impl World {
                     CASTS_SHADOWS
                 } else {
                     0
+                }
+                | if material.is_transparent() {
+                    TRANSPARENT
+                } else {
+                    0
                 };
             for t in 0..mesh.triangle_count() {
                 let v = mesh.triangle(t).map(|i| positions[i as usize]);
@@ -83,9 +91,11 @@ impl World {
             };
             objects.push(WorldObject { normals, flat });
         }
+        let transparent = tris.iter().any(|t| t.flags & TRANSPARENT != 0);
         World {
             objects,
             bvh: Bvh::build(tris),
+            transparent,
         }
     }
 }

@@ -93,6 +93,11 @@ fn bvh_agrees_with_brute_force_on_random_rays() {
                 _ => panic!("bvh {got:?} vs brute force {want:?} for {ray:?}"),
             }
             assert_eq!(bvh.any(&ray, 0.0, f32::INFINITY, |_| true), want.is_some());
+            let t_max = 3.0;
+            assert_eq!(
+                all_hits(&bvh, &ray, t_max),
+                brute_force_all(&tris, &ray, t_max)
+            );
             if let Some((t, _)) = want {
                 assert!(
                     !bvh.any(&ray, 0.0, t * 0.999, |_| true)
@@ -102,6 +107,27 @@ fn bvh_agrees_with_brute_force_on_random_rays() {
         }
         assert!(hits > 600, "too few rays hit: {hits}");
     }
+}
+
+/// Every hit below `t_max` as (t, triangle), sorted.
+fn all_hits(bvh: &Bvh, ray: &Ray, t_max: f32) -> Vec<(f32, u32)> {
+    let mut hits = vec![];
+    bvh.all_hits(ray, 0.0, t_max, |_| true, &mut hits);
+    let mut all: Vec<_> = hits
+        .iter()
+        .map(|h| (h.t, bvh.tris[h.index].triangle))
+        .collect();
+    all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    all
+}
+
+fn brute_force_all(tris: &[Tri], ray: &Ray, t_max: f32) -> Vec<(f32, u32)> {
+    let mut all: Vec<_> = tris
+        .iter()
+        .filter_map(|t| Some((intersect(ray, &t.v, 0.0, t_max)?.0, t.triangle)))
+        .collect();
+    all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    all
 }
 
 fn brute_force_any(tris: &[Tri], ray: &Ray, t_max: f32) -> bool {

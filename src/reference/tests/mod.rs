@@ -5,6 +5,7 @@ mod mask;
 mod mirror;
 mod shading;
 mod shadows;
+mod transparency;
 
 use super::*;
 use crate::geometry::{primitives, Mesh};

@@ -1,0 +1,165 @@
+//! Transparent surfaces (T2-T4), as both backends composite them: over the colour C of a
+//! ray's opaque hit (with its mirror's reflection; the background on a miss), every
+//! transparent triangle the ray meets strictly in front of that hit, or up to the far plane
+//! on a miss, is laid one by one, farthest first (T4):
+//!
+//! - `interpolated` (T2): C = (1 - k_t) I' + k_t C;
+//! - `filtered` (T3): C = I' + k_t O_t C, per channel;
+//!
+//! with I' the surface's own lit value (`Reference::shade`, where `volume` and `planar`
+//! lights do not shadow it). Culling is the primary rays': one-sided back faces are skipped,
+//! two-sided surfaces count on both sides. Refraction is ignored (no T1).
+//!
+//! - Order: t descending; exact ties by object, then triangle index, ascending, so the
+//!   later object ends on top, as the later draw does on the GPU.
+//! - A ray through the shared edge of two triangles of one polygon may meet both: of hits
+//!   on the same object and polygon within [`SAME_POINT`] (relative) of each other only the
+//!   first in that order counts, as the rasteriser draws the edge once.
+//! - Along a ray a planar mirror reflects, the same between the mirror point and the
+//!   reflected opaque hit, the mirror itself excluded (`mirror.rs`).
+//! - Only the colour changes: hits, visibility and N.L stay the opaque hit's. Each surface's
+//!   mask key goes into the pixel key's last word, its `fragile` flag into the pixel's
+//!   (`mask.rs`).
+
+use super::bvh::{Hit, Ray, Tri};
+use super::shade::{facing, opaque, Scratch};
+use super::{mask, Reference};
+use crate::scene::{Material, Transparency};
+use glam::Vec3;
+use std::cmp::Ordering;
+
+/// Two hits of one polygon whose ray parameters differ by at most this fraction are the
+/// same point on its shared edge (the watertight test found it in both triangles).
+const SAME_POINT: f32 = 1e-5;
+
+/// The transparent surfaces along one pixel's rays, and the buffers to find and shade them.
+#[derive(Clone, Debug)]
+pub(super) struct Layers {
+    /// The hits along the ray being composited.
+    hits: Vec<Hit>,
+    /// Each surface's own shading I' and its key.
+    shading: Scratch,
+    /// FNV-1a over the keys of every surface composited so far; `None` before the first.
+    pub hash: Option<u32>,
+    /// One of those surfaces is fragile (`shade::fragile`).
+    pub fragile: bool,
+}
+
+impl Layers {
+    pub fn new(lights: usize) -> Layers {
+        Layers {
+            hits: vec![],
+            shading: Scratch::new(lights, false, false),
+            hash: None,
+            fragile: false,
+        }
+    }
+
+    /// Forgets the previous pixel's surfaces.
+    pub fn begin(&mut self) {
+        self.hash = None;
+        self.fragile = false;
+    }
+}
+
+/// A stretch of one ray along which transparent surfaces are composited.
+pub(super) struct Span<'r> {
+    pub ray: &'r Ray,
+    /// The open range of ray parameters: the opaque hit (or the far plane) ends it.
+    pub t: (f32, f32),
+    /// Where the surfaces are seen from: the camera, or its mirror image for a reflected ray.
+    pub eye: Vec3,
+    /// Turns a ray parameter into view depth.
+    pub cos_forward: f32,
+    /// The mirror a reflected ray leaves, which it never meets.
+    pub exclude: Option<u32>,
+}
+
+impl Reference<'_> {
+    /// Composites the transparent surfaces along the primary ray `ray` in (t_min, t_max)
+    /// over `s.color` and records them in `s`'s key and fragility; nothing in a scene
+    /// without transparency.
+    pub(super) fn composite_primary(
+        &self,
+        ray: &Ray,
+        t_min: f32,
+        t_max: f32,
+        cos_forward: f32,
+        s: &mut Scratch,
+    ) {
+        let Some(layers) = s.layers.as_deref_mut() else {
+            return;
+        };
+        let span = Span {
+            ray,
+            t: (t_min, t_max),
+            eye: self.scene.camera.position,
+            cos_forward,
+            exclude: None,
+        };
+        self.composite(&span, &mut s.color, layers);
+        s.fragile |= layers.fragile;
+        mask::set_layers(&mut s.key, layers.hash);
+    }
+
+    /// T4: lays every transparent surface along `span` over `color`, farthest first, and
+    /// feeds each one's key and fragility into `layers`.
+    pub(super) fn composite(&self, span: &Span, color: &mut Vec3, layers: &mut Layers) {
+        self.transparent_hits(span, &mut layers.hits);
+        for hit in &layers.hits {
+            let own = &mut layers.shading;
+            self.shade(span.ray, hit, span.eye, span.cos_forward, own);
+            let tri = &self.world.bvh.tris[hit.index];
+            let object = &self.scene.objects[tri.object as usize];
+            *color = over(self.scene.material_of(object), own.color, *color);
+            layers.hash = Some(mask::hash_layer(layers.hash, &own.key));
+            layers.fragile |= own.fragile;
+        }
+    }
+
+    /// The transparent triangles `span` meets, far to near, one per polygon and point.
+    fn transparent_hits(&self, span: &Span, hits: &mut Vec<Hit>) {
+        hits.clear();
+        let dir = span.ray.dir;
+        let accept = |t: &Tri| !opaque(t) && facing(t, dir) && Some(t.object) != span.exclude;
+        let (t_min, t_max) = span.t;
+        self.world
+            .bvh
+            .all_hits(span.ray, t_min, t_max, accept, hits);
+        if hits.len() < 2 {
+            return;
+        }
+        hits.sort_unstable_by(|a, b| self.far_to_near(a, b));
+        hits.dedup_by(|later, kept| self.same_point(later, kept));
+    }
+
+    /// T4's order: farther first; exact ties by object, then triangle, ascending.
+    fn far_to_near(&self, a: &Hit, b: &Hit) -> Ordering {
+        let id = |h: &Hit| {
+            let t = &self.world.bvh.tris[h.index];
+            (t.object, t.triangle)
+        };
+        b.t.total_cmp(&a.t).then_with(|| id(a).cmp(&id(b)))
+    }
+
+    /// Whether two hits are one point of one polygon, found in both triangles of its edge.
+    fn same_point(&self, a: &Hit, b: &Hit) -> bool {
+        let (ta, tb) = (&self.world.bvh.tris[a.index], &self.world.bvh.tris[b.index]);
+        if ta.object != tb.object || (a.t - b.t).abs() > SAME_POINT * a.t.abs().max(b.t.abs()) {
+            return false;
+        }
+        let mesh = &self.scene.objects[ta.object as usize].mesh;
+        mesh.polygon(ta.triangle as usize) == mesh.polygon(tb.triangle as usize)
+    }
+}
+
+/// One transparent surface of `material`, lit value `own`, over the colour `behind`.
+fn over(material: &Material, own: Vec3, behind: Vec3) -> Vec3 {
+    let k_t = material.transmission;
+    match material.transparency {
+        // T2
+        Transparency::Interpolated => (1.0 - k_t) * own + k_t * behind,
+        // T3, per channel
+        Transparency::Filtered => own + k_t * material.filter * behind,
+    }
+}
