@@ -18,7 +18,7 @@ msaa = 4
 encoding = "linear"
 tonemap = "aces"
 shadow_volume_method = "auto"
-transparency_order = "exact"
+transparency_order = "sorted"
 planar_style = "darken"
 planar_darken = 0.25
 planar_clip = false
@@ -120,12 +120,25 @@ fn a_scene_with_every_key_reads_every_value() {
             encoding: Encoding::Linear,
             tonemap: Tonemap::Aces,
             shadow_volume_method: VolumeMethod::Auto,
-            transparency_order: TransparencyOrder::Exact,
+            // The default: "exact" needs msaa = 1 (read below, and refused with 4).
+            transparency_order: TransparencyOrder::Sorted,
             planar_style: PlanarStyle::Darken,
             planar_darken: 0.25,
             planar_clip: false,
             planar_lift: false,
         }
+    );
+    let exact = FULL
+        .replace("msaa = 4", "msaa = 1")
+        .replace("\"sorted\"", "\"exact\"");
+    assert_eq!(
+        parse(&exact).unwrap().render.transparency_order,
+        TransparencyOrder::Exact
+    );
+    let refused = parse(&FULL.replace("\"sorted\"", "\"exact\"")).unwrap_err();
+    assert_eq!(
+        refused.to_string(),
+        "scene.toml:11: render.transparency_order: \"exact\" needs msaa = 1 (layers are peeled per pixel, not per sample)"
     );
     let c = s.camera;
     assert_eq!(
