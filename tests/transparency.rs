@@ -343,3 +343,28 @@ fn a_glass_sphere_in_front_of_a_mirror_and_in_it_match_the_reference() {
         assert_matches_reference(&format!("glass and mirror, {order:?}"), &s, 2, 4_000, 0.12);
     }
 }
+
+/// The shipped scene (interpolated and filtered panes, a crossed pair, a sorted bubble) on
+/// both backends, and under `sorted` visibly wrong where the pair crosses.
+#[test]
+fn the_glass_scene_matches_the_reference() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/glass.toml");
+    let mut s = senka::scene::load(&path).expect("assets/scenes/glass.toml loads");
+    s.apply(&Overrides {
+        width: Some(200),
+        height: Some(150),
+        ..Overrides::default()
+    });
+    assert_eq!(s.render.transparency_order, TransparencyOrder::Exact);
+    let (_, reference, c) =
+        assert_matches_reference("assets/scenes/glass.toml", &s, 2, 12_000, 0.15);
+    println!("assets/scenes/glass.toml at 200x150: {c}");
+    s.render.transparency_order = TransparencyOrder::Sorted;
+    let expected = reference.encode(s.render.tonemap, s.render.encoding);
+    let sorted = compare(&render(&s), &reference, &expected, 2);
+    println!("the same, sorted: {sorted}");
+    assert!(
+        sorted.over > 100,
+        "sorted must miss the crossed pair's order: {sorted}"
+    );
+}
