@@ -368,3 +368,40 @@ fn the_glass_scene_matches_the_reference() {
         "sorted must miss the crossed pair's order: {sorted}"
     );
 }
+
+/// Flat and Gouraud shading fetch their triangle's polygon or corners by primitive: a
+/// `sort = "triangles"` torus (its primitives reordered every frame) must still match the
+/// reference in every shading model, under `sorted` (flat through its geometry stage) and
+/// `exact` (depth EQUAL: flat per pixel).
+#[test]
+fn sorted_triangles_keep_their_own_facets_and_corners_in_every_shading_model() {
+    for order in [TransparencyOrder::Sorted, TransparencyOrder::Exact] {
+        for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
+            let mut s = backdrop();
+            s.render.shading = shading;
+            s.render.transparency_order = order;
+            s.camera = camera(Vec3::new(0.0, 1.6, 3.2), Vec3::ZERO);
+            let m = add_material(
+                &mut s,
+                Material {
+                    brdf: Brdf::Phong,
+                    ks: Vec3::splat(0.3),
+                    shininess: 12.0,
+                    two_sided: true,
+                    ..quad_material(Vec3::new(0.8, 0.4, 0.1), 0.45, None)
+                },
+            );
+            let o = add_object(
+                &mut s,
+                primitives::torus(0.8, 0.3, 24, 12),
+                Mat4::from_rotation_x(0.9),
+                m,
+            );
+            s.objects[o].casts_shadows = false;
+            s.objects[o].sort = SortMode::Triangles;
+            let name = format!("torus, sort = triangles, {shading:?}, {order:?}");
+            let max_masked = if shading == Shading::Flat { 0.45 } else { 0.3 };
+            assert_matches_reference(&name, &s, 2, 3_000, max_masked);
+        }
+    }
+}
