@@ -8,6 +8,7 @@ use glam::{Mat4, Vec2, Vec3};
 use std::sync::Arc;
 
 mod mirror;
+mod transparency;
 
 pub(super) fn light(shadow: ShadowTechnique, x: f32) -> Light {
     Light {
