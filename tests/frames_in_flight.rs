@@ -3,15 +3,19 @@
 //! - 200 frames of a scene whose shadowed lights move every frame, submitted two ahead,
 //!   each equal byte for byte to a single-frame render of the same state (what a race on a
 //!   per-frame ring would break, and a static scene would hide);
+//! - 60 frames of a camera circling sorted transparent surfaces, the same way;
 //! - a resize between two frames rebuilds the targets only, and gives a fresh render's image;
 //! - a second frame of the same scene uploads only per-frame data.
 
 mod common;
 
-use common::scenes::{moving_stage, moving_stage_at, shadow_stage, stage_light};
-use glam::Vec3;
+use common::scenes::{
+    add_material, add_object, moving_stage, moving_stage_at, shadow_stage, stage_light,
+};
+use glam::{Mat4, Vec3};
+use senka::geometry::primitives;
 use senka::render::{RenderOptions, Renderer};
-use senka::scene::{Scene, ShadowTechnique};
+use senka::scene::{Material, Scene, ShadowTechnique, SortMode, TransparencyOrder};
 use std::collections::VecDeque;
 
 /// A renderer of its own with validation and synchronisation validation on.
@@ -37,13 +41,19 @@ fn at_frame(base: &Scene, i: usize) -> Scene {
     moving_stage_at(base, i, 200)
 }
 
-#[test]
-fn two_hundred_moving_frames_in_flight_equal_single_renders() {
+/// `frames` frames of `state_of(i)`, submitted two ahead on one renderer, each compared
+/// byte for byte with a single-frame render of its state on another; returns the streaming
+/// renderer's counters.
+fn stream_equals_single_renders(
+    base: &Scene,
+    frames: usize,
+    state_of: impl Fn(usize) -> Scene,
+    what: &str,
+) -> senka::render::Counters {
     let mut stream = renderer();
     let mut single = Renderer::new(stream.context()).expect("second renderer");
-    let base = moving_scene(72);
     let options = RenderOptions::default();
-    let mut prepared = stream.prepare(&base).expect("prepare");
+    let mut prepared = stream.prepare(base).expect("prepare");
     let mut pending = VecDeque::new();
     let mut compared = 0;
     let mut check = |stream: &mut Renderer, (i, state, ticket): (usize, Scene, _)| {
@@ -58,12 +68,12 @@ fn two_hundred_moving_frames_in_flight_equal_single_renders() {
             .count();
         assert_eq!(
             differing, 0,
-            "frame {i}: {differing} pixels differ from a single-frame render of its state"
+            "{what}, frame {i}: {differing} pixels differ from a single-frame render of its state"
         );
         compared += 1;
     };
-    for i in 0..200 {
-        let state = at_frame(&base, i);
+    for i in 0..frames {
+        let state = state_of(i);
         let ticket = stream
             .submit(&mut prepared, &state, &options, true)
             .expect("submit");
@@ -76,9 +86,16 @@ fn two_hundred_moving_frames_in_flight_equal_single_renders() {
     while let Some(p) = pending.pop_front() {
         check(&mut stream, p);
     }
-    assert_eq!(compared, 200);
-    assert_no_messages(&stream, "200 frames in flight");
-    let c = stream.counters();
+    assert_eq!(compared, frames);
+    assert_no_messages(&stream, what);
+    stream.counters()
+}
+
+#[test]
+fn two_hundred_moving_frames_in_flight_equal_single_renders() {
+    let base = moving_scene(72);
+    let c =
+        stream_equals_single_renders(&base, 200, |i| at_frame(&base, i), "200 frames in flight");
     println!("200 frames in flight: {c:?}");
     assert_eq!(
         (
@@ -90,6 +107,49 @@ fn two_hundred_moving_frames_in_flight_equal_single_renders() {
         (1, 1, 1, 1),
         "one upload of everything a moving light does not change"
     );
+}
+
+/// T4 per frame: the camera circles a two-sided glass torus whose triangles are sorted far
+/// to near (`sort = "triangles"`) and a glass pane, under `exact`, so every frame writes its
+/// own sorted index list and order while the previous frame may still read its own.
+#[test]
+fn transparent_frames_in_flight_sort_their_own_triangles() {
+    let mut base = moving_scene(64);
+    base.render.transparency_order = TransparencyOrder::Exact;
+    let glass = add_material(
+        &mut base,
+        Material {
+            kd: Vec3::new(0.2, 0.5, 0.8),
+            ka: Vec3::new(0.2, 0.5, 0.8),
+            transmission: 0.6,
+            two_sided: true,
+            ..Material::default()
+        },
+    );
+    let torus = add_object(
+        &mut base,
+        primitives::torus(0.6, 0.2, 24, 12),
+        Mat4::from_translation(Vec3::new(0.2, 1.0, 0.9)) * Mat4::from_rotation_x(1.1),
+        glass,
+    );
+    base.objects[torus].casts_shadows = false;
+    base.objects[torus].sort = SortMode::Triangles;
+    let pane = add_object(
+        &mut base,
+        primitives::plane(glam::Vec2::splat(1.5)),
+        Mat4::from_translation(Vec3::new(-0.3, 0.9, 1.4)) * Mat4::from_rotation_x(1.4),
+        glass,
+    );
+    base.objects[pane].casts_shadows = false;
+    let state_of = |i: usize| {
+        let mut s = at_frame(&base, i);
+        let t = std::f32::consts::TAU * i as f32 / 60.0;
+        s.camera.position = Vec3::new(3.0 * t.sin(), 3.0, 3.0 * t.cos());
+        s
+    };
+    let c = stream_equals_single_renders(&base, 60, state_of, "60 transparent frames in flight");
+    println!("60 transparent frames in flight: {c:?}");
+    assert_eq!((c.scene_uploads, c.target_builds), (1, 1), "{c:?}");
 }
 
 #[test]
