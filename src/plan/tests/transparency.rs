@@ -149,19 +149,19 @@ fn transparency_is_the_last_lit_step_and_needs_the_hdr_target() {
 fn exact_peels_at_most_the_configured_layers() {
     let mut s = with_panes();
     s.render.transparency_order = TransparencyOrder::Exact;
-    let (packet, plan) = plan(&s, &RenderOptions::default());
+    let (packet, steps) = plan(&s, &RenderOptions::default());
     // Three quads of two triangles: at most six layers anywhere.
     assert_eq!(packet.peel_layers, 6);
-    assert!(plan.needs_peel_layer());
+    assert!(steps.needs_peel_layer());
     let sphere = s.objects[1].clone();
     s.objects.push(Object {
         material: 1,
         casts_shadows: false,
         ..sphere
     });
-    let (packet, plan) = plan(&s, &RenderOptions::default());
+    let (packet, steps) = plan(&s, &RenderOptions::default());
     assert_eq!(packet.peel_layers, crate::config::TRANSPARENCY_PEEL_LAYERS);
-    assert!(plan
+    assert!(steps
         .names(&packet)
         .any(|n| n == "lighting: 4 transparent, 8 layers peeled"));
 }
