@@ -19,4 +19,5 @@ pub mod render;
 pub mod scene;
 pub mod spec;
 pub mod vk;
+pub mod window;
 pub use error::{Error, Result};

@@ -1,6 +1,8 @@
 //! The `senka` command line (docs/interface.md "Command line").
 
 mod bench;
+#[cfg(feature = "window")]
+mod view;
 
 use anyhow::{bail, Result};
 use clap::{Parser, Subcommand};
@@ -31,6 +33,9 @@ enum Command {
     Render(RenderArgs),
     /// Times frames of a scene (medians) on each backend.
     Bench(bench::BenchArgs),
+    /// Shows a scene in a window, every technique switchable live (keys: F1 or --help).
+    #[cfg(feature = "window")]
+    View(view::ViewArgs),
 }
 
 #[derive(clap::Args)]
@@ -112,6 +117,8 @@ fn main() -> ExitCode {
         Some(Command::Info(args)) => info(&args),
         Some(Command::Render(args)) => render(&args),
         Some(Command::Bench(args)) => bench::run(&args),
+        #[cfg(feature = "window")]
+        Some(Command::View(args)) => view::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

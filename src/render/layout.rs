@@ -29,12 +29,13 @@ pub const FRAME_BINDINGS: [Binding; 8] = [
     Binding::Storage, // 7 sorted triangles' mesh indices (T4)
 ];
 
-pub const TARGET_BINDINGS: [Binding; 5] = [
+pub const TARGET_BINDINGS: [Binding; 6] = [
     Binding::Texture, // 0 HDR target
     Binding::Texture, // 1 G-buffer a
     Binding::Texture, // 2 G-buffer b
     Binding::Texture, // 3 reflection target (L1 mirrors)
     Binding::Texture, // 4 peel layer (T4 exact)
+    Binding::Texture, // 5 encoded image (a window's present pass)
 ];
 
 pub const DRAW_BINDINGS: [Binding; 2] = [

@@ -24,7 +24,7 @@ use crate::plan::{
     refuse_or_warn_unbuilt, AtlasDesc, FramePacket, FramePlan, SceneData, Step, VolumeGeometry,
 };
 use crate::scene::{Scene, ShadowTechnique};
-use crate::vk::{Context, Image};
+use crate::vk::{Context, Image, Semaphore, Swapchain};
 use crate::{Error, Result};
 use clip::VULKAN_CLIP;
 use frames::FrameSlot;
@@ -34,6 +34,16 @@ use resources::{SceneBuffers, TargetSize, Targets, VolumeBuffers};
 use std::collections::VecDeque;
 use std::sync::Arc;
 use std::time::Instant;
+
+/// Where a frame is presented: swapchain image `index`, acquired with `acquired`
+/// signalled when it may be drawn.
+pub struct Presentation<'a> {
+    pub swapchain: &'a Swapchain,
+    pub index: u32,
+    pub acquired: &'a Semaphore,
+    /// The presented image is read back too (`RenderOutput::pixels`).
+    pub screenshot: bool,
+}
 
 /// Frames the CPU may record ahead of the GPU.
 pub const FRAMES_IN_FLIGHT: usize = 2;
@@ -97,6 +107,8 @@ struct InFlight {
     width: u32,
     height: u32,
     readback: bool,
+    /// The readback holds a B8G8R8A8 swapchain image.
+    bgr: bool,
     stencil: bool,
     started: Instant,
     cpu_ms: Vec<(String, f64)>,
@@ -204,6 +216,44 @@ impl Renderer {
         options: &RenderOptions,
         readback: bool,
     ) -> Result<FrameTicket> {
+        self.submit_to(prepared, scene, options, readback, None)
+    }
+
+    /// The frame slot the next submit takes.
+    pub fn next_slot(&self) -> usize {
+        (self.next_frame % FRAMES_IN_FLIGHT as u64) as usize
+    }
+
+    /// Waits for the frame that last used the slot the next submit takes: after this, the
+    /// semaphore a window acquires its next image with is free again.
+    pub fn wait_for_next_slot(&mut self) -> Result<()> {
+        self.collect(self.next_slot())
+    }
+
+    /// [`Renderer::submit`] into a window: the frame's encoded image is drawn onto the
+    /// acquired swapchain image, which is left ready to present (its `rendered` semaphore
+    /// signalled); with `present.screenshot` the presented image is read back for
+    /// `finish`. The caller presents it, and keeps the swapchain alive until the frame is
+    /// done (`wait_idle` before dropping it).
+    pub fn submit_presenting(
+        &mut self,
+        prepared: &mut PreparedScene,
+        scene: &Scene,
+        options: &RenderOptions,
+        present: Presentation,
+    ) -> Result<FrameTicket> {
+        let readback = present.screenshot;
+        self.submit_to(prepared, scene, options, readback, Some(present))
+    }
+
+    fn submit_to(
+        &mut self,
+        prepared: &mut PreparedScene,
+        scene: &Scene,
+        options: &RenderOptions,
+        readback: bool,
+        present: Option<Presentation>,
+    ) -> Result<FrameTicket> {
         let started = Instant::now();
         if !prepared.matches(scene) {
             return Err(Error::Unsupported(
@@ -285,6 +335,16 @@ impl Renderer {
         }
         self.pipelines
             .prepare(&self.layouts.pipeline, &plan, packet)?;
+        if let Some(p) = &present {
+            if (p.swapchain.width, p.swapchain.height) != (output.width, output.height) {
+                return Err(Error::Unsupported(format!(
+                    "a {}x{} frame cannot be presented on a {}x{} swapchain",
+                    output.width, output.height, p.swapchain.width, p.swapchain.height
+                )));
+            }
+            self.pipelines
+                .present(&self.layouts.pipeline, p.swapchain.format)?;
+        }
         let pipelines_ms = t.elapsed().as_secs_f64() * 1e3;
 
         let t = Instant::now();
@@ -319,19 +379,37 @@ impl Renderer {
             sorted_indices: &slot.sorted_indices,
             targets: &targets,
             atlas,
-            readback: slot.readback.as_ref().filter(|_| readback),
+            // A window's screenshot is copied from the presented image instead.
+            readback: slot
+                .readback
+                .as_ref()
+                .filter(|_| readback && present.is_none()),
             stencil_readback: slot.stencil_readback.as_ref().filter(|_| stencil),
             background_code: [bg[0] as u32, bg[1] as u32, bg[2] as u32, 255],
         };
         let timestamps = &mut slot.timestamps;
+        let onto = present.as_ref().map(|p| {
+            let image = &p.swapchain.images[p.index as usize];
+            let pipeline = self.pipelines.present_built(p.swapchain.format);
+            let screenshot = slot.readback.as_ref().filter(|_| p.screenshot);
+            (image, pipeline, screenshot)
+        });
+        let sync = present
+            .as_ref()
+            .map(|p| (p.acquired, &p.swapchain.rendered[p.index as usize]));
         // SAFETY: what the frame records is kept until the slot's fence: the scene buffers,
         // targets, atlas and volume buffers by the `slot.keep` calls just below (before the
         // slot can be waited for again), the slot's own buffers, sets and query pool by the
         // slot, and the pipelines, layouts, samplers and `no_atlas` by the renderer, whose
-        // Drop waits for every slot first (and `pipelines.prepare` only adds pipelines).
+        // Drop waits for every slot first (and `pipelines.prepare` only adds pipelines); a
+        // window's swapchain image and semaphores by the caller (`submit_presenting`).
         unsafe {
-            slot.recorder
-                .submit(|cmd| execute::record(cmd, &plan, packet, &resources, timestamps))?
+            slot.recorder.submit_synced(sync, |cmd| {
+                execute::record(cmd, &plan, packet, &resources, timestamps);
+                if let Some((image, pipeline, screenshot)) = onto {
+                    passes::present::record(cmd, pipeline, &targets.encoded, image, screenshot);
+                }
+            })?
         };
         let record_ms = t.elapsed().as_secs_f64() * 1e3;
         slot.keep(prepared.buffers.clone());
@@ -351,6 +429,9 @@ impl Renderer {
             width: output.width,
             height: output.height,
             readback,
+            bgr: present
+                .as_ref()
+                .is_some_and(|p| p.swapchain.format == crate::vk::Format::B8G8R8A8_UNORM),
             stencil,
             started,
             cpu_ms: vec![
@@ -425,7 +506,10 @@ impl Renderer {
                 .mapped()
                 .chunks_exact(4)
                 .take((f.width * f.height) as usize)
-                .map(|p| [p[0], p[1], p[2]])
+                .map(|p| match f.bgr {
+                    true => [p[2], p[1], p[0]],
+                    false => [p[0], p[1], p[2]],
+                })
                 .collect(),
             _ => vec![],
         };

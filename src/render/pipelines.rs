@@ -13,7 +13,9 @@ use crate::config::{
 };
 use crate::plan::{DrawGroup, FramePacket, FramePlan, LightSet, Output, Step, Surfaces};
 use crate::scene::Transparency;
-use crate::vk::{formats, Blend, ColorTarget, Context, Pipeline, PipelineDesc, PipelineLayout};
+use crate::vk::{
+    formats, Blend, ColorTarget, Context, Format, Pipeline, PipelineDesc, PipelineLayout,
+};
 use crate::Result;
 use std::collections::HashMap;
 
@@ -162,6 +164,8 @@ pub struct Pipelines {
     mirror: HashMap<(u32, OutputVariant), MirrorFixed>,
     /// T4 `exact`, by whether the view is a mirror's.
     peel: HashMap<(bool, OutputVariant), PeelFixed>,
+    /// A window's present pass, by swapchain format.
+    present: HashMap<Format, Pipeline>,
     /// D1's flattened casters without the clip or the lift (`planar_clip`, `planar_lift`),
     /// by sample count, clip and lift.
     planar_without: HashMap<(u32, bool, bool), Pipeline>,
@@ -180,6 +184,7 @@ impl Pipelines {
             fixed: HashMap::new(),
             mirror: HashMap::new(),
             peel: HashMap::new(),
+            present: HashMap::new(),
             planar_without: HashMap::new(),
             lit: HashMap::new(),
         })
@@ -192,6 +197,24 @@ impl Pipelines {
     /// The mirror pipelines, built when a plan draws a reflection.
     pub fn mirror(&self, samples: u32, output: OutputVariant) -> Option<&MirrorFixed> {
         self.mirror.get(&(samples, output))
+    }
+
+    /// The present pass onto a swapchain image of `format`, built on first use.
+    pub fn present(&mut self, layout: &PipelineLayout, format: Format) -> Result<&Pipeline> {
+        if !self.present.contains_key(&format) {
+            let desc = PipelineDesc::fullscreen()
+                .named("present")
+                .shaders(shaders::FULLSCREEN_VERT, Some(shaders::PRESENT_FRAG))
+                .targets(&[ColorTarget::written(format, Blend::None)], None, 1);
+            let p = Pipeline::new(&self.ctx, layout, &desc)?;
+            self.present.insert(format, p);
+        }
+        Ok(&self.present[&format])
+    }
+
+    /// The present pipeline of `format`, once [`Pipelines::present`] built it.
+    pub fn present_built(&self, format: Format) -> &Pipeline {
+        &self.present[&format]
     }
 
     /// The depth-peeling pipelines, built when a plan peels (`in_mirror`: a reflected view's).

@@ -175,6 +175,7 @@ impl Targets {
         if let Some(p) = &peel {
             set.write_texture(4, p);
         }
+        set.write_texture(5, &encoded);
         Ok(Targets {
             size,
             hdr,

@@ -46,6 +46,8 @@ pub const TRANSPARENT_PER_VERTEX_FRAG: &[u8] = spirv!("transparent.frag.PER_VERT
 // T4 `exact`: a layer's farthest depth, and that depth stored as the scene's.
 pub const PEEL_DEPTH_FRAG: &[u8] = spirv!("peel_depth.frag");
 pub const PEEL_STORE_FRAG: &[u8] = spirv!("peel_store.frag");
+// A window's present pass: the encoded codes onto a UNORM swapchain image.
+pub const PRESENT_FRAG: &[u8] = spirv!("present.frag");
 pub const DEFERRED_LIGHTING_FRAG: &[u8] = spirv!("deferred_lighting.frag");
 pub const DEFERRED_ENCODE_FRAG: &[u8] = spirv!("deferred_encode.frag");
 pub const ENCODE_FRAG: &[u8] = spirv!("encode.frag");

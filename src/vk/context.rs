@@ -20,6 +20,9 @@ pub struct ContextOptions {
     /// wins). `None` takes the environment variable SENKA_DEVICE, and without it the best
     /// device (a discrete GPU first, lavapipe last).
     pub device: Option<String>,
+    /// Window presentation: VK_KHR_surface with every window system's surface extension
+    /// the loader offers, and VK_KHR_swapchain on the device (`senka view`).
+    pub presentation: bool,
 }
 
 /// The environment variable that picks the device when [`ContextOptions::device`] is `None`.
@@ -48,7 +51,6 @@ pub(crate) struct Shared {
     pub entry: ash::Entry,
     pub instance: ash::Instance,
     pub messenger: Option<Messenger>,
-    #[allow(dead_code)] // window surfaces query it
     pub physical: vk::PhysicalDevice,
     pub device: ash::Device,
     pub queue: vk::Queue,
@@ -65,6 +67,8 @@ pub(crate) struct Shared {
     pub index: usize,
     /// Objects created through vk/ and not yet destroyed ([`Context::live`]).
     pub live: Counts,
+    /// Made with `ContextOptions::presentation`: surfaces and swapchains can be made.
+    pub presentation: bool,
 }
 
 impl Shared {
@@ -106,7 +110,7 @@ impl Context {
         // SAFETY: loading the system Vulkan loader; failure is reported, not assumed.
         let entry = unsafe { ash::Entry::load() }
             .map_err(|e| Error::NoDevice(format!("cannot load libvulkan: {e}")))?;
-        let (instance, names) = create_instance(&entry, validation)?;
+        let (instance, names) = create_instance(&entry, validation, options.presentation)?;
         let messenger = if validation {
             Some(Messenger::new(&entry, &instance)?)
         } else {
@@ -119,7 +123,7 @@ impl Context {
             .filter(|w| !w.trim().is_empty());
         let chosen = choose_physical_device(&instance, wanted.as_deref()).and_then(|c| {
             let format = choose_depth_stencil_format(&instance, c.physical)?;
-            let device = create_device(&instance, c.physical, c.family)?;
+            let device = create_device(&instance, c.physical, c.family, options.presentation)?;
             Ok((c, format, device))
         });
         let (chosen, depth_stencil_format, device) = match chosen {
@@ -170,6 +174,7 @@ impl Context {
                 devices,
                 index,
                 live: Counts::default(),
+                presentation: options.presentation,
             }),
         };
         ctx.name(ctx.shared.queue, "senka queue");
@@ -274,7 +279,11 @@ impl Context {
 /// The instance, with VK_EXT_debug_utils whenever the loader offers it (object names for
 /// debuggers and validation messages) and the validation layer when asked for.
 /// Returns whether debug_utils is enabled.
-fn create_instance(entry: &ash::Entry, validation: bool) -> Result<(ash::Instance, bool)> {
+fn create_instance(
+    entry: &ash::Entry,
+    validation: bool,
+    presentation: bool,
+) -> Result<(ash::Instance, bool)> {
     let app = vk::ApplicationInfo::default()
         .application_name(c"senka")
         .engine_name(c"senka")
@@ -306,6 +315,24 @@ fn create_instance(entry: &ash::Entry, validation: bool) -> Result<(ash::Instanc
         return Err(Error::MissingInstanceSupport(
             "validation was requested but the Vulkan loader lacks VK_EXT_debug_utils (for its messages): update libvulkan1".into(),
         ));
+    }
+    if presentation {
+        let offers = |name: &std::ffi::CStr| {
+            offered
+                .iter()
+                .any(|e| e.extension_name_as_c_str() == Ok(name))
+        };
+        if !offers(ash::khr::surface::NAME) {
+            return Err(Error::MissingInstanceSupport(
+                "a window needs VK_KHR_surface, which the Vulkan loader lacks".into(),
+            ));
+        }
+        extensions.push(ash::khr::surface::NAME.as_ptr());
+        for name in super::surface::PLATFORM_SURFACE_EXTENSIONS {
+            if offers(name) {
+                extensions.push(name.as_ptr());
+            }
+        }
     }
     let info = vk::InstanceCreateInfo::default()
         .application_info(&app)
@@ -469,6 +496,7 @@ fn create_device(
     instance: &ash::Instance,
     pd: vk::PhysicalDevice,
     family: u32,
+    presentation: bool,
 ) -> Result<ash::Device> {
     // SAFETY: a feature query on a live physical device.
     let supported = unsafe { instance.get_physical_device_features(pd) };
@@ -508,9 +536,14 @@ fn create_device(
     let queues = [vk::DeviceQueueCreateInfo::default()
         .queue_family_index(family)
         .queue_priorities(&priorities)];
+    let extensions: Vec<_> = match presentation {
+        true => vec![ash::khr::swapchain::NAME.as_ptr()],
+        false => vec![],
+    };
     let info = vk::DeviceCreateInfo::default()
         .queue_create_infos(&queues)
         .enabled_features(&features)
+        .enabled_extension_names(&extensions)
         .push_next(&mut v13);
     // SAFETY: every pointer in `info` outlives the call.
     check("vkCreateDevice", unsafe {

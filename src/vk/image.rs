@@ -110,7 +110,8 @@ impl ImageDesc {
         ImageDesc::gbuffer(width, height, formats::PEEL)
     }
 
-    /// The finished 8-bit image ([`formats::ENCODED`]).
+    /// The finished 8-bit image ([`formats::ENCODED`]), copied to the host or (a window's)
+    /// read by the present pass.
     pub fn encoded_color(width: u32, height: u32) -> ImageDesc {
         ImageDesc {
             format: formats::ENCODED,
@@ -118,7 +119,28 @@ impl ImageDesc {
             height,
             layers: 1,
             samples: 1,
-            usage: vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+            usage: vk::ImageUsageFlags::COLOR_ATTACHMENT
+                | vk::ImageUsageFlags::TRANSFER_SRC
+                | vk::ImageUsageFlags::SAMPLED,
+            aspect: vk::ImageAspectFlags::COLOR,
+            array: false,
+        }
+    }
+
+    /// A swapchain's image: the surface's format, the usage it was made with.
+    pub fn swapchain(
+        width: u32,
+        height: u32,
+        format: Format,
+        usage: vk::ImageUsageFlags,
+    ) -> ImageDesc {
+        ImageDesc {
+            format,
+            width,
+            height,
+            layers: 1,
+            samples: 1,
+            usage,
             aspect: vk::ImageAspectFlags::COLOR,
             array: false,
         }
@@ -147,6 +169,8 @@ pub struct Image {
     /// One 2D view per layer of an array image, for rendering into a single layer.
     pub(crate) layer_views: Vec<vk::ImageView>,
     allocation: Option<Allocation>,
+    /// Made by someone else (a swapchain's): only its view is destroyed here.
+    external: bool,
     pub desc: ImageDesc,
     /// The last recorded use ([`ImageUse`] as u8), for the next barrier.
     last_use: AtomicU8,
@@ -218,6 +242,7 @@ impl Image {
             view: vk::ImageView::null(),
             layer_views: vec![],
             allocation: Some(allocation),
+            external: false,
             desc,
             last_use: AtomicU8::new(ImageUse::Undefined as u8),
         };
@@ -241,6 +266,34 @@ impl Image {
                 image.layer_views.push(v);
             }
         }
+        Ok(image)
+    }
+
+    /// An image someone else owns (a swapchain's), with a view of its own.
+    pub(crate) fn external(
+        ctx: &Context,
+        raw: vk::Image,
+        desc: ImageDesc,
+        name: &str,
+    ) -> Result<Image> {
+        let mut image = Image {
+            shared: ctx.shared.clone(),
+            raw,
+            view: vk::ImageView::null(),
+            layer_views: vec![],
+            allocation: None,
+            external: true,
+            desc,
+            last_use: AtomicU8::new(ImageUse::Undefined as u8),
+        };
+        ctx.name(raw, name);
+        image.view = image.create_view(
+            ctx,
+            vk::ImageViewType::TYPE_2D,
+            0,
+            1,
+            &format!("{name} view"),
+        )?;
         Ok(image)
     }
 
@@ -299,6 +352,9 @@ impl Drop for Image {
                 self.shared.device.destroy_image_view(v, None);
                 self.shared.destroyed(Kind::ImageView);
             }
+        }
+        if self.external {
+            return;
         }
         if let Some(a) = self.allocation.take() {
             let _ = self.shared.allocator.lock().unwrap().free(a);

@@ -14,6 +14,8 @@ mod live;
 mod memory;
 mod pipeline;
 mod query;
+mod surface;
+mod swapchain;
 
 pub use ash::vk as raw;
 
@@ -39,6 +41,8 @@ pub use pipeline::{
     PUSH_CONSTANT_BYTES,
 };
 pub use query::Timestamps;
+pub use surface::Surface;
+pub use swapchain::{Acquired, PresentMode, Semaphore, Swapchain};
 
 use crate::Error;
 

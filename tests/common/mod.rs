@@ -34,6 +34,7 @@ pub fn validating_context() -> Context {
     Context::new(&ContextOptions {
         validation: true,
         device: Some("llvmpipe".into()),
+        presentation: false,
     }).unwrap_or_else(|e| {
         panic!("GPU tests need a Vulkan device and the validation layer: {e}\nfix: apt-get install mesa-vulkan-drivers vulkan-validationlayers")
     })

@@ -9,6 +9,7 @@ pub mod lighting;
 pub mod mirror;
 pub mod peel;
 pub mod planar_shadow;
+pub mod present;
 pub mod readback;
 pub mod shadow_map;
 pub mod shadow_volume;

@@ -2,7 +2,7 @@
 //! and waited for only when its results are needed or it is to be recorded again.
 
 use super::Cmd;
-use crate::vk::{check, live::Kind, Context};
+use crate::vk::{check, live::Kind, Context, Semaphore};
 use crate::Result;
 use ash::vk;
 
@@ -100,6 +100,22 @@ impl Recorder {
     /// fence, so the caller must: the renderer keeps an `Arc` of every shared resource in
     /// the frame slot, released only after the slot's wait (`render/frames.rs`).
     pub unsafe fn submit<R>(&mut self, f: impl FnOnce(&Cmd) -> R) -> Result<R> {
+        // SAFETY: the caller's duty is this call's.
+        unsafe { self.submit_synced(None, f) }
+    }
+
+    /// [`Recorder::submit`], the commands waiting for `sync.wait` before they write colour
+    /// attachments and signalling `sync.signal` when done (a swapchain image's acquire and
+    /// present).
+    ///
+    /// # Safety
+    ///
+    /// As [`Recorder::submit`]; the semaphores too stay alive until the submission is done.
+    pub unsafe fn submit_synced<R>(
+        &mut self,
+        sync: Option<(&Semaphore, &Semaphore)>,
+        f: impl FnOnce(&Cmd) -> R,
+    ) -> Result<R> {
         self.wait()?;
         let device = self.ctx.device();
         // SAFETY: the previous submission was waited for, so the pool is idle.
@@ -125,7 +141,26 @@ impl Recorder {
         unsafe {
             check("vkEndCommandBuffer", device.end_command_buffer(self.buffer))?;
             let buffers = [vk::CommandBufferSubmitInfo::default().command_buffer(self.buffer)];
-            let submit = vk::SubmitInfo2::default().command_buffer_infos(&buffers);
+            let waits: Vec<_> = sync
+                .iter()
+                .map(|(w, _)| {
+                    vk::SemaphoreSubmitInfo::default()
+                        .semaphore(w.raw)
+                        .stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
+                })
+                .collect();
+            let signals: Vec<_> = sync
+                .iter()
+                .map(|(_, s)| {
+                    vk::SemaphoreSubmitInfo::default()
+                        .semaphore(s.raw)
+                        .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)
+                })
+                .collect();
+            let submit = vk::SubmitInfo2::default()
+                .command_buffer_infos(&buffers)
+                .wait_semaphore_infos(&waits)
+                .signal_semaphore_infos(&signals);
             check(
                 "vkQueueSubmit2",
                 device.queue_submit2(self.ctx.shared.queue, &[submit], self.fence),

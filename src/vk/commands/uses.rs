@@ -23,6 +23,10 @@ pub enum ImageUse {
     FragmentRead,
     /// Copied from.
     TransferSrc,
+    /// Handed to the presentation engine (a swapchain image). Its stage is the colour
+    /// output's, where the acquire's semaphore is waited for: the next use's barrier then
+    /// chains after that wait.
+    Present,
 }
 
 /// Bytes per texel of a colour format a copy to a buffer reads (the formats of
@@ -32,6 +36,8 @@ pub(super) fn color_texel_bytes(format: vk::Format) -> u64 {
         vk::Format::R8G8B8A8_UINT
         | vk::Format::R8G8B8A8_UNORM
         | vk::Format::R8G8B8A8_SRGB
+        | vk::Format::B8G8R8A8_UNORM
+        | vk::Format::B8G8R8A8_SRGB
         | vk::Format::R32_SFLOAT => 4,
         vk::Format::R16G16B16A16_SFLOAT => 8,
         vk::Format::R32G32B32A32_UINT | vk::Format::R32G32B32A32_SFLOAT => 16,
@@ -92,6 +98,12 @@ impl ImageUse {
                 A::NONE,
                 vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
             ),
+            ImageUse::Present => (
+                S::COLOR_ATTACHMENT_OUTPUT,
+                A::NONE,
+                A::NONE,
+                vk::ImageLayout::PRESENT_SRC_KHR,
+            ),
         };
         UseInfo {
             stages,
@@ -113,6 +125,7 @@ impl ImageUse {
             ImageUse::DepthAttachment,
             ImageUse::FragmentRead,
             ImageUse::TransferSrc,
+            ImageUse::Present,
         ][v as usize]
     }
 }
