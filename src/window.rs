@@ -28,8 +28,8 @@ use crate::Result;
 use raw_window_handle::{RawDisplayHandle, RawWindowHandle};
 use std::sync::Arc;
 
-/// A window's surface, swapchain and acquire semaphores. Wait for the renderer
-/// (`Renderer::wait_idle`) before dropping it: frames in flight draw into its images.
+/// A window's surface, swapchain and acquire semaphores. Dropping it waits for the device
+/// (frames in flight draw into its images, presents wait on its semaphores).
 pub struct WindowFrames {
     ctx: Context,
     // Before the surface: a swapchain goes first.
@@ -44,6 +44,13 @@ pub struct WindowFrames {
     stale: bool,
     /// Swapchains made so far (the first one included).
     pub swapchain_builds: u64,
+}
+
+impl Drop for WindowFrames {
+    fn drop(&mut self) {
+        // Errors mean the device is lost, when nothing runs any more.
+        let _ = self.ctx.wait_idle();
+    }
 }
 
 impl WindowFrames {
@@ -100,8 +107,10 @@ impl WindowFrames {
         screenshot: bool,
     ) -> Result<Option<FrameTicket>> {
         if self.stale || self.swapchain.is_none() {
-            // Frames in flight may still draw into the old images.
+            // Frames in flight may still draw into the old images, and their presents
+            // still wait on the old semaphores.
             renderer.wait_idle()?;
+            self.ctx.wait_idle()?;
             let old = self.swapchain.take();
             self.swapchain =
                 Swapchain::new(&self.ctx, &self.surface, self.size, self.mode, old.as_ref())?;

@@ -24,8 +24,11 @@ struct Xvfb {
 
 impl Xvfb {
     fn start() -> Xvfb {
-        for n in 0..50 {
-            let number = 40 + (std::process::id() as usize + n) % 400;
+        // Tests of this binary run at once: each takes its own display number.
+        static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        for _ in 0..50 {
+            let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            let number = 40 + (7 * std::process::id() as usize + n) % 400;
             let socket = PathBuf::from(format!("/tmp/.X11-unix/X{number}"));
             if socket.exists() {
                 continue;
@@ -39,15 +42,20 @@ impl Xvfb {
                 .unwrap_or_else(|e| {
                     panic!("the viewer test needs Xvfb ({e})\nfix: apt-get install xvfb")
                 });
-            let started = Instant::now();
-            while !socket.exists() && started.elapsed() < Duration::from_secs(10) {
-                std::thread::sleep(Duration::from_millis(20));
-            }
-            assert!(socket.exists(), "Xvfb :{number} did not start");
-            return Xvfb {
+            let mut x = Xvfb {
                 child,
                 display: format!(":{number}"),
             };
+            let started = Instant::now();
+            while !socket.exists() && started.elapsed() < Duration::from_secs(10) {
+                if x.child.try_wait().ok().flatten().is_some() {
+                    break; // taken by another server after all: try the next number
+                }
+                std::thread::sleep(Duration::from_millis(20));
+            }
+            if socket.exists() && x.child.try_wait().ok().flatten().is_none() {
+                return x;
+            }
         }
         panic!("no free X display number for Xvfb");
     }
@@ -265,5 +273,54 @@ fn a_broken_edit_keeps_the_last_good_scene_and_a_good_one_is_reloaded() {
         pixels,
         headless(&scene, w, h),
         "the reloaded scene is what is shown"
+    );
+}
+
+/// Keys pressed during a run (scripted with --key-at, through the same handler as the
+/// keyboard) change what is presented: S (flat shading everywhere) and B (the first BRDF on
+/// every material) give the headless render of the scene so changed.
+#[test]
+fn keys_change_what_is_presented() {
+    let x = Xvfb::start();
+    let dir = tempfile::tempdir().unwrap();
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/default.toml");
+    let shot = dir.path().join("keys.png");
+    let out = view(
+        &x,
+        &[
+            path.to_str().unwrap(),
+            "--width",
+            "128",
+            "--height",
+            "96",
+            "--frames",
+            "20",
+            "--key-at",
+            "5:s",
+            "--key-at",
+            "6:B",
+            "--screenshot",
+            shot.to_str().unwrap(),
+        ],
+    )
+    .output()
+    .expect("senka view runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "senka view failed:\n{stderr}");
+    let (w, h, pixels) = screenshot(&shot);
+    let mut s = senka::scene::load(&path).unwrap();
+    s.apply(&Overrides {
+        width: Some(w),
+        height: Some(h),
+        shading: Some(senka::scene::Shading::Flat),
+        brdf: Some(senka::scene::Brdf::ALL[0]),
+        ..Overrides::default()
+    });
+    let expected = common::render(&s).pixels;
+    let unchanged = headless(&path, w, h);
+    assert_ne!(pixels, unchanged, "the keys changed the image");
+    assert_eq!(
+        pixels, expected,
+        "flat shading and the first BRDF, as --shading/--brdf give"
     );
 }

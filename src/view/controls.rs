@@ -42,6 +42,46 @@ pub const KEYS: &[(&str, &str)] = &[
     ("Esc, Q", "quit"),
 ];
 
+/// What a key does.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Action {
+    Quit,
+    Help,
+    NextLight,
+    /// The selected light moves by this many steps along x, y, z.
+    MoveLight(Vec3),
+    CycleShadow,
+    CycleShading,
+    CycleBrdf,
+    CycleDebug,
+    CycleTransparency,
+    Reset,
+}
+
+/// The action of a key by its name: a character (`"s"`, either case) or a named key as
+/// winit spells it (`"ArrowLeft"`, `"PageUp"`, `"F1"`, `"Escape"`).
+pub fn action(key: &str) -> Option<Action> {
+    let step = |x: f32, y: f32, z: f32| Action::MoveLight(Vec3::new(x, y, z));
+    Some(match key.to_ascii_lowercase().as_str() {
+        "escape" | "q" => Action::Quit,
+        "f1" => Action::Help,
+        "l" => Action::NextLight,
+        "arrowleft" => step(-1.0, 0.0, 0.0),
+        "arrowright" => step(1.0, 0.0, 0.0),
+        "arrowup" => step(0.0, 0.0, -1.0),
+        "arrowdown" => step(0.0, 0.0, 1.0),
+        "pageup" => step(0.0, 1.0, 0.0),
+        "pagedown" => step(0.0, -1.0, 0.0),
+        "t" => Action::CycleShadow,
+        "s" => Action::CycleShading,
+        "b" => Action::CycleBrdf,
+        "d" => Action::CycleDebug,
+        "o" => Action::CycleTransparency,
+        "r" => Action::Reset,
+        _ => return None,
+    })
+}
+
 /// The camera's orbit: yaw and pitch of the eye about the target, its distance.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Orbit {
@@ -174,6 +214,21 @@ impl Controls {
         *self = Controls::default();
     }
 
+    /// Does what a key asks, but quitting and printing the keys (the window's business).
+    pub fn perform(&mut self, action: Action, base: &Scene) {
+        match action {
+            Action::Quit | Action::Help => {}
+            Action::NextLight => self.next_light(base),
+            Action::MoveLight(step) => self.move_light(base, step),
+            Action::CycleShadow => self.cycle_shadow(base),
+            Action::CycleShading => self.cycle_shading(),
+            Action::CycleBrdf => self.cycle_brdf(),
+            Action::CycleDebug => self.cycle_debug(),
+            Action::CycleTransparency => self.cycle_transparency(base),
+            Action::Reset => self.reset(),
+        }
+    }
+
     /// The scene as the controls show it, and the render options (the debug view).
     pub fn apply(&self, base: &Scene) -> (Scene, RenderOptions) {
         let mut s = base.clone();
@@ -267,6 +322,78 @@ mod tests {
         controls.zoom(&c, 1.0);
         let o = controls.orbit.unwrap();
         assert!((o.distance - 0.9 * (c.position - c.target).length()).abs() < 1e-4);
+    }
+
+    fn two_lights() -> Scene {
+        let mut s = senka::scene::parse(
+            r#"
+[camera]
+position = [0.0, 2.0, 6.0]
+target = [0.0, 0.5, 0.0]
+[[light]]
+kind = "point"
+position = [1.0, 4.0, 1.0]
+shadow = "volume"
+[[light]]
+kind = "directional"
+direction = [0.0, -1.0, 0.0]
+[[object]]
+primitive = "cube"
+"#,
+            std::path::Path::new("test.toml"),
+        )
+        .expect("the test scene parses");
+        s.render.msaa = 1;
+        s
+    }
+
+    #[test]
+    fn every_key_in_the_table_does_what_it_says() {
+        let base = two_lights();
+        let after = |keys: &[&str]| {
+            let mut c = Controls::default();
+            for k in keys {
+                c.perform(action(k).unwrap_or_else(|| panic!("{k}: no action")), &base);
+            }
+            c.apply(&base)
+        };
+        let (s, _) = after(&["s"]);
+        assert_eq!(s.render.shading, Shading::Flat);
+        let (s, _) = after(&["B", "b"]);
+        assert!(s.materials.iter().all(|m| m.brdf == Brdf::ALL[1]));
+        // T cycles the selected light's technique from the file's (volume) on.
+        let (s, _) = after(&["t"]);
+        assert_eq!(s.lights[0].shadow, ShadowTechnique::None);
+        let (s, _) = after(&["l", "t"]);
+        assert_eq!(s.lights[1].shadow, ShadowTechnique::Planar);
+        let LightKind::Point { position } = after(&["ArrowRight", "PageUp"]).0.lights[0].kind
+        else {
+            panic!("a point light")
+        };
+        assert!(position.x > 1.0 && position.y > 4.0 && position.z == 1.0);
+        let (_, o) = after(&["d"]);
+        assert_eq!((o.debug, o.debug_light), (Some(DebugView::Stencil), 0));
+        let (_, o) = after(&["d", "d"]);
+        assert_eq!(o.debug, Some(DebugView::Normals));
+        let (s, _) = after(&["o"]);
+        assert_eq!(s.render.transparency_order, TransparencyOrder::Exact);
+        let (s, o) = after(&["s", "b", "t", "d", "o", "ArrowLeft", "r"]);
+        assert_eq!(o, RenderOptions::default());
+        assert_eq!(
+            (s.render, s.lights, s.materials, s.camera),
+            (
+                base.render.clone(),
+                base.lights.clone(),
+                base.materials.clone(),
+                base.camera
+            )
+        );
+        for (k, _) in KEYS.iter().filter(|(k, _)| k.len() == 1) {
+            assert!(action(k).is_some(), "{k}");
+        }
+        for k in ["F1", "Escape", "q", "ArrowUp", "ArrowDown", "PageDown"] {
+            assert!(action(k).is_some(), "{k}");
+        }
     }
 
     #[test]

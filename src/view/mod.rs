@@ -6,7 +6,7 @@
 mod controls;
 
 use anyhow::{anyhow, bail, Result};
-use controls::{Controls, KEYS};
+use controls::{Action, Controls, KEYS};
 use senka::output::Output;
 use senka::render::{PreparedScene, Renderer};
 use senka::scene::Scene;
@@ -18,7 +18,7 @@ use winit::application::ApplicationHandler;
 use winit::dpi::PhysicalSize;
 use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
-use winit::keyboard::{Key, NamedKey};
+use winit::keyboard::Key;
 use winit::raw_window_handle::{HasDisplayHandle, HasWindowHandle};
 use winit::window::{Window, WindowId};
 
@@ -45,6 +45,9 @@ pub struct ViewArgs {
     /// runs; repeatable).
     #[arg(long, value_parser = parse_resize)]
     resize_at: Vec<(u64, u32, u32)>,
+    /// FRAME:KEY: press that key at that frame (scripted runs; repeatable), e.g. 10:s.
+    #[arg(long, value_parser = parse_key)]
+    key_at: Vec<(u64, String)>,
     #[command(flatten)]
     device: crate::DeviceArg,
 }
@@ -55,6 +58,13 @@ fn parse_resize(s: &str) -> std::result::Result<(u64, u32, u32), String> {
     let (w, h) = size.split_once('x').ok_or_else(bad)?;
     let n = |v: &str| v.parse::<u32>().ok().filter(|&v| v > 0).ok_or_else(bad);
     Ok((frame.parse().map_err(|_| bad())?, n(w)?, n(h)?))
+}
+
+fn parse_key(s: &str) -> std::result::Result<(u64, String), String> {
+    let bad = || format!("{s}: expected FRAME:KEY with a key of the viewer's table, e.g. 10:s");
+    let (frame, key) = s.split_once(':').ok_or_else(bad)?;
+    controls::action(key).ok_or_else(bad)?;
+    Ok((frame.parse().map_err(|_| bad())?, key.to_string()))
 }
 
 fn keys_help() -> String {
@@ -196,17 +206,24 @@ impl App {
         let Some(r) = self.running.as_mut() else {
             return Ok(());
         };
-        if !r.prepared.matches(&self.base) {
-            r.renderer.wait_idle()?;
-            r.prepared = r.renderer.prepare(&self.base)?;
-        }
         let frame = r.presented + 1;
         for &(at, w, h) in &self.args.resize_at {
             if at == frame {
                 let _ = r.window.request_inner_size(PhysicalSize::new(w, h));
             }
         }
+        for (at, key) in &self.args.key_at {
+            if *at == frame {
+                let a = controls::action(key).expect("checked when parsed");
+                r.controls.perform(a, &self.base);
+            }
+        }
         let (scene, options) = r.controls.apply(&self.base);
+        // A reloaded file or another BRDF changes the uploaded meshes or materials.
+        if !r.prepared.matches(&scene) {
+            r.renderer.wait_idle()?;
+            r.prepared = r.renderer.prepare(&scene)?;
+        }
         let last = self.args.frames > 0 && frame >= self.args.frames;
         let shoot = last && self.screenshot.is_some();
         let drawn = r
@@ -255,31 +272,20 @@ impl App {
     }
 
     fn key(&mut self, el: &ActiveEventLoop, key: Key) {
-        let Some(r) = self.running.as_mut() else {
-            return;
+        let name = match key.as_ref() {
+            Key::Named(n) => format!("{n:?}"),
+            Key::Character(c) => c.to_string(),
+            _ => return,
         };
-        let (c, base) = (&mut r.controls, &self.base);
-        let step = |x: f32, y: f32, z: f32| glam::Vec3::new(x, y, z);
-        match key.as_ref() {
-            Key::Named(NamedKey::Escape) | Key::Character("q") => el.exit(),
-            Key::Named(NamedKey::F1) => print!("{}", keys_help()),
-            Key::Named(NamedKey::ArrowLeft) => c.move_light(base, step(-1.0, 0.0, 0.0)),
-            Key::Named(NamedKey::ArrowRight) => c.move_light(base, step(1.0, 0.0, 0.0)),
-            Key::Named(NamedKey::ArrowUp) => c.move_light(base, step(0.0, 0.0, -1.0)),
-            Key::Named(NamedKey::ArrowDown) => c.move_light(base, step(0.0, 0.0, 1.0)),
-            Key::Named(NamedKey::PageUp) => c.move_light(base, step(0.0, 1.0, 0.0)),
-            Key::Named(NamedKey::PageDown) => c.move_light(base, step(0.0, -1.0, 0.0)),
-            Key::Character(ch) => match ch.to_ascii_lowercase().as_str() {
-                "l" => c.next_light(base),
-                "t" => c.cycle_shadow(base),
-                "s" => c.cycle_shading(),
-                "b" => c.cycle_brdf(),
-                "d" => c.cycle_debug(),
-                "o" => c.cycle_transparency(base),
-                "r" => c.reset(),
-                _ => {}
-            },
-            _ => {}
+        match controls::action(&name) {
+            Some(Action::Quit) => el.exit(),
+            Some(Action::Help) => print!("{}", keys_help()),
+            Some(a) => {
+                if let Some(r) = self.running.as_mut() {
+                    r.controls.perform(a, &self.base);
+                }
+            }
+            None => {}
         }
     }
 

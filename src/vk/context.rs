@@ -267,7 +267,8 @@ impl Context {
         }
     }
 
-    /// Waits until the GPU has finished everything submitted.
+    /// Waits until the GPU has finished everything submitted, presentation included
+    /// (before a swapchain and its semaphores go).
     pub fn wait_idle(&self) -> Result<()> {
         // SAFETY: the device is alive for as long as self.
         check("vkDeviceWaitIdle", unsafe {
