@@ -16,21 +16,19 @@ pub mod passes;
 mod pipelines;
 mod resources;
 mod shaders;
+mod submit;
 
 pub use crate::plan::{DebugView, RenderOptions};
 
-use crate::lighting::encode::encode_pixel;
-use crate::plan::{
-    refuse_or_warn_unbuilt, AtlasDesc, FramePacket, FramePlan, SceneData, Step, VolumeGeometry,
-};
-use crate::scene::{Scene, ShadowTechnique};
+use crate::plan::{refuse_or_warn_unbuilt, AtlasDesc, FramePacket, SceneData, VolumeGeometry};
+use crate::scene::Scene;
 use crate::vk::{Context, Image, Semaphore, Swapchain};
 use crate::{Error, Result};
 use clip::VULKAN_CLIP;
 use frames::FrameSlot;
 use layout::Layouts;
 use pipelines::Pipelines;
-use resources::{SceneBuffers, TargetSize, Targets, VolumeBuffers};
+use resources::{SceneBuffers, Targets, VolumeBuffers};
 use std::collections::VecDeque;
 use std::sync::Arc;
 use std::time::Instant;
@@ -244,218 +242,6 @@ impl Renderer {
     ) -> Result<FrameTicket> {
         let readback = present.screenshot;
         self.submit_to(prepared, scene, options, readback, Some(present))
-    }
-
-    fn submit_to(
-        &mut self,
-        prepared: &mut PreparedScene,
-        scene: &Scene,
-        options: &RenderOptions,
-        readback: bool,
-        present: Option<Presentation>,
-    ) -> Result<FrameTicket> {
-        let started = Instant::now();
-        if !prepared.matches(scene) {
-            return Err(Error::Unsupported(
-                "the scene's meshes or materials changed since it was prepared: prepare it again"
-                    .into(),
-            ));
-        }
-        // Multisampled images cannot be copied to a buffer: the stencil view reads 1 sample.
-        let single;
-        let scene = if options.debug == Some(DebugView::Stencil) && scene.render.msaa != 1 {
-            single = Scene {
-                render: crate::scene::RenderSettings {
-                    msaa: 1,
-                    ..scene.render.clone()
-                },
-                ..scene.clone()
-            };
-            &single
-        } else {
-            scene
-        };
-        let index = (self.next_frame % FRAMES_IN_FLIGHT as u64) as usize;
-        self.collect(index)?;
-        let waited_ms = started.elapsed().as_secs_f64() * 1e3;
-
-        let t = Instant::now();
-        let needs_volumes = scene
-            .lights
-            .iter()
-            .any(|l| l.shadow == ShadowTechnique::Volume);
-        if needs_volumes && prepared.volume_geometry.is_none() {
-            let geometry = VolumeGeometry::new(&prepared.data);
-            prepared.volume_buffers = Some(Arc::new(VolumeBuffers::new(&self.ctx, &geometry)?));
-            prepared.volume_geometry = Some(geometry);
-            self.counters.volume_uploads += 1;
-        }
-        let volumes = prepared.volume_geometry.as_ref().filter(|_| needs_volumes);
-        prepared
-            .packet
-            .build(scene, &prepared.data, volumes, options, VULKAN_CLIP);
-        let packet = &prepared.packet;
-        let plan = FramePlan::new(packet, options);
-        let plan_ms = t.elapsed().as_secs_f64() * 1e3;
-
-        let t = Instant::now();
-        let output = packet.output();
-        let size = TargetSize {
-            width: output.width,
-            height: output.height,
-            samples: output.samples,
-            stencil: plan.needs_stencil(),
-            gbuffer: plan.needs_gbuffer(),
-            reflection: plan.needs_reflection(),
-            peel: plan.needs_peel_layer(),
-        };
-        // A G-buffer, reflection or peel target once made stays (a debug view's frame must
-        // not rebuild the targets).
-        let fits = |t: &Targets| {
-            TargetSize {
-                gbuffer: size.gbuffer,
-                reflection: size.reflection,
-                peel: size.peel,
-                ..t.size
-            } == size
-                && (t.size.gbuffer || !size.gbuffer)
-                && (t.size.reflection || !size.reflection)
-                && (t.size.peel || !size.peel)
-        };
-        if !prepared.targets.as_deref().is_some_and(fits) {
-            prepared.targets = Some(Arc::new(Targets::new(&self.ctx, &self.layouts, size)?));
-            self.counters.target_builds += 1;
-        }
-        if let Some(desc) = packet.atlas {
-            if prepared.atlas.as_ref().is_none_or(|(d, _)| *d != desc) {
-                let atlas = resources::atlas(&self.ctx, desc)?;
-                prepared.atlas = Some((desc, Arc::new(atlas)));
-                self.counters.atlas_builds += 1;
-            }
-        }
-        self.pipelines
-            .prepare(&self.layouts.pipeline, &plan, packet)?;
-        if let Some(p) = &present {
-            if (p.swapchain.width, p.swapchain.height) != (output.width, output.height) {
-                return Err(Error::Unsupported(format!(
-                    "a {}x{} frame cannot be presented on a {}x{} swapchain",
-                    output.width, output.height, p.swapchain.width, p.swapchain.height
-                )));
-            }
-            self.pipelines
-                .present(&self.layouts.pipeline, p.swapchain.format)?;
-        }
-        let pipelines_ms = t.elapsed().as_secs_f64() * 1e3;
-
-        let t = Instant::now();
-        let slot = &mut self.slots[index];
-        let atlas: &Image = match (&packet.atlas, &prepared.atlas) {
-            (Some(_), Some((_, a))) => a,
-            _ => &self.layouts.no_atlas,
-        };
-        slot.upload(&self.ctx, &self.layouts, packet, VULKAN_CLIP, atlas)?;
-        let pixels = output.width as u64 * output.height as u64;
-        let stencil = plan.steps.contains(&Step::ReadStencil);
-        if readback {
-            slot.readback_buffer(&self.ctx, 4 * pixels, false)?;
-        }
-        if stencil {
-            slot.readback_buffer(&self.ctx, pixels, true)?;
-        }
-        let upload_ms = t.elapsed().as_secs_f64() * 1e3;
-
-        let t = Instant::now();
-        let targets = prepared.targets.clone().expect("targets were made above");
-        let bg = encode_pixel(output.background, output.tonemap, output.encoding);
-        let resources = execute::FrameResources {
-            layout: &self.layouts.pipeline,
-            frame_set: &slot.set,
-            draw_set: &slot.draw_set,
-            strides: slot.strides(),
-            pipelines: &self.pipelines,
-            scene: &prepared.buffers,
-            volumes: prepared.volume_buffers.as_deref(),
-            volume_indices: &slot.volume_indices,
-            sorted_indices: &slot.sorted_indices,
-            targets: &targets,
-            atlas,
-            // A window's screenshot is copied from the presented image instead.
-            readback: slot
-                .readback
-                .as_ref()
-                .filter(|_| readback && present.is_none()),
-            stencil_readback: slot.stencil_readback.as_ref().filter(|_| stencil),
-            background_code: [bg[0] as u32, bg[1] as u32, bg[2] as u32, 255],
-        };
-        let timestamps = &mut slot.timestamps;
-        let onto = present.as_ref().map(|p| {
-            let image = &p.swapchain.images[p.index as usize];
-            let pipeline = self.pipelines.present_built(p.swapchain.format);
-            let screenshot = slot.readback.as_ref().filter(|_| p.screenshot);
-            (image, pipeline, screenshot)
-        });
-        let sync = present
-            .as_ref()
-            .map(|p| (p.acquired, &p.swapchain.rendered[p.index as usize]));
-        // SAFETY: what the frame records is kept until the slot's fence: the scene buffers,
-        // targets, atlas and volume buffers by the `slot.keep` calls just below (before the
-        // slot can be waited for again), the slot's own buffers, sets and query pool by the
-        // slot, and the pipelines, layouts, samplers and `no_atlas` by the renderer, whose
-        // Drop waits for every slot first (and `pipelines.prepare` only adds pipelines); a
-        // window's swapchain image and semaphores by the caller (`submit_presenting`).
-        unsafe {
-            slot.recorder.submit_synced(sync, |cmd| {
-                execute::record(cmd, &plan, packet, &resources, timestamps);
-                if let Some((image, pipeline, screenshot)) = onto {
-                    passes::present::record(cmd, pipeline, &targets.encoded, image, screenshot);
-                }
-            })?
-        };
-        let record_ms = t.elapsed().as_secs_f64() * 1e3;
-        slot.keep(prepared.buffers.clone());
-        slot.keep(targets);
-        if let (Some(_), Some((_, a))) = (&packet.atlas, &prepared.atlas) {
-            slot.keep(a.clone());
-        }
-        if let Some(v) = &prepared.volume_buffers {
-            slot.keep(v.clone());
-        }
-
-        let frame = self.next_frame;
-        self.next_frame += 1;
-        self.counters.frames += 1;
-        self.in_flight[index] = Some(InFlight {
-            frame,
-            width: output.width,
-            height: output.height,
-            readback,
-            bgr: present
-                .as_ref()
-                .is_some_and(|p| p.swapchain.format == crate::vk::Format::B8G8R8A8_UNORM),
-            stencil,
-            started,
-            cpu_ms: vec![
-                ("wait for the slot".into(), waited_ms),
-                ("plan (packet + volume extraction)".into(), plan_ms),
-                (
-                    "shadow-volume extraction".into(),
-                    packet.volume_lights.iter().map(|l| l.extract_ms).sum(),
-                ),
-                ("pipelines".into(), pipelines_ms),
-                ("frame upload".into(), upload_ms),
-                ("record + submit".into(), record_ms),
-            ],
-            counts: frame_counts(scene, packet),
-        });
-        if let Some(f) = self.in_flight[index].as_mut() {
-            for lv in &packet.volume_lights {
-                f.cpu_ms.push((
-                    format!("light {}: volume extraction", lv.scene_light),
-                    lv.extract_ms,
-                ));
-            }
-        }
-        Ok(FrameTicket(frame))
     }
 
     /// Waits for a submitted frame and returns its image (when it was read back) and stats.
