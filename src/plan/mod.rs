@@ -47,8 +47,9 @@ pub struct RenderOptions {
 /// surfaces, with a warning; so does a mirror material on an object that is no plane
 /// (drawn as a plain surface) or that is transparent (drawn as transparent), and a planar
 /// light with no receiver (D1 shadows only receivers: it lights everything, unshadowed).
-/// Nothing is refused today; the `Result` stays for what a later format key may need to
-/// refuse.
+/// `refraction = true` (T1) is the reference backend's alone: the ash backend warns and
+/// draws the refraction-free model. Nothing is refused today; the `Result` stays for what
+/// a later format key may need to refuse.
 pub fn refuse_or_warn_unbuilt(scene: &Scene) -> Result<()> {
     let planar = scene
         .lights
@@ -57,6 +58,12 @@ pub fn refuse_or_warn_unbuilt(scene: &Scene) -> Result<()> {
     if planar && !scene.objects.iter().any(|o| o.receives_planar_shadows) {
         log::warn!(
             "a planar light (D1) with no receiver (receives_planar_shadows = true on a plane) shadows nothing"
+        );
+    }
+    if scene.render.refraction {
+        log::warn!(
+            "render.refraction = true: refraction (T1) is drawn by the reference backend only; \
+             this backend draws the refraction-free model (T2/T3 straight through)"
         );
     }
     let used = || scene.objects.iter().map(|o| scene.material_of(o));

@@ -66,6 +66,10 @@ pub struct RenderSettings {
     /// D1: the flattened casters do not fight the receiver for depth; `false` shows the
     /// z-fighting the lecture's lift toward the light avoids.
     pub planar_lift: bool,
+    /// T1: the reference backend bends rays at transparent surfaces by Snell's law
+    /// (`reference/refraction.rs`); `false` is the lecture's refraction-free model (T2/T3
+    /// straight through), which the ash backend always draws.
+    pub refraction: bool,
 }
 
 impl Default for RenderSettings {
@@ -84,6 +88,7 @@ impl Default for RenderSettings {
             planar_darken: 0.0,
             planar_clip: true,
             planar_lift: true,
+            refraction: false,
         }
     }
 }

@@ -33,6 +33,7 @@ fn defaults_are_the_interface_defaults() {
             planar_darken: 0.0,
             planar_clip: true,
             planar_lift: true,
+            refraction: false,
         }
     );
     assert_eq!(

@@ -23,6 +23,7 @@ planar_style = "darken"
 planar_darken = 0.25
 planar_clip = false
 planar_lift = false
+refraction = true
 
 [camera]
 position = [1.0, 2.0, 6.0]
@@ -126,6 +127,7 @@ fn a_scene_with_every_key_reads_every_value() {
             planar_darken: 0.25,
             planar_clip: false,
             planar_lift: false,
+            refraction: true,
         }
     );
     let exact = FULL

@@ -149,6 +149,7 @@ mod tests {
             planar_darken: 0.0,
             planar_clip: true,
             planar_lift: true,
+            refraction: false,
         };
         for text in [CAMERA.to_string(), format!("[render]\n{CAMERA}")] {
             let s = parse_str(&text).unwrap();

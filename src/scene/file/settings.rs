@@ -22,6 +22,7 @@ const RENDER_KEYS: &[&str] = &[
     "planar_darken",
     "planar_clip",
     "planar_lift",
+    "refraction",
 ];
 const CAMERA_KEYS: &[&str] = &["position", "target", "up", "fov_y_deg", "near", "far"];
 const AMBIENT_KEYS: &[&str] = &["intensity"];
@@ -69,6 +70,7 @@ pub(super) fn render(root: &Tab) -> Result<RenderSettings> {
         )?,
         planar_clip: t.bool("planar_clip")?.unwrap_or(d.planar_clip),
         planar_lift: t.bool("planar_lift")?.unwrap_or(d.planar_lift),
+        refraction: t.bool("refraction")?.unwrap_or(d.refraction),
     };
     // T4 exact peels one depth per pixel; per sample it would need a peel target per sample.
     if settings.transparency_order == TransparencyOrder::Exact && settings.msaa != 1 {
