@@ -17,7 +17,10 @@
 //! transparent surface composited into the pixel's ray (T4), in compositing order (those
 //! along the reflected ray, then those along the primary ray, each far to near), or 0 when
 //! there is none, so transparent silhouettes, facets and light and shadow edges are masked
-//! like opaque ones (`transparency.rs`).
+//! like opaque ones (`transparency.rs`). With `render.refraction` the hash also takes, at
+//! each turn of a bent ray, one word (refracted or totally reflected) and the key of every
+//! surface the bent ray meets, opaque (or a miss's empty key), in a mirror, or transparent,
+//! so edges seen through glass are masked too (`refraction.rs`).
 //!
 //! A pixel is masked when its centre key differs from the centre key of any of its 8
 //! neighbours, or (MSAA 4) when one of its own sample rays has a different key than its

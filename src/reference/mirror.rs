@@ -11,7 +11,10 @@
 //! plane the unfolded ray's view depth (t_primary + t_reflected) * dot(d, forward) must not
 //! exceed it; there is no near limit. A miss shows the background. Transparent triangles are
 //! never that hit: those the reflected ray meets before it (or before the far plane) are
-//! composited over R, far to near, as along a primary ray (`transparency.rs`, T2-T4).
+//! composited over R, far to near, as along a primary ray (`transparency.rs`, T2-T4), and
+//! with `render.refraction` bend it as they bend a primary ray (`refraction.rs`, T1). A
+//! camera ray bent by glass that meets a mirror is reflected the same way, from the bent
+//! ray's virtual eye and with no far plane (`refraction.rs`).
 //!
 //! Only the primary hit goes into the frame's hits, visibility and N.L; the reflected
 //! ray's mask key fills the second half of the pixel's key (`mask.rs`) and its `fragile`
@@ -64,23 +67,16 @@ impl Reference<'_> {
         s: &mut Scratch,
     ) {
         let camera = &self.scene.camera;
-        let n = mirror.plane.truncate();
-        // L1: the eye and the ray direction mirrored in the plane; the ray leaves P into the
-        // camera's side, where everything the reflected view shows lies.
-        let eye = reflect_point(mirror.plane, camera.position);
-        let dir = ray.dir - 2.0 * ray.dir.dot(n) * n;
         let t_max = camera
             .far
             .map_or(f32::INFINITY, |f| f / cos_forward - hit.t);
-        let reflected = Ray::new(surface.position, dir);
         let own = surface.object as u32;
-        let found = self.world.bvh.closest(&reflected, 0.0, t_max, |t| {
-            t.object != own && opaque(t) && facing(t, dir)
-        });
         let lights = self.scene.lights.len();
         let r = s
             .reflected
             .get_or_insert_with(|| Box::new(Scratch::new(lights, false, false)));
+        let (reflected, eye, found) =
+            self.reflected_ray(mirror, surface, ray.dir, camera.position, t_max);
         match found {
             Some(h) => {
                 self.shade(&reflected, &h, eye, cos_forward, r);
@@ -94,11 +90,37 @@ impl Reference<'_> {
                 eye,
                 cos_forward,
                 exclude: Some(own),
+                reflect: false,
+                skip: None,
             };
-            self.composite(&span, &mut r.color, layers);
+            let opaque = r.color;
+            r.color = self.composite(&span, layers, 0, |_| opaque);
         }
         s.color += mirror.ks * r.color;
         mask::set_reflected(&mut s.key, &r.key);
         s.fragile |= r.fragile;
+    }
+
+    /// The ray along `dir` reflected at `surface` on `mirror`, the mirror image of `eye`
+    /// it is seen from, and its nearest opaque hit before `t_max`, the mirror left out.
+    pub(super) fn reflected_ray(
+        &self,
+        mirror: &Mirror,
+        surface: &Surface,
+        dir: Vec3,
+        eye: Vec3,
+        t_max: f32,
+    ) -> (Ray, Vec3, Option<Hit>) {
+        let n = mirror.plane.truncate();
+        // L1: the eye and the ray direction mirrored in the plane; the ray leaves P into the
+        // eye's side, where everything the reflected view shows lies.
+        let eye = reflect_point(mirror.plane, eye);
+        let dir = dir - 2.0 * dir.dot(n) * n;
+        let reflected = Ray::new(surface.position, dir);
+        let own = surface.object as u32;
+        let found = self.world.bvh.closest(&reflected, 0.0, t_max, |t| {
+            t.object != own && opaque(t) && facing(t, dir)
+        });
+        (reflected, eye, found)
     }
 }

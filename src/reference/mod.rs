@@ -31,11 +31,15 @@
 //!   mirror-reflected rays alike, is composited over that hit's colour far to near (T2-T4),
 //!   lit unshadowed by `volume` and `planar` lights; they change `color` alone, while
 //!   `hits`, `light_visibility` and `n_dot_l` stay the opaque hit's; their mask keys go into
-//!   the pixel's: see `transparency.rs`. Refraction is ignored.
+//!   the pixel's: see `transparency.rs`. Refraction is ignored unless `render.refraction`:
+//!   then a ray bends at each transparent surface by Snell's law (T1) and what lies behind
+//!   it is what the bent ray sees, while the pixel's hit stays the straight ray's opaque
+//!   hit: see `refraction.rs`.
 
 mod bvh;
 mod mask;
 mod mirror;
+mod refraction;
 mod shade;
 #[cfg(test)]
 mod tests;

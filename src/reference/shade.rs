@@ -3,7 +3,8 @@
 //! planar mirror the colour also gets ks times what the reflected ray sees (`mirror.rs`, L1),
 //! which is shaded by `Reference::shade` too, with the reflected eye in place of the camera.
 //! The transparent surfaces in front are then composited over that colour, far to near
-//! (`transparency.rs`, T2-T4).
+//! (`transparency.rs`, T2-T4), or with `render.refraction` over what the ray sees once they
+//! bend it (`refraction.rs`, T1).
 //!
 //! I = emissive + I_a k_a + sum over lights of unshadowed(light, P_s, N_s, V_s) * visibility(P)
 //! - `eye` is the camera's position for primary rays and its mirror image e' for a ray a
@@ -166,14 +167,8 @@ impl Reference<'_> {
         // One-sided back faces were culled; a back face here is two-sided: face the viewer.
         let back_face = tri.ng.dot(ray.dir) > 0.0;
         let side = if back_face { -1.0 } else { 1.0 };
-        let face_normal = tri.ng * side;
-        let vertex_normals = object
-            .mesh
-            .triangle(tri.triangle as usize)
-            .map(|i| world.normals[i as usize].normalize_or(tri.ng) * side);
-        let interpolated =
-            (vertex_normals[0] * b[0] + vertex_normals[1] * b[1] + vertex_normals[2] * b[2])
-                .normalize_or(face_normal);
+        let vertex_normals = self.vertex_normals(tri, side);
+        let interpolated = interpolate(&vertex_normals, b, tri.ng * side);
         // The point and normal the lighting is evaluated with (Gouraud's only for the mask).
         let (p, n) = match model {
             Shading::Flat => {
@@ -255,6 +250,32 @@ impl Reference<'_> {
         }
     }
 
+    /// The unit vertex normals of `tri` on its side `side` (1 front, -1 back); the face
+    /// normal where the mesh has none.
+    fn vertex_normals(&self, tri: &Tri, side: f32) -> [Vec3; 3] {
+        let object = &self.scene.objects[tri.object as usize];
+        let world = &self.world.objects[tri.object as usize];
+        object
+            .mesh
+            .triangle(tri.triangle as usize)
+            .map(|i| world.normals[i as usize].normalize_or(tri.ng) * side)
+    }
+
+    /// The normal `shade` evaluates the lighting with at barycentrics `b` of `tri`, on its
+    /// side `side` (1 front, -1 back): the polygon's Newell normal for flat (S1), the
+    /// interpolated vertex normals renormalised otherwise (S2, S3).
+    pub(super) fn shading_normal(&self, tri: &Tri, b: [f32; 3], side: f32) -> Vec3 {
+        let object = &self.scene.objects[tri.object as usize];
+        match self.scene.shading_of(object) {
+            Shading::Flat => {
+                self.world.objects[tri.object as usize].flat[tri.triangle as usize].normal * side
+            }
+            Shading::Gouraud | Shading::Phong => {
+                interpolate(&self.vertex_normals(tri, side), b, tri.ng * side)
+            }
+        }
+    }
+
     /// Hard visibility of `light` from the surface point `p` with geometric normal `ng`.
     pub(super) fn unblocked(&self, p: Vec3, ng: Vec3, light: &Light) -> bool {
         let toward = match light.kind {
@@ -272,6 +293,11 @@ impl Reference<'_> {
             t.flags & CASTS_SHADOWS != 0
         })
     }
+}
+
+/// The vertex normals `vertex` weighted by `b`, renormalised; `fallback` where they cancel.
+fn interpolate(vertex: &[Vec3; 3], b: [f32; 3], fallback: Vec3) -> Vec3 {
+    (vertex[0] * b[0] + vertex[1] * b[1] + vertex[2] * b[2]).normalize_or(fallback)
 }
 
 /// Whether `t` can be a ray's opaque hit: transparent triangles are composited over it.

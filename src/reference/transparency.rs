@@ -8,7 +8,10 @@
 //!
 //! with I' the surface's own lit value (`Reference::shade`, where `volume` and `planar`
 //! lights do not shadow it). Culling is the primary rays': one-sided back faces are skipped,
-//! two-sided surfaces count on both sides. Refraction is ignored (no T1).
+//! two-sided surfaces count on both sides. With `render.refraction` off (the default, the
+//! lecture's model) refraction is ignored: the ray goes straight through every surface. On,
+//! the nearest surface that bends the ray (T1) ends the straight run: C below it is the
+//! colour seen along the bent ray instead of the opaque hit's (`refraction.rs`).
 //!
 //! - Order: t descending; exact ties by object, then triangle index, ascending, so the
 //!   later object ends on top, as the later draw does on the GPU.
@@ -17,9 +20,10 @@
 //!   first in that order counts, as the rasteriser draws the edge once.
 //! - Along a ray a planar mirror reflects, the same between the mirror point and the
 //!   reflected opaque hit, the mirror itself excluded (`mirror.rs`).
-//! - Only the colour changes: hits, visibility and N.L stay the opaque hit's. Each surface's
-//!   mask key goes into the pixel key's last word, its `fragile` flag into the pixel's
-//!   (`mask.rs`).
+//! - Only the colour changes: hits, visibility and N.L stay the opaque hit's (the straight
+//!   ray's, with refraction too). Each surface's mask key goes into the pixel key's last
+//!   word, its `fragile` flag into the pixel's (`mask.rs`); with refraction, those of every
+//!   surface a bent ray meets as well.
 
 use super::bvh::{Hit, Ray, Tri};
 use super::shade::{facing, opaque, Scratch};
@@ -35,10 +39,11 @@ const SAME_POINT: f32 = 1e-5;
 /// The transparent surfaces along one pixel's rays, and the buffers to find and shade them.
 #[derive(Clone, Debug)]
 pub(super) struct Layers {
-    /// The hits along the ray being composited.
-    hits: Vec<Hit>,
-    /// Each surface's own shading I' and its key.
-    shading: Scratch,
+    /// Hit buffers, one taken per ray being composited (refracted rays composite inside
+    /// their parent's compositing) and given back when it is done.
+    pool: Vec<Vec<Hit>>,
+    /// Each surface's own shading I' and its key (a refracted ray's opaque hit's too).
+    pub(super) shading: Scratch,
     /// FNV-1a over the keys of every surface composited so far; `None` before the first.
     pub hash: Option<u32>,
     /// One of those surfaces is fragile (`shade::fragile`).
@@ -48,7 +53,7 @@ pub(super) struct Layers {
 impl Layers {
     pub fn new(lights: usize) -> Layers {
         Layers {
-            hits: vec![],
+            pool: vec![],
             shading: Scratch::new(lights, false, false),
             hash: None,
             fragile: false,
@@ -73,6 +78,11 @@ pub(super) struct Span<'r> {
     pub cos_forward: f32,
     /// The mirror a reflected ray leaves, which it never meets.
     pub exclude: Option<u32>,
+    /// A mirror met along this span's refracted continuation adds its reflection (L1): a
+    /// camera ray that has not been reflected yet (one bounce).
+    pub reflect: bool,
+    /// The triangle (object, triangle) a refracted ray leaves, which it never meets again.
+    pub skip: Option<(u32, u32)>,
 }
 
 impl Reference<'_> {
@@ -96,32 +106,57 @@ impl Reference<'_> {
             eye: self.scene.camera.position,
             cos_forward,
             exclude: None,
+            reflect: true,
+            skip: None,
         };
-        self.composite(&span, &mut s.color, layers);
+        let opaque = s.color;
+        s.color = self.composite(&span, layers, 0, |_| opaque);
         s.fragile |= layers.fragile;
         mask::set_layers(&mut s.key, layers.hash);
     }
 
-    /// T4: lays every transparent surface along `span` over `color`, farthest first, and
-    /// feeds each one's key and fragility into `layers`.
-    pub(super) fn composite(&self, span: &Span, color: &mut Vec3, layers: &mut Layers) {
-        self.transparent_hits(span, &mut layers.hits);
-        for hit in &layers.hits {
+    /// T4: the colour along `span`: `behind(layers)`, what lies behind its transparent
+    /// surfaces (the opaque hit's colour), with every one of them laid over it, farthest
+    /// first, each one's key and fragility fed into `layers`. With refraction, while the ray
+    /// has turned fewer than [`MAX_BENDS`](super::refraction::MAX_BENDS) times (`bends`), the surfaces from the nearest one
+    /// that bends it on are laid over what the bent ray sees instead; `behind` is not asked
+    /// for, and the surfaces beyond them are left out: the ray no longer reaches them.
+    pub(super) fn composite(
+        &self,
+        span: &Span,
+        layers: &mut Layers,
+        bends: u32,
+        behind: impl FnOnce(&mut Layers) -> Vec3,
+    ) -> Vec3 {
+        let mut hits = layers.pool.pop().unwrap_or_default();
+        self.transparent_hits(span, &mut hits);
+        let (mut color, first) = match self.first_turn(span, &hits, bends) {
+            Some(turn) => (self.behind_turn(span, &turn, layers, bends), turn.index),
+            None => (behind(layers), 0),
+        };
+        for hit in &hits[first..] {
             let own = &mut layers.shading;
             self.shade(span.ray, hit, span.eye, span.cos_forward, own);
             let tri = &self.world.bvh.tris[hit.index];
             let object = &self.scene.objects[tri.object as usize];
-            *color = over(self.scene.material_of(object), own.color, *color);
+            color = over(self.scene.material_of(object), own.color, color);
             layers.hash = Some(mask::hash_layer(layers.hash, &own.key));
             layers.fragile |= own.fragile;
         }
+        layers.pool.push(hits);
+        color
     }
 
     /// The transparent triangles `span` meets, far to near, one per polygon and point.
     fn transparent_hits(&self, span: &Span, hits: &mut Vec<Hit>) {
         hits.clear();
         let dir = span.ray.dir;
-        let accept = |t: &Tri| !opaque(t) && facing(t, dir) && Some(t.object) != span.exclude;
+        let accept = |t: &Tri| {
+            !opaque(t)
+                && facing(t, dir)
+                && Some(t.object) != span.exclude
+                && Some((t.object, t.triangle)) != span.skip
+        };
         let (t_min, t_max) = span.t;
         self.world
             .bvh
