@@ -405,3 +405,41 @@ fn sorted_triangles_keep_their_own_facets_and_corners_in_every_shading_model() {
         }
     }
 }
+
+/// T1 beside the refraction-free model (`assets/scenes/refraction.toml`): the reference
+/// bends rays through the ball and the slab (thousands of pixels change), and the ash
+/// backend, which does not refract, draws exactly the refraction-free model that the
+/// reference draws with `refraction = false`.
+#[test]
+fn the_refraction_scene_bends_on_the_reference_and_goes_straight_on_ash() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/refraction.toml");
+    let mut bent = senka::scene::load(&path).expect("assets/scenes/refraction.toml loads");
+    bent.apply(&Overrides {
+        width: Some(160),
+        height: Some(100),
+        encoding: Some(Encoding::Linear),
+        ..Overrides::default()
+    });
+    assert!(bent.render.refraction);
+    let mut straight = bent.clone();
+    straight.render.refraction = false;
+    let (b, s) = (
+        senka::reference::render(&bent),
+        senka::reference::render(&straight),
+    );
+    let changed = b
+        .color
+        .iter()
+        .zip(&s.color)
+        .filter(|(x, y)| (**x - **y).abs().max_element() > 8.0 / 255.0)
+        .count();
+    println!("refraction changes {changed} of {} pixels", b.color.len());
+    assert!(changed > 1_000, "the glass bends what is seen through it: {changed} px");
+    assert_eq!(
+        render(&bent).pixels,
+        render(&straight).pixels,
+        "the ash backend draws the refraction-free model"
+    );
+    assert_matches_reference("refraction.toml, refraction off", &straight, 2, 6_000, 0.2);
+}
