@@ -435,7 +435,10 @@ fn the_refraction_scene_bends_on_the_reference_and_goes_straight_on_ash() {
         .filter(|(x, y)| (**x - **y).abs().max_element() > 8.0 / 255.0)
         .count();
     println!("refraction changes {changed} of {} pixels", b.color.len());
-    assert!(changed > 1_000, "the glass bends what is seen through it: {changed} px");
+    assert!(
+        changed > 1_000,
+        "the glass bends what is seen through it: {changed} px"
+    );
     assert_eq!(
         render(&bent).pixels,
         render(&straight).pixels,
