@@ -9,6 +9,7 @@ pub mod codes;
 pub mod config;
 pub mod error;
 pub mod files;
+pub mod gallery;
 pub mod geometry;
 pub mod lighting;
 pub mod measure;

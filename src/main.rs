@@ -1,6 +1,7 @@
 //! The `senka` command line (docs/interface.md "Command line").
 
 mod bench;
+mod gallery_cmd;
 #[cfg(feature = "window")]
 mod view;
 
@@ -33,6 +34,8 @@ enum Command {
     Render(RenderArgs),
     /// Times frames of a scene (medians) on each backend.
     Bench(bench::BenchArgs),
+    /// The lecture's figures, each a PNG with its caption, and DIR/index.html.
+    Gallery(gallery_cmd::GalleryArgs),
     /// Shows a scene in a window, every technique switchable live (keys: F1 or --help).
     #[cfg(feature = "window")]
     View(view::ViewArgs),
@@ -117,6 +120,7 @@ fn main() -> ExitCode {
         Some(Command::Info(args)) => info(&args),
         Some(Command::Render(args)) => render(&args),
         Some(Command::Bench(args)) => bench::run(&args),
+        Some(Command::Gallery(args)) => gallery_cmd::run(&args),
         #[cfg(feature = "window")]
         Some(Command::View(args)) => view::run(args),
     };
