@@ -1,0 +1,50 @@
+//! Every scene under assets/scenes/ (the benchmark scenes too) loads and renders small on
+//! the ash backend with zero validation messages, and matches the reference backend where
+//! the reference is quick enough to run (every scene but the benchmark's dragon; with
+//! refraction off, which is what the ash backend draws).
+
+mod common;
+
+use common::compare::assert_matches_reference;
+use senka::scene::Overrides;
+use std::path::{Path, PathBuf};
+
+fn scenes(dir: &Path) -> Vec<PathBuf> {
+    let mut out = vec![];
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            out.extend(scenes(&p));
+        } else if p.extension().is_some_and(|x| x == "toml") {
+            out.push(p);
+        }
+    }
+    out.sort();
+    out
+}
+
+#[test]
+fn every_shipped_scene_loads_and_renders() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
+    let all = scenes(&root);
+    assert!(all.len() >= 8, "{all:?}");
+    for path in all {
+        let mut s = senka::scene::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        s.apply(&Overrides {
+            width: Some(128),
+            height: Some(96),
+            ..Overrides::default()
+        });
+        let name = path.strip_prefix(&root).unwrap().display().to_string();
+        if name.starts_with("bench") {
+            let out = common::render(&s);
+            assert_eq!(out.pixels.len(), 128 * 96, "{name}");
+            println!("{name}: rendered");
+        } else {
+            // The ash backend draws the refraction-free model (T1 is the reference's alone).
+            s.render.refraction = false;
+            // At 128 x 96 silhouettes and shadow edges are a large share of the image.
+            assert_matches_reference(&name, &s, 2, 1_000, 0.3);
+        }
+    }
+}
