@@ -45,19 +45,7 @@ pub fn missing() -> Vec<(&'static str, &'static str)> {
 }
 
 fn camera(position: Vec3, target: Vec3) -> Camera {
-    let up = if (target - position).normalize().y.abs() > 0.99 {
-        Vec3::NEG_Z
-    } else {
-        Vec3::Y
-    };
-    Camera {
-        position,
-        target,
-        up,
-        fov_y_deg: 45.0,
-        near: 0.05,
-        far: None,
-    }
+    Camera::looking_at(position, target)
 }
 
 fn stage(w: u32, h: u32, camera: Camera) -> Scene {

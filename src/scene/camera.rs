@@ -14,6 +14,24 @@ pub struct Camera {
 }
 
 impl Camera {
+    /// The scene file's default camera from `position` to `target`: 45 degrees vertically,
+    /// near 0.05, no far plane, +y up (or -z when looking straight up or down).
+    pub fn looking_at(position: Vec3, target: Vec3) -> Camera {
+        let up = if (target - position).normalize_or_zero().y.abs() > 0.99 {
+            Vec3::NEG_Z
+        } else {
+            Vec3::Y
+        };
+        Camera {
+            position,
+            target,
+            up,
+            fov_y_deg: 45.0,
+            near: 0.05,
+            far: None,
+        }
+    }
+
     pub fn view(&self) -> Mat4 {
         glam::camera::rh::view::look_at_mat4(self.position, self.target, self.up)
     }

@@ -309,14 +309,7 @@ mod tests {
 
     #[test]
     fn the_orbit_starts_at_the_files_camera() {
-        let c = Camera {
-            position: Vec3::new(1.0, 2.0, 6.0),
-            target: Vec3::new(0.0, 0.5, 0.0),
-            up: Vec3::Y,
-            fov_y_deg: 45.0,
-            near: 0.05,
-            far: None,
-        };
+        let c = Camera::looking_at(Vec3::new(1.0, 2.0, 6.0), Vec3::new(0.0, 0.5, 0.0));
         assert!((Orbit::of(&c).eye() - c.position).length() < 1e-5);
         let mut controls = Controls::default();
         controls.zoom(&c, 1.0);

@@ -6,19 +6,7 @@ use senka::scene::*;
 use std::sync::Arc;
 
 pub fn camera(position: Vec3, target: Vec3) -> Camera {
-    let up = if (target - position).normalize().y.abs() > 0.99 {
-        Vec3::NEG_Z
-    } else {
-        Vec3::Y
-    };
-    Camera {
-        position,
-        target,
-        up,
-        fov_y_deg: 45.0,
-        near: 0.05,
-        far: None,
-    }
+    Camera::looking_at(position, target)
 }
 
 pub fn empty(width: u32, height: u32, camera: Camera) -> Scene {

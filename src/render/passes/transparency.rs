@@ -9,9 +9,9 @@
 //! `exact` (`peel.rs`) first peels the farthest layers per pixel, drawing each through
 //! [`draw`], then draws what remains nearer in this same order.
 
-use super::{DrawRecords, Geometry};
+use super::{begin_over_scene, DrawRecords, Geometry};
 use crate::plan::{FrontFace, LightSet, Push, TransparentDraw};
-use crate::vk::{Attachment, Buffer, Cmd, Contents, Image, ImageUse, Load, Pipeline, Rendering};
+use crate::vk::{Buffer, Cmd, Contents, Image, ImageUse, Pipeline};
 
 /// What a view's transparency step draws.
 pub struct Transparent<'a> {
@@ -44,17 +44,7 @@ pub fn record(cmd: &Cmd, records: &DrawRecords, t: &Transparent, target: &Target
 /// Begins a rendering that blends into the HDR target over the scene's depth.
 pub fn begin(cmd: &Cmd, target: &Target) {
     cmd.use_image(target.atlas, ImageUse::FragmentRead, Contents::Keep);
-    cmd.use_image(target.hdr, ImageUse::ColorAttachment, Contents::Keep);
-    cmd.use_image(
-        target.depth,
-        ImageUse::DepthStencilAttachment,
-        Contents::Keep,
-    );
-    cmd.begin_rendering(&Rendering {
-        colors: &[Attachment::new(target.hdr, Load::Keep)],
-        depth: Some(Attachment::new(target.depth, Load::Keep)),
-        size: None,
-    });
+    begin_over_scene(cmd, target.hdr, target.depth);
 }
 
 /// Records every draw of `t` in order with the pipeline `pipeline_of` gives it, each with
