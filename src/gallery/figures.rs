@@ -39,8 +39,8 @@ pub fn figures(width: u32) -> Vec<Figure> {
 /// What the lecture shows that this build cannot draw, with the reason.
 pub fn missing() -> Vec<(&'static str, &'static str)> {
     vec![(
-        "D3: the silhouette and the extruded volume drawn as geometry",
-        "no debug view draws the volume's polygons yet (the stencil-count view shows what they count)",
+        "D3: the silhouette alone, drawn as lines",
+        "no line drawing: the volume figure shows the silhouette as the walls' edges on the cube",
     )]
 }
 
@@ -649,8 +649,57 @@ fn shadow_maps(w: u32, h: u32) -> Figure {
     }
 }
 
+/// The cube's shadow volume from the shadow stage's light, as the renderer extracts it
+/// (`geometry::volume`), with the vertices at infinity pulled in to `length` from their
+/// vertex so it can be drawn: a mesh of the near cap, the silhouette's walls and the far cap.
+fn drawn_volume(s: &Scene, length: f32) -> Mesh {
+    let cube = &s.objects[1];
+    let LightKind::Point { position } = s.lights[0].kind else {
+        unreachable!("the shadow stage's light is a point light")
+    };
+    let to_object = cube.model.inverse();
+    let light = to_object.transform_point3(position);
+    let volume = crate::geometry::volume::VolumeMesh::new(&cube.mesh);
+    let mut indices = vec![];
+    volume.extract(
+        crate::geometry::volume::VolumeLight::Point(light),
+        &mut indices,
+    );
+    let vertices = volume.vertices();
+    let mut m = Mesh::default();
+    for &i in &indices {
+        let [x, y, z, w] = vertices[i as usize];
+        let p = Vec3::new(x, y, z);
+        let p = match w > 0.5 {
+            true => p,
+            false => p + (p - light).normalize() * length,
+        };
+        m.positions.push(cube.model.transform_point3(p));
+        m.normals.push(Vec3::ZERO);
+        m.indices.push(m.indices.len() as u32);
+    }
+    // Face normals (the volume's triangles are wound outward).
+    for t in 0..m.triangle_count() {
+        let n = m.face_normal(t);
+        m.normals[3 * t..3 * t + 3].fill(n);
+    }
+    m
+}
+
 fn shadow_volumes(w: u32, h: u32) -> Figure {
     let lit = shadow_stage(w, h, ShadowTechnique::Volume);
+    let mut shown = shadow_stage(w, h, ShadowTechnique::None);
+    let glass = Material {
+        brdf: Brdf::Lambert,
+        ka: Vec3::ZERO,
+        kd: Vec3::ZERO,
+        emissive: Vec3::new(0.9, 0.5, 0.1),
+        transmission: 0.75,
+        two_sided: true,
+        ..Material::default()
+    };
+    let v = add(&mut shown, drawn_volume(&lit, 2.5), Mat4::IDENTITY, glass);
+    shown.objects[v].casts_shadows = false;
     let mut counts = Panel::ash("stencil counts", lit.clone());
     counts.options = RenderOptions {
         debug: Some(DebugView::Stencil),
@@ -660,8 +709,8 @@ fn shadow_volumes(w: u32, h: u32) -> Figure {
     Figure {
         name: "shadow-volumes",
         title: "Shadow volumes and their stencil counts",
-        caption: "D3 (depth fail): the cube's silhouette extruded from the light into a closed volume; the stencil counts the volumes a pixel's surface lies in (grey 64 per volume), and the light is added where the count is 0.".into(),
-        panels: vec![Panel::ash("lit", lit), counts],
+        caption: "D3 (depth fail): the cube's silhouette extruded from the light into a closed volume (drawn here as a translucent mesh, cut short: its far cap lies at infinity), the stencil counting the volumes a pixel's surface lies in (grey 64 per volume), and the light added where the count is 0.".into(),
+        panels: vec![Panel::ash("the volume", shown), counts, Panel::ash("lit", lit)],
         check: check(1, at, Expected::Codes([64; 3]), "inside one volume: stencil count 1, grey 64"),
     }
 }
