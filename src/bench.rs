@@ -13,16 +13,20 @@ use std::time::Instant;
 
 #[derive(clap::Args)]
 pub struct BenchArgs {
-    #[arg(long, default_value = "assets/scenes/default.toml")]
-    scene: PathBuf,
+    /// The scene to time (default: assets/scenes/default.toml, in the working directory or
+    /// in the checkout of the binary, as `senka` with no command finds it).
+    #[arg(long)]
+    scene: Option<PathBuf>,
     /// Timed frames per backend (after two warm-up frames); at least 1.
     #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
     frames: u32,
     /// Comma-separated: ash, reference.
     #[arg(long, default_value = "ash")]
     backends: String,
+    /// Image width in pixels, 1-16384 (default: the scene's [render] width).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
     width: Option<u32>,
+    /// Image height in pixels, 1-16384 (default: the scene's [render] height).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
     height: Option<u32>,
     /// Writes the medians as JSON.
@@ -71,11 +75,15 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         .as_ref()
         .map(|p| Output::prepare(p, "--json"))
         .transpose()?;
-    let scene = crate::load_scene(&args.scene, &overrides)?;
+    let scene_path = match &args.scene {
+        Some(path) => path.clone(),
+        None => crate::default_scene()?,
+    };
+    let scene = crate::load_scene(&scene_path, &overrides)?;
     let mut report = serde_json::Map::new();
     println!(
         "scene {} at {}x{}, {} timed frames",
-        args.scene.display(),
+        scene_path.display(),
         scene.render.width,
         scene.render.height,
         frames

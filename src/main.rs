@@ -7,18 +7,30 @@ mod view;
 use anyhow::{bail, Result};
 use clap::{Parser, Subcommand};
 use senka::backend::{Backend, ReferenceBackend};
-use senka::output::Output;
-use senka::render::{DebugView, RenderOptions, Renderer};
+use senka::output::{Output, Transfer};
+use senka::render::{DebugView, RenderOptions, Renderer, Stats};
 use senka::scene::{Brdf, Encoding, Overrides, Scene, Shading, ShadowTechnique};
 use senka::vk::{Context, ContextOptions};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::Duration;
+
+/// What `senka` with no command renders, and where to.
+const DEFAULT_SCENE: &str = "assets/scenes/default.toml";
+const DEFAULT_OUT: &str = "out/default.png";
 
 #[derive(Parser)]
 #[command(
     name = "senka",
     version,
-    about = "A Vulkan reference renderer of the lecture \"Lighting and shading\""
+    about = "A Vulkan reference renderer of the lecture \"Lighting and shading\"",
+    after_help = "With no command, senka renders assets/scenes/default.toml to out/default.png \
+                  (the same as `senka render assets/scenes/default.toml --out out/default.png`). \
+                  The scene is looked for in the working directory, then in the checkout the \
+                  binary was built in (target/release/senka: two directories up); the PNG \
+                  goes to out/ in the working directory.\n\n\
+                  Exit status: 0 success, 1 runtime failure (no Vulkan device, device lost, \
+                  I/O), 2 bad input (one line naming the file and line)."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -29,10 +41,12 @@ struct Cli {
 enum Command {
     /// Device, driver, Vulkan version and the formats in use; every device offered.
     Info(InfoArgs),
-    /// Renders a scene to a PNG.
+    /// Renders a scene to a PNG (or to a .pfm, the linear float image).
     Render(RenderArgs),
     /// Times frames of a scene (medians) on each backend.
     Bench(bench::BenchArgs),
+    /// Compares two PNGs pixel by pixel (exit 0 when every pixel is within --tol, 1 when not).
+    Compare(CompareArgs),
     /// Shows a scene in a window, every technique switchable live (keys: F1 or --help).
     #[cfg(feature = "window")]
     View(view::ViewArgs),
@@ -66,46 +80,75 @@ impl DeviceArg {
 struct RenderArgs {
     /// The scene file (TOML).
     scene: PathBuf,
-    /// The PNG to write.
-    #[arg(long)]
+    /// The image to write: FILE.png (8-bit, encoded), or FILE.pfm, the linear float image
+    /// before tone mapping (--backend reference only).
+    #[arg(long, value_name = "FILE.png")]
     out: PathBuf,
+    /// Image width in pixels, 1-16384 (default: the scene's [render] width).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
     width: Option<u32>,
+    /// Image height in pixels, 1-16384 (default: the scene's [render] height).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
     height: Option<u32>,
-    /// flat | gouraud | phong: overrides every object.
-    #[arg(long, value_parser = parse::<Shading>)]
+    /// Overrides every object's shading model (S1-S3).
+    #[arg(long, value_parser = choice::<Shading>(Shading::NAMES))]
     shading: Option<Shading>,
-    /// lambert | phong | blinn-phong | cook-torrance | oren-nayar | torrance-sparrow: overrides every material.
-    #[arg(long, value_parser = parse::<Brdf>)]
+    /// Overrides every material's reflection model.
+    #[arg(long, value_parser = choice::<Brdf>(Brdf::NAMES))]
     brdf: Option<Brdf>,
-    /// none | planar | map | pcf | volume: overrides every light.
-    #[arg(long, value_parser = parse::<ShadowTechnique>)]
+    /// Overrides every light's shadow technique.
+    #[arg(long, value_parser = choice::<ShadowTechnique>(ShadowTechnique::NAMES))]
     shadows: Option<ShadowTechnique>,
-    /// srgb | linear.
-    #[arg(long, value_parser = parse::<Encoding>)]
+    /// The output encoding (default: the scene's).
+    #[arg(long, value_parser = choice::<Encoding>(Encoding::NAMES))]
     encoding: Option<Encoding>,
-    /// ash | reference.
-    #[arg(long, default_value = "ash", value_parser = ["ash", "reference", "wgpu"])]
+    /// ash: the Vulkan renderer; reference: the CPU ray caster the tests use as the oracle.
+    #[arg(long, default_value = "ash", value_parser = ["ash", "reference"])]
     backend: String,
-    /// Writes per-pass GPU times, CPU times and counts as JSON.
-    #[arg(long)]
+    /// Writes the scene, backend, device, size, per-step GPU times, CPU times and counts as JSON.
+    #[arg(long, value_name = "FILE.json")]
     stats: Option<PathBuf>,
-    /// stencil | normals | shadow-mask: a diagnostic image instead of the lit image.
+    /// A diagnostic image instead of the lit image (written linear).
     #[arg(long, value_parser = ["stencil", "normals", "shadow-mask"])]
     debug: Option<String>,
-    /// The light the debug view shows (scene order, from 0).
-    #[arg(long, default_value_t = 0)]
-    debug_light: usize,
+    /// With --debug: the light the stencil and shadow-mask views show (scene order, from 0;
+    /// default 0).
+    #[arg(long, value_name = "N")]
+    debug_light: Option<usize>,
     #[command(flatten)]
     device: DeviceArg,
 }
 
-fn parse<T: std::str::FromStr>(s: &str) -> std::result::Result<T, String>
+/// A value parser that accepts exactly `names` (listed in `--help` and in its errors) and
+/// parses them into `T`.
+fn choice<T>(names: &'static [&'static str]) -> impl clap::builder::TypedValueParser<Value = T>
 where
-    T::Err: std::fmt::Display,
+    T: std::str::FromStr + Clone + Send + Sync + 'static,
+    T::Err: std::fmt::Debug,
 {
-    s.parse::<T>().map_err(|e| e.to_string())
+    use clap::builder::TypedValueParser;
+    clap::builder::PossibleValuesParser::new(names.iter().copied())
+        .map(|s| s.parse::<T>().expect("a listed name parses"))
+}
+
+#[derive(clap::Args)]
+#[command(
+    after_help = "Exit status: 0 when every pixel is within the tolerance, 1 when one \
+                        is not, 2 for bad input (a file that is no readable PNG, images of \
+                        different sizes)."
+)]
+struct CompareArgs {
+    /// The first PNG.
+    a: PathBuf,
+    /// The second PNG.
+    b: PathBuf,
+    /// The largest difference, in 8-bit codes per channel, at which a pixel still counts as
+    /// equal.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    tol: u8,
+    /// Writes a difference image: |A - B| per channel times 8, clamped to 255.
+    #[arg(long, value_name = "D.png")]
+    diff: Option<PathBuf>,
 }
 
 fn main() -> ExitCode {
@@ -113,10 +156,11 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     remove_temporary_files_on_signal();
     let result = match cli.command {
-        None => render(&RenderArgs::default_scene()),
+        None => RenderArgs::default_scene().and_then(|args| render(&args)),
         Some(Command::Info(args)) => info(&args),
         Some(Command::Render(args)) => render(&args),
         Some(Command::Bench(args)) => bench::run(&args),
+        Some(Command::Compare(args)) => compare(&args),
         #[cfg(feature = "window")]
         Some(Command::View(args)) => view::run(args),
     };
@@ -179,10 +223,12 @@ fn one_line(e: &anyhow::Error) -> String {
 }
 
 impl RenderArgs {
-    fn default_scene() -> RenderArgs {
-        RenderArgs {
-            scene: PathBuf::from("assets/scenes/default.toml"),
-            out: PathBuf::from("out/default.png"),
+    /// What `senka` with no command does: [`DEFAULT_SCENE`] (found by [`default_scene`]) to
+    /// [`DEFAULT_OUT`] in the working directory.
+    fn default_scene() -> Result<RenderArgs> {
+        Ok(RenderArgs {
+            scene: default_scene()?,
+            out: PathBuf::from(DEFAULT_OUT),
             width: None,
             height: None,
             shading: None,
@@ -192,16 +238,51 @@ impl RenderArgs {
             backend: "ash".into(),
             stats: None,
             debug: None,
-            debug_light: 0,
+            debug_light: None,
             device: DeviceArg::default(),
+        })
+    }
+}
+
+/// [`DEFAULT_SCENE`] relative to the working directory, else in the directory of the binary
+/// or one of its first ancestors (the checkout of `target/release/senka`); bad input naming
+/// every place looked in when neither has it.
+pub(crate) fn default_scene() -> Result<PathBuf> {
+    let here = Path::new(DEFAULT_SCENE);
+    if here.exists() {
+        return Ok(here.to_path_buf());
+    }
+    let mut looked =
+        vec![std::env::current_dir().map_or_else(|_| ".".into(), |d| d.display().to_string())];
+    if let Ok(exe) = std::env::current_exe() {
+        let exe = std::fs::canonicalize(&exe).unwrap_or(exe);
+        // The binary's directory and three above it: target/release/senka,
+        // target/debug/examples/..., target/release/deps/... all reach the checkout.
+        for dir in exe.ancestors().skip(1).take(4) {
+            let candidate = dir.join(DEFAULT_SCENE);
+            if candidate.is_file() {
+                return Ok(candidate);
+            }
+            let shown = dir.display().to_string();
+            if !looked.contains(&shown) {
+                looked.push(shown);
+            }
         }
     }
+    bail!(BadArgs(format!(
+        "no scene given, and {DEFAULT_SCENE} is not in the working directory, nor beside or above the binary \
+         (looked in {}): run senka in its checkout or give a scene: senka render SCENE --out FILE.png",
+        looked.join(", ")
+    )))
 }
 
 fn info(args: &InfoArgs) -> Result<()> {
     let ctx = args.device.context()?;
     let i = ctx.info();
     println!("device:               {} ({})", i.name, i.kind);
+    if !i.driver_name.is_empty() {
+        println!("driver:               {}", i.driver_name);
+    }
     println!("driver version:       {}", i.driver);
     println!("Vulkan:               {}", i.api_version);
     println!("depth-stencil format: {}", i.depth_stencil_format);
@@ -240,13 +321,30 @@ pub(crate) fn load_scene(path: &Path, overrides: &Overrides) -> Result<Scene> {
 }
 
 fn render(args: &RenderArgs) -> Result<()> {
-    // Every output path is checked (and its temporary file created) before the scene is
-    // loaded or anything rendered, so a long render cannot fail at its end on a bad path.
-    let mut png = Output::prepare(&args.out, "--out")?;
+    // The arguments first, then every output path (its temporary file created) before the
+    // scene is loaded or anything rendered, so a long render cannot fail at its end on a
+    // bad path.
+    if args.debug_light.is_some() && args.debug.is_none() {
+        bail!(BadArgs("--debug-light needs --debug".into()));
+    }
+    let pfm = match out_format(&args.out, "--out")? {
+        OutFormat::Pfm if args.backend != "reference" => bail!(BadArgs(format!(
+            "--out {}: the linear float image (.pfm) comes from --backend reference only; the {} backend writes .png",
+            args.out.display(),
+            args.backend
+        ))),
+        OutFormat::Pfm if args.debug.is_some() => bail!(BadArgs(format!(
+            "--out {}: the --debug views are 8-bit images: write a .png",
+            args.out.display()
+        ))),
+        OutFormat::Pfm => true,
+        OutFormat::Png => false,
+    };
+    let mut image = Output::prepare(&args.out, "--out")?;
     let mut stats = match &args.stats {
         Some(path) => {
             let stats = Output::prepare(path, "--stats")?;
-            if stats.target() == png.target() {
+            if stats.target() == image.target() {
                 bail!(BadArgs(format!(
                     "--stats {} is the --out file: give them different paths",
                     path.display()
@@ -256,6 +354,11 @@ fn render(args: &RenderArgs) -> Result<()> {
         }
         None => None,
     };
+    // From here on the work may take a while: loading a large mesh, rendering.
+    let progress = Progress::after(
+        progress_delay(),
+        format!("rendering {}", args.scene.display()),
+    );
     let overrides = Overrides {
         shading: args.shading,
         brdf: args.brdf,
@@ -271,45 +374,313 @@ fn render(args: &RenderArgs) -> Result<()> {
         Some("shadow-mask") => Some(DebugView::ShadowMask),
         _ => None,
     };
-    if debug.is_some() && args.debug_light >= scene.lights.len().max(1) {
+    let debug_light = args.debug_light.unwrap_or(0);
+    if debug.is_some() && debug_light >= scene.lights.len().max(1) {
         bail!(BadArgs(format!(
             "--debug-light {}: the scene has {} light(s)",
-            args.debug_light,
+            debug_light,
             scene.lights.len()
         )));
     }
     if debug == Some(DebugView::Stencil) {
-        let light = &scene.lights[args.debug_light];
+        let light = &scene.lights[debug_light];
         if light.shadow != ShadowTechnique::Volume {
             bail!(BadArgs(format!(
                 "--debug stencil: light {} has shadow = \"{}\"; the stencil view shows shadow-volume counts, so it needs shadow = \"volume\" (or --shadows volume)",
-                args.debug_light, light.shadow
+                debug_light, light.shadow
             )));
         }
     }
-    let options = RenderOptions {
-        debug,
-        debug_light: args.debug_light,
+    let options = RenderOptions { debug, debug_light };
+    let (width, height, frame_stats, device) = if pfm {
+        let started = std::time::Instant::now();
+        let frame = senka::reference::render(&scene);
+        let color: Vec<[f32; 3]> = frame.color.iter().map(|c| c.to_array()).collect();
+        let stats = Stats {
+            cpu_ms: vec![(
+                "reference render".into(),
+                started.elapsed().as_secs_f64() * 1e3,
+            )],
+            ..Stats::default()
+        };
+        image.write_pfm(frame.width, frame.height, &color)?;
+        (
+            frame.width,
+            frame.height,
+            stats,
+            REFERENCE_DEVICE.to_string(),
+        )
+    } else {
+        let (mut backend, device): (Box<dyn Backend>, String) = match args.backend.as_str() {
+            "ash" => {
+                let ctx = args.device.context()?;
+                let name = ctx.info().name;
+                (Box::new(Renderer::new(&ctx)?), name)
+            }
+            "reference" => (Box::new(ReferenceBackend), REFERENCE_DEVICE.to_string()),
+            other => unreachable!("the parser accepts ash and reference, not {other}"),
+        };
+        let out = backend.render(&scene, &options)?;
+        let transfer = if debug.is_none() && scene.render.encoding == Encoding::Srgb {
+            Transfer::Srgb
+        } else {
+            Transfer::Linear
+        };
+        image.write_png_marked(out.width, out.height, &out.pixels, transfer)?;
+        (out.width, out.height, out.stats, device)
     };
-    let mut backend: Box<dyn Backend> = match args.backend.as_str() {
-        "ash" => Box::new(Renderer::new(&args.device.context()?)?),
-        "reference" => Box::new(ReferenceBackend),
-        other => bail!(BadArgs(format!(
-            "--backend {other}: this build has no {other} backend"
-        ))),
-    };
-    let out = backend.render(&scene, &options)?;
-    let srgb = debug.is_none() && scene.render.encoding == Encoding::Srgb;
-    png.write_png(out.width, out.height, &out.pixels, srgb)?;
     if let Some(stats) = &mut stats {
-        let text = serde_json::to_string_pretty(&out.stats)?;
+        let file = StatsFile {
+            scene: args.scene.to_string_lossy().into_owned(),
+            backend: &args.backend,
+            device: &device,
+            width,
+            height,
+            gpu_ms: InOrder(&frame_stats.gpu_ms),
+            cpu_ms: InOrder(&frame_stats.cpu_ms),
+            counts: InOrder(&frame_stats.counts),
+        };
+        let text = serde_json::to_string_pretty(&file)?;
         stats.write_with(|w| w.write_all(text.as_bytes()))?;
     }
     // Both files are written whole before either is put in place.
     if let Some(stats) = stats {
         stats.commit()?;
     }
-    png.commit()?;
+    image.commit()?;
+    drop(progress);
     println!("{}", args.out.display());
     Ok(())
+}
+
+/// `device` in `--stats` for the CPU ray caster.
+const REFERENCE_DEVICE: &str = "reference (CPU)";
+
+enum OutFormat {
+    Png,
+    Pfm,
+}
+
+/// What `--out` (or `what`) asks for, by its extension (`.png` or `.pfm`, any case). A path
+/// that names
+/// something other than a regular file or a new path (a directory, a device, a FIFO), or
+/// ends in `/`, is left to [`Output::prepare`]: it refuses what cannot work and writes a
+/// PNG to a stream.
+fn out_format(path: &Path, what: &str) -> Result<OutFormat> {
+    let special = std::fs::metadata(path).is_ok_and(|m| !m.is_file())
+        || senka::files::ends_in_separator(path);
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    match ext.as_deref() {
+        Some("pfm") if !special => Ok(OutFormat::Pfm),
+        Some("png") => Ok(OutFormat::Png),
+        _ if special => Ok(OutFormat::Png),
+        _ => bail!(BadArgs(format!(
+            "{what} {}: senka writes .png (or .pfm: the linear float image)",
+            senka::error::shorten(
+                &path.display().to_string(),
+                senka::config::MAX_MESSAGE_CHARS
+            )
+        ))),
+    }
+}
+
+/// What `--stats` writes (docs/interface.md section 7.1), keys in this order.
+#[derive(serde::Serialize)]
+struct StatsFile<'a> {
+    scene: String,
+    backend: &'a str,
+    device: &'a str,
+    width: u32,
+    height: u32,
+    gpu_ms: InOrder<'a, f64>,
+    cpu_ms: InOrder<'a, f64>,
+    counts: InOrder<'a, u64>,
+}
+
+/// Named values written as a JSON object in their order (the frame's), a name that comes
+/// again made unique by " (2)", " (3)", ...
+struct InOrder<'a, V>(&'a [(String, V)]);
+
+impl<V: serde::Serialize> serde::Serialize for InOrder<'_, V> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = s.serialize_map(Some(self.0.len()))?;
+        for (name, value) in unique_names(self.0) {
+            map.serialize_entry(&name, value)?;
+        }
+        map.end()
+    }
+}
+
+/// `list`'s names, each one that came before given the first free " (K)", K from 2.
+fn unique_names<V>(list: &[(String, V)]) -> Vec<(String, &V)> {
+    let mut used = std::collections::HashSet::new();
+    list.iter()
+        .map(|(name, value)| {
+            let mut unique = name.clone();
+            let mut k = 2;
+            while !used.insert(unique.clone()) {
+                unique = format!("{name} ({k})");
+                k += 1;
+            }
+            (unique, value)
+        })
+        .collect()
+}
+
+/// How long a render runs before a terminal sees a spinner.
+const PROGRESS_AFTER: Duration = Duration::from_secs(2);
+
+/// [`PROGRESS_AFTER`], or `SENKA_PROGRESS_AFTER_MS` milliseconds (the tests show the
+/// spinner at once).
+fn progress_delay() -> Duration {
+    std::env::var("SENKA_PROGRESS_AFTER_MS")
+        .ok()
+        .and_then(|v| v.trim().parse().ok())
+        .map_or(PROGRESS_AFTER, Duration::from_millis)
+}
+
+/// A spinner with the elapsed time on standard error, shown once the work has taken longer
+/// than a moment, when standard error is a terminal (never in tests and scripts); cleared
+/// when dropped.
+struct Progress {
+    stop: Option<std::sync::mpsc::Sender<()>>,
+    thread: Option<std::thread::JoinHandle<()>>,
+}
+
+impl Progress {
+    fn after(delay: Duration, message: String) -> Progress {
+        use std::io::IsTerminal;
+        if !std::io::stderr().is_terminal() {
+            return Progress {
+                stop: None,
+                thread: None,
+            };
+        }
+        let (stop, stopped) = std::sync::mpsc::channel::<()>();
+        let thread = std::thread::spawn(move || {
+            use std::sync::mpsc::RecvTimeoutError;
+            if stopped.recv_timeout(delay) != Err(RecvTimeoutError::Timeout) {
+                return;
+            }
+            let spinner = indicatif::ProgressBar::new_spinner().with_elapsed(delay);
+            if let Ok(style) =
+                indicatif::ProgressStyle::with_template("{spinner} {msg} ({elapsed})")
+            {
+                spinner.set_style(style);
+            }
+            spinner.set_message(message);
+            spinner.enable_steady_tick(Duration::from_millis(100));
+            // Until the sender is dropped: the work is done.
+            let _ = stopped.recv();
+            spinner.finish_and_clear();
+        });
+        Progress {
+            stop: Some(stop),
+            thread: Some(thread),
+        }
+    }
+}
+
+impl Drop for Progress {
+    fn drop(&mut self) {
+        drop(self.stop.take());
+        if let Some(thread) = self.thread.take() {
+            let _ = thread.join();
+        }
+    }
+}
+
+/// `senka compare A B`: sizes, the largest per-channel difference, the share of pixels
+/// within the tolerance; an error (exit 1) when a pixel is not.
+fn compare(args: &CompareArgs) -> Result<()> {
+    let mut diff = match &args.diff {
+        Some(path) => {
+            if !matches!(out_format(path, "--diff")?, OutFormat::Png) {
+                bail!(BadArgs(format!(
+                    "--diff {}: the difference image is a .png",
+                    path.display()
+                )));
+            }
+            Some(Output::prepare(path, "--diff")?)
+        }
+        None => None,
+    };
+    let read = |path: &Path| {
+        senka::output::read_png(path).map_err(|e| BadArgs(format!("{e} (expected a PNG)")))
+    };
+    let (aw, ah, a) = read(&args.a)?;
+    let (bw, bh, b) = read(&args.b)?;
+    println!("{}: {aw}x{ah}", args.a.display());
+    println!("{}: {bw}x{bh}", args.b.display());
+    if (aw, ah) != (bw, bh) {
+        bail!(BadArgs(format!(
+            "{} is {aw}x{ah} and {} is {bw}x{bh}: different sizes",
+            args.a.display(),
+            args.b.display()
+        )));
+    }
+    let mut max = 0u8;
+    let mut largest = None;
+    let mut within = 0usize;
+    let mut image = Vec::with_capacity(a.len());
+    for (i, (p, q)) in a.iter().zip(&b).enumerate() {
+        let d: [u8; 3] = std::array::from_fn(|k| p[k].abs_diff(q[k]));
+        let m = d.into_iter().max().unwrap_or(0);
+        if m > max {
+            max = m;
+            largest = Some(i);
+        }
+        if m <= args.tol {
+            within += 1;
+        }
+        image.push(d.map(|v| v.saturating_mul(8)));
+    }
+    let total = a.len();
+    println!("max difference: {max} (8-bit codes, per channel)");
+    if let Some(i) = largest {
+        let (x, y) = (i % aw as usize, i / aw as usize);
+        println!("largest at ({x}, {y}): {:?} and {:?}", a[i], b[i]);
+    }
+    // Rounded down, so that 100% means every pixel.
+    let share = if total == 0 {
+        100.0
+    } else {
+        (within as f64 / total as f64 * 1e5).floor() / 1e3
+    };
+    println!(
+        "within tolerance {}: {within} of {total} pixels ({share:.3}%)",
+        args.tol
+    );
+    if let (Some(mut out), Some(path)) = (diff.take(), &args.diff) {
+        out.write_png_marked(aw, ah, &image, Transfer::Linear)?;
+        out.commit()?;
+        println!("difference image (|A - B| x 8): {}", path.display());
+    }
+    if within < total {
+        bail!(
+            "{} of {total} pixels differ by more than {} (max {max})",
+            total - within,
+            args.tol
+        );
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn stats_lists_are_objects_in_order_with_unique_names() {
+        let list: Vec<(String, u64)> = ["b", "a", "b", "b (2)", "b"]
+            .iter()
+            .enumerate()
+            .map(|(i, n)| (n.to_string(), i as u64))
+            .collect();
+        assert_eq!(
+            serde_json::to_string(&super::InOrder(&list)).unwrap(),
+            r#"{"b":0,"a":1,"b (2)":2,"b (2) (2)":3,"b (3)":4}"#
+        );
+    }
 }

@@ -17,7 +17,9 @@
 //!
 //! The temporary file is removed when the [`Output`] is dropped uncommitted (every error
 //! path) and by [`remove_pending`], which the binary calls on SIGINT, SIGTERM and SIGHUP.
-//! The PNG is 8-bit RGB, opaque, with an sRGB chunk when the values are sRGB-encoded.
+//! The PNG is 8-bit RGB, opaque, marked for viewers by [`Transfer`]: an sRGB chunk when the
+//! values are sRGB-encoded, a gAMA chunk of 1.0 when they are linear. [`Output::write_pfm`]
+//! writes a linear float image (Portable Float Map) instead.
 
 use crate::files;
 use crate::{Error, Result};
@@ -229,7 +231,9 @@ impl Output {
         Ok(())
     }
 
-    /// Encodes an 8-bit RGB PNG of `pixels` (row-major, top row first).
+    /// Encodes an 8-bit RGB PNG of `pixels` (row-major, top row first): with an sRGB chunk
+    /// when `srgb`, else unmarked ([`Transfer::Unmarked`]; [`Output::write_png_marked`]
+    /// marks linear codes as such).
     pub fn write_png(
         &mut self,
         width: u32,
@@ -237,7 +241,24 @@ impl Output {
         pixels: &[[u8; 3]],
         srgb: bool,
     ) -> Result<()> {
-        self.write_with(|w| encode_png(w, width, height, pixels, srgb))
+        self.write_png_marked(width, height, pixels, Transfer::from_srgb(srgb))
+    }
+
+    /// Encodes an 8-bit RGB PNG of `pixels` (row-major, top row first), marked as `transfer` says.
+    pub fn write_png_marked(
+        &mut self,
+        width: u32,
+        height: u32,
+        pixels: &[[u8; 3]],
+        transfer: Transfer,
+    ) -> Result<()> {
+        self.write_with(|w| encode_png(w, width, height, pixels, transfer))
+    }
+
+    /// Writes `color` (linear RGB, row-major, top row first) as a Portable Float Map
+    /// ([`pfm_bytes`]).
+    pub fn write_pfm(&mut self, width: u32, height: u32, color: &[[f32; 3]]) -> Result<()> {
+        self.write_with(|w| encode_pfm(w, width, height, color))
     }
 
     /// Renames the temporary file onto the target, unless the target has become something
@@ -285,12 +306,34 @@ impl Drop for Output {
     }
 }
 
+/// What a PNG's 8-bit codes mean, told to viewers by a chunk.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Transfer {
+    /// sRGB-encoded (`encoding = "srgb"`): an sRGB chunk (no gAMA or cHRM).
+    Srgb,
+    /// Linear codes, `round(255 v)` (`encoding = "linear"`, the debug views): a gAMA chunk
+    /// of 1.0 (stored as 100000), so that viewers do not show them as sRGB.
+    Linear,
+    /// No colour chunk: what `srgb: false` writes, for callers that do not say.
+    Unmarked,
+}
+
+impl Transfer {
+    fn from_srgb(srgb: bool) -> Transfer {
+        if srgb {
+            Transfer::Srgb
+        } else {
+            Transfer::Unmarked
+        }
+    }
+}
+
 fn encode_png(
     w: &mut dyn Write,
     width: u32,
     height: u32,
     pixels: &[[u8; 3]],
-    srgb: bool,
+    transfer: Transfer,
 ) -> std::io::Result<()> {
     let to_io = |e: png::EncodingError| match e {
         png::EncodingError::IoError(e) => e,
@@ -299,8 +342,10 @@ fn encode_png(
     let mut encoder = png::Encoder::new(w, width, height);
     encoder.set_color(png::ColorType::Rgb);
     encoder.set_depth(png::BitDepth::Eight);
-    if srgb {
-        encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+    match transfer {
+        Transfer::Srgb => encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual),
+        Transfer::Linear => encoder.set_source_gamma(png::ScaledFloat::from_scaled(100_000)),
+        Transfer::Unmarked => {}
     }
     let mut writer = encoder.write_header().map_err(to_io)?;
     writer
@@ -322,17 +367,70 @@ pub fn write_png(
     out.commit()
 }
 
-/// The PNG file bytes of an image (what [`write_png`] writes).
+/// The PNG file bytes of an image (what [`write_png`] writes: `srgb` true gives
+/// [`Transfer::Srgb`], false [`Transfer::Unmarked`]).
 pub fn png_bytes(width: u32, height: u32, pixels: &[[u8; 3]], srgb: bool) -> Vec<u8> {
+    png_bytes_marked(width, height, pixels, Transfer::from_srgb(srgb))
+}
+
+/// The PNG file bytes of an image, marked as `transfer` says.
+pub fn png_bytes_marked(
+    width: u32,
+    height: u32,
+    pixels: &[[u8; 3]],
+    transfer: Transfer,
+) -> Vec<u8> {
     let mut bytes = Vec::new();
-    encode_png(&mut bytes, width, height, pixels, srgb).expect("encoding into memory");
+    encode_png(&mut bytes, width, height, pixels, transfer).expect("encoding into memory");
     bytes
 }
 
-/// Reads an 8-bit RGB(A) PNG (golden images, textures) as RGB.
+fn encode_pfm(
+    w: &mut dyn Write,
+    width: u32,
+    height: u32,
+    color: &[[f32; 3]],
+) -> std::io::Result<()> {
+    assert_eq!(
+        color.len(),
+        width as usize * height as usize,
+        "one colour per pixel"
+    );
+    // "PF": three channels; a negative scale: little-endian floats.
+    write!(w, "PF\n{width} {height}\n-1.0\n")?;
+    let mut row = Vec::with_capacity(width as usize * 12);
+    // Rows from the bottom to the top, as the format has them.
+    for y in (0..height as usize).rev() {
+        row.clear();
+        for c in &color[y * width as usize..(y + 1) * width as usize] {
+            for v in c {
+                row.extend_from_slice(&v.to_le_bytes());
+            }
+        }
+        w.write_all(&row)?;
+    }
+    Ok(())
+}
+
+/// The Portable Float Map bytes of a linear float image (`color` row-major, top row first):
+/// the header `PF\n{width} {height}\n-1.0\n` (colour, little-endian), then 32-bit floats,
+/// R G B per pixel, rows from the bottom to the top.
+pub fn pfm_bytes(width: u32, height: u32, color: &[[f32; 3]]) -> Vec<u8> {
+    let mut bytes = Vec::new();
+    encode_pfm(&mut bytes, width, height, color).expect("encoding into memory");
+    bytes
+}
+
+/// Reads an 8-bit RGB(A) PNG (golden images, textures) as RGB; known by its content, not
+/// by its name.
 pub fn read_png(path: &Path) -> Result<(u32, u32, Vec<[u8; 3]>)> {
-    let img = image::open(path)
-        .map_err(|e| Error::io(path, std::io::Error::other(e.to_string())))?
+    let decode = |e: image::ImageError| Error::io(path, std::io::Error::other(e.to_string()));
+    let img = image::ImageReader::open(path)
+        .map_err(|e| Error::io(path, e))?
+        .with_guessed_format()
+        .map_err(|e| Error::io(path, e))?
+        .decode()
+        .map_err(decode)?
         .to_rgb8();
     let (w, h) = img.dimensions();
     Ok((w, h, img.pixels().map(|p| p.0).collect()))

@@ -33,6 +33,11 @@ pub const DEVICE_ENV: &str = "SENKA_DEVICE";
 pub struct DeviceInfo {
     pub name: String,
     pub kind: String,
+    /// The driver's name (`VkPhysicalDeviceDriverProperties::driverName`: "llvmpipe",
+    /// "NVIDIA"); empty where the driver gives none.
+    pub driver_name: String,
+    /// The driver's version as the driver writes it (`driverInfo`: "Mesa 22.3.6 (LLVM
+    /// 15.0.6)"); the raw `driverVersion` number in hex where the driver gives no text.
     pub driver: String,
     pub api_version: String,
     pub depth_stencil_format: String,
@@ -246,13 +251,36 @@ impl Context {
     pub fn info(&self) -> DeviceInfo {
         let p = &self.shared.properties;
         let v = p.api_version;
+        // Core in Vulkan 1.2; the device is 1.3 (checked when it was chosen).
+        let mut driver = vk::PhysicalDeviceDriverProperties::default();
+        {
+            let mut p2 = vk::PhysicalDeviceProperties2::default().push_next(&mut driver);
+            // SAFETY: the physical device belongs to this instance; `p2` and the struct it
+            // chains outlive the call.
+            unsafe {
+                self.shared
+                    .instance
+                    .get_physical_device_properties2(self.shared.physical, &mut p2)
+            };
+        }
+        let text = |c: std::result::Result<&std::ffi::CStr, _>| {
+            c.map(|s| s.to_string_lossy().trim().to_string())
+                .unwrap_or_default()
+        };
+        let driver_name = text(driver.driver_name_as_c_str());
+        let driver_info = text(driver.driver_info_as_c_str());
         DeviceInfo {
             name: p
                 .device_name_as_c_str()
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_default(),
             kind: format!("{:?}", p.device_type),
-            driver: format!("{:#x}", p.driver_version),
+            driver_name,
+            driver: if driver_info.is_empty() {
+                format!("{:#x}", p.driver_version)
+            } else {
+                driver_info
+            },
             api_version: format!(
                 "{}.{}.{}",
                 vk::api_version_major(v),
