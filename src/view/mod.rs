@@ -252,7 +252,14 @@ impl App {
                 if out.pixels.is_empty() {
                     bail!("the window's images cannot be read back: no screenshot");
                 }
-                png.write_png(out.width, out.height, &out.pixels, false)?;
+                // Marked as `senka render` marks the same image.
+                let srgb = options.debug.is_none()
+                    && scene.render.encoding == senka::scene::Encoding::Srgb;
+                let transfer = match srgb {
+                    true => senka::output::Transfer::Srgb,
+                    false => senka::output::Transfer::Linear,
+                };
+                png.write_png_marked(out.width, out.height, &out.pixels, transfer)?;
                 png.commit()?;
                 eprintln!(
                     "senka view: {}x{} screenshot {}",
