@@ -3,9 +3,9 @@
 //! tobj (`single_index`) does the parsing; faces come untriangulated and [`convert`] fans
 //! them as tobj would, recording each face as one polygon for flat shading (S1). Each line reaches it through a
 //! check of every statement tobj would reject, panic on or silently misread (face
-//! indices out of range, unparsable or non-finite numbers, unknown `usemtl` names,
-//! unreadable `mtllib` files), so that every error names the OBJ or MTL file and the
-//! line. The file is streamed through that check line by line, never held whole. The
+//! indices out of range, unparsable or non-finite numbers, unknown `usemtl` names), so
+//! that every error names the OBJ or MTL file and the line. An unreadable `mtllib` file is
+//! a warning naming it: its materials become the default material and the mesh renders. The file is streamed through that check line by line, never held whole. The
 //! result is one [`Part`] per (model, material), each with its own [`Mesh`].
 //!
 //! Texture coordinates are read by tobj but not kept: [`Mesh`] has no UVs yet, so a
@@ -151,6 +151,7 @@ pub fn read(reader: impl BufRead, path: &Path) -> Result<ObjFile> {
             texcoords: 0,
             normals: 0,
             coloured: None,
+            missing_mtl: false,
         },
         raw: Vec::new(),
         out: Vec::new(),
@@ -475,7 +476,9 @@ mod tests {
             msg(&format!("{QUAD}usemtl red\nf 1 2 3\n")),
             "t.obj:5: usemtl: unknown material \"red\" (no mtllib before this line)"
         );
-        assert!(msg("mtllib none.mtl\n").starts_with("t.obj:1: mtllib: cannot read \"none.mtl\": "));
+        // A missing MTL is a warning: the faces that name its materials get the default.
+        let obj = parse_str(&format!("mtllib none.mtl\n{QUAD}usemtl red\nf 1 2 3 4\n")).unwrap();
+        assert_eq!(obj.materials[obj.parts[0].material].name, "default");
         assert_eq!(
             msg("v 0 0 0\nv 0 0 0 1 1 1\n"),
             "t.obj:2: v: vertex colours on some vertices only"

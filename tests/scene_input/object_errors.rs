@@ -85,8 +85,6 @@ fn errors_inside_obj_and_mtl_files_name_that_file_and_line() {
         scene_with("bad/bad_mtl.obj"),
         "tests/data/bad/bad.mtl:3: Ns: \"high\" is not a number"
     );
-    let e = scene_with("bad/missing_mtl.obj");
-    assert!(e.starts_with("tests/data/bad/missing_mtl.obj:2: mtllib: cannot read \"tests/data/bad/not_there.mtl\": "), "{e}");
     assert_eq!(
         scene_with("bad/empty.obj"),
         "tests/data/scene.toml:5: object[0].mesh: \"tests/data/bad/empty.obj\" has no faces"

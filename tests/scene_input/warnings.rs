@@ -118,3 +118,22 @@ fn load_warns_naming_the_file() {
         [format!("{file}:5: material[0].ks: outside [0, 1] (got [1.5, 1.5, 1.5]): the lecture defines k_s in [0, 1]; loaded as given")]
     );
 }
+
+/// A missing MTL (like other OBJ loaders) is a warning naming the OBJ's line and the MTL
+/// file: the mesh loads, its faces with the default material.
+#[test]
+fn a_missing_mtl_warns_and_the_mesh_loads_with_the_default_material() {
+    capture();
+    let path = Path::new("tests/data/bad/missing_mtl.obj");
+    let o = senka::scene::obj::load(path).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(o.parts.len(), 1);
+    assert_eq!(o.materials[o.parts[0].material].name, "default");
+    let w = warnings_for("tests/data/bad/missing_mtl.obj");
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].starts_with("tests/data/bad/missing_mtl.obj:2: mtllib: cannot read \"tests/data/bad/not_there.mtl\": ")
+            && w[0].ends_with("its materials are drawn with the default material"),
+        "{}",
+        w[0]
+    );
+}

@@ -18,6 +18,9 @@ pub(super) struct Checker<'p> {
     pub(super) normals: usize,
     /// Whether the vertices carry colours (`v x y z r g b`): all or none.
     pub(super) coloured: Option<bool>,
+    /// An `mtllib` file could not be read: its materials are unknown, and faces that
+    /// name one get the default material (with a warning) instead of failing the load.
+    pub(super) missing_mtl: bool,
 }
 
 impl Checker<'_> {
@@ -156,12 +159,19 @@ impl Checker<'_> {
                 };
                 let mut lib = mtl::MtlLib::default();
                 for file in files {
-                    let mtl_bytes = crate::files::read(&file, &crate::files::MTL).map_err(|e| {
-                        err(
-                            line_no,
-                            format!("mtllib: cannot read \"{}\": {e}", file.display()),
-                        )
-                    })?;
+                    // Like other OBJ loaders: a missing MTL loses its materials, not the mesh.
+                    let mtl_bytes = match crate::files::read(&file, &crate::files::MTL) {
+                        Ok(b) => b,
+                        Err(e) => {
+                            log::warn!(
+                                "{}:{line_no}: mtllib: cannot read \"{}\": {e}; its materials are drawn with the default material",
+                                path.display(),
+                                file.display()
+                            );
+                            self.missing_mtl = true;
+                            continue;
+                        }
+                    };
                     lib.append(mtl::parse(&mtl_bytes, &file)?);
                 }
                 self.libs.borrow_mut().push((rest.to_owned(), lib));
@@ -172,7 +182,12 @@ impl Checker<'_> {
                     return Err(err(line_no, "usemtl: missing material name".into()));
                 }
                 let libs = self.libs.borrow();
-                if !libs.iter().any(|(_, lib)| lib.names.contains_key(rest)) {
+                let known = libs.iter().any(|(_, lib)| lib.names.contains_key(rest));
+                if !known && self.missing_mtl {
+                    // tobj gives an unknown name no material: the default one.
+                    return Ok(format!("usemtl {rest}"));
+                }
+                if !known {
                     let hint = if libs.is_empty() {
                         "no mtllib before this line".to_string()
                     } else {
