@@ -192,23 +192,23 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MtlLib> {
                     return Err(err(line_no, "map_Kd: missing file name".into()));
                 }
                 let resolved = dir.join(file);
-                match std::fs::metadata(&resolved) {
-                    Ok(m) if m.is_file() => {}
-                    Ok(_) => {
-                        return Err(err(
-                            line_no,
-                            format!("map_Kd: \"{}\" is not a file", resolved.display()),
-                        ))
+                // A texture that cannot be read is lost, not the material (a warning).
+                let readable = match std::fs::metadata(&resolved) {
+                    Ok(m) if m.is_file() => Ok(()),
+                    Ok(_) => Err("is not a file".to_string()),
+                    Err(e) => Err(format!("cannot be read: {e}")),
+                };
+                match readable {
+                    Ok(()) => {
+                        if let Some(m) = current {
+                            m.kd_texture = Some(resolved);
+                        }
                     }
-                    Err(e) => {
-                        return Err(err(
-                            line_no,
-                            format!("map_Kd: cannot read \"{}\": {e}", resolved.display()),
-                        ))
-                    }
-                }
-                if let Some(m) = current {
-                    m.kd_texture = Some(resolved);
+                    Err(why) => log::warn!(
+                        "{}:{line_no}: map_Kd: \"{}\" {why}; the material keeps its kd alone",
+                        path.display(),
+                        resolved.display()
+                    ),
                 }
                 format!("map_Kd {file}")
             }
@@ -318,7 +318,8 @@ mod tests {
             message("newmtl a\nillum 12\n"),
             "t.mtl:2: illum: expected a model from 0 to 10, found \"12\""
         );
-        assert!(message("newmtl a\nmap_Kd nowhere.png\n")
-            .starts_with("t.mtl:2: map_Kd: cannot read \"nowhere.png\": "));
+        // A missing texture is a warning: the material loads without it.
+        let lib = parse_str("newmtl a\nmap_Kd nowhere.png\n").unwrap();
+        assert_eq!(lib.extras[0].kd_texture, None);
     }
 }
