@@ -1,12 +1,13 @@
 //! Scene files and OBJ/MTL meshes: every error is one line `file:line: key.path: message`
 //! with the right line; every key of docs/interface.md reads to its value or its default.
 //! Paths are relative to the package root (where cargo runs tests); the models are the
-//! copies in tests/data.
+//! copies in tests/data, but for `object_parts`, which also reads the shipped McGuire boxes
+//! and scenes (assets/models/mcguire, assets/scenes/mcguire).
 //!
 //! Errors: `errors` (keys, syntax, types, required keys), `ranges` (values out of range),
 //! `object_errors` (objects, materials, files); `warnings` (values the lecture bounds, loaded
-//! with a warning). Values: `every_key`, `defaults`,
-//! `interface_example`, `values`. Meshes: `scene_meshes` (as a scene sees them) and
+//! with a warning); `object_parts` (an object's `parts` of an OBJ, loaded and refused).
+//! Values: `every_key`, `defaults`, `interface_example`, `values`. Meshes: `scene_meshes` (as a scene sees them) and
 //! `obj_mtl` (the files on their own). `mutations`: no input makes the parser panic.
 //! The helpers below are shared by all of them.
 
@@ -17,6 +18,7 @@ mod interface_example;
 mod mutations;
 mod obj_mtl;
 mod object_errors;
+mod object_parts;
 mod ranges;
 mod scene_meshes;
 mod values;

@@ -1,9 +1,12 @@
-//! `[[object]]`: a primitive or the parts of an OBJ file, placed by its model matrix,
-//! with its material, shading and shadow switches. OBJ files are read once per scene.
+//! `[[object]]`: a primitive or the parts of an OBJ file (all of them, or those `parts`
+//! names), placed by its model matrix, with its material, shading and shadow switches.
+//! OBJ files are read once per scene, however many objects load them.
 
+use super::field::Field;
 use super::material;
 use super::node::Value;
 use super::primitive::Shape;
+use super::source::line_of;
 use super::table::Tab;
 use super::Loader;
 use crate::geometry::Mesh;
@@ -11,10 +14,12 @@ use crate::scene::names::PrimitiveName;
 use crate::scene::{obj, Object, Scene};
 use crate::Result;
 use glam::{Mat4, Vec3};
+use std::path::Path;
 use std::sync::Arc;
 
 const OBJECT_KEYS: &[&str] = &[
     "mesh",
+    "parts",
     "primitive",
     "size",
     "segments",
@@ -65,6 +70,10 @@ impl Loader<'_> {
 
         // Read (and checked) whatever the shape; each primitive uses its own.
         let shape = Shape::read(t)?;
+        let selected = t
+            .get("parts")
+            .map(|f| part_names(&f).map(|names| (f, names)))
+            .transpose()?;
         // (mesh, material, is a plane, part name)
         let mut parts: Vec<(Arc<Mesh>, usize, bool, String)> = Vec::new();
         match (t.get("mesh"), t.get("primitive")) {
@@ -74,6 +83,9 @@ impl Loader<'_> {
             (None, None) => return Err(t.err("missing mesh or primitive (one is required)")),
             (None, Some(p)) => {
                 let kind: PrimitiveName = p.name()?;
+                if let Some((f, _)) = &selected {
+                    return Err(f.err("only a mesh has parts (a primitive is one shape)"));
+                }
                 let (mesh, plane) = self.primitive(kind, &shape)?;
                 let material = named.unwrap_or_else(|| material::default_material(scene, declared));
                 parts.push((mesh, material, plane, name.clone()));
@@ -92,7 +104,15 @@ impl Loader<'_> {
                     self.objs.insert(key.clone(), (loaded, vec![None; n]));
                 }
                 let (loaded, mapped) = self.objs.get_mut(&key).expect("inserted above");
-                for part in &loaded.parts {
+                if let Some((f, names)) = &selected {
+                    check_part_names(f, names, loaded, &file)?;
+                }
+                let chosen = |p: &&obj::Part| {
+                    selected
+                        .as_ref()
+                        .is_none_or(|(_, names)| names.contains(&p.name.as_str()))
+                };
+                for part in loaded.parts.iter().filter(chosen) {
                     let material = match named {
                         Some(i) => i,
                         None => *mapped[part.material].get_or_insert_with(|| {
@@ -132,6 +152,58 @@ impl Loader<'_> {
         }
         Ok(())
     }
+}
+
+/// `parts`: the part names as written, at least one, none twice.
+fn part_names<'a>(f: &Field<'a>) -> Result<Vec<&'a str>> {
+    let Value::Array(items) = &f.node.value else {
+        return Err(f.expected("an array of part names"));
+    };
+    if items.is_empty() {
+        return Err(f.err(
+            "empty (name at least one part of the mesh, or leave parts out to load all of them)",
+        ));
+    }
+    let mut names: Vec<&'a str> = Vec::with_capacity(items.len());
+    for (i, node) in items.iter().enumerate() {
+        let element = Field {
+            cx: f.cx,
+            path: format!("{}[{i}]", f.path),
+            line: line_of(f.cx, &node.span, f.line),
+            node,
+        };
+        let name = element.str()?;
+        if names.contains(&name) {
+            return Err(element.err(format!("part \"{name}\" is listed twice")));
+        }
+        names.push(name);
+    }
+    Ok(names)
+}
+
+/// Every name in `parts` is a part of the OBJ at `file`; the error lists those it has.
+fn check_part_names(f: &Field, names: &[&str], loaded: &obj::ObjFile, file: &Path) -> Result<()> {
+    let Some(missing) = names
+        .iter()
+        .find(|n| !loaded.parts.iter().any(|p| p.name == **n))
+    else {
+        return Ok(());
+    };
+    // A name can be several parts (one per material); list it once.
+    let mut have: Vec<&str> = Vec::new();
+    for p in &loaded.parts {
+        if !have.contains(&p.name.as_str()) {
+            have.push(&p.name);
+        }
+    }
+    let shown = file.file_name().map_or_else(
+        || file.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    Err(f.err(format!(
+        "no part \"{missing}\" in {shown} (it has {})",
+        have.join(", ")
+    )))
 }
 
 /// M = T * Rz * Ry * Rx * S, rotations in degrees.
