@@ -206,10 +206,8 @@ pub fn read(reader: impl BufRead, path: &Path) -> Result<ObjFile> {
     let mut keys: Vec<(String, Option<usize>)> = Vec::new();
     let mut meshes: Vec<Mesh> = Vec::new();
     // Each tobj model is dropped once converted.
-    let mut repeated = 0;
     for model in models {
-        let (mesh, dropped) = convert(&model.mesh);
-        repeated += dropped;
+        let mesh = convert(&model.mesh);
         if mesh.triangle_count() == 0 {
             continue;
         }
@@ -221,12 +219,6 @@ pub fn read(reader: impl BufRead, path: &Path) -> Result<ObjFile> {
                 meshes.push(mesh);
             }
         }
-    }
-    if repeated > 0 {
-        log::warn!(
-            "{}: {repeated} face(s) repeat an earlier face of their part exactly: each is drawn once",
-            path.display()
-        );
     }
     let mut parts = Vec::with_capacity(meshes.len());
     for ((name, material_id), mesh) in keys.into_iter().zip(meshes) {
@@ -316,22 +308,7 @@ fn map_material(m: &tobj::Material, x: &mtl::Extra) -> Material {
 /// tobj's mesh to senka's: each face fanned from its first corner into triangles (tobj's own
 /// triangulation) that record the face as their polygon; normals from the file where every
 /// vertex has a usable one, else [`Mesh::with_crease_normals`] over the welded positions.
-/// A face's corner positions (as bits) rotated to start at the smallest: equal for two
-/// faces with the same corners in the same cyclic order (the same face, the same side),
-/// whatever their normals or texture coordinates.
-fn canonical_face(corners: &[u32], positions: &[Vec3]) -> Vec<[u32; 3]> {
-    let at: Vec<[u32; 3]> = corners
-        .iter()
-        .map(|&i| positions[i as usize].to_array().map(f32::to_bits))
-        .collect();
-    let start = (0..at.len()).min_by_key(|&i| at[i]).unwrap_or(0);
-    at[start..].iter().chain(&at[..start]).copied().collect()
-}
-
-/// A model's faces as a mesh, and how many faces that repeated an earlier one exactly were
-/// dropped: drawn twice, such a face would be lit twice by every step that tests depth
-/// EQUAL (the McGuire boxes repeat a side face of each block), and a ray sees it once.
-fn convert(m: &tobj::Mesh) -> (Mesh, usize) {
+fn convert(m: &tobj::Mesh) -> Mesh {
     let positions: Vec<Vec3> = m
         .positions
         .chunks_exact(3)
@@ -342,34 +319,20 @@ fn convert(m: &tobj::Mesh) -> (Mesh, usize) {
         .chunks_exact(3)
         .map(|n| Vec3::new(n[0], n[1], n[2]))
         .collect();
-    let mut seen = std::collections::HashSet::new();
-    let mut dropped = 0;
     // No arities: every face is a triangle, its own polygon.
     let (indices, triangle_polygon) = if m.face_arities.is_empty() {
-        let mut indices = vec![];
-        for t in m.indices.chunks_exact(3) {
-            match seen.insert(canonical_face(t, &positions)) {
-                true => indices.extend_from_slice(t),
-                false => dropped += 1,
-            }
-        }
+        let indices: Vec<u32> = m.indices.chunks_exact(3).flatten().copied().collect();
         (indices, vec![])
     } else {
         let (mut indices, mut polygons) = (vec![], vec![]);
         let mut first = 0;
-        let mut face = 0u32;
-        for &arity in &m.face_arities {
+        for (face, &arity) in m.face_arities.iter().enumerate() {
             let corners = &m.indices[first..first + arity as usize];
-            first += arity as usize;
-            if !seen.insert(canonical_face(corners, &positions)) {
-                dropped += 1;
-                continue;
-            }
             for k in 1..corners.len().saturating_sub(1) {
                 indices.extend([corners[0], corners[k], corners[k + 1]]);
-                polygons.push(face);
+                polygons.push(face as u32);
             }
-            face += 1;
+            first += arity as usize;
         }
         (indices, polygons)
     };
@@ -378,13 +341,12 @@ fn convert(m: &tobj::Mesh) -> (Mesh, usize) {
             .iter()
             .all(|n| n.is_finite() && n.length_squared() > 1e-20);
     if usable {
-        let mesh = Mesh {
+        return Mesh {
             positions,
             normals: normals.iter().map(|n| n.normalize()).collect(),
             indices,
             triangle_polygon,
         };
-        return (mesh, dropped);
     }
     // Corners split by texture coordinates share a position: weld them so smoothing
     // sees the surface, not the UV layout.
@@ -410,11 +372,10 @@ fn convert(m: &tobj::Mesh) -> (Mesh, usize) {
         })
         .collect();
     // One output triangle per input triangle, in order: the polygons carry over.
-    let mesh = Mesh {
+    Mesh {
         triangle_polygon,
         ..Mesh::with_crease_normals(&welded, &triangles)
-    };
-    (mesh, dropped)
+    }
 }
 
 /// The MTL files of an OBJ in `mtllib` order, keyed by the name as written. Shared
@@ -445,19 +406,6 @@ mod tests {
             .iter()
             .all(|n| (*n - Vec3::Y).length() < 1e-6));
         assert_eq!(obj.materials[part.material].name, "default");
-    }
-
-    #[test]
-    fn a_face_repeated_exactly_is_drawn_once() {
-        // The quad again, from another corner (the same face), then reversed (its back).
-        let obj = parse_str(&format!("{QUAD}f 1 2 3 4\nf 3 4 1 2\nf 4 3 2 1\n")).unwrap();
-        let mesh = &obj.parts[0].mesh;
-        assert_eq!(
-            mesh.triangle_count(),
-            4,
-            "the repeat dropped, the reversed face kept"
-        );
-        assert_eq!(mesh.triangle_polygon, vec![0, 0, 1, 1]);
     }
 
     #[test]
