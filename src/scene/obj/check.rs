@@ -159,9 +159,17 @@ impl Checker<'_> {
                 };
                 let mut lib = mtl::MtlLib::default();
                 for file in files {
-                    // Like other OBJ loaders: a missing MTL loses its materials, not the mesh.
+                    // Like other OBJ loaders: a missing or unreadable MTL loses its
+                    // materials, not the mesh. One that is there but refused (not a regular
+                    // file, over its size limit) stays an error: the limit is the user's.
                     let mtl_bytes = match crate::files::read(&file, &crate::files::MTL) {
                         Ok(b) => b,
+                        Err(e) if !unreadable(&file) => {
+                            return Err(err(
+                                line_no,
+                                format!("mtllib: cannot read \"{}\": {e}", file.display()),
+                            ))
+                        }
                         Err(e) => {
                             log::warn!(
                                 "{}:{line_no}: mtllib: cannot read \"{}\": {e}; its materials are drawn with the default material",
@@ -214,6 +222,19 @@ impl Checker<'_> {
             _ => String::new(),
         };
         Ok(canonical)
+    }
+}
+
+/// Whether `path` is missing or a regular file this process may not open (not a file that
+/// is there but refused by a limit, or a device or FIFO).
+fn unreadable(path: &Path) -> bool {
+    match std::fs::metadata(path) {
+        Err(_) => true,
+        Ok(m) => {
+            m.is_file()
+                && std::fs::File::open(path)
+                    .is_err_and(|e| e.kind() == std::io::ErrorKind::PermissionDenied)
+        }
     }
 }
 
