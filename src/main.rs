@@ -1,7 +1,9 @@
 //! The `senka` command line (docs/interface.md "Command line").
 
 mod bench;
+mod compare_cmd;
 mod gallery_cmd;
+mod progress;
 #[cfg(feature = "window")]
 mod view;
 
@@ -14,7 +16,6 @@ use senka::scene::{Brdf, Encoding, Overrides, Scene, Shading, ShadowTechnique};
 use senka::vk::{Context, ContextOptions};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::Duration;
 
 /// What `senka` with no command renders, and where to.
 const DEFAULT_SCENE: &str = "assets/scenes/default.toml";
@@ -49,7 +50,7 @@ enum Command {
     /// The lecture's figures, each a PNG with its caption, and DIR/index.html.
     Gallery(gallery_cmd::GalleryArgs),
     /// Compares two PNGs pixel by pixel (exit 0 when every pixel is within --tol, 1 when not).
-    Compare(CompareArgs),
+    Compare(compare_cmd::CompareArgs),
     /// Shows a scene in a window, every technique switchable live (keys: F1 or --help).
     #[cfg(feature = "window")]
     View(view::ViewArgs),
@@ -134,26 +135,6 @@ where
         .map(|s| s.parse::<T>().expect("a listed name parses"))
 }
 
-#[derive(clap::Args)]
-#[command(
-    after_help = "Exit status: 0 when every pixel is within the tolerance, 1 when one \
-                        is not, 2 for bad input (a file that is no readable PNG, images of \
-                        different sizes)."
-)]
-struct CompareArgs {
-    /// The first PNG.
-    a: PathBuf,
-    /// The second PNG.
-    b: PathBuf,
-    /// The largest difference, in 8-bit codes per channel, at which a pixel still counts as
-    /// equal.
-    #[arg(long, value_name = "N", default_value_t = 1)]
-    tol: u8,
-    /// Writes a difference image: |A - B| per channel times 8, clamped to 255.
-    #[arg(long, value_name = "D.png")]
-    diff: Option<PathBuf>,
-}
-
 fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let cli = Cli::parse();
@@ -164,7 +145,7 @@ fn main() -> ExitCode {
         Some(Command::Render(args)) => render(&args),
         Some(Command::Bench(args)) => bench::run(&args),
         Some(Command::Gallery(args)) => gallery_cmd::run(&args),
-        Some(Command::Compare(args)) => compare(&args),
+        Some(Command::Compare(args)) => compare_cmd::run(&args),
         #[cfg(feature = "window")]
         Some(Command::View(args)) => view::run(args),
     };
@@ -359,8 +340,8 @@ fn render(args: &RenderArgs) -> Result<()> {
         None => None,
     };
     // From here on the work may take a while: loading a large mesh, rendering.
-    let progress = Progress::after(
-        progress_delay(),
+    let progress = progress::Progress::after(
+        progress::progress_delay(),
         format!("rendering {}", args.scene.display()),
     );
     let overrides = Overrides {
@@ -460,7 +441,7 @@ fn render(args: &RenderArgs) -> Result<()> {
 /// `device` in `--stats` for the CPU ray caster.
 const REFERENCE_DEVICE: &str = "reference (CPU)";
 
-enum OutFormat {
+pub(crate) enum OutFormat {
     Png,
     Pfm,
 }
@@ -470,7 +451,7 @@ enum OutFormat {
 /// something other than a regular file or a new path (a directory, a device, a FIFO), or
 /// ends in `/`, is left to [`Output::prepare`]: it refuses what cannot work and writes a
 /// PNG to a stream.
-fn out_format(path: &Path, what: &str) -> Result<OutFormat> {
+pub(crate) fn out_format(path: &Path, what: &str) -> Result<OutFormat> {
     let special = std::fs::metadata(path).is_ok_and(|m| !m.is_file())
         || senka::files::ends_in_separator(path);
     let ext = path
@@ -532,145 +513,6 @@ fn unique_names<V>(list: &[(String, V)]) -> Vec<(String, &V)> {
             (unique, value)
         })
         .collect()
-}
-
-/// How long a render runs before a terminal sees a spinner.
-const PROGRESS_AFTER: Duration = Duration::from_secs(2);
-
-/// [`PROGRESS_AFTER`], or `SENKA_PROGRESS_AFTER_MS` milliseconds (the tests show the
-/// spinner at once).
-fn progress_delay() -> Duration {
-    std::env::var("SENKA_PROGRESS_AFTER_MS")
-        .ok()
-        .and_then(|v| v.trim().parse().ok())
-        .map_or(PROGRESS_AFTER, Duration::from_millis)
-}
-
-/// A spinner with the elapsed time on standard error, shown once the work has taken longer
-/// than a moment, when standard error is a terminal (never in tests and scripts); cleared
-/// when dropped.
-struct Progress {
-    stop: Option<std::sync::mpsc::Sender<()>>,
-    thread: Option<std::thread::JoinHandle<()>>,
-}
-
-impl Progress {
-    fn after(delay: Duration, message: String) -> Progress {
-        use std::io::IsTerminal;
-        if !std::io::stderr().is_terminal() {
-            return Progress {
-                stop: None,
-                thread: None,
-            };
-        }
-        let (stop, stopped) = std::sync::mpsc::channel::<()>();
-        let thread = std::thread::spawn(move || {
-            use std::sync::mpsc::RecvTimeoutError;
-            if stopped.recv_timeout(delay) != Err(RecvTimeoutError::Timeout) {
-                return;
-            }
-            let spinner = indicatif::ProgressBar::new_spinner().with_elapsed(delay);
-            if let Ok(style) =
-                indicatif::ProgressStyle::with_template("{spinner} {msg} ({elapsed})")
-            {
-                spinner.set_style(style);
-            }
-            spinner.set_message(message);
-            spinner.enable_steady_tick(Duration::from_millis(100));
-            // Until the sender is dropped: the work is done.
-            let _ = stopped.recv();
-            spinner.finish_and_clear();
-        });
-        Progress {
-            stop: Some(stop),
-            thread: Some(thread),
-        }
-    }
-}
-
-impl Drop for Progress {
-    fn drop(&mut self) {
-        drop(self.stop.take());
-        if let Some(thread) = self.thread.take() {
-            let _ = thread.join();
-        }
-    }
-}
-
-/// `senka compare A B`: sizes, the largest per-channel difference, the share of pixels
-/// within the tolerance; an error (exit 1) when a pixel is not.
-fn compare(args: &CompareArgs) -> Result<()> {
-    let mut diff = match &args.diff {
-        Some(path) => {
-            if !matches!(out_format(path, "--diff")?, OutFormat::Png) {
-                bail!(BadArgs(format!(
-                    "--diff {}: the difference image is a .png",
-                    path.display()
-                )));
-            }
-            Some(Output::prepare(path, "--diff")?)
-        }
-        None => None,
-    };
-    let read = |path: &Path| {
-        senka::output::read_png(path).map_err(|e| BadArgs(format!("{e} (expected a PNG)")))
-    };
-    let (aw, ah, a) = read(&args.a)?;
-    let (bw, bh, b) = read(&args.b)?;
-    println!("{}: {aw}x{ah}", args.a.display());
-    println!("{}: {bw}x{bh}", args.b.display());
-    if (aw, ah) != (bw, bh) {
-        bail!(BadArgs(format!(
-            "{} is {aw}x{ah} and {} is {bw}x{bh}: different sizes",
-            args.a.display(),
-            args.b.display()
-        )));
-    }
-    let mut max = 0u8;
-    let mut largest = None;
-    let mut within = 0usize;
-    let mut image = Vec::with_capacity(a.len());
-    for (i, (p, q)) in a.iter().zip(&b).enumerate() {
-        let d: [u8; 3] = std::array::from_fn(|k| p[k].abs_diff(q[k]));
-        let m = d.into_iter().max().unwrap_or(0);
-        if m > max {
-            max = m;
-            largest = Some(i);
-        }
-        if m <= args.tol {
-            within += 1;
-        }
-        image.push(d.map(|v| v.saturating_mul(8)));
-    }
-    let total = a.len();
-    println!("max difference: {max} (8-bit codes, per channel)");
-    if let Some(i) = largest {
-        let (x, y) = (i % aw as usize, i / aw as usize);
-        println!("largest at ({x}, {y}): {:?} and {:?}", a[i], b[i]);
-    }
-    // Rounded down, so that 100% means every pixel.
-    let share = if total == 0 {
-        100.0
-    } else {
-        (within as f64 / total as f64 * 1e5).floor() / 1e3
-    };
-    println!(
-        "within tolerance {}: {within} of {total} pixels ({share:.3}%)",
-        args.tol
-    );
-    if let (Some(mut out), Some(path)) = (diff.take(), &args.diff) {
-        out.write_png_marked(aw, ah, &image, Transfer::Linear)?;
-        out.commit()?;
-        println!("difference image (|A - B| x 8): {}", path.display());
-    }
-    if within < total {
-        bail!(
-            "{} of {total} pixels differ by more than {} (max {max})",
-            total - within,
-            args.tol
-        );
-    }
-    Ok(())
 }
 
 #[cfg(test)]

@@ -1,0 +1,104 @@
+//! `senka compare A.png B.png [--tol N] [--diff D.png]`: two images compared pixel by
+//! pixel, for users checking their own renders against senka's (or senka's against a
+//! reference of theirs).
+
+use crate::{out_format, BadArgs, OutFormat};
+use anyhow::{bail, Result};
+use senka::output::{Output, Transfer};
+use std::path::{Path, PathBuf};
+
+#[derive(clap::Args)]
+#[command(
+    after_help = "Exit status: 0 when every pixel is within the tolerance, 1 when one \
+                        is not, 2 for bad input (a file that is no readable PNG, images of \
+                        different sizes)."
+)]
+pub struct CompareArgs {
+    /// The first PNG.
+    a: PathBuf,
+    /// The second PNG.
+    b: PathBuf,
+    /// The largest difference, in 8-bit codes per channel, at which a pixel still counts as
+    /// equal.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    tol: u8,
+    /// Writes a difference image: |A - B| per channel times 8, clamped to 255.
+    #[arg(long, value_name = "D.png")]
+    diff: Option<PathBuf>,
+}
+
+/// `senka compare A B`: sizes, the largest per-channel difference, the share of pixels
+/// within the tolerance; an error (exit 1) when a pixel is not.
+pub fn run(args: &CompareArgs) -> Result<()> {
+    let mut diff = match &args.diff {
+        Some(path) => {
+            if !matches!(out_format(path, "--diff")?, OutFormat::Png) {
+                bail!(BadArgs(format!(
+                    "--diff {}: the difference image is a .png",
+                    path.display()
+                )));
+            }
+            Some(Output::prepare(path, "--diff")?)
+        }
+        None => None,
+    };
+    let read = |path: &Path| {
+        senka::output::read_png(path).map_err(|e| BadArgs(format!("{e} (expected a PNG)")))
+    };
+    let (aw, ah, a) = read(&args.a)?;
+    let (bw, bh, b) = read(&args.b)?;
+    println!("{}: {aw}x{ah}", args.a.display());
+    println!("{}: {bw}x{bh}", args.b.display());
+    if (aw, ah) != (bw, bh) {
+        bail!(BadArgs(format!(
+            "{} is {aw}x{ah} and {} is {bw}x{bh}: different sizes",
+            args.a.display(),
+            args.b.display()
+        )));
+    }
+    let mut max = 0u8;
+    let mut largest = None;
+    let mut within = 0usize;
+    let mut image = Vec::with_capacity(a.len());
+    for (i, (p, q)) in a.iter().zip(&b).enumerate() {
+        let d: [u8; 3] = std::array::from_fn(|k| p[k].abs_diff(q[k]));
+        let m = d.into_iter().max().unwrap_or(0);
+        if m > max {
+            max = m;
+            largest = Some(i);
+        }
+        if m <= args.tol {
+            within += 1;
+        }
+        image.push(d.map(|v| v.saturating_mul(8)));
+    }
+    let total = a.len();
+    println!("max difference: {max} (8-bit codes, per channel)");
+    if let Some(i) = largest {
+        let (x, y) = (i % aw as usize, i / aw as usize);
+        println!("largest at ({x}, {y}): {:?} and {:?}", a[i], b[i]);
+    }
+    // Rounded down, so that 100% means every pixel.
+    let share = if total == 0 {
+        100.0
+    } else {
+        (within as f64 / total as f64 * 1e5).floor() / 1e3
+    };
+    println!(
+        "within tolerance {}: {within} of {total} pixels ({share:.3}%)",
+        args.tol
+    );
+    if let (Some(mut out), Some(path)) = (diff.take(), &args.diff) {
+        out.write_png_marked(aw, ah, &image, Transfer::Linear)?;
+        out.commit()?;
+        println!("difference image (|A - B| x 8): {}", path.display());
+    }
+    if within < total {
+        bail!(
+            "{} of {total} pixels differ by more than {} (max {max})",
+            total - within,
+            args.tol
+        );
+    }
+    Ok(())
+}
