@@ -226,3 +226,50 @@ fn larger_maps_reduce_shadow_aliasing() {
         "a 2048 map must cut the edge error: {errors:?}"
     );
 }
+
+/// The per-light knobs (docs/interface.md): zero is the built-in default exactly; a
+/// `shadow_bias` of the whole depth range lights every surface (nothing compares behind
+/// the map); a larger `normal_offset` moves the lookups off the surfaces and changes the
+/// shadowed area. Counted on the floor's pixels.
+#[test]
+fn per_light_shadow_bias_and_normal_offset() {
+    let mut s = shadow_stage(128, false);
+    s.lights.push(stage_light("spot", ShadowTechnique::Map));
+    // The floor's pixels: it faces the light everywhere (the cube's far faces are in
+    // their own shadow whatever the map says).
+    let surface: Vec<bool> = senka::reference::render(&s)
+        .hits
+        .iter()
+        .map(|h| h.as_ref().is_some_and(|h| h.object == 0))
+        .collect();
+    let shadowed = |s: &Scene| {
+        let mask = shadow_mask(s, 0);
+        mask.pixels
+            .iter()
+            .zip(&surface)
+            .filter(|(p, &on)| on && p[0] < 128)
+            .count()
+    };
+    let default = shadowed(&s);
+    assert!(default > 500, "the stage's spot shadows {default} px");
+    let mut knobs = s.clone();
+    knobs.lights[0].shadow_bias = 0.0;
+    knobs.lights[0].normal_offset = 0.0;
+    assert_eq!(shadow_mask(&knobs, 0).pixels, shadow_mask(&s, 0).pixels);
+    knobs.lights[0].shadow_bias = 1.0;
+    assert_eq!(
+        shadowed(&knobs),
+        0,
+        "a bias of the whole depth range shadows nothing"
+    );
+    knobs.lights[0].shadow_bias = 0.0;
+    knobs.lights[0].normal_offset = 30.0;
+    let offset = shadowed(&knobs);
+    println!("shadowed: default {default} px, normal_offset 30: {offset} px");
+    // The offset scales with sin(N, L): the spot shines on the floor from nearly above,
+    // so 30 texels move the shadow's rim by a few pixels (measured: 2,009 -> 1,917 px).
+    assert!(
+        offset.abs_diff(default) * 50 > default,
+        "30 more texels of normal offset move the lookups: {offset} vs {default} px"
+    );
+}

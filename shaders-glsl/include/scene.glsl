@@ -16,8 +16,10 @@ struct Light {
     vec4 direction_cos_cutoff;  // xyz unit spot axis / travel direction; w cos(cut-off)
     vec4 intensity_cos_inner;   // rgb I_p; w cos(inner)
     vec4 attenuation;           // c1 c2 c3 of L7 (L6: 0 0 1)
-    uvec4 info;                 // x kind (LIGHT_*), y shadow technique (SHADOW_*), z ATTENUATION_*
-    uvec4 shadow;               // x first shadow layer, y layers (6: a cube map), z pcf kernel
+    uvec4 info;                 // x kind (LIGHT_*), y shadow technique (SHADOW_*), z ATTENUATION_*,
+                                // w the bits of the extra normal offset (texels, f32)
+    uvec4 shadow;               // x first shadow layer, y layers (6: a cube map), z pcf kernel,
+                                // w the bits of the extra depth bias (f32)
 };
 
 struct Material {

@@ -50,7 +50,9 @@ float shadow_map_visibility(Light light, vec3 p, vec3 n) {
     // grazing angles (sin of the angle between N and L), so surfaces do not shadow themselves.
     vec3 l = light.info.x == LIGHT_DIRECTIONAL ? -light.direction_cos_cutoff.xyz : normalize(-r);
     float n_dot_l = clamp(dot(n, l), 0.0, 1.0);
-    p += n * (SHADOW_MAP_NORMAL_OFFSET_TEXELS * texel * sqrt(1.0 - n_dot_l * n_dot_l));
+    // The light's own `normal_offset` (texels) adds to the built-in one.
+    float offset_texels = SHADOW_MAP_NORMAL_OFFSET_TEXELS + uintBitsToFloat(light.info.w);
+    p += n * (offset_texels * texel * sqrt(1.0 - n_dot_l * n_dot_l));
     // A cube map's face is chosen for the offset point, so the lookup never leaves its face.
     if (cube) {
         layer += cube_face(p - light.position_range.xyz);
@@ -64,7 +66,9 @@ float shadow_map_visibility(Light light, vec3 p, vec3 n) {
     vec2 uv = ndc.xy * 0.5 + 0.5;
     // Outside the light's frustum nothing was rendered: lit.
     if (clip.w <= 0.0 || any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || ndc.z > 1.0) return 1.0;
-    float depth = max(ndc.z, 0.0);
+    // The light's own `shadow_bias` (map depth units) adds to the bias the map was drawn
+    // with: the receiver compares as if that much nearer the light.
+    float depth = max(ndc.z - uintBitsToFloat(light.shadow.w), 0.0);
     float scale = s.params.x;
     float size = s.params.y;
     if (light.info.y == SHADOW_MAP) {

@@ -15,9 +15,11 @@ pub struct GpuLight {
     pub intensity_cos_inner: Vec4,
     /// c1, c2, c3 of L7 (L6: 0, 0, 1); the mode is `info.z`.
     pub attenuation: Vec4,
-    /// x kind, y shadow technique, z attenuation mode.
+    /// x kind, y shadow technique, z attenuation mode, w the bits of the light's extra
+    /// normal offset in texels (`normal_offset`, f32).
     pub info: [u32; 4],
-    /// x first shadow layer, y layers (6: a cube map), z pcf kernel.
+    /// x first shadow layer, y layers (6: a cube map), z pcf kernel, w the bits of the
+    /// light's extra shadow-map depth bias (`shadow_bias`, f32).
     pub shadow: [u32; 4],
 }
 
@@ -143,9 +145,9 @@ impl GpuLight {
                 l.kind.tag().gpu_code(),
                 l.shadow.gpu_code(),
                 mode.gpu_code(),
-                0,
+                l.normal_offset.to_bits(),
             ],
-            shadow: [first_layer, layers, l.pcf_kernel, 0],
+            shadow: [first_layer, layers, l.pcf_kernel, l.shadow_bias.to_bits()],
         }
     }
 }

@@ -145,6 +145,11 @@ pub struct Light {
     pub shadow_map_size: u32,
     /// Odd kernel width in texels.
     pub pcf_kernel: u32,
+    /// D2: added to the built-in depth bias, in the map's depth units ([0, 1]), for scenes
+    /// the default does not suit (acne: raise it; light leaking at contacts: leave it 0).
+    pub shadow_bias: f32,
+    /// D2: texels added to the built-in normal offset (`SHADOW_MAP_NORMAL_OFFSET_TEXELS`).
+    pub normal_offset: f32,
 }
 
 impl Light {
@@ -157,6 +162,8 @@ impl Light {
             shadow: ShadowTechnique::None,
             shadow_map_size: 2048,
             pcf_kernel: 3,
+            shadow_bias: 0.0,
+            normal_offset: 0.0,
         }
     }
 

@@ -45,6 +45,8 @@ range = 20.0
 shadow = "volume"
 shadow_map_size = 1024
 pcf_kernel = 5
+shadow_bias = 0.002
+normal_offset = 1.5
 
 [[light]]
 kind = "spot"
@@ -171,6 +173,7 @@ fn a_scene_with_every_key_reads_every_value() {
         (p.range, p.shadow, p.shadow_map_size, p.pcf_kernel),
         (Some(20.0), ShadowTechnique::Volume, 1024, 5)
     );
+    assert_eq!((p.shadow_bias, p.normal_offset), (0.002, 1.5));
     let spot = &s.lights[1];
     assert_eq!(
         spot.kind,

@@ -1,7 +1,7 @@
 //! `[[light]]`: point, spot and directional lights, their attenuation (inverse-square,
 //! none, or the heuristic c1 + c2 d + c3 d^2) and their shadow settings.
 
-use super::field::{tab_u32, Field};
+use super::field::{tab_f32, tab_u32, Field};
 use super::node::Value;
 use super::table::Tab;
 use crate::config::{MAX_LIGHTS, MAX_PCF_KERNEL};
@@ -22,6 +22,8 @@ const LIGHT_KEYS: &[&str] = &[
     "shadow",
     "shadow_map_size",
     "pcf_kernel",
+    "shadow_bias",
+    "normal_offset",
 ];
 const ATTENUATION_KEYS: &[&str] = &["c1", "c2", "c3"];
 
@@ -106,6 +108,20 @@ fn light(t: &Tab) -> Result<Light> {
         light.pcf_kernel,
         |v| v % 2 == 1 && v <= MAX_PCF_KERNEL,
         &format!("an odd number of texels in 1..={MAX_PCF_KERNEL}"),
+    )?;
+    light.shadow_bias = tab_f32(
+        t,
+        "shadow_bias",
+        light.shadow_bias,
+        |v| (0.0..=1.0).contains(&v),
+        "in [0, 1] (the map's depth units)",
+    )?;
+    light.normal_offset = tab_f32(
+        t,
+        "normal_offset",
+        light.normal_offset,
+        |v| (0.0..=64.0).contains(&v),
+        "in [0, 64] texels",
     )?;
     Ok(light)
 }
