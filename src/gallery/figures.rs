@@ -3,15 +3,19 @@
 //! caption names, at the surface point the pixel's centre ray hits: not through
 //! `senka::lighting`, which the renderer itself uses.
 
-use super::{Check, Expected, Figure, Panel, Source};
+mod shadows;
+mod transparency;
+
+use super::{Check, Expected, Figure, Panel};
 use crate::geometry::{primitives, Mesh};
-use crate::render::{DebugView, RenderOptions};
 use crate::scene::{
-    Brdf, Camera, Encoding, Light, LightKind, Material, Object, PlanarStyle, RenderSettings, Scene,
-    Shading, ShadowTechnique, Tonemap, Transparency,
+    Brdf, Camera, Encoding, Light, LightKind, Material, Object, RenderSettings, Scene, Shading,
+    Tonemap,
 };
 use glam::{Mat4, Vec2, Vec3};
+use shadows::{planar_shadows, shadow_maps, shadow_volumes, shadows_against_rays};
 use std::sync::Arc;
+use transparency::transparency;
 
 /// Every figure at panels `width` pixels wide (3:4 high).
 pub fn figures(width: u32) -> Vec<Figure> {
@@ -44,11 +48,11 @@ pub fn missing() -> Vec<(&'static str, &'static str)> {
     )]
 }
 
-fn camera(position: Vec3, target: Vec3) -> Camera {
+pub(super) fn camera(position: Vec3, target: Vec3) -> Camera {
     Camera::looking_at(position, target)
 }
 
-fn stage(w: u32, h: u32, camera: Camera) -> Scene {
+pub(super) fn stage(w: u32, h: u32, camera: Camera) -> Scene {
     Scene {
         render: RenderSettings {
             width: w,
@@ -66,7 +70,7 @@ fn stage(w: u32, h: u32, camera: Camera) -> Scene {
     }
 }
 
-fn add(s: &mut Scene, mesh: Mesh, model: Mat4, m: Material) -> usize {
+pub(super) fn add(s: &mut Scene, mesh: Mesh, model: Mat4, m: Material) -> usize {
     s.materials.push(m);
     let material = s.materials.len() - 1;
     let name = format!("object {}", s.objects.len());
@@ -75,7 +79,7 @@ fn add(s: &mut Scene, mesh: Mesh, model: Mat4, m: Material) -> usize {
     s.objects.len() - 1
 }
 
-fn lambert(c: Vec3) -> Material {
+pub(super) fn lambert(c: Vec3) -> Material {
     Material {
         brdf: Brdf::Lambert,
         ka: c,
@@ -105,14 +109,14 @@ fn directional(direction: Vec3, i: f32) -> Light {
     }
 }
 
-fn point(position: Vec3, i: f32) -> Light {
+pub(super) fn point(position: Vec3, i: f32) -> Light {
     Light {
         intensity: Vec3::splat(i),
         ..Light::new(LightKind::Point { position })
     }
 }
 
-fn floor(s: &mut Scene, size: f32, m: Material) -> usize {
+pub(super) fn floor(s: &mut Scene, size: f32, m: Material) -> usize {
     add(s, primitives::plane(Vec2::splat(size)), Mat4::IDENTITY, m)
 }
 
@@ -148,7 +152,7 @@ fn sphere_hit(s: &Scene, x: u32, y: u32, centre: Vec3, r: f32) -> (Vec3, Vec3) {
 }
 
 /// The pixel where world point `p` lands (its centre ray passes within half a pixel).
-fn pixel_of(s: &Scene, p: Vec3) -> (u32, u32) {
+pub(super) fn pixel_of(s: &Scene, p: Vec3) -> (u32, u32) {
     let ndc = s.camera.view_projection(s.aspect()).project_point3(p);
     let x = ((ndc.x + 1.0) * 0.5 * s.render.width as f32) as u32;
     let y = ((1.0 - ndc.y) * 0.5 * s.render.height as f32) as u32;
@@ -160,7 +164,12 @@ fn mirror(l: Vec3, n: Vec3) -> Vec3 {
     2.0 * l.dot(n) * n - l
 }
 
-fn check(panel: usize, (x, y): (u32, u32), expected: Expected, what: impl Into<String>) -> Check {
+pub(super) fn check(
+    panel: usize,
+    (x, y): (u32, u32),
+    expected: Expected,
+    what: impl Into<String>,
+) -> Check {
     Check {
         panel,
         x,
@@ -560,236 +569,5 @@ fn shading_models(w: u32, h: u32) -> Figure {
             Panel::ash("Phong, 1 quad", quad(Shading::Phong, 1)),
         ],
         check: check(3, (w / 2, h / 2), Expected::Linear(Vec3::splat(expected)), "Gouraud's missed highlight: the quad's centre shows its corners' value (S2)"),
-    }
-}
-
-/// A floor with a unit cube on it, lit from behind by a point light, seen from the front.
-fn shadow_stage(w: u32, h: u32, technique: ShadowTechnique) -> Scene {
-    let mut s = stage(
-        w,
-        h,
-        camera(Vec3::new(0.8, 3.0, 4.5), Vec3::new(0.0, 0.0, 0.8)),
-    );
-    s.ambient = Vec3::splat(0.15);
-    let f = floor(&mut s, 10.0, lambert(Vec3::splat(0.7)));
-    s.objects[f].receives_planar_shadows = true;
-    let cube = Mat4::from_translation(Vec3::new(0.0, 0.5, 0.0));
-    add(
-        &mut s,
-        primitives::cube(),
-        cube,
-        lambert(Vec3::new(0.7, 0.4, 0.3)),
-    );
-    let mut l = point(Vec3::new(0.0, 2.5, -2.0), 1.0);
-    l.shadow = technique;
-    l.shadow_map_size = 1024;
-    s.lights.push(l);
-    s
-}
-
-/// A floor point inside the cube's shadow on the shadow stage (the ray from the light to
-/// it crosses the cube's front face), seen by the camera in front.
-const IN_SHADOW: Vec3 = Vec3::new(0.0, 0.0, 1.3);
-
-fn planar_shadows(w: u32, h: u32) -> Figure {
-    let build = |clip: bool, lift: bool| {
-        let mut s = shadow_stage(w, h, ShadowTechnique::Planar);
-        // The receiver is a plate in front of the cube; the floor, half a unit lower, is
-        // none: the shadow past the plate's edge shows only when nothing clips it.
-        s.objects[0].receives_planar_shadows = false;
-        s.objects[0].model = Mat4::from_translation(Vec3::new(0.0, -0.5, 0.0));
-        let plate = Mat4::from_translation(Vec3::new(0.0, 0.0, 1.0));
-        let p = add(
-            &mut s,
-            primitives::plane(Vec2::splat(1.8)),
-            plate,
-            lambert(Vec3::new(0.8, 0.75, 0.6)),
-        );
-        s.objects[p].receives_planar_shadows = true;
-        s.render.planar_style = PlanarStyle::Darken;
-        s.render.planar_darken = 0.0;
-        s.render.planar_clip = clip;
-        s.render.planar_lift = lift;
-        s
-    };
-    let lecture = build(true, true);
-    let at = pixel_of(&lecture, IN_SHADOW);
-    Figure {
-        name: "planar-shadows",
-        title: "Projective shadows as the lecture draws them",
-        caption: "D1: the cube projected onto a plate from the light and drawn dark (planar_style = \"darken\"); with the stencil clip and the lift toward the light, without the clip (the shadow hangs past the plate's edge onto the floor below), and without the lift (it z-fights the plate).".into(),
-        panels: vec![
-            Panel::ash("clipped and lifted", lecture),
-            Panel::ash("no stencil clip", build(false, true)),
-            Panel::ash("no lift", build(true, false)),
-        ],
-        check: check(0, at, Expected::Linear(Vec3::ZERO), "inside the shadow: the lit floor times planar_darken = 0"),
-    }
-}
-
-fn shadow_maps(w: u32, h: u32) -> Figure {
-    let build = |technique: ShadowTechnique, size: u32| {
-        let mut s = shadow_stage(w, h, technique);
-        s.lights[0].shadow_map_size = size;
-        s.lights[0].pcf_kernel = 5;
-        s
-    };
-    let hard = build(ShadowTechnique::Map, 1024);
-    let at = pixel_of(&hard, IN_SHADOW);
-    Figure {
-        name: "shadow-maps",
-        title: "Shadow maps: hard, PCF and aliasing",
-        caption: "D2: one depth test per pixel gives a hard edge; averaging it over 5 x 5 texels (PCF) a soft one in [0, 1]; a 64-texel map seen from close by shows its texels (aliasing).".into(),
-        panels: vec![
-            Panel::ash("map, 1024", hard),
-            Panel::ash("PCF 5 x 5", build(ShadowTechnique::Pcf, 1024)),
-            Panel::ash("map, 64 (aliasing)", build(ShadowTechnique::Map, 64)),
-        ],
-        check: check(0, at, Expected::Linear(Vec3::splat(0.15 * 0.7)), "inside the shadow: ambient only, I_a k_a"),
-    }
-}
-
-/// The cube's shadow volume from the shadow stage's light, as the renderer extracts it
-/// (`geometry::volume`), with the vertices at infinity pulled in to `length` from their
-/// vertex so it can be drawn: a mesh of the near cap, the silhouette's walls and the far cap.
-fn drawn_volume(s: &Scene, length: f32) -> Mesh {
-    let cube = &s.objects[1];
-    let LightKind::Point { position } = s.lights[0].kind else {
-        unreachable!("the shadow stage's light is a point light")
-    };
-    let to_object = cube.model.inverse();
-    let light = to_object.transform_point3(position);
-    let volume = crate::geometry::volume::VolumeMesh::new(&cube.mesh);
-    let mut indices = vec![];
-    volume.extract(
-        crate::geometry::volume::VolumeLight::Point(light),
-        &mut indices,
-    );
-    let vertices = volume.vertices();
-    let mut m = Mesh::default();
-    for &i in &indices {
-        let [x, y, z, w] = vertices[i as usize];
-        let p = Vec3::new(x, y, z);
-        let p = match w > 0.5 {
-            true => p,
-            false => p + (p - light).normalize() * length,
-        };
-        m.positions.push(cube.model.transform_point3(p));
-        m.normals.push(Vec3::ZERO);
-        m.indices.push(m.indices.len() as u32);
-    }
-    // Face normals (the volume's triangles are wound outward).
-    for t in 0..m.triangle_count() {
-        let n = m.face_normal(t);
-        m.normals[3 * t..3 * t + 3].fill(n);
-    }
-    m
-}
-
-fn shadow_volumes(w: u32, h: u32) -> Figure {
-    let lit = shadow_stage(w, h, ShadowTechnique::Volume);
-    let mut shown = shadow_stage(w, h, ShadowTechnique::None);
-    let glass = Material {
-        brdf: Brdf::Lambert,
-        ka: Vec3::ZERO,
-        kd: Vec3::ZERO,
-        emissive: Vec3::new(0.9, 0.5, 0.1),
-        transmission: 0.75,
-        two_sided: true,
-        ..Material::default()
-    };
-    let v = add(&mut shown, drawn_volume(&lit, 2.5), Mat4::IDENTITY, glass);
-    shown.objects[v].casts_shadows = false;
-    let mut counts = Panel::ash("stencil counts", lit.clone());
-    counts.options = RenderOptions {
-        debug: Some(DebugView::Stencil),
-        debug_light: 0,
-    };
-    let at = pixel_of(&lit, IN_SHADOW);
-    Figure {
-        name: "shadow-volumes",
-        title: "Shadow volumes and their stencil counts",
-        caption: "D3 (depth fail): the cube's silhouette extruded from the light into a closed volume (drawn here as a translucent mesh, cut short: its far cap lies at infinity), the stencil counting the volumes a pixel's surface lies in (grey 64 per volume), and the light added where the count is 0.".into(),
-        panels: vec![Panel::ash("the volume", shown), counts, Panel::ash("lit", lit)],
-        check: check(1, at, Expected::Codes([64; 3]), "inside one volume: stencil count 1, grey 64"),
-    }
-}
-
-fn transparency(w: u32, h: u32) -> Figure {
-    // Unlit emissive quads over an emissive backdrop: I' and I'' are their emissive values.
-    let quad = |e: Vec3, kt: f32, filter: Option<Vec3>| Material {
-        brdf: Brdf::Lambert,
-        ka: Vec3::ZERO,
-        kd: Vec3::ZERO,
-        ks: Vec3::ZERO,
-        emissive: e,
-        transmission: kt,
-        filter: filter.unwrap_or(Vec3::ONE),
-        transparency: match filter {
-            Some(_) => Transparency::Filtered,
-            None => Transparency::Interpolated,
-        },
-        two_sided: true,
-        ..Material::default()
-    };
-    let stand = |z: f32, dx: f32| {
-        Mat4::from_translation(Vec3::new(dx, 0.0, z)) * Mat4::from_rotation_x(90f32.to_radians())
-    };
-    let build = |front: Vec<(Material, f32, f32)>| {
-        let mut s = stage(w, h, camera(Vec3::new(0.0, 0.0, 4.0), Vec3::ZERO));
-        add(
-            &mut s,
-            primitives::plane(Vec2::splat(6.0)),
-            stand(-1.0, 0.0),
-            quad(Vec3::new(0.1, 0.2, 0.6), 0.0, None),
-        );
-        for (m, z, dx) in front {
-            let o = add(&mut s, primitives::plane(Vec2::splat(1.6)), stand(z, dx), m);
-            s.objects[o].casts_shadows = false;
-        }
-        s
-    };
-    let red = Vec3::new(0.8, 0.2, 0.1);
-    let amber = (Vec3::new(0.3, 0.2, 0.0), Vec3::new(1.0, 0.7, 0.2));
-    let green = (Vec3::new(0.05, 0.3, 0.05), Vec3::new(0.3, 1.0, 0.3));
-    let p1 = quad(amber.0, 0.8, Some(amber.1));
-    let p2 = quad(green.0, 0.7, Some(green.1));
-    Figure {
-        name: "transparency",
-        title: "Interpolated and filtered transparency, and their order",
-        caption: "T2, I = (1 - k_t) I' + k_t I'' (a red pane, k_t = 0.5), and T3, I = I' + k_t O_t I'' (an amber filter); two filters overlapping, P1 over P2 and P2 over P1: T3 is not symmetric, so the order matters (T4: far to near).".into(),
-        panels: vec![
-            Panel::ash("interpolated (T2)", build(vec![(quad(red, 0.5, None), 0.0, 0.0)])),
-            Panel::ash("filtered (T3)", build(vec![(p1.clone(), 0.0, 0.0)])),
-            Panel::ash("P1 over P2", build(vec![(p2.clone(), 0.0, 0.35), (p1.clone(), 0.5, -0.35)])),
-            Panel::ash("P2 over P1", build(vec![(p1, 0.0, -0.35), (p2, 0.5, 0.35)])),
-        ],
-        check: check(0, (w / 2, h / 2), Expected::Linear(0.5 * red + 0.5 * Vec3::new(0.1, 0.2, 0.6)), "T2 at the centre: (1 - k_t) I' + k_t I''"),
-    }
-}
-
-fn shadows_against_rays(w: u32, h: u32) -> Figure {
-    let volume = shadow_stage(w, h, ShadowTechnique::Volume);
-    let mut rays = Panel::ash("reference: shadow rays", volume.clone());
-    rays.source = Source::Reference;
-    let at = pixel_of(&volume, IN_SHADOW);
-    Figure {
-        name: "shadows-against-rays",
-        title: "The shadow techniques beside ray-traced shadows",
-        caption: "D1 (planar, drawn as a mask), D2 (map, PCF) and D3 (volumes) from one point light, beside the reference backend's shadow rays and the difference |volumes - rays| x 8 (black where they agree).".into(),
-        panels: vec![
-            Panel::ash("planar (D1)", shadow_stage(w, h, ShadowTechnique::Planar)),
-            Panel::ash("map (D2)", shadow_stage(w, h, ShadowTechnique::Map)),
-            Panel::ash("PCF (D2)", shadow_stage(w, h, ShadowTechnique::Pcf)),
-            Panel::ash("volumes (D3)", volume),
-            rays,
-            Panel {
-                label: "|volumes - rays| x 8".into(),
-                scene: shadow_stage(w, h, ShadowTechnique::Volume),
-                options: RenderOptions::default(),
-                source: Source::Difference { a: 3, b: 4, gain: 8 },
-            },
-        ],
-        check: check(4, at, Expected::Linear(Vec3::splat(0.15 * 0.7)), "the ray-traced shadow: ambient only, I_a k_a"),
     }
 }

@@ -6,6 +6,7 @@ mod mirror;
 mod refraction;
 mod shading;
 mod shadows;
+mod snell;
 mod transparency;
 
 use super::*;
