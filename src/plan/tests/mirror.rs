@@ -13,6 +13,12 @@ use std::sync::Arc;
 /// stood up by a rotation of 90 degrees about x (its normal +y turns to +z).
 fn with_mirror(lights: Vec<crate::scene::Light>, msaa: u32) -> Scene {
     let mut s = scene(lights, msaa);
+    add_mirror(&mut s);
+    s
+}
+
+/// Adds a mirror material and a 4 x 2 mirror at z = -2 facing +z (the camera) to `s`.
+pub(super) fn add_mirror(s: &mut Scene) {
     s.materials.push(Material {
         mirror: true,
         ..Material::default()
@@ -23,9 +29,8 @@ fn with_mirror(lights: Vec<crate::scene::Light>, msaa: u32) -> Scene {
         "mirror",
         Arc::new(primitives::plane(Vec2::new(4.0, 2.0))),
         model,
-        1,
+        s.materials.len() - 1,
     ));
-    s
 }
 
 #[test]

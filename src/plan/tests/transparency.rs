@@ -185,18 +185,7 @@ fn debug_views_show_transparent_surfaces_as_opaque_ones() {
 #[test]
 fn a_mirror_composites_its_own_view_s_transparency_before_its_reflection() {
     let mut s = with_panes();
-    s.materials.push(Material {
-        mirror: true,
-        ..Material::default()
-    });
-    let model = Mat4::from_translation(Vec3::new(0.0, 1.0, -2.0))
-        * Mat4::from_rotation_x(90f32.to_radians());
-    s.objects.push(Object::new(
-        "mirror",
-        Arc::new(primitives::plane(Vec2::new(4.0, 2.0))),
-        model,
-        3,
-    ));
+    super::mirror::add_mirror(&mut s);
     let (packet, plan) = plan(&s, &RenderOptions::default());
     let names: Vec<String> = plan.names(&packet).collect();
     let at = |n: &str| {

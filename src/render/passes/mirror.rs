@@ -15,7 +15,7 @@
 use super::{begin_over_scene, draw_objects, Culling, DrawRecords, Geometry};
 use crate::plan::{Draw, FrontFace, Push, CAMERA_VIEW};
 use crate::render::pipelines::MirrorFixed;
-use crate::vk::{Cmd, Contents, Image, ImageUse};
+use crate::vk::{Cmd, Contents, Image, ImageUse, Pipeline};
 
 /// Marks `mirror`'s visible pixels and resets their depth.
 pub fn mark(
@@ -29,17 +29,7 @@ pub fn mark(
 ) {
     begin_over_scene(cmd, hdr, depth);
     // With the culling the depth step drew it with, so exactly its visible pixels pass EQUAL.
-    draw_objects(
-        cmd,
-        records,
-        CAMERA_VIEW,
-        geometry,
-        std::iter::once(mirror),
-        &|_| &pipelines.mark,
-        Push::default(),
-        FrontFace::CounterClockwise,
-        Culling::BackFaces,
-    );
+    draw_mirror(cmd, records, mirror, geometry, &pipelines.mark);
     cmd.bind_pipeline(&pipelines.reset_depth);
     cmd.push(&pipelines.reset_depth, &Push::default());
     cmd.set_faces(true, false);
@@ -66,17 +56,7 @@ pub fn composite(
     cmd.use_image(reflection, ImageUse::FragmentRead, Contents::Keep);
     begin_over_scene(cmd, hdr, depth);
     if restore_depth {
-        draw_objects(
-            cmd,
-            records,
-            CAMERA_VIEW,
-            geometry,
-            std::iter::once(mirror),
-            &|_| &pipelines.restore_depth,
-            Push::default(),
-            FrontFace::CounterClockwise,
-            Culling::BackFaces,
-        );
+        draw_mirror(cmd, records, mirror, geometry, &pipelines.restore_depth);
     }
     cmd.bind_pipeline(&pipelines.composite);
     cmd.push(&pipelines.composite, &Push::default());
@@ -84,4 +64,26 @@ pub fn composite(
     cmd.set_faces(true, false);
     cmd.draw(3);
     cmd.end_rendering();
+}
+
+/// The mirror drawn from the camera with `pipeline`, culled as its depth step drew it, so
+/// exactly its visible pixels pass an EQUAL test and an ALWAYS write gives back its depth.
+fn draw_mirror(
+    cmd: &Cmd,
+    records: &DrawRecords,
+    mirror: &Draw,
+    geometry: Geometry,
+    pipeline: &Pipeline,
+) {
+    draw_objects(
+        cmd,
+        records,
+        CAMERA_VIEW,
+        geometry,
+        std::iter::once(mirror),
+        &|_| pipeline,
+        Push::default(),
+        FrontFace::CounterClockwise,
+        Culling::BackFaces,
+    );
 }
