@@ -180,6 +180,14 @@ translate = [0.0, 0.8, 0.0]
 scale = 0.7
 "#;
 
+/// Replaces `path` with `text` at once, as editors save (a temporary file renamed over it):
+/// the viewer never reads it half-written.
+fn save(path: &Path, text: &str) {
+    let tmp = path.with_extension("toml.tmp");
+    std::fs::write(&tmp, text).unwrap();
+    std::fs::rename(&tmp, path).unwrap();
+}
+
 /// Lines of a child's stderr, as they come.
 fn lines_of(child: &mut Child) -> mpsc::Receiver<String> {
     let stderr = child.stderr.take().expect("piped");
@@ -243,7 +251,7 @@ fn a_broken_edit_keeps_the_last_good_scene_and_a_good_one_is_reloaded() {
     wait_for(&rx, "first frame presented", &mut log);
     // Valid TOML, an invalid scene: the camera's target has two components.
     let broken = "[camera]\nposition = [0.0, 1.0, 5.0]\ntarget = [0.0, 0.0]\n";
-    std::fs::write(&scene, broken).unwrap();
+    save(&scene, broken);
     wait_for(&rx, "the last good scene stays", &mut log);
     let error = log.last().unwrap().clone();
     assert!(
@@ -256,7 +264,7 @@ fn a_broken_edit_keeps_the_last_good_scene_and_a_good_one_is_reloaded() {
         "background = [0.5, 0.0, 0.0]",
     );
     assert_ne!(edited, original);
-    std::fs::write(&scene, &edited).unwrap();
+    save(&scene, &edited);
     wait_for(&rx, "reloaded", &mut log);
     let status = child.wait().unwrap();
     while let Ok(line) = rx.recv_timeout(Duration::from_millis(200)) {

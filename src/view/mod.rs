@@ -109,8 +109,12 @@ pub fn run(args: ViewArgs) -> Result<()> {
     Ok(())
 }
 
-fn modified(path: &PathBuf) -> Option<SystemTime> {
-    std::fs::metadata(path).and_then(|m| m.modified()).ok()
+/// When the scene file was written, and its length: a save caught half-written (truncated,
+/// not yet filled) differs from the finished one in length even within one clock tick, so
+/// the finished file is read again.
+fn modified(path: &PathBuf) -> Option<(SystemTime, u64)> {
+    let m = std::fs::metadata(path).ok()?;
+    Some((m.modified().ok()?, m.len()))
 }
 
 struct App {
@@ -119,7 +123,7 @@ struct App {
     mode: PresentMode,
     /// The last scene that loaded, and when its file was written.
     base: Scene,
-    modified: Option<SystemTime>,
+    modified: Option<(SystemTime, u64)>,
     screenshot: Option<Output>,
     running: Option<Running>,
     error: Option<anyhow::Error>,
