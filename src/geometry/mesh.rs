@@ -1,6 +1,6 @@
 use super::Aabb;
 use crate::config::CREASE_ANGLE_DEG;
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use std::collections::{HashMap, HashSet};
 
 /// An indexed triangle mesh with one normal per vertex, in object space.
@@ -18,6 +18,9 @@ pub struct Mesh {
     /// triangles tile it with its winding). Empty when every triangle is its own polygon,
     /// so a triangle-only mesh pays nothing for it.
     pub triangle_polygon: Vec<u32>,
+    /// Texture coordinates, one per position, or empty when the mesh has none. (0, 0) is
+    /// the image's bottom-left corner, v runs up (the OBJ `vt` convention), repeating.
+    pub uvs: Vec<Vec2>,
 }
 
 /// Where flat shading evaluates a triangle's polygon (S1): the polygon's centroid (the
@@ -130,6 +133,17 @@ impl Mesh {
                 .collect();
             self.triangle_polygon = polygons;
         }
+        // One side without texture coordinates gets (0, 0) everywhere: a texture then
+        // shows its corner texel there, and an untextured material ignores them.
+        if !(self.uvs.is_empty() && other.uvs.is_empty()) {
+            self.uvs.resize(self.positions.len(), Vec2::ZERO);
+            match other.uvs.is_empty() {
+                true => self
+                    .uvs
+                    .resize(self.positions.len() + other.positions.len(), Vec2::ZERO),
+                false => self.uvs.extend_from_slice(&other.uvs),
+            }
+        }
         let base = self.positions.len() as u32;
         self.positions.extend_from_slice(&other.positions);
         self.normals.extend_from_slice(&other.normals);
@@ -202,6 +216,7 @@ mod tests {
             normals: vec![Vec3::Z; 4],
             indices: vec![0, 1, 2, 0, 2, 3],
             triangle_polygon: vec![0, 0],
+            uvs: vec![],
         };
         let planes = quad.flat_planes(&quad.positions);
         let want = Vec3::new(-h, -h, 2.0).normalize();

@@ -19,6 +19,13 @@ pub fn plane(size: Vec2) -> Mesh {
         normals: vec![Vec3::Y; 4],
         indices: vec![0, 1, 2, 0, 2, 3],
         triangle_polygon: vec![0, 0],
+        // u along +x, v along -z: seen from above with -z up, the image stands upright.
+        uvs: vec![
+            Vec2::new(0.0, 1.0),
+            Vec2::new(0.0, 0.0),
+            Vec2::new(1.0, 0.0),
+            Vec2::new(1.0, 1.0),
+        ],
     }
 }
 
@@ -41,6 +48,8 @@ pub fn cube() -> Mesh {
             for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
                 m.positions.push(0.5 * (n + a * u + b * v));
                 m.normals.push(n);
+                // The whole image on each face, u along `u`, v along `v`.
+                m.uvs.push(Vec2::new(0.5 * (a + 1.0), 0.5 * (b + 1.0)));
             }
             m.indices
                 .extend([base, base + 1, base + 2, base, base + 2, base + 3]);

@@ -346,6 +346,7 @@ fn convert(m: &tobj::Mesh) -> Mesh {
             normals: normals.iter().map(|n| n.normalize()).collect(),
             indices,
             triangle_polygon,
+            uvs: vec![],
         };
     }
     // Corners split by texture coordinates share a position: weld them so smoothing
