@@ -9,6 +9,7 @@
 #include "position.glsl"
 #include "lighting.glsl"
 #include "shading.glsl"
+#include "kd_texture.glsl"
 #include "shadow_map.glsl"
 #include "vertex_terms.glsl"
 
@@ -25,6 +26,8 @@ layout(location = 2 + TERM_SLOTS) in vec3 terms_back[TERM_SLOTS];
 layout(location = 0) out vec4 out_color;
 
 void main() {
+    // Where every lane of the pixel quad has the position (kd_texture.glsl says why).
+    vec3 dpdx = dFdx(v_world), dpdy = dFdy(v_world);
     // Only shadowed lights look at the polygon's plane (the derivatives are taken in uniform
     // control flow: the condition is a specialisation constant).
     vec3 plane_normal = VARIANT_SHADOWS ? facing_plane_normal(v_world) : vec3(0.0);
@@ -34,6 +37,7 @@ void main() {
     vec3 total = per_vertex_light_sum(v_world, plane_normal, n_visibility, casts_shadows, gl_FrontFacing);
 #else
     Surface s = make_surface(draw.object, draw.material, draw_primitive(), v_world, v_normal, gl_FrontFacing);
+    apply_kd_texture(s, draw.object, draw_primitive(), dpdx, dpdy);
     vec3 total = light_sum(s, plane_normal, n_visibility, pc.first_light, pc.light_count);
 #endif
     out_color = vec4(total, 0.0);

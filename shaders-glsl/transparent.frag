@@ -15,6 +15,7 @@
 #include "position.glsl"
 #include "lighting.glsl"
 #include "shading.glsl"
+#include "kd_texture.glsl"
 #include "shadow_map.glsl"
 #include "vertex_terms.glsl"
 
@@ -32,6 +33,8 @@ layout(location = 2 + TERM_SLOTS) in vec3 terms_back[TERM_SLOTS];
 layout(location = 0) out vec4 out_color;
 
 void main() {
+    // Where every lane of the pixel quad has the position (kd_texture.glsl says why).
+    vec3 dpdx = dFdx(v_world), dpdy = dFdy(v_world);
     vec3 plane_normal = VARIANT_SHADOWS ? facing_plane_normal(v_world) : vec3(0.0);
     vec3 total = ambient_term(draw.material, v_normal, gl_FrontFacing);
     if (VARIANT_LIGHT_KINDS != 0u) {
@@ -41,6 +44,7 @@ void main() {
         total += per_vertex_light_sum(v_world, plane_normal, n_visibility, casts_shadows, gl_FrontFacing);
 #else
         Surface s = make_surface(draw.object, draw.material, draw_primitive(), v_world, v_normal, gl_FrontFacing);
+        apply_kd_texture(s, draw.object, draw_primitive(), dpdx, dpdy);
         total += light_sum(s, plane_normal, n_visibility, pc.first_light, pc.light_count);
 #endif
     }

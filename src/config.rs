@@ -214,6 +214,14 @@ pub const MAX_MESH_BYTES: u64 = 2 << 30;
 /// 100,000 materials, far more than any model uses.
 pub const MAX_MTL_BYTES: u64 = 16 << 20;
 
+/// Largest texture file (`map_Kd`, a material's `kd_texture`), in bytes
+/// (`SENKA_MAX_TEXTURE_BYTES`): a 64 MiB PNG is far beyond any model's colour map.
+pub const MAX_TEXTURE_BYTES: u64 = 64 << 20;
+
+/// Largest texture side, in texels: the decoded image and its mip chain (4/3 of it, 4 bytes
+/// a texel) stay under 350 MiB, and every Vulkan device samples 8192^2 images.
+pub const MAX_TEXTURE_SIDE: u32 = 8192;
+
 /// Longest line of an OBJ file, in bytes: a polygon of some 60,000 corners. A longer
 /// "line" is binary data or a file without newlines, refused before it fills memory.
 pub const MAX_OBJ_LINE_BYTES: usize = 1 << 20;

@@ -7,7 +7,7 @@
 //! Errors are plain messages; callers wrap them with the file and line that named the
 //! path (the scene file's `mesh = ...`, the OBJ's `mtllib` line).
 
-use crate::config::{MAX_MESH_BYTES, MAX_MTL_BYTES, MAX_SCENE_BYTES};
+use crate::config::{MAX_MESH_BYTES, MAX_MTL_BYTES, MAX_SCENE_BYTES, MAX_TEXTURE_BYTES};
 use std::fs::{File, FileType, Metadata};
 use std::io::Read;
 use std::path::Path;
@@ -36,6 +36,11 @@ pub const MTL: Limit = Limit {
     what: "MTL",
     env: "SENKA_MAX_MTL_BYTES",
     default: MAX_MTL_BYTES,
+};
+pub const TEXTURE: Limit = Limit {
+    what: "texture",
+    env: "SENKA_MAX_TEXTURE_BYTES",
+    default: MAX_TEXTURE_BYTES,
 };
 
 impl Limit {

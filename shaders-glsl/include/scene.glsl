@@ -2,8 +2,8 @@
 // Every member is a vec4, uvec4 or mat4, so std140 and std430 agree on the offsets.
 // Set 0: the scene (uploaded once per scene); set 1: the frame (one per frame in flight);
 // set 2: the targets (one per output size); set 3: the draw, one record of the object drawn
-// and one of the view it is seen from, bound at dynamic offsets per draw. Every shader
-// includes this file.
+// and one of the view it is seen from, bound at dynamic offsets per draw; set 4: the draw's
+// kd texture (kd_texture.glsl). Every shader includes this file.
 //
 // Why records at dynamic offsets: llvmpipe (Mesa 22.3) loads uniform data at an address
 // made of constants and push constants once for all lanes, but reads a storage buffer lane
@@ -29,7 +29,7 @@ struct Material {
     vec4 f0_transmission;
     vec4 emissive_ior;
     vec4 filter_color;
-    uvec4 info;                 // x brdf, y flags (bit 0 two-sided, bit 1 mirror)
+    uvec4 info;                 // x brdf, y flags (bit 0 two-sided, bit 1 mirror, bit 2 kd texture)
 };
 
 struct Object {
@@ -55,6 +55,8 @@ layout(std430, set = 0, binding = 0) readonly buffer Vertices { float vertex_dat
 layout(std430, set = 0, binding = 1) readonly buffer Indices { uint index_data[]; };
 layout(std430, set = 0, binding = 2) readonly buffer Materials { Material materials[]; };
 layout(std430, set = 0, binding = 3) readonly buffer FlatPlanes { float flat_plane_data[]; };
+// Every mesh's texture coordinates, 2 floats a vertex indexed like vertex_data (kd_texture.glsl).
+layout(std430, set = 0, binding = 4) readonly buffer Uvs { float uv_data[]; };
 
 layout(std140, set = 1, binding = 0) uniform FrameBlock {
     vec4 ambient;               // rgb I_a (L3)

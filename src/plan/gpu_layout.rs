@@ -154,7 +154,8 @@ impl GpuLight {
 
 impl GpuMaterial {
     pub fn new(m: &Material) -> GpuMaterial {
-        let flags = m.two_sided as u32 | (m.mirror as u32) << 1;
+        let flags =
+            m.two_sided as u32 | (m.mirror as u32) << 1 | (m.kd_texture.is_some() as u32) << 2;
         GpuMaterial {
             ka: m.ka.extend(0.0),
             kd_shininess: m.kd.extend(m.shininess),

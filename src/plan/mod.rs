@@ -79,10 +79,6 @@ pub fn refuse_or_warn_unbuilt(scene: &Scene) -> Result<()> {
                 .any(|o| scene.material_of(o).mirror && scene.mirror_plane(o).is_none()),
             "a mirror material on an object that is no plane is drawn as a plain surface (L1 mirrors are planar)",
         ),
-        (
-            used().any(|m| m.kd_texture.is_some()),
-            "map_Kd textures are ignored (kd alone)",
-        ),
     ] {
         if unbuilt {
             log::warn!("{what}: not built yet");

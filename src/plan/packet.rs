@@ -70,6 +70,9 @@ pub struct DrawGroup {
     pub brdf: Brdf,
     pub shading: Shading,
     pub two_sided: bool,
+    /// Its materials have a kd texture: the texel is known per pixel only, so flat and
+    /// Gouraud evaluate their corners per pixel too.
+    pub textured: bool,
 }
 
 /// The order draws are issued in: opaque before transparent; opaque grouped by shader
@@ -87,6 +90,7 @@ impl SortKey {
                 (group.brdf.gpu_code() as u64) << 40
                     | (group.shading.gpu_code() as u64) << 36
                     | (group.two_sided as u64) << 35
+                    | (group.textured as u64) << 34
                     | depth
             }
             DrawClass::Transparent => u32::MAX as u64 - depth,
@@ -115,6 +119,8 @@ pub struct Draw {
     pub mirrored: bool,
     pub casts_shadows: bool,
     pub group: DrawGroup,
+    /// The material's kd texture: 1 + its index in `SceneData::textures`, 0 for none.
+    pub texture: u32,
 }
 
 /// A shadow-map layer to render.
@@ -291,6 +297,10 @@ impl FramePacket {
     /// writing a G-buffer once and reading it per light: by the triangles drawn per pixel
     /// of the output (config.rs `DEFERRED_MIN_TRIANGLES_PER_PIXEL`).
     pub fn rasterising_costs_more_than_a_gbuffer(&self) -> bool {
+        // The G-buffer holds no texture coordinates: a textured frame is drawn forward.
+        if self.draw_groups.iter().any(|g| g.textured) {
+            return false;
+        }
         let o = self.output();
         let triangles: u64 = self.draws.iter().map(|d| d.index_count as u64 / 3).sum();
         triangles as f64
@@ -475,6 +485,7 @@ impl FramePacket {
                 brdf: material.brdf,
                 shading: scene.shading_of(o),
                 two_sided: material.two_sided,
+                textured: material.kd_texture.is_some(),
             };
             // The view depth of the object's centre: enough to order whole objects.
             let centre = o.mesh.bounds().transformed(&o.model).center();
@@ -488,6 +499,7 @@ impl FramePacket {
                 mirrored: o.model.determinant() < 0.0,
                 casts_shadows: o.casts_shadows,
                 group,
+                texture: data.texture_of(material),
             };
             self.casters.push(draw);
             if debug || !material.is_transparent() {

@@ -6,7 +6,7 @@
 use super::gpu_layout::GpuMaterial;
 use crate::geometry::volume::VolumeMesh;
 use crate::geometry::{FlatPlane, Mesh};
-use crate::scene::{Material, Scene};
+use crate::scene::{Material, Scene, Texture};
 use std::collections::HashMap;
 use std::sync::Arc;
 
@@ -24,6 +24,11 @@ pub struct Placement {
 pub struct SceneData {
     /// Per vertex: position xyz, normal xyz.
     pub vertices: Vec<f32>,
+    /// Per vertex: its texture coordinates u, v (0, 0 where the mesh has none), read where
+    /// a kd texture is sampled.
+    pub uvs: Vec<f32>,
+    /// The distinct kd textures of the materials, in material order.
+    pub textures: Vec<Arc<Texture>>,
     pub indices: Vec<u32>,
     /// Per triangle, in index order: its polygon's centroid xyz and unit Newell normal xyz
     /// in object space ([`Mesh::flat_planes`]), where flat shading (S1) evaluates it.
@@ -51,6 +56,8 @@ impl SceneData {
     pub fn new(scene: &Scene) -> SceneData {
         let mut data = SceneData {
             vertices: vec![],
+            uvs: vec![],
+            textures: vec![],
             indices: vec![],
             flat_planes: vec![],
             materials: scene.materials.iter().map(GpuMaterial::new).collect(),
@@ -72,6 +79,12 @@ impl SceneData {
                     data.vertices
                         .extend_from_slice(&[p.x, p.y, p.z, n.x, n.y, n.z]);
                 }
+                match o.mesh.uvs.is_empty() {
+                    true => data
+                        .uvs
+                        .resize(data.uvs.len() + 2 * o.mesh.positions.len(), 0.0),
+                    false => data.uvs.extend(o.mesh.uvs.iter().flat_map(|t| [t.x, t.y])),
+                }
                 data.indices.extend_from_slice(&o.mesh.indices);
                 for FlatPlane {
                     centroid: c,
@@ -86,7 +99,23 @@ impl SceneData {
             });
             data.placements.push(p);
         }
+        for t in scene.materials.iter().filter_map(|m| m.kd_texture.as_ref()) {
+            if !data.textures.iter().any(|known| Arc::ptr_eq(known, t)) {
+                data.textures.push(t.clone());
+            }
+        }
         data
+    }
+
+    /// 1 + the index of `m`'s kd texture in [`Self::textures`], 0 when it has none.
+    pub fn texture_of(&self, m: &Material) -> u32 {
+        m.kd_texture.as_ref().map_or(0, |t| {
+            1 + self
+                .textures
+                .iter()
+                .position(|known| Arc::ptr_eq(known, t))
+                .expect("every material's texture is packed") as u32
+        })
     }
 
     /// Whether `scene` has the objects' meshes and the materials this data was packed from

@@ -54,6 +54,9 @@ pub struct Ray {
     inv_dir: Vec3,
     k: [usize; 3],
     shear: Vec3,
+    /// The pixel quad it stands for, where a texture's level of detail needs it (camera
+    /// rays and their mirror reflections).
+    pub footprint: Option<super::texture::Footprint>,
 }
 
 impl Ray {
@@ -81,7 +84,12 @@ impl Ray {
             inv_dir: dir.recip(),
             k: [kx, ky, kz],
             shear,
+            footprint: None,
         }
+    }
+
+    pub fn with_footprint(self, footprint: Option<super::texture::Footprint>) -> Ray {
+        Ray { footprint, ..self }
     }
 
     #[cfg(test)]

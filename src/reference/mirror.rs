@@ -76,7 +76,7 @@ impl Reference<'_> {
             .reflected
             .get_or_insert_with(|| Box::new(Scratch::new(lights, false, false)));
         let (reflected, eye, found) =
-            self.reflected_ray(mirror, surface, ray.dir, camera.position, t_max);
+            self.reflected_ray(mirror, surface, ray, camera.position, t_max);
         match found {
             Some(h) => {
                 self.shade(&reflected, &h, eye, cos_forward, r);
@@ -101,22 +101,24 @@ impl Reference<'_> {
         s.fragile |= r.fragile;
     }
 
-    /// The ray along `dir` reflected at `surface` on `mirror`, the mirror image of `eye`
+    /// The ray `ray` reflected at `surface` on `mirror`, the mirror image of `eye`
     /// it is seen from, and its nearest opaque hit before `t_max`, the mirror left out.
     pub(super) fn reflected_ray(
         &self,
         mirror: &Mirror,
         surface: &Surface,
-        dir: Vec3,
+        ray: &Ray,
         eye: Vec3,
         t_max: f32,
     ) -> (Ray, Vec3, Option<Hit>) {
+        let dir = ray.dir;
         let n = mirror.plane.truncate();
         // L1: the eye and the ray direction mirrored in the plane; the ray leaves P into the
         // eye's side, where everything the reflected view shows lies.
         let eye = reflect_point(mirror.plane, eye);
         let dir = dir - 2.0 * dir.dot(n) * n;
-        let reflected = Ray::new(surface.position, dir);
+        let footprint = ray.footprint.map(|f| f.reflected(mirror.plane));
+        let reflected = Ray::new(surface.position, dir).with_footprint(footprint);
         let own = surface.object as u32;
         let found = self.world.bvh.closest(&reflected, 0.0, t_max, |t| {
             t.object != own && opaque(t) && facing(t, dir)

@@ -43,6 +43,7 @@ mod refraction;
 mod shade;
 #[cfg(test)]
 mod tests;
+mod texture;
 mod transparency;
 mod world;
 

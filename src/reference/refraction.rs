@@ -252,7 +252,7 @@ impl Reference<'_> {
         bends: u32,
     ) -> Vec3 {
         let (ray, eye, found) =
-            self.reflected_ray(mirror, surface, span.ray.dir, span.eye, f32::INFINITY);
+            self.reflected_ray(mirror, surface, span.ray, span.eye, f32::INFINITY);
         let reflected = Span {
             ray: &ray,
             t: (0.0, found.map_or(f32::INFINITY, |h| h.t)),

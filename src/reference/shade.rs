@@ -28,6 +28,7 @@
 //!   (docs/interface.md); `map` and `pcf` lights cast their shadow ray as anywhere else.
 
 use super::bvh::{Hit, Ray, Tri, CASTS_SHADOWS, CULL_BACK, TRANSPARENT};
+use super::texture::Footprint;
 use super::transparency::Layers;
 use super::{mask, Reference};
 use crate::config::{REFERENCE_FRAGILE_JUMP, REFERENCE_FRAGILE_TOLERANCE, REFERENCE_LIT_SIDE};
@@ -140,7 +141,9 @@ impl Reference<'_> {
         (cos > 0.0).then(|| {
             let t_min = camera.near / cos;
             let t_max = camera.far.map_or(f32::INFINITY, |f| f / cos);
-            (Ray::new(camera.position, dir), t_min, t_max, cos)
+            let footprint = Footprint::of_pixel(self, pixel);
+            let ray = Ray::new(camera.position, dir).with_footprint(Some(footprint));
+            (ray, t_min, t_max, cos)
         })
     }
 
@@ -159,10 +162,22 @@ impl Reference<'_> {
         let tri = &self.world.bvh.tris[hit.index];
         let object = &scene.objects[tri.object as usize];
         let world = &self.world.objects[tri.object as usize];
+        let b = hit.bary;
         let material = scene.material_of(object);
+        // A kd texture scales kd at the hit; every model then evaluates with that kd.
+        let textured;
+        let material = match &material.kd_texture {
+            Some(t) => {
+                textured = Material {
+                    kd: material.kd * self.texel(t, ray, tri, b),
+                    ..material.clone()
+                };
+                &textured
+            }
+            None => material,
+        };
         let transparent = material.is_transparent();
         let model = scene.shading_of(object);
-        let b = hit.bary;
         let position = tri.v[0] * b[0] + tri.v[1] * b[1] + tri.v[2] * b[2];
         // One-sided back faces were culled; a back face here is two-sided: face the viewer.
         let back_face = tri.ng.dot(ray.dir) > 0.0;

@@ -48,7 +48,11 @@ pub fn record(
         layout: r.layout,
         set: r.draw_set,
         strides: r.strides,
+        textures: &r.scene.texture_sets,
     };
+    // Untextured: every pipeline's layout has set 4, and a set its shaders may use must be
+    // bound even where they never sample it. Textured draws rebind it (`draw_objects`).
+    records.bind_texture(cmd, 0);
     let samples = packet.output().samples;
     let output = OutputVariant::of(&packet.output());
     let fixed = r.pipelines.fixed(samples, output);

@@ -1,9 +1,10 @@
-//! The four descriptor sets every pipeline sees, split by lifetime (shaders-glsl/include/
+//! The five descriptor sets every pipeline sees, split by lifetime (shaders-glsl/include/
 //! scene.glsl): set 0 the scene (uploaded once per scene), set 1 the frame (one per frame
 //! in flight), set 2 the targets (one per output size), set 3 the draw (a record of the
-//! object and one of the view, at dynamic offsets into the frame's record buffers); one
-//! pipeline layout over them, the shadow samplers and the atlas a frame without shadow maps
-//! binds.
+//! object and one of the view, at dynamic offsets into the frame's record buffers), set 4
+//! the draw's kd texture (one set per texture: lavapipe has no descriptor indexing); one
+//! pipeline layout over them, the shadow samplers, the texture sampler and the atlas a
+//! frame without shadow maps binds.
 
 use crate::vk::{
     Binding, Context, DescriptorPool, DescriptorSetLayout, Image, ImageDesc, ImageUse,
@@ -11,11 +12,12 @@ use crate::vk::{
 };
 use crate::Result;
 
-pub const SCENE_BINDINGS: [Binding; 4] = [
+pub const SCENE_BINDINGS: [Binding; 5] = [
     Binding::Storage, // 0 vertices
     Binding::Storage, // 1 indices
     Binding::Storage, // 2 materials
     Binding::Storage, // 3 flat planes (per triangle)
+    Binding::Storage, // 4 texture coordinates (per vertex)
 ];
 
 pub const FRAME_BINDINGS: [Binding; 8] = [
@@ -43,15 +45,24 @@ pub const DRAW_BINDINGS: [Binding; 2] = [
     Binding::UniformDynamic, // 1 the view it is seen from
 ];
 
+/// The texture and its sampler apart (not a combined image sampler, which naga's SPIR-V
+/// reader rejects: a wgpu backend takes the same shaders).
+pub const TEXTURE_BINDINGS: [Binding; 2] = [
+    Binding::Texture, // 0 the kd texture
+    Binding::Sampler, // 1 trilinear, repeating
+];
+
 pub struct Layouts {
     pub scene: DescriptorSetLayout,
     pub frame: DescriptorSetLayout,
     pub targets: DescriptorSetLayout,
     pub draw: DescriptorSetLayout,
+    pub texture: DescriptorSetLayout,
     pub pipeline: PipelineLayout,
     pub pool: DescriptorPool,
     pub shadow_nearest: Sampler,
     pub shadow_linear: Sampler,
+    pub texture_sampler: Sampler,
     /// What a frame without shadow maps binds as its atlas (never rendered into).
     pub no_atlas: Image,
 }
@@ -62,8 +73,12 @@ impl Layouts {
         let frame = DescriptorSetLayout::new(ctx, &FRAME_BINDINGS, "frame set layout")?;
         let targets = DescriptorSetLayout::new(ctx, &TARGET_BINDINGS, "target set layout")?;
         let draw = DescriptorSetLayout::new(ctx, &DRAW_BINDINGS, "draw set layout")?;
-        let pipeline =
-            PipelineLayout::new(ctx, &[&scene, &frame, &targets, &draw], "pipeline layout")?;
+        let texture = DescriptorSetLayout::new(ctx, &TEXTURE_BINDINGS, "texture set layout")?;
+        let pipeline = PipelineLayout::new(
+            ctx,
+            &[&scene, &frame, &targets, &draw, &texture],
+            "pipeline layout",
+        )?;
         let no_atlas = Image::new(ctx, ImageDesc::shadow_atlas(1, 1), "no shadow atlas")?;
         // SAFETY: the image is a local of this function, alive until one_shot has waited.
         unsafe {
@@ -80,10 +95,12 @@ impl Layouts {
             frame,
             targets,
             draw,
+            texture,
             pipeline,
             pool: DescriptorPool::new(ctx),
             shadow_nearest: Sampler::new(ctx, SamplerDesc::shadow_nearest(), "shadow nearest")?,
             shadow_linear: Sampler::new(ctx, SamplerDesc::shadow_linear(), "shadow linear")?,
+            texture_sampler: Sampler::new(ctx, SamplerDesc::texture(), "texture sampler")?,
             no_atlas,
         })
     }

@@ -65,6 +65,8 @@ pub struct Variant {
     pub count: u32,
     /// Some surface is two-sided: flat and Gouraud evaluate both sides' terms.
     pub two_sided: bool,
+    /// Some surface has a kd texture, whose texel is known per pixel only.
+    pub textured: bool,
     pub output: OutputVariant,
 }
 
@@ -85,6 +87,7 @@ impl Variant {
             brdfs: groups.iter().fold(0, |m, g| m | 1 << g.brdf.gpu_code()),
             shadings: groups.iter().fold(0, |m, g| m | 1 << g.shading.gpu_code()),
             two_sided: groups.iter().any(|g| g.two_sided),
+            textured: groups.iter().any(|g| g.textured),
             kinds: s.kinds,
             attenuation: s.attenuation,
             range: s.range,
@@ -102,8 +105,12 @@ impl Variant {
     /// The one shading model whose terms a forward step can evaluate before the fragment
     /// stage (include/vertex_terms.glsl): flat or Gouraud alone, with no more shadowed
     /// lights than there are varyings for, and not under the shadow-mask view (which sums
-    /// visibility alone). Other variants evaluate the triangle's corners per pixel.
+    /// visibility alone), on untextured surfaces. Other variants evaluate the triangle's
+    /// corners per pixel.
     pub fn per_vertex(&self) -> Option<Shading> {
+        if self.textured {
+            return None;
+        }
         let only = |s: Shading| self.shadings == 1 << s.gpu_code();
         let shading = [Shading::Flat, Shading::Gouraud]
             .into_iter()

@@ -1,7 +1,7 @@
 //! GPU resources by lifetime. A frame keeps an `Arc` of each one it uses until its fence
 //! has signalled (`frames.rs`), so replacing one (a new scene, a new output size, a larger
 //! atlas) never frees what the GPU may still read.
-//! - [`SceneBuffers`]: meshes and materials, uploaded once per scene;
+//! - [`SceneBuffers`]: meshes, materials and their textures, uploaded once per scene;
 //! - [`VolumeBuffers`]: the casters' volume vertices, uploaded when a light first needs them;
 //! - [`Targets`]: the images one output size renders into;
 //! - the shadow atlas: one image per atlas size and layer count.
@@ -11,14 +11,22 @@ use crate::plan::{AtlasDesc, SceneData, VolumeGeometry};
 use crate::vk::{formats, Buffer, BufferDesc, Context, DescriptorSet, Image, ImageDesc};
 use crate::Result;
 
-/// Set 0: the scene's meshes (vertices, indices, flat planes) and materials.
+/// Set 0: the scene's meshes (vertices, indices, flat planes, texture coordinates) and
+/// materials; and a set 4 per kd texture.
 pub struct SceneBuffers {
     pub vertices: Buffer,
     pub indices: Buffer,
     /// Read only through `set`; owned here so they live as long as the set.
     _materials: Buffer,
     _flat_planes: Buffer,
+    _uvs: Buffer,
     pub set: DescriptorSet,
+    /// Set 4 of a draw by `Draw::texture`: [0] a 1x1 white texture (untextured draws, whose
+    /// shaders never sample it but must have a set bound), then one per
+    /// `SceneData::textures`.
+    pub texture_sets: Vec<DescriptorSet>,
+    /// Read only through `texture_sets`.
+    _textures: Vec<Image>,
 }
 
 impl SceneBuffers {
@@ -34,17 +42,50 @@ impl SceneBuffers {
             &data.flat_planes,
             "scene flat planes",
         )?;
+        let uvs = Buffer::with_data(ctx, BufferDesc::storage, &data.uvs, "scene uvs")?;
         let set = DescriptorSet::new(ctx, &layouts.pool, &layouts.scene, "scene set")?;
         set.write_buffer(0, &vertices);
         set.write_buffer(1, &indices);
         set.write_buffer(2, &materials);
         set.write_buffer(3, &flat_planes);
+        set.write_buffer(4, &uvs);
+        let white: &[u8] = &[255; 4];
+        let mut textures = vec![Image::with_levels(
+            ctx,
+            ImageDesc::texture(1, 1, 1),
+            &[white],
+            "no texture",
+        )?];
+        for t in &data.textures {
+            let levels: Vec<&[u8]> = t.levels.iter().map(|l| l.srgb.as_slice()).collect();
+            let desc = ImageDesc::texture(t.width(), t.height(), levels.len() as u32);
+            let name = format!("texture {}", t.path.display());
+            textures.push(Image::with_levels(ctx, desc, &levels, &name)?);
+        }
+        let texture_sets = textures
+            .iter()
+            .enumerate()
+            .map(|(i, image)| {
+                let set = DescriptorSet::new(
+                    ctx,
+                    &layouts.pool,
+                    &layouts.texture,
+                    &format!("texture set {i}"),
+                )?;
+                set.write_texture(0, image);
+                set.write_sampler(1, &layouts.texture_sampler);
+                Ok(set)
+            })
+            .collect::<Result<_>>()?;
         Ok(SceneBuffers {
             vertices,
             indices,
             _materials: materials,
             _flat_planes: flat_planes,
+            _uvs: uvs,
             set,
+            texture_sets,
+            _textures: textures,
         })
     }
 }

@@ -6,11 +6,13 @@ mod camera;
 mod file;
 mod names;
 pub mod obj;
+pub mod texture;
 mod types;
 
 pub use file::{load, parse};
 
 pub use camera::Camera;
+pub use texture::Texture;
 pub use types::*;
 
 use crate::geometry::{Aabb, Mesh};

@@ -278,7 +278,10 @@ fn map_material(m: &tobj::Material, x: &mtl::Extra) -> Material {
         } else {
             Transparency::Interpolated
         },
-        kd_texture: x.kd_texture.clone(),
+        kd_texture: x
+            .kd_texture
+            .as_deref()
+            .and_then(super::texture::load_or_warn),
         ..defaults
     };
     // d (opacity) wins over Tr (transparency) whichever comes first in the file.

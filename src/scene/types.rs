@@ -197,8 +197,9 @@ pub struct Material {
     pub emissive: Vec3,
     pub two_sided: bool,
     pub mirror: bool,
-    /// map_Kd: an sRGB texture that multiplies kd (bilinear, mipmapped).
-    pub kd_texture: Option<std::path::PathBuf>,
+    /// map_Kd (or the scene file's `kd_texture`): an sRGB texture whose linear colour
+    /// multiplies kd at every surface point (trilinear, mipmapped; `scene::texture`).
+    pub kd_texture: Option<std::sync::Arc<super::Texture>>,
 }
 
 impl Material {

@@ -154,6 +154,61 @@ impl Cmd<'_> {
         };
     }
 
+    /// Copies `levels` of tightly packed texels, one after another in `src` from offset 0,
+    /// into mip levels 0, 1, ... of `image` (in [`ImageUse::TransferDst`]), each level half
+    /// the one above it (rounded down, at least 1).
+    pub fn copy_buffer_to_levels(&self, src: &Buffer, image: &Image, levels: u32) {
+        assert_eq!(image.current_use(), ImageUse::TransferDst);
+        assert!(levels <= image.desc.levels && image.desc.layers == 1);
+        let texel = color_texel_bytes(image.desc.format);
+        let mut offset = 0;
+        let regions: Vec<vk::BufferImageCopy> = (0..levels)
+            .map(|level| {
+                let (w, h) = (
+                    (image.desc.width >> level).max(1),
+                    (image.desc.height >> level).max(1),
+                );
+                let region = vk::BufferImageCopy {
+                    buffer_offset: offset,
+                    buffer_row_length: 0,
+                    buffer_image_height: 0,
+                    image_subresource: vk::ImageSubresourceLayers {
+                        aspect_mask: vk::ImageAspectFlags::COLOR,
+                        mip_level: level,
+                        base_array_layer: 0,
+                        layer_count: 1,
+                    },
+                    image_offset: vk::Offset3D::default(),
+                    image_extent: vk::Extent3D {
+                        width: w,
+                        height: h,
+                        depth: 1,
+                    },
+                };
+                offset += texel * w as u64 * h as u64;
+                region
+            })
+            .collect();
+        assert!(
+            src.size >= offset,
+            "{offset} bytes of levels from {}",
+            src.size
+        );
+        self.assert_outside_rendering("a copy");
+        // SAFETY: every region lies inside its level (sizes as Vulkan halves them) and inside
+        // `src` (asserted), the image is in TRANSFER_DST_OPTIMAL (asserted); their lifetime
+        // is the duty of the `submit` this Cmd is from.
+        unsafe {
+            self.device.cmd_copy_buffer_to_image(
+                self.raw,
+                src.raw,
+                image.raw,
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                &regions,
+            )
+        };
+    }
+
     /// Copies layer 0 of `image` (colour, or the stencil of a depth-stencil image) into a
     /// tightly packed buffer; the image must be in [`ImageUse::TransferSrc`].
     pub fn copy_image_to_buffer(&self, image: &Image, stencil: bool, dst: &Buffer) {

@@ -35,6 +35,8 @@ pub mod formats {
     /// T4 `exact`: one depth-peeling layer's depth per pixel, as the fragment stage saw it
     /// (32-bit float: the scene's depth takes it back bit for bit).
     pub const PEEL: Format = Format::R32_SFLOAT;
+    /// Colour textures: the sRGB bytes of `scene::texture`'s levels as they are.
+    pub const TEXTURE: Format = Format::R8G8B8A8_SRGB;
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -43,6 +45,8 @@ pub struct ImageDesc {
     pub width: u32,
     pub height: u32,
     pub layers: u32,
+    /// Mip levels (1 but for textures).
+    pub levels: u32,
     pub samples: u32,
     pub usage: vk::ImageUsageFlags,
     pub aspect: vk::ImageAspectFlags,
@@ -58,6 +62,7 @@ impl ImageDesc {
             width,
             height,
             layers: 1,
+            levels: 1,
             samples,
             usage: vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED,
             aspect: vk::ImageAspectFlags::COLOR,
@@ -73,6 +78,7 @@ impl ImageDesc {
             width,
             height,
             layers: 1,
+            levels: 1,
             samples,
             usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT
                 | vk::ImageUsageFlags::TRANSFER_SRC,
@@ -98,6 +104,7 @@ impl ImageDesc {
             width,
             height,
             layers: 1,
+            levels: 1,
             samples: 1,
             usage: vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED,
             aspect: vk::ImageAspectFlags::COLOR,
@@ -118,6 +125,7 @@ impl ImageDesc {
             width,
             height,
             layers: 1,
+            levels: 1,
             samples: 1,
             usage: vk::ImageUsageFlags::COLOR_ATTACHMENT
                 | vk::ImageUsageFlags::TRANSFER_SRC
@@ -139,8 +147,25 @@ impl ImageDesc {
             width,
             height,
             layers: 1,
+            levels: 1,
             samples: 1,
             usage,
+            aspect: vk::ImageAspectFlags::COLOR,
+            array: false,
+        }
+    }
+
+    /// A colour texture (`map_Kd`): 8-bit sRGB, decoded to linear light by the sampler
+    /// before it filters; `levels` mips, uploaded by copies.
+    pub fn texture(width: u32, height: u32, levels: u32) -> ImageDesc {
+        ImageDesc {
+            format: formats::TEXTURE,
+            width,
+            height,
+            layers: 1,
+            levels,
+            samples: 1,
+            usage: vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST,
             aspect: vk::ImageAspectFlags::COLOR,
             array: false,
         }
@@ -153,6 +178,7 @@ impl ImageDesc {
             width: size,
             height: size,
             layers,
+            levels: 1,
             samples: 1,
             usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::SAMPLED,
             aspect: vk::ImageAspectFlags::DEPTH,
@@ -187,7 +213,7 @@ impl Image {
                 height: desc.height,
                 depth: 1,
             })
-            .mip_levels(1)
+            .mip_levels(desc.levels)
             .array_layers(desc.layers)
             .samples(sample_count(desc.samples))
             .tiling(vk::ImageTiling::OPTIMAL)
@@ -269,6 +295,35 @@ impl Image {
         Ok(image)
     }
 
+    /// A texture holding `levels` (level 0 first, each tightly packed), uploaded through a
+    /// staging buffer and left ready for fragment shaders to sample.
+    pub fn with_levels(
+        ctx: &Context,
+        desc: ImageDesc,
+        levels: &[&[u8]],
+        name: &str,
+    ) -> Result<Image> {
+        assert_eq!(levels.len() as u32, desc.levels);
+        let image = Image::new(ctx, desc, name)?;
+        let bytes: Vec<u8> = levels.concat();
+        let mut staging = super::Buffer::new(
+            ctx,
+            super::BufferDesc::staging(bytes.len() as u64),
+            &format!("{name} staging"),
+        )?;
+        staging.write(0, &bytes);
+        // SAFETY: the image and the staging buffer are locals that outlive the call, which
+        // waits for the copy.
+        unsafe {
+            ctx.one_shot(|cmd| {
+                cmd.use_image(&image, ImageUse::TransferDst, super::Contents::Discard);
+                cmd.copy_buffer_to_levels(&staging, &image, desc.levels);
+                cmd.use_image(&image, ImageUse::FragmentRead, super::Contents::Keep);
+            })?
+        };
+        Ok(image)
+    }
+
     /// An image someone else owns (a swapchain's), with a view of its own.
     pub(crate) fn external(
         ctx: &Context,
@@ -323,7 +378,7 @@ impl Image {
         vk::ImageSubresourceRange {
             aspect_mask: self.desc.aspect,
             base_mip_level: 0,
-            level_count: 1,
+            level_count: self.desc.levels,
             base_array_layer: layer,
             layer_count: count,
         }
@@ -376,6 +431,9 @@ pub(crate) fn sample_count(samples: u32) -> vk::SampleCountFlags {
 pub struct SamplerDesc {
     pub filter: vk::Filter,
     pub compare: Option<vk::CompareOp>,
+    /// Trilinear over every mip level, coordinates repeating (textures); else one level,
+    /// clamped to the edge (shadow maps).
+    pub mipmapped_repeat: bool,
 }
 
 impl SamplerDesc {
@@ -385,6 +443,17 @@ impl SamplerDesc {
         SamplerDesc {
             filter,
             compare: Some(vk::CompareOp::LESS_OR_EQUAL),
+            mipmapped_repeat: false,
+        }
+    }
+
+    /// Colour textures: trilinear (LINEAR min, mag and mipmap modes), repeating, as
+    /// `scene::texture::Texture::sample` filters.
+    pub fn texture() -> SamplerDesc {
+        SamplerDesc {
+            filter: vk::Filter::LINEAR,
+            compare: None,
+            mipmapped_repeat: true,
         }
     }
 
@@ -406,16 +475,28 @@ pub struct Sampler {
 
 impl Sampler {
     pub fn new(ctx: &Context, desc: SamplerDesc, name: &str) -> Result<Sampler> {
+        let (mipmap, address, max_lod) = match desc.mipmapped_repeat {
+            true => (
+                vk::SamplerMipmapMode::LINEAR,
+                vk::SamplerAddressMode::REPEAT,
+                vk::LOD_CLAMP_NONE,
+            ),
+            false => (
+                vk::SamplerMipmapMode::NEAREST,
+                vk::SamplerAddressMode::CLAMP_TO_EDGE,
+                0.0,
+            ),
+        };
         let info = vk::SamplerCreateInfo::default()
             .mag_filter(desc.filter)
             .min_filter(desc.filter)
-            .mipmap_mode(vk::SamplerMipmapMode::NEAREST)
-            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .mipmap_mode(mipmap)
+            .address_mode_u(address)
+            .address_mode_v(address)
+            .address_mode_w(address)
             .compare_enable(desc.compare.is_some())
             .compare_op(desc.compare.unwrap_or(vk::CompareOp::ALWAYS))
-            .max_lod(0.0);
+            .max_lod(max_lod);
         // SAFETY: valid create info on a live device.
         let raw = check("vkCreateSampler", unsafe {
             ctx.device().create_sampler(&info, None)

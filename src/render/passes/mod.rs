@@ -57,9 +57,16 @@ pub struct DrawRecords<'a> {
     pub layout: &'a PipelineLayout,
     pub set: &'a DescriptorSet,
     pub strides: RecordStrides,
+    /// Set 4 by `Draw::texture` (`SceneBuffers::texture_sets`).
+    pub textures: &'a [DescriptorSet],
 }
 
 impl DrawRecords<'_> {
+    /// Binds set 4: texture `texture` of `Draw::texture` (0: none).
+    pub fn bind_texture(&self, cmd: &Cmd, texture: u32) {
+        cmd.bind_set_dynamic(self.layout, 4, &self.textures[texture as usize], &[]);
+    }
+
     /// Binds object `object`'s record (any, for full-screen draws, which read none) and view
     /// `view`'s.
     pub fn bind(&self, cmd: &Cmd, object: u32, view: u32) {
@@ -98,7 +105,12 @@ pub fn draw_objects<'p>(
     cmd.bind_vertex_buffer(geometry.vertices);
     cmd.bind_index_buffer(geometry.indices);
     let mut bound: Option<*const Pipeline> = None;
+    let mut texture = None;
     for d in draws {
+        if texture != Some(d.texture) {
+            records.bind_texture(cmd, d.texture);
+            texture = Some(d.texture);
+        }
         let pipeline = pipeline_of(d);
         if bound != Some(pipeline as *const Pipeline) {
             cmd.bind_pipeline(pipeline);

@@ -228,6 +228,8 @@ fn forward_shaders(
         Some(Shading::Flat) if !equal => desc
             .shaders(shaders::SCENE_VERT, Some(fragment[2]))
             .geometry(shaders::FLAT_GEOM),
+        // A textured surface finds its texture coordinates through its triangle too.
+        _ if variant.textured => desc.shaders(shaders::SCENE_VERT, Some(fragment[1])),
         _ => desc.shaders(
             shaders::SCENE_VERT,
             Some(shaders::for_shadings(

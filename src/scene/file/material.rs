@@ -4,10 +4,11 @@
 
 use super::field::{tab_f32, Field};
 use super::table::Tab;
-use crate::scene::{Material, Scene};
+use crate::scene::{Material, Scene, Texture};
 use crate::Result;
 use glam::Vec3;
 use std::collections::HashMap;
+use std::sync::Arc;
 
 const MATERIAL_KEYS: &[&str] = &[
     "name",
@@ -25,6 +26,7 @@ const MATERIAL_KEYS: &[&str] = &[
     "emissive",
     "two_sided",
     "mirror",
+    "kd_texture",
 ];
 
 /// The `[[material]]` tables; names are unique (an unnamed one is `material[i]`).
@@ -118,8 +120,21 @@ fn material(t: &Tab, index: usize, warnings: &mut Vec<String>) -> Result<Materia
         emissive: t.colour("emissive")?.unwrap_or(d.emissive),
         two_sided: t.bool("two_sided")?.unwrap_or(d.two_sided),
         mirror: t.bool("mirror")?.unwrap_or(d.mirror),
-        kd_texture: None,
+        kd_texture: texture(t)?,
     })
+}
+
+/// `kd_texture = "file.png"`, relative to the scene file. Unlike an MTL's `map_Kd` (a
+/// warning: the model is someone else's), a texture the scene itself names must load.
+fn texture(t: &Tab) -> Result<Option<Arc<Texture>>> {
+    let Some(f) = t.get("kd_texture") else {
+        return Ok(None);
+    };
+    let path = t.cx.dir.join(f.str()?);
+    match Texture::load(&path) {
+        Ok(texture) => Ok(Some(Arc::new(texture))),
+        Err(why) => Err(f.err(format!("\"{}\" {why}", path.display()))),
+    }
 }
 
 /// The material of objects that name none: the scene's `default` if it defines one,

@@ -23,6 +23,8 @@ pub enum ImageUse {
     FragmentRead,
     /// Copied from.
     TransferSrc,
+    /// Copied into (a texture's upload).
+    TransferDst,
     /// Handed to the presentation engine (a swapchain image). Its stage is the colour
     /// output's, where the acquire's semaphore is waited for: the next use's barrier then
     /// chains after that wait.
@@ -98,6 +100,12 @@ impl ImageUse {
                 A::NONE,
                 vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
             ),
+            ImageUse::TransferDst => (
+                S::COPY,
+                A::NONE,
+                A::TRANSFER_WRITE,
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+            ),
             ImageUse::Present => (
                 S::COLOR_ATTACHMENT_OUTPUT,
                 A::NONE,
@@ -125,6 +133,7 @@ impl ImageUse {
             ImageUse::DepthAttachment,
             ImageUse::FragmentRead,
             ImageUse::TransferSrc,
+            ImageUse::TransferDst,
             ImageUse::Present,
         ][v as usize]
     }

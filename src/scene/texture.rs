@@ -1,0 +1,310 @@
+//! Colour textures (an MTL's `map_Kd`, a scene material's `kd_texture`): a PNG decoded
+//! once, its mip chain built on the CPU in linear light, and the filter the reference
+//! samples it with, which is the one the ash backend's sampler applies (docs/interface.md
+//! "Textures").
+//!
+//! Every level is kept as 8-bit sRGB, the form the GPU holds it in (`R8G8B8A8_SRGB`): the
+//! ash backend uploads these bytes and the reference decodes the same bytes, so both filter
+//! the same numbers. A level is the box filter of the one above it in linear light (decoded,
+//! averaged, encoded again); averaging the sRGB codes themselves would darken every edge
+//! between a light and a dark texel.
+//!
+//! Coordinates: (0, 0) is the image's bottom-left corner and v runs up (the OBJ `vt`
+//! convention), so the file's first row is v = 1; both coordinates repeat. Texel centres
+//! sit at half-integers, as in Vulkan.
+
+use crate::config::MAX_TEXTURE_SIDE;
+use crate::files;
+use glam::{Vec2, Vec3};
+use std::path::{Path, PathBuf};
+
+/// A decoded texture and its mip chain, level 0 first, down to 1x1.
+#[derive(Clone)]
+pub struct Texture {
+    /// Where it was read from (what names it in messages and tells textures apart).
+    pub path: PathBuf,
+    pub levels: Vec<Level>,
+}
+
+/// One mip level: RGBA, 8 bits a channel, sRGB-encoded colour, rows top (v = 1) first.
+#[derive(Clone)]
+pub struct Level {
+    pub width: u32,
+    pub height: u32,
+    pub srgb: Vec<u8>,
+}
+
+impl std::fmt::Debug for Texture {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (w, h) = (self.levels[0].width, self.levels[0].height);
+        write!(f, "Texture({}, {w}x{h})", self.path.display())
+    }
+}
+
+/// Textures are told apart by the file they came from.
+impl PartialEq for Texture {
+    fn eq(&self, other: &Texture) -> bool {
+        self.path == other.path
+    }
+}
+
+impl Texture {
+    /// Reads the PNG at `path` (a regular file within `config::MAX_TEXTURE_BYTES`, each side
+    /// at most `config::MAX_TEXTURE_SIDE`); else why not, in a phrase.
+    pub fn load(path: &Path) -> Result<Texture, String> {
+        let bytes = files::read(path, &files::TEXTURE)?;
+        let mut reader =
+            image::ImageReader::with_format(std::io::Cursor::new(bytes), image::ImageFormat::Png);
+        let mut limits = image::Limits::default();
+        limits.max_image_width = Some(MAX_TEXTURE_SIDE);
+        limits.max_image_height = Some(MAX_TEXTURE_SIDE);
+        reader.limits(limits);
+        let image = reader
+            .decode()
+            .map_err(|e| format!("is not a PNG senka can read ({e})"))?
+            .to_rgba8();
+        let (width, height) = image.dimensions();
+        Ok(Texture::from_srgb8(
+            path.to_path_buf(),
+            width,
+            height,
+            image.into_raw(),
+        ))
+    }
+
+    /// A texture of `width` x `height` sRGB RGBA texels, rows top first; builds its mips.
+    pub fn from_srgb8(path: PathBuf, width: u32, height: u32, srgb: Vec<u8>) -> Texture {
+        assert_eq!(srgb.len(), 4 * width as usize * height as usize);
+        let mut levels = vec![Level {
+            width,
+            height,
+            srgb,
+        }];
+        while let Some(next) = levels.last().unwrap().half() {
+            levels.push(next);
+        }
+        Texture { path, levels }
+    }
+
+    pub fn width(&self) -> u32 {
+        self.levels[0].width
+    }
+
+    pub fn height(&self) -> u32 {
+        self.levels[0].height
+    }
+
+    /// The linear colour at `uv` and level of detail `lod` (log2 of the texels a pixel
+    /// spans at level 0): trilinear, as Vulkan filters with LINEAR min, mag and mipmap
+    /// modes: at lod <= 0 level 0 bilinear, else the two levels around lod blended.
+    pub fn sample(&self, uv: Vec2, lod: f32) -> Vec3 {
+        let top = (self.levels.len() - 1) as f32;
+        let lod = if lod.is_nan() {
+            0.0
+        } else {
+            lod.clamp(0.0, top)
+        };
+        let d = lod.floor();
+        let a = self.levels[d as usize].bilinear(uv);
+        if lod == d {
+            return a;
+        }
+        let b = self.levels[d as usize + 1].bilinear(uv);
+        a.lerp(b, lod - d)
+    }
+
+    /// The level of detail of a pixel whose texture coordinates change by `du_dx` one pixel
+    /// right and `du_dy` one pixel down: log2 of the longer of the two steps in level-0
+    /// texels (the Vulkan specification's rho, without its optional approximations).
+    pub fn lod(&self, du_dx: Vec2, du_dy: Vec2) -> f32 {
+        let size = Vec2::new(self.width() as f32, self.height() as f32);
+        let rho = (du_dx * size).length().max((du_dy * size).length());
+        rho.log2()
+    }
+}
+
+/// An MTL's `map_Kd`: the texture, or a warning naming it and none (like a missing MTL,
+/// a texture the model names but cannot be read leaves the material its kd alone).
+pub fn load_or_warn(path: &Path) -> Option<std::sync::Arc<Texture>> {
+    match Texture::load(path) {
+        Ok(t) => Some(std::sync::Arc::new(t)),
+        Err(why) => {
+            log::warn!("{}: {why}; the material keeps its kd alone", path.display());
+            None
+        }
+    }
+}
+
+impl Level {
+    /// Texel (x, y), rows top first, decoded to linear light.
+    pub fn texel(&self, x: u32, y: u32) -> Vec3 {
+        let i = 4 * (y as usize * self.width as usize + x as usize);
+        Vec3::new(
+            decode(self.srgb[i]),
+            decode(self.srgb[i + 1]),
+            decode(self.srgb[i + 2]),
+        )
+    }
+
+    /// Bilinear between the four texel centres around `uv`, coordinates repeating.
+    fn bilinear(&self, uv: Vec2) -> Vec3 {
+        // The file's first row is v = 1: image row coordinate t = 1 - v.
+        let x = uv.x * self.width as f32 - 0.5;
+        let y = (1.0 - uv.y) * self.height as f32 - 0.5;
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = (x - x0, y - y0);
+        let wrap = |i: f32, n: u32| (i as i64).rem_euclid(n as i64) as u32;
+        let (xa, xb) = (wrap(x0, self.width), wrap(x0 + 1.0, self.width));
+        let (ya, yb) = (wrap(y0, self.height), wrap(y0 + 1.0, self.height));
+        let top = self.texel(xa, ya).lerp(self.texel(xb, ya), fx);
+        let bottom = self.texel(xa, yb).lerp(self.texel(xb, yb), fx);
+        top.lerp(bottom, fy)
+    }
+
+    /// The next level (each side halved, rounded down, at least 1; none below 1x1): every
+    /// texel the average in linear light of the area of this level it covers, fractional
+    /// texels weighted by their share where a side is odd.
+    fn half(&self) -> Option<Level> {
+        if self.width == 1 && self.height == 1 {
+            return None;
+        }
+        let (w, h) = ((self.width / 2).max(1), (self.height / 2).max(1));
+        let linear: Vec<[f32; 3]> = (0..self.height)
+            .flat_map(|y| (0..self.width).map(move |x| (x, y)))
+            .map(|(x, y)| self.texel(x, y).to_array())
+            .collect();
+        let wx = box_weights(self.width, w);
+        let wy = box_weights(self.height, h);
+        let mut srgb = Vec::with_capacity(4 * (w * h) as usize);
+        for rows in &wy {
+            for cols in &wx {
+                let mut sum = [0.0f32; 3];
+                for &(sy, ky) in rows {
+                    for &(sx, kx) in cols {
+                        let t = linear[(sy * self.width + sx) as usize];
+                        for c in 0..3 {
+                            sum[c] += ky * kx * t[c];
+                        }
+                    }
+                }
+                srgb.extend(sum.map(encode));
+                srgb.push(255);
+            }
+        }
+        Some(Level {
+            width: w,
+            height: h,
+            srgb,
+        })
+    }
+}
+
+/// For each of `to` texels along a side of `from` texels: the source texels it covers and
+/// the share of each (summing to 1).
+fn box_weights(from: u32, to: u32) -> Vec<Vec<(u32, f32)>> {
+    let r = from as f64 / to as f64;
+    (0..to)
+        .map(|i| {
+            let (a, b) = (i as f64 * r, (i + 1) as f64 * r);
+            (a.floor() as u32..(b.ceil() as u32).min(from))
+                .map(|s| {
+                    let overlap = (b.min(s as f64 + 1.0) - a.max(s as f64)).max(0.0);
+                    (s, (overlap / r) as f32)
+                })
+                .filter(|&(_, k)| k > 0.0)
+                .collect()
+        })
+        .collect()
+}
+
+/// The sRGB transfer function's inverse (IEC 61966-2-1), exactly as Vulkan decodes an
+/// `_SRGB` format before filtering.
+pub fn decode(code: u8) -> f32 {
+    let c = code as f32 / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// Linear light to the nearest sRGB code.
+pub fn encode(linear: f32) -> u8 {
+    let l = linear.clamp(0.0, 1.0);
+    let c = if l <= 0.0031308 {
+        12.92 * l
+    } else {
+        1.055 * l.powf(1.0 / 2.4) - 0.055
+    };
+    (c * 255.0 + 0.5) as u8
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn checker(side: u32, a: u8, b: u8) -> Texture {
+        let srgb = (0..side * side)
+            .flat_map(|i| {
+                let v = if (i % side + i / side) % 2 == 0 { a } else { b };
+                [v, v, v, 255]
+            })
+            .collect();
+        Texture::from_srgb8("checker".into(), side, side, srgb)
+    }
+
+    #[test]
+    fn mips_average_in_linear_light() {
+        // A black and white checker's 1x1 level is mid grey in light (0.5), whose sRGB
+        // code is 188, not the 128 an average of codes would give.
+        let t = checker(4, 0, 255);
+        assert_eq!(t.levels.len(), 3);
+        assert_eq!([t.levels[2].width, t.levels[2].height], [1, 1]);
+        assert_eq!(t.levels[2].srgb[..3], [188, 188, 188]);
+        assert!((t.levels[2].texel(0, 0).x - 0.5).abs() < 0.003);
+    }
+
+    #[test]
+    fn odd_sides_weigh_every_texel() {
+        // 3x1 -> 1x1: each texel a third, the middle one too (a 2x2 box would drop it).
+        let srgb = [0, 255, 0].iter().flat_map(|&v| [v, v, v, 255]).collect();
+        let t = Texture::from_srgb8("odd".into(), 3, 1, srgb);
+        assert_eq!(t.levels.len(), 2);
+        assert!((t.levels[1].texel(0, 0).x - 1.0 / 3.0).abs() < 0.003);
+    }
+
+    #[test]
+    fn sampling_hits_texel_centres_and_repeats() {
+        // A 2x2 texture: texel centres at u, v = 0.25 and 0.75; row 0 of the file is the top.
+        let codes = [10u8, 60, 110, 160];
+        let srgb = codes.iter().flat_map(|&v| [v, v, v, 255]).collect();
+        let t = Texture::from_srgb8("four".into(), 2, 2, srgb);
+        let at = |u, v| t.sample(Vec2::new(u, v), 0.0).x;
+        assert_eq!(at(0.25, 0.75), decode(10));
+        assert_eq!(at(0.75, 0.75), decode(60));
+        assert_eq!(at(0.25, 0.25), decode(110));
+        assert_eq!(at(1.25, -0.75), decode(110));
+        // Halfway between two centres: their mean in linear light.
+        assert!((at(0.5, 0.75) - 0.5 * (decode(10) + decode(60))).abs() < 1e-6);
+        // lod 1 is the 1x1 level everywhere; lod 0.5 halfway to it.
+        let one = t.levels[1].texel(0, 0).x;
+        assert!((t.sample(Vec2::new(0.25, 0.75), 1.0).x - one).abs() < 1e-6);
+        let half = 0.5 * (decode(10) + one);
+        assert!((t.sample(Vec2::new(0.25, 0.75), 0.5).x - half).abs() < 1e-6);
+    }
+
+    #[test]
+    fn lod_is_log2_of_the_texels_per_pixel() {
+        let t = checker(64, 0, 255);
+        let step = Vec2::new(4.0 / 64.0, 0.0);
+        assert!((t.lod(step, Vec2::ZERO) - 2.0).abs() < 1e-6);
+        assert!((t.lod(Vec2::ZERO, step * 0.5) - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn srgb_round_trips() {
+        for code in 0..=255u8 {
+            assert_eq!(encode(decode(code)), code);
+        }
+    }
+}
