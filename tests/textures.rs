@@ -159,3 +159,23 @@ fn a_textured_floor_in_a_mirror_and_under_glass_matches_the_reference() {
     // The mask measured 9.9%: the mirror's and the pane's edges, and the horizon seen twice.
     assert_matches_reference("textured floor, mirror and glass", &scene, 5, 4_000, 0.12);
 }
+
+#[test]
+fn a_scene_texture_that_cannot_be_read_names_its_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("scene.toml");
+    std::fs::write(dir.path().join("not_a.png"), b"GIF89a").unwrap();
+    for (file, why) in [
+        ("missing.png", "cannot"),
+        ("not_a.png", "is not a PNG senka can read"),
+    ] {
+        let text = format!(
+            "[camera]\nposition = [0.0, 0.0, 3.0]\ntarget = [0.0, 0.0, 0.0]\n\n[[material]]\nname = \"m\"\nkd_texture = \"{file}\"\n"
+        );
+        let e = senka::scene::parse(&text, &scene).unwrap_err().to_string();
+        assert!(
+            e.contains("scene.toml:7: material[0].kd_texture") && e.contains(why),
+            "{e}"
+        );
+    }
+}

@@ -52,7 +52,8 @@ impl Texture {
     /// Reads the PNG at `path` (a regular file within `config::MAX_TEXTURE_BYTES`, each side
     /// at most `config::MAX_TEXTURE_SIDE`); else why not, in a phrase.
     pub fn load(path: &Path) -> Result<Texture, String> {
-        let bytes = files::read(path, &files::TEXTURE)?;
+        let bytes =
+            files::read(path, &files::TEXTURE).map_err(|e| format!("cannot be read: {e}"))?;
         let mut reader =
             image::ImageReader::with_format(std::io::Cursor::new(bytes), image::ImageFormat::Png);
         let mut limits = image::Limits::default();
