@@ -153,8 +153,10 @@ impl Mesh {
     /// Builds per-corner normals for a mesh that has none: triangles sharing a position
     /// are smoothed together when their face normals differ by less than
     /// [`CREASE_ANGLE_DEG`], so a box keeps flat faces and a scanned model is smooth.
-    /// Every corner gets its own vertex; positions are repeated as needed.
-    pub fn with_crease_normals(positions: &[Vec3], triangles: &[[u32; 3]]) -> Mesh {
+    /// Corners share a vertex where position, smoothed normal and texture coordinates
+    /// agree; positions are repeated as needed. `uvs` is empty or one per corner (corner
+    /// `k` of triangle `t` at `3 t + k`).
+    pub fn with_crease_normals(positions: &[Vec3], triangles: &[[u32; 3]], uvs: &[Vec2]) -> Mesh {
         let cos_crease = CREASE_ANGLE_DEG.to_radians().cos();
         let face: Vec<Vec3> = triangles
             .iter()
@@ -171,20 +173,23 @@ impl Mesh {
         }
         let mut mesh = Mesh::default();
         // Corners with the same position and the same smoothed normal share a vertex.
-        let mut shared: HashMap<(u32, [u32; 3]), u32> = HashMap::new();
+        let mut shared: HashMap<(u32, [u32; 3], [u32; 2]), u32> = HashMap::new();
         for (t, tri) in triangles.iter().enumerate() {
             let nt = face[t].normalize_or_zero();
-            for &i in tri {
+            for (k, &i) in tri.iter().enumerate() {
+                let uv = uvs.get(3 * t + k).copied();
                 let n = around[&i]
                     .iter()
                     .filter(|&&u| face[u].normalize_or_zero().dot(nt) >= cos_crease)
                     .map(|&u| face[u])
                     .sum::<Vec3>()
                     .normalize_or(nt);
-                let key = (i, n.to_array().map(f32::to_bits));
+                let uv_bits = uv.unwrap_or_default().to_array().map(f32::to_bits);
+                let key = (i, n.to_array().map(f32::to_bits), uv_bits);
                 let v = *shared.entry(key).or_insert_with(|| {
                     mesh.positions.push(positions[i as usize]);
                     mesh.normals.push(n);
+                    mesh.uvs.extend(uv);
                     mesh.positions.len() as u32 - 1
                 });
                 mesh.indices.push(v);
@@ -238,7 +243,7 @@ mod tests {
             Vec3::new(1.0, 0.0, -1.0),
         ];
         let tris = [[0, 1, 2], [0, 2, 3], [0, 4, 5], [0, 5, 1]];
-        let m = Mesh::with_crease_normals(&p, &tris);
+        let m = Mesh::with_crease_normals(&p, &tris, &[]);
         for (t, want) in [
             (0, Vec3::Z),
             (1, Vec3::Z),
@@ -264,7 +269,7 @@ mod tests {
             Vec3::new(0.0, 0.0, -1.0),
             Vec3::new(-a.cos(), -a.sin(), 0.0),
         ];
-        let m = Mesh::with_crease_normals(&p, &[[0, 1, 2], [0, 2, 3]]);
+        let m = Mesh::with_crease_normals(&p, &[[0, 1, 2], [0, 2, 3]], &[]);
         let n0 = m.normals[m.triangle(0)[0] as usize];
         let n1 = m.normals[m.triangle(1)[0] as usize];
         assert_eq!(n0, n1);

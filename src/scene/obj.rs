@@ -1,32 +1,29 @@
-//! OBJ + MTL meshes to objects and materials (docs/interface.md "MTL mapping").
+//! OBJ + MTL meshes to objects and materials (docs/interface.md section 5, "MTL mapping").
 //!
-//! tobj (`single_index`) does the parsing; faces come untriangulated and [`convert`] fans
-//! them as tobj would, recording each face as one polygon for flat shading (S1). Each line reaches it through a
-//! check of every statement tobj would reject, panic on or silently misread (face
-//! indices out of range, unparsable or non-finite numbers, unknown `usemtl` names), so
-//! that every error names the OBJ or MTL file and the line. An unreadable `mtllib` file is
-//! a warning naming it: its materials become the default material and the mesh renders. The file is streamed through that check line by line, never held whole. The
-//! result is one [`Part`] per (model, material), each with its own [`Mesh`].
-//!
-//! Texture coordinates are read by tobj but not kept: [`Mesh`] has no UVs yet, so a
-//! `map_Kd` texture is recorded in [`Material::kd_texture`] only.
+//! The file is streamed line by line, never held whole, and each statement is checked and
+//! built in one pass ([`parse`]): every error names the OBJ or MTL file and the line. A
+//! face is fanned from its first corner into triangles that record it as their polygon,
+//! so flat shading (S1) evaluates it once per face. A vertex is a distinct (v, vt, vn)
+//! triple of a run of faces, as in tobj's `single_index` that senka used before, so the
+//! meshes (and the edges shadow volumes pair up) are those it gave. A mesh without usable
+//! normals gets crease normals over its welded positions. An unreadable `mtllib` file is a
+//! warning naming it: its materials become the default material and the mesh renders.
+//! The result is one [`Part`] per (model, material), each with its own [`Mesh`], whose
+//! texture coordinates come from `vt` (only u and v; (0, 0) where a corner has none).
 
-mod check;
 mod mtl;
-
-use check::{CheckedLines, Checker};
+mod parse;
+mod run;
 
 use super::{Brdf, Material, Transparency};
-use crate::config::{PLANE_FLATNESS_EPSILON, PLANE_NORMAL_EPSILON};
+use crate::config::{MAX_OBJ_LINE_BYTES, PLANE_FLATNESS_EPSILON, PLANE_NORMAL_EPSILON};
 use crate::files;
 use crate::geometry::Mesh;
 use crate::{Error, Result};
 use glam::Vec3;
-use std::cell::RefCell;
 use std::collections::HashMap;
-use std::io::BufRead;
+use std::io::{BufRead, Read};
 use std::path::Path;
-use std::rc::Rc;
 use std::sync::Arc;
 
 /// A loaded OBJ: its parts and the materials they use.
@@ -130,103 +127,59 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<ObjFile> {
 /// Parses MTL text as if read from `path`: its materials mapped to senka's model (in file
 /// order), as an OBJ that names the file would get them.
 pub fn parse_mtl(bytes: &[u8], path: &Path) -> Result<Vec<Material>> {
-    let lib = mtl::parse(bytes, path)?;
-    Ok(lib
-        .extras
-        .iter()
-        .zip(&lib.materials)
-        .map(|(x, m)| map_material(m, x))
-        .collect())
+    Ok(mtl::parse(bytes, path)?.iter().map(map_material).collect())
 }
 
-/// Reads an OBJ from `reader`, one line at a time, as if read from `path`.
-pub fn read(reader: impl BufRead, path: &Path) -> Result<ObjFile> {
-    let libs: Libs = Rc::default();
-    let mut lines = CheckedLines {
-        inner: reader,
-        checker: Checker {
-            path,
-            libs: libs.clone(),
-            positions: 0,
-            texcoords: 0,
-            normals: 0,
-            coloured: None,
-            missing_mtl: false,
-        },
-        raw: Vec::new(),
-        out: Vec::new(),
-        pos: 0,
-        line_no: 0,
-        error: None,
-        done: false,
-    };
-    // tobj's `merging` and `reordering` features add fields; keep their defaults.
-    #[allow(clippy::needless_update)]
-    let options = tobj::LoadOptions {
-        // Faces whole, with their arities: `convert` triangulates and keeps the polygons.
-        triangulate: false,
-        single_index: true,
-        ignore_points: true,
-        ignore_lines: true,
-        ..Default::default()
-    };
-    let loaded = tobj::load_obj_buf(&mut lines, &options, |p| {
-        libs.borrow()
-            .iter()
-            .find(|(name, _)| Path::new(name) == p)
-            .map(|(_, lib)| {
-                Ok((
-                    lib.materials.clone(),
-                    lib.names.iter().map(|(k, &v)| (k.clone(), v)).collect(),
+/// Reads an OBJ from `reader`, one line at a time (each at most [`MAX_OBJ_LINE_BYTES`]),
+/// as if read from `path`.
+pub fn read(mut reader: impl BufRead, path: &Path) -> Result<ObjFile> {
+    let mut parser = parse::Parser::new(path);
+    let mut raw = Vec::new();
+    let mut line_no = 0;
+    loop {
+        raw.clear();
+        let limit = MAX_OBJ_LINE_BYTES as u64 + 1;
+        let n = Read::by_ref(&mut reader)
+            .take(limit)
+            .read_until(b'\n', &mut raw)
+            .map_err(|e| {
+                Error::input(
+                    path,
+                    None,
+                    format!("cannot read: {}", files::describe(path, &e)),
+                )
+            })?;
+        if n == 0 {
+            break;
+        }
+        line_no += 1;
+        let line = match raw.strip_suffix(b"\n") {
+            Some(r) => r,
+            None if raw.len() > MAX_OBJ_LINE_BYTES => {
+                return Err(Error::input(
+                    path,
+                    Some(line_no),
+                    format!(
+                        "a line longer than {MAX_OBJ_LINE_BYTES} bytes (binary data, not OBJ text?)"
+                    ),
                 ))
-            })
-            .unwrap_or(Err(tobj::LoadError::OpenFileFailed))
-    });
-    if let Some(e) = lines.error.take() {
-        return Err(e);
+            }
+            None => &raw[..],
+        };
+        parser.line(line_no, line)?;
     }
-    // The check should leave tobj nothing to reject; if it does, the last line handed on
-    // is the one tobj failed on (or an `o`/`usemtl` ending a model).
-    let line = lines.line_no.max(1);
-    drop(lines);
-    let (models, _) = loaded.map_err(|e| Error::input(path, Some(line), format!("{e}")))?;
-    let libs = libs.borrow();
+    parser.end_run();
 
-    // tobj numbers materials across all mtllib files in the order they were read.
-    let extras: Vec<(&mtl::Extra, &tobj::Material)> = libs
-        .iter()
-        .flat_map(|(_, lib)| lib.extras.iter().zip(&lib.materials))
-        .collect();
-    let mut materials: Vec<Material> = extras.iter().map(|(x, m)| map_material(m, x)).collect();
-    let illum: Vec<Option<u8>> = extras.iter().map(|(_, m)| m.illumination_model).collect();
+    let mut materials: Vec<Material> = parser.materials.iter().map(map_material).collect();
     let mut default_material = None;
     let mut mirror_of: HashMap<usize, usize> = HashMap::new();
-
-    // One part per (model name, material), in order of first appearance.
-    let mut keys: Vec<(String, Option<usize>)> = Vec::new();
-    let mut meshes: Vec<Mesh> = Vec::new();
-    // Each tobj model is dropped once converted.
-    for model in models {
-        let mesh = convert(&model.mesh);
-        if mesh.triangle_count() == 0 {
-            continue;
-        }
-        let key = (model.name.clone(), model.mesh.material_id);
-        match keys.iter().position(|k| *k == key) {
-            Some(i) => meshes[i].append(&mesh),
-            None => {
-                keys.push(key);
-                meshes.push(mesh);
-            }
-        }
-    }
-    let mut parts = Vec::with_capacity(meshes.len());
-    for ((name, material_id), mesh) in keys.into_iter().zip(meshes) {
+    let mut parts = Vec::with_capacity(parser.parts.len());
+    for ((name, material_id), mesh) in parser.parts {
         let plane = is_plane(&mesh);
         let material = match material_id {
-            Some(id) if id < materials.len() => {
+            Some(id) => {
                 // illum 3 / 5: a mirror when the object is a plane (docs/interface.md).
-                if plane && matches!(illum[id], Some(3 | 5)) {
+                if plane && matches!(parser.materials[id].illum, Some(3 | 5)) {
                     *mirror_of.entry(id).or_insert_with(|| {
                         let mirrored = Material {
                             mirror: true,
@@ -239,7 +192,7 @@ pub fn read(reader: impl BufRead, path: &Path) -> Result<ObjFile> {
                     id
                 }
             }
-            _ => *default_material.get_or_insert_with(|| {
+            None => *default_material.get_or_insert_with(|| {
                 materials.push(Material {
                     name: "default".into(),
                     ..Material::default()
@@ -258,39 +211,38 @@ pub fn read(reader: impl BufRead, path: &Path) -> Result<ObjFile> {
 }
 
 /// docs/interface.md "MTL mapping", with the scene defaults for what the MTL leaves out.
-fn map_material(m: &tobj::Material, x: &mtl::Extra) -> Material {
-    let v3 = |a: [f32; 3]| Vec3::from_array(a);
+fn map_material(m: &mtl::MtlMaterial) -> Material {
     let defaults = Material::default();
-    let kd = m.diffuse.map(v3).unwrap_or(defaults.kd);
+    let kd = m.kd.unwrap_or(defaults.kd);
     let mut out = Material {
         name: m.name.clone(),
         brdf: Brdf::Phong,
-        ka: m.ambient.map(v3).unwrap_or(kd),
+        ka: m.ka.unwrap_or(kd),
         kd,
-        ks: m.specular.map(v3).unwrap_or(Vec3::ZERO),
-        shininess: m.shininess.unwrap_or(defaults.shininess),
-        emissive: m.emissive.map(v3).unwrap_or(Vec3::ZERO),
-        ior: m.optical_density.unwrap_or(defaults.ior),
-        filter: x.tf.unwrap_or(Vec3::ONE),
+        ks: m.ks.unwrap_or(Vec3::ZERO),
+        shininess: m.ns.unwrap_or(defaults.shininess),
+        emissive: m.ke.unwrap_or(Vec3::ZERO),
+        ior: m.ni.unwrap_or(defaults.ior),
+        filter: m.tf.unwrap_or(Vec3::ONE),
         // Tf 1 1 1 passes every wavelength alike: interpolated (T2), as the format says.
-        transparency: if x.tf.is_some_and(|f| f != Vec3::ONE) {
+        transparency: if m.tf.is_some_and(|f| f != Vec3::ONE) {
             Transparency::Filtered
         } else {
             Transparency::Interpolated
         },
-        kd_texture: x.kd_texture.clone(),
+        kd_texture: m.kd_texture.clone(),
         ..defaults
     };
     // d (opacity) wins over Tr (transparency) whichever comes first in the file.
-    let from_d_or_tr = m.dissolve.map(|d| 1.0 - d).or(x.tr);
-    out.transmission = match m.illumination_model {
+    let from_d_or_tr = m.d.map(|d| 1.0 - d).or(m.tr);
+    out.transmission = match m.illum {
         Some(4 | 6 | 7 | 9) => from_d_or_tr
-            .or(x.tf.map(|f| f.max_element()))
+            .or(m.tf.map(|f| f.max_element()))
             .unwrap_or(0.0),
         _ => from_d_or_tr.unwrap_or(0.0),
     }
     .clamp(0.0, 1.0);
-    match m.illumination_model {
+    match m.illum {
         // Unlit: the colour is shown as emission.
         Some(0) => {
             out.brdf = Brdf::Lambert;
@@ -305,88 +257,10 @@ fn map_material(m: &tobj::Material, x: &mtl::Extra) -> Material {
     out
 }
 
-/// tobj's mesh to senka's: each face fanned from its first corner into triangles (tobj's own
-/// triangulation) that record the face as their polygon; normals from the file where every
-/// vertex has a usable one, else [`Mesh::with_crease_normals`] over the welded positions.
-fn convert(m: &tobj::Mesh) -> Mesh {
-    let positions: Vec<Vec3> = m
-        .positions
-        .chunks_exact(3)
-        .map(|p| Vec3::new(p[0], p[1], p[2]))
-        .collect();
-    let normals: Vec<Vec3> = m
-        .normals
-        .chunks_exact(3)
-        .map(|n| Vec3::new(n[0], n[1], n[2]))
-        .collect();
-    // No arities: every face is a triangle, its own polygon.
-    let (indices, triangle_polygon) = if m.face_arities.is_empty() {
-        let indices: Vec<u32> = m.indices.chunks_exact(3).flatten().copied().collect();
-        (indices, vec![])
-    } else {
-        let (mut indices, mut polygons) = (vec![], vec![]);
-        let mut first = 0;
-        for (face, &arity) in m.face_arities.iter().enumerate() {
-            let corners = &m.indices[first..first + arity as usize];
-            for k in 1..corners.len().saturating_sub(1) {
-                indices.extend([corners[0], corners[k], corners[k + 1]]);
-                polygons.push(face as u32);
-            }
-            first += arity as usize;
-        }
-        (indices, polygons)
-    };
-    let usable = normals.len() == positions.len()
-        && normals
-            .iter()
-            .all(|n| n.is_finite() && n.length_squared() > 1e-20);
-    if usable {
-        return Mesh {
-            positions,
-            normals: normals.iter().map(|n| n.normalize()).collect(),
-            indices,
-            triangle_polygon,
-            uvs: vec![],
-        };
-    }
-    // Corners split by texture coordinates share a position: weld them so smoothing
-    // sees the surface, not the UV layout.
-    let mut welded: Vec<Vec3> = Vec::new();
-    let mut at: HashMap<[u32; 3], u32> = HashMap::new();
-    let remap: Vec<u32> = positions
-        .iter()
-        .map(|p| {
-            *at.entry(p.to_array().map(f32::to_bits)).or_insert_with(|| {
-                welded.push(*p);
-                welded.len() as u32 - 1
-            })
-        })
-        .collect();
-    let triangles: Vec<[u32; 3]> = indices
-        .chunks_exact(3)
-        .map(|t| {
-            [
-                remap[t[0] as usize],
-                remap[t[1] as usize],
-                remap[t[2] as usize],
-            ]
-        })
-        .collect();
-    // One output triangle per input triangle, in order: the polygons carry over.
-    Mesh {
-        triangle_polygon,
-        ..Mesh::with_crease_normals(&welded, &triangles)
-    }
-}
-
-/// The MTL files of an OBJ in `mtllib` order, keyed by the name as written. Shared
-/// between the checker (which reads them as it meets their line) and tobj's material
-/// loader.
-type Libs = Rc<RefCell<Vec<(String, mtl::MtlLib)>>>;
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::Vec2;
 
     fn parse_str(s: &str) -> Result<ObjFile> {
         parse(s.as_bytes(), Path::new("t.obj"))
@@ -490,6 +364,61 @@ mod tests {
     fn comments_lines_and_points_are_not_faces() {
         let obj = parse_str(&format!("{QUAD}# c\nl 1 2 3\np 1\nf 1 2 3 # tri\n")).unwrap();
         assert_eq!(obj.triangle_count(), 1);
+    }
+
+    #[test]
+    fn texture_coordinates_arrive_per_vertex() {
+        // With file normals: one vertex per (v, vt, vn), each with its vt's u and v (a third
+        // component is ignored).
+        let obj = format!(
+            "{QUAD}vt 0 0\nvt 1 0 0.5\nvt 1 1\nvt 0 1\nvn 0 1 0\nf 1/1/1 2/2/1 3/3/1 4/4/1\n"
+        );
+        let mesh = &parse_str(&obj).unwrap().parts[0].mesh;
+        let uv = |i: u32| mesh.uvs[i as usize];
+        assert_eq!(mesh.uvs.len(), mesh.positions.len());
+        assert_eq!(
+            mesh.triangle(0).map(uv),
+            [Vec2::ZERO, Vec2::X, Vec2::ONE],
+            "{mesh:?}"
+        );
+        assert_eq!(mesh.triangle(1).map(uv), [Vec2::ZERO, Vec2::ONE, Vec2::Y]);
+        // Corners that name the same triple share a vertex; another vt splits it.
+        let obj =
+            format!("{QUAD}vt 0 0\nvt 0.5 0.5\nf 1/1 2/1 3/1\nf 1/1 3/1 4/2\nf 1/2 3/2 4/2\n");
+        let mesh = &parse_str(&obj).unwrap().parts[0].mesh;
+        assert_eq!(mesh.triangle_count(), 3);
+        // The crease path (no normals) keeps each corner's uv through the weld.
+        for t in 0..3 {
+            let want = [[0.0; 3], [0.0, 0.0, 0.5], [0.5; 3]][t];
+            let got = mesh.triangle(t).map(|i| mesh.uvs[i as usize]);
+            assert_eq!(got, want.map(Vec2::splat), "triangle {t}");
+        }
+        assert!(mesh.normals.iter().all(|n| (*n - Vec3::Y).length() < 1e-6));
+    }
+
+    #[test]
+    fn texture_coordinates_are_kept_only_where_faces_name_them() {
+        // No vt: no uvs.
+        let obj = parse_str(&format!("{QUAD}vt 0.5 0.5\nf 1 2 3 4\n")).unwrap();
+        assert!(obj.parts[0].mesh.uvs.is_empty());
+        // A part with some: (0, 0) where a corner has none, also from another model merged
+        // into the same part.
+        let obj = format!("{QUAD}vt 0.5\nf 1/1 2 3\no a\nf 1 3 4\no\nf 2 3 4\n");
+        let obj = parse_str(&obj).unwrap();
+        let names: Vec<&str> = obj.parts.iter().map(|p| p.name.as_str()).collect();
+        assert_eq!(names, ["unnamed_object", "a"]);
+        let mesh = &obj.parts[0].mesh;
+        assert_eq!(
+            (mesh.triangle_count(), mesh.uvs.len()),
+            (2, mesh.positions.len())
+        );
+        let uvs = mesh.triangle(0).map(|i| mesh.uvs[i as usize]);
+        assert_eq!(uvs, [Vec2::new(0.5, 0.0), Vec2::ZERO, Vec2::ZERO]);
+        assert!(mesh
+            .triangle(1)
+            .iter()
+            .all(|&i| mesh.uvs[i as usize] == Vec2::ZERO));
+        assert!(obj.parts[1].mesh.uvs.is_empty());
     }
 
     #[test]

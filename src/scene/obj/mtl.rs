@@ -1,73 +1,58 @@
-//! MTL files: checked line by line (so every error names its line), then handed to
-//! tobj in a normalised form that tobj can neither panic on nor misread.
+//! MTL files, read line by line so that every error names its line: each `newmtl` block
+//! as written, which [`super::map_material`] maps to senka's model (docs/interface.md
+//! "MTL mapping").
 //!
-//! tobj panics on a colour with two numbers and rejects trailing comments, the MTL
-//! one-number grey form `Kd 0.5` and texture options; `Tr` and `Tf` arrive only as
-//! strings in `unknown_param`. This pass reads those itself and rewrites each line
-//! into the form tobj reads (one output line per input line, so line numbers hold).
+//! Beyond tobj's reading of the format: a colour may be one number (grey), a statement may
+//! end in a `# comment`, `map_Kd` may carry options, and `Tr` and `Tf` are read.
 
 use super::finite_number;
 use crate::{Error, Result};
 use glam::Vec3;
-use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-/// What the MTL says beyond tobj's `Material`, per material in file order.
+/// One `newmtl` block; what it leaves out stays `None`.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct Extra {
+pub struct MtlMaterial {
     pub name: String,
-    /// `Tr`: transmission, used when `d` is absent.
+    pub ka: Option<Vec3>,
+    pub kd: Option<Vec3>,
+    pub ks: Option<Vec3>,
+    pub ke: Option<Vec3>,
+    pub ns: Option<f32>,
+    pub ni: Option<f32>,
+    /// `d`: opacity, which wins over `Tr` wherever it is in the block.
+    pub d: Option<f32>,
+    /// `Tr`: transmission.
     pub tr: Option<f32>,
     /// `Tf`: the filter colour O_t.
     pub tf: Option<Vec3>,
+    pub illum: Option<u8>,
     /// `map_Kd`, resolved against the MTL's directory.
     pub kd_texture: Option<PathBuf>,
 }
 
-/// A parsed MTL: tobj's result and, index for index, the [`Extra`]s.
-#[derive(Clone, Debug, Default)]
-pub struct MtlLib {
-    pub materials: Vec<tobj::Material>,
-    pub names: HashMap<String, usize>,
-    pub extras: Vec<Extra>,
-}
-
-impl MtlLib {
-    /// Appends `other`'s materials; its names win, as in tobj's merge.
-    pub fn append(&mut self, other: MtlLib) {
-        let base = self.materials.len();
-        self.names
-            .extend(other.names.into_iter().map(|(k, i)| (k, i + base)));
-        self.materials.extend(other.materials);
-        self.extras.extend(other.extras);
-    }
-}
-
-/// The statements whose arguments are numbers: a trailing `# comment` is dropped.
-const COLOURS: &[&str] = &["Ka", "Kd", "Ks", "Ke", "Tf"];
-
-pub fn parse(bytes: &[u8], path: &Path) -> Result<MtlLib> {
+/// The materials of an MTL file in file order (a name given twice is two materials; the
+/// later one is the one `usemtl` finds).
+pub fn parse(bytes: &[u8], path: &Path) -> Result<Vec<MtlMaterial>> {
     let dir = path.parent().unwrap_or(Path::new(""));
     let err = |line: usize, msg: String| Error::input(path, Some(line), msg);
-    let mut out = String::with_capacity(bytes.len() + 64);
-    let mut extras: Vec<Extra> = Vec::new();
+    let mut materials: Vec<MtlMaterial> = Vec::new();
 
     for (i, raw) in bytes.split(|&b| b == b'\n').enumerate() {
         let line_no = i + 1;
         let raw = raw.strip_suffix(b"\r").unwrap_or(raw);
         let line = std::str::from_utf8(raw).map_err(|_| err(line_no, "not UTF-8 text".into()))?;
-        let mut words = line.split_whitespace();
-        let Some(key) = words.next() else {
-            out.push('\n');
+        let Some(key) = line.split_whitespace().next() else {
             continue;
         };
-        if key.starts_with('#') {
-            out.push('\n');
-            continue;
-        }
         // The arguments of number statements, with a trailing comment removed.
-        let numbers_text = line.split('#').next().unwrap_or("");
-        let args: Vec<&str> = numbers_text.split_whitespace().skip(1).collect();
+        let args: Vec<&str> = line
+            .split('#')
+            .next()
+            .unwrap_or("")
+            .split_whitespace()
+            .skip(1)
+            .collect();
         let rest = line.trim_start()[key.len()..].trim();
         let number = |s: &str| finite_number(path, line_no, key, s);
         let one = |min_exclusive: Option<f32>, unit: bool| -> Result<f32> {
@@ -88,20 +73,22 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MtlLib> {
             }
             Ok(v)
         };
-        let current = extras.last_mut();
+        // Statements before the first `newmtl` belong to no material and are dropped.
+        let mut scratch = MtlMaterial::default();
+        let m = materials.last_mut().unwrap_or(&mut scratch);
 
-        let canonical: String = match key {
+        match key {
+            k if k.starts_with('#') => {}
             "newmtl" => {
                 if rest.is_empty() {
                     return Err(err(line_no, "newmtl: missing material name".into()));
                 }
-                extras.push(Extra {
+                materials.push(MtlMaterial {
                     name: rest.to_owned(),
-                    ..Extra::default()
+                    ..MtlMaterial::default()
                 });
-                format!("newmtl {rest}")
             }
-            k if COLOURS.contains(&k) => {
+            "Ka" | "Kd" | "Ks" | "Ke" | "Tf" => {
                 if matches!(args.first(), Some(&"spectral") | Some(&"xyz")) {
                     return Err(err(
                         line_no,
@@ -130,36 +117,32 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MtlLib> {
                         ),
                     ));
                 }
-                if key == "Tf" {
-                    if rgb.max_element() > 1.0 {
-                        return Err(err(
-                            line_no,
-                            format!(
-                                "Tf: components must be in [0, 1] (got {} {} {})",
-                                rgb.x, rgb.y, rgb.z
-                            ),
-                        ));
-                    }
-                    if let Some(m) = current {
-                        m.tf = Some(rgb);
-                    }
+                if key == "Tf" && rgb.max_element() > 1.0 {
+                    return Err(err(
+                        line_no,
+                        format!(
+                            "Tf: components must be in [0, 1] (got {} {} {})",
+                            rgb.x, rgb.y, rgb.z
+                        ),
+                    ));
                 }
-                format!("{key} {} {} {}", rgb.x, rgb.y, rgb.z)
+                *match key {
+                    "Ka" => &mut m.ka,
+                    "Kd" => &mut m.kd,
+                    "Ks" => &mut m.ks,
+                    "Ke" => &mut m.ke,
+                    _ => &mut m.tf,
+                } = Some(rgb);
             }
-            "Ns" | "Ni" => format!("{key} {}", one(Some(0.0), false)?),
+            "Ns" => m.ns = Some(one(Some(0.0), false)?),
+            "Ni" => m.ni = Some(one(Some(0.0), false)?),
             "d" => {
                 if args.first() == Some(&"-halo") {
                     return Err(err(line_no, "d: -halo is not supported".into()));
                 }
-                format!("d {}", one(None, true)?)
+                m.d = Some(one(None, true)?);
             }
-            "Tr" => {
-                let v = one(None, true)?;
-                if let Some(m) = current {
-                    m.tr = Some(v);
-                }
-                format!("Tr {v}")
-            }
+            "Tr" => m.tr = Some(one(None, true)?),
             "illum" => {
                 let [s] = args[..] else {
                     return Err(err(
@@ -168,7 +151,7 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MtlLib> {
                     ));
                 };
                 match s.parse::<u8>() {
-                    Ok(v) if v <= 10 => format!("illum {v}"),
+                    Ok(v) if v <= 10 => m.illum = Some(v),
                     _ => {
                         return Err(err(
                             line_no,
@@ -193,75 +176,34 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MtlLib> {
                 }
                 let resolved = dir.join(file);
                 // A texture that cannot be read is lost, not the material (a warning).
-                let readable = match std::fs::metadata(&resolved) {
-                    Ok(m) if m.is_file() => Ok(()),
-                    Ok(_) => Err("is not a file".to_string()),
-                    Err(e) => Err(format!("cannot be read: {e}")),
-                };
-                match readable {
-                    Ok(()) => {
-                        if let Some(m) = current {
-                            m.kd_texture = Some(resolved);
-                        }
+                match std::fs::metadata(&resolved) {
+                    Ok(meta) if meta.is_file() => m.kd_texture = Some(resolved),
+                    Ok(_) => warn_texture(path, line_no, &resolved, "is not a file"),
+                    Err(e) => {
+                        warn_texture(path, line_no, &resolved, &format!("cannot be read: {e}"))
                     }
-                    Err(why) => log::warn!(
-                        "{}:{line_no}: map_Kd: \"{}\" {why}; the material keeps its kd alone",
-                        path.display(),
-                        resolved.display()
-                    ),
-                }
-                format!("map_Kd {file}")
-            }
-            // tobj fails on the other maps without a file name; senka does not use them.
-            k if k.starts_with("map_")
-                || k == "bump"
-                || k == "disp"
-                || k == "decal"
-                || k == "refl" =>
-            {
-                if rest.is_empty() {
-                    String::new()
-                } else {
-                    line.to_owned()
                 }
             }
-            _ => line.to_owned(),
-        };
-        out.push_str(&canonical);
-        out.push('\n');
+            // Other maps, and statements senka does not use.
+            _ => {}
+        }
     }
+    Ok(materials)
+}
 
-    let (materials, names) = tobj::load_mtl_buf(&mut std::io::Cursor::new(out.as_bytes()))
-        .map_err(|e| {
-            Error::input(
-                path,
-                None,
-                format!("tobj could not read the normalised MTL: {e}"),
-            )
-        })?;
-    if materials.len() != extras.len() {
-        return Err(Error::input(
-            path,
-            None,
-            format!(
-                "tobj read {} materials, senka {}",
-                materials.len(),
-                extras.len()
-            ),
-        ));
-    }
-    Ok(MtlLib {
-        materials,
-        names: names.into_iter().collect(),
-        extras,
-    })
+fn warn_texture(path: &Path, line_no: usize, texture: &Path, why: &str) {
+    log::warn!(
+        "{}:{line_no}: map_Kd: \"{}\" {why}; the material keeps its kd alone",
+        path.display(),
+        texture.display()
+    );
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn parse_str(s: &str) -> Result<MtlLib> {
+    fn parse_str(s: &str) -> Result<Vec<MtlMaterial>> {
         parse(s.as_bytes(), Path::new("t.mtl"))
     }
 
@@ -270,22 +212,21 @@ mod tests {
     }
 
     #[test]
-    fn reads_what_tobj_reads_and_tr_tf_itself() {
-        let lib = parse_str("# c\nnewmtl a\nKd 0.5\nKs 0.1 0.2 0.3 # comment\nTr 0.25\nTf 0.1 0.2 0.3\nillum 7\nnewmtl b\n").unwrap();
-        assert_eq!(lib.materials.len(), 2);
-        assert_eq!(lib.materials[0].diffuse, Some([0.5; 3]));
-        assert_eq!(lib.materials[0].specular, Some([0.1, 0.2, 0.3]));
-        assert_eq!(lib.materials[0].illumination_model, Some(7));
-        assert_eq!(lib.extras[0].tr, Some(0.25));
-        assert_eq!(lib.extras[0].tf, Some(Vec3::new(0.1, 0.2, 0.3)));
+    fn reads_each_block_as_written() {
+        let lib = parse_str("# c\nKd 1 1 1\nnewmtl a\nKd 0.5\nKs 0.1 0.2 0.3 # comment\nTr 0.25\nTf 0.1 0.2 0.3\nillum 7\nnewmtl b\n").unwrap();
+        assert_eq!(lib.len(), 2);
+        assert_eq!(lib[0].kd, Some(Vec3::splat(0.5)));
+        assert_eq!(lib[0].ks, Some(Vec3::new(0.1, 0.2, 0.3)));
+        assert_eq!(lib[0].illum, Some(7));
+        assert_eq!(lib[0].tr, Some(0.25));
+        assert_eq!(lib[0].tf, Some(Vec3::new(0.1, 0.2, 0.3)));
         assert_eq!(
-            lib.extras[1],
-            Extra {
+            lib[1],
+            MtlMaterial {
                 name: "b".into(),
-                ..Extra::default()
+                ..MtlMaterial::default()
             }
         );
-        assert_eq!(lib.names["b"], 1);
     }
 
     #[test]
@@ -320,6 +261,6 @@ mod tests {
         );
         // A missing texture is a warning: the material loads without it.
         let lib = parse_str("newmtl a\nmap_Kd nowhere.png\n").unwrap();
-        assert_eq!(lib.extras[0].kd_texture, None);
+        assert_eq!(lib[0].kd_texture, None);
     }
 }
