@@ -1,15 +1,16 @@
 //! OBJ + MTL meshes to objects and materials (docs/interface.md section 5, "MTL mapping").
 //!
-//! The file is streamed line by line, never held whole, and each statement is checked and
-//! built in one pass ([`parse`]): every error names the OBJ or MTL file and the line. A
-//! face is fanned from its first corner into triangles that record it as their polygon,
-//! so flat shading (S1) evaluates it once per face. A vertex is a distinct (v, vt, vn)
-//! triple of a run of faces, as in tobj's `single_index` that senka used before, so the
-//! meshes (and the edges shadow volumes pair up) are those it gave. A mesh without usable
-//! normals gets crease normals over its welded positions. An unreadable `mtllib` file is a
-//! warning naming it: its materials become the default material and the mesh renders.
-//! The result is one [`Part`] per (model, material), each with its own [`Mesh`], whose
-//! texture coordinates come from `vt` (only u and v; (0, 0) where a corner has none).
+//! Each line is checked and built in one pass (the `parse` module), so every error names
+//! the OBJ or MTL file and its line, and the file is streamed, never held whole. A face is
+//! fanned from its first corner and its triangles record it as their polygon: flat shading
+//! (S1) evaluates the face, not each triangle. A vertex is one distinct (v, vt, vn) triple
+//! of a run of faces (as tobj's `single_index`, which senka used before, made them), so
+//! corners that share a triple share the vertex. A mesh without usable normals gets crease
+//! normals over its welded positions (the Gouraud and Phong shading of a scanned model
+//! needs smooth ones, a box flat ones). An unreadable `mtllib` file is a warning naming it:
+//! its materials become the default material and the mesh renders. The result is one
+//! [`Part`] per (model, material), each with its own [`Mesh`], whose texture coordinates
+//! are the `vt` u and v ((0, 0) where a corner names none).
 
 mod mtl;
 mod parse;

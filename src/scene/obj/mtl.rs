@@ -2,8 +2,8 @@
 //! as written, which [`super::map_material`] maps to senka's model (docs/interface.md
 //! "MTL mapping").
 //!
-//! Beyond tobj's reading of the format: a colour may be one number (grey), a statement may
-//! end in a `# comment`, `map_Kd` may carry options, and `Tr` and `Tf` are read.
+//! A colour may be one number (grey), a statement may end in a `# comment` and `map_Kd` may
+//! carry options, as exporters write them; maps other than `map_Kd` are not used.
 
 use super::finite_number;
 use crate::{Error, Result};
