@@ -205,9 +205,9 @@ pub fn glsl_macros() -> Vec<(&'static str, String)> {
 pub const MAX_SCENE_BYTES: u64 = 16 << 20;
 
 /// Largest OBJ file, in bytes (`SENKA_MAX_MESH_BYTES`). OBJ is streamed line by line, so
-/// the file is never held whole, but loading peaks at about 3 bytes of memory per byte of
+/// the file is never held whole, but loading peaks at about 1 byte of memory per byte of
 /// OBJ (README, "Inputs, outputs and devices"): 2 GiB of OBJ, some 30 million triangles,
-/// peaks near 6 GB and already holds more than lavapipe's 2 GiB device heap takes.
+/// peaks near 2 GB and already holds more than lavapipe's 2 GiB device heap takes.
 pub const MAX_MESH_BYTES: u64 = 2 << 30;
 
 /// Largest MTL file, in bytes (`SENKA_MAX_MTL_BYTES`): an MTL of 16 MiB holds some

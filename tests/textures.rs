@@ -179,3 +179,22 @@ fn a_scene_texture_that_cannot_be_read_names_its_line() {
         );
     }
 }
+
+#[test]
+fn spot_the_cow_shows_her_texture() {
+    // Spot's map_Kd reaches her: against the reference (whose texels are the same bytes),
+    // and her image holds the texture's dark patches, which kd = 1 alone would not.
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/spot.toml");
+    let mut scene = senka::scene::load(&path).unwrap();
+    scene.render.width = 128;
+    scene.render.height = 96;
+    let spot = &scene.objects[0];
+    assert!(scene.material_of(spot).kd_texture.is_some());
+    assert_eq!(spot.mesh.uvs.len(), spot.mesh.positions.len());
+    let (gpu, reference, _) = assert_matches_reference("spot", &scene, 5, 2_000, 0.2);
+    let dark = (0..gpu.pixels.len())
+        .filter(|&i| reference.hits[i].as_ref().is_some_and(|h| h.object == 0))
+        .filter(|&i| gpu.pixels[i].iter().all(|&c| c < 40))
+        .count();
+    assert!(dark > 50, "{dark} dark pixels on Spot");
+}
