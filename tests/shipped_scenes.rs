@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::compare::assert_matches_reference;
+use common::compare::{assert_matches_reference, assert_matches_reference_textured};
 use senka::scene::Overrides;
 use std::path::{Path, PathBuf};
 
@@ -44,7 +44,11 @@ fn every_shipped_scene_loads_and_renders() {
             // The ash backend draws the refraction-free model (T1 is the reference's alone).
             s.render.refraction = false;
             // At 128 x 96 silhouettes and shadow edges are a large share of the image.
-            assert_matches_reference(&name, &s, 2, 1_000, 0.3);
+            if s.materials.iter().any(|m| m.kd_texture.is_some()) {
+                assert_matches_reference_textured(&name, &s, 1_000, 0.3);
+            } else {
+                assert_matches_reference(&name, &s, 2, 1_000, 0.3);
+            }
         }
     }
 }

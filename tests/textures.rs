@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::compare::assert_matches_reference;
+use common::compare::{assert_matches_reference, assert_matches_reference_textured};
 use common::scenes::{add_material, add_object, camera, empty, lambert};
 use glam::{Mat4, Vec2, Vec3};
 use senka::geometry::primitives;
@@ -191,7 +191,7 @@ fn spot_the_cow_shows_her_texture() {
     let spot = &scene.objects[0];
     assert!(scene.material_of(spot).kd_texture.is_some());
     assert_eq!(spot.mesh.uvs.len(), spot.mesh.positions.len());
-    let (gpu, reference, _) = assert_matches_reference("spot", &scene, 5, 2_000, 0.2);
+    let (gpu, reference, _) = assert_matches_reference_textured("spot", &scene, 2_000, 0.2);
     let dark = (0..gpu.pixels.len())
         .filter(|&i| reference.hits[i].as_ref().is_some_and(|h| h.object == 0))
         .filter(|&i| gpu.pixels[i].iter().all(|&c| c < 40))

@@ -196,6 +196,45 @@ pub fn assert_matches_reference(
     }
 }
 
+/// A textured scene against the reference: within [`TEXTURE_TOLERANCE`] outside the mask
+/// but for at most 0.1% of the surface pixels, which stay within [`TEXTURE_OUTLIER`]. A
+/// texture's dark line on a light ground, minified, is where the GPU's approximate level of
+/// detail and filter weights (docs/interface.md "Textures") move a pixel most: Spot's eye
+/// outline measured 11/255 at one pixel of 6,201.
+pub fn assert_matches_reference_textured(
+    name: &str,
+    scene: &Scene,
+    min_surface: usize,
+    max_masked: f64,
+) -> (RenderOutput, Frame, Comparison) {
+    let gpu = super::render(scene);
+    let reference = senka::reference::render(scene);
+    let expected = reference.encode(scene.render.tonemap, scene.render.encoding);
+    let loose = Bounds {
+        tolerance: TEXTURE_OUTLIER,
+        min_surface,
+        max_masked,
+    };
+    let c = check(name, &gpu, &reference, &expected, loose).unwrap_or_else(|e| panic!("{e}"));
+    let strict = compare(&gpu, &reference, &expected, TEXTURE_TOLERANCE);
+    println!(
+        "{name}: {c}; {} px over {TEXTURE_TOLERANCE}/255",
+        strict.over
+    );
+    if strict.over as f64 > 0.001 * strict.surface as f64 {
+        let images = write_images(name, &gpu, &expected, &reference.discontinuity);
+        panic!(
+            "{name}: {} px over {TEXTURE_TOLERANCE}/255 (at most 0.1% of {} surface px); {images}",
+            strict.over, strict.surface
+        );
+    }
+    (gpu, reference, c)
+}
+
+/// See [`assert_matches_reference_textured`].
+pub const TEXTURE_TOLERANCE: u8 = 5;
+pub const TEXTURE_OUTLIER: u8 = 16;
+
 /// Writes actual, expected and an amplified diff (masked pixels blue) and returns their paths.
 pub fn write_images(name: &str, gpu: &RenderOutput, expected: &[[u8; 3]], mask: &[bool]) -> String {
     let dir = output_dir();
