@@ -207,20 +207,11 @@ pub fn assert_matches_reference_textured(
     min_surface: usize,
     max_masked: f64,
 ) -> (RenderOutput, Frame, Comparison) {
-    let gpu = super::render(scene);
-    let reference = senka::reference::render(scene);
+    let (gpu, reference, c) =
+        assert_matches_reference(name, scene, TEXTURE_OUTLIER, min_surface, max_masked);
     let expected = reference.encode(scene.render.tonemap, scene.render.encoding);
-    let loose = Bounds {
-        tolerance: TEXTURE_OUTLIER,
-        min_surface,
-        max_masked,
-    };
-    let c = check(name, &gpu, &reference, &expected, loose).unwrap_or_else(|e| panic!("{e}"));
     let strict = compare(&gpu, &reference, &expected, TEXTURE_TOLERANCE);
-    println!(
-        "{name}: {c}; {} px over {TEXTURE_TOLERANCE}/255",
-        strict.over
-    );
+    println!("{name}: {} px over {TEXTURE_TOLERANCE}/255", strict.over);
     if strict.over as f64 > 0.001 * strict.surface as f64 {
         let images = write_images(name, &gpu, &expected, &reference.discontinuity);
         panic!(
