@@ -123,6 +123,19 @@ pub const MAX_PRIMITIVE_SEGMENTS: u32 = 4096;
 pub const MAX_RENDER_SIZE: u32 = 16384;
 /// The widest PCF kernel: a wider one is a slide show, not a shadow (and a GPU timeout).
 pub const MAX_PCF_KERNEL: u32 = 63;
+
+/// Most cascades of a directional light's shadow map: four slices take a view from a metre
+/// to kilometres at about one texel a pixel at 1024^2; more cost a layer and a draw of the
+/// casters each for little gain (the figures of every engine that ships them).
+pub const MAX_CASCADES: u32 = 4;
+
+/// Where two cascades meet, visibility blends from one to the next over this share of the
+/// nearer cascade's map (measured from its edge), so the step in resolution leaves no seam.
+pub const CASCADE_BLEND_BAND: f32 = 0.1;
+
+/// The split scheme's default lambda (`cascade_lambda`): mostly logarithmic (texels spread
+/// like perspective spreads pixels), a quarter uniform so the far slices are not too thin.
+pub const CASCADE_LAMBDA: f32 = 0.75;
 /// How far a vertex normal may stray from the first for a mesh to count as a plane (the
 /// meshes that can be mirrors and planar-shadow receivers): far below any modelled curve,
 /// far above what an exporter's rounding leaves.
@@ -180,6 +193,7 @@ pub fn glsl_macros() -> Vec<(&'static str, String)> {
             "SHADOW_MAP_NORMAL_OFFSET_TEXELS",
             f(SHADOW_MAP_NORMAL_OFFSET_TEXELS),
         ),
+        ("CASCADE_BLEND_BAND", f(CASCADE_BLEND_BAND)),
         ("MICROFACET_MIN_ROUGHNESS", f(MICROFACET_MIN_ROUGHNESS)),
         ("OREN_NAYAR_A_DENOM", f(OREN_NAYAR_A_DENOM)),
         ("OREN_NAYAR_B_SCALE", f(OREN_NAYAR_B_SCALE)),

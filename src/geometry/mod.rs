@@ -3,6 +3,7 @@
 
 pub mod adjacency;
 mod bounds;
+pub mod cascades;
 pub mod light_space;
 mod mesh;
 pub mod planar;

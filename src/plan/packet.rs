@@ -12,6 +12,7 @@ use super::volumes::{self, VolumeLightDraws};
 use super::RenderOptions;
 use crate::codes::{Brdf, DebugView, Encoding, Shading, Tonemap};
 use crate::config::{SHADOW_MAP_SPOT_MAX_CUTOFF_DEG, TRANSPARENCY_PEEL_LAYERS};
+use crate::geometry::cascades;
 use crate::geometry::light_space::{self, ShadowView};
 use crate::scene::{LightKind, PlanarStyle, Scene, ShadowTechnique, TransparencyOrder};
 use glam::{Mat4, Vec3, Vec4};
@@ -395,6 +396,14 @@ impl FramePacket {
         for (i, l) in mapped() {
             let size = l.shadow_map_size;
             let layer_views: Vec<ShadowView> = match l.kind {
+                LightKind::Directional { direction } if l.cascades.count > 1 => cascades::cascades(
+                    direction,
+                    &scene.camera,
+                    scene.aspect(),
+                    &bounds,
+                    size,
+                    l.cascades,
+                ),
                 LightKind::Directional { direction } => {
                     vec![light_space::directional(direction, &bounds, size)]
                 }

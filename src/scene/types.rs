@@ -150,6 +150,9 @@ pub struct Light {
     pub shadow_bias: f32,
     /// D2: texels added to the built-in normal offset (`SHADOW_MAP_NORMAL_OFFSET_TEXELS`).
     pub normal_offset: f32,
+    /// Directional map/pcf/pcss: cascaded maps over the camera's view (`geometry::cascades`);
+    /// one cascade is the single map fitted to the scene.
+    pub cascades: crate::geometry::cascades::Split,
 }
 
 impl Light {
@@ -164,6 +167,11 @@ impl Light {
             pcf_kernel: 3,
             shadow_bias: 0.0,
             normal_offset: 0.0,
+            cascades: crate::geometry::cascades::Split {
+                count: 1,
+                lambda: crate::config::CASCADE_LAMBDA,
+                far: 0.0,
+            },
         }
     }
 

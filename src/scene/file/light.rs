@@ -4,7 +4,7 @@
 use super::field::{tab_f32, tab_u32, Field};
 use super::node::Value;
 use super::table::Tab;
-use crate::config::{MAX_LIGHTS, MAX_PCF_KERNEL};
+use crate::config::{MAX_CASCADES, MAX_LIGHTS, MAX_PCF_KERNEL};
 use crate::scene::names::{unknown_name, LightKindName};
 use crate::scene::{Attenuation, Light, LightKind};
 use crate::Result;
@@ -24,6 +24,9 @@ const LIGHT_KEYS: &[&str] = &[
     "pcf_kernel",
     "shadow_bias",
     "normal_offset",
+    "cascades",
+    "cascade_lambda",
+    "cascade_far",
 ];
 const ATTENUATION_KEYS: &[&str] = &["c1", "c2", "c3"];
 
@@ -122,6 +125,28 @@ fn light(t: &Tab) -> Result<Light> {
         light.normal_offset,
         |v| (0.0..=64.0).contains(&v),
         "in [0, 64] texels",
+    )?;
+    let c = &mut light.cascades;
+    c.count = tab_u32(
+        t,
+        "cascades",
+        c.count,
+        |v| (1..=MAX_CASCADES).contains(&v),
+        &format!("in 1..={MAX_CASCADES}"),
+    )?;
+    c.lambda = tab_f32(
+        t,
+        "cascade_lambda",
+        c.lambda,
+        |v| (0.0..=1.0).contains(&v),
+        "in [0, 1]",
+    )?;
+    c.far = tab_f32(
+        t,
+        "cascade_far",
+        c.far,
+        |v| v >= 0.0,
+        ">= 0 (0: the scene's farthest point)",
     )?;
     Ok(light)
 }
