@@ -47,6 +47,13 @@ impl Backend for ReferenceBackend {
                     "stencil shows the GPU's stencil counts: use --backend ash",
                 ))
             }
+            Some(DebugView::Cascades) => {
+                return Err(Error::input(
+                    "--debug",
+                    None,
+                    "cascades shows which shadow map the GPU reads (the reference casts rays): use --backend ash",
+                ))
+            }
         };
         let stats = Stats {
             cpu_ms: vec![(

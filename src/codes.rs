@@ -153,6 +153,9 @@ gpu_codes! {
         Normals = 2,
         /// 255 lit, 0 shadowed, PCF values between, for one light.
         ShadowMask = 3,
+        /// The cascade a directional light's shadow lookup reads, for one light: red, green,
+        /// blue, yellow for cascades 0-3, black where none covers the point.
+        Cascades = 4,
     }
 }
 

@@ -130,7 +130,8 @@ pub const MAX_PCF_KERNEL: u32 = 63;
 pub const MAX_CASCADES: u32 = 4;
 
 /// Where two cascades meet, visibility blends from one to the next over this share of the
-/// nearer cascade's map (measured from its edge), so the step in resolution leaves no seam.
+/// nearer cascade's map's half-width (measured from its rim), so the step in resolution
+/// leaves no seam; a tenth keeps most of each map at its own resolution.
 pub const CASCADE_BLEND_BAND: f32 = 0.1;
 
 /// The split scheme's default lambda (`cascade_lambda`): mostly logarithmic (texels spread

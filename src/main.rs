@@ -113,7 +113,7 @@ struct RenderArgs {
     #[arg(long, value_name = "FILE.json")]
     stats: Option<PathBuf>,
     /// A diagnostic image instead of the lit image (written linear).
-    #[arg(long, value_parser = ["stencil", "normals", "shadow-mask"])]
+    #[arg(long, value_parser = ["stencil", "normals", "shadow-mask", "cascades"])]
     debug: Option<String>,
     /// With --debug: the light the stencil and shadow-mask views show (scene order, from 0;
     /// default 0).
@@ -357,6 +357,7 @@ fn render(args: &RenderArgs) -> Result<()> {
         Some("stencil") => Some(DebugView::Stencil),
         Some("normals") => Some(DebugView::Normals),
         Some("shadow-mask") => Some(DebugView::ShadowMask),
+        Some("cascades") => Some(DebugView::Cascades),
         _ => None,
     };
     let debug_light = args.debug_light.unwrap_or(0);

@@ -7,6 +7,6 @@ vec3 ambient_term(Material m, vec3 normal, bool front) {
         vec3 n = normalize(normal) * (front ? 1.0 : -1.0);
         return n * 0.5 + 0.5;
     }
-    if (OUTPUT_DEBUG == DEBUG_SHADOW_MASK) return vec3(0.0);
+    if (OUTPUT_DEBUG == DEBUG_SHADOW_MASK || OUTPUT_DEBUG == DEBUG_CASCADES) return vec3(0.0);
     return m.emissive_ior.xyz + frame.ambient.xyz * m.ka.xyz;
 }

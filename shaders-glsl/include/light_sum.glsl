@@ -49,6 +49,8 @@ void add_light(inout vec3 total, Surface s, vec3 plane_normal, vec3 n_visibility
     float visibility = light_visibility(light, s.position, plane_normal, n_visibility, s.casts_shadows);
     if (OUTPUT_DEBUG == DEBUG_SHADOW_MASK) {
         total += vec3(visibility);
+    } else if (OUTPUT_DEBUG == DEBUG_CASCADES) {
+        total += cascade_colour(light, s.position);
     } else if (visibility > 0.0) {
         total += visibility * shade(s, light, v);
     }

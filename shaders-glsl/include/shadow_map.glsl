@@ -35,9 +35,10 @@ vec2 receiver_plane_gradient(ShadowLayer s, vec3 p, vec3 n, vec3 ndc, float step
     return vec2(a.z * b.y - b.z * a.y, b.z * a.x - a.z * b.x) / det;
 }
 
-// Visibility in [0, 1] of `light` at world point p with (unit) surface normal n.
-float shadow_map_visibility(Light light, vec3 p, vec3 n) {
-    uint layer = light.shadow.x;
+// Visibility in [0, 1] of `light` at world point p with (unit) surface normal n, in the map
+// (or cube map) whose first layer is `first_layer`.
+float layer_visibility(Light light, uint first_layer, vec3 p, vec3 n) {
+    uint layer = first_layer;
     bool cube = light.shadow.y == 6u;
     // The world size of a texel at p: every cube face has the same projection, whose clip w
     // is the distance along the major axis.
@@ -90,4 +91,41 @@ float shadow_map_visibility(Light light, vec3 p, vec3 n) {
     }
     float taps = float((2 * radius + 1) * (2 * radius + 1));
     return sum / taps;
+}
+
+// `--debug cascades`: the cascade `shadow_map_visibility` reads first at p (red, green, blue,
+// yellow), black where none covers it; a light without cascades shows its one map's red.
+vec3 cascade_colour(Light light, vec3 p) {
+    const vec3 colours[4] = vec3[4](vec3(1.0, 0.0, 0.0), vec3(0.0, 1.0, 0.0), vec3(0.0, 0.0, 1.0), vec3(1.0, 1.0, 0.0));
+    bool cascaded = light.info.x == LIGHT_DIRECTIONAL;
+    uint count = cascaded ? light.shadow.y : 1u;
+    for (uint i = 0u; i < count; ++i) {
+        vec3 ndc = light_ndc(shadow_layers[light.shadow.x + i], p);
+        if (!cascaded || max(abs(ndc.x), abs(ndc.y)) < 1.0) return colours[i];
+    }
+    return vec3(0.0);
+}
+
+// Visibility in [0, 1] of `light` at world point p with (unit) surface normal n. A
+// directional light with cascades (geometry/cascades.rs) has one map per slice of the view,
+// nearest first: p takes the first whose map holds it, which is the finest one that covers
+// it, whichever view (camera or mirror) it is seen from. Over the outer CASCADE_BLEND_BAND
+// of that map's half-width, visibility blends into the next cascade's, so the step in
+// resolution leaves no seam. Beyond the last cascade nothing was rendered: lit.
+float shadow_map_visibility(Light light, vec3 p, vec3 n) {
+    uint count = light.shadow.y;
+    if (light.info.x != LIGHT_DIRECTIONAL || count == 1u) {
+        return layer_visibility(light, light.shadow.x, p, n);
+    }
+    for (uint i = 0u; i < count; ++i) {
+        vec3 ndc = light_ndc(shadow_layers[light.shadow.x + i], p);
+        // 1 at the map's centre, 0 at its rim.
+        float inside = 1.0 - max(abs(ndc.x), abs(ndc.y));
+        if (inside <= 0.0) continue;
+        float v = layer_visibility(light, light.shadow.x + i, p, n);
+        if (inside >= CASCADE_BLEND_BAND || i + 1u == count) return v;
+        float next = layer_visibility(light, light.shadow.x + i + 1u, p, n);
+        return mix(next, v, inside / CASCADE_BLEND_BAND);
+    }
+    return 1.0;
 }

@@ -13,8 +13,8 @@
 //!   origin the world origin), so a camera moving less than a texel moves every map by
 //!   whole texels or not at all: a fixed world point keeps its texel, and its shadow does not
 //!   shimmer.
-//! - Depth spans every caster the light crosses before it reaches the sphere (the scene's
-//!   bounds in light space), so casters outside the slice still shadow it.
+//! - Depth spans the whole scene's bounds in light space, so casters outside the slice
+//!   still shadow it, and a fixed point's depth does not change as the camera moves.
 
 use super::light_space::ShadowView;
 use super::Aabb;
@@ -108,10 +108,10 @@ pub fn cascades(
                 (centre.x / texel).round() * texel,
                 (centre.y / texel).round() * texel,
             );
-            // View space looks down -z: every caster between the light and the sphere, and
-            // the sphere itself, lies in [near, far].
-            let near = -local.max.z.max(centre.z + radius);
-            let far = -local.min.z.min(centre.z - radius);
+            // View space looks down -z: every caster and receiver of the scene lies in
+            // [near, far], the same for every cascade and every camera, so a fixed point's
+            // depth in the map never changes either.
+            let (near, far) = (-local.max.z, -local.min.z);
             let depth_range = (far - near).max(1e-3);
             let proj = Mat4::from_cols(
                 Vec4::new(1.0 / radius, 0.0, 0.0, 0.0),
@@ -202,8 +202,12 @@ mod tests {
                         n.x.abs() <= 1.0 + 1e-4 && n.y.abs() <= 1.0 + 1e-4,
                         "cascade {i}: {n}"
                     );
-                    assert!((0.0..=1.0).contains(&n.z), "cascade {i}: depth {}", n.z);
                 }
+            }
+            // Depth: the whole scene, in every cascade.
+            for c in bounds.corners() {
+                let z = ndc(m, c).z;
+                assert!((-1e-5..=1.0 + 1e-5).contains(&z), "cascade {i}: depth {z}");
             }
         }
         // Nearer cascades are finer.

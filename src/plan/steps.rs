@@ -286,13 +286,13 @@ impl FramePlan {
         let shows = |gpu_light: u32| match options.debug {
             None => true,
             Some(DebugView::Normals) => false,
-            Some(DebugView::ShadowMask) | Some(DebugView::Stencil) => {
+            Some(DebugView::ShadowMask | DebugView::Cascades | DebugView::Stencil) => {
                 Some(gpu_light) == debug_gpu_light
             }
         };
         let plain = match options.debug {
             None if packet.plain_lights > 0 => Some(LightSet::of(packet, 0, packet.plain_lights)),
-            Some(DebugView::ShadowMask) => debug_gpu_light
+            Some(DebugView::ShadowMask | DebugView::Cascades) => debug_gpu_light
                 .filter(|&l| l < packet.plain_lights)
                 .map(|l| LightSet::of(packet, l, 1)),
             _ => None,

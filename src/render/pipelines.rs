@@ -117,7 +117,9 @@ impl Variant {
             .find(|&s| only(s))?;
         let slots = !self.shadows || (1..=MAX_PER_VERTEX_LIGHTS).contains(&self.count);
         let lights = self.kinds != 0;
-        let debug = self.output.debug == DebugView::code_of(Some(DebugView::ShadowMask));
+        let debug = [DebugView::ShadowMask, DebugView::Cascades]
+            .iter()
+            .any(|&d| self.output.debug == DebugView::code_of(Some(d)));
         (slots && lights && !debug).then_some(shading)
     }
 

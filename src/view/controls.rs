@@ -197,6 +197,7 @@ impl Controls {
                 DebugView::Stencil,
                 DebugView::Normals,
                 DebugView::ShadowMask,
+                DebugView::Cascades,
             ],
             self.debug,
         );
@@ -295,6 +296,7 @@ impl Controls {
             Some(DebugView::Stencil) => " · debug: stencil".into(),
             Some(DebugView::Normals) => " · debug: normals".into(),
             Some(DebugView::ShadowMask) => " · debug: shadow mask".into(),
+            Some(DebugView::Cascades) => " · debug: cascades".into(),
         };
         format!(
             "{light} · {shading} · {brdf} · {}{debug}",
