@@ -128,6 +128,9 @@ gpu_codes! {
         Pcf = 3,
         /// D3: depth-fail stencil shadow volumes.
         Volume = 4,
+        /// D2 with the light's size: percentage-closer soft shadows (blocker search, then
+        /// a filter as wide as the penumbra by similar triangles).
+        Pcss = 5,
     }
 
     #[derive(Default)]

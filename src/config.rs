@@ -66,6 +66,37 @@ pub const SHADOW_MAP_DEPTH_BIAS_SLOPE: f32 = 1.75;
 /// at the lookup point), scaled by sin(angle between N and L): moves the lookup off the
 /// surface along its normal so grazing receivers do not self-shadow.
 pub const SHADOW_MAP_NORMAL_OFFSET_TEXELS: f32 = 1.5;
+/// `pcss`: the largest `angular_radius_deg` of a directional light. The reference samples
+/// its disc as a disc one unit away of radius tan(angle), which stays a fair picture of
+/// a cone up to 45 degrees (the sun is 0.27); wider is a sky, not a light.
+pub const MAX_PCSS_ANGULAR_RADIUS_DEG: f32 = 45.0;
+/// `pcss`, D2 with a light of size: taps of the blocker search (a Vogel disc, below). The
+/// search only estimates the blockers' mean depth, so fewer taps than the filter suffice.
+pub const PCSS_BLOCKER_TAPS: u32 = 16;
+/// `pcss`: taps of the penumbra filter, each a bilinear of four depth tests. 32 keep the
+/// banding of a wide penumbra under the noise of the per-pixel rotation; cost grows with
+/// the count (measured in the report of issue 16).
+pub const PCSS_FILTER_TAPS: u32 = 32;
+/// `pcss` of a point or spot light: the blocker search covers blockers no nearer the
+/// light than this fraction of the receiver's distance (the search's "near plane", which
+/// PCSS needs: blockers right at the light would need the whole map searched). A third
+/// finds every blocker of a box standing anywhere in the upper two thirds between a floor
+/// and the light; its disc at the receiver is (1 / f - 1) = 2 light radii wide each side.
+pub const PCSS_SEARCH_NEAR_FRACTION: f32 = 1.0 / 3.0;
+/// `pcss`: the widest filter and search, in texels of the map (the radius): beyond it a
+/// disc of 32 taps no longer samples the blockers' shape, only noise.
+pub const PCSS_MAX_RADIUS_TEXELS: f32 = 96.0;
+/// The reference's truth for `pcss`: shadow rays to N x N strata of the light's disc
+/// (equal-area strata, each jittered by a fixed hash): the error of a straight edge
+/// across the disc is at most the strata it crosses, about 2N of N^2, and in practice far
+/// less (the jitter averages). 8 x 8 = 64 rays per pixel and pcss light.
+pub const REFERENCE_PCSS_STRATA: u32 = 8;
+/// The reference masks a `pcss` light's penumbra (the GPU only approximates it; the pcss
+/// tests bound that error), and a margin around it: rays to a ring of this many light
+/// radii find the pixels where PCSS's estimate may already differ from 0 or 1.
+pub const REFERENCE_PCSS_MASK_MARGIN: f32 = 1.5;
+/// Rays on that ring.
+pub const REFERENCE_PCSS_MASK_RAYS: u32 = 16;
 /// Near plane of the shadow-map projections of point and spot lights, as a fraction of
 /// the distance to the farthest caster: keeps depth precision where the casters are.
 pub const SHADOW_MAP_NEAR_FRACTION: f32 = 1.0 / 512.0;
@@ -180,6 +211,11 @@ pub fn glsl_macros() -> Vec<(&'static str, String)> {
             "SHADOW_MAP_NORMAL_OFFSET_TEXELS",
             f(SHADOW_MAP_NORMAL_OFFSET_TEXELS),
         ),
+        // Plain integers: they bound loops.
+        ("PCSS_BLOCKER_TAPS", PCSS_BLOCKER_TAPS.to_string()),
+        ("PCSS_FILTER_TAPS", PCSS_FILTER_TAPS.to_string()),
+        ("PCSS_SEARCH_NEAR_FRACTION", f(PCSS_SEARCH_NEAR_FRACTION)),
+        ("PCSS_MAX_RADIUS_TEXELS", f(PCSS_MAX_RADIUS_TEXELS)),
         ("MICROFACET_MIN_ROUGHNESS", f(MICROFACET_MIN_ROUGHNESS)),
         ("OREN_NAYAR_A_DENOM", f(OREN_NAYAR_A_DENOM)),
         ("OREN_NAYAR_B_SCALE", f(OREN_NAYAR_B_SCALE)),

@@ -193,13 +193,13 @@ fn bad_arguments_exit_2() {
         "{}",
         stderr(&wgpu)
     );
-    // So is a shadow technique not built (pcss).
-    let pcss = senka(&["render", s, "--out", o, "--shadows", "pcss"]);
-    assert_eq!(pcss.status.code(), Some(2), "{}", stderr(&pcss));
+    // So is a shadow technique it does not know; the list names every built one.
+    let soft = senka(&["render", s, "--out", o, "--shadows", "soft"]);
+    assert_eq!(soft.status.code(), Some(2), "{}", stderr(&soft));
     assert!(
-        stderr(&pcss).contains("[possible values: none, planar, map, pcf, volume]"),
+        stderr(&soft).contains("[possible values: none, planar, map, pcf, pcss, volume]"),
         "{}",
-        stderr(&pcss)
+        stderr(&soft)
     );
     // --debug-light means nothing without --debug.
     let _ = std::fs::remove_file(&out);
@@ -284,7 +284,7 @@ fn help_says_what_no_arguments_do_and_explains_every_option() {
     for expected in [
         "--width <WIDTH>        Image width in pixels",
         "--height <HEIGHT>      Image height in pixels",
-        "[possible values: none, planar, map, pcf, volume]",
+        "[possible values: none, planar, map, pcf, pcss, volume]",
         "[possible values: ash, reference]",
         "[possible values: flat, gouraud, phong]",
         "[possible values: srgb, linear]",

@@ -3,7 +3,7 @@
 //! so both rules give the same offsets), with compile-time size checks, and their packing
 //! from the scene's types. Any backend uploads these bytes as they are.
 
-use crate::scene::{Light, LightKind, Material, Object, Scene};
+use crate::scene::{Light, LightKind, Material, Object, Scene, ShadowTechnique};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec4};
 
@@ -13,7 +13,9 @@ pub struct GpuLight {
     pub position_range: Vec4,
     pub direction_cos_cutoff: Vec4,
     pub intensity_cos_inner: Vec4,
-    /// c1, c2, c3 of L7 (L6: 0, 0, 1); the mode is `info.z`.
+    /// c1, c2, c3 of L7 (L6: 0, 0, 1); the mode is `info.z`. w: the light's size for
+    /// `pcss` (`Light::size`: the disc's radius, or for a directional light the tangent of
+    /// its angular radius).
     pub attenuation: Vec4,
     /// x kind, y shadow technique, z attenuation mode, w the bits of the light's extra
     /// normal offset in texels (`normal_offset`, f32).
@@ -136,14 +138,19 @@ impl GpuLight {
             LightKind::Directional { direction } => (glam::Vec3::ZERO, direction, -1.0, -1.0),
         };
         let (mode, [c1, c2, c3]) = l.attenuation.mode();
+        // pcss of a point source is the hard test: the same code, so the same pixels.
+        let shadow = match l.shadow {
+            ShadowTechnique::Pcss if l.size() == 0.0 => ShadowTechnique::Map,
+            t => t,
+        };
         GpuLight {
             position_range: position.extend(l.range.unwrap_or(f32::MAX)),
             direction_cos_cutoff: direction.extend(cos_cutoff),
             intensity_cos_inner: l.intensity.extend(cos_inner),
-            attenuation: Vec4::new(c1, c2, c3, 0.0),
+            attenuation: Vec4::new(c1, c2, c3, l.size()),
             info: [
                 l.kind.tag().gpu_code(),
-                l.shadow.gpu_code(),
+                shadow.gpu_code(),
                 mode.gpu_code(),
                 l.normal_offset.to_bits(),
             ],

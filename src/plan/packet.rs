@@ -203,7 +203,10 @@ pub fn needs_stencil(t: ShadowTechnique) -> bool {
 }
 
 pub fn uses_map(t: ShadowTechnique) -> bool {
-    matches!(t, ShadowTechnique::Map | ShadowTechnique::Pcf)
+    matches!(
+        t,
+        ShadowTechnique::Map | ShadowTechnique::Pcf | ShadowTechnique::Pcss
+    )
 }
 
 impl FramePacket {

@@ -28,7 +28,9 @@
 //! along either) hit a "fragile" facet: flat and Gouraud shading decide cone, range and N.L
 //! sign once per polygon or vertex, so a decision within a tolerance of its threshold (with
 //! a visible jump across it) may flip a whole facet on the GPU, far from any neighbour
-//! difference (`shade::fragile`). Keys are compared as whole words, so the cost is a handful
+//! difference (`shade::fragile`), or lies in a `pcss` light's penumbra or its margin, which
+//! the GPU only approximates (`visibility.rs`; the visibility bit is set only where the light
+//! is fully visible). Keys are compared as whole words, so the cost is a handful
 //! of integer compares per pixel pair.
 
 /// Light bit: inside the spot cone (always set for point and directional lights).
@@ -37,7 +39,7 @@ pub const IN_CONE: u32 = 1;
 pub const IN_RANGE: u32 = 2;
 /// Light bit: N.L > 0 at the shading point.
 pub const FACING: u32 = 4;
-/// Light bit: the shadow ray reaches the light.
+/// Light bit: the shadow ray reaches the light (a pcss light of size: every one of them).
 pub const VISIBLE: u32 = 8;
 const BITS_PER_LIGHT: usize = 4;
 const HEADER: usize = 2;

@@ -44,6 +44,7 @@ mod shade;
 #[cfg(test)]
 mod tests;
 mod transparency;
+mod visibility;
 mod world;
 
 use crate::config::REFERENCE_RAY_EPSILON;
@@ -82,7 +83,8 @@ pub struct Sample {
     pub color: Vec3,
     /// The opaque surface the ray hit.
     pub hit: Option<PixelHit>,
-    /// Hard visibility per light, in scene order: 1 lit, 0 shadowed, 1 for a miss.
+    /// Visibility per light, in scene order: 1 lit, 0 shadowed (a pcss light of size: the
+    /// unoccluded fraction of its disc), 1 for a miss.
     pub visibility: Vec<f32>,
 }
 
@@ -122,12 +124,14 @@ pub struct Frame {
     /// Linear intensity, MSAA-averaged, before tone mapping.
     pub color: Vec<Vec3>,
     /// Pixels where the GPU may legitimately differ (silhouettes, facets, cone, range
-    /// and terminator edges, shadow edges): compare only where this is false.
+    /// and terminator edges, shadow edges, a pcss light's penumbra): compare only where
+    /// this is false.
     pub discontinuity: Vec<bool>,
     /// The opaque surface the ray through each pixel centre hit.
     pub hits: Vec<Option<PixelHit>>,
-    /// `light_visibility[light][pixel]`: hard visibility at the pixel centre's hit, 1 lit,
-    /// 0 shadowed, 1 for misses and for lights without shadows. Evaluated wherever the
+    /// `light_visibility[light][pixel]`: visibility at the pixel centre's hit, 1 lit,
+    /// 0 shadowed (between: the disc fraction of a pcss light of size, `visibility.rs`),
+    /// 1 for misses and for lights without shadows. Evaluated wherever the
     /// ray hit, also where the light does not reach; look where `n_dot_l > 0`.
     pub light_visibility: Vec<Vec<f32>>,
 }
@@ -297,7 +301,8 @@ impl Frame {
         y as usize * self.width as usize + x as usize
     }
 
-    /// Hard visibility of `light` at pixel (x, y): 1 lit, 0 shadowed (1 for a miss).
+    /// Visibility of `light` at pixel (x, y): 1 lit, 0 shadowed, between in a pcss light's
+    /// penumbra (1 for a miss).
     pub fn visibility(&self, light: usize, x: u32, y: u32) -> f32 {
         self.light_visibility[light][self.index(x, y)]
     }
@@ -319,7 +324,7 @@ impl Frame {
             .collect()
     }
 
-    /// `--debug shadow-mask`: grey 255 where `light` is visible, 0 where shadowed.
+    /// `--debug shadow-mask`: grey round(255 * visibility) of `light`: 255 visible, 0 shadowed.
     pub fn debug_shadow_mask(&self, light: usize) -> Vec<[u8; 3]> {
         // Background (no surface) is 0, as on the GPU, whose debug target is cleared to 0.
         self.light_visibility[light]

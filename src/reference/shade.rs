@@ -22,12 +22,13 @@
 //! - visibility(P) is always evaluated at the hit point itself: 1 for lights without
 //!   shadows (and for a planar light on a surface that is no planar receiver), otherwise
 //!   a shadow ray toward the light, blocked by any caster triangle (no culling), leaving
-//!   from P offset by the shadow-ray epsilon along the geometric normal, on the light's side.
+//!   from P offset by the shadow-ray epsilon along the geometric normal, on the light's side;
+//!   for a `pcss` light of size, the fraction of its disc such rays reach (`visibility.rs`).
 //! - A transparent surface (k_t > 0) is lit unshadowed by `volume` and `planar` lights (so
 //!   never darkened either): those count at the depth of the opaque surface behind it
 //!   (docs/interface.md); `map` and `pcf` lights cast their shadow ray as anywhere else.
 
-use super::bvh::{Hit, Ray, Tri, CASTS_SHADOWS, CULL_BACK, TRANSPARENT};
+use super::bvh::{Hit, Ray, Tri, CULL_BACK, TRANSPARENT};
 use super::transparency::Layers;
 use super::{mask, Reference};
 use crate::config::{REFERENCE_FRAGILE_JUMP, REFERENCE_FRAGILE_TOLERANCE, REFERENCE_LIT_SIDE};
@@ -199,13 +200,22 @@ impl Reference<'_> {
             let unshadowed = light.shadow == ShadowTechnique::None
                 || (planar && !object.receives_planar_shadows)
                 || (transparent && stencil);
-            let visible = unshadowed || self.unblocked(position, tri.ng, light);
+            // 0 or 1, or for a pcss light of size the fraction of its disc the point sees
+            // (visibility.rs); its penumbra is masked, where the GPU approximates it.
+            let (visibility, penumbra) = if unshadowed {
+                (1.0, false)
+            } else {
+                self.light_visibility(position, tri.ng, light)
+            };
+            let visible = visibility > 0.0;
             // In the darken style a planar shadow keeps the light and darkens the whole
             // pixel instead (below); `visible` stays the shadow test, for the mask key.
             let darkens = darken && planar && !visible;
             darkened += darkens as i32;
             if visible || darkens {
-                color += match model {
+                let weight = if darkens { 1.0 } else { visibility };
+                color += weight
+                    * match model {
                     Shading::Gouraud => (0..3)
                         .map(|k| {
                             let vk = (eye - tri.v[k]).normalize_or_zero();
@@ -218,15 +228,22 @@ impl Reference<'_> {
                             )
                         })
                         .sum(),
-                    Shading::Flat | Shading::Phong => {
-                        lighting::unshadowed(light, material, p, n, v)
-                    }
-                };
+                        Shading::Flat | Shading::Phong => {
+                            lighting::unshadowed(light, material, p, n, v)
+                        }
+                    };
             }
-            s.visibility[i] = if visible { 1.0 } else { 0.0 };
+            s.visibility[i] = visibility;
             s.n_dot_l[i] = lighting::incidence(light, p).map_or(0.0, |inc| n.dot(inc.l));
-            let bits = light_bits(light, p, n) | if visible { mask::VISIBLE } else { 0 };
+            // Fully visible: a penumbra's rim is an edge of the key too.
+            let bits = light_bits(light, p, n)
+                | if visibility == 1.0 {
+                    mask::VISIBLE
+                } else {
+                    0
+                };
             mask::set_light(&mut s.key, i, bits);
+            s.fragile |= penumbra;
             s.fragile |= match model {
                 Shading::Flat => fragile(light, material, p, n, v),
                 Shading::Gouraud => (0..3).any(|k| {
@@ -274,24 +291,6 @@ impl Reference<'_> {
                 interpolate(&self.vertex_normals(tri, side), b, tri.ng * side)
             }
         }
-    }
-
-    /// Hard visibility of `light` from the surface point `p` with geometric normal `ng`.
-    pub(super) fn unblocked(&self, p: Vec3, ng: Vec3, light: &Light) -> bool {
-        let toward = match light.kind {
-            LightKind::Directional { direction } => -direction,
-            LightKind::Point { position } | LightKind::Spot { position, .. } => position - p,
-        };
-        // Leave the surface on the light's side so it cannot shadow itself (acne), by an
-        // amount far below any feature so contact shadows stay.
-        let origin = p + if ng.dot(toward) >= 0.0 { ng } else { -ng } * self.epsilon;
-        let (dir, t_max) = match light.position() {
-            Some(position) => (position - origin, 1.0),
-            None => (toward, f32::INFINITY),
-        };
-        !self.world.bvh.any(&Ray::new(origin, dir), 0.0, t_max, |t| {
-            t.flags & CASTS_SHADOWS != 0
-        })
     }
 }
 

@@ -86,7 +86,7 @@ names!(Brdf {
     OrenNayar = "oren-nayar",
     TorranceSparrow = "torrance-sparrow",
 });
-names!(ShadowTechnique { None = "none", Planar = "planar", Map = "map", Pcf = "pcf", Volume = "volume" });
+names!(ShadowTechnique { None = "none", Planar = "planar", Map = "map", Pcf = "pcf", Pcss = "pcss", Volume = "volume" });
 names!(Encoding { Srgb = "srgb", Linear = "linear" });
 names!(Tonemap { Clamp = "clamp", Reinhard = "reinhard", Aces = "aces" });
 names!(VolumeMethod { ZPass = "zpass", ZFail = "zfail", Auto = "auto" });
@@ -183,6 +183,7 @@ mod tests {
                 ("map", ShadowTechnique::Map),
                 ("pcf", ShadowTechnique::Pcf),
                 ("volume", ShadowTechnique::Volume),
+                ("pcss", ShadowTechnique::Pcss),
             ],
             ShadowTechnique::ALL,
             ShadowTechnique::NAMES,

@@ -150,6 +150,11 @@ pub struct Light {
     pub shadow_bias: f32,
     /// D2: texels added to the built-in normal offset (`SHADOW_MAP_NORMAL_OFFSET_TEXELS`).
     pub normal_offset: f32,
+    /// Point and spot: the light as a disc of this radius (world units, facing the shaded
+    /// point) for `pcss` and the reference's soft truth; shading still uses the centre.
+    pub radius: f32,
+    /// Directional: the angular radius of its disc (degrees) for `pcss`.
+    pub angular_radius_deg: f32,
 }
 
 impl Light {
@@ -164,6 +169,18 @@ impl Light {
             pcf_kernel: 3,
             shadow_bias: 0.0,
             normal_offset: 0.0,
+            radius: 0.0,
+            angular_radius_deg: 0.0,
+        }
+    }
+
+    /// The light's size for soft shadows: its disc's radius in world units (point, spot),
+    /// or the tangent of its angular radius (directional: the disc's radius one unit away).
+    /// 0 is a point source: `pcss` is then hard `map` exactly.
+    pub fn size(&self) -> f32 {
+        match self.kind {
+            LightKind::Directional { .. } => self.angular_radius_deg.to_radians().tan(),
+            LightKind::Point { .. } | LightKind::Spot { .. } => self.radius,
         }
     }
 

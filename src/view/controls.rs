@@ -22,7 +22,7 @@ pub const KEYS: &[(&str, &str)] = &[
     ),
     (
         "T",
-        "the selected light's shadow: none, planar, map, pcf, volume",
+        "the selected light's shadow: none, planar, map, pcf, pcss, volume",
     ),
     (
         "S",

@@ -106,7 +106,7 @@ fn light_ranges_and_shadow_settings() {
         light("pcf_kernel = 0"),
         "scene.toml:6: light[0].pcf_kernel: must be an odd number of texels in 1..=63 (got 0)"
     );
-    assert_eq!(light("shadow = \"shadowmap\""), "scene.toml:6: light[0].shadow: unknown \"shadowmap\" (expected none, planar, map, pcf or volume)");
+    assert_eq!(light("shadow = \"shadowmap\""), "scene.toml:6: light[0].shadow: unknown \"shadowmap\" (expected none, planar, map, pcf, pcss or volume)");
     assert_eq!(
         light("range = 0"),
         "scene.toml:6: light[0].range: must be > 0 (got 0)"

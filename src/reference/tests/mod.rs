@@ -3,6 +3,7 @@
 mod bvh;
 mod mask;
 mod mirror;
+mod pcss;
 mod refraction;
 mod shading;
 mod shadows;

@@ -4,7 +4,7 @@
 use super::field::{tab_f32, tab_u32, Field};
 use super::node::Value;
 use super::table::Tab;
-use crate::config::{MAX_LIGHTS, MAX_PCF_KERNEL};
+use crate::config::{MAX_LIGHTS, MAX_PCF_KERNEL, MAX_PCSS_ANGULAR_RADIUS_DEG};
 use crate::scene::names::{unknown_name, LightKindName};
 use crate::scene::{Attenuation, Light, LightKind};
 use crate::Result;
@@ -24,6 +24,8 @@ const LIGHT_KEYS: &[&str] = &[
     "pcf_kernel",
     "shadow_bias",
     "normal_offset",
+    "radius",
+    "angular_radius_deg",
 ];
 const ATTENUATION_KEYS: &[&str] = &["c1", "c2", "c3"];
 
@@ -122,6 +124,14 @@ fn light(t: &Tab) -> Result<Light> {
         light.normal_offset,
         |v| (0.0..=64.0).contains(&v),
         "in [0, 64] texels",
+    )?;
+    light.radius = tab_f32(t, "radius", light.radius, |v| v >= 0.0, ">= 0")?;
+    light.angular_radius_deg = tab_f32(
+        t,
+        "angular_radius_deg",
+        light.angular_radius_deg,
+        |v| (0.0..=MAX_PCSS_ANGULAR_RADIUS_DEG).contains(&v),
+        &format!("in [0, {MAX_PCSS_ANGULAR_RADIUS_DEG}] degrees"),
     )?;
     Ok(light)
 }
