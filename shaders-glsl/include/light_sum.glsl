@@ -16,7 +16,7 @@ vec3 facing_plane_normal(vec3 world) {
     return dot(n, view.eye.xyz - world) < 0.0 ? -n : n;
 }
 
-// Light `light`'s visibility at `position` (D2, D3): 0 or 1, or between for PCF.
+// Light `light`'s visibility at `position` (D2, D3): 0 or 1, or between for PCF and PCSS.
 // `plane_normal` is the polygon's plane facing the eye, `n_visibility` the normal the
 // shadow-map lookup offsets along, `casts_shadows` the surface's object's flag.
 float light_visibility(Light light, vec3 position, vec3 plane_normal, vec3 n_visibility, bool casts_shadows) {
@@ -37,7 +37,7 @@ float light_visibility(Light light, vec3 position, vec3 plane_normal, vec3 n_vis
         // casts no shadow blocks no light, its own polygons included.
         return 0.0;
     }
-    if (VARIANT_SHADOW_MAPS && (technique == SHADOW_MAP || technique == SHADOW_PCF)) {
+    if (VARIANT_SHADOW_MAPS && (technique == SHADOW_MAP || technique == SHADOW_PCF || technique == SHADOW_PCSS)) {
         return shadow_map_visibility(light, position, n_visibility);
     }
     return 1.0; // volume and planar lights are masked by the stencil

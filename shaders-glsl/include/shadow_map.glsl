@@ -35,6 +35,8 @@ vec2 receiver_plane_gradient(ShadowLayer s, vec3 p, vec3 n, vec3 ndc, float step
     return vec2(a.z * b.y - b.z * a.y, b.z * a.x - a.z * b.x) / det;
 }
 
+#include "pcss.glsl"
+
 // Visibility in [0, 1] of `light` at world point p with (unit) surface normal n.
 float shadow_map_visibility(Light light, vec3 p, vec3 n) {
     uint layer = light.shadow.x;
@@ -68,7 +70,9 @@ float shadow_map_visibility(Light light, vec3 p, vec3 n) {
     if (clip.w <= 0.0 || any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || ndc.z > 1.0) return 1.0;
     // The light's own `shadow_bias` (map depth units) adds to the bias the map was drawn
     // with: the receiver compares as if that much nearer the light.
-    float depth = max(ndc.z - uintBitsToFloat(light.shadow.w), 0.0);
+    float bias = uintBitsToFloat(light.shadow.w);
+    float depth = max(ndc.z - bias, 0.0);
+    if (light.info.y == SHADOW_PCSS) return pcss_visibility(light, p, n, s, texel, bias);
     float scale = s.params.x;
     float size = s.params.y;
     if (light.info.y == SHADOW_MAP) {
@@ -77,7 +81,8 @@ float shadow_map_visibility(Light light, vec3 p, vec3 n) {
     // PCF: the average of a kernel x kernel grid of bilinear compare taps, one texel apart,
     // each compared at the receiver plane's depth under it.
     // Taps stay inside this light's part of the atlas (clamped half a texel from its rim), so
-    // at a cube-face seam the kernel repeats the face's edge texels instead of crossing over.
+    // at a cube-face seam the kernel repeats the face's edge texels instead of crossing over
+    // (pcss's taps cross: pcss.glsl).
     int radius = int(light.shadow.z) / 2;
     vec2 gradient = receiver_plane_gradient(s, p, n, ndc, texel);
     float sum = 0.0;

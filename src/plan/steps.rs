@@ -43,9 +43,13 @@ impl LightSet {
                 .any(|l| l.info[2] != crate::codes::AttenuationMode::None.gpu_code()),
             range: lights.iter().any(|l| l.position_range.w < f32::MAX),
             shadow_maps: lights.iter().any(|l| {
-                [ShadowTechnique::Map, ShadowTechnique::Pcf, ShadowTechnique::Pcss]
-                    .map(ShadowTechnique::gpu_code)
-                    .contains(&technique(l.info))
+                [
+                    ShadowTechnique::Map,
+                    ShadowTechnique::Pcf,
+                    ShadowTechnique::Pcss,
+                ]
+                .map(ShadowTechnique::gpu_code)
+                .contains(&technique(l.info))
             }),
             shadows: lights
                 .iter()

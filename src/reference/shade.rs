@@ -216,18 +216,18 @@ impl Reference<'_> {
                 let weight = if darkens { 1.0 } else { visibility };
                 color += weight
                     * match model {
-                    Shading::Gouraud => (0..3)
-                        .map(|k| {
-                            let vk = (eye - tri.v[k]).normalize_or_zero();
-                            b[k] * lighting::unshadowed(
-                                light,
-                                material,
-                                tri.v[k],
-                                vertex_normals[k],
-                                vk,
-                            )
-                        })
-                        .sum(),
+                        Shading::Gouraud => (0..3)
+                            .map(|k| {
+                                let vk = (eye - tri.v[k]).normalize_or_zero();
+                                b[k] * lighting::unshadowed(
+                                    light,
+                                    material,
+                                    tri.v[k],
+                                    vertex_normals[k],
+                                    vk,
+                                )
+                            })
+                            .sum(),
                         Shading::Flat | Shading::Phong => {
                             lighting::unshadowed(light, material, p, n, v)
                         }
@@ -236,12 +236,7 @@ impl Reference<'_> {
             s.visibility[i] = visibility;
             s.n_dot_l[i] = lighting::incidence(light, p).map_or(0.0, |inc| n.dot(inc.l));
             // Fully visible: a penumbra's rim is an edge of the key too.
-            let bits = light_bits(light, p, n)
-                | if visibility == 1.0 {
-                    mask::VISIBLE
-                } else {
-                    0
-                };
+            let bits = light_bits(light, p, n) | if visibility == 1.0 { mask::VISIBLE } else { 0 };
             mask::set_light(&mut s.key, i, bits);
             s.fragile |= penumbra;
             s.fragile |= match model {

@@ -48,9 +48,11 @@ impl Rays {
         } else {
             (self.centre + lateral - self.origin, 1.0)
         };
-        !r.world.bvh.any(&Ray::new(self.origin, dir), 0.0, t_max, |t| {
-            t.flags & CASTS_SHADOWS != 0
-        })
+        !r.world
+            .bvh
+            .any(&Ray::new(self.origin, dir), 0.0, t_max, |t| {
+                t.flags & CASTS_SHADOWS != 0
+            })
     }
 }
 
@@ -66,11 +68,7 @@ impl Reference<'_> {
         // amount far below any feature so contact shadows stay.
         let origin = p + if ng.dot(toward) >= 0.0 { ng } else { -ng } * self.epsilon;
         let centre = light.position().unwrap_or_else(|| toward.normalize());
-        let axis = if directional {
-            toward
-        } else {
-            centre - origin
-        };
+        let axis = if directional { toward } else { centre - origin };
         let (u, v) = axis.normalize_or(Vec3::Y).any_orthonormal_pair();
         Rays {
             origin,

@@ -200,6 +200,8 @@ impl FrameSlot {
         set.write_sampler(5, &layouts.shadow_nearest);
         set.write_sampler(6, &layouts.shadow_linear);
         set.write_buffer(7, &self.sorted_triangles);
+        set.write_texture(8, atlas);
+        set.write_sampler(9, &layouts.depth_nearest);
         self.draw_set
             .write_buffer_range(0, &self.draws.buffer, self.draws.size);
         self.draw_set

@@ -18,7 +18,7 @@ pub const SCENE_BINDINGS: [Binding; 4] = [
     Binding::Storage, // 3 flat planes (per triangle)
 ];
 
-pub const FRAME_BINDINGS: [Binding; 8] = [
+pub const FRAME_BINDINGS: [Binding; 10] = [
     Binding::Uniform, // 0 frame block
     Binding::Uniform, // 1 lights (MAX_LIGHTS of them)
     Binding::Storage, // 2 objects (deferred steps)
@@ -27,6 +27,10 @@ pub const FRAME_BINDINGS: [Binding; 8] = [
     Binding::Sampler, // 5 compare, nearest
     Binding::Sampler, // 6 compare, linear
     Binding::Storage, // 7 sorted triangles' mesh indices (T4)
+    // The atlas again, for reading stored depths (pcss's blocker search): a binding never
+    // used with a comparison sampler, as naga (wgpu) requires of an image sampled both ways.
+    Binding::Texture, // 8 shadow atlas, depth values
+    Binding::Sampler, // 9 no compare, nearest
 ];
 
 pub const TARGET_BINDINGS: [Binding; 6] = [
@@ -52,6 +56,8 @@ pub struct Layouts {
     pub pool: DescriptorPool,
     pub shadow_nearest: Sampler,
     pub shadow_linear: Sampler,
+    /// Reads depth values (binding 9): no comparison.
+    pub depth_nearest: Sampler,
     /// What a frame without shadow maps binds as its atlas (never rendered into).
     pub no_atlas: Image,
 }
@@ -84,6 +90,7 @@ impl Layouts {
             pool: DescriptorPool::new(ctx),
             shadow_nearest: Sampler::new(ctx, SamplerDesc::shadow_nearest(), "shadow nearest")?,
             shadow_linear: Sampler::new(ctx, SamplerDesc::shadow_linear(), "shadow linear")?,
+            depth_nearest: Sampler::new(ctx, SamplerDesc::depth_nearest(), "depth nearest")?,
             no_atlas,
         })
     }

@@ -397,6 +397,14 @@ impl SamplerDesc {
     pub fn shadow_linear() -> SamplerDesc {
         Self::shadow_compare(vk::Filter::LINEAR)
     }
+
+    /// A shadow map's stored depths as values (`pcss`'s blocker search): no comparison.
+    pub fn depth_nearest() -> SamplerDesc {
+        SamplerDesc {
+            filter: vk::Filter::NEAREST,
+            compare: None,
+        }
+    }
 }
 
 pub struct Sampler {
