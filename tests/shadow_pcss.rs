@@ -199,3 +199,103 @@ fn pcss_follows_the_disc_light_truth() {
         );
     }
 }
+
+/// Where a point light's penumbra crosses a cube-map seam, PCSS's taps pick their own face
+/// and stay as close to the truth as anywhere: with the light over x = -0.8 the high slab's
+/// outer penumbra (around x = 4.8) straddles the seam of the -Y and +X faces at x = 4.2.
+#[test]
+fn pcss_penumbrae_cross_cube_seams() {
+    let mut base = stage("point");
+    base.lights[0].kind = LightKind::Point {
+        position: Vec3::new(-0.8, LIGHT_Y, 0.0),
+    };
+    let truth = senka::reference::render(&with(&base, ShadowTechnique::Pcss, 3));
+    let gpu = shadow_mask(&with(&base, ShadowTechnique::Pcss, 3), 0);
+    let seam: Vec<(usize, f32)> = floor_pixels(&truth)
+        .into_iter()
+        .filter(|&(i, t)| {
+            let x = truth.hits[i].as_ref().unwrap().position.x;
+            (x - 4.2).abs() < 0.4 && t > 0.05 && t < 0.95
+        })
+        .collect();
+    let error = seam
+        .iter()
+        .map(|&(i, t)| (gpu.pixels[i][0] as f64 / 255.0 - t as f64).abs())
+        .sum::<f64>()
+        / seam.len().max(1) as f64;
+    println!(
+        "seam: {} penumbra px within 0.4 of it, mean abs error {error:.3}",
+        seam.len()
+    );
+    assert!(seam.len() > 20, "{} px", seam.len());
+    assert!(error <= 0.1, "mean abs error {error:.3} at the seam");
+}
+
+/// A directional light of angular size: the orthographic form of the penumbra.
+#[test]
+fn directional_pcss_follows_the_cone_truth() {
+    let mut base = stage("spot");
+    let mut l = directional(Vec3::new(0.15, -1.0, 0.1));
+    l.angular_radius_deg = 12.0;
+    l.shadow_map_size = 1024;
+    base.lights = vec![l];
+    let truth = senka::reference::render(&with(&base, ShadowTechnique::Pcss, 3));
+    let map = figures(
+        &shadow_mask(&with(&base, ShadowTechnique::Map, 1), 0),
+        &truth,
+    );
+    let pcss = figures(
+        &shadow_mask(&with(&base, ShadowTechnique::Pcss, 3), 0),
+        &truth,
+    );
+    println!(
+        "directional: {} penumbra px; error map {:.3}, pcss {:.3}; lit/umbra within 0.1: {:.2}%",
+        pcss.penumbra_px,
+        map.penumbra_error,
+        pcss.penumbra_error,
+        100.0 * pcss.outside_agreement
+    );
+    assert!(pcss.penumbra_px > 200, "{} px", pcss.penumbra_px);
+    assert!(pcss.penumbra_error <= 0.1 && pcss.penumbra_error * 2.0 <= map.penumbra_error);
+    assert!(pcss.outside_agreement >= 0.99);
+}
+
+/// radius 0 is hard map exactly; the per-light knobs act on pcss as on map and pcf.
+#[test]
+fn pcss_of_a_point_source_is_map_and_honours_the_bias() {
+    let mut base = stage("spot");
+    base.lights[0].radius = 0.0;
+    let hard = shadow_mask(&with(&base, ShadowTechnique::Map, 1), 0);
+    assert_eq!(
+        shadow_mask(&with(&base, ShadowTechnique::Pcss, 3), 0).pixels,
+        hard.pixels
+    );
+    assert!(hard.pixels.iter().any(|p| p[0] == 0));
+
+    let soft = with(&stage("spot"), ShadowTechnique::Pcss, 3);
+    let shadowed = |s: &Scene| {
+        shadow_mask(s, 0)
+            .pixels
+            .iter()
+            .filter(|p| p[0] < 128)
+            .count()
+    };
+    let default = shadowed(&soft);
+    let mut knobs = soft.clone();
+    knobs.lights[0].shadow_bias = 1.0;
+    // The slabs' faces turned from the light are dark whatever the map says.
+    let slabs_away = shadowed(&with(&base, ShadowTechnique::None, 1));
+    assert_eq!(
+        shadowed(&knobs),
+        slabs_away,
+        "a bias of the whole depth range shadows nothing"
+    );
+    knobs.lights[0].shadow_bias = 0.0;
+    knobs.lights[0].normal_offset = 30.0;
+    let offset = shadowed(&knobs);
+    println!("pcss shadowed: default {default} px, normal_offset 30: {offset} px");
+    assert_ne!(
+        offset, default,
+        "30 more texels of normal offset move the lookups"
+    );
+}
