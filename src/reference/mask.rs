@@ -30,7 +30,7 @@
 //! a visible jump across it) may flip a whole facet on the GPU, far from any neighbour
 //! difference (`shade::fragile`), or lies in a `pcss` light's penumbra or its margin, which
 //! the GPU only approximates (`visibility.rs`; the visibility bit is set only where the light
-//! is fully visible). Keys are compared as whole words, so the cost is a handful
+//! is fully visible), or next to such a pixel of the primary ray or its reflection. Keys are compared as whole words, so the cost is a handful
 //! of integer compares per pixel pair.
 
 /// Light bit: inside the spot cone (always set for point and directional lights).
@@ -125,6 +125,21 @@ pub fn discontinuity(
         }
     }
     mask
+}
+
+/// Masks every pixel flagged in `soft` and its 8 neighbours (rows `width` long): a pcss
+/// light's penumbra, whose rim on the GPU may lie a pixel to either side.
+pub fn around(mask: &mut [bool], width: u32, soft: &[bool]) {
+    let w = width as usize;
+    let h = soft.len() / w.max(1);
+    for (i, _) in soft.iter().enumerate().filter(|(_, s)| **s) {
+        let (x, y) = (i % w, i / w);
+        for ny in y.saturating_sub(1)..(y + 2).min(h) {
+            for nx in x.saturating_sub(1)..(x + 2).min(w) {
+                mask[ny * w + nx] = true;
+            }
+        }
+    }
 }
 
 #[cfg(test)]

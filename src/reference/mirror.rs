@@ -99,6 +99,7 @@ impl Reference<'_> {
         s.color += mirror.ks * r.color;
         mask::set_reflected(&mut s.key, &r.key);
         s.fragile |= r.fragile;
+        s.penumbra |= r.penumbra;
     }
 
     /// The ray along `dir` reflected at `surface` on `mirror`, the mirror image of `eye`

@@ -193,12 +193,14 @@ impl<'a> Reference<'a> {
                 let (fx, fy) = (x as f32, y as f32);
                 let hit = self.trace(Vec2::new(fx + 0.5, fy + 0.5), &mut centre);
                 let (mut color, mut disagree) = (centre.color, centre.fragile);
+                let mut penumbra = centre.penumbra;
                 if msaa4 {
                     color = Vec3::ZERO;
                     for [dx, dy] in MSAA4_POSITIONS {
                         self.trace(Vec2::new(fx + dx, fy + dy), &mut sub);
                         color += sub.color;
                         disagree |= sub.key != centre.key || sub.fragile;
+                        penumbra |= sub.penumbra;
                     }
                     color *= 0.25;
                 }
@@ -207,6 +209,7 @@ impl<'a> Reference<'a> {
                 row.visibility.extend_from_slice(&centre.visibility);
                 row.keys.extend_from_slice(&centre.key);
                 row.disagree.push(disagree);
+                row.penumbra.push(penumbra);
             }
             row
         });
@@ -219,8 +222,9 @@ impl<'a> Reference<'a> {
             hits: Vec::with_capacity(pixels),
             light_visibility: vec![Vec::with_capacity(pixels); lights],
         };
-        let (mut keys, mut disagree) = (
+        let (mut keys, mut disagree, mut penumbra) = (
             Vec::with_capacity(pixels * stride),
+            Vec::with_capacity(pixels),
             Vec::with_capacity(pixels),
         );
         for row in rows {
@@ -235,8 +239,10 @@ impl<'a> Reference<'a> {
             }
             keys.extend(row.keys);
             disagree.extend(row.disagree);
+            penumbra.extend(row.penumbra);
         }
         frame.discontinuity = mask::discontinuity(width, height, &keys, stride, &disagree);
+        mask::around(&mut frame.discontinuity, width, &penumbra);
         frame
     }
 }
@@ -265,6 +271,7 @@ struct Row {
     visibility: Vec<f32>,
     keys: Vec<u32>,
     disagree: Vec<bool>,
+    penumbra: Vec<bool>,
 }
 
 /// `f(y)` for every row, on all available cores; rows are handed out one at a time.

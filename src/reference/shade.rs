@@ -50,6 +50,9 @@ pub(super) struct Scratch {
     /// [`REFERENCE_FRAGILE_TOLERANCE`] of its threshold: the GPU may decide the other way for the
     /// whole facet, so the pixel is masked whatever its neighbours show.
     pub fragile: bool,
+    /// The hit lies in a pcss light's penumbra or its margin (`visibility.rs`): masked, and
+    /// so are its neighbours, where the GPU's penumbra may run a pixel wider.
+    pub penumbra: bool,
     /// The scratch of the ray a mirror reflects, made on the first mirror hit.
     pub reflected: Option<Box<Scratch>>,
     /// The transparent surfaces along the pixel's rays; `None` in a scene without any.
@@ -67,6 +70,7 @@ impl Scratch {
             n_dot_l: vec![0.0; lights],
             key: vec![0; mask::pixel_stride(lights, mirrors, transparent)],
             fragile: false,
+            penumbra: false,
             reflected: None,
             layers: transparent.then(|| Box::new(Layers::new(lights))),
         }
@@ -79,6 +83,7 @@ impl Scratch {
         self.n_dot_l.fill(0.0);
         mask::begin(&mut self.key, None, None);
         self.fragile = false;
+        self.penumbra = false;
     }
 }
 
@@ -187,6 +192,7 @@ impl Reference<'_> {
             (model == Shading::Flat).then(|| object.mesh.polygon(tri.triangle as usize)),
         );
         s.fragile = false;
+        s.penumbra = false;
         let darken = scene.render.planar_style == PlanarStyle::Darken;
         // D1 `darken`: how many planar lights shadow this receiver point; the lit value is
         // multiplied by planar_darken once per such light (docs/interface.md).
@@ -239,6 +245,7 @@ impl Reference<'_> {
             let bits = light_bits(light, p, n) | if visibility == 1.0 { mask::VISIBLE } else { 0 };
             mask::set_light(&mut s.key, i, bits);
             s.fragile |= penumbra;
+            s.penumbra |= penumbra;
             s.fragile |= match model {
                 Shading::Flat => fragile(light, material, p, n, v),
                 Shading::Gouraud => (0..3).any(|k| {

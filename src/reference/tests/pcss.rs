@@ -133,6 +133,21 @@ fn radius_zero_is_the_hard_shadow_ray() {
     // With a radius, the same frame has a penumbra: visibility strictly between 0 and 1.
     let wide = render(&half_plane_stage(pcss_point(0.5)));
     assert!(wide.light_visibility[0].iter().any(|&v| v > 0.1 && v < 0.9));
+    // The penumbra is masked, and so is every pixel next to it.
+    let w = wide.width as usize;
+    for (i, &v) in wide.light_visibility[0].iter().enumerate() {
+        if v > 0.0 && v < 1.0 {
+            let (x, y) = (i % w, i / w);
+            for ny in y.saturating_sub(1)..(y + 2).min(w) {
+                for nx in x.saturating_sub(1)..(x + 2).min(w) {
+                    assert!(
+                        wide.discontinuity[ny * w + nx],
+                        "({nx}, {ny}) by ({x}, {y})"
+                    );
+                }
+            }
+        }
+    }
 }
 
 /// A render is the same every time: the jitter is a fixed hash, not a random source.
