@@ -56,12 +56,14 @@ cutoff_deg = 30.0
 inner_deg = 20.0
 attenuation = "inverse-square"
 shadow = "pcf"
+radius = 0.25
 
 [[light]]
 kind = "directional"
 direction = [1.0, -1.0, 0.0]
 intensity = 0.5
-shadow = "map"
+shadow = "pcss"
+angular_radius_deg = 2.5
 
 [[material]]
 name = "red_plastic"
@@ -188,14 +190,16 @@ fn a_scene_with_every_key_reads_every_value() {
         (spot.attenuation, spot.shadow),
         (Attenuation::InverseSquare, ShadowTechnique::Pcf)
     );
+    assert_eq!((spot.radius, p.radius), (0.25, 0.0));
     let LightKind::Directional { direction } = s.lights[2].kind else {
         panic!("{:?}", s.lights[2].kind)
     };
     assert_close(direction, Vec3::new(1.0, -1.0, 0.0).normalize());
     assert_eq!(
         (s.lights[2].intensity, s.lights[2].shadow),
-        (Vec3::splat(0.5), ShadowTechnique::Map)
+        (Vec3::splat(0.5), ShadowTechnique::Pcss)
     );
+    assert_eq!(s.lights[2].angular_radius_deg, 2.5);
 
     let red = &s.materials[0];
     assert_eq!(

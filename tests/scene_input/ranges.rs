@@ -111,6 +111,19 @@ fn light_ranges_and_shadow_settings() {
         light("range = 0"),
         "scene.toml:6: light[0].range: must be > 0 (got 0)"
     );
+    // pcss's light sizes: a radius >= 0, an angular radius in [0, 45] degrees.
+    assert_eq!(
+        light("radius = -0.5"),
+        "scene.toml:6: light[0].radius: must be >= 0 (got -0.5)"
+    );
+    assert_eq!(
+        light("angular_radius_deg = 50"),
+        "scene.toml:6: light[0].angular_radius_deg: must be in [0, 45] degrees (got 50)"
+    );
+    assert_eq!(
+        light("angular_radius_deg = -1"),
+        "scene.toml:6: light[0].angular_radius_deg: must be in [0, 45] degrees (got -1)"
+    );
     assert_eq!(
         error(&with_camera(
             "[[light]]\nkind = \"directional\"\ndirection = [0.0, 0.0, 0.0]\n"
