@@ -129,7 +129,7 @@ fn radius_zero_is_the_hard_shadow_ray() {
     assert_eq!(a.light_visibility, b.light_visibility);
     assert_eq!(a.color, b.color);
     assert_eq!(a.discontinuity, b.discontinuity);
-    assert!(a.light_visibility[0].iter().any(|&v| v == 0.0));
+    assert!(a.light_visibility[0].contains(&0.0));
     // With a radius, the same frame has a penumbra: visibility strictly between 0 and 1.
     let wide = render(&half_plane_stage(pcss_point(0.5)));
     assert!(wide.light_visibility[0].iter().any(|&v| v > 0.1 && v < 0.9));
