@@ -40,8 +40,8 @@ struct PcssTap {
     float dist_scale;
 };
 
-PcssTap pcss_tap(Light light, uint first_layer, bool cube, bool directional, vec3 p, vec3 n,
-                 vec3 axis, vec3 q, float bias) {
+PcssTap pcss_tap(Light light, ShadowLayer s, uint first_layer, bool cube, bool directional,
+                 vec3 p, vec3 n, vec3 axis, vec3 q, float bias) {
     vec3 lp = light.position_range.xyz;
     // Onto the receiver's plane (through p, normal n) along the light's ray through q, so each
     // tap compares the plane's own depth there (receiver-plane depth); a grazing plane is
@@ -56,8 +56,13 @@ PcssTap pcss_tap(Light light, uint first_layer, bool cube, bool directional, vec
         float t = abs(along) > 1e-12 ? dot(n, p - lp) / along : 1.0;
         q = lp + (q - lp) * clamp(t, 0.5, 2.0);
     }
-    uint layer = first_layer + (cube ? cube_face(q - lp) : 0u);
-    ShadowLayer s = shadow_layers[layer];
+    // A 2D map's taps share the receiver's layer `s`; only a cube map's pick their own (a
+    // storage-buffer read per tap, which llvmpipe gathers lane by lane).
+    uint layer = first_layer;
+    if (cube) {
+        layer += cube_face(q - lp);
+        s = shadow_layers[layer];
+    }
     vec4 clip = s.view_proj * vec4(q, 1.0);
     float size = s.params.y;
     vec2 uv = clamp(clip.xy / clip.w * 0.5 + 0.5, vec2(0.5 / size), vec2(1.0 - 0.5 / size));
@@ -105,7 +110,7 @@ float pcss_visibility(Light light, vec3 p, vec3 n, ShadowLayer s, float texel, f
     float blocker_sum = 0.0; // distance from the light, or the depth gap (orthographic)
     for (int k = 0; k < PCSS_BLOCKER_TAPS; ++k) {
         vec2 d = vogel_disc(k, PCSS_BLOCKER_TAPS, rotation) * search;
-        PcssTap tap = pcss_tap(light, first_layer, cube, directional, p, n, axis, p + t1 * d.x + t2 * d.y, bias);
+        PcssTap tap = pcss_tap(light, s, first_layer, cube, directional, p, n, axis, p + t1 * d.x + t2 * d.y, bias);
         float stored = textureLod(sampler2DArray(shadow_atlas_depth, shadow_depth_nearest), tap.atlas, 0.0).r;
         if (stored < tap.depth) {
             blockers += 1.0;
@@ -124,7 +129,7 @@ float pcss_visibility(Light light, vec3 p, vec3 n, ShadowLayer s, float texel, f
     float sum = 0.0;
     for (int k = 0; k < PCSS_FILTER_TAPS; ++k) {
         vec2 d = vogel_disc(k, PCSS_FILTER_TAPS, rotation) * width;
-        PcssTap tap = pcss_tap(light, first_layer, cube, directional, p, n, axis, p + t1 * d.x + t2 * d.y, bias);
+        PcssTap tap = pcss_tap(light, s, first_layer, cube, directional, p, n, axis, p + t1 * d.x + t2 * d.y, bias);
         sum += texture(sampler2DArrayShadow(shadow_atlas, shadow_linear), vec4(tap.atlas, tap.depth));
     }
     return sum / float(PCSS_FILTER_TAPS);
