@@ -40,8 +40,8 @@ struct PcssTap {
     float dist_scale;
 };
 
-PcssTap pcss_tap(Light light, ShadowLayer s, uint first_layer, bool cube, bool directional,
-                 vec3 p, vec3 n, vec3 axis, vec3 q, float bias) {
+PcssTap pcss_tap(Light light, ShadowLayer s, mat4 faces[6], uint first_layer, bool cube,
+                 bool directional, vec3 p, vec3 n, vec3 axis, vec3 q, float bias) {
     vec3 lp = light.position_range.xyz;
     // Onto the receiver's plane (through p, normal n) along the light's ray through q, so each
     // tap compares the plane's own depth there (receiver-plane depth); a grazing plane is
@@ -56,14 +56,20 @@ PcssTap pcss_tap(Light light, ShadowLayer s, uint first_layer, bool cube, bool d
         float t = abs(along) > 1e-12 ? dot(n, p - lp) / along : 1.0;
         q = lp + (q - lp) * clamp(t, 0.5, 2.0);
     }
-    // A 2D map's taps share the receiver's layer `s`; only a cube map's pick their own (a
-    // storage-buffer read per tap, which llvmpipe gathers lane by lane).
+    // A 2D map's taps share the receiver's layer `s`; a cube map's pick their own face
+    // among the six matrices read once per pixel (llvmpipe gathers a storage-buffer read
+    // lane by lane, so not once per tap). The faces share size and scale.
     uint layer = first_layer;
+    mat4 view_proj = s.view_proj;
     if (cube) {
-        layer += cube_face(q - lp);
-        s = shadow_layers[layer];
+        uint face = cube_face(q - lp);
+        layer += face;
+        view_proj = faces[0];
+        for (uint f = 1u; f < 6u; ++f) {
+            if (face == f) view_proj = faces[f];
+        }
     }
-    vec4 clip = s.view_proj * vec4(q, 1.0);
+    vec4 clip = view_proj * vec4(q, 1.0);
     float size = s.params.y;
     vec2 uv = clamp(clip.xy / clip.w * 0.5 + 0.5, vec2(0.5 / size), vec2(1.0 - 0.5 / size));
     PcssTap tap;
@@ -88,6 +94,10 @@ float pcss_visibility(Light light, vec3 p, vec3 n, ShadowLayer s, float texel, f
     vec3 t1 = normalize(cross(axis, abs(axis.y) < 0.9 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0)));
     vec3 t2 = cross(axis, t1);
     float rotation = pcss_rotation(gl_FragCoord.xy);
+    mat4 faces[6];
+    if (cube) {
+        for (uint f = 0u; f < 6u; ++f) faces[f] = shadow_layers[first_layer + f].view_proj;
+    }
 
     vec4 clip = s.view_proj * vec4(p, 1.0);
     float receiver_depth = clip.z / clip.w - bias;
@@ -110,7 +120,7 @@ float pcss_visibility(Light light, vec3 p, vec3 n, ShadowLayer s, float texel, f
     float blocker_sum = 0.0; // distance from the light, or the depth gap (orthographic)
     for (int k = 0; k < PCSS_BLOCKER_TAPS; ++k) {
         vec2 d = vogel_disc(k, PCSS_BLOCKER_TAPS, rotation) * search;
-        PcssTap tap = pcss_tap(light, s, first_layer, cube, directional, p, n, axis, p + t1 * d.x + t2 * d.y, bias);
+        PcssTap tap = pcss_tap(light, s, faces, first_layer, cube, directional, p, n, axis, p + t1 * d.x + t2 * d.y, bias);
         float stored = textureLod(sampler2DArray(shadow_atlas_depth, shadow_depth_nearest), tap.atlas, 0.0).r;
         if (stored < tap.depth) {
             blockers += 1.0;
@@ -129,7 +139,7 @@ float pcss_visibility(Light light, vec3 p, vec3 n, ShadowLayer s, float texel, f
     float sum = 0.0;
     for (int k = 0; k < PCSS_FILTER_TAPS; ++k) {
         vec2 d = vogel_disc(k, PCSS_FILTER_TAPS, rotation) * width;
-        PcssTap tap = pcss_tap(light, s, first_layer, cube, directional, p, n, axis, p + t1 * d.x + t2 * d.y, bias);
+        PcssTap tap = pcss_tap(light, s, faces, first_layer, cube, directional, p, n, axis, p + t1 * d.x + t2 * d.y, bias);
         sum += texture(sampler2DArrayShadow(shadow_atlas, shadow_linear), vec4(tap.atlas, tap.depth));
     }
     return sum / float(PCSS_FILTER_TAPS);
