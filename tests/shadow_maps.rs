@@ -273,3 +273,61 @@ fn per_light_shadow_bias_and_normal_offset() {
         "30 more texels of normal offset move the lookups: {offset} vs {default} px"
     );
 }
+
+/// PCF of a point light across a cube-map seam: a tap beyond its face's rim reads the face
+/// the receiver-plane point under it lies in, so a penumbra next to a seam is as wide as
+/// one inside a face (on the floor below the light the texel's footprint is the same on
+/// both sides of the seam). Clamped to the face, the taps past the seam repeat its edge
+/// texels and the penumbra is cut off there.
+#[test]
+fn pcf_crosses_cube_map_seams() {
+    // From high above (image x = world x): a light at height 5 over x = 0, whose -Y and +X
+    // faces meet on the floor at x = 5; a high slab whose shadow's outer edge falls at
+    // x = 2.45 * 5 / 2.5 = 4.9, just inside the seam, and a low one whose edge falls at
+    // x = -2 * 5 / 3.8 = -2.6, inside the -Y face.
+    let size = 128;
+    let mut s = empty(size, size, camera(Vec3::new(0.0, 14.0, 0.0), Vec3::ZERO));
+    let m = add_material(&mut s, lambert(0.7, 0.5));
+    add_object(
+        &mut s,
+        primitives::plane(Vec2::splat(16.0)),
+        Mat4::IDENTITY,
+        m,
+    );
+    for (from, to, y) in [(-2.0, -1.0, 1.2), (1.0, 2.45, 2.5)] {
+        add_object(
+            &mut s,
+            primitives::cube(),
+            Mat4::from_translation(Vec3::new((from + to) / 2.0, y, 0.0))
+                * Mat4::from_scale(Vec3::new(to - from, 0.2, 1.6)),
+            m,
+        );
+    }
+    let mut l = point(Vec3::new(0.0, 5.0, 0.0));
+    l.shadow = ShadowTechnique::Pcf;
+    l.pcf_kernel = 9;
+    l.shadow_map_size = 128;
+    s.lights.push(l);
+    let reference = senka::reference::render(&s);
+    let gpu = shadow_mask(&s, 0);
+    // Penumbra pixels (4..=250) of the centre row over world x in [from, to].
+    let row = size / 2;
+    let width = |from: f32, to: f32| {
+        (0..size)
+            .map(|x| (row * size + x) as usize)
+            .filter(|&i| {
+                reference.hits[i]
+                    .as_ref()
+                    .is_some_and(|h| h.object == 0 && h.position.x > from && h.position.x < to)
+            })
+            .filter(|&i| (5..=250).contains(&gpu.pixels[i][0]))
+            .count()
+    };
+    let (inside, seam) = (width(-3.6, -2.2), width(4.2, 5.6));
+    println!("pcf 9 penumbra: inside the -Y face {inside} px, at the seam {seam} px");
+    assert!(inside >= 6, "{inside} px");
+    assert!(
+        seam * 4 >= inside * 3,
+        "the penumbra at the seam ({seam} px) is cut short of the one inside the face ({inside} px)"
+    );
+}

@@ -35,6 +35,24 @@ vec2 receiver_plane_gradient(ShadowLayer s, vec3 p, vec3 n, vec3 ndc, float step
     return vec2(a.z * b.y - b.z * a.y, b.z * a.x - a.z * b.x) / det;
 }
 
+// The point q of the plane through p with normal n that the layer's matrix `vp` projects to
+// `ndc` (xy), in xyz; w 1, or 0 where the plane is edge-on to that ray. Two rows of the
+// projection (ndc.x clip.w = clip.x, the same for y) and the plane are three linear
+// equations in q, solved by Cramer's rule (no matrix inverse: wgpu's shaders have none).
+vec4 on_receiver_plane(mat4 vp, vec2 ndc, vec3 n, vec3 p) {
+    vec4 row0 = vec4(vp[0][0], vp[1][0], vp[2][0], vp[3][0]);
+    vec4 row1 = vec4(vp[0][1], vp[1][1], vp[2][1], vp[3][1]);
+    vec4 row3 = vec4(vp[0][3], vp[1][3], vp[2][3], vp[3][3]);
+    vec4 a = row0 - ndc.x * row3;
+    vec4 b = row1 - ndc.y * row3;
+    vec4 c = vec4(n, -dot(n, p));
+    vec3 bc = cross(b.xyz, c.xyz);
+    float det = dot(a.xyz, bc);
+    if (abs(det) < 1e-12) return vec4(0.0);
+    vec3 q = -(a.w * bc + b.w * cross(c.xyz, a.xyz) + c.w * cross(a.xyz, b.xyz)) / det;
+    return vec4(q, 1.0);
+}
+
 #include "pcss.glsl"
 
 // Visibility in [0, 1] of `light` at world point p with (unit) surface normal n.
@@ -80,17 +98,29 @@ float shadow_map_visibility(Light light, vec3 p, vec3 n) {
     }
     // PCF: the average of a kernel x kernel grid of bilinear compare taps, one texel apart,
     // each compared at the receiver plane's depth under it.
-    // Taps stay inside this light's part of the atlas (clamped half a texel from its rim), so
-    // at a cube-face seam the kernel repeats the face's edge texels instead of crossing over
-    // (pcss's taps cross: pcss.glsl).
+    // Taps stay inside this light's part of the atlas (clamped half a texel from its rim). A
+    // cube map's tap beyond its face's rim is the receiver-plane point under it, projected
+    // into the face it lies in, so the kernel crosses seams (as pcss's taps do, pcss.glsl);
+    // a 2D map's repeats its edge texels.
     int radius = int(light.shadow.z) / 2;
     vec2 gradient = receiver_plane_gradient(s, p, n, ndc, texel);
+    vec2 half_texel = vec2(0.5 / size);
     float sum = 0.0;
     for (int j = -radius; j <= radius; ++j) {
         for (int i = -radius; i <= radius; ++i) {
-            vec2 t = clamp(uv + vec2(i, j) / size, vec2(0.5 / size), vec2(1.0 - 0.5 / size));
+            vec2 t = uv + vec2(i, j) / size;
+            vec3 tap = vec3(clamp(t, half_texel, 1.0 - half_texel) * scale, float(layer));
             float tap_depth = max(depth + dot(gradient, vec2(i, j) * (2.0 / size)), 0.0);
-            sum += texture(sampler2DArrayShadow(shadow_atlas, shadow_linear), vec4(t * scale, float(layer), tap_depth));
+            if (cube && (any(lessThan(t, vec2(0.0))) || any(greaterThan(t, vec2(1.0))))) {
+                vec4 q = on_receiver_plane(s.view_proj, t * 2.0 - 1.0, n, p);
+                if (q.w > 0.0) {
+                    uint face = light.shadow.x + cube_face(q.xyz - light.position_range.xyz);
+                    vec4 c = shadow_layers[face].view_proj * vec4(q.xyz, 1.0);
+                    tap = vec3(clamp(c.xy / c.w * 0.5 + 0.5, half_texel, 1.0 - half_texel) * scale, float(face));
+                    tap_depth = max(c.z / c.w - bias, 0.0);
+                }
+            }
+            sum += texture(sampler2DArrayShadow(shadow_atlas, shadow_linear), vec4(tap, tap_depth));
         }
     }
     float taps = float((2 * radius + 1) * (2 * radius + 1));
