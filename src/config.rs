@@ -74,8 +74,10 @@ pub const MAX_PCSS_ANGULAR_RADIUS_DEG: f32 = 45.0;
 /// search only estimates the blockers' mean depth, so fewer taps than the filter suffice.
 pub const PCSS_BLOCKER_TAPS: u32 = 16;
 /// `pcss`: taps of the penumbra filter, each a bilinear of four depth tests. 32 keep the
-/// banding of a wide penumbra under the noise of the per-pixel rotation; cost grows with
-/// the count (measured in the report of issue 16).
+/// banding of a wide penumbra under the noise of the per-pixel rotation (mean error 0.03
+/// against the disc truth, tests/shadow_pcss.rs); with the search, a pcss light costs about
+/// twice a 5 x 5 pcf one on llvmpipe (assets/scenes/pcss.toml at 1280x720: 0.39 s a frame,
+/// 0.17-0.19 s with pcf 5).
 pub const PCSS_FILTER_TAPS: u32 = 32;
 /// `pcss` of a point or spot light: the blocker search covers blockers no nearer the
 /// light than this fraction of the receiver's distance (the search's "near plane", which
