@@ -50,6 +50,8 @@ fn post_field(cascades: u32, technique: ShadowTechnique) -> Scene {
     sun.shadow = technique;
     sun.shadow_map_size = 1024;
     sun.cascades.count = cascades;
+    // The sun's own size, for pcss.
+    sun.angular_radius_deg = 0.27;
     s.lights.push(sun);
     s
 }
@@ -62,12 +64,17 @@ fn floor_agreement(scene: &Scene) -> (Agreement, f64) {
     (a, overall)
 }
 
-// Measured on this scene: one 1024^2 map finds 43% (map) and 8% (pcf) of the shadowed
-// floor pixels; four cascades 100%, with no false shadow; the first cascade alone would
+// Measured on this scene: one 1024^2 map finds 43% (map), 8% (pcf) and 46% (pcss, the
+// sun's 0.27 degrees) of the shadowed floor pixels; four cascades 100%, with no false
+// shadow; the first cascade alone would
 // miss 8.6% of them (recall 0.914), so the later cascades are tested too.
 #[test]
 fn four_cascades_keep_the_thin_posts_shadows_one_map_loses() {
-    for technique in [ShadowTechnique::Map, ShadowTechnique::Pcf] {
+    for technique in [
+        ShadowTechnique::Map,
+        ShadowTechnique::Pcf,
+        ShadowTechnique::Pcss,
+    ] {
         let (one, one_overall) = floor_agreement(&post_field(1, technique));
         let (four, four_overall) = floor_agreement(&post_field(4, technique));
         println!("{technique:?}: one map {one:?}, overall {one_overall:.4}");

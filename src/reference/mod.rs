@@ -45,6 +45,7 @@ mod shade;
 mod tests;
 mod texture;
 mod transparency;
+mod visibility;
 mod world;
 
 use crate::config::REFERENCE_RAY_EPSILON;
@@ -83,7 +84,8 @@ pub struct Sample {
     pub color: Vec3,
     /// The opaque surface the ray hit.
     pub hit: Option<PixelHit>,
-    /// Hard visibility per light, in scene order: 1 lit, 0 shadowed, 1 for a miss.
+    /// Visibility per light, in scene order: 1 lit, 0 shadowed (a pcss light of size: the
+    /// unoccluded fraction of its disc), 1 for a miss.
     pub visibility: Vec<f32>,
 }
 
@@ -123,12 +125,14 @@ pub struct Frame {
     /// Linear intensity, MSAA-averaged, before tone mapping.
     pub color: Vec<Vec3>,
     /// Pixels where the GPU may legitimately differ (silhouettes, facets, cone, range
-    /// and terminator edges, shadow edges): compare only where this is false.
+    /// and terminator edges, shadow edges, a pcss light's penumbra): compare only where
+    /// this is false.
     pub discontinuity: Vec<bool>,
     /// The opaque surface the ray through each pixel centre hit.
     pub hits: Vec<Option<PixelHit>>,
-    /// `light_visibility[light][pixel]`: hard visibility at the pixel centre's hit, 1 lit,
-    /// 0 shadowed, 1 for misses and for lights without shadows. Evaluated wherever the
+    /// `light_visibility[light][pixel]`: visibility at the pixel centre's hit, 1 lit,
+    /// 0 shadowed (between: the disc fraction of a pcss light of size, `visibility.rs`),
+    /// 1 for misses and for lights without shadows. Evaluated wherever the
     /// ray hit, also where the light does not reach; look where `n_dot_l > 0`.
     pub light_visibility: Vec<Vec<f32>>,
 }
@@ -190,12 +194,14 @@ impl<'a> Reference<'a> {
                 let (fx, fy) = (x as f32, y as f32);
                 let hit = self.trace(Vec2::new(fx + 0.5, fy + 0.5), &mut centre);
                 let (mut color, mut disagree) = (centre.color, centre.fragile);
+                let mut penumbra = centre.penumbra;
                 if msaa4 {
                     color = Vec3::ZERO;
                     for [dx, dy] in MSAA4_POSITIONS {
                         self.trace(Vec2::new(fx + dx, fy + dy), &mut sub);
                         color += sub.color;
                         disagree |= sub.key != centre.key || sub.fragile;
+                        penumbra |= sub.penumbra;
                     }
                     color *= 0.25;
                 }
@@ -204,6 +210,7 @@ impl<'a> Reference<'a> {
                 row.visibility.extend_from_slice(&centre.visibility);
                 row.keys.extend_from_slice(&centre.key);
                 row.disagree.push(disagree);
+                row.penumbra.push(penumbra);
             }
             row
         });
@@ -216,8 +223,9 @@ impl<'a> Reference<'a> {
             hits: Vec::with_capacity(pixels),
             light_visibility: vec![Vec::with_capacity(pixels); lights],
         };
-        let (mut keys, mut disagree) = (
+        let (mut keys, mut disagree, mut penumbra) = (
             Vec::with_capacity(pixels * stride),
+            Vec::with_capacity(pixels),
             Vec::with_capacity(pixels),
         );
         for row in rows {
@@ -232,8 +240,10 @@ impl<'a> Reference<'a> {
             }
             keys.extend(row.keys);
             disagree.extend(row.disagree);
+            penumbra.extend(row.penumbra);
         }
         frame.discontinuity = mask::discontinuity(width, height, &keys, stride, &disagree);
+        mask::around(&mut frame.discontinuity, width, &penumbra);
         frame
     }
 }
@@ -262,6 +272,7 @@ struct Row {
     visibility: Vec<f32>,
     keys: Vec<u32>,
     disagree: Vec<bool>,
+    penumbra: Vec<bool>,
 }
 
 /// `f(y)` for every row, on all available cores; rows are handed out one at a time.
@@ -298,7 +309,8 @@ impl Frame {
         y as usize * self.width as usize + x as usize
     }
 
-    /// Hard visibility of `light` at pixel (x, y): 1 lit, 0 shadowed (1 for a miss).
+    /// Visibility of `light` at pixel (x, y): 1 lit, 0 shadowed, between in a pcss light's
+    /// penumbra (1 for a miss).
     pub fn visibility(&self, light: usize, x: u32, y: u32) -> f32 {
         self.light_visibility[light][self.index(x, y)]
     }
@@ -320,7 +332,7 @@ impl Frame {
             .collect()
     }
 
-    /// `--debug shadow-mask`: grey 255 where `light` is visible, 0 where shadowed.
+    /// `--debug shadow-mask`: grey round(255 * visibility) of `light`: 255 visible, 0 shadowed.
     pub fn debug_shadow_mask(&self, light: usize) -> Vec<[u8; 3]> {
         // Background (no surface) is 0, as on the GPU, whose debug target is cleared to 0.
         self.light_visibility[light]

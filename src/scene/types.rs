@@ -153,6 +153,11 @@ pub struct Light {
     /// Directional map/pcf/pcss: cascaded maps over the camera's view (`geometry::cascades`);
     /// one cascade is the single map fitted to the scene.
     pub cascades: crate::geometry::cascades::Split,
+    /// Point and spot: the light as a disc of this radius (world units, facing the shaded
+    /// point) for `pcss` and the reference's soft truth; shading still uses the centre.
+    pub radius: f32,
+    /// Directional: the angular radius of its disc (degrees) for `pcss`.
+    pub angular_radius_deg: f32,
 }
 
 impl Light {
@@ -172,6 +177,18 @@ impl Light {
                 lambda: crate::config::CASCADE_LAMBDA,
                 far: 0.0,
             },
+            radius: 0.0,
+            angular_radius_deg: 0.0,
+        }
+    }
+
+    /// The light's size for soft shadows: its disc's radius in world units (point, spot),
+    /// or the tangent of its angular radius (directional: the disc's radius one unit away).
+    /// 0 is a point source: `pcss` is then hard `map` exactly.
+    pub fn size(&self) -> f32 {
+        match self.kind {
+            LightKind::Directional { .. } => self.angular_radius_deg.to_radians().tan(),
+            LightKind::Point { .. } | LightKind::Spot { .. } => self.radius,
         }
     }
 

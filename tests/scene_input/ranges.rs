@@ -106,10 +106,23 @@ fn light_ranges_and_shadow_settings() {
         light("pcf_kernel = 0"),
         "scene.toml:6: light[0].pcf_kernel: must be an odd number of texels in 1..=63 (got 0)"
     );
-    assert_eq!(light("shadow = \"shadowmap\""), "scene.toml:6: light[0].shadow: unknown \"shadowmap\" (expected none, planar, map, pcf or volume)");
+    assert_eq!(light("shadow = \"shadowmap\""), "scene.toml:6: light[0].shadow: unknown \"shadowmap\" (expected none, planar, map, pcf, pcss or volume)");
     assert_eq!(
         light("range = 0"),
         "scene.toml:6: light[0].range: must be > 0 (got 0)"
+    );
+    // pcss's light sizes: a radius >= 0, an angular radius in [0, 45] degrees.
+    assert_eq!(
+        light("radius = -0.5"),
+        "scene.toml:6: light[0].radius: must be >= 0 (got -0.5)"
+    );
+    assert_eq!(
+        light("angular_radius_deg = 50"),
+        "scene.toml:6: light[0].angular_radius_deg: must be in [0, 45] degrees (got 50)"
+    );
+    assert_eq!(
+        light("angular_radius_deg = -1"),
+        "scene.toml:6: light[0].angular_radius_deg: must be in [0, 45] degrees (got -1)"
     );
     assert_eq!(
         error(&with_camera(
