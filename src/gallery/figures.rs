@@ -3,6 +3,7 @@
 //! caption names, at the surface point the pixel's centre ray hits: not through
 //! `senka::lighting`, which the renderer itself uses.
 
+mod beyond;
 mod shadows;
 mod transparency;
 
@@ -12,6 +13,7 @@ use crate::scene::{
     Brdf, Camera, Encoding, Light, LightKind, Material, Object, RenderSettings, Scene, Shading,
     Tonemap,
 };
+use beyond::{cascades, soft_shadows};
 use glam::{Mat4, Vec2, Vec3};
 use shadows::{planar_shadows, shadow_maps, shadow_volumes, shadows_against_rays};
 use std::sync::Arc;
@@ -37,6 +39,8 @@ pub fn figures(width: u32) -> Vec<Figure> {
         shadow_volumes(w, h),
         transparency(w, h),
         shadows_against_rays(w, h),
+        soft_shadows(w, h),
+        cascades(w, h),
     ]
 }
 
