@@ -167,6 +167,19 @@ pub const MAX_CASCADES: u32 = 4;
 /// leaves no seam; a tenth keeps most of each map at its own resolution.
 pub const CASCADE_BLEND_BAND: f32 = 0.1;
 
+/// The costly parts of a shadow-map lookup, as bits of a step's `VARIANT_MAP_FEATURES`
+/// (shaders-glsl/include/variant.glsl): a pipeline compiles in only those its lights use,
+/// since llvmpipe runs every branch it keeps for every pixel, taken or not. Measured on
+/// assets/scenes/shadow_maps.toml (map, pcf and a pcf cube map at 800x600), lighting with
+/// all three kept took 3-4x as long as with none; its cube map still needs the seams, which
+/// cost it 1.8x (lighting 380 ms against 210 ms without them, 175 ms before seams and pcss).
+/// Some light is `pcss` (include/pcss.glsl).
+pub const MAP_PCSS: u32 = 1;
+/// Some directional light has more than one cascade (geometry/cascades.rs).
+pub const MAP_CASCADES: u32 = 2;
+/// Some pcf or pcss light reads a cube map, whose kernel crosses face seams.
+pub const MAP_CUBE_SEAMS: u32 = 4;
+
 /// The split scheme's default lambda (`cascade_lambda`): mostly logarithmic (texels spread
 /// like perspective spreads pixels), a quarter uniform so the far slices are not too thin.
 pub const CASCADE_LAMBDA: f32 = 0.75;
@@ -228,6 +241,9 @@ pub fn glsl_macros() -> Vec<(&'static str, String)> {
             f(SHADOW_MAP_NORMAL_OFFSET_TEXELS),
         ),
         ("CASCADE_BLEND_BAND", f(CASCADE_BLEND_BAND)),
+        ("MAP_PCSS", u(MAP_PCSS)),
+        ("MAP_CASCADES", u(MAP_CASCADES)),
+        ("MAP_CUBE_SEAMS", u(MAP_CUBE_SEAMS)),
         // Plain integers: they bound loops.
         ("PCSS_BLOCKER_TAPS", PCSS_BLOCKER_TAPS.to_string()),
         ("PCSS_FILTER_TAPS", PCSS_FILTER_TAPS.to_string()),

@@ -91,7 +91,7 @@ float layer_visibility(Light light, uint first_layer, vec3 p, vec3 n) {
     // with: the receiver compares as if that much nearer the light.
     float bias = uintBitsToFloat(light.shadow.w);
     float depth = max(ndc.z - bias, 0.0);
-    if (light.info.y == SHADOW_PCSS) return pcss_visibility(light, p, n, s, first_layer, texel, bias);
+    if (variant_map(MAP_PCSS) && light.info.y == SHADOW_PCSS) return pcss_visibility(light, p, n, s, first_layer, texel, bias);
     float scale = s.params.x;
     float size = s.params.y;
     if (light.info.y == SHADOW_MAP) {
@@ -112,7 +112,7 @@ float layer_visibility(Light light, uint first_layer, vec3 p, vec3 n) {
             vec2 t = uv + vec2(i, j) / size;
             vec3 tap = vec3(clamp(t, half_texel, 1.0 - half_texel) * scale, float(layer));
             float tap_depth = max(depth + dot(gradient, vec2(i, j) * (2.0 / size)), 0.0);
-            if (cube && (any(lessThan(t, vec2(0.0))) || any(greaterThan(t, vec2(1.0))))) {
+            if (variant_map(MAP_CUBE_SEAMS) && cube && (any(lessThan(t, vec2(0.0))) || any(greaterThan(t, vec2(1.0))))) {
                 vec4 q = on_receiver_plane(s.view_proj, t * 2.0 - 1.0, n, p);
                 if (q.w > 0.0) {
                     uint face = light.shadow.x + cube_face(q.xyz - light.position_range.xyz);
@@ -149,7 +149,7 @@ vec3 cascade_colour(Light light, vec3 p) {
 // resolution leaves no seam. Beyond the last cascade nothing was rendered: lit.
 float shadow_map_visibility(Light light, vec3 p, vec3 n) {
     uint count = light.shadow.y;
-    if (light.info.x != LIGHT_DIRECTIONAL || count == 1u) {
+    if (!variant_map(MAP_CASCADES) || light.info.x != LIGHT_DIRECTIONAL || count == 1u) {
         return layer_visibility(light, light.shadow.x, p, n);
     }
     for (uint i = 0u; i < count; ++i) {

@@ -15,6 +15,12 @@ layout(constant_id = 5) const bool VARIANT_ATTENUATION = true; // some light att
 layout(constant_id = 9) const bool VARIANT_RANGE = true; // some light has a range
 layout(constant_id = 10) const uint VARIANT_LIGHT_COUNT = 0u; // lights per step; 0: pc.light_count
 layout(constant_id = 11) const bool VARIANT_TWO_SIDED = true; // some surface is two-sided
+// The costly parts of the shadow-map lookup some light uses (bits MAP_*, src/config.rs).
+layout(constant_id = 12) const uint VARIANT_MAP_FEATURES = MAP_PCSS | MAP_CASCADES | MAP_CUBE_SEAMS;
+
+bool variant_map(uint feature) {
+    return (VARIANT_MAP_FEATURES & feature) != 0u;
+}
 
 bool variant_has_kind(uint kind) {
     return (VARIANT_LIGHT_KINDS & (1u << kind)) != 0u;

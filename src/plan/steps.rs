@@ -28,6 +28,29 @@ pub struct LightSet {
     pub shadow_maps: bool,
     /// Some light has shadows of any technique.
     pub shadows: bool,
+    /// The `config::MAP_*` parts of the shadow-map lookup its lights use.
+    pub map_features: u32,
+}
+
+/// Which costly parts of the shadow-map lookup (`config::MAP_*`) light `l` needs.
+fn map_features(l: &super::gpu_layout::GpuLight) -> u32 {
+    use crate::codes::{LightKindName, ShadowTechnique as T};
+    let technique = l.info[1];
+    let pcss = technique == T::Pcss.gpu_code();
+    let filtered = pcss || technique == T::Pcf.gpu_code();
+    let layers = l.shadow[1];
+    let cascaded = l.info[0] == LightKindName::Directional.gpu_code() && layers > 1;
+    let mut f = 0;
+    if pcss {
+        f |= crate::config::MAP_PCSS;
+    }
+    if cascaded {
+        f |= crate::config::MAP_CASCADES;
+    }
+    if filtered && layers == 6 {
+        f |= crate::config::MAP_CUBE_SEAMS;
+    }
+    f
 }
 
 impl LightSet {
@@ -54,6 +77,7 @@ impl LightSet {
             shadows: lights
                 .iter()
                 .any(|l| technique(l.info) != ShadowTechnique::None.gpu_code()),
+            map_features: lights.iter().fold(0, |f, l| f | map_features(l)),
         }
     }
 

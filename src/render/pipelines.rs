@@ -67,6 +67,8 @@ pub struct Variant {
     pub two_sided: bool,
     /// Some surface has a kd texture, whose texel is known per pixel only.
     pub textured: bool,
+    /// `LightSet::map_features`: the parts of the shadow-map lookup compiled in.
+    pub map_features: u32,
     pub output: OutputVariant,
 }
 
@@ -81,6 +83,7 @@ impl Variant {
             range: false,
             shadow_maps: false,
             shadows: false,
+            map_features: 0,
         };
         let s = lights.unwrap_or(&none);
         Variant {
@@ -88,6 +91,7 @@ impl Variant {
             shadings: groups.iter().fold(0, |m, g| m | 1 << g.shading.gpu_code()),
             two_sided: groups.iter().any(|g| g.two_sided),
             textured: groups.iter().any(|g| g.textured),
+            map_features: s.map_features,
             kinds: s.kinds,
             attenuation: s.attenuation,
             range: s.range,
@@ -124,9 +128,10 @@ impl Variant {
     }
 
     /// The constants of variant.glsl and output.glsl, in constant_id order.
-    fn constants(&self) -> [u32; 12] {
+    fn constants(&self) -> [u32; 13] {
         let flags = [self.shadow_maps, self.shadows, self.attenuation].map(u32::from);
-        let mut c = self.output.constants();
+        let mut c = [0; 13];
+        c[..12].copy_from_slice(&self.output.constants());
         c[..6].copy_from_slice(&[
             self.brdfs,
             self.shadings,
@@ -138,6 +143,7 @@ impl Variant {
         c[9] = self.range as u32;
         c[10] = self.count;
         c[11] = self.two_sided as u32;
+        c[12] = self.map_features;
         c
     }
 }
