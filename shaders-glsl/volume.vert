@@ -2,7 +2,11 @@
 // D3: shadow-volume vertices. w = 1 vertices lie on the caster and go through the scene's
 // own position function (so caps tie exactly with the surfaces they start on) and are then
 // biased away from the camera so that tie counts as depth fail. w = 0 vertices are the same
-// points extruded to infinity: the homogeneous direction away from the light.
+// points extruded away from the light: to the frame's far plane dot(n, x) = h where the
+// light has one (src/geometry/volume/extrusion.rs: point x = L + t (p - L), t = (h - n.L) /
+// n.(p - L); directional x = p + t d, t = (h - n.p) / n.d), else to infinity, the
+// homogeneous direction away from the light.
+#define VOLUME_PUSH
 #include "scene.glsl"
 #include "position.glsl"
 
@@ -15,8 +19,16 @@ void main() {
     Light light = lights[pc.first_light];
     vec4 world = object_to_world(o.model, a_position.xyz);
     if (a_position.w == 0.0) {
-        vec3 away = light.info.x == LIGHT_DIRECTIONAL ? light.direction_cos_cutoff.xyz : world.xyz - light.position_range.xyz;
-        gl_Position = world_to_clip(vec4(away, 0.0));
+        bool directional = light.info.x == LIGHT_DIRECTIONAL;
+        vec3 away = directional ? light.direction_cos_cutoff.xyz : world.xyz - light.position_range.xyz;
+        if (pc.volume_bounded != 0u) {
+            vec3 from = directional ? world.xyz : light.position_range.xyz;
+            vec3 n = pc.volume_far_plane.xyz;
+            float t = (pc.volume_far_plane.w - dot(n, from)) / dot(n, away);
+            gl_Position = world_to_clip(vec4(from + t * away, 1.0));
+        } else {
+            gl_Position = world_to_clip(vec4(away, 0.0));
+        }
     } else {
         gl_Position = world_to_clip(world);
         gl_Position.z += VOLUME_CAP_DEPTH_BIAS * gl_Position.w;

@@ -25,6 +25,19 @@ pub const INFINITE_PROJECTION_EPSILON: f32 = 1.0 / (1u32 << 20) as f32;
 /// rounding difference of a re-wound triangle, far smaller than any real gap.
 pub const VOLUME_CAP_DEPTH_BIAS: f32 = 8.0 / (1u32 << 24) as f32;
 
+/// D3 bounded extrusion (`geometry/volume/extrusion.rs`): the far plane lies this far
+/// (relative to the receivers' bounding-box diagonal) beyond the farthest receiver, so no
+/// rounding of the shader's world positions or of depth can put a far cap in front of a
+/// receiver: at 1% of a 17-unit scene that is 0.17 units, hundreds of depth steps even 50
+/// units from a 0.05 near plane, and the walls grow only 1% longer.
+pub const VOLUME_FAR_PLANE_MARGIN: f32 = 0.01;
+/// D3 bounded extrusion: a light whose shortest bounded extrusion is longer than this many
+/// receiver diagonals keeps the infinite one. Such walls (rays nearly parallel to every
+/// candidate plane) cover as much of the screen as infinite ones, and far vertices 2^8
+/// diagonals out keep under 2^-15 of a diagonal of f32 precision, short of what the
+/// margin above allows for.
+pub const VOLUME_MAX_BOUNDED_EXTRUSION: f32 = 256.0;
+
 /// Stencil bits are shared: the low bits hold shadow-volume counts (INCREMENT/
 /// DECREMENT_AND_WRAP only wrap correctly in the low bits), the high bits are owned
 /// by planar receivers and mirrors.

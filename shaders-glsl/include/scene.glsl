@@ -85,6 +85,11 @@ layout(push_constant) uniform Push {
     uint first_light;
     uint light_count;
     uint sorted_triangles;
+#ifdef VOLUME_PUSH
+    // volume.vert only (src/plan/gpu_layout.rs `VolumePush`): D3's far plane (n, h).
+    uint volume_bounded;
+    vec4 volume_far_plane;
+#endif
 } pc;
 
 // The mesh triangle of a draw's primitive `p`: the same, unless the draw's triangles were

@@ -107,14 +107,18 @@
 //! caps collapse to that point and the second triangle of every wall quad is empty:
 //! for directional lights `extract` emits no far caps and one triangle `(v, u, u∞)` per
 //! wall. This relies on the vertex shader mapping every w = 0 vertex to exactly
-//! `(light_travel_direction, 0)`.
+//! `(light_travel_direction, 0)`. Extruded to a finite plane instead (`extrusion.rs`,
+//! `extract_as` with `bounded`), the far vertices are apart again and a directional
+//! volume has whole quads and far caps like a point light's.
 
 use super::adjacency::{Adjacency, EdgeKind, EdgeStats};
 use super::{Aabb, Mesh};
 use glam::Vec3;
 use std::sync::{Mutex, TryLockError};
 
+mod extrusion;
 mod zpass;
+pub use extrusion::{extrude, far_plane, volume_misses_views};
 pub use zpass::camera_may_be_in_volume;
 
 #[cfg(test)]
@@ -149,6 +153,24 @@ impl std::fmt::Display for VolumeRule {
             VolumeRule::Mixed => "mixed",
         })
     }
+}
+
+/// How [`VolumeMesh::extract_as`] builds a volume's far end.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Extrusion {
+    /// The far vertices lie on a finite plane (`extrusion.rs`), not at infinity.
+    pub bounded: bool,
+    /// Far caps are drawn. Depth-pass counting can leave them out where no segment from
+    /// the near plane to a receiver can reach them (`plan/volumes.rs`).
+    pub far_caps: bool,
+}
+
+impl Extrusion {
+    /// The classic volume: to infinity, with far caps (empty for a directional light).
+    pub const INFINITE: Extrusion = Extrusion {
+        bounded: false,
+        far_caps: true,
+    };
 }
 
 /// What one [`VolumeMesh::extract`] call produced.
@@ -363,8 +385,18 @@ impl VolumeMesh {
     }
 
     /// Writes the volume for `light` (object space) into `out` as a triangle list
-    /// (`out` is cleared first; its capacity is reused).
+    /// (`out` is cleared first; its capacity is reused), extruded to infinity.
     pub fn extract(&self, light: VolumeLight, out: &mut Vec<u32>) -> ExtractStats {
+        self.extract_as(light, Extrusion::INFINITE, out)
+    }
+
+    /// [`Self::extract`] for the extrusion `how` (`extrusion.rs`).
+    pub fn extract_as(
+        &self,
+        light: VolumeLight,
+        how: Extrusion,
+        out: &mut Vec<u32>,
+    ) -> ExtractStats {
         let mut own;
         let mut guard = match self.scratch.try_lock() {
             Ok(g) => Some(g),
@@ -379,7 +411,10 @@ impl VolumeMesh {
             }
         };
         self.classify(light, facing);
-        self.emit(facing, matches!(light, VolumeLight::Point(_)), out)
+        // A bounded directional volume's far vertices differ (they no longer meet in one
+        // point at infinity), so it needs whole wall quads and far caps like a point light's.
+        let quads = how.bounded || matches!(light, VolumeLight::Point(_));
+        self.emit(facing, quads, quads && how.far_caps, out)
     }
 
     /// `facing[t]` = f(t) of the module documentation: +1 facing the light and taking
@@ -422,7 +457,8 @@ impl VolumeMesh {
         }
     }
 
-    fn emit(&self, facing: &[i8], point: bool, out: &mut Vec<u32>) -> ExtractStats {
+    /// `point`: whole wall quads (far vertices apart); `far`: far caps too.
+    fn emit(&self, facing: &[i8], point: bool, far: bool, out: &mut Vec<u32>) -> ExtractStats {
         out.clear();
         let n = self.welded;
         let mut stats = ExtractStats::default();
@@ -430,11 +466,11 @@ impl VolumeMesh {
         // Caps. Written for every triangle and dropped again for those that do not take
         // part: under the closed rule about half the triangles do, in no predictable
         // order, and a branch per triangle would mispredict on every other one.
-        let per = if point { 6 } else { 3 };
+        let per = if far { 6 } else { 3 };
         for (tri, &f) in self.tris.iter().zip(facing) {
             let [a, b, c] = *tri;
             let (b, c) = if f > 0 { (b, c) } else { (c, b) };
-            if point {
+            if far {
                 out.extend_from_slice(&[a, b, c, a + n, c + n, b + n]);
             } else {
                 out.extend_from_slice(&[a, b, c]);

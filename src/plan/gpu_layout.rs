@@ -107,6 +107,18 @@ pub struct Push {
     pub sorted_triangles: u32,
 }
 
+/// volume.vert's `Push` block (D3): `Push`, then the far plane its w = 0 vertices go to
+/// (`geometry/volume/extrusion.rs`), unless `bounded` is 0 and they go to infinity.
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable, Debug, Default, PartialEq)]
+pub struct VolumePush {
+    pub push: Push,
+    pub bounded: u32,
+    /// `(n, h)`: the plane `dot(n, x) = h` in world space.
+    pub far_plane: [f32; 4],
+}
+
+const _: () = assert!(std::mem::size_of::<VolumePush>() == 32);
 const _: () = assert!(std::mem::size_of::<GpuLight>() == 96);
 const _: () = assert!(std::mem::size_of::<GpuMaterial>() == 112);
 const _: () = assert!(std::mem::size_of::<GpuObject>() == 160);

@@ -20,6 +20,7 @@ mod tests;
 pub use crate::codes::DebugView;
 pub use gpu_layout::{
     GpuDraw, GpuFrame, GpuLight, GpuMaterial, GpuObject, GpuShadowLayer, GpuView, Push,
+    VolumePush,
 };
 pub use mirror::MirrorDraws;
 pub use packet::{
@@ -30,7 +31,7 @@ pub use planar::{PlanarLightDraws, PlanarReceiver};
 pub use scene_data::{Placement, SceneData, VolumeGeometry, FLOATS_PER_VERTEX};
 pub use steps::{FramePlan, LightSet, Step, StepName, Surfaces};
 pub use transparency::{SortedTriangles, TransparentBlend, TransparentDraw};
-pub use volumes::{light_screen_bounds, VolumeDraw, VolumeLightDraws};
+pub use volumes::{light_screen_bounds, set_infinite_extrusion, VolumeDraw, VolumeLightDraws};
 
 use crate::scene::{Scene, ShadowTechnique};
 use crate::Result;

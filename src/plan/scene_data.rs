@@ -132,7 +132,8 @@ impl SceneData {
 }
 
 /// D3's per-mesh data: every mesh's welded volume mesh (adjacency built once) and their
-/// homogeneous vertices (w = 1 on the mesh, w = 0 at infinity) packed into one list.
+/// homogeneous vertices (w = 1 on the mesh, w = 0 extruded away from the light: to infinity
+/// or to the light's far plane, `geometry/volume/extrusion.rs`) packed into one list.
 pub struct VolumeGeometry {
     /// Per mesh of `SceneData::meshes`: its volume mesh and its first vertex in `vertices`.
     pub meshes: Vec<(VolumeMesh, i32)>,

@@ -1,14 +1,31 @@
 //! The CPU half of D3, per frame: for every volume light and every caster, the volume's
 //! triangle list, extracted from the caster's welded mesh (`geometry::volume`) in the
 //! caster's object space, appended to one index list that a backend uploads as it is.
+//! Volumes end on a far plane just beyond the receivers where the light allows it
+//! (`geometry/volume/extrusion.rs`), and casters whose volume no view can see are skipped.
 
 use super::mirror::MirrorDraws;
 use super::scene_data::{SceneData, VolumeGeometry};
 use crate::geometry::planar::reflect_point;
-use crate::geometry::volume::{camera_may_be_in_volume, VolumeLight};
+use crate::geometry::planar::reflection_matrix;
+use crate::geometry::volume::{
+    camera_may_be_in_volume, far_plane, volume_misses_views, Extrusion, VolumeLight,
+};
+use crate::geometry::Aabb;
 use crate::scene::{Light, LightKind, Scene, Shading, ShadowTechnique, VolumeMethod};
-use glam::{Mat4, Vec2, Vec3};
+use glam::{Mat4, Vec2, Vec3, Vec4};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
+
+/// Debug switch: every volume goes to infinity (the classic D3 volume), which the bounded
+/// extrusion must match count for count (tests/volume_extrusion.rs compares the two).
+/// Process-wide, so a test that sets it runs alone in its binary.
+static INFINITE_EXTRUSION: AtomicBool = AtomicBool::new(false);
+
+/// Sets the debug switch [`INFINITE_EXTRUSION`] for the frames extracted from now on.
+pub fn set_infinite_extrusion(infinite: bool) {
+    INFINITE_EXTRUSION.store(infinite, Ordering::Relaxed);
+}
 
 /// One caster's volume for one light: a range of `FramePacket::volume_indices`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -33,6 +50,10 @@ pub struct VolumeLightDraws {
     /// The light's screen bounds (x, y, width, height) in the camera's view when it has a
     /// `range`: its stencil clear, volumes and lighting there are scissored to them.
     pub scissor: Option<[u32; 4]>,
+    /// The far plane `(n, h)` the volumes end on (`dot(n, x) = h`), or `None`: at infinity.
+    pub far_plane: Option<Vec4>,
+    /// Casters left out because no view that draws volumes can see their volume.
+    pub culled_casters: usize,
     pub silhouette_edges: usize,
     pub volume_triangles: usize,
     pub baseline_triangles: usize,
@@ -53,6 +74,16 @@ pub fn extract(
     indices.clear();
     let mut kept = 0;
     let caster_bounds = scene.caster_bounds();
+    let scene_bounds = scene.bounds();
+    // Every view the volumes are drawn in: the camera's and each mirror's reflected one.
+    let camera_view_proj = scene.camera.view_projection(scene.aspect());
+    let view_projs: Vec<Mat4> = std::iter::once(camera_view_proj)
+        .chain(
+            mirrors
+                .iter()
+                .map(|m| camera_view_proj * reflection_matrix(m.plane)),
+        )
+        .collect();
     // Depth-pass counting is exact only where no near plane the volumes are seen through
     // (the camera's, and its reflection in each mirror) can cut one open.
     let camera_near = near_plane_corners(scene);
@@ -81,17 +112,39 @@ pub fn extract(
                 VolumeLight::Point(position)
             }
         };
+        let depth_pass = match scene.render.shadow_volume_method {
+            VolumeMethod::ZPass => true,
+            VolumeMethod::ZFail => false,
+            VolumeMethod::Auto => near_planes
+                .iter()
+                .all(|&near| !camera_may_be_in_volume(near, world_light, caster_bounds)),
+        };
+        let plane = match INFINITE_EXTRUSION.load(Ordering::Relaxed) {
+            true => None,
+            false => far_plane(world_light, caster_bounds, reach(scene, light, scene_bounds)),
+        };
+        // Depth-pass counts the surfaces between the near plane and the visible point. A
+        // far cap at infinity is never between them; one on the far plane only where a
+        // near-plane corner lies beyond it (the near rectangles are convex and every
+        // receiver is on the light's side, so otherwise no such segment reaches the plane).
+        let far_caps = !depth_pass
+            || plane.is_some_and(|p| {
+                near_planes
+                    .iter()
+                    .flatten()
+                    .any(|c| p.truncate().dot(*c) >= p.w)
+            });
+        let how = Extrusion {
+            bounded: plane.is_some(),
+            far_caps,
+        };
         let mut lv = VolumeLightDraws {
             scene_light: li,
             draws,
-            depth_pass: match scene.render.shadow_volume_method {
-                VolumeMethod::ZPass => true,
-                VolumeMethod::ZFail => false,
-                VolumeMethod::Auto => near_planes
-                    .iter()
-                    .all(|&near| !camera_may_be_in_volume(near, world_light, caster_bounds)),
-            },
+            depth_pass,
             scissor: light_screen_bounds(scene, light),
+            far_plane: plane,
+            culled_casters: 0,
             silhouette_edges: 0,
             volume_triangles: 0,
             baseline_triangles: 0,
@@ -104,6 +157,11 @@ pub fn extract(
             .filter(|(_, o)| o.casts_shadows)
         {
             let (vm, base) = &geometry.meshes[data.placements[oi].mesh];
+            let bounds = vm.bounds().transformed(&o.model);
+            if volume_misses_views(&view_projs, world_light, bounds, plane) {
+                lv.culled_casters += 1;
+                continue;
+            }
             // The light in the caster's object space: volumes are built there and placed
             // by the same model matrix as the caster itself.
             let inverse = o.model.inverse();
@@ -113,7 +171,7 @@ pub fn extract(
                     VolumeLight::Directional(inverse.transform_vector3(d))
                 }
             };
-            let stats = vm.extract(local, scratch);
+            let stats = vm.extract_as(local, how, scratch);
             lv.silhouette_edges += stats.silhouette_edges;
             lv.volume_triangles += stats.volume_triangles;
             lv.baseline_triangles += vm.baseline_triangles();
@@ -134,6 +192,27 @@ pub fn extract(
         kept += 1;
     }
     lights.truncate(kept);
+}
+
+/// The bounds of the surfaces whose counts `light`'s lighting reads: the scene's, cut to
+/// the box around a `range` where every object is Phong-shaded (flat and Gouraud evaluate
+/// the range at centroids and vertices, so their light reaches beyond the sphere).
+fn reach(scene: &Scene, light: &Light, scene_bounds: Aabb) -> Aabb {
+    match (light.position(), light.range) {
+        (Some(centre), Some(range))
+            if scene.objects.iter().all(|o| scene.shading_of(o) == Shading::Phong) =>
+        {
+            let cut = Aabb {
+                min: scene_bounds.min.max(centre - range),
+                max: scene_bounds.max.min(centre + range),
+            };
+            match cut.min.cmple(cut.max).all() {
+                true => cut,
+                false => Aabb::EMPTY,
+            }
+        }
+        _ => scene_bounds,
+    }
 }
 
 /// Pixels a light with a `range` can reach: the screen rectangle of its sphere's bounding

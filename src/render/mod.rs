@@ -357,6 +357,14 @@ fn frame_counts(scene: &Scene, packet: &FramePacket) -> Vec<(String, u64)> {
             format!("light {l}: depth-pass counting"),
             lv.depth_pass as u64,
         ));
+        counts.push((
+            format!("light {l}: bounded extrusion"),
+            lv.far_plane.is_some() as u64,
+        ));
+        counts.push((
+            format!("light {l}: culled casters"),
+            lv.culled_casters as u64,
+        ));
         let area = lv.scissor.map_or(full, |[_, _, w, h]| w as u64 * h as u64);
         counts.push((format!("light {l}: stencil pixels (scissor)"), area));
     }

@@ -5,10 +5,11 @@
 //! the planar and mirror bits too), then draw every caster's volume with depth test LESS,
 //! no depth or colour writes, cull none, and the two-sided stencil ops of
 //! `PipelineDesc::stencil_volume_depth_fail` (or depth-pass where `auto` proved it exact).
-//! The light's own lighting step follows with stencil EQUAL 0 (`lighting.rs`).
+//! The light's own lighting step follows with stencil EQUAL 0 (`lighting.rs`). The far
+//! vertices go to the light's far plane where it has one (`geometry/volume/extrusion.rs`).
 
 use super::{begin_over_scene, clear_counts, DrawRecords};
-use crate::plan::{FrontFace, Push, VolumeLightDraws};
+use crate::plan::{FrontFace, Push, VolumeLightDraws, VolumePush};
 use crate::render::pipelines::Fixed;
 use crate::vk::{Buffer, Cmd, Image};
 
@@ -50,12 +51,17 @@ pub fn record(
         &pipelines.volume_depth_fail
     };
     cmd.bind_pipeline(pipeline);
+    let far_plane = volumes.light.far_plane;
     cmd.push(
         pipeline,
-        &Push {
-            first_light: volumes.gpu_light,
-            light_count: 1,
-            ..Push::default()
+        &VolumePush {
+            push: Push {
+                first_light: volumes.gpu_light,
+                light_count: 1,
+                ..Push::default()
+            },
+            bounded: far_plane.is_some() as u32,
+            far_plane: far_plane.unwrap_or_default().to_array(),
         },
     );
     cmd.bind_vertex_buffer(volumes.vertices);
