@@ -19,8 +19,7 @@ mod tests;
 
 pub use crate::codes::DebugView;
 pub use gpu_layout::{
-    GpuDraw, GpuFrame, GpuLight, GpuMaterial, GpuObject, GpuShadowLayer, GpuView, Push,
-    VolumePush,
+    GpuDraw, GpuFrame, GpuLight, GpuMaterial, GpuObject, GpuShadowLayer, GpuView, Push, VolumePush,
 };
 pub use mirror::MirrorDraws;
 pub use packet::{

@@ -121,7 +121,11 @@ pub fn extract(
         };
         let plane = match INFINITE_EXTRUSION.load(Ordering::Relaxed) {
             true => None,
-            false => far_plane(world_light, caster_bounds, reach(scene, light, scene_bounds)),
+            false => far_plane(
+                world_light,
+                caster_bounds,
+                reach(scene, light, scene_bounds),
+            ),
         };
         // Depth-pass counts the surfaces between the near plane and the visible point. A
         // far cap at infinity is never between them; one on the far plane only where a
@@ -200,7 +204,10 @@ pub fn extract(
 fn reach(scene: &Scene, light: &Light, scene_bounds: Aabb) -> Aabb {
     match (light.position(), light.range) {
         (Some(centre), Some(range))
-            if scene.objects.iter().all(|o| scene.shading_of(o) == Shading::Phong) =>
+            if scene
+                .objects
+                .iter()
+                .all(|o| scene.shading_of(o) == Shading::Phong) =>
         {
             let cut = Aabb {
                 min: scene_bounds.min.max(centre - range),

@@ -26,7 +26,10 @@ fn check(light: VolumeLight, casters: Aabb, receivers: Aabb, plane: Vec4) {
     assert!((n.length() - 1.0).abs() < 1e-5, "unit normal {n}");
     let margin = VOLUME_FAR_PLANE_MARGIN * receivers.diagonal();
     for r in receivers.corners() {
-        assert!(n.dot(r) <= h - 0.99 * margin, "receiver {r} not before {plane}");
+        assert!(
+            n.dot(r) <= h - 0.99 * margin,
+            "receiver {r} not before {plane}"
+        );
     }
     for c in casters.corners() {
         let x = extrude(light, c, plane).expect("every caster corner runs toward the plane");
@@ -54,7 +57,12 @@ fn a_point_light_above_the_scene_ends_its_volumes_just_under_the_floor() {
 
 #[test]
 fn a_directional_light_is_always_bounded_in_a_bounded_scene() {
-    for d in [Vec3::NEG_Y, Vec3::new(1.0, -1.0, 0.3), Vec3::new(1.0, -0.05, 0.0), Vec3::X] {
+    for d in [
+        Vec3::NEG_Y,
+        Vec3::new(1.0, -1.0, 0.3),
+        Vec3::new(1.0, -0.05, 0.0),
+        Vec3::X,
+    ] {
         let light = VolumeLight::Directional(d);
         let plane = far_plane(light, caster(), floor()).expect("bounded");
         check(light, caster(), floor(), plane);
@@ -65,7 +73,11 @@ fn a_directional_light_is_always_bounded_in_a_bounded_scene() {
 fn a_point_light_among_the_casters_keeps_the_infinite_extrusion() {
     // Inside the casters' bounds, and on their boundary: volumes leave in every direction.
     for l in [Vec3::new(0.0, 0.7, 0.0), Vec3::new(1.0, 0.7, 0.0)] {
-        assert_eq!(far_plane(VolumeLight::Point(l), caster(), floor()), None, "{l}");
+        assert_eq!(
+            far_plane(VolumeLight::Point(l), caster(), floor()),
+            None,
+            "{l}"
+        );
     }
     // Beside them, inside the receivers' bounds: bounded.
     let beside = VolumeLight::Point(Vec3::new(3.0, 0.7, 0.0));
@@ -157,7 +169,13 @@ fn a_volume_no_view_can_see_is_culled() {
     let under = VolumeLight::Point(Vec3::new(0.0, 14.0, 0.0));
     assert!(!volume_misses_views(&[view_proj], under, above, None));
     // A second view (a mirror's) that sees it keeps it.
-    let other = crate::scene::Camera::looking_at(Vec3::new(-40.0, 2.0, 8.0), Vec3::new(-40.0, 0.0, 0.0))
-        .view_projection(16.0 / 9.0);
-    assert!(!volume_misses_views(&[view_proj, other], light, aside, None));
+    let other =
+        crate::scene::Camera::looking_at(Vec3::new(-40.0, 2.0, 8.0), Vec3::new(-40.0, 0.0, 0.0))
+            .view_projection(16.0 / 9.0);
+    assert!(!volume_misses_views(
+        &[view_proj, other],
+        light,
+        aside,
+        None
+    ));
 }
