@@ -162,6 +162,19 @@ pub struct Extrusion {
     pub bounded: bool,
     /// Far caps are drawn. Depth-pass counting can leave them out where no segment from
     /// the near plane to a receiver can reach them (`plan/volumes.rs`).
+    ///
+    /// Bounded far caps are a fan: one triangle `(apex∞, v∞, u∞)` per wall quad over its
+    /// far edge `u∞ -> v∞`, not a reversed copy of every participating triangle (about 7x
+    /// fewer triangles on the dragon). The far caps are a 2-chain in the far plane whose
+    /// boundary is the walls' far edges reversed (the surface is closed); the fan has the
+    /// same boundary, and two 2-chains in one plane with the same boundary are equal (their
+    /// difference is a cycle in the plane, whose winding number is 0 far away and so 0
+    /// everywhere). So every point of the plane is covered the same signed number of
+    /// times. Every receiver is at least the margin off the plane, so all the fan's
+    /// fragments at a pixel pass or fail the depth test together and their stencil
+    /// increments sum (mod 64) to the far caps'. At infinity (w = 0) the plane is the sphere
+    /// of directions, where chains with one boundary can differ by the whole sphere, so
+    /// infinite volumes keep their triangle caps.
     pub far_caps: bool,
 }
 
@@ -171,6 +184,16 @@ impl Extrusion {
         bounded: false,
         far_caps: true,
     };
+}
+
+/// The far caps [`VolumeMesh::emit`] writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum FarCaps {
+    None,
+    /// Every participating triangle's, reversed (the module documentation).
+    Triangles,
+    /// One triangle per wall quad, from the apex's far vertex over the wall's far edge.
+    Fan,
 }
 
 /// What one [`VolumeMesh::extract`] call produced.
@@ -223,6 +246,9 @@ pub struct VolumeMesh {
     rule: VolumeRule,
     casters: usize,
     bounds: Aabb,
+    /// The welded vertex nearest the bounds' centre: its far vertex is the apex of the
+    /// bounded far caps' fan (`Extrusion`).
+    apex: u32,
     scratch: Mutex<Vec<i8>>,
 }
 
@@ -337,6 +363,15 @@ impl VolumeMesh {
             rule,
             casters,
             bounds: Aabb::from_points(pos.iter().copied()),
+            apex: {
+                let centre = Aabb::from_points(pos.iter().copied()).center();
+                (0..n)
+                    .min_by(|&a, &b| {
+                        let d = |i: usize| pos[i].distance_squared(centre);
+                        d(a).total_cmp(&d(b))
+                    })
+                    .unwrap_or(0) as u32
+            },
             scratch: Mutex::new(Vec::new()),
         }
     }
@@ -380,8 +415,9 @@ impl VolumeMesh {
     pub fn max_indices(&self) -> usize {
         // Caps: at most 2 triangles per triangle. Walls: |m| <= 2 on a manifold edge
         // (both triangles oriented the same way along it), <= 1 per use elsewhere.
+        // A quad and its far caps' fan triangle: 9 indices.
         let quads = 2 * self.pair_tris.len() + self.other_uses.len();
-        6 * self.tris.len() + 6 * quads
+        6 * self.tris.len() + 9 * quads
     }
 
     /// Writes the volume for `light` (object space) into `out` as a triangle list
@@ -414,7 +450,12 @@ impl VolumeMesh {
         // A bounded directional volume's far vertices differ (they no longer meet in one
         // point at infinity), so it needs whole wall quads and far caps like a point light's.
         let quads = how.bounded || matches!(light, VolumeLight::Point(_));
-        self.emit(facing, quads, quads && how.far_caps, out)
+        let far = match (quads && how.far_caps, how.bounded) {
+            (false, _) => FarCaps::None,
+            (true, false) => FarCaps::Triangles,
+            (true, true) => FarCaps::Fan,
+        };
+        self.emit(facing, quads, far, out)
     }
 
     /// `facing[t]` = f(t) of the module documentation: +1 facing the light and taking
@@ -457,8 +498,8 @@ impl VolumeMesh {
         }
     }
 
-    /// `point`: whole wall quads (far vertices apart); `far`: far caps too.
-    fn emit(&self, facing: &[i8], point: bool, far: bool, out: &mut Vec<u32>) -> ExtractStats {
+    /// `point`: whole wall quads (far vertices apart); `far`: which far caps.
+    fn emit(&self, facing: &[i8], point: bool, far: FarCaps, out: &mut Vec<u32>) -> ExtractStats {
         out.clear();
         let n = self.welded;
         let mut stats = ExtractStats::default();
@@ -466,11 +507,11 @@ impl VolumeMesh {
         // Caps. Written for every triangle and dropped again for those that do not take
         // part: under the closed rule about half the triangles do, in no predictable
         // order, and a branch per triangle would mispredict on every other one.
-        let per = if far { 6 } else { 3 };
+        let per = if far == FarCaps::Triangles { 6 } else { 3 };
         for (tri, &f) in self.tris.iter().zip(facing) {
             let [a, b, c] = *tri;
             let (b, c) = if f > 0 { (b, c) } else { (c, b) };
-            if far {
+            if far == FarCaps::Triangles {
                 out.extend_from_slice(&[a, b, c, a + n, c + n, b + n]);
             } else {
                 out.extend_from_slice(&[a, b, c]);
@@ -486,8 +527,13 @@ impl VolumeMesh {
             let times = m.unsigned_abs() as usize;
             stats.silhouette_edges += 1;
             stats.wall_quads += times;
+            let apex = self.apex + n;
             for _ in 0..times {
-                if point {
+                if far == FarCaps::Fan {
+                    // The far end of this wall, u∞ -> v∞ reversed, closed by the apex.
+                    out.extend_from_slice(&[v, u, u + n, v, u + n, v + n, apex, v + n, u + n]);
+                    stats.cap_triangles += 1;
+                } else if point {
                     out.extend_from_slice(&[v, u, u + n, v, u + n, v + n]);
                 } else {
                     out.extend_from_slice(&[v, u, u + n]);
