@@ -7,7 +7,8 @@
 //! in object space with w = 1, then the same `n` positions with w = 0. The vertex shader
 //! replaces a w = 0 vertex by the homogeneous direction away from the light:
 //! `(p - light_pos, 0)` for point and spot lights, `(light_travel_direction, 0)` for
-//! directional ones. Per light and frame [`VolumeMesh::extract`] writes only a u32
+//! directional ones, or, where the frame bounds the volumes, by the point where that
+//! direction meets the light's far plane (`extrusion.rs`, [`VolumeMesh::extract_as`]). Per light and frame [`VolumeMesh::extract`] writes only a u32
 //! triangle list into a caller-owned `Vec<u32>`, which is cleared and reused (no
 //! allocation once it has grown to the largest volume). Index `i < n` is welded vertex
 //! `i` on the mesh, index `n + i` the same vertex at infinity.
@@ -116,9 +117,11 @@ use super::{Aabb, Mesh};
 use glam::Vec3;
 use std::sync::{Mutex, TryLockError};
 
+mod emit;
 mod extrusion;
 mod zpass;
-pub use extrusion::{extrude, far_plane, volume_misses_views};
+use emit::FarCaps;
+pub use extrusion::{extrude, far_plane, volume_misses_views, Extrusion};
 pub use zpass::camera_may_be_in_volume;
 
 #[cfg(test)]
@@ -153,47 +156,6 @@ impl std::fmt::Display for VolumeRule {
             VolumeRule::Mixed => "mixed",
         })
     }
-}
-
-/// How [`VolumeMesh::extract_as`] builds a volume's far end.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Extrusion {
-    /// The far vertices lie on a finite plane (`extrusion.rs`), not at infinity.
-    pub bounded: bool,
-    /// Far caps are drawn. Depth-pass counting can leave them out where no segment from
-    /// the near plane to a receiver can reach them (`plan/volumes.rs`).
-    ///
-    /// Bounded far caps are a fan: one triangle `(apex∞, v∞, u∞)` per wall quad over its
-    /// far edge `u∞ -> v∞`, not a reversed copy of every participating triangle (about 7x
-    /// fewer triangles on the dragon). The far caps are a 2-chain in the far plane whose
-    /// boundary is the walls' far edges reversed (the surface is closed); the fan has the
-    /// same boundary, and two 2-chains in one plane with the same boundary are equal (their
-    /// difference is a cycle in the plane, whose winding number is 0 far away and so 0
-    /// everywhere). So every point of the plane is covered the same signed number of
-    /// times. Every receiver is at least the margin off the plane, so all the fan's
-    /// fragments at a pixel pass or fail the depth test together and their stencil
-    /// increments sum (mod 64) to the far caps'. At infinity (w = 0) the plane is the sphere
-    /// of directions, where chains with one boundary can differ by the whole sphere, so
-    /// infinite volumes keep their triangle caps.
-    pub far_caps: bool,
-}
-
-impl Extrusion {
-    /// The classic volume: to infinity, with far caps (empty for a directional light).
-    pub const INFINITE: Extrusion = Extrusion {
-        bounded: false,
-        far_caps: true,
-    };
-}
-
-/// The far caps [`VolumeMesh::emit`] writes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum FarCaps {
-    None,
-    /// Every participating triangle's, reversed (the module documentation).
-    Triangles,
-    /// One triangle per wall quad, from the apex's far vertex over the wall's far edge.
-    Fan,
 }
 
 /// What one [`VolumeMesh::extract`] call produced.
@@ -496,75 +458,5 @@ impl VolumeMesh {
                 }
             }
         }
-    }
-
-    /// `point`: whole wall quads (far vertices apart); `far`: which far caps.
-    fn emit(&self, facing: &[i8], point: bool, far: FarCaps, out: &mut Vec<u32>) -> ExtractStats {
-        out.clear();
-        let n = self.welded;
-        let mut stats = ExtractStats::default();
-
-        // Caps. Written for every triangle and dropped again for those that do not take
-        // part: under the closed rule about half the triangles do, in no predictable
-        // order, and a branch per triangle would mispredict on every other one.
-        let per = if far == FarCaps::Triangles { 6 } else { 3 };
-        for (tri, &f) in self.tris.iter().zip(facing) {
-            let [a, b, c] = *tri;
-            let (b, c) = if f > 0 { (b, c) } else { (c, b) };
-            if far == FarCaps::Triangles {
-                out.extend_from_slice(&[a, b, c, a + n, c + n, b + n]);
-            } else {
-                out.extend_from_slice(&[a, b, c]);
-            }
-            let keep = out.len() - per * (f == 0) as usize;
-            out.truncate(keep);
-        }
-        stats.cap_triangles = out.len() / 3;
-
-        // Walls: for `m` participating t' running u -> v: (v, u, u∞), (v, u∞, v∞).
-        let mut wall = |u: u32, v: u32, m: i32, out: &mut Vec<u32>| {
-            let (u, v) = if m > 0 { (u, v) } else { (v, u) };
-            let times = m.unsigned_abs() as usize;
-            stats.silhouette_edges += 1;
-            stats.wall_quads += times;
-            let apex = self.apex + n;
-            for _ in 0..times {
-                if far == FarCaps::Fan {
-                    // The far end of this wall, u∞ -> v∞ reversed, closed by the apex.
-                    out.extend_from_slice(&[v, u, u + n, v, u + n, v + n, apex, v + n, u + n]);
-                    stats.cap_triangles += 1;
-                } else if point {
-                    out.extend_from_slice(&[v, u, u + n, v, u + n, v + n]);
-                } else {
-                    out.extend_from_slice(&[v, u, u + n]);
-                }
-            }
-        };
-        for (tris, verts) in self.pair_tris.iter().zip(&self.pair_verts) {
-            let m = facing[tris[0] as usize] as i32 - facing[tris[1] as usize] as i32;
-            if m != 0 {
-                wall(verts[0], verts[1], m, out);
-            }
-        }
-        for (e, verts) in self.other_verts.iter().enumerate() {
-            let uses =
-                &self.other_uses[self.other_start[e] as usize..self.other_start[e + 1] as usize];
-            let m: i32 = uses
-                .iter()
-                .map(|&u| {
-                    let f = facing[(u >> 1) as usize] as i32;
-                    if u & 1 == 0 {
-                        f
-                    } else {
-                        -f
-                    }
-                })
-                .sum();
-            if m != 0 {
-                wall(verts[0], verts[1], m, out);
-            }
-        }
-        stats.volume_triangles = out.len() / 3;
-        stats
     }
 }

@@ -53,6 +53,37 @@ use crate::config::{VOLUME_FAR_PLANE_MARGIN, VOLUME_MAX_BOUNDED_EXTRUSION};
 use crate::geometry::Aabb;
 use glam::{Mat4, Vec3, Vec4};
 
+/// How [`VolumeMesh::extract_as`] builds a volume's far end.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Extrusion {
+    /// The far vertices lie on a finite plane (`extrusion.rs`), not at infinity.
+    pub bounded: bool,
+    /// Far caps are drawn. Depth-pass counting can leave them out where no segment from
+    /// the near plane to a receiver can reach them (`plan/volumes.rs`).
+    ///
+    /// Bounded far caps are a fan: one triangle `(apex∞, v∞, u∞)` per wall quad over its
+    /// far edge `u∞ -> v∞`, not a reversed copy of every participating triangle (about 7x
+    /// fewer triangles on the dragon). The far caps are a 2-chain in the far plane whose
+    /// boundary is the walls' far edges reversed (the surface is closed); the fan has the
+    /// same boundary, and two 2-chains in one plane with the same boundary are equal (their
+    /// difference is a cycle in the plane, whose winding number is 0 far away and so 0
+    /// everywhere). So every point of the plane is covered the same signed number of
+    /// times. Every receiver is at least the margin off the plane, so all the fan's
+    /// fragments at a pixel pass or fail the depth test together and their stencil
+    /// increments sum (mod 64) to the far caps'. At infinity (w = 0) the plane is the sphere
+    /// of directions, where chains with one boundary can differ by the whole sphere, so
+    /// infinite volumes keep their triangle caps.
+    pub far_caps: bool,
+}
+
+impl Extrusion {
+    /// The classic volume: to infinity, with far caps (empty for a directional light).
+    pub const INFINITE: Extrusion = Extrusion {
+        bounded: false,
+        far_caps: true,
+    };
+}
+
 /// The far plane `(n, h)` of the bounded extrusion (module documentation), or `None` where
 /// the volumes must go to infinity. `light`, `casters` and `receivers` are in world space;
 /// `receivers` bounds every surface the light's counts are read at.
