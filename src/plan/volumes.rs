@@ -74,7 +74,17 @@ pub fn extract(
     indices.clear();
     let mut kept = 0;
     let caster_bounds = scene.caster_bounds();
-    let scene_bounds = scene.bounds();
+    // Every receiver, from the volume meshes' cached bounds (`Scene::bounds` would scan
+    // every vertex each frame). Welded positions stand within WELD_EPSILON of the mesh's,
+    // far inside the far plane's margin (config.rs VOLUME_FAR_PLANE_MARGIN).
+    let scene_bounds = scene
+        .objects
+        .iter()
+        .enumerate()
+        .fold(Aabb::EMPTY, |b, (oi, o)| {
+            let (vm, _) = &geometry.meshes[data.placements[oi].mesh];
+            b.union(vm.bounds().transformed(&o.model))
+        });
     // Every view the volumes are drawn in: the camera's and each mirror's reflected one.
     let camera_view_proj = scene.camera.view_projection(scene.aspect());
     let view_projs: Vec<Mat4> = std::iter::once(camera_view_proj)
