@@ -27,6 +27,10 @@
 //! prisms agree, so every count at a visible surface is the same. Nothing in that argument
 //! depends on the view: it holds from the camera and from every mirror's reflected view
 //! (`plan/mirror.rs`: they draw the same world-space volumes over real-world receivers).
+//! Along the ray from the light through a caster point `x` (`y = L + s (x - L)`, `n.y`
+//! growing with `s` by 2) the infinite prism holds `s >= 1`, the truncated one `1 <= s <= t`
+//! (or, signed -1, `t <= s <= 1` for a caster beyond the plane, as one outside a ranged
+//! light's reach can be), and a receiver has `s < t`: both count it exactly when `s >= 1`.
 //! Depth-fail still sees the far caps: they are finite and the stencil pipelines clamp
 //! depth, so a finite camera far plane cannot clip them; depth-pass (`auto`) needs the near
 //! plane outside every volume, and the truncated volumes lie inside the infinite ones.
