@@ -7,7 +7,8 @@
 //! in object space with w = 1, then the same `n` positions with w = 0. The vertex shader
 //! replaces a w = 0 vertex by the homogeneous direction away from the light:
 //! `(p - light_pos, 0)` for point and spot lights, `(light_travel_direction, 0)` for
-//! directional ones. Per light and frame [`VolumeMesh::extract`] writes only a u32
+//! directional ones, or, where the frame bounds the volumes, by the point where that
+//! direction meets the light's far plane (`extrusion.rs`, [`VolumeMesh::extract_as`]). Per light and frame [`VolumeMesh::extract`] writes only a u32
 //! triangle list into a caller-owned `Vec<u32>`, which is cleared and reused (no
 //! allocation once it has grown to the largest volume). Index `i < n` is welded vertex
 //! `i` on the mesh, index `n + i` the same vertex at infinity.
@@ -107,14 +108,20 @@
 //! caps collapse to that point and the second triangle of every wall quad is empty:
 //! for directional lights `extract` emits no far caps and one triangle `(v, u, u∞)` per
 //! wall. This relies on the vertex shader mapping every w = 0 vertex to exactly
-//! `(light_travel_direction, 0)`.
+//! `(light_travel_direction, 0)`. Extruded to a finite plane instead (`extrusion.rs`,
+//! `extract_as` with `bounded`), the far vertices are apart again and a directional
+//! volume has whole quads and far caps like a point light's.
 
 use super::adjacency::{Adjacency, EdgeKind, EdgeStats};
 use super::{Aabb, Mesh};
 use glam::Vec3;
 use std::sync::{Mutex, TryLockError};
 
+mod emit;
+mod extrusion;
 mod zpass;
+use emit::FarCaps;
+pub use extrusion::{extrude, far_plane, volume_misses_views, Extrusion};
 pub use zpass::camera_may_be_in_volume;
 
 #[cfg(test)]
@@ -201,6 +208,9 @@ pub struct VolumeMesh {
     rule: VolumeRule,
     casters: usize,
     bounds: Aabb,
+    /// The welded vertex nearest the bounds' centre: its far vertex is the apex of the
+    /// bounded far caps' fan (`Extrusion`).
+    apex: u32,
     scratch: Mutex<Vec<i8>>,
 }
 
@@ -315,6 +325,15 @@ impl VolumeMesh {
             rule,
             casters,
             bounds: Aabb::from_points(pos.iter().copied()),
+            apex: {
+                let centre = Aabb::from_points(pos.iter().copied()).center();
+                (0..n)
+                    .min_by(|&a, &b| {
+                        let d = |i: usize| pos[i].distance_squared(centre);
+                        d(a).total_cmp(&d(b))
+                    })
+                    .unwrap_or(0) as u32
+            },
             scratch: Mutex::new(Vec::new()),
         }
     }
@@ -358,13 +377,24 @@ impl VolumeMesh {
     pub fn max_indices(&self) -> usize {
         // Caps: at most 2 triangles per triangle. Walls: |m| <= 2 on a manifold edge
         // (both triangles oriented the same way along it), <= 1 per use elsewhere.
+        // A quad and its far caps' fan triangle: 9 indices.
         let quads = 2 * self.pair_tris.len() + self.other_uses.len();
-        6 * self.tris.len() + 6 * quads
+        6 * self.tris.len() + 9 * quads
     }
 
     /// Writes the volume for `light` (object space) into `out` as a triangle list
-    /// (`out` is cleared first; its capacity is reused).
+    /// (`out` is cleared first; its capacity is reused), extruded to infinity.
     pub fn extract(&self, light: VolumeLight, out: &mut Vec<u32>) -> ExtractStats {
+        self.extract_as(light, Extrusion::INFINITE, out)
+    }
+
+    /// [`Self::extract`] for the extrusion `how` (`extrusion.rs`).
+    pub fn extract_as(
+        &self,
+        light: VolumeLight,
+        how: Extrusion,
+        out: &mut Vec<u32>,
+    ) -> ExtractStats {
         let mut own;
         let mut guard = match self.scratch.try_lock() {
             Ok(g) => Some(g),
@@ -379,7 +409,15 @@ impl VolumeMesh {
             }
         };
         self.classify(light, facing);
-        self.emit(facing, matches!(light, VolumeLight::Point(_)), out)
+        // A bounded directional volume's far vertices differ (they no longer meet in one
+        // point at infinity), so it needs whole wall quads and far caps like a point light's.
+        let quads = how.bounded || matches!(light, VolumeLight::Point(_));
+        let far = match (quads && how.far_caps, how.bounded) {
+            (false, _) => FarCaps::None,
+            (true, false) => FarCaps::Triangles,
+            (true, true) => FarCaps::Fan,
+        };
+        self.emit(facing, quads, far, out)
     }
 
     /// `facing[t]` = f(t) of the module documentation: +1 facing the light and taking
@@ -420,69 +458,5 @@ impl VolumeMesh {
                 }
             }
         }
-    }
-
-    fn emit(&self, facing: &[i8], point: bool, out: &mut Vec<u32>) -> ExtractStats {
-        out.clear();
-        let n = self.welded;
-        let mut stats = ExtractStats::default();
-
-        // Caps. Written for every triangle and dropped again for those that do not take
-        // part: under the closed rule about half the triangles do, in no predictable
-        // order, and a branch per triangle would mispredict on every other one.
-        let per = if point { 6 } else { 3 };
-        for (tri, &f) in self.tris.iter().zip(facing) {
-            let [a, b, c] = *tri;
-            let (b, c) = if f > 0 { (b, c) } else { (c, b) };
-            if point {
-                out.extend_from_slice(&[a, b, c, a + n, c + n, b + n]);
-            } else {
-                out.extend_from_slice(&[a, b, c]);
-            }
-            let keep = out.len() - per * (f == 0) as usize;
-            out.truncate(keep);
-        }
-        stats.cap_triangles = out.len() / 3;
-
-        // Walls: for `m` participating t' running u -> v: (v, u, u∞), (v, u∞, v∞).
-        let mut wall = |u: u32, v: u32, m: i32, out: &mut Vec<u32>| {
-            let (u, v) = if m > 0 { (u, v) } else { (v, u) };
-            let times = m.unsigned_abs() as usize;
-            stats.silhouette_edges += 1;
-            stats.wall_quads += times;
-            for _ in 0..times {
-                if point {
-                    out.extend_from_slice(&[v, u, u + n, v, u + n, v + n]);
-                } else {
-                    out.extend_from_slice(&[v, u, u + n]);
-                }
-            }
-        };
-        for (tris, verts) in self.pair_tris.iter().zip(&self.pair_verts) {
-            let m = facing[tris[0] as usize] as i32 - facing[tris[1] as usize] as i32;
-            if m != 0 {
-                wall(verts[0], verts[1], m, out);
-            }
-        }
-        for (e, verts) in self.other_verts.iter().enumerate() {
-            let uses =
-                &self.other_uses[self.other_start[e] as usize..self.other_start[e + 1] as usize];
-            let m: i32 = uses
-                .iter()
-                .map(|&u| {
-                    let f = facing[(u >> 1) as usize] as i32;
-                    if u & 1 == 0 {
-                        f
-                    } else {
-                        -f
-                    }
-                })
-                .sum();
-            if m != 0 {
-                wall(verts[0], verts[1], m, out);
-            }
-        }
-        stats.volume_triangles = out.len() / 3;
-        stats
     }
 }
