@@ -12,6 +12,19 @@ mod config;
 
 use std::path::{Path, PathBuf};
 
+/// The wgpu backend's shaders (src/wgpu_backend/shaders.rs): file and build variant.
+const WGPU_BUILDS: &[(&str, Option<&str>)] = &[
+    ("scene.vert", None),
+    ("shadow_depth.vert", None),
+    ("fullscreen.vert", None),
+    ("depth_ambient.frag", None),
+    ("forward_encoded.frag", None),
+    ("forward_encoded.frag", Some("TRIANGLES")),
+    ("forward_lighting.frag", None),
+    ("forward_lighting.frag", Some("TRIANGLES")),
+    ("encode.frag", None),
+];
+
 fn main() {
     let src = Path::new("shaders-glsl");
     let out = PathBuf::from(std::env::var("OUT_DIR").unwrap());
@@ -27,7 +40,6 @@ fn main() {
     );
     options.set_source_language(shaderc::SourceLanguage::GLSL);
     options.set_optimization_level(shaderc::OptimizationLevel::Performance);
-    options.set_generate_debug_info();
     for (name, value) in config::glsl_macros() {
         options.add_macro_definition(name, Some(&value));
     }
@@ -45,6 +57,9 @@ fn main() {
             })
             .map_err(|e| format!("{from}: cannot include {name}: {e}"))
     });
+    // Before debug info: the wgpu builds take these options without it.
+    let plain_options = options.clone();
+    options.set_generate_debug_info();
 
     let mut entries: Vec<_> = std::fs::read_dir(src)
         .expect("shaders-glsl/")
@@ -87,6 +102,49 @@ fn main() {
                 }
                 Err(e) => {
                     // glslang reports "file:line: error: message"; print each on its own line.
+                    for line in e.to_string().lines().filter(|l| !l.trim().is_empty()) {
+                        eprintln!("{line}");
+                        println!("cargo:warning={line}");
+                    }
+                    failed = true;
+                }
+            }
+        }
+    }
+    // Feature `wgpu`: the shaders its backend draws with, built again with `WGPU` defined
+    // (variant.glsl, output.glsl: no specialisation constant, which naga's SPIR-V reader
+    // cannot take in expressions), for SPIR-V 1.3 and without debug info (naga rejects
+    // OpLine among the types), into `FILE[.V].wgpu.spv`. Only these few, so the feature's build stays small.
+    if std::env::var_os("CARGO_FEATURE_WGPU").is_some() {
+        let mut wgpu_options = plain_options;
+        wgpu_options.add_macro_definition("WGPU", Some("1"));
+        // SPIR-V 1.3 (Vulkan 1.1): from 1.4 glslang copies a block's struct into a local
+        // with OpCopyLogical, which naga's reader does not take either.
+        wgpu_options.set_target_env(
+            shaderc::TargetEnv::Vulkan,
+            shaderc::EnvVersion::Vulkan1_1 as u32,
+        );
+        for &(file, variant) in WGPU_BUILDS {
+            let path = src.join(file);
+            let text = std::fs::read_to_string(&path).unwrap();
+            let kind = match path.extension().and_then(|e| e.to_str()) {
+                Some("vert") => shaderc::ShaderKind::Vertex,
+                _ => shaderc::ShaderKind::Fragment,
+            };
+            let mut opts = wgpu_options.clone();
+            let out_name = match variant {
+                Some(v) => {
+                    opts.add_macro_definition(v, Some("1"));
+                    format!("{file}.{v}.wgpu.spv")
+                }
+                None => format!("{file}.wgpu.spv"),
+            };
+            let name = path.display().to_string();
+            match compiler.compile_into_spirv(&text, kind, &name, "main", Some(&opts)) {
+                Ok(artifact) => {
+                    std::fs::write(out.join(out_name), artifact.as_binary_u8()).unwrap();
+                }
+                Err(e) => {
                     for line in e.to_string().lines().filter(|l| !l.trim().is_empty()) {
                         eprintln!("{line}");
                         println!("cargo:warning={line}");

@@ -5,6 +5,20 @@
 // llvmpipe runs both sides of every branch under a mask, so each model left in the shader
 // costs every pixel, taken or not.
 
+#ifdef WGPU
+// The wgpu backend's builds (build.rs): naga's SPIR-V reader rejects the OpSpecConstantOp
+// glslang emits for expressions of specialisation constants, so there every constant is
+// a plain one with the default above, which keeps every run-time switch.
+const uint VARIANT_BRDFS = BRDF_ALL_BITS;
+const uint VARIANT_SHADINGS = SHADING_ALL_BITS;
+const uint VARIANT_LIGHT_KINDS = LIGHT_ALL_BITS;
+const bool VARIANT_SHADOW_MAPS = true;
+const bool VARIANT_SHADOWS = true;
+const bool VARIANT_ATTENUATION = true;
+const bool VARIANT_RANGE = true;
+const uint VARIANT_LIGHT_COUNT = 0u;
+const bool VARIANT_TWO_SIDED = true;
+#else
 layout(constant_id = 0) const uint VARIANT_BRDFS = BRDF_ALL_BITS;       // bit (1 << BRDF_*)
 layout(constant_id = 1) const uint VARIANT_SHADINGS = SHADING_ALL_BITS; // bit (1 << SHADING_*)
 layout(constant_id = 2) const uint VARIANT_LIGHT_KINDS = LIGHT_ALL_BITS; // bit (1 << LIGHT_*)
@@ -15,6 +29,7 @@ layout(constant_id = 5) const bool VARIANT_ATTENUATION = true; // some light att
 layout(constant_id = 9) const bool VARIANT_RANGE = true; // some light has a range
 layout(constant_id = 10) const uint VARIANT_LIGHT_COUNT = 0u; // lights per step; 0: pc.light_count
 layout(constant_id = 11) const bool VARIANT_TWO_SIDED = true; // some surface is two-sided
+#endif
 
 bool variant_has_kind(uint kind) {
     return (VARIANT_LIGHT_KINDS & (1u << kind)) != 0u;
