@@ -113,16 +113,17 @@ fn main() {
     }
     // Feature `wgpu`: the shaders its backend draws with, built again with `WGPU` defined
     // (variant.glsl, output.glsl: no specialisation constant, which naga's SPIR-V reader
-    // cannot take in expressions), for SPIR-V 1.3 and without debug info (naga rejects
+    // cannot take in expressions), for SPIR-V 1.0 and without debug info (naga rejects
     // OpLine among the types), into `FILE[.V].wgpu.spv`. Only these few, so the feature's build stays small.
     if std::env::var_os("CARGO_FEATURE_WGPU").is_some() {
         let mut wgpu_options = plain_options;
         wgpu_options.add_macro_definition("WGPU", Some("1"));
-        // SPIR-V 1.3 (Vulkan 1.1): from 1.4 glslang copies a block's struct into a local
-        // with OpCopyLogical, which naga's reader does not take either.
+        // SPIR-V 1.0 (Vulkan 1.0): from 1.4 glslang copies a block's struct into a local
+        // with OpCopyLogical, which naga's reader does not take, and from 1.3 a storage
+        // buffer is a Block whose NonWritable naga ignores (only a BufferBlock's counts).
         wgpu_options.set_target_env(
             shaderc::TargetEnv::Vulkan,
-            shaderc::EnvVersion::Vulkan1_1 as u32,
+            shaderc::EnvVersion::Vulkan1_0 as u32,
         );
         for &(file, variant) in WGPU_BUILDS {
             let path = src.join(file);

@@ -20,5 +20,7 @@ pub mod render;
 pub mod scene;
 pub mod spec;
 pub mod vk;
+#[cfg(feature = "wgpu")]
+pub mod wgpu_backend;
 pub mod window;
 pub use error::{Error, Result};

@@ -106,8 +106,9 @@ struct RenderArgs {
     /// The output encoding (default: the scene's).
     #[arg(long, value_parser = choice::<Encoding>(Encoding::NAMES))]
     encoding: Option<Encoding>,
-    /// ash: the Vulkan renderer; reference: the CPU ray caster the tests use as the oracle.
-    #[arg(long, default_value = "ash", value_parser = ["ash", "reference"])]
+    /// ash: the Vulkan renderer; reference: the CPU ray caster the tests use as the oracle;
+    /// wgpu (built with --features wgpu): the same frame plan and GLSL on wgpu.
+    #[arg(long, default_value = "ash", value_parser = backend_name)]
     backend: String,
     /// Writes the scene, backend, device, size, per-step GPU times, CPU times and counts as JSON.
     #[arg(long, value_name = "FILE.json")]
@@ -125,6 +126,26 @@ struct RenderArgs {
 
 /// A value parser that accepts exactly `names` (listed in `--help` and in its errors) and
 /// parses them into `T`.
+/// The backends `--backend` takes: what this build has.
+const BACKENDS: &[&str] = &[
+    "ash",
+    "reference",
+    #[cfg(feature = "wgpu")]
+    "wgpu",
+];
+
+/// `--backend`: one of [`BACKENDS`]; `wgpu` in a build without the feature says so.
+fn backend_name(s: &str) -> std::result::Result<String, String> {
+    match s {
+        _ if BACKENDS.contains(&s) => Ok(s.to_string()),
+        "wgpu" => Err(format!(
+            "this build lacks the wgpu backend (rebuild with `cargo build --release --features wgpu`); it has {}",
+            BACKENDS.join(", ")
+        )),
+        _ => Err(format!("unknown backend (this build has {})", BACKENDS.join(", "))),
+    }
+}
+
 fn choice<T>(names: &'static [&'static str]) -> impl clap::builder::TypedValueParser<Value = T>
 where
     T: std::str::FromStr + Clone + Send + Sync + 'static,
@@ -403,7 +424,18 @@ fn render(args: &RenderArgs) -> Result<()> {
                 (Box::new(Renderer::new(&ctx)?), name)
             }
             "reference" => (Box::new(ReferenceBackend), REFERENCE_DEVICE.to_string()),
-            other => unreachable!("the parser accepts ash and reference, not {other}"),
+            #[cfg(feature = "wgpu")]
+            "wgpu" => {
+                let wanted = args
+                    .device
+                    .device
+                    .clone()
+                    .or_else(|| std::env::var("SENKA_DEVICE").ok());
+                let r = senka::wgpu_backend::WgpuRenderer::new(wanted.as_deref(), false)?;
+                let name = r.device_name().to_string();
+                (Box::new(r), name)
+            }
+            other => unreachable!("the parser accepts {BACKENDS:?}, not {other}"),
         };
         let out = backend.render(&scene, &options)?;
         let transfer = if debug.is_none() && scene.render.encoding == Encoding::Srgb {

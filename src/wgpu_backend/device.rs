@@ -1,0 +1,101 @@
+//! wgpu's instance, adapter and device: Vulkan only, pinned to a device by name, with the
+//! features the shared GLSL needs (and which of them the adapter lacks, said by name).
+
+use crate::{Error, Result};
+
+/// What the GLSL needs beyond WebGPU: gl_PrimitiveID (flat and Gouraud read their
+/// triangle), unclipped depth (shadow maps clamp casters nearer than the light's near
+/// plane), gl_ClipDistance (scene.vert), push constants (the `Push` block), blending into
+/// the RGBA32F HDR target (the additive lighting steps).
+const REQUIRED: [(wgpu::Features, &str); 5] = [
+    (wgpu::Features::PRIMITIVE_INDEX, "PRIMITIVE_INDEX"),
+    (wgpu::Features::DEPTH_CLIP_CONTROL, "DEPTH_CLIP_CONTROL"),
+    (wgpu::Features::CLIP_DISTANCES, "CLIP_DISTANCES"),
+    (wgpu::Features::IMMEDIATES, "IMMEDIATES"),
+    (wgpu::Features::FLOAT32_BLENDABLE, "FLOAT32_BLENDABLE"),
+];
+
+/// Asked for when the adapter has them (per-step GPU times), not required.
+const OPTIONAL: [(wgpu::Features, &str); 2] = [
+    (wgpu::Features::TIMESTAMP_QUERY, "TIMESTAMP_QUERY"),
+    (
+        wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS,
+        "TIMESTAMP_QUERY_INSIDE_ENCODERS",
+    ),
+];
+
+pub struct Gpu {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub name: String,
+    /// The optional features the adapter lacks, by name.
+    pub missing_optional: Vec<&'static str>,
+}
+
+/// `device`: part of an adapter's name (`llvmpipe`, any case), or the first Vulkan adapter.
+/// `validation`: the Vulkan validation layer on (`InstanceFlags::VALIDATION` alone: with
+/// `DEBUG` the 1.3.239 layer reports a false "Invalid source language operand: 10" on
+/// naga's SPIR-V).
+pub fn open(device: Option<&str>, validation: bool) -> Result<Gpu> {
+    let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+    desc.backends = wgpu::Backends::VULKAN;
+    desc.flags = match validation {
+        true => wgpu::InstanceFlags::VALIDATION,
+        false => wgpu::InstanceFlags::empty(),
+    };
+    let instance = wgpu::Instance::new(desc);
+    let adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::VULKAN));
+    let names: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
+    let adapter = adapters
+        .into_iter()
+        .find(|a| {
+            device.is_none_or(|d| a.get_info().name.to_lowercase().contains(&d.to_lowercase()))
+        })
+        .ok_or_else(|| match device {
+            Some(d) => Error::DeviceNotFound {
+                wanted: d.into(),
+                available: names.clone(),
+            },
+            None => Error::NoDevice("wgpu found no Vulkan adapter".into()),
+        })?;
+    let has = adapter.features();
+    let missing: Vec<&str> = REQUIRED
+        .iter()
+        .filter(|(f, _)| !has.contains(*f))
+        .map(|(_, n)| *n)
+        .collect();
+    if !missing.is_empty() {
+        return Err(Error::MissingFeature(format!(
+            "the wgpu features {} (the wgpu backend's shaders need them)",
+            missing.join(", ")
+        )));
+    }
+    let optional = OPTIONAL
+        .iter()
+        .filter(|(f, _)| has.contains(*f))
+        .fold(wgpu::Features::empty(), |a, (f, _)| a | *f);
+    let missing_optional = OPTIONAL
+        .iter()
+        .filter(|(f, _)| !has.contains(*f))
+        .map(|(_, n)| *n)
+        .collect();
+    let required = REQUIRED
+        .iter()
+        .fold(wgpu::Features::empty(), |a, (f, _)| a | *f);
+    let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+        label: Some("senka wgpu device"),
+        required_features: required | optional,
+        // The adapter's own limits: the Push block needs immediates, the lights' block 12 KiB.
+        required_limits: adapter.limits(),
+        experimental_features: wgpu::ExperimentalFeatures::disabled(),
+        memory_hints: wgpu::MemoryHints::Performance,
+        trace: wgpu::Trace::Off,
+    }))
+    .map_err(|e| Error::NoDevice(format!("wgpu: {e}")))?;
+    Ok(Gpu {
+        device,
+        queue,
+        name: adapter.get_info().name,
+        missing_optional,
+    })
+}

@@ -1,0 +1,303 @@
+//! The wgpu backend's execution of a frame plan: each step the backend draws becomes one
+//! render pass (or a copy), as `render/execute.rs` does for ash; `unsupported` names the
+//! first step it does not draw, which fails the render before anything is drawn.
+
+use super::frame::{Frame, SceneBuffers};
+use super::layouts::Layouts;
+use super::pipelines::{Key, Pass, Pipelines};
+use crate::codes::Shading;
+use crate::plan::{
+    Draw, FramePacket, FramePlan, FrontFace, Push, Step, StepName, Surfaces, CAMERA_VIEW,
+};
+
+/// Why the wgpu backend cannot draw this plan, if it cannot: the first step (or frame
+/// property) it lacks.
+pub fn unsupported(plan: &FramePlan, packet: &FramePacket) -> Option<String> {
+    if packet.output().samples != 1 {
+        return Some("4 samples (msaa)".into());
+    }
+    if packet.draws.iter().any(|d| d.texture != 0) {
+        return Some("kd textures (set 4)".into());
+    }
+    let drawn = |s: &Step| match *s {
+        Step::ShadowMap { .. } | Step::ForwardEncoded { .. } | Step::Readback => true,
+        Step::DepthAmbient { view, gbuffer } => view == CAMERA_VIEW && !gbuffer,
+        Step::Lighting {
+            view,
+            surfaces,
+            stencilled,
+            ..
+        } => view == CAMERA_VIEW && surfaces == Surfaces::Forward && !stencilled,
+        Step::Encode { lights } => lights.is_none(),
+        _ => false,
+    };
+    plan.steps
+        .iter()
+        .find(|s| !drawn(s))
+        .map(|s| StepName(s, packet).to_string())
+}
+
+/// What every pass of a frame binds.
+pub struct Bound<'a> {
+    pub layouts: &'a Layouts,
+    pub scene: &'a SceneBuffers,
+    pub frame: &'a Frame,
+}
+
+fn depth_attachment(
+    view: &wgpu::TextureView,
+    clear: bool,
+    stencil: bool,
+) -> wgpu::RenderPassDepthStencilAttachment<'_> {
+    let load = |v| match clear {
+        true => wgpu::LoadOp::Clear(v),
+        false => wgpu::LoadOp::Load,
+    };
+    wgpu::RenderPassDepthStencilAttachment {
+        view,
+        depth_ops: Some(wgpu::Operations {
+            load: load(1.0),
+            store: wgpu::StoreOp::Store,
+        }),
+        stencil_ops: stencil.then_some(wgpu::Operations {
+            load: match clear {
+                true => wgpu::LoadOp::Clear(0),
+                false => wgpu::LoadOp::Load,
+            },
+            store: wgpu::StoreOp::Store,
+        }),
+    }
+}
+
+fn color(
+    view: &wgpu::TextureView,
+    clear: Option<[f64; 4]>,
+) -> Option<wgpu::RenderPassColorAttachment<'_>> {
+    Some(wgpu::RenderPassColorAttachment {
+        view,
+        depth_slice: None,
+        resolve_target: None,
+        ops: wgpu::Operations {
+            load: match clear {
+                Some([r, g, b, a]) => wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
+                None => wgpu::LoadOp::Load,
+            },
+            store: wgpu::StoreOp::Store,
+        },
+    })
+}
+
+/// Records every step of `plan` (which `unsupported` accepted) into `encoder`.
+pub fn record(
+    device: &wgpu::Device,
+    encoder: &mut wgpu::CommandEncoder,
+    pipelines: &mut Pipelines,
+    b: &Bound,
+    plan: &FramePlan,
+    packet: &FramePacket,
+    background_code: [u32; 4],
+) {
+    let f = b.frame;
+    let output = packet.output();
+    let bg = output.background;
+    let depth_view = f.depth.create_view(&Default::default());
+    let stencil = plan.needs_stencil();
+    let mut pipeline_of = |key| pipelines.get(device, b.layouts, key).clone();
+    for step in &plan.steps {
+        let label = StepName(step, packet).to_string();
+        match *step {
+            Step::ShadowMap { job } => {
+                let j = &packet.layer_jobs[job];
+                let layer = f.atlas.create_view(&wgpu::TextureViewDescriptor {
+                    label: Some(&label),
+                    dimension: Some(wgpu::TextureViewDimension::D2),
+                    base_array_layer: job as u32,
+                    array_layer_count: Some(1),
+                    ..Default::default()
+                });
+                let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some(&label),
+                    color_attachments: &[],
+                    depth_stencil_attachment: Some(depth_attachment(&layer, true, false)),
+                    ..Default::default()
+                });
+                // The layer's map is the atlas's top-left `size` texels.
+                pass.set_viewport(0.0, 0.0, j.size as f32, j.size as f32, 0.0, 1.0);
+                pass.set_scissor_rect(0, 0, j.size, j.size);
+                let pipeline = pipeline_of(Key::fixed(Pass::ShadowDepth));
+                let casters = packet.draws.iter().filter(|d| d.casts_shadows);
+                draw_objects(
+                    &mut pass,
+                    b,
+                    j.view,
+                    casters,
+                    &mut |_| pipeline.clone(),
+                    Push::default(),
+                    true,
+                );
+            }
+            Step::ForwardEncoded { view, lights } => {
+                let target = f.encoded.create_view(&Default::default());
+                let code = background_code.map(f64::from);
+                let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some(&label),
+                    color_attachments: &[color(&target, Some(code))],
+                    depth_stencil_attachment: Some(depth_attachment(&depth_view, true, stencil)),
+                    ..Default::default()
+                });
+                let push = Push {
+                    first_light: lights.map_or(0, |s| s.first),
+                    light_count: lights.map_or(0, |s| s.count),
+                    ..Push::default()
+                };
+                let front = packet.views[view as usize].front_face;
+                let mut of = |d: &Draw| pipeline_of(scene_key(Pass::ForwardEncoded, d, front));
+                draw_objects(
+                    &mut pass,
+                    b,
+                    view,
+                    packet.draws.iter(),
+                    &mut of,
+                    push,
+                    false,
+                );
+            }
+            Step::DepthAmbient { view, .. } => {
+                let hdr = f
+                    .hdr
+                    .as_ref()
+                    .expect("an HDR target")
+                    .create_view(&Default::default());
+                let clear = [bg.x, bg.y, bg.z, 1.0].map(f64::from);
+                let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some(&label),
+                    color_attachments: &[color(&hdr, Some(clear))],
+                    depth_stencil_attachment: Some(depth_attachment(&depth_view, true, stencil)),
+                    ..Default::default()
+                });
+                let front = packet.views[view as usize].front_face;
+                let mut of = |d: &Draw| pipeline_of(scene_key(Pass::DepthAmbient, d, front));
+                draw_objects(
+                    &mut pass,
+                    b,
+                    view,
+                    packet.draws_of(view).iter(),
+                    &mut of,
+                    Push::default(),
+                    false,
+                );
+            }
+            Step::Lighting { view, lights, .. } => {
+                let hdr = f
+                    .hdr
+                    .as_ref()
+                    .expect("an HDR target")
+                    .create_view(&Default::default());
+                let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some(&label),
+                    color_attachments: &[color(&hdr, None)],
+                    depth_stencil_attachment: Some(depth_attachment(&depth_view, false, stencil)),
+                    ..Default::default()
+                });
+                let push = Push {
+                    first_light: lights.first,
+                    light_count: lights.count,
+                    ..Push::default()
+                };
+                let front = packet.views[view as usize].front_face;
+                let mut of = |d: &Draw| pipeline_of(scene_key(Pass::ForwardLighting, d, front));
+                draw_objects(
+                    &mut pass,
+                    b,
+                    view,
+                    packet.draws_of(view).iter(),
+                    &mut of,
+                    push,
+                    false,
+                );
+            }
+            Step::Encode { .. } => {
+                let target = f.encoded.create_view(&Default::default());
+                let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some(&label),
+                    color_attachments: &[color(&target, None)],
+                    ..Default::default()
+                });
+                bind_frame(&mut pass, b, false);
+                pass.set_bind_group(3, &f.draw_set, &[0, CAMERA_VIEW * f.view_stride]);
+                pass.set_pipeline(&pipeline_of(Key::fixed(Pass::Encode)));
+                pass.set_immediates(0, bytemuck::bytes_of(&Push::default()));
+                pass.draw(0..3, 0..1);
+            }
+            Step::Readback => encoder.copy_texture_to_buffer(
+                f.encoded.as_image_copy(),
+                wgpu::TexelCopyBufferInfo {
+                    buffer: &f.readback,
+                    layout: wgpu::TexelCopyBufferLayout {
+                        offset: 0,
+                        bytes_per_row: Some(f.padded_row),
+                        rows_per_image: None,
+                    },
+                },
+                f.encoded.size(),
+            ),
+            _ => unreachable!("unsupported() refused {label}"),
+        }
+    }
+}
+
+/// A scene step's pipeline for draw `d`: its shading's build, back faces culled unless the
+/// surface is two-sided, the winding that faces the view flipped for a mirrored object or
+/// a clockwise view (as `draw_objects` in render/passes/mod.rs sets it dynamically).
+fn scene_key(pass: Pass, d: &Draw, view_front: FrontFace) -> Key {
+    Key {
+        pass,
+        triangles: d.group.shading != Shading::Phong,
+        cull: !d.group.two_sided,
+        clockwise: d.mirrored != (view_front == FrontFace::Clockwise),
+    }
+}
+
+/// Sets 0, 1 (`shadow`: without the atlas), 2 and 4 (untextured).
+fn bind_frame(pass: &mut wgpu::RenderPass, b: &Bound, shadow: bool) {
+    pass.set_bind_group(0, &b.scene.set, &[]);
+    let frame = match shadow {
+        true => &b.frame.shadow_frame_set,
+        false => &b.frame.frame_set,
+    };
+    pass.set_bind_group(1, frame, &[]);
+    pass.set_bind_group(2, &b.frame.targets_set, &[]);
+    pass.set_bind_group(4, &b.layouts.no_texture, &[]);
+}
+
+/// Draws `draws` seen from `view`, one indexed draw each with its object's record and the
+/// pipeline `pipeline_of` gives it.
+fn draw_objects<'p>(
+    pass: &mut wgpu::RenderPass,
+    b: &Bound,
+    view: u32,
+    draws: impl Iterator<Item = &'p Draw>,
+    pipeline_of: &mut dyn FnMut(&Draw) -> wgpu::RenderPipeline,
+    push: Push,
+    shadow: bool,
+) {
+    bind_frame(pass, b, shadow);
+    pass.set_vertex_buffer(0, b.scene.vertices.slice(..));
+    pass.set_index_buffer(b.scene.indices.slice(..), wgpu::IndexFormat::Uint32);
+    let f = b.frame;
+    for d in draws {
+        pass.set_pipeline(&pipeline_of(d));
+        pass.set_immediates(0, bytemuck::bytes_of(&push));
+        pass.set_bind_group(
+            3,
+            &f.draw_set,
+            &[d.object * f.draw_stride, view * f.view_stride],
+        );
+        let first = d.first_index;
+        pass.draw_indexed(
+            first..first + d.index_count,
+            d.base_vertex,
+            d.object..d.object + 1,
+        );
+    }
+}

@@ -1,0 +1,325 @@
+//! What one frame draws with: the scene's buffers (made once per scene and kept while its
+//! meshes and materials stay), the frame's records and blocks (the packet's, as the ash
+//! backend's frame slot writes them, `render/frames.rs`), the targets and the shadow atlas,
+//! and the bind groups over them.
+
+use super::layouts::Layouts;
+use super::pipelines::formats;
+use crate::codes::DebugView;
+use crate::config::MAX_LIGHTS;
+use crate::plan::{FramePacket, FramePlan, GpuDraw, GpuLight, GpuView, SceneData};
+use wgpu::util::DeviceExt;
+
+/// Wraps wgpu's `Buffer` creation: contents padded to a multiple of 16 bytes and never
+/// empty (a binding must have a size; the shaders never read the padding).
+pub fn buffer(
+    device: &wgpu::Device,
+    label: &str,
+    bytes: &[u8],
+    usage: wgpu::BufferUsages,
+) -> wgpu::Buffer {
+    let mut contents = bytes.to_vec();
+    contents.resize(bytes.len().max(16).next_multiple_of(16), 0);
+    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some(label),
+        contents: &contents,
+        usage,
+    })
+}
+
+fn bind(binding: u32, resource: wgpu::BindingResource) -> wgpu::BindGroupEntry {
+    wgpu::BindGroupEntry { binding, resource }
+}
+
+/// Set 0 and the meshes bound for indexed draws.
+pub struct SceneBuffers {
+    pub vertices: wgpu::Buffer,
+    pub indices: wgpu::Buffer,
+    pub set: wgpu::BindGroup,
+}
+
+impl SceneBuffers {
+    pub fn new(device: &wgpu::Device, layouts: &Layouts, data: &SceneData) -> SceneBuffers {
+        use wgpu::BufferUsages as U;
+        let vertices = buffer(
+            device,
+            "scene vertices",
+            bytemuck::cast_slice(&data.vertices),
+            U::VERTEX | U::STORAGE,
+        );
+        let indices = buffer(
+            device,
+            "scene indices",
+            bytemuck::cast_slice(&data.indices),
+            U::INDEX | U::STORAGE,
+        );
+        let materials = buffer(
+            device,
+            "scene materials",
+            bytemuck::cast_slice(&data.materials),
+            U::STORAGE,
+        );
+        let planes = buffer(
+            device,
+            "scene flat planes",
+            bytemuck::cast_slice(&data.flat_planes),
+            U::STORAGE,
+        );
+        let uvs = buffer(
+            device,
+            "scene uvs",
+            bytemuck::cast_slice(&data.uvs),
+            U::STORAGE,
+        );
+        let set = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("scene set"),
+            layout: &layouts.scene,
+            entries: &[&vertices, &indices, &materials, &planes, &uvs]
+                .iter()
+                .enumerate()
+                .map(|(i, b)| bind(i as u32, b.as_entire_binding()))
+                .collect::<Vec<_>>(),
+        });
+        SceneBuffers {
+            vertices,
+            indices,
+            set,
+        }
+    }
+}
+
+/// A 2D texture of one level.
+pub fn texture(
+    device: &wgpu::Device,
+    label: &str,
+    (width, height, layers): (u32, u32, u32),
+    format: wgpu::TextureFormat,
+    usage: wgpu::TextureUsages,
+) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: layers,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage,
+        view_formats: &[],
+    })
+}
+
+/// The frame's images and bind groups (sets 1, 2 and 3).
+pub struct Frame {
+    pub frame_set: wgpu::BindGroup,
+    /// Set 1 without the atlas, for the steps that write it.
+    pub shadow_frame_set: wgpu::BindGroup,
+    pub targets_set: wgpu::BindGroup,
+    pub draw_set: wgpu::BindGroup,
+    pub draw_stride: u32,
+    pub view_stride: u32,
+    pub encoded: wgpu::Texture,
+    pub depth: wgpu::Texture,
+    pub hdr: Option<wgpu::Texture>,
+    /// The shadow atlas (a 1x1 layer the shaders never read when the frame has no map).
+    pub atlas: wgpu::Texture,
+    /// Where the encoded image is copied, rows padded to 256 bytes.
+    pub readback: wgpu::Buffer,
+    pub padded_row: u32,
+}
+
+/// Each of `records` at a multiple of the device's uniform offset alignment.
+fn records<T: bytemuck::Pod>(records: &[T], align: u32) -> (Vec<u8>, u32) {
+    let size = std::mem::size_of::<T>() as u32;
+    let stride = size.div_ceil(align) * align;
+    let mut bytes = vec![0u8; (stride as usize * records.len()).max(stride as usize)];
+    for (i, r) in records.iter().enumerate() {
+        let at = i * stride as usize;
+        bytes[at..at + size as usize].copy_from_slice(bytemuck::bytes_of(r));
+    }
+    (bytes, stride)
+}
+
+impl Frame {
+    pub fn new(
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        packet: &FramePacket,
+        plan: &FramePlan,
+    ) -> Frame {
+        use wgpu::BufferUsages as U;
+        use wgpu::TextureUsages as T;
+        let output = packet.output();
+        // output.glsl's WGPU build reads what a frame outputs from the frame block's z, w.
+        let mut block = packet.frame.expect("a built packet");
+        block.info[2] = DebugView::code_of(output.debug);
+        block.info[3] = output.tonemap.gpu_code() | output.encoding.gpu_code() << 16;
+        let frame_block = buffer(
+            device,
+            "frame block",
+            bytemuck::bytes_of(&block),
+            U::UNIFORM,
+        );
+        let mut lights = vec![GpuLight::zeroed(); MAX_LIGHTS as usize];
+        lights[..packet.lights.len()].copy_from_slice(&packet.lights);
+        let lights = buffer(device, "lights", bytemuck::cast_slice(&lights), U::UNIFORM);
+        let objects = buffer(
+            device,
+            "objects",
+            bytemuck::cast_slice(&packet.objects),
+            U::STORAGE,
+        );
+        let layers = buffer(
+            device,
+            "shadow layers",
+            bytemuck::cast_slice(&packet.shadow_layers),
+            U::STORAGE,
+        );
+        let sorted = buffer(
+            device,
+            "sorted triangles",
+            bytemuck::cast_slice(&packet.sorted.triangles),
+            U::STORAGE,
+        );
+        let align = device.limits().min_uniform_buffer_offset_alignment;
+        let (draw_bytes, draw_stride) = records(&packet.draw_records, align);
+        // Views in wgpu's clip space, y up as the plan's own (no correction): see mod.rs.
+        let views: Vec<GpuView> = packet.gpu_views(glam::Mat4::IDENTITY).collect();
+        let (view_bytes, view_stride) = records(&views, align);
+        let draws = buffer(device, "draw records", &draw_bytes, U::UNIFORM);
+        let views = buffer(device, "view records", &view_bytes, U::UNIFORM);
+
+        let (w, h) = (output.width, output.height);
+        let encoded = texture(
+            device,
+            "encoded",
+            (w, h, 1),
+            formats::ENCODED,
+            T::RENDER_ATTACHMENT | T::COPY_SRC,
+        );
+        let depth_format = match plan.needs_stencil() {
+            true => formats::DEPTH_STENCIL,
+            false => formats::SCENE_DEPTH,
+        };
+        let depth = texture(
+            device,
+            "scene depth",
+            (w, h, 1),
+            depth_format,
+            T::RENDER_ATTACHMENT,
+        );
+        let needs_hdr = plan.needs_stencil();
+        let hdr = needs_hdr.then(|| {
+            texture(
+                device,
+                "HDR target",
+                (w, h, 1),
+                formats::HDR,
+                T::RENDER_ATTACHMENT | T::TEXTURE_BINDING,
+            )
+        });
+        let no_hdr = texture(
+            device,
+            "no HDR target",
+            (1, 1, 1),
+            formats::HDR,
+            T::TEXTURE_BINDING,
+        );
+        let atlas_size = packet
+            .atlas
+            .map_or((1, 1, 1), |a| (a.size, a.size, a.layers));
+        let atlas = texture(
+            device,
+            "shadow atlas",
+            atlas_size,
+            formats::SHADOW_DEPTH,
+            T::RENDER_ATTACHMENT | T::TEXTURE_BINDING,
+        );
+        let atlas_view = atlas.create_view(&wgpu::TextureViewDescriptor {
+            label: Some("shadow atlas view"),
+            dimension: Some(wgpu::TextureViewDimension::D2Array),
+            ..Default::default()
+        });
+        // The shadow-map steps write the atlas, which no bind group of their pass may hold:
+        // they bind set 1 over a 1x1 stand-in.
+        let no_atlas = texture(
+            device,
+            "no shadow atlas",
+            (1, 1, 1),
+            formats::SHADOW_DEPTH,
+            T::TEXTURE_BINDING,
+        );
+        let no_atlas_view = no_atlas.create_view(&wgpu::TextureViewDescriptor {
+            dimension: Some(wgpu::TextureViewDimension::D2Array),
+            ..Default::default()
+        });
+        let frame_set = |label, atlas| {
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(label),
+                layout: &layouts.frame,
+                entries: &[
+                    bind(0, frame_block.as_entire_binding()),
+                    bind(1, lights.as_entire_binding()),
+                    bind(2, objects.as_entire_binding()),
+                    bind(3, layers.as_entire_binding()),
+                    bind(4, wgpu::BindingResource::TextureView(atlas)),
+                    bind(5, wgpu::BindingResource::Sampler(&layouts.shadow_nearest)),
+                    bind(6, wgpu::BindingResource::Sampler(&layouts.shadow_linear)),
+                    bind(7, sorted.as_entire_binding()),
+                ],
+            })
+        };
+        let shadow_frame_set = frame_set("frame set of the shadow-map steps", &no_atlas_view);
+        let frame_set = frame_set("frame set", &atlas_view);
+        let hdr_view = hdr
+            .as_ref()
+            .unwrap_or(&no_hdr)
+            .create_view(&Default::default());
+        let targets_set = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("target set"),
+            layout: &layouts.targets,
+            entries: &[bind(0, wgpu::BindingResource::TextureView(&hdr_view))],
+        });
+        fn range(b: &wgpu::Buffer, size: usize) -> wgpu::BindingResource<'_> {
+            wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                buffer: b,
+                offset: 0,
+                size: wgpu::BufferSize::new(size as u64),
+            })
+        }
+        let draw_set = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("draw set"),
+            layout: &layouts.draw,
+            entries: &[
+                bind(0, range(&draws, std::mem::size_of::<GpuDraw>())),
+                bind(1, range(&views, std::mem::size_of::<GpuView>())),
+            ],
+        });
+        let padded_row = (4 * w).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: padded_row as u64 * h as u64,
+            usage: U::COPY_DST | U::MAP_READ,
+            mapped_at_creation: false,
+        });
+        Frame {
+            frame_set,
+            shadow_frame_set,
+            targets_set,
+            draw_set,
+            draw_stride,
+            view_stride,
+            encoded,
+            depth,
+            hdr,
+            atlas,
+            readback,
+            padded_row,
+        }
+    }
+}
+
+use bytemuck::Zeroable;

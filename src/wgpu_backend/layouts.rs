@@ -1,0 +1,175 @@
+//! The five bind group layouts of shaders-glsl/include/scene.glsl, as the ash backend's
+//! descriptor sets (src/render/layout.rs): 0 the scene, 1 the frame, 2 the targets (only
+//! binding 0, the HDR target the encode step reads, is drawn with here), 3 the draw's
+//! records at dynamic offsets, 4 the kd texture; the pipeline layout over them with the
+//! `Push` block as immediates, the shadow samplers, and what a frame without a shadow map
+//! or a texture binds in their place.
+
+use crate::plan::{GpuDraw, GpuView, Push};
+use wgpu::{BindGroupLayoutEntry as Entry, BindingType, ShaderStages};
+
+pub struct Layouts {
+    pub scene: wgpu::BindGroupLayout,
+    pub frame: wgpu::BindGroupLayout,
+    pub targets: wgpu::BindGroupLayout,
+    pub draw: wgpu::BindGroupLayout,
+    pub pipeline: wgpu::PipelineLayout,
+    pub shadow_nearest: wgpu::Sampler,
+    pub shadow_linear: wgpu::Sampler,
+    /// Set 4 of untextured draws (whose shaders never sample it, but it must be bound).
+    pub no_texture: wgpu::BindGroup,
+}
+
+fn entry(binding: u32, ty: BindingType) -> Entry {
+    Entry {
+        binding,
+        visibility: ShaderStages::VERTEX_FRAGMENT,
+        ty,
+        count: None,
+    }
+}
+
+fn storage() -> BindingType {
+    BindingType::Buffer {
+        ty: wgpu::BufferBindingType::Storage { read_only: true },
+        has_dynamic_offset: false,
+        min_binding_size: None,
+    }
+}
+
+fn uniform(dynamic_size: Option<usize>) -> BindingType {
+    BindingType::Buffer {
+        ty: wgpu::BufferBindingType::Uniform,
+        has_dynamic_offset: dynamic_size.is_some(),
+        min_binding_size: dynamic_size.and_then(|s| wgpu::BufferSize::new(s as u64)),
+    }
+}
+
+fn texture(sample_type: wgpu::TextureSampleType, dim: wgpu::TextureViewDimension) -> BindingType {
+    BindingType::Texture {
+        sample_type,
+        view_dimension: dim,
+        multisampled: false,
+    }
+}
+
+/// D2's depth comparison (as `SamplerDesc::shadow_compare`): 1 where the reference depth is
+/// <= the stored one, clamped to the edge, one level.
+fn shadow_sampler(device: &wgpu::Device, filter: wgpu::FilterMode, label: &str) -> wgpu::Sampler {
+    device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some(label),
+        mag_filter: filter,
+        min_filter: filter,
+        compare: Some(wgpu::CompareFunction::LessEqual),
+        ..Default::default()
+    })
+}
+
+impl Layouts {
+    pub fn new(device: &wgpu::Device) -> Layouts {
+        use wgpu::TextureSampleType as T;
+        use wgpu::TextureViewDimension as D;
+        let layout = |label: &str, entries: &[Entry]| {
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some(label),
+                entries,
+            })
+        };
+        let scene = layout(
+            "scene set layout",
+            &(0..5).map(|b| entry(b, storage())).collect::<Vec<_>>(),
+        );
+        let frame = layout(
+            "frame set layout",
+            &[
+                entry(0, uniform(None)),
+                entry(1, uniform(None)),
+                entry(2, storage()),
+                entry(3, storage()),
+                entry(4, texture(T::Depth, D::D2Array)),
+                entry(
+                    5,
+                    BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
+                ),
+                entry(
+                    6,
+                    BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
+                ),
+                entry(7, storage()),
+            ],
+        );
+        let targets = layout(
+            "target set layout",
+            &[entry(0, texture(T::Float { filterable: false }, D::D2))],
+        );
+        let draw = layout(
+            "draw set layout",
+            &[
+                entry(0, uniform(Some(std::mem::size_of::<GpuDraw>()))),
+                entry(1, uniform(Some(std::mem::size_of::<GpuView>()))),
+            ],
+        );
+        let texture_layout = layout(
+            "texture set layout",
+            &[
+                entry(0, texture(T::Float { filterable: true }, D::D2)),
+                entry(1, BindingType::Sampler(wgpu::SamplerBindingType::Filtering)),
+            ],
+        );
+        let pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("pipeline layout"),
+            bind_group_layouts: &[
+                Some(&scene),
+                Some(&frame),
+                Some(&targets),
+                Some(&draw),
+                Some(&texture_layout),
+            ],
+            immediate_size: std::mem::size_of::<Push>() as u32,
+        });
+        let white = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("no texture"),
+            size: wgpu::Extent3d {
+                width: 1,
+                height: 1,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8UnormSrgb,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        let texture_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("texture sampler"),
+            ..Default::default()
+        });
+        let no_texture = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("no texture set"),
+            layout: &texture_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(
+                        &white.create_view(&Default::default()),
+                    ),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::Sampler(&texture_sampler),
+                },
+            ],
+        });
+        Layouts {
+            scene,
+            frame,
+            targets,
+            draw,
+            pipeline,
+            shadow_nearest: shadow_sampler(device, wgpu::FilterMode::Nearest, "shadow nearest"),
+            shadow_linear: shadow_sampler(device, wgpu::FilterMode::Linear, "shadow linear"),
+            no_texture,
+        }
+    }
+}

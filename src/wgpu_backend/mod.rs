@@ -1,0 +1,187 @@
+//! The wgpu backend (feature `wgpu`): executes the same [`FramePlan`] from the same
+//! [`FramePacket`] with the same GLSL as the ash backend (`render/`), on wgpu's Vulkan
+//! backend, so the two can be compared on identical work. It draws the one-pass frame,
+//! shadow maps (map and pcf) and the forward multi-step path (depth + ambient, forward
+//! lighting, encode); any other step fails the render with the step's name before
+//! anything is drawn (`execute::unsupported`), never a wrong image.
+//!
+//! Clip space: the plan's views are y up with depth in [0, 1], which is wgpu's own
+//! convention, so views are uploaded as they are (the ash backend negates y for Vulkan).
+//! The shadow layers' sampling matrices are built with the ash backend's correction all
+//! the same: a texture's v runs down the rows in both APIs, and a layer rasterised y up
+//! stores the row a Vulkan-style matrix's `0.5 + 0.5 y` names (frame.rs, shadow_map.glsl).
+//! The winding that faces a view is the same in both (y flipped in the projection and in
+//! the framebuffer for ash, in neither for wgpu).
+
+mod device;
+mod execute;
+mod frame;
+mod layouts;
+mod pipelines;
+pub mod shaders;
+
+use crate::backend::Backend;
+use crate::lighting::encode::encode_pixel;
+use crate::plan::{refuse_or_warn_unbuilt, FramePacket, FramePlan, SceneData, VolumeGeometry};
+use crate::render::{RenderOptions, RenderOutput, Stats};
+use crate::scene::{Scene, ShadowTechnique};
+use crate::{Error, Result};
+use frame::{Frame, SceneBuffers};
+use layouts::Layouts;
+use pipelines::Pipelines;
+use std::time::Instant;
+
+/// The ash backend's clip correction (render/clip.rs), applied to the shadow layers'
+/// sampling matrices only (the module comment says why).
+const VULKAN_SAMPLING_CLIP: glam::Mat4 = glam::Mat4::from_cols(
+    glam::Vec4::new(1.0, 0.0, 0.0, 0.0),
+    glam::Vec4::new(0.0, -1.0, 0.0, 0.0),
+    glam::Vec4::new(0.0, 0.0, 1.0, 0.0),
+    glam::Vec4::new(0.0, 0.0, 0.0, 1.0),
+);
+
+pub struct WgpuRenderer {
+    gpu: device::Gpu,
+    layouts: Layouts,
+    pipelines: Pipelines,
+    /// The last scene's upload, reused while its meshes and materials stay the same.
+    cached: Option<(SceneData, SceneBuffers)>,
+    packet: FramePacket,
+}
+
+impl WgpuRenderer {
+    /// On the first Vulkan adapter whose name contains `device` (any when `None`), with the
+    /// validation layer when `validation`.
+    pub fn new(device: Option<&str>, validation: bool) -> Result<WgpuRenderer> {
+        let gpu = device::open(device, validation)?;
+        let layouts = Layouts::new(&gpu.device);
+        Ok(WgpuRenderer {
+            gpu,
+            layouts,
+            pipelines: Pipelines::default(),
+            cached: None,
+            packet: FramePacket::default(),
+        })
+    }
+
+    /// The adapter's name.
+    pub fn device_name(&self) -> &str {
+        &self.gpu.name
+    }
+
+    /// The optional wgpu features (timestamps) the adapter lacks.
+    pub fn missing_features(&self) -> &[&'static str] {
+        &self.gpu.missing_optional
+    }
+}
+
+impl Backend for WgpuRenderer {
+    fn name(&self) -> &'static str {
+        "wgpu"
+    }
+
+    fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<RenderOutput> {
+        let started = Instant::now();
+        let device = &self.gpu.device;
+        refuse_or_warn_unbuilt(scene)?;
+        let (data, buffers) = match self.cached.take() {
+            Some((d, b)) if d.matches(scene) => (d, b),
+            _ => {
+                let d = SceneData::new(scene);
+                let b = SceneBuffers::new(device, &self.layouts, &d);
+                (d, b)
+            }
+        };
+        // Volumes only for the plan's step names: no volume step is drawn here.
+        let volumes = scene
+            .lights
+            .iter()
+            .any(|l| l.shadow == ShadowTechnique::Volume)
+            .then(|| VolumeGeometry::new(&data));
+        self.packet.build(
+            scene,
+            &data,
+            volumes.as_ref(),
+            options,
+            VULKAN_SAMPLING_CLIP,
+        );
+        let packet = &self.packet;
+        let plan = FramePlan::new(packet, options);
+        let cached = self.cached.insert((data, buffers));
+        if let Some(step) = execute::unsupported(&plan, packet) {
+            return Err(Error::Unsupported(format!(
+                "the wgpu backend does not draw {step} yet (use --backend ash)"
+            )));
+        }
+        let plan_ms = started.elapsed().as_secs_f64() * 1e3;
+
+        let t = Instant::now();
+        let frame = Frame::new(device, &self.layouts, packet, &plan);
+        let output = packet.output();
+        let bg = encode_pixel(output.background, output.tonemap, output.encoding);
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("frame"),
+        });
+        let bound = execute::Bound {
+            layouts: &self.layouts,
+            scene: &cached.1,
+            frame: &frame,
+        };
+        execute::record(
+            device,
+            &mut encoder,
+            &mut self.pipelines,
+            &bound,
+            &plan,
+            packet,
+            [bg[0] as u32, bg[1] as u32, bg[2] as u32, 255],
+        );
+        self.gpu.queue.submit([encoder.finish()]);
+        let record_ms = t.elapsed().as_secs_f64() * 1e3;
+
+        let t = Instant::now();
+        let pixels = read_encoded(&self.gpu, &frame, output.width, output.height)?;
+        let wait_ms = t.elapsed().as_secs_f64() * 1e3;
+        Ok(RenderOutput {
+            width: output.width,
+            height: output.height,
+            pixels,
+            stats: Stats {
+                cpu_ms: vec![
+                    ("plan (packet + volume extraction)".into(), plan_ms),
+                    ("upload + pipelines + record + submit".into(), record_ms),
+                    ("wait + readback".into(), wait_ms),
+                    (
+                        "frame (all of it)".into(),
+                        started.elapsed().as_secs_f64() * 1e3,
+                    ),
+                ],
+                ..Stats::default()
+            },
+        })
+    }
+}
+
+/// Waits for the frame and returns its encoded image, row-major from the top-left.
+fn read_encoded(gpu: &device::Gpu, frame: &Frame, width: u32, height: u32) -> Result<Vec<[u8; 3]>> {
+    let slice = frame.readback.slice(..);
+    slice.map_async(wgpu::MapMode::Read, |_| {});
+    gpu.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| Error::Unsupported(format!("wgpu: waiting for the frame: {e}")))?;
+    let mapped = slice
+        .get_mapped_range()
+        .map_err(|e| Error::Unsupported(format!("wgpu: mapping the readback: {e}")))?;
+    let row = frame.padded_row as usize;
+    let pixels = (0..height as usize)
+        .flat_map(|y| {
+            let line = &mapped[y * row..y * row + 4 * width as usize];
+            line.chunks_exact(4)
+                .map(|p| [p[0], p[1], p[2]])
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    drop(mapped);
+    frame.readback.unmap();
+    Ok(pixels)
+}

@@ -1,0 +1,55 @@
+//! The SPIR-V the wgpu backend draws with: build.rs's `.wgpu.spv` builds of the same GLSL
+//! the ash backend takes (`WGPU` defined: no specialisation constants, SPIR-V 1.3, no debug
+//! info, which naga's SPIR-V reader needs).
+
+macro_rules! wgpu_spirv {
+    ($file:literal) => {
+        (
+            $file,
+            include_bytes!(concat!(env!("OUT_DIR"), "/", $file, ".wgpu.spv")).as_slice(),
+        )
+    };
+}
+
+/// A module's name (its file and build variant) and its SPIR-V words as bytes.
+pub type Module = (&'static str, &'static [u8]);
+
+pub const SCENE_VERT: Module = wgpu_spirv!("scene.vert");
+pub const SHADOW_DEPTH_VERT: Module = wgpu_spirv!("shadow_depth.vert");
+pub const FULLSCREEN_VERT: Module = wgpu_spirv!("fullscreen.vert");
+pub const DEPTH_AMBIENT_FRAG: Module = wgpu_spirv!("depth_ambient.frag");
+pub const FORWARD_ENCODED_FRAG: Module = wgpu_spirv!("forward_encoded.frag");
+// The builds that read gl_PrimitiveID, for flat and Gouraud shading (include/primitive.glsl):
+// naga takes no geometry stage, so flat shading is evaluated per pixel here, never flat.geom.
+pub const FORWARD_ENCODED_TRIANGLES_FRAG: Module = wgpu_spirv!("forward_encoded.frag.TRIANGLES");
+pub const FORWARD_LIGHTING_FRAG: Module = wgpu_spirv!("forward_lighting.frag");
+pub const FORWARD_LIGHTING_TRIANGLES_FRAG: Module = wgpu_spirv!("forward_lighting.frag.TRIANGLES");
+pub const ENCODE_FRAG: Module = wgpu_spirv!("encode.frag");
+
+/// Every module, for the CPU test that runs each through naga (tests/wgpu_naga.rs).
+pub const ALL: [Module; 9] = [
+    SCENE_VERT,
+    SHADOW_DEPTH_VERT,
+    FULLSCREEN_VERT,
+    DEPTH_AMBIENT_FRAG,
+    FORWARD_ENCODED_FRAG,
+    FORWARD_ENCODED_TRIANGLES_FRAG,
+    FORWARD_LIGHTING_FRAG,
+    FORWARD_LIGHTING_TRIANGLES_FRAG,
+    ENCODE_FRAG,
+];
+
+/// The module's SPIR-V as naga reads it, then validates it (what wgpu does when a module is
+/// made, without a device): the error names the module.
+pub fn check(module: Module) -> Result<(), String> {
+    let (name, bytes) = module;
+    let parsed = naga::front::spv::parse_u8_slice(bytes, &naga::front::spv::Options::default())
+        .map_err(|e| format!("{name}: naga's SPIR-V reader: {e}"))?;
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::all(),
+    )
+    .validate(&parsed)
+    .map_err(|e| format!("{name}: naga's validator: {e:?}"))?;
+    Ok(())
+}
