@@ -10,8 +10,12 @@ use crate::config::MAX_LIGHTS;
 use crate::plan::{FramePacket, FramePlan, GpuDraw, GpuLight, GpuView, SceneData};
 use wgpu::util::DeviceExt;
 
-/// Wraps wgpu's `Buffer` creation: contents padded to a multiple of 16 bytes and never
-/// empty (a binding must have a size; the shaders never read the padding).
+/// More than the largest element a storage binding holds (an object's 160 bytes).
+const MIN_BUFFER_BYTES: usize = 256;
+
+/// Wraps wgpu's `Buffer` creation: contents padded to a multiple of 16 bytes and to at
+/// least [`MIN_BUFFER_BYTES`] (a binding must hold one element of its array: an empty
+/// list is bound too; the shaders never read the padding).
 pub fn buffer(
     device: &wgpu::Device,
     label: &str,
@@ -19,7 +23,7 @@ pub fn buffer(
     usage: wgpu::BufferUsages,
 ) -> wgpu::Buffer {
     let mut contents = bytes.to_vec();
-    contents.resize(bytes.len().max(16).next_multiple_of(16), 0);
+    contents.resize(bytes.len().max(MIN_BUFFER_BYTES).next_multiple_of(16), 0);
     device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
         label: Some(label),
         contents: &contents,
