@@ -23,6 +23,7 @@ const WGPU_BUILDS: &[(&str, Option<&str>)] = &[
     ("forward_lighting.frag", None),
     ("forward_lighting.frag", Some("TRIANGLES")),
     ("encode.frag", None),
+    ("encode_ms.frag", None),
 ];
 
 fn main() {

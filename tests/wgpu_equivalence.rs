@@ -1,6 +1,6 @@
 //! The wgpu backend draws the same image as the ash backend: for every shipped scene whose
 //! steps it draws, and scenes built here for coverage (every BRDF, each shading model, each
-//! light kind, map and pcf shadows, the forward steps), at 128 x 96 both images agree within
+//! light kind, map and pcf shadows, the forward steps at 4 samples), at 128 x 96 both images agree within
 //! 1/255 per channel on at least 99.9% of the pixels. Both run with the validation layer on
 //! (and synchronisation validation), and any message fails the test. A scene the wgpu
 //! backend lacks a step for is printed as skipped, naming the step.
@@ -28,7 +28,10 @@ impl log::Log for Collect {
     }
     fn log(&self, r: &log::Record) {
         if self.enabled(r.metadata()) {
-            MESSAGES.lock().unwrap().push(format!("{}: {}", r.target(), r.args()));
+            MESSAGES
+                .lock()
+                .unwrap()
+                .push(format!("{}: {}", r.target(), r.args()));
         }
     }
     fn flush(&self) {}
@@ -74,7 +77,11 @@ fn compare(wgpu: &mut WgpuRenderer, tally: &mut Tally, name: &str, scene: &Scene
     take_messages();
     let result = wgpu.render(scene, &options);
     let messages = take_messages();
-    assert!(messages.is_empty(), "{name}: wgpu validation messages:\n{}", messages.join("\n"));
+    assert!(
+        messages.is_empty(),
+        "{name}: wgpu validation messages:\n{}",
+        messages.join("\n")
+    );
     let w = match result {
         Ok(out) => out,
         Err(e) if e.to_string().contains("the wgpu backend does not draw") => {
@@ -105,7 +112,11 @@ fn compare(wgpu: &mut WgpuRenderer, tally: &mut Tally, name: &str, scene: &Scene
         w.pixels.len(),
         100.0 * share
     );
-    assert!(share >= 0.999, "{name}: only {:.3}% of pixels within 1/255 of ash", 100.0 * share);
+    assert!(
+        share >= 0.999,
+        "{name}: only {:.3}% of pixels within 1/255 of ash",
+        100.0 * share
+    );
     tally.compared.push(name.into());
 }
 
@@ -114,7 +125,11 @@ fn compare(wgpu: &mut WgpuRenderer, tally: &mut Tally, name: &str, scene: &Scene
 fn built_scenes() -> Vec<(String, Scene)> {
     let mut out = vec![];
     for kind in ["directional", "spot", "point"] {
-        for shadow in [ShadowTechnique::None, ShadowTechnique::Map, ShadowTechnique::Pcf] {
+        for shadow in [
+            ShadowTechnique::None,
+            ShadowTechnique::Map,
+            ShadowTechnique::Pcf,
+        ] {
             let mut s = shadow_stage(128, true);
             s.lights.push(stage_light(kind, shadow));
             out.push((format!("stage, {kind} light, shadows {shadow:?}"), small(s)));
@@ -131,7 +146,8 @@ fn built_scenes() -> Vec<(String, Scene)> {
         for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
             let mut s = shadow_stage(128, true);
             s.lights.push(stage_light("point", ShadowTechnique::Pcf));
-            s.lights.push(stage_light("directional", ShadowTechnique::None));
+            s.lights
+                .push(stage_light("directional", ShadowTechnique::None));
             s.apply(&Overrides {
                 brdf: Some(brdf),
                 shading: Some(shading),
@@ -140,11 +156,19 @@ fn built_scenes() -> Vec<(String, Scene)> {
             out.push((format!("stage, {brdf:?} {shading:?}"), small(s)));
         }
     }
-    // The forward steps (depth + ambient, lighting, encode): 4 samples take them.
-    let mut s = shadow_stage(128, true);
-    s.lights.push(stage_light("spot", ShadowTechnique::Pcf));
-    s.render.msaa = 4;
-    out.push(("stage, 4 samples".into(), small(s)));
+    // The forward steps (depth + ambient, lighting with depth EQUAL, encode of the
+    // samples' mean): 4 samples take them, flat and Gouraud per pixel there.
+    for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
+        let mut s = shadow_stage(128, true);
+        s.lights.push(stage_light("spot", ShadowTechnique::Pcf));
+        s.lights.push(stage_light("point", ShadowTechnique::None));
+        s.render.msaa = 4;
+        s.apply(&Overrides {
+            shading: Some(shading),
+            ..Overrides::default()
+        });
+        out.push((format!("stage, 4 samples, {shading:?}"), small(s)));
+    }
     out
 }
 
@@ -153,10 +177,13 @@ fn wgpu_images_equal_ash_images() {
     log::set_logger(&Collect).expect("the test's logger");
     log::set_max_level(log::LevelFilter::Warn);
     common::enable_sync_validation();
-    let mut wgpu = WgpuRenderer::new(Some("llvmpipe"), true).unwrap_or_else(|e| {
-        panic!("the wgpu tests need lavapipe and the validation layer: {e}")
-    });
-    println!("wgpu adapter {}; lacks {:?}", wgpu.device_name(), wgpu.missing_features());
+    let mut wgpu = WgpuRenderer::new(Some("llvmpipe"), true)
+        .unwrap_or_else(|e| panic!("the wgpu tests need lavapipe and the validation layer: {e}"));
+    println!(
+        "wgpu adapter {}; lacks {:?}",
+        wgpu.device_name(),
+        wgpu.missing_features()
+    );
     let mut tally = Tally::default();
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
     for path in scenes(&root) {
@@ -176,7 +203,15 @@ fn wgpu_images_equal_ash_images() {
         tally.skipped
     );
     // What the backend draws today: shadow_maps.toml and mcguire/glossy.toml of the shipped
-    // scenes, and the built ones.
-    assert!(shipped >= 2, "shipped scenes compared: {:?}", tally.compared);
-    assert!(tally.compared.len() >= 2 + 27, "compared: {:?}", tally.compared);
+    // scenes, and the 30 built ones.
+    assert!(
+        shipped >= 2,
+        "shipped scenes compared: {:?}",
+        tally.compared
+    );
+    assert!(
+        tally.compared.len() >= 2 + 27,
+        "compared: {:?}",
+        tally.compared
+    );
 }

@@ -6,13 +6,23 @@ use crate::{Error, Result};
 /// What the GLSL needs beyond WebGPU: gl_PrimitiveID (flat and Gouraud read their
 /// triangle), unclipped depth (shadow maps clamp casters nearer than the light's near
 /// plane), gl_ClipDistance (scene.vert), push constants (the `Push` block), blending into
-/// the RGBA32F HDR target (the additive lighting steps).
-const REQUIRED: [(wgpu::Features, &str); 5] = [
+/// the RGBA32F HDR target (the additive lighting steps), the ash backend's depth-stencil
+/// format (D32_SFLOAT_S8_UINT) for the multi-step frames, and the adapter's own format
+/// capabilities (WebGPU's have no 4-sample RGBA32F).
+const REQUIRED: [(wgpu::Features, &str); 7] = [
     (wgpu::Features::PRIMITIVE_INDEX, "PRIMITIVE_INDEX"),
     (wgpu::Features::DEPTH_CLIP_CONTROL, "DEPTH_CLIP_CONTROL"),
     (wgpu::Features::CLIP_DISTANCES, "CLIP_DISTANCES"),
     (wgpu::Features::IMMEDIATES, "IMMEDIATES"),
     (wgpu::Features::FLOAT32_BLENDABLE, "FLOAT32_BLENDABLE"),
+    (
+        wgpu::Features::DEPTH32FLOAT_STENCIL8,
+        "DEPTH32FLOAT_STENCIL8",
+    ),
+    (
+        wgpu::Features::TEXTURE_ADAPTER_SPECIFIC_FORMAT_FEATURES,
+        "TEXTURE_ADAPTER_SPECIFIC_FORMAT_FEATURES",
+    ),
 ];
 
 /// Asked for when the adapter has them (per-step GPU times), not required.

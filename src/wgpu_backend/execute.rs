@@ -13,9 +13,6 @@ use crate::plan::{
 /// Why the wgpu backend cannot draw this plan, if it cannot: the first step (or frame
 /// property) it lacks.
 pub fn unsupported(plan: &FramePlan, packet: &FramePacket) -> Option<String> {
-    if packet.output().samples != 1 {
-        return Some("4 samples (msaa)".into());
-    }
     if packet.draws.iter().any(|d| d.texture != 0) {
         return Some("kd textures (set 4)".into());
     }
@@ -102,6 +99,7 @@ pub fn record(
     let bg = output.background;
     let depth_view = f.depth.create_view(&Default::default());
     let stencil = plan.needs_stencil();
+    let samples = output.samples;
     let mut pipeline_of = |key| pipelines.get(device, b.layouts, key).clone();
     for step in &plan.steps {
         let label = StepName(step, packet).to_string();
@@ -124,7 +122,7 @@ pub fn record(
                 // The layer's map is the atlas's top-left `size` texels.
                 pass.set_viewport(0.0, 0.0, j.size as f32, j.size as f32, 0.0, 1.0);
                 pass.set_scissor_rect(0, 0, j.size, j.size);
-                let pipeline = pipeline_of(Key::fixed(Pass::ShadowDepth));
+                let pipeline = pipeline_of(Key::fixed(Pass::ShadowDepth, samples));
                 let casters = packet.draws.iter().filter(|d| d.casts_shadows);
                 draw_objects(
                     &mut pass,
@@ -151,7 +149,7 @@ pub fn record(
                     ..Push::default()
                 };
                 let front = packet.views[view as usize].front_face;
-                let mut of = |d: &Draw| pipeline_of(scene_key(Pass::ForwardEncoded, d, front));
+                let mut of = |d: &Draw| pipeline_of(scene_key(Pass::ForwardEncoded, d, front, 1));
                 draw_objects(
                     &mut pass,
                     b,
@@ -176,7 +174,8 @@ pub fn record(
                     ..Default::default()
                 });
                 let front = packet.views[view as usize].front_face;
-                let mut of = |d: &Draw| pipeline_of(scene_key(Pass::DepthAmbient, d, front));
+                let mut of =
+                    |d: &Draw| pipeline_of(scene_key(Pass::DepthAmbient, d, front, samples));
                 draw_objects(
                     &mut pass,
                     b,
@@ -205,7 +204,8 @@ pub fn record(
                     ..Push::default()
                 };
                 let front = packet.views[view as usize].front_face;
-                let mut of = |d: &Draw| pipeline_of(scene_key(Pass::ForwardLighting, d, front));
+                let mut of =
+                    |d: &Draw| pipeline_of(scene_key(Pass::ForwardLighting, d, front, samples));
                 draw_objects(
                     &mut pass,
                     b,
@@ -224,8 +224,9 @@ pub fn record(
                     ..Default::default()
                 });
                 bind_frame(&mut pass, b, false);
+                pass.set_bind_group(2, &f.targets_set, &[]);
                 pass.set_bind_group(3, &f.draw_set, &[0, CAMERA_VIEW * f.view_stride]);
-                pass.set_pipeline(&pipeline_of(Key::fixed(Pass::Encode)));
+                pass.set_pipeline(&pipeline_of(Key::fixed(Pass::Encode, samples)));
                 pass.set_immediates(0, bytemuck::bytes_of(&Push::default()));
                 pass.draw(0..3, 0..1);
             }
@@ -249,8 +250,9 @@ pub fn record(
 /// A scene step's pipeline for draw `d`: its shading's build, back faces culled unless the
 /// surface is two-sided, the winding that faces the view flipped for a mirrored object or
 /// a clockwise view (as `draw_objects` in render/passes/mod.rs sets it dynamically).
-fn scene_key(pass: Pass, d: &Draw, view_front: FrontFace) -> Key {
+fn scene_key(pass: Pass, d: &Draw, view_front: FrontFace, samples: u32) -> Key {
     Key {
+        samples,
         pass,
         triangles: d.group.shading != Shading::Phong,
         cull: !d.group.two_sided,
@@ -258,7 +260,7 @@ fn scene_key(pass: Pass, d: &Draw, view_front: FrontFace) -> Key {
     }
 }
 
-/// Sets 0, 1 (`shadow`: without the atlas), 2 and 4 (untextured).
+/// Sets 0, 1 (`shadow`: without the atlas), 2 (without the HDR target) and 4 (untextured).
 fn bind_frame(pass: &mut wgpu::RenderPass, b: &Bound, shadow: bool) {
     pass.set_bind_group(0, &b.scene.set, &[]);
     let frame = match shadow {
@@ -266,7 +268,7 @@ fn bind_frame(pass: &mut wgpu::RenderPass, b: &Bound, shadow: bool) {
         false => &b.frame.frame_set,
     };
     pass.set_bind_group(1, frame, &[]);
-    pass.set_bind_group(2, &b.frame.targets_set, &[]);
+    pass.set_bind_group(2, &b.frame.scene_targets_set, &[]);
     pass.set_bind_group(4, &b.layouts.no_texture, &[]);
 }
 

@@ -92,13 +92,25 @@ impl SceneBuffers {
     }
 }
 
-/// A 2D texture of one level.
+/// A 2D texture of one level and one sample.
 pub fn texture(
+    device: &wgpu::Device,
+    label: &str,
+    size: (u32, u32, u32),
+    format: wgpu::TextureFormat,
+    usage: wgpu::TextureUsages,
+) -> wgpu::Texture {
+    multisampled(device, label, size, format, usage, 1)
+}
+
+/// A 2D texture of one level and `samples` samples.
+fn multisampled(
     device: &wgpu::Device,
     label: &str,
     (width, height, layers): (u32, u32, u32),
     format: wgpu::TextureFormat,
     usage: wgpu::TextureUsages,
+    samples: u32,
 ) -> wgpu::Texture {
     device.create_texture(&wgpu::TextureDescriptor {
         label: Some(label),
@@ -108,7 +120,7 @@ pub fn texture(
             depth_or_array_layers: layers,
         },
         mip_level_count: 1,
-        sample_count: 1,
+        sample_count: samples,
         dimension: wgpu::TextureDimension::D2,
         format,
         usage,
@@ -121,7 +133,10 @@ pub struct Frame {
     pub frame_set: wgpu::BindGroup,
     /// Set 1 without the atlas, for the steps that write it.
     pub shadow_frame_set: wgpu::BindGroup,
+    /// Set 2 of the encode step, which reads the HDR target.
     pub targets_set: wgpu::BindGroup,
+    /// Set 2 of the steps that draw into it.
+    pub scene_targets_set: wgpu::BindGroup,
     pub draw_set: wgpu::BindGroup,
     pub draw_stride: u32,
     pub view_stride: u32,
@@ -208,29 +223,35 @@ impl Frame {
             true => formats::DEPTH_STENCIL,
             false => formats::SCENE_DEPTH,
         };
-        let depth = texture(
+        let samples = output.samples;
+        let depth = multisampled(
             device,
             "scene depth",
             (w, h, 1),
             depth_format,
             T::RENDER_ATTACHMENT,
+            samples,
         );
         let needs_hdr = plan.needs_stencil();
         let hdr = needs_hdr.then(|| {
-            texture(
+            multisampled(
                 device,
                 "HDR target",
                 (w, h, 1),
                 formats::HDR,
                 T::RENDER_ATTACHMENT | T::TEXTURE_BINDING,
+                samples,
             )
         });
-        let no_hdr = texture(
+        // The steps that draw into the HDR target cannot hold it in a bind group: they bind
+        // set 2 over a 1x1 stand-in of the same sample count (never read there).
+        let no_hdr = multisampled(
             device,
             "no HDR target",
             (1, 1, 1),
             formats::HDR,
-            T::TEXTURE_BINDING,
+            T::TEXTURE_BINDING | T::RENDER_ATTACHMENT,
+            samples,
         );
         let atlas_size = packet
             .atlas
@@ -278,15 +299,21 @@ impl Frame {
         };
         let shadow_frame_set = frame_set("frame set of the shadow-map steps", &no_atlas_view);
         let frame_set = frame_set("frame set", &atlas_view);
-        let hdr_view = hdr
-            .as_ref()
-            .unwrap_or(&no_hdr)
-            .create_view(&Default::default());
-        let targets_set = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("target set"),
-            layout: &layouts.targets,
-            entries: &[bind(0, wgpu::BindingResource::TextureView(&hdr_view))],
-        });
+        let targets_set = |label, hdr: &wgpu::Texture| {
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(label),
+                layout: match samples {
+                    4 => &layouts.targets_ms,
+                    _ => &layouts.targets,
+                },
+                entries: &[bind(
+                    0,
+                    wgpu::BindingResource::TextureView(&hdr.create_view(&Default::default())),
+                )],
+            })
+        };
+        let scene_targets_set = targets_set("target set of the scene steps", &no_hdr);
+        let targets_set = targets_set("target set", hdr.as_ref().unwrap_or(&no_hdr));
         fn range(b: &wgpu::Buffer, size: usize) -> wgpu::BindingResource<'_> {
             wgpu::BindingResource::Buffer(wgpu::BufferBinding {
                 buffer: b,
@@ -313,6 +340,7 @@ impl Frame {
             frame_set,
             shadow_frame_set,
             targets_set,
+            scene_targets_set,
             draw_set,
             draw_stride,
             view_stride,

@@ -1,6 +1,7 @@
 //! The five bind group layouts of shaders-glsl/include/scene.glsl, as the ash backend's
 //! descriptor sets (src/render/layout.rs): 0 the scene, 1 the frame, 2 the targets (only
-//! binding 0, the HDR target the encode step reads, is drawn with here), 3 the draw's
+//! binding 0, the HDR target the encode step reads, is drawn with here; one layout per
+//! sample count, so two pipeline layouts), 3 the draw's
 //! records at dynamic offsets, 4 the kd texture; the pipeline layout over them with the
 //! `Push` block as immediates, the shadow samplers, and what a frame without a shadow map
 //! or a texture binds in their place.
@@ -12,8 +13,12 @@ pub struct Layouts {
     pub scene: wgpu::BindGroupLayout,
     pub frame: wgpu::BindGroupLayout,
     pub targets: wgpu::BindGroupLayout,
+    /// Set 2 of 4-sample frames: the HDR target multisampled.
+    pub targets_ms: wgpu::BindGroupLayout,
     pub draw: wgpu::BindGroupLayout,
     pub pipeline: wgpu::PipelineLayout,
+    /// Over `targets_ms`.
+    pub pipeline_ms: wgpu::PipelineLayout,
     pub shadow_nearest: wgpu::Sampler,
     pub shadow_linear: wgpu::Sampler,
     /// Set 4 of untextured draws (whose shaders never sample it, but it must be bound).
@@ -51,6 +56,17 @@ fn texture(sample_type: wgpu::TextureSampleType, dim: wgpu::TextureViewDimension
         view_dimension: dim,
         multisampled: false,
     }
+}
+
+fn hdr_entry(multisampled: bool) -> Entry {
+    entry(
+        0,
+        BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable: false },
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled,
+        },
+    )
 }
 
 /// D2's depth comparison (as `SamplerDesc::shadow_compare`): 1 where the reference depth is
@@ -98,10 +114,8 @@ impl Layouts {
                 entry(7, storage()),
             ],
         );
-        let targets = layout(
-            "target set layout",
-            &[entry(0, texture(T::Float { filterable: false }, D::D2))],
-        );
+        let targets = layout("target set layout", &[hdr_entry(false)]);
+        let targets_ms = layout("4-sample target set layout", &[hdr_entry(true)]);
         let draw = layout(
             "draw set layout",
             &[
@@ -116,17 +130,21 @@ impl Layouts {
                 entry(1, BindingType::Sampler(wgpu::SamplerBindingType::Filtering)),
             ],
         );
-        let pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("pipeline layout"),
-            bind_group_layouts: &[
-                Some(&scene),
-                Some(&frame),
-                Some(&targets),
-                Some(&draw),
-                Some(&texture_layout),
-            ],
-            immediate_size: std::mem::size_of::<Push>() as u32,
-        });
+        let pipeline_layout = |label, targets| {
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(label),
+                bind_group_layouts: &[
+                    Some(&scene),
+                    Some(&frame),
+                    Some(targets),
+                    Some(&draw),
+                    Some(&texture_layout),
+                ],
+                immediate_size: std::mem::size_of::<Push>() as u32,
+            })
+        };
+        let pipeline = pipeline_layout("pipeline layout", &targets);
+        let pipeline_ms = pipeline_layout("4-sample pipeline layout", &targets_ms);
         let white = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("no texture"),
             size: wgpu::Extent3d {
@@ -165,8 +183,10 @@ impl Layouts {
             scene,
             frame,
             targets,
+            targets_ms,
             draw,
             pipeline,
+            pipeline_ms,
             shadow_nearest: shadow_sampler(device, wgpu::FilterMode::Nearest, "shadow nearest"),
             shadow_linear: shadow_sampler(device, wgpu::FilterMode::Linear, "shadow linear"),
             no_texture,

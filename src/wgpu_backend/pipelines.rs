@@ -41,15 +41,19 @@ pub struct Key {
     pub cull: bool,
     /// Clockwise triangles face the view.
     pub clockwise: bool,
+    /// The frame's samples (1 or 4): which pipeline layout (set 2), the scene steps'
+    /// sample count; the encode step reads that many (shadow maps have 1 whatever it is).
+    pub samples: u32,
 }
 
 impl Key {
-    pub fn fixed(pass: Pass) -> Key {
+    pub fn fixed(pass: Pass, samples: u32) -> Key {
         Key {
             pass,
             triangles: false,
             cull: false,
             clockwise: false,
+            samples,
         }
     }
 }
@@ -118,7 +122,13 @@ impl Pipelines {
                     shaders::FORWARD_LIGHTING_TRIANGLES_FRAG,
                 )),
             ),
-            Pass::Encode => (shaders::FULLSCREEN_VERT, Some(shaders::ENCODE_FRAG)),
+            Pass::Encode => (
+                shaders::FULLSCREEN_VERT,
+                Some(match key.samples {
+                    4 => shaders::ENCODE_MS_FRAG,
+                    _ => shaders::ENCODE_FRAG,
+                }),
+            ),
         };
         let additive = wgpu::BlendComponent {
             src_factor: wgpu::BlendFactor::One,
@@ -172,7 +182,10 @@ impl Pipelines {
         let label = format!("{key:?}");
         device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(&label),
-            layout: Some(&layouts.pipeline),
+            layout: Some(match key.samples {
+                4 => &layouts.pipeline_ms,
+                _ => &layouts.pipeline,
+            }),
             vertex: wgpu::VertexState {
                 module: &vertex_module,
                 entry_point: Some("main"),
@@ -203,7 +216,14 @@ impl Pipelines {
                 stencil: wgpu::StencilState::default(),
                 bias,
             }),
-            multisample: wgpu::MultisampleState::default(),
+            // The encode step writes the 1-sample image; the scene's steps draw its samples.
+            multisample: wgpu::MultisampleState {
+                count: match key.pass {
+                    Pass::Encode | Pass::ShadowDepth => 1,
+                    _ => key.samples,
+                },
+                ..Default::default()
+            },
             fragment: fragment_module.as_ref().map(|module| wgpu::FragmentState {
                 module,
                 entry_point: Some("main"),

@@ -25,9 +25,11 @@ pub const FORWARD_ENCODED_TRIANGLES_FRAG: Module = wgpu_spirv!("forward_encoded.
 pub const FORWARD_LIGHTING_FRAG: Module = wgpu_spirv!("forward_lighting.frag");
 pub const FORWARD_LIGHTING_TRIANGLES_FRAG: Module = wgpu_spirv!("forward_lighting.frag.TRIANGLES");
 pub const ENCODE_FRAG: Module = wgpu_spirv!("encode.frag");
+/// 4 samples: the HDR target's samples averaged, then encoded.
+pub const ENCODE_MS_FRAG: Module = wgpu_spirv!("encode_ms.frag");
 
 /// Every module, for the CPU test that runs each through naga (tests/wgpu_naga.rs).
-pub const ALL: [Module; 9] = [
+pub const ALL: [Module; 10] = [
     SCENE_VERT,
     SHADOW_DEPTH_VERT,
     FULLSCREEN_VERT,
@@ -37,6 +39,7 @@ pub const ALL: [Module; 9] = [
     FORWARD_LIGHTING_FRAG,
     FORWARD_LIGHTING_TRIANGLES_FRAG,
     ENCODE_FRAG,
+    ENCODE_MS_FRAG,
 ];
 
 /// The module's SPIR-V as naga reads it, then validates it (what wgpu does when a module is
