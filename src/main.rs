@@ -107,8 +107,8 @@ struct RenderArgs {
     #[arg(long, value_parser = choice::<Encoding>(Encoding::NAMES))]
     encoding: Option<Encoding>,
     /// ash: the Vulkan renderer; reference: the CPU ray caster the tests use as the oracle;
-    /// wgpu (built with --features wgpu): the same frame plan and GLSL on wgpu.
-    #[arg(long, default_value = "ash", value_parser = backend_name)]
+    /// a build with a feature-gated backend lists it too (the same frame plan and GLSL).
+    #[arg(long, default_value = "ash", value_parser = BackendParser)]
     backend: String,
     /// Writes the scene, backend, device, size, per-step GPU times, CPU times and counts as JSON.
     #[arg(long, value_name = "FILE.json")]
@@ -134,15 +134,40 @@ const BACKENDS: &[&str] = &[
     "wgpu",
 ];
 
-/// `--backend`: one of [`BACKENDS`]; `wgpu` in a build without the feature says so.
-fn backend_name(s: &str) -> std::result::Result<String, String> {
-    match s {
-        _ if BACKENDS.contains(&s) => Ok(s.to_string()),
-        "wgpu" => Err(format!(
-            "this build lacks the wgpu backend (rebuild with `cargo build --release --features wgpu`); it has {}",
-            BACKENDS.join(", ")
-        )),
-        _ => Err(format!("unknown backend (this build has {})", BACKENDS.join(", "))),
+/// `--backend`: one of [`BACKENDS`], which `--help` lists; `wgpu` in a build without the
+/// feature says what the build lacks (exit 2, as every parse error).
+#[derive(Clone)]
+struct BackendParser;
+
+impl clap::builder::TypedValueParser for BackendParser {
+    type Value = String;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> std::result::Result<String, clap::Error> {
+        if value == "wgpu" && !BACKENDS.contains(&"wgpu") {
+            let message = format!(
+                "--backend wgpu: this build lacks the wgpu backend (rebuild with cargo build --release --features wgpu) [possible values: {}]\n",
+                BACKENDS.join(", ")
+            );
+            return Err(
+                clap::Error::raw(clap::error::ErrorKind::InvalidValue, message).with_cmd(cmd),
+            );
+        }
+        clap::builder::PossibleValuesParser::new(BACKENDS).parse_ref(cmd, arg, value)
+    }
+
+    fn possible_values(
+        &self,
+    ) -> Option<Box<dyn Iterator<Item = clap::builder::PossibleValue> + '_>> {
+        Some(Box::new(
+            BACKENDS
+                .iter()
+                .map(|b| clap::builder::PossibleValue::new(*b)),
+        ))
     }
 }
 
