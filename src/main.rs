@@ -106,8 +106,9 @@ struct RenderArgs {
     /// The output encoding (default: the scene's).
     #[arg(long, value_parser = choice::<Encoding>(Encoding::NAMES))]
     encoding: Option<Encoding>,
-    /// ash: the Vulkan renderer; reference: the CPU ray caster the tests use as the oracle.
-    #[arg(long, default_value = "ash", value_parser = ["ash", "reference"])]
+    /// ash: the Vulkan renderer; reference: the CPU ray caster the tests use as the oracle;
+    /// a build with a feature-gated backend lists it too (the same frame plan and GLSL).
+    #[arg(long, default_value = "ash", value_parser = BackendParser)]
     backend: String,
     /// Writes the scene, backend, device, size, per-step GPU times, CPU times and counts as JSON.
     #[arg(long, value_name = "FILE.json")]
@@ -125,6 +126,51 @@ struct RenderArgs {
 
 /// A value parser that accepts exactly `names` (listed in `--help` and in its errors) and
 /// parses them into `T`.
+/// The backends `--backend` takes: what this build has.
+const BACKENDS: &[&str] = &[
+    "ash",
+    "reference",
+    #[cfg(feature = "wgpu")]
+    "wgpu",
+];
+
+/// `--backend`: one of [`BACKENDS`], which `--help` lists; `wgpu` in a build without the
+/// feature says what the build lacks (exit 2, as every parse error).
+#[derive(Clone)]
+struct BackendParser;
+
+impl clap::builder::TypedValueParser for BackendParser {
+    type Value = String;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> std::result::Result<String, clap::Error> {
+        if value == "wgpu" && !BACKENDS.contains(&"wgpu") {
+            let message = format!(
+                "--backend wgpu: this build lacks the wgpu backend (rebuild with cargo build --release --features wgpu) [possible values: {}]\n",
+                BACKENDS.join(", ")
+            );
+            return Err(
+                clap::Error::raw(clap::error::ErrorKind::InvalidValue, message).with_cmd(cmd),
+            );
+        }
+        clap::builder::PossibleValuesParser::new(BACKENDS).parse_ref(cmd, arg, value)
+    }
+
+    fn possible_values(
+        &self,
+    ) -> Option<Box<dyn Iterator<Item = clap::builder::PossibleValue> + '_>> {
+        Some(Box::new(
+            BACKENDS
+                .iter()
+                .map(|b| clap::builder::PossibleValue::new(*b)),
+        ))
+    }
+}
+
 fn choice<T>(names: &'static [&'static str]) -> impl clap::builder::TypedValueParser<Value = T>
 where
     T: std::str::FromStr + Clone + Send + Sync + 'static,
@@ -404,7 +450,18 @@ fn render(args: &RenderArgs) -> Result<()> {
                 (Box::new(Renderer::new(&ctx)?), name)
             }
             "reference" => (Box::new(ReferenceBackend), REFERENCE_DEVICE.to_string()),
-            other => unreachable!("the parser accepts ash and reference, not {other}"),
+            #[cfg(feature = "wgpu")]
+            "wgpu" => {
+                let wanted = args
+                    .device
+                    .device
+                    .clone()
+                    .or_else(|| std::env::var("SENKA_DEVICE").ok());
+                let r = senka::wgpu_backend::WgpuRenderer::new(wanted.as_deref(), false)?;
+                let name = r.device_name().to_string();
+                (Box::new(r), name)
+            }
+            other => unreachable!("the parser accepts {BACKENDS:?}, not {other}"),
         };
         let out = backend.render(&scene, &options)?;
         let transfer = if debug.is_none() && scene.render.encoding == Encoding::Srgb {
