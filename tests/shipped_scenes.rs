@@ -7,26 +7,12 @@ mod common;
 
 use common::compare::{assert_matches_reference, assert_matches_reference_textured};
 use senka::scene::Overrides;
-use std::path::{Path, PathBuf};
-
-fn scenes(dir: &Path) -> Vec<PathBuf> {
-    let mut out = vec![];
-    for e in std::fs::read_dir(dir).unwrap() {
-        let p = e.unwrap().path();
-        if p.is_dir() {
-            out.extend(scenes(&p));
-        } else if p.extension().is_some_and(|x| x == "toml") {
-            out.push(p);
-        }
-    }
-    out.sort();
-    out
-}
+use std::path::Path;
 
 #[test]
 fn every_shipped_scene_loads_and_renders() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
-    let all = scenes(&root);
+    let all = common::scenes::shipped(&root);
     assert!(all.len() >= 8, "{all:?}");
     for path in all {
         let mut s = senka::scene::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));

@@ -14,7 +14,7 @@ use senka::codes::{Brdf, Shading};
 use senka::render::RenderOptions;
 use senka::scene::{Overrides, Scene, ShadowTechnique};
 use senka::wgpu_backend::WgpuRenderer;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Mutex;
 
 /// The validation layer's messages as wgpu-hal logs them (warnings and errors).
@@ -39,20 +39,6 @@ impl log::Log for Collect {
 
 fn take_messages() -> Vec<String> {
     std::mem::take(&mut *MESSAGES.lock().unwrap())
-}
-
-fn scenes(dir: &Path) -> Vec<PathBuf> {
-    let mut out = vec![];
-    for e in std::fs::read_dir(dir).unwrap() {
-        let p = e.unwrap().path();
-        if p.is_dir() {
-            out.extend(scenes(&p));
-        } else if p.extension().is_some_and(|x| x == "toml") {
-            out.push(p);
-        }
-    }
-    out.sort();
-    out
 }
 
 fn small(mut s: Scene) -> Scene {
@@ -186,7 +172,7 @@ fn wgpu_images_equal_ash_images() {
     );
     let mut tally = Tally::default();
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
-    for path in scenes(&root) {
+    for path in common::scenes::shipped(&root) {
         let mut s = senka::scene::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         s.render.refraction = false;
         let name = path.strip_prefix(&root).unwrap().display().to_string();

@@ -205,3 +205,18 @@ pub fn moving_stage_at(base: &Scene, i: usize, period: usize) -> Scene {
     }
     s
 }
+
+/// Every scene file under `dir` (assets/scenes/ and its folders), sorted.
+pub fn shipped(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
+    let mut out = vec![];
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            out.extend(shipped(&p));
+        } else if p.extension().is_some_and(|x| x == "toml") {
+            out.push(p);
+        }
+    }
+    out.sort();
+    out
+}
