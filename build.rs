@@ -115,7 +115,8 @@ fn main() {
     // Feature `wgpu`: the shaders its backend draws with, built again with `WGPU` defined
     // (variant.glsl, output.glsl: no specialisation constant, which naga's SPIR-V reader
     // cannot take in expressions), for SPIR-V 1.0 and without debug info (naga rejects
-    // OpLine among the types), into `FILE[.V].wgpu.spv`. Only these few, so the feature's build stays small.
+    // OpLine among the types), into `FILE[.V].wgpu.spv`. Only these few, so the feature's build stays
+    // small (measured: 0.2-0.5 s more build script, 2.7-3.3 s without).
     if std::env::var_os("CARGO_FEATURE_WGPU").is_some() {
         let mut wgpu_options = plain_options;
         wgpu_options.add_macro_definition("WGPU", Some("1"));

@@ -25,20 +25,20 @@ const REQUIRED: [(wgpu::Features, &str); 7] = [
     ),
 ];
 
-/// Asked for when the adapter has them (per-step GPU times), not required.
+/// Not drawn with yet (the backend takes no per-step GPU times so far): reported, so a
+/// caller knows whether the adapter could give them.
 const OPTIONAL: [(wgpu::Features, &str); 2] = [
     (wgpu::Features::TIMESTAMP_QUERY, "TIMESTAMP_QUERY"),
     (
-        wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS,
-        "TIMESTAMP_QUERY_INSIDE_ENCODERS",
+        wgpu::Features::TIMESTAMP_QUERY_INSIDE_PASSES,
+        "TIMESTAMP_QUERY_INSIDE_PASSES",
     ),
 ];
-
 pub struct Gpu {
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,
     pub name: String,
-    /// The optional features the adapter lacks, by name.
+    /// The optional features (timestamps) the adapter lacks, by name.
     pub missing_optional: Vec<&'static str>,
 }
 
@@ -80,10 +80,6 @@ pub fn open(device: Option<&str>, validation: bool) -> Result<Gpu> {
             missing.join(", ")
         )));
     }
-    let optional = OPTIONAL
-        .iter()
-        .filter(|(f, _)| has.contains(*f))
-        .fold(wgpu::Features::empty(), |a, (f, _)| a | *f);
     let missing_optional = OPTIONAL
         .iter()
         .filter(|(f, _)| !has.contains(*f))
@@ -94,7 +90,7 @@ pub fn open(device: Option<&str>, validation: bool) -> Result<Gpu> {
         .fold(wgpu::Features::empty(), |a, (f, _)| a | *f);
     let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
         label: Some("senka wgpu device"),
-        required_features: required | optional,
+        required_features: required,
         // The adapter's own limits: the Push block needs immediates, the lights' block 12 KiB.
         required_limits: adapter.limits(),
         experimental_features: wgpu::ExperimentalFeatures::disabled(),

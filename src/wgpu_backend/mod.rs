@@ -69,7 +69,7 @@ impl WgpuRenderer {
         &self.gpu.name
     }
 
-    /// The optional wgpu features (timestamps) the adapter lacks.
+    /// The optional wgpu features (timestamps, not used yet) the adapter lacks.
     pub fn missing_features(&self) -> &[&'static str] {
         &self.gpu.missing_optional
     }
