@@ -1,6 +1,7 @@
 //! The wgpu backend draws the same image as the ash backend: for every shipped scene whose
 //! steps it draws, and scenes built here for coverage (every BRDF, each shading model, each
-//! light kind, map and pcf shadows, the forward steps at 4 samples), at 128 x 96 both images agree within
+//! light kind, map and pcf shadows, the forward steps at 4 samples; kd textures come
+//! with spot.toml), at 128 x 96 both images agree within
 //! 1/255 per channel on at least 99.9% of the pixels. Both run with the validation layer on
 //! (and synchronisation validation), and any message fails the test. A scene the wgpu
 //! backend lacks a step for is printed as skipped, naming the step.
@@ -202,7 +203,7 @@ fn wgpu_images_equal_ash_images() {
         tally.skipped.len(),
         tally.skipped
     );
-    // What the backend draws today: shadow_maps.toml and mcguire/glossy.toml of the shipped
+    // What the backend draws today: shadow_maps.toml, spot.toml and mcguire/glossy.toml of the shipped
     // scenes, and the 30 built ones.
     assert!(
         shipped >= 2,

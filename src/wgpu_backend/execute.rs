@@ -13,9 +13,6 @@ use crate::plan::{
 /// Why the wgpu backend cannot draw this plan, if it cannot: the first step (or frame
 /// property) it lacks.
 pub fn unsupported(plan: &FramePlan, packet: &FramePacket) -> Option<String> {
-    if packet.draws.iter().any(|d| d.texture != 0) {
-        return Some("kd textures (set 4)".into());
-    }
     let drawn = |s: &Step| match *s {
         Step::ShadowMap { .. } | Step::ForwardEncoded { .. } | Step::Readback => true,
         Step::DepthAmbient { view, gbuffer } => view == CAMERA_VIEW && !gbuffer,
@@ -247,14 +244,15 @@ pub fn record(
     }
 }
 
-/// A scene step's pipeline for draw `d`: its shading's build, back faces culled unless the
+/// A scene step's pipeline for draw `d`: its shading's (and texture's) build, back faces culled unless the
 /// surface is two-sided, the winding that faces the view flipped for a mirrored object or
 /// a clockwise view (as `draw_objects` in render/passes/mod.rs sets it dynamically).
 fn scene_key(pass: Pass, d: &Draw, view_front: FrontFace, samples: u32) -> Key {
     Key {
         samples,
         pass,
-        triangles: d.group.shading != Shading::Phong,
+        // A textured surface finds its texture coordinates through its triangle too.
+        triangles: d.group.shading != Shading::Phong || d.group.textured,
         cull: !d.group.two_sided,
         clockwise: d.mirrored != (view_front == FrontFace::Clockwise),
     }
@@ -295,6 +293,8 @@ fn draw_objects<'p>(
             &f.draw_set,
             &[d.object * f.draw_stride, view * f.view_stride],
         );
+        // Set 4: the draw's kd texture (the stand-in when it has none).
+        pass.set_bind_group(4, &b.scene.texture_sets[d.texture as usize], &[]);
         let first = d.first_index;
         pass.draw_indexed(
             first..first + d.index_count,

@@ -35,15 +35,23 @@ fn bind(binding: u32, resource: wgpu::BindingResource) -> wgpu::BindGroupEntry {
     wgpu::BindGroupEntry { binding, resource }
 }
 
-/// Set 0 and the meshes bound for indexed draws.
+/// Set 0 and the meshes bound for indexed draws, and set 4 per kd texture.
 pub struct SceneBuffers {
     pub vertices: wgpu::Buffer,
     pub indices: wgpu::Buffer,
     pub set: wgpu::BindGroup,
+    /// Set 4 by `Draw::texture`: [0] the untextured stand-in, then one per
+    /// `SceneData::textures`.
+    pub texture_sets: Vec<wgpu::BindGroup>,
 }
 
 impl SceneBuffers {
-    pub fn new(device: &wgpu::Device, layouts: &Layouts, data: &SceneData) -> SceneBuffers {
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        layouts: &Layouts,
+        data: &SceneData,
+    ) -> SceneBuffers {
         use wgpu::BufferUsages as U;
         let vertices = buffer(
             device,
@@ -84,10 +92,51 @@ impl SceneBuffers {
                 .map(|(i, b)| bind(i as u32, b.as_entire_binding()))
                 .collect::<Vec<_>>(),
         });
+        let mut texture_sets = vec![layouts.no_texture.clone()];
+        for t in &data.textures {
+            // The sRGB bytes of every level as they are (formats::TEXTURE in vk/image.rs).
+            let bytes: Vec<u8> = t
+                .levels
+                .iter()
+                .flat_map(|l| l.srgb.iter().copied())
+                .collect();
+            let label = format!("texture {}", t.path.display());
+            let image = device.create_texture_with_data(
+                queue,
+                &wgpu::TextureDescriptor {
+                    label: Some(&label),
+                    size: wgpu::Extent3d {
+                        width: t.width(),
+                        height: t.height(),
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: t.levels.len() as u32,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: wgpu::TextureFormat::Rgba8UnormSrgb,
+                    usage: wgpu::TextureUsages::TEXTURE_BINDING,
+                    view_formats: &[],
+                },
+                wgpu::util::TextureDataOrder::MipMajor,
+                &bytes,
+            );
+            texture_sets.push(device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(&label),
+                layout: &layouts.texture,
+                entries: &[
+                    bind(
+                        0,
+                        wgpu::BindingResource::TextureView(&image.create_view(&Default::default())),
+                    ),
+                    bind(1, wgpu::BindingResource::Sampler(&layouts.texture_sampler)),
+                ],
+            }));
+        }
         SceneBuffers {
             vertices,
             indices,
             set,
+            texture_sets,
         }
     }
 }

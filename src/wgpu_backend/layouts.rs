@@ -16,6 +16,10 @@ pub struct Layouts {
     /// Set 2 of 4-sample frames: the HDR target multisampled.
     pub targets_ms: wgpu::BindGroupLayout,
     pub draw: wgpu::BindGroupLayout,
+    /// Set 4: a kd texture and its sampler.
+    pub texture: wgpu::BindGroupLayout,
+    /// Trilinear, repeating (as `SamplerDesc::texture`).
+    pub texture_sampler: wgpu::Sampler,
     pub pipeline: wgpu::PipelineLayout,
     /// Over `targets_ms`.
     pub pipeline_ms: wgpu::PipelineLayout,
@@ -161,6 +165,12 @@ impl Layouts {
         });
         let texture_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("texture sampler"),
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::Repeat,
+            address_mode_w: wgpu::AddressMode::Repeat,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            mipmap_filter: wgpu::MipmapFilterMode::Linear,
             ..Default::default()
         });
         let no_texture = device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -185,6 +195,8 @@ impl Layouts {
             targets,
             targets_ms,
             draw,
+            texture: texture_layout,
+            texture_sampler,
             pipeline,
             pipeline_ms,
             shadow_nearest: shadow_sampler(device, wgpu::FilterMode::Nearest, "shadow nearest"),

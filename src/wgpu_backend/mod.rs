@@ -1,8 +1,8 @@
 //! The wgpu backend (feature `wgpu`): executes the same [`FramePlan`] from the same
 //! [`FramePacket`] with the same GLSL as the ash backend (`render/`), on wgpu's Vulkan
 //! backend, so the two can be compared on identical work. It draws the one-pass frame,
-//! shadow maps (map and pcf) and the forward multi-step path (depth + ambient, forward
-//! lighting, encode); any other step fails the render with the step's name before
+//! shadow maps (map and pcf), the forward multi-step path (depth + ambient, forward
+//! lighting, encode: 4-sample frames) and kd textures; any other step fails the render with the step's name before
 //! anything is drawn (`execute::unsupported`), never a wrong image.
 //!
 //! Clip space: the plan's views are y up with depth in [0, 1], which is wgpu's own
@@ -88,7 +88,7 @@ impl Backend for WgpuRenderer {
             Some((d, b)) if d.matches(scene) => (d, b),
             _ => {
                 let d = SceneData::new(scene);
-                let b = SceneBuffers::new(device, &self.layouts, &d);
+                let b = SceneBuffers::new(device, &self.gpu.queue, &self.layouts, &d);
                 (d, b)
             }
         };
