@@ -2,8 +2,9 @@
 //! [`FramePacket`] with the same GLSL as the ash backend (`render/`), on wgpu's Vulkan
 //! backend, so the two can be compared on identical work. It draws the one-pass frame,
 //! shadow maps (map and pcf), the forward multi-step path (depth + ambient, forward
-//! lighting, encode: 4-sample frames) and kd textures; any other step fails the render with the step's name before
-//! anything is drawn (`execute::unsupported`), never a wrong image.
+//! lighting, encode: 4-sample frames) and kd textures; any other step fails the render
+//! with the step's name before anything is drawn (`execute::unsupported`), never a wrong
+//! image.
 //!
 //! Clip space: the plan's views are y up with depth in [0, 1], which is wgpu's own
 //! convention, so views are uploaded as they are (the ash backend negates y for Vulkan).
