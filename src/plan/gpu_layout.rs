@@ -91,7 +91,8 @@ pub struct GpuFrame {
     /// rgb I_a (L3).
     pub ambient: Vec4,
     /// x lights, y the bits of D1's `planar_darken` (darken.frag; 1.0 when the frame does
-    /// not darken), z, w reserved (what a frame outputs specialises its pipelines).
+    /// not darken), z, w: the wgpu backend's debug view and tone map | encoding << 16
+    /// (output.glsl's WGPU build; the ash backend specialises its pipelines instead).
     pub info: [u32; 4],
 }
 
