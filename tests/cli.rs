@@ -4,6 +4,13 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+/// The `--backend` values `--help` lists in this build.
+const BACKENDS: &str = if cfg!(feature = "wgpu") {
+    "[possible values: ash, reference, wgpu]"
+} else {
+    "[possible values: ash, reference]"
+};
+
 fn senka(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_senka"))
         .args(args)
@@ -185,14 +192,16 @@ fn bad_arguments_exit_2() {
         ]),
         "--debug-light 3",
     );
-    // wgpu is not built: the parser refuses it and lists what is.
-    let wgpu = senka(&["render", s, "--out", o, "--backend", "wgpu"]);
-    assert_eq!(wgpu.status.code(), Some(2), "{}", stderr(&wgpu));
-    assert!(
-        stderr(&wgpu).contains("[possible values: ash, reference]"),
-        "{}",
-        stderr(&wgpu)
-    );
+    // A build without wgpu refuses it and lists what it has.
+    if !cfg!(feature = "wgpu") {
+        let wgpu = senka(&["render", s, "--out", o, "--backend", "wgpu"]);
+        assert_eq!(wgpu.status.code(), Some(2), "{}", stderr(&wgpu));
+        assert!(
+            stderr(&wgpu).contains("[possible values: ash, reference]"),
+            "{}",
+            stderr(&wgpu)
+        );
+    }
     // So is a shadow technique it does not know; the list names every built one.
     let soft = senka(&["render", s, "--out", o, "--shadows", "soft"]);
     assert_eq!(soft.status.code(), Some(2), "{}", stderr(&soft));
@@ -285,14 +294,15 @@ fn help_says_what_no_arguments_do_and_explains_every_option() {
         "--width <WIDTH>        Image width in pixels",
         "--height <HEIGHT>      Image height in pixels",
         "[possible values: none, planar, map, pcf, pcss, volume]",
-        "[possible values: ash, reference]",
+        BACKENDS,
         "[possible values: flat, gouraud, phong]",
         "[possible values: srgb, linear]",
         ".pfm",
     ] {
         assert!(text.contains(expected), "{expected:?} in {text}");
     }
-    assert!(!text.contains("wgpu"), "{text}");
+    // `--backend` lists only what this build has.
+    assert_eq!(text.contains("wgpu"), cfg!(feature = "wgpu"), "{text}");
     let bench = senka(&["bench", "--help"]);
     let text = String::from_utf8_lossy(&bench.stdout);
     assert!(text.contains("Image width in pixels"), "{text}");
