@@ -58,7 +58,7 @@ fn backends(list: &str) -> Result<Vec<&str>> {
             bail!(BadArgs(format!(
                 "--backends: unknown backend {:?} (this build has {})",
                 senka::error::shorten(entry, 60),
-                BACKENDS.join(" and ")
+                BACKENDS.join(", ")
             )));
         }
         if !out.contains(&entry) {

@@ -646,7 +646,11 @@ fn bench_arguments_are_checked_before_anything_runs() {
     for (list, expected) in [
         (
             "bogus",
-            "--backends: unknown backend \"bogus\" (this build has ash and reference)",
+            if cfg!(feature = "wgpu") {
+                "--backends: unknown backend \"bogus\" (this build has ash, reference, wgpu)"
+            } else {
+                "--backends: unknown backend \"bogus\" (this build has ash, reference)"
+            },
         ),
         (
             "ash,,reference",
