@@ -97,19 +97,7 @@ fn main() {
                 }
                 None => format!("{file}.spv"),
             };
-            match compiler.compile_into_spirv(&text, kind, &name, "main", Some(&opts)) {
-                Ok(artifact) => {
-                    std::fs::write(out.join(out_name), artifact.as_binary_u8()).unwrap();
-                }
-                Err(e) => {
-                    // glslang reports "file:line: error: message"; print each on its own line.
-                    for line in e.to_string().lines().filter(|l| !l.trim().is_empty()) {
-                        eprintln!("{line}");
-                        println!("cargo:warning={line}");
-                    }
-                    failed = true;
-                }
-            }
+            failed |= !compile(&compiler, &text, kind, &name, &opts, &out.join(out_name));
         }
     }
     // Feature `wgpu`: the shaders its backend draws with, built again with `WGPU` defined
@@ -143,21 +131,35 @@ fn main() {
                 None => format!("{file}.wgpu.spv"),
             };
             let name = path.display().to_string();
-            match compiler.compile_into_spirv(&text, kind, &name, "main", Some(&opts)) {
-                Ok(artifact) => {
-                    std::fs::write(out.join(out_name), artifact.as_binary_u8()).unwrap();
-                }
-                Err(e) => {
-                    for line in e.to_string().lines().filter(|l| !l.trim().is_empty()) {
-                        eprintln!("{line}");
-                        println!("cargo:warning={line}");
-                    }
-                    failed = true;
-                }
-            }
+            failed |= !compile(&compiler, &text, kind, &name, &opts, &out.join(out_name));
         }
     }
     if failed {
         panic!("GLSL compilation failed (messages above: file:line: message)");
+    }
+}
+
+/// Compiles one shader into `out`; false (its errors printed) when it does not compile.
+fn compile(
+    compiler: &shaderc::Compiler,
+    text: &str,
+    kind: shaderc::ShaderKind,
+    name: &str,
+    opts: &shaderc::CompileOptions,
+    out: &Path,
+) -> bool {
+    match compiler.compile_into_spirv(text, kind, name, "main", Some(opts)) {
+        Ok(artifact) => {
+            std::fs::write(out, artifact.as_binary_u8()).unwrap();
+            true
+        }
+        Err(e) => {
+            // glslang reports "file:line: error: message"; print each on its own line.
+            for line in e.to_string().lines().filter(|l| !l.trim().is_empty()) {
+                eprintln!("{line}");
+                println!("cargo:warning={line}");
+            }
+            false
+        }
     }
 }

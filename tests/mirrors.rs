@@ -12,27 +12,13 @@ use glam::{Mat4, Vec2, Vec3};
 use senka::geometry::primitives;
 use senka::scene::*;
 
-/// The mirror's material: nearly black and glossy, so the image in it is mostly the
-/// reflection, with the mirror's own highlight on top.
-fn mirror_material() -> Material {
-    Material {
-        brdf: Brdf::Phong,
-        ka: Vec3::splat(0.02),
-        kd: Vec3::splat(0.02),
-        ks: Vec3::new(0.85, 0.8, 0.75),
-        shininess: 50.0,
-        mirror: true,
-        ..Material::default()
-    }
-}
-
 /// The shadow stage (floor 0, cube 1, sphere 2) with a mirror (object 3) standing behind
 /// the objects at z = -1.6, facing the camera: a plane turned up by 90 degrees about x.
 fn mirror_stage(size: u32) -> Scene {
     let mut s = shadow_stage(size, false);
     // Back and lower than the stage's own camera, so the mirror fills the upper half.
     s.camera = camera(Vec3::new(0.8, 2.4, 4.4), Vec3::new(0.0, 0.8, -0.6));
-    let m = add_material(&mut s, mirror_material());
+    let m = add_material(&mut s, common::scenes::mirror_material());
     add_object(
         &mut s,
         primitives::plane(Vec2::new(4.0, 2.4)),

@@ -21,18 +21,7 @@ use senka::scene::*;
 fn mirror_stage(size: u32) -> Scene {
     let mut s = shadow_stage(size, true);
     s.camera = camera(Vec3::new(0.8, 2.4, 4.4), Vec3::new(0.0, 0.8, -0.6));
-    let m = add_material(
-        &mut s,
-        Material {
-            brdf: Brdf::Phong,
-            ka: Vec3::splat(0.02),
-            kd: Vec3::splat(0.02),
-            ks: Vec3::new(0.85, 0.8, 0.75),
-            shininess: 50.0,
-            mirror: true,
-            ..Material::default()
-        },
-    );
+    let m = add_material(&mut s, common::scenes::mirror_material());
     let mirror = add_object(
         &mut s,
         primitives::plane(Vec2::new(4.0, 2.4)),

@@ -122,14 +122,7 @@ fn built_scenes() -> Vec<(String, Scene)> {
             out.push((format!("stage, {kind} light, shadows {shadow:?}"), small(s)));
         }
     }
-    for brdf in [
-        Brdf::Lambert,
-        Brdf::Phong,
-        Brdf::BlinnPhong,
-        Brdf::CookTorrance,
-        Brdf::OrenNayar,
-        Brdf::TorranceSparrow,
-    ] {
+    for &brdf in Brdf::ALL {
         for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
             let mut s = shadow_stage(128, true);
             s.lights.push(stage_light("point", ShadowTechnique::Pcf));

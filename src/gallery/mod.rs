@@ -45,6 +45,20 @@ impl Panel {
             source: Source::Ash,
         }
     }
+
+    /// |panel a - panel b| x `gain` (`scene` only sizes it).
+    pub fn difference(
+        label: impl Into<String>,
+        scene: Scene,
+        a: usize,
+        b: usize,
+        gain: u8,
+    ) -> Panel {
+        Panel {
+            source: Source::Difference { a, b, gain },
+            ..Panel::ash(label, scene)
+        }
+    }
 }
 
 /// The value the equation gives at one pixel of one panel.

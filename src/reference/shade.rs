@@ -147,8 +147,11 @@ impl Reference<'_> {
         (cos > 0.0).then(|| {
             let t_min = camera.near / cos;
             let t_max = camera.far.map_or(f32::INFINITY, |f| f / cos);
-            let footprint = Footprint::of_pixel(self, pixel);
-            let ray = Ray::new(camera.position, dir).with_footprint(Some(footprint));
+            let footprint = self
+                .world
+                .textured
+                .then(|| Footprint::of_pixel(self, pixel));
+            let ray = Ray::new(camera.position, dir).with_footprint(footprint);
             (ray, t_min, t_max, cos)
         })
     }

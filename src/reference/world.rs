@@ -25,6 +25,8 @@ pub struct World {
     pub bvh: Bvh,
     /// Some triangle is [`TRANSPARENT`]: only then are transparent hits collected.
     pub transparent: bool,
+    /// Some material has a kd texture: only then do primary rays carry a pixel footprint.
+    pub textured: bool,
 }
 
 impl World {
@@ -96,6 +98,7 @@ impl World {
             objects,
             bvh: Bvh::build(tris),
             transparent,
+            textured: scene.materials.iter().any(|m| m.kd_texture.is_some()),
         }
     }
 }

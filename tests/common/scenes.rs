@@ -220,3 +220,17 @@ pub fn shipped(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
     out.sort();
     out
 }
+
+/// The mirror's material: nearly black and glossy, so the image in it is mostly the
+/// reflection, with the mirror's own highlight on top.
+pub fn mirror_material() -> Material {
+    Material {
+        brdf: Brdf::Phong,
+        ka: Vec3::splat(0.02),
+        kd: Vec3::splat(0.02),
+        ks: Vec3::new(0.85, 0.8, 0.75),
+        shininess: 50.0,
+        mirror: true,
+        ..Material::default()
+    }
+}

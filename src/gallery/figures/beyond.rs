@@ -39,12 +39,7 @@ pub(super) fn soft_shadows(w: u32, h: u32) -> Figure {
     truth.source = Source::Reference;
     // Straight under the slab's centre, in its umbra: no ray to the disc gets past it.
     let umbra = pixel_of(&pcss, Vec3::new(0.2, 0.0, -0.1));
-    let difference = |label: &str, a: usize| Panel {
-        label: label.into(),
-        scene: pcss.clone(),
-        options: RenderOptions::default(),
-        source: Source::Difference { a, b: 3, gain: 8 },
-    };
+    let difference = |label: &str, a: usize| Panel::difference(label, pcss.clone(), a, 3, 8);
     Figure {
         name: "soft-shadows",
         title: "Soft shadows: hard, PCF, PCSS and the area light's truth",

@@ -175,12 +175,7 @@ pub(super) fn shadows_against_rays(w: u32, h: u32) -> Figure {
             Panel::ash("PCF (D2)", shadow_stage(w, h, ShadowTechnique::Pcf)),
             Panel::ash("volumes (D3)", volume),
             rays,
-            Panel {
-                label: "|volumes - rays| x 8".into(),
-                scene: shadow_stage(w, h, ShadowTechnique::Volume),
-                options: RenderOptions::default(),
-                source: Source::Difference { a: 3, b: 4, gain: 8 },
-            },
+            Panel::difference("|volumes - rays| x 8", shadow_stage(w, h, ShadowTechnique::Volume), 3, 4, 8),
         ],
         check: check(4, at, Expected::Linear(Vec3::splat(0.15 * 0.7)), "the ray-traced shadow: ambient only, I_a k_a"),
     }
