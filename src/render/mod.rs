@@ -52,6 +52,15 @@ pub struct Stats {
     pub gpu_ms: Vec<(String, f64)>,
     pub cpu_ms: Vec<(String, f64)>,
     pub counts: Vec<(String, u64)>,
+    /// The plan every backend shares (packet, volume extraction), in ms: `senka bench`'s
+    /// `plan_ms`.
+    #[serde(skip)]
+    pub plan_ms: f64,
+    /// The backend's own CPU time for the frame, in ms: uploading per-frame data, building
+    /// what it lacks (pipelines, bind groups), recording and submitting, the plan excluded:
+    /// `senka bench`'s `cpu_ms`.
+    #[serde(skip)]
+    pub backend_cpu_ms: f64,
 }
 
 /// The finished image: 8-bit RGB, row-major from the top-left (empty when the frame was
@@ -111,6 +120,9 @@ struct InFlight {
     started: Instant,
     cpu_ms: Vec<(String, f64)>,
     counts: Vec<(String, u64)>,
+    /// `Stats::plan_ms` and `Stats::backend_cpu_ms`.
+    plan_ms: f64,
+    backend_cpu_ms: f64,
 }
 
 pub struct Renderer {
@@ -313,6 +325,8 @@ impl Renderer {
                 gpu_ms,
                 cpu_ms,
                 counts: f.counts,
+                plan_ms: f.plan_ms,
+                backend_cpu_ms: f.backend_cpu_ms,
             },
         };
         if self.finished.len() == KEPT_OUTPUTS {

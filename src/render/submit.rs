@@ -219,6 +219,8 @@ impl Renderer {
                 ("record + submit".into(), record_ms),
             ],
             counts: frame_counts(scene, packet),
+            plan_ms,
+            backend_cpu_ms: pipelines_ms + upload_ms + record_ms,
         });
         if let Some(f) = self.in_flight[index].as_mut() {
             for lv in &packet.volume_lights {

@@ -41,8 +41,32 @@ const VULKAN_SAMPLING_CLIP: glam::Mat4 = glam::Mat4::from_cols(
     glam::Vec4::new(0.0, 0.0, 0.0, 1.0),
 );
 
+/// How a draw finds its object's record and material (`senka bench`'s two wgpu backends,
+/// docs/interface.md "Machine-readable output").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum DrawData {
+    /// `wgpu`: the backend as it renders, every object's record in one storage buffer
+    /// indexed by the draw's instance.
+    #[default]
+    Instanced,
+    /// `wgpu-dynamic-offsets`: the way most wgpu code is written, one bind group per draw
+    /// at a dynamic uniform offset.
+    DynamicOffsets,
+}
+
+impl DrawData {
+    /// The backend's name in `senka bench --backends`.
+    pub fn bench_name(self) -> &'static str {
+        match self {
+            DrawData::Instanced => "wgpu",
+            DrawData::DynamicOffsets => "wgpu-dynamic-offsets",
+        }
+    }
+}
+
 pub struct WgpuRenderer {
     gpu: device::Gpu,
+    draw_data: DrawData,
     layouts: Layouts,
     pipelines: Pipelines,
     /// The last scene's upload, reused while its meshes and materials stay the same.
@@ -54,15 +78,30 @@ impl WgpuRenderer {
     /// On the first Vulkan adapter whose name contains `device` (any when `None`), with the
     /// validation layer when `validation`.
     pub fn new(device: Option<&str>, validation: bool) -> Result<WgpuRenderer> {
+        Self::with_draw_data(device, validation, DrawData::default())
+    }
+
+    /// As `new`, its draws finding their records as `draw_data` says.
+    pub fn with_draw_data(
+        device: Option<&str>,
+        validation: bool,
+        draw_data: DrawData,
+    ) -> Result<WgpuRenderer> {
         let gpu = device::open(device, validation)?;
         let layouts = Layouts::new(&gpu.device);
         Ok(WgpuRenderer {
             gpu,
+            draw_data,
             layouts,
             pipelines: Pipelines::default(),
             cached: None,
             packet: FramePacket::default(),
         })
+    }
+
+    /// How this renderer's draws find their records.
+    pub fn draw_data(&self) -> DrawData {
+        self.draw_data
     }
 
     /// The adapter's name.
@@ -157,6 +196,8 @@ impl Backend for WgpuRenderer {
                         started.elapsed().as_secs_f64() * 1e3,
                     ),
                 ],
+                plan_ms,
+                backend_cpu_ms: record_ms,
                 ..Stats::default()
             },
         })
