@@ -11,6 +11,11 @@ macro_rules! wgpu_spirv {
     };
 }
 
+/// Whether naga puts bounds checks into the shaders it translates: wgpu's default
+/// (`create_shader_module`), kept so that the comparison is with wgpu as its users run it
+/// (`senka bench` reports it in its machine block).
+pub const NAGA_BOUNDS_CHECKS: bool = true;
+
 /// A module's name (its file and build variant) and its SPIR-V words as bytes.
 pub type Module = (&'static str, &'static [u8]);
 
