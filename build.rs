@@ -24,6 +24,11 @@ const WGPU_BUILDS: &[(&str, Option<&str>)] = &[
     ("forward_lighting.frag", Some("TRIANGLES")),
     ("encode.frag", None),
     ("encode_ms.frag", None),
+    ("volume.vert", None),
+    ("gbuffer.frag", None),
+    ("gbuffer.frag", Some("TRIANGLES")),
+    ("deferred_lighting.frag", None),
+    ("deferred_encode.frag", None),
 ];
 
 fn main() {

@@ -1,22 +1,26 @@
 //! The wgpu backend draws the same image as the ash backend: for every shipped scene whose
 //! steps it draws, and scenes built here for coverage (every BRDF, each shading model, each
-//! light kind, map and pcf shadows, the forward steps at 4 samples; kd textures come
-//! with spot.toml), at 128 x 96 both images agree within
-//! 1/255 per channel on at least 99.9% of the pixels. Both run with the validation layer on
-//! (and synchronisation validation), and any message fails the test. A scene the wgpu
-//! backend lacks a step for is printed as skipped, naming the step.
+//! light kind, map and pcf shadows, the forward steps at 4 samples, shadow volumes (D3) of
+//! each light kind counted depth-fail and depth-pass, deferred and forward, scissored,
+//! mirrored casters, several volume lights; kd textures come with spot.toml), at 128 x 96
+//! both images agree within 1/255 per channel on at least 99.9% of the pixels, and the
+//! `--debug stencil` counts of volume lights agree at every pixel. Both run with the
+//! validation layer on (and synchronisation validation), and any message wgpu logs fails
+//! the test. A scene the wgpu backend lacks a step for is printed as skipped, naming the
+//! step.
 #![cfg(feature = "wgpu")]
 
 mod common;
 
 use common::scenes::{shadow_stage, stage_light};
 use senka::backend::Backend;
-use senka::codes::{Brdf, Shading};
+use senka::codes::{Brdf, DebugView, Shading};
+use senka::geometry::primitives;
 use senka::render::RenderOptions;
-use senka::scene::{Overrides, Scene, ShadowTechnique};
+use senka::scene::{Attenuation, Overrides, Scene, ShadowTechnique, VolumeMethod};
 use senka::wgpu_backend::WgpuRenderer;
 use std::path::Path;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex, Once};
 
 /// The validation layer's messages as wgpu-hal logs them (warnings and errors).
 static MESSAGES: Mutex<Vec<String>> = Mutex::new(vec![]);
@@ -40,6 +44,24 @@ impl log::Log for Collect {
 
 fn take_messages() -> Vec<String> {
     std::mem::take(&mut *MESSAGES.lock().unwrap())
+}
+
+/// The log collector (once per binary: the tests share it) and a validating wgpu renderer.
+fn renderer() -> WgpuRenderer {
+    static LOGGER: Once = Once::new();
+    LOGGER.call_once(|| {
+        log::set_logger(&Collect).expect("the test's logger");
+        log::set_max_level(log::LevelFilter::Warn);
+        common::enable_sync_validation();
+    });
+    let wgpu = WgpuRenderer::new(Some("llvmpipe"), true)
+        .unwrap_or_else(|e| panic!("the wgpu tests need lavapipe and the validation layer: {e}"));
+    println!(
+        "wgpu adapter {}; lacks {:?}",
+        wgpu.device_name(),
+        wgpu.missing_features()
+    );
+    wgpu
 }
 
 fn small(mut s: Scene) -> Scene {
@@ -149,21 +171,74 @@ fn built_scenes() -> Vec<(String, Scene)> {
         });
         out.push((format!("stage, 4 samples, {shading:?}"), small(s)));
     }
+    out.extend(volume_scenes());
+    out
+}
+
+/// The shadow stage with `light` casting volumes counted by `method`.
+fn volume_stage(light: senka::scene::Light, method: VolumeMethod) -> Scene {
+    let mut s = shadow_stage(128, true);
+    s.lights.push(light);
+    s.render.shadow_volume_method = method;
+    small(s)
+}
+
+/// D3's coverage: each light kind depth-fail and depth-pass (deferred: the stage has more
+/// than `DEFERRED_MIN_TRIANGLES_PER_PIXEL`), at 4 samples (forward, stencil per sample), a
+/// coarse stage (forward at 1 sample), a ranged light (scissored), a mirrored caster (its
+/// volume's windings flipped) and two volume lights beside a shadow-mapped one (the counts
+/// cleared between them).
+fn volume_scenes() -> Vec<(String, Scene)> {
+    let mut out = vec![];
+    for kind in ["directional", "spot", "point"] {
+        for method in [VolumeMethod::ZFail, VolumeMethod::ZPass] {
+            let s = volume_stage(stage_light(kind, ShadowTechnique::Volume), method);
+            out.push((format!("stage, {kind} light, volumes {method:?}"), s));
+        }
+    }
+    let mut s = volume_stage(
+        stage_light("point", ShadowTechnique::Volume),
+        VolumeMethod::ZFail,
+    );
+    s.render.msaa = 4;
+    out.push(("stage, point light, volumes at 4 samples".into(), s));
+    let mut s = volume_stage(
+        stage_light("spot", ShadowTechnique::Volume),
+        VolumeMethod::ZFail,
+    );
+    // 270 triangles: below the G-buffer's threshold, so the lighting steps draw forward.
+    s.objects.truncate(3);
+    s.objects[2].mesh = Arc::new(primitives::sphere(16, 8));
+    out.push(("coarse stage, spot light, volumes forward".into(), s));
+    let mut light = stage_light("point", ShadowTechnique::Volume);
+    light.range = Some(1.2);
+    light.attenuation = Attenuation::Heuristic {
+        c1: 0.6,
+        c2: 0.15,
+        c3: 0.04,
+    };
+    let s = volume_stage(light, VolumeMethod::ZFail);
+    out.push(("stage, ranged point light, volumes (scissor)".into(), s));
+    let mut s = volume_stage(
+        stage_light("directional", ShadowTechnique::Volume),
+        VolumeMethod::ZFail,
+    );
+    s.objects[1].model *= glam::Mat4::from_scale(glam::Vec3::new(-1.0, 1.0, 1.0));
+    out.push(("stage, mirrored cube, volumes".into(), s));
+    let mut s = volume_stage(
+        stage_light("spot", ShadowTechnique::Volume),
+        VolumeMethod::Auto,
+    );
+    s.lights
+        .push(stage_light("directional", ShadowTechnique::Volume));
+    s.lights.push(stage_light("point", ShadowTechnique::Pcf));
+    out.push(("stage, two volume lights and a pcf one".into(), s));
     out
 }
 
 #[test]
 fn wgpu_images_equal_ash_images() {
-    log::set_logger(&Collect).expect("the test's logger");
-    log::set_max_level(log::LevelFilter::Warn);
-    common::enable_sync_validation();
-    let mut wgpu = WgpuRenderer::new(Some("llvmpipe"), true)
-        .unwrap_or_else(|e| panic!("the wgpu tests need lavapipe and the validation layer: {e}"));
-    println!(
-        "wgpu adapter {}; lacks {:?}",
-        wgpu.device_name(),
-        wgpu.missing_features()
-    );
+    let mut wgpu = renderer();
     let mut tally = Tally::default();
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
     for path in common::scenes::shipped(&root) {
@@ -182,16 +257,69 @@ fn wgpu_images_equal_ash_images() {
         tally.skipped.len(),
         tally.skipped
     );
-    // What the backend draws today: shadow_maps.toml, spot.toml and mcguire/glossy.toml of the shipped
-    // scenes, and the 30 built ones.
+    // What the backend draws today: 9 of the shipped scenes (all but mirror, planar, pcss
+    // and the transparent ones), and the 41 built ones.
     assert!(
-        shipped >= 2,
+        shipped >= 9,
         "shipped scenes compared: {:?}",
         tally.compared
     );
     assert!(
-        tally.compared.len() >= 2 + 27,
+        tally.compared.len() >= 9 + 41,
         "compared: {:?}",
         tally.compared
     );
+}
+
+/// `--debug stencil`: the counts each volume light leaves equal ash's at every pixel (each
+/// pixel shows 64 a count, so a count off by one shows as a whole step).
+#[test]
+fn wgpu_stencil_counts_equal_ash_counts() {
+    let mut wgpu = renderer();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
+    let shipped = senka::scene::load(&root.join("shadow_volumes.toml")).expect("the scene");
+    let mut scenes = vec![("shadow_volumes.toml".to_string(), small(shipped))];
+    scenes.extend(volume_scenes());
+    let mut lights = 0;
+    for (name, scene) in &scenes {
+        for (i, _) in scene
+            .lights
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| l.shadow == ShadowTechnique::Volume)
+        {
+            let options = RenderOptions {
+                debug: Some(DebugView::Stencil),
+                debug_light: i,
+            };
+            take_messages();
+            let w = wgpu
+                .render(scene, &options)
+                .unwrap_or_else(|e| panic!("{name}, light {i}: wgpu: {e}"));
+            let messages = take_messages();
+            assert!(
+                messages.is_empty(),
+                "{name}: wgpu validation messages:\n{}",
+                messages.join("\n")
+            );
+            let a = common::render_with(scene, &options);
+            let differing = w
+                .pixels
+                .iter()
+                .zip(&a.pixels)
+                .filter(|(p, q)| p != q)
+                .count();
+            let shadowed = a.pixels.iter().filter(|p| p[0] != 0).count();
+            println!(
+                "{name}, light {i}: {differing} of {} counts differ ({shadowed} non-zero)",
+                a.pixels.len()
+            );
+            assert_eq!(w.pixels.len(), a.pixels.len(), "{name}, light {i}");
+            assert_eq!(differing, 0, "{name}, light {i}: counts differ from ash");
+            // A view with no count at all would compare nothing.
+            assert!(shadowed > 0, "{name}, light {i}: no pixel in shadow");
+            lights += 1;
+        }
+    }
+    assert!(lights >= 15, "{lights} lights' counts compared");
 }

@@ -4,6 +4,7 @@
 
 use super::frame::{Frame, SceneBuffers};
 use super::layouts::Layouts;
+use super::passes;
 use super::pipelines::{Key, Pass, Pipelines};
 use crate::codes::Shading;
 use crate::plan::{
@@ -20,15 +21,14 @@ pub fn unsupported(plan: &FramePlan, packet: &FramePacket) -> Option<String> {
         return Some("pcss shadows".into());
     }
     let drawn = |s: &Step| match *s {
-        Step::ShadowMap { .. } | Step::ForwardEncoded { .. } | Step::Readback => true,
-        Step::DepthAmbient { view, gbuffer } => view == CAMERA_VIEW && !gbuffer,
-        Step::Lighting {
-            view,
-            surfaces,
-            stencilled,
-            ..
-        } => view == CAMERA_VIEW && surfaces == Surfaces::Forward && !stencilled,
-        Step::Encode { lights } => lights.is_none(),
+        Step::ShadowMap { .. }
+        | Step::ForwardEncoded { .. }
+        | Step::ReadStencil
+        | Step::Readback => true,
+        Step::Encode { .. } => true,
+        Step::DepthAmbient { view, .. }
+        | Step::StencilVolumes { view, .. }
+        | Step::Lighting { view, .. } => view == CAMERA_VIEW,
         _ => false,
     };
     plan.steps
@@ -42,9 +42,12 @@ pub struct Bound<'a> {
     pub layouts: &'a Layouts,
     pub scene: &'a SceneBuffers,
     pub frame: &'a Frame,
+    /// D3's welded caster vertices (`VolumeGeometry::vertices`), when a light has volumes.
+    pub volume_vertices: Option<&'a wgpu::Buffer>,
 }
 
-fn depth_attachment(
+/// The scene's depth-stencil attachment: cleared (depth 1, stencil 0) or loaded.
+pub(super) fn depth_attachment(
     view: &wgpu::TextureView,
     clear: bool,
     stencil: bool,
@@ -69,7 +72,8 @@ fn depth_attachment(
     }
 }
 
-fn color(
+/// A colour attachment, cleared to `clear` or loaded, and stored.
+pub(super) fn color(
     view: &wgpu::TextureView,
     clear: Option<[f64; 4]>,
 ) -> Option<wgpu::RenderPassColorAttachment<'_>> {
@@ -163,22 +167,36 @@ pub fn record(
                     false,
                 );
             }
-            Step::DepthAmbient { view, .. } => {
+            Step::DepthAmbient { view, gbuffer } => {
                 let hdr = f
                     .hdr
                     .as_ref()
                     .expect("an HDR target")
                     .create_view(&Default::default());
                 let clear = [bg.x, bg.y, bg.z, 1.0].map(f64::from);
+                // Background pixels of the G-buffer keep zeros, never read (deferred steps
+                // test depth).
+                let surfaces: Vec<_> = match (gbuffer, &f.gbuffer) {
+                    (true, Some(g)) => g
+                        .iter()
+                        .map(|t| t.create_view(&Default::default()))
+                        .collect(),
+                    _ => vec![],
+                };
+                let mut colors = vec![color(&hdr, Some(clear))];
+                colors.extend(surfaces.iter().map(|v| color(v, Some([0.0; 4]))));
                 let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                     label: Some(&label),
-                    color_attachments: &[color(&hdr, Some(clear))],
+                    color_attachments: &colors,
                     depth_stencil_attachment: Some(depth_attachment(&depth_view, true, stencil)),
                     ..Default::default()
                 });
                 let front = packet.views[view as usize].front_face;
-                let mut of =
-                    |d: &Draw| pipeline_of(scene_key(Pass::DepthAmbient, d, front, samples));
+                let depth_pass = match gbuffer {
+                    true => Pass::GBuffer,
+                    false => Pass::DepthAmbient,
+                };
+                let mut of = |d: &Draw| pipeline_of(scene_key(depth_pass, d, front, samples));
                 draw_objects(
                     &mut pass,
                     b,
@@ -189,7 +207,55 @@ pub fn record(
                     false,
                 );
             }
-            Step::Lighting { view, lights, .. } => {
+            Step::StencilVolumes {
+                volume_light,
+                view,
+                clear_first,
+                scissor,
+            } => {
+                let light = &packet.volume_lights[volume_light];
+                passes::volumes::record(
+                    encoder,
+                    &mut pipeline_of,
+                    b,
+                    &passes::volumes::Volumes {
+                        light,
+                        gpu_light: packet.gpu_light[light.scene_light],
+                    },
+                    &passes::volumes::Target {
+                        view,
+                        view_front: packet.views[view as usize].front_face,
+                        samples,
+                        clear_first,
+                        scissor,
+                    },
+                    &label,
+                );
+            }
+            Step::Lighting {
+                view,
+                lights,
+                surfaces: Surfaces::Deferred,
+                stencilled,
+                scissor,
+                ..
+            } => passes::deferred::lighting(
+                encoder,
+                &mut pipeline_of,
+                b,
+                &lights,
+                view,
+                stencilled,
+                scissor,
+                &label,
+            ),
+            Step::Lighting {
+                view,
+                lights,
+                stencilled,
+                scissor,
+                ..
+            } => {
                 let hdr = f
                     .hdr
                     .as_ref()
@@ -201,14 +267,17 @@ pub fn record(
                     depth_stencil_attachment: Some(depth_attachment(&depth_view, false, stencil)),
                     ..Default::default()
                 });
+                if let Some([x, y, w, h]) = scissor {
+                    pass.set_scissor_rect(x, y, w, h);
+                }
                 let push = Push {
                     first_light: lights.first,
                     light_count: lights.count,
                     ..Push::default()
                 };
                 let front = packet.views[view as usize].front_face;
-                let mut of =
-                    |d: &Draw| pipeline_of(scene_key(Pass::ForwardLighting, d, front, samples));
+                let lighting = Pass::ForwardLighting { stencilled };
+                let mut of = |d: &Draw| pipeline_of(scene_key(lighting, d, front, samples));
                 draw_objects(
                     &mut pass,
                     b,
@@ -219,7 +288,18 @@ pub fn record(
                     false,
                 );
             }
-            Step::Encode { .. } => {
+            Step::Encode {
+                lights: Some(lights),
+            } => passes::deferred::encode(
+                encoder,
+                &mut pipeline_of,
+                b,
+                &lights,
+                CAMERA_VIEW,
+                background_code,
+                &label,
+            ),
+            Step::Encode { lights: None } => {
                 let target = f.encoded.create_view(&Default::default());
                 let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                     label: Some(&label),
@@ -233,6 +313,24 @@ pub fn record(
                 pass.set_immediates(0, bytemuck::bytes_of(&Push::default()));
                 pass.draw(0..3, 0..1);
             }
+            // The counts of the 1-sample depth-stencil (a `--debug stencil` frame has 1).
+            Step::ReadStencil => encoder.copy_texture_to_buffer(
+                wgpu::TexelCopyTextureInfo {
+                    texture: &f.depth,
+                    mip_level: 0,
+                    origin: wgpu::Origin3d::ZERO,
+                    aspect: wgpu::TextureAspect::StencilOnly,
+                },
+                wgpu::TexelCopyBufferInfo {
+                    buffer: f.stencil_readback.as_ref().expect("a stencil readback"),
+                    layout: wgpu::TexelCopyBufferLayout {
+                        offset: 0,
+                        bytes_per_row: Some(f.stencil_row),
+                        rows_per_image: None,
+                    },
+                },
+                f.depth.size(),
+            ),
             Step::Readback => encoder.copy_texture_to_buffer(
                 f.encoded.as_image_copy(),
                 wgpu::TexelCopyBufferInfo {
@@ -265,7 +363,7 @@ fn scene_key(pass: Pass, d: &Draw, view_front: FrontFace, samples: u32) -> Key {
 }
 
 /// Sets 0, 1 (`shadow`: without the atlas), 2 (without the HDR target) and 4 (untextured).
-fn bind_frame(pass: &mut wgpu::RenderPass, b: &Bound, shadow: bool) {
+pub(super) fn bind_frame(pass: &mut wgpu::RenderPass, b: &Bound, shadow: bool) {
     pass.set_bind_group(0, &b.scene.set, &[]);
     let frame = match shadow {
         true => &b.frame.shadow_frame_set,

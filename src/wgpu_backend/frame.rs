@@ -7,7 +7,7 @@ use super::layouts::Layouts;
 use super::pipelines::formats;
 use crate::codes::DebugView;
 use crate::config::MAX_LIGHTS;
-use crate::plan::{FramePacket, FramePlan, GpuDraw, GpuLight, GpuView, SceneData};
+use crate::plan::{FramePacket, FramePlan, GpuDraw, GpuLight, GpuView, SceneData, Step};
 use wgpu::util::DeviceExt;
 
 /// More than the largest element a storage binding holds (an object's 160 bytes).
@@ -182,21 +182,31 @@ pub struct Frame {
     pub frame_set: wgpu::BindGroup,
     /// Set 1 without the atlas, for the steps that write it.
     pub shadow_frame_set: wgpu::BindGroup,
-    /// Set 2 of the encode step, which reads the HDR target.
+    /// Set 2 of the encode step, which reads the HDR target (and the G-buffer, fused).
     pub targets_set: wgpu::BindGroup,
-    /// Set 2 of the steps that draw into it.
+    /// Set 2 of the steps that draw into the HDR target or the G-buffer: stand-ins only.
     pub scene_targets_set: wgpu::BindGroup,
+    /// Set 2 of the deferred lighting steps: the G-buffer, the HDR target's stand-in.
+    pub gbuffer_targets_set: wgpu::BindGroup,
     pub draw_set: wgpu::BindGroup,
     pub draw_stride: u32,
     pub view_stride: u32,
     pub encoded: wgpu::Texture,
     pub depth: wgpu::Texture,
     pub hdr: Option<wgpu::Texture>,
+    /// Deferred frames: the surfaces a and b (include/gbuffer.glsl).
+    pub gbuffer: Option<[wgpu::Texture; 2]>,
     /// The shadow atlas (a 1x1 layer the shaders never read when the frame has no map).
     pub atlas: wgpu::Texture,
     /// Where the encoded image is copied, rows padded to 256 bytes.
     pub readback: wgpu::Buffer,
     pub padded_row: u32,
+    /// D3: this frame's volume index list (`FramePacket::volume_indices`).
+    pub volume_indices: wgpu::Buffer,
+    /// `--debug stencil` (`Step::ReadStencil`): where the stencil is copied, a byte a pixel,
+    /// rows of `stencil_row` bytes (256-byte aligned).
+    pub stencil_readback: Option<wgpu::Buffer>,
+    pub stencil_row: u32,
 }
 
 /// Each of `records` at a multiple of the device's uniform offset alignment.
@@ -273,12 +283,16 @@ impl Frame {
             false => formats::SCENE_DEPTH,
         };
         let samples = output.samples;
+        let read_stencil = plan.steps.iter().any(|s| matches!(s, Step::ReadStencil));
         let depth = multisampled(
             device,
             "scene depth",
             (w, h, 1),
             depth_format,
-            T::RENDER_ATTACHMENT,
+            match read_stencil {
+                true => T::RENDER_ATTACHMENT | T::COPY_SRC,
+                false => T::RENDER_ATTACHMENT,
+            },
             samples,
         );
         let needs_hdr = plan.needs_stencil();
@@ -348,21 +362,54 @@ impl Frame {
         };
         let shadow_frame_set = frame_set("frame set of the shadow-map steps", &no_atlas_view);
         let frame_set = frame_set("frame set", &atlas_view);
-        let targets_set = |label, hdr: &wgpu::Texture| {
+        let targets_set = |label, hdr: &wgpu::Texture, [a, b]: [&wgpu::Texture; 2]| {
+            let views = [hdr, a, b].map(|t| t.create_view(&Default::default()));
             device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some(label),
                 layout: match samples {
                     4 => &layouts.targets_ms,
                     _ => &layouts.targets,
                 },
-                entries: &[bind(
-                    0,
-                    wgpu::BindingResource::TextureView(&hdr.create_view(&Default::default())),
-                )],
+                entries: &views
+                    .iter()
+                    .enumerate()
+                    .map(|(i, v)| bind(i as u32, wgpu::BindingResource::TextureView(v)))
+                    .collect::<Vec<_>>(),
             })
         };
-        let scene_targets_set = targets_set("target set of the scene steps", &no_hdr);
-        let targets_set = targets_set("target set", hdr.as_ref().unwrap_or(&no_hdr));
+        // The G-buffer (1 sample: only 1-sample frames are deferred) and its stand-in.
+        let gbuffer = plan.needs_gbuffer().then(|| {
+            [
+                "G-buffer a (position, object)",
+                "G-buffer b (normals, primitive)",
+            ]
+            .map(|label| {
+                texture(
+                    device,
+                    label,
+                    (w, h, 1),
+                    formats::GBUFFER,
+                    T::RENDER_ATTACHMENT | T::TEXTURE_BINDING,
+                )
+            })
+        });
+        let no_gbuffer = texture(
+            device,
+            "no G-buffer",
+            (1, 1, 1),
+            formats::GBUFFER,
+            T::TEXTURE_BINDING,
+        );
+        let no_gbuffer = [&no_gbuffer, &no_gbuffer];
+        let gbuffer_or_none = gbuffer.as_ref().map_or(no_gbuffer, |[a, b]| [a, b]);
+        let scene_targets_set = targets_set("target set of the scene steps", &no_hdr, no_gbuffer);
+        let gbuffer_targets_set =
+            targets_set("target set of the deferred steps", &no_hdr, gbuffer_or_none);
+        let targets_set = targets_set(
+            "target set",
+            hdr.as_ref().unwrap_or(&no_hdr),
+            gbuffer_or_none,
+        );
         fn range(b: &wgpu::Buffer, size: usize) -> wgpu::BindingResource<'_> {
             wgpu::BindingResource::Buffer(wgpu::BufferBinding {
                 buffer: b,
@@ -385,20 +432,40 @@ impl Frame {
             usage: U::COPY_DST | U::MAP_READ,
             mapped_at_creation: false,
         });
+        let volume_indices = buffer(
+            device,
+            "volume indices",
+            bytemuck::cast_slice(&packet.volume_indices),
+            U::INDEX,
+        );
+        let stencil_row = w.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+        let stencil_readback = read_stencil.then(|| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("stencil readback"),
+                size: stencil_row as u64 * h as u64,
+                usage: U::COPY_DST | U::MAP_READ,
+                mapped_at_creation: false,
+            })
+        });
         Frame {
             frame_set,
             shadow_frame_set,
             targets_set,
             scene_targets_set,
+            gbuffer_targets_set,
             draw_set,
             draw_stride,
             view_stride,
             encoded,
             depth,
             hdr,
+            gbuffer,
             atlas,
             readback,
             padded_row,
+            volume_indices,
+            stencil_readback,
+            stencil_row,
         }
     }
 }

@@ -1,12 +1,12 @@
 //! The five bind group layouts of shaders-glsl/include/scene.glsl, as the ash backend's
-//! descriptor sets (src/render/layout.rs): 0 the scene, 1 the frame, 2 the targets (only
-//! binding 0, the HDR target the encode step reads, is drawn with here; one layout per
-//! sample count, so two pipeline layouts), 3 the draw's
+//! descriptor sets (src/render/layout.rs): 0 the scene, 1 the frame, 2 the targets (the
+//! HDR target and the G-buffer, bindings 0-2; one layout per sample count, so two
+//! pipeline layouts), 3 the draw's
 //! records at dynamic offsets, 4 the kd texture; the pipeline layout over them with the
 //! `Push` block as immediates, the shadow samplers, and what a frame without a shadow map
 //! or a texture binds in their place.
 
-use crate::plan::{GpuDraw, GpuView, Push};
+use crate::plan::{GpuDraw, GpuView, VolumePush};
 use wgpu::{BindGroupLayoutEntry as Entry, BindingType, ShaderStages};
 
 pub struct Layouts {
@@ -62,15 +62,30 @@ fn texture(sample_type: wgpu::TextureSampleType, dim: wgpu::TextureViewDimension
     }
 }
 
-fn hdr_entry(multisampled: bool) -> Entry {
-    entry(
-        0,
-        BindingType::Texture {
-            sample_type: wgpu::TextureSampleType::Float { filterable: false },
-            view_dimension: wgpu::TextureViewDimension::D2,
-            multisampled,
-        },
-    )
+/// Set 2 (render/layout.rs `TARGET_BINDINGS`, so far 0-2): the HDR target (`multisampled`
+/// at 4 samples) and the two G-buffer images (1 sample: deferred frames have 1).
+fn target_entries(multisampled: bool) -> [Entry; 3] {
+    let gbuffer = |binding| {
+        entry(
+            binding,
+            texture(
+                wgpu::TextureSampleType::Uint,
+                wgpu::TextureViewDimension::D2,
+            ),
+        )
+    };
+    [
+        entry(
+            0,
+            BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled,
+            },
+        ),
+        gbuffer(1),
+        gbuffer(2),
+    ]
 }
 
 /// D2's depth comparison (as `SamplerDesc::shadow_compare`): 1 where the reference depth is
@@ -118,8 +133,8 @@ impl Layouts {
                 entry(7, storage()),
             ],
         );
-        let targets = layout("target set layout", &[hdr_entry(false)]);
-        let targets_ms = layout("4-sample target set layout", &[hdr_entry(true)]);
+        let targets = layout("target set layout", &target_entries(false));
+        let targets_ms = layout("4-sample target set layout", &target_entries(true));
         let draw = layout(
             "draw set layout",
             &[
@@ -144,7 +159,8 @@ impl Layouts {
                     Some(&draw),
                     Some(&texture_layout),
                 ],
-                immediate_size: std::mem::size_of::<Push>() as u32,
+                // The largest block: volume.vert's (`Push` and D3's far plane).
+                immediate_size: std::mem::size_of::<VolumePush>() as u32,
             })
         };
         let pipeline = pipeline_layout("pipeline layout", &targets);

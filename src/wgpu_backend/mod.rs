@@ -2,9 +2,12 @@
 //! [`FramePacket`] with the same GLSL as the ash backend (`render/`), on wgpu's Vulkan
 //! backend, so the two can be compared on identical work. It draws the one-pass frame,
 //! shadow maps (map and pcf), the forward multi-step path (depth + ambient, forward
-//! lighting, encode: 4-sample frames) and kd textures; any other step fails the render
-//! with the step's name before anything is drawn (`execute::unsupported`), never a wrong
-//! image.
+//! lighting, encode: 4-sample frames), the deferred one (G-buffer, full-screen lighting,
+//! the fused encode), D3's shadow volumes (the counts' clear, depth-fail and depth-pass in
+//! one two-sided pipeline each, the stencilled lighting steps, `--debug stencil`'s counts)
+//! and kd textures, in the camera's view (passes/ holds the steps beyond the forward
+//! ones); any other step fails the render with the step's name before anything is drawn
+//! (`execute::unsupported`), never a wrong image.
 //!
 //! Clip space: the plan's views are y up with depth in [0, 1], which is wgpu's own
 //! convention, so views are uploaded as they are (the ash backend negates y for Vulkan).
@@ -18,10 +21,14 @@ mod device;
 mod execute;
 mod frame;
 mod layouts;
+mod passes;
 mod pipelines;
 pub mod shaders;
+mod stencil;
 
 use crate::backend::Backend;
+use crate::codes::DebugView;
+use crate::config::STENCIL_VOLUME_COUNT_MASK;
 use crate::lighting::encode::encode_pixel;
 use crate::plan::{refuse_or_warn_unbuilt, FramePacket, FramePlan, SceneData, VolumeGeometry};
 use crate::render::{RenderOptions, RenderOutput, Stats};
@@ -71,6 +78,9 @@ pub struct WgpuRenderer {
     pipelines: Pipelines,
     /// The last scene's upload, reused while its meshes and materials stay the same.
     cached: Option<(SceneData, SceneBuffers)>,
+    /// D3's welded caster vertices of the cached scene and their buffer, made when a light
+    /// first casts volumes (ash: `VolumeBuffers`).
+    volumes: Option<(VolumeGeometry, wgpu::Buffer)>,
     packet: FramePacket,
 }
 
@@ -95,6 +105,7 @@ impl WgpuRenderer {
             layouts,
             pipelines: Pipelines::default(),
             cached: None,
+            volumes: None,
             packet: FramePacket::default(),
         })
     }
@@ -124,24 +135,52 @@ impl Backend for WgpuRenderer {
         let started = Instant::now();
         let device = &self.gpu.device;
         refuse_or_warn_unbuilt(scene)?;
+        // A multisampled depth-stencil cannot be copied: the stencil view draws 1 sample,
+        // as the ash backend's does (render/submit.rs).
+        let single;
+        let scene = match options.debug == Some(DebugView::Stencil) && scene.render.msaa != 1 {
+            true => {
+                single = Scene {
+                    render: crate::scene::RenderSettings {
+                        msaa: 1,
+                        ..scene.render.clone()
+                    },
+                    ..scene.clone()
+                };
+                &single
+            }
+            false => scene,
+        };
         let (data, buffers) = match self.cached.take() {
             Some((d, b)) if d.matches(scene) => (d, b),
             _ => {
+                self.volumes = None;
                 let d = SceneData::new(scene);
                 let b = SceneBuffers::new(device, &self.gpu.queue, &self.layouts, &d);
                 (d, b)
             }
         };
-        // Volumes only for the plan's step names: no volume step is drawn here.
-        let volumes = scene
+        let needs_volumes = scene
             .lights
             .iter()
-            .any(|l| l.shadow == ShadowTechnique::Volume)
-            .then(|| VolumeGeometry::new(&data));
+            .any(|l| l.shadow == ShadowTechnique::Volume);
+        if needs_volumes && self.volumes.is_none() {
+            let geometry = VolumeGeometry::new(&data);
+            let vertices = frame::buffer(
+                device,
+                "shadow volume vertices",
+                bytemuck::cast_slice(&geometry.vertices),
+                wgpu::BufferUsages::VERTEX,
+            );
+            self.volumes = Some((geometry, vertices));
+        }
         self.packet.build(
             scene,
             &data,
-            volumes.as_ref(),
+            self.volumes
+                .as_ref()
+                .map(|(g, _)| g)
+                .filter(|_| needs_volumes),
             options,
             VULKAN_SAMPLING_CLIP,
         );
@@ -166,6 +205,7 @@ impl Backend for WgpuRenderer {
             layouts: &self.layouts,
             scene: &cached.1,
             frame: &frame,
+            volume_vertices: self.volumes.as_ref().map(|(_, b)| b),
         };
         execute::record(
             device,
@@ -180,7 +220,16 @@ impl Backend for WgpuRenderer {
         let record_ms = t.elapsed().as_secs_f64() * 1e3;
 
         let t = Instant::now();
-        let pixels = read_encoded(&self.gpu, &frame, output.width, output.height)?;
+        let pixels = match &frame.stencil_readback {
+            Some(counts) => read_stencil(
+                &self.gpu,
+                counts,
+                frame.stencil_row,
+                output.width,
+                output.height,
+            )?,
+            None => read_encoded(&self.gpu, &frame, output.width, output.height)?,
+        };
         let wait_ms = t.elapsed().as_secs_f64() * 1e3;
         Ok(RenderOutput {
             width: output.width,
@@ -204,9 +253,17 @@ impl Backend for WgpuRenderer {
     }
 }
 
-/// Waits for the frame and returns its encoded image, row-major from the top-left.
-fn read_encoded(gpu: &device::Gpu, frame: &Frame, width: u32, height: u32) -> Result<Vec<[u8; 3]>> {
-    let slice = frame.readback.slice(..);
+/// Waits for the frame, then gives `pixel` of each `bytes`-byte texel of `buffer`'s
+/// rows (`row` bytes apart), row-major from the top-left.
+fn read_rows(
+    gpu: &device::Gpu,
+    buffer: &wgpu::Buffer,
+    row: u32,
+    (width, height): (u32, u32),
+    bytes: usize,
+    pixel: impl Fn(&[u8]) -> [u8; 3],
+) -> Result<Vec<[u8; 3]>> {
+    let slice = buffer.slice(..);
     slice.map_async(wgpu::MapMode::Read, |_| {});
     gpu.device
         .poll(wgpu::PollType::wait_indefinitely())
@@ -214,16 +271,40 @@ fn read_encoded(gpu: &device::Gpu, frame: &Frame, width: u32, height: u32) -> Re
     let mapped = slice
         .get_mapped_range()
         .map_err(|e| Error::Unsupported(format!("wgpu: mapping the readback: {e}")))?;
-    let row = frame.padded_row as usize;
+    let row = row as usize;
     let pixels = (0..height as usize)
         .flat_map(|y| {
-            let line = &mapped[y * row..y * row + 4 * width as usize];
-            line.chunks_exact(4)
-                .map(|p| [p[0], p[1], p[2]])
-                .collect::<Vec<_>>()
+            let line = &mapped[y * row..y * row + bytes * width as usize];
+            line.chunks_exact(bytes).map(&pixel).collect::<Vec<_>>()
         })
         .collect();
     drop(mapped);
-    frame.readback.unmap();
+    buffer.unmap();
     Ok(pixels)
+}
+
+/// The frame's encoded image.
+fn read_encoded(gpu: &device::Gpu, frame: &Frame, width: u32, height: u32) -> Result<Vec<[u8; 3]>> {
+    read_rows(
+        gpu,
+        &frame.readback,
+        frame.padded_row,
+        (width, height),
+        4,
+        |p| [p[0], p[1], p[2]],
+    )
+}
+
+/// `--debug stencil`: each pixel's count bits as the ash backend shows them (64 a count,
+/// render/mod.rs `collect`).
+fn read_stencil(
+    gpu: &device::Gpu,
+    counts: &wgpu::Buffer,
+    row: u32,
+    width: u32,
+    height: u32,
+) -> Result<Vec<[u8; 3]>> {
+    read_rows(gpu, counts, row, (width, height), 1, |s| {
+        [(64 * (s[0] as u32 & STENCIL_VOLUME_COUNT_MASK)).min(255) as u8; 3]
+    })
 }

@@ -4,12 +4,14 @@
 
 use super::layouts::Layouts;
 use super::shaders::{self, Module};
+use super::stencil;
 use crate::config::{SHADOW_MAP_DEPTH_BIAS_CONSTANT, SHADOW_MAP_DEPTH_BIAS_SLOPE};
 use std::collections::HashMap;
 
 /// The ash backend's formats (src/vk/image.rs `formats`) in wgpu's names.
 pub mod formats {
     pub const HDR: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+    pub const GBUFFER: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
     pub const ENCODED: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Uint;
     /// A one-pass frame's depth: no stencil.
     pub const SCENE_DEPTH: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -26,10 +28,24 @@ pub enum Pass {
     ForwardEncoded,
     /// depth_ambient.frag: depth LESS and written, emissive + ambient into the HDR target.
     DepthAmbient,
-    /// forward_lighting.frag: the scene again with depth EQUAL, added into the HDR target.
-    ForwardLighting,
+    /// forward_lighting.frag: the scene again with depth EQUAL, added into the HDR target;
+    /// `stencilled`: where the count bits are 0 (D3 pass 3).
+    ForwardLighting { stencilled: bool },
     /// encode.frag: the HDR target tone-mapped and encoded, full screen.
     Encode,
+    /// gbuffer.frag: a deferred frame's depth step, ambient into the HDR target and each
+    /// pixel's surface into the G-buffer.
+    GBuffer,
+    /// deferred_lighting.frag: full screen, depth GREATER (covered pixels), added into the
+    /// HDR target; `stencilled`: where the count bits are 0.
+    DeferredLighting { stencilled: bool },
+    /// deferred_encode.frag: full screen, the step's lights from the G-buffer added to the
+    /// HDR target's value, encoded.
+    DeferredEncode,
+    /// A full-screen triangle zeroing the stencil's count bits (stencil.rs).
+    StencilClear,
+    /// D3: volume.vert's volumes counted into the stencil, depth-fail or depth-pass.
+    Volume { depth_pass: bool },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -67,6 +83,9 @@ pub struct Pipelines {
 /// Scene meshes: vec3 position, vec3 normal, 24 bytes a vertex (as `VertexInput::PositionNormal`).
 const POSITION_NORMAL: [wgpu::VertexAttribute; 2] =
     wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+
+/// D3's volume vertices: vec4, w = 1 on the caster, 0 extruded (`VertexInput::Homogeneous`).
+const HOMOGENEOUS: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![0 => Float32x4];
 
 impl Pipelines {
     fn module(&mut self, device: &wgpu::Device, (name, bytes): Module) -> wgpu::ShaderModule {
@@ -115,7 +134,7 @@ impl Pipelines {
                 )),
             ),
             Pass::DepthAmbient => (shaders::SCENE_VERT, Some(shaders::DEPTH_AMBIENT_FRAG)),
-            Pass::ForwardLighting => (
+            Pass::ForwardLighting { .. } => (
                 shaders::SCENE_VERT,
                 Some(pick(
                     shaders::FORWARD_LIGHTING_FRAG,
@@ -129,12 +148,42 @@ impl Pipelines {
                     _ => shaders::ENCODE_FRAG,
                 }),
             ),
+            Pass::GBuffer => (
+                shaders::SCENE_VERT,
+                Some(pick(shaders::GBUFFER_FRAG, shaders::GBUFFER_TRIANGLES_FRAG)),
+            ),
+            Pass::DeferredLighting { .. } => (
+                shaders::FULLSCREEN_VERT,
+                Some(shaders::DEFERRED_LIGHTING_FRAG),
+            ),
+            Pass::DeferredEncode => (
+                shaders::FULLSCREEN_VERT,
+                Some(shaders::DEFERRED_ENCODE_FRAG),
+            ),
+            // Stencil only: no fragment stage, no colour attachment in their passes.
+            Pass::StencilClear => (shaders::FULLSCREEN_VERT, None),
+            Pass::Volume { .. } => (shaders::VOLUME_VERT, None),
         };
         let additive = wgpu::BlendComponent {
             src_factor: wgpu::BlendFactor::One,
             dst_factor: wgpu::BlendFactor::One,
             operation: wgpu::BlendOperation::Add,
         };
+        let additive_hdr = wgpu::ColorTargetState {
+            format: formats::HDR,
+            blend: Some(wgpu::BlendState {
+                color: additive,
+                alpha: additive,
+            }),
+            write_mask: wgpu::ColorWrites::ALL,
+        };
+        // The full-screen triangle at depth 1 passes GREATER exactly where a surface was
+        // drawn (fullscreen.vert), nothing written.
+        let over_surfaces = Some((
+            formats::DEPTH_STENCIL,
+            false,
+            wgpu::CompareFunction::Greater,
+        ));
         let (color, depth): (Option<wgpu::ColorTargetState>, _) = match key.pass {
             Pass::ShadowDepth => (
                 None,
@@ -148,18 +197,26 @@ impl Pipelines {
                 Some(formats::HDR.into()),
                 Some((formats::DEPTH_STENCIL, true, wgpu::CompareFunction::Less)),
             ),
-            Pass::ForwardLighting => (
-                Some(wgpu::ColorTargetState {
-                    format: formats::HDR,
-                    blend: Some(wgpu::BlendState {
-                        color: additive,
-                        alpha: additive,
-                    }),
-                    write_mask: wgpu::ColorWrites::ALL,
-                }),
+            Pass::ForwardLighting { .. } => (
+                Some(additive_hdr),
                 Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Equal)),
             ),
+            Pass::GBuffer => (
+                Some(formats::HDR.into()),
+                Some((formats::DEPTH_STENCIL, true, wgpu::CompareFunction::Less)),
+            ),
+            Pass::DeferredLighting { .. } => (Some(additive_hdr), over_surfaces),
+            Pass::DeferredEncode => (Some(formats::ENCODED.into()), over_surfaces),
             Pass::Encode => (Some(formats::ENCODED.into()), None),
+            Pass::StencilClear => (
+                None,
+                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Always)),
+            ),
+            // D3: LESS against the scene's depth, nothing written but the counts.
+            Pass::Volume { .. } => (
+                None,
+                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Less)),
+            ),
         };
         // D2: slope-scaled bias. wgpu takes the constant factor as an integer: 1.5 is
         // rounded to 2 (a bias of 2 instead of 1.5 depth steps; the slope term is exact).
@@ -178,7 +235,20 @@ impl Pipelines {
             step_mode: wgpu::VertexStepMode::Vertex,
             attributes: &POSITION_NORMAL,
         })];
-        let targets = [color];
+        let volume_buffers = [Some(wgpu::VertexBufferLayout {
+            array_stride: 16,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &HOMOGENEOUS,
+        })];
+        // The G-buffer step writes the two surface images after the HDR target.
+        let targets = match key.pass {
+            Pass::GBuffer => vec![
+                color,
+                Some(formats::GBUFFER.into()),
+                Some(formats::GBUFFER.into()),
+            ],
+            _ => vec![color],
+        };
         let label = format!("{key:?}");
         device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(&label),
@@ -191,7 +261,11 @@ impl Pipelines {
                 entry_point: Some("main"),
                 compilation_options: Default::default(),
                 buffers: match key.pass {
-                    Pass::Encode => &[],
+                    Pass::Encode
+                    | Pass::StencilClear
+                    | Pass::DeferredLighting { .. }
+                    | Pass::DeferredEncode => &[],
+                    Pass::Volume { .. } => &volume_buffers,
                     _ => &buffers,
                 },
             },
@@ -204,8 +278,9 @@ impl Pipelines {
                 },
                 cull_mode: key.cull.then_some(wgpu::Face::Back),
                 // Shadow maps clamp depth instead of clipping (casters nearer than the
-                // light's near plane still write).
-                unclipped_depth: key.pass == Pass::ShadowDepth,
+                // light's near plane still write); so do D3's volumes (ash: depth_clamp),
+                // whose far caps at infinity lie on the far plane.
+                unclipped_depth: matches!(key.pass, Pass::ShadowDepth | Pass::Volume { .. }),
                 polygon_mode: wgpu::PolygonMode::Fill,
                 conservative: false,
             },
@@ -213,7 +288,7 @@ impl Pipelines {
                 format,
                 depth_write_enabled: Some(write),
                 depth_compare: Some(compare),
-                stencil: wgpu::StencilState::default(),
+                stencil: stencil::state(key.pass),
                 bias,
             }),
             // The encode step writes the 1-sample image; the scene's steps draw its samples.

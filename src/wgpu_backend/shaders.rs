@@ -32,9 +32,16 @@ pub const FORWARD_LIGHTING_TRIANGLES_FRAG: Module = wgpu_spirv!("forward_lightin
 pub const ENCODE_FRAG: Module = wgpu_spirv!("encode.frag");
 /// 4 samples: the HDR target's samples averaged, then encoded.
 pub const ENCODE_MS_FRAG: Module = wgpu_spirv!("encode_ms.frag");
+/// D3's volumes (its `Push` block is `VolumePush`).
+pub const VOLUME_VERT: Module = wgpu_spirv!("volume.vert");
+/// The deferred frames' depth step, for Phong-shaded draws and (TRIANGLES) flat or Gouraud.
+pub const GBUFFER_FRAG: Module = wgpu_spirv!("gbuffer.frag");
+pub const GBUFFER_TRIANGLES_FRAG: Module = wgpu_spirv!("gbuffer.frag.TRIANGLES");
+pub const DEFERRED_LIGHTING_FRAG: Module = wgpu_spirv!("deferred_lighting.frag");
+pub const DEFERRED_ENCODE_FRAG: Module = wgpu_spirv!("deferred_encode.frag");
 
 /// Every module, for the CPU test that runs each through naga (tests/wgpu_naga.rs).
-pub const ALL: [Module; 10] = [
+pub const ALL: [Module; 15] = [
     SCENE_VERT,
     SHADOW_DEPTH_VERT,
     FULLSCREEN_VERT,
@@ -45,6 +52,11 @@ pub const ALL: [Module; 10] = [
     FORWARD_LIGHTING_TRIANGLES_FRAG,
     ENCODE_FRAG,
     ENCODE_MS_FRAG,
+    VOLUME_VERT,
+    GBUFFER_FRAG,
+    GBUFFER_TRIANGLES_FRAG,
+    DEFERRED_LIGHTING_FRAG,
+    DEFERRED_ENCODE_FRAG,
 ];
 
 /// The module's SPIR-V as naga reads it, then validates it (what wgpu does when a module is

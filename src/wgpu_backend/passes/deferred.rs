@@ -1,0 +1,97 @@
+//! The deferred steps (render/passes/lighting.rs `Surfaces::Deferred` and encode.rs for
+//! ash): one full-screen triangle at depth 1 tested GREATER against the scene's depth, so
+//! exactly the covered pixels read their surface from the G-buffer (set 2's bindings 1 and
+//! 2) and evaluate the step's lights, with no geometry drawn again. A lighting step adds
+//! them into the HDR target (a stencilled one where the count bits are 0, within the
+//! light's scissor); the fused encode step adds them to the HDR target's value and encodes
+//! into the image cleared to the background's code.
+
+use super::super::execute::{bind_frame, color, depth_attachment, Bound};
+use super::super::pipelines::{Key, Pass};
+use crate::plan::{LightSet, Push};
+
+/// One full-screen draw of `key`'s pipeline with set 2 `targets` and `lights` pushed.
+fn full_screen(
+    pass: &mut wgpu::RenderPass,
+    b: &Bound,
+    pipeline: &wgpu::RenderPipeline,
+    targets: &wgpu::BindGroup,
+    view: u32,
+    lights: &LightSet,
+) {
+    bind_frame(pass, b, false);
+    let f = b.frame;
+    pass.set_bind_group(2, targets, &[]);
+    pass.set_bind_group(3, &f.draw_set, &[0, view * f.view_stride]);
+    pass.set_pipeline(pipeline);
+    let push = Push {
+        first_light: lights.first,
+        light_count: lights.count,
+        ..Push::default()
+    };
+    pass.set_immediates(0, bytemuck::bytes_of(&push));
+    pass.draw(0..3, 0..1);
+}
+
+/// A deferred lighting step: `lights` added into the HDR target.
+#[allow(clippy::too_many_arguments)]
+pub fn lighting(
+    encoder: &mut wgpu::CommandEncoder,
+    pipeline_of: &mut dyn FnMut(Key) -> wgpu::RenderPipeline,
+    b: &Bound,
+    lights: &LightSet,
+    view: u32,
+    stencilled: bool,
+    scissor: Option<[u32; 4]>,
+    label: &str,
+) {
+    let f = b.frame;
+    let hdr = f
+        .hdr
+        .as_ref()
+        .expect("an HDR target")
+        .create_view(&Default::default());
+    let depth = f.depth.create_view(&Default::default());
+    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[color(&hdr, None)],
+        depth_stencil_attachment: Some(depth_attachment(&depth, false, true)),
+        ..Default::default()
+    });
+    if let Some([x, y, w, h]) = scissor {
+        pass.set_scissor_rect(x, y, w, h);
+    }
+    let pipeline = pipeline_of(Key::fixed(Pass::DeferredLighting { stencilled }, 1));
+    full_screen(
+        &mut pass,
+        b,
+        &pipeline,
+        &f.gbuffer_targets_set,
+        view,
+        lights,
+    );
+}
+
+/// The fused last step of a deferred frame: `lights` from the G-buffer plus the HDR
+/// target's value, encoded (`background_code` where no surface is).
+pub fn encode(
+    encoder: &mut wgpu::CommandEncoder,
+    pipeline_of: &mut dyn FnMut(Key) -> wgpu::RenderPipeline,
+    b: &Bound,
+    lights: &LightSet,
+    view: u32,
+    background_code: [u32; 4],
+    label: &str,
+) {
+    let f = b.frame;
+    let target = f.encoded.create_view(&Default::default());
+    let depth = f.depth.create_view(&Default::default());
+    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[color(&target, Some(background_code.map(f64::from)))],
+        depth_stencil_attachment: Some(depth_attachment(&depth, false, true)),
+        ..Default::default()
+    });
+    let pipeline = pipeline_of(Key::fixed(Pass::DeferredEncode, 1));
+    full_screen(&mut pass, b, &pipeline, &f.targets_set, view, lights);
+}
