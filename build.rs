@@ -29,6 +29,8 @@ const WGPU_BUILDS: &[(&str, Option<&str>)] = &[
     ("gbuffer.frag", Some("TRIANGLES")),
     ("deferred_lighting.frag", None),
     ("deferred_encode.frag", None),
+    ("planar.vert", None),
+    ("darken.frag", None),
 ];
 
 fn main() {

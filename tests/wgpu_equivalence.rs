@@ -17,7 +17,7 @@ use senka::backend::Backend;
 use senka::codes::{Brdf, DebugView, Shading};
 use senka::geometry::primitives;
 use senka::render::RenderOptions;
-use senka::scene::{Attenuation, Overrides, Scene, ShadowTechnique, VolumeMethod};
+use senka::scene::{Attenuation, Overrides, PlanarStyle, Scene, ShadowTechnique, VolumeMethod};
 use senka::wgpu_backend::WgpuRenderer;
 use std::path::Path;
 use std::sync::{Arc, Mutex, Once};
@@ -172,6 +172,43 @@ fn built_scenes() -> Vec<(String, Scene)> {
         out.push((format!("stage, 4 samples, {shading:?}"), small(s)));
     }
     out.extend(volume_scenes());
+    out.extend(planar_scenes());
+    out
+}
+
+/// D1's coverage: the shadow stage's floor receiving a planar light's shadows, each light
+/// kind masked (1 sample, deferred), darkened (after every lighting step), at 4 samples,
+/// unclipped and unlifted (the lecture's failures, depth-tested), and beside a volume
+/// light (both stencil steps in one frame).
+fn planar_scenes() -> Vec<(String, Scene)> {
+    let stage = |kind: &str| {
+        let mut s = shadow_stage(128, true);
+        s.objects[0].receives_planar_shadows = true;
+        s.lights.push(stage_light(kind, ShadowTechnique::Planar));
+        small(s)
+    };
+    let mut out = vec![];
+    for kind in ["directional", "spot", "point"] {
+        out.push((format!("stage, {kind} light, planar"), stage(kind)));
+    }
+    let mut s = stage("point");
+    s.render.planar_style = PlanarStyle::Darken;
+    s.render.planar_darken = 0.4;
+    s.lights.push(stage_light("spot", ShadowTechnique::Planar));
+    out.push(("stage, two planar lights darkened".into(), s));
+    let mut s = stage("spot");
+    s.render.msaa = 4;
+    out.push(("stage, spot light, planar at 4 samples".into(), s));
+    for (clip, lift) in [(false, true), (true, false)] {
+        let mut s = stage("directional");
+        s.render.planar_clip = clip;
+        s.render.planar_lift = lift;
+        out.push((format!("stage, planar clip {clip} lift {lift}"), s));
+    }
+    let mut s = stage("point");
+    s.lights
+        .push(stage_light("directional", ShadowTechnique::Volume));
+    out.push(("stage, planar and volume lights".into(), s));
     out
 }
 
@@ -257,15 +294,15 @@ fn wgpu_images_equal_ash_images() {
         tally.skipped.len(),
         tally.skipped
     );
-    // What the backend draws today: 9 of the shipped scenes (all but mirror, planar, pcss
-    // and the transparent ones), and the 41 built ones.
+    // What the backend draws today: 10 of the shipped scenes (all but mirror, pcss and the
+    // transparent ones), and the 49 built ones.
     assert!(
-        shipped >= 9,
+        shipped >= 10,
         "shipped scenes compared: {:?}",
         tally.compared
     );
     assert!(
-        tally.compared.len() >= 9 + 41,
+        tally.compared.len() >= 10 + 49,
         "compared: {:?}",
         tally.compared
     );

@@ -28,6 +28,8 @@ pub fn unsupported(plan: &FramePlan, packet: &FramePacket) -> Option<String> {
         Step::Encode { .. } => true,
         Step::DepthAmbient { view, .. }
         | Step::StencilVolumes { view, .. }
+        | Step::StencilPlanar { view, .. }
+        | Step::DarkenPlanar { view, .. }
         | Step::Lighting { view, .. } => view == CAMERA_VIEW,
         _ => false,
     };
@@ -232,6 +234,43 @@ pub fn record(
                     &label,
                 );
             }
+            Step::StencilPlanar {
+                planar_light,
+                view,
+                clear_first,
+            } => {
+                let light = &packet.planar_lights[planar_light];
+                passes::planar::record(
+                    encoder,
+                    &mut pipeline_of,
+                    b,
+                    &passes::planar::Planar {
+                        light,
+                        gpu_light: packet.gpu_light[light.scene_light],
+                        draws: packet.draws_of(view),
+                        casters: &packet.draws,
+                        ordinal: packet.scene_view_ordinal(view),
+                        clip: packet.planar_clip,
+                        lift: packet.planar_lift,
+                    },
+                    &passes::volumes::Target {
+                        view,
+                        view_front: packet.views[view as usize].front_face,
+                        samples,
+                        clear_first,
+                        scissor: None,
+                    },
+                    &label,
+                );
+            }
+            Step::DarkenPlanar { .. } => {
+                let hdr = f
+                    .hdr
+                    .as_ref()
+                    .expect("an HDR target")
+                    .create_view(&Default::default());
+                passes::planar::darken(encoder, &mut pipeline_of, b, &hdr, samples, &label);
+            }
             Step::Lighting {
                 view,
                 lights,
@@ -351,7 +390,7 @@ pub fn record(
 /// A scene step's pipeline for draw `d`: its shading's (and texture's) build, back faces culled unless the
 /// surface is two-sided, the winding that faces the view flipped for a mirrored object or
 /// a clockwise view (as `draw_objects` in render/passes/mod.rs sets it dynamically).
-fn scene_key(pass: Pass, d: &Draw, view_front: FrontFace, samples: u32) -> Key {
+pub(super) fn scene_key(pass: Pass, d: &Draw, view_front: FrontFace, samples: u32) -> Key {
     Key {
         samples,
         pass,
@@ -376,7 +415,7 @@ pub(super) fn bind_frame(pass: &mut wgpu::RenderPass, b: &Bound, shadow: bool) {
 
 /// Draws `draws` seen from `view`, one indexed draw each with its object's record and the
 /// pipeline `pipeline_of` gives it.
-fn draw_objects<'p>(
+pub(super) fn draw_objects<'p>(
     pass: &mut wgpu::RenderPass,
     b: &Bound,
     view: u32,

@@ -5,7 +5,10 @@
 use super::layouts::Layouts;
 use super::shaders::{self, Module};
 use super::stencil;
-use crate::config::{SHADOW_MAP_DEPTH_BIAS_CONSTANT, SHADOW_MAP_DEPTH_BIAS_SLOPE};
+use crate::config::{
+    PLANAR_LIFT_DEPTH_BIAS_CONSTANT, PLANAR_LIFT_DEPTH_BIAS_SLOPE, SHADOW_MAP_DEPTH_BIAS_CONSTANT,
+    SHADOW_MAP_DEPTH_BIAS_SLOPE,
+};
 use std::collections::HashMap;
 
 /// The ash backend's formats (src/vk/image.rs `formats`) in wgpu's names.
@@ -46,6 +49,13 @@ pub enum Pass {
     StencilClear,
     /// D3: volume.vert's volumes counted into the stencil, depth-fail or depth-pass.
     Volume { depth_pass: bool },
+    /// D1: a receiver's visible pixels (depth EQUAL) get the planar bit (`mark`) or lose it.
+    PlanarMark { mark: bool },
+    /// D1: planar.vert's flattened casters counted where the planar bit is set (`clip`),
+    /// depth-tested LESS unless clipped and lifted, with the lift's bias unclipped.
+    PlanarShadow { clip: bool, lift: bool },
+    /// darken.frag: D1 darken, the HDR target multiplied where the count is not 0.
+    Darken,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -163,6 +173,9 @@ impl Pipelines {
             // Stencil only: no fragment stage, no colour attachment in their passes.
             Pass::StencilClear => (shaders::FULLSCREEN_VERT, None),
             Pass::Volume { .. } => (shaders::VOLUME_VERT, None),
+            Pass::PlanarMark { .. } => (shaders::SCENE_VERT, None),
+            Pass::PlanarShadow { .. } => (shaders::PLANAR_VERT, None),
+            Pass::Darken => (shaders::FULLSCREEN_VERT, Some(shaders::DARKEN_FRAG)),
         };
         let additive = wgpu::BlendComponent {
             src_factor: wgpu::BlendFactor::One,
@@ -217,6 +230,42 @@ impl Pipelines {
                 None,
                 Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Less)),
             ),
+            Pass::PlanarMark { .. } => (
+                None,
+                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Equal)),
+            ),
+            // Clipped and lifted the mark holds the receiver's pixels: no depth to test.
+            Pass::PlanarShadow { clip, lift } => (
+                None,
+                Some((
+                    formats::DEPTH_STENCIL,
+                    false,
+                    match clip && lift {
+                        true => wgpu::CompareFunction::Always,
+                        false => wgpu::CompareFunction::Less,
+                    },
+                )),
+            ),
+            // src * dst (ash: `Blend::Multiply`), the alpha kept as ash's blends keep it.
+            Pass::Darken => (
+                Some(wgpu::ColorTargetState {
+                    format: formats::HDR,
+                    blend: Some(wgpu::BlendState {
+                        color: wgpu::BlendComponent {
+                            src_factor: wgpu::BlendFactor::Dst,
+                            dst_factor: wgpu::BlendFactor::Zero,
+                            operation: wgpu::BlendOperation::Add,
+                        },
+                        alpha: wgpu::BlendComponent {
+                            src_factor: wgpu::BlendFactor::Zero,
+                            dst_factor: wgpu::BlendFactor::One,
+                            operation: wgpu::BlendOperation::Add,
+                        },
+                    }),
+                    write_mask: wgpu::ColorWrites::ALL,
+                }),
+                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Always)),
+            ),
         };
         // D2: slope-scaled bias. wgpu takes the constant factor as an integer: 1.5 is
         // rounded to 2 (a bias of 2 instead of 1.5 depth steps; the slope term is exact).
@@ -224,6 +273,16 @@ impl Pipelines {
             Pass::ShadowDepth => wgpu::DepthBiasState {
                 constant: SHADOW_MAP_DEPTH_BIAS_CONSTANT.round() as i32,
                 slope_scale: SHADOW_MAP_DEPTH_BIAS_SLOPE,
+                clamp: 0.0,
+            },
+            // D1's lift toward the camera, where an unclipped shadow is depth-tested (the
+            // constant is a whole number of steps, exact here).
+            Pass::PlanarShadow {
+                clip: false,
+                lift: true,
+            } => wgpu::DepthBiasState {
+                constant: PLANAR_LIFT_DEPTH_BIAS_CONSTANT as i32,
+                slope_scale: PLANAR_LIFT_DEPTH_BIAS_SLOPE,
                 clamp: 0.0,
             },
             _ => wgpu::DepthBiasState::default(),
@@ -263,6 +322,7 @@ impl Pipelines {
                 buffers: match key.pass {
                     Pass::Encode
                     | Pass::StencilClear
+                    | Pass::Darken
                     | Pass::DeferredLighting { .. }
                     | Pass::DeferredEncode => &[],
                     Pass::Volume { .. } => &volume_buffers,

@@ -39,9 +39,12 @@ pub const GBUFFER_FRAG: Module = wgpu_spirv!("gbuffer.frag");
 pub const GBUFFER_TRIANGLES_FRAG: Module = wgpu_spirv!("gbuffer.frag.TRIANGLES");
 pub const DEFERRED_LIGHTING_FRAG: Module = wgpu_spirv!("deferred_lighting.frag");
 pub const DEFERRED_ENCODE_FRAG: Module = wgpu_spirv!("deferred_encode.frag");
+/// D1: the flattened casters, and the darken style's factor.
+pub const PLANAR_VERT: Module = wgpu_spirv!("planar.vert");
+pub const DARKEN_FRAG: Module = wgpu_spirv!("darken.frag");
 
 /// Every module, for the CPU test that runs each through naga (tests/wgpu_naga.rs).
-pub const ALL: [Module; 15] = [
+pub const ALL: [Module; 17] = [
     SCENE_VERT,
     SHADOW_DEPTH_VERT,
     FULLSCREEN_VERT,
@@ -57,6 +60,8 @@ pub const ALL: [Module; 15] = [
     GBUFFER_TRIANGLES_FRAG,
     DEFERRED_LIGHTING_FRAG,
     DEFERRED_ENCODE_FRAG,
+    PLANAR_VERT,
+    DARKEN_FRAG,
 ];
 
 /// The module's SPIR-V as naga reads it, then validates it (what wgpu does when a module is

@@ -1,11 +1,11 @@
 //! The stencil state of each stencil-using pipeline, as the ash backend's presets
 //! (src/vk/pipeline/presets.rs) with the bit layout of src/config.rs `STENCIL_*`. In wgpu
 //! the compare and write masks are one pair for both faces and the reference is set on the
-//! pass (`set_stencil_reference`, 0 unless set), so each preset here is the masks and both
-//! faces' ops.
+//! pass (`set_stencil_reference`), so each preset here is the masks and both faces' ops,
+//! and [`reference`] the value its pass sets.
 
 use super::pipelines::Pass;
-use crate::config::STENCIL_VOLUME_COUNT_MASK;
+use crate::config::{STENCIL_PLANAR_RECEIVER_BIT, STENCIL_VOLUME_COUNT_MASK};
 use wgpu::{CompareFunction as C, StencilFaceState, StencilOperation as Op, StencilState};
 
 fn face(compare: C, fail_op: Op, depth_fail_op: Op, pass_op: Op) -> StencilFaceState {
@@ -58,6 +58,42 @@ pub fn state(pass: Pass) -> StencilState {
             read_mask: STENCIL_VOLUME_COUNT_MASK,
             write_mask: STENCIL_VOLUME_COUNT_MASK,
         },
+        // D1 (`set_bit_where_visible`): the planar bit set or cleared where the receiver is
+        // the visible surface, the other bits kept.
+        Pass::PlanarMark { .. } => both(
+            face(C::Always, Op::Keep, Op::Keep, Op::Replace),
+            0,
+            STENCIL_PLANAR_RECEIVER_BIT,
+        ),
+        // D1 (`stencil_planar_shadow`): the count set to 1 where the planar bit marks the
+        // receiver (clipped), or wherever the flattened caster passes (unclipped); once
+        // however many flattened triangles cover the pixel.
+        Pass::PlanarShadow { clip, .. } => both(
+            face(
+                if clip { C::Equal } else { C::Always },
+                Op::Keep,
+                Op::Keep,
+                Op::Replace,
+            ),
+            STENCIL_PLANAR_RECEIVER_BIT,
+            STENCIL_VOLUME_COUNT_MASK,
+        ),
+        // D1 darken: drawn where the count bits are not 0, nothing written.
+        Pass::Darken => both(
+            face(C::NotEqual, Op::Keep, Op::Keep, Op::Keep),
+            STENCIL_VOLUME_COUNT_MASK,
+            0,
+        ),
         _ => StencilState::default(),
+    }
+}
+
+/// The reference `pass`'s pass sets before its draws (`set_stencil_reference`).
+pub fn reference(pass: Pass) -> u32 {
+    match pass {
+        Pass::PlanarMark { mark: true } => STENCIL_PLANAR_RECEIVER_BIT,
+        // The planar bit for the compare, a count of 1 for the write.
+        Pass::PlanarShadow { .. } => STENCIL_PLANAR_RECEIVER_BIT | 1,
+        _ => 0,
     }
 }
