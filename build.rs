@@ -31,6 +31,8 @@ const WGPU_BUILDS: &[(&str, Option<&str>)] = &[
     ("deferred_encode.frag", None),
     ("planar.vert", None),
     ("darken.frag", None),
+    ("composite_mirror.frag", None),
+    ("composite_mirror.frag", Some("MULTISAMPLE")),
 ];
 
 fn main() {

@@ -13,6 +13,7 @@
 mod common;
 
 use common::scenes::{shadow_stage, stage_light};
+use glam::{Mat4, Vec2, Vec3};
 use senka::backend::Backend;
 use senka::codes::{Brdf, DebugView, Shading};
 use senka::geometry::primitives;
@@ -173,6 +174,54 @@ fn built_scenes() -> Vec<(String, Scene)> {
     }
     out.extend(volume_scenes());
     out.extend(planar_scenes());
+    out.extend(mirror_scenes());
+    out
+}
+
+/// L1's coverage: the stage before an upright mirror at z = -1.6 (as tests/mirrors.rs),
+/// lit plainly (deferred), by a volume light (its counts cleared again in the reflected
+/// view), by a planar light (its receivers marked again there) and darkened, at 4 samples
+/// (forward) and with a mirrored caster (its winding flipped once more in the reflection).
+fn mirror_scenes() -> Vec<(String, Scene)> {
+    let stage = |shadow: ShadowTechnique| {
+        let mut s = shadow_stage(128, false);
+        s.camera = common::scenes::camera(Vec3::new(0.8, 2.4, 4.4), Vec3::new(0.0, 0.8, -0.6));
+        let m = common::scenes::add_material(&mut s, common::scenes::mirror_material());
+        common::scenes::add_object(
+            &mut s,
+            primitives::plane(Vec2::new(4.0, 2.4)),
+            Mat4::from_translation(Vec3::new(0.0, 1.2, -1.6))
+                * Mat4::from_rotation_x(90f32.to_radians()),
+            m,
+        );
+        s.objects[0].receives_planar_shadows = true;
+        s.lights.push(stage_light("point", shadow));
+        small(s)
+    };
+    let mut out = vec![];
+    for shadow in [
+        ShadowTechnique::None,
+        ShadowTechnique::Pcf,
+        ShadowTechnique::Volume,
+        ShadowTechnique::Planar,
+    ] {
+        out.push((
+            format!("mirror stage, point light, shadows {shadow:?}"),
+            stage(shadow),
+        ));
+    }
+    let mut s = stage(ShadowTechnique::Planar);
+    s.render.planar_style = PlanarStyle::Darken;
+    s.render.planar_darken = 0.4;
+    out.push(("mirror stage, planar darkened".into(), s));
+    let mut s = stage(ShadowTechnique::Volume);
+    s.render.msaa = 4;
+    out.push(("mirror stage, volumes at 4 samples".into(), s));
+    let mut s = stage(ShadowTechnique::Volume);
+    s.objects[1].model *= Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0));
+    s.lights
+        .push(stage_light("directional", ShadowTechnique::Volume));
+    out.push(("mirror stage, mirrored cube, two volume lights".into(), s));
     out
 }
 
@@ -260,7 +309,7 @@ fn volume_scenes() -> Vec<(String, Scene)> {
         stage_light("directional", ShadowTechnique::Volume),
         VolumeMethod::ZFail,
     );
-    s.objects[1].model *= glam::Mat4::from_scale(glam::Vec3::new(-1.0, 1.0, 1.0));
+    s.objects[1].model *= Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0));
     out.push(("stage, mirrored cube, volumes".into(), s));
     let mut s = volume_stage(
         stage_light("spot", ShadowTechnique::Volume),
@@ -294,15 +343,15 @@ fn wgpu_images_equal_ash_images() {
         tally.skipped.len(),
         tally.skipped
     );
-    // What the backend draws today: 10 of the shipped scenes (all but mirror, pcss and the
-    // transparent ones), and the 49 built ones.
+    // What the backend draws today: 11 of the shipped scenes (all but pcss and the
+    // transparent ones), and the 56 built ones.
     assert!(
-        shipped >= 10,
+        shipped >= 11,
         "shipped scenes compared: {:?}",
         tally.compared
     );
     assert!(
-        tally.compared.len() >= 10 + 49,
+        tally.compared.len() >= 11 + 56,
         "compared: {:?}",
         tally.compared
     );

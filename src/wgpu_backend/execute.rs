@@ -6,6 +6,7 @@ use super::frame::{Frame, SceneBuffers};
 use super::layouts::Layouts;
 use super::passes;
 use super::pipelines::{Key, Pass, Pipelines};
+use super::stencil;
 use crate::codes::Shading;
 use crate::plan::{
     Draw, FramePacket, FramePlan, FrontFace, Push, Step, StepName, Surfaces, CAMERA_VIEW,
@@ -20,19 +21,8 @@ pub fn unsupported(plan: &FramePlan, packet: &FramePacket) -> Option<String> {
     if packet.lights.iter().any(|l| l.info[1] == pcss) {
         return Some("pcss shadows".into());
     }
-    let drawn = |s: &Step| match *s {
-        Step::ShadowMap { .. }
-        | Step::ForwardEncoded { .. }
-        | Step::ReadStencil
-        | Step::Readback => true,
-        Step::Encode { .. } => true,
-        Step::DepthAmbient { view, .. }
-        | Step::StencilVolumes { view, .. }
-        | Step::StencilPlanar { view, .. }
-        | Step::DarkenPlanar { view, .. }
-        | Step::Lighting { view, .. } => view == CAMERA_VIEW,
-        _ => false,
-    };
+    // Every step but transparency's.
+    let drawn = |s: &Step| !matches!(s, Step::Transparency { .. });
     plan.steps
         .iter()
         .find(|s| !drawn(s))
@@ -110,6 +100,16 @@ pub fn record(
     let stencil = plan.needs_stencil();
     let samples = output.samples;
     let mut pipeline_of = |key| pipelines.get(device, b.layouts, key).clone();
+    // A reflected view draws into the reflection target where the mirror bit is set, the
+    // camera's into the HDR target.
+    let in_mirror = |view: u32| packet.views[view as usize].in_mirror;
+    let hdr_of = |view: u32| {
+        match in_mirror(view) {
+            true => f.reflection.as_ref().expect("a reflection target"),
+            false => f.hdr.as_ref().expect("an HDR target"),
+        }
+        .create_view(&Default::default())
+    };
     for step in &plan.steps {
         let label = StepName(step, packet).to_string();
         match *step {
@@ -170,11 +170,7 @@ pub fn record(
                 );
             }
             Step::DepthAmbient { view, gbuffer } => {
-                let hdr = f
-                    .hdr
-                    .as_ref()
-                    .expect("an HDR target")
-                    .create_view(&Default::default());
+                let hdr = hdr_of(view);
                 let clear = [bg.x, bg.y, bg.z, 1.0].map(f64::from);
                 // Background pixels of the G-buffer keep zeros, never read (deferred steps
                 // test depth).
@@ -187,10 +183,16 @@ pub fn record(
                 };
                 let mut colors = vec![color(&hdr, Some(clear))];
                 colors.extend(surfaces.iter().map(|v| color(v, Some([0.0; 4]))));
+                // A reflected view keeps the depth and stencil the mirror's mark left.
+                let mirrored = in_mirror(view);
                 let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                     label: Some(&label),
                     color_attachments: &colors,
-                    depth_stencil_attachment: Some(depth_attachment(&depth_view, true, stencil)),
+                    depth_stencil_attachment: Some(depth_attachment(
+                        &depth_view,
+                        !mirrored,
+                        stencil,
+                    )),
                     ..Default::default()
                 });
                 let front = packet.views[view as usize].front_face;
@@ -198,7 +200,13 @@ pub fn record(
                     true => Pass::GBuffer,
                     false => Pass::DepthAmbient,
                 };
-                let mut of = |d: &Draw| pipeline_of(scene_key(depth_pass, d, front, samples));
+                pass.set_stencil_reference(stencil::reference(depth_pass, mirrored));
+                let mut of = |d: &Draw| {
+                    pipeline_of(Key {
+                        in_mirror: mirrored,
+                        ..scene_key(depth_pass, d, front, samples)
+                    })
+                };
                 draw_objects(
                     &mut pass,
                     b,
@@ -263,13 +271,32 @@ pub fn record(
                     &label,
                 );
             }
-            Step::DarkenPlanar { .. } => {
-                let hdr = f
-                    .hdr
-                    .as_ref()
-                    .expect("an HDR target")
-                    .create_view(&Default::default());
+            // In a reflected view the whole reflection target is darkened where counted (ash
+            // does the same: only the mirror's pixels are composited).
+            Step::DarkenPlanar { view, .. } => {
+                let hdr = hdr_of(view);
                 passes::planar::darken(encoder, &mut pipeline_of, b, &hdr, samples, &label);
+            }
+            Step::MarkMirror { mirror } => passes::mirror::mark(
+                encoder,
+                &mut pipeline_of,
+                b,
+                &packet.mirrors[mirror].draw,
+                samples,
+                &label,
+            ),
+            Step::CompositeMirror { mirror } => {
+                let hdr = hdr_of(CAMERA_VIEW);
+                passes::mirror::composite(
+                    encoder,
+                    &mut pipeline_of,
+                    b,
+                    &packet.mirrors[mirror].draw,
+                    packet.has_transparency(),
+                    &hdr,
+                    samples,
+                    &label,
+                );
             }
             Step::Lighting {
                 view,
@@ -283,9 +310,13 @@ pub fn record(
                 &mut pipeline_of,
                 b,
                 &lights,
-                view,
-                stencilled,
-                scissor,
+                &passes::deferred::Target {
+                    hdr: &hdr_of(view),
+                    view,
+                    in_mirror: in_mirror(view),
+                    stencilled,
+                    scissor,
+                },
                 &label,
             ),
             Step::Lighting {
@@ -295,11 +326,7 @@ pub fn record(
                 scissor,
                 ..
             } => {
-                let hdr = f
-                    .hdr
-                    .as_ref()
-                    .expect("an HDR target")
-                    .create_view(&Default::default());
+                let hdr = hdr_of(view);
                 let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                     label: Some(&label),
                     color_attachments: &[color(&hdr, None)],
@@ -316,7 +343,14 @@ pub fn record(
                 };
                 let front = packet.views[view as usize].front_face;
                 let lighting = Pass::ForwardLighting { stencilled };
-                let mut of = |d: &Draw| pipeline_of(scene_key(lighting, d, front, samples));
+                let mirrored = in_mirror(view);
+                pass.set_stencil_reference(stencil::reference(lighting, mirrored));
+                let mut of = |d: &Draw| {
+                    pipeline_of(Key {
+                        in_mirror: mirrored,
+                        ..scene_key(lighting, d, front, samples)
+                    })
+                };
                 draw_objects(
                     &mut pass,
                     b,
@@ -398,6 +432,7 @@ pub(super) fn scene_key(pass: Pass, d: &Draw, view_front: FrontFace, samples: u3
         triangles: d.group.shading != Shading::Phong || d.group.textured,
         cull: !d.group.two_sided,
         clockwise: d.mirrored != (view_front == FrontFace::Clockwise),
+        in_mirror: false,
     }
 }
 

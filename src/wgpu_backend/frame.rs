@@ -188,6 +188,8 @@ pub struct Frame {
     pub scene_targets_set: wgpu::BindGroup,
     /// Set 2 of the deferred lighting steps: the G-buffer, the HDR target's stand-in.
     pub gbuffer_targets_set: wgpu::BindGroup,
+    /// Set 2 of a mirror's composite: the reflection target, stand-ins for the rest.
+    pub reflection_targets_set: wgpu::BindGroup,
     pub draw_set: wgpu::BindGroup,
     pub draw_stride: u32,
     pub view_stride: u32,
@@ -196,6 +198,8 @@ pub struct Frame {
     pub hdr: Option<wgpu::Texture>,
     /// Deferred frames: the surfaces a and b (include/gbuffer.glsl).
     pub gbuffer: Option<[wgpu::Texture; 2]>,
+    /// L1: what a mirror's reflected view draws, before the mirror adds ks times it.
+    pub reflection: Option<wgpu::Texture>,
     /// The shadow atlas (a 1x1 layer the shaders never read when the frame has no map).
     pub atlas: wgpu::Texture,
     /// Where the encoded image is copied, rows padded to 256 bytes.
@@ -362,8 +366,9 @@ impl Frame {
         };
         let shadow_frame_set = frame_set("frame set of the shadow-map steps", &no_atlas_view);
         let frame_set = frame_set("frame set", &atlas_view);
-        let targets_set = |label, hdr: &wgpu::Texture, [a, b]: [&wgpu::Texture; 2]| {
-            let views = [hdr, a, b].map(|t| t.create_view(&Default::default()));
+        // Sets drawn while the reflection target is an attachment hold its stand-in.
+        let targets_set = |label, hdr: &wgpu::Texture, [a, b]: [&wgpu::Texture; 2], r| {
+            let views = [hdr, a, b, r].map(|t: &wgpu::Texture| t.create_view(&Default::default()));
             device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some(label),
                 layout: match samples {
@@ -402,13 +407,39 @@ impl Frame {
         );
         let no_gbuffer = [&no_gbuffer, &no_gbuffer];
         let gbuffer_or_none = gbuffer.as_ref().map_or(no_gbuffer, |[a, b]| [a, b]);
-        let scene_targets_set = targets_set("target set of the scene steps", &no_hdr, no_gbuffer);
-        let gbuffer_targets_set =
-            targets_set("target set of the deferred steps", &no_hdr, gbuffer_or_none);
+        let reflection = plan.needs_reflection().then(|| {
+            multisampled(
+                device,
+                "reflection target",
+                (w, h, 1),
+                formats::HDR,
+                T::RENDER_ATTACHMENT | T::TEXTURE_BINDING,
+                samples,
+            )
+        });
+        let scene_targets_set = targets_set(
+            "target set of the scene steps",
+            &no_hdr,
+            no_gbuffer,
+            &no_hdr,
+        );
+        let gbuffer_targets_set = targets_set(
+            "target set of the deferred steps",
+            &no_hdr,
+            gbuffer_or_none,
+            &no_hdr,
+        );
+        let reflection_targets_set = targets_set(
+            "target set of the mirror composites",
+            &no_hdr,
+            no_gbuffer,
+            reflection.as_ref().unwrap_or(&no_hdr),
+        );
         let targets_set = targets_set(
             "target set",
             hdr.as_ref().unwrap_or(&no_hdr),
             gbuffer_or_none,
+            &no_hdr,
         );
         fn range(b: &wgpu::Buffer, size: usize) -> wgpu::BindingResource<'_> {
             wgpu::BindingResource::Buffer(wgpu::BufferBinding {
@@ -453,6 +484,7 @@ impl Frame {
             targets_set,
             scene_targets_set,
             gbuffer_targets_set,
+            reflection_targets_set,
             draw_set,
             draw_stride,
             view_stride,
@@ -460,6 +492,7 @@ impl Frame {
             depth,
             hdr,
             gbuffer,
+            reflection,
             atlas,
             readback,
             padded_row,

@@ -1,7 +1,7 @@
 //! The five bind group layouts of shaders-glsl/include/scene.glsl, as the ash backend's
 //! descriptor sets (src/render/layout.rs): 0 the scene, 1 the frame, 2 the targets (the
-//! HDR target and the G-buffer, bindings 0-2; one layout per sample count, so two
-//! pipeline layouts), 3 the draw's
+//! HDR target, the G-buffer and the reflection target, bindings 0-3; one layout per sample
+//! count, so two pipeline layouts), 3 the draw's
 //! records at dynamic offsets, 4 the kd texture; the pipeline layout over them with the
 //! `Push` block as immediates, the shadow samplers, and what a frame without a shadow map
 //! or a texture binds in their place.
@@ -62,9 +62,10 @@ fn texture(sample_type: wgpu::TextureSampleType, dim: wgpu::TextureViewDimension
     }
 }
 
-/// Set 2 (render/layout.rs `TARGET_BINDINGS`, so far 0-2): the HDR target (`multisampled`
-/// at 4 samples) and the two G-buffer images (1 sample: deferred frames have 1).
-fn target_entries(multisampled: bool) -> [Entry; 3] {
+/// Set 2 (render/layout.rs `TARGET_BINDINGS`, so far 0-3): the HDR target (`multisampled`
+/// at 4 samples), the two G-buffer images (1 sample: deferred frames have 1) and the
+/// reflection target (L1, as the HDR target).
+fn target_entries(multisampled: bool) -> [Entry; 4] {
     let gbuffer = |binding| {
         entry(
             binding,
@@ -74,18 +75,17 @@ fn target_entries(multisampled: bool) -> [Entry; 3] {
             ),
         )
     };
-    [
+    let hdr = |binding| {
         entry(
-            0,
+            binding,
             BindingType::Texture {
                 sample_type: wgpu::TextureSampleType::Float { filterable: false },
                 view_dimension: wgpu::TextureViewDimension::D2,
                 multisampled,
             },
-        ),
-        gbuffer(1),
-        gbuffer(2),
-    ]
+        )
+    };
+    [hdr(0), gbuffer(1), gbuffer(2), hdr(3)]
 }
 
 /// D2's depth comparison (as `SamplerDesc::shadow_compare`): 1 where the reference depth is

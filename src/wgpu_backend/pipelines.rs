@@ -56,6 +56,17 @@ pub enum Pass {
     PlanarShadow { clip: bool, lift: bool },
     /// darken.frag: D1 darken, the HDR target multiplied where the count is not 0.
     Darken,
+    /// L1: the mirror's visible pixels (depth EQUAL from the camera) get the mirror bit.
+    MirrorMark,
+    /// L1: a full-screen triangle putting the marked pixels' depth back at the far plane
+    /// (drawn `in_mirror`).
+    MirrorResetDepth,
+    /// L1 with transparency: the mirror's own depth written back where it is marked
+    /// (drawn `in_mirror`).
+    MirrorRestoreDepth,
+    /// composite_mirror.frag: ks times the reflection added where the bit is set, which
+    /// it clears.
+    MirrorComposite,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -67,6 +78,8 @@ pub struct Key {
     pub cull: bool,
     /// Clockwise triangles face the view.
     pub clockwise: bool,
+    /// Drawn only where the mirror bit is set (a reflected view's steps; stencil.rs).
+    pub in_mirror: bool,
     /// The frame's samples (1 or 4): which pipeline layout (set 2), the scene steps'
     /// sample count; the encode step reads that many (shadow maps have 1 whatever it is).
     pub samples: u32,
@@ -79,6 +92,7 @@ impl Key {
             triangles: false,
             cull: false,
             clockwise: false,
+            in_mirror: false,
             samples,
         }
     }
@@ -176,6 +190,15 @@ impl Pipelines {
             Pass::PlanarMark { .. } => (shaders::SCENE_VERT, None),
             Pass::PlanarShadow { .. } => (shaders::PLANAR_VERT, None),
             Pass::Darken => (shaders::FULLSCREEN_VERT, Some(shaders::DARKEN_FRAG)),
+            Pass::MirrorMark | Pass::MirrorRestoreDepth => (shaders::SCENE_VERT, None),
+            Pass::MirrorResetDepth => (shaders::FULLSCREEN_VERT, None),
+            Pass::MirrorComposite => (
+                shaders::FULLSCREEN_VERT,
+                Some(match key.samples {
+                    4 => shaders::COMPOSITE_MIRROR_MS_FRAG,
+                    _ => shaders::COMPOSITE_MIRROR_FRAG,
+                }),
+            ),
         };
         let additive = wgpu::BlendComponent {
             src_factor: wgpu::BlendFactor::One,
@@ -266,6 +289,18 @@ impl Pipelines {
                 }),
                 Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Always)),
             ),
+            Pass::MirrorMark => (
+                None,
+                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Equal)),
+            ),
+            Pass::MirrorResetDepth | Pass::MirrorRestoreDepth => (
+                None,
+                Some((formats::DEPTH_STENCIL, true, wgpu::CompareFunction::Always)),
+            ),
+            Pass::MirrorComposite => (
+                Some(additive_hdr),
+                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Always)),
+            ),
         };
         // D2: slope-scaled bias. wgpu takes the constant factor as an integer: 1.5 is
         // rounded to 2 (a bias of 2 instead of 1.5 depth steps; the slope term is exact).
@@ -323,6 +358,8 @@ impl Pipelines {
                     Pass::Encode
                     | Pass::StencilClear
                     | Pass::Darken
+                    | Pass::MirrorResetDepth
+                    | Pass::MirrorComposite
                     | Pass::DeferredLighting { .. }
                     | Pass::DeferredEncode => &[],
                     Pass::Volume { .. } => &volume_buffers,
@@ -348,7 +385,7 @@ impl Pipelines {
                 format,
                 depth_write_enabled: Some(write),
                 depth_compare: Some(compare),
-                stencil: stencil::state(key.pass),
+                stencil: stencil::state(key.pass, key.in_mirror),
                 bias,
             }),
             // The encode step writes the 1-sample image; the scene's steps draw its samples.

@@ -42,9 +42,12 @@ pub const DEFERRED_ENCODE_FRAG: Module = wgpu_spirv!("deferred_encode.frag");
 /// D1: the flattened casters, and the darken style's factor.
 pub const PLANAR_VERT: Module = wgpu_spirv!("planar.vert");
 pub const DARKEN_FRAG: Module = wgpu_spirv!("darken.frag");
+/// L1: ks times the reflection; 4 samples: each sample its own.
+pub const COMPOSITE_MIRROR_FRAG: Module = wgpu_spirv!("composite_mirror.frag");
+pub const COMPOSITE_MIRROR_MS_FRAG: Module = wgpu_spirv!("composite_mirror.frag.MULTISAMPLE");
 
 /// Every module, for the CPU test that runs each through naga (tests/wgpu_naga.rs).
-pub const ALL: [Module; 17] = [
+pub const ALL: [Module; 19] = [
     SCENE_VERT,
     SHADOW_DEPTH_VERT,
     FULLSCREEN_VERT,
@@ -62,6 +65,8 @@ pub const ALL: [Module; 17] = [
     DEFERRED_ENCODE_FRAG,
     PLANAR_VERT,
     DARKEN_FRAG,
+    COMPOSITE_MIRROR_FRAG,
+    COMPOSITE_MIRROR_MS_FRAG,
 ];
 
 /// The module's SPIR-V as naga reads it, then validates it (what wgpu does when a module is

@@ -5,7 +5,7 @@
 //! and [`reference`] the value its pass sets.
 
 use super::pipelines::Pass;
-use crate::config::{STENCIL_PLANAR_RECEIVER_BIT, STENCIL_VOLUME_COUNT_MASK};
+use crate::config::{STENCIL_MIRROR_BIT, STENCIL_PLANAR_RECEIVER_BIT, STENCIL_VOLUME_COUNT_MASK};
 use wgpu::{CompareFunction as C, StencilFaceState, StencilOperation as Op, StencilState};
 
 fn face(compare: C, fail_op: Op, depth_fail_op: Op, pass_op: Op) -> StencilFaceState {
@@ -26,8 +26,31 @@ fn both(f: StencilFaceState, read_mask: u32, write_mask: u32) -> StencilState {
     }
 }
 
-/// The stencil state of `pass`'s pipelines (the default, no test, for passes without one).
-pub fn state(pass: Pass) -> StencilState {
+/// The stencil state of `pass`'s pipelines; `in_mirror`: restricted to the pixels the mirror
+/// bit marks (ash: `PipelineDesc::in_mirror`): the bit joins an EQUAL test's compare, or
+/// makes the only test of a pass without one.
+pub fn state(pass: Pass, in_mirror: bool) -> StencilState {
+    let s = own_state(pass);
+    match in_mirror {
+        false => s,
+        true if s == StencilState::default() => both(
+            face(C::Equal, Op::Keep, Op::Keep, Op::Keep),
+            STENCIL_MIRROR_BIT,
+            0,
+        ),
+        true => {
+            debug_assert!(s.front.compare == C::Equal && s.back.compare == C::Equal);
+            StencilState {
+                read_mask: s.read_mask | STENCIL_MIRROR_BIT,
+                ..s
+            }
+        }
+    }
+}
+
+/// The stencil state of `pass`'s pipelines outside a mirror (the default, no test, for
+/// passes without one).
+fn own_state(pass: Pass) -> StencilState {
     match pass {
         // D3 pass 3 (`additive_light_stencilled`): lit where the count bits are 0.
         Pass::ForwardLighting { stencilled: true }
@@ -84,16 +107,34 @@ pub fn state(pass: Pass) -> StencilState {
             STENCIL_VOLUME_COUNT_MASK,
             0,
         ),
+        // L1 (`stencil_mark_mirror`): the mirror bit set where the mirror is visible.
+        Pass::MirrorMark => both(
+            face(C::Always, Op::Keep, Op::Keep, Op::Replace),
+            0,
+            STENCIL_MIRROR_BIT,
+        ),
+        // L1 (`composite_mirror`): drawn where the mirror bit is set, which it clears.
+        Pass::MirrorComposite => both(
+            face(C::Equal, Op::Keep, Op::Keep, Op::Zero),
+            STENCIL_MIRROR_BIT,
+            STENCIL_MIRROR_BIT,
+        ),
         _ => StencilState::default(),
     }
 }
 
-/// The reference `pass`'s pass sets before its draws (`set_stencil_reference`).
-pub fn reference(pass: Pass) -> u32 {
-    match pass {
+/// The reference `pass`'s pass sets before its draws (`set_stencil_reference`), with the
+/// mirror bit `in_mirror` (see [`state`]).
+pub fn reference(pass: Pass, in_mirror: bool) -> u32 {
+    let own = match pass {
         Pass::PlanarMark { mark: true } => STENCIL_PLANAR_RECEIVER_BIT,
         // The planar bit for the compare, a count of 1 for the write.
         Pass::PlanarShadow { .. } => STENCIL_PLANAR_RECEIVER_BIT | 1,
+        Pass::MirrorMark | Pass::MirrorComposite => STENCIL_MIRROR_BIT,
         _ => 0,
+    };
+    match in_mirror {
+        true => own | STENCIL_MIRROR_BIT,
+        false => own,
     }
 }

@@ -8,6 +8,7 @@
 
 use super::super::execute::{bind_frame, color, depth_attachment, Bound};
 use super::super::pipelines::{Key, Pass};
+use super::super::stencil;
 use crate::plan::{LightSet, Push};
 
 /// One full-screen draw of `key`'s pipeline with set 2 `targets` and `lights` pushed.
@@ -33,41 +34,53 @@ fn full_screen(
     pass.draw(0..3, 0..1);
 }
 
-/// A deferred lighting step: `lights` added into the HDR target.
-#[allow(clippy::too_many_arguments)]
+/// Where a deferred lighting step adds its lights.
+pub struct Target<'a> {
+    /// The view's HDR target (a reflected view's: the reflection target).
+    pub hdr: &'a wgpu::TextureView,
+    pub view: u32,
+    /// Drawn where the mirror bit is set.
+    pub in_mirror: bool,
+    /// Where the count bits are 0.
+    pub stencilled: bool,
+    pub scissor: Option<[u32; 4]>,
+}
+
+/// A deferred lighting step: `lights` added into the view's HDR target.
 pub fn lighting(
     encoder: &mut wgpu::CommandEncoder,
     pipeline_of: &mut dyn FnMut(Key) -> wgpu::RenderPipeline,
     b: &Bound,
     lights: &LightSet,
-    view: u32,
-    stencilled: bool,
-    scissor: Option<[u32; 4]>,
+    t: &Target,
     label: &str,
 ) {
     let f = b.frame;
-    let hdr = f
-        .hdr
-        .as_ref()
-        .expect("an HDR target")
-        .create_view(&Default::default());
     let depth = f.depth.create_view(&Default::default());
     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some(label),
-        color_attachments: &[color(&hdr, None)],
+        color_attachments: &[color(t.hdr, None)],
         depth_stencil_attachment: Some(depth_attachment(&depth, false, true)),
         ..Default::default()
     });
-    if let Some([x, y, w, h]) = scissor {
+    if let Some([x, y, w, h]) = t.scissor {
         pass.set_scissor_rect(x, y, w, h);
     }
-    let pipeline = pipeline_of(Key::fixed(Pass::DeferredLighting { stencilled }, 1));
+    let p = Pass::DeferredLighting {
+        stencilled: t.stencilled,
+    };
+    pass.set_stencil_reference(stencil::reference(p, t.in_mirror));
+    let key = Key {
+        in_mirror: t.in_mirror,
+        ..Key::fixed(p, 1)
+    };
+    let pipeline = pipeline_of(key);
     full_screen(
         &mut pass,
         b,
         &pipeline,
         &f.gbuffer_targets_set,
-        view,
+        t.view,
         lights,
     );
 }

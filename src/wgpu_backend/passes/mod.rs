@@ -2,6 +2,7 @@
 //! render/passes/ has for ash; `execute.rs` dispatches to them.
 
 pub mod deferred;
+pub mod mirror;
 pub mod planar;
 pub mod volumes;
 

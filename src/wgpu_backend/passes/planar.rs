@@ -66,7 +66,7 @@ pub fn record(
         };
         receiver_with(&mut pass, pipeline_of, b, t, push, receiver, true);
         // Flattened, a triangle may face either way: cull none.
-        pass.set_stencil_reference(stencil::reference(shadow));
+        pass.set_stencil_reference(stencil::reference(shadow, false));
         let casters = planar
             .casters
             .iter()
@@ -104,7 +104,7 @@ fn receiver_with(
     mark: bool,
 ) {
     let p = Pass::PlanarMark { mark };
-    pass.set_stencil_reference(stencil::reference(p));
+    pass.set_stencil_reference(stencil::reference(p, false));
     let mut of = |d: &Draw| {
         pipeline_of(Key {
             triangles: false,
@@ -139,7 +139,7 @@ pub fn darken(
         &[0, crate::plan::CAMERA_VIEW * f.view_stride],
     );
     pass.set_pipeline(&pipeline_of(Key::fixed(Pass::Darken, samples)));
-    pass.set_stencil_reference(stencil::reference(Pass::Darken));
+    pass.set_stencil_reference(stencil::reference(Pass::Darken, false));
     pass.set_immediates(0, bytemuck::bytes_of(&Push::default()));
     pass.draw(0..3, 0..1);
 }
