@@ -311,3 +311,23 @@ pub const MAX_OBJ_LINE_BYTES: usize = 1 << 20;
 /// Longest error message printed, in characters (file name and message each): a 10 MB
 /// string value in a scene is shown by its start and end around an ellipsis.
 pub const MAX_MESSAGE_CHARS: usize = 400;
+
+// `senka bench` (src/bench/).
+
+/// Untimed frames per backend before the timed ones: the first frame builds the pipelines
+/// and the scene's upload (hundreds of ms on lavapipe), the second is the first with
+/// everything cached, whose allocator and driver caches are still cold.
+pub const BENCH_WARMUP_FRAMES: usize = 2;
+
+/// Timed frames of the CPU reference at most: one 1280x720 frame of the dragon takes it
+/// seconds, and its time varies little from frame to frame (no caches to warm but the BVH
+/// it builds each frame).
+pub const BENCH_REFERENCE_FRAMES: usize = 3;
+
+/// Bootstrap resamples of the paired frames for the wall ratio's 95% interval: at 2,000
+/// the 2.5% and 97.5% quantiles move by well under 1% of the ratio from seed to seed,
+/// and the resampling costs milliseconds beside the frames themselves.
+pub const BENCH_BOOTSTRAP_RESAMPLES: usize = 2_000;
+
+/// The bootstrap's seed, fixed so that a file's interval can be recomputed from its frames.
+pub const BENCH_BOOTSTRAP_SEED: u64 = 0x5e4b_a0b0_07c1_0095;

@@ -45,7 +45,7 @@ enum Command {
     Info(InfoArgs),
     /// Renders a scene to a PNG (or to a .pfm, the linear float image).
     Render(RenderArgs),
-    /// Times frames of a scene (medians) on each backend.
+    /// Times frames of scenes, or a sweep of built scenes, on each backend, interleaved.
     Bench(bench::BenchArgs),
     /// The lecture's figures, each a PNG with its caption, and DIR/index.html.
     Gallery(gallery_cmd::GalleryArgs),
@@ -558,7 +558,7 @@ impl<V: serde::Serialize> serde::Serialize for InOrder<'_, V> {
 }
 
 /// `list`'s names, each one that came before given the first free " (K)", K from 2.
-fn unique_names<V>(list: &[(String, V)]) -> Vec<(String, &V)> {
+pub(crate) fn unique_names<V>(list: &[(String, V)]) -> Vec<(String, &V)> {
     let mut used = std::collections::HashSet::new();
     list.iter()
         .map(|(name, value)| {

@@ -647,7 +647,7 @@ fn bench_arguments_are_checked_before_anything_runs() {
         (
             "bogus",
             if cfg!(feature = "wgpu") {
-                "--backends: unknown backend \"bogus\" (this build has ash, reference, wgpu)"
+                "--backends: unknown backend \"bogus\" (this build has ash, reference, wgpu, wgpu-dynamic-offsets)"
             } else {
                 "--backends: unknown backend \"bogus\" (this build has ash, reference)"
             },
@@ -678,7 +678,9 @@ fn bench_arguments_are_checked_before_anything_runs() {
     ]);
     assert_ok(&o);
     let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
-    let ms = v["ash"]["median_frame_ms"].as_f64().unwrap();
+    let ms = v["scenes"][0]["backends"]["ash"]["wall_ms"]["median"]
+        .as_f64()
+        .unwrap();
     assert!(ms.is_finite() && ms > 0.0, "{v}");
 }
 
