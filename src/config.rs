@@ -311,3 +311,13 @@ pub const MAX_OBJ_LINE_BYTES: usize = 1 << 20;
 /// Longest error message printed, in characters (file name and message each): a 10 MB
 /// string value in a scene is shown by its start and end around an ellipsis.
 pub const MAX_MESSAGE_CHARS: usize = 400;
+
+/// Largest pipeline cache file read back (`vk/pipeline_cache.rs`), in bytes: every pipeline
+/// senka builds for a whole gallery takes a few MiB in a GPU driver's cache, so a bigger file
+/// is not ours or is damaged, and reading it would cost more time than it saves.
+pub const MAX_PIPELINE_CACHE_BYTES: u64 = 256 << 20;
+
+/// Threads that build a frame's missing lighting pipelines at once (`render/pipelines.rs`),
+/// at most the machine's cores: each costs the driver 60-130 ms of one core on lavapipe, and
+/// the default scene's first frame needs four. More threads than that gain nothing.
+pub const PIPELINE_BUILD_THREADS: usize = 4;

@@ -75,6 +75,7 @@ impl DeviceArg {
     pub(crate) fn context(&self) -> Result<Context> {
         Ok(Context::new(&ContextOptions {
             device: self.device.clone(),
+            pipeline_cache: senka::vk::PipelineCacheDir::from_env(),
             ..ContextOptions::default()
         })?)
     }

@@ -64,17 +64,15 @@ void add_light(inout vec3 total, Surface s, vec3 plane_normal, vec3 n_visibility
 // to that count, and [[unroll]] makes the driver write the loop out once the count is known
 // (Mesa unrolls a loop so marked whatever its size). Unrolled in the source instead, the
 // SPIR-V held 32 inlined copies of add_light and a pipeline took 2 s to build, not 60 ms.
-// Larger steps loop at run time.
+// Larger steps loop at run time: the same loop, whose count the driver cannot know, so it
+// stays a loop. One loop for both keeps one copy of add_light in the SPIR-V, which the
+// driver translates and optimises whole before it drops what the constants leave unused
+// (two copies, a loop for each case: 120-190 ms per pipeline on lavapipe).
 vec3 light_sum(Surface s, vec3 plane_normal, vec3 n_visibility, uint first, uint count) {
     vec3 v = toward_eye(s.position);
     vec3 total = vec3(0.0);
-    if (VARIANT_LIGHT_COUNT == 0u) {
-        for (uint i = first; i < first + count; ++i) {
-            add_light(total, s, plane_normal, n_visibility, v, i);
-        }
-        return total;
-    }
-    [[unroll]] for (uint k = 0u; k < VARIANT_LIGHT_COUNT; ++k) {
+    uint n = VARIANT_LIGHT_COUNT == 0u ? count : VARIANT_LIGHT_COUNT;
+    [[unroll]] for (uint k = 0u; k < n; ++k) {
         add_light(total, s, plane_normal, n_visibility, v, first + k);
     }
     return total;

@@ -342,6 +342,8 @@ impl Drop for Renderer {
         for slot in &mut self.slots {
             let _ = slot.wait();
         }
+        // What this renderer built is kept for the next process while the device lives on.
+        self.ctx.save_pipeline_cache();
     }
 }
 

@@ -8,8 +8,8 @@
 use super::shaders;
 use crate::codes::{DebugView, Shading};
 use crate::config::{
-    MAX_PER_VERTEX_LIGHTS, MAX_UNROLLED_LIGHTS, SHADOW_MAP_DEPTH_BIAS_CONSTANT,
-    SHADOW_MAP_DEPTH_BIAS_SLOPE,
+    MAX_PER_VERTEX_LIGHTS, MAX_UNROLLED_LIGHTS, PIPELINE_BUILD_THREADS,
+    SHADOW_MAP_DEPTH_BIAS_CONSTANT, SHADOW_MAP_DEPTH_BIAS_SLOPE,
 };
 use crate::plan::{DrawGroup, FramePacket, FramePlan, LightSet, Output, Step};
 use crate::scene::Transparency;
@@ -294,12 +294,58 @@ impl Pipelines {
                 }
             }
         }
-        for (pass, variant) in lit_pipelines(plan, packet) {
-            if !self.lit.contains_key(&(pass, variant)) {
-                let p = build_lit(&self.ctx, layout, pass, variant)?;
-                self.lit.insert((pass, variant), p);
+        let mut missing = vec![];
+        for key in lit_pipelines(plan, packet) {
+            if !self.lit.contains_key(&key) && !missing.contains(&key) {
+                missing.push(key);
             }
+        }
+        for (key, pipeline) in build_lit_in_parallel(&self.ctx, layout, missing)? {
+            self.lit.insert(key, pipeline);
         }
         Ok(())
     }
+}
+
+/// Builds the lit pipelines `keys` on up to PIPELINE_BUILD_THREADS threads at once: each
+/// takes the driver a long time (lavapipe: 60-130 ms, translating and optimising a large
+/// shader), all of it on the calling thread, and a frame often needs several.
+fn build_lit_in_parallel(
+    ctx: &Context,
+    layout: &PipelineLayout,
+    keys: Vec<(LitPass, Variant)>,
+) -> Result<Vec<((LitPass, Variant), Pipeline)>> {
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(PIPELINE_BUILD_THREADS);
+    if keys.len() <= 1 || threads <= 1 {
+        return keys
+            .into_iter()
+            .map(|(pass, variant)| Ok(((pass, variant), build_lit(ctx, layout, pass, variant)?)))
+            .collect();
+    }
+    // Thread t builds keys t, t + threads, ...: an even share whatever the order.
+    let results: Vec<Result<Vec<_>>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..threads)
+            .map(|t| {
+                let mine: Vec<_> = keys.iter().copied().skip(t).step_by(threads).collect();
+                scope.spawn(move || {
+                    mine.into_iter()
+                        .map(|(pass, variant)| {
+                            Ok(((pass, variant), build_lit(ctx, layout, pass, variant)?))
+                        })
+                        .collect::<Result<Vec<_>>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
+            .collect()
+    });
+    let mut built = vec![];
+    for r in results {
+        built.extend(r?);
+    }
+    Ok(built)
 }

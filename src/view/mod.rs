@@ -160,6 +160,7 @@ impl App {
         let ctx = Context::new(&ContextOptions {
             device: self.args.device.device.clone(),
             presentation: true,
+            pipeline_cache: senka::vk::PipelineCacheDir::from_env(),
             ..ContextOptions::default()
         })?;
         let size = window.inner_size();

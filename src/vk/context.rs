@@ -2,6 +2,7 @@
 //! allocator: everything a frame needs once.
 
 use super::live::{Counts, Kind, Live};
+use super::pipeline_cache::{DiskCache, PipelineCacheDir};
 use super::{check, debug::Messenger, ValidationLog};
 use crate::{Error, Result};
 use ash::vk;
@@ -23,6 +24,8 @@ pub struct ContextOptions {
     /// Window presentation: VK_KHR_surface with every window system's surface extension
     /// the loader offers, and VK_KHR_swapchain on the device (`senka view`).
     pub presentation: bool,
+    /// Where the pipeline cache is kept between runs (`pipeline_cache.rs`); off by default.
+    pub pipeline_cache: PipelineCacheDir,
 }
 
 /// The environment variable that picks the device when [`ContextOptions::device`] is `None`.
@@ -74,6 +77,8 @@ pub(crate) struct Shared {
     pub live: Counts,
     /// Made with `ContextOptions::presentation`: surfaces and swapchains can be made.
     pub presentation: bool,
+    /// Handed to every pipeline creation; written back when the renderer or device goes.
+    pub pipeline_cache: DiskCache,
 }
 
 impl Shared {
@@ -88,10 +93,13 @@ impl Shared {
 
 impl Drop for Shared {
     fn drop(&mut self) {
-        // SAFETY: every resource holds an Arc<Shared>, so none is alive here; the device is
-        // idle after wait; the allocator's memory belongs to this device and goes first.
+        // SAFETY: every resource holds an Arc<Shared>, so none is alive here and no pipeline
+        // is being made through the cache; the device is idle after wait; the cache and the
+        // allocator's memory belong to this device and go first.
         unsafe {
             let _ = self.device.device_wait_idle();
+            self.pipeline_cache.save(&self.device);
+            self.pipeline_cache.destroy(&self.device);
             ManuallyDrop::drop(&mut self.allocator);
             self.device.destroy_device(None);
             self.messenger.take();
@@ -161,6 +169,7 @@ impl Context {
         // SAFETY: a property query on a live physical device.
         let memory_properties = unsafe { instance.get_physical_device_memory_properties(physical) };
         let debug_utils = names.then(|| ash::ext::debug_utils::Device::new(&instance, &device));
+        let pipeline_cache = DiskCache::open(&device, &properties, &options.pipeline_cache);
         let ctx = Context {
             shared: Arc::new(Shared {
                 entry,
@@ -180,6 +189,7 @@ impl Context {
                 index,
                 live: Counts::default(),
                 presentation: options.presentation,
+                pipeline_cache,
             }),
         };
         ctx.name(ctx.shared.queue, "senka queue");

@@ -13,6 +13,7 @@ mod image;
 mod live;
 mod memory;
 mod pipeline;
+mod pipeline_cache;
 mod query;
 mod surface;
 mod swapchain;
@@ -39,6 +40,9 @@ pub use memory::{Buffer, BufferDesc};
 pub use pipeline::{
     Blend, ColorTarget, Pipeline, PipelineDesc, PipelineLayout, StencilFaces, VertexInput,
     PUSH_CONSTANT_BYTES,
+};
+pub use pipeline_cache::{
+    check_header, CacheIdentity, PipelineCacheDir, HEADER_BYTES, PIPELINE_CACHE_ENV,
 };
 pub use query::Timestamps;
 pub use surface::Surface;

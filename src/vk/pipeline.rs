@@ -272,6 +272,7 @@ impl Pipeline {
         }
         let raw = result?;
         ctx.shared.created(Kind::Pipeline);
+        ctx.shared.pipeline_cache.created_pipeline();
         ctx.name(raw, &desc.name);
         Ok(Pipeline {
             shared: ctx.shared.clone(),
@@ -467,10 +468,11 @@ fn build(
         .dynamic_state(&dynamic)
         .layout(layout.raw)
         .push_next(&mut rendering);
-    // SAFETY: every pointer in `info` outlives the call; dynamic rendering is enabled.
+    // SAFETY: every pointer in `info` outlives the call; dynamic rendering is enabled; the
+    // cache (null or this device's) is internally synchronised, so threads may share it.
     let pipelines = unsafe {
         ctx.device()
-            .create_graphics_pipelines(vk::PipelineCache::null(), &[info], None)
+            .create_graphics_pipelines(ctx.shared.pipeline_cache.raw, &[info], None)
     };
     check(
         "vkCreateGraphicsPipelines",

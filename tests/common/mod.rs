@@ -35,6 +35,7 @@ pub fn validating_context() -> Context {
         validation: true,
         device: Some("llvmpipe".into()),
         presentation: false,
+        ..ContextOptions::default()
     }).unwrap_or_else(|e| {
         panic!("GPU tests need a Vulkan device and the validation layer: {e}\nfix: apt-get install mesa-vulkan-drivers vulkan-validationlayers")
     })
