@@ -331,3 +331,13 @@ pub const BENCH_BOOTSTRAP_RESAMPLES: usize = 2_000;
 
 /// The bootstrap's seed, fixed so that a file's interval can be recomputed from its frames.
 pub const BENCH_BOOTSTRAP_SEED: u64 = 0x5e4b_a0b0_07c1_0095;
+
+/// Largest pipeline cache file read back (`vk/pipeline_cache.rs`), in bytes: every pipeline
+/// senka builds for a whole gallery takes a few MiB in a GPU driver's cache, so a bigger file
+/// is not ours or is damaged, and reading it would cost more time than it saves.
+pub const MAX_PIPELINE_CACHE_BYTES: u64 = 256 << 20;
+
+/// Threads that build a frame's missing lighting pipelines at once (`render/pipelines.rs`),
+/// at most the machine's cores: each costs the driver 60-130 ms of one core on lavapipe, and
+/// the default scene's first frame needs four. More threads than that gain nothing.
+pub const PIPELINE_BUILD_THREADS: usize = 4;
