@@ -26,6 +26,20 @@ const WGPU_BUILDS: &[(&str, Option<&str>)] = &[
     ("encode_ms.frag", None),
 ];
 
+/// Built once more with `WGPU_INSTANCED` defined, into `FILE[.V].wgpu_instanced.spv`: the
+/// builds of WGPU_BUILDS that read `draw`, which find it in the storage buffers by instance
+/// there (include/scene.glsl; `DrawData::Instanced` in src/wgpu_backend/mod.rs). The full
+/// screen ones read no draw and are shared by both.
+const WGPU_INSTANCED_BUILDS: &[(&str, Option<&str>)] = &[
+    ("scene.vert", None),
+    ("shadow_depth.vert", None),
+    ("depth_ambient.frag", None),
+    ("forward_encoded.frag", None),
+    ("forward_encoded.frag", Some("TRIANGLES")),
+    ("forward_lighting.frag", None),
+    ("forward_lighting.frag", Some("TRIANGLES")),
+];
+
 fn main() {
     let src = Path::new("shaders-glsl");
     let out = PathBuf::from(std::env::var("OUT_DIR").unwrap());
@@ -115,23 +129,35 @@ fn main() {
             shaderc::TargetEnv::Vulkan,
             shaderc::EnvVersion::Vulkan1_0 as u32,
         );
-        for &(file, variant) in WGPU_BUILDS {
-            let path = src.join(file);
-            let text = std::fs::read_to_string(&path).unwrap();
-            let kind = match path.extension().and_then(|e| e.to_str()) {
-                Some("vert") => shaderc::ShaderKind::Vertex,
-                _ => shaderc::ShaderKind::Fragment,
-            };
-            let mut opts = wgpu_options.clone();
-            let out_name = match variant {
-                Some(v) => {
-                    opts.add_macro_definition(v, Some("1"));
-                    format!("{file}.{v}.wgpu.spv")
-                }
-                None => format!("{file}.wgpu.spv"),
-            };
-            let name = path.display().to_string();
-            failed |= !compile(&compiler, &text, kind, &name, &opts, &out.join(out_name));
+        let mut instanced_options = wgpu_options.clone();
+        instanced_options.add_macro_definition("WGPU_INSTANCED", Some("1"));
+        let sets = [
+            (WGPU_BUILDS, &wgpu_options, "wgpu"),
+            (WGPU_INSTANCED_BUILDS, &instanced_options, "wgpu_instanced"),
+        ];
+        for (builds, set_options, suffix) in sets {
+            for &(file, variant) in builds {
+                let path = src.join(file);
+                let text = std::fs::read_to_string(&path).unwrap();
+                let mut opts = set_options.clone();
+                let kind = match path.extension().and_then(|e| e.to_str()) {
+                    Some("vert") => {
+                        // scene.glsl: the draw's instance is an output of this stage.
+                        opts.add_macro_definition("VERTEX_STAGE", Some("1"));
+                        shaderc::ShaderKind::Vertex
+                    }
+                    _ => shaderc::ShaderKind::Fragment,
+                };
+                let out_name = match variant {
+                    Some(v) => {
+                        opts.add_macro_definition(v, Some("1"));
+                        format!("{file}.{v}.{suffix}.spv")
+                    }
+                    None => format!("{file}.{suffix}.spv"),
+                };
+                let name = path.display().to_string();
+                failed |= !compile(&compiler, &text, kind, &name, &opts, &out.join(out_name));
+            }
         }
     }
     if failed {

@@ -8,5 +8,6 @@ layout(location = 1) in vec3 a_normal;
 
 void main() {
     Object o = draw.object;
+    write_draw_instance();
     gl_Position = scene_clip_position(o.model, a_position);
 }

@@ -10,6 +10,19 @@
 // by lane, whatever the index. A draw's object and material and its view are the same for
 // every pixel, so they come from uniform blocks; the storage buffers (objects, materials)
 // serve the deferred steps, whose surfaces differ per pixel.
+//
+// `WGPU_INSTANCED` (the wgpu backend's default builds, build.rs `WGPU_INSTANCED_BUILDS`):
+// the way wgpu code finds per-object data without a bind group per draw. `draw.object` is
+// `objects[i]` and `draw.material` is `materials[objects[i].info.x]`, where i is the draw's
+// instance (each draw is issued with instances object..object + 1), and set 3 binding 0 is
+// not read: the backend binds set 3 once per pass, for the view. The contract for a shader
+// built with the macro:
+// - a vertex shader calls `write_draw_instance()` in main (a no-op in every other build),
+//   which passes gl_InstanceIndex to the fragment stage as a flat varying at location
+//   DRAW_INSTANCE_LOCATION (the shader must use no other varying there);
+// - build.rs defines `VERTEX_STAGE` in the builds of vertex shaders (the varying is an
+//   output there, an input of the fragment stage);
+// - a geometry stage would have to pass the varying on (the wgpu backend has none).
 
 struct Light {
     vec4 position_range;        // xyz position (point, spot); w range (3.4e38: none)
@@ -68,10 +81,42 @@ layout(std430, set = 1, binding = 3) readonly buffer ShadowLayers { ShadowLayer 
 // T4 `sort = "triangles"`: per triangle of the frame's sorted draws, its index in its mesh.
 layout(std430, set = 1, binding = 7) readonly buffer SortedTriangles { uint sorted_triangle_data[]; };
 
+#ifdef WGPU_INSTANCED
+// After the per-vertex terms' locations (2 .. 2 + 2 * TERM_SLOTS, vertex_terms.glsl) and
+// below 16, the fewest inter-stage locations a wgpu adapter has.
+#define DRAW_INSTANCE_LOCATION 15
+#ifdef VERTEX_STAGE
+layout(location = DRAW_INSTANCE_LOCATION) flat out uint v_draw_instance;
+uint draw_instance() {
+    return uint(gl_InstanceIndex);
+}
+void write_draw_instance() {
+    v_draw_instance = uint(gl_InstanceIndex);
+}
+#else
+layout(location = DRAW_INSTANCE_LOCATION) flat in uint v_draw_instance;
+uint draw_instance() {
+    return v_draw_instance;
+}
+#endif
+// What DrawBlock holds, from the storage buffers: the draw's object and its material.
+struct DrawRecord {
+    Object object;
+    Material material;
+};
+DrawRecord draw_record() {
+    Object o = objects[draw_instance()];
+    return DrawRecord(o, materials[o.info.x]);
+}
+#define draw draw_record()
+#else
 layout(std140, set = 3, binding = 0) uniform DrawBlock {
     Object object;
     Material material;          // the object's
 } draw;
+// Nothing to pass on: a macro, so that these builds are the same as without the call.
+#define write_draw_instance()
+#endif
 layout(std140, set = 3, binding = 1) uniform ViewBlock {
     mat4 view_proj;             // world -> clip space
     vec4 eye;                   // xyz: V points toward it

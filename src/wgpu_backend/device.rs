@@ -25,32 +25,38 @@ const REQUIRED: [(wgpu::Features, &str); 7] = [
     ),
 ];
 
-/// Not drawn with yet (the backend takes no per-step GPU times so far): reported, so a
-/// caller knows whether the adapter could give them.
+/// Per-step GPU times (timestamps.rs): asked for when the adapter has them, else reported
+/// by name (`WgpuRenderer::missing_features`) and the frame has no `gpu_ms`. Timestamps go
+/// between the passes, on the command encoder, as the ash backend writes them between its
+/// steps; an earlier version asked for them unused and then stopped asking.
 const OPTIONAL: [(wgpu::Features, &str); 2] = [
     (wgpu::Features::TIMESTAMP_QUERY, "TIMESTAMP_QUERY"),
     (
-        wgpu::Features::TIMESTAMP_QUERY_INSIDE_PASSES,
-        "TIMESTAMP_QUERY_INSIDE_PASSES",
+        wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS,
+        "TIMESTAMP_QUERY_INSIDE_ENCODERS",
     ),
 ];
+
 pub struct Gpu {
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,
     pub name: String,
     /// The optional features (timestamps) the adapter lacks, by name.
     pub missing_optional: Vec<&'static str>,
+    /// Whether the device takes timestamps (every optional feature was there).
+    pub timestamps: bool,
 }
 
 /// `device`: part of an adapter's name (`llvmpipe`, any case), or the first Vulkan adapter.
-/// `validation`: the Vulkan validation layer on (`InstanceFlags::VALIDATION` alone: with
-/// `DEBUG` the 1.3.239 layer reports a false "Invalid source language operand: 10" on
-/// naga's SPIR-V).
+/// `validation`: the Vulkan validation layer on, and `InstanceFlags::DEBUG` with it:
+/// wgpu-hal installs its debug messenger (which logs the layer's messages through `log`,
+/// where the tests collect them: tests/common/wgpu_log.rs) only with DEBUG; with
+/// VALIDATION alone the layer prints to stdout and nothing can fail a test.
 pub fn open(device: Option<&str>, validation: bool) -> Result<Gpu> {
     let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
     desc.backends = wgpu::Backends::VULKAN;
     desc.flags = match validation {
-        true => wgpu::InstanceFlags::VALIDATION,
+        true => wgpu::InstanceFlags::VALIDATION | wgpu::InstanceFlags::DEBUG,
         false => wgpu::InstanceFlags::empty(),
     };
     let instance = wgpu::Instance::new(desc);
@@ -80,17 +86,24 @@ pub fn open(device: Option<&str>, validation: bool) -> Result<Gpu> {
             missing.join(", ")
         )));
     }
-    let missing_optional = OPTIONAL
+    let missing_optional: Vec<&str> = OPTIONAL
         .iter()
         .filter(|(f, _)| !has.contains(*f))
         .map(|(_, n)| *n)
         .collect();
+    let timestamps = missing_optional.is_empty();
+    let optional = match timestamps {
+        true => OPTIONAL
+            .iter()
+            .fold(wgpu::Features::empty(), |a, (f, _)| a | *f),
+        false => wgpu::Features::empty(),
+    };
     let required = REQUIRED
         .iter()
         .fold(wgpu::Features::empty(), |a, (f, _)| a | *f);
     let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
         label: Some("senka wgpu device"),
-        required_features: required,
+        required_features: required | optional,
         // The adapter's own limits: the Push block needs immediates, the lights' block 12 KiB.
         required_limits: adapter.limits(),
         experimental_features: wgpu::ExperimentalFeatures::disabled(),
@@ -103,5 +116,6 @@ pub fn open(device: Option<&str>, validation: bool) -> Result<Gpu> {
         queue,
         name: adapter.get_info().name,
         missing_optional,
+        timestamps,
     })
 }

@@ -5,6 +5,7 @@
 use super::frame::{Frame, SceneBuffers};
 use super::layouts::Layouts;
 use super::pipelines::{Key, Pass, Pipelines};
+use super::timestamps::Timestamps;
 use crate::codes::Shading;
 use crate::plan::{
     Draw, FramePacket, FramePlan, FrontFace, Push, Step, StepName, Surfaces, CAMERA_VIEW,
@@ -42,6 +43,9 @@ pub struct Bound<'a> {
     pub layouts: &'a Layouts,
     pub scene: &'a SceneBuffers,
     pub frame: &'a Frame,
+    /// `DrawData::Instanced`: the draws read their records by instance (scene.glsl), set 3
+    /// is bound once per pass for the view.
+    pub instanced: bool,
 }
 
 fn depth_attachment(
@@ -87,7 +91,9 @@ fn color(
     })
 }
 
-/// Records every step of `plan` (which `unsupported` accepted) into `encoder`.
+/// Records every step of `plan` (which `unsupported` accepted) into `encoder`, with a
+/// timestamp before the first and after each (named as the step) into `timestamps`.
+#[allow(clippy::too_many_arguments)]
 pub fn record(
     device: &wgpu::Device,
     encoder: &mut wgpu::CommandEncoder,
@@ -96,6 +102,7 @@ pub fn record(
     plan: &FramePlan,
     packet: &FramePacket,
     background_code: [u32; 4],
+    mut timestamps: Option<&mut Timestamps>,
 ) {
     let f = b.frame;
     let output = packet.output();
@@ -104,6 +111,9 @@ pub fn record(
     let stencil = plan.needs_stencil();
     let samples = output.samples;
     let mut pipeline_of = |key| pipelines.get(device, b.layouts, key).clone();
+    if let Some(t) = timestamps.as_deref_mut() {
+        t.mark(encoder, "start");
+    }
     for step in &plan.steps {
         let label = StepName(step, packet).to_string();
         match *step {
@@ -247,6 +257,9 @@ pub fn record(
             ),
             _ => unreachable!("unsupported() refused {label}"),
         }
+        if let Some(t) = timestamps.as_deref_mut() {
+            t.mark(encoder, label);
+        }
     }
 }
 
@@ -276,8 +289,9 @@ fn bind_frame(pass: &mut wgpu::RenderPass, b: &Bound, shadow: bool) {
     pass.set_bind_group(4, &b.layouts.no_texture, &[]);
 }
 
-/// Draws `draws` seen from `view`, one indexed draw each with its object's record and the
-/// pipeline `pipeline_of` gives it.
+/// Draws `draws` seen from `view`, one indexed draw each with the pipeline `pipeline_of`
+/// gives it, of instance `object` (which finds the object's record in the instanced
+/// builds), or with its object's record bound at its dynamic offset of set 3.
 fn draw_objects<'p>(
     pass: &mut wgpu::RenderPass,
     b: &Bound,
@@ -291,14 +305,20 @@ fn draw_objects<'p>(
     pass.set_vertex_buffer(0, b.scene.vertices.slice(..));
     pass.set_index_buffer(b.scene.indices.slice(..), wgpu::IndexFormat::Uint32);
     let f = b.frame;
+    if b.instanced {
+        // Only the view's offset counts: the records are read by instance.
+        pass.set_bind_group(3, &f.draw_set, &[0, view * f.view_stride]);
+    }
     for d in draws {
         pass.set_pipeline(&pipeline_of(d));
         pass.set_immediates(0, bytemuck::bytes_of(&push));
-        pass.set_bind_group(
-            3,
-            &f.draw_set,
-            &[d.object * f.draw_stride, view * f.view_stride],
-        );
+        if !b.instanced {
+            pass.set_bind_group(
+                3,
+                &f.draw_set,
+                &[d.object * f.draw_stride, view * f.view_stride],
+            );
+        }
         // Set 4: the draw's kd texture (the stand-in when it has none).
         pass.set_bind_group(4, &b.scene.texture_sets[d.texture as usize], &[]);
         let first = d.first_index;

@@ -19,7 +19,9 @@ mod execute;
 mod frame;
 mod layouts;
 mod pipelines;
+mod scene_buffers;
 pub mod shaders;
+mod timestamps;
 
 use crate::backend::Backend;
 use crate::lighting::encode::encode_pixel;
@@ -31,6 +33,7 @@ use frame::{Frame, SceneBuffers};
 use layouts::Layouts;
 use pipelines::Pipelines;
 use std::time::Instant;
+use timestamps::Timestamps;
 
 /// The ash backend's clip correction (render/clip.rs), applied to the shadow layers'
 /// sampling matrices only (the module comment says why).
@@ -72,6 +75,10 @@ pub struct WgpuRenderer {
     /// The last scene's upload, reused while its meshes and materials stay the same.
     cached: Option<(SceneData, SceneBuffers)>,
     packet: FramePacket,
+    /// The last frame's buffers, targets and bind groups, written again for the next.
+    frame: Option<Frame>,
+    /// The step timestamps' query set and buffers, when the device takes timestamps.
+    timestamps: Option<Timestamps>,
 }
 
 impl WgpuRenderer {
@@ -89,13 +96,19 @@ impl WgpuRenderer {
     ) -> Result<WgpuRenderer> {
         let gpu = device::open(device, validation)?;
         let layouts = Layouts::new(&gpu.device);
+        let modules = match draw_data {
+            DrawData::Instanced => &shaders::INSTANCED,
+            DrawData::DynamicOffsets => &shaders::DYNAMIC_OFFSETS,
+        };
         Ok(WgpuRenderer {
             gpu,
             draw_data,
             layouts,
-            pipelines: Pipelines::default(),
+            pipelines: Pipelines::new(modules),
             cached: None,
             packet: FramePacket::default(),
+            frame: None,
+            timestamps: None,
         })
     }
 
@@ -104,12 +117,19 @@ impl WgpuRenderer {
         self.draw_data
     }
 
+    /// The wgpu device, for a test that calls it directly (tests/wgpu_draw_data.rs's
+    /// negative control of the validation capture).
+    pub fn wgpu_device(&self) -> &wgpu::Device {
+        &self.gpu.device
+    }
+
     /// The adapter's name.
     pub fn device_name(&self) -> &str {
         &self.gpu.name
     }
 
-    /// The optional wgpu features (timestamps, not used yet) the adapter lacks.
+    /// The optional wgpu features the adapter lacks (timestamps: without them a frame's
+    /// `Stats::gpu_ms` is empty).
     pub fn missing_features(&self) -> &[&'static str] {
         &self.gpu.missing_optional
     }
@@ -123,15 +143,24 @@ impl Backend for WgpuRenderer {
     fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<RenderOutput> {
         let started = Instant::now();
         let device = &self.gpu.device;
+        let queue = &self.gpu.queue;
         refuse_or_warn_unbuilt(scene)?;
+        // A new scene's data (the shared CPU work the ash backend does in `prepare`) and
+        // its upload (this backend's).
+        let (mut scene_data_ms, mut scene_upload_ms) = (0.0, 0.0);
         let (data, buffers) = match self.cached.take() {
             Some((d, b)) if d.matches(scene) => (d, b),
             _ => {
                 let d = SceneData::new(scene);
-                let b = SceneBuffers::new(device, &self.gpu.queue, &self.layouts, &d);
+                scene_data_ms = started.elapsed().as_secs_f64() * 1e3;
+                let t = Instant::now();
+                let b = SceneBuffers::new(device, queue, &self.layouts, &d);
+                scene_upload_ms = t.elapsed().as_secs_f64() * 1e3;
                 (d, b)
             }
         };
+
+        let t = Instant::now();
         // Volumes only for the plan's step names: no volume step is drawn here.
         let volumes = scene
             .lights
@@ -153,10 +182,26 @@ impl Backend for WgpuRenderer {
                 "the wgpu backend does not draw {step} yet (use --backend ash)"
             )));
         }
-        let plan_ms = started.elapsed().as_secs_f64() * 1e3;
+        let plan_ms = t.elapsed().as_secs_f64() * 1e3;
 
         let t = Instant::now();
-        let frame = Frame::new(device, &self.layouts, packet, &plan);
+        let frame = match self.frame.take() {
+            Some(mut f) => {
+                f.update(device, queue, &self.layouts, packet, &plan);
+                self.frame.insert(f)
+            }
+            None => self
+                .frame
+                .insert(Frame::new(device, queue, &self.layouts, packet, &plan)),
+        };
+        // One mark per step and the start.
+        let marks = plan.steps.len() as u32 + 1;
+        if self.gpu.timestamps && !self.timestamps.as_ref().is_some_and(|t| t.fits(marks)) {
+            self.timestamps = Some(Timestamps::new(device, marks));
+        }
+        let upload_ms = t.elapsed().as_secs_f64() * 1e3;
+
+        let t = Instant::now();
         let output = packet.output();
         let bg = encode_pixel(output.background, output.tonemap, output.encoding);
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -165,8 +210,13 @@ impl Backend for WgpuRenderer {
         let bound = execute::Bound {
             layouts: &self.layouts,
             scene: &cached.1,
-            frame: &frame,
+            frame,
+            instanced: self.draw_data == DrawData::Instanced,
         };
+        let mut timestamps = self.timestamps.as_mut().map(|t| {
+            t.clear();
+            t
+        });
         execute::record(
             device,
             &mut encoder,
@@ -175,21 +225,51 @@ impl Backend for WgpuRenderer {
             &plan,
             packet,
             [bg[0] as u32, bg[1] as u32, bg[2] as u32, 255],
+            timestamps.as_deref_mut(),
         );
-        self.gpu.queue.submit([encoder.finish()]);
+        if let Some(t) = &timestamps {
+            t.resolve(&mut encoder);
+        }
+        queue.submit([encoder.finish()]);
         let record_ms = t.elapsed().as_secs_f64() * 1e3;
 
         let t = Instant::now();
-        let pixels = read_encoded(&self.gpu, &frame, output.width, output.height)?;
+        if let Some(t) = &timestamps {
+            t.map();
+        }
+        let read = read_encoded(&self.gpu, frame, output.width, output.height);
+        let gpu_ms = match (&read, &timestamps) {
+            (Ok(_), Some(t)) => t
+                .read(queue.get_timestamp_period())
+                .map_err(|e| Error::Unsupported(format!("wgpu: mapping the step timestamps: {e}"))),
+            _ => Ok(vec![]),
+        };
+        if read.is_err() || gpu_ms.is_err() {
+            // A buffer left mapped could not be written by the next frame: start afresh.
+            self.frame = None;
+            self.timestamps = None;
+        }
+        let (pixels, gpu_ms) = (read?, gpu_ms?);
         let wait_ms = t.elapsed().as_secs_f64() * 1e3;
         Ok(RenderOutput {
             width: output.width,
             height: output.height,
             pixels,
             stats: Stats {
+                gpu_ms,
                 cpu_ms: vec![
+                    ("scene data (a new scene)".into(), scene_data_ms),
+                    ("scene upload (a new scene)".into(), scene_upload_ms),
                     ("plan (packet + volume extraction)".into(), plan_ms),
-                    ("upload + pipelines + record + submit".into(), record_ms),
+                    (
+                        "frame upload + what the frame lacks (buffers, targets, bind groups)"
+                            .into(),
+                        upload_ms,
+                    ),
+                    (
+                        "record (pipelines built on first use) + submit".into(),
+                        record_ms,
+                    ),
                     ("wait + readback".into(), wait_ms),
                     (
                         "frame (all of it)".into(),
@@ -197,7 +277,7 @@ impl Backend for WgpuRenderer {
                     ),
                 ],
                 plan_ms,
-                backend_cpu_ms: record_ms,
+                backend_cpu_ms: scene_upload_ms + upload_ms + record_ms,
                 ..Stats::default()
             },
         })

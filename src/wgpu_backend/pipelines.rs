@@ -58,8 +58,9 @@ impl Key {
     }
 }
 
-#[derive(Default)]
 pub struct Pipelines {
+    /// The scene steps' builds: how a draw finds its record (`DrawData`).
+    scene: &'static shaders::SceneModules,
     modules: HashMap<&'static str, wgpu::ShaderModule>,
     built: HashMap<Key, wgpu::RenderPipeline>,
 }
@@ -69,6 +70,15 @@ const POSITION_NORMAL: [wgpu::VertexAttribute; 2] =
     wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
 
 impl Pipelines {
+    /// None built yet; the scene steps' pipelines from `scene`'s modules.
+    pub fn new(scene: &'static shaders::SceneModules) -> Pipelines {
+        Pipelines {
+            scene,
+            modules: HashMap::new(),
+            built: HashMap::new(),
+        }
+    }
+
     fn module(&mut self, device: &wgpu::Device, (name, bytes): Module) -> wgpu::ShaderModule {
         self.modules
             .entry(name)
@@ -105,21 +115,22 @@ impl Pipelines {
             true => triangles,
             false => plain,
         };
+        let m = self.scene;
         let (vertex, fragment) = match key.pass {
-            Pass::ShadowDepth => (shaders::SHADOW_DEPTH_VERT, None),
+            Pass::ShadowDepth => (m.shadow_depth_vert, None),
             Pass::ForwardEncoded => (
-                shaders::SCENE_VERT,
+                m.scene_vert,
                 Some(pick(
-                    shaders::FORWARD_ENCODED_FRAG,
-                    shaders::FORWARD_ENCODED_TRIANGLES_FRAG,
+                    m.forward_encoded_frag,
+                    m.forward_encoded_triangles_frag,
                 )),
             ),
-            Pass::DepthAmbient => (shaders::SCENE_VERT, Some(shaders::DEPTH_AMBIENT_FRAG)),
+            Pass::DepthAmbient => (m.scene_vert, Some(m.depth_ambient_frag)),
             Pass::ForwardLighting => (
-                shaders::SCENE_VERT,
+                m.scene_vert,
                 Some(pick(
-                    shaders::FORWARD_LIGHTING_FRAG,
-                    shaders::FORWARD_LIGHTING_TRIANGLES_FRAG,
+                    m.forward_lighting_frag,
+                    m.forward_lighting_triangles_frag,
                 )),
             ),
             Pass::Encode => (
@@ -176,7 +187,12 @@ impl Pipelines {
         let buffers = [Some(wgpu::VertexBufferLayout {
             array_stride: 24,
             step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &POSITION_NORMAL,
+            // Shadow depth reads the position only (the layer warns of an attribute its
+            // vertex shader does not consume).
+            attributes: match key.pass {
+                Pass::ShadowDepth => &POSITION_NORMAL[..1],
+                _ => &POSITION_NORMAL,
+            },
         })];
         let targets = [color];
         let label = format!("{key:?}");

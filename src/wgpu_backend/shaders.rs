@@ -1,6 +1,8 @@
 //! The SPIR-V the wgpu backend draws with: build.rs's `.wgpu.spv` builds of the same GLSL
-//! the ash backend takes (`WGPU` defined: no specialisation constants, SPIR-V 1.3, no debug
-//! info, which naga's SPIR-V reader needs).
+//! the ash backend takes (`WGPU` defined: no specialisation constants, SPIR-V 1.0, no debug
+//! info, which naga's SPIR-V reader needs), and the `.wgpu_instanced.spv` builds of those
+//! that read the draw's records (`WGPU_INSTANCED` also defined: the records come from the
+//! storage buffers by instance, include/scene.glsl).
 
 macro_rules! wgpu_spirv {
     ($file:literal) => {
@@ -11,41 +13,87 @@ macro_rules! wgpu_spirv {
     };
 }
 
+macro_rules! wgpu_instanced_spirv {
+    ($file:literal) => {
+        (
+            concat!($file, " (instanced)"),
+            include_bytes!(concat!(env!("OUT_DIR"), "/", $file, ".wgpu_instanced.spv")).as_slice(),
+        )
+    };
+}
+
 /// Whether naga puts bounds checks into the shaders it translates: wgpu's default
 /// (`create_shader_module`), kept so that the comparison is with wgpu as its users run it
 /// (`senka bench` reports it in its machine block).
 pub const NAGA_BOUNDS_CHECKS: bool = true;
 
-/// A module's name (its file and build variant) and its SPIR-V words as bytes.
+/// A module's name (its file, build variant and set) and its SPIR-V words as bytes.
 pub type Module = (&'static str, &'static [u8]);
 
-pub const SCENE_VERT: Module = wgpu_spirv!("scene.vert");
-pub const SHADOW_DEPTH_VERT: Module = wgpu_spirv!("shadow_depth.vert");
+/// The modules of the steps that draw the scene, in one of the two ways a draw finds its
+/// object and material (`DrawData`).
+pub struct SceneModules {
+    pub scene_vert: Module,
+    pub shadow_depth_vert: Module,
+    pub depth_ambient_frag: Module,
+    pub forward_encoded_frag: Module,
+    // The builds that read gl_PrimitiveID, for flat and Gouraud shading (include/primitive.glsl):
+    // naga takes no geometry stage, so flat shading is evaluated per pixel here, never flat.geom.
+    pub forward_encoded_triangles_frag: Module,
+    pub forward_lighting_frag: Module,
+    pub forward_lighting_triangles_frag: Module,
+}
+
+/// Each draw binds its record at a dynamic offset of set 3 (`DrawData::DynamicOffsets`).
+pub const DYNAMIC_OFFSETS: SceneModules = SceneModules {
+    scene_vert: wgpu_spirv!("scene.vert"),
+    shadow_depth_vert: wgpu_spirv!("shadow_depth.vert"),
+    depth_ambient_frag: wgpu_spirv!("depth_ambient.frag"),
+    forward_encoded_frag: wgpu_spirv!("forward_encoded.frag"),
+    forward_encoded_triangles_frag: wgpu_spirv!("forward_encoded.frag.TRIANGLES"),
+    forward_lighting_frag: wgpu_spirv!("forward_lighting.frag"),
+    forward_lighting_triangles_frag: wgpu_spirv!("forward_lighting.frag.TRIANGLES"),
+};
+
+/// Each draw's record read from the storage buffers by its instance (`DrawData::Instanced`).
+pub const INSTANCED: SceneModules = SceneModules {
+    scene_vert: wgpu_instanced_spirv!("scene.vert"),
+    shadow_depth_vert: wgpu_instanced_spirv!("shadow_depth.vert"),
+    depth_ambient_frag: wgpu_instanced_spirv!("depth_ambient.frag"),
+    forward_encoded_frag: wgpu_instanced_spirv!("forward_encoded.frag"),
+    forward_encoded_triangles_frag: wgpu_instanced_spirv!("forward_encoded.frag.TRIANGLES"),
+    forward_lighting_frag: wgpu_instanced_spirv!("forward_lighting.frag"),
+    forward_lighting_triangles_frag: wgpu_instanced_spirv!("forward_lighting.frag.TRIANGLES"),
+};
+
+impl SceneModules {
+    pub const fn all(&self) -> [Module; 7] {
+        [
+            self.scene_vert,
+            self.shadow_depth_vert,
+            self.depth_ambient_frag,
+            self.forward_encoded_frag,
+            self.forward_encoded_triangles_frag,
+            self.forward_lighting_frag,
+            self.forward_lighting_triangles_frag,
+        ]
+    }
+}
+
+/// The full-screen steps' modules, which read no draw: one build for both ways.
 pub const FULLSCREEN_VERT: Module = wgpu_spirv!("fullscreen.vert");
-pub const DEPTH_AMBIENT_FRAG: Module = wgpu_spirv!("depth_ambient.frag");
-pub const FORWARD_ENCODED_FRAG: Module = wgpu_spirv!("forward_encoded.frag");
-// The builds that read gl_PrimitiveID, for flat and Gouraud shading (include/primitive.glsl):
-// naga takes no geometry stage, so flat shading is evaluated per pixel here, never flat.geom.
-pub const FORWARD_ENCODED_TRIANGLES_FRAG: Module = wgpu_spirv!("forward_encoded.frag.TRIANGLES");
-pub const FORWARD_LIGHTING_FRAG: Module = wgpu_spirv!("forward_lighting.frag");
-pub const FORWARD_LIGHTING_TRIANGLES_FRAG: Module = wgpu_spirv!("forward_lighting.frag.TRIANGLES");
 pub const ENCODE_FRAG: Module = wgpu_spirv!("encode.frag");
 /// 4 samples: the HDR target's samples averaged, then encoded.
 pub const ENCODE_MS_FRAG: Module = wgpu_spirv!("encode_ms.frag");
 
-/// Every module, for the CPU test that runs each through naga (tests/wgpu_naga.rs).
-pub const ALL: [Module; 10] = [
-    SCENE_VERT,
-    SHADOW_DEPTH_VERT,
-    FULLSCREEN_VERT,
-    DEPTH_AMBIENT_FRAG,
-    FORWARD_ENCODED_FRAG,
-    FORWARD_ENCODED_TRIANGLES_FRAG,
-    FORWARD_LIGHTING_FRAG,
-    FORWARD_LIGHTING_TRIANGLES_FRAG,
-    ENCODE_FRAG,
-    ENCODE_MS_FRAG,
-];
+/// Every module of both sets, for the CPU test that runs each through naga
+/// (tests/wgpu_naga.rs).
+pub fn all() -> Vec<Module> {
+    let mut all = vec![FULLSCREEN_VERT, ENCODE_FRAG, ENCODE_MS_FRAG];
+    all.extend(DYNAMIC_OFFSETS.all());
+    all.extend(INSTANCED.all());
+    all
+}
 
 /// The module's SPIR-V as naga reads it, then validates it (what wgpu does when a module is
 /// made, without a device): the error names the module.

@@ -5,6 +5,7 @@
 pub mod compare;
 pub mod scenes;
 pub mod shadows;
+pub mod wgpu_log;
 
 use senka::render::{RenderOptions, RenderOutput, Renderer};
 use senka::scene::Scene;

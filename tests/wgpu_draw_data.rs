@@ -1,0 +1,334 @@
+//! The wgpu backend's two ways for a draw to find its object and material (`DrawData`)
+//! draw the same image, and the same as the ash backend: for every shipped scene whose
+//! steps the wgpu backend draws, and scenes built here with an object (and a material) per
+//! draw in an order other than the objects' (so a wrong instance shows), at 128 x 96,
+//! Instanced against DynamicOffsets and Instanced against ash agree within 1/255 per
+//! channel on at least 99.9% of the pixels. One renderer of each kind draws every scene in
+//! turn, so the frame it keeps between frames (grown, its targets made again) is under
+//! test too; a scene drawn again after the others gives the same image. The validation
+//! layer is on and any message fails a test; a negative control shows that a message is
+//! caught. The per-step GPU times are named as the ash backend names its steps.
+#![cfg(feature = "wgpu")]
+
+mod common;
+
+use common::scenes::{add_material, add_object, shadow_stage, stage_light};
+use common::wgpu_log;
+use glam::{Mat4, Vec3};
+use senka::backend::Backend;
+use senka::codes::{Brdf, Shading};
+use senka::geometry::primitives;
+use senka::render::{RenderOptions, RenderOutput};
+use senka::scene::{Material, Overrides, Scene, ShadowTechnique};
+use senka::wgpu_backend::{DrawData, WgpuRenderer};
+use std::path::Path;
+use std::sync::{Mutex, MutexGuard};
+
+/// One test at a time: the messages are the process's, not a test's.
+static SERIAL: Mutex<()> = Mutex::new(());
+
+fn take_messages() -> Vec<String> {
+    let performance = wgpu_log::take_performance();
+    if !performance.is_empty() {
+        println!("({} performance warnings, not counted)", performance.len());
+    }
+    wgpu_log::take()
+}
+
+/// The test's turn, with the logger installed and no earlier test's messages left.
+fn serial() -> MutexGuard<'static, ()> {
+    let guard = SERIAL.lock().unwrap_or_else(|p| p.into_inner());
+    wgpu_log::install();
+    common::enable_sync_validation();
+    take_messages();
+    guard
+}
+
+fn renderer(draw_data: DrawData) -> WgpuRenderer {
+    WgpuRenderer::with_draw_data(Some("llvmpipe"), true, draw_data)
+        .unwrap_or_else(|e| panic!("the wgpu tests need lavapipe and the validation layer: {e}"))
+}
+
+fn small(mut s: Scene) -> Scene {
+    s.apply(&Overrides {
+        width: Some(128),
+        height: Some(96),
+        ..Overrides::default()
+    });
+    s
+}
+
+/// A wgpu render, failing on any validation message; `None` when the backend lacks a step.
+fn render(wgpu: &mut WgpuRenderer, name: &str, scene: &Scene) -> Option<RenderOutput> {
+    take_messages();
+    let result = wgpu.render(scene, &RenderOptions::default());
+    let messages = take_messages();
+    assert!(
+        messages.is_empty(),
+        "{name} ({:?}): wgpu validation messages:\n{}",
+        wgpu.draw_data(),
+        messages.join("\n")
+    );
+    match result {
+        Ok(out) => Some(out),
+        Err(e) if e.to_string().contains("the wgpu backend does not draw") => None,
+        Err(e) => panic!("{name} ({:?}): {e}", wgpu.draw_data()),
+    }
+}
+
+/// How two images agree: pixels equal, pixels within 1/255, the largest difference.
+struct Agreement {
+    equal: usize,
+    within: usize,
+    max: u8,
+    pixels: usize,
+}
+
+fn agreement(a: &RenderOutput, b: &RenderOutput) -> Agreement {
+    assert_eq!((a.width, a.height), (b.width, b.height));
+    let diff = |p: &[u8; 3], q: &[u8; 3]| (0..3).map(|c| p[c].abs_diff(q[c])).max().unwrap();
+    let diffs: Vec<u8> = a
+        .pixels
+        .iter()
+        .zip(&b.pixels)
+        .map(|(p, q)| diff(p, q))
+        .collect();
+    Agreement {
+        equal: diffs.iter().filter(|&&d| d == 0).count(),
+        within: diffs.iter().filter(|&&d| d <= 1).count(),
+        max: diffs.iter().copied().max().unwrap_or(0),
+        pixels: diffs.len(),
+    }
+}
+
+impl Agreement {
+    fn check(&self, what: &str) {
+        let share = self.within as f64 / self.pixels as f64;
+        println!(
+            "{what}: {} of {} pixels equal, {:.3}% within 1/255, max {}/255",
+            self.equal,
+            self.pixels,
+            100.0 * share,
+            self.max
+        );
+        assert!(
+            share >= 0.999,
+            "{what}: only {:.3}% within 1/255",
+            100.0 * share
+        );
+    }
+}
+
+/// The shadow stage with every object of a material of its own, and twelve spheres of
+/// twelve more (every BRDF, each shading model, one mirrored by a negative scale): the
+/// draws are sorted by their group and depth, not by object, so a draw reading another
+/// object's record or material shows.
+fn many_objects() -> Scene {
+    let mut s = shadow_stage(128, true);
+    s.lights.push(stage_light("point", ShadowTechnique::Pcf));
+    s.lights
+        .push(stage_light("directional", ShadowTechnique::Map));
+    for (i, o) in s.objects.iter_mut().enumerate() {
+        let hue = Vec3::new(0.2 + 0.2 * i as f32, 0.7 - 0.15 * i as f32, 0.4);
+        s.materials.push(Material {
+            ka: hue * 0.5,
+            kd: hue,
+            ..s.materials[o.material].clone()
+        });
+        o.material = s.materials.len() - 1;
+    }
+    let shadings = [Shading::Flat, Shading::Gouraud, Shading::Phong];
+    for i in 0..12 {
+        let brdf = Brdf::ALL[i % Brdf::ALL.len()];
+        let material = add_material(
+            &mut s,
+            Material {
+                brdf,
+                ka: Vec3::new(0.1, 0.05 * i as f32, 0.3),
+                kd: Vec3::new(0.9 - 0.07 * i as f32, 0.3, 0.06 * i as f32),
+                ks: Vec3::splat(0.4),
+                roughness: 0.3,
+                ..Material::default()
+            },
+        );
+        let at = Vec3::new(-2.2 + 0.4 * i as f32, 0.25, 1.4 - 0.1 * i as f32);
+        let mirror = if i == 5 { -1.0 } else { 1.0 };
+        let model =
+            Mat4::from_translation(at) * Mat4::from_scale(Vec3::new(mirror, 1.0, 1.0) * 0.2);
+        let object = add_object(&mut s, primitives::sphere(16, 8), model, material);
+        s.objects[object].shading = Some(shadings[i % 3]);
+    }
+    small(s)
+}
+
+/// The built scenes: the many objects at 1 and 4 samples (the forward steps), each
+/// shading model for all of them.
+fn built_scenes() -> Vec<(String, Scene)> {
+    let mut out = vec![("many objects".to_string(), many_objects())];
+    let mut ms = many_objects();
+    ms.render.msaa = 4;
+    out.push(("many objects, 4 samples".into(), ms));
+    for shading in [Shading::Flat, Shading::Gouraud] {
+        let mut s = many_objects();
+        s.objects.iter_mut().for_each(|o| o.shading = Some(shading));
+        out.push((format!("many objects, all {shading:?}"), s));
+    }
+    out
+}
+
+fn shipped_scenes() -> Vec<(String, Scene)> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
+    common::scenes::shipped(&root)
+        .into_iter()
+        .map(|path| {
+            let mut s =
+                senka::scene::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            s.render.refraction = false;
+            let name = path.strip_prefix(&root).unwrap().display().to_string();
+            (name, small(s))
+        })
+        .collect()
+}
+
+#[test]
+fn instanced_images_equal_dynamic_offset_and_ash_images() {
+    let _turn = serial();
+    let mut instanced = renderer(DrawData::Instanced);
+    let mut dynamic = renderer(DrawData::DynamicOffsets);
+    let (mut compared, mut shipped, mut skipped) = (vec![], 0, vec![]);
+    let mut first: Option<(String, Scene, RenderOutput)> = None;
+    let scenes = shipped_scenes();
+    let shipped_count = scenes.len();
+    for (i, (name, scene)) in scenes.into_iter().chain(built_scenes()).enumerate() {
+        let a = render(&mut instanced, &name, &scene);
+        let b = render(&mut dynamic, &name, &scene);
+        let (a, b) = match (a, b) {
+            (Some(a), Some(b)) => (a, b),
+            (None, None) => {
+                skipped.push(name);
+                continue;
+            }
+            _ => panic!("{name}: one way drew it and the other did not"),
+        };
+        agreement(&a, &b).check(&format!("{name}: instanced vs dynamic offsets"));
+        let ash = common::render_with(&scene, &RenderOptions::default());
+        agreement(&a, &ash).check(&format!("{name}: instanced vs ash"));
+        shipped += (i < shipped_count) as usize;
+        compared.push(name.clone());
+        if first.is_none() {
+            first = Some((name, scene, a));
+        }
+    }
+    // The first scene again, after the kept frame grew and was made again for the others.
+    let (name, scene, image) = first.expect("a scene compared");
+    let again = render(&mut instanced, &name, &scene).expect("drawn before");
+    assert!(
+        again.pixels == image.pixels,
+        "{name}: drawn again after {} other scenes, {} pixels differ",
+        compared.len() - 1,
+        agreement(&again, &image).pixels - agreement(&again, &image).equal
+    );
+    println!(
+        "compared {} scenes ({shipped} shipped), skipped {skipped:?}",
+        compared.len()
+    );
+    // What the backend draws today: shadow_maps.toml, spot.toml and mcguire/glossy.toml
+    // of the shipped scenes, and the 4 built ones.
+    assert!(shipped >= 2, "shipped scenes compared: {compared:?}");
+    assert!(compared.len() >= shipped + 4, "compared: {compared:?}");
+}
+
+#[test]
+fn gpu_times_name_the_ash_backends_steps() {
+    let _turn = serial();
+    let mut wgpu = renderer(DrawData::Instanced);
+    assert!(
+        wgpu.missing_features().is_empty(),
+        "lavapipe takes timestamps; lacking {:?}",
+        wgpu.missing_features()
+    );
+    for (name, scene) in built_scenes().into_iter().take(2) {
+        // Twice: the second frame is the kept one's.
+        for frame in 0..2 {
+            let w = render(&mut wgpu, &name, &scene).expect("drawn");
+            let ash = common::render_with(&scene, &RenderOptions::default());
+            let names = |o: &RenderOutput| {
+                o.stats
+                    .gpu_ms
+                    .iter()
+                    .map(|(n, _)| n.clone())
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(names(&w), names(&ash), "{name}, frame {frame}: step names");
+            assert!(
+                w.stats
+                    .gpu_ms
+                    .iter()
+                    .all(|(_, ms)| ms.is_finite() && *ms >= 0.0),
+                "{name}: {:?}",
+                w.stats.gpu_ms
+            );
+            // The frame's steps shade 128 x 96 pixels on the CPU: well above a microsecond.
+            let total: f64 = w.stats.gpu_ms.iter().map(|(_, ms)| ms).sum();
+            assert!(total > 1e-3, "{name}: {:?}", w.stats.gpu_ms);
+            println!("{name}, frame {frame}: {:?}", w.stats.gpu_ms);
+        }
+    }
+}
+
+#[test]
+fn backend_cpu_time_excludes_the_plan() {
+    let _turn = serial();
+    let mut wgpu = renderer(DrawData::Instanced);
+    let (name, scene) = built_scenes().remove(0);
+    for _ in 0..2 {
+        let w = render(&mut wgpu, &name, &scene).expect("drawn");
+        let label = |l: &str| {
+            w.stats
+                .cpu_ms
+                .iter()
+                .find(|(n, _)| n.starts_with(l))
+                .unwrap_or_else(|| panic!("no {l:?} in {:?}", w.stats.cpu_ms))
+                .1
+        };
+        let plan = label("plan");
+        let backend = label("scene upload") + label("frame upload") + label("record");
+        assert_eq!(w.stats.plan_ms, plan);
+        assert!(
+            (w.stats.backend_cpu_ms - backend).abs() < 1e-9,
+            "{:?}",
+            w.stats
+        );
+        assert!(w.stats.backend_cpu_ms > 0.0 && w.stats.backend_cpu_ms < label("frame (all"));
+    }
+}
+
+/// Negative control: the capture above is live. A Vulkan call the validation layer
+/// rejects (a buffer with no usage: VUID-VkBufferCreateInfo-usage-requiredbitmask), made
+/// on the wgpu renderer's own device under wgpu, is logged by wgpu-hal and collected.
+#[test]
+fn an_invalid_vulkan_call_on_the_wgpu_device_is_caught() {
+    let _turn = serial();
+    let wgpu = renderer(DrawData::Instanced);
+    // SAFETY: the raw device is wgpu's Vulkan device (the renderer opens only Vulkan), used
+    // for one buffer that is destroyed before anything else runs on it.
+    unsafe {
+        let hal = wgpu
+            .wgpu_device()
+            .as_hal::<wgpu::hal::api::Vulkan>()
+            .expect("a Vulkan device");
+        let raw = hal.raw_device();
+        let info = ash::vk::BufferCreateInfo::default()
+            .size(256)
+            .usage(ash::vk::BufferUsageFlags::empty());
+        if let Ok(buffer) = raw.create_buffer(&info, None) {
+            raw.destroy_buffer(buffer, None);
+        }
+    }
+    let messages = take_messages();
+    assert!(
+        messages.iter().any(|m| m.contains("usage")),
+        "the validation layer's message was not collected: {messages:?}"
+    );
+    println!("caught: {}", messages[0]);
+}
