@@ -24,6 +24,13 @@ const WGPU_BUILDS: &[(&str, Option<&str>)] = &[
     ("forward_lighting.frag", Some("TRIANGLES")),
     ("encode.frag", None),
     ("encode_ms.frag", None),
+    ("volume.vert", None),
+    ("gbuffer.frag", None),
+    ("gbuffer.frag", Some("TRIANGLES")),
+    ("deferred_lighting.frag", None),
+    ("deferred_encode.frag", None),
+    ("planar.vert", None),
+    ("darken.frag", None),
 ];
 
 /// Built once more with `WGPU_INSTANCED` defined, into `FILE[.V].wgpu_instanced.spv`: the
@@ -38,6 +45,10 @@ const WGPU_INSTANCED_BUILDS: &[(&str, Option<&str>)] = &[
     ("forward_encoded.frag", Some("TRIANGLES")),
     ("forward_lighting.frag", None),
     ("forward_lighting.frag", Some("TRIANGLES")),
+    ("volume.vert", None),
+    ("gbuffer.frag", None),
+    ("gbuffer.frag", Some("TRIANGLES")),
+    ("planar.vert", None),
 ];
 
 fn main() {

@@ -15,6 +15,7 @@ layout(location = 0) in vec3 a_position;
 out float gl_ClipDistance[2];
 
 void main() {
+    write_draw_instance();
     vec4 world = object_to_world(draw.object.model, a_position);
     gl_Position = world_to_clip(world);
     gl_ClipDistance[0] = dot(view.clip_plane, world);

@@ -14,8 +14,8 @@ fn every_wgpu_module_is_read_and_validated_by_naga() {
         .filter_map(|m| shaders::check(*m).err())
         .collect();
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-    // 3 full-screen modules and 7 scene modules per set.
-    assert_eq!(all.len(), 3 + 2 * 7, "modules: {:?}", names(&all));
+    // The full-screen modules once, the scene modules once per set.
+    assert_eq!(all.len(), 6 + 2 * 11, "modules: {:?}", names(&all));
     println!("naga read and validated {} modules", all.len());
 }
 

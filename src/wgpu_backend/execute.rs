@@ -4,6 +4,7 @@
 
 use super::frame::{Frame, SceneBuffers};
 use super::layouts::Layouts;
+use super::passes;
 use super::pipelines::{Key, Pass, Pipelines};
 use super::timestamps::Timestamps;
 use crate::codes::Shading;
@@ -21,15 +22,16 @@ pub fn unsupported(plan: &FramePlan, packet: &FramePacket) -> Option<String> {
         return Some("pcss shadows".into());
     }
     let drawn = |s: &Step| match *s {
-        Step::ShadowMap { .. } | Step::ForwardEncoded { .. } | Step::Readback => true,
-        Step::DepthAmbient { view, gbuffer } => view == CAMERA_VIEW && !gbuffer,
-        Step::Lighting {
-            view,
-            surfaces,
-            stencilled,
-            ..
-        } => view == CAMERA_VIEW && surfaces == Surfaces::Forward && !stencilled,
-        Step::Encode { lights } => lights.is_none(),
+        Step::ShadowMap { .. }
+        | Step::ForwardEncoded { .. }
+        | Step::ReadStencil
+        | Step::Readback => true,
+        Step::Encode { .. } => true,
+        Step::DepthAmbient { view, .. }
+        | Step::StencilVolumes { view, .. }
+        | Step::StencilPlanar { view, .. }
+        | Step::DarkenPlanar { view, .. }
+        | Step::Lighting { view, .. } => view == CAMERA_VIEW,
         _ => false,
     };
     plan.steps
@@ -46,9 +48,12 @@ pub struct Bound<'a> {
     /// `DrawData::Instanced`: the draws read their records by instance (scene.glsl), set 3
     /// is bound once per pass for the view.
     pub instanced: bool,
+    /// D3's welded caster vertices (`VolumeGeometry::vertices`), when a light has volumes.
+    pub volume_vertices: Option<&'a wgpu::Buffer>,
 }
 
-fn depth_attachment(
+/// The scene's depth-stencil attachment: cleared (depth 1, stencil 0) or loaded.
+pub(super) fn depth_attachment(
     view: &wgpu::TextureView,
     clear: bool,
     stencil: bool,
@@ -73,7 +78,8 @@ fn depth_attachment(
     }
 }
 
-fn color(
+/// A colour attachment, cleared to `clear` or loaded, and stored.
+pub(super) fn color(
     view: &wgpu::TextureView,
     clear: Option<[f64; 4]>,
 ) -> Option<wgpu::RenderPassColorAttachment<'_>> {
@@ -173,22 +179,36 @@ pub fn record(
                     false,
                 );
             }
-            Step::DepthAmbient { view, .. } => {
+            Step::DepthAmbient { view, gbuffer } => {
                 let hdr = f
                     .hdr
                     .as_ref()
                     .expect("an HDR target")
                     .create_view(&Default::default());
                 let clear = [bg.x, bg.y, bg.z, 1.0].map(f64::from);
+                // Background pixels of the G-buffer keep zeros, never read (deferred steps
+                // test depth).
+                let surfaces: Vec<_> = match (gbuffer, &f.gbuffer) {
+                    (true, Some(g)) => g
+                        .iter()
+                        .map(|t| t.create_view(&Default::default()))
+                        .collect(),
+                    _ => vec![],
+                };
+                let mut colors = vec![color(&hdr, Some(clear))];
+                colors.extend(surfaces.iter().map(|v| color(v, Some([0.0; 4]))));
                 let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                     label: Some(&label),
-                    color_attachments: &[color(&hdr, Some(clear))],
+                    color_attachments: &colors,
                     depth_stencil_attachment: Some(depth_attachment(&depth_view, true, stencil)),
                     ..Default::default()
                 });
                 let front = packet.views[view as usize].front_face;
-                let mut of =
-                    |d: &Draw| pipeline_of(scene_key(Pass::DepthAmbient, d, front, samples));
+                let depth_pass = match gbuffer {
+                    true => Pass::GBuffer,
+                    false => Pass::DepthAmbient,
+                };
+                let mut of = |d: &Draw| pipeline_of(scene_key(depth_pass, d, front, samples));
                 draw_objects(
                     &mut pass,
                     b,
@@ -199,7 +219,92 @@ pub fn record(
                     false,
                 );
             }
-            Step::Lighting { view, lights, .. } => {
+            Step::StencilVolumes {
+                volume_light,
+                view,
+                clear_first,
+                scissor,
+            } => {
+                let light = &packet.volume_lights[volume_light];
+                passes::volumes::record(
+                    encoder,
+                    &mut pipeline_of,
+                    b,
+                    &passes::volumes::Volumes {
+                        light,
+                        gpu_light: packet.gpu_light[light.scene_light],
+                    },
+                    &passes::volumes::Target {
+                        view,
+                        view_front: packet.views[view as usize].front_face,
+                        samples,
+                        clear_first,
+                        scissor,
+                    },
+                    &label,
+                );
+            }
+            Step::StencilPlanar {
+                planar_light,
+                view,
+                clear_first,
+            } => {
+                let light = &packet.planar_lights[planar_light];
+                passes::planar::record(
+                    encoder,
+                    &mut pipeline_of,
+                    b,
+                    &passes::planar::Planar {
+                        light,
+                        gpu_light: packet.gpu_light[light.scene_light],
+                        draws: packet.draws_of(view),
+                        casters: &packet.draws,
+                        ordinal: packet.scene_view_ordinal(view),
+                        clip: packet.planar_clip,
+                        lift: packet.planar_lift,
+                    },
+                    &passes::volumes::Target {
+                        view,
+                        view_front: packet.views[view as usize].front_face,
+                        samples,
+                        clear_first,
+                        scissor: None,
+                    },
+                    &label,
+                );
+            }
+            Step::DarkenPlanar { .. } => {
+                let hdr = f
+                    .hdr
+                    .as_ref()
+                    .expect("an HDR target")
+                    .create_view(&Default::default());
+                passes::planar::darken(encoder, &mut pipeline_of, b, &hdr, samples, &label);
+            }
+            Step::Lighting {
+                view,
+                lights,
+                surfaces: Surfaces::Deferred,
+                stencilled,
+                scissor,
+                ..
+            } => passes::deferred::lighting(
+                encoder,
+                &mut pipeline_of,
+                b,
+                &lights,
+                view,
+                stencilled,
+                scissor,
+                &label,
+            ),
+            Step::Lighting {
+                view,
+                lights,
+                stencilled,
+                scissor,
+                ..
+            } => {
                 let hdr = f
                     .hdr
                     .as_ref()
@@ -211,14 +316,17 @@ pub fn record(
                     depth_stencil_attachment: Some(depth_attachment(&depth_view, false, stencil)),
                     ..Default::default()
                 });
+                if let Some([x, y, w, h]) = scissor {
+                    pass.set_scissor_rect(x, y, w, h);
+                }
                 let push = Push {
                     first_light: lights.first,
                     light_count: lights.count,
                     ..Push::default()
                 };
                 let front = packet.views[view as usize].front_face;
-                let mut of =
-                    |d: &Draw| pipeline_of(scene_key(Pass::ForwardLighting, d, front, samples));
+                let lighting = Pass::ForwardLighting { stencilled };
+                let mut of = |d: &Draw| pipeline_of(scene_key(lighting, d, front, samples));
                 draw_objects(
                     &mut pass,
                     b,
@@ -229,7 +337,18 @@ pub fn record(
                     false,
                 );
             }
-            Step::Encode { .. } => {
+            Step::Encode {
+                lights: Some(lights),
+            } => passes::deferred::encode(
+                encoder,
+                &mut pipeline_of,
+                b,
+                &lights,
+                CAMERA_VIEW,
+                background_code,
+                &label,
+            ),
+            Step::Encode { lights: None } => {
                 let target = f.encoded.create_view(&Default::default());
                 let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                     label: Some(&label),
@@ -243,6 +362,24 @@ pub fn record(
                 pass.set_immediates(0, bytemuck::bytes_of(&Push::default()));
                 pass.draw(0..3, 0..1);
             }
+            // The counts of the 1-sample depth-stencil (a `--debug stencil` frame has 1).
+            Step::ReadStencil => encoder.copy_texture_to_buffer(
+                wgpu::TexelCopyTextureInfo {
+                    texture: &f.depth,
+                    mip_level: 0,
+                    origin: wgpu::Origin3d::ZERO,
+                    aspect: wgpu::TextureAspect::StencilOnly,
+                },
+                wgpu::TexelCopyBufferInfo {
+                    buffer: f.stencil_readback.as_ref().expect("a stencil readback"),
+                    layout: wgpu::TexelCopyBufferLayout {
+                        offset: 0,
+                        bytes_per_row: Some(f.stencil_row),
+                        rows_per_image: None,
+                    },
+                },
+                f.depth.size(),
+            ),
             Step::Readback => encoder.copy_texture_to_buffer(
                 f.encoded.as_image_copy(),
                 wgpu::TexelCopyBufferInfo {
@@ -266,7 +403,7 @@ pub fn record(
 /// A scene step's pipeline for draw `d`: its shading's (and texture's) build, back faces culled unless the
 /// surface is two-sided, the winding that faces the view flipped for a mirrored object or
 /// a clockwise view (as `draw_objects` in render/passes/mod.rs sets it dynamically).
-fn scene_key(pass: Pass, d: &Draw, view_front: FrontFace, samples: u32) -> Key {
+pub(super) fn scene_key(pass: Pass, d: &Draw, view_front: FrontFace, samples: u32) -> Key {
     Key {
         samples,
         pass,
@@ -278,7 +415,7 @@ fn scene_key(pass: Pass, d: &Draw, view_front: FrontFace, samples: u32) -> Key {
 }
 
 /// Sets 0, 1 (`shadow`: without the atlas), 2 (without the HDR target) and 4 (untextured).
-fn bind_frame(pass: &mut wgpu::RenderPass, b: &Bound, shadow: bool) {
+pub(super) fn bind_frame(pass: &mut wgpu::RenderPass, b: &Bound, shadow: bool) {
     pass.set_bind_group(0, &b.scene.set, &[]);
     let frame = match shadow {
         true => &b.frame.shadow_frame_set,
@@ -292,7 +429,7 @@ fn bind_frame(pass: &mut wgpu::RenderPass, b: &Bound, shadow: bool) {
 /// Draws `draws` seen from `view`, one indexed draw each with the pipeline `pipeline_of`
 /// gives it, of instance `object` (which finds the object's record in the instanced
 /// builds), or with its object's record bound at its dynamic offset of set 3.
-fn draw_objects<'p>(
+pub(super) fn draw_objects<'p>(
     pass: &mut wgpu::RenderPass,
     b: &Bound,
     view: u32,

@@ -6,14 +6,12 @@
 //! change, the atlas when its size does; the bind groups only when something under them
 //! was made again.
 
+use super::frame_data::{stride_of, Buffers, Data};
 use super::layouts::Layouts;
 use super::pipelines::formats;
+use super::scene_buffers::bind;
 pub use super::scene_buffers::SceneBuffers;
-use super::scene_buffers::{bind, MIN_BUFFER_BYTES};
-use crate::codes::DebugView;
-use crate::config::MAX_LIGHTS;
-use crate::plan::{FramePacket, FramePlan, GpuDraw, GpuLight, GpuView};
-use bytemuck::Zeroable;
+use crate::plan::{FramePacket, FramePlan, GpuDraw, GpuView, Step};
 
 /// A 2D texture of one level and one sample.
 pub fn texture(
@@ -59,6 +57,10 @@ struct TargetSize {
     samples: u32,
     /// The multi-step frames: a depth-stencil target and the HDR target.
     stencil: bool,
+    /// Deferred frames: the G-buffer.
+    gbuffer: bool,
+    /// `--debug stencil` (`Step::ReadStencil`): the stencil copied out.
+    read_stencil: bool,
 }
 
 impl TargetSize {
@@ -69,135 +71,8 @@ impl TargetSize {
             height: output.height,
             samples: output.samples,
             stencil: plan.needs_stencil(),
-        }
-    }
-}
-
-/// The frame's uniform and storage buffers (sets 1 and 3).
-struct Buffers {
-    frame_block: wgpu::Buffer,
-    lights: wgpu::Buffer,
-    objects: wgpu::Buffer,
-    layers: wgpu::Buffer,
-    sorted: wgpu::Buffer,
-    draws: wgpu::Buffer,
-    views: wgpu::Buffer,
-}
-
-/// A frame's data, as bytes per buffer of [`Buffers`] (in its order).
-struct Data {
-    bytes: [Vec<u8>; 7],
-}
-
-const BUFFERS: [(&str, wgpu::BufferUsages); 7] = {
-    use wgpu::BufferUsages as U;
-    [
-        ("frame block", U::UNIFORM),
-        ("lights", U::UNIFORM),
-        ("objects", U::STORAGE),
-        ("shadow layers", U::STORAGE),
-        ("sorted triangles", U::STORAGE),
-        ("draw records", U::UNIFORM),
-        ("view records", U::UNIFORM),
-    ]
-};
-
-/// Each of `records` at a multiple of the device's uniform offset alignment.
-fn records<T: bytemuck::Pod>(records: &[T], stride: u32) -> Vec<u8> {
-    let size = std::mem::size_of::<T>();
-    let mut bytes = vec![0u8; (stride as usize * records.len()).max(stride as usize)];
-    for (i, r) in records.iter().enumerate() {
-        let at = i * stride as usize;
-        bytes[at..at + size].copy_from_slice(bytemuck::bytes_of(r));
-    }
-    bytes
-}
-
-/// `size` rounded up to a multiple of the uniform offset alignment `align`.
-fn stride_of(size: usize, align: u32) -> u32 {
-    (size as u32).div_ceil(align) * align
-}
-
-impl Data {
-    fn new(packet: &FramePacket, draw_stride: u32, view_stride: u32) -> Data {
-        let output = packet.output();
-        // output.glsl's WGPU build reads what a frame outputs from the frame block's z, w.
-        let mut block = packet.frame.expect("a built packet");
-        block.info[2] = DebugView::code_of(output.debug);
-        block.info[3] = output.tonemap.gpu_code() | output.encoding.gpu_code() << 16;
-        let mut lights = vec![GpuLight::zeroed(); MAX_LIGHTS as usize];
-        lights[..packet.lights.len()].copy_from_slice(&packet.lights);
-        // Views in wgpu's clip space, y up as the plan's own (no correction): see mod.rs.
-        let views: Vec<GpuView> = packet.gpu_views(glam::Mat4::IDENTITY).collect();
-        Data {
-            bytes: [
-                bytemuck::bytes_of(&block).to_vec(),
-                bytemuck::cast_slice(&lights).to_vec(),
-                bytemuck::cast_slice(&packet.objects).to_vec(),
-                bytemuck::cast_slice(&packet.shadow_layers).to_vec(),
-                bytemuck::cast_slice(&packet.sorted.triangles).to_vec(),
-                records(&packet.draw_records, draw_stride),
-                records(&views, view_stride),
-            ],
-        }
-    }
-
-    /// A buffer's size for `bytes`: at least [`MIN_BUFFER_BYTES`] (a binding must hold one
-    /// element of its array, an empty list is bound too; the shaders never read the
-    /// padding), with room to grow (a power of two) so that a frame with a few more
-    /// objects does not make it again.
-    fn capacity(bytes: &[u8]) -> u64 {
-        (bytes.len().max(MIN_BUFFER_BYTES) as u64).next_power_of_two()
-    }
-}
-
-impl Buffers {
-    fn new(device: &wgpu::Device, data: &Data) -> Buffers {
-        let [frame_block, lights, objects, layers, sorted, draws, views] =
-            std::array::from_fn(|i| {
-                let (label, usage) = BUFFERS[i];
-                device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some(label),
-                    size: Data::capacity(&data.bytes[i]),
-                    usage: usage | wgpu::BufferUsages::COPY_DST,
-                    mapped_at_creation: false,
-                })
-            });
-        Buffers {
-            frame_block,
-            lights,
-            objects,
-            layers,
-            sorted,
-            draws,
-            views,
-        }
-    }
-
-    fn all(&self) -> [&wgpu::Buffer; 7] {
-        [
-            &self.frame_block,
-            &self.lights,
-            &self.objects,
-            &self.layers,
-            &self.sorted,
-            &self.draws,
-            &self.views,
-        ]
-    }
-
-    fn fits(&self, data: &Data) -> bool {
-        self.all()
-            .iter()
-            .zip(&data.bytes)
-            .all(|(b, bytes)| b.size() >= bytes.len() as u64)
-    }
-
-    fn write(&self, queue: &wgpu::Queue, data: &Data) {
-        for (b, bytes) in self.all().into_iter().zip(&data.bytes) {
-            if !bytes.is_empty() {
-                queue.write_buffer(b, 0, bytes);
-            }
+            gbuffer: plan.needs_gbuffer(),
+            read_stencil: plan.steps.iter().any(|s| matches!(s, Step::ReadStencil)),
         }
     }
 }
@@ -207,26 +82,38 @@ pub struct Frame {
     pub frame_set: wgpu::BindGroup,
     /// Set 1 without the atlas, for the steps that write it.
     pub shadow_frame_set: wgpu::BindGroup,
-    /// Set 2 of the encode step, which reads the HDR target.
+    /// Set 2 of the encode step, which reads the HDR target (and the G-buffer, fused).
     pub targets_set: wgpu::BindGroup,
-    /// Set 2 of the steps that draw into it.
+    /// Set 2 of the steps that draw into the HDR target or the G-buffer: stand-ins only.
     pub scene_targets_set: wgpu::BindGroup,
+    /// Set 2 of the deferred lighting steps: the G-buffer, the HDR target's stand-in.
+    pub gbuffer_targets_set: wgpu::BindGroup,
     pub draw_set: wgpu::BindGroup,
     pub draw_stride: u32,
     pub view_stride: u32,
     pub encoded: wgpu::Texture,
     pub depth: wgpu::Texture,
     pub hdr: Option<wgpu::Texture>,
+    /// Deferred frames: the surfaces a and b (include/gbuffer.glsl).
+    pub gbuffer: Option<[wgpu::Texture; 2]>,
     /// The shadow atlas (a 1x1 layer the shaders never read when the frame has no map).
     pub atlas: wgpu::Texture,
     /// Where the encoded image is copied, rows padded to 256 bytes.
     pub readback: wgpu::Buffer,
     pub padded_row: u32,
+    /// D3: this frame's volume index list (`FramePacket::volume_indices`).
+    pub volume_indices: wgpu::Buffer,
+    /// `--debug stencil` (`Step::ReadStencil`): where the stencil is copied, a byte a pixel,
+    /// rows of `stencil_row` bytes (256-byte aligned).
+    pub stencil_readback: Option<wgpu::Buffer>,
+    pub stencil_row: u32,
     size: TargetSize,
     buffers: Buffers,
     /// The steps that draw into the HDR target cannot hold it in a bind group: they bind
     /// set 2 over a 1x1 stand-in of the same sample count (never read there).
     no_hdr: wgpu::Texture,
+    /// What set 2 binds where the frame has no G-buffer.
+    no_gbuffer: wgpu::Texture,
     /// The shadow-map steps write the atlas, which no bind group of their pass may hold:
     /// they bind set 1 over a 1x1 stand-in.
     no_atlas: wgpu::Texture,
@@ -238,8 +125,11 @@ struct Targets {
     depth: wgpu::Texture,
     hdr: Option<wgpu::Texture>,
     no_hdr: wgpu::Texture,
+    gbuffer: Option<[wgpu::Texture; 2]>,
     readback: wgpu::Buffer,
     padded_row: u32,
+    stencil_readback: Option<wgpu::Buffer>,
+    stencil_row: u32,
 }
 
 impl Targets {
@@ -250,6 +140,8 @@ impl Targets {
             height: h,
             samples,
             stencil,
+            gbuffer,
+            read_stencil,
         } = size;
         let encoded = texture(
             device,
@@ -267,7 +159,10 @@ impl Targets {
             "scene depth",
             (w, h, 1),
             depth_format,
-            T::RENDER_ATTACHMENT,
+            match read_stencil {
+                true => T::RENDER_ATTACHMENT | T::COPY_SRC,
+                false => T::RENDER_ATTACHMENT,
+            },
             samples,
         );
         let hdr_usage = T::RENDER_ATTACHMENT | T::TEXTURE_BINDING;
@@ -289,20 +184,45 @@ impl Targets {
             hdr_usage,
             samples,
         );
-        let padded_row = (4 * w).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
-        let readback = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("readback"),
-            size: padded_row as u64 * h as u64,
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
+        // The G-buffer (1 sample: only 1-sample frames are deferred).
+        let gbuffer = gbuffer.then(|| {
+            [
+                "G-buffer a (position, object)",
+                "G-buffer b (normals, primitive)",
+            ]
+            .map(|label| {
+                texture(
+                    device,
+                    label,
+                    (w, h, 1),
+                    formats::GBUFFER,
+                    T::RENDER_ATTACHMENT | T::TEXTURE_BINDING,
+                )
+            })
         });
+        let readback_buffer = |label, size| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size,
+                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                mapped_at_creation: false,
+            })
+        };
+        let padded_row = (4 * w).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+        let readback = readback_buffer("readback", padded_row as u64 * h as u64);
+        let stencil_row = w.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+        let stencil_readback = read_stencil
+            .then(|| readback_buffer("stencil readback", stencil_row as u64 * h as u64));
         Targets {
             encoded,
             depth,
             hdr,
             no_hdr,
+            gbuffer,
             readback,
             padded_row,
+            stencil_readback,
+            stencil_row,
         }
     }
 }
@@ -327,21 +247,32 @@ struct Sets {
     shadow_frame_set: wgpu::BindGroup,
     targets_set: wgpu::BindGroup,
     scene_targets_set: wgpu::BindGroup,
+    gbuffer_targets_set: wgpu::BindGroup,
     draw_set: wgpu::BindGroup,
 }
 
+/// What the bind groups are made over besides the buffers.
+struct SetImages<'a> {
+    atlas: &'a wgpu::Texture,
+    no_atlas: &'a wgpu::Texture,
+    hdr: Option<&'a wgpu::Texture>,
+    no_hdr: &'a wgpu::Texture,
+    gbuffer: Option<&'a [wgpu::Texture; 2]>,
+    no_gbuffer: &'a wgpu::Texture,
+    samples: u32,
+}
+
 impl Sets {
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        device: &wgpu::Device,
-        layouts: &Layouts,
-        b: &Buffers,
-        atlas: &wgpu::Texture,
-        no_atlas: &wgpu::Texture,
-        hdr: Option<&wgpu::Texture>,
-        no_hdr: &wgpu::Texture,
-        samples: u32,
-    ) -> Sets {
+    fn new(device: &wgpu::Device, layouts: &Layouts, b: &Buffers, i: SetImages) -> Sets {
+        let SetImages {
+            atlas,
+            no_atlas,
+            hdr,
+            no_hdr,
+            gbuffer,
+            no_gbuffer,
+            samples,
+        } = i;
         let array = wgpu::TextureViewDescriptor {
             dimension: Some(wgpu::TextureViewDimension::D2Array),
             ..Default::default()
@@ -364,19 +295,23 @@ impl Sets {
                 ],
             })
         };
-        let targets_set = |label, hdr: &wgpu::Texture| {
+        let targets_set = |label, hdr: &wgpu::Texture, [a, b]: [&wgpu::Texture; 2]| {
+            let views = [hdr, a, b].map(|t| t.create_view(&Default::default()));
             device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some(label),
                 layout: match samples {
                     4 => &layouts.targets_ms,
                     _ => &layouts.targets,
                 },
-                entries: &[bind(
-                    0,
-                    wgpu::BindingResource::TextureView(&hdr.create_view(&Default::default())),
-                )],
+                entries: &views
+                    .iter()
+                    .enumerate()
+                    .map(|(i, v)| bind(i as u32, wgpu::BindingResource::TextureView(v)))
+                    .collect::<Vec<_>>(),
             })
         };
+        let no_gbuffer = [no_gbuffer, no_gbuffer];
+        let gbuffer = gbuffer.map_or(no_gbuffer, |[a, b]| [a, b]);
         fn range(b: &wgpu::Buffer, size: usize) -> wgpu::BindingResource<'_> {
             wgpu::BindingResource::Buffer(wgpu::BufferBinding {
                 buffer: b,
@@ -387,8 +322,9 @@ impl Sets {
         Sets {
             frame_set: frame_set("frame set", &atlas_view),
             shadow_frame_set: frame_set("frame set of the shadow-map steps", &no_atlas_view),
-            targets_set: targets_set("target set", hdr.unwrap_or(no_hdr)),
-            scene_targets_set: targets_set("target set of the scene steps", no_hdr),
+            targets_set: targets_set("target set", hdr.unwrap_or(no_hdr), gbuffer),
+            scene_targets_set: targets_set("target set of the scene steps", no_hdr, no_gbuffer),
+            gbuffer_targets_set: targets_set("target set of the deferred steps", no_hdr, gbuffer),
             draw_set: device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("draw set"),
                 layout: &layouts.draw,
@@ -426,33 +362,50 @@ impl Frame {
             formats::SHADOW_DEPTH,
             wgpu::TextureUsages::TEXTURE_BINDING,
         );
+        let no_gbuffer = texture(
+            device,
+            "no G-buffer",
+            (1, 1, 1),
+            formats::GBUFFER,
+            wgpu::TextureUsages::TEXTURE_BINDING,
+        );
         let sets = Sets::new(
             device,
             layouts,
             &buffers,
-            &atlas,
-            &no_atlas,
-            t.hdr.as_ref(),
-            &t.no_hdr,
-            size.samples,
+            SetImages {
+                atlas: &atlas,
+                no_atlas: &no_atlas,
+                hdr: t.hdr.as_ref(),
+                no_hdr: &t.no_hdr,
+                gbuffer: t.gbuffer.as_ref(),
+                no_gbuffer: &no_gbuffer,
+                samples: size.samples,
+            },
         );
         Frame {
             frame_set: sets.frame_set,
             shadow_frame_set: sets.shadow_frame_set,
             targets_set: sets.targets_set,
             scene_targets_set: sets.scene_targets_set,
+            gbuffer_targets_set: sets.gbuffer_targets_set,
             draw_set: sets.draw_set,
             draw_stride,
             view_stride,
             encoded: t.encoded,
             depth: t.depth,
             hdr: t.hdr,
+            gbuffer: t.gbuffer,
             atlas,
             readback: t.readback,
             padded_row: t.padded_row,
+            volume_indices: buffers.volume_indices.clone(),
+            stencil_readback: t.stencil_readback,
+            stencil_row: t.stencil_row,
             size,
             buffers,
             no_hdr: t.no_hdr,
+            no_gbuffer,
             no_atlas,
         }
     }
@@ -471,6 +424,7 @@ impl Frame {
         let mut made = false;
         if !self.buffers.fits(&data) {
             self.buffers = Buffers::new(device, &data);
+            self.volume_indices = self.buffers.volume_indices.clone();
             made = true;
         }
         self.buffers.write(queue, &data);
@@ -478,7 +432,9 @@ impl Frame {
         if size != self.size {
             let t = Targets::new(device, size);
             (self.encoded, self.depth, self.hdr) = (t.encoded, t.depth, t.hdr);
-            (self.no_hdr, self.readback, self.padded_row) = (t.no_hdr, t.readback, t.padded_row);
+            (self.no_hdr, self.gbuffer) = (t.no_hdr, t.gbuffer);
+            (self.readback, self.padded_row) = (t.readback, t.padded_row);
+            (self.stencil_readback, self.stencil_row) = (t.stencil_readback, t.stencil_row);
             self.size = size;
             made = true;
         }
@@ -495,16 +451,21 @@ impl Frame {
                 device,
                 layouts,
                 &self.buffers,
-                &self.atlas,
-                &self.no_atlas,
-                self.hdr.as_ref(),
-                &self.no_hdr,
-                self.size.samples,
+                SetImages {
+                    atlas: &self.atlas,
+                    no_atlas: &self.no_atlas,
+                    hdr: self.hdr.as_ref(),
+                    no_hdr: &self.no_hdr,
+                    gbuffer: self.gbuffer.as_ref(),
+                    no_gbuffer: &self.no_gbuffer,
+                    samples: self.size.samples,
+                },
             );
             self.frame_set = sets.frame_set;
             self.shadow_frame_set = sets.shadow_frame_set;
             self.targets_set = sets.targets_set;
             self.scene_targets_set = sets.scene_targets_set;
+            self.gbuffer_targets_set = sets.gbuffer_targets_set;
             self.draw_set = sets.draw_set;
         }
         made

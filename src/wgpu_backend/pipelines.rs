@@ -4,12 +4,17 @@
 
 use super::layouts::Layouts;
 use super::shaders::{self, Module};
-use crate::config::{SHADOW_MAP_DEPTH_BIAS_CONSTANT, SHADOW_MAP_DEPTH_BIAS_SLOPE};
+use super::stencil;
+use crate::config::{
+    PLANAR_LIFT_DEPTH_BIAS_CONSTANT, PLANAR_LIFT_DEPTH_BIAS_SLOPE, SHADOW_MAP_DEPTH_BIAS_CONSTANT,
+    SHADOW_MAP_DEPTH_BIAS_SLOPE,
+};
 use std::collections::HashMap;
 
 /// The ash backend's formats (src/vk/image.rs `formats`) in wgpu's names.
 pub mod formats {
     pub const HDR: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+    pub const GBUFFER: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
     pub const ENCODED: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Uint;
     /// A one-pass frame's depth: no stencil.
     pub const SCENE_DEPTH: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -26,10 +31,31 @@ pub enum Pass {
     ForwardEncoded,
     /// depth_ambient.frag: depth LESS and written, emissive + ambient into the HDR target.
     DepthAmbient,
-    /// forward_lighting.frag: the scene again with depth EQUAL, added into the HDR target.
-    ForwardLighting,
+    /// forward_lighting.frag: the scene again with depth EQUAL, added into the HDR target;
+    /// `stencilled`: where the count bits are 0 (D3 pass 3).
+    ForwardLighting { stencilled: bool },
     /// encode.frag: the HDR target tone-mapped and encoded, full screen.
     Encode,
+    /// gbuffer.frag: a deferred frame's depth step, ambient into the HDR target and each
+    /// pixel's surface into the G-buffer.
+    GBuffer,
+    /// deferred_lighting.frag: full screen, depth GREATER (covered pixels), added into the
+    /// HDR target; `stencilled`: where the count bits are 0.
+    DeferredLighting { stencilled: bool },
+    /// deferred_encode.frag: full screen, the step's lights from the G-buffer added to the
+    /// HDR target's value, encoded.
+    DeferredEncode,
+    /// A full-screen triangle zeroing the stencil's count bits (stencil.rs).
+    StencilClear,
+    /// D3: volume.vert's volumes counted into the stencil, depth-fail or depth-pass.
+    Volume { depth_pass: bool },
+    /// D1: a receiver's visible pixels (depth EQUAL) get the planar bit (`mark`) or lose it.
+    PlanarMark { mark: bool },
+    /// D1: planar.vert's flattened casters counted where the planar bit is set (`clip`),
+    /// depth-tested LESS unless clipped and lifted, with the lift's bias unclipped.
+    PlanarShadow { clip: bool, lift: bool },
+    /// darken.frag: D1 darken, the HDR target multiplied where the count is not 0.
+    Darken,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -68,6 +94,9 @@ pub struct Pipelines {
 /// Scene meshes: vec3 position, vec3 normal, 24 bytes a vertex (as `VertexInput::PositionNormal`).
 const POSITION_NORMAL: [wgpu::VertexAttribute; 2] =
     wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+
+/// D3's volume vertices: vec4, w = 1 on the caster, 0 extruded (`VertexInput::Homogeneous`).
+const HOMOGENEOUS: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![0 => Float32x4];
 
 impl Pipelines {
     /// None built yet; the scene steps' pipelines from `scene`'s modules.
@@ -126,7 +155,7 @@ impl Pipelines {
                 )),
             ),
             Pass::DepthAmbient => (m.scene_vert, Some(m.depth_ambient_frag)),
-            Pass::ForwardLighting => (
+            Pass::ForwardLighting { .. } => (
                 m.scene_vert,
                 Some(pick(
                     m.forward_lighting_frag,
@@ -140,12 +169,45 @@ impl Pipelines {
                     _ => shaders::ENCODE_FRAG,
                 }),
             ),
+            Pass::GBuffer => (
+                m.scene_vert,
+                Some(pick(m.gbuffer_frag, m.gbuffer_triangles_frag)),
+            ),
+            Pass::DeferredLighting { .. } => (
+                shaders::FULLSCREEN_VERT,
+                Some(shaders::DEFERRED_LIGHTING_FRAG),
+            ),
+            Pass::DeferredEncode => (
+                shaders::FULLSCREEN_VERT,
+                Some(shaders::DEFERRED_ENCODE_FRAG),
+            ),
+            // Stencil only: no fragment stage, no colour attachment in their passes.
+            Pass::StencilClear => (shaders::FULLSCREEN_VERT, None),
+            Pass::Volume { .. } => (m.volume_vert, None),
+            Pass::PlanarMark { .. } => (m.scene_vert, None),
+            Pass::PlanarShadow { .. } => (m.planar_vert, None),
+            Pass::Darken => (shaders::FULLSCREEN_VERT, Some(shaders::DARKEN_FRAG)),
         };
         let additive = wgpu::BlendComponent {
             src_factor: wgpu::BlendFactor::One,
             dst_factor: wgpu::BlendFactor::One,
             operation: wgpu::BlendOperation::Add,
         };
+        let additive_hdr = wgpu::ColorTargetState {
+            format: formats::HDR,
+            blend: Some(wgpu::BlendState {
+                color: additive,
+                alpha: additive,
+            }),
+            write_mask: wgpu::ColorWrites::ALL,
+        };
+        // The full-screen triangle at depth 1 passes GREATER exactly where a surface was
+        // drawn (fullscreen.vert), nothing written.
+        let over_surfaces = Some((
+            formats::DEPTH_STENCIL,
+            false,
+            wgpu::CompareFunction::Greater,
+        ));
         let (color, depth): (Option<wgpu::ColorTargetState>, _) = match key.pass {
             Pass::ShadowDepth => (
                 None,
@@ -159,18 +221,62 @@ impl Pipelines {
                 Some(formats::HDR.into()),
                 Some((formats::DEPTH_STENCIL, true, wgpu::CompareFunction::Less)),
             ),
-            Pass::ForwardLighting => (
+            Pass::ForwardLighting { .. } => (
+                Some(additive_hdr),
+                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Equal)),
+            ),
+            Pass::GBuffer => (
+                Some(formats::HDR.into()),
+                Some((formats::DEPTH_STENCIL, true, wgpu::CompareFunction::Less)),
+            ),
+            Pass::DeferredLighting { .. } => (Some(additive_hdr), over_surfaces),
+            Pass::DeferredEncode => (Some(formats::ENCODED.into()), over_surfaces),
+            Pass::Encode => (Some(formats::ENCODED.into()), None),
+            Pass::StencilClear => (
+                None,
+                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Always)),
+            ),
+            // D3: LESS against the scene's depth, nothing written but the counts.
+            Pass::Volume { .. } => (
+                None,
+                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Less)),
+            ),
+            Pass::PlanarMark { .. } => (
+                None,
+                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Equal)),
+            ),
+            // Clipped and lifted the mark holds the receiver's pixels: no depth to test.
+            Pass::PlanarShadow { clip, lift } => (
+                None,
+                Some((
+                    formats::DEPTH_STENCIL,
+                    false,
+                    match clip && lift {
+                        true => wgpu::CompareFunction::Always,
+                        false => wgpu::CompareFunction::Less,
+                    },
+                )),
+            ),
+            // src * dst (ash: `Blend::Multiply`), the alpha kept as ash's blends keep it.
+            Pass::Darken => (
                 Some(wgpu::ColorTargetState {
                     format: formats::HDR,
                     blend: Some(wgpu::BlendState {
-                        color: additive,
-                        alpha: additive,
+                        color: wgpu::BlendComponent {
+                            src_factor: wgpu::BlendFactor::Dst,
+                            dst_factor: wgpu::BlendFactor::Zero,
+                            operation: wgpu::BlendOperation::Add,
+                        },
+                        alpha: wgpu::BlendComponent {
+                            src_factor: wgpu::BlendFactor::Zero,
+                            dst_factor: wgpu::BlendFactor::One,
+                            operation: wgpu::BlendOperation::Add,
+                        },
                     }),
                     write_mask: wgpu::ColorWrites::ALL,
                 }),
-                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Equal)),
+                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Always)),
             ),
-            Pass::Encode => (Some(formats::ENCODED.into()), None),
         };
         // D2: slope-scaled bias. wgpu takes the constant factor as an integer: 1.5 is
         // rounded to 2 (a bias of 2 instead of 1.5 depth steps; the slope term is exact).
@@ -178,6 +284,16 @@ impl Pipelines {
             Pass::ShadowDepth => wgpu::DepthBiasState {
                 constant: SHADOW_MAP_DEPTH_BIAS_CONSTANT.round() as i32,
                 slope_scale: SHADOW_MAP_DEPTH_BIAS_SLOPE,
+                clamp: 0.0,
+            },
+            // D1's lift toward the camera, where an unclipped shadow is depth-tested (the
+            // constant is a whole number of steps, exact here).
+            Pass::PlanarShadow {
+                clip: false,
+                lift: true,
+            } => wgpu::DepthBiasState {
+                constant: PLANAR_LIFT_DEPTH_BIAS_CONSTANT as i32,
+                slope_scale: PLANAR_LIFT_DEPTH_BIAS_SLOPE,
                 clamp: 0.0,
             },
             _ => wgpu::DepthBiasState::default(),
@@ -194,7 +310,20 @@ impl Pipelines {
                 _ => &POSITION_NORMAL,
             },
         })];
-        let targets = [color];
+        let volume_buffers = [Some(wgpu::VertexBufferLayout {
+            array_stride: 16,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &HOMOGENEOUS,
+        })];
+        // The G-buffer step writes the two surface images after the HDR target.
+        let targets = match key.pass {
+            Pass::GBuffer => vec![
+                color,
+                Some(formats::GBUFFER.into()),
+                Some(formats::GBUFFER.into()),
+            ],
+            _ => vec![color],
+        };
         let label = format!("{key:?}");
         device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(&label),
@@ -207,7 +336,12 @@ impl Pipelines {
                 entry_point: Some("main"),
                 compilation_options: Default::default(),
                 buffers: match key.pass {
-                    Pass::Encode => &[],
+                    Pass::Encode
+                    | Pass::StencilClear
+                    | Pass::Darken
+                    | Pass::DeferredLighting { .. }
+                    | Pass::DeferredEncode => &[],
+                    Pass::Volume { .. } => &volume_buffers,
                     _ => &buffers,
                 },
             },
@@ -220,8 +354,9 @@ impl Pipelines {
                 },
                 cull_mode: key.cull.then_some(wgpu::Face::Back),
                 // Shadow maps clamp depth instead of clipping (casters nearer than the
-                // light's near plane still write).
-                unclipped_depth: key.pass == Pass::ShadowDepth,
+                // light's near plane still write); so do D3's volumes (ash: depth_clamp),
+                // whose far caps at infinity lie on the far plane.
+                unclipped_depth: matches!(key.pass, Pass::ShadowDepth | Pass::Volume { .. }),
                 polygon_mode: wgpu::PolygonMode::Fill,
                 conservative: false,
             },
@@ -229,7 +364,7 @@ impl Pipelines {
                 format,
                 depth_write_enabled: Some(write),
                 depth_compare: Some(compare),
-                stencil: wgpu::StencilState::default(),
+                stencil: stencil::state(key.pass),
                 bias,
             }),
             // The encode step writes the 1-sample image; the scene's steps draw its samples.

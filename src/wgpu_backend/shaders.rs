@@ -42,6 +42,14 @@ pub struct SceneModules {
     pub forward_encoded_triangles_frag: Module,
     pub forward_lighting_frag: Module,
     pub forward_lighting_triangles_frag: Module,
+    /// D3's volumes (its `Push` block is `VolumePush`).
+    pub volume_vert: Module,
+    /// The deferred frames' depth step, for Phong-shaded draws and (TRIANGLES) flat or
+    /// Gouraud.
+    pub gbuffer_frag: Module,
+    pub gbuffer_triangles_frag: Module,
+    /// D1: the flattened casters.
+    pub planar_vert: Module,
 }
 
 /// Each draw binds its record at a dynamic offset of set 3 (`DrawData::DynamicOffsets`).
@@ -53,6 +61,10 @@ pub const DYNAMIC_OFFSETS: SceneModules = SceneModules {
     forward_encoded_triangles_frag: wgpu_spirv!("forward_encoded.frag.TRIANGLES"),
     forward_lighting_frag: wgpu_spirv!("forward_lighting.frag"),
     forward_lighting_triangles_frag: wgpu_spirv!("forward_lighting.frag.TRIANGLES"),
+    volume_vert: wgpu_spirv!("volume.vert"),
+    gbuffer_frag: wgpu_spirv!("gbuffer.frag"),
+    gbuffer_triangles_frag: wgpu_spirv!("gbuffer.frag.TRIANGLES"),
+    planar_vert: wgpu_spirv!("planar.vert"),
 };
 
 /// Each draw's record read from the storage buffers by its instance (`DrawData::Instanced`).
@@ -64,10 +76,14 @@ pub const INSTANCED: SceneModules = SceneModules {
     forward_encoded_triangles_frag: wgpu_instanced_spirv!("forward_encoded.frag.TRIANGLES"),
     forward_lighting_frag: wgpu_instanced_spirv!("forward_lighting.frag"),
     forward_lighting_triangles_frag: wgpu_instanced_spirv!("forward_lighting.frag.TRIANGLES"),
+    volume_vert: wgpu_instanced_spirv!("volume.vert"),
+    gbuffer_frag: wgpu_instanced_spirv!("gbuffer.frag"),
+    gbuffer_triangles_frag: wgpu_instanced_spirv!("gbuffer.frag.TRIANGLES"),
+    planar_vert: wgpu_instanced_spirv!("planar.vert"),
 };
 
 impl SceneModules {
-    pub const fn all(&self) -> [Module; 7] {
+    pub const fn all(&self) -> [Module; 11] {
         [
             self.scene_vert,
             self.shadow_depth_vert,
@@ -76,6 +92,10 @@ impl SceneModules {
             self.forward_encoded_triangles_frag,
             self.forward_lighting_frag,
             self.forward_lighting_triangles_frag,
+            self.volume_vert,
+            self.gbuffer_frag,
+            self.gbuffer_triangles_frag,
+            self.planar_vert,
         ]
     }
 }
@@ -85,11 +105,25 @@ pub const FULLSCREEN_VERT: Module = wgpu_spirv!("fullscreen.vert");
 pub const ENCODE_FRAG: Module = wgpu_spirv!("encode.frag");
 /// 4 samples: the HDR target's samples averaged, then encoded.
 pub const ENCODE_MS_FRAG: Module = wgpu_spirv!("encode_ms.frag");
+pub const DEFERRED_LIGHTING_FRAG: Module = wgpu_spirv!("deferred_lighting.frag");
+pub const DEFERRED_ENCODE_FRAG: Module = wgpu_spirv!("deferred_encode.frag");
+/// D1 darken's factor.
+pub const DARKEN_FRAG: Module = wgpu_spirv!("darken.frag");
+
+/// The modules shared by both sets.
+pub const FULL_SCREEN: [Module; 6] = [
+    FULLSCREEN_VERT,
+    ENCODE_FRAG,
+    ENCODE_MS_FRAG,
+    DEFERRED_LIGHTING_FRAG,
+    DEFERRED_ENCODE_FRAG,
+    DARKEN_FRAG,
+];
 
 /// Every module of both sets, for the CPU test that runs each through naga
 /// (tests/wgpu_naga.rs).
 pub fn all() -> Vec<Module> {
-    let mut all = vec![FULLSCREEN_VERT, ENCODE_FRAG, ENCODE_MS_FRAG];
+    let mut all = FULL_SCREEN.to_vec();
     all.extend(DYNAMIC_OFFSETS.all());
     all.extend(INSTANCED.all());
     all
