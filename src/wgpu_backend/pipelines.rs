@@ -98,8 +98,9 @@ impl Key {
     }
 }
 
-#[derive(Default)]
 pub struct Pipelines {
+    /// The scene steps' builds: how a draw finds its record (`DrawData`).
+    scene: &'static shaders::SceneModules,
     modules: HashMap<&'static str, wgpu::ShaderModule>,
     built: HashMap<Key, wgpu::RenderPipeline>,
 }
@@ -112,6 +113,15 @@ const POSITION_NORMAL: [wgpu::VertexAttribute; 2] =
 const HOMOGENEOUS: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![0 => Float32x4];
 
 impl Pipelines {
+    /// None built yet; the scene steps' pipelines from `scene`'s modules.
+    pub fn new(scene: &'static shaders::SceneModules) -> Pipelines {
+        Pipelines {
+            scene,
+            modules: HashMap::new(),
+            built: HashMap::new(),
+        }
+    }
+
     fn module(&mut self, device: &wgpu::Device, (name, bytes): Module) -> wgpu::ShaderModule {
         self.modules
             .entry(name)
@@ -148,21 +158,22 @@ impl Pipelines {
             true => triangles,
             false => plain,
         };
+        let m = self.scene;
         let (vertex, fragment) = match key.pass {
-            Pass::ShadowDepth => (shaders::SHADOW_DEPTH_VERT, None),
+            Pass::ShadowDepth => (m.shadow_depth_vert, None),
             Pass::ForwardEncoded => (
-                shaders::SCENE_VERT,
+                m.scene_vert,
                 Some(pick(
-                    shaders::FORWARD_ENCODED_FRAG,
-                    shaders::FORWARD_ENCODED_TRIANGLES_FRAG,
+                    m.forward_encoded_frag,
+                    m.forward_encoded_triangles_frag,
                 )),
             ),
-            Pass::DepthAmbient => (shaders::SCENE_VERT, Some(shaders::DEPTH_AMBIENT_FRAG)),
+            Pass::DepthAmbient => (m.scene_vert, Some(m.depth_ambient_frag)),
             Pass::ForwardLighting { .. } => (
-                shaders::SCENE_VERT,
+                m.scene_vert,
                 Some(pick(
-                    shaders::FORWARD_LIGHTING_FRAG,
-                    shaders::FORWARD_LIGHTING_TRIANGLES_FRAG,
+                    m.forward_lighting_frag,
+                    m.forward_lighting_triangles_frag,
                 )),
             ),
             Pass::Encode => (
@@ -173,8 +184,8 @@ impl Pipelines {
                 }),
             ),
             Pass::GBuffer => (
-                shaders::SCENE_VERT,
-                Some(pick(shaders::GBUFFER_FRAG, shaders::GBUFFER_TRIANGLES_FRAG)),
+                m.scene_vert,
+                Some(pick(m.gbuffer_frag, m.gbuffer_triangles_frag)),
             ),
             Pass::DeferredLighting { .. } => (
                 shaders::FULLSCREEN_VERT,
@@ -186,11 +197,11 @@ impl Pipelines {
             ),
             // Stencil only: no fragment stage, no colour attachment in their passes.
             Pass::StencilClear => (shaders::FULLSCREEN_VERT, None),
-            Pass::Volume { .. } => (shaders::VOLUME_VERT, None),
-            Pass::PlanarMark { .. } => (shaders::SCENE_VERT, None),
-            Pass::PlanarShadow { .. } => (shaders::PLANAR_VERT, None),
+            Pass::Volume { .. } => (m.volume_vert, None),
+            Pass::PlanarMark { .. } => (m.scene_vert, None),
+            Pass::PlanarShadow { .. } => (m.planar_vert, None),
             Pass::Darken => (shaders::FULLSCREEN_VERT, Some(shaders::DARKEN_FRAG)),
-            Pass::MirrorMark | Pass::MirrorRestoreDepth => (shaders::SCENE_VERT, None),
+            Pass::MirrorMark | Pass::MirrorRestoreDepth => (m.scene_vert, None),
             Pass::MirrorResetDepth => (shaders::FULLSCREEN_VERT, None),
             Pass::MirrorComposite => (
                 shaders::FULLSCREEN_VERT,
@@ -327,7 +338,12 @@ impl Pipelines {
         let buffers = [Some(wgpu::VertexBufferLayout {
             array_stride: 24,
             step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &POSITION_NORMAL,
+            // Shadow depth reads the position only (the layer warns of an attribute its
+            // vertex shader does not consume).
+            attributes: match key.pass {
+                Pass::ShadowDepth => &POSITION_NORMAL[..1],
+                _ => &POSITION_NORMAL,
+            },
         })];
         let volume_buffers = [Some(wgpu::VertexBufferLayout {
             array_stride: 16,
