@@ -481,9 +481,18 @@ pub(super) fn draw_objects<'p>(
         // Only the view's offset counts: the records are read by instance.
         pass.set_bind_group(3, &f.draw_set, &[0, view * f.view_stride]);
     }
+    // Pipeline and texture are set only when they change, as the ash backend does: on
+    // lavapipe each bind of a pipeline costs the draw that follows milliseconds, even when
+    // it is the pipeline already bound.
+    let mut bound: Option<wgpu::RenderPipeline> = None;
+    let mut texture = None;
     for d in draws {
-        pass.set_pipeline(&pipeline_of(d));
-        pass.set_immediates(0, bytemuck::bytes_of(&push));
+        let pipeline = pipeline_of(d);
+        if bound.as_ref() != Some(&pipeline) {
+            pass.set_pipeline(&pipeline);
+            pass.set_immediates(0, bytemuck::bytes_of(&push));
+            bound = Some(pipeline);
+        }
         if !b.instanced {
             pass.set_bind_group(
                 3,
@@ -492,7 +501,10 @@ pub(super) fn draw_objects<'p>(
             );
         }
         // Set 4: the draw's kd texture (the stand-in when it has none).
-        pass.set_bind_group(4, &b.scene.texture_sets[d.texture as usize], &[]);
+        if texture != Some(d.texture) {
+            pass.set_bind_group(4, &b.scene.texture_sets[d.texture as usize], &[]);
+            texture = Some(d.texture);
+        }
         let first = d.first_index;
         pass.draw_indexed(
             first..first + d.index_count,
