@@ -65,6 +65,8 @@ pub fn record(
         far_plane: far_plane.unwrap_or_default().to_array(),
     };
     let depth_pass = volumes.light.depth_pass;
+    // Set only when it changes (draw_objects says why).
+    let mut bound: Option<wgpu::RenderPipeline> = None;
     for d in &volumes.light.draws {
         // Both faces count, so none is culled; a mirroring model (or view) flips which
         // winding is the front one, which is pipeline state here.
@@ -72,8 +74,12 @@ pub fn record(
             clockwise: d.mirrored != (t.view_front == FrontFace::Clockwise),
             ..Key::fixed(Pass::Volume { depth_pass }, t.samples)
         };
-        pass.set_pipeline(&pipeline_of(key));
-        pass.set_immediates(0, bytemuck::bytes_of(&push));
+        let pipeline = pipeline_of(key);
+        if bound.as_ref() != Some(&pipeline) {
+            pass.set_pipeline(&pipeline);
+            pass.set_immediates(0, bytemuck::bytes_of(&push));
+            bound = Some(pipeline);
+        }
         pass.set_bind_group(
             3,
             &f.draw_set,
