@@ -1,0 +1,33 @@
+#!/bin/sh
+# Reruns every benchmark of the README's "Benchmarks" section and writes its files here:
+# the bench scenes' JSON and tables, and one sweep per axis (CSV, SVG plot, JSON, table).
+# Usage, from the checkout: docs/bench/run.sh [FRAMES] (default 10; the sweeps take 3).
+# Takes 30-60 minutes on 2 shared cores with lavapipe; build first:
+#   cargo build --release --features wgpu
+# many_objects.toml and the objects sweep beyond 64 objects run on ash alone: as of this
+# writing the wgpu backends take about 27 s and 5.7 GB a frame at 256 objects (320x180) on
+# lavapipe and were killed for memory on many_objects.toml; put them back (all=...) once
+# that is fixed.
+set -eu
+cd "$(dirname "$0")/../.."
+frames=${1:-10}
+senka=target/release/senka
+out=docs/bench
+all=ash,wgpu,wgpu-dynamic-offsets
+small="--frames 3 --width 640 --height 360"
+uptime | tee "$out/load.txt"
+$senka bench --scene assets/scenes/bench/lecture.toml --scene assets/scenes/bench/dragon.toml \
+    --scene assets/scenes/bench/many_lights.toml --frames "$frames" --backends $all \
+    --json "$out/scenes.json" | tee "$out/scenes.txt"
+$senka bench --scene assets/scenes/bench/many_objects.toml --frames "$frames" --backends ash \
+    --json "$out/many_objects.json" | tee "$out/many_objects.txt"
+sweep() { # AXIS NAME BACKENDS SIZES
+    $senka bench --sweep "$1" --sizes "$4" $small --backends "$3" \
+        --csv "$out/sweep_$2.csv" --plot "$out/sweep_$2.svg" --json "$out/sweep_$2.json" \
+        | tee "$out/sweep_$2.txt"
+}
+sweep lights lights $all 1,2,4,8,16,32
+sweep objects objects $all 8,16,32,64
+sweep objects objects_ash ash 64,256,1024,4096
+sweep triangles triangles $all 10000,50000,100000,250000,500000,1000000
+uptime | tee -a "$out/load.txt"
