@@ -318,6 +318,6 @@ pub const MAX_MESSAGE_CHARS: usize = 400;
 pub const MAX_PIPELINE_CACHE_BYTES: u64 = 256 << 20;
 
 /// Threads that build a frame's missing lighting pipelines at once (`render/pipelines.rs`),
-/// at most the machine's cores: each costs the driver 60-130 ms of one core on lavapipe, and
+/// at most the machine's cores: each costs the driver 50-90 ms of one core on lavapipe, and
 /// the default scene's first frame needs four. More threads than that gain nothing.
 pub const PIPELINE_BUILD_THREADS: usize = 4;

@@ -308,7 +308,7 @@ impl Pipelines {
 }
 
 /// Builds the lit pipelines `keys` on up to PIPELINE_BUILD_THREADS threads at once: each
-/// takes the driver a long time (lavapipe: 60-130 ms, translating and optimising a large
+/// takes the driver a long time (lavapipe: 50-90 ms, translating and optimising a large
 /// shader), all of it on the calling thread, and a frame often needs several.
 fn build_lit_in_parallel(
     ctx: &Context,
