@@ -16,6 +16,7 @@ invariant gl_Position;
 
 void main() {
     Object o = draw.object;
+    write_draw_instance();
     Light light = lights[pc.first_light];
     vec4 world = object_to_world(o.model, a_position.xyz);
     if (a_position.w == 0.0) {

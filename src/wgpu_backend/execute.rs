@@ -6,6 +6,8 @@ use super::frame::{Frame, SceneBuffers};
 use super::layouts::Layouts;
 use super::passes;
 use super::pipelines::{Key, Pass, Pipelines};
+use super::stencil;
+use super::timestamps::Timestamps;
 use crate::codes::Shading;
 use crate::plan::{
     Draw, FramePacket, FramePlan, FrontFace, Push, Step, StepName, Surfaces, CAMERA_VIEW,
@@ -20,17 +22,8 @@ pub fn unsupported(plan: &FramePlan, packet: &FramePacket) -> Option<String> {
     if packet.lights.iter().any(|l| l.info[1] == pcss) {
         return Some("pcss shadows".into());
     }
-    let drawn = |s: &Step| match *s {
-        Step::ShadowMap { .. }
-        | Step::ForwardEncoded { .. }
-        | Step::ReadStencil
-        | Step::Readback => true,
-        Step::Encode { .. } => true,
-        Step::DepthAmbient { view, .. }
-        | Step::StencilVolumes { view, .. }
-        | Step::Lighting { view, .. } => view == CAMERA_VIEW,
-        _ => false,
-    };
+    // Every step but transparency's.
+    let drawn = |s: &Step| !matches!(s, Step::Transparency { .. });
     plan.steps
         .iter()
         .find(|s| !drawn(s))
@@ -42,6 +35,9 @@ pub struct Bound<'a> {
     pub layouts: &'a Layouts,
     pub scene: &'a SceneBuffers,
     pub frame: &'a Frame,
+    /// `DrawData::Instanced`: the draws read their records by instance (scene.glsl), set 3
+    /// is bound once per pass for the view.
+    pub instanced: bool,
     /// D3's welded caster vertices (`VolumeGeometry::vertices`), when a light has volumes.
     pub volume_vertices: Option<&'a wgpu::Buffer>,
 }
@@ -91,7 +87,9 @@ pub(super) fn color(
     })
 }
 
-/// Records every step of `plan` (which `unsupported` accepted) into `encoder`.
+/// Records every step of `plan` (which `unsupported` accepted) into `encoder`, with a
+/// timestamp before the first and after each (named as the step) into `timestamps`.
+#[allow(clippy::too_many_arguments)]
 pub fn record(
     device: &wgpu::Device,
     encoder: &mut wgpu::CommandEncoder,
@@ -100,6 +98,7 @@ pub fn record(
     plan: &FramePlan,
     packet: &FramePacket,
     background_code: [u32; 4],
+    mut timestamps: Option<&mut Timestamps>,
 ) {
     let f = b.frame;
     let output = packet.output();
@@ -108,6 +107,19 @@ pub fn record(
     let stencil = plan.needs_stencil();
     let samples = output.samples;
     let mut pipeline_of = |key| pipelines.get(device, b.layouts, key).clone();
+    // A reflected view draws into the reflection target where the mirror bit is set, the
+    // camera's into the HDR target.
+    let in_mirror = |view: u32| packet.views[view as usize].in_mirror;
+    let hdr_of = |view: u32| {
+        match in_mirror(view) {
+            true => f.reflection.as_ref().expect("a reflection target"),
+            false => f.hdr.as_ref().expect("an HDR target"),
+        }
+        .create_view(&Default::default())
+    };
+    if let Some(t) = timestamps.as_deref_mut() {
+        t.mark(encoder, "start");
+    }
     for step in &plan.steps {
         let label = StepName(step, packet).to_string();
         match *step {
@@ -168,11 +180,7 @@ pub fn record(
                 );
             }
             Step::DepthAmbient { view, gbuffer } => {
-                let hdr = f
-                    .hdr
-                    .as_ref()
-                    .expect("an HDR target")
-                    .create_view(&Default::default());
+                let hdr = hdr_of(view);
                 let clear = [bg.x, bg.y, bg.z, 1.0].map(f64::from);
                 // Background pixels of the G-buffer keep zeros, never read (deferred steps
                 // test depth).
@@ -185,10 +193,16 @@ pub fn record(
                 };
                 let mut colors = vec![color(&hdr, Some(clear))];
                 colors.extend(surfaces.iter().map(|v| color(v, Some([0.0; 4]))));
+                // A reflected view keeps the depth and stencil the mirror's mark left.
+                let mirrored = in_mirror(view);
                 let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                     label: Some(&label),
                     color_attachments: &colors,
-                    depth_stencil_attachment: Some(depth_attachment(&depth_view, true, stencil)),
+                    depth_stencil_attachment: Some(depth_attachment(
+                        &depth_view,
+                        !mirrored,
+                        stencil,
+                    )),
                     ..Default::default()
                 });
                 let front = packet.views[view as usize].front_face;
@@ -196,7 +210,13 @@ pub fn record(
                     true => Pass::GBuffer,
                     false => Pass::DepthAmbient,
                 };
-                let mut of = |d: &Draw| pipeline_of(scene_key(depth_pass, d, front, samples));
+                pass.set_stencil_reference(stencil::reference(depth_pass, mirrored));
+                let mut of = |d: &Draw| {
+                    pipeline_of(Key {
+                        in_mirror: mirrored,
+                        ..scene_key(depth_pass, d, front, samples)
+                    })
+                };
                 draw_objects(
                     &mut pass,
                     b,
@@ -232,6 +252,62 @@ pub fn record(
                     &label,
                 );
             }
+            Step::StencilPlanar {
+                planar_light,
+                view,
+                clear_first,
+            } => {
+                let light = &packet.planar_lights[planar_light];
+                passes::planar::record(
+                    encoder,
+                    &mut pipeline_of,
+                    b,
+                    &passes::planar::Planar {
+                        light,
+                        gpu_light: packet.gpu_light[light.scene_light],
+                        draws: packet.draws_of(view),
+                        casters: &packet.draws,
+                        ordinal: packet.scene_view_ordinal(view),
+                        clip: packet.planar_clip,
+                        lift: packet.planar_lift,
+                    },
+                    &passes::volumes::Target {
+                        view,
+                        view_front: packet.views[view as usize].front_face,
+                        samples,
+                        clear_first,
+                        scissor: None,
+                    },
+                    &label,
+                );
+            }
+            // In a reflected view the whole reflection target is darkened where counted (ash
+            // does the same: only the mirror's pixels are composited).
+            Step::DarkenPlanar { view, .. } => {
+                let hdr = hdr_of(view);
+                passes::planar::darken(encoder, &mut pipeline_of, b, &hdr, samples, &label);
+            }
+            Step::MarkMirror { mirror } => passes::mirror::mark(
+                encoder,
+                &mut pipeline_of,
+                b,
+                &packet.mirrors[mirror].draw,
+                samples,
+                &label,
+            ),
+            Step::CompositeMirror { mirror } => {
+                let hdr = hdr_of(CAMERA_VIEW);
+                passes::mirror::composite(
+                    encoder,
+                    &mut pipeline_of,
+                    b,
+                    &packet.mirrors[mirror].draw,
+                    packet.has_transparency(),
+                    &hdr,
+                    samples,
+                    &label,
+                );
+            }
             Step::Lighting {
                 view,
                 lights,
@@ -244,9 +320,13 @@ pub fn record(
                 &mut pipeline_of,
                 b,
                 &lights,
-                view,
-                stencilled,
-                scissor,
+                &passes::deferred::Target {
+                    hdr: &hdr_of(view),
+                    view,
+                    in_mirror: in_mirror(view),
+                    stencilled,
+                    scissor,
+                },
                 &label,
             ),
             Step::Lighting {
@@ -256,11 +336,7 @@ pub fn record(
                 scissor,
                 ..
             } => {
-                let hdr = f
-                    .hdr
-                    .as_ref()
-                    .expect("an HDR target")
-                    .create_view(&Default::default());
+                let hdr = hdr_of(view);
                 let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                     label: Some(&label),
                     color_attachments: &[color(&hdr, None)],
@@ -277,7 +353,14 @@ pub fn record(
                 };
                 let front = packet.views[view as usize].front_face;
                 let lighting = Pass::ForwardLighting { stencilled };
-                let mut of = |d: &Draw| pipeline_of(scene_key(lighting, d, front, samples));
+                let mirrored = in_mirror(view);
+                pass.set_stencil_reference(stencil::reference(lighting, mirrored));
+                let mut of = |d: &Draw| {
+                    pipeline_of(Key {
+                        in_mirror: mirrored,
+                        ..scene_key(lighting, d, front, samples)
+                    })
+                };
                 draw_objects(
                     &mut pass,
                     b,
@@ -345,13 +428,16 @@ pub fn record(
             ),
             _ => unreachable!("unsupported() refused {label}"),
         }
+        if let Some(t) = timestamps.as_deref_mut() {
+            t.mark(encoder, label);
+        }
     }
 }
 
 /// A scene step's pipeline for draw `d`: its shading's (and texture's) build, back faces culled unless the
 /// surface is two-sided, the winding that faces the view flipped for a mirrored object or
 /// a clockwise view (as `draw_objects` in render/passes/mod.rs sets it dynamically).
-fn scene_key(pass: Pass, d: &Draw, view_front: FrontFace, samples: u32) -> Key {
+pub(super) fn scene_key(pass: Pass, d: &Draw, view_front: FrontFace, samples: u32) -> Key {
     Key {
         samples,
         pass,
@@ -359,6 +445,7 @@ fn scene_key(pass: Pass, d: &Draw, view_front: FrontFace, samples: u32) -> Key {
         triangles: d.group.shading != Shading::Phong || d.group.textured,
         cull: !d.group.two_sided,
         clockwise: d.mirrored != (view_front == FrontFace::Clockwise),
+        in_mirror: false,
     }
 }
 
@@ -374,9 +461,10 @@ pub(super) fn bind_frame(pass: &mut wgpu::RenderPass, b: &Bound, shadow: bool) {
     pass.set_bind_group(4, &b.layouts.no_texture, &[]);
 }
 
-/// Draws `draws` seen from `view`, one indexed draw each with its object's record and the
-/// pipeline `pipeline_of` gives it.
-fn draw_objects<'p>(
+/// Draws `draws` seen from `view`, one indexed draw each with the pipeline `pipeline_of`
+/// gives it, of instance `object` (which finds the object's record in the instanced
+/// builds), or with its object's record bound at its dynamic offset of set 3.
+pub(super) fn draw_objects<'p>(
     pass: &mut wgpu::RenderPass,
     b: &Bound,
     view: u32,
@@ -389,14 +477,20 @@ fn draw_objects<'p>(
     pass.set_vertex_buffer(0, b.scene.vertices.slice(..));
     pass.set_index_buffer(b.scene.indices.slice(..), wgpu::IndexFormat::Uint32);
     let f = b.frame;
+    if b.instanced {
+        // Only the view's offset counts: the records are read by instance.
+        pass.set_bind_group(3, &f.draw_set, &[0, view * f.view_stride]);
+    }
     for d in draws {
         pass.set_pipeline(&pipeline_of(d));
         pass.set_immediates(0, bytemuck::bytes_of(&push));
-        pass.set_bind_group(
-            3,
-            &f.draw_set,
-            &[d.object * f.draw_stride, view * f.view_stride],
-        );
+        if !b.instanced {
+            pass.set_bind_group(
+                3,
+                &f.draw_set,
+                &[d.object * f.draw_stride, view * f.view_stride],
+            );
+        }
         // Set 4: the draw's kd texture (the stand-in when it has none).
         pass.set_bind_group(4, &b.scene.texture_sets[d.texture as usize], &[]);
         let first = d.first_index;

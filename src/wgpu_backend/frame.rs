@@ -1,145 +1,17 @@
-//! What one frame draws with: the scene's buffers (made once per scene and kept while its
-//! meshes and materials stay), the frame's records and blocks (the packet's, as the ash
-//! backend's frame slot writes them, `render/frames.rs`), the targets and the shadow atlas,
-//! and the bind groups over them.
+//! What a frame draws with, kept from frame to frame: the frame's records and blocks (the
+//! packet's, as the ash backend's frame slot writes them, `render/frames.rs`), written each
+//! frame with `Queue::write_buffer`; the targets, the shadow atlas and the readback buffer;
+//! and the bind groups over them. A buffer too small for a frame's data is made again,
+//! larger; the targets are made again when the output's size, samples or depth format
+//! change, the atlas when its size does; the bind groups only when something under them
+//! was made again.
 
+use super::frame_data::{stride_of, Buffers, Data};
 use super::layouts::Layouts;
 use super::pipelines::formats;
-use crate::codes::DebugView;
-use crate::config::MAX_LIGHTS;
-use crate::plan::{FramePacket, FramePlan, GpuDraw, GpuLight, GpuView, SceneData, Step};
-use wgpu::util::DeviceExt;
-
-/// More than the largest element a storage binding holds (an object's 160 bytes).
-const MIN_BUFFER_BYTES: usize = 256;
-
-/// Wraps wgpu's `Buffer` creation: contents padded to a multiple of 16 bytes and to at
-/// least [`MIN_BUFFER_BYTES`] (a binding must hold one element of its array: an empty
-/// list is bound too; the shaders never read the padding).
-pub fn buffer(
-    device: &wgpu::Device,
-    label: &str,
-    bytes: &[u8],
-    usage: wgpu::BufferUsages,
-) -> wgpu::Buffer {
-    let mut contents = bytes.to_vec();
-    contents.resize(bytes.len().max(MIN_BUFFER_BYTES).next_multiple_of(16), 0);
-    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some(label),
-        contents: &contents,
-        usage,
-    })
-}
-
-fn bind(binding: u32, resource: wgpu::BindingResource) -> wgpu::BindGroupEntry {
-    wgpu::BindGroupEntry { binding, resource }
-}
-
-/// Set 0 and the meshes bound for indexed draws, and set 4 per kd texture.
-pub struct SceneBuffers {
-    pub vertices: wgpu::Buffer,
-    pub indices: wgpu::Buffer,
-    pub set: wgpu::BindGroup,
-    /// Set 4 by `Draw::texture`: [0] the untextured stand-in, then one per
-    /// `SceneData::textures`.
-    pub texture_sets: Vec<wgpu::BindGroup>,
-}
-
-impl SceneBuffers {
-    pub fn new(
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        layouts: &Layouts,
-        data: &SceneData,
-    ) -> SceneBuffers {
-        use wgpu::BufferUsages as U;
-        let vertices = buffer(
-            device,
-            "scene vertices",
-            bytemuck::cast_slice(&data.vertices),
-            U::VERTEX | U::STORAGE,
-        );
-        let indices = buffer(
-            device,
-            "scene indices",
-            bytemuck::cast_slice(&data.indices),
-            U::INDEX | U::STORAGE,
-        );
-        let materials = buffer(
-            device,
-            "scene materials",
-            bytemuck::cast_slice(&data.materials),
-            U::STORAGE,
-        );
-        let planes = buffer(
-            device,
-            "scene flat planes",
-            bytemuck::cast_slice(&data.flat_planes),
-            U::STORAGE,
-        );
-        let uvs = buffer(
-            device,
-            "scene uvs",
-            bytemuck::cast_slice(&data.uvs),
-            U::STORAGE,
-        );
-        let set = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("scene set"),
-            layout: &layouts.scene,
-            entries: &[&vertices, &indices, &materials, &planes, &uvs]
-                .iter()
-                .enumerate()
-                .map(|(i, b)| bind(i as u32, b.as_entire_binding()))
-                .collect::<Vec<_>>(),
-        });
-        let mut texture_sets = vec![layouts.no_texture.clone()];
-        for t in &data.textures {
-            // The sRGB bytes of every level as they are (formats::TEXTURE in vk/image.rs).
-            let bytes: Vec<u8> = t
-                .levels
-                .iter()
-                .flat_map(|l| l.srgb.iter().copied())
-                .collect();
-            let label = format!("texture {}", t.path.display());
-            let image = device.create_texture_with_data(
-                queue,
-                &wgpu::TextureDescriptor {
-                    label: Some(&label),
-                    size: wgpu::Extent3d {
-                        width: t.width(),
-                        height: t.height(),
-                        depth_or_array_layers: 1,
-                    },
-                    mip_level_count: t.levels.len() as u32,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format: wgpu::TextureFormat::Rgba8UnormSrgb,
-                    usage: wgpu::TextureUsages::TEXTURE_BINDING,
-                    view_formats: &[],
-                },
-                wgpu::util::TextureDataOrder::MipMajor,
-                &bytes,
-            );
-            texture_sets.push(device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some(&label),
-                layout: &layouts.texture,
-                entries: &[
-                    bind(
-                        0,
-                        wgpu::BindingResource::TextureView(&image.create_view(&Default::default())),
-                    ),
-                    bind(1, wgpu::BindingResource::Sampler(&layouts.texture_sampler)),
-                ],
-            }));
-        }
-        SceneBuffers {
-            vertices,
-            indices,
-            set,
-            texture_sets,
-        }
-    }
-}
+use super::scene_buffers::bind;
+pub use super::scene_buffers::SceneBuffers;
+use crate::plan::{FramePacket, FramePlan, GpuDraw, GpuView, Step};
 
 /// A 2D texture of one level and one sample.
 pub fn texture(
@@ -177,6 +49,37 @@ fn multisampled(
     })
 }
 
+/// What the targets are made for: they are made again when it changes.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+struct TargetSize {
+    width: u32,
+    height: u32,
+    samples: u32,
+    /// The multi-step frames: a depth-stencil target and the HDR target.
+    stencil: bool,
+    /// Deferred frames: the G-buffer.
+    gbuffer: bool,
+    /// `--debug stencil` (`Step::ReadStencil`): the stencil copied out.
+    read_stencil: bool,
+    /// L1: a mirror's reflected view has a target of its own.
+    reflection: bool,
+}
+
+impl TargetSize {
+    fn of(packet: &FramePacket, plan: &FramePlan) -> TargetSize {
+        let output = packet.output();
+        TargetSize {
+            width: output.width,
+            height: output.height,
+            samples: output.samples,
+            stencil: plan.needs_stencil(),
+            gbuffer: plan.needs_gbuffer(),
+            read_stencil: plan.steps.iter().any(|s| matches!(s, Step::ReadStencil)),
+            reflection: plan.needs_reflection(),
+        }
+    }
+}
+
 /// The frame's images and bind groups (sets 1, 2 and 3).
 pub struct Frame {
     pub frame_set: wgpu::BindGroup,
@@ -188,6 +91,8 @@ pub struct Frame {
     pub scene_targets_set: wgpu::BindGroup,
     /// Set 2 of the deferred lighting steps: the G-buffer, the HDR target's stand-in.
     pub gbuffer_targets_set: wgpu::BindGroup,
+    /// Set 2 of a mirror's composite: the reflection target, stand-ins for the rest.
+    pub reflection_targets_set: wgpu::BindGroup,
     pub draw_set: wgpu::BindGroup,
     pub draw_stride: u32,
     pub view_stride: u32,
@@ -196,6 +101,8 @@ pub struct Frame {
     pub hdr: Option<wgpu::Texture>,
     /// Deferred frames: the surfaces a and b (include/gbuffer.glsl).
     pub gbuffer: Option<[wgpu::Texture; 2]>,
+    /// L1: what a mirror's reflected view draws, before the mirror adds ks times it.
+    pub reflection: Option<wgpu::Texture>,
     /// The shadow atlas (a 1x1 layer the shaders never read when the frame has no map).
     pub atlas: wgpu::Texture,
     /// Where the encoded image is copied, rows padded to 256 bytes.
@@ -207,70 +114,44 @@ pub struct Frame {
     /// rows of `stencil_row` bytes (256-byte aligned).
     pub stencil_readback: Option<wgpu::Buffer>,
     pub stencil_row: u32,
+    size: TargetSize,
+    buffers: Buffers,
+    /// The steps that draw into the HDR target cannot hold it in a bind group: they bind
+    /// set 2 over a 1x1 stand-in of the same sample count (never read there).
+    no_hdr: wgpu::Texture,
+    /// What set 2 binds where the frame has no G-buffer.
+    no_gbuffer: wgpu::Texture,
+    /// The shadow-map steps write the atlas, which no bind group of their pass may hold:
+    /// they bind set 1 over a 1x1 stand-in.
+    no_atlas: wgpu::Texture,
 }
 
-/// Each of `records` at a multiple of the device's uniform offset alignment.
-fn records<T: bytemuck::Pod>(records: &[T], align: u32) -> (Vec<u8>, u32) {
-    let size = std::mem::size_of::<T>() as u32;
-    let stride = size.div_ceil(align) * align;
-    let mut bytes = vec![0u8; (stride as usize * records.len()).max(stride as usize)];
-    for (i, r) in records.iter().enumerate() {
-        let at = i * stride as usize;
-        bytes[at..at + size as usize].copy_from_slice(bytemuck::bytes_of(r));
-    }
-    (bytes, stride)
+/// The frame's targets for `size`.
+struct Targets {
+    encoded: wgpu::Texture,
+    depth: wgpu::Texture,
+    hdr: Option<wgpu::Texture>,
+    no_hdr: wgpu::Texture,
+    gbuffer: Option<[wgpu::Texture; 2]>,
+    reflection: Option<wgpu::Texture>,
+    readback: wgpu::Buffer,
+    padded_row: u32,
+    stencil_readback: Option<wgpu::Buffer>,
+    stencil_row: u32,
 }
 
-impl Frame {
-    pub fn new(
-        device: &wgpu::Device,
-        layouts: &Layouts,
-        packet: &FramePacket,
-        plan: &FramePlan,
-    ) -> Frame {
-        use wgpu::BufferUsages as U;
+impl Targets {
+    fn new(device: &wgpu::Device, size: TargetSize) -> Targets {
         use wgpu::TextureUsages as T;
-        let output = packet.output();
-        // output.glsl's WGPU build reads what a frame outputs from the frame block's z, w.
-        let mut block = packet.frame.expect("a built packet");
-        block.info[2] = DebugView::code_of(output.debug);
-        block.info[3] = output.tonemap.gpu_code() | output.encoding.gpu_code() << 16;
-        let frame_block = buffer(
-            device,
-            "frame block",
-            bytemuck::bytes_of(&block),
-            U::UNIFORM,
-        );
-        let mut lights = vec![GpuLight::zeroed(); MAX_LIGHTS as usize];
-        lights[..packet.lights.len()].copy_from_slice(&packet.lights);
-        let lights = buffer(device, "lights", bytemuck::cast_slice(&lights), U::UNIFORM);
-        let objects = buffer(
-            device,
-            "objects",
-            bytemuck::cast_slice(&packet.objects),
-            U::STORAGE,
-        );
-        let layers = buffer(
-            device,
-            "shadow layers",
-            bytemuck::cast_slice(&packet.shadow_layers),
-            U::STORAGE,
-        );
-        let sorted = buffer(
-            device,
-            "sorted triangles",
-            bytemuck::cast_slice(&packet.sorted.triangles),
-            U::STORAGE,
-        );
-        let align = device.limits().min_uniform_buffer_offset_alignment;
-        let (draw_bytes, draw_stride) = records(&packet.draw_records, align);
-        // Views in wgpu's clip space, y up as the plan's own (no correction): see mod.rs.
-        let views: Vec<GpuView> = packet.gpu_views(glam::Mat4::IDENTITY).collect();
-        let (view_bytes, view_stride) = records(&views, align);
-        let draws = buffer(device, "draw records", &draw_bytes, U::UNIFORM);
-        let views = buffer(device, "view records", &view_bytes, U::UNIFORM);
-
-        let (w, h) = (output.width, output.height);
+        let TargetSize {
+            width: w,
+            height: h,
+            samples,
+            stencil,
+            gbuffer,
+            read_stencil,
+            ..
+        } = size;
         let encoded = texture(
             device,
             "encoded",
@@ -278,12 +159,10 @@ impl Frame {
             formats::ENCODED,
             T::RENDER_ATTACHMENT | T::COPY_SRC,
         );
-        let depth_format = match plan.needs_stencil() {
+        let depth_format = match stencil {
             true => formats::DEPTH_STENCIL,
             false => formats::SCENE_DEPTH,
         };
-        let samples = output.samples;
-        let read_stencil = plan.steps.iter().any(|s| matches!(s, Step::ReadStencil));
         let depth = multisampled(
             device,
             "scene depth",
@@ -295,90 +174,27 @@ impl Frame {
             },
             samples,
         );
-        let needs_hdr = plan.needs_stencil();
-        let hdr = needs_hdr.then(|| {
+        let hdr_usage = T::RENDER_ATTACHMENT | T::TEXTURE_BINDING;
+        let hdr = stencil.then(|| {
             multisampled(
                 device,
                 "HDR target",
                 (w, h, 1),
                 formats::HDR,
-                T::RENDER_ATTACHMENT | T::TEXTURE_BINDING,
+                hdr_usage,
                 samples,
             )
         });
-        // The steps that draw into the HDR target cannot hold it in a bind group: they bind
-        // set 2 over a 1x1 stand-in of the same sample count (never read there).
         let no_hdr = multisampled(
             device,
             "no HDR target",
             (1, 1, 1),
             formats::HDR,
-            T::TEXTURE_BINDING | T::RENDER_ATTACHMENT,
+            hdr_usage,
             samples,
         );
-        let atlas_size = packet
-            .atlas
-            .map_or((1, 1, 1), |a| (a.size, a.size, a.layers));
-        let atlas = texture(
-            device,
-            "shadow atlas",
-            atlas_size,
-            formats::SHADOW_DEPTH,
-            T::RENDER_ATTACHMENT | T::TEXTURE_BINDING,
-        );
-        let atlas_view = atlas.create_view(&wgpu::TextureViewDescriptor {
-            label: Some("shadow atlas view"),
-            dimension: Some(wgpu::TextureViewDimension::D2Array),
-            ..Default::default()
-        });
-        // The shadow-map steps write the atlas, which no bind group of their pass may hold:
-        // they bind set 1 over a 1x1 stand-in.
-        let no_atlas = texture(
-            device,
-            "no shadow atlas",
-            (1, 1, 1),
-            formats::SHADOW_DEPTH,
-            T::TEXTURE_BINDING,
-        );
-        let no_atlas_view = no_atlas.create_view(&wgpu::TextureViewDescriptor {
-            dimension: Some(wgpu::TextureViewDimension::D2Array),
-            ..Default::default()
-        });
-        let frame_set = |label, atlas| {
-            device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some(label),
-                layout: &layouts.frame,
-                entries: &[
-                    bind(0, frame_block.as_entire_binding()),
-                    bind(1, lights.as_entire_binding()),
-                    bind(2, objects.as_entire_binding()),
-                    bind(3, layers.as_entire_binding()),
-                    bind(4, wgpu::BindingResource::TextureView(atlas)),
-                    bind(5, wgpu::BindingResource::Sampler(&layouts.shadow_nearest)),
-                    bind(6, wgpu::BindingResource::Sampler(&layouts.shadow_linear)),
-                    bind(7, sorted.as_entire_binding()),
-                ],
-            })
-        };
-        let shadow_frame_set = frame_set("frame set of the shadow-map steps", &no_atlas_view);
-        let frame_set = frame_set("frame set", &atlas_view);
-        let targets_set = |label, hdr: &wgpu::Texture, [a, b]: [&wgpu::Texture; 2]| {
-            let views = [hdr, a, b].map(|t| t.create_view(&Default::default()));
-            device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some(label),
-                layout: match samples {
-                    4 => &layouts.targets_ms,
-                    _ => &layouts.targets,
-                },
-                entries: &views
-                    .iter()
-                    .enumerate()
-                    .map(|(i, v)| bind(i as u32, wgpu::BindingResource::TextureView(v)))
-                    .collect::<Vec<_>>(),
-            })
-        };
-        // The G-buffer (1 sample: only 1-sample frames are deferred) and its stand-in.
-        let gbuffer = plan.needs_gbuffer().then(|| {
+        // The G-buffer (1 sample: only 1-sample frames are deferred).
+        let gbuffer = gbuffer.then(|| {
             [
                 "G-buffer a (position, object)",
                 "G-buffer b (normals, primitive)",
@@ -393,23 +209,133 @@ impl Frame {
                 )
             })
         });
-        let no_gbuffer = texture(
-            device,
-            "no G-buffer",
-            (1, 1, 1),
-            formats::GBUFFER,
-            T::TEXTURE_BINDING,
-        );
-        let no_gbuffer = [&no_gbuffer, &no_gbuffer];
-        let gbuffer_or_none = gbuffer.as_ref().map_or(no_gbuffer, |[a, b]| [a, b]);
-        let scene_targets_set = targets_set("target set of the scene steps", &no_hdr, no_gbuffer);
-        let gbuffer_targets_set =
-            targets_set("target set of the deferred steps", &no_hdr, gbuffer_or_none);
-        let targets_set = targets_set(
-            "target set",
-            hdr.as_ref().unwrap_or(&no_hdr),
-            gbuffer_or_none,
-        );
+        let reflection = size.reflection.then(|| {
+            multisampled(
+                device,
+                "reflection target",
+                (w, h, 1),
+                formats::HDR,
+                T::RENDER_ATTACHMENT | T::TEXTURE_BINDING,
+                samples,
+            )
+        });
+        let readback_buffer = |label, size| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size,
+                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                mapped_at_creation: false,
+            })
+        };
+        let padded_row = (4 * w).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+        let readback = readback_buffer("readback", padded_row as u64 * h as u64);
+        let stencil_row = w.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+        let stencil_readback = read_stencil
+            .then(|| readback_buffer("stencil readback", stencil_row as u64 * h as u64));
+        Targets {
+            encoded,
+            depth,
+            hdr,
+            no_hdr,
+            gbuffer,
+            reflection,
+            readback,
+            padded_row,
+            stencil_readback,
+            stencil_row,
+        }
+    }
+}
+
+/// The atlas of `packet`'s shadow maps (1x1 when it has none).
+fn atlas(device: &wgpu::Device, packet: &FramePacket) -> wgpu::Texture {
+    let size = packet
+        .atlas
+        .map_or((1, 1, 1), |a| (a.size, a.size, a.layers));
+    texture(
+        device,
+        "shadow atlas",
+        size,
+        formats::SHADOW_DEPTH,
+        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+    )
+}
+
+/// The frame's bind groups, over its current buffers and targets.
+struct Sets {
+    frame_set: wgpu::BindGroup,
+    shadow_frame_set: wgpu::BindGroup,
+    targets_set: wgpu::BindGroup,
+    scene_targets_set: wgpu::BindGroup,
+    gbuffer_targets_set: wgpu::BindGroup,
+    reflection_targets_set: wgpu::BindGroup,
+    draw_set: wgpu::BindGroup,
+}
+
+/// What the bind groups are made over besides the buffers.
+struct SetImages<'a> {
+    atlas: &'a wgpu::Texture,
+    no_atlas: &'a wgpu::Texture,
+    hdr: Option<&'a wgpu::Texture>,
+    no_hdr: &'a wgpu::Texture,
+    gbuffer: Option<&'a [wgpu::Texture; 2]>,
+    no_gbuffer: &'a wgpu::Texture,
+    reflection: Option<&'a wgpu::Texture>,
+    samples: u32,
+}
+
+impl Sets {
+    fn new(device: &wgpu::Device, layouts: &Layouts, b: &Buffers, i: SetImages) -> Sets {
+        let SetImages {
+            atlas,
+            no_atlas,
+            hdr,
+            no_hdr,
+            gbuffer,
+            no_gbuffer,
+            reflection,
+            samples,
+        } = i;
+        let array = wgpu::TextureViewDescriptor {
+            dimension: Some(wgpu::TextureViewDimension::D2Array),
+            ..Default::default()
+        };
+        let atlas_view = atlas.create_view(&array);
+        let no_atlas_view = no_atlas.create_view(&array);
+        let frame_set = |label, atlas| {
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(label),
+                layout: &layouts.frame,
+                entries: &[
+                    bind(0, b.frame_block.as_entire_binding()),
+                    bind(1, b.lights.as_entire_binding()),
+                    bind(2, b.objects.as_entire_binding()),
+                    bind(3, b.layers.as_entire_binding()),
+                    bind(4, wgpu::BindingResource::TextureView(atlas)),
+                    bind(5, wgpu::BindingResource::Sampler(&layouts.shadow_nearest)),
+                    bind(6, wgpu::BindingResource::Sampler(&layouts.shadow_linear)),
+                    bind(7, b.sorted.as_entire_binding()),
+                ],
+            })
+        };
+        // Sets drawn while the reflection target is an attachment hold its stand-in.
+        let targets_set = |label, hdr: &wgpu::Texture, [a, b]: [&wgpu::Texture; 2], r| {
+            let views = [hdr, a, b, r].map(|t: &wgpu::Texture| t.create_view(&Default::default()));
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(label),
+                layout: match samples {
+                    4 => &layouts.targets_ms,
+                    _ => &layouts.targets,
+                },
+                entries: &views
+                    .iter()
+                    .enumerate()
+                    .map(|(i, v)| bind(i as u32, wgpu::BindingResource::TextureView(v)))
+                    .collect::<Vec<_>>(),
+            })
+        };
+        let no_gbuffer = [no_gbuffer, no_gbuffer];
+        let gbuffer = gbuffer.map_or(no_gbuffer, |[a, b]| [a, b]);
         fn range(b: &wgpu::Buffer, size: usize) -> wgpu::BindingResource<'_> {
             wgpu::BindingResource::Buffer(wgpu::BufferBinding {
                 buffer: b,
@@ -417,57 +343,176 @@ impl Frame {
                 size: wgpu::BufferSize::new(size as u64),
             })
         }
-        let draw_set = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("draw set"),
-            layout: &layouts.draw,
-            entries: &[
-                bind(0, range(&draws, std::mem::size_of::<GpuDraw>())),
-                bind(1, range(&views, std::mem::size_of::<GpuView>())),
-            ],
-        });
-        let padded_row = (4 * w).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
-        let readback = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("readback"),
-            size: padded_row as u64 * h as u64,
-            usage: U::COPY_DST | U::MAP_READ,
-            mapped_at_creation: false,
-        });
-        let volume_indices = buffer(
-            device,
-            "volume indices",
-            bytemuck::cast_slice(&packet.volume_indices),
-            U::INDEX,
-        );
-        let stencil_row = w.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
-        let stencil_readback = read_stencil.then(|| {
-            device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("stencil readback"),
-                size: stencil_row as u64 * h as u64,
-                usage: U::COPY_DST | U::MAP_READ,
-                mapped_at_creation: false,
-            })
-        });
-        Frame {
-            frame_set,
-            shadow_frame_set,
-            targets_set,
-            scene_targets_set,
-            gbuffer_targets_set,
-            draw_set,
-            draw_stride,
-            view_stride,
-            encoded,
-            depth,
-            hdr,
-            gbuffer,
-            atlas,
-            readback,
-            padded_row,
-            volume_indices,
-            stencil_readback,
-            stencil_row,
+        Sets {
+            frame_set: frame_set("frame set", &atlas_view),
+            shadow_frame_set: frame_set("frame set of the shadow-map steps", &no_atlas_view),
+            targets_set: targets_set("target set", hdr.unwrap_or(no_hdr), gbuffer, no_hdr),
+            scene_targets_set: targets_set(
+                "target set of the scene steps",
+                no_hdr,
+                no_gbuffer,
+                no_hdr,
+            ),
+            gbuffer_targets_set: targets_set(
+                "target set of the deferred steps",
+                no_hdr,
+                gbuffer,
+                no_hdr,
+            ),
+            reflection_targets_set: targets_set(
+                "target set of the mirror composites",
+                no_hdr,
+                no_gbuffer,
+                reflection.unwrap_or(no_hdr),
+            ),
+            draw_set: device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("draw set"),
+                layout: &layouts.draw,
+                entries: &[
+                    bind(0, range(&b.draws, std::mem::size_of::<GpuDraw>())),
+                    bind(1, range(&b.views, std::mem::size_of::<GpuView>())),
+                ],
+            }),
         }
     }
 }
 
-use bytemuck::Zeroable;
+impl Frame {
+    /// A frame made for `packet` and `plan`, its data written.
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        layouts: &Layouts,
+        packet: &FramePacket,
+        plan: &FramePlan,
+    ) -> Frame {
+        let align = device.limits().min_uniform_buffer_offset_alignment;
+        let draw_stride = stride_of(std::mem::size_of::<GpuDraw>(), align);
+        let view_stride = stride_of(std::mem::size_of::<GpuView>(), align);
+        let data = Data::new(packet, draw_stride, view_stride);
+        let buffers = Buffers::new(device, &data);
+        buffers.write(queue, &data);
+        let size = TargetSize::of(packet, plan);
+        let t = Targets::new(device, size);
+        let atlas = atlas(device, packet);
+        let no_atlas = texture(
+            device,
+            "no shadow atlas",
+            (1, 1, 1),
+            formats::SHADOW_DEPTH,
+            wgpu::TextureUsages::TEXTURE_BINDING,
+        );
+        let no_gbuffer = texture(
+            device,
+            "no G-buffer",
+            (1, 1, 1),
+            formats::GBUFFER,
+            wgpu::TextureUsages::TEXTURE_BINDING,
+        );
+        let sets = Sets::new(
+            device,
+            layouts,
+            &buffers,
+            SetImages {
+                atlas: &atlas,
+                no_atlas: &no_atlas,
+                hdr: t.hdr.as_ref(),
+                no_hdr: &t.no_hdr,
+                gbuffer: t.gbuffer.as_ref(),
+                no_gbuffer: &no_gbuffer,
+                reflection: t.reflection.as_ref(),
+                samples: size.samples,
+            },
+        );
+        Frame {
+            frame_set: sets.frame_set,
+            shadow_frame_set: sets.shadow_frame_set,
+            targets_set: sets.targets_set,
+            scene_targets_set: sets.scene_targets_set,
+            gbuffer_targets_set: sets.gbuffer_targets_set,
+            reflection_targets_set: sets.reflection_targets_set,
+            draw_set: sets.draw_set,
+            draw_stride,
+            view_stride,
+            encoded: t.encoded,
+            depth: t.depth,
+            hdr: t.hdr,
+            gbuffer: t.gbuffer,
+            reflection: t.reflection,
+            atlas,
+            readback: t.readback,
+            padded_row: t.padded_row,
+            volume_indices: buffers.volume_indices.clone(),
+            stencil_readback: t.stencil_readback,
+            stencil_row: t.stencil_row,
+            size,
+            buffers,
+            no_hdr: t.no_hdr,
+            no_gbuffer,
+            no_atlas,
+        }
+    }
+
+    /// Writes `packet`'s data for the next frame, making again only what no longer fits
+    /// (and the bind groups over it). Whether anything was made.
+    pub fn update(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        layouts: &Layouts,
+        packet: &FramePacket,
+        plan: &FramePlan,
+    ) -> bool {
+        let data = Data::new(packet, self.draw_stride, self.view_stride);
+        let mut made = false;
+        if !self.buffers.fits(&data) {
+            self.buffers = Buffers::new(device, &data);
+            self.volume_indices = self.buffers.volume_indices.clone();
+            made = true;
+        }
+        self.buffers.write(queue, &data);
+        let size = TargetSize::of(packet, plan);
+        if size != self.size {
+            let t = Targets::new(device, size);
+            (self.encoded, self.depth, self.hdr) = (t.encoded, t.depth, t.hdr);
+            (self.no_hdr, self.gbuffer, self.reflection) = (t.no_hdr, t.gbuffer, t.reflection);
+            (self.readback, self.padded_row) = (t.readback, t.padded_row);
+            (self.stencil_readback, self.stencil_row) = (t.stencil_readback, t.stencil_row);
+            self.size = size;
+            made = true;
+        }
+        let atlas = packet
+            .atlas
+            .map_or((1, 1, 1), |a| (a.size, a.size, a.layers));
+        let extent = self.atlas.size();
+        if atlas != (extent.width, extent.height, extent.depth_or_array_layers) {
+            self.atlas = self::atlas(device, packet);
+            made = true;
+        }
+        if made {
+            let sets = Sets::new(
+                device,
+                layouts,
+                &self.buffers,
+                SetImages {
+                    atlas: &self.atlas,
+                    no_atlas: &self.no_atlas,
+                    hdr: self.hdr.as_ref(),
+                    no_hdr: &self.no_hdr,
+                    gbuffer: self.gbuffer.as_ref(),
+                    no_gbuffer: &self.no_gbuffer,
+                    reflection: self.reflection.as_ref(),
+                    samples: self.size.samples,
+                },
+            );
+            self.frame_set = sets.frame_set;
+            self.shadow_frame_set = sets.shadow_frame_set;
+            self.targets_set = sets.targets_set;
+            self.scene_targets_set = sets.scene_targets_set;
+            self.gbuffer_targets_set = sets.gbuffer_targets_set;
+            self.reflection_targets_set = sets.reflection_targets_set;
+            self.draw_set = sets.draw_set;
+        }
+        made
+    }
+}

@@ -5,7 +5,10 @@
 use super::layouts::Layouts;
 use super::shaders::{self, Module};
 use super::stencil;
-use crate::config::{SHADOW_MAP_DEPTH_BIAS_CONSTANT, SHADOW_MAP_DEPTH_BIAS_SLOPE};
+use crate::config::{
+    PLANAR_LIFT_DEPTH_BIAS_CONSTANT, PLANAR_LIFT_DEPTH_BIAS_SLOPE, SHADOW_MAP_DEPTH_BIAS_CONSTANT,
+    SHADOW_MAP_DEPTH_BIAS_SLOPE,
+};
 use std::collections::HashMap;
 
 /// The ash backend's formats (src/vk/image.rs `formats`) in wgpu's names.
@@ -46,6 +49,24 @@ pub enum Pass {
     StencilClear,
     /// D3: volume.vert's volumes counted into the stencil, depth-fail or depth-pass.
     Volume { depth_pass: bool },
+    /// D1: a receiver's visible pixels (depth EQUAL) get the planar bit (`mark`) or lose it.
+    PlanarMark { mark: bool },
+    /// D1: planar.vert's flattened casters counted where the planar bit is set (`clip`),
+    /// depth-tested LESS unless clipped and lifted, with the lift's bias unclipped.
+    PlanarShadow { clip: bool, lift: bool },
+    /// darken.frag: D1 darken, the HDR target multiplied where the count is not 0.
+    Darken,
+    /// L1: the mirror's visible pixels (depth EQUAL from the camera) get the mirror bit.
+    MirrorMark,
+    /// L1: a full-screen triangle putting the marked pixels' depth back at the far plane
+    /// (drawn `in_mirror`).
+    MirrorResetDepth,
+    /// L1 with transparency: the mirror's own depth written back where it is marked
+    /// (drawn `in_mirror`).
+    MirrorRestoreDepth,
+    /// composite_mirror.frag: ks times the reflection added where the bit is set, which
+    /// it clears.
+    MirrorComposite,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -57,6 +78,8 @@ pub struct Key {
     pub cull: bool,
     /// Clockwise triangles face the view.
     pub clockwise: bool,
+    /// Drawn only where the mirror bit is set (a reflected view's steps; stencil.rs).
+    pub in_mirror: bool,
     /// The frame's samples (1 or 4): which pipeline layout (set 2), the scene steps'
     /// sample count; the encode step reads that many (shadow maps have 1 whatever it is).
     pub samples: u32,
@@ -69,13 +92,15 @@ impl Key {
             triangles: false,
             cull: false,
             clockwise: false,
+            in_mirror: false,
             samples,
         }
     }
 }
 
-#[derive(Default)]
 pub struct Pipelines {
+    /// The scene steps' builds: how a draw finds its record (`DrawData`).
+    scene: &'static shaders::SceneModules,
     modules: HashMap<&'static str, wgpu::ShaderModule>,
     built: HashMap<Key, wgpu::RenderPipeline>,
 }
@@ -88,6 +113,15 @@ const POSITION_NORMAL: [wgpu::VertexAttribute; 2] =
 const HOMOGENEOUS: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![0 => Float32x4];
 
 impl Pipelines {
+    /// None built yet; the scene steps' pipelines from `scene`'s modules.
+    pub fn new(scene: &'static shaders::SceneModules) -> Pipelines {
+        Pipelines {
+            scene,
+            modules: HashMap::new(),
+            built: HashMap::new(),
+        }
+    }
+
     fn module(&mut self, device: &wgpu::Device, (name, bytes): Module) -> wgpu::ShaderModule {
         self.modules
             .entry(name)
@@ -124,21 +158,22 @@ impl Pipelines {
             true => triangles,
             false => plain,
         };
+        let m = self.scene;
         let (vertex, fragment) = match key.pass {
-            Pass::ShadowDepth => (shaders::SHADOW_DEPTH_VERT, None),
+            Pass::ShadowDepth => (m.shadow_depth_vert, None),
             Pass::ForwardEncoded => (
-                shaders::SCENE_VERT,
+                m.scene_vert,
                 Some(pick(
-                    shaders::FORWARD_ENCODED_FRAG,
-                    shaders::FORWARD_ENCODED_TRIANGLES_FRAG,
+                    m.forward_encoded_frag,
+                    m.forward_encoded_triangles_frag,
                 )),
             ),
-            Pass::DepthAmbient => (shaders::SCENE_VERT, Some(shaders::DEPTH_AMBIENT_FRAG)),
+            Pass::DepthAmbient => (m.scene_vert, Some(m.depth_ambient_frag)),
             Pass::ForwardLighting { .. } => (
-                shaders::SCENE_VERT,
+                m.scene_vert,
                 Some(pick(
-                    shaders::FORWARD_LIGHTING_FRAG,
-                    shaders::FORWARD_LIGHTING_TRIANGLES_FRAG,
+                    m.forward_lighting_frag,
+                    m.forward_lighting_triangles_frag,
                 )),
             ),
             Pass::Encode => (
@@ -149,8 +184,8 @@ impl Pipelines {
                 }),
             ),
             Pass::GBuffer => (
-                shaders::SCENE_VERT,
-                Some(pick(shaders::GBUFFER_FRAG, shaders::GBUFFER_TRIANGLES_FRAG)),
+                m.scene_vert,
+                Some(pick(m.gbuffer_frag, m.gbuffer_triangles_frag)),
             ),
             Pass::DeferredLighting { .. } => (
                 shaders::FULLSCREEN_VERT,
@@ -162,7 +197,19 @@ impl Pipelines {
             ),
             // Stencil only: no fragment stage, no colour attachment in their passes.
             Pass::StencilClear => (shaders::FULLSCREEN_VERT, None),
-            Pass::Volume { .. } => (shaders::VOLUME_VERT, None),
+            Pass::Volume { .. } => (m.volume_vert, None),
+            Pass::PlanarMark { .. } => (m.scene_vert, None),
+            Pass::PlanarShadow { .. } => (m.planar_vert, None),
+            Pass::Darken => (shaders::FULLSCREEN_VERT, Some(shaders::DARKEN_FRAG)),
+            Pass::MirrorMark | Pass::MirrorRestoreDepth => (m.scene_vert, None),
+            Pass::MirrorResetDepth => (shaders::FULLSCREEN_VERT, None),
+            Pass::MirrorComposite => (
+                shaders::FULLSCREEN_VERT,
+                Some(match key.samples {
+                    4 => shaders::COMPOSITE_MIRROR_MS_FRAG,
+                    _ => shaders::COMPOSITE_MIRROR_FRAG,
+                }),
+            ),
         };
         let additive = wgpu::BlendComponent {
             src_factor: wgpu::BlendFactor::One,
@@ -217,6 +264,54 @@ impl Pipelines {
                 None,
                 Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Less)),
             ),
+            Pass::PlanarMark { .. } => (
+                None,
+                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Equal)),
+            ),
+            // Clipped and lifted the mark holds the receiver's pixels: no depth to test.
+            Pass::PlanarShadow { clip, lift } => (
+                None,
+                Some((
+                    formats::DEPTH_STENCIL,
+                    false,
+                    match clip && lift {
+                        true => wgpu::CompareFunction::Always,
+                        false => wgpu::CompareFunction::Less,
+                    },
+                )),
+            ),
+            // src * dst (ash: `Blend::Multiply`), the alpha kept as ash's blends keep it.
+            Pass::Darken => (
+                Some(wgpu::ColorTargetState {
+                    format: formats::HDR,
+                    blend: Some(wgpu::BlendState {
+                        color: wgpu::BlendComponent {
+                            src_factor: wgpu::BlendFactor::Dst,
+                            dst_factor: wgpu::BlendFactor::Zero,
+                            operation: wgpu::BlendOperation::Add,
+                        },
+                        alpha: wgpu::BlendComponent {
+                            src_factor: wgpu::BlendFactor::Zero,
+                            dst_factor: wgpu::BlendFactor::One,
+                            operation: wgpu::BlendOperation::Add,
+                        },
+                    }),
+                    write_mask: wgpu::ColorWrites::ALL,
+                }),
+                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Always)),
+            ),
+            Pass::MirrorMark => (
+                None,
+                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Equal)),
+            ),
+            Pass::MirrorResetDepth | Pass::MirrorRestoreDepth => (
+                None,
+                Some((formats::DEPTH_STENCIL, true, wgpu::CompareFunction::Always)),
+            ),
+            Pass::MirrorComposite => (
+                Some(additive_hdr),
+                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Always)),
+            ),
         };
         // D2: slope-scaled bias. wgpu takes the constant factor as an integer: 1.5 is
         // rounded to 2 (a bias of 2 instead of 1.5 depth steps; the slope term is exact).
@@ -226,6 +321,16 @@ impl Pipelines {
                 slope_scale: SHADOW_MAP_DEPTH_BIAS_SLOPE,
                 clamp: 0.0,
             },
+            // D1's lift toward the camera, where an unclipped shadow is depth-tested (the
+            // constant is a whole number of steps, exact here).
+            Pass::PlanarShadow {
+                clip: false,
+                lift: true,
+            } => wgpu::DepthBiasState {
+                constant: PLANAR_LIFT_DEPTH_BIAS_CONSTANT as i32,
+                slope_scale: PLANAR_LIFT_DEPTH_BIAS_SLOPE,
+                clamp: 0.0,
+            },
             _ => wgpu::DepthBiasState::default(),
         };
         let vertex_module = self.module(device, vertex);
@@ -233,7 +338,12 @@ impl Pipelines {
         let buffers = [Some(wgpu::VertexBufferLayout {
             array_stride: 24,
             step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &POSITION_NORMAL,
+            // Shadow depth reads the position only (the layer warns of an attribute its
+            // vertex shader does not consume).
+            attributes: match key.pass {
+                Pass::ShadowDepth => &POSITION_NORMAL[..1],
+                _ => &POSITION_NORMAL,
+            },
         })];
         let volume_buffers = [Some(wgpu::VertexBufferLayout {
             array_stride: 16,
@@ -263,6 +373,9 @@ impl Pipelines {
                 buffers: match key.pass {
                     Pass::Encode
                     | Pass::StencilClear
+                    | Pass::Darken
+                    | Pass::MirrorResetDepth
+                    | Pass::MirrorComposite
                     | Pass::DeferredLighting { .. }
                     | Pass::DeferredEncode => &[],
                     Pass::Volume { .. } => &volume_buffers,
@@ -288,7 +401,7 @@ impl Pipelines {
                 format,
                 depth_write_enabled: Some(write),
                 depth_compare: Some(compare),
-                stencil: stencil::state(key.pass),
+                stencil: stencil::state(key.pass, key.in_mirror),
                 bias,
             }),
             // The encode step writes the 1-sample image; the scene's steps draw its samples.
