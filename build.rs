@@ -33,6 +33,10 @@ const WGPU_BUILDS: &[(&str, Option<&str>)] = &[
     ("darken.frag", None),
     ("composite_mirror.frag", None),
     ("composite_mirror.frag", Some("MULTISAMPLE")),
+    ("transparent.frag", None),
+    ("transparent.frag", Some("TRIANGLES")),
+    ("peel_depth.frag", None),
+    ("peel_store.frag", None),
 ];
 
 fn main() {

@@ -18,7 +18,10 @@ use senka::backend::Backend;
 use senka::codes::{Brdf, DebugView, Shading};
 use senka::geometry::primitives;
 use senka::render::RenderOptions;
-use senka::scene::{Attenuation, Overrides, PlanarStyle, Scene, ShadowTechnique, VolumeMethod};
+use senka::scene::{
+    Attenuation, Overrides, PlanarStyle, Scene, ShadowTechnique, SortMode, Transparency,
+    TransparencyOrder, VolumeMethod,
+};
 use senka::wgpu_backend::WgpuRenderer;
 use std::path::Path;
 use std::sync::{Arc, Mutex, Once};
@@ -175,6 +178,57 @@ fn built_scenes() -> Vec<(String, Scene)> {
     out.extend(volume_scenes());
     out.extend(planar_scenes());
     out.extend(mirror_scenes());
+    out.extend(transparent_scenes());
+    out
+}
+
+/// T1-T4's coverage: the stage's sphere interpolated glass (T2), its torus a filter (T3),
+/// sorted by object (deferred opaque scene), the sphere two-sided with its triangles sorted
+/// (the frame's sorted index list) and peeled exactly, at 4 samples beside a volume light,
+/// flat-shaded, and seen in the mirror stage (the reflected view's own transparency).
+fn transparent_scenes() -> Vec<(String, Scene)> {
+    let glass = |mut s: Scene, sphere: usize, torus: Option<usize>| {
+        let mut m = s.materials[1].clone();
+        m.transmission = 0.6;
+        let g = common::scenes::add_material(&mut s, m.clone());
+        s.objects[sphere].material = g;
+        if let Some(t) = torus {
+            m.transmission = 0.8;
+            m.transparency = Transparency::Filtered;
+            m.filter = Vec3::new(1.0, 0.6, 0.15);
+            let f = common::scenes::add_material(&mut s, m);
+            s.objects[t].material = f;
+        }
+        s
+    };
+    let stage = || {
+        let mut s = shadow_stage(128, true);
+        s.lights.push(stage_light("point", ShadowTechnique::Pcf));
+        s.lights
+            .push(stage_light("directional", ShadowTechnique::None));
+        small(glass(s, 2, Some(3)))
+    };
+    let mut out = vec![("stage, glass and filter, sorted".into(), stage())];
+    let mut s = stage();
+    s.materials.last_mut().unwrap().two_sided = true;
+    let sphere_material = s.objects[2].material;
+    s.materials[sphere_material].two_sided = true;
+    s.objects[2].sort = SortMode::Triangles;
+    s.render.transparency_order = TransparencyOrder::Exact;
+    out.push(("stage, glass sphere triangles sorted, exact".into(), s));
+    let mut s = stage();
+    s.render.msaa = 4;
+    s.lights.push(stage_light("spot", ShadowTechnique::Volume));
+    out.push(("stage, glass at 4 samples with volumes".into(), s));
+    let mut s = stage();
+    s.objects[2].sort = SortMode::Triangles;
+    s.apply(&Overrides {
+        shading: Some(Shading::Flat),
+        ..Overrides::default()
+    });
+    out.push(("stage, glass flat, triangles sorted".into(), s));
+    let mirror = mirror_scenes().remove(1).1;
+    out.push(("mirror stage, glass sphere".into(), glass(mirror, 2, None)));
     out
 }
 
@@ -343,15 +397,15 @@ fn wgpu_images_equal_ash_images() {
         tally.skipped.len(),
         tally.skipped
     );
-    // What the backend draws today: 11 of the shipped scenes (all but pcss and the
-    // transparent ones), and the 56 built ones.
+    // What the backend draws today: 15 of the shipped scenes (all but pcss.toml), and the
+    // 61 built ones.
     assert!(
-        shipped >= 11,
+        shipped >= 15,
         "shipped scenes compared: {:?}",
         tally.compared
     );
     assert!(
-        tally.compared.len() >= 11 + 56,
+        tally.compared.len() >= 15 + 61,
         "compared: {:?}",
         tally.compared
     );

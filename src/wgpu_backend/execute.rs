@@ -1,6 +1,7 @@
-//! The wgpu backend's execution of a frame plan: each step the backend draws becomes one
-//! render pass (or a copy), as `render/execute.rs` does for ash; `unsupported` names the
-//! first step it does not draw, which fails the render before anything is drawn.
+//! The wgpu backend's execution of a frame plan: each step becomes one render pass (or a
+//! copy; T4's peeling three per layer), as `render/execute.rs` does for ash: the forward
+//! steps are recorded here, the others in `passes/`; `unsupported` names what the backend
+//! does not draw (PCSS lights), which fails the render before anything is drawn.
 
 use super::frame::{Frame, SceneBuffers};
 use super::layouts::Layouts;
@@ -12,21 +13,17 @@ use crate::plan::{
     Draw, FramePacket, FramePlan, FrontFace, Push, Step, StepName, Surfaces, CAMERA_VIEW,
 };
 
-/// Why the wgpu backend cannot draw this plan, if it cannot: the first step (or frame
-/// property) it lacks.
-pub fn unsupported(plan: &FramePlan, packet: &FramePacket) -> Option<String> {
-    // PCSS reads the atlas through a depth binding the frame bind group lacks; a light of
-    // size 0 is packed as `map` and drawn.
+/// Why the wgpu backend cannot draw this frame, if it cannot: it draws every step of a
+/// plan, but not PCSS lights, whose blocker search reads the atlas through a depth
+/// binding (frame bindings 8 and 9) its frame bind group lacks; a light of size 0 is
+/// packed as `map` and drawn.
+pub fn unsupported(packet: &FramePacket) -> Option<String> {
     let pcss = crate::codes::ShadowTechnique::Pcss.gpu_code();
-    if packet.lights.iter().any(|l| l.info[1] == pcss) {
-        return Some("pcss shadows".into());
-    }
-    // Every step but transparency's.
-    let drawn = |s: &Step| !matches!(s, Step::Transparency { .. });
-    plan.steps
+    packet
+        .lights
         .iter()
-        .find(|s| !drawn(s))
-        .map(|s| StepName(s, packet).to_string())
+        .any(|l| l.info[1] == pcss)
+        .then(|| "pcss shadows".into())
 }
 
 /// What every pass of a frame binds.
@@ -361,6 +358,26 @@ pub fn record(
                     false,
                 );
             }
+            Step::Transparency {
+                view,
+                lights,
+                peel_layers,
+            } => passes::transparency::record(
+                encoder,
+                &mut pipeline_of,
+                b,
+                &passes::transparency::Transparent {
+                    draws: packet.transparent_of(view),
+                    lights,
+                    view,
+                    view_front: packet.views[view as usize].front_face,
+                    in_mirror: in_mirror(view),
+                    samples,
+                },
+                &hdr_of(view),
+                peel_layers,
+                &label,
+            ),
             Step::Encode {
                 lights: Some(lights),
             } => passes::deferred::encode(
@@ -416,7 +433,6 @@ pub fn record(
                 },
                 f.encoded.size(),
             ),
-            _ => unreachable!("unsupported() refused {label}"),
         }
     }
 }

@@ -190,6 +190,8 @@ pub struct Frame {
     pub gbuffer_targets_set: wgpu::BindGroup,
     /// Set 2 of a mirror's composite: the reflection target, stand-ins for the rest.
     pub reflection_targets_set: wgpu::BindGroup,
+    /// Set 2 of T4's peel store: the peel layer, stand-ins for the rest.
+    pub peel_targets_set: wgpu::BindGroup,
     pub draw_set: wgpu::BindGroup,
     pub draw_stride: u32,
     pub view_stride: u32,
@@ -200,6 +202,10 @@ pub struct Frame {
     pub gbuffer: Option<[wgpu::Texture; 2]>,
     /// L1: what a mirror's reflected view draws, before the mirror adds ks times it.
     pub reflection: Option<wgpu::Texture>,
+    /// T4 `exact`: the depth of the layer being peeled.
+    pub peel: Option<wgpu::Texture>,
+    /// T4 `sort = "triangles"`: the frame's sorted index list (`SortedTriangles::indices`).
+    pub sorted_indices: wgpu::Buffer,
     /// The shadow atlas (a 1x1 layer the shaders never read when the frame has no map).
     pub atlas: wgpu::Texture,
     /// Where the encoded image is copied, rows padded to 256 bytes.
@@ -367,8 +373,11 @@ impl Frame {
         let shadow_frame_set = frame_set("frame set of the shadow-map steps", &no_atlas_view);
         let frame_set = frame_set("frame set", &atlas_view);
         // Sets drawn while the reflection target is an attachment hold its stand-in.
-        let targets_set = |label, hdr: &wgpu::Texture, [a, b]: [&wgpu::Texture; 2], r| {
-            let views = [hdr, a, b, r].map(|t: &wgpu::Texture| t.create_view(&Default::default()));
+        // Set 2 by binding (hdr, G-buffer a, b, reflection, peel layer): a set drawn while
+        // one of them is an attachment holds its stand-in instead.
+        let targets_set = |label, [hdr, a, b, r]: [&wgpu::Texture; 4], peel| {
+            let views =
+                [hdr, a, b, r, peel].map(|t: &wgpu::Texture| t.create_view(&Default::default()));
             device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some(label),
                 layout: match samples {
@@ -417,29 +426,55 @@ impl Frame {
                 samples,
             )
         });
+        // T4 `exact`: one layer's depth (1 sample: peeling frames have 1), and its stand-in.
+        let peel = plan.needs_peel_layer().then(|| {
+            texture(
+                device,
+                "peel layer",
+                (w, h, 1),
+                formats::PEEL,
+                T::RENDER_ATTACHMENT | T::TEXTURE_BINDING,
+            )
+        });
+        let no_peel = texture(
+            device,
+            "no peel layer",
+            (1, 1, 1),
+            formats::PEEL,
+            T::TEXTURE_BINDING,
+        );
+        let [ga, gb] = gbuffer_or_none;
+        let [na, nb] = no_gbuffer;
         let scene_targets_set = targets_set(
             "target set of the scene steps",
-            &no_hdr,
-            no_gbuffer,
-            &no_hdr,
+            [&no_hdr, na, nb, &no_hdr],
+            &no_peel,
         );
         let gbuffer_targets_set = targets_set(
             "target set of the deferred steps",
-            &no_hdr,
-            gbuffer_or_none,
-            &no_hdr,
+            [&no_hdr, ga, gb, &no_hdr],
+            &no_peel,
         );
         let reflection_targets_set = targets_set(
             "target set of the mirror composites",
-            &no_hdr,
-            no_gbuffer,
-            reflection.as_ref().unwrap_or(&no_hdr),
+            [&no_hdr, na, nb, reflection.as_ref().unwrap_or(&no_hdr)],
+            &no_peel,
+        );
+        let peel_targets_set = targets_set(
+            "target set of the peel steps",
+            [&no_hdr, na, nb, &no_hdr],
+            peel.as_ref().unwrap_or(&no_peel),
         );
         let targets_set = targets_set(
             "target set",
-            hdr.as_ref().unwrap_or(&no_hdr),
-            gbuffer_or_none,
-            &no_hdr,
+            [hdr.as_ref().unwrap_or(&no_hdr), ga, gb, &no_hdr],
+            &no_peel,
+        );
+        let sorted_indices = buffer(
+            device,
+            "sorted indices",
+            bytemuck::cast_slice(&packet.sorted.indices),
+            U::INDEX,
         );
         fn range(b: &wgpu::Buffer, size: usize) -> wgpu::BindingResource<'_> {
             wgpu::BindingResource::Buffer(wgpu::BufferBinding {
@@ -485,6 +520,7 @@ impl Frame {
             scene_targets_set,
             gbuffer_targets_set,
             reflection_targets_set,
+            peel_targets_set,
             draw_set,
             draw_stride,
             view_stride,
@@ -493,6 +529,8 @@ impl Frame {
             hdr,
             gbuffer,
             reflection,
+            peel,
+            sorted_indices,
             atlas,
             readback,
             padded_row,

@@ -1,10 +1,10 @@
 //! The five bind group layouts of shaders-glsl/include/scene.glsl, as the ash backend's
 //! descriptor sets (src/render/layout.rs): 0 the scene, 1 the frame, 2 the targets (the
-//! HDR target, the G-buffer and the reflection target, bindings 0-3; one layout per sample
-//! count, so two pipeline layouts), 3 the draw's
-//! records at dynamic offsets, 4 the kd texture; the pipeline layout over them with the
-//! `Push` block as immediates, the shadow samplers, and what a frame without a shadow map
-//! or a texture binds in their place.
+//! HDR target, the G-buffer, the reflection target and the peel layer, bindings 0-4; one
+//! layout per sample count, so two pipeline layouts), 3 the draw's records at dynamic
+//! offsets, 4 the kd texture; the pipeline layout over them with the `Push` block as
+//! immediates, the shadow samplers, and what a frame without a shadow map or a texture
+//! binds in their place.
 
 use crate::plan::{GpuDraw, GpuView, VolumePush};
 use wgpu::{BindGroupLayoutEntry as Entry, BindingType, ShaderStages};
@@ -62,10 +62,10 @@ fn texture(sample_type: wgpu::TextureSampleType, dim: wgpu::TextureViewDimension
     }
 }
 
-/// Set 2 (render/layout.rs `TARGET_BINDINGS`, so far 0-3): the HDR target (`multisampled`
-/// at 4 samples), the two G-buffer images (1 sample: deferred frames have 1) and the
-/// reflection target (L1, as the HDR target).
-fn target_entries(multisampled: bool) -> [Entry; 4] {
+/// Set 2 (render/layout.rs `TARGET_BINDINGS`, so far 0-4): the HDR target (`multisampled`
+/// at 4 samples), the two G-buffer images (1 sample: deferred frames have 1), the
+/// reflection target (L1, as the HDR target) and the peel layer (T4, 1 sample).
+fn target_entries(multisampled: bool) -> [Entry; 5] {
     let gbuffer = |binding| {
         entry(
             binding,
@@ -75,7 +75,7 @@ fn target_entries(multisampled: bool) -> [Entry; 4] {
             ),
         )
     };
-    let hdr = |binding| {
+    let float = |binding, multisampled| {
         entry(
             binding,
             BindingType::Texture {
@@ -85,7 +85,13 @@ fn target_entries(multisampled: bool) -> [Entry; 4] {
             },
         )
     };
-    [hdr(0), gbuffer(1), gbuffer(2), hdr(3)]
+    [
+        float(0, multisampled),
+        gbuffer(1),
+        gbuffer(2),
+        float(3, multisampled),
+        float(4, false),
+    ]
 }
 
 /// D2's depth comparison (as `SamplerDesc::shadow_compare`): 1 where the reference depth is

@@ -9,12 +9,14 @@ use crate::config::{
     PLANAR_LIFT_DEPTH_BIAS_CONSTANT, PLANAR_LIFT_DEPTH_BIAS_SLOPE, SHADOW_MAP_DEPTH_BIAS_CONSTANT,
     SHADOW_MAP_DEPTH_BIAS_SLOPE,
 };
+use crate::scene::Transparency;
 use std::collections::HashMap;
 
 /// The ash backend's formats (src/vk/image.rs `formats`) in wgpu's names.
 pub mod formats {
     pub const HDR: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
     pub const GBUFFER: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
+    pub const PEEL: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
     pub const ENCODED: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Uint;
     /// A one-pass frame's depth: no stencil.
     pub const SCENE_DEPTH: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -67,6 +69,16 @@ pub enum Pass {
     /// composite_mirror.frag: ks times the reflection added where the bit is set, which
     /// it clears.
     MirrorComposite,
+    /// transparent.frag: T2 or T3 blended over the HDR target with the draw's constant,
+    /// depth LESS against the opaque scene (`peeled`: EQUAL to the layer's), no writes.
+    Transparent {
+        equation: Transparency,
+        peeled: bool,
+    },
+    /// peel_depth.frag: T4 `exact` step 1, the layer's farthest depth (MAX blend).
+    PeelDepth,
+    /// peel_store.frag: T4 step 2, the peel layer's depth written as the scene's.
+    PeelStore,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -107,6 +119,32 @@ pub struct Pipelines {
 /// Scene meshes: vec3 position, vec3 normal, 24 bytes a vertex (as `VertexInput::PositionNormal`).
 const POSITION_NORMAL: [wgpu::VertexAttribute; 2] =
     wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+
+/// A colour target blended `src * src_factor op dst * dst_factor`, its alpha kept (as
+/// every blended target of the ash backend, src/vk/pipeline.rs).
+fn blended(
+    format: wgpu::TextureFormat,
+    src_factor: wgpu::BlendFactor,
+    dst_factor: wgpu::BlendFactor,
+    operation: wgpu::BlendOperation,
+) -> wgpu::ColorTargetState {
+    wgpu::ColorTargetState {
+        format,
+        blend: Some(wgpu::BlendState {
+            color: wgpu::BlendComponent {
+                src_factor,
+                dst_factor,
+                operation,
+            },
+            alpha: wgpu::BlendComponent {
+                src_factor: wgpu::BlendFactor::Zero,
+                dst_factor: wgpu::BlendFactor::One,
+                operation: wgpu::BlendOperation::Add,
+            },
+        }),
+        write_mask: wgpu::ColorWrites::ALL,
+    }
+}
 
 /// D3's volume vertices: vec4, w = 1 on the caster, 0 extruded (`VertexInput::Homogeneous`).
 const HOMOGENEOUS: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![0 => Float32x4];
@@ -192,6 +230,15 @@ impl Pipelines {
             Pass::Darken => (shaders::FULLSCREEN_VERT, Some(shaders::DARKEN_FRAG)),
             Pass::MirrorMark | Pass::MirrorRestoreDepth => (shaders::SCENE_VERT, None),
             Pass::MirrorResetDepth => (shaders::FULLSCREEN_VERT, None),
+            Pass::Transparent { .. } => (
+                shaders::SCENE_VERT,
+                Some(pick(
+                    shaders::TRANSPARENT_FRAG,
+                    shaders::TRANSPARENT_TRIANGLES_FRAG,
+                )),
+            ),
+            Pass::PeelDepth => (shaders::SCENE_VERT, Some(shaders::PEEL_DEPTH_FRAG)),
+            Pass::PeelStore => (shaders::FULLSCREEN_VERT, Some(shaders::PEEL_STORE_FRAG)),
             Pass::MirrorComposite => (
                 shaders::FULLSCREEN_VERT,
                 Some(match key.samples {
@@ -301,6 +348,39 @@ impl Pipelines {
                 Some(additive_hdr),
                 Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Always)),
             ),
+            // T2: I' (1 - C) + I'' C; T3: I' + I'' C, C the draw's blend constant.
+            Pass::Transparent { equation, peeled } => (
+                Some(blended(
+                    formats::HDR,
+                    match equation {
+                        Transparency::Interpolated => wgpu::BlendFactor::OneMinusConstant,
+                        Transparency::Filtered => wgpu::BlendFactor::One,
+                    },
+                    wgpu::BlendFactor::Constant,
+                    wgpu::BlendOperation::Add,
+                )),
+                Some((
+                    formats::DEPTH_STENCIL,
+                    false,
+                    match peeled {
+                        true => wgpu::CompareFunction::Equal,
+                        false => wgpu::CompareFunction::Less,
+                    },
+                )),
+            ),
+            Pass::PeelDepth => (
+                Some(blended(
+                    formats::PEEL,
+                    wgpu::BlendFactor::One,
+                    wgpu::BlendFactor::One,
+                    wgpu::BlendOperation::Max,
+                )),
+                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Less)),
+            ),
+            Pass::PeelStore => (
+                None,
+                Some((formats::DEPTH_STENCIL, true, wgpu::CompareFunction::Always)),
+            ),
         };
         // D2: slope-scaled bias. wgpu takes the constant factor as an integer: 1.5 is
         // rounded to 2 (a bias of 2 instead of 1.5 depth steps; the slope term is exact).
@@ -341,7 +421,8 @@ impl Pipelines {
                 Some(formats::GBUFFER.into()),
                 Some(formats::GBUFFER.into()),
             ],
-            _ => vec![color],
+            // No attachment at all (peel_store.frag writes depth alone).
+            _ => color.into_iter().map(Some).collect(),
         };
         let label = format!("{key:?}");
         device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -360,6 +441,7 @@ impl Pipelines {
                     | Pass::Darken
                     | Pass::MirrorResetDepth
                     | Pass::MirrorComposite
+                    | Pass::PeelStore
                     | Pass::DeferredLighting { .. }
                     | Pass::DeferredEncode => &[],
                     Pass::Volume { .. } => &volume_buffers,

@@ -45,9 +45,15 @@ pub const DARKEN_FRAG: Module = wgpu_spirv!("darken.frag");
 /// L1: ks times the reflection; 4 samples: each sample its own.
 pub const COMPOSITE_MIRROR_FRAG: Module = wgpu_spirv!("composite_mirror.frag");
 pub const COMPOSITE_MIRROR_MS_FRAG: Module = wgpu_spirv!("composite_mirror.frag.MULTISAMPLE");
+/// T2-T4: a transparent surface's own lit value (TRIANGLES: flat and Gouraud per pixel).
+pub const TRANSPARENT_FRAG: Module = wgpu_spirv!("transparent.frag");
+pub const TRANSPARENT_TRIANGLES_FRAG: Module = wgpu_spirv!("transparent.frag.TRIANGLES");
+/// T4 `exact`: a layer's depth, and the layer's depth as the scene's.
+pub const PEEL_DEPTH_FRAG: Module = wgpu_spirv!("peel_depth.frag");
+pub const PEEL_STORE_FRAG: Module = wgpu_spirv!("peel_store.frag");
 
 /// Every module, for the CPU test that runs each through naga (tests/wgpu_naga.rs).
-pub const ALL: [Module; 19] = [
+pub const ALL: [Module; 23] = [
     SCENE_VERT,
     SHADOW_DEPTH_VERT,
     FULLSCREEN_VERT,
@@ -67,6 +73,10 @@ pub const ALL: [Module; 19] = [
     DARKEN_FRAG,
     COMPOSITE_MIRROR_FRAG,
     COMPOSITE_MIRROR_MS_FRAG,
+    TRANSPARENT_FRAG,
+    TRANSPARENT_TRIANGLES_FRAG,
+    PEEL_DEPTH_FRAG,
+    PEEL_STORE_FRAG,
 ];
 
 /// The module's SPIR-V as naga reads it, then validates it (what wgpu does when a module is

@@ -93,13 +93,14 @@ pub fn composite(
 ) {
     let f = b.frame;
     let depth = f.depth.create_view(&Default::default());
-    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-        label: Some(label),
-        color_attachments: &[color(hdr, None)],
-        depth_stencil_attachment: Some(depth_attachment(&depth, false, true)),
-        ..Default::default()
-    });
+    // A pass of its own, depth alone: its pipeline writes no colour.
     if restore_depth {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(label),
+            color_attachments: &[],
+            depth_stencil_attachment: Some(depth_attachment(&depth, false, true)),
+            ..Default::default()
+        });
         draw_mirror(
             &mut pass,
             pipeline_of,
@@ -109,6 +110,12 @@ pub fn composite(
             samples,
         );
     }
+    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[color(hdr, None)],
+        depth_stencil_attachment: Some(depth_attachment(&depth, false, true)),
+        ..Default::default()
+    });
     bind_frame(&mut pass, b, false);
     pass.set_bind_group(2, &f.reflection_targets_set, &[]);
     pass.set_bind_group(

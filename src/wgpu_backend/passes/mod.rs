@@ -4,6 +4,7 @@
 pub mod deferred;
 pub mod mirror;
 pub mod planar;
+pub mod transparency;
 pub mod volumes;
 
 use super::execute::{bind_frame, Bound};
