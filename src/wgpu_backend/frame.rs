@@ -63,6 +63,8 @@ struct TargetSize {
     read_stencil: bool,
     /// L1: a mirror's reflected view has a target of its own.
     reflection: bool,
+    /// T4 `exact`: the depth of the layer being peeled.
+    peel: bool,
 }
 
 impl TargetSize {
@@ -76,6 +78,7 @@ impl TargetSize {
             gbuffer: plan.needs_gbuffer(),
             read_stencil: plan.steps.iter().any(|s| matches!(s, Step::ReadStencil)),
             reflection: plan.needs_reflection(),
+            peel: plan.needs_peel_layer(),
         }
     }
 }
@@ -93,6 +96,8 @@ pub struct Frame {
     pub gbuffer_targets_set: wgpu::BindGroup,
     /// Set 2 of a mirror's composite: the reflection target, stand-ins for the rest.
     pub reflection_targets_set: wgpu::BindGroup,
+    /// Set 2 of T4's peel store: the peel layer, stand-ins for the rest.
+    pub peel_targets_set: wgpu::BindGroup,
     pub draw_set: wgpu::BindGroup,
     pub draw_stride: u32,
     pub view_stride: u32,
@@ -103,6 +108,10 @@ pub struct Frame {
     pub gbuffer: Option<[wgpu::Texture; 2]>,
     /// L1: what a mirror's reflected view draws, before the mirror adds ks times it.
     pub reflection: Option<wgpu::Texture>,
+    /// T4 `exact`: the depth of the layer being peeled.
+    pub peel: Option<wgpu::Texture>,
+    /// T4 `sort = "triangles"`: the frame's sorted index list (`SortedTriangles::indices`).
+    pub sorted_indices: wgpu::Buffer,
     /// The shadow atlas (a 1x1 layer the shaders never read when the frame has no map).
     pub atlas: wgpu::Texture,
     /// Where the encoded image is copied, rows padded to 256 bytes.
@@ -121,6 +130,8 @@ pub struct Frame {
     no_hdr: wgpu::Texture,
     /// What set 2 binds where the frame has no G-buffer.
     no_gbuffer: wgpu::Texture,
+    /// What set 2 binds where the frame peels no layer.
+    no_peel: wgpu::Texture,
     /// The shadow-map steps write the atlas, which no bind group of their pass may hold:
     /// they bind set 1 over a 1x1 stand-in.
     no_atlas: wgpu::Texture,
@@ -134,6 +145,7 @@ struct Targets {
     no_hdr: wgpu::Texture,
     gbuffer: Option<[wgpu::Texture; 2]>,
     reflection: Option<wgpu::Texture>,
+    peel: Option<wgpu::Texture>,
     readback: wgpu::Buffer,
     padded_row: u32,
     stencil_readback: Option<wgpu::Buffer>,
@@ -219,6 +231,16 @@ impl Targets {
                 samples,
             )
         });
+        // T4 `exact`: one layer's depth (1 sample: peeling frames have 1).
+        let peel = size.peel.then(|| {
+            texture(
+                device,
+                "peel layer",
+                (w, h, 1),
+                formats::PEEL,
+                T::RENDER_ATTACHMENT | T::TEXTURE_BINDING,
+            )
+        });
         let readback_buffer = |label, size| {
             device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some(label),
@@ -239,6 +261,7 @@ impl Targets {
             no_hdr,
             gbuffer,
             reflection,
+            peel,
             readback,
             padded_row,
             stencil_readback,
@@ -269,6 +292,7 @@ struct Sets {
     scene_targets_set: wgpu::BindGroup,
     gbuffer_targets_set: wgpu::BindGroup,
     reflection_targets_set: wgpu::BindGroup,
+    peel_targets_set: wgpu::BindGroup,
     draw_set: wgpu::BindGroup,
 }
 
@@ -281,6 +305,8 @@ struct SetImages<'a> {
     gbuffer: Option<&'a [wgpu::Texture; 2]>,
     no_gbuffer: &'a wgpu::Texture,
     reflection: Option<&'a wgpu::Texture>,
+    peel: Option<&'a wgpu::Texture>,
+    no_peel: &'a wgpu::Texture,
     samples: u32,
 }
 
@@ -294,6 +320,8 @@ impl Sets {
             gbuffer,
             no_gbuffer,
             reflection,
+            peel,
+            no_peel,
             samples,
         } = i;
         let array = wgpu::TextureViewDescriptor {
@@ -318,9 +346,11 @@ impl Sets {
                 ],
             })
         };
-        // Sets drawn while the reflection target is an attachment hold its stand-in.
-        let targets_set = |label, hdr: &wgpu::Texture, [a, b]: [&wgpu::Texture; 2], r| {
-            let views = [hdr, a, b, r].map(|t: &wgpu::Texture| t.create_view(&Default::default()));
+        // Set 2 by binding (hdr, G-buffer a, b, reflection, peel layer): a set drawn while
+        // one of them is an attachment holds its stand-in instead.
+        let targets_set = |label, hdr: &wgpu::Texture, [a, b]: [&wgpu::Texture; 2], r, peel| {
+            let views =
+                [hdr, a, b, r, peel].map(|t: &wgpu::Texture| t.create_view(&Default::default()));
             device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some(label),
                 layout: match samples {
@@ -346,24 +376,40 @@ impl Sets {
         Sets {
             frame_set: frame_set("frame set", &atlas_view),
             shadow_frame_set: frame_set("frame set of the shadow-map steps", &no_atlas_view),
-            targets_set: targets_set("target set", hdr.unwrap_or(no_hdr), gbuffer, no_hdr),
+            targets_set: targets_set(
+                "target set",
+                hdr.unwrap_or(no_hdr),
+                gbuffer,
+                no_hdr,
+                no_peel,
+            ),
             scene_targets_set: targets_set(
                 "target set of the scene steps",
                 no_hdr,
                 no_gbuffer,
                 no_hdr,
+                no_peel,
             ),
             gbuffer_targets_set: targets_set(
                 "target set of the deferred steps",
                 no_hdr,
                 gbuffer,
                 no_hdr,
+                no_peel,
             ),
             reflection_targets_set: targets_set(
                 "target set of the mirror composites",
                 no_hdr,
                 no_gbuffer,
                 reflection.unwrap_or(no_hdr),
+                no_peel,
+            ),
+            peel_targets_set: targets_set(
+                "target set of the peel steps",
+                no_hdr,
+                no_gbuffer,
+                no_hdr,
+                peel.unwrap_or(no_peel),
             ),
             draw_set: device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("draw set"),
@@ -409,6 +455,13 @@ impl Frame {
             formats::GBUFFER,
             wgpu::TextureUsages::TEXTURE_BINDING,
         );
+        let no_peel = texture(
+            device,
+            "no peel layer",
+            (1, 1, 1),
+            formats::PEEL,
+            wgpu::TextureUsages::TEXTURE_BINDING,
+        );
         let sets = Sets::new(
             device,
             layouts,
@@ -421,6 +474,8 @@ impl Frame {
                 gbuffer: t.gbuffer.as_ref(),
                 no_gbuffer: &no_gbuffer,
                 reflection: t.reflection.as_ref(),
+                peel: t.peel.as_ref(),
+                no_peel: &no_peel,
                 samples: size.samples,
             },
         );
@@ -431,6 +486,7 @@ impl Frame {
             scene_targets_set: sets.scene_targets_set,
             gbuffer_targets_set: sets.gbuffer_targets_set,
             reflection_targets_set: sets.reflection_targets_set,
+            peel_targets_set: sets.peel_targets_set,
             draw_set: sets.draw_set,
             draw_stride,
             view_stride,
@@ -439,6 +495,8 @@ impl Frame {
             hdr: t.hdr,
             gbuffer: t.gbuffer,
             reflection: t.reflection,
+            peel: t.peel,
+            sorted_indices: buffers.sorted_indices.clone(),
             atlas,
             readback: t.readback,
             padded_row: t.padded_row,
@@ -449,6 +507,7 @@ impl Frame {
             buffers,
             no_hdr: t.no_hdr,
             no_gbuffer,
+            no_peel,
             no_atlas,
         }
     }
@@ -468,6 +527,7 @@ impl Frame {
         if !self.buffers.fits(&data) {
             self.buffers = Buffers::new(device, &data);
             self.volume_indices = self.buffers.volume_indices.clone();
+            self.sorted_indices = self.buffers.sorted_indices.clone();
             made = true;
         }
         self.buffers.write(queue, &data);
@@ -476,6 +536,7 @@ impl Frame {
             let t = Targets::new(device, size);
             (self.encoded, self.depth, self.hdr) = (t.encoded, t.depth, t.hdr);
             (self.no_hdr, self.gbuffer, self.reflection) = (t.no_hdr, t.gbuffer, t.reflection);
+            self.peel = t.peel;
             (self.readback, self.padded_row) = (t.readback, t.padded_row);
             (self.stencil_readback, self.stencil_row) = (t.stencil_readback, t.stencil_row);
             self.size = size;
@@ -502,6 +563,8 @@ impl Frame {
                     gbuffer: self.gbuffer.as_ref(),
                     no_gbuffer: &self.no_gbuffer,
                     reflection: self.reflection.as_ref(),
+                    peel: self.peel.as_ref(),
+                    no_peel: &self.no_peel,
                     samples: self.size.samples,
                 },
             );
@@ -511,6 +574,7 @@ impl Frame {
             self.scene_targets_set = sets.scene_targets_set;
             self.gbuffer_targets_set = sets.gbuffer_targets_set;
             self.reflection_targets_set = sets.reflection_targets_set;
+            self.peel_targets_set = sets.peel_targets_set;
             self.draw_set = sets.draw_set;
         }
         made

@@ -18,14 +18,16 @@ pub struct Buffers {
     pub draws: wgpu::Buffer,
     pub views: wgpu::Buffer,
     pub volume_indices: wgpu::Buffer,
+    /// T4 `sort = "triangles"`: the sorted draws' index list (`SortedTriangles::indices`).
+    pub sorted_indices: wgpu::Buffer,
 }
 
 /// A frame's data, as bytes per buffer of [`Buffers`] (in its order).
 pub struct Data {
-    bytes: [Vec<u8>; 8],
+    bytes: [Vec<u8>; 9],
 }
 
-const BUFFERS: [(&str, wgpu::BufferUsages); 8] = {
+const BUFFERS: [(&str, wgpu::BufferUsages); 9] = {
     use wgpu::BufferUsages as U;
     [
         ("frame block", U::UNIFORM),
@@ -36,6 +38,7 @@ const BUFFERS: [(&str, wgpu::BufferUsages); 8] = {
         ("draw records", U::UNIFORM),
         ("view records", U::UNIFORM),
         ("volume indices", U::INDEX),
+        ("sorted indices", U::INDEX),
     ]
 };
 
@@ -76,6 +79,7 @@ impl Data {
                 records(&packet.draw_records, draw_stride),
                 records(&views, view_stride),
                 bytemuck::cast_slice(&packet.volume_indices).to_vec(),
+                bytemuck::cast_slice(&packet.sorted.indices).to_vec(),
             ],
         }
     }
@@ -91,7 +95,7 @@ impl Data {
 
 impl Buffers {
     pub fn new(device: &wgpu::Device, data: &Data) -> Buffers {
-        let [frame_block, lights, objects, layers, sorted, draws, views, volume_indices] =
+        let [frame_block, lights, objects, layers, sorted, draws, views, volume_indices, sorted_indices] =
             std::array::from_fn(|i| {
                 let (label, usage) = BUFFERS[i];
                 device.create_buffer(&wgpu::BufferDescriptor {
@@ -110,10 +114,11 @@ impl Buffers {
             draws,
             views,
             volume_indices,
+            sorted_indices,
         }
     }
 
-    fn all(&self) -> [&wgpu::Buffer; 8] {
+    fn all(&self) -> [&wgpu::Buffer; 9] {
         [
             &self.frame_block,
             &self.lights,
@@ -123,6 +128,7 @@ impl Buffers {
             &self.draws,
             &self.views,
             &self.volume_indices,
+            &self.sorted_indices,
         ]
     }
 

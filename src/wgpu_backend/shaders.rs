@@ -112,9 +112,16 @@ pub const DARKEN_FRAG: Module = wgpu_spirv!("darken.frag");
 /// L1: ks times the reflection; 4 samples: each sample its own.
 pub const COMPOSITE_MIRROR_FRAG: Module = wgpu_spirv!("composite_mirror.frag");
 pub const COMPOSITE_MIRROR_MS_FRAG: Module = wgpu_spirv!("composite_mirror.frag.MULTISAMPLE");
+/// T2-T4: a transparent surface's own lit value (TRIANGLES: flat and Gouraud per pixel).
+pub const TRANSPARENT_FRAG: Module = wgpu_spirv!("transparent.frag");
+pub const TRANSPARENT_TRIANGLES_FRAG: Module = wgpu_spirv!("transparent.frag.TRIANGLES");
+/// T4 `exact`: a layer's depth, and the layer's depth as the scene's.
+pub const PEEL_DEPTH_FRAG: Module = wgpu_spirv!("peel_depth.frag");
+pub const PEEL_STORE_FRAG: Module = wgpu_spirv!("peel_store.frag");
 
-/// The modules shared by both sets.
-pub const FULL_SCREEN: [Module; 8] = [
+/// The modules shared by both sets: the full-screen steps', and the transparent steps'
+/// fragment stages, which read the draw's record at its dynamic offset in both.
+pub const FULL_SCREEN: [Module; 12] = [
     FULLSCREEN_VERT,
     ENCODE_FRAG,
     ENCODE_MS_FRAG,
@@ -123,6 +130,10 @@ pub const FULL_SCREEN: [Module; 8] = [
     DARKEN_FRAG,
     COMPOSITE_MIRROR_FRAG,
     COMPOSITE_MIRROR_MS_FRAG,
+    TRANSPARENT_FRAG,
+    TRANSPARENT_TRIANGLES_FRAG,
+    PEEL_DEPTH_FRAG,
+    PEEL_STORE_FRAG,
 ];
 
 /// Every module of both sets, for the CPU test that runs each through naga
