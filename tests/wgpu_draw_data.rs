@@ -176,11 +176,10 @@ fn built_scenes() -> Vec<(String, Scene)> {
     out
 }
 
-/// The shipped scenes, but those with a D3 light: with the validation messages collected
-/// (they were not before tests/common/wgpu_log.rs), the wgpu backend's stencil-volume
-/// passes (passes/volumes.rs, not this test's) raise VUID-vkCmdDraw(Indexed)-
-/// commandBuffer-02701 (line width) on the 1.3.239 layer, in both ways of drawing; until
-/// that is settled they are left out here, by name, and printed.
+/// The shipped scenes, but bench/many_objects.toml: drawn at dynamic offsets, its 4,096
+/// draws take lavapipe's JIT past 10 GB (LLVM: "Unable to allocate section memory") while
+/// the instanced draws and the ash backend's (which binds the same set per draw) take
+/// 0.2 GB; tests/wgpu_equivalence.rs compares it drawn instanced.
 fn shipped_scenes() -> Vec<(String, Scene)> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
     let mut out = vec![];
@@ -188,9 +187,9 @@ fn shipped_scenes() -> Vec<(String, Scene)> {
         let mut s = senka::scene::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         s.render.refraction = false;
         let name = path.strip_prefix(&root).unwrap().display().to_string();
-        match s.lights.iter().any(|l| l.shadow == ShadowTechnique::Volume) {
-            true => println!("{name}: left out (stencil volumes: VUID-...-02701)"),
-            false => out.push((name, small(s))),
+        match name.as_str() {
+            "bench/many_objects.toml" => println!("{name}: left out (memory at dynamic offsets)"),
+            _ => out.push((name, small(s))),
         }
     }
     out
@@ -238,9 +237,9 @@ fn instanced_images_equal_dynamic_offset_and_ash_images() {
         "compared {} scenes ({shipped} shipped), skipped {skipped:?}",
         compared.len()
     );
-    // What the backend draws today: shadow_maps.toml, spot.toml and mcguire/glossy.toml
-    // of the shipped scenes, and the 4 built ones.
-    assert!(shipped >= 2, "shipped scenes compared: {compared:?}");
+    // What the backend draws today: every shipped scene but pcss.toml (and the one left
+    // out above), and the 4 built ones.
+    assert!(shipped >= 18, "shipped scenes compared: {compared:?}");
     assert!(compared.len() >= shipped + 4, "compared: {compared:?}");
 }
 

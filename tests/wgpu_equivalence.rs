@@ -364,13 +364,6 @@ fn wgpu_images_equal_ash_images() {
         let mut s = senka::scene::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         s.render.refraction = false;
         let name = path.strip_prefix(&root).unwrap().display().to_string();
-        // Known open problem, listed as skipped: with its 4,096 objects the wgpu render runs
-        // for minutes and grew past 24 GB here (killed by the OOM killer), ash's does not.
-        if name == "bench/many_objects.toml" {
-            println!("{name}: skipped (the wgpu render of 4,096 objects exhausts memory)");
-            tally.skipped.push(name);
-            continue;
-        }
         compare(&mut wgpu, &mut tally, &name, &small(s));
     }
     let shipped = tally.compared.len();
@@ -383,15 +376,15 @@ fn wgpu_images_equal_ash_images() {
         tally.skipped.len(),
         tally.skipped
     );
-    // What the backend draws today: 18 of the shipped scenes (all but pcss.toml and
-    // bench/many_objects.toml), and the 61 built ones.
+    // What the backend draws today: 19 of the shipped scenes (all but pcss.toml), and the
+    // 61 built ones.
     assert!(
-        shipped >= 18,
+        shipped >= 19,
         "shipped scenes compared: {:?}",
         tally.compared
     );
     assert!(
-        tally.compared.len() >= 18 + 61,
+        tally.compared.len() >= 19 + 61,
         "compared: {:?}",
         tally.compared
     );
