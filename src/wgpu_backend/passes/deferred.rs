@@ -6,9 +6,10 @@
 //! light's scissor); the fused encode step adds them to the HDR target's value and encodes
 //! into the image cleared to the background's code.
 
-use super::super::execute::{bind_frame, color, depth_attachment, Bound};
+use super::super::execute::{bind_frame, color, Bound};
 use super::super::pipelines::{Key, Pass};
 use super::super::stencil;
+use super::over_depth_stencil;
 use crate::plan::{LightSet, Push};
 
 /// One full-screen draw of `key`'s pipeline with set 2 `targets` and `lights` pushed.
@@ -56,13 +57,7 @@ pub fn lighting(
     label: &str,
 ) {
     let f = b.frame;
-    let depth = f.depth.create_view(&Default::default());
-    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-        label: Some(label),
-        color_attachments: &[color(t.hdr, None)],
-        depth_stencil_attachment: Some(depth_attachment(&depth, false, true)),
-        ..Default::default()
-    });
+    let mut pass = over_depth_stencil(encoder, f, &[color(t.hdr, None)], label);
     if let Some([x, y, w, h]) = t.scissor {
         pass.set_scissor_rect(x, y, w, h);
     }
@@ -98,13 +93,12 @@ pub fn encode(
 ) {
     let f = b.frame;
     let target = f.encoded.create_view(&Default::default());
-    let depth = f.depth.create_view(&Default::default());
-    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-        label: Some(label),
-        color_attachments: &[color(&target, Some(background_code.map(f64::from)))],
-        depth_stencil_attachment: Some(depth_attachment(&depth, false, true)),
-        ..Default::default()
-    });
+    let mut pass = over_depth_stencil(
+        encoder,
+        f,
+        &[color(&target, Some(background_code.map(f64::from)))],
+        label,
+    );
     let pipeline = pipeline_of(Key::fixed(Pass::DeferredEncode, 1));
     full_screen(&mut pass, b, &pipeline, &f.targets_set, view, lights);
 }

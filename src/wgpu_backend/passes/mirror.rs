@@ -9,6 +9,7 @@
 use super::super::execute::{bind_frame, color, depth_attachment, draw_objects, scene_key, Bound};
 use super::super::pipelines::{Key, Pass};
 use super::super::stencil;
+use super::over_depth_stencil;
 use crate::plan::{Draw, FrontFace, Push, CAMERA_VIEW};
 
 /// The mirror drawn from the camera with `pass`'s pipeline (drawn `in_mirror` or not),
@@ -51,13 +52,7 @@ pub fn mark(
     label: &str,
 ) {
     let f = b.frame;
-    let depth = f.depth.create_view(&Default::default());
-    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-        label: Some(label),
-        color_attachments: &[],
-        depth_stencil_attachment: Some(depth_attachment(&depth, false, true)),
-        ..Default::default()
-    });
+    let mut pass = over_depth_stencil(encoder, f, &[], label);
     draw_mirror(
         &mut pass,
         pipeline_of,

@@ -7,7 +7,8 @@ pub mod planar;
 pub mod transparency;
 pub mod volumes;
 
-use super::execute::{bind_frame, Bound};
+use super::execute::{bind_frame, depth_attachment, Bound};
+use super::frame::Frame;
 use super::pipelines::{Key, Pass};
 use crate::plan::Push;
 
@@ -26,4 +27,22 @@ pub fn clear_counts(
     pass.set_pipeline(&pipeline_of(Key::fixed(Pass::StencilClear, samples)));
     pass.set_immediates(0, bytemuck::bytes_of(&Push::default()));
     pass.draw(0..3, 0..1);
+}
+
+/// A pass over the frame's depth-stencil target as the steps before it left it (depth and
+/// stencil loaded and kept: the stencil steps and those drawn where its bits say), with
+/// `colors` as its colour targets.
+pub fn over_depth_stencil<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    f: &Frame,
+    colors: &[Option<wgpu::RenderPassColorAttachment>],
+    label: &str,
+) -> wgpu::RenderPass<'e> {
+    let depth = f.depth.create_view(&Default::default());
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: colors,
+        depth_stencil_attachment: Some(depth_attachment(&depth, false, true)),
+        ..Default::default()
+    })
 }

@@ -8,9 +8,10 @@
 //! bit cleared again. The light's stencilled lighting step follows (count 0 is lit), or in
 //! the `darken` style [`darken`] after every lighting step.
 
-use super::super::execute::{bind_frame, color, depth_attachment, draw_objects, scene_key, Bound};
+use super::super::execute::{bind_frame, color, draw_objects, scene_key, Bound};
 use super::super::pipelines::{Key, Pass};
 use super::super::stencil;
+use super::over_depth_stencil;
 use super::volumes::Target;
 use crate::plan::{Draw, PlanarLightDraws, Push};
 
@@ -39,13 +40,7 @@ pub fn record(
     t: &Target,
     label: &str,
 ) {
-    let depth = b.frame.depth.create_view(&Default::default());
-    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-        label: Some(label),
-        color_attachments: &[],
-        depth_stencil_attachment: Some(depth_attachment(&depth, false, true)),
-        ..Default::default()
-    });
+    let mut pass = over_depth_stencil(encoder, b.frame, &[], label);
     if t.clear_first {
         super::clear_counts(&mut pass, b, pipeline_of, t.view, t.samples);
     }
@@ -125,13 +120,7 @@ pub fn darken(
     label: &str,
 ) {
     let f = b.frame;
-    let depth = f.depth.create_view(&Default::default());
-    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-        label: Some(label),
-        color_attachments: &[color(hdr, None)],
-        depth_stencil_attachment: Some(depth_attachment(&depth, false, true)),
-        ..Default::default()
-    });
+    let mut pass = over_depth_stencil(encoder, f, &[color(hdr, None)], label);
     bind_frame(&mut pass, b, false);
     pass.set_bind_group(
         3,

@@ -6,8 +6,9 @@
 //! (depth-fail, or depth-pass where `auto` proved it exact), within the light's scissor.
 //! The light's own lighting step follows with the counts tested against 0.
 
-use super::super::execute::{bind_frame, depth_attachment, Bound};
+use super::super::execute::{bind_frame, Bound};
 use super::super::pipelines::{Key, Pass};
+use super::over_depth_stencil;
 use crate::plan::{FrontFace, Push, VolumeLightDraws, VolumePush};
 
 /// The step's volumes: one light's casters, and which of the frame's lights it is (the
@@ -37,13 +38,7 @@ pub fn record(
     label: &str,
 ) {
     let f = b.frame;
-    let depth = f.depth.create_view(&Default::default());
-    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-        label: Some(label),
-        color_attachments: &[],
-        depth_stencil_attachment: Some(depth_attachment(&depth, false, true)),
-        ..Default::default()
-    });
+    let mut pass = over_depth_stencil(encoder, f, &[], label);
     if let Some([x, y, w, h]) = t.scissor {
         pass.set_scissor_rect(x, y, w, h);
     }
