@@ -121,6 +121,22 @@ pub struct VolumePush {
     pub far_plane: [f32; 4],
 }
 
+impl VolumePush {
+    /// One light's volume step: light `gpu_light` of the frame's lights, its far vertices
+    /// on D3's bounded far plane when it has one (else at infinity).
+    pub fn new(gpu_light: u32, far_plane: Option<Vec4>) -> VolumePush {
+        VolumePush {
+            push: Push {
+                first_light: gpu_light,
+                light_count: 1,
+                ..Push::default()
+            },
+            bounded: far_plane.is_some() as u32,
+            far_plane: far_plane.unwrap_or_default().to_array(),
+        }
+    }
+}
+
 const _: () = assert!(std::mem::size_of::<VolumePush>() == 32);
 const _: () = assert!(std::mem::size_of::<GpuLight>() == 96);
 const _: () = assert!(std::mem::size_of::<GpuMaterial>() == 112);

@@ -9,7 +9,7 @@
 //! vertices go to the light's far plane where it has one (`geometry/volume/extrusion.rs`).
 
 use super::{begin_over_scene, clear_counts, DrawRecords};
-use crate::plan::{FrontFace, Push, VolumeLightDraws, VolumePush};
+use crate::plan::{FrontFace, VolumeLightDraws, VolumePush};
 use crate::render::pipelines::Fixed;
 use crate::vk::{Buffer, Cmd, Image};
 
@@ -51,18 +51,9 @@ pub fn record(
         &pipelines.volume_depth_fail
     };
     cmd.bind_pipeline(pipeline);
-    let far_plane = volumes.light.far_plane;
     cmd.push(
         pipeline,
-        &VolumePush {
-            push: Push {
-                first_light: volumes.gpu_light,
-                light_count: 1,
-                ..Push::default()
-            },
-            bounded: far_plane.is_some() as u32,
-            far_plane: far_plane.unwrap_or_default().to_array(),
-        },
+        &VolumePush::new(volumes.gpu_light, volumes.light.far_plane),
     );
     cmd.bind_vertex_buffer(volumes.vertices);
     cmd.bind_index_buffer(volumes.indices);

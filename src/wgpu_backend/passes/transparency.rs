@@ -121,6 +121,8 @@ fn draw(
     bind_frame(pass, b, false);
     pass.set_vertex_buffer(0, b.scene.vertices.slice(..));
     let mut bound_indices = None;
+    // Set only when it changes (execute.rs `draw_objects` says why).
+    let mut bound: Option<wgpu::RenderPipeline> = None;
     for d in t.draws {
         let sorted = d.sorted_first.is_some();
         if bound_indices != Some(sorted) {
@@ -138,7 +140,11 @@ fn draw(
             ..scene_key(p, draw, t.view_front, t.samples)
         };
         pass.set_stencil_reference(stencil::reference(p, t.in_mirror));
-        pass.set_pipeline(&pipeline_of(key));
+        let pipeline = pipeline_of(key);
+        if bound.as_ref() != Some(&pipeline) {
+            pass.set_pipeline(&pipeline);
+            bound = Some(pipeline);
+        }
         let push = Push {
             first_light: t.lights.map_or(0, |s| s.first),
             light_count: t.lights.map_or(0, |s| s.count),

@@ -9,7 +9,7 @@
 use super::super::execute::{bind_frame, Bound};
 use super::super::pipelines::{Key, Pass};
 use super::over_depth_stencil;
-use crate::plan::{FrontFace, Push, VolumeLightDraws, VolumePush};
+use crate::plan::{FrontFace, VolumeLightDraws, VolumePush};
 
 /// The step's volumes: one light's casters, and which of the frame's lights it is (the
 /// vertex shader extrudes away from it).
@@ -49,16 +49,7 @@ pub fn record(
     let vertices = b.volume_vertices.expect("the scene's volume vertices");
     pass.set_vertex_buffer(0, vertices.slice(..));
     pass.set_index_buffer(f.volume_indices.slice(..), wgpu::IndexFormat::Uint32);
-    let far_plane = volumes.light.far_plane;
-    let push = VolumePush {
-        push: Push {
-            first_light: volumes.gpu_light,
-            light_count: 1,
-            ..Push::default()
-        },
-        bounded: far_plane.is_some() as u32,
-        far_plane: far_plane.unwrap_or_default().to_array(),
-    };
+    let push = VolumePush::new(volumes.gpu_light, volumes.light.far_plane);
     let depth_pass = volumes.light.depth_pass;
     // Set only when it changes (draw_objects says why).
     let mut bound: Option<wgpu::RenderPipeline> = None;
