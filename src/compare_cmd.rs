@@ -2,6 +2,7 @@
 //! pixel, for users checking their own renders against senka's (or senka's against a
 //! reference of theirs).
 
+use crate::stdout::outln;
 use crate::{out_format, BadArgs, OutFormat};
 use anyhow::{bail, Result};
 use senka::output::{Output, Transfer};
@@ -47,8 +48,8 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     };
     let (aw, ah, a) = read(&args.a)?;
     let (bw, bh, b) = read(&args.b)?;
-    println!("{}: {aw}x{ah}", args.a.display());
-    println!("{}: {bw}x{bh}", args.b.display());
+    outln!("{}: {aw}x{ah}", args.a.display())?;
+    outln!("{}: {bw}x{bh}", args.b.display())?;
     if (aw, ah) != (bw, bh) {
         bail!(BadArgs(format!(
             "{} is {aw}x{ah} and {} is {bw}x{bh}: different sizes",
@@ -73,10 +74,10 @@ pub fn run(args: &CompareArgs) -> Result<()> {
         image.push(d.map(|v| v.saturating_mul(8)));
     }
     let total = a.len();
-    println!("max difference: {max} (8-bit codes, per channel)");
+    outln!("max difference: {max} (8-bit codes, per channel)")?;
     if let Some(i) = largest {
         let (x, y) = (i % aw as usize, i / aw as usize);
-        println!("largest at ({x}, {y}): {:?} and {:?}", a[i], b[i]);
+        outln!("largest at ({x}, {y}): {:?} and {:?}", a[i], b[i])?;
     }
     // Rounded down, so that 100% means every pixel.
     let share = if total == 0 {
@@ -84,14 +85,14 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     } else {
         (within as f64 / total as f64 * 1e5).floor() / 1e3
     };
-    println!(
+    outln!(
         "within tolerance {}: {within} of {total} pixels ({share:.3}%)",
         args.tol
-    );
+    )?;
     if let (Some(mut out), Some(path)) = (diff.take(), &args.diff) {
         out.write_png_marked(aw, ah, &image, Transfer::Linear)?;
         out.commit()?;
-        println!("difference image (|A - B| x 8): {}", path.display());
+        outln!("difference image (|A - B| x 8): {}", path.display())?;
     }
     if within < total {
         bail!(

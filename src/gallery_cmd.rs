@@ -2,6 +2,7 @@
 //! DIR/NAME.png with a progress bar, DIR/index.html as the contact sheet, and each figure's
 //! closed-form pixel checked (a figure that fails its check fails the command, exit 1).
 
+use crate::stdout::outln;
 use anyhow::{bail, Context as _, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use senka::gallery::{self, Entry};
@@ -68,6 +69,6 @@ pub fn run(args: &GalleryArgs) -> Result<()> {
             failed.join("; ")
         );
     }
-    println!("{}", args.out.join("index.html").display());
+    outln!("{}", args.out.join("index.html").display())?;
     Ok(())
 }

@@ -4,6 +4,7 @@ mod bench;
 mod compare_cmd;
 mod gallery_cmd;
 mod progress;
+mod stdout;
 #[cfg(feature = "window")]
 mod view;
 
@@ -16,6 +17,7 @@ use senka::scene::{Brdf, Encoding, Overrides, Scene, Shading, ShadowTechnique};
 use senka::vk::{Context, ContextOptions};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use stdout::outln;
 
 /// What `senka` with no command renders, and where to.
 const DEFAULT_SCENE: &str = "assets/scenes/default.toml";
@@ -311,37 +313,37 @@ pub(crate) fn default_scene() -> Result<PathBuf> {
 fn info(args: &InfoArgs) -> Result<()> {
     let ctx = args.device.context()?;
     let i = ctx.info();
-    println!("device:               {} ({})", i.name, i.kind);
+    outln!("device:               {} ({})", i.name, i.kind)?;
     if !i.driver_name.is_empty() {
-        println!("driver:               {}", i.driver_name);
+        outln!("driver:               {}", i.driver_name)?;
     }
-    println!("driver version:       {}", i.driver);
-    println!("Vulkan:               {}", i.api_version);
-    println!("depth-stencil format: {}", i.depth_stencil_format);
+    outln!("driver version:       {}", i.driver)?;
+    outln!("Vulkan:               {}", i.api_version)?;
+    outln!("depth-stencil format: {}", i.depth_stencil_format)?;
     {
         use senka::vk::formats;
-        println!(
+        outln!(
             "targets:              HDR {:?}, G-buffer {:?}, encoded {:?}, shadow maps {:?}",
             formats::HDR,
             formats::GBUFFER,
             formats::ENCODED,
             formats::SHADOW_DEPTH
-        );
+        )?;
     }
-    println!("features in use:      dynamicRendering, synchronization2, depthClamp, geometryShader (gl_PrimitiveID)");
-    println!("timestamp period:     {} ns", i.timestamp_period_ns);
-    println!(
+    outln!("features in use:      dynamicRendering, synchronization2, depthClamp, geometryShader (gl_PrimitiveID)")?;
+    outln!("timestamp period:     {} ns", i.timestamp_period_ns)?;
+    outln!(
         "validation:           {}",
         if i.validation {
             "on"
         } else {
             "off (SENKA_VALIDATION=1 turns it on)"
         }
-    );
+    )?;
     for (n, d) in i.devices.iter().enumerate() {
         let label = if n == 0 { "devices:" } else { "" };
         let used = if n == i.index { "  (in use)" } else { "" };
-        println!("{label:<22}{d}{used}");
+        outln!("{label:<22}{d}{used}")?;
     }
     Ok(())
 }
@@ -493,7 +495,7 @@ fn render(args: &RenderArgs) -> Result<()> {
     }
     image.commit()?;
     drop(progress);
-    println!("{}", args.out.display());
+    outln!("{}", args.out.display())?;
     Ok(())
 }
 

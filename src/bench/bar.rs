@@ -34,11 +34,12 @@ impl Bar {
     }
 
     /// Prints `line` above the bar (or plainly, without one).
-    pub fn println(&self, line: &str) {
+    pub fn println(&self, line: &str) -> anyhow::Result<()> {
         match &self.0 {
             Some(bar) => bar.println(line),
-            None => println!("{line}"),
+            None => crate::stdout::outln!("{line}")?,
         }
+        Ok(())
     }
 }
 

@@ -12,6 +12,7 @@ mod svg;
 mod sweep;
 mod timing;
 
+use crate::stdout::outln;
 use crate::{BadArgs, DeviceArg};
 use anyhow::{bail, Result};
 use report::{Machine, Ordered, SceneReport};
@@ -182,7 +183,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         // Checked as any scene file is, before it is written.
         senka::scene::parse(&text, path)?;
         write(Some(out), &text)?;
-        println!("{}", path.display());
+        outln!("{}", path.display())?;
         return Ok(());
     }
     let json = prepare(&args.json, "--json")?;
@@ -243,14 +244,14 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             "{:.2} {:.2} {:.2}",
             l[0], l[1], l[2]
         ))
-    ));
+    ))?;
     let mut reports = vec![];
     for (name, scene) in &named {
         bar.message(name.clone());
         let timed = timing::interleaved(&mut opened, scene, frames, &bar)?;
         let report = SceneReport::new(name.clone(), scene, frames, &timed, &devices);
         for line in report::table(&report) {
-            bar.println(&line);
+            bar.println(&line)?;
         }
         reports.push(report);
     }
@@ -275,7 +276,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         let points = sweep::points(*axis, &reports);
         let fits = sweep::fits(&points);
         for line in sweep::fit_lines(*axis, &fits) {
-            println!("{line}");
+            outln!("{line}")?;
         }
         write(csv, &sweep::csv(*axis, &reports, &fits))?;
         let series: Vec<_> = points

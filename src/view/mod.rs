@@ -291,7 +291,10 @@ impl App {
         };
         match controls::action(&name) {
             Some(Action::Quit) => el.exit(),
-            Some(Action::Help) => print!("{}", keys_help()),
+            // The window goes on whether or not anyone reads the help.
+            Some(Action::Help) => {
+                let _ = crate::stdout::outln!("{}", keys_help().trim_end());
+            }
             Some(a) => {
                 if let Some(r) = self.running.as_mut() {
                     r.controls.perform(a, &self.base);
