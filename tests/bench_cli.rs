@@ -1,7 +1,8 @@
 //! `senka bench` as docs/interface.md (sections 1.1 and 7.2) specifies it: the JSON's keys
 //! and values that must hold for any timing (min <= median <= max, each ratio the quotient
-//! of the medians it names, its interval around it), a backend that refuses a scene
-//! reported while the others are timed, the sweep's CSV, plot and fit, and bad arguments
+//! of the medians it names, its interval around it), every backend timed on a scene of
+//! every step kind (a backend that refuses a scene is reported while the others are
+//! timed: src/bench/timing.rs tests that), the sweep's CSV, plot and fit, and bad arguments
 //! and unwritable outputs refused before anything runs. Tiny images and two frames: the
 //! figures are not the point here, their consistency is.
 //!
@@ -93,8 +94,8 @@ segments = 16
 rings = 8
 "#;
 
-/// What the wgpu backend does not draw yet: a PCSS light and a mirror (either refuses).
-const REFUSED_SCENE: &str = r#"
+/// What the wgpu backend drew last: a PCSS light (its blocker search) and a mirror.
+const PCSS_MIRROR_SCENE: &str = r#"
 [render]
 width = 32
 height = 24
@@ -170,9 +171,9 @@ fn close(a: f64, b: f64) -> bool {
 fn json_has_the_schema_and_consistent_values() {
     let dir = scratch("json");
     let map = dir.join("map.toml");
-    let refused = dir.join("refused.toml");
+    let pcss_mirror = dir.join("pcss_mirror.toml");
     std::fs::write(&map, MAP_SCENE).unwrap();
-    std::fs::write(&refused, REFUSED_SCENE).unwrap();
+    std::fs::write(&pcss_mirror, PCSS_MIRROR_SCENE).unwrap();
     let json = dir.join("b.json");
     let backends = if cfg!(feature = "wgpu") {
         "ash,wgpu,wgpu-dynamic-offsets,reference"
@@ -184,7 +185,7 @@ fn json_has_the_schema_and_consistent_values() {
         "--scene",
         s(&map),
         "--scene",
-        s(&refused),
+        s(&pcss_mirror),
         "--frames",
         "2",
         "--backends",
@@ -218,7 +219,7 @@ fn json_has_the_schema_and_consistent_values() {
 
     let scenes = v["scenes"].as_array().unwrap();
     assert_eq!(scenes.len(), 2, "{v}");
-    for (scene, path, lights) in [(&scenes[0], &map, 1), (&scenes[1], &refused, 1)] {
+    for (scene, path, lights) in [(&scenes[0], &map, 1), (&scenes[1], &pcss_mirror, 1)] {
         assert_eq!(scene["scene"].as_str(), Some(s(path)));
         assert_eq!(scene["width"].as_u64(), Some(32));
         assert_eq!(scene["height"].as_u64(), Some(24));
@@ -232,9 +233,9 @@ fn json_has_the_schema_and_consistent_values() {
     // Triangles: the plane's 2 and the sphere's 16 x 2 x 7 (poles as triangles).
     assert_eq!(scenes[0]["triangles"].as_u64(), Some(2 + 16 * 2 * 7));
     assert_eq!(scenes[1]["triangles"].as_u64(), Some(2 + 12));
-    if cfg!(feature = "wgpu") {
-        let b = &scenes[0]["backends"];
-        let ratios = &scenes[0]["ratios"];
+    for scene in scenes.iter().filter(|_| cfg!(feature = "wgpu")) {
+        let b = &scene["backends"];
+        let ratios = &scene["ratios"];
         for w in WGPU {
             check_timed(&b[w], w, 2);
             let r = &ratios[format!("ash/{w}")];
@@ -258,20 +259,14 @@ fn json_has_the_schema_and_consistent_values() {
                 "{r}"
             );
         }
-        // What wgpu does not draw is reported, and ash still timed.
-        let b = &scenes[1]["backends"];
-        for w in WGPU {
-            let why = b[w]["unsupported"]
-                .as_str()
-                .unwrap_or_else(|| panic!("{b}"));
-            assert!(why.contains("does not draw"), "{why}");
-        }
-        assert_eq!(scenes[1]["ratios"].as_object().map(|r| r.len()), Some(0));
-        assert!(table.contains("unsupported: "), "{table}");
+        assert_eq!(ratios.as_object().map(|r| r.len()), Some(2), "{ratios}");
+    }
+    if cfg!(feature = "wgpu") {
+        assert!(!table.contains("unsupported: "), "{table}");
         assert!(table.contains("ash/wgpu-dynamic-offsets"), "{table}");
     }
     assert!(table.contains("wall ms: median [min, max]"), "{table}");
-    assert_eq!(entries(&dir), ["b.json", "map.toml", "refused.toml"]);
+    assert_eq!(entries(&dir), ["b.json", "map.toml", "pcss_mirror.toml"]);
 }
 
 #[test]

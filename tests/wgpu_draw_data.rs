@@ -58,8 +58,8 @@ fn small(mut s: Scene) -> Scene {
     s
 }
 
-/// A wgpu render, failing on any validation message; `None` when the backend lacks a step.
-fn render(wgpu: &mut WgpuRenderer, name: &str, scene: &Scene) -> Option<RenderOutput> {
+/// A wgpu render, failing on any validation message or refusal.
+fn render(wgpu: &mut WgpuRenderer, name: &str, scene: &Scene) -> RenderOutput {
     take_messages();
     let result = wgpu.render(scene, &RenderOptions::default());
     let messages = take_messages();
@@ -69,11 +69,7 @@ fn render(wgpu: &mut WgpuRenderer, name: &str, scene: &Scene) -> Option<RenderOu
         wgpu.draw_data(),
         messages.join("\n")
     );
-    match result {
-        Ok(out) => Some(out),
-        Err(e) if e.to_string().contains("the wgpu backend does not draw") => None,
-        Err(e) => panic!("{name} ({:?}): {e}", wgpu.draw_data()),
-    }
+    result.unwrap_or_else(|e| panic!("{name} ({:?}): {e}", wgpu.draw_data()))
 }
 
 /// How two images agree: pixels equal, pixels within 1/255, the largest difference.
@@ -176,10 +172,8 @@ fn built_scenes() -> Vec<(String, Scene)> {
     out
 }
 
-/// The shipped scenes, but bench/many_objects.toml: drawn at dynamic offsets, its 4,096
-/// draws take lavapipe's JIT past 10 GB (LLVM: "Unable to allocate section memory") while
-/// the instanced draws and the ash backend's (which binds the same set per draw) take
-/// 0.2 GB; tests/wgpu_equivalence.rs compares it drawn instanced.
+/// Every shipped scene, bench/many_objects.toml's 4,096 draws included (before the wgpu
+/// shaders were specialised, its draws at dynamic offsets took lavapipe's JIT past 10 GB).
 fn shipped_scenes() -> Vec<(String, Scene)> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
     let mut out = vec![];
@@ -187,10 +181,7 @@ fn shipped_scenes() -> Vec<(String, Scene)> {
         let mut s = senka::scene::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         s.render.refraction = false;
         let name = path.strip_prefix(&root).unwrap().display().to_string();
-        match name.as_str() {
-            "bench/many_objects.toml" => println!("{name}: left out (memory at dynamic offsets)"),
-            _ => out.push((name, small(s))),
-        }
+        out.push((name, small(s)));
     }
     out
 }
@@ -200,21 +191,13 @@ fn instanced_images_equal_dynamic_offset_and_ash_images() {
     let _turn = serial();
     let mut instanced = renderer(DrawData::Instanced);
     let mut dynamic = renderer(DrawData::DynamicOffsets);
-    let (mut compared, mut shipped, mut skipped) = (vec![], 0, vec![]);
+    let (mut compared, mut shipped) = (vec![], 0);
     let mut first: Option<(String, Scene, RenderOutput)> = None;
     let scenes = shipped_scenes();
     let shipped_count = scenes.len();
     for (i, (name, scene)) in scenes.into_iter().chain(built_scenes()).enumerate() {
         let a = render(&mut instanced, &name, &scene);
         let b = render(&mut dynamic, &name, &scene);
-        let (a, b) = match (a, b) {
-            (Some(a), Some(b)) => (a, b),
-            (None, None) => {
-                skipped.push(name);
-                continue;
-            }
-            _ => panic!("{name}: one way drew it and the other did not"),
-        };
         agreement(&a, &b).check(&format!("{name}: instanced vs dynamic offsets"));
         let ash = common::render_with(&scene, &RenderOptions::default());
         agreement(&a, &ash).check(&format!("{name}: instanced vs ash"));
@@ -226,20 +209,16 @@ fn instanced_images_equal_dynamic_offset_and_ash_images() {
     }
     // The first scene again, after the kept frame grew and was made again for the others.
     let (name, scene, image) = first.expect("a scene compared");
-    let again = render(&mut instanced, &name, &scene).expect("drawn before");
+    let again = render(&mut instanced, &name, &scene);
     assert!(
         again.pixels == image.pixels,
         "{name}: drawn again after {} other scenes, {} pixels differ",
         compared.len() - 1,
         agreement(&again, &image).pixels - agreement(&again, &image).equal
     );
-    println!(
-        "compared {} scenes ({shipped} shipped), skipped {skipped:?}",
-        compared.len()
-    );
-    // What the backend draws today: every shipped scene but pcss.toml (and the one left
-    // out above), and the 4 built ones.
-    assert!(shipped >= 18, "shipped scenes compared: {compared:?}");
+    println!("compared {} scenes ({shipped} shipped)", compared.len());
+    // Every shipped scene, and the 4 built ones.
+    assert!(shipped >= 20, "shipped scenes compared: {compared:?}");
     assert!(compared.len() >= shipped + 4, "compared: {compared:?}");
 }
 
@@ -255,7 +234,7 @@ fn gpu_times_name_the_ash_backends_steps() {
     for (name, scene) in built_scenes().into_iter().take(2) {
         // Twice: the second frame is the kept one's.
         for frame in 0..2 {
-            let w = render(&mut wgpu, &name, &scene).expect("drawn");
+            let w = render(&mut wgpu, &name, &scene);
             let ash = common::render_with(&scene, &RenderOptions::default());
             let names = |o: &RenderOutput| {
                 o.stats
@@ -287,7 +266,7 @@ fn backend_cpu_time_excludes_the_plan() {
     let mut wgpu = renderer(DrawData::Instanced);
     let (name, scene) = built_scenes().remove(0);
     for _ in 0..2 {
-        let w = render(&mut wgpu, &name, &scene).expect("drawn");
+        let w = render(&mut wgpu, &name, &scene);
         let label = |l: &str| {
             w.stats
                 .cpu_ms

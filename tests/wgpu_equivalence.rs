@@ -1,13 +1,12 @@
 //! The wgpu backend draws the same image as the ash backend: for every shipped scene whose
 //! steps it draws, and scenes built here for coverage (every BRDF, each shading model, each
-//! light kind, map and pcf shadows, the forward steps at 4 samples, shadow volumes (D3) of
+//! light kind, map, pcf and pcss shadows, the forward steps at 4 samples, shadow volumes (D3) of
 //! each light kind counted depth-fail and depth-pass, deferred and forward, scissored,
 //! mirrored casters, several volume lights; kd textures come with spot.toml), at 128 x 96
 //! both images agree within 1/255 per channel on at least 99.9% of the pixels, and the
 //! `--debug stencil` counts of volume lights agree at every pixel. Both run with the
 //! validation layer on (and synchronisation validation), and any message wgpu logs fails
-//! the test. A scene the wgpu backend lacks a step for is printed as skipped, naming the
-//! step.
+//! the test, as does a scene the wgpu backend refuses.
 #![cfg(feature = "wgpu")]
 
 mod common;
@@ -56,14 +55,13 @@ fn small(mut s: Scene) -> Scene {
     s
 }
 
-/// What the test compared and skipped.
+/// What the test compared.
 #[derive(Default)]
 struct Tally {
     compared: Vec<String>,
-    skipped: Vec<String>,
 }
 
-/// Renders `scene` on both backends and checks the agreement, or records the skip.
+/// Renders `scene` on both backends and checks the agreement.
 fn compare(wgpu: &mut WgpuRenderer, tally: &mut Tally, name: &str, scene: &Scene) {
     let options = RenderOptions::default();
     take_messages();
@@ -74,15 +72,7 @@ fn compare(wgpu: &mut WgpuRenderer, tally: &mut Tally, name: &str, scene: &Scene
         "{name}: wgpu validation messages:\n{}",
         messages.join("\n")
     );
-    let w = match result {
-        Ok(out) => out,
-        Err(e) if e.to_string().contains("the wgpu backend does not draw") => {
-            println!("{name}: skipped ({e})");
-            tally.skipped.push(name.into());
-            return;
-        }
-        Err(e) => panic!("{name}: wgpu: {e}"),
-    };
+    let w = result.unwrap_or_else(|e| panic!("{name}: wgpu: {e}"));
     let a = common::render_with(scene, &options);
     assert_eq!((w.width, w.height), (a.width, a.height), "{name}");
     let within = w
@@ -112,8 +102,9 @@ fn compare(wgpu: &mut WgpuRenderer, tally: &mut Tally, name: &str, scene: &Scene
     tally.compared.push(name.into());
 }
 
-/// The coverage scenes: the shadow stage lit by each light kind unshadowed, with map and
-/// with pcf shadows; and every BRDF under each shading model.
+/// The coverage scenes: the shadow stage lit by each light kind unshadowed, with map, pcf
+/// and pcss shadows (a light of size: the blocker search reads the atlas's depths); and
+/// every BRDF under each shading model.
 fn built_scenes() -> Vec<(String, Scene)> {
     let mut out = vec![];
     for kind in ["directional", "spot", "point"] {
@@ -121,9 +112,13 @@ fn built_scenes() -> Vec<(String, Scene)> {
             ShadowTechnique::None,
             ShadowTechnique::Map,
             ShadowTechnique::Pcf,
+            ShadowTechnique::Pcss,
         ] {
             let mut s = shadow_stage(128, true);
-            s.lights.push(stage_light(kind, shadow));
+            let mut light = stage_light(kind, shadow);
+            light.radius = 0.15;
+            light.angular_radius_deg = 2.0;
+            s.lights.push(light);
             out.push((format!("stage, {kind} light, shadows {shadow:?}"), small(s)));
         }
     }
@@ -371,20 +366,17 @@ fn wgpu_images_equal_ash_images() {
         compare(&mut wgpu, &mut tally, &name, &s);
     }
     println!(
-        "compared {} scenes ({shipped} shipped), skipped {}: {:?}",
-        tally.compared.len(),
-        tally.skipped.len(),
-        tally.skipped
+        "compared {} scenes ({shipped} shipped)",
+        tally.compared.len()
     );
-    // What the backend draws today: 19 of the shipped scenes (all but pcss.toml), and the
-    // 61 built ones.
+    // Every shipped scene (20), and the 64 built ones.
     assert!(
-        shipped >= 19,
+        shipped >= 20,
         "shipped scenes compared: {:?}",
         tally.compared
     );
     assert!(
-        tally.compared.len() >= 19 + 61,
+        tally.compared.len() >= 20 + 64,
         "compared: {:?}",
         tally.compared
     );

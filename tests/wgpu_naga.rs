@@ -1,22 +1,69 @@
 //! CPU only (no GPU): every SPIR-V module the wgpu backend draws with, in both of its
-//! sets (a draw's record at a dynamic offset, and read by instance: `WGPU_INSTANCED`), goes
+//! sets (a draw's record at a dynamic offset, and read by instance: `WGPU_INSTANCED`), is
+//! specialised as the backend specialises it (src/wgpu_backend/specialize.rs) and goes
 //! through naga's SPIR-V front end and validator, as wgpu does when it makes a shader
 //! module; a GLSL change that breaks naga's reading fails here with the module's name.
 #![cfg(feature = "wgpu")]
 
-use senka::wgpu_backend::shaders;
+use senka::config::MAX_UNROLLED_LIGHTS;
+use senka::wgpu_backend::{shaders, specialize};
+
+/// Constants by constant_id (variant.glsl, output.glsl): the defaults, all 0, each one
+/// BRDF, shading and light kind alone, and every light count the shaders unroll.
+fn constant_sets() -> Vec<Vec<u32>> {
+    let mut sets = vec![vec![], vec![0; 13]];
+    for id in 0..3 {
+        for bit in 0..6 {
+            let mut c = vec![u32::MAX; 13];
+            c[id] = 1 << bit;
+            sets.push(c);
+        }
+    }
+    sets.extend((1..=MAX_UNROLLED_LIGHTS).map(|n| {
+        let mut c = vec![1; 13];
+        c[10] = n;
+        c
+    }));
+    sets
+}
 
 #[test]
 fn every_wgpu_module_is_read_and_validated_by_naga() {
     let all = shaders::all();
+    let sets = constant_sets();
     let failures: Vec<String> = all
         .iter()
-        .filter_map(|m| shaders::check(*m).err())
+        .flat_map(|m| sets.iter().map(move |c| (m, c)))
+        .filter_map(|(m, c)| shaders::check(*m, c).err().map(|e| format!("{c:?}: {e}")))
         .collect();
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     // The full-screen modules once, the scene modules once per set.
     assert_eq!(all.len(), 12 + 2 * 11, "modules: {:?}", names(&all));
-    println!("naga read and validated {} modules", all.len());
+    println!(
+        "naga read and validated {} modules, each with {} sets of constants",
+        all.len(),
+        sets.len()
+    );
+}
+
+#[test]
+fn the_lit_modules_have_constants_and_none_is_left_for_naga() {
+    let lit = [
+        shaders::INSTANCED.forward_lighting_frag,
+        shaders::DYNAMIC_OFFSETS.forward_encoded_frag,
+        shaders::DEFERRED_LIGHTING_FRAG,
+        shaders::ENCODE_FRAG,
+    ];
+    for (name, bytes) in lit {
+        let words: Vec<u32> = bytemuck::pod_collect_to_vec(bytes);
+        assert!(specialize::has_constants(&words), "{name}");
+        let parsed = shaders::parse((name, bytes), &[0; 13]).unwrap();
+        assert!(
+            parsed.overrides.is_empty(),
+            "{name}: {:?}",
+            parsed.overrides
+        );
+    }
 }
 
 #[test]
@@ -24,9 +71,8 @@ fn instanced_modules_read_the_draw_by_instance() {
     // Each set's scene modules are distinct builds, and only the instanced vertex stage
     // reads gl_InstanceIndex (BuiltIn InstanceIndex = 43): the dynamic-offset build's
     // vertex shader does not, so a build list that compiled both the same way fails here.
-    let reads_instance = |(name, bytes): shaders::Module| {
-        let parsed = naga::front::spv::parse_u8_slice(bytes, &Default::default())
-            .unwrap_or_else(|e| panic!("{name}: {e}"));
+    let reads_instance = |module: shaders::Module| {
+        let parsed = shaders::parse(module, &[]).unwrap_or_else(|e| panic!("{e}"));
         parsed.entry_points[0].function.arguments.iter().any(|a| {
             matches!(
                 a.binding,

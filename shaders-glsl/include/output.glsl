@@ -3,14 +3,6 @@
 // constant, not a frame uniform: llvmpipe runs every branch under a mask, so a curve or
 // a debug view a frame does not use would cost each of its pixels.
 
-#ifdef WGPU
-// The wgpu backend's builds (variant.glsl says why no constants): the frame block's
-// info.z holds the debug view, info.w the tone map (low 16 bits) and the encoding.
-#define OUTPUT_DEBUG frame.info.z
-#define OUTPUT_TONEMAP (frame.info.w & 0xffffu)
-#define OUTPUT_ENCODING (frame.info.w >> 16u)
-#else
 layout(constant_id = 6) const uint OUTPUT_DEBUG = DEBUG_NONE;
 layout(constant_id = 7) const uint OUTPUT_TONEMAP = TONEMAP_CLAMP;
 layout(constant_id = 8) const uint OUTPUT_ENCODING = ENCODING_SRGB;
-#endif

@@ -1,26 +1,12 @@
 // Specialisation constants of the shaders that evaluate lights, set per pipeline
-// (src/render/variants.rs): the BRDFs and shading models its surfaces use, the light kinds
+// (src/render/pipelines.rs `Variant`): the BRDFs and shading models its surfaces use, the light kinds
 // of its lights, and whether any of them attenuates, has a range, shadow maps or shadows.
 // The defaults keep every run-time switch. On lavapipe this matters more than anywhere:
 // llvmpipe runs both sides of every branch under a mask, so each model left in the shader
 // costs every pixel, taken or not.
 
-#ifdef WGPU
-// The wgpu backend's builds (build.rs): naga's SPIR-V reader rejects the OpSpecConstantOp
-// glslang emits for expressions of specialisation constants, so there every constant is
-// a plain one with the default above, which keeps every run-time switch.
-const uint VARIANT_BRDFS = BRDF_ALL_BITS;
-const uint VARIANT_SHADINGS = SHADING_ALL_BITS;
-const uint VARIANT_LIGHT_KINDS = LIGHT_ALL_BITS;
-const bool VARIANT_SHADOW_MAPS = true;
-const bool VARIANT_SHADOWS = true;
-const bool VARIANT_ATTENUATION = true;
-const bool VARIANT_RANGE = true;
-const uint VARIANT_LIGHT_COUNT = 0u;
-const bool VARIANT_TWO_SIDED = true;
-// No pcss (the wgpu backend refuses it: its frame bind group has no depth-read binding).
-const uint VARIANT_MAP_FEATURES = MAP_CASCADES | MAP_CUBE_SEAMS;
-#else
+// The wgpu backend sets them in the SPIR-V itself before naga reads it
+// (src/wgpu_backend/specialize.rs), with the values the ash backend passes.
 layout(constant_id = 0) const uint VARIANT_BRDFS = BRDF_ALL_BITS;       // bit (1 << BRDF_*)
 layout(constant_id = 1) const uint VARIANT_SHADINGS = SHADING_ALL_BITS; // bit (1 << SHADING_*)
 layout(constant_id = 2) const uint VARIANT_LIGHT_KINDS = LIGHT_ALL_BITS; // bit (1 << LIGHT_*)
@@ -33,7 +19,6 @@ layout(constant_id = 10) const uint VARIANT_LIGHT_COUNT = 0u; // lights per step
 layout(constant_id = 11) const bool VARIANT_TWO_SIDED = true; // some surface is two-sided
 // The costly parts of the shadow-map lookup some light uses (bits MAP_*, src/config.rs).
 layout(constant_id = 12) const uint VARIANT_MAP_FEATURES = MAP_PCSS | MAP_CASCADES | MAP_CUBE_SEAMS;
-#endif
 
 bool variant_map(uint feature) {
     return (VARIANT_MAP_FEATURES & feature) != 0u;

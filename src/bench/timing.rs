@@ -159,3 +159,58 @@ pub fn interleaved(
     }
     Ok(timed)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use senka::render::RenderOutput;
+
+    /// A backend that refuses every scene, as a backend lacking a step does.
+    struct Refusing;
+
+    impl Backend for Refusing {
+        fn name(&self) -> &'static str {
+            "refusing"
+        }
+
+        fn render(&mut self, _: &Scene, _: &RenderOptions) -> senka::Result<RenderOutput> {
+            Err(senka::Error::Unsupported("no such step here".into()))
+        }
+    }
+
+    #[test]
+    fn a_refusing_backend_is_reported_and_the_others_are_timed() {
+        let scene = senka::scene::parse(
+            "[render]\nwidth = 8\nheight = 6\n[camera]\nposition = [0.0, 1.0, 4.0]\n\
+             target = [0.0, 0.0, 0.0]\n[[object]]\nprimitive = \"cube\"\n",
+            std::path::Path::new("tiny.toml"),
+        )
+        .unwrap();
+        let mut opened = [
+            Opened {
+                name: "wgpu",
+                device: "none".into(),
+                backend: Box::new(Refusing),
+            },
+            Opened {
+                name: "reference",
+                device: "reference (CPU)".into(),
+                backend: Box::new(senka::backend::ReferenceBackend),
+            },
+        ];
+        let timed = interleaved(&mut opened, &scene, 2, &Bar::new(1)).unwrap();
+        assert_eq!(timed[0].unsupported.as_deref(), Some("no such step here"));
+        assert!(timed[0].samples.is_empty());
+        assert!(timed[1].unsupported.is_none());
+        assert_eq!(timed[1].samples.len(), 2.min(BENCH_REFERENCE_FRAMES));
+        let report = super::super::report::SceneReport::new(
+            "tiny.toml".into(),
+            &scene,
+            2,
+            &timed,
+            &["none".into(), "reference (CPU)".into()],
+        );
+        let table = super::super::report::table(&report).join("\n");
+        assert!(table.contains("unsupported: no such step here"), "{table}");
+    }
+}

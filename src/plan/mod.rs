@@ -12,6 +12,7 @@ mod planar;
 mod scene_data;
 mod steps;
 mod transparency;
+mod variant;
 mod volumes;
 
 #[cfg(test)]
@@ -30,6 +31,7 @@ pub use planar::{PlanarLightDraws, PlanarReceiver};
 pub use scene_data::{Placement, SceneData, VolumeGeometry, FLOATS_PER_VERTEX};
 pub use steps::{FramePlan, LightSet, Step, StepName, Surfaces};
 pub use transparency::{SortedTriangles, TransparentBlend, TransparentDraw};
+pub use variant::{OutputVariant, Variant};
 pub use volumes::{light_screen_bounds, set_infinite_extrusion, VolumeDraw, VolumeLightDraws};
 
 use crate::scene::{Scene, ShadowTechnique};

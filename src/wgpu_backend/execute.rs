@@ -1,7 +1,6 @@
 //! The wgpu backend's execution of a frame plan: each step becomes one render pass (or a
 //! copy; T4's peeling three per layer), as `render/execute.rs` does for ash: the forward
-//! steps are recorded here, the others in `passes/`; `unsupported` names what the backend
-//! does not draw (PCSS lights), which fails the render before anything is drawn.
+//! steps are recorded here, the others in `passes/`.
 
 use super::frame::{Frame, SceneBuffers};
 use super::layouts::Layouts;
@@ -11,21 +10,9 @@ use super::stencil;
 use super::timestamps::Timestamps;
 use crate::codes::Shading;
 use crate::plan::{
-    Draw, FramePacket, FramePlan, FrontFace, Push, Step, StepName, Surfaces, CAMERA_VIEW,
+    Draw, FramePacket, FramePlan, FrontFace, LightSet, OutputVariant, Push, Step, StepName,
+    Surfaces, Variant, CAMERA_VIEW,
 };
-
-/// Why the wgpu backend cannot draw this frame, if it cannot: it draws every step of a
-/// plan, but not PCSS lights, whose blocker search reads the atlas through a depth
-/// binding (frame bindings 8 and 9) its frame bind group lacks; a light of size 0 is
-/// packed as `map` and drawn.
-pub fn unsupported(packet: &FramePacket) -> Option<String> {
-    let pcss = crate::codes::ShadowTechnique::Pcss.gpu_code();
-    packet
-        .lights
-        .iter()
-        .any(|l| l.info[1] == pcss)
-        .then(|| "pcss shadows".into())
-}
 
 /// What every pass of a frame binds.
 pub struct Bound<'a> {
@@ -84,7 +71,7 @@ pub(super) fn color(
     })
 }
 
-/// Records every step of `plan` (which `unsupported` accepted) into `encoder`, with a
+/// Records every step of `plan` into `encoder`, with a
 /// timestamp before the first and after each (named as the step) into `timestamps`.
 #[allow(clippy::too_many_arguments)]
 pub fn record(
@@ -103,7 +90,12 @@ pub fn record(
     let depth_view = f.depth.create_view(&Default::default());
     let stencil = plan.needs_stencil();
     let samples = output.samples;
-    let mut pipeline_of = |key| pipelines.get(device, b.layouts, key).clone();
+    let output_variant = OutputVariant::of(&output);
+    let mut pipeline_of = |key| {
+        pipelines
+            .get(device, b.layouts, key, output_variant)
+            .clone()
+    };
     // A reflected view draws into the reflection target where the mirror bit is set, the
     // camera's into the HDR target.
     let in_mirror = |view: u32| packet.views[view as usize].in_mirror;
@@ -165,7 +157,12 @@ pub fn record(
                     ..Push::default()
                 };
                 let front = packet.views[view as usize].front_face;
-                let mut of = |d: &Draw| pipeline_of(scene_key(Pass::ForwardEncoded, d, front, 1));
+                let mut of = |d: &Draw| {
+                    pipeline_of(Key {
+                        variant: Some(lit_variant(lights.as_ref(), d, output_variant)),
+                        ..scene_key(Pass::ForwardEncoded, d, front, 1)
+                    })
+                };
                 draw_objects(
                     &mut pass,
                     b,
@@ -323,6 +320,7 @@ pub fn record(
                     in_mirror: in_mirror(view),
                     stencilled,
                     scissor,
+                    variant: Variant::new(Some(&lights), &packet.draw_groups, output_variant),
                 },
                 &label,
             ),
@@ -355,6 +353,7 @@ pub fn record(
                 let mut of = |d: &Draw| {
                     pipeline_of(Key {
                         in_mirror: mirrored,
+                        variant: Some(lit_variant(Some(&lights), d, output_variant)),
                         ..scene_key(lighting, d, front, samples)
                     })
                 };
@@ -383,6 +382,7 @@ pub fn record(
                     view_front: packet.views[view as usize].front_face,
                     in_mirror: in_mirror(view),
                     samples,
+                    output: output_variant,
                 },
                 &hdr_of(view),
                 peel_layers,
@@ -395,7 +395,7 @@ pub fn record(
                 &mut pipeline_of,
                 b,
                 &lights,
-                CAMERA_VIEW,
+                Variant::new(Some(&lights), &packet.draw_groups, output_variant),
                 background_code,
                 &label,
             ),
@@ -462,7 +462,14 @@ pub(super) fn scene_key(pass: Pass, d: &Draw, view_front: FrontFace, samples: u3
         cull: !d.group.two_sided,
         clockwise: d.mirrored != (view_front == FrontFace::Clockwise),
         in_mirror: false,
+        variant: None,
     }
+}
+
+/// The constants a lit pass takes for draw `d` under `lights` (none: the ambient term
+/// alone): its surface's models, as the ash backend's forward steps (render/pipelines/lit.rs).
+pub(super) fn lit_variant(lights: Option<&LightSet>, d: &Draw, output: OutputVariant) -> Variant {
+    Variant::new(lights, std::slice::from_ref(&d.group), output)
 }
 
 /// Sets 0, 1 (`shadow`: without the atlas), 2 (without the HDR target) and 4 (untextured).

@@ -343,6 +343,8 @@ impl Sets {
                     bind(5, wgpu::BindingResource::Sampler(&layouts.shadow_nearest)),
                     bind(6, wgpu::BindingResource::Sampler(&layouts.shadow_linear)),
                     bind(7, b.sorted.as_entire_binding()),
+                    bind(8, wgpu::BindingResource::TextureView(atlas)),
+                    bind(9, wgpu::BindingResource::Sampler(&layouts.depth_nearest)),
                 ],
             })
         };

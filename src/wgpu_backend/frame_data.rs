@@ -3,7 +3,6 @@
 //! larger when a frame's data outgrows them).
 
 use super::scene_buffers::MIN_BUFFER_BYTES;
-use crate::codes::DebugView;
 use crate::config::MAX_LIGHTS;
 use crate::plan::{FramePacket, GpuLight, GpuView};
 use bytemuck::Zeroable;
@@ -60,11 +59,7 @@ pub fn stride_of(size: usize, align: u32) -> u32 {
 
 impl Data {
     pub fn new(packet: &FramePacket, draw_stride: u32, view_stride: u32) -> Data {
-        let output = packet.output();
-        // output.glsl's WGPU build reads what a frame outputs from the frame block's z, w.
-        let mut block = packet.frame.expect("a built packet");
-        block.info[2] = DebugView::code_of(output.debug);
-        block.info[3] = output.tonemap.gpu_code() | output.encoding.gpu_code() << 16;
+        let block = packet.frame.expect("a built packet");
         let mut lights = vec![GpuLight::zeroed(); MAX_LIGHTS as usize];
         lights[..packet.lights.len()].copy_from_slice(&packet.lights);
         // Views in wgpu's clip space, y up as the plan's own (no correction): see mod.rs.

@@ -25,6 +25,8 @@ pub struct Layouts {
     pub pipeline_ms: wgpu::PipelineLayout,
     pub shadow_nearest: wgpu::Sampler,
     pub shadow_linear: wgpu::Sampler,
+    /// A shadow map's depths as values (as `SamplerDesc::depth_nearest`): binding 9.
+    pub depth_nearest: wgpu::Sampler,
     /// Set 4 of untextured draws (whose shaders never sample it, but it must be bound).
     pub no_texture: wgpu::BindGroup,
 }
@@ -137,6 +139,13 @@ impl Layouts {
                     BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
                 ),
                 entry(7, storage()),
+                // pcss's blocker search reads the atlas's depths as values, through a
+                // binding of its own: naga takes no image sampled both ways.
+                entry(8, texture(T::Float { filterable: false }, D::D2Array)),
+                entry(
+                    9,
+                    BindingType::Sampler(wgpu::SamplerBindingType::NonFiltering),
+                ),
             ],
         );
         let targets = layout("target set layout", &target_entries(false));
@@ -223,6 +232,10 @@ impl Layouts {
             pipeline_ms,
             shadow_nearest: shadow_sampler(device, wgpu::FilterMode::Nearest, "shadow nearest"),
             shadow_linear: shadow_sampler(device, wgpu::FilterMode::Linear, "shadow linear"),
+            depth_nearest: device.create_sampler(&wgpu::SamplerDescriptor {
+                label: Some("depth nearest"),
+                ..Default::default()
+            }),
             no_texture,
         }
     }

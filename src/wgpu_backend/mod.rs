@@ -1,15 +1,15 @@
 //! The wgpu backend (feature `wgpu`): executes the same [`FramePlan`] from the same
 //! [`FramePacket`] with the same GLSL as the ash backend (`render/`), on wgpu's Vulkan
 //! backend, so the two can be compared on identical work. It draws every step of the plan:
-//! the one-pass frame, shadow maps (map and pcf), the forward multi-step path (depth +
+//! the one-pass frame, shadow maps (map, pcf and pcss), the forward multi-step path (depth +
 //! ambient, forward lighting, encode: 4-sample frames), the deferred one (G-buffer,
 //! full-screen lighting, the fused encode), D3's shadow volumes (the counts' clear,
 //! depth-fail and depth-pass each in one two-sided pipeline, the stencilled lighting steps,
 //! `--debug stencil`'s counts), D1's planar shadows and darkening, L1's mirrors (the
 //! reflected views' steps where the mirror bit is set, the composite), T1-T4's transparency
 //! (sorted objects or triangles, peeled layers) and kd textures (passes/ holds the steps
-//! beyond the forward ones). It refuses pcss lights by name before anything is drawn
-//! (`execute::unsupported`), never drawing a wrong image.
+//! beyond the forward ones). Its pipelines are specialised as the ash backend's, the
+//! constants set in the SPIR-V before naga reads it (specialize.rs).
 //!
 //! Clip space: the plan's views are y up with depth in [0, 1], which is wgpu's own
 //! convention, so views are uploaded as they are (the ash backend negates y for Vulkan).
@@ -28,6 +28,7 @@ mod passes;
 mod pipelines;
 mod scene_buffers;
 pub mod shaders;
+pub mod specialize;
 mod stencil;
 mod timestamps;
 
@@ -221,11 +222,6 @@ impl Backend for WgpuRenderer {
         let packet = &self.packet;
         let plan = FramePlan::new(packet, options);
         let cached = self.cached.insert((data, buffers));
-        if let Some(step) = execute::unsupported(packet) {
-            return Err(Error::Unsupported(format!(
-                "the wgpu backend does not draw {step} yet (use --backend ash)"
-            )));
-        }
         let plan_ms = t.elapsed().as_secs_f64() * 1e3;
 
         let t = Instant::now();

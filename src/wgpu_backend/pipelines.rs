@@ -1,14 +1,18 @@
 //! The render pipelines, built the first time a step asks for one and kept. Cull mode and
 //! front face are pipeline state in wgpu (dynamic state in the ash backend), so a key holds
-//! them: a mirrored object (det < 0) or a clockwise view takes a pipeline of its own.
+//! them: a mirrored object (det < 0) or a clockwise view takes a pipeline of its own. Each
+//! is specialised as the ash backend's (src/render/pipelines.rs): the shaders that evaluate
+//! lights to their draws' `Variant`, the others to what the frame outputs.
 
 use super::layouts::Layouts;
 use super::shaders::{self, Module};
+use super::specialize;
 use super::stencil;
 use crate::config::{
     PLANAR_LIFT_DEPTH_BIAS_CONSTANT, PLANAR_LIFT_DEPTH_BIAS_SLOPE, SHADOW_MAP_DEPTH_BIAS_CONSTANT,
     SHADOW_MAP_DEPTH_BIAS_SLOPE,
 };
+use crate::plan::{OutputVariant, Variant};
 use crate::scene::Transparency;
 use std::collections::HashMap;
 
@@ -95,6 +99,8 @@ pub struct Key {
     /// The frame's samples (1 or 4): which pipeline layout (set 2), the scene steps'
     /// sample count; the encode step reads that many (shadow maps have 1 whatever it is).
     pub samples: u32,
+    /// The constants of a pass that evaluates lights (None: those of the frame's output).
+    pub variant: Option<Variant>,
 }
 
 impl Key {
@@ -106,6 +112,7 @@ impl Key {
             clockwise: false,
             in_mirror: false,
             samples,
+            variant: None,
         }
     }
 }
@@ -113,8 +120,9 @@ impl Key {
 pub struct Pipelines {
     /// The scene steps' builds: how a draw finds its record (`DrawData`).
     scene: &'static shaders::SceneModules,
-    modules: HashMap<&'static str, wgpu::ShaderModule>,
-    built: HashMap<Key, wgpu::RenderPipeline>,
+    /// By name and constants (none for a module without specialisation constants).
+    modules: HashMap<(&'static str, Vec<u32>), wgpu::ShaderModule>,
+    built: HashMap<(Key, OutputVariant), wgpu::RenderPipeline>,
 }
 
 /// Scene meshes: vec3 position, vec3 normal, 24 bytes a vertex (as `VertexInput::PositionNormal`).
@@ -160,30 +168,48 @@ impl Pipelines {
         }
     }
 
-    fn module(&mut self, device: &wgpu::Device, (name, bytes): Module) -> wgpu::ShaderModule {
+    /// Module `name` with specialisation constant i set to `constants[i]`.
+    fn module(
+        &mut self,
+        device: &wgpu::Device,
+        (name, bytes): Module,
+        constants: &[u32],
+    ) -> wgpu::ShaderModule {
+        let words: Vec<u32> = bytemuck::pod_collect_to_vec(bytes);
+        let constants = match specialize::has_constants(&words) {
+            true => constants.to_vec(),
+            false => vec![],
+        };
         self.modules
-            .entry(name)
-            .or_insert_with(|| {
+            .entry((name, constants))
+            .or_insert_with_key(|(_, constants)| {
+                // build.rs's SPIR-V, whose every constant and expression specialize knows
+                // (tests/wgpu_naga.rs specialises every module).
+                let words = specialize::specialize(&words, constants)
+                    .unwrap_or_else(|e| panic!("{name}: {e}"));
                 device.create_shader_module(wgpu::ShaderModuleDescriptor {
                     label: Some(name),
-                    source: wgpu::util::make_spirv(bytes),
+                    source: wgpu::ShaderSource::SpirV(words.into()),
                 })
             })
             .clone()
     }
 
-    /// The pipeline of `key`, built on first use.
+    /// The pipeline of `key` in a frame of `output`, built on first use.
     pub fn get(
         &mut self,
         device: &wgpu::Device,
         layouts: &Layouts,
         key: Key,
+        output: OutputVariant,
     ) -> &wgpu::RenderPipeline {
-        if !self.built.contains_key(&key) {
-            let p = self.build(device, layouts, key);
-            self.built.insert(key, p);
+        // A lit pass's variant holds its output.
+        let output = key.variant.map_or(output, |v| v.output);
+        if !self.built.contains_key(&(key, output)) {
+            let p = self.build(device, layouts, key, output);
+            self.built.insert((key, output), p);
         }
-        &self.built[&key]
+        &self.built[&(key, output)]
     }
 
     fn build(
@@ -191,6 +217,7 @@ impl Pipelines {
         device: &wgpu::Device,
         layouts: &Layouts,
         key: Key,
+        output: OutputVariant,
     ) -> wgpu::RenderPipeline {
         let pick = |plain: Module, triangles: Module| match key.triangles {
             true => triangles,
@@ -418,8 +445,12 @@ impl Pipelines {
             },
             _ => wgpu::DepthBiasState::default(),
         };
-        let vertex_module = self.module(device, vertex);
-        let fragment_module = fragment.map(|f| self.module(device, f));
+        let constants = match key.variant {
+            Some(v) => v.constants().to_vec(),
+            None => output.constants().to_vec(),
+        };
+        let vertex_module = self.module(device, vertex, &constants);
+        let fragment_module = fragment.map(|f| self.module(device, f, &constants));
         let buffers = [Some(wgpu::VertexBufferLayout {
             array_stride: 24,
             step_mode: wgpu::VertexStepMode::Vertex,

@@ -1,6 +1,7 @@
 //! The SPIR-V the wgpu backend draws with: build.rs's `.wgpu.spv` builds of the same GLSL
-//! the ash backend takes (`WGPU` defined: no specialisation constants, SPIR-V 1.0, no debug
-//! info, which naga's SPIR-V reader needs), and the `.wgpu_instanced.spv` builds of those
+//! the ash backend takes (`WGPU` defined: SPIR-V 1.0, no debug info, which naga's SPIR-V
+//! reader needs; the specialisation constants are set before naga reads a module,
+//! specialize.rs), and the `.wgpu_instanced.spv` builds of those
 //! that read the draw's records (`WGPU_INSTANCED` also defined: the records come from the
 //! storage buffers by instance, include/scene.glsl).
 
@@ -145,12 +146,22 @@ pub fn all() -> Vec<Module> {
     all
 }
 
-/// The module's SPIR-V as naga reads it, then validates it (what wgpu does when a module is
-/// made, without a device): the error names the module.
-pub fn check(module: Module) -> Result<(), String> {
+/// The module specialised to `constants` (by constant_id; see specialize.rs) as naga reads
+/// it.
+pub fn parse(module: Module, constants: &[u32]) -> Result<naga::Module, String> {
     let (name, bytes) = module;
-    let parsed = naga::front::spv::parse_u8_slice(bytes, &naga::front::spv::Options::default())
-        .map_err(|e| format!("{name}: naga's SPIR-V reader: {e}"))?;
+    let words = super::specialize::specialize(&bytemuck::pod_collect_to_vec(bytes), constants)
+        .map_err(|e| format!("{name}: specialising: {e}"))?;
+    naga::front::spv::Frontend::new(words.into_iter(), &naga::front::spv::Options::default())
+        .parse()
+        .map_err(|e| format!("{name}: naga's SPIR-V reader: {e}"))
+}
+
+/// The module specialised to `constants` as naga reads it, then validates it (what wgpu
+/// does when a module is made, without a device): the error names the module.
+pub fn check(module: Module, constants: &[u32]) -> Result<(), String> {
+    let (name, _) = module;
+    let parsed = parse(module, constants)?;
     naga::valid::Validator::new(
         naga::valid::ValidationFlags::all(),
         naga::valid::Capabilities::all(),

@@ -10,7 +10,7 @@ use super::super::execute::{bind_frame, color, Bound};
 use super::super::pipelines::{Key, Pass};
 use super::super::stencil;
 use super::over_depth_stencil;
-use crate::plan::{LightSet, Push};
+use crate::plan::{LightSet, Push, Variant, CAMERA_VIEW};
 
 /// One full-screen draw of `key`'s pipeline with set 2 `targets` and `lights` pushed.
 fn full_screen(
@@ -45,6 +45,8 @@ pub struct Target<'a> {
     /// Where the count bits are 0.
     pub stencilled: bool,
     pub scissor: Option<[u32; 4]>,
+    /// The step's lights on every surface in view.
+    pub variant: Variant,
 }
 
 /// A deferred lighting step: `lights` added into the view's HDR target.
@@ -67,6 +69,7 @@ pub fn lighting(
     pass.set_stencil_reference(stencil::reference(p, t.in_mirror));
     let key = Key {
         in_mirror: t.in_mirror,
+        variant: Some(t.variant),
         ..Key::fixed(p, 1)
     };
     let pipeline = pipeline_of(key);
@@ -80,14 +83,14 @@ pub fn lighting(
     );
 }
 
-/// The fused last step of a deferred frame: `lights` from the G-buffer plus the HDR
-/// target's value, encoded (`background_code` where no surface is).
+/// The fused last step of a deferred frame: `lights` from the G-buffer plus the camera's
+/// HDR target's value, encoded (`background_code` where no surface is).
 pub fn encode(
     encoder: &mut wgpu::CommandEncoder,
     pipeline_of: &mut dyn FnMut(Key) -> wgpu::RenderPipeline,
     b: &Bound,
     lights: &LightSet,
-    view: u32,
+    variant: Variant,
     background_code: [u32; 4],
     label: &str,
 ) {
@@ -99,6 +102,9 @@ pub fn encode(
         &[color(&target, Some(background_code.map(f64::from)))],
         label,
     );
-    let pipeline = pipeline_of(Key::fixed(Pass::DeferredEncode, 1));
-    full_screen(&mut pass, b, &pipeline, &f.targets_set, view, lights);
+    let pipeline = pipeline_of(Key {
+        variant: Some(variant),
+        ..Key::fixed(Pass::DeferredEncode, 1)
+    });
+    full_screen(&mut pass, b, &pipeline, &f.targets_set, CAMERA_VIEW, lights);
 }

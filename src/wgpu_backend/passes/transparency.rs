@@ -9,10 +9,10 @@
 //! drawn again with depth EQUAL are exactly the layer's fragments, lit and blended; what
 //! lies nearer than the last layer follows in the sorted order.
 
-use super::super::execute::{bind_frame, color, depth_attachment, scene_key, Bound};
+use super::super::execute::{bind_frame, color, depth_attachment, lit_variant, scene_key, Bound};
 use super::super::pipelines::{Key, Pass};
 use super::super::stencil;
-use crate::plan::{FrontFace, LightSet, Push, TransparentDraw};
+use crate::plan::{FrontFace, LightSet, OutputVariant, Push, TransparentDraw};
 
 /// What a view's transparency step draws.
 pub struct Transparent<'a> {
@@ -24,6 +24,8 @@ pub struct Transparent<'a> {
     /// A reflected view's: drawn where the mirror bit is set.
     pub in_mirror: bool,
     pub samples: u32,
+    /// What the frame outputs (the lit draws' constants hold it).
+    pub output: OutputVariant,
 }
 
 /// Records the step into the view's HDR target `hdr`.
@@ -137,6 +139,8 @@ fn draw(
         let draw = &d.draw;
         let key = Key {
             in_mirror: t.in_mirror,
+            variant: matches!(p, Pass::Transparent { .. })
+                .then(|| lit_variant(t.lights.as_ref(), draw, t.output)),
             ..scene_key(p, draw, t.view_front, t.samples)
         };
         pass.set_stencil_reference(stencil::reference(p, t.in_mirror));
