@@ -23,6 +23,7 @@ mod device;
 mod execute;
 mod frame;
 mod frame_data;
+mod frame_sets;
 mod layouts;
 mod passes;
 mod pipelines;
