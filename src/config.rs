@@ -193,6 +193,18 @@ pub const MAP_CASCADES: u32 = 2;
 /// Some pcf or pcss light reads a cube map, whose kernel crosses face seams.
 pub const MAP_CUBE_SEAMS: u32 = 4;
 
+/// Which of a pipeline's surfaces have a kd texture, its `VARIANT_TEXTURES`
+/// (shaders-glsl/include/kd_texture.glsl): none (the lookup compiled out), all (no flag
+/// read), or some (each pixel reads its material's flag). A forward variant draws one draw
+/// group, so it is never "some": lavapipe inlines a uniform that a branch reads and then
+/// compiles the shader again for every draw whose uniform block moves (its uniform
+/// inlining), and this flag was such a uniform. Measured: the first frame of
+/// bench/many_objects.toml (4,096 draws) took 5.9 s of GPU time and 3.2 GB with the flag
+/// read, 0.17 s and 0.2 GB without.
+pub const TEXTURES_NONE: u32 = 0;
+pub const TEXTURES_ALL: u32 = 1;
+pub const TEXTURES_SOME: u32 = 2;
+
 /// The split scheme's default lambda (`cascade_lambda`): mostly logarithmic (texels spread
 /// like perspective spreads pixels), a quarter uniform so the far slices are not too thin.
 pub const CASCADE_LAMBDA: f32 = 0.75;
@@ -257,6 +269,9 @@ pub fn glsl_macros() -> Vec<(&'static str, String)> {
         ("MAP_PCSS", u(MAP_PCSS)),
         ("MAP_CASCADES", u(MAP_CASCADES)),
         ("MAP_CUBE_SEAMS", u(MAP_CUBE_SEAMS)),
+        ("TEXTURES_NONE", u(TEXTURES_NONE)),
+        ("TEXTURES_ALL", u(TEXTURES_ALL)),
+        ("TEXTURES_SOME", u(TEXTURES_SOME)),
         // Plain integers: they bound loops.
         ("PCSS_BLOCKER_TAPS", PCSS_BLOCKER_TAPS.to_string()),
         ("PCSS_FILTER_TAPS", PCSS_FILTER_TAPS.to_string()),

@@ -4,7 +4,8 @@
 layout(set = 4, binding = 0) uniform texture2D kd_map;
 layout(set = 4, binding = 1) uniform sampler kd_sampler;
 
-// Where the material has a texture (flag bit 2), kd times the texel's linear colour at the
+// Where the material has a texture (flag bit 2, read only where the variant's surfaces are
+// TEXTURES_SOME: variant.glsl), kd times the texel's linear colour at the
 // surface point, before any light is evaluated: every shading model then uses that kd,
 // Gouraud and flat at their vertices or centroid too (the texel is the pixel's, docs/
 // interface.md "Textures"). The point's texture coordinates are its triangle's corners'
@@ -17,7 +18,9 @@ layout(set = 4, binding = 1) uniform sampler kd_sampler;
 // leaves values assigned inside a branch or loop unset in the quad's helper lanes, and
 // differences against those picked the smallest level everywhere.
 void apply_kd_texture(inout Surface s, Object o, uint primitive, vec3 dpdx, vec3 dpdy) {
-    if ((s.material.info.y & 4u) == 0u) {
+    bool textured = VARIANT_TEXTURES == TEXTURES_ALL
+        || (VARIANT_TEXTURES == TEXTURES_SOME && (s.material.info.y & 4u) != 0u);
+    if (!textured) {
         return;
     }
     Corner c[3];

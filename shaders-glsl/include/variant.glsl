@@ -19,6 +19,8 @@ layout(constant_id = 10) const uint VARIANT_LIGHT_COUNT = 0u; // lights per step
 layout(constant_id = 11) const bool VARIANT_TWO_SIDED = true; // some surface is two-sided
 // The costly parts of the shadow-map lookup some light uses (bits MAP_*, src/config.rs).
 layout(constant_id = 12) const uint VARIANT_MAP_FEATURES = MAP_PCSS | MAP_CASCADES | MAP_CUBE_SEAMS;
+// Which surfaces have a kd texture: TEXTURES_NONE, _ALL or _SOME (src/config.rs says why).
+layout(constant_id = 13) const uint VARIANT_TEXTURES = TEXTURES_SOME;
 
 bool variant_map(uint feature) {
     return (VARIANT_MAP_FEATURES & feature) != 0u;

@@ -6,7 +6,9 @@
 
 use super::{DrawGroup, LightSet, Output};
 use crate::codes::{DebugView, Shading};
-use crate::config::{MAX_PER_VERTEX_LIGHTS, MAX_UNROLLED_LIGHTS};
+use crate::config::{
+    MAX_PER_VERTEX_LIGHTS, MAX_UNROLLED_LIGHTS, TEXTURES_ALL, TEXTURES_NONE, TEXTURES_SOME,
+};
 
 /// What a frame outputs: output.glsl's constants.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -50,6 +52,8 @@ pub struct Variant {
     pub two_sided: bool,
     /// Some surface has a kd texture, whose texel is known per pixel only.
     pub textured: bool,
+    /// Some surface has none (with `textured`: each pixel reads its material's flag).
+    pub untextured: bool,
     /// `LightSet::map_features`: the parts of the shadow-map lookup compiled in.
     pub map_features: u32,
     pub output: OutputVariant,
@@ -74,6 +78,7 @@ impl Variant {
             shadings: groups.iter().fold(0, |m, g| m | 1 << g.shading.gpu_code()),
             two_sided: groups.iter().any(|g| g.two_sided),
             textured: groups.iter().any(|g| g.textured),
+            untextured: groups.iter().any(|g| !g.textured),
             map_features: s.map_features,
             kinds: s.kinds,
             attenuation: s.attenuation,
@@ -111,9 +116,9 @@ impl Variant {
     }
 
     /// The constants of variant.glsl and output.glsl, in constant_id order.
-    pub fn constants(&self) -> [u32; 13] {
+    pub fn constants(&self) -> [u32; 14] {
         let flags = [self.shadow_maps, self.shadows, self.attenuation].map(u32::from);
-        let mut c = [0; 13];
+        let mut c = [0; 14];
         c[..12].copy_from_slice(&self.output.constants());
         c[..6].copy_from_slice(&[
             self.brdfs,
@@ -127,6 +132,11 @@ impl Variant {
         c[10] = self.count;
         c[11] = self.two_sided as u32;
         c[12] = self.map_features;
+        c[13] = match (self.textured, self.untextured) {
+            (false, _) => TEXTURES_NONE,
+            (true, false) => TEXTURES_ALL,
+            (true, true) => TEXTURES_SOME,
+        };
         c
     }
 }
