@@ -11,7 +11,7 @@ use super::pipelines::{LitPass, OutputVariant, Pipelines, Variant};
 use super::resources::{SceneBuffers, Targets, VolumeBuffers};
 use crate::codes::Shading;
 use crate::plan::{
-    Draw, FramePacket, FramePlan, LightSet, Step, StepName, Surfaces, TransparentDraw,
+    DrawGroup, FramePacket, FramePlan, LightSet, Step, StepName, Surfaces, TransparentDraw,
 };
 use crate::vk::{Buffer, Cmd, DescriptorSet, Image, PipelineLayout, Timestamps};
 
@@ -72,10 +72,10 @@ pub fn record(
     // A forward step draws each object with the variant of its (BRDF, shading) group.
     let pipelines = r.pipelines;
     let per_group = move |pass: LitPass, lights: Option<LightSet>| {
-        move |d: &Draw| {
+        move |g: &DrawGroup| {
             pipelines.lit(
                 pass,
-                Variant::new(lights.as_ref(), std::slice::from_ref(&d.group), output),
+                Variant::new(lights.as_ref(), std::slice::from_ref(g), output),
             )
         }
     };
@@ -104,8 +104,8 @@ pub fn record(
                     }
                     false => (&fixed.depth_ambient, &fixed.gbuffer),
                 };
-                let pipeline_of = |d: &Draw| match (gbuffer, gbuffers) {
-                    (true, Some([phong, _])) if d.group.shading == Shading::Phong => phong,
+                let pipeline_of = |g: &DrawGroup| match (gbuffer, gbuffers) {
+                    (true, Some([phong, _])) if g.shading == Shading::Phong => phong,
                     (true, Some([_, triangles])) => triangles,
                     _ => depth_ambient,
                 };

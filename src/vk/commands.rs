@@ -32,6 +32,8 @@ pub struct Cmd<'a> {
     pipeline: RefCell<Option<RenderTarget>>,
     /// Bytes of the bound index buffer.
     index_bytes: Cell<u64>,
+    /// The (two_sided, clockwise) last set by `set_faces`.
+    faces: Cell<Option<(bool, bool)>>,
     /// Unique per recording (command buffers are reused, their handles are not unique).
     pub(crate) recording: u64,
 }
@@ -46,6 +48,7 @@ impl<'a> Cmd<'a> {
             rendering: RefCell::new(None),
             pipeline: RefCell::new(None),
             index_bytes: Cell::new(0),
+            faces: Cell::new(None),
             recording: RECORDINGS.fetch_add(1, Ordering::Relaxed),
         }
     }
@@ -311,7 +314,15 @@ impl Cmd<'_> {
 
     /// Back faces are culled unless `two_sided`; `clockwise` makes clockwise windings (in
     /// framebuffer space) the front ones, for mirroring transforms and views.
+    ///
+    /// Recorded only when they change: dynamic state stays set across pipelines (every
+    /// pipeline declares it dynamic, `pipeline::build`) and renderings until the recording
+    /// ends, and a driver that records each command as its own allocation (lavapipe) pays
+    /// for each one, twice per draw here.
     pub fn set_faces(&self, two_sided: bool, clockwise: bool) {
+        if self.faces.replace(Some((two_sided, clockwise))) == Some((two_sided, clockwise)) {
+            return;
+        }
         let cull = if two_sided {
             vk::CullModeFlags::NONE
         } else {

@@ -268,21 +268,24 @@ impl DescriptorSet {
     /// keeping that binding's range inside its buffer.
     pub(crate) fn check_dynamic_offsets(&self, offsets: &[u32]) {
         let ranges = self.ranges.lock().unwrap_or_else(|p| p.into_inner());
-        let dynamic: Vec<_> = (0..self.bindings.len())
-            .filter(|&i| self.bindings[i] == Binding::UniformDynamic)
-            .collect();
-        assert_eq!(
-            offsets.len(),
-            dynamic.len(),
-            "one dynamic offset per dynamic binding"
-        );
-        for (&i, &offset) in dynamic.iter().zip(offsets) {
+        // Checked per draw: no allocation, one pass over the bindings.
+        let mut offsets = offsets.iter();
+        let dynamic =
+            (0..self.bindings.len()).filter(|&i| self.bindings[i] == Binding::UniformDynamic);
+        for i in dynamic {
+            let offset = offsets
+                .next()
+                .expect("one dynamic offset per dynamic binding");
             let (range, size) = ranges[i].expect("a dynamic binding written before it is bound");
             assert!(
-                offset as u64 + range <= size,
+                *offset as u64 + range <= size,
                 "dynamic offset {offset} + range {range} beyond the buffer's {size} bytes (binding {i})"
             );
         }
+        assert!(
+            offsets.next().is_none(),
+            "one dynamic offset per dynamic binding"
+        );
     }
 }
 

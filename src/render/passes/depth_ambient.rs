@@ -6,7 +6,7 @@
 //! the depth `mirror::mark` reset) and writes the reflection target.
 
 use super::{draw_objects, Culling, DrawRecords, Geometry};
-use crate::plan::{Draw, FrontFace, Push};
+use crate::plan::{Draw, DrawGroup, FrontFace, Push};
 use crate::render::resources::GBuffer;
 use crate::vk::{Attachment, Cmd, Contents, Image, ImageUse, Load, Pipeline, Rendering};
 
@@ -25,7 +25,7 @@ pub struct Outputs<'a> {
 pub fn record<'p>(
     cmd: &Cmd,
     records: &DrawRecords,
-    pipeline_of: &dyn Fn(&Draw) -> &'p Pipeline,
+    pipeline_of: &dyn Fn(&DrawGroup) -> &'p Pipeline,
     geometry: Geometry,
     draws: &'p [Draw],
     view: u32,

@@ -4,14 +4,14 @@
 //! background's code first, so pixels no surface covers need no shading at all.
 
 use super::{draw_objects, Culling, DrawRecords, Geometry};
-use crate::plan::{Draw, FrontFace, LightSet, Push};
+use crate::plan::{Draw, DrawGroup, FrontFace, LightSet, Push};
 use crate::vk::{Attachment, Cmd, Contents, Image, ImageUse, Load, Pipeline, Rendering};
 
 #[allow(clippy::too_many_arguments)]
 pub fn record<'p>(
     cmd: &Cmd,
     records: &DrawRecords,
-    pipeline_of: &dyn Fn(&Draw) -> &'p Pipeline,
+    pipeline_of: &dyn Fn(&DrawGroup) -> &'p Pipeline,
     geometry: Geometry,
     draws: &'p [Draw],
     view: u32,

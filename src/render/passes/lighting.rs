@@ -6,7 +6,7 @@
 //! within the light's screen bounds when it has a range.
 
 use super::{draw_objects, Culling, DrawRecords, Geometry};
-use crate::plan::{Draw, FrontFace, LightSet, Push};
+use crate::plan::{Draw, DrawGroup, FrontFace, LightSet, Push};
 use crate::render::resources::GBuffer;
 use crate::vk::{Attachment, Cmd, Contents, Image, ImageUse, Load, Pipeline, Rendering};
 
@@ -15,7 +15,7 @@ pub enum Surfaces<'f, 'p> {
     /// The scene again: its draws, the pipeline of each, its meshes.
     Forward {
         draws: &'p [Draw],
-        pipeline_of: &'f dyn Fn(&Draw) -> &'p Pipeline,
+        pipeline_of: &'f dyn Fn(&DrawGroup) -> &'p Pipeline,
         geometry: Geometry<'p>,
     },
     /// The G-buffer, with the step's one full-screen pipeline.

@@ -15,7 +15,7 @@ pub mod shadow_map;
 pub mod shadow_volume;
 pub mod transparency;
 
-use crate::plan::{Draw, FrontFace, Push};
+use crate::plan::{Draw, DrawGroup, FrontFace, Push};
 use crate::render::frames::RecordStrides;
 use crate::render::pipelines::Fixed;
 use crate::vk::{
@@ -89,7 +89,9 @@ pub enum Culling {
 }
 
 /// Draws `draws` seen from view `view`, one indexed draw each with its object's record and
-/// the pipeline `pipeline_of` gives it (bound only when it changes).
+/// the pipeline `pipeline_of` gives its group (a shader variant: the packet sorts draws by
+/// group, so the lookup, a hash of the variant, runs once per run of equal groups). Only
+/// the object's record is bound per draw; pipeline, texture and faces when they change.
 #[allow(clippy::too_many_arguments)]
 pub fn draw_objects<'p>(
     cmd: &Cmd,
@@ -97,25 +99,27 @@ pub fn draw_objects<'p>(
     view: u32,
     geometry: Geometry,
     draws: impl Iterator<Item = &'p Draw>,
-    pipeline_of: &dyn Fn(&Draw) -> &'p Pipeline,
+    pipeline_of: &dyn Fn(&DrawGroup) -> &'p Pipeline,
     push: Push,
     view_front: FrontFace,
     culling: Culling,
 ) {
     cmd.bind_vertex_buffer(geometry.vertices);
     cmd.bind_index_buffer(geometry.indices);
-    let mut bound: Option<*const Pipeline> = None;
+    let mut bound: Option<(DrawGroup, &Pipeline)> = None;
     let mut texture = None;
     for d in draws {
         if texture != Some(d.texture) {
             records.bind_texture(cmd, d.texture);
             texture = Some(d.texture);
         }
-        let pipeline = pipeline_of(d);
-        if bound != Some(pipeline as *const Pipeline) {
-            cmd.bind_pipeline(pipeline);
-            cmd.push(pipeline, &push);
-            bound = Some(pipeline);
+        if bound.is_none_or(|(group, _)| group != d.group) {
+            let pipeline = pipeline_of(&d.group);
+            if bound.is_none_or(|(_, p)| !std::ptr::eq(p, pipeline)) {
+                cmd.bind_pipeline(pipeline);
+                cmd.push(pipeline, &push);
+            }
+            bound = Some((d.group, pipeline));
         }
         records.bind(cmd, d.object, view);
         let clockwise = d.mirrored != (view_front == FrontFace::Clockwise);
