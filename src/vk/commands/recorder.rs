@@ -15,6 +15,8 @@ pub struct Recorder {
     fence: vk::Fence,
     /// A submission not yet waited for.
     pending: bool,
+    /// The buffer holds a recording: the pool is reset before the next one.
+    recorded: bool,
 }
 
 impl Recorder {
@@ -60,25 +62,36 @@ impl Recorder {
                 buffer,
                 fence,
                 pending: false,
+                recorded: false,
             })
         }
     }
 
-    /// Waits for the last submission, if any is pending.
+    /// Waits for the last submission, if any is pending, and resets the pool: what the
+    /// recording holds is released as soon as the GPU is done with it, with the rest of the
+    /// frame's resources (a driver that allocates each recorded command, as lavapipe does,
+    /// frees them all here), and the next recording starts on an empty buffer.
     pub fn wait(&mut self) -> Result<()> {
-        if !self.pending {
-            return Ok(());
-        }
         let device = self.ctx.device();
-        // SAFETY: the fence belongs to this device and was submitted with the buffer.
-        unsafe {
-            check(
-                "vkWaitForFences",
-                device.wait_for_fences(&[self.fence], true, u64::MAX),
-            )?;
-            check("vkResetFences", device.reset_fences(&[self.fence]))?;
+        if self.pending {
+            // SAFETY: the fence belongs to this device and was submitted with the buffer.
+            unsafe {
+                check(
+                    "vkWaitForFences",
+                    device.wait_for_fences(&[self.fence], true, u64::MAX),
+                )?;
+                check("vkResetFences", device.reset_fences(&[self.fence]))?;
+            }
+            self.pending = false;
         }
-        self.pending = false;
+        if self.recorded {
+            // SAFETY: nothing is pending (waited for above, or never submitted: a recording
+            // that failed), so the pool is idle.
+            check("vkResetCommandPool", unsafe {
+                device.reset_command_pool(self.pool, vk::CommandPoolResetFlags::empty())
+            })?;
+            self.recorded = false;
+        }
         Ok(())
     }
 
@@ -118,12 +131,9 @@ impl Recorder {
     ) -> Result<R> {
         self.wait()?;
         let device = self.ctx.device();
-        // SAFETY: the previous submission was waited for, so the pool is idle.
+        // SAFETY: the previous submission was waited for and the pool reset (`wait`), so
+        // the buffer is in the initial state.
         unsafe {
-            check(
-                "vkResetCommandPool",
-                device.reset_command_pool(self.pool, vk::CommandPoolResetFlags::empty()),
-            )?;
             let begin = vk::CommandBufferBeginInfo::default()
                 .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
             check(
@@ -131,6 +141,7 @@ impl Recorder {
                 device.begin_command_buffer(self.buffer, &begin),
             )?;
         }
+        self.recorded = true;
         let cmd = Cmd::new(device, self.buffer);
         let out = f(&cmd);
         assert!(
