@@ -139,7 +139,10 @@ impl FrameSlot {
 
     /// Writes the packet's per-frame data into this slot's buffers (growing them when the
     /// frame needs more) and points set 1 at them and at `atlas`. The slot's previous frame
-    /// has finished (`wait`), so nothing the GPU reads is overwritten.
+    /// has finished (`wait`), so nothing the GPU reads is overwritten. `objects`: the frame
+    /// reads the objects' storage buffer, which only the deferred steps do (a G-buffer pixel
+    /// names its object); a forward draw reads its object from its draw record, so a
+    /// forward frame leaves that buffer as it was.
     pub fn upload(
         &mut self,
         ctx: &Context,
@@ -147,6 +150,7 @@ impl FrameSlot {
         packet: &FramePacket,
         clip: glam::Mat4,
         atlas: &Image,
+        objects: bool,
     ) -> Result<()> {
         let frame = [packet.frame.expect("a built packet")];
         self.frame_block.write(0, &frame);
@@ -156,13 +160,15 @@ impl FrameSlot {
             .write(ctx, &packet.draw_records, "draw records")?;
         assert!(packet.lights.len() <= MAX_LIGHTS as usize);
         self.lights.write(0, &packet.lights);
-        write_grown(
-            ctx,
-            &mut self.objects,
-            &packet.objects,
-            BufferDesc::frame_storage,
-            "objects",
-        )?;
+        if objects {
+            write_grown(
+                ctx,
+                &mut self.objects,
+                &packet.objects,
+                BufferDesc::frame_storage,
+                "objects",
+            )?;
+        }
         write_grown(
             ctx,
             &mut self.shadow_layers,

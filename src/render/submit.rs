@@ -126,7 +126,15 @@ impl Renderer {
             (Some(_), Some((_, a))) => a,
             _ => &self.layouts.no_atlas,
         };
-        slot.upload(&self.ctx, &self.layouts, packet, VULKAN_CLIP, atlas)?;
+        let objects = plan.needs_gbuffer();
+        slot.upload(
+            &self.ctx,
+            &self.layouts,
+            packet,
+            VULKAN_CLIP,
+            atlas,
+            objects,
+        )?;
         let pixels = output.width as u64 * output.height as u64;
         let stencil = plan.steps.contains(&Step::ReadStencil);
         if readback {
