@@ -197,7 +197,7 @@ impl FrameSlot {
             BufferDesc::frame_storage,
             "sorted triangles",
         )?;
-        let set = &self.set;
+        let set = &mut self.set;
         set.write_buffer(0, &self.frame_block);
         set.write_buffer(1, &self.lights);
         set.write_buffer(2, &self.objects);

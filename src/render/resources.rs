@@ -43,7 +43,7 @@ impl SceneBuffers {
             "scene flat planes",
         )?;
         let uvs = Buffer::with_data(ctx, BufferDesc::storage, &data.uvs, "scene uvs")?;
-        let set = DescriptorSet::new(ctx, &layouts.pool, &layouts.scene, "scene set")?;
+        let mut set = DescriptorSet::new(ctx, &layouts.pool, &layouts.scene, "scene set")?;
         set.write_buffer(0, &vertices);
         set.write_buffer(1, &indices);
         set.write_buffer(2, &materials);

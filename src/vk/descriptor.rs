@@ -156,8 +156,9 @@ pub struct DescriptorSet {
     pub(crate) layout: vk::DescriptorSetLayout,
     bindings: Vec<Binding>,
     /// Per binding, the bytes its buffer descriptor covers and the buffer's size: a dynamic
-    /// offset must keep the range inside the buffer.
-    ranges: Mutex<Vec<Option<(u64, u64)>>>,
+    /// offset must keep the range inside the buffer. Written by the set's owner (`&mut`),
+    /// so each draw's check takes no lock.
+    ranges: Vec<Option<(u64, u64)>>,
 }
 
 impl DescriptorSet {
@@ -198,24 +199,23 @@ impl DescriptorSet {
             raw,
             layout: layout.raw,
             bindings: layout.bindings.clone(),
-            ranges: Mutex::new(vec![None; layout.bindings.len()]),
+            ranges: vec![None; layout.bindings.len()],
         })
     }
 
-    pub fn write_buffer(&self, binding: u32, buffer: &Buffer) {
+    pub fn write_buffer(&mut self, binding: u32, buffer: &Buffer) {
         self.write_buffer_range(binding, buffer, vk::WHOLE_SIZE);
     }
 
     /// `range` bytes of `buffer` from its start (a dynamic binding's record; the offset
     /// is given when the set is bound).
-    pub fn write_buffer_range(&self, binding: u32, buffer: &Buffer, range: u64) {
+    pub fn write_buffer_range(&mut self, binding: u32, buffer: &Buffer, range: u64) {
         let covered = if range == vk::WHOLE_SIZE {
             buffer.size
         } else {
             range
         };
-        self.ranges.lock().unwrap_or_else(|p| p.into_inner())[binding as usize] =
-            Some((covered, buffer.size.max(16)));
+        self.ranges[binding as usize] = Some((covered, buffer.size.max(16)));
         let info = [vk::DescriptorBufferInfo {
             buffer: buffer.raw,
             offset: 0,
@@ -267,7 +267,6 @@ impl DescriptorSet {
     /// Panics unless `offsets` has one offset per dynamic binding, in binding order, each
     /// keeping that binding's range inside its buffer.
     pub(crate) fn check_dynamic_offsets(&self, offsets: &[u32]) {
-        let ranges = self.ranges.lock().unwrap_or_else(|p| p.into_inner());
         // Checked per draw: no allocation, one pass over the bindings.
         let mut offsets = offsets.iter();
         let dynamic =
@@ -276,7 +275,8 @@ impl DescriptorSet {
             let offset = offsets
                 .next()
                 .expect("one dynamic offset per dynamic binding");
-            let (range, size) = ranges[i].expect("a dynamic binding written before it is bound");
+            let (range, size) =
+                self.ranges[i].expect("a dynamic binding written before it is bound");
             assert!(
                 *offset as u64 + range <= size,
                 "dynamic offset {offset} + range {range} beyond the buffer's {size} bytes (binding {i})"
