@@ -4,10 +4,6 @@
 # Usage, from the checkout: docs/bench/run.sh [FRAMES] (default 10; the sweeps take 3).
 # Takes about 5 minutes on 2 quiet cores with lavapipe; build first:
 #   cargo build --release --features wgpu
-# many_objects.toml and the objects sweep beyond 64 objects leave wgpu-dynamic-offsets out:
-# on lavapipe its 4,096 per-draw bind groups take the driver's shader JIT past 10 GB
-# (LLVM "Unable to allocate section memory", the process aborts); the ash backend binds
-# the same set per draw within 0.2 GB, and so does the instanced wgpu variant.
 set -eu
 cd "$(dirname "$0")/../.."
 frames=${1:-10}
@@ -19,7 +15,7 @@ uptime | tee "$out/load.txt"
 $senka bench --scene assets/scenes/bench/lecture.toml --scene assets/scenes/bench/dragon.toml \
     --scene assets/scenes/bench/many_lights.toml --frames "$frames" --backends $all \
     --json "$out/scenes.json" | tee "$out/scenes.txt"
-$senka bench --scene assets/scenes/bench/many_objects.toml --frames "$frames" --backends ash,wgpu \
+$senka bench --scene assets/scenes/bench/many_objects.toml --frames "$frames" --backends $all \
     --json "$out/many_objects.json" | tee "$out/many_objects.txt"
 sweep() { # AXIS NAME BACKENDS SIZES
     $senka bench --sweep "$1" --sizes "$4" $small --backends "$3" \
@@ -28,6 +24,6 @@ sweep() { # AXIS NAME BACKENDS SIZES
 }
 sweep lights lights $all 1,2,4,8,16,32
 sweep objects objects $all 8,16,32,64
-sweep objects objects_large ash,wgpu 64,256,1024,4096,16384
+sweep objects objects_large $all 64,256,1024,4096,16384
 sweep triangles triangles $all 10000,50000,100000,250000,500000,1000000
 uptime | tee -a "$out/load.txt"

@@ -191,10 +191,14 @@ fn build_lit_in_parallel(
     layout: &PipelineLayout,
     keys: Vec<(LitPass, Variant)>,
 ) -> Result<Vec<((LitPass, Variant), Pipeline)>> {
-    let threads = std::thread::available_parallelism()
-        .map_or(1, |n| n.get())
-        .min(PIPELINE_BUILD_THREADS);
-    if keys.len() <= 1 || threads <= 1 {
+    // Asked only when there is work to share: it reads the cgroup's limits (0.1 ms).
+    let threads = match keys.len() {
+        0 | 1 => 1,
+        _ => std::thread::available_parallelism()
+            .map_or(1, |n| n.get())
+            .min(PIPELINE_BUILD_THREADS),
+    };
+    if threads <= 1 {
         return keys
             .into_iter()
             .map(|(pass, variant)| Ok(((pass, variant), build_lit(ctx, layout, pass, variant)?)))
