@@ -1,8 +1,8 @@
 #!/bin/sh
 # Reruns every benchmark of the README's "Benchmarks" section and writes its files here:
 # the bench scenes' JSON and tables, and one sweep per axis (CSV, SVG plot, JSON, table).
-# Usage, from the checkout: docs/bench/run.sh [FRAMES] (default 10; the sweeps take 3).
-# Takes about 5 minutes on 2 quiet cores with lavapipe; build first:
+# Usage, from the checkout: docs/bench/run.sh [FRAMES] (default 10; the sweeps take 7 a size).
+# Takes about 2 minutes on 2 quiet cores with lavapipe; build first:
 #   cargo build --release --features wgpu
 set -eu
 cd "$(dirname "$0")/../.."
@@ -10,7 +10,7 @@ frames=${1:-10}
 senka=target/release/senka
 out=docs/bench
 all=ash,wgpu,wgpu-dynamic-offsets
-small="--frames 3 --width 640 --height 360"
+small="--frames 7 --width 640 --height 360"
 uptime | tee "$out/load.txt"
 $senka bench --scene assets/scenes/bench/lecture.toml --scene assets/scenes/bench/dragon.toml \
     --scene assets/scenes/bench/many_lights.toml --frames "$frames" --backends $all \
