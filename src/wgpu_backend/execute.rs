@@ -407,8 +407,8 @@ pub fn record(
                     ..Default::default()
                 });
                 bind_frame(&mut pass, b, false);
-                pass.set_bind_group(2, &f.targets_set, &[]);
-                pass.set_bind_group(3, &f.draw_set, &[0, CAMERA_VIEW * f.view_stride]);
+                pass.set_bind_group(2, &f.sets.targets_set, &[]);
+                pass.set_bind_group(3, &f.sets.draw_set, &[0, CAMERA_VIEW * f.view_stride]);
                 pass.set_pipeline(&pipeline_of(Key::fixed(Pass::Encode, samples)));
                 pass.set_immediates(0, bytemuck::bytes_of(&Push::default()));
                 pass.draw(0..3, 0..1);
@@ -476,11 +476,11 @@ pub(super) fn lit_variant(lights: Option<&LightSet>, d: &Draw, output: OutputVar
 pub(super) fn bind_frame(pass: &mut wgpu::RenderPass, b: &Bound, shadow: bool) {
     pass.set_bind_group(0, &b.scene.set, &[]);
     let frame = match shadow {
-        true => &b.frame.shadow_frame_set,
-        false => &b.frame.frame_set,
+        true => &b.frame.sets.shadow_frame_set,
+        false => &b.frame.sets.frame_set,
     };
     pass.set_bind_group(1, frame, &[]);
-    pass.set_bind_group(2, &b.frame.scene_targets_set, &[]);
+    pass.set_bind_group(2, &b.frame.sets.scene_targets_set, &[]);
     pass.set_bind_group(4, &b.layouts.no_texture, &[]);
 }
 
@@ -502,7 +502,7 @@ pub(super) fn draw_objects<'p>(
     let f = b.frame;
     if b.instanced {
         // Only the view's offset counts: the records are read by instance.
-        pass.set_bind_group(3, &f.draw_set, &[0, view * f.view_stride]);
+        pass.set_bind_group(3, &f.sets.draw_set, &[0, view * f.view_stride]);
     }
     // Pipeline and texture are set only when they change, as the ash backend does: on
     // lavapipe each bind of a pipeline costs the draw that follows milliseconds, even when
@@ -519,7 +519,7 @@ pub(super) fn draw_objects<'p>(
         if !b.instanced {
             pass.set_bind_group(
                 3,
-                &f.draw_set,
+                &f.sets.draw_set,
                 &[d.object * f.draw_stride, view * f.view_stride],
             );
         }

@@ -85,20 +85,8 @@ impl TargetSize {
 
 /// The frame's images and bind groups (sets 1, 2 and 3).
 pub struct Frame {
-    pub frame_set: wgpu::BindGroup,
-    /// Set 1 without the atlas, for the steps that write it.
-    pub shadow_frame_set: wgpu::BindGroup,
-    /// Set 2 of the encode step, which reads the HDR target (and the G-buffer, fused).
-    pub targets_set: wgpu::BindGroup,
-    /// Set 2 of the steps that draw into the HDR target or the G-buffer: stand-ins only.
-    pub scene_targets_set: wgpu::BindGroup,
-    /// Set 2 of the deferred lighting steps: the G-buffer, the HDR target's stand-in.
-    pub gbuffer_targets_set: wgpu::BindGroup,
-    /// Set 2 of a mirror's composite: the reflection target, stand-ins for the rest.
-    pub reflection_targets_set: wgpu::BindGroup,
-    /// Set 2 of T4's peel store: the peel layer, stand-ins for the rest.
-    pub peel_targets_set: wgpu::BindGroup,
-    pub draw_set: wgpu::BindGroup,
+    /// Sets 1, 2 (one per way a step reads the targets) and 3.
+    pub sets: Sets,
     pub draw_stride: u32,
     pub view_stride: u32,
     pub encoded: wgpu::Texture,
@@ -341,14 +329,7 @@ impl Frame {
             },
         );
         Frame {
-            frame_set: sets.frame_set,
-            shadow_frame_set: sets.shadow_frame_set,
-            targets_set: sets.targets_set,
-            scene_targets_set: sets.scene_targets_set,
-            gbuffer_targets_set: sets.gbuffer_targets_set,
-            reflection_targets_set: sets.reflection_targets_set,
-            peel_targets_set: sets.peel_targets_set,
-            draw_set: sets.draw_set,
+            sets,
             draw_stride,
             view_stride,
             encoded: t.encoded,
@@ -429,14 +410,7 @@ impl Frame {
                     samples: self.size.samples,
                 },
             );
-            self.frame_set = sets.frame_set;
-            self.shadow_frame_set = sets.shadow_frame_set;
-            self.targets_set = sets.targets_set;
-            self.scene_targets_set = sets.scene_targets_set;
-            self.gbuffer_targets_set = sets.gbuffer_targets_set;
-            self.reflection_targets_set = sets.reflection_targets_set;
-            self.peel_targets_set = sets.peel_targets_set;
-            self.draw_set = sets.draw_set;
+            self.sets = sets;
         }
         made
     }

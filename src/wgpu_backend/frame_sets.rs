@@ -12,11 +12,17 @@ use crate::plan::{GpuDraw, GpuView};
 /// The frame's bind groups, over its current buffers and targets.
 pub struct Sets {
     pub frame_set: wgpu::BindGroup,
+    /// Set 1 without the atlas, for the steps that write it.
     pub shadow_frame_set: wgpu::BindGroup,
+    /// Set 2 of the encode step, which reads the HDR target (and the G-buffer, fused).
     pub targets_set: wgpu::BindGroup,
+    /// Set 2 of the steps that draw into the HDR target or the G-buffer: stand-ins only.
     pub scene_targets_set: wgpu::BindGroup,
+    /// Set 2 of the deferred lighting steps: the G-buffer, the HDR target's stand-in.
     pub gbuffer_targets_set: wgpu::BindGroup,
+    /// Set 2 of a mirror's composite: the reflection target, stand-ins for the rest.
     pub reflection_targets_set: wgpu::BindGroup,
+    /// Set 2 of T4's peel store: the peel layer, stand-ins for the rest.
     pub peel_targets_set: wgpu::BindGroup,
     pub draw_set: wgpu::BindGroup,
 }

@@ -44,9 +44,14 @@ fn instructions(words: &[u32]) -> Result<Vec<Inst<'_>>, String> {
     Ok(out)
 }
 
-fn push(out: &mut Vec<u32>, op: Op, operands: &[u32]) {
-    out.push(((operands.len() as u32 + 1) << 16) | op as u32);
+/// Appends an instruction: its word count and opcode, then its operands.
+fn emit(out: &mut Vec<u32>, opcode: u32, operands: &[u32]) {
+    out.push(((operands.len() as u32 + 1) << 16) | opcode);
     out.extend_from_slice(operands);
+}
+
+fn push(out: &mut Vec<u32>, op: Op, operands: &[u32]) {
+    emit(out, op as u32, operands);
 }
 
 /// Whether `spirv` has any specialisation constant (a module without them needs one build).
@@ -154,14 +159,9 @@ pub fn specialize(spirv: &[u32], values: &[u32]) -> Result<Vec<u32>, String> {
             }
             _ => {}
         }
-        push_raw(&mut out, i);
+        emit(&mut out, i.op, i.operands);
     }
     Ok(out)
-}
-
-fn push_raw(out: &mut Vec<u32>, i: &Inst) {
-    out.push(((i.operands.len() as u32 + 1) << 16) | i.op);
-    out.extend_from_slice(i.operands);
 }
 
 fn constant_op(v: Value) -> Op {

@@ -24,7 +24,7 @@ fn full_screen(
     bind_frame(pass, b, false);
     let f = b.frame;
     pass.set_bind_group(2, targets, &[]);
-    pass.set_bind_group(3, &f.draw_set, &[0, view * f.view_stride]);
+    pass.set_bind_group(3, &f.sets.draw_set, &[0, view * f.view_stride]);
     pass.set_pipeline(pipeline);
     let push = Push {
         first_light: lights.first,
@@ -77,7 +77,7 @@ pub fn lighting(
         &mut pass,
         b,
         &pipeline,
-        &f.gbuffer_targets_set,
+        &f.sets.gbuffer_targets_set,
         t.view,
         lights,
     );
@@ -106,5 +106,12 @@ pub fn encode(
         variant: Some(variant),
         ..Key::fixed(Pass::DeferredEncode, 1)
     });
-    full_screen(&mut pass, b, &pipeline, &f.targets_set, CAMERA_VIEW, lights);
+    full_screen(
+        &mut pass,
+        b,
+        &pipeline,
+        &f.sets.targets_set,
+        CAMERA_VIEW,
+        lights,
+    );
 }

@@ -66,7 +66,7 @@ pub fn mark(
         ..Key::fixed(Pass::MirrorResetDepth, samples)
     };
     pass.set_stencil_reference(stencil::reference(Pass::MirrorResetDepth, true));
-    pass.set_bind_group(3, &f.draw_set, &[0, CAMERA_VIEW * f.view_stride]);
+    pass.set_bind_group(3, &f.sets.draw_set, &[0, CAMERA_VIEW * f.view_stride]);
     pass.set_pipeline(&pipeline_of(reset));
     pass.set_immediates(0, bytemuck::bytes_of(&Push::default()));
     pass.draw(0..3, 0..1);
@@ -112,10 +112,10 @@ pub fn composite(
         ..Default::default()
     });
     bind_frame(&mut pass, b, false);
-    pass.set_bind_group(2, &f.reflection_targets_set, &[]);
+    pass.set_bind_group(2, &f.sets.reflection_targets_set, &[]);
     pass.set_bind_group(
         3,
-        &f.draw_set,
+        &f.sets.draw_set,
         &[mirror.object * f.draw_stride, CAMERA_VIEW * f.view_stride],
     );
     pass.set_stencil_reference(stencil::reference(Pass::MirrorComposite, false));

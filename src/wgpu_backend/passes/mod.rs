@@ -23,7 +23,7 @@ pub fn clear_counts(
 ) {
     bind_frame(pass, b, false);
     let f = b.frame;
-    pass.set_bind_group(3, &f.draw_set, &[0, view * f.view_stride]);
+    pass.set_bind_group(3, &f.sets.draw_set, &[0, view * f.view_stride]);
     pass.set_pipeline(&pipeline_of(Key::fixed(Pass::StencilClear, samples)));
     pass.set_immediates(0, bytemuck::bytes_of(&Push::default()));
     pass.draw(0..3, 0..1);

@@ -124,7 +124,7 @@ pub fn darken(
     bind_frame(&mut pass, b, false);
     pass.set_bind_group(
         3,
-        &f.draw_set,
+        &f.sets.draw_set,
         &[0, crate::plan::CAMERA_VIEW * f.view_stride],
     );
     pass.set_pipeline(&pipeline_of(Key::fixed(Pass::Darken, samples)));

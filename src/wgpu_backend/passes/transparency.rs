@@ -65,8 +65,8 @@ pub fn record(
                 ..Default::default()
             });
             bind_frame(&mut pass, b, false);
-            pass.set_bind_group(2, &f.peel_targets_set, &[]);
-            pass.set_bind_group(3, &f.draw_set, &[0, t.view * f.view_stride]);
+            pass.set_bind_group(2, &f.sets.peel_targets_set, &[]);
+            pass.set_bind_group(3, &f.sets.draw_set, &[0, t.view * f.view_stride]);
             pass.set_stencil_reference(stencil::reference(Pass::PeelStore, t.in_mirror));
             pass.set_pipeline(&pipeline_of(Key {
                 in_mirror: t.in_mirror,
@@ -157,7 +157,7 @@ fn draw(
         pass.set_immediates(0, bytemuck::bytes_of(&push));
         pass.set_bind_group(
             3,
-            &f.draw_set,
+            &f.sets.draw_set,
             &[draw.object * f.draw_stride, t.view * f.view_stride],
         );
         pass.set_bind_group(4, &b.scene.texture_sets[draw.texture as usize], &[]);

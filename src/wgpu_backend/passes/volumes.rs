@@ -68,7 +68,7 @@ pub fn record(
         }
         pass.set_bind_group(
             3,
-            &f.draw_set,
+            &f.sets.draw_set,
             &[d.object * f.draw_stride, t.view * f.view_stride],
         );
         let first = d.first_index;
