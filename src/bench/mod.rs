@@ -67,6 +67,7 @@ pub struct BenchArgs {
 
 /// Whether the validation layer was asked for (`SENKA_VALIDATION=1`): the wgpu backends
 /// then validate too.
+#[cfg(feature = "wgpu")]
 pub fn validation_asked() -> bool {
     std::env::var("SENKA_VALIDATION").is_ok_and(|v| v == "1")
 }
@@ -255,15 +256,21 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         }
         reports.push(report);
     }
-    if let Some(ctx) = &ctx {
-        let messages = ctx.take_validation_messages();
-        if !messages.is_empty() {
-            bail!(
-                "the validation layer reported {} message(s) while timing: {}",
-                messages.len(),
-                messages[0]
-            );
-        }
+    // Both backends' messages: the ash context's messenger, and wgpu-hal's as main.rs's
+    // logger counts them.
+    #[cfg_attr(not(feature = "wgpu"), allow(unused_mut))]
+    let mut messages = ctx
+        .as_ref()
+        .map(|c| c.take_validation_messages())
+        .unwrap_or_default();
+    #[cfg(feature = "wgpu")]
+    messages.extend(senka::wgpu_backend::validation::take());
+    if !messages.is_empty() {
+        bail!(
+            "the validation layer reported {} message(s) while timing: {}",
+            messages.len(),
+            messages[0]
+        );
     }
     drop(bar);
 

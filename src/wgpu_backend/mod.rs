@@ -32,6 +32,7 @@ pub mod shaders;
 pub mod specialize;
 mod stencil;
 mod timestamps;
+pub mod validation;
 
 use crate::backend::Backend;
 use crate::codes::DebugView;

@@ -5,6 +5,7 @@
 pub mod compare;
 pub mod scenes;
 pub mod shadows;
+#[cfg(feature = "wgpu")]
 pub mod wgpu_log;
 
 use senka::render::{RenderOptions, RenderOutput, Renderer};

@@ -5,38 +5,25 @@
 //! Performance warnings are kept apart, as the ash backend's messenger (src/vk/debug.rs)
 //! takes only validation and general messages.
 
+use senka::wgpu_backend::validation::is_line_width_misreading;
 use std::sync::Mutex;
 
 #[derive(Default)]
 struct Messages {
     validation: Vec<String>,
     performance: Vec<String>,
-    /// Whether the last message was a performance one: wgpu-hal logs a message's
-    /// queues, command buffers and objects as records of their own after it (a tab first).
+    /// Whether the last message was a performance one, or the layer's one misreading
+    /// (`senka::wgpu_backend::validation::is_line_width_misreading`, which says why): wgpu-hal
+    /// logs a message's queues, command buffers and objects as records of their own after
+    /// it (a tab first), which go where the message went.
     last_performance: bool,
-    /// The records so far of the last message, when it is left out of `validation`
-    /// (`is_line_width_misreading`: its header names the VUID, its text must then name the
-    /// line width), and whether it is.
-    ignored: Vec<String>,
     last_ignored: bool,
-}
-
-/// The one message of the 1.3.239 validation layer that is not about our calls: it says
-/// VK_DYNAMIC_STATE_LINE_WIDTH was not set (VUID-vkCmdDraw*-commandBuffer-02701) on draws
-/// with wgpu's stencil-only pipelines (the volume passes, some stencil clears). wgpu-hal
-/// 30.0.2 declares only viewport, scissor, blend constants and stencil reference dynamic
-/// and gives every pipeline a static line width of 1.0 (its vulkan/device.rs), so no
-/// pipeline of ours asks for a dynamic line width; the ash backend's same passes raise
-/// nothing. Only this exact message is left out; every other one still fails the tests.
-fn is_line_width_misreading(body: &str) -> bool {
-    body.contains("-commandBuffer-02701 ")
 }
 
 static MESSAGES: Mutex<Messages> = Mutex::new(Messages {
     validation: vec![],
     performance: vec![],
     last_performance: false,
-    ignored: vec![],
     last_ignored: false,
 });
 
@@ -57,17 +44,9 @@ impl log::Log for Collect {
             // wgpu-hal writes the message's types first (`PERFORMANCE [VUID ...]`).
             m.last_performance = body.starts_with("PERFORMANCE ");
             m.last_ignored = is_line_width_misreading(&body);
-            m.ignored.clear();
-        }
-        // The VUID names any dynamic state: the message counts unless its text names the
-        // line width.
-        if m.last_ignored && body.contains("Validation Error") && !body.contains("LINE_WIDTH") {
-            m.last_ignored = false;
-            let held = std::mem::take(&mut m.ignored);
-            m.validation.extend(held);
         }
         match (m.last_ignored, m.last_performance) {
-            (true, _) => m.ignored.push(text),
+            (true, _) => {}
             (false, true) => m.performance.push(text),
             (false, false) => m.validation.push(text),
         }
