@@ -200,7 +200,8 @@ pub const MAP_CUBE_SEAMS: u32 = 4;
 /// compiles the shader again for every draw whose uniform block moves (its uniform
 /// inlining), and this flag was such a uniform. Measured: the first frame of
 /// bench/many_objects.toml (4,096 draws) took 5.9 s of GPU time and 3.2 GB with the flag
-/// read, 0.17 s and 0.2 GB without.
+/// read, 0.17 s and 0.2 GB without. (`VARIANT_ONE_SIDED` does the same for the two-sided
+/// flag of Gouraud's vertex stage, include/vertex_terms.glsl.)
 pub const TEXTURES_NONE: u32 = 0;
 pub const TEXTURES_ALL: u32 = 1;
 pub const TEXTURES_SOME: u32 = 2;

@@ -11,16 +11,16 @@ use senka::wgpu_backend::{shaders, specialize};
 /// Constants by constant_id (variant.glsl, output.glsl): the defaults, all 0, each one
 /// BRDF, shading and light kind alone, and every light count the shaders unroll.
 fn constant_sets() -> Vec<Vec<u32>> {
-    let mut sets = vec![vec![], vec![0; 14]];
+    let mut sets = vec![vec![], vec![0; 15]];
     for id in 0..3 {
         for bit in 0..6 {
-            let mut c = vec![u32::MAX; 14];
+            let mut c = vec![u32::MAX; 15];
             c[id] = 1 << bit;
             sets.push(c);
         }
     }
     sets.extend((1..=MAX_UNROLLED_LIGHTS).map(|n| {
-        let mut c = vec![1; 14];
+        let mut c = vec![1; 15];
         c[10] = n;
         c
     }));
@@ -57,7 +57,7 @@ fn the_lit_modules_have_constants_and_none_is_left_for_naga() {
     for (name, bytes) in lit {
         let words: Vec<u32> = bytemuck::pod_collect_to_vec(bytes);
         assert!(specialize::has_constants(&words), "{name}");
-        let parsed = shaders::parse((name, bytes), &[0; 14]).unwrap();
+        let parsed = shaders::parse((name, bytes), &[0; 15]).unwrap();
         assert!(
             parsed.overrides.is_empty(),
             "{name}: {:?}",

@@ -21,6 +21,7 @@ layout(constant_id = 11) const bool VARIANT_TWO_SIDED = true; // some surface is
 layout(constant_id = 12) const uint VARIANT_MAP_FEATURES = MAP_PCSS | MAP_CASCADES | MAP_CUBE_SEAMS;
 // Which surfaces have a kd texture: TEXTURES_NONE, _ALL or _SOME (src/config.rs says why).
 layout(constant_id = 13) const uint VARIANT_TEXTURES = TEXTURES_SOME;
+layout(constant_id = 14) const bool VARIANT_ONE_SIDED = true; // some surface is one-sided
 
 bool variant_map(uint feature) {
     return (VARIANT_MAP_FEATURES & feature) != 0u;

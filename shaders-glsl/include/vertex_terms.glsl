@@ -35,10 +35,12 @@ void vertex_terms(vec3 p, vec3 n, out vec3 slots[TERM_SLOTS]) {
 // Both sides' terms: the back's only for two-sided materials (a one-sided surface seen from
 // behind is culled), whose normals turn toward the viewer. The variant says whether any
 // surface it draws is two-sided: llvmpipe would evaluate the back's terms for every vertex,
-// branch or not.
+// branch or not; and whether every one is, so that a variant of one draw group reads no
+// flag (lavapipe compiles a shader again per draw for a branch on a per-draw uniform:
+// VARIANT_TEXTURES in src/config.rs).
 void vertex_terms_both_sides(vec3 p, vec3 n, out vec3 front[TERM_SLOTS], out vec3 back[TERM_SLOTS]) {
     vertex_terms(p, n, front);
-    if (VARIANT_TWO_SIDED && (draw.material.info.y & 1u) != 0u) {
+    if (VARIANT_TWO_SIDED && (!VARIANT_ONE_SIDED || (draw.material.info.y & 1u) != 0u)) {
         vertex_terms(p, -n, back);
     } else {
         back = front;

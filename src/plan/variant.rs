@@ -50,6 +50,8 @@ pub struct Variant {
     pub count: u32,
     /// Some surface is two-sided: flat and Gouraud evaluate both sides' terms.
     pub two_sided: bool,
+    /// Some surface is one-sided (with `two_sided`: each vertex reads its material's flag).
+    pub one_sided: bool,
     /// Some surface has a kd texture, whose texel is known per pixel only.
     pub textured: bool,
     /// Some surface has none (with `textured`: each pixel reads its material's flag).
@@ -77,6 +79,7 @@ impl Variant {
             brdfs: groups.iter().fold(0, |m, g| m | 1 << g.brdf.gpu_code()),
             shadings: groups.iter().fold(0, |m, g| m | 1 << g.shading.gpu_code()),
             two_sided: groups.iter().any(|g| g.two_sided),
+            one_sided: groups.iter().any(|g| !g.two_sided),
             textured: groups.iter().any(|g| g.textured),
             untextured: groups.iter().any(|g| !g.textured),
             map_features: s.map_features,
@@ -116,9 +119,9 @@ impl Variant {
     }
 
     /// The constants of variant.glsl and output.glsl, in constant_id order.
-    pub fn constants(&self) -> [u32; 14] {
+    pub fn constants(&self) -> [u32; 15] {
         let flags = [self.shadow_maps, self.shadows, self.attenuation].map(u32::from);
-        let mut c = [0; 14];
+        let mut c = [0; 15];
         c[..12].copy_from_slice(&self.output.constants());
         c[..6].copy_from_slice(&[
             self.brdfs,
@@ -137,6 +140,7 @@ impl Variant {
             (true, false) => TEXTURES_ALL,
             (true, true) => TEXTURES_SOME,
         };
+        c[14] = self.one_sided as u32;
         c
     }
 }
