@@ -10,8 +10,8 @@ use super::stencil;
 use super::timestamps::Timestamps;
 use crate::codes::Shading;
 use crate::plan::{
-    Draw, FramePacket, FramePlan, FrontFace, LightSet, OutputVariant, Push, Step, StepName,
-    Surfaces, Variant, CAMERA_VIEW,
+    Draw, DrawGroup, FramePacket, FramePlan, FrontFace, LightSet, OutputVariant, Push, Step,
+    StepName, Surfaces, Variant, CAMERA_VIEW,
 };
 
 /// What every pass of a frame binds.
@@ -485,8 +485,9 @@ pub(super) fn bind_frame(pass: &mut wgpu::RenderPass, b: &Bound, shadow: bool) {
 }
 
 /// Draws `draws` seen from `view`, one indexed draw each with the pipeline `pipeline_of`
-/// gives it, of instance `object` (which finds the object's record in the instanced
-/// builds), or with its object's record bound at its dynamic offset of set 3.
+/// gives it (which must depend on its group and `mirrored` alone), of instance `object`
+/// (which finds the object's record in the instanced builds), or with its object's record
+/// bound at its dynamic offset of set 3.
 pub(super) fn draw_objects<'p>(
     pass: &mut wgpu::RenderPass,
     b: &Bound,
@@ -507,14 +508,20 @@ pub(super) fn draw_objects<'p>(
     // Pipeline and texture are set only when they change, as the ash backend does: on
     // lavapipe each bind of a pipeline costs the draw that follows milliseconds, even when
     // it is the pipeline already bound.
-    let mut bound: Option<wgpu::RenderPipeline> = None;
+    // A draw's pipeline follows from its group and winding alone, so it is looked up (a
+    // hash of its key and variant) once per run of draws that share them, as the ash
+    // backend's draw_objects does.
+    let mut bound: Option<((DrawGroup, bool), wgpu::RenderPipeline)> = None;
     let mut texture = None;
     for d in draws {
-        let pipeline = pipeline_of(d);
-        if bound.as_ref() != Some(&pipeline) {
-            pass.set_pipeline(&pipeline);
-            pass.set_immediates(0, bytemuck::bytes_of(&push));
-            bound = Some(pipeline);
+        let same = (d.group, d.mirrored);
+        if bound.as_ref().is_none_or(|(s, _)| *s != same) {
+            let pipeline = pipeline_of(d);
+            if bound.as_ref().is_none_or(|(_, p)| *p != pipeline) {
+                pass.set_pipeline(&pipeline);
+                pass.set_immediates(0, bytemuck::bytes_of(&push));
+            }
+            bound = Some((same, pipeline));
         }
         if !b.instanced {
             pass.set_bind_group(
