@@ -39,11 +39,11 @@ const WGPU_BUILDS: &[(&str, Option<&str>)] = &[
     ("peel_store.frag", None),
 ];
 
-/// Built once more with `WGPU_INSTANCED` defined, into `FILE[.V].wgpu_instanced.spv`: the
+/// Built once more with `DRAW_BY_INSTANCE` defined, into `FILE[.V].wgpu_instanced.spv`: the
 /// builds of WGPU_BUILDS that read `draw`, which find it in the storage buffers by instance
 /// there (include/scene.glsl; `DrawData::Instanced` in src/wgpu_backend/mod.rs). The full
 /// screen ones read no draw and are shared by both.
-const WGPU_INSTANCED_BUILDS: &[(&str, Option<&str>)] = &[
+const WGPU_BY_INSTANCE_BUILDS: &[(&str, Option<&str>)] = &[
     ("scene.vert", None),
     ("shadow_depth.vert", None),
     ("depth_ambient.frag", None),
@@ -147,10 +147,14 @@ fn main() {
             shaderc::EnvVersion::Vulkan1_0 as u32,
         );
         let mut instanced_options = wgpu_options.clone();
-        instanced_options.add_macro_definition("WGPU_INSTANCED", Some("1"));
+        instanced_options.add_macro_definition("DRAW_BY_INSTANCE", Some("1"));
         let sets = [
             (WGPU_BUILDS, &wgpu_options, "wgpu"),
-            (WGPU_INSTANCED_BUILDS, &instanced_options, "wgpu_instanced"),
+            (
+                WGPU_BY_INSTANCE_BUILDS,
+                &instanced_options,
+                "wgpu_instanced",
+            ),
         ];
         for (builds, set_options, suffix) in sets {
             for &(file, variant) in builds {

@@ -14,7 +14,7 @@ out float gl_ClipDistance[1];
 
 void main() {
     Object o = draw.object;
-    write_draw_instance(); // the fragment stage's draw record in WGPU_INSTANCED builds (scene.glsl)
+    write_draw_instance(); // the fragment stage's draw record in DRAW_BY_INSTANCE builds (scene.glsl)
     vec4 world = object_to_world(o.model, a_position);
     v_world = world.xyz;
     // S2/S3: normalised per vertex (as the reference does) before it is interpolated; Phong

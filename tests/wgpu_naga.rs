@@ -1,5 +1,5 @@
 //! CPU only (no GPU): every SPIR-V module the wgpu backend draws with, in both of its
-//! sets (a draw's record at a dynamic offset, and read by instance: `WGPU_INSTANCED`), is
+//! sets (a draw's record at a dynamic offset, and read by instance: `DRAW_BY_INSTANCE`), is
 //! specialised as the backend specialises it (src/wgpu_backend/specialize.rs) and goes
 //! through naga's SPIR-V front end and validator, as wgpu does when it makes a shader
 //! module; a GLSL change that breaks naga's reading fails here with the module's name.

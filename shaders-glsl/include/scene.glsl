@@ -11,8 +11,10 @@
 // every pixel, so they come from uniform blocks; the storage buffers (objects, materials)
 // serve the deferred steps, whose surfaces differ per pixel.
 //
-// `WGPU_INSTANCED` (the wgpu backend's default builds, build.rs `WGPU_INSTANCED_BUILDS`):
-// the way wgpu code finds per-object data without a bind group per draw. `draw.object` is
+// `DRAW_BY_INSTANCE` (the wgpu backend's default builds, build.rs `WGPU_BY_INSTANCE_BUILDS`,
+// and the ash backend's shadow-map casters, shadow_depth.vert): the way wgpu code finds
+// per-object data without a bind group per draw, and a vertex-only pass's cheapest one (a
+// storage buffer read per vertex, not per pixel). `draw.object` is
 // `objects[i]` and `draw.material` is `materials[objects[i].info.x]`, where i is the draw's
 // instance (each draw is issued with instances object..object + 1), and set 3 binding 0 is
 // not read: the backend binds set 3 once per pass, for the view. The contract for a shader
@@ -20,8 +22,8 @@
 // - a vertex shader calls `write_draw_instance()` in main (a no-op in every other build),
 //   which passes gl_InstanceIndex to the fragment stage as a flat varying at location
 //   DRAW_INSTANCE_LOCATION (the shader must use no other varying there);
-// - build.rs defines `VERTEX_STAGE` in the builds of vertex shaders (the varying is an
-//   output there, an input of the fragment stage);
+// - `VERTEX_STAGE` is defined in the builds of vertex shaders (build.rs, or the shader
+//   itself; the varying is an output there, an input of the fragment stage);
 // - a geometry stage would have to pass the varying on (the wgpu backend has none).
 
 struct Light {
@@ -81,7 +83,7 @@ layout(std430, set = 1, binding = 3) readonly buffer ShadowLayers { ShadowLayer 
 // T4 `sort = "triangles"`: per triangle of the frame's sorted draws, its index in its mesh.
 layout(std430, set = 1, binding = 7) readonly buffer SortedTriangles { uint sorted_triangle_data[]; };
 
-#ifdef WGPU_INSTANCED
+#ifdef DRAW_BY_INSTANCE
 // After the per-vertex terms' locations (2 .. 2 + 2 * TERM_SLOTS, vertex_terms.glsl) and
 // below 16, the fewest inter-stage locations a wgpu adapter has.
 #define DRAW_INSTANCE_LOCATION 15

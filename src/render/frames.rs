@@ -140,9 +140,9 @@ impl FrameSlot {
     /// Writes the packet's per-frame data into this slot's buffers (growing them when the
     /// frame needs more) and points set 1 at them and at `atlas`. The slot's previous frame
     /// has finished (`wait`), so nothing the GPU reads is overwritten. `objects`: the frame
-    /// reads the objects' storage buffer, which only the deferred steps do (a G-buffer pixel
-    /// names its object); a forward draw reads its object from its draw record, so a
-    /// forward frame leaves that buffer as it was.
+    /// reads the objects' storage buffer, which only the deferred steps (a G-buffer pixel
+    /// names its object) and the shadow-map casters (by instance) do; a forward draw reads
+    /// its object from its draw record, so another frame leaves that buffer as it was.
     pub fn upload(
         &mut self,
         ctx: &Context,

@@ -21,7 +21,8 @@ pub fn for_shadings(
 }
 
 pub const SCENE_VERT: &[u8] = spirv!("scene.vert");
-pub const SHADOW_DEPTH_VERT: &[u8] = spirv!("shadow_depth.vert");
+/// D2's casters read by instance (shadow_depth.vert says why).
+pub const SHADOW_DEPTH_VERT: &[u8] = spirv!("shadow_depth.vert.DRAW_BY_INSTANCE");
 pub const VOLUME_VERT: &[u8] = spirv!("volume.vert");
 pub const PLANAR_VERT: &[u8] = spirv!("planar.vert");
 pub const FULLSCREEN_VERT: &[u8] = spirv!("fullscreen.vert");

@@ -126,7 +126,12 @@ impl Renderer {
             (Some(_), Some((_, a))) => a,
             _ => &self.layouts.no_atlas,
         };
-        let objects = plan.needs_gbuffer();
+        // The objects' storage buffer: read by the deferred steps and the shadow-map casters.
+        let objects = plan.needs_gbuffer()
+            || plan
+                .steps
+                .iter()
+                .any(|s| matches!(s, Step::ShadowMap { .. }));
         slot.upload(
             &self.ctx,
             &self.layouts,

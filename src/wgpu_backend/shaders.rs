@@ -2,7 +2,7 @@
 //! the ash backend takes (`WGPU` defined: SPIR-V 1.0, no debug info, which naga's SPIR-V
 //! reader needs; the specialisation constants are set before naga reads a module,
 //! specialize.rs), and the `.wgpu_instanced.spv` builds of those
-//! that read the draw's records (`WGPU_INSTANCED` also defined: the records come from the
+//! that read the draw's records (`DRAW_BY_INSTANCE` also defined: the records come from the
 //! storage buffers by instance, include/scene.glsl).
 
 macro_rules! wgpu_spirv {
