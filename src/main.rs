@@ -3,6 +3,7 @@
 mod bench;
 mod compare_cmd;
 mod gallery_cmd;
+mod logger;
 mod progress;
 mod stdout;
 #[cfg(feature = "window")]
@@ -185,18 +186,7 @@ where
 }
 
 fn main() -> ExitCode {
-    let logger =
-        env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).build();
-    let level = logger.filter();
-    // The wgpu backend's validation messages are counted whatever the filter lets through
-    // (`senka bench` fails on them), so its messenger must be asked for errors.
-    #[cfg(feature = "wgpu")]
-    let (logger, level) = (
-        senka::wgpu_backend::validation::Counting { inner: logger },
-        level.max(log::LevelFilter::Error),
-    );
-    log::set_boxed_logger(Box::new(logger)).expect("the only logger");
-    log::set_max_level(level);
+    logger::install();
     let cli = Cli::parse();
     remove_temporary_files_on_signal();
     let result = match cli.command {
