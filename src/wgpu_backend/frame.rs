@@ -258,17 +258,32 @@ impl Targets {
     }
 }
 
-/// The atlas of `packet`'s shadow maps (1x1 when it has none).
-fn atlas(device: &wgpu::Device, packet: &FramePacket) -> wgpu::Texture {
-    let size = packet
+/// The size of `packet`'s shadow atlas: width, height, layers (1x1 when it has none).
+fn atlas_size(packet: &FramePacket) -> (u32, u32, u32) {
+    packet
         .atlas
-        .map_or((1, 1, 1), |a| (a.size, a.size, a.layers));
+        .map_or((1, 1, 1), |a| (a.size, a.size, a.layers))
+}
+
+/// The atlas of `packet`'s shadow maps.
+fn atlas(device: &wgpu::Device, packet: &FramePacket) -> wgpu::Texture {
     texture(
         device,
         "shadow atlas",
-        size,
+        atlas_size(packet),
         formats::SHADOW_DEPTH,
         wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+    )
+}
+
+/// A 1x1 texture a bind group holds where a frame has no such image.
+fn stand_in(device: &wgpu::Device, label: &str, format: wgpu::TextureFormat) -> wgpu::Texture {
+    texture(
+        device,
+        label,
+        (1, 1, 1),
+        format,
+        wgpu::TextureUsages::TEXTURE_BINDING,
     )
 }
 
@@ -290,27 +305,9 @@ impl Frame {
         let size = TargetSize::of(packet, plan);
         let t = Targets::new(device, size);
         let atlas = atlas(device, packet);
-        let no_atlas = texture(
-            device,
-            "no shadow atlas",
-            (1, 1, 1),
-            formats::SHADOW_DEPTH,
-            wgpu::TextureUsages::TEXTURE_BINDING,
-        );
-        let no_gbuffer = texture(
-            device,
-            "no G-buffer",
-            (1, 1, 1),
-            formats::GBUFFER,
-            wgpu::TextureUsages::TEXTURE_BINDING,
-        );
-        let no_peel = texture(
-            device,
-            "no peel layer",
-            (1, 1, 1),
-            formats::PEEL,
-            wgpu::TextureUsages::TEXTURE_BINDING,
-        );
+        let no_atlas = stand_in(device, "no shadow atlas", formats::SHADOW_DEPTH);
+        let no_gbuffer = stand_in(device, "no G-buffer", formats::GBUFFER);
+        let no_peel = stand_in(device, "no peel layer", formats::PEEL);
         let sets = Sets::new(
             device,
             layouts,
@@ -384,11 +381,8 @@ impl Frame {
             self.size = size;
             made = true;
         }
-        let atlas = packet
-            .atlas
-            .map_or((1, 1, 1), |a| (a.size, a.size, a.layers));
         let extent = self.atlas.size();
-        if atlas != (extent.width, extent.height, extent.depth_or_array_layers) {
+        if atlas_size(packet) != (extent.width, extent.height, extent.depth_or_array_layers) {
             self.atlas = self::atlas(device, packet);
             made = true;
         }

@@ -23,11 +23,12 @@ pub fn is_line_width_misreading(text: &str) -> bool {
 /// Whether a record is a validation message that counts (not its trailing records, not a
 /// performance warning, not the misreading above).
 pub fn counts(record: &log::Record) -> bool {
+    // Level and target first: only wgpu-hal's errors are formatted to be read.
+    if record.level() != log::Level::Error || !record.target().starts_with("wgpu_hal") {
+        return false;
+    }
     let text = record.args().to_string();
-    record.level() == log::Level::Error
-        && record.target().starts_with("wgpu_hal")
-        && text.starts_with("VALIDATION [")
-        && !is_line_width_misreading(&text)
+    text.starts_with("VALIDATION [") && !is_line_width_misreading(&text)
 }
 
 static COUNTED: Mutex<Vec<String>> = Mutex::new(Vec::new());
