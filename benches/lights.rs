@@ -70,6 +70,7 @@ fn scene(lights: Vec<Light>) -> Scene {
             far: None,
         },
         ambient: Vec3::splat(0.1),
+        environment: None,
         lights,
         materials: vec![Material {
             name: "plane".into(),

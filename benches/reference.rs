@@ -71,6 +71,7 @@ fn scene(name: &str) -> Scene {
             far: None,
         },
         ambient: Vec3::ZERO,
+        environment: None,
         lights: vec![point, directional],
         materials: vec![Material {
             ks: Vec3::splat(0.3),

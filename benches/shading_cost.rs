@@ -57,6 +57,7 @@ fn scene(lights: Vec<Light>, shading: Shading) -> Scene {
             far: None,
         },
         ambient: Vec3::splat(0.05),
+        environment: None,
         lights,
         materials: vec![Material {
             name: "sphere".into(),

@@ -138,6 +138,7 @@ fn scene(parts: &[Arc<Mesh>], shadow: ShadowTechnique) -> Scene {
             far: None,
         },
         ambient: Vec3::splat(0.2),
+        environment: None,
         lights: vec![light],
         materials: vec![
             Material {

@@ -69,6 +69,18 @@ pub const STENCIL_MIRROR_BIT: u32 = 0x80;
 /// closed two-sided shapes seen through each other twice over.
 pub const TRANSPARENCY_PEEL_LAYERS: u32 = 8;
 
+/// The reference's environment integral (`reference/environment.rs`): strata per side
+/// of each of its two sampling techniques (cosine and the model's specular lobe), so 2 x 48^2
+/// directions a shading point. Against 160^2 strata (src/reference/tests/environment.rs) the
+/// estimate is within 1.2% of max(value, 1/4) in the worst case measured (a rough lobe facing
+/// mostly down, straddling a hemisphere light's horizon, where the radiance jumps) and within
+/// 0.2% for light that varies smoothly; 32^2 was 2%.
+pub const REFERENCE_ENVIRONMENT_STRATA: u32 = 48;
+
+/// The reference's sun disc: strata per side of its cone, 8^2 directions; the disc is small
+/// enough that N.L and the lobes barely vary across it.
+pub const REFERENCE_SUN_STRATA: u32 = 8;
+
 /// Shadow-map constant depth bias, in units of the smallest resolvable depth step.
 /// With the slope term below it removes acne on surfaces facing the light.
 pub const SHADOW_MAP_DEPTH_BIAS_CONSTANT: f32 = 1.5;
@@ -319,6 +331,23 @@ pub const MAX_TEXTURE_BYTES: u64 = 64 << 20;
 /// Largest texture side, in texels: the decoded image and its mip chain (4/3 of it, 4 bytes
 /// a texel) stay under 350 MiB, and every Vulkan device samples 8192^2 images.
 pub const MAX_TEXTURE_SIDE: u32 = 8192;
+
+/// Largest `[render] exposure`, in EV either way: 2^32 takes a radiance of 1e-9 to a
+/// visible value and 2^-32 a sun of 1e9 below one code, and 2^+-32 times any finite scene
+/// value stays a finite f32.
+pub const MAX_EXPOSURE_EV: f32 = 32.0;
+
+/// Largest environment map file (`[environment] file`), in bytes
+/// (`SENKA_MAX_ENVIRONMENT_MAP_BYTES`): a 4096x2048 float EXR is about 100 MiB uncompressed.
+pub const MAX_ENVIRONMENT_MAP_BYTES: u64 = 256 << 20;
+
+/// Largest environment map side, in texels: 8192 x 4096 resolves the sun (0.5 degrees is 11
+/// texels at 8192 across), far more than the prefiltered levels the GPU reads keep.
+pub const MAX_ENVIRONMENT_MAP_SIDE: u32 = 8192;
+
+/// Most texels of an environment map: 8192 x 4096, 32M texels, held as 12-byte linear RGB
+/// (384 MiB) while the prefiltered levels are made; the decoder gets 32 bytes a texel.
+pub const MAX_ENVIRONMENT_MAP_TEXELS: u64 = 8192 * 4096;
 
 /// Longest line of an OBJ file, in bytes: a polygon of some 60,000 corners. A longer
 /// "line" is binary data or a file without newlines, refused before it fills memory.

@@ -7,7 +7,9 @@
 //! Errors are plain messages; callers wrap them with the file and line that named the
 //! path (the scene file's `mesh = ...`, the OBJ's `mtllib` line).
 
-use crate::config::{MAX_MESH_BYTES, MAX_MTL_BYTES, MAX_SCENE_BYTES, MAX_TEXTURE_BYTES};
+use crate::config::{
+    MAX_ENVIRONMENT_MAP_BYTES, MAX_MESH_BYTES, MAX_MTL_BYTES, MAX_SCENE_BYTES, MAX_TEXTURE_BYTES,
+};
 use std::fs::{File, FileType, Metadata};
 use std::io::Read;
 use std::path::Path;
@@ -41,6 +43,12 @@ pub const TEXTURE: Limit = Limit {
     what: "texture",
     env: "SENKA_MAX_TEXTURE_BYTES",
     default: MAX_TEXTURE_BYTES,
+};
+
+pub const ENVIRONMENT_MAP: Limit = Limit {
+    what: "environment map",
+    env: "SENKA_MAX_ENVIRONMENT_MAP_BYTES",
+    default: MAX_ENVIRONMENT_MAP_BYTES,
 };
 
 impl Limit {

@@ -68,6 +68,7 @@ pub(super) fn stage(w: u32, h: u32, camera: Camera) -> Scene {
         },
         camera,
         ambient: Vec3::ZERO,
+        environment: None,
         lights: vec![],
         materials: vec![],
         objects: vec![],

@@ -39,6 +39,7 @@ pub(super) fn scene(lights: Vec<Light>, msaa: u32) -> Scene {
             far: None,
         },
         ambient: Vec3::splat(0.1),
+        environment: None,
         lights,
         materials: vec![Material::default()],
         objects: vec![

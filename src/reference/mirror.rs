@@ -81,7 +81,7 @@ impl Reference<'_> {
             Some(h) => {
                 self.shade(&reflected, &h, eye, cos_forward, r);
             }
-            None => r.miss(self.scene.render.background),
+            None => r.miss(self.background(reflected.dir)),
         }
         if let Some(layers) = s.layers.as_deref_mut() {
             let span = Span {

@@ -37,6 +37,7 @@
 //!   hit: see `refraction.rs`.
 
 mod bvh;
+pub mod environment;
 mod mask;
 mod mirror;
 mod refraction;
@@ -176,7 +177,7 @@ impl<'a> Reference<'a> {
         let mut s = self.scratch();
         let hit = self.trace(pixel, &mut s).map(|h| pixel_hit(h, &s));
         Sample {
-            color: s.color,
+            color: s.color * self.scene.render.exposure_scale(),
             hit,
             visibility: s.visibility,
         }
@@ -187,6 +188,8 @@ impl<'a> Reference<'a> {
         let lights = self.scene.lights.len();
         let stride = mask::pixel_stride(lights, !self.mirrors.is_empty(), self.world.transparent);
         let msaa4 = self.scene.render.msaa == 4;
+        // Every linear value, the background's too, before tone mapping (`[render] exposure`).
+        let exposure = self.scene.render.exposure_scale();
         let rows = parallel_rows(height, |y| {
             let mut row = Row::default();
             let (mut centre, mut sub) = (self.scratch(), self.scratch());
@@ -205,7 +208,7 @@ impl<'a> Reference<'a> {
                     }
                     color *= 0.25;
                 }
-                row.color.push(color);
+                row.color.push(color * exposure);
                 row.hits.push(hit.map(|h| pixel_hit(h, &centre)));
                 row.visibility.extend_from_slice(&centre.visibility);
                 row.keys.extend_from_slice(&centre.key);

@@ -224,7 +224,7 @@ impl Reference<'_> {
         let surface = match found {
             Some(h) => Some(self.shade(span.ray, &h, span.eye, span.cos_forward, own)),
             None => {
-                own.miss(self.scene.render.background);
+                own.miss(self.background(span.ray.dir));
                 None
             }
         };

@@ -29,6 +29,7 @@
 //!   (docs/interface.md); `map` and `pcf` lights cast their shadow ray as anywhere else.
 
 use super::bvh::{Hit, Ray, Tri, CULL_BACK, TRANSPARENT};
+use super::environment::environment_term;
 use super::texture::Footprint;
 use super::transparency::Layers;
 use super::{mask, Reference};
@@ -107,7 +108,8 @@ impl Reference<'_> {
     /// fills `s`; returns the opaque surface it hit.
     pub(super) fn trace(&self, pixel: Vec2, s: &mut Scratch) -> Option<Surface> {
         let Some((ray, t_min, t_max, cos)) = self.primary_ray(pixel) else {
-            s.miss(self.scene.render.background);
+            let (w, h) = (self.scene.render.width, self.scene.render.height);
+            s.miss(self.background(self.scene.camera.ray_direction(pixel, w, h)));
             return None;
         };
         let dir = ray.dir;
@@ -128,7 +130,7 @@ impl Reference<'_> {
                 Some(surface)
             }
             None => {
-                s.miss(self.scene.render.background);
+                s.miss(self.background(dir));
                 None
             }
         };
@@ -204,6 +206,19 @@ impl Reference<'_> {
         let v = (eye - p).normalize_or_zero();
 
         let mut color = lighting::ambient_and_emissive(scene.ambient, material);
+        // The environment (docs/interface.md section 7), unshadowed, where the model places
+        // the other lights: per vertex for Gouraud, at the centroid for flat.
+        if let Some(env) = &scene.environment {
+            color += match model {
+                Shading::Gouraud => (0..3)
+                    .map(|k| {
+                        let vk = (eye - tri.v[k]).normalize_or_zero();
+                        b[k] * environment_term(env, material, vertex_normals[k], vk)
+                    })
+                    .sum(),
+                Shading::Flat | Shading::Phong => environment_term(env, material, n, v),
+            };
+        }
         mask::begin(
             &mut s.key,
             Some(tri.object),
@@ -284,6 +299,17 @@ impl Reference<'_> {
             distance: hit.t * ray.dir.length(),
             view_depth: hit.t * cos_forward,
             back_face,
+        }
+    }
+
+    /// What a ray along `dir` that leaves the scene shows: the background colour, or with
+    /// `background = "environment"` the environment seen that way (sun disc included).
+    pub(super) fn background(&self, dir: Vec3) -> Vec3 {
+        match &self.scene.environment {
+            Some(env) if self.scene.render.background_environment => {
+                env.seen(dir.normalize_or_zero())
+            }
+            _ => self.scene.render.background,
         }
     }
 

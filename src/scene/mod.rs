@@ -26,6 +26,8 @@ pub struct Scene {
     pub camera: Camera,
     /// I_a of L3.
     pub ambient: Vec3,
+    /// `[environment]`: light from the whole sky, added through each reflection model.
+    pub environment: Option<crate::environment::Environment>,
     pub lights: Vec<Light>,
     pub materials: Vec<Material>,
     pub objects: Vec<Object>,

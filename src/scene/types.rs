@@ -70,6 +70,20 @@ pub struct RenderSettings {
     /// (`reference/refraction.rs`); `false` is the lecture's refraction-free model (T2/T3
     /// straight through), which the ash backend always draws.
     pub refraction: bool,
+    /// `exposure` (EV): every linear value, the background's too, is multiplied by
+    /// 2^exposure before tone mapping and before a `.pfm` is written.
+    pub exposure: f32,
+    /// `background = "environment"`: a ray that leaves the scene shows the environment
+    /// (`Environment::seen`) instead of the `background` colour; camera rays, mirrors'
+    /// reflected rays and rays through glass alike.
+    pub background_environment: bool,
+}
+
+impl RenderSettings {
+    /// 2^exposure, what every linear value is multiplied by.
+    pub fn exposure_scale(&self) -> f32 {
+        self.exposure.exp2()
+    }
 }
 
 impl Default for RenderSettings {
@@ -89,6 +103,8 @@ impl Default for RenderSettings {
             planar_clip: true,
             planar_lift: true,
             refraction: false,
+            exposure: 0.0,
+            background_environment: false,
         }
     }
 }

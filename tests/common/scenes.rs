@@ -19,6 +19,7 @@ pub fn empty(width: u32, height: u32, camera: Camera) -> Scene {
         },
         camera,
         ambient: Vec3::ZERO,
+        environment: None,
         lights: vec![],
         materials: vec![],
         objects: vec![],

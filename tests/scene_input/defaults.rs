@@ -34,6 +34,8 @@ fn defaults_are_the_interface_defaults() {
             planar_clip: true,
             planar_lift: true,
             refraction: false,
+            exposure: 0.0,
+            background_environment: false,
         }
     );
     assert_eq!(

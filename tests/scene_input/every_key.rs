@@ -132,6 +132,8 @@ fn a_scene_with_every_key_reads_every_value() {
             planar_clip: false,
             planar_lift: false,
             refraction: true,
+            exposure: 0.0,
+            background_environment: false,
         }
     );
     let exact = FULL

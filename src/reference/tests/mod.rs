@@ -1,6 +1,7 @@
 //! Reference-backend tests: values straight from the lecture's equations on small images.
 
 mod bvh;
+mod environment;
 mod mask;
 mod mirror;
 mod pcss;
@@ -50,6 +51,7 @@ pub(super) fn scene(
         render,
         camera,
         ambient: Vec3::ZERO,
+        environment: None,
         lights,
         materials,
         objects,

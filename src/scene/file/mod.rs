@@ -16,6 +16,7 @@
 //! (`[render]`, `[camera]`, `[ambient]`), `light`, `material`, and `object`, which
 //! builds meshes through `primitive` or reads OBJ files through `scene::obj`.
 
+mod environment;
 mod field;
 mod light;
 mod material;
@@ -78,7 +79,15 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene> {
     Ok(scene)
 }
 
-const ROOT_KEYS: &[&str] = &["render", "camera", "ambient", "light", "material", "object"];
+const ROOT_KEYS: &[&str] = &[
+    "render",
+    "camera",
+    "ambient",
+    "environment",
+    "light",
+    "material",
+    "object",
+];
 
 /// Meshes shared between objects: primitives by their parameters, OBJs by file.
 struct Loader<'a> {
@@ -96,6 +105,16 @@ impl Loader<'_> {
         let render = settings::render(&root)?;
         let camera = settings::camera(&root)?;
         let ambient = settings::ambient(&root)?;
+        let environment = environment::environment(&root, &mut self.warnings)?;
+        if render.background_environment && environment.is_none() {
+            let t = root.sub("render", settings::RENDER_KEYS)?;
+            let line = t.and_then(|t| t.get("background")).map_or(1, |f| f.line);
+            return Err(self.cx.err(
+                line,
+                "render.background",
+                "\"environment\" needs an [environment] table",
+            ));
+        }
         let lights = light::lights(&root)?;
         let materials: Vec<Material> = material::materials(&root, &mut self.warnings)?;
         let declared = materials.len();
@@ -103,6 +122,7 @@ impl Loader<'_> {
             render,
             camera,
             ambient,
+            environment,
             lights,
             materials,
             objects: Vec::new(),
@@ -150,6 +170,8 @@ mod tests {
             planar_clip: true,
             planar_lift: true,
             refraction: false,
+            exposure: 0.0,
+            background_environment: false,
         };
         for text in [CAMERA.to_string(), format!("[render]\n{CAMERA}")] {
             let s = parse_str(&text).unwrap();

@@ -3,12 +3,12 @@
 
 use super::field::{tab_f32, tab_u32};
 use super::table::Tab;
-use crate::config::MAX_RENDER_SIZE;
+use crate::config::{MAX_EXPOSURE_EV, MAX_RENDER_SIZE};
 use crate::scene::{Camera, RenderSettings, TransparencyOrder};
 use crate::Result;
 use glam::Vec3;
 
-const RENDER_KEYS: &[&str] = &[
+pub(super) const RENDER_KEYS: &[&str] = &[
     "width",
     "height",
     "shading",
@@ -23,6 +23,7 @@ const RENDER_KEYS: &[&str] = &[
     "planar_clip",
     "planar_lift",
     "refraction",
+    "exposure",
 ];
 const CAMERA_KEYS: &[&str] = &["position", "target", "up", "fov_y_deg", "near", "far"];
 const AMBIENT_KEYS: &[&str] = &["intensity"];
@@ -50,7 +51,13 @@ pub(super) fn render(root: &Tab) -> Result<RenderSettings> {
             &size_rule,
         )?,
         shading: t.name("shading")?.unwrap_or(d.shading),
-        background: t.colour("background")?.unwrap_or(d.background),
+        background: match t.get("background") {
+            Some(f) if matches!(f.str(), Ok("environment")) => d.background,
+            Some(f) => f
+                .colour()
+                .map_err(|_| f.expected("[r, g, b], a number or \"environment\""))?,
+            None => d.background,
+        },
         msaa: tab_u32(&t, "msaa", d.msaa, |v| v == 1 || v == 4, "1 or 4")?,
         encoding: t.name("encoding")?.unwrap_or(d.encoding),
         tonemap: t.name("tonemap")?.unwrap_or(d.tonemap),
@@ -71,6 +78,16 @@ pub(super) fn render(root: &Tab) -> Result<RenderSettings> {
         planar_clip: t.bool("planar_clip")?.unwrap_or(d.planar_clip),
         planar_lift: t.bool("planar_lift")?.unwrap_or(d.planar_lift),
         refraction: t.bool("refraction")?.unwrap_or(d.refraction),
+        exposure: tab_f32(
+            &t,
+            "exposure",
+            d.exposure,
+            |v| (-MAX_EXPOSURE_EV..=MAX_EXPOSURE_EV).contains(&v),
+            &format!("in [-{MAX_EXPOSURE_EV}, {MAX_EXPOSURE_EV}] (EV)"),
+        )?,
+        background_environment: t
+            .get("background")
+            .is_some_and(|f| matches!(f.str(), Ok("environment"))),
     };
     // T4 exact peels one depth per pixel; per sample it would need a peel target per sample.
     if settings.transparency_order == TransparencyOrder::Exact && settings.msaa != 1 {
