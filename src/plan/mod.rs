@@ -62,6 +62,21 @@ pub fn refuse_or_warn_unbuilt(scene: &Scene) -> Result<()> {
             "a planar light (D1) with no receiver (receives_planar_shadows = true on a plane) shadows nothing"
         );
     }
+    // Until the GPU backends draw the environment, a scene that needs it is refused rather
+    // than drawn without it (a wrong image with exit 0).
+    let environment = [
+        (scene.environment.is_some(), "[environment]"),
+        (scene.render.exposure != 0.0, "render.exposure"),
+        (
+            scene.render.background_environment,
+            "render.background = \"environment\"",
+        ),
+    ];
+    if let Some((_, what)) = environment.iter().find(|(used, _)| *used) {
+        return Err(crate::Error::Unsupported(format!(
+            "{what}: the environment light and exposure are drawn by --backend reference only so far"
+        )));
+    }
     if scene.render.refraction {
         log::warn!(
             "render.refraction = true: refraction (T1) is drawn by the reference backend only; \
