@@ -337,6 +337,28 @@ pub const MAX_TEXTURE_SIDE: u32 = 8192;
 /// value stays a finite f32.
 pub const MAX_EXPOSURE_EV: f32 = 32.0;
 
+/// The environment's specular levels (`environment/prefilter.rs`): roughness 0, 0.2, ..,
+/// 1, linear between them. GGX's lobe widens smoothly with roughness, so six levels keep the
+/// interpolated lobe within the split sum's own error (tests/environment.rs).
+pub const ENVIRONMENT_LEVELS: usize = 6;
+
+/// Texels across the environment's sharpest specular level (and the source every kind is
+/// drawn at before prefiltering): 512 x 256, 0.7 degrees a texel, under the blur of the
+/// smallest roughness (0.05, alpha 0.0025) seen on a curved surface at the test sizes.
+pub const ENVIRONMENT_SPECULAR_WIDTH: u32 = 512;
+
+/// Half vectors per texel of a specular level: with each sample reading the source pyramid
+/// at its own footprint, 128 Hammersley points give no visible noise at any roughness.
+pub const ENVIRONMENT_PREFILTER_SAMPLES: u32 = 128;
+
+/// Texels across the irradiance map (64 x 32): E(n) / pi is smooth (a clamped-cosine blur),
+/// so bilinear between 5.6-degree texels is within 0.1% of the exact integral.
+pub const ENVIRONMENT_IRRADIANCE_WIDTH: u32 = 64;
+
+/// Texels across the source the irradiance integrates (128 x 64 of the pyramid): the
+/// box filter keeps the source's energy, and the cosine does not resolve finer detail.
+pub const ENVIRONMENT_IRRADIANCE_SOURCE_WIDTH: u32 = 128;
+
 /// Largest environment map file (`[environment] file`), in bytes
 /// (`SENKA_MAX_ENVIRONMENT_MAP_BYTES`): a 4096x2048 float EXR is about 100 MiB uncompressed.
 pub const MAX_ENVIRONMENT_MAP_BYTES: u64 = 256 << 20;

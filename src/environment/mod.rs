@@ -14,6 +14,7 @@
 //! gives k_d L: `radiance` is in the units of `[ambient]`.
 
 pub mod map;
+pub mod prefilter;
 pub mod sky;
 
 use glam::Vec3;
