@@ -77,6 +77,11 @@ pub const TRANSPARENCY_PEEL_LAYERS: u32 = 8;
 /// 0.2% for light that varies smoothly; 32^2 was 2%.
 pub const REFERENCE_ENVIRONMENT_STRATA: u32 = 48;
 
+/// Cells across the reference's sampling density of a map (`reference/environment.rs`), at
+/// most: 1024 x 512 finds a lamp of a degree, and a wider map is averaged in blocks (the
+/// density need only be positive where the map is, not equal to it).
+pub const REFERENCE_MAP_DISTRIBUTION_WIDTH: u32 = 1024;
+
 /// The reference's sun disc: strata per side of its cone, 8^2 directions; the disc is small
 /// enough that N.L and the lobes barely vary across it.
 pub const REFERENCE_SUN_STRATA: u32 = 8;

@@ -105,7 +105,9 @@ fn the_furnace_through_a_map_gives_every_sphere_pixel_the_map_radiance() {
     assert!(hits > 400, "the sphere covers the middle: {hits} pixels");
     for (c, hit) in frame.color.iter().zip(&frame.hits) {
         if hit.is_some() {
-            assert!((*c - Vec3::splat(0.5)).abs().max_element() < 1e-5, "{c}");
+            // The map's own sampling technique is not exact for a constant map (its density
+            // is constant per cell, the solid angle is not): within 1e-3, a quarter code.
+            assert!((*c - Vec3::splat(0.5)).abs().max_element() < 1e-3, "{c}");
         }
     }
 }

@@ -10,73 +10,206 @@
 //! (reproducible to the bit): `REFERENCE_ENVIRONMENT_STRATA`^2 directions drawn from the
 //! cosine lobe around n and as many from the model's specular lobe (Phong's around the
 //! mirrored view, Blinn-Phong's and the microfacet models' half-vector distributions), all
-//! weighted by the balance heuristic, whose estimator is unbiased for any term. A sun disc is
-//! integrated apart over its own solid angle, `REFERENCE_SUN_STRATA`^2 directions uniform in
-//! its cone: no hemisphere strata would find a 0.27-degree disc.
+//! weighted by the balance heuristic, whose estimator is unbiased for any term. A map adds a
+//! third technique, as many directions drawn in proportion to the map's radiance times its
+//! texels' solid angle (a piecewise-constant density over at most
+//! `REFERENCE_MAP_DISTRIBUTION_WIDTH` cells across), which finds small bright features (a
+//! window, a lamp) that the lobes would hit by chance. A sun disc is integrated apart over its
+//! own solid angle, `REFERENCE_SUN_STRATA`^2 directions uniform in its cone: no hemisphere
+//! strata would find a 0.27-degree disc.
 
-use crate::config::{REFERENCE_ENVIRONMENT_STRATA, REFERENCE_SUN_STRATA};
-use crate::environment::Environment;
+use crate::config::{
+    REFERENCE_ENVIRONMENT_STRATA, REFERENCE_MAP_DISTRIBUTION_WIDTH, REFERENCE_SUN_STRATA,
+};
+use crate::environment::map::{direction_to_uv, uv_to_direction};
+use crate::environment::{Environment, MapLight};
 use crate::lighting::brdf::{beckmann_d, ggx_d, microfacet_alpha};
 use crate::lighting::reflectance_term;
 use crate::scene::{Brdf, Material};
 use glam::{DVec3, Vec3};
 use std::f32::consts::PI;
 
-/// E(n, v): what the environment adds at a surface point of unit shading normal `n` seen
-/// along the unit direction `v` (toward the viewer). Unshadowed: no visibility term.
-pub fn environment_term(env: &Environment, m: &Material, n: Vec3, v: Vec3) -> Vec3 {
-    integrate(
-        env,
-        m,
-        n,
-        v,
-        REFERENCE_ENVIRONMENT_STRATA,
-        REFERENCE_SUN_STRATA,
-    )
+/// The environment of one scene, ready to be integrated: its map's sampling density is
+/// built once.
+pub struct Integrator<'a> {
+    env: &'a Environment,
+    map: Option<MapDensity<'a>>,
+    strata: u32,
+    sun_strata: u32,
 }
 
-/// [`environment_term`] with `k`^2 directions per technique and `sun`^2 on the sun's disc.
-pub fn integrate(env: &Environment, m: &Material, n: Vec3, v: Vec3, k: u32, sun_k: u32) -> Vec3 {
-    let lobe = Lobe::of(m, n, v);
-    let n_lobe = if lobe.is_some() { k * k } else { 0 };
-    let mut rng = Rng::seeded(n, v);
-    // In f64: 2 x 48^2 terms summed in f32 drift by 1e-5 of the whole.
-    let mut sum = DVec3::ZERO;
-    let mut add = |w: Vec3| {
-        if w.dot(n) <= 0.0 {
-            return;
-        }
-        let pdf_sum = (k * k) as f32 * cosine_pdf(n, w)
-            + lobe.as_ref().map_or(0.0, |l| n_lobe as f32 * l.pdf(w));
-        if pdf_sum > 0.0 {
-            sum += (env.radiance(w) * reflectance_term(m, n, w, v) / (PI * pdf_sum)).as_dvec3();
-        }
-    };
-    for (u1, u2) in strata(k, &mut rng) {
-        add(cosine_sample(n, u1, u2));
+impl<'a> Integrator<'a> {
+    pub fn new(env: &'a Environment) -> Integrator<'a> {
+        Integrator::with_strata(env, REFERENCE_ENVIRONMENT_STRATA, REFERENCE_SUN_STRATA)
     }
-    if let Some(lobe) = &lobe {
+
+    /// `strata`^2 directions per technique, `sun_strata`^2 on the sun's disc.
+    pub fn with_strata(env: &'a Environment, strata: u32, sun_strata: u32) -> Integrator<'a> {
+        let map = match env {
+            Environment::Map(m) => Some(MapDensity::new(m)),
+            _ => None,
+        };
+        Integrator {
+            env,
+            map,
+            strata,
+            sun_strata,
+        }
+    }
+
+    /// E(n, v): what the environment adds at a surface point of unit shading normal `n`
+    /// seen along the unit direction `v` (toward the viewer). Unshadowed: no visibility term.
+    pub fn term(&self, m: &Material, n: Vec3, v: Vec3) -> Vec3 {
+        let k = self.strata;
+        let per = (k * k) as f32;
+        let lobe = Lobe::of(m, n, v);
+        let mut rng = Rng::seeded(n, v);
+        // In f64: 3 x 48^2 terms summed in f32 drift by 1e-5 of the whole.
+        let mut sum = DVec3::ZERO;
+        let mut add = |w: Vec3| {
+            if w.dot(n) <= 0.0 {
+                return;
+            }
+            let pdf_sum = per * cosine_pdf(n, w)
+                + lobe.as_ref().map_or(0.0, |l| per * l.pdf(w))
+                + self.map.as_ref().map_or(0.0, |d| per * d.pdf(w));
+            if pdf_sum > 0.0 {
+                let l = self.env.radiance(w);
+                sum += (l * reflectance_term(m, n, w, v) / (PI * pdf_sum)).as_dvec3();
+            }
+        };
         for (u1, u2) in strata(k, &mut rng) {
-            if let Some(w) = lobe.sample(u1, u2) {
-                add(w);
+            add(cosine_sample(n, u1, u2));
+        }
+        if let Some(lobe) = &lobe {
+            for (u1, u2) in strata(k, &mut rng) {
+                if let Some(w) = lobe.sample(u1, u2) {
+                    add(w);
+                }
             }
         }
-    }
-    if let Some(sun) = env.sun() {
-        let s = sun_k;
-        let cos_max = sun.angular_radius_deg.to_radians().cos();
-        let d_omega = sun.solid_angle() / (s * s) as f32;
-        let (t, b) = sun.direction.any_orthonormal_pair();
-        for (u1, u2) in strata(s, &mut rng) {
-            // Uniform in the cone: cos theta uniform in [cos_max, 1].
-            let ct = 1.0 - u1 * (1.0 - cos_max);
-            let w = around(sun.direction, t, b, ct, 2.0 * PI * u2);
-            if w.dot(n) > 0.0 {
-                sum += (sun.radiance * reflectance_term(m, n, w, v) * (d_omega / PI)).as_dvec3();
+        if let Some(map) = &self.map {
+            for (u1, u2) in strata(k, &mut rng) {
+                add(map.sample(u1, u2));
             }
         }
+        if let Some(sun) = self.env.sun() {
+            let s = self.sun_strata;
+            let cos_max = sun.angular_radius_deg.to_radians().cos();
+            let d_omega = sun.solid_angle() / (s * s) as f32;
+            let (t, b) = sun.direction.any_orthonormal_pair();
+            for (u1, u2) in strata(s, &mut rng) {
+                // Uniform in the cone: cos theta uniform in [cos_max, 1].
+                let ct = 1.0 - u1 * (1.0 - cos_max);
+                let w = around(sun.direction, t, b, ct, 2.0 * PI * u2);
+                if w.dot(n) > 0.0 {
+                    let e = sun.radiance * reflectance_term(m, n, w, v) * (d_omega / PI);
+                    sum += e.as_dvec3();
+                }
+            }
+        }
+        sum.as_vec3()
     }
-    sum.as_vec3()
+}
+
+/// A map's directions drawn in proportion to its radiance (the channels' sum) times each
+/// cell's solid angle: a piecewise-constant density over a grid of cells (the map's texels,
+/// or blocks of them averaged where the map is wider than `REFERENCE_MAP_DISTRIBUTION_WIDTH`),
+/// rows by their marginal, columns within a row by its conditional.
+struct MapDensity<'a> {
+    light: &'a MapLight,
+    width: u32,
+    height: u32,
+    /// Cumulative row weights, ending in 1.
+    rows: Vec<f32>,
+    /// Per row, cumulative column weights within it, ending in 1.
+    columns: Vec<f32>,
+    /// Per cell, its probability.
+    cell: Vec<f32>,
+}
+
+impl<'a> MapDensity<'a> {
+    fn new(light: &'a MapLight) -> MapDensity<'a> {
+        let map = &light.map;
+        let width = map.width.min(REFERENCE_MAP_DISTRIBUTION_WIDTH);
+        let height = (width / 2).max(1).min(map.height);
+        let (bx, by) = (map.width.div_ceil(width), map.height.div_ceil(height));
+        let mut weight = vec![0.0f64; (width * height) as usize];
+        for y in 0..height {
+            let theta = (y as f32 + 0.5) / height as f32 * PI;
+            for x in 0..width {
+                let mut sum = 0.0f64;
+                for ty in y * by..((y + 1) * by).min(map.height) {
+                    for tx in x * bx..((x + 1) * bx).min(map.width) {
+                        let t = map.texel(tx, ty);
+                        sum += f64::from(t.x + t.y + t.z);
+                    }
+                }
+                // A floor so that every cell can be drawn: the other techniques need not
+                // carry a dark region alone.
+                weight[(y * width + x) as usize] = (sum + 1e-6) * f64::from(theta.sin());
+            }
+        }
+        let total: f64 = weight.iter().sum();
+        let cell: Vec<f32> = weight.iter().map(|w| (w / total) as f32).collect();
+        let mut rows = Vec::with_capacity(height as usize);
+        let mut columns = Vec::with_capacity((width * height) as usize);
+        let mut acc_rows = 0.0f64;
+        for y in 0..height as usize {
+            let row = &weight[y * width as usize..(y + 1) * width as usize];
+            let row_total: f64 = row.iter().sum();
+            acc_rows += row_total / total;
+            rows.push(acc_rows as f32);
+            let mut acc = 0.0f64;
+            for w in row {
+                acc += w / row_total;
+                columns.push(acc as f32);
+            }
+            *columns.last_mut().unwrap() = 1.0;
+        }
+        *rows.last_mut().unwrap() = 1.0;
+        MapDensity {
+            light,
+            width,
+            height,
+            rows,
+            columns,
+            cell,
+        }
+    }
+
+    /// The world direction of (u1, u2): a row by the marginal, a column by its conditional,
+    /// uniform in (u, v) within the cell (reusing each variate's remainder).
+    fn sample(&self, u1: f32, u2: f32) -> Vec3 {
+        let (y, fy) = pick(&self.rows, u1);
+        let row = &self.columns[y * self.width as usize..(y + 1) * self.width as usize];
+        let (x, fx) = pick(row, u2);
+        let u = (x as f32 + fx) / self.width as f32;
+        let v = (y as f32 + fy) / self.height as f32;
+        let d = uv_to_direction(u, v);
+        // Back from the map's frame: turned by +rotate_deg about +y.
+        let (s, c) = self.light.rotate_deg.to_radians().sin_cos();
+        Vec3::new(d.x * c + d.z * s, d.y, -d.x * s + d.z * c)
+    }
+
+    /// The density per steradian of [`MapDensity::sample`] at the world direction `w`.
+    fn pdf(&self, w: Vec3) -> f32 {
+        let (u, v) = direction_to_uv(self.light.map_direction(w));
+        let x = ((u * self.width as f32) as u32).min(self.width - 1);
+        let y = ((v * self.height as f32) as u32).min(self.height - 1);
+        let sin_theta = (1.0 - w.y * w.y).max(0.0).sqrt().max(1e-6);
+        let cells = (self.width * self.height) as f32;
+        self.cell[(y * self.width + x) as usize] * cells / (2.0 * PI * PI * sin_theta)
+    }
+}
+
+/// The index i with cdf[i - 1] <= u < cdf[i], and where u falls within that step.
+fn pick(cdf: &[f32], u: f32) -> (usize, f32) {
+    let i = cdf.partition_point(|&c| c <= u).min(cdf.len() - 1);
+    let lo = if i == 0 { 0.0 } else { cdf[i - 1] };
+    let span = cdf[i] - lo;
+    let f = if span > 0.0 { (u - lo) / span } else { 0.5 };
+    (i, f.clamp(0.0, 1.0 - f32::EPSILON))
 }
 
 /// A reflection model's specular lobe, as a distribution of light directions.

@@ -75,6 +75,8 @@ pub struct Reference<'a> {
     forward: Vec3,
     /// Per object, the mirror it is drawn as; empty when the scene has none.
     mirrors: Vec<Option<Mirror>>,
+    /// The scene's environment, ready to be integrated (`environment.rs`).
+    environment: Option<environment::Integrator<'a>>,
 }
 
 /// What the primary ray through one point of the image sees.
@@ -153,6 +155,7 @@ impl<'a> Reference<'a> {
             epsilon,
             forward,
             mirrors: mirror::mirrors(scene),
+            environment: scene.environment.as_ref().map(environment::Integrator::new),
         }
     }
 

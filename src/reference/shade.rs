@@ -29,7 +29,6 @@
 //!   (docs/interface.md); `map` and `pcf` lights cast their shadow ray as anywhere else.
 
 use super::bvh::{Hit, Ray, Tri, CULL_BACK, TRANSPARENT};
-use super::environment::environment_term;
 use super::texture::Footprint;
 use super::transparency::Layers;
 use super::{mask, Reference};
@@ -208,15 +207,15 @@ impl Reference<'_> {
         let mut color = lighting::ambient_and_emissive(scene.ambient, material);
         // The environment (docs/interface.md section 7), unshadowed, where the model places
         // the other lights: per vertex for Gouraud, at the centroid for flat.
-        if let Some(env) = &scene.environment {
+        if let Some(env) = &self.environment {
             color += match model {
                 Shading::Gouraud => (0..3)
                     .map(|k| {
                         let vk = (eye - tri.v[k]).normalize_or_zero();
-                        b[k] * environment_term(env, material, vertex_normals[k], vk)
+                        b[k] * env.term(material, vertex_normals[k], vk)
                     })
                     .sum(),
-                Shading::Flat | Shading::Phong => environment_term(env, material, n, v),
+                Shading::Flat | Shading::Phong => env.term(material, n, v),
             };
         }
         mask::begin(

@@ -5,7 +5,15 @@
 use super::*;
 use crate::environment::sky::elevation_moment;
 use crate::environment::{hemisphere_irradiance, Environment, Sky, Sun};
-use crate::reference::environment::{environment_term, integrate};
+use crate::reference::environment::Integrator;
+
+fn environment_term(env: &Environment, m: &Material, n: Vec3, v: Vec3) -> Vec3 {
+    Integrator::new(env).term(m, n, v)
+}
+
+fn integrate(env: &Environment, m: &Material, n: Vec3, v: Vec3, k: u32, sun: u32) -> Vec3 {
+    Integrator::with_strata(env, k, sun).term(m, n, v)
+}
 
 fn at(deg: f32) -> Vec3 {
     Vec3::new(deg.to_radians().sin(), deg.to_radians().cos(), 0.0)
