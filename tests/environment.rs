@@ -92,7 +92,7 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
 fn the_furnace_through_a_map_gives_every_sphere_pixel_the_map_radiance() {
     // 0.5 is exact in RGBE; a white Lambertian under it shows 0.5 wherever it is seen.
     let d = dir("furnace");
-    write_hdr(&d.join("grey.hdr"), 16, 8, |_, _| [0.5; 3]);
+    write_hdr(&d.join("grey.hdr"), 64, 32, |_, _| [0.5; 3]);
     let scene = write(
         &d,
         "s.toml",
@@ -105,9 +105,9 @@ fn the_furnace_through_a_map_gives_every_sphere_pixel_the_map_radiance() {
     assert!(hits > 400, "the sphere covers the middle: {hits} pixels");
     for (c, hit) in frame.color.iter().zip(&frame.hits) {
         if hit.is_some() {
-            // The map's own sampling technique is not exact for a constant map (its density
-            // is constant per cell, the solid angle is not): within 1e-3, a quarter code.
-            assert!((*c - Vec3::splat(0.5)).abs().max_element() < 1e-3, "{c}");
+            // Drawing by the map is no zero-variance technique for a constant map (the
+            // cosine lobe alone would be): within 5e-4, an eighth of a code.
+            assert!((*c - Vec3::splat(0.5)).abs().max_element() < 5e-4, "{c}");
         }
     }
 }

@@ -136,7 +136,7 @@ impl<'a> MapDensity<'a> {
         let (bx, by) = (map.width.div_ceil(width), map.height.div_ceil(height));
         let mut weight = vec![0.0f64; (width * height) as usize];
         for y in 0..height {
-            let theta = (y as f32 + 0.5) / height as f32 * PI;
+            let omega = row_band(y, height);
             for x in 0..width {
                 let mut sum = 0.0f64;
                 for ty in y * by..((y + 1) * by).min(map.height) {
@@ -147,7 +147,7 @@ impl<'a> MapDensity<'a> {
                 }
                 // A floor so that every cell can be drawn: the other techniques need not
                 // carry a dark region alone.
-                weight[(y * width + x) as usize] = (sum + 1e-6) * f64::from(theta.sin());
+                weight[(y * width + x) as usize] = (sum + 1e-6) * omega;
             }
         }
         let total: f64 = weight.iter().sum();
@@ -179,13 +179,16 @@ impl<'a> MapDensity<'a> {
     }
 
     /// The world direction of (u1, u2): a row by the marginal, a column by its conditional,
-    /// uniform in (u, v) within the cell (reusing each variate's remainder).
+    /// uniform in solid angle within the cell (cos theta uniform across the row's band),
+    /// reusing each variate's remainder.
     fn sample(&self, u1: f32, u2: f32) -> Vec3 {
         let (y, fy) = pick(&self.rows, u1);
         let row = &self.columns[y * self.width as usize..(y + 1) * self.width as usize];
         let (x, fx) = pick(row, u2);
         let u = (x as f32 + fx) / self.width as f32;
-        let v = (y as f32 + fy) / self.height as f32;
+        let (c0, c1) = row_cosines(y as u32, self.height);
+        let cos_theta = c0 + (c1 - c0) * fy;
+        let v = cos_theta.clamp(-1.0, 1.0).acos() / PI;
         let d = uv_to_direction(u, v);
         // Back from the map's frame: turned by +rotate_deg about +y.
         let (s, c) = self.light.rotate_deg.to_radians().sin_cos();
@@ -197,10 +200,21 @@ impl<'a> MapDensity<'a> {
         let (u, v) = direction_to_uv(self.light.map_direction(w));
         let x = ((u * self.width as f32) as u32).min(self.width - 1);
         let y = ((v * self.height as f32) as u32).min(self.height - 1);
-        let sin_theta = (1.0 - w.y * w.y).max(0.0).sqrt().max(1e-6);
-        let cells = (self.width * self.height) as f32;
-        self.cell[(y * self.width + x) as usize] * cells / (2.0 * PI * PI * sin_theta)
+        let cell_omega = row_band(y, self.height) as f32 * 2.0 * PI / self.width as f32;
+        self.cell[(y * self.width + x) as usize] / cell_omega
     }
+}
+
+/// cos theta at the top and the bottom edge of row `y` of `height`.
+fn row_cosines(y: u32, height: u32) -> (f32, f32) {
+    let theta = |r: u32| r as f64 / f64::from(height) * std::f64::consts::PI;
+    (theta(y).cos() as f32, theta(y + 1).cos() as f32)
+}
+
+/// The solid angle of row `y`'s band over 2 pi: cos theta_top - cos theta_bottom.
+fn row_band(y: u32, height: u32) -> f64 {
+    let theta = |r: u32| r as f64 / f64::from(height) * std::f64::consts::PI;
+    theta(y).cos() - theta(y + 1).cos()
 }
 
 /// The index i with cdf[i - 1] <= u < cdf[i], and where u falls within that step.
