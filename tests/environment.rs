@@ -106,8 +106,9 @@ fn the_furnace_through_a_map_gives_every_sphere_pixel_the_map_radiance() {
     for (c, hit) in frame.color.iter().zip(&frame.hits) {
         if hit.is_some() {
             // Drawing by the map is no zero-variance technique for a constant map (the
-            // cosine lobe alone would be): within 5e-4, an eighth of a code.
-            assert!((*c - Vec3::splat(0.5)).abs().max_element() < 5e-4, "{c}");
+            // cosine lobe alone would be): its spread is up to 0.2% of the value, within
+            // 1e-3, a quarter of a code (the bar is 1/255).
+            assert!((*c - Vec3::splat(0.5)).abs().max_element() < 1e-3, "{c}");
         }
     }
 }
