@@ -15,6 +15,7 @@ mod common;
 use common::{median, rule, Args, Case};
 use glam::{Mat4, Vec2, Vec3};
 use senka::geometry::primitives;
+use senka::plan::StepKind;
 use senka::scene::*;
 use senka::vk::{
     formats, Attachment, Blend, Buffer, BufferDesc, ColorTarget, Contents, Context, Image,
@@ -320,11 +321,11 @@ fn main() {
             here(&format!("loop {n}")),
             here(&format!("loop {n}, frame")),
         );
-        let (frame, lighting) = (c.gpu_total(), c.gpu("lighting"));
+        let (frame, lighting) = (c.gpu_total(), c.gpu(StepKind::evaluates_lights));
         r[k] = frame / floor_ms;
         println!(
             "| {n:>3} | {frame:>9.2} | {lighting:>9.2} | {:>8.2} | {loop_ms:>10.2} | {floor_ms:>11.2} | {:>7.3} | {:>7.3} | {:>8.2} |",
-            c.gpu("readback copy"),
+            c.gpu(|k| k == StepKind::Readback),
             r[k],
             lighting / loop_ms,
             c.cpu("record + submit") + c.cpu("plan") + c.cpu("frame upload"),

@@ -14,6 +14,7 @@ mod common;
 use common::{rule, Args, Case};
 use glam::{Mat4, Vec3};
 use senka::geometry::primitives;
+use senka::plan::StepKind;
 use senka::scene::*;
 use std::sync::Arc;
 
@@ -109,7 +110,8 @@ fn main() {
     );
     let mut verdicts = vec![];
     for (i, (name, _, _, gouraud_goal, flat_goal)) in setups.iter().enumerate() {
-        let [phong, gouraud, flat] = [0, 1, 2].map(|k| cases[3 * i + k].gpu("lighting"));
+        let [phong, gouraud, flat] =
+            [0, 1, 2].map(|k| cases[3 * i + k].gpu(StepKind::evaluates_lights));
         let (g, f) = (gouraud / phong, flat / phong);
         println!("| {name} | {phong:.2} | {gouraud:.2} | {flat:.2} | {g:.3} | {f:.3} |");
         let met = |r: f64, goal: f64| if r <= goal { "MET" } else { "MISSED" };

@@ -6,7 +6,7 @@
 //! silhouette edges and volume triangles of "light 0", the naive per-triangle baseline
 //! (8 triangles per caster triangle) and their ratio, the CPU extraction time
 //! ("light 0: volume extraction"), the GPU time of the stencil pass ("light 0: stencil
-//! volumes") and of the stencilled lighting pass ("light 0: lighting where stencil = 0"),
+//! volumes") and of the stencilled lighting pass ("lighting: light 0 where stencil = 0"),
 //! and the frame. The dragon (res2) is also rendered with `shadow = Map` and `Pcf`
 //! (2048^2 maps; a point light renders six cube faces) to put the stencil cost next to
 //! shadow-map depth passes, and with volumes at 640x360 (a quarter of the pixels) to
@@ -27,6 +27,7 @@ use common::{rule, Args, Case};
 use glam::{Mat4, Vec2, Vec3};
 use senka::geometry::volume::{VolumeMesh, VolumeRule};
 use senka::geometry::{primitives, Aabb, Mesh};
+use senka::plan::StepKind;
 use senka::scene::*;
 use std::path::Path;
 use std::sync::Arc;
@@ -237,9 +238,9 @@ fn main() {
             info.triangles,
             info.rule,
             100.0 * ratio,
-            c.gpu("light 0: stencil volumes"),
-            c.gpu("light 0: lighting where stencil = 0"),
-            c.gpu("depth + ambient"),
+            c.gpu(|k| k == StepKind::StencilVolumes { scene_light: 0 }),
+            c.gpu(stencilled_lighting_of_light_0),
+            c.gpu(|k| matches!(k, StepKind::DepthAmbient { .. })),
             c.frame(),
             c.wall(),
         );
@@ -279,18 +280,17 @@ fn main() {
         println!("{}", rule(&header));
         let dragon = cases.iter().position(|c| c.name == "dragon res2").unwrap();
         for c in std::iter::once(&cases[dragon]).chain(&cases[volume_cases..]) {
-            let layers = c.frames.last().map_or(0, |s| {
-                s.gpu_ms
-                    .iter()
-                    .filter(|(l, _)| l.starts_with("shadow map:"))
-                    .count()
-            });
-            let depth = c.gpu("shadow map:");
-            let stencil = c.gpu("light 0: stencil volumes");
+            let shadow_map = |k| matches!(k, StepKind::ShadowMap { .. });
+            let layers = c
+                .frames
+                .last()
+                .map_or(0, |s| s.steps.iter().filter(|&&k| shadow_map(k)).count());
+            let depth = c.gpu(shadow_map);
+            let stencil = c.gpu(|k| k == StepKind::StencilVolumes { scene_light: 0 });
             let lighting = if stencil.is_nan() {
-                c.gpu("lighting:")
+                c.gpu(StepKind::evaluates_lights)
             } else {
-                c.gpu("light 0: lighting where stencil = 0")
+                c.gpu(stencilled_lighting_of_light_0)
             };
             let name = if c.name == "dragon res2" {
                 "dragon res2, volume"
@@ -315,7 +315,7 @@ fn main() {
     println!(
         "\nT = caster triangles; silh./vol tri/8T from Stats counts \"light 0: ...\"; ratio = vol tri / 8T; \
          extr. = cpu_ms \"light 0: volume extraction\" (one thread); stencil = \"light 0: stencil volumes\"; \
-         lit s=0 = \"light 0: lighting where stencil = 0\"; depth+a = \"depth + ambient\"; \
+         lit s=0 = \"lighting: light 0 where stencil = 0\"; depth+a = \"depth + ambient\"; \
          frame = cpu_ms \"frame (extract + record + submit + wait)\"; draw() = its wall time here"
     );
 }
@@ -334,4 +334,16 @@ fn dash(v: f64) -> String {
     } else {
         format!("{v:.2}")
     }
+}
+
+/// Light 0's own lighting step, where its stencil counts are 0 (D3 pass 3).
+fn stencilled_lighting_of_light_0(k: StepKind) -> bool {
+    matches!(
+        k,
+        StepKind::Lighting {
+            scene_light: Some(0),
+            stencilled: true,
+            ..
+        }
+    )
 }

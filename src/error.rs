@@ -6,7 +6,7 @@
 //! 10 MB string in a scene file is not echoed whole.
 
 use crate::config::MAX_MESSAGE_CHARS;
-use std::borrow::Cow;
+pub use crate::text::shorten;
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, thiserror::Error)]
@@ -88,23 +88,6 @@ impl Error {
     pub fn is_bad_input(&self) -> bool {
         matches!(self, Error::Input { .. } | Error::DeviceNotFound { .. })
     }
-}
-
-/// `s` itself when it has at most `max` characters, else its start and end around an
-/// ellipsis (`max` characters in all).
-pub fn shorten(s: &str, max: usize) -> Cow<'_, str> {
-    if s.len() <= max || s.chars().count() <= max {
-        return Cow::Borrowed(s);
-    }
-    let head = max * 2 / 3;
-    let tail = max.saturating_sub(head + 1);
-    let head_end = s.char_indices().nth(head).map_or(s.len(), |(i, _)| i);
-    let tail_start = if tail == 0 {
-        s.len()
-    } else {
-        s.char_indices().rev().nth(tail - 1).map_or(0, |(i, _)| i)
-    };
-    Cow::Owned(format!("{}…{}", &s[..head_end], &s[tail_start..]))
 }
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -44,20 +44,46 @@ pub const TEXTURE: Limit = Limit {
 };
 
 impl Limit {
-    /// The limit in force: the environment variable's value, or the default.
+    /// The limit in force: the environment variable's value, or the default ([`Limits`]).
     pub fn bytes(&self) -> Result<u64, String> {
+        Limits::in_force().of(self)
+    }
+
+    /// The environment variable's value, or the default.
+    fn read_env(&self) -> Result<u64, String> {
         match std::env::var(self.env) {
             Ok(v) => v.trim().parse::<u64>().map_err(|_| {
                 format!(
                     "{}={:?} is not a whole number of bytes",
                     self.env,
-                    crate::error::shorten(&v, 40)
+                    crate::text::shorten(&v, 40)
                 )
             }),
             Err(std::env::VarError::NotPresent) => Ok(self.default),
             Err(std::env::VarError::NotUnicode(_)) => {
                 Err(format!("{} is not a whole number of bytes", self.env))
             }
+        }
+    }
+}
+
+/// Every limit in force, in the order of [`Limits::ALL`]: each variable read from the
+/// environment once, when a limit is first asked for, not at every file read.
+pub struct Limits([Result<u64, String>; 4]);
+
+impl Limits {
+    pub const ALL: [Limit; 4] = [SCENE, MESH, MTL, TEXTURE];
+
+    pub fn in_force() -> &'static Limits {
+        static IN_FORCE: std::sync::OnceLock<Limits> = std::sync::OnceLock::new();
+        IN_FORCE.get_or_init(|| Limits(Self::ALL.map(|l| l.read_env())))
+    }
+
+    /// `limit`'s bytes (or why its variable is not a number).
+    pub fn of(&self, limit: &Limit) -> Result<u64, String> {
+        match Self::ALL.iter().position(|l| l.env == limit.env) {
+            Some(i) => self.0[i].clone(),
+            None => limit.read_env(),
         }
     }
 }

@@ -19,6 +19,7 @@ pub mod reference;
 pub mod render;
 pub mod scene;
 pub mod spec;
+pub mod text;
 pub mod vk;
 #[cfg(feature = "wgpu")]
 pub mod wgpu_backend;

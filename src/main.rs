@@ -427,7 +427,11 @@ fn render(args: &RenderArgs) -> Result<()> {
             )));
         }
     }
-    let options = RenderOptions { debug, debug_light };
+    let options = RenderOptions {
+        debug,
+        debug_light,
+        ..RenderOptions::default()
+    };
     let (width, height, frame_stats, device) = if pfm {
         let started = std::time::Instant::now();
         let frame = senka::reference::render(&scene);

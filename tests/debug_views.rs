@@ -21,6 +21,7 @@ fn normals_view_matches_the_reference() {
         &RenderOptions {
             debug: Some(DebugView::Normals),
             debug_light: 0,
+            ..RenderOptions::default()
         },
     );
     let reference = senka::reference::render(&s);

@@ -12,6 +12,7 @@ use common::shadows::{agreement, shadow_mask};
 use common::*;
 use glam::{Mat4, Vec2, Vec3};
 use senka::geometry::primitives;
+use senka::plan::StepKind;
 use senka::scene::*;
 
 /// The shadow stage (floor 0, cube 1, sphere 2) with the floor a planar receiver.
@@ -24,11 +25,8 @@ fn planar_stage(size: u32) -> Scene {
 /// The planar step's GPU time in a frame's stats (ms).
 fn planar_step_ms(out: &senka::render::RenderOutput) -> f64 {
     out.stats
-        .gpu_ms
-        .iter()
-        .filter(|(name, _)| name.ends_with("stencil planar shadows"))
-        .map(|(_, ms)| ms)
-        .sum()
+        .step_ms(|k| matches!(k, StepKind::StencilPlanar { .. }))
+        .unwrap_or(0.0)
 }
 
 /// A 1.6 x 1.6 receiver at y = 0 over a floor (no receiver) at y = -0.5, and a cube of
@@ -402,16 +400,25 @@ fn darken_in_a_deferred_frame_multiplies_the_plain_lights_too() {
         c.max_other
     );
     let (gpu, _, _) = assert_matches_reference("planar darken, deferred", &s, 2, 14_000, 0.12);
-    let steps: Vec<&str> = gpu.stats.gpu_ms.iter().map(|(n, _)| n.as_str()).collect();
+    let steps = &gpu.stats.steps;
     println!("darken, deferred: steps {steps:?}");
-    let at = |name: &str| steps.iter().position(|n| *n == name);
+    let at = |is: &dyn Fn(StepKind) -> bool| steps.iter().position(|&k| is(k));
     assert!(
-        at("depth + ambient + G-buffer").is_some(),
+        at(&|k| k == StepKind::DepthAmbient { gbuffer: true }).is_some(),
         "not deferred: {steps:?}"
     );
+    // The plain lights' step (every light: the planar one is darkened afterwards).
     let (plain, darken) = (
-        at("lighting: 1 light"),
-        at("light 0: darken planar shadows"),
+        at(&|k| {
+            matches!(
+                k,
+                StepKind::Lighting {
+                    scene_light: None,
+                    ..
+                }
+            )
+        }),
+        at(&|k| k == StepKind::DarkenPlanar { scene_light: 0 }),
     );
     assert!(
         plain.is_some() && darken.is_some() && plain < darken,
@@ -460,16 +467,12 @@ fn two_planar_lights_darken_their_overlap_twice() {
             14_000,
             0.12,
         );
-        let steps: Vec<&str> = gpu.stats.gpu_ms.iter().map(|(n, _)| n.as_str()).collect();
-        let first = if msaa == 1 {
-            "depth + ambient + G-buffer"
-        } else {
-            "depth + ambient"
-        };
+        let steps = &gpu.stats.steps;
+        let first = StepKind::DepthAmbient { gbuffer: msaa == 1 };
         assert_eq!(steps.first(), Some(&first), "{steps:?}");
         for l in 0..2 {
-            let name = format!("light {l}: darken planar shadows");
-            assert!(steps.iter().any(|n| *n == name), "no {name}: {steps:?}");
+            let darken = StepKind::DarkenPlanar { scene_light: l };
+            assert!(steps.contains(&darken), "no {darken:?}: {steps:?}");
         }
     }
 }

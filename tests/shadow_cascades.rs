@@ -107,6 +107,7 @@ fn the_cascades_view_shows_finer_maps_nearer() {
         &RenderOptions {
             debug: Some(DebugView::Cascades),
             debug_light: 0,
+            ..RenderOptions::default()
         },
     );
     let index = |c: [u8; 3]| match c {

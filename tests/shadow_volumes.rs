@@ -123,6 +123,7 @@ fn stencil_counts_are_one_behind_one_occluder_and_two_behind_two() {
         &RenderOptions {
             debug: Some(DebugView::Stencil),
             debug_light: 0,
+            ..RenderOptions::default()
         },
     );
     let reference = senka::reference::render(&s);

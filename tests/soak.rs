@@ -12,6 +12,7 @@ mod common;
 
 use common::assert_no_messages;
 use common::scenes::{moving_stage, moving_stage_at, shadow_stage, stage_light};
+use senka::plan::StepKind;
 use senka::render::{RenderOptions, RenderOutput, Renderer};
 use senka::scene::{Scene, ShadowTechnique};
 use senka::vk::{Buffer, BufferDesc, Context, Live, ValidationLog};
@@ -109,9 +110,12 @@ fn two_thousand_moving_frames_leave_no_object_or_byte_behind() {
     );
 }
 
-/// Whether a frame ran the step named `step` (its GPU timestamps are labelled by step).
-fn ran(out: &RenderOutput, step: &str) -> bool {
-    out.stats.gpu_ms.iter().any(|(l, _)| l.starts_with(step))
+/// Whether a frame ran a depth step, with a G-buffer or without (`None`: either).
+fn ran_depth_step(out: &RenderOutput, gbuffer: Option<bool>) -> bool {
+    out.stats.ran(|k| match k {
+        StepKind::DepthAmbient { gbuffer: g } => gbuffer.is_none_or(|want| want == g),
+        _ => false,
+    })
 }
 
 #[test]
@@ -123,18 +127,12 @@ fn a_dropped_renderer_leaves_what_a_bare_context_holds_and_the_device_reports_no
     let options = RenderOptions::default();
     // Shadow map + volume on a heavy frame: G-buffer lighting.
     let deferred = r.render(&moving_scene(SIZE), &options).expect("render");
-    assert!(
-        ran(&deferred, "depth + ambient + G-buffer"),
-        "a G-buffer frame"
-    );
+    assert!(ran_depth_step(&deferred, Some(true)), "a G-buffer frame");
     // Shadow maps only: one forward pass.
     let mut maps = moving_scene(SIZE);
     maps.lights.truncate(1);
     let forward = r.render(&maps, &options).expect("render");
-    assert!(
-        !ran(&forward, "depth + ambient"),
-        "a one-pass forward frame"
-    );
+    assert!(!ran_depth_step(&forward, None), "a one-pass forward frame");
     // A volume light on a light scene (few triangles per pixel): stencilled forward steps.
     let mut light = shadow_stage(224, false);
     light
@@ -142,9 +140,9 @@ fn a_dropped_renderer_leaves_what_a_bare_context_holds_and_the_device_reports_no
         .push(stage_light("point", ShadowTechnique::Volume));
     let stencilled = r.render(&light, &options).expect("render");
     assert!(
-        ran(&stencilled, "depth + ambient") && !ran(&stencilled, "depth + ambient + G-buffer"),
+        ran_depth_step(&stencilled, Some(false)) && !ran_depth_step(&stencilled, Some(true)),
         "a stencilled forward frame: {:?}",
-        stencilled.stats.gpu_ms
+        stencilled.stats.steps
     );
     // Four samples, then a resize.
     let mut msaa = moving_scene(SIZE);

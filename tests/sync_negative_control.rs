@@ -2,7 +2,9 @@
 //! synchronisation stripped on purpose (its layout transition kept, so core validation is
 //! satisfied) should be reported, or the frames-in-flight test could pass because the layer
 //! saw nothing. Each case is its own renderer and device, one after the other (the
-//! fault is process-wide, so this binary holds only this test).
+//! fault is process-wide, so this binary holds only this test). The fault exists only in
+//! builds with the `fault-injection` feature, which the README's test command turns on.
+#![cfg(feature = "fault-injection")]
 
 mod common;
 

@@ -11,6 +11,7 @@ use common::scenes::*;
 use common::*;
 use glam::{Mat4, Vec2, Vec3};
 use senka::geometry::primitives;
+use senka::plan::StepKind;
 use senka::scene::*;
 
 const SIZE: u32 = 96;
@@ -305,11 +306,11 @@ fn intersecting_quads_need_exact_order() {
     let (out, _, _) = assert_matches_reference("crossed quads, exact", &s, 2, 5_000, 0.2);
     let step = out
         .stats
-        .gpu_ms
+        .steps
         .iter()
-        .find(|(name, _)| name.contains("transparent"))
+        .find(|k| matches!(k, StepKind::Transparency { .. }))
         .expect("a transparency step");
-    assert!(step.0.contains("layers peeled"), "{}", step.0);
+    assert_eq!(*step, StepKind::Transparency { peeled: true });
 }
 
 /// A transparent sphere in front of a planar mirror, also seen in it: the camera's

@@ -4,7 +4,7 @@
 //! depth-fail and depth-pass, with a mirror's reflected view drawing volumes too, and with
 //! casters whose volumes leave the view culled.
 //!
-//! One test function: the switch `set_infinite_extrusion` is process-wide.
+//! The infinite volumes are `RenderOptions::infinite_extrusion`'s.
 
 mod common;
 
@@ -12,7 +12,6 @@ use common::scenes::*;
 use common::*;
 use glam::{Mat4, Vec2, Vec3};
 use senka::geometry::primitives;
-use senka::plan::set_infinite_extrusion;
 use senka::render::{DebugView, RenderOptions, RenderOutput};
 use senka::scene::*;
 
@@ -44,11 +43,14 @@ fn mirror_stage(size: u32) -> Scene {
 const MAX_EDGE_PIXELS: usize = 8;
 
 fn both(s: &Scene, options: &RenderOptions) -> (RenderOutput, RenderOutput) {
-    set_infinite_extrusion(false);
     let bounded = render_with(s, options);
-    set_infinite_extrusion(true);
-    let infinite = render_with(s, options);
-    set_infinite_extrusion(false);
+    let infinite = render_with(
+        s,
+        &RenderOptions {
+            infinite_extrusion: true,
+            ..*options
+        },
+    );
     (bounded, infinite)
 }
 
@@ -91,6 +93,7 @@ fn bounded_volumes_count_exactly_like_infinite_ones() {
     let stencil = RenderOptions {
         debug: Some(DebugView::Stencil),
         debug_light: 0,
+        ..RenderOptions::default()
     };
     for kind in ["directional", "spot", "point"] {
         for method in [VolumeMethod::ZFail, VolumeMethod::ZPass] {

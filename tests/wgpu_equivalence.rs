@@ -402,6 +402,7 @@ fn wgpu_stencil_counts_equal_ash_counts() {
             let options = RenderOptions {
                 debug: Some(DebugView::Stencil),
                 debug_light: i,
+                ..RenderOptions::default()
             };
             take_messages();
             let w = wgpu

@@ -4,6 +4,7 @@
 //! run compare like with like. Every figure is a median over the timed frames.
 #![allow(dead_code)]
 
+use senka::plan::StepKind;
 use senka::render::{PreparedScene, RenderOptions, Renderer, Stats};
 use senka::scene::Scene;
 use senka::vk::{Context, ContextOptions};
@@ -115,10 +116,10 @@ impl Case {
         }
     }
 
-    /// Median over frames of the sum of the GPU entries whose label starts with `prefix`
+    /// Median over frames of the summed GPU time of the steps whose kind `is` holds for
     /// (NaN when no frame has one).
-    pub fn gpu(&self, prefix: &str) -> f64 {
-        median_of(&self.frames, |s| sum_prefix(&s.gpu_ms, prefix))
+    pub fn gpu(&self, is: impl Fn(StepKind) -> bool) -> f64 {
+        median_of(&self.frames, |s| s.step_ms(&is))
     }
 
     /// Median over frames of the sum of the CPU entries whose label starts with `prefix`.

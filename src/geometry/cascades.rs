@@ -18,8 +18,17 @@
 
 use super::light_space::ShadowView;
 use super::Aabb;
-use crate::scene::Camera;
 use glam::{Mat4, Vec3, Vec4};
+
+/// What the cascades need of the camera (the scene's gives it, `plan/packet.rs`): where it
+/// is, the unit direction it looks in, its near plane and vertical field of view.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Eye {
+    pub position: Vec3,
+    pub forward: Vec3,
+    pub near: f32,
+    pub fov_y_deg: f32,
+}
 
 /// The view depths z_0 = `near` < z_1 < ... < z_count = `far` of the practical split scheme.
 pub fn splits(near: f32, far: f32, count: u32, lambda: f32) -> Vec<f32> {
@@ -49,15 +58,14 @@ pub fn slice_sphere(a: f32, b: f32, k: f32) -> (f32, f32) {
 /// Where the cascades end: `cascade_far` if given (> 0), else the view depth of the
 /// farthest corner of `bounds` (the camera's far plane is at infinity); never nearer than
 /// just past the near plane.
-pub fn far_depth(camera: &Camera, bounds: &Aabb, cascade_far: f32) -> f32 {
+pub fn far_depth(camera: &Eye, bounds: &Aabb, cascade_far: f32) -> f32 {
     let far = if cascade_far > 0.0 {
         cascade_far
     } else {
-        let forward = (camera.target - camera.position).normalize();
         bounds
             .corners()
             .iter()
-            .map(|c| (*c - camera.position).dot(forward))
+            .map(|c| (*c - camera.position).dot(camera.forward))
             .fold(0.0, f32::max)
     };
     far.max(camera.near * 2.0)
@@ -76,7 +84,7 @@ pub struct Split {
 /// `aspect`) over a scene of `bounds`, each `size` texels square.
 pub fn cascades(
     direction: Vec3,
-    camera: &Camera,
+    camera: &Eye,
     aspect: f32,
     bounds: &Aabb,
     size: u32,
@@ -87,7 +95,7 @@ pub fn cascades(
         lambda,
         far: cascade_far,
     } = split;
-    let forward = (camera.target - camera.position).normalize();
+    let forward = camera.forward;
     let tan_y = (camera.fov_y_deg.to_radians() * 0.5).tan();
     let k = tan_y * (1.0 + aspect * aspect).sqrt();
     let z = splits(
@@ -140,10 +148,13 @@ fn up_for(d: Vec3) -> Vec3 {
 mod tests {
     use super::*;
 
-    fn camera(position: Vec3, target: Vec3) -> Camera {
-        Camera {
-            far: None,
-            ..Camera::looking_at(position, target)
+    /// The scene file's default camera (45 degrees, near 0.05) from `position` to `target`.
+    fn camera(position: Vec3, target: Vec3) -> Eye {
+        Eye {
+            position,
+            forward: (target - position).normalize(),
+            near: 0.05,
+            fov_y_deg: 45.0,
         }
     }
 
@@ -188,8 +199,8 @@ mod tests {
         };
         let maps = cascades(dir, &cam, 4.0 / 3.0, &bounds, 1024, split);
         let z = splits(cam.near, far_depth(&cam, &bounds, 0.0), 4, 0.75);
-        let forward = (cam.target - cam.position).normalize();
-        let right = forward.cross(cam.up).normalize();
+        let forward = cam.forward;
+        let right = forward.cross(Vec3::Y).normalize();
         let up = right.cross(forward);
         let tan_y = (cam.fov_y_deg.to_radians() * 0.5).tan();
         for (i, m) in maps.iter().enumerate() {
@@ -229,12 +240,11 @@ mod tests {
             lambda: 0.75,
             far: 500.0,
         };
-        let at = |cam: &Camera| cascades(dir, cam, 1.5, &bounds, size, split);
+        let at = |cam: &Eye| cascades(dir, cam, 1.5, &bounds, size, split);
         let before = at(&base);
         for step in [0.001, 0.013, 0.05] {
-            let moved = Camera {
+            let moved = Eye {
                 position: base.position + Vec3::new(step, 0.0, step * 0.5),
-                target: base.target + Vec3::new(step, 0.0, step * 0.5),
                 ..base
             };
             for (a, b) in before.iter().zip(&at(&moved)) {

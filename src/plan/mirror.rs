@@ -11,7 +11,7 @@
 //! near plane would do the same but break the infinite far plane that shadow volumes
 //! need). One bounce: in a reflection, other mirrors are plain surfaces.
 
-use super::packet::{Draw, FrontFace, View};
+use super::draw::{Draw, FrontFace, View};
 use super::transparency::TransparentDraw;
 use crate::geometry::planar::{reflect_point, reflection_matrix};
 use crate::scene::Scene;

@@ -5,6 +5,7 @@
 //! light, encode). A backend (`render/` for ash) executes the plan step by step; the
 //! planner is unit-tested without a GPU (`tests.rs`). docs/architecture.md draws the frame.
 
+mod draw;
 mod gpu_layout;
 mod mirror;
 mod packet;
@@ -19,20 +20,18 @@ mod volumes;
 mod tests;
 
 pub use crate::codes::DebugView;
+pub use draw::{Draw, DrawClass, DrawGroup, FrontFace, SortKey, View, CAMERA_VIEW};
 pub use gpu_layout::{
     GpuDraw, GpuFrame, GpuLight, GpuMaterial, GpuObject, GpuShadowLayer, GpuView, Push, VolumePush,
 };
 pub use mirror::MirrorDraws;
-pub use packet::{
-    needs_stencil, uses_map, AtlasDesc, Draw, DrawClass, DrawGroup, FramePacket, FrontFace, Output,
-    ShadowLayerJob, SortKey, View, CAMERA_VIEW,
-};
+pub use packet::{needs_stencil, uses_map, AtlasDesc, FramePacket, Output, ShadowLayerJob};
 pub use planar::{PlanarLightDraws, PlanarReceiver};
 pub use scene_data::{Placement, SceneData, VolumeGeometry, FLOATS_PER_VERTEX};
-pub use steps::{FramePlan, LightSet, Step, StepName, Surfaces};
+pub use steps::{FramePlan, LightSet, Step, StepKind, StepName, Surfaces};
 pub use transparency::{SortedTriangles, TransparentBlend, TransparentDraw};
 pub use variant::{OutputVariant, Variant};
-pub use volumes::{light_screen_bounds, set_infinite_extrusion, VolumeDraw, VolumeLightDraws};
+pub use volumes::{light_screen_bounds, VolumeDraw, VolumeLightDraws};
 
 use crate::scene::{Scene, ShadowTechnique};
 use crate::Result;
@@ -43,6 +42,10 @@ pub struct RenderOptions {
     pub debug: Option<DebugView>,
     /// Scene index of the light the debug views show.
     pub debug_light: usize,
+    /// D3 debug: every shadow volume goes to infinity (the classic volume), which the
+    /// bounded extrusion (`geometry/volume/extrusion.rs`) must match count for count
+    /// (tests/volume_extrusion.rs compares the two).
+    pub infinite_extrusion: bool,
 }
 
 /// What the scene format describes but no backend draws yet: textures draw as untextured

@@ -4,7 +4,7 @@
 //! `M = shadow_matrix(plane, light)` (`geometry::planar`), with the two clip planes that
 //! keep only the caster points between the plane and the light (no anti-shadows).
 
-use super::packet::{FrontFace, View};
+use super::draw::{FrontFace, View};
 use crate::geometry::planar::{directional_light, point_light, shadow_matrix};
 use crate::scene::{LightKind, Scene, ShadowTechnique};
 use glam::{Mat4, Vec4};

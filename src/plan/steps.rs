@@ -5,12 +5,13 @@
 //! rasterising the scene again (at 1 sample; 4 samples keep forward lighting, which shades
 //! each pixel once per primitive covering it and lets the stencil decide per sample).
 
-use super::packet::{FramePacket, CAMERA_VIEW};
+use super::draw::CAMERA_VIEW;
+use super::packet::FramePacket;
 use super::RenderOptions;
 use crate::codes::{DebugView, LightKindName, ShadowTechnique};
 
 mod names;
-pub use names::StepName;
+pub use names::{StepKind, StepName};
 
 /// The lights one step adds (GPU order `first..first + count`) and what its shader must
 /// be able to do for them.
@@ -462,6 +463,11 @@ impl FramePlan {
         self.steps
             .iter()
             .any(|s| matches!(s, Step::DepthAmbient { gbuffer: true, .. }))
+    }
+
+    /// Each step's kind, in order.
+    pub fn kinds(&self, packet: &FramePacket) -> Vec<StepKind> {
+        self.steps.iter().map(|s| StepKind::of(s, packet)).collect()
     }
 
     pub fn names<'a>(&'a self, packet: &'a FramePacket) -> impl Iterator<Item = String> + 'a {

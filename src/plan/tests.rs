@@ -200,6 +200,7 @@ fn debug_views_keep_only_what_they_show() {
     let debug = |view, light| RenderOptions {
         debug: Some(view),
         debug_light: light,
+        ..RenderOptions::default()
     };
     // The stencil counts of light 1: no lighting, no encode, no shadow maps.
     assert_eq!(
@@ -449,6 +450,7 @@ fn a_darkened_planar_light_lights_everything_then_darkens_after_every_light() {
     let options = RenderOptions {
         debug: Some(DebugView::Stencil),
         debug_light: 0,
+        ..RenderOptions::default()
     };
     let (packet, frame_plan) = plan(&s, &options);
     assert_eq!(packet.planar_darken, None);

@@ -10,7 +10,7 @@
 //! Sorting whole objects or whole triangles cannot order surfaces that intersect:
 //! `transparency_order = "exact"` resolves those per pixel on the GPU (depth peeling).
 
-use super::packet::{Draw, DrawClass, SortKey, View};
+use super::draw::{Draw, DrawClass, SortKey, View};
 use crate::scene::{Scene, SortMode, Transparency};
 use glam::Vec3;
 

@@ -4,7 +4,9 @@
 //! (llvmpipe runs every branch). Both backends set these constants: ash as
 //! `VkSpecializationInfo`, wgpu in the SPIR-V before naga reads it.
 
-use super::{DrawGroup, LightSet, Output};
+use super::draw::DrawGroup;
+use super::packet::Output;
+use super::steps::LightSet;
 use crate::codes::{DebugView, Shading};
 use crate::config::{
     MAX_PER_VERTEX_LIGHTS, MAX_UNROLLED_LIGHTS, TEXTURES_ALL, TEXTURES_NONE, TEXTURES_SOME,

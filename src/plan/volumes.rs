@@ -14,18 +14,7 @@ use crate::geometry::volume::{
 use crate::geometry::Aabb;
 use crate::scene::{Light, LightKind, Scene, Shading, ShadowTechnique, VolumeMethod};
 use glam::{Mat4, Vec2, Vec3, Vec4};
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
-
-/// Debug switch: every volume goes to infinity (the classic D3 volume), which the bounded
-/// extrusion must match count for count (tests/volume_extrusion.rs compares the two).
-/// Process-wide, so a test that sets it runs alone in its binary.
-static INFINITE_EXTRUSION: AtomicBool = AtomicBool::new(false);
-
-/// Sets the debug switch [`INFINITE_EXTRUSION`] for the frames extracted from now on.
-pub fn set_infinite_extrusion(infinite: bool) {
-    INFINITE_EXTRUSION.store(infinite, Ordering::Relaxed);
-}
 
 /// One caster's volume for one light: a range of `FramePacket::volume_indices`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -61,9 +50,12 @@ pub struct VolumeLightDraws {
 }
 
 /// Extracts every volume light's volumes for this frame into `indices`. Last frame's lists
-/// are reused, so a steady scene allocates nothing here.
+/// are reused, so a steady scene allocates nothing here. `infinite`: every volume goes to
+/// infinity (the classic D3 volume, `RenderOptions::infinite_extrusion`).
+#[allow(clippy::too_many_arguments)]
 pub fn extract(
     scene: &Scene,
+    infinite: bool,
     data: &SceneData,
     geometry: &VolumeGeometry,
     mirrors: &[MirrorDraws],
@@ -129,7 +121,7 @@ pub fn extract(
                 .iter()
                 .all(|&near| !camera_may_be_in_volume(near, world_light, caster_bounds)),
         };
-        let plane = match INFINITE_EXTRUSION.load(Ordering::Relaxed) {
+        let plane = match infinite {
             true => None,
             false => far_plane(
                 world_light,

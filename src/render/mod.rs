@@ -20,7 +20,9 @@ mod submit;
 
 pub use crate::plan::{DebugView, RenderOptions};
 
-use crate::plan::{refuse_or_warn_unbuilt, AtlasDesc, FramePacket, SceneData, VolumeGeometry};
+use crate::plan::{
+    refuse_or_warn_unbuilt, AtlasDesc, FramePacket, SceneData, StepKind, VolumeGeometry,
+};
 use crate::scene::Scene;
 use crate::vk::{Context, Image, Semaphore, Swapchain};
 use crate::{Error, Result};
@@ -61,6 +63,31 @@ pub struct Stats {
     /// `senka bench`'s `cpu_ms`.
     #[serde(skip)]
     pub backend_cpu_ms: f64,
+    /// The kind of each step of the frame's plan, in order: `gpu_ms[i]` is the time of
+    /// `steps[i]` when the device took timestamps. Select steps by these, not by name.
+    #[serde(skip)]
+    pub steps: Vec<StepKind>,
+}
+
+impl Stats {
+    /// Whether the frame ran a step whose kind `is` holds for.
+    pub fn ran(&self, is: impl Fn(StepKind) -> bool) -> bool {
+        self.steps.iter().any(|&k| is(k))
+    }
+
+    /// The GPU time of the steps whose kind `is` holds for, in ms (`None`: no such step
+    /// was timed).
+    pub fn step_ms(&self, is: impl Fn(StepKind) -> bool) -> Option<f64> {
+        let mut times = self
+            .steps
+            .iter()
+            .zip(&self.gpu_ms)
+            .filter(|(&k, _)| is(k))
+            .map(|(_, (_, ms))| ms)
+            .peekable();
+        times.peek()?;
+        Some(times.sum())
+    }
 }
 
 /// The finished image: 8-bit RGB, row-major from the top-left (empty when the frame was
@@ -117,6 +144,7 @@ struct InFlight {
     /// The readback holds a B8G8R8A8 swapchain image.
     bgr: bool,
     stencil: bool,
+    steps: Vec<StepKind>,
     started: Instant,
     cpu_ms: Vec<(String, f64)>,
     counts: Vec<(String, u64)>,
@@ -327,6 +355,7 @@ impl Renderer {
                 counts: f.counts,
                 plan_ms: f.plan_ms,
                 backend_cpu_ms: f.backend_cpu_ms,
+                steps: f.steps,
             },
         };
         if self.finished.len() == KEPT_OUTPUTS {

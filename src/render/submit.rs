@@ -219,6 +219,7 @@ impl Renderer {
                 .as_ref()
                 .is_some_and(|p| p.swapchain.format == crate::vk::Format::B8G8R8A8_UNORM),
             stencil,
+            steps: plan.kinds(packet),
             started,
             cpu_ms: vec![
                 ("wait for the slot".into(), waited_ms),

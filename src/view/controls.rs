@@ -273,6 +273,7 @@ impl Controls {
         let options = RenderOptions {
             debug,
             debug_light: self.light.min(s.lights.len().saturating_sub(1)),
+            ..RenderOptions::default()
         };
         (s, options)
     }

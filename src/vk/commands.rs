@@ -7,7 +7,9 @@ use super::pipeline::RenderTarget;
 use super::{Buffer, DescriptorSet, Image, Pipeline, PipelineLayout};
 use ash::vk;
 use std::cell::{Cell, RefCell};
-use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
+#[cfg(feature = "fault-injection")]
+use std::sync::atomic::AtomicU32;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 mod copy;
 mod recorder;
@@ -76,16 +78,32 @@ impl<'a> Cmd<'a> {
 /// A fault injected on purpose, for the negative control of synchronisation validation
 /// (tests/sync_negative_control.rs): barriers from one use to another keep their layout
 /// transition but order nothing (no stages, no accesses). Packed as `from << 8 | to`, or
-/// `NO_FAULT`.
+/// `NO_FAULT`. Only in builds with the `fault-injection` feature (the README's test
+/// command's): a release build checks nothing per barrier.
+#[cfg(feature = "fault-injection")]
 static SKIPPED_BARRIER: AtomicU32 = AtomicU32::new(NO_FAULT);
+#[cfg(feature = "fault-injection")]
 const NO_FAULT: u32 = u32::MAX;
 
 /// Strips the synchronisation from every barrier from `from` to `to` recorded from now on
 /// (`None`: none). A test's negative control only: a frame recorded with it has a hazard.
-#[doc(hidden)]
+#[cfg(feature = "fault-injection")]
 pub fn strip_barriers_for_negative_control(skip: Option<(ImageUse, ImageUse)>) {
     let packed = skip.map_or(NO_FAULT, |(a, b)| (a as u32) << 8 | b as u32);
     SKIPPED_BARRIER.store(packed, Ordering::SeqCst);
+}
+
+/// Whether the barrier from `prev` to `next` is the one `strip_barriers_for_negative_control`
+/// strips.
+#[cfg(feature = "fault-injection")]
+fn stripped(prev: ImageUse, next: ImageUse) -> bool {
+    SKIPPED_BARRIER.load(Ordering::Relaxed) == (prev as u32) << 8 | next as u32
+}
+
+/// No barrier is stripped without the `fault-injection` feature.
+#[cfg(not(feature = "fault-injection"))]
+fn stripped(_: ImageUse, _: ImageUse) -> bool {
+    false
 }
 
 impl Cmd<'_> {
@@ -98,8 +116,7 @@ impl Cmd<'_> {
             return;
         }
         self.assert_outside_rendering("an image barrier");
-        let fault = SKIPPED_BARRIER.load(Ordering::Relaxed) == (prev as u32) << 8 | next as u32;
-        let (src_stages, src_writes, dst_stages, dst_access) = match fault {
+        let (src_stages, src_writes, dst_stages, dst_access) = match stripped(prev, next) {
             false => (a.stages, a.writes, b.stages, b.reads | b.writes),
             true => Default::default(),
         };

@@ -27,10 +27,9 @@ const SHADER_STAGES: ash::vk::ShaderStageFlags = ash::vk::ShaderStageFlags::from
         | ash::vk::ShaderStageFlags::GEOMETRY.as_raw()
         | ash::vk::ShaderStageFlags::FRAGMENT.as_raw(),
 );
-pub use commands::{
-    strip_barriers_for_negative_control, Attachment, Cmd, Contents, ImageUse, Load, Recorder,
-    Rendering,
-};
+#[cfg(feature = "fault-injection")]
+pub use commands::strip_barriers_for_negative_control;
+pub use commands::{Attachment, Cmd, Contents, ImageUse, Load, Recorder, Rendering};
 pub use context::{Context, ContextOptions, DeviceInfo};
 pub use debug::ValidationLog;
 pub use descriptor::{Binding, DescriptorPool, DescriptorSet, DescriptorSetLayout};

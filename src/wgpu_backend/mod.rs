@@ -330,6 +330,7 @@ impl Backend for WgpuRenderer {
                 ],
                 plan_ms,
                 backend_cpu_ms: scene_upload_ms + upload_ms + record_ms,
+                steps: plan.kinds(packet),
                 ..Stats::default()
             },
         })

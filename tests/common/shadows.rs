@@ -29,6 +29,7 @@ pub fn shadow_mask(scene: &Scene, light: usize) -> RenderOutput {
         &RenderOptions {
             debug: Some(DebugView::ShadowMask),
             debug_light: light,
+            ..RenderOptions::default()
         },
     )
 }

@@ -100,6 +100,7 @@ pub(super) fn cascades(w: u32, h: u32) -> Figure {
     slices.options = RenderOptions {
         debug: Some(DebugView::Cascades),
         debug_light: 0,
+        ..RenderOptions::default()
     };
     // The first post's axis at half its height, carried along the sun to the floor: inside
     // its shadow.

@@ -149,6 +149,7 @@ pub(super) fn shadow_volumes(w: u32, h: u32) -> Figure {
     counts.options = RenderOptions {
         debug: Some(DebugView::Stencil),
         debug_light: 0,
+        ..RenderOptions::default()
     };
     let at = pixel_of(&lit, IN_SHADOW);
     Figure {

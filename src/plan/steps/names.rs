@@ -1,4 +1,5 @@
-//! Step names, as `--stats` and the benchmarks print them.
+//! Step names, as `--stats` and the benchmarks print them, and step kinds, which tests,
+//! benchmarks and `Stats::steps` select steps by (a name is for people and may change).
 
 use super::Step;
 use crate::plan::FramePacket;
@@ -92,6 +93,103 @@ impl StepName<'_> {
             Step::ReadStencil => f.write_str("stencil readback copy"),
             Step::Readback => f.write_str("readback copy"),
         }
+    }
+}
+
+/// What a step is, as a value: its `Step` variant with what tells its uses apart (which
+/// scene light, with a G-buffer or not, peeled or sorted), the same on every backend.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum StepKind {
+    ShadowMap {
+        scene_light: usize,
+    },
+    DepthAmbient {
+        gbuffer: bool,
+    },
+    /// `lights`: the step adds lights (named "lighting: ambient + ..."), not the ambient
+    /// term alone.
+    ForwardEncoded {
+        lights: bool,
+    },
+    StencilVolumes {
+        scene_light: usize,
+    },
+    StencilPlanar {
+        scene_light: usize,
+    },
+    DarkenPlanar {
+        scene_light: usize,
+    },
+    MarkMirror,
+    CompositeMirror,
+    /// `scene_light`: a stencilled or darkened light's own step, `None` the plain lights'.
+    Lighting {
+        scene_light: Option<usize>,
+        stencilled: bool,
+        deferred: bool,
+    },
+    Transparency {
+        peeled: bool,
+    },
+    /// `fused`: the plain lights are added from the G-buffer in the same step.
+    Encode {
+        fused: bool,
+    },
+    ReadStencil,
+    Readback,
+}
+
+impl StepKind {
+    pub fn of(step: &Step, packet: &FramePacket) -> StepKind {
+        match *step {
+            Step::ShadowMap { job } => StepKind::ShadowMap {
+                scene_light: packet.layer_jobs[job].scene_light,
+            },
+            Step::DepthAmbient { gbuffer, .. } => StepKind::DepthAmbient { gbuffer },
+            Step::ForwardEncoded { lights, .. } => StepKind::ForwardEncoded {
+                lights: lights.is_some(),
+            },
+            Step::StencilVolumes { volume_light, .. } => StepKind::StencilVolumes {
+                scene_light: packet.volume_lights[volume_light].scene_light,
+            },
+            Step::StencilPlanar { planar_light, .. } => StepKind::StencilPlanar {
+                scene_light: packet.planar_lights[planar_light].scene_light,
+            },
+            Step::DarkenPlanar { planar_light, .. } => StepKind::DarkenPlanar {
+                scene_light: packet.planar_lights[planar_light].scene_light,
+            },
+            Step::MarkMirror { .. } => StepKind::MarkMirror,
+            Step::CompositeMirror { .. } => StepKind::CompositeMirror,
+            Step::Lighting {
+                scene_light,
+                stencilled,
+                surfaces,
+                ..
+            } => StepKind::Lighting {
+                scene_light,
+                stencilled,
+                deferred: surfaces == super::Surfaces::Deferred,
+            },
+            Step::Transparency { peel_layers, .. } => StepKind::Transparency {
+                peeled: peel_layers > 0,
+            },
+            Step::Encode { lights } => StepKind::Encode {
+                fused: lights.is_some(),
+            },
+            Step::ReadStencil => StepKind::ReadStencil,
+            Step::Readback => StepKind::Readback,
+        }
+    }
+
+    /// Whether the step evaluates lights: the steps whose names start with "lighting".
+    pub fn evaluates_lights(self) -> bool {
+        matches!(
+            self,
+            StepKind::Lighting { .. }
+                | StepKind::Transparency { .. }
+                | StepKind::ForwardEncoded { lights: true }
+                | StepKind::Encode { fused: true }
+        )
     }
 }
 

@@ -178,6 +178,7 @@ fn no_reflection_behind_a_one_sided_mirror_on_a_non_plane_or_in_a_debug_view() {
     let debug = RenderOptions {
         debug: Some(crate::codes::DebugView::Normals),
         debug_light: 0,
+        ..RenderOptions::default()
     };
     assert_eq!(
         mirrors(

@@ -172,6 +172,7 @@ fn debug_views_show_transparent_surfaces_as_opaque_ones() {
     let options = RenderOptions {
         debug: Some(DebugView::Normals),
         debug_light: 0,
+        ..RenderOptions::default()
     };
     let (packet, plan) = plan(&s, &options);
     assert!(packet.transparent.is_empty());
