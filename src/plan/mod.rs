@@ -5,6 +5,7 @@
 //! light, encode). A backend (`render/` for ash) executes the plan step by step; the
 //! planner is unit-tested without a GPU (`tests.rs`). docs/architecture.md draws the frame.
 
+pub mod bindings;
 mod draw;
 mod gpu_layout;
 mod mirror;
@@ -12,6 +13,7 @@ mod packet;
 mod planar;
 mod scene_data;
 mod steps;
+mod targets;
 mod transparency;
 mod variant;
 mod volumes;
@@ -29,65 +31,17 @@ pub use packet::{needs_stencil, uses_map, AtlasDesc, FramePacket, Output, Shadow
 pub use planar::{PlanarLightDraws, PlanarReceiver};
 pub use scene_data::{Placement, SceneData, VolumeGeometry, FLOATS_PER_VERTEX};
 pub use steps::{FramePlan, LightSet, Step, StepKind, StepName, Surfaces};
+pub use targets::TargetSize;
 pub use transparency::{SortedTriangles, TransparentBlend, TransparentDraw};
 pub use variant::{OutputVariant, Variant};
 pub use volumes::{light_screen_bounds, VolumeDraw, VolumeLightDraws};
 
-use crate::scene::{Scene, ShadowTechnique};
-use crate::Result;
-
-/// What a frame shows besides the scene itself.
+/// What a frame is asked to show besides the scene itself (a backend's `RenderOptions`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct RenderOptions {
+pub struct Request {
     pub debug: Option<DebugView>,
     /// Scene index of the light the debug views show.
     pub debug_light: usize,
-    /// D3 debug: every shadow volume goes to infinity (the classic volume), which the
-    /// bounded extrusion (`geometry/volume/extrusion.rs`) must match count for count
-    /// (tests/volume_extrusion.rs compares the two).
+    /// D3 debug: every shadow volume goes to infinity (`volumes::extract`).
     pub infinite_extrusion: bool,
-}
-
-/// What the scene format describes but no backend draws yet: textures draw as untextured
-/// surfaces, with a warning; so does a mirror material on an object that is no plane
-/// (drawn as a plain surface) or that is transparent (drawn as transparent), and a planar
-/// light with no receiver (D1 shadows only receivers: it lights everything, unshadowed).
-/// `refraction = true` (T1) is the reference backend's alone: the ash backend warns and
-/// draws the refraction-free model. Nothing is refused today; the `Result` stays for what
-/// a later format key may need to refuse.
-pub fn refuse_or_warn_unbuilt(scene: &Scene) -> Result<()> {
-    let planar = scene
-        .lights
-        .iter()
-        .any(|l| l.shadow == ShadowTechnique::Planar);
-    if planar && !scene.objects.iter().any(|o| o.receives_planar_shadows) {
-        log::warn!(
-            "a planar light (D1) with no receiver (receives_planar_shadows = true on a plane) shadows nothing"
-        );
-    }
-    if scene.render.refraction {
-        log::warn!(
-            "render.refraction = true: refraction (T1) is drawn by the reference backend only; \
-             this backend draws the refraction-free model (T2/T3 straight through)"
-        );
-    }
-    let used = || scene.objects.iter().map(|o| scene.material_of(o));
-    for (unbuilt, what) in [
-        (
-            used().any(|m| m.mirror && m.is_transparent()),
-            "a transparent mirror material is drawn transparent, reflecting nothing (L1 mirrors are opaque)",
-        ),
-        (
-            scene
-                .objects
-                .iter()
-                .any(|o| scene.material_of(o).mirror && scene.mirror_plane(o).is_none()),
-            "a mirror material on an object that is no plane is drawn as a plain surface (L1 mirrors are planar)",
-        ),
-    ] {
-        if unbuilt {
-            log::warn!("{what}: not built yet");
-        }
-    }
-    Ok(())
 }

@@ -10,7 +10,7 @@ use super::planar::{self, PlanarLightDraws};
 use super::scene_data::{SceneData, VolumeGeometry};
 use super::transparency::{self, SortedTriangles, TransparentDraw};
 use super::volumes::{self, VolumeLightDraws};
-use super::RenderOptions;
+use super::Request;
 use crate::codes::{DebugView, Encoding, Tonemap};
 use crate::config::{SHADOW_MAP_SPOT_MAX_CUTOFF_DEG, TRANSPARENCY_PEEL_LAYERS};
 use crate::geometry::cascades;
@@ -119,7 +119,7 @@ impl FramePacket {
         scene: &Scene,
         data: &SceneData,
         volumes: Option<&VolumeGeometry>,
-        options: &RenderOptions,
+        options: &Request,
         clip: Mat4,
     ) {
         let debug = options.debug.is_some();

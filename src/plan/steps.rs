@@ -7,7 +7,7 @@
 
 use super::draw::CAMERA_VIEW;
 use super::packet::FramePacket;
-use super::RenderOptions;
+use super::Request;
 use crate::codes::{DebugView, LightKindName, ShadowTechnique};
 
 mod names;
@@ -308,7 +308,7 @@ pub struct FramePlan {
 }
 
 impl FramePlan {
-    pub fn new(packet: &FramePacket, options: &RenderOptions) -> FramePlan {
+    pub fn new(packet: &FramePacket, options: &Request) -> FramePlan {
         let samples = packet.output().samples;
         let debug_gpu_light = packet.gpu_light.get(options.debug_light).copied();
         // Which lights this frame evaluates: all, or the one a debug view shows.

@@ -3,10 +3,13 @@
 
 use super::*;
 use crate::geometry::primitives;
-use crate::scene::{Camera, Light, LightKind, Material, Object, RenderSettings};
+use crate::scene::{
+    Camera, Light, LightKind, Material, Object, RenderSettings, Scene, ShadowTechnique,
+};
 use glam::{Mat4, Vec2, Vec3};
 use std::sync::Arc;
 
+mod bindings;
 mod mirror;
 mod transparency;
 
@@ -48,7 +51,7 @@ pub(super) fn scene(lights: Vec<Light>, msaa: u32) -> Scene {
     }
 }
 
-pub(super) fn plan(scene: &Scene, options: &RenderOptions) -> (FramePacket, FramePlan) {
+pub(super) fn plan(scene: &Scene, options: &Request) -> (FramePacket, FramePlan) {
     let data = SceneData::new(scene);
     let volumes = VolumeGeometry::new(&data);
     let mut packet = FramePacket::default();
@@ -57,7 +60,7 @@ pub(super) fn plan(scene: &Scene, options: &RenderOptions) -> (FramePacket, Fram
     (packet, plan)
 }
 
-fn names(scene: &Scene, options: &RenderOptions) -> Vec<String> {
+fn names(scene: &Scene, options: &Request) -> Vec<String> {
     let (packet, plan) = plan(scene, options);
     plan.names(&packet).collect()
 }
@@ -73,7 +76,7 @@ fn two_volume_lights_a_pcf_light_and_an_unshadowed_light() {
         ],
         1,
     );
-    let (packet, plan) = plan(&s, &RenderOptions::default());
+    let (packet, plan) = plan(&s, &Request::default());
     // The PCF point light is a cube map: six layers, all before the scene is drawn.
     let names: Vec<String> = plan.names(&packet).collect();
     let expected: Vec<String> = (0..6)
@@ -138,7 +141,7 @@ fn without_stencilled_lights_one_fused_step_lights_and_encodes() {
         ],
         1,
     );
-    let n = names(&s, &RenderOptions::default());
+    let n = names(&s, &Request::default());
     assert_eq!(
         &n[6..],
         ["lighting: ambient + 3 lights + encode", "readback copy"]
@@ -147,12 +150,12 @@ fn without_stencilled_lights_one_fused_step_lights_and_encodes() {
 
     let s = scene(vec![light(ShadowTechnique::None, 0.0)], 1);
     assert_eq!(
-        names(&s, &RenderOptions::default()),
+        names(&s, &Request::default()),
         ["lighting: ambient + 1 light + encode", "readback copy"]
     );
     let s = scene(vec![], 1);
     assert_eq!(
-        names(&s, &RenderOptions::default()),
+        names(&s, &Request::default()),
         ["depth + ambient + encode", "readback copy"]
     );
 }
@@ -166,7 +169,7 @@ fn four_samples_keep_forward_lighting() {
         ],
         4,
     );
-    let (packet, plan) = plan(&s, &RenderOptions::default());
+    let (packet, plan) = plan(&s, &Request::default());
     assert_eq!(
         plan.names(&packet).collect::<Vec<_>>(),
         [
@@ -197,10 +200,10 @@ fn debug_views_keep_only_what_they_show() {
         ],
         1,
     );
-    let debug = |view, light| RenderOptions {
+    let debug = |view, light| Request {
         debug: Some(view),
         debug_light: light,
-        ..RenderOptions::default()
+        ..Request::default()
     };
     // The stencil counts of light 1: no lighting, no encode, no shadow maps.
     assert_eq!(
@@ -225,7 +228,7 @@ fn debug_views_keep_only_what_they_show() {
 #[test]
 fn views_and_sort_keys() {
     let s = scene(vec![light(ShadowTechnique::Map, 0.0)], 1);
-    let (packet, _) = plan(&s, &RenderOptions::default());
+    let (packet, _) = plan(&s, &Request::default());
     // The camera, then one view per shadow layer, each named by its job.
     assert_eq!(packet.views.len(), 7);
     assert_eq!(packet.views[CAMERA_VIEW as usize].eye, s.camera.position);
@@ -286,7 +289,7 @@ fn a_planar_light_is_a_stencilled_light_with_one_view_per_receiver() {
         1,
     );
     s.objects[0].receives_planar_shadows = true;
-    let (packet, plan) = plan(&s, &RenderOptions::default());
+    let (packet, plan) = plan(&s, &Request::default());
     let names: Vec<String> = plan.names(&packet).collect();
     assert_eq!(
         names,
@@ -345,7 +348,7 @@ fn a_planar_light_is_a_stencilled_light_with_one_view_per_receiver() {
 #[test]
 fn a_planar_light_without_receivers_still_gets_its_steps() {
     let s = scene(vec![light(ShadowTechnique::Planar, 0.0)], 1);
-    let (packet, plan) = plan(&s, &RenderOptions::default());
+    let (packet, plan) = plan(&s, &Request::default());
     assert!(packet.planar_lights[0].receivers.is_empty());
     let names: Vec<String> = plan.names(&packet).collect();
     assert_eq!(
@@ -373,7 +376,7 @@ fn a_darkened_planar_light_lights_everything_then_darkens_after_every_light() {
     s.objects[0].receives_planar_shadows = true;
     s.render.planar_style = crate::scene::PlanarStyle::Darken;
     s.render.planar_darken = 0.5;
-    let (packet, frame_plan) = plan(&s, &RenderOptions::default());
+    let (packet, frame_plan) = plan(&s, &Request::default());
     assert_eq!(packet.planar_darken, Some(0.5));
     assert_eq!(packet.frame.unwrap().info[1], 0.5f32.to_bits());
     let names: Vec<String> = frame_plan.names(&packet).collect();
@@ -421,7 +424,7 @@ fn a_darkened_planar_light_lights_everything_then_darkens_after_every_light() {
     );
     s.objects[0].receives_planar_shadows = true;
     s.render.planar_style = crate::scene::PlanarStyle::Darken;
-    let (packet, frame_plan) = plan(&s, &RenderOptions::default());
+    let (packet, frame_plan) = plan(&s, &Request::default());
     assert_eq!(
         frame_plan.names(&packet).collect::<Vec<_>>(),
         [
@@ -447,10 +450,10 @@ fn a_darkened_planar_light_lights_everything_then_darkens_after_every_light() {
     assert_eq!(clears, [false, true]);
 
     // The debug views show the shadow test itself: the mask-style steps.
-    let options = RenderOptions {
+    let options = Request {
         debug: Some(DebugView::Stencil),
         debug_light: 0,
-        ..RenderOptions::default()
+        ..Request::default()
     };
     let (packet, frame_plan) = plan(&s, &options);
     assert_eq!(packet.planar_darken, None);

@@ -18,11 +18,10 @@ mod resources;
 mod shaders;
 mod submit;
 
-pub use crate::plan::{DebugView, RenderOptions};
+pub use crate::backend::{DebugView, RenderOptions, RenderOutput, Stats};
 
-use crate::plan::{
-    refuse_or_warn_unbuilt, AtlasDesc, FramePacket, SceneData, StepKind, VolumeGeometry,
-};
+use crate::backend::{Backend, FrontEnd};
+use crate::plan::{AtlasDesc, StepKind};
 use crate::scene::Scene;
 use crate::vk::{Context, Image, Semaphore, Swapchain};
 use crate::{Error, Result};
@@ -48,57 +47,6 @@ pub struct Presentation<'a> {
 /// Frames the CPU may record ahead of the GPU.
 pub const FRAMES_IN_FLIGHT: usize = 2;
 
-/// What one frame measured: GPU time per step (timestamps), CPU time per stage, counts.
-#[derive(Clone, Debug, Default, serde::Serialize)]
-pub struct Stats {
-    pub gpu_ms: Vec<(String, f64)>,
-    pub cpu_ms: Vec<(String, f64)>,
-    pub counts: Vec<(String, u64)>,
-    /// The plan every backend shares (packet, volume extraction), in ms: `senka bench`'s
-    /// `plan_ms`.
-    #[serde(skip)]
-    pub plan_ms: f64,
-    /// The backend's own CPU time for the frame, in ms: uploading per-frame data, building
-    /// what it lacks (pipelines, bind groups), recording and submitting, the plan excluded:
-    /// `senka bench`'s `cpu_ms`.
-    #[serde(skip)]
-    pub backend_cpu_ms: f64,
-    /// The kind of each step of the frame's plan, in order: `gpu_ms[i]` is the time of
-    /// `steps[i]` when the device took timestamps. Select steps by these, not by name.
-    #[serde(skip)]
-    pub steps: Vec<StepKind>,
-}
-
-impl Stats {
-    /// Whether the frame ran a step whose kind `is` holds for.
-    pub fn ran(&self, is: impl Fn(StepKind) -> bool) -> bool {
-        self.steps.iter().any(|&k| is(k))
-    }
-
-    /// The GPU time of the steps whose kind `is` holds for, in ms (`None`: no such step
-    /// was timed).
-    pub fn step_ms(&self, is: impl Fn(StepKind) -> bool) -> Option<f64> {
-        let mut times = self
-            .steps
-            .iter()
-            .zip(&self.gpu_ms)
-            .filter(|(&k, _)| is(k))
-            .map(|(_, (_, ms))| ms)
-            .peekable();
-        times.peek()?;
-        Some(times.sum())
-    }
-}
-
-/// The finished image: 8-bit RGB, row-major from the top-left (empty when the frame was
-/// not read back).
-pub struct RenderOutput {
-    pub width: u32,
-    pub height: u32,
-    pub pixels: Vec<[u8; 3]>,
-    pub stats: Stats,
-}
-
 /// A submitted frame, to [`Renderer::finish`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[must_use]
@@ -119,19 +67,17 @@ pub struct Counters {
 
 /// A scene uploaded for drawing: its meshes and materials, and what its frames reuse.
 pub struct PreparedScene {
-    data: SceneData,
+    front: FrontEnd,
     buffers: Arc<SceneBuffers>,
-    volume_geometry: Option<VolumeGeometry>,
     volume_buffers: Option<Arc<VolumeBuffers>>,
     targets: Option<Arc<Targets>>,
     atlas: Option<(AtlasDesc, Arc<Image>)>,
-    packet: FramePacket,
 }
 
 impl PreparedScene {
     /// Whether `scene` can be drawn with this upload (the same meshes and materials).
     pub fn matches(&self, scene: &Scene) -> bool {
-        self.data.matches(scene)
+        self.front.matches(scene)
     }
 }
 
@@ -200,18 +146,15 @@ impl Renderer {
 
     /// Uploads `scene`'s meshes and materials: done once, drawn many times.
     pub fn prepare(&mut self, scene: &Scene) -> Result<PreparedScene> {
-        refuse_or_warn_unbuilt(scene)?;
-        let data = SceneData::new(scene);
-        let buffers = Arc::new(SceneBuffers::new(&self.ctx, &self.layouts, &data)?);
+        let front = FrontEnd::new(scene)?;
+        let buffers = Arc::new(SceneBuffers::new(&self.ctx, &self.layouts, &front.data)?);
         self.counters.scene_uploads += 1;
         Ok(PreparedScene {
-            data,
+            front,
             buffers,
-            volume_geometry: None,
             volume_buffers: None,
             targets: None,
             atlas: None,
-            packet: FramePacket::default(),
         })
     }
 
@@ -376,42 +319,12 @@ impl Drop for Renderer {
     }
 }
 
-/// The counts `--stats` reports for a frame.
-fn frame_counts(scene: &Scene, packet: &FramePacket) -> Vec<(String, u64)> {
-    let mut counts = vec![
-        ("objects".into(), packet.objects.len() as u64),
-        ("lights".into(), scene.lights.len() as u64),
-    ];
-    let output = packet.output();
-    let full = output.width as u64 * output.height as u64;
-    for lv in &packet.volume_lights {
-        let l = lv.scene_light;
-        counts.push((
-            format!("light {l}: silhouette edges"),
-            lv.silhouette_edges as u64,
-        ));
-        counts.push((
-            format!("light {l}: volume triangles"),
-            lv.volume_triangles as u64,
-        ));
-        counts.push((
-            format!("light {l}: per-triangle baseline triangles"),
-            lv.baseline_triangles as u64,
-        ));
-        counts.push((
-            format!("light {l}: depth-pass counting"),
-            lv.depth_pass as u64,
-        ));
-        counts.push((
-            format!("light {l}: bounded extrusion"),
-            lv.far_plane.is_some() as u64,
-        ));
-        counts.push((
-            format!("light {l}: culled casters"),
-            lv.culled_casters as u64,
-        ));
-        let area = lv.scissor.map_or(full, |[_, _, w, h]| w as u64 * h as u64);
-        counts.push((format!("light {l}: stencil pixels (scissor)"), area));
+impl Backend for Renderer {
+    fn name(&self) -> &'static str {
+        "ash"
     }
-    counts
+
+    fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<RenderOutput> {
+        Renderer::render(self, scene, options)
+    }
 }

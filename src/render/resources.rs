@@ -7,7 +7,7 @@
 //! - the shadow atlas: one image per atlas size and layer count.
 
 use super::layout::Layouts;
-use crate::plan::{AtlasDesc, SceneData, VolumeGeometry};
+use crate::plan::{AtlasDesc, SceneData, TargetSize, VolumeGeometry};
 use crate::vk::{formats, Buffer, BufferDesc, Context, DescriptorSet, Image, ImageDesc};
 use crate::Result;
 
@@ -66,7 +66,7 @@ impl SceneBuffers {
             .iter()
             .enumerate()
             .map(|(i, image)| {
-                let set = DescriptorSet::new(
+                let mut set = DescriptorSet::new(
                     ctx,
                     &layouts.pool,
                     &layouts.texture,
@@ -106,21 +106,6 @@ impl VolumeBuffers {
             )?,
         })
     }
-}
-
-/// What decides the targets: a change of any of these recreates them, and only them.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct TargetSize {
-    pub width: u32,
-    pub height: u32,
-    pub samples: u32,
-    /// The scene depth has stencil (a frame with stencil steps) or not (a one-pass frame).
-    pub stencil: bool,
-    pub gbuffer: bool,
-    /// A mirror's reflection is drawn (L1): a second HDR target holds it.
-    pub reflection: bool,
-    /// T4 `exact` peels transparent layers: a peel layer holds one layer's depth.
-    pub peel: bool,
 }
 
 /// The G-buffer of deferred frames (shaders-glsl/include/gbuffer.glsl).
@@ -204,7 +189,7 @@ impl Targets {
             .peel
             .then(|| Image::new(ctx, ImageDesc::peel_layer(width, height), "peel layer"))
             .transpose()?;
-        let set = DescriptorSet::new(ctx, &layouts.pool, &layouts.targets, "target set")?;
+        let mut set = DescriptorSet::new(ctx, &layouts.pool, &layouts.targets, "target set")?;
         set.write_texture(0, &hdr);
         if let Some(g) = &gbuffer {
             set.write_texture(1, &g.a);

@@ -4,14 +4,14 @@
 
 use super::execute;
 use super::passes;
-use super::resources::{self, TargetSize, Targets, VolumeBuffers};
+use super::resources::{self, Targets, VolumeBuffers};
 use super::{
     FrameTicket, InFlight, PreparedScene, Presentation, Renderer, FRAMES_IN_FLIGHT, VULKAN_CLIP,
 };
+use crate::backend::RenderOptions;
 use crate::lighting::encode::encode_pixel;
-use crate::plan::{DebugView, FramePlan, RenderOptions, Step, VolumeGeometry};
-use crate::render::frame_counts;
-use crate::scene::{Scene, ShadowTechnique};
+use crate::plan::Step;
+use crate::scene::Scene;
 use crate::vk::Image;
 use crate::{Error, Result};
 use std::sync::Arc;
@@ -34,68 +34,27 @@ impl Renderer {
                     .into(),
             ));
         }
-        // Multisampled images cannot be copied to a buffer: the stencil view reads 1 sample.
-        let single;
-        let scene = if options.debug == Some(DebugView::Stencil) && scene.render.msaa != 1 {
-            single = Scene {
-                render: crate::scene::RenderSettings {
-                    msaa: 1,
-                    ..scene.render.clone()
-                },
-                ..scene.clone()
-            };
-            &single
-        } else {
-            scene
-        };
         let index = (self.next_frame % FRAMES_IN_FLIGHT as u64) as usize;
         self.collect(index)?;
         let waited_ms = started.elapsed().as_secs_f64() * 1e3;
 
-        let t = Instant::now();
-        let needs_volumes = scene
-            .lights
-            .iter()
-            .any(|l| l.shadow == ShadowTechnique::Volume);
-        if needs_volumes && prepared.volume_geometry.is_none() {
-            let geometry = VolumeGeometry::new(&prepared.data);
-            prepared.volume_buffers = Some(Arc::new(VolumeBuffers::new(&self.ctx, &geometry)?));
-            prepared.volume_geometry = Some(geometry);
-            self.counters.volume_uploads += 1;
-        }
-        let volumes = prepared.volume_geometry.as_ref().filter(|_| needs_volumes);
-        prepared
-            .packet
-            .build(scene, &prepared.data, volumes, options, VULKAN_CLIP);
-        let packet = &prepared.packet;
-        let plan = FramePlan::new(packet, options);
-        let plan_ms = t.elapsed().as_secs_f64() * 1e3;
+        let planned = prepared.front.plan(scene, options, VULKAN_CLIP);
+        let (plan, size) = (&planned.plan, planned.size);
+        let packet = &prepared.front.packet;
 
         let t = Instant::now();
         let output = packet.output();
-        let size = TargetSize {
-            width: output.width,
-            height: output.height,
-            samples: output.samples,
-            stencil: plan.needs_stencil(),
-            gbuffer: plan.needs_gbuffer(),
-            reflection: plan.needs_reflection(),
-            peel: plan.needs_peel_layer(),
-        };
-        // A G-buffer, reflection or peel target once made stays (a debug view's frame must
-        // not rebuild the targets).
-        let fits = |t: &Targets| {
-            TargetSize {
-                gbuffer: size.gbuffer,
-                reflection: size.reflection,
-                peel: size.peel,
-                ..t.size
-            } == size
-                && (t.size.gbuffer || !size.gbuffer)
-                && (t.size.reflection || !size.reflection)
-                && (t.size.peel || !size.peel)
-        };
-        if !prepared.targets.as_deref().is_some_and(fits) {
+        if let (Some(geometry), true) = (&prepared.front.volumes, prepared.volume_buffers.is_none())
+        {
+            let buffers = VolumeBuffers::new(&self.ctx, geometry)?;
+            prepared.volume_buffers = Some(Arc::new(buffers));
+            self.counters.volume_uploads += 1;
+        }
+        if !prepared
+            .targets
+            .as_ref()
+            .is_some_and(|t| t.size.holds(&size))
+        {
             prepared.targets = Some(Arc::new(Targets::new(&self.ctx, &self.layouts, size)?));
             self.counters.target_builds += 1;
         }
@@ -107,7 +66,7 @@ impl Renderer {
             }
         }
         self.pipelines
-            .prepare(&self.layouts.pipeline, &plan, packet)?;
+            .prepare(&self.layouts.pipeline, plan, packet)?;
         if let Some(p) = &present {
             if (p.swapchain.width, p.swapchain.height) != (output.width, output.height) {
                 return Err(Error::Unsupported(format!(
@@ -191,7 +150,7 @@ impl Renderer {
         // window's swapchain image and semaphores by the caller (`submit_presenting`).
         unsafe {
             slot.recorder.submit_synced(sync, |cmd| {
-                execute::record(cmd, &plan, packet, &resources, timestamps);
+                execute::record(cmd, plan, packet, &resources, timestamps);
                 if let Some((image, pipeline, screenshot)) = onto {
                     passes::present::record(cmd, pipeline, &targets.encoded, image, screenshot);
                 }
@@ -219,11 +178,11 @@ impl Renderer {
                 .as_ref()
                 .is_some_and(|p| p.swapchain.format == crate::vk::Format::B8G8R8A8_UNORM),
             stencil,
-            steps: plan.kinds(packet),
+            steps: planned.steps,
             started,
             cpu_ms: vec![
                 ("wait for the slot".into(), waited_ms),
-                ("plan (packet + volume extraction)".into(), plan_ms),
+                ("plan (packet + volume extraction)".into(), planned.plan_ms),
                 (
                     "shadow-volume extraction".into(),
                     packet.volume_lights.iter().map(|l| l.extract_ms).sum(),
@@ -232,8 +191,8 @@ impl Renderer {
                 ("frame upload".into(), upload_ms),
                 ("record + submit".into(), record_ms),
             ],
-            counts: frame_counts(scene, packet),
-            plan_ms,
+            counts: planned.counts,
+            plan_ms: planned.plan_ms,
             backend_cpu_ms: pipelines_ms + upload_ms + record_ms,
         });
         if let Some(f) = self.in_flight[index].as_mut() {

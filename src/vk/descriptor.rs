@@ -20,6 +20,20 @@ pub enum Binding {
     Sampler,
 }
 
+impl From<crate::plan::bindings::Binding> for Binding {
+    /// The description's binding (`plan/bindings.rs`) as a descriptor type.
+    fn from(b: crate::plan::bindings::Binding) -> Binding {
+        use crate::plan::bindings::Binding as B;
+        match b {
+            B::Storage => Binding::Storage,
+            B::Uniform => Binding::Uniform,
+            B::Record { .. } => Binding::UniformDynamic,
+            B::Texture(_) => Binding::Texture,
+            B::Sampler(_) => Binding::Sampler,
+        }
+    }
+}
+
 impl Binding {
     fn raw(self) -> vk::DescriptorType {
         match self {
@@ -232,7 +246,7 @@ impl DescriptorSet {
     }
 
     /// A sampled image in SHADER_READ_ONLY_OPTIMAL layout (its full view).
-    pub fn write_texture(&self, binding: u32, image: &Image) {
+    pub fn write_texture(&mut self, binding: u32, image: &Image) {
         let info = [vk::DescriptorImageInfo {
             sampler: vk::Sampler::null(),
             image_view: image.view,
@@ -247,7 +261,7 @@ impl DescriptorSet {
         unsafe { self.shared.device.update_descriptor_sets(&[write], &[]) };
     }
 
-    pub fn write_sampler(&self, binding: u32, sampler: &Sampler) {
+    pub fn write_sampler(&mut self, binding: u32, sampler: &Sampler) {
         let info = [vk::DescriptorImageInfo {
             sampler: sampler.raw,
             image_view: vk::ImageView::null(),

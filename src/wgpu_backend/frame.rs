@@ -11,7 +11,7 @@ use super::frame_sets::{SetImages, Sets};
 use super::layouts::Layouts;
 use super::pipelines::formats;
 pub use super::scene_buffers::SceneBuffers;
-use crate::plan::{FramePacket, FramePlan, GpuDraw, GpuView, Step};
+use crate::plan::{FramePacket, GpuDraw, GpuView, TargetSize};
 
 /// A 2D texture of one level and one sample.
 pub fn texture(
@@ -49,40 +49,6 @@ fn multisampled(
     })
 }
 
-/// What the targets are made for: they are made again when it changes.
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
-struct TargetSize {
-    width: u32,
-    height: u32,
-    samples: u32,
-    /// The multi-step frames: a depth-stencil target and the HDR target.
-    stencil: bool,
-    /// Deferred frames: the G-buffer.
-    gbuffer: bool,
-    /// `--debug stencil` (`Step::ReadStencil`): the stencil copied out.
-    read_stencil: bool,
-    /// L1: a mirror's reflected view has a target of its own.
-    reflection: bool,
-    /// T4 `exact`: the depth of the layer being peeled.
-    peel: bool,
-}
-
-impl TargetSize {
-    fn of(packet: &FramePacket, plan: &FramePlan) -> TargetSize {
-        let output = packet.output();
-        TargetSize {
-            width: output.width,
-            height: output.height,
-            samples: output.samples,
-            stencil: plan.needs_stencil(),
-            gbuffer: plan.needs_gbuffer(),
-            read_stencil: plan.steps.iter().any(|s| matches!(s, Step::ReadStencil)),
-            reflection: plan.needs_reflection(),
-            peel: plan.needs_peel_layer(),
-        }
-    }
-}
-
 /// The frame's images and bind groups (sets 1, 2 and 3).
 pub struct Frame {
     /// Sets 1, 2 (one per way a step reads the targets) and 3.
@@ -108,7 +74,7 @@ pub struct Frame {
     /// D3: this frame's volume index list (`FramePacket::volume_indices`).
     pub volume_indices: wgpu::Buffer,
     /// `--debug stencil` (`Step::ReadStencil`): where the stencil is copied, a byte a pixel,
-    /// rows of `stencil_row` bytes (256-byte aligned).
+    /// rows of `stencil_row` bytes (256-byte aligned); made by the first frame that asks.
     pub stencil_readback: Option<wgpu::Buffer>,
     pub stencil_row: u32,
     size: TargetSize,
@@ -136,8 +102,6 @@ struct Targets {
     peel: Option<wgpu::Texture>,
     readback: wgpu::Buffer,
     padded_row: u32,
-    stencil_readback: Option<wgpu::Buffer>,
-    stencil_row: u32,
 }
 
 impl Targets {
@@ -149,7 +113,6 @@ impl Targets {
             samples,
             stencil,
             gbuffer,
-            read_stencil,
             ..
         } = size;
         let encoded = texture(
@@ -168,10 +131,8 @@ impl Targets {
             "scene depth",
             (w, h, 1),
             depth_format,
-            match read_stencil {
-                true => T::RENDER_ATTACHMENT | T::COPY_SRC,
-                false => T::RENDER_ATTACHMENT,
-            },
+            // COPY_SRC: `--debug stencil` copies the counts out.
+            T::RENDER_ATTACHMENT | T::COPY_SRC,
             samples,
         );
         let hdr_usage = T::RENDER_ATTACHMENT | T::TEXTURE_BINDING;
@@ -229,19 +190,8 @@ impl Targets {
                 T::RENDER_ATTACHMENT | T::TEXTURE_BINDING,
             )
         });
-        let readback_buffer = |label, size| {
-            device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size,
-                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-                mapped_at_creation: false,
-            })
-        };
         let padded_row = (4 * w).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
-        let readback = readback_buffer("readback", padded_row as u64 * h as u64);
-        let stencil_row = w.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
-        let stencil_readback = read_stencil
-            .then(|| readback_buffer("stencil readback", stencil_row as u64 * h as u64));
+        let readback = readback_buffer(device, "readback", padded_row as u64 * h as u64);
         Targets {
             encoded,
             depth,
@@ -252,10 +202,18 @@ impl Targets {
             peel,
             readback,
             padded_row,
-            stencil_readback,
-            stencil_row,
         }
     }
+}
+
+/// A buffer the host reads a copy from.
+fn readback_buffer(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    })
 }
 
 /// The size of `packet`'s shadow atlas: width, height, layers (1x1 when it has none).
@@ -294,7 +252,7 @@ impl Frame {
         queue: &wgpu::Queue,
         layouts: &Layouts,
         packet: &FramePacket,
-        plan: &FramePlan,
+        size: TargetSize,
     ) -> Frame {
         let align = device.limits().min_uniform_buffer_offset_alignment;
         let draw_stride = stride_of(std::mem::size_of::<GpuDraw>(), align);
@@ -302,7 +260,6 @@ impl Frame {
         let data = Data::new(packet, draw_stride, view_stride);
         let buffers = Buffers::new(device, &data);
         buffers.write(queue, &data);
-        let size = TargetSize::of(packet, plan);
         let t = Targets::new(device, size);
         let atlas = atlas(device, packet);
         let no_atlas = stand_in(device, "no shadow atlas", formats::SHADOW_DEPTH);
@@ -340,8 +297,8 @@ impl Frame {
             readback: t.readback,
             padded_row: t.padded_row,
             volume_indices: buffers.volume_indices.clone(),
-            stencil_readback: t.stencil_readback,
-            stencil_row: t.stencil_row,
+            stencil_readback: None,
+            stencil_row: 0,
             size,
             buffers,
             no_hdr: t.no_hdr,
@@ -359,7 +316,7 @@ impl Frame {
         queue: &wgpu::Queue,
         layouts: &Layouts,
         packet: &FramePacket,
-        plan: &FramePlan,
+        size: TargetSize,
     ) -> bool {
         let data = Data::new(packet, self.draw_stride, self.view_stride);
         let mut made = false;
@@ -370,14 +327,13 @@ impl Frame {
             made = true;
         }
         self.buffers.write(queue, &data);
-        let size = TargetSize::of(packet, plan);
-        if size != self.size {
+        if !self.size.holds(&size) {
             let t = Targets::new(device, size);
             (self.encoded, self.depth, self.hdr) = (t.encoded, t.depth, t.hdr);
             (self.no_hdr, self.gbuffer, self.reflection) = (t.no_hdr, t.gbuffer, t.reflection);
             self.peel = t.peel;
             (self.readback, self.padded_row) = (t.readback, t.padded_row);
-            (self.stencil_readback, self.stencil_row) = (t.stencil_readback, t.stencil_row);
+            self.stencil_readback = None;
             self.size = size;
             made = true;
         }
@@ -407,5 +363,17 @@ impl Frame {
             self.sets = sets;
         }
         made
+    }
+}
+
+impl Frame {
+    /// Makes the stencil's readback buffer when the frame has none (`--debug stencil`).
+    pub fn stencil_readback(&mut self, device: &wgpu::Device) {
+        if self.stencil_readback.is_none() {
+            let (w, h) = (self.size.width, self.size.height);
+            self.stencil_row = w.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+            let bytes = self.stencil_row as u64 * h as u64;
+            self.stencil_readback = Some(readback_buffer(device, "stencil readback", bytes));
+        }
     }
 }

@@ -1,12 +1,12 @@
-//! The five bind group layouts of shaders-glsl/include/scene.glsl, as the ash backend's
-//! descriptor sets (src/render/layout.rs): 0 the scene, 1 the frame, 2 the targets (the
-//! HDR target, the G-buffer, the reflection target and the peel layer, bindings 0-4; one
-//! layout per sample count, so two pipeline layouts), 3 the draw's records at dynamic
-//! offsets, 4 the kd texture; the pipeline layout over them with the `Push` block as
-//! immediates, the shadow samplers, and what a frame without a shadow map or a texture
-//! binds in their place.
+//! The five bind group layouts of `plan/bindings.rs` (set 2 once per sample count, its
+//! HDR and reflection targets multisampled in 4-sample frames, so two pipeline layouts),
+//! the pipeline layout over them with the `Push` block as immediates, the shadow samplers,
+//! and what a frame without a shadow map or a texture binds in their place.
 
-use crate::plan::{GpuDraw, GpuView, VolumePush};
+use crate::plan::bindings::{
+    Binding, Sampler, SetLayout, Texture, PRESENT_BINDING, SETS, TARGET_SET,
+};
+use crate::plan::VolumePush;
 use wgpu::{BindGroupLayoutEntry as Entry, BindingType, ShaderStages};
 
 pub struct Layouts {
@@ -40,60 +40,57 @@ fn entry(binding: u32, ty: BindingType) -> Entry {
     }
 }
 
-fn storage() -> BindingType {
-    BindingType::Buffer {
-        ty: wgpu::BufferBindingType::Storage { read_only: true },
-        has_dynamic_offset: false,
-        min_binding_size: None,
-    }
-}
-
-fn uniform(dynamic_size: Option<usize>) -> BindingType {
-    BindingType::Buffer {
-        ty: wgpu::BufferBindingType::Uniform,
-        has_dynamic_offset: dynamic_size.is_some(),
-        min_binding_size: dynamic_size.and_then(|s| wgpu::BufferSize::new(s as u64)),
-    }
-}
-
-fn texture(sample_type: wgpu::TextureSampleType, dim: wgpu::TextureViewDimension) -> BindingType {
-    BindingType::Texture {
+/// A binding of the description (`plan/bindings.rs`) as wgpu's; `multisampled`: the
+/// frame's float targets have 4 samples.
+fn binding_type(b: Binding, multisampled: bool) -> BindingType {
+    let buffer = |ty, dynamic: Option<usize>| BindingType::Buffer {
+        ty,
+        has_dynamic_offset: dynamic.is_some(),
+        min_binding_size: dynamic.and_then(|s| wgpu::BufferSize::new(s as u64)),
+    };
+    let texture = |sample_type, view_dimension, multisampled| BindingType::Texture {
         sample_type,
-        view_dimension: dim,
-        multisampled: false,
+        view_dimension,
+        multisampled,
+    };
+    let fetched = wgpu::TextureSampleType::Float { filterable: false };
+    use wgpu::TextureViewDimension as D;
+    match b {
+        Binding::Storage => buffer(wgpu::BufferBindingType::Storage { read_only: true }, None),
+        Binding::Uniform => buffer(wgpu::BufferBindingType::Uniform, None),
+        Binding::Record { size } => buffer(wgpu::BufferBindingType::Uniform, Some(size)),
+        Binding::Texture(t) => match t {
+            Texture::DepthArray => texture(wgpu::TextureSampleType::Depth, D::D2Array, false),
+            Texture::DepthValuesArray => texture(fetched, D::D2Array, false),
+            Texture::FrameFloat => texture(fetched, D::D2, multisampled),
+            Texture::Float => texture(fetched, D::D2, false),
+            Texture::Uint => texture(wgpu::TextureSampleType::Uint, D::D2, false),
+            Texture::Filtered => texture(
+                wgpu::TextureSampleType::Float { filterable: true },
+                D::D2,
+                false,
+            ),
+        },
+        Binding::Sampler(s) => BindingType::Sampler(match s {
+            Sampler::Compare => wgpu::SamplerBindingType::Comparison,
+            Sampler::Nearest => wgpu::SamplerBindingType::NonFiltering,
+            Sampler::Filtering => wgpu::SamplerBindingType::Filtering,
+        }),
     }
 }
 
-/// Set 2 (render/layout.rs `TARGET_BINDINGS`, so far 0-4): the HDR target (`multisampled`
-/// at 4 samples), the two G-buffer images (1 sample: deferred frames have 1), the
-/// reflection target (L1, as the HDR target) and the peel layer (T4, 1 sample).
-fn target_entries(multisampled: bool) -> [Entry; 5] {
-    let gbuffer = |binding| {
-        entry(
-            binding,
-            texture(
-                wgpu::TextureSampleType::Uint,
-                wgpu::TextureViewDimension::D2,
-            ),
-        )
+/// `set`'s bindings as layout entries (set 2 without the present pass's binding: this
+/// backend draws no window).
+fn entries(set: &SetLayout, multisampled: bool) -> Vec<Entry> {
+    let bindings = match set.name == TARGET_SET.name {
+        true => &set.bindings[..PRESENT_BINDING],
+        false => set.bindings,
     };
-    let float = |binding, multisampled| {
-        entry(
-            binding,
-            BindingType::Texture {
-                sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                view_dimension: wgpu::TextureViewDimension::D2,
-                multisampled,
-            },
-        )
-    };
-    [
-        float(0, multisampled),
-        gbuffer(1),
-        gbuffer(2),
-        float(3, multisampled),
-        float(4, false),
-    ]
+    bindings
+        .iter()
+        .enumerate()
+        .map(|(i, &b)| entry(i as u32, binding_type(b, multisampled)))
+        .collect()
 }
 
 /// D2's depth comparison (as `SamplerDesc::shadow_compare`): 1 where the reference depth is
@@ -110,60 +107,19 @@ fn shadow_sampler(device: &wgpu::Device, filter: wgpu::FilterMode, label: &str) 
 
 impl Layouts {
     pub fn new(device: &wgpu::Device) -> Layouts {
-        use wgpu::TextureSampleType as T;
-        use wgpu::TextureViewDimension as D;
-        let layout = |label: &str, entries: &[Entry]| {
+        let layout = |set: &SetLayout, multisampled: bool| {
+            let label = match multisampled {
+                true => format!("4-sample {} set layout", set.name),
+                false => format!("{} set layout", set.name),
+            };
             device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some(label),
-                entries,
+                label: Some(&label),
+                entries: &entries(set, multisampled),
             })
         };
-        let scene = layout(
-            "scene set layout",
-            &(0..5).map(|b| entry(b, storage())).collect::<Vec<_>>(),
-        );
-        let frame = layout(
-            "frame set layout",
-            &[
-                entry(0, uniform(None)),
-                entry(1, uniform(None)),
-                entry(2, storage()),
-                entry(3, storage()),
-                entry(4, texture(T::Depth, D::D2Array)),
-                entry(
-                    5,
-                    BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
-                ),
-                entry(
-                    6,
-                    BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
-                ),
-                entry(7, storage()),
-                // pcss's blocker search reads the atlas's depths as values, through a
-                // binding of its own: naga takes no image sampled both ways.
-                entry(8, texture(T::Float { filterable: false }, D::D2Array)),
-                entry(
-                    9,
-                    BindingType::Sampler(wgpu::SamplerBindingType::NonFiltering),
-                ),
-            ],
-        );
-        let targets = layout("target set layout", &target_entries(false));
-        let targets_ms = layout("4-sample target set layout", &target_entries(true));
-        let draw = layout(
-            "draw set layout",
-            &[
-                entry(0, uniform(Some(std::mem::size_of::<GpuDraw>()))),
-                entry(1, uniform(Some(std::mem::size_of::<GpuView>()))),
-            ],
-        );
-        let texture_layout = layout(
-            "texture set layout",
-            &[
-                entry(0, texture(T::Float { filterable: true }, D::D2)),
-                entry(1, BindingType::Sampler(wgpu::SamplerBindingType::Filtering)),
-            ],
-        );
+        let [scene, frame, targets, draw, texture_layout] =
+            SETS.each_ref().map(|s| layout(s, false));
+        let targets_ms = layout(&TARGET_SET, true);
         let pipeline_layout = |label, targets| {
             device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
                 label: Some(label),

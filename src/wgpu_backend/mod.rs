@@ -34,13 +34,11 @@ mod stencil;
 mod timestamps;
 pub mod validation;
 
-use crate::backend::Backend;
-use crate::codes::DebugView;
+use crate::backend::{Backend, FrontEnd, RenderOptions, RenderOutput, Stats};
 use crate::config::STENCIL_VOLUME_COUNT_MASK;
 use crate::lighting::encode::encode_pixel;
-use crate::plan::{refuse_or_warn_unbuilt, FramePacket, FramePlan, SceneData, VolumeGeometry};
-use crate::render::{RenderOptions, RenderOutput, Stats};
-use crate::scene::{Scene, ShadowTechnique};
+use crate::plan::Step;
+use crate::scene::Scene;
 use crate::{Error, Result};
 use frame::{Frame, SceneBuffers};
 use layouts::Layouts;
@@ -85,16 +83,22 @@ pub struct WgpuRenderer {
     draw_data: DrawData,
     layouts: Layouts,
     pipelines: Pipelines,
-    /// The last scene's upload, reused while its meshes and materials stay the same.
-    cached: Option<(SceneData, SceneBuffers)>,
-    /// D3's welded caster vertices of the cached scene and their buffer, made when a light
-    /// first casts volumes (ash: `VolumeBuffers`).
-    volumes: Option<(VolumeGeometry, wgpu::Buffer)>,
-    packet: FramePacket,
+    /// The last scene's front-end and upload, reused while its meshes and materials stay
+    /// the same.
+    cached: Option<Cached>,
     /// The last frame's buffers, targets and bind groups, written again for the next.
     frame: Option<Frame>,
     /// The step timestamps' query set and buffers, when the device takes timestamps.
     timestamps: Option<Timestamps>,
+}
+
+/// A scene as this backend keeps it between frames.
+struct Cached {
+    front: FrontEnd,
+    buffers: SceneBuffers,
+    /// D3's welded caster vertices (`FrontEnd::volumes`), uploaded when a light first casts
+    /// volumes (ash: `VolumeBuffers`).
+    volumes: Option<wgpu::Buffer>,
 }
 
 impl WgpuRenderer {
@@ -122,8 +126,6 @@ impl WgpuRenderer {
             layouts,
             pipelines: Pipelines::new(modules),
             cached: None,
-            volumes: None,
-            packet: FramePacket::default(),
             frame: None,
             timestamps: None,
         })
@@ -161,81 +163,55 @@ impl Backend for WgpuRenderer {
         let started = Instant::now();
         let device = &self.gpu.device;
         let queue = &self.gpu.queue;
-        refuse_or_warn_unbuilt(scene)?;
-        // A multisampled depth-stencil cannot be copied: the stencil view draws 1 sample,
-        // as the ash backend's does (render/submit.rs).
-        let single;
-        let scene = match options.debug == Some(DebugView::Stencil) && scene.render.msaa != 1 {
-            true => {
-                single = Scene {
-                    render: crate::scene::RenderSettings {
-                        msaa: 1,
-                        ..scene.render.clone()
-                    },
-                    ..scene.clone()
-                };
-                &single
-            }
-            false => scene,
-        };
         // A new scene's data (the shared CPU work the ash backend does in `prepare`) and
         // its upload (this backend's).
         let (mut scene_data_ms, mut scene_upload_ms) = (0.0, 0.0);
-        let (data, buffers) = match self.cached.take() {
-            Some((d, b)) if d.matches(scene) => (d, b),
+        let mut cached = match self.cached.take() {
+            Some(c) if c.front.matches(scene) => c,
             _ => {
-                self.volumes = None;
-                let d = SceneData::new(scene);
+                let front = FrontEnd::new(scene)?;
                 scene_data_ms = started.elapsed().as_secs_f64() * 1e3;
                 let t = Instant::now();
-                let b = SceneBuffers::new(device, queue, &self.layouts, &d);
+                let buffers = SceneBuffers::new(device, queue, &self.layouts, &front.data);
                 scene_upload_ms = t.elapsed().as_secs_f64() * 1e3;
-                (d, b)
+                Cached {
+                    front,
+                    buffers,
+                    volumes: None,
+                }
             }
         };
+        let planned = cached.front.plan(scene, options, VULKAN_SAMPLING_CLIP);
+        let (plan, plan_ms) = (&planned.plan, planned.plan_ms);
+        let cached = self.cached.insert(cached);
+        let packet = &cached.front.packet;
 
-        // As the ash backend's plan time: the packet, and D3's welded casters (with their
-        // upload) when a light first casts volumes.
         let t = Instant::now();
-        let needs_volumes = scene
-            .lights
-            .iter()
-            .any(|l| l.shadow == ShadowTechnique::Volume);
-        if needs_volumes && self.volumes.is_none() {
-            let geometry = VolumeGeometry::new(&data);
-            let vertices = scene_buffers::buffer(
+        if let (Some(geometry), true) = (&cached.front.volumes, cached.volumes.is_none()) {
+            cached.volumes = Some(scene_buffers::buffer(
                 device,
                 "shadow volume vertices",
                 bytemuck::cast_slice(&geometry.vertices),
                 wgpu::BufferUsages::VERTEX,
-            );
-            self.volumes = Some((geometry, vertices));
+            ));
         }
-        self.packet.build(
-            scene,
-            &data,
-            self.volumes
-                .as_ref()
-                .map(|(g, _)| g)
-                .filter(|_| needs_volumes),
-            options,
-            VULKAN_SAMPLING_CLIP,
-        );
-        let packet = &self.packet;
-        let plan = FramePlan::new(packet, options);
-        let cached = self.cached.insert((data, buffers));
-        let plan_ms = t.elapsed().as_secs_f64() * 1e3;
-
-        let t = Instant::now();
+        let reads_stencil = plan.steps.contains(&Step::ReadStencil);
         let frame = match self.frame.take() {
             Some(mut f) => {
-                f.update(device, queue, &self.layouts, packet, &plan);
+                f.update(device, queue, &self.layouts, packet, planned.size);
                 self.frame.insert(f)
             }
-            None => self
-                .frame
-                .insert(Frame::new(device, queue, &self.layouts, packet, &plan)),
+            None => self.frame.insert(Frame::new(
+                device,
+                queue,
+                &self.layouts,
+                packet,
+                planned.size,
+            )),
         };
+        if reads_stencil {
+            frame.stencil_readback(device);
+        }
         // One mark per step and the start.
         let marks = plan.steps.len() as u32 + 1;
         if self.gpu.timestamps && !self.timestamps.as_ref().is_some_and(|t| t.fits(marks)) {
@@ -251,10 +227,10 @@ impl Backend for WgpuRenderer {
         });
         let bound = execute::Bound {
             layouts: &self.layouts,
-            scene: &cached.1,
+            scene: &cached.buffers,
             frame,
             instanced: self.draw_data == DrawData::Instanced,
-            volume_vertices: self.volumes.as_ref().map(|(_, b)| b),
+            volume_vertices: cached.volumes.as_ref(),
         };
         if let Some(t) = self.timestamps.as_mut() {
             t.clear();
@@ -265,7 +241,7 @@ impl Backend for WgpuRenderer {
             &mut encoder,
             &mut self.pipelines,
             &bound,
-            &plan,
+            plan,
             packet,
             [bg[0] as u32, bg[1] as u32, bg[2] as u32, 255],
             timestamps.as_deref_mut(),
@@ -280,7 +256,7 @@ impl Backend for WgpuRenderer {
         if let Some(t) = &timestamps {
             t.map();
         }
-        let read = match &frame.stencil_readback {
+        let read = match frame.stencil_readback.as_ref().filter(|_| reads_stencil) {
             Some(counts) => read_stencil(
                 &self.gpu,
                 counts,
@@ -330,8 +306,8 @@ impl Backend for WgpuRenderer {
                 ],
                 plan_ms,
                 backend_cpu_ms: scene_upload_ms + upload_ms + record_ms,
-                steps: plan.kinds(packet),
-                ..Stats::default()
+                steps: planned.steps,
+                counts: planned.counts,
             },
         })
     }

@@ -4,7 +4,7 @@
 use super::{light, plan, scene};
 use crate::geometry::planar::{project, reflect_point, shadow_matrix};
 use crate::geometry::primitives;
-use crate::plan::{FrontFace, RenderOptions, Step};
+use crate::plan::{FrontFace, Request, Step};
 use crate::scene::{Material, Object, Scene, ShadowTechnique};
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use std::sync::Arc;
@@ -44,7 +44,7 @@ fn a_mirror_adds_a_reflected_view_with_its_own_lit_steps_after_the_cameras() {
         1,
     );
     s.objects[0].receives_planar_shadows = true;
-    let (packet, plan) = plan(&s, &RenderOptions::default());
+    let (packet, plan) = plan(&s, &Request::default());
     let names: Vec<String> = plan.names(&packet).collect();
     assert_eq!(
         names,
@@ -132,7 +132,7 @@ fn a_mirror_adds_a_reflected_view_with_its_own_lit_steps_after_the_cameras() {
 #[test]
 fn plain_lights_alone_still_draw_the_mirror_at_one_sample() {
     let s = with_mirror(vec![light(ShadowTechnique::None, 1.0)], 1);
-    let (packet, plan) = plan(&s, &RenderOptions::default());
+    let (packet, plan) = plan(&s, &Request::default());
     let names: Vec<String> = plan.names(&packet).collect();
     let expected = [
         "depth + ambient + G-buffer",
@@ -164,21 +164,21 @@ fn no_reflection_behind_a_one_sided_mirror_on_a_non_plane_or_in_a_debug_view() {
         s.objects[2].mesh = Arc::new(primitives::sphere(8, 4));
         s
     };
-    let mirrors = |s: &Scene, options: RenderOptions| {
+    let mirrors = |s: &Scene, options: Request| {
         let (packet, plan) = plan(s, &options);
         assert_eq!(plan.needs_reflection(), !packet.mirrors.is_empty());
         packet.mirrors.len()
     };
-    assert_eq!(mirrors(&behind, RenderOptions::default()), 0);
+    assert_eq!(mirrors(&behind, Request::default()), 0);
     // Seen from behind, a two-sided mirror reflects that side: its plane turns around.
-    assert_eq!(mirrors(&two_sided_behind, RenderOptions::default()), 1);
-    let (packet, _) = plan(&two_sided_behind, &RenderOptions::default());
+    assert_eq!(mirrors(&two_sided_behind, Request::default()), 1);
+    let (packet, _) = plan(&two_sided_behind, &Request::default());
     assert!((packet.mirrors[0].plane - Vec4::new(0.0, 0.0, -1.0, -2.0)).length() < 1e-6);
-    assert_eq!(mirrors(&sphere, RenderOptions::default()), 0);
-    let debug = RenderOptions {
+    assert_eq!(mirrors(&sphere, Request::default()), 0);
+    let debug = Request {
         debug: Some(crate::codes::DebugView::Normals),
         debug_light: 0,
-        ..RenderOptions::default()
+        ..Request::default()
     };
     assert_eq!(
         mirrors(

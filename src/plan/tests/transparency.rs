@@ -5,7 +5,7 @@
 use super::{light, plan, scene};
 use crate::codes::DebugView;
 use crate::geometry::primitives;
-use crate::plan::{RenderOptions, Step, TransparentBlend, CAMERA_VIEW};
+use crate::plan::{Request, Step, TransparentBlend, CAMERA_VIEW};
 use crate::scene::{
     Material, Object, Scene, ShadowTechnique, SortMode, Transparency, TransparencyOrder,
 };
@@ -44,7 +44,7 @@ fn with_panes() -> Scene {
 #[test]
 fn transparent_draws_leave_the_opaque_ones_and_go_far_to_near() {
     let s = with_panes();
-    let (packet, _) = plan(&s, &RenderOptions::default());
+    let (packet, _) = plan(&s, &Request::default());
     let opaque: Vec<u32> = packet.draws.iter().map(|d| d.object).collect();
     assert_eq!(opaque, vec![1, 0]);
     // Every object is a possible caster; the panes are filtered out by casts_shadows later.
@@ -82,7 +82,7 @@ fn sort_triangles_orders_a_mesh_far_to_near_in_a_list_of_its_own() {
         casts_shadows: false,
         ..sphere
     });
-    let (packet, _) = plan(&s, &RenderOptions::default());
+    let (packet, _) = plan(&s, &Request::default());
     let t = packet.transparent[0];
     assert_eq!(t.sorted_first, Some(0));
     assert_eq!(t.draw.first_index, 0);
@@ -117,7 +117,7 @@ fn sort_triangles_orders_a_mesh_far_to_near_in_a_list_of_its_own() {
 #[test]
 fn transparency_is_the_last_lit_step_and_needs_the_hdr_target() {
     let s = with_panes();
-    let (packet, plan) = plan(&s, &RenderOptions::default());
+    let (packet, plan) = plan(&s, &Request::default());
     let names: Vec<String> = plan.names(&packet).collect();
     let tail: Vec<&str> = names[names.len() - 3..]
         .iter()
@@ -149,7 +149,7 @@ fn transparency_is_the_last_lit_step_and_needs_the_hdr_target() {
 fn exact_peels_at_most_the_configured_layers() {
     let mut s = with_panes();
     s.render.transparency_order = TransparencyOrder::Exact;
-    let (packet, steps) = plan(&s, &RenderOptions::default());
+    let (packet, steps) = plan(&s, &Request::default());
     // Three quads of two triangles: at most six layers anywhere.
     assert_eq!(packet.peel_layers, 6);
     assert!(steps.needs_peel_layer());
@@ -159,7 +159,7 @@ fn exact_peels_at_most_the_configured_layers() {
         casts_shadows: false,
         ..sphere
     });
-    let (packet, steps) = plan(&s, &RenderOptions::default());
+    let (packet, steps) = plan(&s, &Request::default());
     assert_eq!(packet.peel_layers, crate::config::TRANSPARENCY_PEEL_LAYERS);
     assert!(steps
         .names(&packet)
@@ -169,10 +169,10 @@ fn exact_peels_at_most_the_configured_layers() {
 #[test]
 fn debug_views_show_transparent_surfaces_as_opaque_ones() {
     let s = with_panes();
-    let options = RenderOptions {
+    let options = Request {
         debug: Some(DebugView::Normals),
         debug_light: 0,
-        ..RenderOptions::default()
+        ..Request::default()
     };
     let (packet, plan) = plan(&s, &options);
     assert!(packet.transparent.is_empty());
@@ -187,7 +187,7 @@ fn debug_views_show_transparent_surfaces_as_opaque_ones() {
 fn a_mirror_composites_its_own_view_s_transparency_before_its_reflection() {
     let mut s = with_panes();
     super::mirror::add_mirror(&mut s);
-    let (packet, plan) = plan(&s, &RenderOptions::default());
+    let (packet, plan) = plan(&s, &Request::default());
     let names: Vec<String> = plan.names(&packet).collect();
     let at = |n: &str| {
         names
