@@ -2,7 +2,9 @@
 //! ([`SceneData`]), what one frame draws ([`FramePacket`]: draws with sort keys, lights in
 //! GPU layout, shadow-map layers, volume lights, views) and in which order
 //! ([`FramePlan`]: shadow-map layers, depth + ambient, stencil writers and lighting per
-//! light, encode). A backend (`render/` for ash) executes the plan step by step; the
+//! light, encode), and each step as passes ([`Pass`]: attachments, what it samples, draw
+//! calls with their pipeline keys, `pass.rs`) over one table of fixed-function presets
+//! (`preset.rs`). A backend (`render/` for ash, `wgpu_backend/`) translates the passes; the
 //! planner is unit-tested without a GPU (`tests.rs`). docs/architecture.md draws the frame.
 
 pub mod bindings;
@@ -10,7 +12,9 @@ mod draw;
 mod gpu_layout;
 mod mirror;
 mod packet;
+mod pass;
 mod planar;
+mod preset;
 mod scene_data;
 mod steps;
 mod targets;
@@ -28,7 +32,16 @@ pub use gpu_layout::{
 };
 pub use mirror::MirrorDraws;
 pub use packet::{needs_stencil, uses_map, AtlasDesc, FramePacket, Output, ShadowLayerJob};
+pub use pass::{
+    derive_accesses, Access, Attachment, Attachments, DrawCall, DrawList, Format, Geometry, Lights,
+    Load, Pass, PassKeys, PipelineKey, Program, Readback, Specialization, Target, Use,
+    VertexAttribute, VertexFormat, Work,
+};
 pub use planar::{PlanarLightDraws, PlanarReceiver};
+pub use preset::{
+    Blend, Compare, Culling, DepthBias, Fixed, FixedFunction, Preset, Stencil, StencilFace,
+    StencilOp,
+};
 pub use scene_data::{Placement, SceneData, VolumeGeometry, FLOATS_PER_VERTEX};
 pub use steps::{FramePlan, LightSet, Step, StepKind, StepName, Surfaces};
 pub use targets::TargetSize;

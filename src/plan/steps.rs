@@ -11,6 +11,7 @@ use super::Request;
 use crate::codes::{DebugView, LightKindName, ShadowTechnique};
 
 mod names;
+mod passes;
 pub use names::{StepKind, StepName};
 
 /// The lights one step adds (GPU order `first..first + count`) and what its shader must

@@ -11,6 +11,7 @@ use std::sync::Arc;
 
 mod bindings;
 mod mirror;
+mod passes;
 mod transparency;
 
 pub(super) fn light(shadow: ShadowTechnique, x: f32) -> Light {

@@ -1,19 +1,21 @@
-//! The ash backend's execution of a frame plan: each step of `plan::FramePlan` becomes one
-//! pass (`passes/`) given exactly the resources it draws with, and one timestamp named as
-//! the step. Nothing here decides what a frame draws: the plan did.
+//! The ash backend's translation of a frame plan: each step's passes (`plan/pass.rs`)
+//! become dynamic renderings of `vk` values, after the barriers their declared accesses
+//! need, and each draw call the commands of its geometry; a timestamp named as the step
+//! follows its passes. Nothing here decides what a frame draws, into which target or with
+//! which state: the plan did.
 
 use super::frames::RecordStrides;
-use super::passes::{
-    self, depth_ambient, encode::DeferredLights, lighting, shadow_volume::Volumes, DrawRecords,
-    Geometry,
-};
-use super::pipelines::{LitPass, OutputVariant, Pipelines, Variant};
+use super::pipelines::Pipelines;
 use super::resources::{SceneBuffers, Targets, VolumeBuffers};
-use crate::codes::Shading;
 use crate::plan::{
-    DrawGroup, FramePacket, FramePlan, LightSet, Step, StepName, Surfaces, TransparentDraw,
+    Culling, Draw, DrawCall, DrawGroup, FramePacket, FramePlan, FrontFace, Geometry, Load, Pass,
+    PassKeys, Push, Readback, StepName, Target, TargetSize, Use, VolumePush, Work,
 };
-use crate::vk::{Buffer, Cmd, DescriptorSet, Image, PipelineLayout, Timestamps};
+use crate::vk::{
+    self, Buffer, Cmd, Contents, DescriptorSet, Image, ImageUse, Pipeline, PipelineLayout,
+    Rendering, Timestamps,
+};
+use crate::{Error, Result};
 
 /// What a recorded frame draws with.
 pub struct FrameResources<'a> {
@@ -27,341 +29,310 @@ pub struct FrameResources<'a> {
     pub volume_indices: &'a Buffer,
     pub sorted_indices: &'a Buffer,
     pub targets: &'a Targets,
+    pub size: TargetSize,
     pub atlas: &'a Image,
     pub readback: Option<&'a Buffer>,
     pub stencil_readback: Option<&'a Buffer>,
-    /// The encoded background, for targets cleared to it.
-    pub background_code: [u32; 4],
 }
 
+impl<'a> FrameResources<'a> {
+    /// The image of `target`: the plan made sure the frame's targets have it.
+    fn image(&self, target: Target) -> Result<&'a Image> {
+        let t = self.targets;
+        match target {
+            Target::Hdr => Some(&t.hdr),
+            Target::Reflection => t.reflection.as_ref(),
+            Target::Encoded => Some(&t.encoded),
+            Target::GBufferA => t.gbuffer.as_ref().map(|g| &g.a),
+            Target::GBufferB => t.gbuffer.as_ref().map(|g| &g.b),
+            Target::Depth => Some(&t.depth),
+            Target::Peel => t.peel.as_ref(),
+            Target::Atlas => Some(self.atlas),
+        }
+        .ok_or_else(|| Error::Unsupported(format!("the frame's targets have no {target:?}")))
+    }
+
+    /// Set 3 of a draw: the frame's record of the object drawn and of the view it is seen
+    /// from, at dynamic offsets (shaders-glsl/include/scene.glsl says why records).
+    fn bind_records(&self, cmd: &Cmd, object: u32, view: u32) {
+        let offsets = [object * self.strides.draw, view * self.strides.view];
+        cmd.bind_set_dynamic(self.layout, 3, self.draw_set, &offsets);
+    }
+
+    /// Set 4: texture `texture` of `Draw::texture` (0: none).
+    fn bind_texture(&self, cmd: &Cmd, texture: u32) {
+        let set = &self.scene.texture_sets[texture as usize];
+        cmd.bind_set_dynamic(self.layout, 4, set, &[]);
+    }
+}
+
+/// Records `works` (the plan's, step by step) into `cmd`, with a timestamp before the
+/// first step and after each.
 pub fn record(
     cmd: &Cmd,
     plan: &FramePlan,
+    works: &[Vec<Work>],
     packet: &FramePacket,
     r: &FrameResources,
     timestamps: &mut Timestamps,
-) {
+) -> Result<()> {
     timestamps.reset(cmd);
     timestamps.mark(cmd, "start");
     cmd.bind_sets(r.layout, &[&r.scene.set, r.frame_set, &r.targets.set]);
-    let records = DrawRecords {
-        layout: r.layout,
-        set: r.draw_set,
-        strides: r.strides,
-        textures: &r.scene.texture_sets,
-    };
     // Untextured: every pipeline's layout has set 4, and a set its shaders may use must be
-    // bound even where they never sample it. Textured draws rebind it (`draw_objects`).
-    records.bind_texture(cmd, 0);
-    let samples = packet.output().samples;
-    let output = OutputVariant::of(&packet.output());
-    let fixed = r.pipelines.fixed(samples, output);
-    let geometry = Geometry {
-        vertices: &r.scene.vertices,
-        indices: &r.scene.indices,
-    };
-    let t = r.targets;
-    let groups = &packet.draw_groups;
-    let mirror_pipelines = r.pipelines.mirror(samples, output);
-    // A reflected view draws into the reflection target, the camera's into the HDR one.
-    let in_mirror = |view: u32| packet.views[view as usize].in_mirror;
-    let hdr_of = |view: u32| match in_mirror(view) {
-        true => t.reflection.as_ref().expect("a reflection target"),
-        false => &t.hdr,
-    };
-    // A forward step draws each object with the variant of its (BRDF, shading) group.
-    let pipelines = r.pipelines;
-    let per_group = move |pass: LitPass, lights: Option<LightSet>| {
-        move |g: &DrawGroup| {
-            pipelines.lit(
-                pass,
-                Variant::new(lights.as_ref(), std::slice::from_ref(g), output),
-            )
-        }
-    };
-    let mut first_layer = true;
-    for step in &plan.steps {
-        match step {
-            Step::ShadowMap { job } => {
-                passes::shadow_map::record(
-                    cmd,
-                    &records,
-                    &r.pipelines.shadow_depth,
-                    geometry,
-                    &packet.draws,
-                    r.atlas,
-                    *job as u32,
-                    &packet.layer_jobs[*job],
-                    first_layer,
-                );
-                first_layer = false;
-            }
-            Step::DepthAmbient { view, gbuffer } => {
-                let (depth_ambient, gbuffers) = match in_mirror(*view) {
-                    true => {
-                        let m = mirror_pipelines.expect("mirror pipelines");
-                        (&m.depth_ambient, &m.gbuffer)
+    // bound even where they never sample it. Textured draws rebind it.
+    r.bind_texture(cmd, 0);
+    for (step, works) in plan.steps.iter().zip(works) {
+        for work in works {
+            match work {
+                Work::Render(pass) => render(cmd, pass, packet, r)?,
+                Work::Copy { from, to, accesses } => {
+                    // A frame nobody reads back (a viewer's) skips the copy.
+                    let buffer = match to {
+                        Readback::Encoded => r.readback,
+                        Readback::Stencil => r.stencil_readback,
+                    };
+                    let Some(buffer) = buffer else { continue };
+                    let image = r.image(*from)?;
+                    for a in accesses {
+                        cmd.use_image(r.image(a.target)?, use_of(a.target, a.next), Contents::Keep);
                     }
-                    false => (&fixed.depth_ambient, &fixed.gbuffer),
-                };
-                let pipeline_of = |g: &DrawGroup| match (gbuffer, gbuffers) {
-                    (true, Some([phong, _])) if g.shading == Shading::Phong => phong,
-                    (true, Some([_, triangles])) => triangles,
-                    _ => depth_ambient,
-                };
-                let bg = packet.output().background;
-                depth_ambient::record(
-                    cmd,
-                    &records,
-                    &pipeline_of,
-                    geometry,
-                    packet.draws_of(*view),
-                    *view,
-                    packet.views[*view as usize].front_face,
-                    &depth_ambient::Outputs {
-                        hdr: hdr_of(*view),
-                        depth: &t.depth,
-                        gbuffer: t.gbuffer.as_ref().filter(|_| *gbuffer),
-                        background: [bg.x, bg.y, bg.z, 1.0],
-                        in_mirror: in_mirror(*view),
-                    },
-                );
-            }
-            Step::ForwardEncoded { view, lights } => passes::forward_encoded::record(
-                cmd,
-                &records,
-                &per_group(LitPass::ForwardEncoded, *lights),
-                geometry,
-                &packet.draws,
-                *view,
-                packet.views[*view as usize].front_face,
-                lights.as_ref(),
-                &t.encoded,
-                &t.depth,
-                r.atlas,
-                r.background_code,
-            ),
-            Step::StencilVolumes {
-                volume_light,
-                view,
-                clear_first,
-                scissor,
-            } => {
-                let light = &packet.volume_lights[*volume_light];
-                passes::shadow_volume::record(
-                    cmd,
-                    &records,
-                    fixed,
-                    &Volumes {
-                        light,
-                        gpu_light: packet.gpu_light[light.scene_light],
-                        vertices: &r.volumes.expect("volume buffers").vertices,
-                        indices: r.volume_indices,
-                    },
-                    *view,
-                    packet.views[*view as usize].front_face,
-                    hdr_of(*view),
-                    &t.depth,
-                    *clear_first,
-                    *scissor,
-                );
-            }
-            Step::StencilPlanar {
-                planar_light,
-                view,
-                clear_first,
-            } => {
-                let light = &packet.planar_lights[*planar_light];
-                passes::planar_shadow::record(
-                    cmd,
-                    &records,
-                    fixed,
-                    &passes::planar_shadow::Planar {
-                        light,
-                        gpu_light: packet.gpu_light[light.scene_light],
-                        draws: packet.draws_of(*view),
-                        casters: &packet.draws,
-                        ordinal: packet.scene_view_ordinal(*view),
-                        geometry,
-                        shadow: r.pipelines.planar_shadow(packet, output),
-                    },
-                    *view,
-                    packet.views[*view as usize].front_face,
-                    hdr_of(*view),
-                    &t.depth,
-                    *clear_first,
-                );
-            }
-            Step::DarkenPlanar { view, .. } => passes::planar_shadow::darken(
-                cmd,
-                &records,
-                &fixed.planar_darken,
-                hdr_of(*view),
-                &t.depth,
-            ),
-            Step::MarkMirror { mirror } => passes::mirror::mark(
-                cmd,
-                &records,
-                mirror_pipelines.expect("mirror pipelines"),
-                &packet.mirrors[*mirror].draw,
-                geometry,
-                &t.hdr,
-                &t.depth,
-            ),
-            Step::CompositeMirror { mirror } => passes::mirror::composite(
-                cmd,
-                &records,
-                mirror_pipelines.expect("mirror pipelines"),
-                &packet.mirrors[*mirror].draw,
-                geometry,
-                packet.has_transparency(),
-                t.reflection.as_ref().expect("a reflection target"),
-                &t.hdr,
-                &t.depth,
-            ),
-            Step::Lighting {
-                view,
-                lights,
-                surfaces,
-                stencilled,
-                scissor,
-                ..
-            } => {
-                let target = lighting::Target {
-                    hdr: hdr_of(*view),
-                    depth: &t.depth,
-                    atlas: r.atlas,
-                    scissor: *scissor,
-                };
-                let front = packet.views[*view as usize].front_face;
-                match surfaces {
-                    Surfaces::Forward => lighting::record(
-                        cmd,
-                        &records,
-                        lighting::Surfaces::Forward {
-                            draws: packet.draws_of(*view),
-                            pipeline_of: &per_group(
-                                LitPass::Forward {
-                                    samples,
-                                    stencilled: *stencilled,
-                                    in_mirror: in_mirror(*view),
-                                },
-                                Some(*lights),
-                            ),
-                            geometry,
-                        },
-                        lights,
-                        *view,
-                        front,
-                        &target,
-                    ),
-                    Surfaces::Deferred => {
-                        let pipeline = r.pipelines.lit(
-                            LitPass::Deferred {
-                                stencilled: *stencilled,
-                                in_mirror: in_mirror(*view),
-                            },
-                            Variant::new(Some(lights), groups, output),
-                        );
-                        lighting::record(
-                            cmd,
-                            &records,
-                            lighting::Surfaces::Deferred {
-                                gbuffer: t.gbuffer.as_ref().expect("a G-buffer"),
-                                pipeline,
-                            },
-                            lights,
-                            *view,
-                            front,
-                            &target,
-                        )
-                    }
-                }
-            }
-            Step::Transparency {
-                view,
-                lights,
-                peel_layers,
-            } => {
-                let pass = |t: &TransparentDraw, peeled| LitPass::Transparent {
-                    samples,
-                    in_mirror: in_mirror(*view),
-                    equation: t.blend.equation,
-                    peeled,
-                };
-                let pipeline_of = |t: &TransparentDraw, peeled| {
-                    let group = std::slice::from_ref(&t.draw.group);
-                    pipelines.lit(
-                        pass(t, peeled),
-                        Variant::new(lights.as_ref(), group, output),
-                    )
-                };
-                let transparent = passes::transparency::Transparent {
-                    draws: packet.transparent_of(*view),
-                    pipeline_of: &pipeline_of,
-                    geometry,
-                    sorted_indices: r.sorted_indices,
-                    lights: *lights,
-                    view: *view,
-                    view_front: packet.views[*view as usize].front_face,
-                };
-                let target = passes::transparency::Target {
-                    hdr: hdr_of(*view),
-                    depth: &t.depth,
-                    atlas: r.atlas,
-                };
-                match peel_layers {
-                    0 => passes::transparency::record(cmd, &records, &transparent, &target),
-                    &layers => passes::peel::record(
-                        cmd,
-                        &records,
-                        &transparent,
-                        &target,
-                        r.pipelines.peel(in_mirror(*view), output),
-                        t.peel.as_ref().expect("a peel layer"),
-                        layers,
-                    ),
-                }
-            }
-            Step::Encode { lights } => {
-                // Only a fused step (the plan's deferred frames without mirrors or darkening)
-                // reads the G-buffer: the encode alone reads the HDR target.
-                let deferred = lights.as_ref().map(|set| DeferredLights {
-                    lights: set,
-                    gbuffer: t.gbuffer.as_ref().expect("a G-buffer"),
-                    depth: &t.depth,
-                    atlas: r.atlas,
-                    background_code: r.background_code,
-                });
-                let pipeline = match deferred {
-                    Some(_) => r.pipelines.lit(
-                        LitPass::DeferredEncode,
-                        Variant::new(lights.as_ref(), groups, output),
-                    ),
-                    None => &fixed.encode,
-                };
-                passes::encode::record(
-                    cmd,
-                    &records,
-                    pipeline,
-                    &t.hdr,
-                    &t.encoded,
-                    crate::plan::CAMERA_VIEW,
-                    deferred,
-                );
-            }
-            Step::ReadStencil => passes::readback::stencil(
-                cmd,
-                &t.depth,
-                r.stencil_readback.expect("a stencil readback buffer"),
-            ),
-            // A frame nobody reads back (a viewer's) skips the copy.
-            Step::Readback => {
-                if let Some(buffer) = r.readback {
-                    passes::readback::encoded(cmd, &t.encoded, buffer)
+                    cmd.copy_image_to_buffer(image, *to == Readback::Stencil, buffer);
+                    cmd.host_read_barrier();
                 }
             }
         }
         timestamps.mark(cmd, StepName(step, packet).to_string());
     }
+    Ok(())
+}
+
+/// The layout and stages a use of `target` takes (the atlas's depth has no stencil).
+fn use_of(target: Target, next: Use) -> ImageUse {
+    match (next, target) {
+        (Use::ColorAttachment, _) => ImageUse::ColorAttachment,
+        (Use::DepthAttachment, Target::Atlas) => ImageUse::DepthAttachment,
+        (Use::DepthAttachment, _) => ImageUse::DepthStencilAttachment,
+        (Use::Sampled, _) => ImageUse::FragmentRead,
+        (Use::CopySource, _) => ImageUse::TransferSrc,
+    }
+}
+
+fn attachment<'a>(
+    r: &FrameResources<'a>,
+    a: &crate::plan::Attachment,
+) -> Result<vk::Attachment<'a>> {
+    let load = match a.load {
+        Load::Keep => vk::Load::Keep,
+        Load::DontCare => vk::Load::DontCare,
+        Load::Color(c) => vk::Load::Color(c),
+        Load::Uint(c) => vk::Load::Uint(c),
+        Load::DepthStencil { depth, stencil } => vk::Load::DepthStencil { depth, stencil },
+    };
+    Ok(vk::Attachment {
+        image: r.image(a.target)?,
+        layer: a.layer,
+        load,
+        store: a.store,
+    })
+}
+
+/// One pass: its barriers, then its draw calls in one rendering.
+fn render(cmd: &Cmd, pass: &Pass, packet: &FramePacket, r: &FrameResources) -> Result<()> {
+    for a in &pass.accesses {
+        let contents = match a.discard {
+            true => Contents::Discard,
+            false => Contents::Keep,
+        };
+        cmd.use_image(r.image(a.target)?, use_of(a.target, a.next), contents);
+    }
+    let colors = pass
+        .colors
+        .iter()
+        .map(|a| attachment(r, a))
+        .collect::<Result<Vec<_>>>()?;
+    let depth = pass.depth.as_ref().map(|a| attachment(r, a)).transpose()?;
+    let keys = PassKeys::of(pass, packet, &r.size);
+    cmd.begin_rendering(&Rendering {
+        colors: &colors,
+        depth,
+        size: pass.area.map(|n| (n, n)),
+    });
+    if let Some(scissor) = pass.scissor {
+        cmd.set_scissor(scissor);
+    }
+    let drawn = pass
+        .draws
+        .iter()
+        .try_for_each(|call| draw(cmd, call, &keys, packet, r));
+    cmd.end_rendering();
+    drawn
+}
+
+fn draw(
+    cmd: &Cmd,
+    call: &DrawCall,
+    keys: &PassKeys,
+    packet: &FramePacket,
+    r: &FrameResources,
+) -> Result<()> {
+    let view_front = packet.views[call.view as usize].front_face;
+    let pipelines = r.pipelines;
+    match call.geometry {
+        Geometry::FullScreen { record } => {
+            let pipeline = pipelines.get(&keys.key(call, None, None))?;
+            r.bind_records(cmd, record, call.view);
+            cmd.bind_pipeline(pipeline);
+            cmd.push(pipeline, &call.push);
+            cmd.set_faces(true, false);
+            cmd.draw(3);
+        }
+        Geometry::Objects(list) => {
+            // D2's casters read their object by instance (shadow_depth.vert): set 3 is
+            // bound once for the layer's view, and no texture is read.
+            let by_instance = call.program == crate::plan::Program::ShadowDepth;
+            let culling = call.fixed.state().culling;
+            cmd.bind_vertex_buffer(&r.scene.vertices);
+            cmd.bind_index_buffer(&r.scene.indices);
+            if by_instance {
+                r.bind_records(cmd, 0, call.view);
+            }
+            draw_objects(
+                cmd,
+                r,
+                call,
+                list.iter(packet),
+                &|g| pipelines.get(&keys.key(call, Some(g), None)),
+                (view_front, culling),
+                by_instance,
+            )?;
+        }
+        Geometry::Volumes { volume_light } => {
+            let light = &packet.volume_lights[volume_light];
+            let pipeline = pipelines.get(&keys.key(call, None, None))?;
+            let volumes = r.volumes.ok_or_else(|| {
+                Error::Unsupported("a volume step without the scene's volume vertices".into())
+            })?;
+            cmd.bind_pipeline(pipeline);
+            cmd.push(
+                pipeline,
+                &VolumePush::new(call.push.first_light, light.far_plane),
+            );
+            cmd.bind_vertex_buffer(&volumes.vertices);
+            cmd.bind_index_buffer(r.volume_indices);
+            for d in &light.draws {
+                // Both faces count; a mirroring model (or view) flips which winding is front.
+                let clockwise = d.mirrored != (view_front == FrontFace::Clockwise);
+                cmd.set_faces(true, clockwise);
+                r.bind_records(cmd, d.object, call.view);
+                // SAFETY: `d` is a range of this frame's volume indices, extracted for the
+                // caster `d.object` against the welded volume vertices bound here
+                // (`plan/volumes.rs`: each index is below its caster's vertex count,
+                // `base_vertex` its first vertex).
+                unsafe { cmd.draw_indexed(d.index_count, d.first_index, d.base_vertex, d.object) };
+            }
+        }
+        Geometry::Transparent => transparent(cmd, call, keys, packet, r)?,
+    }
+    Ok(())
+}
+
+/// Draws `draws`, one indexed draw each with its object's record and the pipeline
+/// `pipeline_of` gives its group (a shader variant: the packet sorts draws by group, so the
+/// lookup, a hash of the key, runs once per run of equal groups). Only the object's record
+/// is bound per draw; pipeline, texture and faces when they change.
+fn draw_objects<'p>(
+    cmd: &Cmd,
+    r: &FrameResources,
+    call: &DrawCall,
+    draws: impl Iterator<Item = &'p Draw>,
+    pipeline_of: &dyn Fn(&DrawGroup) -> Result<&'p Pipeline>,
+    (view_front, culling): (FrontFace, Culling),
+    by_instance: bool,
+) -> Result<()> {
+    let mut bound: Option<(DrawGroup, &Pipeline)> = None;
+    let mut texture = None;
+    for d in draws {
+        if !by_instance && texture != Some(d.texture) {
+            r.bind_texture(cmd, d.texture);
+            texture = Some(d.texture);
+        }
+        if bound.is_none_or(|(group, _)| group != d.group) {
+            let pipeline = pipeline_of(&d.group)?;
+            if bound.is_none_or(|(_, p)| !std::ptr::eq(p, pipeline)) {
+                cmd.bind_pipeline(pipeline);
+                cmd.push(pipeline, &call.push);
+            }
+            bound = Some((d.group, pipeline));
+        }
+        if !by_instance {
+            r.bind_records(cmd, d.object, call.view);
+        }
+        let clockwise = d.mirrored != (view_front == FrontFace::Clockwise);
+        cmd.set_faces(d.group.two_sided || culling == Culling::None, clockwise);
+        // SAFETY: `d` comes from the packet of the scene whose buffers are bound: its range
+        // and base vertex are where `SceneData::new` packed the object's mesh, whose
+        // indices name its own vertices (`plan/scene_data.rs`), and `d.object` indexes the
+        // packet's objects, which the frame's storage buffer holds (in every frame that
+        // draws by instance: submit.rs).
+        unsafe { cmd.draw_indexed(d.index_count, d.first_index, d.base_vertex, d.object) };
+    }
+    Ok(())
+}
+
+/// T2-T4: the view's transparent draws in their order, each with its own pipeline (its
+/// equation), its triangles (the mesh's, or the frame's sorted list's) and, where the
+/// preset blends with it, its blend constant.
+fn transparent(
+    cmd: &Cmd,
+    call: &DrawCall,
+    keys: &PassKeys,
+    packet: &FramePacket,
+    r: &FrameResources,
+) -> Result<()> {
+    let view_front = packet.views[call.view as usize].front_face;
+    let blended = call.fixed.state().blend.uses_constant();
+    cmd.bind_vertex_buffer(&r.scene.vertices);
+    let mut bound_indices: Option<bool> = None;
+    let mut bound: Option<*const Pipeline> = None;
+    let mut texture = None;
+    for t in packet.transparent_of(call.view) {
+        let sorted = t.sorted_first.is_some();
+        if bound_indices != Some(sorted) {
+            cmd.bind_index_buffer(match sorted {
+                true => r.sorted_indices,
+                false => &r.scene.indices,
+            });
+            bound_indices = Some(sorted);
+        }
+        let d = &t.draw;
+        let pipeline = r
+            .pipelines
+            .get(&keys.key(call, Some(&d.group), Some(t.blend.equation)))?;
+        if bound != Some(pipeline as *const Pipeline) {
+            cmd.bind_pipeline(pipeline);
+            bound = Some(pipeline);
+        }
+        let push = Push {
+            sorted_triangles: t.sorted_first.map_or(0, |k| k + 1),
+            ..call.push
+        };
+        cmd.push(pipeline, &push);
+        r.bind_records(cmd, d.object, call.view);
+        if texture != Some(d.texture) {
+            r.bind_texture(cmd, d.texture);
+            texture = Some(d.texture);
+        }
+        let clockwise = d.mirrored != (view_front == FrontFace::Clockwise);
+        cmd.set_faces(d.group.two_sided, clockwise);
+        if blended {
+            cmd.set_blend_constants(t.blend.constant);
+        }
+        // SAFETY: the range is the object's in the scene's index buffer, or (sorted) the
+        // frame's sorted list's, which holds the same triangles of the same mesh
+        // (`plan/transparency.rs`), both bound above; the base vertex is where the mesh's
+        // vertices were packed, and `d.object` indexes the frame's objects.
+        unsafe { cmd.draw_indexed(d.index_count, d.first_index, d.base_vertex, d.object) };
+    }
+    Ok(())
 }

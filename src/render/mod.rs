@@ -1,8 +1,9 @@
 //! The ash backend: executes the frame plan of `plan/` on Vulkan. Resources live as long as
 //! what they hold (`resources.rs`: the scene's buffers, the targets of one output size, the
 //! shadow atlas), per-frame data lives in one of [`FRAMES_IN_FLIGHT`] slots (`frames.rs`),
-//! pipelines are built the first time a plan needs them (`pipelines.rs`), and each step of
-//! the plan is one pass (`execute.rs`, `passes/`).
+//! pipelines are built from the plan's keys the first time a plan needs them
+//! (`pipelines.rs`), and each pass of the plan is translated into a dynamic rendering
+//! (`execute.rs`).
 //!
 //! [`Renderer::render`] draws a scene and waits for its image. A caller that draws many
 //! frames of one scene prepares it once ([`Renderer::prepare`]) and submits frames
@@ -12,8 +13,8 @@ mod clip;
 mod execute;
 mod frames;
 mod layout;
-pub mod passes;
 mod pipelines;
+mod present;
 mod resources;
 mod shaders;
 mod submit;
@@ -127,7 +128,7 @@ impl Renderer {
             slots,
             in_flight: (0..FRAMES_IN_FLIGHT).map(|_| None).collect(),
             finished: VecDeque::new(),
-            pipelines: Pipelines::new(ctx, &layouts.pipeline)?,
+            pipelines: Pipelines::new(ctx),
             layouts,
             ctx: ctx.clone(),
             next_frame: 0,
@@ -142,6 +143,35 @@ impl Renderer {
 
     pub fn counters(&self) -> Counters {
         self.counters
+    }
+
+    /// Each image of the last rendered scene's targets and shadow atlas, with the use the
+    /// last successful submission left it in (tests/failed_submission.rs reads them).
+    #[cfg(feature = "fault-injection")]
+    pub fn tracked_uses(&self) -> Vec<(&'static str, crate::vk::ImageUse)> {
+        let Some(p) = &self.cached else {
+            return vec![];
+        };
+        let mut images: Vec<(&'static str, &Image)> = vec![];
+        if let Some(t) = &p.targets {
+            images.extend([
+                ("hdr", &t.hdr),
+                ("depth", &t.depth),
+                ("encoded", &t.encoded),
+            ]);
+            if let Some(g) = &t.gbuffer {
+                images.extend([("G-buffer a", &g.a), ("G-buffer b", &g.b)]);
+            }
+            images.extend(t.reflection.iter().map(|r| ("reflection", r)));
+            images.extend(t.peel.iter().map(|p| ("peel", p)));
+        }
+        if let Some((_, a)) = &p.atlas {
+            images.push(("atlas", a));
+        }
+        images
+            .into_iter()
+            .map(|(name, i)| (name, i.current_use()))
+            .collect()
     }
 
     /// Uploads `scene`'s meshes and materials: done once, drawn many times.

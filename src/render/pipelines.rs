@@ -1,96 +1,73 @@
-//! Every pipeline a frame plan can ask for, built the first time a plan needs it and kept
-//! for the renderer's life. Every fragment shader is specialised to what the frame outputs
-//! (shaders-glsl/include/output.glsl: debug view, tone map, encoding); the shaders that
-//! evaluate lights also per variant (variant.glsl): the BRDFs and shading models of the
-//! surfaces they draw and what their lights need, so no pixel pays for a model it does not
-//! use (llvmpipe runs every branch).
+//! Every pipeline a frame plan asks for, by the plan's own key (`plan::PipelineKey`), built
+//! the first time a plan needs it and kept for the renderer's life: its fixed-function state
+//! is its preset's (`plan/preset.rs`), its shaders its program's, specialised to what the
+//! frame outputs (shaders-glsl/include/output.glsl) and, for the programs that evaluate
+//! lights, to the variant of what they draw (variant.glsl), so no pixel pays for a model it
+//! does not use (llvmpipe runs every branch).
 
 use super::shaders;
-use crate::config::{
-    PIPELINE_BUILD_THREADS, SHADOW_MAP_DEPTH_BIAS_CONSTANT, SHADOW_MAP_DEPTH_BIAS_SLOPE,
+use crate::codes::Shading;
+use crate::config::PIPELINE_BUILD_THREADS;
+use crate::plan::{
+    Compare, FixedFunction, FramePacket, PassKeys, PipelineKey, Program, Specialization,
+    TargetSize, Work,
 };
-use crate::plan::{FramePacket, FramePlan, Step};
-pub use crate::plan::{OutputVariant, Variant};
-use crate::scene::Transparency;
 use crate::vk::{
     formats, Blend, ColorTarget, Context, Format, Pipeline, PipelineDesc, PipelineLayout,
 };
-use crate::Result;
+use crate::{Error, Result};
 use std::collections::HashMap;
-
-mod fixed;
-mod lit;
-pub use fixed::{Fixed, MirrorFixed, PeelFixed};
-pub use lit::lit_pipelines;
-use lit::{build_lit, where_drawn};
-
-/// The shaders that evaluate lights, by how they find their surfaces and where they write.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum LitPass {
-    /// forward_encoded.frag: the whole frame in one pass (1 sample).
-    ForwardEncoded,
-    /// forward_lighting.frag: the scene again, depth EQUAL, additive; `in_mirror`: where
-    /// the mirror bit is set (a reflected view's step).
-    Forward {
-        samples: u32,
-        stencilled: bool,
-        in_mirror: bool,
-    },
-    /// deferred_lighting.frag: full-screen over the G-buffer, additive.
-    Deferred { stencilled: bool, in_mirror: bool },
-    /// deferred_encode.frag: full-screen over the G-buffer, then encode.
-    DeferredEncode,
-    /// transparent.frag: T2 or T3 blended over the HDR target, far to near; `peeled`: one
-    /// depth-peeling layer (depth EQUAL to the layer's depth), else depth LESS against the
-    /// opaque scene.
-    Transparent {
-        samples: u32,
-        in_mirror: bool,
-        equation: Transparency,
-        peeled: bool,
-    },
-}
 
 pub struct Pipelines {
     ctx: Context,
-    pub shadow_depth: Pipeline,
-    fixed: HashMap<(u32, OutputVariant), Fixed>,
-    mirror: HashMap<(u32, OutputVariant), MirrorFixed>,
-    /// T4 `exact`, by whether the view is a mirror's.
-    peel: HashMap<(bool, OutputVariant), PeelFixed>,
+    built: HashMap<PipelineKey, Pipeline>,
     /// A window's present pass, by swapchain format.
     present: HashMap<Format, Pipeline>,
-    /// D1's flattened casters without the clip or the lift (`planar_clip`, `planar_lift`),
-    /// by sample count, clip and lift.
-    planar_without: HashMap<(u32, bool, bool), Pipeline>,
-    lit: HashMap<(LitPass, Variant), Pipeline>,
 }
 
 impl Pipelines {
-    pub fn new(ctx: &Context, layout: &PipelineLayout) -> Result<Pipelines> {
-        let desc =
-            PipelineDesc::shadow_depth(SHADOW_MAP_DEPTH_BIAS_CONSTANT, SHADOW_MAP_DEPTH_BIAS_SLOPE)
-                .shaders(shaders::SHADOW_DEPTH_VERT, None)
-                .targets(&[], Some(formats::SHADOW_DEPTH), 1);
-        Ok(Pipelines {
+    pub fn new(ctx: &Context) -> Pipelines {
+        Pipelines {
             ctx: ctx.clone(),
-            shadow_depth: Pipeline::new(ctx, layout, &desc)?,
-            fixed: HashMap::new(),
-            mirror: HashMap::new(),
-            peel: HashMap::new(),
+            built: HashMap::new(),
             present: HashMap::new(),
-            planar_without: HashMap::new(),
-            lit: HashMap::new(),
-        })
+        }
     }
 
-    pub fn fixed(&self, samples: u32, output: OutputVariant) -> &Fixed {
-        &self.fixed[&(samples, output)]
+    /// The pipeline of `key`, which [`Pipelines::prepare`] built from the same plan.
+    pub fn get(&self, key: &PipelineKey) -> Result<&Pipeline> {
+        self.built
+            .get(key)
+            .ok_or_else(|| Error::Unsupported(format!("no pipeline was built for {key:?}")))
     }
 
-    /// The mirror pipelines, built when a plan draws a reflection.
-    pub fn mirror(&self, samples: u32, output: OutputVariant) -> Option<&MirrorFixed> {
-        self.mirror.get(&(samples, output))
+    /// Builds every pipeline `works` draw with that is not built yet (a no-op once every
+    /// one exists): the keys are the plan's, as the recording looks them up.
+    pub fn prepare(
+        &mut self,
+        layout: &PipelineLayout,
+        works: &[Vec<Work>],
+        packet: &FramePacket,
+        size: &TargetSize,
+    ) -> Result<()> {
+        let mut missing = vec![];
+        for pass in works.iter().flatten().filter_map(|w| match w {
+            Work::Render(p) => Some(p),
+            Work::Copy { .. } => None,
+        }) {
+            let keys = PassKeys::of(pass, packet, size);
+            for call in &pass.draws {
+                for key in keys.keys(call, packet) {
+                    if !self.built.contains_key(&key) && !missing.contains(&key) {
+                        missing.push(key);
+                    }
+                }
+            }
+        }
+        for (key, pipeline) in build_in_parallel(&self.ctx, layout, missing)? {
+            self.built.insert(key, pipeline);
+        }
+        Ok(())
     }
 
     /// The present pass onto a swapchain image of `format`, built on first use.
@@ -107,90 +84,154 @@ impl Pipelines {
     }
 
     /// The present pipeline of `format`, once [`Pipelines::present`] built it.
-    pub fn present_built(&self, format: Format) -> &Pipeline {
-        &self.present[&format]
-    }
-
-    /// The depth-peeling pipelines, built when a plan peels (`in_mirror`: a reflected view's).
-    pub fn peel(&self, in_mirror: bool, output: OutputVariant) -> &PeelFixed {
-        &self.peel[&(in_mirror, output)]
-    }
-
-    /// D1's flattened casters as the packet draws them (`planar_clip`, `planar_lift`).
-    pub fn planar_shadow(&self, packet: &FramePacket, output: OutputVariant) -> &Pipeline {
-        let samples = packet.output().samples;
-        match (packet.planar_clip, packet.planar_lift) {
-            (true, true) => &self.fixed(samples, output).planar_shadow,
-            (clip, lift) => &self.planar_without[&(samples, clip, lift)],
-        }
-    }
-
-    pub fn lit(&self, pass: LitPass, variant: Variant) -> &Pipeline {
-        &self.lit[&(pass, variant)]
-    }
-
-    /// Builds what `plan` draws with (a no-op once every pipeline exists).
-    pub fn prepare(
-        &mut self,
-        layout: &PipelineLayout,
-        plan: &FramePlan,
-        packet: &FramePacket,
-    ) -> Result<()> {
-        let samples = packet.output().samples;
-        let output = OutputVariant::of(&packet.output());
-        if !self.fixed.contains_key(&(samples, output)) {
-            let fixed = Fixed::new(&self.ctx, layout, samples, output)?;
-            self.fixed.insert((samples, output), fixed);
-        }
-        let (clip, lift) = (packet.planar_clip, packet.planar_lift);
-        let planar = plan
-            .steps
-            .iter()
-            .any(|s| matches!(s, Step::StencilPlanar { .. }));
-        let key = (samples, clip, lift);
-        if planar && !(clip && lift) && !self.planar_without.contains_key(&key) {
-            let p = fixed::planar_shadow(&self.ctx, layout, samples, output, clip, lift)?;
-            self.planar_without.insert(key, p);
-        }
-        if plan.needs_reflection() && !self.mirror.contains_key(&(samples, output)) {
-            let mirror = MirrorFixed::new(&self.ctx, layout, samples, output)?;
-            self.mirror.insert((samples, output), mirror);
-        }
-        for step in &plan.steps {
-            if let Step::Transparency {
-                view,
-                peel_layers: 1..,
-                ..
-            } = step
-            {
-                let in_mirror = packet.views[*view as usize].in_mirror;
-                if !self.peel.contains_key(&(in_mirror, output)) {
-                    let peel = PeelFixed::new(&self.ctx, layout, output, in_mirror)?;
-                    self.peel.insert((in_mirror, output), peel);
-                }
-            }
-        }
-        let mut missing = vec![];
-        for key in lit_pipelines(plan, packet) {
-            if !self.lit.contains_key(&key) && !missing.contains(&key) {
-                missing.push(key);
-            }
-        }
-        for (key, pipeline) in build_lit_in_parallel(&self.ctx, layout, missing)? {
-            self.lit.insert(key, pipeline);
-        }
-        Ok(())
+    pub fn present_built(&self, format: Format) -> Option<&Pipeline> {
+        self.present.get(&format)
     }
 }
 
-/// Builds the lit pipelines `keys` on up to PIPELINE_BUILD_THREADS threads at once: each
-/// takes the driver a long time (lavapipe: 50-90 ms, translating and optimising a large
-/// shader), all of it on the calling thread, and a frame often needs several.
-fn build_lit_in_parallel(
+/// The Vulkan format of a plan's format.
+pub fn format_of(ctx: &Context, f: crate::plan::Format) -> Format {
+    use crate::plan::Format as F;
+    match f {
+        F::Hdr => formats::HDR,
+        F::GBuffer => formats::GBUFFER,
+        F::Encoded => formats::ENCODED,
+        F::Peel => formats::PEEL,
+        F::SceneDepth => formats::SCENE_DEPTH,
+        F::DepthStencil => ctx.depth_stencil_format(),
+        F::ShadowDepth => formats::SHADOW_DEPTH,
+    }
+}
+
+fn build(ctx: &Context, layout: &PipelineLayout, key: &PipelineKey) -> Result<Pipeline> {
+    let fixed = key.fixed.state();
+    let (vertex, geometry, fragment) = program_shaders(key, &fixed);
+    let a = &key.attachments;
+    // The preset's blend is the first attachment's; the G-buffer's are overwritten.
+    let colors: Vec<ColorTarget> = a
+        .colors()
+        .enumerate()
+        .map(|(i, f)| {
+            let blend = if i == 0 { fixed.blend } else { Blend::None };
+            ColorTarget::written(format_of(ctx, f), blend)
+        })
+        .collect();
+    let mut desc = PipelineDesc::new(fixed, key.program.vertex_format())
+        .named(format!("{:?} {:?}", key.program, key.fixed))
+        .shaders(vertex, fragment)
+        .specialized(&key.specialization.constants())
+        .targets(&colors, a.depth.map(|f| format_of(ctx, f)), a.samples);
+    if let Some(g) = geometry {
+        desc = desc.geometry(g);
+    }
+    Pipeline::new(ctx, layout, &desc)
+}
+
+type Shaders = (&'static [u8], Option<&'static [u8]>, Option<&'static [u8]>);
+
+/// The vertex, geometry and fragment stages of `key`'s program.
+fn program_shaders(key: &PipelineKey, fixed: &FixedFunction) -> Shaders {
+    use shaders::*;
+    let multisampled = key.frame_samples > 1;
+    let pick = |plain, triangles| match key.triangles {
+        true => triangles,
+        false => plain,
+    };
+    let frag = |vertex, f| (vertex, None, Some(f));
+    match key.program {
+        Program::ShadowDepth => (SHADOW_DEPTH_VERT, None, None),
+        Program::DepthAmbient => frag(SCENE_VERT, DEPTH_AMBIENT_FRAG),
+        Program::GBuffer => frag(SCENE_VERT, pick(GBUFFER_FRAG, GBUFFER_TRIANGLES_FRAG)),
+        Program::ForwardEncoded => forward(
+            key,
+            fixed,
+            [
+                FORWARD_ENCODED_FRAG,
+                FORWARD_ENCODED_TRIANGLES_FRAG,
+                FORWARD_ENCODED_PER_VERTEX_FRAG,
+            ],
+        ),
+        Program::ForwardLighting => forward(
+            key,
+            fixed,
+            [
+                FORWARD_LIGHTING_FRAG,
+                FORWARD_LIGHTING_TRIANGLES_FRAG,
+                FORWARD_LIGHTING_PER_VERTEX_FRAG,
+            ],
+        ),
+        Program::Transparent => forward(
+            key,
+            fixed,
+            [
+                TRANSPARENT_FRAG,
+                TRANSPARENT_TRIANGLES_FRAG,
+                TRANSPARENT_PER_VERTEX_FRAG,
+            ],
+        ),
+        Program::DeferredLighting => frag(FULLSCREEN_VERT, DEFERRED_LIGHTING_FRAG),
+        Program::DeferredEncode => frag(FULLSCREEN_VERT, DEFERRED_ENCODE_FRAG),
+        Program::Encode => frag(
+            FULLSCREEN_VERT,
+            if multisampled {
+                ENCODE_MS_FRAG
+            } else {
+                ENCODE_FRAG
+            },
+        ),
+        Program::SurfaceDepthStencil => (SCENE_VERT, None, None),
+        Program::FullScreenDepthStencil => (FULLSCREEN_VERT, None, None),
+        Program::Volume => (VOLUME_VERT, None, None),
+        Program::PlanarShadow => (PLANAR_VERT, None, None),
+        Program::Darken => frag(FULLSCREEN_VERT, DARKEN_FRAG),
+        Program::CompositeMirror => frag(
+            FULLSCREEN_VERT,
+            match multisampled {
+                true => COMPOSITE_MIRROR_MULTISAMPLE_FRAG,
+                false => COMPOSITE_MIRROR_FRAG,
+            },
+        ),
+        Program::PeelDepth => frag(SCENE_VERT, PEEL_DEPTH_FRAG),
+        Program::PeelStore => frag(FULLSCREEN_VERT, PEEL_STORE_FRAG),
+    }
+}
+
+/// The shaders of a lit program that draws the scene: Phong (and mixed) variants evaluate
+/// per pixel (`fragment[0]`, or `[1]` when a flat, Gouraud or textured surface fetches its
+/// triangle); a flat or Gouraud variant evaluates its terms per vertex (gouraud.vert) or
+/// per triangle (flat.geom) and the fragment stage multiplies by visibility (`[2]`).
+///
+/// A geometry stage moves llvmpipe's vertex pipeline off the path the depth step takes, and
+/// the depth it rasterises is no longer bit-equal to that step's (measured: depth EQUAL then
+/// fails on whole triangles at 4 samples), so flat uses it only where the depth test is not
+/// EQUAL (the one-pass frame, sorted transparency); steps that test EQUAL evaluate flat per
+/// pixel.
+fn forward(key: &PipelineKey, fixed: &FixedFunction, fragment: [&'static [u8]; 3]) -> Shaders {
+    let equal = fixed.depth_test == Some(Compare::Equal);
+    let per_vertex = match key.specialization {
+        Specialization::Lit(v) => v.per_vertex(),
+        Specialization::Output(_) => None,
+    };
+    match per_vertex {
+        Some(Shading::Gouraud) => (shaders::GOURAUD_VERT, None, Some(fragment[2])),
+        Some(Shading::Flat) if !equal => (
+            shaders::SCENE_VERT,
+            Some(shaders::FLAT_GEOM),
+            Some(fragment[2]),
+        ),
+        _ if key.triangles => (shaders::SCENE_VERT, None, Some(fragment[1])),
+        _ => (shaders::SCENE_VERT, None, Some(fragment[0])),
+    }
+}
+
+/// Builds `keys` on up to PIPELINE_BUILD_THREADS threads at once: each takes the driver a
+/// long time (lavapipe: 50-90 ms for a lit one, translating and optimising a large shader),
+/// all of it on the calling thread, and a frame often needs several.
+fn build_in_parallel(
     ctx: &Context,
     layout: &PipelineLayout,
-    keys: Vec<(LitPass, Variant)>,
-) -> Result<Vec<((LitPass, Variant), Pipeline)>> {
+    keys: Vec<PipelineKey>,
+) -> Result<Vec<(PipelineKey, Pipeline)>> {
     // Asked only when there is work to share: it reads the cgroup's limits (0.1 ms).
     let threads = match keys.len() {
         0 | 1 => 1,
@@ -198,24 +239,20 @@ fn build_lit_in_parallel(
             .map_or(1, |n| n.get())
             .min(PIPELINE_BUILD_THREADS),
     };
+    let build_all = |mine: Vec<PipelineKey>| -> Result<Vec<(PipelineKey, Pipeline)>> {
+        mine.into_iter()
+            .map(|key| Ok((key, build(ctx, layout, &key)?)))
+            .collect()
+    };
     if threads <= 1 {
-        return keys
-            .into_iter()
-            .map(|(pass, variant)| Ok(((pass, variant), build_lit(ctx, layout, pass, variant)?)))
-            .collect();
+        return build_all(keys);
     }
     // Thread t builds keys t, t + threads, ...: an even share whatever the order.
     let results: Vec<Result<Vec<_>>> = std::thread::scope(|scope| {
         let handles: Vec<_> = (0..threads)
             .map(|t| {
                 let mine: Vec<_> = keys.iter().copied().skip(t).step_by(threads).collect();
-                scope.spawn(move || {
-                    mine.into_iter()
-                        .map(|(pass, variant)| {
-                            Ok(((pass, variant), build_lit(ctx, layout, pass, variant)?))
-                        })
-                        .collect::<Result<Vec<_>>>()
-                })
+                scope.spawn(move || build_all(mine))
             })
             .collect();
         handles

@@ -114,12 +114,6 @@ pub struct GBuffer {
     pub b: Image,
 }
 
-impl GBuffer {
-    pub fn images(&self) -> [&Image; 2] {
-        [&self.a, &self.b]
-    }
-}
-
 /// The images one output size renders into, and set 2 that shaders read them through.
 pub struct Targets {
     pub size: TargetSize,

@@ -6,20 +6,6 @@ macro_rules! spirv {
     };
 }
 
-/// `plain` or, for surfaces that are flat or Gouraud shaded (`shadings` has a bit other than
-/// Phong's), the build of the same shader that reads their triangle.
-pub fn for_shadings(
-    shadings: u32,
-    plain: &'static [u8],
-    triangles: &'static [u8],
-) -> &'static [u8] {
-    if shadings & !(1 << crate::codes::Shading::Phong.gpu_code()) != 0 {
-        triangles
-    } else {
-        plain
-    }
-}
-
 pub const SCENE_VERT: &[u8] = spirv!("scene.vert");
 /// D2's casters read by instance (shadow_depth.vert says why).
 pub const SHADOW_DEPTH_VERT: &[u8] = spirv!("shadow_depth.vert.DRAW_BY_INSTANCE");

@@ -3,13 +3,12 @@
 //! uploaded, the plan recorded (and, in a window, the present pass) and submitted.
 
 use super::execute;
-use super::passes;
+use super::present;
 use super::resources::{self, Targets, VolumeBuffers};
 use super::{
     FrameTicket, InFlight, PreparedScene, Presentation, Renderer, FRAMES_IN_FLIGHT, VULKAN_CLIP,
 };
 use crate::backend::RenderOptions;
-use crate::lighting::encode::encode_pixel;
 use crate::plan::Step;
 use crate::scene::Scene;
 use crate::vk::Image;
@@ -41,6 +40,7 @@ impl Renderer {
         let planned = prepared.front.plan(scene, options, VULKAN_CLIP);
         let (plan, size) = (&planned.plan, planned.size);
         let packet = &prepared.front.packet;
+        let works = plan.works(packet);
 
         let t = Instant::now();
         let output = packet.output();
@@ -66,7 +66,7 @@ impl Renderer {
             }
         }
         self.pipelines
-            .prepare(&self.layouts.pipeline, plan, packet)?;
+            .prepare(&self.layouts.pipeline, &works, packet, &size)?;
         if let Some(p) = &present {
             if (p.swapchain.width, p.swapchain.height) != (output.width, output.height) {
                 return Err(Error::Unsupported(format!(
@@ -110,8 +110,14 @@ impl Renderer {
         let upload_ms = t.elapsed().as_secs_f64() * 1e3;
 
         let t = Instant::now();
-        let targets = prepared.targets.clone().expect("targets were made above");
-        let bg = encode_pixel(output.background, output.tonemap, output.encoding);
+        let targets = match &prepared.targets {
+            Some(t) => t.clone(),
+            None => {
+                return Err(Error::Unsupported(
+                    "the frame's targets were not made".into(),
+                ))
+            }
+        };
         let resources = execute::FrameResources {
             layout: &self.layouts.pipeline,
             frame_set: &slot.set,
@@ -123,6 +129,7 @@ impl Renderer {
             volume_indices: &slot.volume_indices,
             sorted_indices: &slot.sorted_indices,
             targets: &targets,
+            size,
             atlas,
             // A window's screenshot is copied from the presented image instead.
             readback: slot
@@ -130,15 +137,20 @@ impl Renderer {
                 .as_ref()
                 .filter(|_| readback && present.is_none()),
             stencil_readback: slot.stencil_readback.as_ref().filter(|_| stencil),
-            background_code: [bg[0] as u32, bg[1] as u32, bg[2] as u32, 255],
         };
         let timestamps = &mut slot.timestamps;
-        let onto = present.as_ref().map(|p| {
-            let image = &p.swapchain.images[p.index as usize];
-            let pipeline = self.pipelines.present_built(p.swapchain.format);
-            let screenshot = slot.readback.as_ref().filter(|_| p.screenshot);
-            (image, pipeline, screenshot)
-        });
+        let onto = match &present {
+            Some(p) => {
+                let image = &p.swapchain.images[p.index as usize];
+                let pipeline = self
+                    .pipelines
+                    .present_built(p.swapchain.format)
+                    .ok_or_else(|| Error::Unsupported("no present pipeline".into()))?;
+                let screenshot = slot.readback.as_ref().filter(|_| p.screenshot);
+                Some((image, pipeline, screenshot))
+            }
+            None => None,
+        };
         let sync = present
             .as_ref()
             .map(|p| (p.acquired, &p.swapchain.rendered[p.index as usize]));
@@ -150,10 +162,11 @@ impl Renderer {
         // window's swapchain image and semaphores by the caller (`submit_presenting`).
         unsafe {
             slot.recorder.submit_synced(sync, |cmd| {
-                execute::record(cmd, plan, packet, &resources, timestamps);
+                execute::record(cmd, plan, &works, packet, &resources, timestamps)?;
                 if let Some((image, pipeline, screenshot)) = onto {
-                    passes::present::record(cmd, pipeline, &targets.encoded, image, screenshot);
+                    present::record(cmd, pipeline, &targets.encoded, image, screenshot);
                 }
+                Ok(())
             })?
         };
         let record_ms = t.elapsed().as_secs_f64() * 1e3;

@@ -4,16 +4,21 @@
 //! rendering as values; [`Recorder`] submits a command buffer with its own fence.
 
 use super::pipeline::RenderTarget;
+use super::ImageUse as Use;
 use super::{Buffer, DescriptorSet, Image, Pipeline, PipelineLayout};
 use ash::vk;
 use std::cell::{Cell, RefCell};
 #[cfg(feature = "fault-injection")]
 use std::sync::atomic::AtomicU32;
+use std::sync::atomic::AtomicU8;
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
 
 mod copy;
 mod recorder;
 mod uses;
+#[cfg(feature = "fault-injection")]
+pub use recorder::fail_next_submission;
 pub use recorder::Recorder;
 pub use uses::{Attachment, Contents, ImageUse, Load, Rendering};
 
@@ -38,6 +43,11 @@ pub struct Cmd<'a> {
     faces: Cell<Option<(bool, bool)>>,
     /// Unique per recording (command buffers are reused, their handles are not unique).
     pub(crate) recording: u64,
+    /// The use each image this recording touched is left in, by the image's shared state:
+    /// written to the images only when the submission succeeds ([`Cmd::commit`]), so a
+    /// recording or a submission that fails leaves every image claiming what the device
+    /// last did.
+    uses: RefCell<Vec<(Arc<AtomicU8>, Use)>>,
 }
 
 static RECORDINGS: AtomicU64 = AtomicU64::new(1);
@@ -52,6 +62,35 @@ impl<'a> Cmd<'a> {
             index_bytes: Cell::new(0),
             faces: Cell::new(None),
             recording: RECORDINGS.fetch_add(1, Ordering::Relaxed),
+            uses: RefCell::new(vec![]),
+        }
+    }
+
+    /// The use `image` is in at this point of the recording: its last use here, or what
+    /// the last successful submission left it in.
+    pub fn image_use(&self, image: &Image) -> Use {
+        self.uses
+            .borrow()
+            .iter()
+            .find(|(state, _)| Arc::ptr_eq(state, &image.last_use))
+            .map_or_else(|| image.current_use(), |&(_, u)| u)
+    }
+
+    fn set_use(&self, image: &Image, next: Use) {
+        let mut uses = self.uses.borrow_mut();
+        match uses
+            .iter_mut()
+            .find(|(s, _)| Arc::ptr_eq(s, &image.last_use))
+        {
+            Some((_, u)) => *u = next,
+            None => uses.push((image.last_use.clone(), next)),
+        }
+    }
+
+    /// The images' uses, once the recording's submission has succeeded.
+    pub(crate) fn commit(self) {
+        for (state, u) in self.uses.into_inner() {
+            state.store(u as u8, Ordering::Relaxed);
         }
     }
 
@@ -110,7 +149,7 @@ impl Cmd<'_> {
     /// Makes `image` ready for `next`, ordering it after its previous recorded use (a
     /// barrier is recorded unless both are reads in the same layout).
     pub fn use_image(&self, image: &Image, next: ImageUse, contents: Contents) {
-        let prev = image.current_use();
+        let prev = self.image_use(image);
         let (a, b) = (prev.info(), next.info());
         if prev == next && a.writes == vk::AccessFlags2::NONE {
             return;
@@ -138,7 +177,7 @@ impl Cmd<'_> {
         // SAFETY: recording state, outside a rendering (asserted); the barrier covers the
         // image's whole range; its lifetime is the duty of the `submit` this Cmd is from.
         unsafe { self.device.cmd_pipeline_barrier2(self.raw, &dep) };
-        image.set_use(next);
+        self.set_use(image, next);
     }
 
     /// Makes transfer writes to host-visible buffers visible to the host (before mapping).
@@ -157,16 +196,17 @@ impl Cmd<'_> {
     pub fn begin_rendering(&self, r: &Rendering) {
         self.assert_outside_rendering("a rendering");
         for c in r.colors {
-            assert_eq!(c.image.current_use(), ImageUse::ColorAttachment);
+            assert_eq!(self.image_use(c.image), ImageUse::ColorAttachment);
         }
         if let Some(d) = &r.depth {
             assert!(matches!(
-                d.image.current_use(),
+                self.image_use(d.image),
                 ImageUse::DepthStencilAttachment | ImageUse::DepthAttachment
             ));
         }
-        let colors: Vec<_> = r.colors.iter().map(Attachment::raw).collect();
-        let depth = r.depth.as_ref().map(Attachment::raw);
+        let raw = |a: &Attachment| a.raw(self.image_use(a.image).layout());
+        let colors: Vec<_> = r.colors.iter().map(raw).collect();
+        let depth = r.depth.as_ref().map(raw);
         let (width, height) = r.size.unwrap_or_else(|| {
             let first = r
                 .colors

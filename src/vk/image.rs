@@ -198,8 +198,10 @@ pub struct Image {
     /// Made by someone else (a swapchain's): only its view is destroyed here.
     external: bool,
     pub desc: ImageDesc,
-    /// The last recorded use ([`ImageUse`] as u8), for the next barrier.
-    last_use: AtomicU8,
+    /// The use the last successful submission left it in ([`ImageUse`] as u8), for the
+    /// next recording's first barrier. Shared with the recordings that use it, which set
+    /// it only once their submission has succeeded (`Recorder`).
+    pub(crate) last_use: Arc<AtomicU8>,
 }
 
 impl Image {
@@ -270,7 +272,7 @@ impl Image {
             allocation: Some(allocation),
             external: false,
             desc,
-            last_use: AtomicU8::new(ImageUse::Undefined as u8),
+            last_use: Arc::new(AtomicU8::new(ImageUse::Undefined as u8)),
         };
         // Owned from here, so a failed bind or view frees what was made in Drop.
         let a = image.allocation.as_ref().expect("just set");
@@ -339,7 +341,7 @@ impl Image {
             allocation: None,
             external: true,
             desc,
-            last_use: AtomicU8::new(ImageUse::Undefined as u8),
+            last_use: Arc::new(AtomicU8::new(ImageUse::Undefined as u8)),
         };
         ctx.name(raw, name);
         image.view = image.create_view(
@@ -388,7 +390,8 @@ impl Image {
         self.range_of(0, self.desc.layers)
     }
 
-    /// The use recorded last (see [`Cmd::use_image`](super::Cmd::use_image)).
+    /// The use the last successful submission left it in (a recording in progress knows
+    /// its own: [`Cmd::image_use`](super::Cmd::image_use)).
     pub fn current_use(&self) -> ImageUse {
         ImageUse::from_u8(self.last_use.load(Ordering::Relaxed))
     }

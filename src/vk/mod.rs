@@ -27,8 +27,9 @@ const SHADER_STAGES: ash::vk::ShaderStageFlags = ash::vk::ShaderStageFlags::from
         | ash::vk::ShaderStageFlags::GEOMETRY.as_raw()
         | ash::vk::ShaderStageFlags::FRAGMENT.as_raw(),
 );
+pub use crate::plan::Blend;
 #[cfg(feature = "fault-injection")]
-pub use commands::strip_barriers_for_negative_control;
+pub use commands::{fail_next_submission, strip_barriers_for_negative_control};
 pub use commands::{Attachment, Cmd, Contents, ImageUse, Load, Recorder, Rendering};
 pub use context::{Context, ContextOptions, DeviceInfo};
 pub use debug::ValidationLog;
@@ -36,10 +37,7 @@ pub use descriptor::{Binding, DescriptorPool, DescriptorSet, DescriptorSetLayout
 pub use image::{formats, Format, Image, ImageDesc, Sampler, SamplerDesc};
 pub use live::Live;
 pub use memory::{Buffer, BufferDesc};
-pub use pipeline::{
-    Blend, ColorTarget, Pipeline, PipelineDesc, PipelineLayout, StencilFaces, VertexInput,
-    PUSH_CONSTANT_BYTES,
-};
+pub use pipeline::{ColorTarget, Pipeline, PipelineDesc, PipelineLayout, PUSH_CONSTANT_BYTES};
 pub use pipeline_cache::{
     check_header, CacheIdentity, PipelineCacheDir, HEADER_BYTES, PIPELINE_CACHE_ENV,
 };

@@ -1,83 +1,30 @@
-//! Graphics pipelines described as values. The named presets (`pipeline/presets.rs`) carry the fixed
-//! state of each technique (depth test, stencil ops, blending); passes pick a preset,
-//! add their shaders and attachment formats, and build it once.
-
-mod presets;
+//! Graphics pipelines described as values: a [`PipelineDesc`] is a preset's fixed-function
+//! state as the plan describes it (`plan/preset.rs`), the vertex format, the shaders and
+//! their specialisation, and the attachment formats; [`Pipeline::new`] translates it into
+//! Vulkan's create infos.
 
 use super::{
     check, context::Shared, image::sample_count, live::Kind, Context, DescriptorSetLayout,
+};
+use crate::plan::{
+    Blend, Compare, FixedFunction, Preset, Stencil, StencilFace, StencilOp, VertexFormat,
 };
 use crate::Result;
 use ash::vk;
 use std::sync::Arc;
 
-/// Vertex layouts the passes use.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum VertexInput {
-    /// No vertex buffer (full-screen triangle from gl_VertexIndex).
-    None,
-    /// Scene meshes: vec3 position, vec3 normal, 24 bytes per vertex.
-    PositionNormal,
-    /// Shadow volumes: vec4 (xyz, w = 1 on the mesh, 0 at infinity), 16 bytes.
-    Homogeneous,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Blend {
-    /// Overwrite.
-    None,
-    /// dst + src: every light adds its term onto what the steps before wrote.
-    Additive,
-    /// dst * src: D1's darken step scales what every light wrote (alpha kept).
-    Multiply,
-    /// T2 with the blend constant C = k_t: src (1 - C) + dst C.
-    Interpolated,
-    /// T3 with the blend constant C = k_t O_t: src + dst C.
-    Filtered,
-    /// max(src, dst): T4's depth peeling keeps the farthest depth of a layer.
-    Max,
-}
-
-impl Blend {
-    /// Whether it reads the blend constants (set per draw: dynamic state).
-    fn uses_constants(self) -> bool {
-        matches!(self, Blend::Interpolated | Blend::Filtered)
-    }
-}
-
+/// A colour attachment of the rendering a pipeline draws in, and how the pipeline's output
+/// meets what it holds.
 #[derive(Clone, Copy, Debug)]
 pub struct ColorTarget {
     pub format: vk::Format,
     pub blend: Blend,
-    /// False: depth/stencil-only draws that leave colour untouched.
-    pub write: bool,
 }
 
 impl ColorTarget {
-    /// Written (or blended) by the pipeline.
     pub fn written(format: vk::Format, blend: Blend) -> ColorTarget {
-        ColorTarget {
-            format,
-            blend,
-            write: true,
-        }
+        ColorTarget { format, blend }
     }
-
-    /// Attached to the rendering but left as it is.
-    pub fn untouched(format: vk::Format) -> ColorTarget {
-        ColorTarget {
-            format,
-            blend: Blend::None,
-            write: false,
-        }
-    }
-}
-
-/// Stencil state for front- and back-facing triangles.
-#[derive(Clone, Copy, Debug)]
-pub struct StencilFaces {
-    pub front: vk::StencilOpState,
-    pub back: vk::StencilOpState,
 }
 
 #[derive(Clone, Debug)]
@@ -87,14 +34,8 @@ pub struct PipelineDesc {
     /// Between the vertex and the fragment stage: flat shading's once-per-triangle terms.
     pub geometry_shader: Option<&'static [u8]>,
     pub fragment_shader: Option<&'static [u8]>,
-    pub vertex_input: VertexInput,
-    pub depth_test: Option<vk::CompareOp>,
-    pub depth_write: bool,
-    /// Clamp instead of clipping at the far plane (shadow maps; volumes with a finite far).
-    pub depth_clamp: bool,
-    /// Slope-scaled depth bias: (constant factor, slope factor).
-    pub depth_bias: Option<(f32, f32)>,
-    pub stencil: Option<StencilFaces>,
+    pub vertex: VertexFormat,
+    pub fixed: FixedFunction,
     pub colors: Vec<ColorTarget>,
     pub depth_format: Option<vk::Format>,
     pub stencil_format: Option<vk::Format>,
@@ -105,18 +46,14 @@ pub struct PipelineDesc {
 }
 
 impl PipelineDesc {
-    fn base(name: &str) -> PipelineDesc {
+    pub fn new(fixed: FixedFunction, vertex: VertexFormat) -> PipelineDesc {
         PipelineDesc {
-            name: name.to_string(),
+            name: String::new(),
             vertex_shader: &[],
             geometry_shader: None,
             fragment_shader: None,
-            vertex_input: VertexInput::PositionNormal,
-            depth_test: None,
-            depth_write: false,
-            depth_clamp: false,
-            depth_bias: None,
-            stencil: None,
+            vertex,
+            fixed,
             colors: vec![],
             depth_format: None,
             stencil_format: None,
@@ -125,7 +62,12 @@ impl PipelineDesc {
         }
     }
 
-    /// Fixes the fragment shader's specialisation constants (see `specialization`).
+    /// A full-screen triangle with no depth and no blending (`Preset::FullScreen`).
+    pub fn fullscreen() -> PipelineDesc {
+        Self::new(Preset::FullScreen.state(), VertexFormat::None).named("fullscreen")
+    }
+
+    /// Fixes the shaders' specialisation constants (see `specialization`).
     pub fn specialized(mut self, values: &[u32]) -> PipelineDesc {
         self.specialization = values.to_vec();
         self
@@ -144,11 +86,6 @@ impl PipelineDesc {
         self.vertex_shader = vertex;
         self.fragment_shader = fragment;
         self
-    }
-
-    /// Whether it draws only where the depth equals an earlier step's.
-    pub fn tests_depth_equal(&self) -> bool {
-        self.depth_test == Some(vk::CompareOp::EQUAL)
     }
 
     pub fn geometry(mut self, geometry: &'static [u8]) -> PipelineDesc {
@@ -339,43 +276,29 @@ fn build(
                 .specialization_info(&specialization)
         })
         .collect();
-    let (bindings, attributes): (Vec<_>, Vec<_>) = match d.vertex_input {
-        VertexInput::None => (vec![], vec![]),
-        VertexInput::PositionNormal => (
-            vec![vk::VertexInputBindingDescription {
-                binding: 0,
-                stride: 24,
-                input_rate: vk::VertexInputRate::VERTEX,
-            }],
-            vec![
-                vk::VertexInputAttributeDescription {
-                    location: 0,
-                    binding: 0,
-                    format: vk::Format::R32G32B32_SFLOAT,
-                    offset: 0,
-                },
-                vk::VertexInputAttributeDescription {
-                    location: 1,
-                    binding: 0,
-                    format: vk::Format::R32G32B32_SFLOAT,
-                    offset: 12,
-                },
-            ],
-        ),
-        VertexInput::Homogeneous => (
-            vec![vk::VertexInputBindingDescription {
-                binding: 0,
-                stride: 16,
-                input_rate: vk::VertexInputRate::VERTEX,
-            }],
-            vec![vk::VertexInputAttributeDescription {
-                location: 0,
-                binding: 0,
-                format: vk::Format::R32G32B32A32_SFLOAT,
-                offset: 0,
-            }],
-        ),
-    };
+    let stride = d.vertex.stride();
+    let bindings: Vec<_> = (stride > 0)
+        .then_some(vk::VertexInputBindingDescription {
+            binding: 0,
+            stride,
+            input_rate: vk::VertexInputRate::VERTEX,
+        })
+        .into_iter()
+        .collect();
+    let attributes: Vec<_> = d
+        .vertex
+        .attributes()
+        .iter()
+        .map(|a| vk::VertexInputAttributeDescription {
+            location: a.location,
+            binding: 0,
+            format: match a.components {
+                3 => vk::Format::R32G32B32_SFLOAT,
+                _ => vk::Format::R32G32B32A32_SFLOAT,
+            },
+            offset: a.offset,
+        })
+        .collect();
     let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
         .vertex_binding_descriptions(&bindings)
         .vertex_attribute_descriptions(&attributes);
@@ -384,36 +307,33 @@ fn build(
     let viewport = vk::PipelineViewportStateCreateInfo::default()
         .viewport_count(1)
         .scissor_count(1);
-    let (bias_constant, bias_slope) = d.depth_bias.unwrap_or((0.0, 0.0));
+    let f = &d.fixed;
+    let (bias_constant, bias_slope) = f.depth_bias.map_or((0.0, 0.0), |b| (b.constant, b.slope));
     let raster = vk::PipelineRasterizationStateCreateInfo::default()
-        .depth_clamp_enable(d.depth_clamp)
+        .depth_clamp_enable(f.depth_clamp)
         .polygon_mode(vk::PolygonMode::FILL)
         .line_width(1.0)
-        .depth_bias_enable(d.depth_bias.is_some())
+        .depth_bias_enable(f.depth_bias.is_some())
         .depth_bias_constant_factor(bias_constant)
         .depth_bias_slope_factor(bias_slope);
     let multisample = vk::PipelineMultisampleStateCreateInfo::default()
         .rasterization_samples(sample_count(d.samples));
-    let stencil = d.stencil.unwrap_or(StencilFaces {
-        front: Default::default(),
-        back: Default::default(),
+    let (front, back) = f.stencil.map_or(Default::default(), |s| {
+        (stencil_face(&s, s.front), stencil_face(&s, s.back))
     });
     let depth = vk::PipelineDepthStencilStateCreateInfo::default()
-        .depth_test_enable(d.depth_test.is_some())
-        .depth_write_enable(d.depth_write)
-        .depth_compare_op(d.depth_test.unwrap_or(vk::CompareOp::ALWAYS))
-        .stencil_test_enable(d.stencil.is_some())
-        .front(stencil.front)
-        .back(stencil.back);
+        .depth_test_enable(f.depth_test.is_some())
+        .depth_write_enable(f.depth_write)
+        .depth_compare_op(f.depth_test.map_or(vk::CompareOp::ALWAYS, compare))
+        .stencil_test_enable(f.stencil.is_some())
+        .front(front)
+        .back(back);
     let attachments: Vec<_> = d
         .colors
         .iter()
         .map(|c| {
-            let a = vk::PipelineColorBlendAttachmentState::default().color_write_mask(if c.write {
-                vk::ColorComponentFlags::RGBA
-            } else {
-                vk::ColorComponentFlags::empty()
-            });
+            let a = vk::PipelineColorBlendAttachmentState::default()
+                .color_write_mask(vk::ColorComponentFlags::RGBA);
             use vk::BlendFactor as F;
             // Colour factors (src, dst) and operation; alpha is kept as it is.
             let (src, dst, op) = match c.blend {
@@ -447,7 +367,7 @@ fn build(
         vk::DynamicState::CULL_MODE,
         vk::DynamicState::FRONT_FACE,
     ];
-    if d.colors.iter().any(|c| c.blend.uses_constants()) {
+    if d.colors.iter().any(|c| c.blend.uses_constant()) {
         dynamic_states.push(vk::DynamicState::BLEND_CONSTANTS);
     }
     let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
@@ -478,4 +398,34 @@ fn build(
         "vkCreateGraphicsPipelines",
         pipelines.map(|p| p[0]).map_err(|(_, e)| e),
     )
+}
+
+fn compare(c: Compare) -> vk::CompareOp {
+    match c {
+        Compare::Less => vk::CompareOp::LESS,
+        Compare::Equal => vk::CompareOp::EQUAL,
+        Compare::Greater => vk::CompareOp::GREATER,
+        Compare::NotEqual => vk::CompareOp::NOT_EQUAL,
+        Compare::Always => vk::CompareOp::ALWAYS,
+    }
+}
+
+/// One face of the plan's stencil state, with the masks and reference both faces share.
+fn stencil_face(s: &Stencil, face: StencilFace) -> vk::StencilOpState {
+    let op = |o: StencilOp| match o {
+        StencilOp::Keep => vk::StencilOp::KEEP,
+        StencilOp::Zero => vk::StencilOp::ZERO,
+        StencilOp::Replace => vk::StencilOp::REPLACE,
+        StencilOp::IncrementWrap => vk::StencilOp::INCREMENT_AND_WRAP,
+        StencilOp::DecrementWrap => vk::StencilOp::DECREMENT_AND_WRAP,
+    };
+    vk::StencilOpState {
+        fail_op: op(face.fail),
+        pass_op: op(face.pass),
+        depth_fail_op: op(face.depth_fail),
+        compare_op: compare(face.compare),
+        compare_mask: s.compare_mask,
+        write_mask: s.write_mask,
+        reference: s.reference,
+    }
 }

@@ -31,7 +31,7 @@ impl Cmd<'_> {
     /// into mip levels 0, 1, ... of `image` (in [`ImageUse::TransferDst`]), each level half
     /// the one above it (rounded down, at least 1).
     pub fn copy_buffer_to_levels(&self, src: &Buffer, image: &Image, levels: u32) {
-        assert_eq!(image.current_use(), ImageUse::TransferDst);
+        assert_eq!(self.image_use(image), ImageUse::TransferDst);
         assert!(levels <= image.desc.levels && image.desc.layers == 1);
         let texel = color_texel_bytes(image.desc.format);
         let mut offset = 0;
@@ -85,7 +85,7 @@ impl Cmd<'_> {
     /// Copies layer 0 of `image` (colour, or the stencil of a depth-stencil image) into a
     /// tightly packed buffer; the image must be in [`ImageUse::TransferSrc`].
     pub fn copy_image_to_buffer(&self, image: &Image, stencil: bool, dst: &Buffer) {
-        assert_eq!(image.current_use(), ImageUse::TransferSrc);
+        assert_eq!(self.image_use(image), ImageUse::TransferSrc);
         let aspect = if stencil {
             vk::ImageAspectFlags::STENCIL
         } else {

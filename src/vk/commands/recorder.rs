@@ -114,12 +114,15 @@ impl Recorder {
     /// the frame slot, released only after the slot's wait (`render/frames.rs`).
     pub unsafe fn submit<R>(&mut self, f: impl FnOnce(&Cmd) -> R) -> Result<R> {
         // SAFETY: the caller's duty is this call's.
-        unsafe { self.submit_synced(None, f) }
+        unsafe { self.submit_synced(None, |cmd| Ok(f(cmd))) }
     }
 
     /// [`Recorder::submit`], the commands waiting for `sync.wait` before they write colour
     /// attachments and signalling `sync.signal` when done (a swapchain image's acquire and
-    /// present).
+    /// present). A recording `f` fails (an error, with a rendering left open or not) is
+    /// ended and not submitted. Only a submission that succeeds moves the uses of the
+    /// images it recorded ([`Cmd::image_use`]): after a failure each still holds what the
+    /// device last did.
     ///
     /// # Safety
     ///
@@ -127,7 +130,7 @@ impl Recorder {
     pub unsafe fn submit_synced<R>(
         &mut self,
         sync: Option<(&Semaphore, &Semaphore)>,
-        f: impl FnOnce(&Cmd) -> R,
+        f: impl FnOnce(&Cmd) -> Result<R>,
     ) -> Result<R> {
         self.wait()?;
         let device = self.ctx.device();
@@ -143,7 +146,18 @@ impl Recorder {
         }
         self.recorded = true;
         let cmd = Cmd::new(device, self.buffer);
-        let out = f(&cmd);
+        let out = match f(&cmd) {
+            Ok(out) => out,
+            Err(e) => {
+                if cmd.rendering.borrow().is_some() {
+                    cmd.end_rendering();
+                }
+                // SAFETY: the buffer is recording; it is not submitted, and the next
+                // `wait` resets its pool.
+                let _ = unsafe { device.end_command_buffer(self.buffer) };
+                return Err(e);
+            }
+        };
         assert!(
             cmd.rendering.borrow().is_none(),
             "a recording ended inside a rendering"
@@ -151,6 +165,7 @@ impl Recorder {
         // SAFETY: recording ends here; the fence is unsignalled (reset after each wait).
         unsafe {
             check("vkEndCommandBuffer", device.end_command_buffer(self.buffer))?;
+            injected_submission_fault()?;
             let buffers = [vk::CommandBufferSubmitInfo::default().command_buffer(self.buffer)];
             let waits: Vec<_> = sync
                 .iter()
@@ -178,6 +193,7 @@ impl Recorder {
             )?;
         }
         self.pending = true;
+        cmd.commit();
         Ok(out)
     }
 
@@ -193,6 +209,36 @@ impl Recorder {
         self.wait()?;
         Ok(out)
     }
+}
+
+/// A failed submission injected on purpose (tests/failed_submission.rs): the next
+/// submission fails after its recording has ended, as a `vkQueueSubmit2` error would.
+#[cfg(feature = "fault-injection")]
+static FAIL_NEXT_SUBMISSION: std::sync::atomic::AtomicBool =
+    std::sync::atomic::AtomicBool::new(false);
+
+/// Makes the next submission of any recorder fail (a test's negative control only).
+#[cfg(feature = "fault-injection")]
+#[doc(hidden)]
+pub fn fail_next_submission() {
+    FAIL_NEXT_SUBMISSION.store(true, std::sync::atomic::Ordering::SeqCst);
+}
+
+#[cfg(feature = "fault-injection")]
+fn injected_submission_fault() -> Result<()> {
+    match FAIL_NEXT_SUBMISSION.swap(false, std::sync::atomic::Ordering::SeqCst) {
+        true => Err(crate::Error::Vulkan {
+            call: "vkQueueSubmit2",
+            code: "a fault injected by fail_next_submission".into(),
+        }),
+        false => Ok(()),
+    }
+}
+
+/// Nothing is injected without the `fault-injection` feature.
+#[cfg(not(feature = "fault-injection"))]
+fn injected_submission_fault() -> Result<()> {
+    Ok(())
 }
 
 impl Drop for Recorder {

@@ -6,8 +6,9 @@ use super::Image;
 use ash::vk;
 
 /// What an image is used for: each use has the stages and accesses it happens in and the
-/// layout it needs. An image remembers its last recorded use (commands are recorded in
-/// submission order), so a pass states only the use it needs next.
+/// layout it needs. A recording knows each image's use at each point (from the last
+/// successful submission's, commands being recorded in submission order), so a barrier
+/// states only the use it needs next.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(u8)]
 pub enum ImageUse {
@@ -144,6 +145,8 @@ impl ImageUse {
 pub enum Load {
     /// As the previous use left it.
     Keep,
+    /// Every pixel is written: what it held does not matter.
+    DontCare,
     /// Cleared to a float colour.
     Color([f32; 4]),
     /// Cleared to an integer colour (UINT formats).
@@ -183,13 +186,15 @@ impl<'a> Attachment<'a> {
         self
     }
 
-    pub(super) fn raw(&self) -> vk::RenderingAttachmentInfo<'static> {
+    /// As Vulkan takes it, the image in `layout` (its use at this point of the recording).
+    pub(super) fn raw(&self, layout: vk::ImageLayout) -> vk::RenderingAttachmentInfo<'static> {
         let view = match self.layer {
             Some(l) => self.image.layer_views[l as usize],
             None => self.image.view,
         };
         let (load, clear) = match self.load {
             Load::Keep => (vk::AttachmentLoadOp::LOAD, vk::ClearValue::default()),
+            Load::DontCare => (vk::AttachmentLoadOp::DONT_CARE, vk::ClearValue::default()),
             Load::Color(float32) => (
                 vk::AttachmentLoadOp::CLEAR,
                 vk::ClearValue {
@@ -211,7 +216,7 @@ impl<'a> Attachment<'a> {
         };
         vk::RenderingAttachmentInfo::default()
             .image_view(view)
-            .image_layout(self.image.current_use().layout())
+            .image_layout(layout)
             .load_op(load)
             .store_op(if self.store {
                 vk::AttachmentStoreOp::STORE

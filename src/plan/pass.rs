@@ -1,0 +1,580 @@
+//! Passes as data: what each step of the plan renders into, with which fixed-function state
+//! and through which pipeline, declared once for every backend. A step is one or more
+//! [`Work`]s: a [`Pass`] (one rendering: its colour and depth-stencil attachments by role
+//! with their load and store, the images its shaders sample, and its draw calls, each with
+//! its pipeline as a [`PipelineKey`]: a [`Program`], a [`Variant`] or the output's constants,
+//! and a preset of `preset.rs`), or a copy to the host. The ash backend translates a pass
+//! into a dynamic rendering and `vk` values, the wgpu backend into a render pass; both build
+//! their pipelines from, and look them up by, the keys made here ([`PassKeys::key`]).
+//!
+//! Barriers and layouts follow from what the passes declare ([`derive_accesses`]): each pass
+//! lists every image it attaches, samples or copies, and whether its contents may be
+//! dropped (a clear or an overwrite of an image no earlier pass of the frame wrote), the
+//! render-graph idea: no executor tracks an image's last use to decide.
+
+use super::draw::{Draw, DrawGroup};
+use super::gpu_layout::Push;
+use super::packet::FramePacket;
+use super::preset::{Fixed, Preset};
+use super::steps::LightSet;
+use super::targets::TargetSize;
+use super::transparency::TransparentDraw;
+use super::variant::{OutputVariant, Variant};
+use crate::codes::Shading;
+use crate::scene::Transparency;
+
+/// An image of the frame, by its role.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Target {
+    /// The linear HDR target the camera's view is lit into.
+    Hdr,
+    /// L1: what a mirror's reflected view is lit into, before the mirror adds ks times it.
+    Reflection,
+    /// The finished 8-bit codes.
+    Encoded,
+    /// The G-buffer's two images (shaders-glsl/include/gbuffer.glsl).
+    GBufferA,
+    GBufferB,
+    /// The scene's depth, with the stencil in multi-step frames.
+    Depth,
+    /// T4 `exact`: the depth of the layer being peeled.
+    Peel,
+    /// D2: every shadow-map layer, in one array image.
+    Atlas,
+}
+
+/// The format of a target, by what it holds (each backend names its own).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Format {
+    /// RGBA, 32-bit float: the linear targets.
+    Hdr,
+    /// RGBA, 32-bit unsigned words.
+    GBuffer,
+    /// RGBA, 8-bit unsigned codes.
+    Encoded,
+    /// One 32-bit float.
+    Peel,
+    /// 32-bit depth, no stencil: the one-pass frame's.
+    SceneDepth,
+    /// 32-bit depth and 8-bit stencil.
+    DepthStencil,
+    /// 32-bit depth: shadow maps.
+    ShadowDepth,
+}
+
+impl Target {
+    pub fn format(self, size: &TargetSize) -> Format {
+        match self {
+            Target::Hdr | Target::Reflection => Format::Hdr,
+            Target::GBufferA | Target::GBufferB => Format::GBuffer,
+            Target::Encoded => Format::Encoded,
+            Target::Peel => Format::Peel,
+            Target::Depth if size.stencil => Format::DepthStencil,
+            Target::Depth => Format::SceneDepth,
+            Target::Atlas => Format::ShadowDepth,
+        }
+    }
+
+    /// The frame's samples for the scene's targets, 1 for the others.
+    pub fn samples(self, size: &TargetSize) -> u32 {
+        match self {
+            Target::Hdr | Target::Reflection | Target::Depth => size.samples,
+            _ => 1,
+        }
+    }
+}
+
+/// How an attachment starts its pass.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Load {
+    /// As the passes before left it.
+    Keep,
+    /// Every pixel is written: what it held does not matter.
+    DontCare,
+    /// Cleared to a float colour.
+    Color([f32; 4]),
+    /// Cleared to an integer colour (the unsigned formats).
+    Uint([u32; 4]),
+    /// Depth and stencil cleared.
+    DepthStencil { depth: f32, stencil: u32 },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Attachment {
+    pub target: Target,
+    /// One layer of an array image (the atlas's).
+    pub layer: Option<u32>,
+    pub load: Load,
+    /// False: the contents are not needed after the pass.
+    pub store: bool,
+}
+
+impl Attachment {
+    pub fn new(target: Target, load: Load) -> Attachment {
+        Attachment {
+            target,
+            layer: None,
+            load,
+            store: true,
+        }
+    }
+
+    pub fn discard_after(self) -> Attachment {
+        Attachment {
+            store: false,
+            ..self
+        }
+    }
+}
+
+/// What the shaders run by a draw call are.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Program {
+    /// D2: shadow_depth.vert, no fragment stage.
+    ShadowDepth,
+    /// scene.vert + depth_ambient.frag: emissive + I_a k_a (L3).
+    DepthAmbient,
+    /// scene.vert + gbuffer.frag: ambient and each pixel's surface.
+    GBuffer,
+    /// forward_encoded.frag: the whole frame in one pass, encoded.
+    ForwardEncoded,
+    /// forward_lighting.frag: the scene again, its lights added.
+    ForwardLighting,
+    /// fullscreen.vert + deferred_lighting.frag: lights from the G-buffer.
+    DeferredLighting,
+    /// fullscreen.vert + deferred_encode.frag: lights from the G-buffer, then encode.
+    DeferredEncode,
+    /// fullscreen.vert + encode.frag (encode_ms.frag at 4 samples).
+    Encode,
+    /// scene.vert alone: a draw that writes only depth or stencil (D1's receiver marks,
+    /// L1's mirror mark and its depth restored).
+    SurfaceDepthStencil,
+    /// fullscreen.vert alone: the count bits' clear, L1's depth reset.
+    FullScreenDepthStencil,
+    /// D3: volume.vert's volumes.
+    Volume,
+    /// D1: planar.vert's flattened casters.
+    PlanarShadow,
+    /// fullscreen.vert + darken.frag.
+    Darken,
+    /// fullscreen.vert + composite_mirror.frag (its multisample build at 4 samples).
+    CompositeMirror,
+    /// transparent.frag: T2/T3.
+    Transparent,
+    /// scene.vert + peel_depth.frag: T4 `exact`'s layer depth.
+    PeelDepth,
+    /// fullscreen.vert + peel_store.frag.
+    PeelStore,
+}
+
+/// A mesh's vertex layout as the vertex stage reads it: the one format of the packed
+/// lists (`SceneData::vertices`, `VolumeGeometry::vertices`), whose strides both backends
+/// take from here.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum VertexFormat {
+    /// No vertex buffer (full-screen triangles from gl_VertexIndex).
+    None,
+    /// Scene meshes: vec3 position, vec3 normal.
+    PositionNormal,
+    /// Shadow volumes: vec4 (xyz, w = 1 on the mesh, 0 extruded).
+    Homogeneous,
+}
+
+/// One attribute of a vertex format: `components` 32-bit floats at `offset` bytes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct VertexAttribute {
+    pub location: u32,
+    pub components: u32,
+    pub offset: u32,
+}
+
+impl VertexFormat {
+    /// Its attributes, by shader location.
+    pub const fn attributes(self) -> &'static [VertexAttribute] {
+        const fn floats(location: u32, components: u32, first: u32) -> VertexAttribute {
+            VertexAttribute {
+                location,
+                components,
+                offset: 4 * first,
+            }
+        }
+        const POSITION_NORMAL: [VertexAttribute; 2] = [floats(0, 3, 0), floats(1, 3, 3)];
+        const HOMOGENEOUS: [VertexAttribute; 1] = [floats(0, 4, 0)];
+        match self {
+            VertexFormat::None => &[],
+            VertexFormat::PositionNormal => &POSITION_NORMAL,
+            VertexFormat::Homogeneous => &HOMOGENEOUS,
+        }
+    }
+
+    /// Bytes from one vertex to the next.
+    pub const fn stride(self) -> u32 {
+        match self {
+            VertexFormat::None => 0,
+            VertexFormat::PositionNormal => (super::FLOATS_PER_VERTEX * 4) as u32,
+            VertexFormat::Homogeneous => std::mem::size_of::<[f32; 4]>() as u32,
+        }
+    }
+}
+
+impl Program {
+    pub fn vertex_format(self) -> VertexFormat {
+        match self {
+            Program::Volume => VertexFormat::Homogeneous,
+            Program::DeferredLighting
+            | Program::DeferredEncode
+            | Program::Encode
+            | Program::FullScreenDepthStencil
+            | Program::Darken
+            | Program::CompositeMirror
+            | Program::PeelStore => VertexFormat::None,
+            _ => VertexFormat::PositionNormal,
+        }
+    }
+
+    /// Whether it has a build that reads gl_PrimitiveID, which flat and Gouraud surfaces
+    /// (their triangle's corners, include/primitive.glsl) and textured ones (their
+    /// triangle's texture coordinates) take.
+    pub fn has_triangle_build(self) -> bool {
+        matches!(
+            self,
+            Program::GBuffer
+                | Program::ForwardEncoded
+                | Program::ForwardLighting
+                | Program::Transparent
+        )
+    }
+}
+
+/// The constants a program is specialised to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Specialization {
+    /// What the frame outputs alone: the shaders that evaluate no light.
+    Output(OutputVariant),
+    /// The lights and surface models of what a lit program draws.
+    Lit(Variant),
+}
+
+impl Specialization {
+    /// The constants in constant_id order (variant.glsl, output.glsl).
+    pub fn constants(&self) -> Vec<u32> {
+        match self {
+            Specialization::Output(o) => o.constants().to_vec(),
+            Specialization::Lit(v) => v.constants().to_vec(),
+        }
+    }
+}
+
+/// The formats and sample count of a pass's attachments: what a pipeline is built for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Attachments {
+    pub colors: [Option<Format>; 3],
+    pub depth: Option<Format>,
+    pub samples: u32,
+}
+
+impl Attachments {
+    pub fn colors(&self) -> impl Iterator<Item = Format> + '_ {
+        self.colors.iter().flatten().copied()
+    }
+}
+
+/// Everything a pipeline is, as the plan decides it: both backends build one per key and
+/// look it up by the same key.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct PipelineKey {
+    pub program: Program,
+    pub fixed: Fixed,
+    pub specialization: Specialization,
+    /// The program's build that reads gl_PrimitiveID (`Program::has_triangle_build`).
+    pub triangles: bool,
+    pub attachments: Attachments,
+    /// The frame's samples: its HDR and reflection targets' (set 2 reads them so).
+    pub frame_samples: u32,
+}
+
+/// Which lights a draw call's pipelines are specialised to, and over which surfaces.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Lights {
+    /// None: the program evaluates no light (the output's constants).
+    Output,
+    /// A forward step's: `Variant` of these lights (none: the ambient term alone) on the
+    /// surfaces of each draw's group.
+    EachGroup(Option<LightSet>),
+    /// A full-screen step's: `Variant` of these lights on every surface in view.
+    AllGroups(LightSet),
+}
+
+/// The draws of one view that a call issues.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum DrawList {
+    /// What a scene view draws (`FramePacket::draws_of`).
+    View(u32),
+    /// The opaque draws that cast shadows (D2's casters, and D1's but for one receiver).
+    Casters { except: Option<u32> },
+    /// One draw (a receiver's or a mirror's).
+    One(Draw),
+}
+
+impl DrawList {
+    /// The draws, in the order they are issued.
+    pub fn iter<'a>(&'a self, packet: &'a FramePacket) -> impl Iterator<Item = &'a Draw> + 'a {
+        let (all, casters, except): (&[Draw], bool, Option<u32>) = match self {
+            DrawList::View(view) => (packet.draws_of(*view), false, None),
+            DrawList::Casters { except } => (&packet.draws, true, *except),
+            DrawList::One(d) => (std::slice::from_ref(d), false, None),
+        };
+        all.iter().filter(move |d| {
+            (!casters || d.casts_shadows) && except.is_none_or(|object| d.object != object)
+        })
+    }
+}
+
+/// What a draw call draws.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Geometry {
+    /// One full-screen triangle, with the record of object `record` bound (0 where the
+    /// shaders read none).
+    FullScreen { record: u32 },
+    /// Indexed draws of the scene's meshes, one per draw, each with its object's record.
+    Objects(DrawList),
+    /// D3: one light's volumes (`FramePacket::volume_lights[volume_light]`).
+    Volumes { volume_light: usize },
+    /// T2-T4: the view's transparent draws, far to near, each with its blend constant and
+    /// its triangles (the mesh's or the frame's sorted list's).
+    Transparent,
+}
+
+/// One draw call of a pass: what it draws, seen from which view, with which push
+/// constants, through which pipelines.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DrawCall {
+    pub program: Program,
+    /// The preset; a transparent draw's equation is its own (`PassKeys::key`).
+    pub fixed: Fixed,
+    pub lights: Lights,
+    pub geometry: Geometry,
+    pub view: u32,
+    pub push: Push,
+}
+
+/// One rendering: its attachments, the images its shaders sample, its draw calls.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pass {
+    pub colors: Vec<Attachment>,
+    pub depth: Option<Attachment>,
+    pub reads: Vec<Target>,
+    /// The square of this many pixels from the top-left it draws (a shadow-map layer of a
+    /// map smaller than the atlas), else the whole of its first attachment.
+    pub area: Option<u32>,
+    pub scissor: Option<[u32; 4]>,
+    pub draws: Vec<DrawCall>,
+    /// What the pass does to each image, in order ([`derive_accesses`]).
+    pub accesses: Vec<Access>,
+}
+
+/// Where a copy to the host lands.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Readback {
+    /// The encoded image, 4 bytes a pixel.
+    Encoded,
+    /// The stencil's counts, a byte a pixel (`--debug stencil`).
+    Stencil,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Work {
+    Render(Pass),
+    /// `from` (its stencil for `Readback::Stencil`) copied to the host.
+    Copy {
+        from: Target,
+        to: Readback,
+        accesses: Vec<Access>,
+    },
+}
+
+/// What a pass does with an image.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Use {
+    ColorAttachment,
+    /// Depth (and stencil) tested or written.
+    DepthAttachment,
+    /// Sampled or fetched by fragment shaders.
+    Sampled,
+    CopySource,
+}
+
+/// One image's use by a pass: the barrier before it goes from the image's previous use to
+/// `next`; `discard`: what the image held is not needed (the old layout may be dropped).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Access {
+    pub target: Target,
+    pub next: Use,
+    pub discard: bool,
+}
+
+impl Pass {
+    pub fn new(colors: Vec<Attachment>, depth: Option<Attachment>, draws: Vec<DrawCall>) -> Pass {
+        Pass {
+            colors,
+            depth,
+            reads: vec![],
+            area: None,
+            scissor: None,
+            draws,
+            accesses: vec![],
+        }
+    }
+
+    pub fn reading(mut self, reads: &[Target]) -> Pass {
+        self.reads.extend_from_slice(reads);
+        self
+    }
+
+    /// Whether `target` is one of its attachments.
+    pub fn attaches(&self, target: Target) -> bool {
+        self.colors
+            .iter()
+            .chain(&self.depth)
+            .any(|a| a.target == target)
+    }
+
+    pub fn attachments(&self, size: &TargetSize) -> Attachments {
+        let mut colors = [None; 3];
+        for (slot, a) in colors.iter_mut().zip(&self.colors) {
+            *slot = Some(a.target.format(size));
+        }
+        let first = self.colors.first().or(self.depth.as_ref());
+        Attachments {
+            colors,
+            depth: self.depth.map(|d| d.target.format(size)),
+            samples: first.map_or(1, |a| a.target.samples(size)),
+        }
+    }
+}
+
+/// What a pass's draw calls' keys share: the frame's output, samples and surfaces, and
+/// the pass's attachments.
+pub struct PassKeys<'a> {
+    pub output: OutputVariant,
+    pub frame_samples: u32,
+    pub attachments: Attachments,
+    /// Every opaque group in view (`FramePacket::draw_groups`), for `Lights::AllGroups`.
+    pub groups: &'a [DrawGroup],
+}
+
+impl PassKeys<'_> {
+    pub fn of<'a>(pass: &Pass, packet: &'a FramePacket, size: &TargetSize) -> PassKeys<'a> {
+        PassKeys {
+            output: OutputVariant::of(&packet.output()),
+            frame_samples: size.samples,
+            attachments: pass.attachments(size),
+            groups: &packet.draw_groups,
+        }
+    }
+
+    /// The pipeline of `call`'s draws of `group` (none: a full-screen or volume call's),
+    /// `equation` the transparent draw's own (T2/T3).
+    pub fn key(
+        &self,
+        call: &DrawCall,
+        group: Option<&DrawGroup>,
+        equation: Option<Transparency>,
+    ) -> PipelineKey {
+        let specialization = match call.lights {
+            Lights::Output => Specialization::Output(self.output),
+            Lights::EachGroup(lights) => Specialization::Lit(Variant::new(
+                lights.as_ref(),
+                group.map(std::slice::from_ref).unwrap_or_default(),
+                self.output,
+            )),
+            Lights::AllGroups(lights) => {
+                Specialization::Lit(Variant::new(Some(&lights), self.groups, self.output))
+            }
+        };
+        let fixed = match (call.fixed.preset, equation) {
+            (Preset::Transparent { peeled, .. }, Some(equation)) => Fixed {
+                preset: Preset::Transparent { equation, peeled },
+                ..call.fixed
+            },
+            _ => call.fixed,
+        };
+        PipelineKey {
+            program: call.program,
+            fixed,
+            specialization,
+            triangles: call.program.has_triangle_build()
+                && group.is_some_and(|g| g.shading != Shading::Phong || g.textured),
+            attachments: self.attachments,
+            frame_samples: self.frame_samples,
+        }
+    }
+
+    /// Every key `call` draws with, once each run of draws that share one (in draw order;
+    /// a key may come again).
+    pub fn keys<'p>(
+        &'p self,
+        call: &'p DrawCall,
+        packet: &'p FramePacket,
+    ) -> Box<dyn Iterator<Item = PipelineKey> + 'p> {
+        match &call.geometry {
+            Geometry::FullScreen { .. } | Geometry::Volumes { .. } => {
+                Box::new(std::iter::once(self.key(call, None, None)))
+            }
+            Geometry::Objects(list) => {
+                let mut last = None;
+                Box::new(
+                    list.iter(packet)
+                        .filter(move |d| last.replace(d.group) != Some(d.group))
+                        .map(|d| self.key(call, Some(&d.group), None)),
+                )
+            }
+            Geometry::Transparent => Box::new(packet.transparent_of(call.view).iter().map(
+                |t: &TransparentDraw| self.key(call, Some(&t.draw.group), Some(t.blend.equation)),
+            )),
+        }
+    }
+}
+
+/// Fills every work's `accesses`: for each pass, each image it attaches (colour, depth),
+/// samples or copies, in that order. An attachment that is cleared or wholly overwritten
+/// discards what the image held, unless it is one layer of an image an earlier work of
+/// the frame wrote (the atlas: the other layers hold maps already drawn).
+pub fn derive_accesses<'a>(works: impl IntoIterator<Item = &'a mut Work>) {
+    let mut written: Vec<Target> = vec![];
+    for work in works {
+        match work {
+            Work::Render(pass) => {
+                let mut accesses = vec![];
+                let attached = pass
+                    .colors
+                    .iter()
+                    .map(|a| (a, Use::ColorAttachment))
+                    .chain(pass.depth.iter().map(|a| (a, Use::DepthAttachment)));
+                for (a, next) in attached {
+                    let overwritten = a.load != Load::Keep;
+                    let whole = a.layer.is_none() || !written.contains(&a.target);
+                    accesses.push(Access {
+                        target: a.target,
+                        next,
+                        discard: overwritten && whole,
+                    });
+                    written.push(a.target);
+                }
+                accesses.extend(pass.reads.iter().map(|&target| Access {
+                    target,
+                    next: Use::Sampled,
+                    discard: false,
+                }));
+                pass.accesses = accesses;
+            }
+            Work::Copy { from, accesses, .. } => {
+                *accesses = vec![Access {
+                    target: *from,
+                    next: Use::CopySource,
+                    discard: false,
+                }];
+            }
+        }
+    }
+}

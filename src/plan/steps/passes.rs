@@ -1,0 +1,454 @@
+//! Each step of the plan as the passes it records (`plan/pass.rs`): the one place that says
+//! what a step renders into, what it samples, with which preset and through which program.
+
+use super::{FramePlan, Step, Surfaces};
+use crate::lighting::encode::encode_pixel;
+use crate::plan::draw::CAMERA_VIEW;
+use crate::plan::gpu_layout::Push;
+use crate::plan::packet::FramePacket;
+use crate::plan::pass::{
+    derive_accesses, Attachment, DrawCall, DrawList, Geometry, Lights, Load, Pass, Program,
+    Readback, Target, Work,
+};
+use crate::plan::preset::{Fixed, Preset};
+use crate::plan::steps::LightSet;
+use crate::scene::Transparency;
+
+/// The scene's depth (and stencil) cleared: depth 1, count 0.
+const DEPTH_CLEARED: Load = Load::DepthStencil {
+    depth: 1.0,
+    stencil: 0,
+};
+
+impl FramePlan {
+    /// Every step's works, in order, with what each does to every image it uses.
+    pub fn works(&self, packet: &FramePacket) -> Vec<Vec<Work>> {
+        let mut works: Vec<Vec<Work>> = self.steps.iter().map(|s| s.works(packet)).collect();
+        derive_accesses(works.iter_mut().flatten());
+        works
+    }
+}
+
+/// A draw call.
+fn call(
+    program: Program,
+    (preset, in_mirror): (Preset, bool),
+    lights: Lights,
+    geometry: Geometry,
+    view: u32,
+    push: Push,
+) -> DrawCall {
+    DrawCall {
+        program,
+        fixed: Fixed::new(preset, in_mirror),
+        lights,
+        geometry,
+        view,
+        push,
+    }
+}
+
+/// A full-screen draw call of a program that evaluates no light.
+fn full_screen(program: Program, preset: (Preset, bool), record: u32, view: u32) -> DrawCall {
+    call(
+        program,
+        preset,
+        Lights::Output,
+        Geometry::FullScreen { record },
+        view,
+        Push::default(),
+    )
+}
+
+/// The push constants of a step that adds `lights`.
+fn lights_push(lights: Option<&LightSet>) -> Push {
+    Push {
+        first_light: lights.map_or(0, |s| s.first),
+        light_count: lights.map_or(0, |s| s.count),
+        ..Push::default()
+    }
+}
+
+/// The push constants of a step of one light (GPU index `gpu_light`).
+fn one_light(gpu_light: u32) -> Push {
+    Push {
+        first_light: gpu_light,
+        light_count: 1,
+        ..Push::default()
+    }
+}
+
+/// Over the scene's depth and stencil as the steps before left them.
+fn over_depth(colors: Vec<Attachment>, draws: Vec<DrawCall>) -> Pass {
+    Pass::new(
+        colors,
+        Some(Attachment::new(Target::Depth, Load::Keep)),
+        draws,
+    )
+}
+
+/// Zeroes the count bits, keeping the planar and mirror bits (a clear of the attachment
+/// would take them too).
+fn clear_counts(view: u32) -> DrawCall {
+    full_screen(
+        Program::FullScreenDepthStencil,
+        (Preset::StencilClearCounts, false),
+        0,
+        view,
+    )
+}
+
+impl Step {
+    /// What the step records: its passes (and copies), in order.
+    pub fn works(&self, packet: &FramePacket) -> Vec<Work> {
+        let in_mirror = |view: u32| packet.views[view as usize].in_mirror;
+        // A reflected view draws into the reflection target, the camera's into the HDR one.
+        let hdr_of = |view: u32| match in_mirror(view) {
+            true => Target::Reflection,
+            false => Target::Hdr,
+        };
+        let output = packet.output();
+        let code = encode_pixel(output.background, output.tonemap, output.encoding);
+        let background_code = [code[0] as u32, code[1] as u32, code[2] as u32, 255];
+        let pass = |p: Pass| vec![Work::Render(p)];
+        match *self {
+            Step::ShadowMap { job } => {
+                let j = &packet.layer_jobs[job];
+                let layer = Attachment {
+                    layer: Some(job as u32),
+                    ..Attachment::new(Target::Atlas, DEPTH_CLEARED)
+                };
+                let casters = call(
+                    Program::ShadowDepth,
+                    (Preset::ShadowDepth, false),
+                    Lights::Output,
+                    Geometry::Objects(DrawList::Casters { except: None }),
+                    j.view,
+                    Push::default(),
+                );
+                pass(Pass {
+                    area: Some(j.size),
+                    ..Pass::new(vec![], Some(layer), vec![casters])
+                })
+            }
+            Step::DepthAmbient { view, gbuffer } => {
+                let bg = output.background;
+                let mut colors = vec![Attachment::new(
+                    hdr_of(view),
+                    Load::Color([bg.x, bg.y, bg.z, 1.0]),
+                )];
+                if gbuffer {
+                    // Background pixels keep zeros and are never read (deferred steps test
+                    // depth).
+                    for g in [Target::GBufferA, Target::GBufferB] {
+                        colors.push(Attachment::new(g, Load::Uint([0; 4])));
+                    }
+                }
+                // A reflected view keeps the depth and stencil the mirror's mark left.
+                let depth = match in_mirror(view) {
+                    true => Load::Keep,
+                    false => DEPTH_CLEARED,
+                };
+                let program = match gbuffer {
+                    true => Program::GBuffer,
+                    false => Program::DepthAmbient,
+                };
+                let draw = call(
+                    program,
+                    (Preset::Opaque, in_mirror(view)),
+                    Lights::Output,
+                    Geometry::Objects(DrawList::View(view)),
+                    view,
+                    Push::default(),
+                );
+                let depth = Attachment::new(Target::Depth, depth);
+                pass(Pass::new(colors, Some(depth), vec![draw]))
+            }
+            Step::ForwardEncoded { view, lights } => {
+                let draw = call(
+                    Program::ForwardEncoded,
+                    (Preset::Opaque, false),
+                    Lights::EachGroup(lights),
+                    Geometry::Objects(DrawList::View(view)),
+                    view,
+                    lights_push(lights.as_ref()),
+                );
+                // Cleared to the background's code: pixels no surface covers need no shading.
+                let encoded = Attachment::new(Target::Encoded, Load::Uint(background_code));
+                let depth = Attachment::new(Target::Depth, DEPTH_CLEARED).discard_after();
+                pass(Pass::new(vec![encoded], Some(depth), vec![draw]).reading(&[Target::Atlas]))
+            }
+            Step::StencilVolumes {
+                volume_light,
+                view,
+                clear_first,
+                scissor,
+            } => {
+                let light = &packet.volume_lights[volume_light];
+                let preset = match light.depth_pass {
+                    true => Preset::VolumeDepthPass,
+                    false => Preset::VolumeDepthFail,
+                };
+                let mut draws: Vec<DrawCall> = clear_first
+                    .then(|| clear_counts(view))
+                    .into_iter()
+                    .collect();
+                draws.push(call(
+                    Program::Volume,
+                    (preset, false),
+                    Lights::Output,
+                    Geometry::Volumes { volume_light },
+                    view,
+                    one_light(packet.gpu_light[light.scene_light]),
+                ));
+                // The clear too is scissored to the light's bounds.
+                pass(Pass {
+                    scissor,
+                    ..over_depth(vec![], draws)
+                })
+            }
+            Step::StencilPlanar {
+                planar_light,
+                view,
+                clear_first,
+            } => {
+                let light = &packet.planar_lights[planar_light];
+                let push = one_light(packet.gpu_light[light.scene_light]);
+                let ordinal = packet.scene_view_ordinal(view);
+                let mut draws: Vec<DrawCall> = clear_first
+                    .then(|| clear_counts(view))
+                    .into_iter()
+                    .collect();
+                let shadow = Preset::PlanarShadow {
+                    clip: packet.planar_clip,
+                    lift: packet.planar_lift,
+                };
+                for r in &light.receivers {
+                    let Some(&receiver) =
+                        packet.draws_of(view).iter().find(|d| d.object == r.object)
+                    else {
+                        continue;
+                    };
+                    // The receiver marked and unmarked with the culling the depth step drew it
+                    // with, so exactly its visible pixels pass depth EQUAL; between them every
+                    // other caster flattened onto its plane.
+                    let mark = |preset| {
+                        call(
+                            Program::SurfaceDepthStencil,
+                            (preset, false),
+                            Lights::Output,
+                            Geometry::Objects(DrawList::One(receiver)),
+                            view,
+                            push,
+                        )
+                    };
+                    draws.push(mark(Preset::PlanarMarkReceiver));
+                    draws.push(call(
+                        Program::PlanarShadow,
+                        (shadow, false),
+                        Lights::Output,
+                        Geometry::Objects(DrawList::Casters {
+                            except: Some(r.object),
+                        }),
+                        r.view(ordinal),
+                        push,
+                    ));
+                    draws.push(mark(Preset::PlanarUnmarkReceiver));
+                }
+                pass(over_depth(vec![], draws))
+            }
+            // In a reflected view the whole reflection target is darkened where counted:
+            // only the mirror's pixels are composited.
+            Step::DarkenPlanar { view, .. } => {
+                let darken = full_screen(
+                    Program::Darken,
+                    (Preset::DarkenPlanarShadows, false),
+                    0,
+                    CAMERA_VIEW,
+                );
+                let hdr = Attachment::new(hdr_of(view), Load::Keep);
+                pass(over_depth(vec![hdr], vec![darken]))
+            }
+            Step::MarkMirror { mirror } => {
+                let draw = packet.mirrors[mirror].draw;
+                let mark = call(
+                    Program::SurfaceDepthStencil,
+                    (Preset::MarkMirror, false),
+                    Lights::Output,
+                    Geometry::Objects(DrawList::One(draw)),
+                    CAMERA_VIEW,
+                    Push::default(),
+                );
+                let reset = full_screen(
+                    Program::FullScreenDepthStencil,
+                    (Preset::ResetDepthInMirror, false),
+                    0,
+                    CAMERA_VIEW,
+                );
+                pass(over_depth(vec![], vec![mark, reset]))
+            }
+            Step::CompositeMirror { mirror } => {
+                let draw = packet.mirrors[mirror].draw;
+                let mut works = vec![];
+                // The camera's transparent surfaces come later (T4): the mirror's own depth
+                // back where it is marked, for them to be tested against.
+                if packet.has_transparency() {
+                    let restore = call(
+                        Program::SurfaceDepthStencil,
+                        (Preset::RestoreDepthInMirror, false),
+                        Lights::Output,
+                        Geometry::Objects(DrawList::One(draw)),
+                        CAMERA_VIEW,
+                        Push::default(),
+                    );
+                    works.push(Work::Render(over_depth(vec![], vec![restore])));
+                }
+                // ks, the mirror's material, through its draw record.
+                let composite = full_screen(
+                    Program::CompositeMirror,
+                    (Preset::CompositeMirror, false),
+                    draw.object,
+                    CAMERA_VIEW,
+                );
+                let hdr = Attachment::new(Target::Hdr, Load::Keep);
+                let p = over_depth(vec![hdr], vec![composite]).reading(&[Target::Reflection]);
+                works.push(Work::Render(p));
+                works
+            }
+            Step::Lighting {
+                view,
+                lights,
+                surfaces,
+                stencilled,
+                scissor,
+                ..
+            } => {
+                let m = in_mirror(view);
+                let (draw, reads): (DrawCall, &[Target]) = match surfaces {
+                    Surfaces::Forward => (
+                        call(
+                            Program::ForwardLighting,
+                            match stencilled {
+                                true => (Preset::AdditiveLightStencilled, m),
+                                false => (Preset::AdditiveLight, m),
+                            },
+                            Lights::EachGroup(Some(lights)),
+                            Geometry::Objects(DrawList::View(view)),
+                            view,
+                            lights_push(Some(&lights)),
+                        ),
+                        &[Target::Atlas],
+                    ),
+                    Surfaces::Deferred => (
+                        call(
+                            Program::DeferredLighting,
+                            match stencilled {
+                                true => (Preset::LightOverSurfacesStencilled, m),
+                                false => (Preset::LightOverSurfaces, m),
+                            },
+                            Lights::AllGroups(lights),
+                            Geometry::FullScreen { record: 0 },
+                            view,
+                            lights_push(Some(&lights)),
+                        ),
+                        &[Target::GBufferA, Target::GBufferB, Target::Atlas],
+                    ),
+                };
+                let hdr = Attachment::new(hdr_of(view), Load::Keep);
+                pass(Pass {
+                    scissor,
+                    ..over_depth(vec![hdr], vec![draw]).reading(reads)
+                })
+            }
+            Step::Transparency {
+                view,
+                lights,
+                peel_layers,
+            } => {
+                let m = in_mirror(view);
+                let push = lights_push(lights.as_ref());
+                // Lit and blended over the view's target, each draw with its own equation.
+                let blend = |peeled| {
+                    let draw = call(
+                        Program::Transparent,
+                        (
+                            Preset::Transparent {
+                                equation: Transparency::Interpolated,
+                                peeled,
+                            },
+                            m,
+                        ),
+                        Lights::EachGroup(lights),
+                        Geometry::Transparent,
+                        view,
+                        push,
+                    );
+                    let hdr = Attachment::new(hdr_of(view), Load::Keep);
+                    Work::Render(over_depth(vec![hdr], vec![draw]).reading(&[Target::Atlas]))
+                };
+                let mut works = vec![];
+                for _ in 0..peel_layers {
+                    // 1. The layer's (farthest) depth; 2. that depth as the scene's; 3. the
+                    // layer's fragments, lit and blended.
+                    let depth = call(
+                        Program::PeelDepth,
+                        (Preset::PeelDepth, m),
+                        Lights::Output,
+                        Geometry::Transparent,
+                        view,
+                        push,
+                    );
+                    let peel = Attachment::new(Target::Peel, Load::Color([0.0; 4]));
+                    works.push(Work::Render(over_depth(vec![peel], vec![depth])));
+                    let store = full_screen(Program::PeelStore, (Preset::PeelStore, m), 0, view);
+                    let p = over_depth(vec![], vec![store]).reading(&[Target::Peel]);
+                    works.push(Work::Render(p));
+                    works.push(blend(true));
+                }
+                // What lies nearer than the last layer (everything, unpeeled), sorted.
+                works.push(blend(false));
+                works
+            }
+            Step::Encode { lights: None } => {
+                let encode =
+                    full_screen(Program::Encode, (Preset::FullScreen, false), 0, CAMERA_VIEW);
+                // Every pixel is written: nothing to clear.
+                let encoded = Attachment::new(Target::Encoded, Load::DontCare);
+                pass(Pass::new(vec![encoded], None, vec![encode]).reading(&[Target::Hdr]))
+            }
+            // The fused step: the plain lights from the G-buffer added to the HDR target's
+            // value, only where a surface is; the rest keeps the background's code.
+            Step::Encode {
+                lights: Some(lights),
+            } => {
+                let draw = call(
+                    Program::DeferredEncode,
+                    (Preset::EncodeOverSurfaces, false),
+                    Lights::AllGroups(lights),
+                    Geometry::FullScreen { record: 0 },
+                    CAMERA_VIEW,
+                    lights_push(Some(&lights)),
+                );
+                let encoded = Attachment::new(Target::Encoded, Load::Uint(background_code));
+                let depth = Attachment::new(Target::Depth, Load::Keep).discard_after();
+                let reads = [
+                    Target::Hdr,
+                    Target::GBufferA,
+                    Target::GBufferB,
+                    Target::Atlas,
+                ];
+                pass(Pass::new(vec![encoded], Some(depth), vec![draw]).reading(&reads))
+            }
+            Step::ReadStencil => vec![Work::Copy {
+                from: Target::Depth,
+                to: Readback::Stencil,
+                accesses: vec![],
+            }],
+            Step::Readback => vec![Work::Copy {
+                from: Target::Encoded,
+                to: Readback::Encoded,
+                accesses: vec![],
+            }],
+        }
+    }
+}
