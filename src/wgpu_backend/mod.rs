@@ -1,15 +1,17 @@
-//! The wgpu backend (feature `wgpu`): executes the same [`FramePlan`] from the same
-//! [`FramePacket`] with the same GLSL as the ash backend (`render/`), on wgpu's Vulkan
-//! backend, so the two can be compared on identical work. It draws every step of the plan:
+//! The wgpu backend (feature `wgpu`): translates the same passes of the same [`FramePlan`]
+//! (`plan/pass.rs`: attachments, presets, pipeline keys) with the same GLSL as the ash
+//! backend (`render/`), on wgpu's Vulkan backend, so the two can be compared on identical
+//! work; frame.rs holds its targets, pipelines.rs builds its pipelines from the plan's
+//! keys, execute.rs records the passes. It draws every step of the plan:
 //! the one-pass frame, shadow maps (map, pcf and pcss), the forward multi-step path (depth +
 //! ambient, forward lighting, encode: 4-sample frames), the deferred one (G-buffer,
 //! full-screen lighting, the fused encode), D3's shadow volumes (the counts' clear,
 //! depth-fail and depth-pass each in one two-sided pipeline, the stencilled lighting steps,
 //! `--debug stencil`'s counts), D1's planar shadows and darkening, L1's mirrors (the
 //! reflected views' steps where the mirror bit is set, the composite), T1-T4's transparency
-//! (sorted objects or triangles, peeled layers) and kd textures (passes/ holds the steps
-//! beyond the forward ones). Its pipelines are specialised as the ash backend's, the
-//! constants set in the SPIR-V before naga reads it (specialize.rs).
+//! (sorted objects or triangles, peeled layers) and kd textures. Its pipelines are
+//! specialised as the ash backend's, the constants set in the SPIR-V before naga reads it
+//! (specialize.rs).
 //!
 //! Clip space: the plan's views are y up with depth in [0, 1], which is wgpu's own
 //! convention, so views are uploaded as they are (the ash backend negates y for Vulkan).
@@ -25,18 +27,15 @@ mod frame;
 mod frame_data;
 mod frame_sets;
 mod layouts;
-mod passes;
 mod pipelines;
 mod scene_buffers;
 pub mod shaders;
 pub mod specialize;
-mod stencil;
 mod timestamps;
 pub mod validation;
 
 use crate::backend::{Backend, FrontEnd, RenderOptions, RenderOutput, Stats};
 use crate::config::STENCIL_VOLUME_COUNT_MASK;
-use crate::lighting::encode::encode_pixel;
 use crate::plan::Step;
 use crate::scene::Scene;
 use crate::{Error, Result};
@@ -221,7 +220,9 @@ impl Backend for WgpuRenderer {
 
         let t = Instant::now();
         let output = packet.output();
-        let bg = encode_pixel(output.background, output.tonemap, output.encoding);
+        let works = plan.works(packet);
+        self.pipelines
+            .prepare(device, &self.layouts, &works, packet, &planned.size);
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("frame"),
         });
@@ -231,21 +232,21 @@ impl Backend for WgpuRenderer {
             frame,
             instanced: self.draw_data == DrawData::Instanced,
             volume_vertices: cached.volumes.as_ref(),
+            size: planned.size,
         };
         if let Some(t) = self.timestamps.as_mut() {
             t.clear();
         }
         let mut timestamps = self.timestamps.as_mut();
         execute::record(
-            device,
             &mut encoder,
-            &mut self.pipelines,
+            &self.pipelines,
             &bound,
             plan,
+            &works,
             packet,
-            [bg[0] as u32, bg[1] as u32, bg[2] as u32, 255],
             timestamps.as_deref_mut(),
-        );
+        )?;
         if let Some(t) = &timestamps {
             t.resolve(&mut encoder);
         }

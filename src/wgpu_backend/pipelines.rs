@@ -1,19 +1,20 @@
-//! The render pipelines, built the first time a step asks for one and kept. Cull mode and
-//! front face are pipeline state in wgpu (dynamic state in the ash backend), so a key holds
-//! them: a mirrored object (det < 0) or a clockwise view takes a pipeline of its own. Each
-//! is specialised as the ash backend's (src/render/pipelines.rs): the shaders that evaluate
-//! lights to their draws' `Variant`, the others to what the frame outputs.
+//! The render pipelines, by the plan's key (`plan::PipelineKey`) and the faces: cull mode
+//! and front face are pipeline state in wgpu (dynamic state in the ash backend), so a
+//! mirrored object (det < 0) or a clockwise view takes a pipeline of its own. Every one a
+//! frame draws with is built before it is recorded ([`Pipelines::prepare`], from the same
+//! keys the recording looks up); the fixed-function state is its preset's
+//! (`plan/preset.rs`), translated here, the shaders its program's, specialised as the ash
+//! backend's (the constants set in the SPIR-V before naga reads it, specialize.rs).
 
+use super::execute::draw_key;
 use super::layouts::Layouts;
 use super::shaders::{self, Module};
 use super::specialize;
-use super::stencil;
-use crate::config::{
-    PLANAR_LIFT_DEPTH_BIAS_CONSTANT, PLANAR_LIFT_DEPTH_BIAS_SLOPE, SHADOW_MAP_DEPTH_BIAS_CONSTANT,
-    SHADOW_MAP_DEPTH_BIAS_SLOPE,
+use crate::plan::{
+    Blend, Compare, FixedFunction, FramePacket, Geometry, PassKeys, PipelineKey, Program,
+    StencilFace, StencilOp, TargetSize, Work,
 };
-use crate::plan::{OutputVariant, Variant};
-use crate::scene::Transparency;
+use crate::{Error, Result};
 use std::collections::HashMap;
 
 /// The ash backend's formats (src/vk/image.rs `formats`) in wgpu's names.
@@ -27,94 +28,30 @@ pub mod formats {
     /// The multi-step frames' depth (ash: D32_SFLOAT_S8_UINT).
     pub const DEPTH_STENCIL: wgpu::TextureFormat = wgpu::TextureFormat::Depth32FloatStencil8;
     pub const SHADOW_DEPTH: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+    /// The wgpu format of a plan's format.
+    pub fn of(f: crate::plan::Format) -> wgpu::TextureFormat {
+        use crate::plan::Format as F;
+        match f {
+            F::Hdr => HDR,
+            F::GBuffer => GBUFFER,
+            F::Encoded => ENCODED,
+            F::Peel => PEEL,
+            F::SceneDepth => SCENE_DEPTH,
+            F::DepthStencil => DEPTH_STENCIL,
+            F::ShadowDepth => SHADOW_DEPTH,
+        }
+    }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Pass {
-    /// D2: casters' depth into a shadow-map layer.
-    ShadowDepth,
-    /// forward_encoded.frag: the whole frame in one pass, encoded.
-    ForwardEncoded,
-    /// depth_ambient.frag: depth LESS and written, emissive + ambient into the HDR target.
-    DepthAmbient,
-    /// forward_lighting.frag: the scene again with depth EQUAL, added into the HDR target;
-    /// `stencilled`: where the count bits are 0 (D3 pass 3).
-    ForwardLighting { stencilled: bool },
-    /// encode.frag: the HDR target tone-mapped and encoded, full screen.
-    Encode,
-    /// gbuffer.frag: a deferred frame's depth step, ambient into the HDR target and each
-    /// pixel's surface into the G-buffer.
-    GBuffer,
-    /// deferred_lighting.frag: full screen, depth GREATER (covered pixels), added into the
-    /// HDR target; `stencilled`: where the count bits are 0.
-    DeferredLighting { stencilled: bool },
-    /// deferred_encode.frag: full screen, the step's lights from the G-buffer added to the
-    /// HDR target's value, encoded.
-    DeferredEncode,
-    /// A full-screen triangle zeroing the stencil's count bits (stencil.rs).
-    StencilClear,
-    /// D3: volume.vert's volumes counted into the stencil, depth-fail or depth-pass.
-    Volume { depth_pass: bool },
-    /// D1: a receiver's visible pixels (depth EQUAL) get the planar bit (`mark`) or lose it.
-    PlanarMark { mark: bool },
-    /// D1: planar.vert's flattened casters counted where the planar bit is set (`clip`),
-    /// depth-tested LESS unless clipped and lifted, with the lift's bias unclipped.
-    PlanarShadow { clip: bool, lift: bool },
-    /// darken.frag: D1 darken, the HDR target multiplied where the count is not 0.
-    Darken,
-    /// L1: the mirror's visible pixels (depth EQUAL from the camera) get the mirror bit.
-    MirrorMark,
-    /// L1: a full-screen triangle putting the marked pixels' depth back at the far plane
-    /// (drawn `in_mirror`).
-    MirrorResetDepth,
-    /// L1 with transparency: the mirror's own depth written back where it is marked
-    /// (drawn `in_mirror`).
-    MirrorRestoreDepth,
-    /// composite_mirror.frag: ks times the reflection added where the bit is set, which
-    /// it clears.
-    MirrorComposite,
-    /// transparent.frag: T2 or T3 blended over the HDR target with the draw's constant,
-    /// depth LESS against the opaque scene (`peeled`: EQUAL to the layer's), no writes.
-    Transparent {
-        equation: Transparency,
-        peeled: bool,
-    },
-    /// peel_depth.frag: T4 `exact` step 1, the layer's farthest depth (MAX blend).
-    PeelDepth,
-    /// peel_store.frag: T4 step 2, the peel layer's depth written as the scene's.
-    PeelStore,
-}
-
+/// A pipeline: the plan's key and the faces of the draws it serves.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Key {
-    pub pass: Pass,
-    /// The build that reads gl_PrimitiveID (flat and Gouraud surfaces).
-    pub triangles: bool,
-    /// Back faces culled (one-sided surfaces of the scene's steps).
+    pub plan: PipelineKey,
+    /// Back faces culled.
     pub cull: bool,
     /// Clockwise triangles face the view.
     pub clockwise: bool,
-    /// Drawn only where the mirror bit is set (a reflected view's steps; stencil.rs).
-    pub in_mirror: bool,
-    /// The frame's samples (1 or 4): which pipeline layout (set 2), the scene steps'
-    /// sample count; the encode step reads that many (shadow maps have 1 whatever it is).
-    pub samples: u32,
-    /// The constants of a pass that evaluates lights (None: those of the frame's output).
-    pub variant: Option<Variant>,
-}
-
-impl Key {
-    pub fn fixed(pass: Pass, samples: u32) -> Key {
-        Key {
-            pass,
-            triangles: false,
-            cull: false,
-            clockwise: false,
-            in_mirror: false,
-            samples,
-            variant: None,
-        }
-    }
 }
 
 pub struct Pipelines {
@@ -122,41 +59,8 @@ pub struct Pipelines {
     scene: &'static shaders::SceneModules,
     /// By name and constants (none for a module without specialisation constants).
     modules: HashMap<(&'static str, Vec<u32>), wgpu::ShaderModule>,
-    built: HashMap<(Key, OutputVariant), wgpu::RenderPipeline>,
+    built: HashMap<Key, wgpu::RenderPipeline>,
 }
-
-/// Scene meshes: vec3 position, vec3 normal, 24 bytes a vertex (as `VertexInput::PositionNormal`).
-const POSITION_NORMAL: [wgpu::VertexAttribute; 2] =
-    wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
-
-/// A colour target blended `src * src_factor op dst * dst_factor`, its alpha kept (as
-/// every blended target of the ash backend, src/vk/pipeline.rs).
-fn blended(
-    format: wgpu::TextureFormat,
-    src_factor: wgpu::BlendFactor,
-    dst_factor: wgpu::BlendFactor,
-    operation: wgpu::BlendOperation,
-) -> wgpu::ColorTargetState {
-    wgpu::ColorTargetState {
-        format,
-        blend: Some(wgpu::BlendState {
-            color: wgpu::BlendComponent {
-                src_factor,
-                dst_factor,
-                operation,
-            },
-            alpha: wgpu::BlendComponent {
-                src_factor: wgpu::BlendFactor::Zero,
-                dst_factor: wgpu::BlendFactor::One,
-                operation: wgpu::BlendOperation::Add,
-            },
-        }),
-        write_mask: wgpu::ColorWrites::ALL,
-    }
-}
-
-/// D3's volume vertices: vec4, w = 1 on the caster, 0 extruded (`VertexInput::Homogeneous`).
-const HOMOGENEOUS: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![0 => Float32x4];
 
 impl Pipelines {
     /// None built yet; the scene steps' pipelines from `scene`'s modules.
@@ -165,6 +69,69 @@ impl Pipelines {
             scene,
             modules: HashMap::new(),
             built: HashMap::new(),
+        }
+    }
+
+    /// The pipeline of `key`, which [`Pipelines::prepare`] built from the same plan.
+    pub fn get(&self, key: &Key) -> Result<&wgpu::RenderPipeline> {
+        self.built
+            .get(key)
+            .ok_or_else(|| Error::Unsupported(format!("wgpu: no pipeline was built for {key:?}")))
+    }
+
+    /// Builds every pipeline `works` draw with that is not built yet, each draw's key
+    /// made as the recording makes it (once per run of draws that share one).
+    pub fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        works: &[Vec<Work>],
+        packet: &FramePacket,
+        size: &TargetSize,
+    ) {
+        let passes = works.iter().flatten().filter_map(|w| match w {
+            Work::Render(p) => Some(p),
+            Work::Copy { .. } => None,
+        });
+        for pass in passes {
+            let keys = PassKeys::of(pass, packet, size);
+            for call in &pass.draws {
+                let culling = call.fixed.state().culling;
+                let front = packet.views[call.view as usize].front_face;
+                let mut want = |key: Key| {
+                    if !self.built.contains_key(&key) {
+                        let p = self.build(device, layouts, &key);
+                        self.built.insert(key, p);
+                    }
+                };
+                match &call.geometry {
+                    Geometry::FullScreen { .. } => {
+                        want(draw_key(&keys, call, culling, front, None))
+                    }
+                    Geometry::Volumes { volume_light } => {
+                        let base = draw_key(&keys, call, culling, front, None);
+                        for d in &packet.volume_lights[*volume_light].draws {
+                            let clockwise =
+                                d.mirrored != (front == crate::plan::FrontFace::Clockwise);
+                            want(Key { clockwise, ..base });
+                        }
+                    }
+                    Geometry::Objects(list) => {
+                        let mut last = None;
+                        for d in list.iter(packet) {
+                            if last.replace((d.group, d.mirrored)) != Some((d.group, d.mirrored)) {
+                                want(draw_key(&keys, call, culling, front, Some((d, None))));
+                            }
+                        }
+                    }
+                    Geometry::Transparent => {
+                        for t in packet.transparent_of(call.view) {
+                            let d = Some((&t.draw, Some(t.blend.equation)));
+                            want(draw_key(&keys, call, culling, front, d));
+                        }
+                    }
+                }
+            }
         }
     }
 
@@ -195,291 +162,124 @@ impl Pipelines {
             .clone()
     }
 
-    /// The pipeline of `key` in a frame of `output`, built on first use.
-    pub fn get(
-        &mut self,
-        device: &wgpu::Device,
-        layouts: &Layouts,
-        key: Key,
-        output: OutputVariant,
-    ) -> &wgpu::RenderPipeline {
-        // A lit pass's variant holds its output.
-        let output = key.variant.map_or(output, |v| v.output);
-        if !self.built.contains_key(&(key, output)) {
-            let p = self.build(device, layouts, key, output);
-            self.built.insert((key, output), p);
-        }
-        &self.built[&(key, output)]
-    }
-
-    fn build(
-        &mut self,
-        device: &wgpu::Device,
-        layouts: &Layouts,
-        key: Key,
-        output: OutputVariant,
-    ) -> wgpu::RenderPipeline {
+    /// The vertex and fragment modules of `key`'s program. naga takes no geometry stage,
+    /// so flat and Gouraud are evaluated per pixel here (the triangles builds), never per
+    /// vertex.
+    fn modules(&self, key: &PipelineKey) -> (Module, Option<Module>) {
+        let m = self.scene;
+        let multisampled = key.frame_samples > 1;
         let pick = |plain: Module, triangles: Module| match key.triangles {
             true => triangles,
             false => plain,
         };
-        let m = self.scene;
-        let (vertex, fragment) = match key.pass {
-            Pass::ShadowDepth => (m.shadow_depth_vert, None),
-            Pass::ForwardEncoded => (
+        use shaders::*;
+        match key.program {
+            Program::ShadowDepth => (m.shadow_depth_vert, None),
+            Program::DepthAmbient => (m.scene_vert, Some(m.depth_ambient_frag)),
+            Program::GBuffer => (
+                m.scene_vert,
+                Some(pick(m.gbuffer_frag, m.gbuffer_triangles_frag)),
+            ),
+            Program::ForwardEncoded => (
                 m.scene_vert,
                 Some(pick(
                     m.forward_encoded_frag,
                     m.forward_encoded_triangles_frag,
                 )),
             ),
-            Pass::DepthAmbient => (m.scene_vert, Some(m.depth_ambient_frag)),
-            Pass::ForwardLighting { .. } => (
+            Program::ForwardLighting => (
                 m.scene_vert,
                 Some(pick(
                     m.forward_lighting_frag,
                     m.forward_lighting_triangles_frag,
                 )),
             ),
-            Pass::Encode => (
-                shaders::FULLSCREEN_VERT,
-                Some(match key.samples {
-                    4 => shaders::ENCODE_MS_FRAG,
-                    _ => shaders::ENCODE_FRAG,
+            Program::DeferredLighting => (FULLSCREEN_VERT, Some(DEFERRED_LIGHTING_FRAG)),
+            Program::DeferredEncode => (FULLSCREEN_VERT, Some(DEFERRED_ENCODE_FRAG)),
+            Program::Encode => (
+                FULLSCREEN_VERT,
+                Some(if multisampled {
+                    ENCODE_MS_FRAG
+                } else {
+                    ENCODE_FRAG
                 }),
             ),
-            Pass::GBuffer => (
-                m.scene_vert,
-                Some(pick(m.gbuffer_frag, m.gbuffer_triangles_frag)),
+            Program::SurfaceDepthStencil => (m.scene_vert, None),
+            Program::FullScreenDepthStencil => (FULLSCREEN_VERT, None),
+            Program::Volume => (m.volume_vert, None),
+            Program::PlanarShadow => (m.planar_vert, None),
+            Program::Darken => (FULLSCREEN_VERT, Some(DARKEN_FRAG)),
+            Program::CompositeMirror => (
+                FULLSCREEN_VERT,
+                Some(match multisampled {
+                    true => COMPOSITE_MIRROR_MS_FRAG,
+                    false => COMPOSITE_MIRROR_FRAG,
+                }),
             ),
-            Pass::DeferredLighting { .. } => (
-                shaders::FULLSCREEN_VERT,
-                Some(shaders::DEFERRED_LIGHTING_FRAG),
-            ),
-            Pass::DeferredEncode => (
-                shaders::FULLSCREEN_VERT,
-                Some(shaders::DEFERRED_ENCODE_FRAG),
-            ),
-            // Stencil only: no fragment stage, no colour attachment in their passes.
-            Pass::StencilClear => (shaders::FULLSCREEN_VERT, None),
-            Pass::Volume { .. } => (m.volume_vert, None),
-            Pass::PlanarMark { .. } => (m.scene_vert, None),
-            Pass::PlanarShadow { .. } => (m.planar_vert, None),
-            Pass::Darken => (shaders::FULLSCREEN_VERT, Some(shaders::DARKEN_FRAG)),
-            Pass::MirrorMark | Pass::MirrorRestoreDepth => (m.scene_vert, None),
-            Pass::MirrorResetDepth => (shaders::FULLSCREEN_VERT, None),
             // The transparent steps bind each draw's record at its dynamic offset in both
-            // draw-data modes (passes/transparency.rs), so they take the plain builds.
-            Pass::Transparent { .. } => (
-                shaders::DYNAMIC_OFFSETS.scene_vert,
-                Some(pick(
-                    shaders::TRANSPARENT_FRAG,
-                    shaders::TRANSPARENT_TRIANGLES_FRAG,
-                )),
+            // draw-data modes, so they take the plain builds.
+            Program::Transparent => (
+                DYNAMIC_OFFSETS.scene_vert,
+                Some(pick(TRANSPARENT_FRAG, TRANSPARENT_TRIANGLES_FRAG)),
             ),
-            Pass::PeelDepth => (
-                shaders::DYNAMIC_OFFSETS.scene_vert,
-                Some(shaders::PEEL_DEPTH_FRAG),
-            ),
-            Pass::PeelStore => (shaders::FULLSCREEN_VERT, Some(shaders::PEEL_STORE_FRAG)),
-            Pass::MirrorComposite => (
-                shaders::FULLSCREEN_VERT,
-                Some(match key.samples {
-                    4 => shaders::COMPOSITE_MIRROR_MS_FRAG,
-                    _ => shaders::COMPOSITE_MIRROR_FRAG,
-                }),
-            ),
-        };
-        let additive = wgpu::BlendComponent {
-            src_factor: wgpu::BlendFactor::One,
-            dst_factor: wgpu::BlendFactor::One,
-            operation: wgpu::BlendOperation::Add,
-        };
-        let additive_hdr = wgpu::ColorTargetState {
-            format: formats::HDR,
-            blend: Some(wgpu::BlendState {
-                color: additive,
-                alpha: additive,
-            }),
-            write_mask: wgpu::ColorWrites::ALL,
-        };
-        // The full-screen triangle at depth 1 passes GREATER exactly where a surface was
-        // drawn (fullscreen.vert), nothing written.
-        let over_surfaces = Some((
-            formats::DEPTH_STENCIL,
-            false,
-            wgpu::CompareFunction::Greater,
-        ));
-        let (color, depth): (Option<wgpu::ColorTargetState>, _) = match key.pass {
-            Pass::ShadowDepth => (
-                None,
-                Some((formats::SHADOW_DEPTH, true, wgpu::CompareFunction::Less)),
-            ),
-            Pass::ForwardEncoded => (
-                Some(formats::ENCODED.into()),
-                Some((formats::SCENE_DEPTH, true, wgpu::CompareFunction::Less)),
-            ),
-            Pass::DepthAmbient => (
-                Some(formats::HDR.into()),
-                Some((formats::DEPTH_STENCIL, true, wgpu::CompareFunction::Less)),
-            ),
-            Pass::ForwardLighting { .. } => (
-                Some(additive_hdr),
-                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Equal)),
-            ),
-            Pass::GBuffer => (
-                Some(formats::HDR.into()),
-                Some((formats::DEPTH_STENCIL, true, wgpu::CompareFunction::Less)),
-            ),
-            Pass::DeferredLighting { .. } => (Some(additive_hdr), over_surfaces),
-            Pass::DeferredEncode => (Some(formats::ENCODED.into()), over_surfaces),
-            Pass::Encode => (Some(formats::ENCODED.into()), None),
-            Pass::StencilClear => (
-                None,
-                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Always)),
-            ),
-            // D3: LESS against the scene's depth, nothing written but the counts.
-            Pass::Volume { .. } => (
-                None,
-                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Less)),
-            ),
-            Pass::PlanarMark { .. } => (
-                None,
-                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Equal)),
-            ),
-            // Clipped and lifted the mark holds the receiver's pixels: no depth to test.
-            Pass::PlanarShadow { clip, lift } => (
-                None,
-                Some((
-                    formats::DEPTH_STENCIL,
-                    false,
-                    match clip && lift {
-                        true => wgpu::CompareFunction::Always,
-                        false => wgpu::CompareFunction::Less,
-                    },
-                )),
-            ),
-            // src * dst (ash: `Blend::Multiply`), the alpha kept as ash's blends keep it.
-            Pass::Darken => (
-                Some(wgpu::ColorTargetState {
-                    format: formats::HDR,
-                    blend: Some(wgpu::BlendState {
-                        color: wgpu::BlendComponent {
-                            src_factor: wgpu::BlendFactor::Dst,
-                            dst_factor: wgpu::BlendFactor::Zero,
-                            operation: wgpu::BlendOperation::Add,
-                        },
-                        alpha: wgpu::BlendComponent {
-                            src_factor: wgpu::BlendFactor::Zero,
-                            dst_factor: wgpu::BlendFactor::One,
-                            operation: wgpu::BlendOperation::Add,
-                        },
-                    }),
-                    write_mask: wgpu::ColorWrites::ALL,
-                }),
-                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Always)),
-            ),
-            Pass::MirrorMark => (
-                None,
-                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Equal)),
-            ),
-            Pass::MirrorResetDepth | Pass::MirrorRestoreDepth => (
-                None,
-                Some((formats::DEPTH_STENCIL, true, wgpu::CompareFunction::Always)),
-            ),
-            Pass::MirrorComposite => (
-                Some(additive_hdr),
-                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Always)),
-            ),
-            // T2: I' (1 - C) + I'' C; T3: I' + I'' C, C the draw's blend constant.
-            Pass::Transparent { equation, peeled } => (
-                Some(blended(
-                    formats::HDR,
-                    match equation {
-                        Transparency::Interpolated => wgpu::BlendFactor::OneMinusConstant,
-                        Transparency::Filtered => wgpu::BlendFactor::One,
-                    },
-                    wgpu::BlendFactor::Constant,
-                    wgpu::BlendOperation::Add,
-                )),
-                Some((
-                    formats::DEPTH_STENCIL,
-                    false,
-                    match peeled {
-                        true => wgpu::CompareFunction::Equal,
-                        false => wgpu::CompareFunction::Less,
-                    },
-                )),
-            ),
-            Pass::PeelDepth => (
-                Some(blended(
-                    formats::PEEL,
-                    wgpu::BlendFactor::One,
-                    wgpu::BlendFactor::One,
-                    wgpu::BlendOperation::Max,
-                )),
-                Some((formats::DEPTH_STENCIL, false, wgpu::CompareFunction::Less)),
-            ),
-            Pass::PeelStore => (
-                None,
-                Some((formats::DEPTH_STENCIL, true, wgpu::CompareFunction::Always)),
-            ),
-        };
-        // D2: slope-scaled bias. wgpu takes the constant factor as an integer: 1.5 is
-        // rounded to 2 (a bias of 2 instead of 1.5 depth steps; the slope term is exact).
-        let bias = match key.pass {
-            Pass::ShadowDepth => wgpu::DepthBiasState {
-                constant: SHADOW_MAP_DEPTH_BIAS_CONSTANT.round() as i32,
-                slope_scale: SHADOW_MAP_DEPTH_BIAS_SLOPE,
-                clamp: 0.0,
-            },
-            // D1's lift toward the camera, where an unclipped shadow is depth-tested (the
-            // constant is a whole number of steps, exact here).
-            Pass::PlanarShadow {
-                clip: false,
-                lift: true,
-            } => wgpu::DepthBiasState {
-                constant: PLANAR_LIFT_DEPTH_BIAS_CONSTANT as i32,
-                slope_scale: PLANAR_LIFT_DEPTH_BIAS_SLOPE,
-                clamp: 0.0,
-            },
-            _ => wgpu::DepthBiasState::default(),
-        };
-        let constants = match key.variant {
-            Some(v) => v.constants().to_vec(),
-            None => output.constants().to_vec(),
-        };
+            Program::PeelDepth => (DYNAMIC_OFFSETS.scene_vert, Some(PEEL_DEPTH_FRAG)),
+            Program::PeelStore => (FULLSCREEN_VERT, Some(PEEL_STORE_FRAG)),
+        }
+    }
+
+    fn build(
+        &mut self,
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        key: &Key,
+    ) -> wgpu::RenderPipeline {
+        let k = &key.plan;
+        let fixed = k.fixed.state();
+        let (vertex, fragment) = self.modules(k);
+        let constants = k.specialization.constants();
         let vertex_module = self.module(device, vertex, &constants);
         let fragment_module = fragment.map(|f| self.module(device, f, &constants));
-        let buffers = [Some(wgpu::VertexBufferLayout {
-            array_stride: 24,
-            step_mode: wgpu::VertexStepMode::Vertex,
+        // The preset's blend is the first attachment's; the G-buffer's are overwritten.
+        let targets: Vec<Option<wgpu::ColorTargetState>> = k
+            .attachments
+            .colors()
+            .enumerate()
+            .map(|(i, f)| {
+                Some(wgpu::ColorTargetState {
+                    format: formats::of(f),
+                    blend: blend(if i == 0 { fixed.blend } else { Blend::None }),
+                    write_mask: wgpu::ColorWrites::ALL,
+                })
+            })
+            .collect();
+        let format = k.program.vertex_format();
+        let attributes: Vec<wgpu::VertexAttribute> = format
+            .attributes()
+            .iter()
             // Shadow depth reads the position only (the layer warns of an attribute its
             // vertex shader does not consume).
-            attributes: match key.pass {
-                Pass::ShadowDepth => &POSITION_NORMAL[..1],
-                _ => &POSITION_NORMAL,
-            },
-        })];
-        let volume_buffers = [Some(wgpu::VertexBufferLayout {
-            array_stride: 16,
+            .take(match k.program {
+                Program::ShadowDepth => 1,
+                _ => usize::MAX,
+            })
+            .map(|a| wgpu::VertexAttribute {
+                format: match a.components {
+                    3 => wgpu::VertexFormat::Float32x3,
+                    _ => wgpu::VertexFormat::Float32x4,
+                },
+                offset: a.offset as u64,
+                shader_location: a.location,
+            })
+            .collect();
+        let buffers = [Some(wgpu::VertexBufferLayout {
+            array_stride: format.stride() as u64,
             step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &HOMOGENEOUS,
+            attributes: &attributes,
         })];
-        // The G-buffer step writes the two surface images after the HDR target.
-        let targets = match key.pass {
-            Pass::GBuffer => vec![
-                color,
-                Some(formats::GBUFFER.into()),
-                Some(formats::GBUFFER.into()),
-            ],
-            // No attachment at all (peel_store.frag writes depth alone).
-            _ => color.into_iter().map(Some).collect(),
-        };
         let label = format!("{key:?}");
         device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(&label),
-            layout: Some(match key.samples {
+            layout: Some(match k.frame_samples {
                 4 => &layouts.pipeline_ms,
                 _ => &layouts.pipeline,
             }),
@@ -487,16 +287,8 @@ impl Pipelines {
                 module: &vertex_module,
                 entry_point: Some("main"),
                 compilation_options: Default::default(),
-                buffers: match key.pass {
-                    Pass::Encode
-                    | Pass::StencilClear
-                    | Pass::Darken
-                    | Pass::MirrorResetDepth
-                    | Pass::MirrorComposite
-                    | Pass::PeelStore
-                    | Pass::DeferredLighting { .. }
-                    | Pass::DeferredEncode => &[],
-                    Pass::Volume { .. } => &volume_buffers,
+                buffers: match format.stride() {
+                    0 => &[],
                     _ => &buffers,
                 },
             },
@@ -508,26 +300,16 @@ impl Pipelines {
                     false => wgpu::FrontFace::Ccw,
                 },
                 cull_mode: key.cull.then_some(wgpu::Face::Back),
-                // Shadow maps clamp depth instead of clipping (casters nearer than the
-                // light's near plane still write); so do D3's volumes (ash: depth_clamp),
-                // whose far caps at infinity lie on the far plane.
-                unclipped_depth: matches!(key.pass, Pass::ShadowDepth | Pass::Volume { .. }),
+                unclipped_depth: fixed.depth_clamp,
                 polygon_mode: wgpu::PolygonMode::Fill,
                 conservative: false,
             },
-            depth_stencil: depth.map(|(format, write, compare)| wgpu::DepthStencilState {
-                format,
-                depth_write_enabled: Some(write),
-                depth_compare: Some(compare),
-                stencil: stencil::state(key.pass, key.in_mirror),
-                bias,
-            }),
-            // The encode step writes the 1-sample image; the scene's steps draw its samples.
+            depth_stencil: k
+                .attachments
+                .depth
+                .map(|f| depth_stencil(formats::of(f), &fixed)),
             multisample: wgpu::MultisampleState {
-                count: match key.pass {
-                    Pass::Encode | Pass::ShadowDepth => 1,
-                    _ => key.samples,
-                },
+                count: k.attachments.samples,
                 ..Default::default()
             },
             fragment: fragment_module.as_ref().map(|module| wgpu::FragmentState {
@@ -539,5 +321,84 @@ impl Pipelines {
             multiview_mask: None,
             cache: None,
         })
+    }
+}
+
+/// A preset's blend: the colour `src * src_factor op dst * dst_factor`, its alpha kept.
+fn blend(b: Blend) -> Option<wgpu::BlendState> {
+    use wgpu::BlendFactor as F;
+    let (src_factor, dst_factor, operation) = match b {
+        Blend::None => return None,
+        Blend::Additive => (F::One, F::One, wgpu::BlendOperation::Add),
+        Blend::Multiply => (F::Dst, F::Zero, wgpu::BlendOperation::Add),
+        // T2: I' (1 - C) + I'' C; T3: I' + I'' C, C the draw's blend constant.
+        Blend::Interpolated => (F::OneMinusConstant, F::Constant, wgpu::BlendOperation::Add),
+        Blend::Filtered => (F::One, F::Constant, wgpu::BlendOperation::Add),
+        Blend::Max => (F::One, F::One, wgpu::BlendOperation::Max),
+    };
+    Some(wgpu::BlendState {
+        color: wgpu::BlendComponent {
+            src_factor,
+            dst_factor,
+            operation,
+        },
+        alpha: wgpu::BlendComponent {
+            src_factor: F::Zero,
+            dst_factor: F::One,
+            operation: wgpu::BlendOperation::Add,
+        },
+    })
+}
+
+fn compare(c: Compare) -> wgpu::CompareFunction {
+    match c {
+        Compare::Less => wgpu::CompareFunction::Less,
+        Compare::Equal => wgpu::CompareFunction::Equal,
+        Compare::Greater => wgpu::CompareFunction::Greater,
+        Compare::NotEqual => wgpu::CompareFunction::NotEqual,
+        Compare::Always => wgpu::CompareFunction::Always,
+    }
+}
+
+/// A preset's depth and stencil state over an attachment of `format`: no depth test is a
+/// test that always passes, writing nothing; the stencil reference is set on the pass
+/// (execute.rs).
+fn depth_stencil(format: wgpu::TextureFormat, f: &FixedFunction) -> wgpu::DepthStencilState {
+    let face = |s: StencilFace| {
+        let op = |o: StencilOp| match o {
+            StencilOp::Keep => wgpu::StencilOperation::Keep,
+            StencilOp::Zero => wgpu::StencilOperation::Zero,
+            StencilOp::Replace => wgpu::StencilOperation::Replace,
+            StencilOp::IncrementWrap => wgpu::StencilOperation::IncrementWrap,
+            StencilOp::DecrementWrap => wgpu::StencilOperation::DecrementWrap,
+        };
+        wgpu::StencilFaceState {
+            compare: compare(s.compare),
+            fail_op: op(s.fail),
+            depth_fail_op: op(s.depth_fail),
+            pass_op: op(s.pass),
+        }
+    };
+    wgpu::DepthStencilState {
+        format,
+        depth_write_enabled: Some(f.depth_write),
+        depth_compare: Some(f.depth_test.map_or(wgpu::CompareFunction::Always, compare)),
+        stencil: f
+            .stencil
+            .map_or(Default::default(), |s| wgpu::StencilState {
+                front: face(s.front),
+                back: face(s.back),
+                read_mask: s.compare_mask,
+                write_mask: s.write_mask,
+            }),
+        // wgpu takes the constant factor as an integer: D2's 1.5 is rounded to 2 (a bias of
+        // 2 instead of 1.5 depth steps; the slope term is exact), D1's lift is whole.
+        bias: f
+            .depth_bias
+            .map_or(Default::default(), |b| wgpu::DepthBiasState {
+                constant: b.constant.round() as i32,
+                slope_scale: b.slope,
+                clamp: 0.0,
+            }),
     }
 }
