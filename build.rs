@@ -37,6 +37,7 @@ const WGPU_BUILDS: &[(&str, Option<&str>)] = &[
     ("transparent.frag", Some("TRIANGLES")),
     ("peel_depth.frag", None),
     ("peel_store.frag", None),
+    ("resolve.frag", None),
 ];
 
 /// Built once more with `DRAW_BY_INSTANCE` defined, into `FILE[.V].wgpu_instanced.spv`: the

@@ -25,12 +25,13 @@ pub struct RenderOptions {
 }
 
 impl RenderOptions {
-    /// What the planner is asked for.
-    pub fn request(&self) -> Request {
+    /// What the planner is asked for; `linear`: the linear image is read back.
+    pub fn request(&self, linear: bool) -> Request {
         Request {
             debug: self.debug,
             debug_light: self.debug_light,
             infinite_extrusion: self.infinite_extrusion,
+            linear,
         }
     }
 }
@@ -86,11 +87,28 @@ pub struct RenderOutput {
     pub stats: Stats,
 }
 
+/// The linear image before tone mapping (`--out FILE.pfm` or `.exr`): RGB, row-major from
+/// the top-left, each pixel's samples averaged.
+pub struct LinearOutput {
+    pub width: u32,
+    pub height: u32,
+    pub color: Vec<[f32; 3]>,
+    pub stats: Stats,
+}
+
 pub trait Backend {
     fn name(&self) -> &'static str;
     /// Renders `scene` once (upload included) into 8-bit RGB, tone-mapped and encoded as
     /// the scene says, or the debug view `options` asks for.
     fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<RenderOutput>;
+    /// Renders `scene` once into its linear image, before tone mapping.
+    fn render_linear(&mut self, scene: &Scene, options: &RenderOptions) -> Result<LinearOutput> {
+        let _ = (scene, options);
+        Err(Error::Unsupported(format!(
+            "the {} backend writes no linear image",
+            self.name()
+        )))
+    }
 }
 
 /// The CPU ray caster (`reference/`) as a backend.
@@ -128,6 +146,17 @@ impl Backend for ReferenceBackend {
             width: frame.width,
             height: frame.height,
             pixels,
+            stats: reference_stats(started),
+        })
+    }
+
+    fn render_linear(&mut self, scene: &Scene, _: &RenderOptions) -> Result<LinearOutput> {
+        let started = Instant::now();
+        let frame = crate::reference::render(scene);
+        Ok(LinearOutput {
+            width: frame.width,
+            height: frame.height,
+            color: frame.color.iter().map(|c| c.to_array()).collect(),
             stats: reference_stats(started),
         })
     }
@@ -238,8 +267,15 @@ impl FrontEnd {
     }
 
     /// The packet and plan of one frame of `scene` (drawn as [`as_drawn`] says) under
-    /// `options`; `clip` is the backend's clip-space correction (`FramePacket::build`).
-    pub fn plan(&mut self, scene: &Scene, options: &RenderOptions, clip: glam::Mat4) -> Planned {
+    /// `options`, reading back the linear image (`linear`) or the encoded one; `clip` is
+    /// the backend's clip-space correction (`FramePacket::build`).
+    pub fn plan(
+        &mut self,
+        scene: &Scene,
+        options: &RenderOptions,
+        linear: bool,
+        clip: glam::Mat4,
+    ) -> Planned {
         let t = Instant::now();
         let scene = as_drawn(scene, options);
         let needs_volumes = scene
@@ -249,7 +285,7 @@ impl FrontEnd {
         if needs_volumes && self.volumes.is_none() {
             self.volumes = Some(VolumeGeometry::new(&self.data));
         }
-        let request = options.request();
+        let request = options.request(linear);
         let volumes = self.volumes.as_ref().filter(|_| needs_volumes);
         self.packet
             .build(&scene, &self.data, volumes, &request, clip);

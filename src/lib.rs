@@ -8,6 +8,7 @@ pub mod backend;
 pub mod codes;
 pub mod config;
 pub mod error;
+pub mod exr;
 pub mod files;
 pub mod gallery;
 pub mod geometry;

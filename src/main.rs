@@ -13,7 +13,7 @@ use anyhow::{bail, Result};
 use clap::{Parser, Subcommand};
 use senka::backend::{Backend, ReferenceBackend};
 use senka::output::{Output, Transfer};
-use senka::render::{DebugView, RenderOptions, Renderer, Stats};
+use senka::render::{DebugView, RenderOptions, Renderer};
 use senka::scene::{Brdf, Encoding, Overrides, Scene, Shading, ShadowTechnique};
 use senka::vk::{Context, ContextOptions};
 use std::path::{Path, PathBuf};
@@ -362,19 +362,13 @@ fn render(args: &RenderArgs) -> Result<()> {
     if args.debug_light.is_some() && args.debug.is_none() {
         bail!(BadArgs("--debug-light needs --debug".into()));
     }
-    let pfm = match out_format(&args.out, "--out")? {
-        OutFormat::Pfm if args.backend != "reference" => bail!(BadArgs(format!(
-            "--out {}: the linear float image (.pfm) comes from --backend reference only; the {} backend writes .png",
-            args.out.display(),
-            args.backend
-        ))),
-        OutFormat::Pfm if args.debug.is_some() => bail!(BadArgs(format!(
+    let format = out_format(&args.out, "--out")?;
+    if format != OutFormat::Png && args.debug.is_some() {
+        bail!(BadArgs(format!(
             "--out {}: the --debug views are 8-bit images: write a .png",
             args.out.display()
-        ))),
-        OutFormat::Pfm => true,
-        OutFormat::Png => false,
-    };
+        )));
+    }
     let mut image = Output::prepare(&args.out, "--out")?;
     let mut stats = match &args.stats {
         Some(path) => {
@@ -432,25 +426,7 @@ fn render(args: &RenderArgs) -> Result<()> {
         debug_light,
         ..RenderOptions::default()
     };
-    let (width, height, frame_stats, device) = if pfm {
-        let started = std::time::Instant::now();
-        let frame = senka::reference::render(&scene);
-        let color: Vec<[f32; 3]> = frame.color.iter().map(|c| c.to_array()).collect();
-        let stats = Stats {
-            cpu_ms: vec![(
-                "reference render".into(),
-                started.elapsed().as_secs_f64() * 1e3,
-            )],
-            ..Stats::default()
-        };
-        image.write_pfm(frame.width, frame.height, &color)?;
-        (
-            frame.width,
-            frame.height,
-            stats,
-            REFERENCE_DEVICE.to_string(),
-        )
-    } else {
+    let (width, height, frame_stats, device) = {
         let (mut backend, device): (Box<dyn Backend>, String) = match args.backend.as_str() {
             "ash" => {
                 let ctx = args.device.context()?;
@@ -471,14 +447,28 @@ fn render(args: &RenderArgs) -> Result<()> {
             }
             other => unreachable!("the parser accepts {BACKENDS:?}, not {other}"),
         };
-        let out = backend.render(&scene, &options)?;
-        let transfer = if debug.is_none() && scene.render.encoding == Encoding::Srgb {
-            Transfer::Srgb
+        if format == OutFormat::Png {
+            let out = backend.render(&scene, &options)?;
+            let transfer = if debug.is_none() && scene.render.encoding == Encoding::Srgb {
+                Transfer::Srgb
+            } else {
+                Transfer::Linear
+            };
+            image.write_png_marked(out.width, out.height, &out.pixels, transfer)?;
+            (out.width, out.height, out.stats, device)
         } else {
-            Transfer::Linear
-        };
-        image.write_png_marked(out.width, out.height, &out.pixels, transfer)?;
-        (out.width, out.height, out.stats, device)
+            // The linear image before tone mapping, from any backend.
+            let out = backend.render_linear(&scene, &options)?;
+            match format {
+                OutFormat::Exr => {
+                    let bytes = senka::exr::exr_bytes(out.width, out.height, &out.color)
+                        .map_err(|e| senka::Error::io(&args.out, std::io::Error::other(e)))?;
+                    image.write_with(|w| w.write_all(&bytes))?;
+                }
+                _ => image.write_pfm(out.width, out.height, &out.color)?,
+            }
+            (out.width, out.height, out.stats, device)
+        }
     };
     if let Some(stats) = &mut stats {
         let file = StatsFile {
@@ -507,9 +497,11 @@ fn render(args: &RenderArgs) -> Result<()> {
 /// `device` in `--stats` for the CPU ray caster.
 const REFERENCE_DEVICE: &str = "reference (CPU)";
 
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum OutFormat {
     Png,
     Pfm,
+    Exr,
 }
 
 /// What `--out` (or `what`) asks for, by its extension (`.png` or `.pfm`, any case). A path
@@ -525,10 +517,11 @@ pub(crate) fn out_format(path: &Path, what: &str) -> Result<OutFormat> {
         .map(|e| e.to_string_lossy().to_ascii_lowercase());
     match ext.as_deref() {
         Some("pfm") if !special => Ok(OutFormat::Pfm),
+        Some("exr") if !special => Ok(OutFormat::Exr),
         Some("png") => Ok(OutFormat::Png),
         _ if special => Ok(OutFormat::Png),
         _ => bail!(BadArgs(format!(
-            "{what} {}: senka writes .png (or .pfm: the linear float image)",
+            "{what} {}: senka writes .png (or .pfm or .exr: the linear float image)",
             senka::error::shorten(
                 &path.display().to_string(),
                 senka::config::MAX_MESSAGE_CHARS

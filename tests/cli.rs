@@ -438,8 +438,8 @@ fn stats_are_the_documented_object() {
     }
 }
 
-/// `--out` must be a .png or a .pfm (any case); anything else, and a directory, is bad input
-/// that leaves nothing behind.
+/// `--out` must be a .png, a .pfm or an .exr (any case); anything else, and a directory, is
+/// bad input that leaves nothing behind.
 #[test]
 fn out_must_name_a_png_or_a_pfm() {
     let dir = scratch_dir("out_kind");
@@ -450,12 +450,12 @@ fn out_must_name_a_png_or_a_pfm() {
     let o = senka(&["render", s, "--out", jpg.to_str().unwrap()]);
     assert_bad_input(
         &o,
-        "x.jpg: senka writes .png (or .pfm: the linear float image)",
+        "x.jpg: senka writes .png (or .pfm or .exr: the linear float image)",
     );
     assert_eq!(
         stderr(&o),
         format!(
-            "senka: --out {}: senka writes .png (or .pfm: the linear float image)\n",
+            "senka: --out {}: senka writes .png (or .pfm or .exr: the linear float image)\n",
             jpg.display()
         )
     );
@@ -469,13 +469,16 @@ fn out_must_name_a_png_or_a_pfm() {
         &senka(&["render", s, "--out", dir.join("sub").to_str().unwrap()]),
         "--out is a directory",
     );
-    // The linear float image needs the reference backend (the ash one reads back codes).
-    let pfm = dir.join("x.pfm");
-    assert_bad_input(
-        &senka(&["render", s, "--out", pfm.to_str().unwrap()]),
-        "x.pfm: the linear float image (.pfm) comes from --backend reference only",
-    );
     assert_eq!(entries(&dir), ["scene.toml", "sub"], "nothing left behind");
+    // The linear float image comes from the ash backend too (tests/linear_output.rs holds
+    // its values to the reference's).
+    let pfm = dir.join("x.pfm");
+    let o = senka(&["render", s, "--out", pfm.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(std::fs::read(&pfm)
+        .unwrap()
+        .starts_with(b"PF\n32 24\n-1.0\n"));
+    std::fs::remove_file(&pfm).unwrap();
     assert!(entries(&dir.join("sub")).is_empty());
     // Upper case is fine.
     let upper = dir.join("X.PNG");

@@ -17,13 +17,12 @@ use senka::vk::fail_next_submission;
 
 #[test]
 fn a_failed_submission_leaves_every_tracked_layout_and_the_next_frame_is_clean() {
-    // Shadow maps, a volume light and a G-buffer: every kind of target in use.
+    // A pcf spot light's map, a volume light and a G-buffer: every kind of target in use.
     let mut s = shadow_stage(64, false);
-    let mut map = stage_light("point", ShadowTechnique::Map);
-    map.shadow_map_size = 128;
-    s.lights.push(map);
-    s.lights
-        .push(stage_light("directional", ShadowTechnique::Volume));
+    s.lights.extend([
+        stage_light("spot", ShadowTechnique::Pcf),
+        stage_light("directional", ShadowTechnique::Volume),
+    ]);
     let ctx = common::validating_context();
     let mut r = Renderer::new(&ctx).expect("renderer");
     let options = RenderOptions::default();

@@ -57,4 +57,7 @@ pub struct Request {
     pub debug_light: usize,
     /// D3 debug: every shadow volume goes to infinity (`volumes::extract`).
     pub infinite_extrusion: bool,
+    /// The linear image is read back (`Step::ReadLinear`) instead of the encoded one: the
+    /// HDR target holds the whole frame (no fused step), before tone mapping.
+    pub linear: bool,
 }

@@ -41,6 +41,8 @@ pub enum Target {
     Peel,
     /// D2: every shadow-map layer, in one array image.
     Atlas,
+    /// The HDR target's samples averaged (4 samples), for the linear readback.
+    Linear,
 }
 
 /// The format of a target, by what it holds (each backend names its own).
@@ -65,7 +67,7 @@ pub enum Format {
 impl Target {
     pub fn format(self, size: &TargetSize) -> Format {
         match self {
-            Target::Hdr | Target::Reflection => Format::Hdr,
+            Target::Hdr | Target::Reflection | Target::Linear => Format::Hdr,
             Target::GBufferA | Target::GBufferB => Format::GBuffer,
             Target::Encoded => Format::Encoded,
             Target::Peel => Format::Peel,
@@ -165,6 +167,8 @@ pub enum Program {
     PeelDepth,
     /// fullscreen.vert + peel_store.frag.
     PeelStore,
+    /// fullscreen.vert + resolve.frag: the HDR target's 4 samples averaged.
+    Resolve,
 }
 
 /// A mesh's vertex layout as the vertex stage reads it: the one format of the packed
@@ -227,7 +231,8 @@ impl Program {
             | Program::FullScreenDepthStencil
             | Program::Darken
             | Program::CompositeMirror
-            | Program::PeelStore => VertexFormat::None,
+            | Program::PeelStore
+            | Program::Resolve => VertexFormat::None,
             _ => VertexFormat::PositionNormal,
         }
     }
@@ -380,6 +385,8 @@ pub enum Readback {
     Encoded,
     /// The stencil's counts, a byte a pixel (`--debug stencil`).
     Stencil,
+    /// The linear image, RGBA in 32-bit floats.
+    Linear,
 }
 
 #[derive(Clone, Debug, PartialEq)]

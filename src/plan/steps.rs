@@ -165,6 +165,9 @@ pub enum Step {
     Encode { lights: Option<LightSet> },
     /// The debug light's stencil counts copied to the host.
     ReadStencil,
+    /// The HDR target (its samples averaged first at 4 samples) copied to the host: the
+    /// linear image before tone mapping (`--out FILE.pfm`).
+    ReadLinear,
     /// The encoded image copied to the host.
     Readback,
 }
@@ -350,7 +353,8 @@ impl FramePlan {
         let mirrors = !packet.mirrors.is_empty();
         let transparent = packet.has_transparency();
         // T2-T4 need the opaque scene's value in the HDR target to composite over.
-        let one_pass = !(stencil_view || mirrors || transparent);
+        // A linear frame reads the HDR target back: every light must be in it.
+        let one_pass = !(stencil_view || mirrors || transparent || options.linear);
         if samples == 1 && stencilled.is_empty() && darkened.is_empty() && one_pass {
             steps.push(Step::ForwardEncoded {
                 view: CAMERA_VIEW,
@@ -362,7 +366,8 @@ impl FramePlan {
             // must multiply them first (the product is of the whole lit value) or a mirror's
             // reflection overwrites the G-buffer where it shows.
             // Nor may transparency composite before the plain lights are added.
-            let fuse = deferred && darkened.is_empty() && !mirrors && !transparent;
+            let fuse =
+                deferred && darkened.is_empty() && !mirrors && !transparent && !options.linear;
             let lights = ViewLights {
                 plain: plain.filter(|_| !fuse),
                 stencilled: &stencilled,
@@ -401,6 +406,10 @@ impl FramePlan {
                 steps.push(Step::CompositeMirror { mirror });
             }
             steps.extend(transparency(CAMERA_VIEW));
+            if options.linear {
+                steps.push(Step::ReadLinear);
+                return FramePlan::with_shadow_maps(packet, steps);
+            }
             steps.push(Step::Encode {
                 lights: plain.filter(|_| fuse),
             });

@@ -2,7 +2,7 @@
 //! exist and how large, for every backend.
 
 use super::packet::FramePacket;
-use super::steps::FramePlan;
+use super::steps::{FramePlan, Step};
 
 /// What decides a frame's targets: a change of any of these makes them again, and only
 /// them (a larger set, made once, serves a frame that needs less: [`TargetSize::holds`]).
@@ -19,6 +19,8 @@ pub struct TargetSize {
     pub reflection: bool,
     /// T4 `exact` peels transparent layers: a peel layer holds one layer's depth.
     pub peel: bool,
+    /// The linear image is read back at 4 samples: a 1-sample target holds their average.
+    pub linear: bool,
 }
 
 impl TargetSize {
@@ -32,6 +34,7 @@ impl TargetSize {
             gbuffer: plan.needs_gbuffer(),
             reflection: plan.needs_reflection(),
             peel: plan.needs_peel_layer(),
+            linear: output.samples > 1 && plan.steps.contains(&Step::ReadLinear),
         }
     }
 
@@ -45,5 +48,6 @@ impl TargetSize {
             && has(self.gbuffer, needed.gbuffer)
             && has(self.reflection, needed.reflection)
             && has(self.peel, needed.peel)
+            && has(self.linear, needed.linear)
     }
 }

@@ -8,7 +8,7 @@ use super::frames::RecordStrides;
 use super::pipelines::Pipelines;
 use super::resources::{SceneBuffers, Targets, VolumeBuffers};
 use crate::plan::{
-    Culling, Draw, DrawCall, DrawGroup, FramePacket, FramePlan, FrontFace, Geometry, Load, Pass,
+    Culling, Draw, DrawCall, DrawGroup, FramePacket, FramePlan, FrontFace, Geometry, Pass,
     PassKeys, Push, Readback, StepName, Target, TargetSize, Use, VolumePush, Work,
 };
 use crate::vk::{
@@ -48,6 +48,7 @@ impl<'a> FrameResources<'a> {
             Target::Depth => Some(&t.depth),
             Target::Peel => t.peel.as_ref(),
             Target::Atlas => Some(self.atlas),
+            Target::Linear => t.linear.as_ref(),
         }
         .ok_or_else(|| Error::Unsupported(format!("the frame's targets have no {target:?}")))
     }
@@ -89,7 +90,7 @@ pub fn record(
                 Work::Copy { from, to, accesses } => {
                     // A frame nobody reads back (a viewer's) skips the copy.
                     let buffer = match to {
-                        Readback::Encoded => r.readback,
+                        Readback::Encoded | Readback::Linear => r.readback,
                         Readback::Stencil => r.stencil_readback,
                     };
                     let Some(buffer) = buffer else { continue };
@@ -122,17 +123,10 @@ fn attachment<'a>(
     r: &FrameResources<'a>,
     a: &crate::plan::Attachment,
 ) -> Result<vk::Attachment<'a>> {
-    let load = match a.load {
-        Load::Keep => vk::Load::Keep,
-        Load::DontCare => vk::Load::DontCare,
-        Load::Color(c) => vk::Load::Color(c),
-        Load::Uint(c) => vk::Load::Uint(c),
-        Load::DepthStencil { depth, stencil } => vk::Load::DepthStencil { depth, stencil },
-    };
     Ok(vk::Attachment {
         image: r.image(a.target)?,
         layer: a.layer,
-        load,
+        load: a.load,
         store: a.store,
     })
 }

@@ -19,7 +19,7 @@ mod resources;
 mod shaders;
 mod submit;
 
-pub use crate::backend::{DebugView, RenderOptions, RenderOutput, Stats};
+pub use crate::backend::{DebugView, LinearOutput, RenderOptions, RenderOutput, Stats};
 
 use crate::backend::{Backend, FrontEnd};
 use crate::plan::{AtlasDesc, StepKind};
@@ -47,6 +47,25 @@ pub struct Presentation<'a> {
 
 /// Frames the CPU may record ahead of the GPU.
 pub const FRAMES_IN_FLIGHT: usize = 2;
+
+/// What a frame copies to the host.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Read {
+    Nothing,
+    /// The encoded image (or a window's presented one).
+    Encoded,
+    /// The linear image, before tone mapping.
+    Linear,
+}
+
+impl Read {
+    fn encoded(readback: bool) -> Read {
+        match readback {
+            true => Read::Encoded,
+            false => Read::Nothing,
+        }
+    }
+}
 
 /// A submitted frame, to [`Renderer::finish`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -87,7 +106,7 @@ struct InFlight {
     frame: u64,
     width: u32,
     height: u32,
-    readback: bool,
+    read: Read,
     /// The readback holds a B8G8R8A8 swapchain image.
     bgr: bool,
     stencil: bool,
@@ -104,8 +123,9 @@ pub struct Renderer {
     // First, so dropping the renderer waits for every frame before anything else goes.
     slots: Vec<FrameSlot>,
     in_flight: Vec<Option<InFlight>>,
-    /// Outputs of frames whose slot was reused before `finish` asked for them.
-    finished: VecDeque<(u64, RenderOutput)>,
+    /// Outputs of frames whose slot was reused before `finish` asked for them (with the
+    /// linear image of a frame that read it).
+    finished: VecDeque<(u64, RenderOutput, Vec<[f32; 3]>)>,
     pipelines: Pipelines,
     layouts: Layouts,
     ctx: Context,
@@ -192,19 +212,45 @@ impl Renderer {
     /// is reused when the scene has the same meshes and materials (only lights, camera,
     /// transforms or the output size changed).
     pub fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<RenderOutput> {
+        Ok(self.render_reading(scene, options, Read::Encoded)?.0)
+    }
+
+    /// [`Renderer::render`] into the linear image, before tone mapping (`--out FILE.pfm`).
+    pub fn render_linear(
+        &mut self,
+        scene: &Scene,
+        options: &RenderOptions,
+    ) -> Result<LinearOutput> {
+        let (out, color) = self.render_reading(scene, options, Read::Linear)?;
+        Ok(LinearOutput {
+            width: out.width,
+            height: out.height,
+            color,
+            stats: out.stats,
+        })
+    }
+
+    fn render_reading(
+        &mut self,
+        scene: &Scene,
+        options: &RenderOptions,
+        read: Read,
+    ) -> Result<(RenderOutput, Vec<[f32; 3]>)> {
         let t = Instant::now();
         let mut prepared = match self.cached.take() {
             Some(p) if p.matches(scene) => p,
             _ => self.prepare(scene)?,
         };
         let upload_ms = t.elapsed().as_secs_f64() * 1e3;
-        let out = self.draw(scene, &mut prepared, options);
+        let out = self
+            .submit_to(&mut prepared, scene, options, read, None)
+            .and_then(|ticket| self.finish_with_linear(ticket));
         self.cached = Some(prepared);
-        let mut out = out?;
+        let (mut out, linear) = out?;
         out.stats
             .cpu_ms
             .insert(0, ("scene upload".into(), upload_ms));
-        Ok(out)
+        Ok((out, linear))
     }
 
     /// Submits one frame of a prepared scene and waits for its image.
@@ -227,7 +273,7 @@ impl Renderer {
         options: &RenderOptions,
         readback: bool,
     ) -> Result<FrameTicket> {
-        self.submit_to(prepared, scene, options, readback, None)
+        self.submit_to(prepared, scene, options, Read::encoded(readback), None)
     }
 
     /// The frame slot the next submit takes.
@@ -253,12 +299,17 @@ impl Renderer {
         options: &RenderOptions,
         present: Presentation,
     ) -> Result<FrameTicket> {
-        let readback = present.screenshot;
-        self.submit_to(prepared, scene, options, readback, Some(present))
+        let read = Read::encoded(present.screenshot);
+        self.submit_to(prepared, scene, options, read, Some(present))
     }
 
     /// Waits for a submitted frame and returns its image (when it was read back) and stats.
     pub fn finish(&mut self, ticket: FrameTicket) -> Result<RenderOutput> {
+        Ok(self.finish_with_linear(ticket)?.0)
+    }
+
+    /// [`Renderer::finish`], with the linear image of a frame that read it.
+    fn finish_with_linear(&mut self, ticket: FrameTicket) -> Result<(RenderOutput, Vec<[f32; 3]>)> {
         if let Some(i) = (0..FRAMES_IN_FLIGHT).find(|&i| {
             self.in_flight[i]
                 .as_ref()
@@ -266,8 +317,9 @@ impl Renderer {
         }) {
             self.collect(i)?;
         }
-        match self.finished.iter().position(|(f, _)| *f == ticket.0) {
-            Some(k) => Ok(self.finished.remove(k).expect("found").1),
+        let kept = self.finished.iter().position(|(f, _, _)| *f == ticket.0);
+        match kept.and_then(|k| self.finished.remove(k)) {
+            Some((_, out, linear)) => Ok((out, linear)),
             None => Err(Error::Unsupported(format!(
                 "frame {} finished long ago: its output was not kept",
                 ticket.0
@@ -301,13 +353,27 @@ impl Renderer {
                         3]
                 })
                 .collect(),
-            (_, Some(b)) if f.readback => b
+            (_, Some(b)) if f.read == Read::Encoded => b
                 .mapped()
                 .chunks_exact(4)
                 .take((f.width * f.height) as usize)
                 .map(|p| match f.bgr {
                     true => [p[2], p[1], p[0]],
                     false => [p[0], p[1], p[2]],
+                })
+                .collect(),
+            _ => vec![],
+        };
+        // RGBA, 32-bit floats in the device's (little-endian) order.
+        let linear = match &slot.readback {
+            Some(b) if f.read == Read::Linear => b
+                .mapped()
+                .chunks_exact(16)
+                .take((f.width * f.height) as usize)
+                .map(|p| {
+                    let channel =
+                        |k: usize| f32::from_le_bytes([p[k], p[k + 1], p[k + 2], p[k + 3]]);
+                    [channel(0), channel(4), channel(8)]
                 })
                 .collect(),
             _ => vec![],
@@ -334,7 +400,7 @@ impl Renderer {
         if self.finished.len() == KEPT_OUTPUTS {
             self.finished.pop_front();
         }
-        self.finished.push_back((f.frame, output));
+        self.finished.push_back((f.frame, output, linear));
         Ok(())
     }
 }
@@ -356,5 +422,9 @@ impl Backend for Renderer {
 
     fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<RenderOutput> {
         Renderer::render(self, scene, options)
+    }
+
+    fn render_linear(&mut self, scene: &Scene, options: &RenderOptions) -> Result<LinearOutput> {
+        Renderer::render_linear(self, scene, options)
     }
 }

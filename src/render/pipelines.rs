@@ -193,6 +193,7 @@ fn program_shaders(key: &PipelineKey, fixed: &FixedFunction) -> Shaders {
         ),
         Program::PeelDepth => frag(SCENE_VERT, PEEL_DEPTH_FRAG),
         Program::PeelStore => frag(FULLSCREEN_VERT, PEEL_STORE_FRAG),
+        Program::Resolve => frag(FULLSCREEN_VERT, RESOLVE_FRAG),
     }
 }
 

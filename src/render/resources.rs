@@ -124,6 +124,8 @@ pub struct Targets {
     pub reflection: Option<Image>,
     /// T4 `exact`: the depth of the layer being peeled.
     pub peel: Option<Image>,
+    /// The linear readback at 4 samples: the HDR target's samples averaged.
+    pub linear: Option<Image>,
     pub encoded: Image,
     pub set: DescriptorSet,
 }
@@ -183,6 +185,10 @@ impl Targets {
             .peel
             .then(|| Image::new(ctx, ImageDesc::peel_layer(width, height), "peel layer"))
             .transpose()?;
+        let linear = size
+            .linear
+            .then(|| Image::new(ctx, ImageDesc::hdr_color(width, height, 1), "linear target"))
+            .transpose()?;
         let mut set = DescriptorSet::new(ctx, &layouts.pool, &layouts.targets, "target set")?;
         set.write_texture(0, &hdr);
         if let Some(g) = &gbuffer {
@@ -203,6 +209,7 @@ impl Targets {
             gbuffer,
             reflection,
             peel,
+            linear,
             encoded,
             set,
         })

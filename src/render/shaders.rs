@@ -42,3 +42,5 @@ pub const DARKEN_FRAG: &[u8] = spirv!("darken.frag");
 pub const ENCODE_MS_FRAG: &[u8] = spirv!("encode_ms.frag");
 pub const COMPOSITE_MIRROR_FRAG: &[u8] = spirv!("composite_mirror.frag");
 pub const COMPOSITE_MIRROR_MULTISAMPLE_FRAG: &[u8] = spirv!("composite_mirror.frag.MULTISAMPLE");
+// The linear readback at 4 samples: their average.
+pub const RESOLVE_FRAG: &[u8] = spirv!("resolve.frag");

@@ -6,7 +6,8 @@ use super::execute;
 use super::present;
 use super::resources::{self, Targets, VolumeBuffers};
 use super::{
-    FrameTicket, InFlight, PreparedScene, Presentation, Renderer, FRAMES_IN_FLIGHT, VULKAN_CLIP,
+    FrameTicket, InFlight, PreparedScene, Presentation, Read, Renderer, FRAMES_IN_FLIGHT,
+    VULKAN_CLIP,
 };
 use crate::backend::RenderOptions;
 use crate::plan::Step;
@@ -23,7 +24,7 @@ impl Renderer {
         prepared: &mut PreparedScene,
         scene: &Scene,
         options: &RenderOptions,
-        readback: bool,
+        read: Read,
         present: Option<Presentation>,
     ) -> Result<FrameTicket> {
         let started = Instant::now();
@@ -37,7 +38,8 @@ impl Renderer {
         self.collect(index)?;
         let waited_ms = started.elapsed().as_secs_f64() * 1e3;
 
-        let planned = prepared.front.plan(scene, options, VULKAN_CLIP);
+        let linear = read == Read::Linear;
+        let planned = prepared.front.plan(scene, options, linear, VULKAN_CLIP);
         let (plan, size) = (&planned.plan, planned.size);
         let packet = &prepared.front.packet;
         let works = plan.works(packet);
@@ -101,8 +103,11 @@ impl Renderer {
         )?;
         let pixels = output.width as u64 * output.height as u64;
         let stencil = plan.steps.contains(&Step::ReadStencil);
-        if readback {
-            slot.readback_buffer(&self.ctx, 4 * pixels, false)?;
+        match read {
+            Read::Encoded => slot.readback_buffer(&self.ctx, 4 * pixels, false)?,
+            // RGBA, 32-bit floats.
+            Read::Linear => slot.readback_buffer(&self.ctx, 16 * pixels, false)?,
+            Read::Nothing => {}
         }
         if stencil {
             slot.readback_buffer(&self.ctx, pixels, true)?;
@@ -135,7 +140,7 @@ impl Renderer {
             readback: slot
                 .readback
                 .as_ref()
-                .filter(|_| readback && present.is_none()),
+                .filter(|_| read != Read::Nothing && present.is_none()),
             stencil_readback: slot.stencil_readback.as_ref().filter(|_| stencil),
         };
         let timestamps = &mut slot.timestamps;
@@ -186,7 +191,7 @@ impl Renderer {
             frame,
             width: output.width,
             height: output.height,
-            readback,
+            read,
             bgr: present
                 .as_ref()
                 .is_some_and(|p| p.swapchain.format == crate::vk::Format::B8G8R8A8_UNORM),

@@ -64,7 +64,10 @@ impl ImageDesc {
             layers: 1,
             levels: 1,
             samples,
-            usage: vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED,
+            // TRANSFER_SRC: the linear image is copied out (`--out FILE.pfm`).
+            usage: vk::ImageUsageFlags::COLOR_ATTACHMENT
+                | vk::ImageUsageFlags::SAMPLED
+                | vk::ImageUsageFlags::TRANSFER_SRC,
             aspect: vk::ImageAspectFlags::COLOR,
             array: false,
         }

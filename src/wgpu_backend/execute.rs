@@ -40,6 +40,7 @@ impl Bound<'_> {
             Target::Depth => Some(&f.depth),
             Target::Peel => f.peel.as_ref(),
             Target::Atlas => Some(&f.atlas),
+            Target::Linear => f.linear.as_ref(),
         }
         .ok_or_else(|| Error::Unsupported(format!("the frame's targets have no {target:?}")))
     }
@@ -133,6 +134,13 @@ fn copy(encoder: &mut wgpu::CommandEncoder, b: &Bound, from: Target, to: Readbac
                 .ok_or_else(|| Error::Unsupported("no stencil readback buffer".into()))?,
             f.stencil_row,
             wgpu::TextureAspect::StencilOnly,
+        ),
+        Readback::Linear => (
+            f.linear_readback
+                .as_ref()
+                .ok_or_else(|| Error::Unsupported("no linear readback buffer".into()))?,
+            f.linear_row,
+            wgpu::TextureAspect::All,
         ),
     };
     encoder.copy_texture_to_buffer(

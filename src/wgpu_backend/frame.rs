@@ -64,6 +64,8 @@ pub struct Frame {
     pub reflection: Option<wgpu::Texture>,
     /// T4 `exact`: the depth of the layer being peeled.
     pub peel: Option<wgpu::Texture>,
+    /// The linear readback at 4 samples: the HDR target's samples averaged.
+    pub linear: Option<wgpu::Texture>,
     /// T4 `sort = "triangles"`: the frame's sorted index list (`SortedTriangles::indices`).
     pub sorted_indices: wgpu::Buffer,
     /// The shadow atlas (a 1x1 layer the shaders never read when the frame has no map).
@@ -77,6 +79,10 @@ pub struct Frame {
     /// rows of `stencil_row` bytes (256-byte aligned); made by the first frame that asks.
     pub stencil_readback: Option<wgpu::Buffer>,
     pub stencil_row: u32,
+    /// `--out FILE.pfm`: where the linear image is copied, RGBA in 32-bit floats, rows of
+    /// `linear_row` bytes (256-byte aligned); made by the first frame that asks.
+    pub linear_readback: Option<wgpu::Buffer>,
+    pub linear_row: u32,
     size: TargetSize,
     buffers: Buffers,
     /// The steps that draw into the HDR target cannot hold it in a bind group: they bind
@@ -100,6 +106,7 @@ struct Targets {
     gbuffer: Option<[wgpu::Texture; 2]>,
     reflection: Option<wgpu::Texture>,
     peel: Option<wgpu::Texture>,
+    linear: Option<wgpu::Texture>,
     readback: wgpu::Buffer,
     padded_row: u32,
 }
@@ -135,7 +142,8 @@ impl Targets {
             T::RENDER_ATTACHMENT | T::COPY_SRC,
             samples,
         );
-        let hdr_usage = T::RENDER_ATTACHMENT | T::TEXTURE_BINDING;
+        // COPY_SRC: the linear image is copied out (`--out FILE.pfm`).
+        let hdr_usage = T::RENDER_ATTACHMENT | T::TEXTURE_BINDING | T::COPY_SRC;
         let hdr = stencil.then(|| {
             multisampled(
                 device,
@@ -190,6 +198,15 @@ impl Targets {
                 T::RENDER_ATTACHMENT | T::TEXTURE_BINDING,
             )
         });
+        let linear = size.linear.then(|| {
+            texture(
+                device,
+                "linear target",
+                (w, h, 1),
+                formats::HDR,
+                T::RENDER_ATTACHMENT | T::COPY_SRC,
+            )
+        });
         let padded_row = (4 * w).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
         let readback = readback_buffer(device, "readback", padded_row as u64 * h as u64);
         Targets {
@@ -200,6 +217,7 @@ impl Targets {
             gbuffer,
             reflection,
             peel,
+            linear,
             readback,
             padded_row,
         }
@@ -292,6 +310,7 @@ impl Frame {
             gbuffer: t.gbuffer,
             reflection: t.reflection,
             peel: t.peel,
+            linear: t.linear,
             sorted_indices: buffers.sorted_indices.clone(),
             atlas,
             readback: t.readback,
@@ -299,6 +318,8 @@ impl Frame {
             volume_indices: buffers.volume_indices.clone(),
             stencil_readback: None,
             stencil_row: 0,
+            linear_readback: None,
+            linear_row: 0,
             size,
             buffers,
             no_hdr: t.no_hdr,
@@ -331,9 +352,9 @@ impl Frame {
             let t = Targets::new(device, size);
             (self.encoded, self.depth, self.hdr) = (t.encoded, t.depth, t.hdr);
             (self.no_hdr, self.gbuffer, self.reflection) = (t.no_hdr, t.gbuffer, t.reflection);
-            self.peel = t.peel;
+            (self.peel, self.linear) = (t.peel, t.linear);
             (self.readback, self.padded_row) = (t.readback, t.padded_row);
-            self.stencil_readback = None;
+            (self.stencil_readback, self.linear_readback) = (None, None);
             self.size = size;
             made = true;
         }
@@ -374,6 +395,16 @@ impl Frame {
             self.stencil_row = w.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
             let bytes = self.stencil_row as u64 * h as u64;
             self.stencil_readback = Some(readback_buffer(device, "stencil readback", bytes));
+        }
+    }
+
+    /// Makes the linear image's readback buffer when the frame has none.
+    pub fn linear_readback(&mut self, device: &wgpu::Device) {
+        if self.linear_readback.is_none() {
+            let (w, h) = (self.size.width, self.size.height);
+            self.linear_row = (16 * w).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+            let bytes = self.linear_row as u64 * h as u64;
+            self.linear_readback = Some(readback_buffer(device, "linear readback", bytes));
         }
     }
 }

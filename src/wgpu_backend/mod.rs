@@ -34,7 +34,7 @@ pub mod specialize;
 mod timestamps;
 pub mod validation;
 
-use crate::backend::{Backend, FrontEnd, RenderOptions, RenderOutput, Stats};
+use crate::backend::{Backend, FrontEnd, LinearOutput, RenderOptions, RenderOutput, Stats};
 use crate::config::STENCIL_VOLUME_COUNT_MASK;
 use crate::plan::Step;
 use crate::scene::Scene;
@@ -159,6 +159,28 @@ impl Backend for WgpuRenderer {
     }
 
     fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<RenderOutput> {
+        Ok(self.render_frame(scene, options, false)?.0)
+    }
+
+    fn render_linear(&mut self, scene: &Scene, options: &RenderOptions) -> Result<LinearOutput> {
+        let (out, color) = self.render_frame(scene, options, true)?;
+        Ok(LinearOutput {
+            width: out.width,
+            height: out.height,
+            color,
+            stats: out.stats,
+        })
+    }
+}
+
+impl WgpuRenderer {
+    /// One frame of `scene`, its encoded image read back, or (`linear`) its linear one.
+    fn render_frame(
+        &mut self,
+        scene: &Scene,
+        options: &RenderOptions,
+        linear: bool,
+    ) -> Result<(RenderOutput, Vec<[f32; 3]>)> {
         let started = Instant::now();
         let device = &self.gpu.device;
         let queue = &self.gpu.queue;
@@ -180,7 +202,9 @@ impl Backend for WgpuRenderer {
                 }
             }
         };
-        let planned = cached.front.plan(scene, options, VULKAN_SAMPLING_CLIP);
+        let planned = cached
+            .front
+            .plan(scene, options, linear, VULKAN_SAMPLING_CLIP);
         let (plan, plan_ms) = (&planned.plan, planned.plan_ms);
         let cached = self.cached.insert(cached);
         let packet = &cached.front.packet;
@@ -210,6 +234,9 @@ impl Backend for WgpuRenderer {
         };
         if reads_stencil {
             frame.stencil_readback(device);
+        }
+        if linear {
+            frame.linear_readback(device);
         }
         // One mark per step and the start.
         let marks = plan.steps.len() as u32 + 1;
@@ -257,15 +284,24 @@ impl Backend for WgpuRenderer {
         if let Some(t) = &timestamps {
             t.map();
         }
-        let read = match frame.stencil_readback.as_ref().filter(|_| reads_stencil) {
-            Some(counts) => read_stencil(
-                &self.gpu,
-                counts,
-                frame.stencil_row,
-                output.width,
-                output.height,
-            ),
-            None => read_encoded(&self.gpu, frame, output.width, output.height),
+        let size = (output.width, output.height);
+        let read = match (
+            frame.stencil_readback.as_ref().filter(|_| reads_stencil),
+            frame.linear_readback.as_ref().filter(|_| linear),
+        ) {
+            (Some(counts), _) => {
+                read_stencil(&self.gpu, counts, frame.stencil_row, size).map(|p| (p, vec![]))
+            }
+            // RGBA, 32-bit floats in the device's (little-endian) order.
+            (_, Some(b)) => read_rows(&self.gpu, b, frame.linear_row, size, 16, |p| {
+                let channel = |k: usize| f32::from_le_bytes([p[k], p[k + 1], p[k + 2], p[k + 3]]);
+                [channel(0), channel(4), channel(8)]
+            })
+            .map(|color| (vec![], color)),
+            _ => read_rows(&self.gpu, &frame.readback, frame.padded_row, size, 4, |p| {
+                [p[0], p[1], p[2]]
+            })
+            .map(|pixels| (pixels, vec![])),
         };
         let gpu_ms = match (&read, &timestamps) {
             (Ok(_), Some(t)) => t
@@ -278,9 +314,9 @@ impl Backend for WgpuRenderer {
             self.frame = None;
             self.timestamps = None;
         }
-        let (pixels, gpu_ms) = (read?, gpu_ms?);
+        let ((pixels, color), gpu_ms) = (read?, gpu_ms?);
         let wait_ms = t.elapsed().as_secs_f64() * 1e3;
-        Ok(RenderOutput {
+        let out = RenderOutput {
             width: output.width,
             height: output.height,
             pixels,
@@ -310,20 +346,21 @@ impl Backend for WgpuRenderer {
                 steps: planned.steps,
                 counts: planned.counts,
             },
-        })
+        };
+        Ok((out, color))
     }
 }
 
 /// Waits for the frame, then gives `pixel` of each `bytes`-byte texel of `buffer`'s
 /// rows (`row` bytes apart), row-major from the top-left.
-fn read_rows(
+fn read_rows<T>(
     gpu: &device::Gpu,
     buffer: &wgpu::Buffer,
     row: u32,
     (width, height): (u32, u32),
     bytes: usize,
-    pixel: impl Fn(&[u8]) -> [u8; 3],
-) -> Result<Vec<[u8; 3]>> {
+    pixel: impl Fn(&[u8]) -> T,
+) -> Result<Vec<T>> {
     let slice = buffer.slice(..);
     slice.map_async(wgpu::MapMode::Read, |_| {});
     gpu.device
@@ -344,28 +381,15 @@ fn read_rows(
     Ok(pixels)
 }
 
-/// The frame's encoded image.
-fn read_encoded(gpu: &device::Gpu, frame: &Frame, width: u32, height: u32) -> Result<Vec<[u8; 3]>> {
-    read_rows(
-        gpu,
-        &frame.readback,
-        frame.padded_row,
-        (width, height),
-        4,
-        |p| [p[0], p[1], p[2]],
-    )
-}
-
 /// `--debug stencil`: each pixel's count bits as the ash backend shows them (64 a count,
 /// render/mod.rs `collect`).
 fn read_stencil(
     gpu: &device::Gpu,
     counts: &wgpu::Buffer,
     row: u32,
-    width: u32,
-    height: u32,
+    size: (u32, u32),
 ) -> Result<Vec<[u8; 3]>> {
-    read_rows(gpu, counts, row, (width, height), 1, |s| {
+    read_rows(gpu, counts, row, size, 1, |s| {
         [(64 * (s[0] as u32 & STENCIL_VOLUME_COUNT_MASK)).min(255) as u8; 3]
     })
 }

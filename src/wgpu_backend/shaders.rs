@@ -119,10 +119,12 @@ pub const TRANSPARENT_TRIANGLES_FRAG: Module = wgpu_spirv!("transparent.frag.TRI
 /// T4 `exact`: a layer's depth, and the layer's depth as the scene's.
 pub const PEEL_DEPTH_FRAG: Module = wgpu_spirv!("peel_depth.frag");
 pub const PEEL_STORE_FRAG: Module = wgpu_spirv!("peel_store.frag");
+/// The linear readback at 4 samples: their average.
+pub const RESOLVE_FRAG: Module = wgpu_spirv!("resolve.frag");
 
 /// The modules shared by both sets: the full-screen steps', and the transparent steps'
 /// fragment stages, which read the draw's record at its dynamic offset in both.
-pub const FULL_SCREEN: [Module; 12] = [
+pub const FULL_SCREEN: [Module; 13] = [
     FULLSCREEN_VERT,
     ENCODE_FRAG,
     ENCODE_MS_FRAG,
@@ -135,6 +137,7 @@ pub const FULL_SCREEN: [Module; 12] = [
     TRANSPARENT_TRIANGLES_FRAG,
     PEEL_DEPTH_FRAG,
     PEEL_STORE_FRAG,
+    RESOLVE_FRAG,
 ];
 
 /// Every module of both sets, for the CPU test that runs each through naga

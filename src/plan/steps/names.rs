@@ -91,6 +91,10 @@ impl StepName<'_> {
             }
             Step::Encode { lights: None } => f.write_str("encode"),
             Step::ReadStencil => f.write_str("stencil readback copy"),
+            Step::ReadLinear if packet.output().samples > 1 => {
+                f.write_str("resolve + linear readback copy")
+            }
+            Step::ReadLinear => f.write_str("linear readback copy"),
             Step::Readback => f.write_str("readback copy"),
         }
     }
@@ -137,6 +141,7 @@ pub enum StepKind {
     },
     ReadStencil,
     Readback,
+    ReadLinear,
 }
 
 impl StepKind {
@@ -178,6 +183,7 @@ impl StepKind {
             },
             Step::ReadStencil => StepKind::ReadStencil,
             Step::Readback => StepKind::Readback,
+            Step::ReadLinear => StepKind::ReadLinear,
         }
     }
 

@@ -449,6 +449,30 @@ impl Step {
                 to: Readback::Encoded,
                 accesses: vec![],
             }],
+            // The HDR target as it is, or at 4 samples their average first (as the encode
+            // step averages them) into the 1-sample linear target.
+            Step::ReadLinear => {
+                let copy = |from| Work::Copy {
+                    from,
+                    to: Readback::Linear,
+                    accesses: vec![],
+                };
+                match output.samples {
+                    1 => vec![copy(Target::Hdr)],
+                    _ => {
+                        let resolve = full_screen(
+                            Program::Resolve,
+                            (Preset::FullScreen, false),
+                            0,
+                            CAMERA_VIEW,
+                        );
+                        let linear = Attachment::new(Target::Linear, Load::DontCare);
+                        let p =
+                            Pass::new(vec![linear], None, vec![resolve]).reading(&[Target::Hdr]);
+                        vec![Work::Render(p), copy(Target::Linear)]
+                    }
+                }
+            }
         }
     }
 }

@@ -140,20 +140,8 @@ impl ImageUse {
     }
 }
 
-/// How an attachment starts a rendering.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Load {
-    /// As the previous use left it.
-    Keep,
-    /// Every pixel is written: what it held does not matter.
-    DontCare,
-    /// Cleared to a float colour.
-    Color([f32; 4]),
-    /// Cleared to an integer colour (UINT formats).
-    Uint([u32; 4]),
-    /// Depth and stencil cleared.
-    DepthStencil { depth: f32, stencil: u32 },
-}
+/// How an attachment starts a rendering: the plan's (`plan/pass.rs`).
+pub use crate::plan::Load;
 
 /// One attachment of a rendering: an image (or one layer of an array image) in the use
 /// the caller made it ready for with [`Cmd::use_image`].
