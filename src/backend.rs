@@ -292,7 +292,7 @@ impl FrontEnd {
         let plan = FramePlan::new(&self.packet, &request);
         let plan_ms = t.elapsed().as_secs_f64() * 1e3;
         Planned {
-            size: TargetSize::of(&plan, &self.packet),
+            size: plan.target_size(&self.packet),
             steps: plan.kinds(&self.packet),
             counts: frame_counts(&scene, &self.packet),
             plan,

@@ -10,11 +10,14 @@
 pub mod bindings;
 mod draw;
 mod gpu_layout;
+mod lights;
 mod mirror;
 mod packet;
 mod pass;
+mod pipeline_key;
 mod planar;
 mod preset;
+mod request;
 mod scene_data;
 mod steps;
 mod targets;
@@ -30,34 +33,25 @@ pub use draw::{Draw, DrawClass, DrawGroup, FrontFace, SortKey, View, CAMERA_VIEW
 pub use gpu_layout::{
     GpuDraw, GpuFrame, GpuLight, GpuMaterial, GpuObject, GpuShadowLayer, GpuView, Push, VolumePush,
 };
+pub use lights::LightSet;
 pub use mirror::MirrorDraws;
 pub use packet::{needs_stencil, uses_map, AtlasDesc, FramePacket, Output, ShadowLayerJob};
 pub use pass::{
-    derive_accesses, Access, Attachment, Attachments, DrawCall, DrawList, Format, Geometry, Lights,
-    Load, Pass, PassKeys, PipelineKey, Program, Readback, Specialization, Target, Use,
-    VertexAttribute, VertexFormat, Work,
+    derive_accesses, Access, Attachment, DrawCall, DrawList, Geometry, Lights, Load, Pass,
+    PassKeys, Readback, Use, Work,
+};
+pub use pipeline_key::{
+    Attachments, PipelineKey, Program, Specialization, VertexAttribute, VertexFormat,
 };
 pub use planar::{PlanarLightDraws, PlanarReceiver};
 pub use preset::{
     Blend, Compare, Culling, DepthBias, Fixed, FixedFunction, Preset, Stencil, StencilFace,
     StencilOp,
 };
+pub use request::Request;
 pub use scene_data::{Placement, SceneData, VolumeGeometry, FLOATS_PER_VERTEX};
-pub use steps::{FramePlan, LightSet, Step, StepKind, StepName, Surfaces};
-pub use targets::TargetSize;
+pub use steps::{FramePlan, Step, StepKind, StepName, Surfaces};
+pub use targets::{Format, Target, TargetSize};
 pub use transparency::{SortedTriangles, TransparentBlend, TransparentDraw};
 pub use variant::{OutputVariant, Variant};
 pub use volumes::{light_screen_bounds, VolumeDraw, VolumeLightDraws};
-
-/// What a frame is asked to show besides the scene itself (a backend's `RenderOptions`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Request {
-    pub debug: Option<DebugView>,
-    /// Scene index of the light the debug views show.
-    pub debug_light: usize,
-    /// D3 debug: every shadow volume goes to infinity (`volumes::extract`).
-    pub infinite_extrusion: bool,
-    /// The linear image is read back (`Step::ReadLinear`) instead of the encoded one: the
-    /// HDR target holds the whole frame (no fused step), before tone mapping.
-    pub linear: bool,
-}

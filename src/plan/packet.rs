@@ -7,10 +7,10 @@ use super::draw::{Draw, DrawClass, DrawGroup, FrontFace, SortKey, View, CAMERA_V
 use super::gpu_layout::{GpuDraw, GpuFrame, GpuLight, GpuObject, GpuShadowLayer, GpuView};
 use super::mirror::{self, MirrorDraws};
 use super::planar::{self, PlanarLightDraws};
+use super::request::Request;
 use super::scene_data::{SceneData, VolumeGeometry};
 use super::transparency::{self, SortedTriangles, TransparentDraw};
 use super::volumes::{self, VolumeLightDraws};
-use super::Request;
 use crate::codes::{DebugView, Encoding, Tonemap};
 use crate::config::{SHADOW_MAP_SPOT_MAX_CUTOFF_DEG, TRANSPARENCY_PEEL_LAYERS};
 use crate::geometry::cascades;

@@ -1,8 +1,69 @@
-//! The images a frame renders into, as the plan needs them: [`TargetSize`] decides which
-//! exist and how large, for every backend.
+//! The images a frame renders into, as the plan needs them: each by its role
+//! ([`Target`]) with its format and samples, and [`TargetSize`], which decides which exist
+//! and how large, for every backend (`FramePlan::target_size`).
 
-use super::packet::FramePacket;
-use super::steps::{FramePlan, Step};
+/// An image of the frame, by its role.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Target {
+    /// The linear HDR target the camera's view is lit into.
+    Hdr,
+    /// L1: what a mirror's reflected view is lit into, before the mirror adds ks times it.
+    Reflection,
+    /// The finished 8-bit codes.
+    Encoded,
+    /// The G-buffer's two images (shaders-glsl/include/gbuffer.glsl).
+    GBufferA,
+    GBufferB,
+    /// The scene's depth, with the stencil in multi-step frames.
+    Depth,
+    /// T4 `exact`: the depth of the layer being peeled.
+    Peel,
+    /// D2: every shadow-map layer, in one array image.
+    Atlas,
+    /// The HDR target's samples averaged (4 samples), for the linear readback.
+    Linear,
+}
+
+/// The format of a target, by what it holds (each backend names its own).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Format {
+    /// RGBA, 32-bit float: the linear targets.
+    Hdr,
+    /// RGBA, 32-bit unsigned words.
+    GBuffer,
+    /// RGBA, 8-bit unsigned codes.
+    Encoded,
+    /// One 32-bit float.
+    Peel,
+    /// 32-bit depth, no stencil: the one-pass frame's.
+    SceneDepth,
+    /// 32-bit depth and 8-bit stencil.
+    DepthStencil,
+    /// 32-bit depth: shadow maps.
+    ShadowDepth,
+}
+
+impl Target {
+    pub fn format(self, size: &TargetSize) -> Format {
+        match self {
+            Target::Hdr | Target::Reflection | Target::Linear => Format::Hdr,
+            Target::GBufferA | Target::GBufferB => Format::GBuffer,
+            Target::Encoded => Format::Encoded,
+            Target::Peel => Format::Peel,
+            Target::Depth if size.stencil => Format::DepthStencil,
+            Target::Depth => Format::SceneDepth,
+            Target::Atlas => Format::ShadowDepth,
+        }
+    }
+
+    /// The frame's samples for the scene's targets, 1 for the others.
+    pub fn samples(self, size: &TargetSize) -> u32 {
+        match self {
+            Target::Hdr | Target::Reflection | Target::Depth => size.samples,
+            _ => 1,
+        }
+    }
+}
 
 /// What decides a frame's targets: a change of any of these makes them again, and only
 /// them (a larger set, made once, serves a frame that needs less: [`TargetSize::holds`]).
@@ -24,20 +85,6 @@ pub struct TargetSize {
 }
 
 impl TargetSize {
-    pub fn of(plan: &FramePlan, packet: &FramePacket) -> TargetSize {
-        let output = packet.output();
-        TargetSize {
-            width: output.width,
-            height: output.height,
-            samples: output.samples,
-            stencil: plan.needs_stencil(),
-            gbuffer: plan.needs_gbuffer(),
-            reflection: plan.needs_reflection(),
-            peel: plan.needs_peel_layer(),
-            linear: output.samples > 1 && plan.steps.contains(&Step::ReadLinear),
-        }
-    }
-
     /// Whether targets made for `self` serve a frame that needs `needed`: the same size,
     /// samples and depth format, and every optional target it needs (one made once stays,
     /// so that a debug view's frame does not make them all again).

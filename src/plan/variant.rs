@@ -5,8 +5,8 @@
 //! `VkSpecializationInfo`, wgpu in the SPIR-V before naga reads it.
 
 use super::draw::DrawGroup;
+use super::lights::LightSet;
 use super::packet::Output;
-use super::steps::LightSet;
 use crate::codes::{DebugView, Shading};
 use crate::config::{
     MAX_PER_VERTEX_LIGHTS, MAX_UNROLLED_LIGHTS, TEXTURES_ALL, TEXTURES_NONE, TEXTURES_SOME,

@@ -5,13 +5,14 @@ use super::{FramePlan, Step, Surfaces};
 use crate::lighting::encode::encode_pixel;
 use crate::plan::draw::CAMERA_VIEW;
 use crate::plan::gpu_layout::Push;
+use crate::plan::lights::LightSet;
 use crate::plan::packet::FramePacket;
 use crate::plan::pass::{
-    derive_accesses, Attachment, DrawCall, DrawList, Geometry, Lights, Load, Pass, Program,
-    Readback, Target, Work,
+    derive_accesses, Attachment, DrawCall, DrawList, Geometry, Lights, Load, Pass, Readback, Work,
 };
+use crate::plan::pipeline_key::Program;
 use crate::plan::preset::{Fixed, Preset};
-use crate::plan::steps::LightSet;
+use crate::plan::targets::Target;
 use crate::scene::Transparency;
 
 /// The scene's depth (and stencil) cleared: depth 1, count 0.

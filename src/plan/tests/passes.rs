@@ -5,7 +5,7 @@
 use super::mirror::add_mirror;
 use super::{light, plan, scene};
 use crate::plan::{
-    Access, Geometry, Load, Pass, Preset, Program, Request, Step, Target, TargetSize, Use, Work,
+    Access, Geometry, Load, Pass, Preset, Program, Request, Step, Target, Use, Work,
 };
 use crate::scene::{ShadowTechnique, VolumeMethod};
 
@@ -118,7 +118,7 @@ fn a_mirrors_composite_samples_the_reflection_target_into_the_hdr_target() {
     assert_eq!(depth_step.colors[0].target, Target::Reflection);
     assert_eq!(depth_step.depth.unwrap().load, Load::Keep);
     assert!(depth_step.draws[0].fixed.in_mirror);
-    let size = TargetSize::of(&plan, &packet);
+    let size = plan.target_size(&packet);
     assert!(size.reflection && size.stencil);
 }
 
