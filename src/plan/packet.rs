@@ -274,6 +274,11 @@ impl FramePacket {
         self.output.expect("a built packet")
     }
 
+    /// The `FrameBlock` of a built packet.
+    pub fn gpu_frame(&self) -> GpuFrame {
+        self.frame.expect("a built packet")
+    }
+
     /// D2: one layer per spot or directional map, six per point light (or wide spot), in one
     /// atlas as large as the largest map; each layer is also a view the casters are drawn from.
     fn pack_shadow_layers(&mut self, scene: &Scene, clip: Mat4) {

@@ -152,7 +152,7 @@ impl FrameSlot {
         atlas: &Image,
         objects: bool,
     ) -> Result<()> {
-        let frame = [packet.frame.expect("a built packet")];
+        let frame = [packet.gpu_frame()];
         self.frame_block.write(0, &frame);
         let views: Vec<_> = packet.gpu_views(clip).collect();
         self.views.write(ctx, &views, "view records")?;

@@ -59,7 +59,7 @@ pub fn stride_of(size: usize, align: u32) -> u32 {
 
 impl Data {
     pub fn new(packet: &FramePacket, draw_stride: u32, view_stride: u32) -> Data {
-        let block = packet.frame.expect("a built packet");
+        let block = packet.gpu_frame();
         let mut lights = vec![GpuLight::zeroed(); MAX_LIGHTS as usize];
         lights[..packet.lights.len()].copy_from_slice(&packet.lights);
         // Views in wgpu's clip space, y up as the plan's own (no correction): see mod.rs.
