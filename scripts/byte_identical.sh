@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Every shipped scene (assets/scenes/**/*.toml) rendered by this tree's build and by the
-# build of an earlier commit, on the ash and the wgpu backend, and each pair of PNGs
-# compared byte for byte (`cmp`); also a few debug views and overrides whose plans the
+# Every shipped scene (assets/scenes/**/*.toml; those BASE has too) rendered by this tree's
+# build and by the build of an earlier commit, on the ash and the wgpu backend, and each
+# pair of PNGs compared byte for byte (`cmp`); also a few debug views and overrides whose plans the
 # shipped scenes do not reach (the stencil, shadow-mask, cascades and normals views, 4
 # samples, forced shadow volumes). A refactoring of the backends must change no byte.
 #
@@ -49,7 +49,11 @@ done
 cases=()
 while IFS= read -r scene; do
     name=${scene#assets/scenes/}
-    cases+=("${name%.toml}|$scene|")
+    if git cat-file -e "$base:$scene" 2>/dev/null; then
+        cases+=("${name%.toml}|$scene|")
+    else
+        echo "new     ${name%.toml}: not in $base, not compared"
+    fi
 done < <(find assets/scenes -name '*.toml' | sort)
 cases+=(
     "shadow_volumes --debug stencil|assets/scenes/shadow_volumes.toml|--debug stencil"
