@@ -390,21 +390,31 @@ impl Frame {
 impl Frame {
     /// Makes the stencil's readback buffer when the frame has none (`--debug stencil`).
     pub fn stencil_readback(&mut self, device: &wgpu::Device) {
-        if self.stencil_readback.is_none() {
-            let (w, h) = (self.size.width, self.size.height);
-            self.stencil_row = w.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
-            let bytes = self.stencil_row as u64 * h as u64;
-            self.stencil_readback = Some(readback_buffer(device, "stencil readback", bytes));
-        }
+        let size = (self.size.width, self.size.height);
+        let (slot, row) = (&mut self.stencil_readback, &mut self.stencil_row);
+        rows_readback(device, "stencil readback", size, 1, slot, row);
     }
 
-    /// Makes the linear image's readback buffer when the frame has none.
+    /// Makes the linear image's readback buffer when the frame has none (RGBA in floats).
     pub fn linear_readback(&mut self, device: &wgpu::Device) {
-        if self.linear_readback.is_none() {
-            let (w, h) = (self.size.width, self.size.height);
-            self.linear_row = (16 * w).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
-            let bytes = self.linear_row as u64 * h as u64;
-            self.linear_readback = Some(readback_buffer(device, "linear readback", bytes));
-        }
+        let size = (self.size.width, self.size.height);
+        let (slot, row) = (&mut self.linear_readback, &mut self.linear_row);
+        rows_readback(device, "linear readback", size, 16, slot, row);
+    }
+}
+
+/// Fills `slot`, when empty, with a buffer a copy of `width` x `height` texels of `texel`
+/// bytes lands in, rows padded to wgpu's copy alignment (`row` their stride).
+fn rows_readback(
+    device: &wgpu::Device,
+    label: &str,
+    (width, height): (u32, u32),
+    texel: u32,
+    slot: &mut Option<wgpu::Buffer>,
+    row: &mut u32,
+) {
+    if slot.is_none() {
+        *row = (texel * width).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+        *slot = Some(readback_buffer(device, label, *row as u64 * height as u64));
     }
 }
