@@ -7,6 +7,8 @@
 # As root, on a Debian-like host with `debootstrap` (apt-get install debootstrap):
 #  1. debootstrap --variant=minbase --include=gcc bookworm into ROOT (default: a new
 #     directory under /var/tmp), from deb.debian.org;
+#     this machine's local CAs (/usr/local/share/ca-certificates) are copied in, for a
+#     network that inspects TLS;
 #  2. a clean clone of this checkout's HEAD (committed work only) at ROOT/work/senka, and
 #     ../shared beside it, bound read-only;
 #  3. the toolchain bound read-only: ~/.rustup and ~/.cargo at the same paths (no toolchain
@@ -79,6 +81,14 @@ debootstrap --variant=minbase --include=gcc bookworm "$root" http://deb.debian.o
     >"$root.debootstrap.log" 2>&1 || { tail -20 "$root.debootstrap.log"; echo "fresh_debian: FAIL (debootstrap)"; exit 1; }
 echo "==> debootstrap: $((SECONDS - t0))s"
 cp -L /etc/resolv.conf "$root/etc/resolv.conf"
+# The host's own certificate authorities (a network that inspects TLS, as this one does,
+# needs its CA on every machine behind it): the ca-certificates package .ci/run installs
+# adds them to the root's bundle, which cargo reads to reach crates.io.
+if compgen -G "/usr/local/share/ca-certificates/*.crt" >/dev/null; then
+    echo "==> this machine's local CAs, for its network: $(cd /usr/local/share/ca-certificates && echo *.crt)"
+    mkdir -p "$root/usr/local/share/ca-certificates"
+    cp /usr/local/share/ca-certificates/*.crt "$root/usr/local/share/ca-certificates/"
+fi
 
 echo "==> clean clone of $(git -C "$repo" rev-parse --short HEAD) ($(git -C "$repo" log -1 --format=%s | cut -c1-60))"
 git clone --quiet --no-local "$repo" "$root/work/senka"
