@@ -1,7 +1,9 @@
 #version 450
 // D3: shadow-volume vertices. w = 1 vertices lie on the caster and go through the scene's
 // own position function (so caps tie exactly with the surfaces they start on) and are then
-// biased away from the camera so that tie counts as depth fail. w = 0 vertices are the same
+// biased away from the camera so that tie counts as depth fail, by VOLUME_CAP_DEPTH_BIAS
+// times the largest clip coordinate: clipping rounds a new corner's depth in proportion to
+// the coordinates it comes from, and the bias interpolates the same way (config.rs). w = 0 vertices are the same
 // points extruded away from the light: to the frame's far plane dot(n, x) = h where the
 // light has one (src/geometry/volume/extrusion.rs: point x = L + t (p - L), t = (h - n.L) /
 // n.(p - L); directional x = p + t d, t = (h - n.p) / n.d), else to infinity, the
@@ -32,6 +34,7 @@ void main() {
         }
     } else {
         gl_Position = world_to_clip(world);
-        gl_Position.z += VOLUME_CAP_DEPTH_BIAS * gl_Position.w;
+        vec4 m = abs(gl_Position);
+        gl_Position.z += VOLUME_CAP_DEPTH_BIAS * max(max(m.x, m.y), max(m.z, m.w));
     }
 }

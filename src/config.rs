@@ -18,11 +18,18 @@ pub const MAX_LIGHTS: u32 = 128;
 /// float depth near 1), and far caps of shadow volumes are never clipped.
 pub const INFINITE_PROJECTION_EPSILON: f32 = 1.0 / (1u32 << 20) as f32;
 
-/// Bias, in normalised depth units, added to the w = 1 vertices of shadow volumes
-/// (near caps and the near edges of walls). Near caps coincide with caster surfaces;
-/// pushing them slightly away from the camera makes every tie count as depth fail
-/// (D3), which is what keeps lit surfaces lit. 8 ULPs of depth near 1: larger than the
-/// rounding difference of a re-wound triangle, far smaller than any real gap.
+/// Bias added to the clip-space z of the w = 1 vertices of shadow volumes (near caps and
+/// the near edges of walls), times the vertex's largest clip coordinate (`volume.vert`).
+/// Near caps coincide with caster surfaces; pushing them slightly away from the camera
+/// makes every tie count as depth fail (D3), which is what keeps lit surfaces lit. For a
+/// vertex in view (|x|, |y|, |z| <= w) that is 8 ULPs of depth near 1: larger than the
+/// rounding difference of a re-wound triangle, far smaller than any real gap. Scaled by the
+/// clip coordinates rather than by w alone because the rasterizer's clipping rounds each
+/// new corner by about 2^-24 of the clip coordinates it is interpolated from: a triangle
+/// whose corners lie far outside the view (a 200 x 200 ground plane seen from 3 units up)
+/// gets depths off by hundreds of ULPs, which a bias in depth alone did not cover (issue
+/// 29: the plane was black under its own volume). The bias interpolates like the corners,
+/// so every clipped corner gets at least 8 times its rounding.
 pub const VOLUME_CAP_DEPTH_BIAS: f32 = 8.0 / (1u32 << 24) as f32;
 
 /// D3 bounded extrusion (`geometry/volume/extrusion.rs`): the far plane lies this far
@@ -164,6 +171,12 @@ pub const REFERENCE_RAY_EPSILON: f32 = 1e-4;
 /// The largest tessellation a primitive may ask for: a 4096 x 4096 sphere is 33M
 /// triangles, already beyond what a test render wants and still far inside the mesh limit.
 pub const MAX_PRIMITIVE_SEGMENTS: u32 = 4096;
+/// The largest side of a `primitive = "plane"` (`size`): a ground plane of 10 km in metres.
+/// Its two triangles are clipped by the rasterizer, which rounds depth by about 2^-24 of
+/// their corners' coordinates: up to this size shadow volumes and the reference agree at
+/// every light height (tests/reliability/volume_light.rs); beyond about 2e5 one column of
+/// the image goes wrong from a camera 0.2 above it, and at 2e6 the shading too.
+pub const MAX_PLANE_SIZE: f32 = 1e4;
 /// The largest render width and height: Vulkan guarantees maxImageDimension2D >= 4096 and
 /// every current desktop driver (lavapipe included) gives 16384.
 pub const MAX_RENDER_SIZE: u32 = 16384;

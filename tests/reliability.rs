@@ -8,6 +8,10 @@
 
 mod common;
 
+// Issue 29's items, one module each under tests/reliability/.
+#[path = "reliability/volume_light.rs"]
+mod volume_light;
+
 use glam::Vec3;
 use senka::scene::ShadowTechnique;
 use std::path::{Path, PathBuf};

@@ -4,7 +4,7 @@
 use super::field::{tab_f32, tab_u32};
 use super::table::Tab;
 use super::Loader;
-use crate::config::MAX_PRIMITIVE_SEGMENTS;
+use crate::config::{MAX_PLANE_SIZE, MAX_PRIMITIVE_SEGMENTS};
 use crate::geometry::{primitives, Mesh};
 use crate::scene::names::PrimitiveName;
 use crate::Result;
@@ -37,8 +37,12 @@ impl Shape {
         let size = match t.get("size") {
             Some(f) => {
                 let s = Vec2::from_array(f.floats::<2>()?);
-                if s.min_element() <= 0.0 {
-                    return Err(f.err(format!("must be two sizes > 0 (got [{}, {}])", s.x, s.y)));
+                if s.min_element() <= 0.0 || s.max_element() > MAX_PLANE_SIZE {
+                    return Err(f.err(format!(
+                        "must be two sizes in (0, {MAX_PLANE_SIZE}] (got [{}, {}]; larger planes \
+                         lose the depth precision shadows need)",
+                        s.x, s.y
+                    )));
                 }
                 s
             }
