@@ -177,6 +177,19 @@ pub const MAX_PRIMITIVE_SEGMENTS: u32 = 4096;
 /// every light height (tests/reliability/volume_light.rs); beyond about 2e5 one column of
 /// the image goes wrong from a camera 0.2 above it, and at 2e6 the shading too.
 pub const MAX_PLANE_SIZE: f32 = 1e4;
+/// The narrowest `camera.fov_y_deg`. The shadow tests take the polygon's plane from the
+/// world positions of neighbouring pixels (the facing-away rule, D2/D3); at 1 degree a
+/// pixel of the largest image (16384 rows) still spans 16 float steps of a position as far
+/// from the origin as from the camera. Narrower, the plane loses its direction: at 1e-4
+/// degrees lit surfaces of a 64-pixel image came out shadowed, at 1e-8 a quarter of it
+/// black, and the reference's rays through neighbouring pixels became the same ray.
+pub const MIN_FOV_Y_DEG: f32 = 1.0;
+/// The farthest a point or spot light may be from the origin. Lighting squares the
+/// distance to the light (L7's d^2, the vectors of every BRDF), which overflows 32-bit
+/// floats beyond about 1.8e19: a light at [1e19, 4e19, 2e19] lit nothing in either
+/// backend. 1e15 leaves d^2 six orders of magnitude of headroom; a light that far acts as
+/// a directional one, which is the key to use for the sun.
+pub const MAX_LIGHT_DISTANCE: f32 = 1e15;
 /// The largest render width and height: Vulkan guarantees maxImageDimension2D >= 4096 and
 /// every current desktop driver (lavapipe included) gives 16384.
 pub const MAX_RENDER_SIZE: u32 = 16384;

@@ -9,6 +9,8 @@
 mod common;
 
 // Issue 29's items, one module each under tests/reliability/.
+#[path = "reliability/far_keys.rs"]
+mod far_keys;
 #[path = "reliability/volume_light.rs"]
 mod volume_light;
 
@@ -606,14 +608,13 @@ fn an_overflowing_camera_is_bad_input_with_the_reason() {
     let far = err(&scene("[2e19, 0.0, 0.0]", "[0.0, 0.0, 0.0]"));
     assert!(far.contains("is 2.000e19 from camera.position"), "{far}");
     assert!(!far.contains("straight"), "{far}");
-    // Apart by less than f32 can hold, but with a field of view so narrow that the
-    // projection overflows this far from the origin.
-    let narrow = err(
-        "[camera]\nposition = [1e15, 1e15, 1.0]\ntarget = [1e15, 1e15, 0.0]\nfov_y_deg = 1e-20\n",
-    );
+    // Apart by less than f32 can hold, but so far from the origin that the projection of
+    // the narrowest field of view overflows at the tallest image.
+    let narrow =
+        err("[camera]\nposition = [3e36, 3e36, 1.0]\ntarget = [3e36, 3e36, 0.0]\nfov_y_deg = 1\n");
     assert!(
         narrow.starts_with(
-            "cam.toml:2: camera.position: the camera's view and projection overflow 32-bit floats at [1000000000000000, 1000000000000000, 1] (fov_y_deg 0.0000000000000000000"
+            "cam.toml:2: camera.position: the camera's view and projection overflow 32-bit floats at [3000000000000000000000000000000000000, 3000000000000000000000000000000000000, 1] (fov_y_deg 1"
         ) && narrow.ends_with("); bring the camera closer to the origin"),
         "{narrow}"
     );

@@ -13,6 +13,10 @@
 //!   origin the world origin), so a camera moving less than a texel moves every map by
 //!   whole texels or not at all: a fixed world point keeps its texel, and its shadow does not
 //!   shimmer.
+//! - A slice whose sphere is wider than the scene itself (seen along the light) is covered by
+//!   the scene's square instead, fixed in the world as well: a cascade never has less than
+//!   one map's resolution over the whole scene, however far `cascade_far` reaches (1e30
+//!   once gave a map thousands of scenes wide, or an infinite one: black images).
 //! - Depth spans the whole scene's bounds in light space, so casters outside the slice
 //!   still shadow it, and a fixed point's depth does not change as the camera moves.
 
@@ -23,12 +27,14 @@ use glam::{Mat4, Vec3, Vec4};
 
 /// The view depths z_0 = `near` < z_1 < ... < z_count = `far` of the practical split scheme.
 pub fn splits(near: f32, far: f32, count: u32, lambda: f32) -> Vec<f32> {
+    // In f64: far / near overflows f32 for a cascade_far near f32::MAX.
+    let (near, far, lambda) = (near as f64, far as f64, lambda as f64);
     (0..=count)
         .map(|i| {
-            let t = i as f32 / count as f32;
+            let t = i as f64 / count as f64;
             let log = near * (far / near).powf(t);
             let uniform = near + (far - near) * t;
-            lambda * log + (1.0 - lambda) * uniform
+            (lambda * log + (1.0 - lambda) * uniform) as f32
         })
         .collect()
 }
@@ -99,15 +105,28 @@ pub fn cascades(
     // Light space fixed in the world: its origin the world's, looking along the light.
     let light = glam::camera::rh::view::look_at_mat4(Vec3::ZERO, direction, up_for(direction));
     let local = Aabb::from_points(bounds.corners().map(|c| light.transform_point3(c)));
+    // The square that holds the whole scene in light space (its half side).
+    let scene_centre = local.center();
+    let scene_radius = ((local.max - local.min) * 0.5)
+        .truncate()
+        .max_element()
+        .max(1e-3);
     z.windows(2)
         .map(|w| {
             let (depth, radius) = slice_sphere(w[0], w[1], k);
-            let centre = light.transform_point3(camera.position + forward * depth);
+            let (cx, cy, radius) = if radius < scene_radius {
+                let centre = light.transform_point3(camera.position + forward * depth);
+                let texel = 2.0 * radius / size as f32;
+                (
+                    (centre.x / texel).round() * texel,
+                    (centre.y / texel).round() * texel,
+                    radius,
+                )
+            } else {
+                // Not smaller than the scene (or not finite): the scene's own square.
+                (scene_centre.x, scene_centre.y, scene_radius)
+            };
             let texel = 2.0 * radius / size as f32;
-            let (cx, cy) = (
-                (centre.x / texel).round() * texel,
-                (centre.y / texel).round() * texel,
-            );
             // View space looks down -z: every caster and receiver of the scene lies in
             // [near, far], the same for every cascade and every camera, so a fixed point's
             // depth in the map never changes either.
@@ -212,6 +231,43 @@ mod tests {
         }
         // Nearer cascades are finer.
         assert!(maps.windows(2).all(|w| w[0].texel_scale < w[1].texel_scale));
+    }
+
+    #[test]
+    fn slices_beyond_the_scene_cover_the_scene_and_stay_finite() {
+        let bounds = Aabb {
+            min: Vec3::new(-3.0, 0.0, -3.0),
+            max: Vec3::new(3.0, 2.0, 3.0),
+        };
+        let cam = camera(Vec3::new(0.0, 3.0, 4.0), Vec3::ZERO);
+        let dir = Vec3::new(-0.3, -1.0, -0.4).normalize();
+        for far in [1e6, 1e20, 1e30, 1e36, 1e38, f32::MAX] {
+            for count in 2..=4 {
+                let split = Split {
+                    count,
+                    lambda: 0.5,
+                    far,
+                };
+                let maps = cascades(dir, &cam, 1.0, &bounds, 1024, split);
+                assert!(splits(cam.near, far, count, 0.5)
+                    .iter()
+                    .all(|z| z.is_finite()));
+                for (i, m) in maps.iter().enumerate() {
+                    assert!(m.view_proj.is_finite(), "far {far} cascade {i}");
+                    // No coarser than one map over the scene's square (its half side at
+                    // most the half diagonal of the bounds, 3 sqrt(2) + slack).
+                    assert!(
+                        m.texel_scale <= 2.0 * 4.7 / 1024.0,
+                        "far {far}: {}",
+                        m.texel_scale
+                    );
+                    for c in bounds.corners() {
+                        let n = ndc(m, c);
+                        assert!(n.abs().max_element() <= 1.0 + 1e-4, "far {far} {i}: {n}");
+                    }
+                }
+            }
+        }
     }
 
     #[test]

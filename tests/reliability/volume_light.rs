@@ -18,7 +18,12 @@ fn plane_under_volume_light(size: f32, height: f32, method: VolumeMethod) -> Sce
     let mut s = empty(64, 64, camera(Vec3::new(0.0, 3.0, 4.0), Vec3::ZERO));
     s.render.shadow_volume_method = method;
     let m = add_material(&mut s, lambert(0.8, 0.0));
-    add_object(&mut s, primitives::plane(Vec2::splat(size)), Mat4::IDENTITY, m);
+    add_object(
+        &mut s,
+        primitives::plane(Vec2::splat(size)),
+        Mat4::IDENTITY,
+        m,
+    );
     let mut light = Light::new(LightKind::Point {
         position: Vec3::new(0.0, height, 2.0),
     });
@@ -50,6 +55,12 @@ fn a_plane_of_any_allowed_size_is_not_shadowed_by_its_own_volume() {
 fn every_counting_method_lights_the_large_plane() {
     for method in [VolumeMethod::ZPass, VolumeMethod::Auto, VolumeMethod::ZFail] {
         let scene = plane_under_volume_light(200.0, 4.0, method);
-        common::compare::assert_matches_reference(&format!("plane 200 {method:?}"), &scene, 2, 2000, 0.05);
+        common::compare::assert_matches_reference(
+            &format!("plane 200 {method:?}"),
+            &scene,
+            2,
+            2000,
+            0.05,
+        );
     }
 }

@@ -4,7 +4,9 @@
 use super::field::{tab_f32, tab_u32, Field};
 use super::node::Value;
 use super::table::Tab;
-use crate::config::{MAX_CASCADES, MAX_LIGHTS, MAX_PCF_KERNEL, MAX_PCSS_ANGULAR_RADIUS_DEG};
+use crate::config::{
+    MAX_CASCADES, MAX_LIGHTS, MAX_LIGHT_DISTANCE, MAX_PCF_KERNEL, MAX_PCSS_ANGULAR_RADIUS_DEG,
+};
 use crate::scene::names::{unknown_name, LightKindName};
 use crate::scene::{Attenuation, Light, LightKind};
 use crate::Result;
@@ -49,6 +51,15 @@ fn light(t: &Tab) -> Result<Light> {
     // Every key is read and checked whatever the kind (the docs/interface.md example lists
     // them all on one point light); the kind decides which are used.
     let position = t.vec3("position")?.unwrap_or(Vec3::ZERO);
+    let distance = position.as_dvec3().length();
+    if distance > MAX_LIGHT_DISTANCE as f64 {
+        let f = t.get("position").expect("read above");
+        return Err(f.err(format!(
+            "is {distance:.3e} from the origin: farther than {MAX_LIGHT_DISTANCE:e}, beyond which \
+             the lighting's squared distances overflow 32-bit floats (a light that far is a \
+             directional one: kind = \"directional\")"
+        )));
+    }
     let direction = t.direction("direction")?.unwrap_or(Vec3::NEG_Y);
     let cutoff_deg = match t.get("cutoff_deg") {
         Some(f) => {

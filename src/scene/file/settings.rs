@@ -3,7 +3,7 @@
 
 use super::field::{tab_f32, tab_u32};
 use super::table::Tab;
-use crate::config::MAX_RENDER_SIZE;
+use crate::config::{MAX_RENDER_SIZE, MIN_FOV_Y_DEG};
 use crate::scene::{Camera, RenderSettings, TransparencyOrder};
 use crate::Result;
 use glam::Vec3;
@@ -123,6 +123,14 @@ pub(super) fn camera(root: &Tab) -> Result<Camera> {
         |v| v > 0.0 && v < 180.0,
         "in (0, 180)",
     )?;
+    if fov_y_deg < MIN_FOV_Y_DEG {
+        let f = t.get("fov_y_deg").expect("read above");
+        return Err(f.err(format!(
+            "{fov_y_deg} degrees is narrower than 32-bit positions can shade (at least \
+             {MIN_FOV_Y_DEG}: a pixel must span many float steps of a world position); \
+             move the camera closer instead"
+        )));
+    }
     let near = tab_f32(&t, "near", 0.05, |v| v > 0.0, "> 0")?;
     let far = match t.get("far") {
         Some(f) => {
