@@ -343,8 +343,17 @@ pub const MAX_MTL_BYTES: u64 = 16 << 20;
 pub const MAX_TEXTURE_BYTES: u64 = 64 << 20;
 
 /// Largest texture side, in texels: the decoded image and its mip chain (4/3 of it, 4 bytes
-/// a texel) stay under 350 MiB, and every Vulkan device samples 8192^2 images.
+/// a texel) stay under 350 MiB, and every Vulkan device samples 8192^2 images. Loading one
+/// peaks at that plus its file (`scene/texture/decode.rs` widens in place, the mips are
+/// built a row at a time): docs/bench/textures.sh.
 pub const MAX_TEXTURE_SIDE: u32 = 8192;
+
+/// Most bytes the decoded textures of a scene may hold together, mip levels included
+/// (`SENKA_MAX_TEXTURE_TOTAL_BYTES`): three textures of the largest side, or 48 of 4096^2.
+/// Materials naming the same file share one (`Texture::load_shared`). The GPU backends
+/// hold each texture again on the device (lavapipe: in host memory) while it is uploaded,
+/// so a render peaks near 2-3 times this; lavapipe's device heap is 2 GiB.
+pub const MAX_TEXTURE_TOTAL_BYTES: u64 = 1 << 30;
 
 /// Longest line of an OBJ file, in bytes: a polygon of some 60,000 corners. A longer
 /// "line" is binary data or a file without newlines, refused before it fills memory.

@@ -7,7 +7,9 @@
 //! Errors are plain messages; callers wrap them with the file and line that named the
 //! path (the scene file's `mesh = ...`, the OBJ's `mtllib` line).
 
-use crate::config::{MAX_MESH_BYTES, MAX_MTL_BYTES, MAX_SCENE_BYTES, MAX_TEXTURE_BYTES};
+use crate::config::{
+    MAX_MESH_BYTES, MAX_MTL_BYTES, MAX_SCENE_BYTES, MAX_TEXTURE_BYTES, MAX_TEXTURE_TOTAL_BYTES,
+};
 use std::fs::{File, FileType, Metadata};
 use std::io::Read;
 use std::path::Path;
@@ -41,6 +43,13 @@ pub const TEXTURE: Limit = Limit {
     what: "texture",
     env: "SENKA_MAX_TEXTURE_BYTES",
     default: MAX_TEXTURE_BYTES,
+};
+
+/// Not a file's size: the decoded textures of a scene together (`Texture::load_shared`).
+pub const TEXTURES_TOTAL: Limit = Limit {
+    what: "decoded textures",
+    env: "SENKA_MAX_TEXTURE_TOTAL_BYTES",
+    default: MAX_TEXTURE_TOTAL_BYTES,
 };
 
 impl Limit {

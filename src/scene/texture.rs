@@ -13,10 +13,12 @@
 //! convention), so the file's first row is v = 1; both coordinates repeat. Texel centres
 //! sit at half-integers, as in Vulkan.
 
-use crate::config::MAX_TEXTURE_SIDE;
 use crate::files;
 use glam::{Vec2, Vec3};
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex, Weak};
+
+mod decode;
 
 /// A decoded texture and its mip chain, level 0 first, down to 1x1.
 #[derive(Clone)]
@@ -58,23 +60,83 @@ impl Texture {
     pub fn load(path: &Path) -> Result<Texture, String> {
         let bytes =
             files::read(path, &files::TEXTURE).map_err(|e| format!("cannot be read: {e}"))?;
-        let mut reader =
-            image::ImageReader::with_format(std::io::Cursor::new(bytes), image::ImageFormat::Png);
-        let mut limits = image::Limits::default();
-        limits.max_image_width = Some(MAX_TEXTURE_SIDE);
-        limits.max_image_height = Some(MAX_TEXTURE_SIDE);
-        reader.limits(limits);
-        let image = reader
-            .decode()
-            .map_err(|e| format!("is not a PNG senka can read ({e})"))?
-            .to_rgba8();
-        let (width, height) = image.dimensions();
+        let image = decode::decode(&bytes)?;
+        drop(bytes);
         Ok(Texture::from_srgb8(
             path.to_path_buf(),
-            width,
-            height,
-            image.into_raw(),
+            image.width,
+            image.height,
+            image.texels,
         ))
+    }
+
+    /// [`Self::load`], shared: every material that names the same file with the same bytes
+    /// gets one decoded texture while any of them holds it (four materials naming one
+    /// 8192^2 PNG held four copies), and the textures alive at once stay within
+    /// `config::MAX_TEXTURE_TOTAL_BYTES` (`SENKA_MAX_TEXTURE_TOTAL_BYTES`), checked from the
+    /// PNG's header before its texels are decoded. Shared by content (a hash of the file's
+    /// bytes) as well as path, so a file rewritten in place is read again.
+    pub fn load_shared(path: &Path) -> Result<Arc<Texture>, String> {
+        let bytes =
+            files::read(path, &files::TEXTURE).map_err(|e| format!("cannot be read: {e}"))?;
+        let key = Key {
+            path: std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf()),
+            len: bytes.len(),
+            hash: {
+                use std::hash::{Hash, Hasher};
+                let mut h = std::collections::hash_map::DefaultHasher::new();
+                bytes.hash(&mut h);
+                h.finish()
+            },
+        };
+        let alive = {
+            let mut loaded = LOADED.lock().unwrap_or_else(|p| p.into_inner());
+            loaded.retain(|(_, t)| t.strong_count() > 0);
+            if let Some(t) = loaded
+                .iter()
+                .find(|(k, _)| *k == key)
+                .and_then(|(_, t)| t.upgrade())
+            {
+                return Ok(t);
+            }
+            loaded
+                .iter()
+                .filter_map(|(_, t)| t.upgrade())
+                .map(|t| t.bytes())
+                .sum::<u64>()
+        };
+        let (width, height) = decode::dimensions(&bytes)?;
+        let budget = files::TEXTURES_TOTAL.bytes()?;
+        let need = chain_bytes(width, height);
+        if alive + need > budget {
+            return Err(format!(
+                "is {width}x{height} texels, {} MiB with its mip levels, and the textures \
+                 already loaded hold {} MiB: more than the {} MiB all textures together may \
+                 take ({}: config.rs MAX_TEXTURE_TOTAL_BYTES)",
+                need >> 20,
+                alive >> 20,
+                budget >> 20,
+                files::TEXTURES_TOTAL.env
+            ));
+        }
+        let image = decode::decode(&bytes)?;
+        drop(bytes);
+        let texture = Arc::new(Texture::from_srgb8(
+            path.to_path_buf(),
+            image.width,
+            image.height,
+            image.texels,
+        ));
+        LOADED
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .push((key, Arc::downgrade(&texture)));
+        Ok(texture)
+    }
+
+    /// Bytes of every level.
+    pub fn bytes(&self) -> u64 {
+        self.levels.iter().map(|l| l.srgb.len() as u64).sum()
     }
 
     /// A texture of `width` x `height` sRGB RGBA texels, rows top first; builds its mips.
@@ -128,11 +190,35 @@ impl Texture {
     }
 }
 
+/// Which file, with which bytes, a shared texture was decoded from.
+#[derive(PartialEq, Eq)]
+struct Key {
+    path: PathBuf,
+    len: usize,
+    hash: u64,
+}
+
+/// The textures [`Texture::load_shared`] decoded that are still held somewhere: a memo of
+/// files already decoded (never a setting: the same bytes give the same texture).
+static LOADED: Mutex<Vec<(Key, Weak<Texture>)>> = Mutex::new(Vec::new());
+
+/// Bytes of a `width` x `height` RGBA texture with every mip level down to 1x1.
+fn chain_bytes(width: u32, height: u32) -> u64 {
+    let (mut w, mut h, mut total) = (width as u64, height as u64, 0);
+    loop {
+        total += 4 * w * h;
+        if w == 1 && h == 1 {
+            return total;
+        }
+        (w, h) = ((w / 2).max(1), (h / 2).max(1));
+    }
+}
+
 /// An MTL's `map_Kd`: the texture, or a warning naming it and none (like a missing MTL,
 /// a texture the model names but cannot be read leaves the material its kd alone).
 pub fn load_or_warn(path: &Path) -> Option<std::sync::Arc<Texture>> {
-    match Texture::load(path) {
-        Ok(t) => Some(std::sync::Arc::new(t)),
+    match Texture::load_shared(path) {
+        Ok(t) => Some(t),
         Err(why) => {
             log::warn!("{}: {why}; the material keeps its kd alone", path.display());
             None
@@ -174,24 +260,28 @@ impl Level {
             return None;
         }
         let (w, h) = ((self.width / 2).max(1), (self.height / 2).max(1));
-        let linear: Vec<[f32; 3]> = (0..self.height)
-            .flat_map(|y| (0..self.width).map(move |x| (x, y)))
-            .map(|(x, y)| self.texel(x, y).to_array())
-            .collect();
+        // One row of sums at a time (a whole level in f32 was 12 bytes a texel: 768 MiB for
+        // 8192^2), in the same order per texel as summing it alone, so the bytes are the same.
+        let linear: [f32; 256] = std::array::from_fn(|c| decode(c as u8));
         let wx = box_weights(self.width, w);
         let wy = box_weights(self.height, h);
         let mut srgb = Vec::with_capacity(4 * (w * h) as usize);
+        let mut sums = vec![[0.0f32; 3]; w as usize];
+        let stride = 4 * self.width as usize;
         for rows in &wy {
-            for cols in &wx {
-                let mut sum = [0.0f32; 3];
-                for &(sy, ky) in rows {
+            sums.fill([0.0; 3]);
+            for &(sy, ky) in rows {
+                let row = &self.srgb[sy as usize * stride..][..stride];
+                for (sum, cols) in sums.iter_mut().zip(&wx) {
                     for &(sx, kx) in cols {
-                        let t = linear[(sy * self.width + sx) as usize];
+                        let t = &row[4 * sx as usize..4 * sx as usize + 3];
                         for c in 0..3 {
-                            sum[c] += ky * kx * t[c];
+                            sum[c] += ky * kx * linear[t[c] as usize];
                         }
                     }
                 }
+            }
+            for sum in &sums {
                 srgb.extend(sum.map(encode));
                 srgb.push(255);
             }

@@ -305,13 +305,19 @@ impl Image {
     ) -> Result<Image> {
         assert_eq!(levels.len() as u32, desc.levels);
         let image = Image::new(ctx, desc, name)?;
-        let bytes: Vec<u8> = levels.concat();
+        // Each level straight into the staging buffer (a concatenated copy first held an
+        // 8192^2 texture a third time: 341 MiB).
+        let total: usize = levels.iter().map(|l| l.len()).sum();
         let mut staging = super::Buffer::new(
             ctx,
-            super::BufferDesc::staging(bytes.len() as u64),
+            super::BufferDesc::staging(total as u64),
             &format!("{name} staging"),
         )?;
-        staging.write(0, &bytes);
+        let mut offset = 0;
+        for level in levels {
+            staging.write(offset, level);
+            offset += level.len();
+        }
         // SAFETY: the image and the staging buffer are locals that outlive the call, which
         // waits for the copy.
         unsafe {

@@ -131,8 +131,8 @@ fn texture(t: &Tab) -> Result<Option<Arc<Texture>>> {
         return Ok(None);
     };
     let path = t.cx.dir.join(f.str()?);
-    match Texture::load(&path) {
-        Ok(texture) => Ok(Some(Arc::new(texture))),
+    match Texture::load_shared(&path) {
+        Ok(texture) => Ok(Some(texture)),
         Err(why) => Err(f.err(format!("\"{}\" {why}", path.display()))),
     }
 }
