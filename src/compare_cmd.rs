@@ -43,13 +43,27 @@ pub fn run(args: &CompareArgs) -> Result<()> {
         }
         None => None,
     };
+    if let Some(d) = &diff {
+        senka::output::refuse_overlaps(&[("--diff", d)], &[("A", &args.a), ("B", &args.b)])?;
+    }
+    // With the difference image on standard output, the report goes to stderr.
+    let to_stdout = diff.as_ref().is_some_and(Output::is_stdout);
+    macro_rules! report {
+        ($($t:tt)*) => {
+            if to_stdout {
+                eprintln!($($t)*);
+            } else {
+                outln!($($t)*)?;
+            }
+        };
+    }
     let read = |path: &Path| {
         senka::output::read_png(path).map_err(|e| BadArgs(format!("{e} (expected a PNG)")))
     };
     let (aw, ah, a) = read(&args.a)?;
     let (bw, bh, b) = read(&args.b)?;
-    outln!("{}: {aw}x{ah}", args.a.display())?;
-    outln!("{}: {bw}x{bh}", args.b.display())?;
+    report!("{}: {aw}x{ah}", args.a.display());
+    report!("{}: {bw}x{bh}", args.b.display());
     if (aw, ah) != (bw, bh) {
         bail!(BadArgs(format!(
             "{} is {aw}x{ah} and {} is {bw}x{bh}: different sizes",
@@ -74,10 +88,10 @@ pub fn run(args: &CompareArgs) -> Result<()> {
         image.push(d.map(|v| v.saturating_mul(8)));
     }
     let total = a.len();
-    outln!("max difference: {max} (8-bit codes, per channel)")?;
+    report!("max difference: {max} (8-bit codes, per channel)");
     if let Some(i) = largest {
         let (x, y) = (i % aw as usize, i / aw as usize);
-        outln!("largest at ({x}, {y}): {:?} and {:?}", a[i], b[i])?;
+        report!("largest at ({x}, {y}): {:?} and {:?}", a[i], b[i]);
     }
     // Rounded down, so that 100% means every pixel.
     let share = if total == 0 {
@@ -85,14 +99,14 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     } else {
         (within as f64 / total as f64 * 1e5).floor() / 1e3
     };
-    outln!(
+    report!(
         "within tolerance {}: {within} of {total} pixels ({share:.3}%)",
         args.tol
-    )?;
+    );
     if let (Some(mut out), Some(path)) = (diff.take(), &args.diff) {
         out.write_png_marked(aw, ah, &image, Transfer::Linear)?;
         out.commit()?;
-        outln!("difference image (|A - B| x 8): {}", path.display())?;
+        report!("difference image (|A - B| x 8): {}", path.display());
     }
     if within < total {
         bail!(

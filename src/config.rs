@@ -355,6 +355,10 @@ pub const MAX_TEXTURE_SIDE: u32 = 8192;
 /// so a render peaks near 2-3 times this; lavapipe's device heap is 2 GiB.
 pub const MAX_TEXTURE_TOTAL_BYTES: u64 = 1 << 30;
 
+/// Largest image `senka compare` reads, in bytes (`SENKA_MAX_IMAGE_BYTES`): the largest
+/// PNG senka writes, 16384 x 16384 RGB that does not compress, is 805 MB.
+pub const MAX_IMAGE_BYTES: u64 = 1 << 30;
+
 /// Longest line of an OBJ file, in bytes: a polygon of some 60,000 corners. A longer
 /// "line" is binary data or a file without newlines, refused before it fills memory.
 pub const MAX_OBJ_LINE_BYTES: usize = 1 << 20;

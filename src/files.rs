@@ -8,7 +8,8 @@
 //! path (the scene file's `mesh = ...`, the OBJ's `mtllib` line).
 
 use crate::config::{
-    MAX_MESH_BYTES, MAX_MTL_BYTES, MAX_SCENE_BYTES, MAX_TEXTURE_BYTES, MAX_TEXTURE_TOTAL_BYTES,
+    MAX_IMAGE_BYTES, MAX_MESH_BYTES, MAX_MTL_BYTES, MAX_PIPELINE_CACHE_BYTES, MAX_SCENE_BYTES,
+    MAX_TEXTURE_BYTES, MAX_TEXTURE_TOTAL_BYTES,
 };
 use std::fs::{File, FileType, Metadata};
 use std::io::Read;
@@ -45,6 +46,19 @@ pub const TEXTURE: Limit = Limit {
     default: MAX_TEXTURE_BYTES,
 };
 
+/// An image to compare (`senka compare A B`).
+pub const IMAGE: Limit = Limit {
+    what: "image",
+    env: "SENKA_MAX_IMAGE_BYTES",
+    default: MAX_IMAGE_BYTES,
+};
+/// The pipeline cache senka keeps for itself (`vk/pipeline_cache.rs`): a file that fails
+/// is ignored with a warning, never an error.
+pub const PIPELINE_CACHE: Limit = Limit {
+    what: "pipeline cache",
+    env: "SENKA_MAX_PIPELINE_CACHE_BYTES",
+    default: MAX_PIPELINE_CACHE_BYTES,
+};
 /// Not a file's size: the decoded textures of a scene together (`Texture::load_shared`).
 pub const TEXTURES_TOTAL: Limit = Limit {
     what: "decoded textures",

@@ -377,18 +377,12 @@ fn render(args: &RenderArgs) -> Result<()> {
     };
     let mut image = Output::prepare(&args.out, "--out")?;
     let mut stats = match &args.stats {
-        Some(path) => {
-            let stats = Output::prepare(path, "--stats")?;
-            if stats.target() == image.target() {
-                bail!(BadArgs(format!(
-                    "--stats {} is the --out file: give them different paths",
-                    path.display()
-                )));
-            }
-            Some(stats)
-        }
+        Some(path) => Some(Output::prepare(path, "--stats")?),
         None => None,
     };
+    let mut outputs = vec![("--out", &image)];
+    outputs.extend(stats.as_ref().map(|s| ("--stats", s)));
+    senka::output::refuse_overlaps(&outputs, &[("scene", &args.scene)])?;
     // From here on the work may take a while: loading a large mesh, rendering.
     let progress = progress::Progress::after(
         progress::progress_delay(),
@@ -494,9 +488,13 @@ fn render(args: &RenderArgs) -> Result<()> {
     if let Some(stats) = stats {
         stats.commit()?;
     }
+    let to_stdout = image.is_stdout();
     image.commit()?;
     drop(progress);
-    outln!("{}", args.out.display())?;
+    // The written path, unless standard output is the image itself.
+    if !to_stdout {
+        outln!("{}", args.out.display())?;
+    }
     Ok(())
 }
 
@@ -515,7 +513,8 @@ pub(crate) enum OutFormat {
 /// PNG to a stream.
 pub(crate) fn out_format(path: &Path, what: &str) -> Result<OutFormat> {
     let special = std::fs::metadata(path).is_ok_and(|m| !m.is_file())
-        || senka::files::ends_in_separator(path);
+        || senka::files::ends_in_separator(path)
+        || senka::output::names_stdout(path);
     let ext = path
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase());

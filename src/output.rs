@@ -1,19 +1,28 @@
 //! Writing output files (the PNG, `--stats`, `bench --json`) so that no file is ever
-//! half-written or replaced by something it was not asked to be.
+//! half-written, replaced by something it was not asked to be, or one of the run's inputs.
 //!
 //! An output path is checked before anything is rendered ([`Output::prepare`]), and what
 //! it names decides how it is written:
 //! - a regular file or a new path: the bytes go to a temporary file with a unique name
-//!   (`.NAME.XXXXXX.tmp`) in the target's directory, created at the check (which so proves
-//!   the directory writable), and [`Output::commit`] renames it over the target in one
-//!   step. Two processes writing one path each rename a whole file; the last one wins.
-//!   Missing parent directories are created at the check.
+//!   (`.NAME.PID.XXXXXX.tmp`) in the target's directory, created only when the result is
+//!   written, and [`Output::commit`] renames it over the target in one step. Two processes
+//!   writing one path each rename a whole file; the last one wins. Missing parent
+//!   directories are created at the check, which also proves the directory writable.
+//!   A temporary file of this name whose process is gone (killed by SIGKILL or the kernel's
+//!   out-of-memory killer mid-write) is removed by the next check of the same target.
 //! - a symbolic link: followed. The file it points to is replaced; the link stays. A
 //!   link to nothing is refused.
-//! - a character device or FIFO (`/dev/null`, `/dev/stdout`, a named pipe): written in
-//!   place as a stream; nothing is renamed over it.
+//! - the process's standard output (`/dev/stdout`, `/dev/fd/1`, `/proc/self/fd/1`), whatever
+//!   it is (a terminal, a pipe, a redirected file): written to it as a stream
+//!   ([`Output::is_stdout`] tells the caller to print nothing else there).
+//! - a character device or FIFO (`/dev/null`, a named pipe): written in place as a stream;
+//!   nothing is renamed over it. A FIFO is opened without waiting: with no reader that is
+//!   an error (exit status 1) at once, not a hang.
 //! - a directory, a path ending in `/`, a parent that is a file, a block device or a
 //!   socket: refused at the check (bad input, exit status 2).
+//!
+//! [`refuse_overlaps`] refuses (exit status 2) two outputs of one run that are one file,
+//! and an output that is one of the run's inputs.
 //!
 //! The temporary file is removed when the [`Output`] is dropped uncommitted (every error
 //! path) and by [`remove_pending`], which the binary calls on SIGINT, SIGTERM and SIGHUP.
@@ -23,9 +32,15 @@
 
 use crate::files;
 use crate::{Error, Result};
+use checks::{open_stream, remove_stale_temporaries, writable_directory, Identity};
+use encode::{encode_pfm, encode_png};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
+
+mod checks;
+mod encode;
+pub use encode::{pfm_bytes, png_bytes, png_bytes_marked, read_png, Transfer};
 
 /// The temporary files not yet renamed or removed, for [`remove_pending`].
 static PENDING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
@@ -39,9 +54,22 @@ fn pending() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
 pub fn remove_pending() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
     let mut list = pending();
     for p in list.drain(..) {
-        let _ = std::fs::remove_file(p);
+        if std::fs::remove_file(&p).is_err() {
+            let _ = std::fs::remove_dir_all(&p);
+        }
     }
     list
+}
+
+/// Registers a temporary directory of the caller's (`senka gallery`'s staging directory)
+/// for [`remove_pending`], until [`untrack`].
+pub fn track(dir: &Path) {
+    pending().push(dir.to_path_buf());
+}
+
+/// Ends [`track`].
+pub fn untrack(dir: &Path) {
+    forget(dir);
 }
 
 /// A checked output path, ready to be written.
@@ -54,10 +82,27 @@ pub struct Output {
 }
 
 enum Kind {
-    /// Written to `temp`, renamed onto `target` by `commit`.
-    Replace(Option<tempfile::NamedTempFile>),
+    /// Written to a temporary file in `dir` (made by `write_with`), renamed onto `target`
+    /// by `commit`.
+    Replace {
+        dir: PathBuf,
+        prefix: std::ffi::OsString,
+        temp: Option<tempfile::NamedTempFile>,
+    },
     /// Written to `target` in place.
-    Stream { written: bool },
+    Stream,
+    /// Written to this process's standard output.
+    Stdout,
+}
+
+/// The names this process's standard output goes by.
+const STDOUT_NAMES: [&str; 3] = ["/dev/stdout", "/dev/fd/1", "/proc/self/fd/1"];
+
+/// Whether `path` names this process's standard output (`/dev/stdout`, `/dev/fd/1`,
+/// `/proc/self/fd/1`), whatever standard output is: written as a stream of whatever its
+/// name says, never renamed over.
+pub fn names_stdout(path: &Path) -> bool {
+    STDOUT_NAMES.iter().any(|n| path == Path::new(n))
 }
 
 fn bad(path: &Path, message: impl Into<String>) -> Error {
@@ -77,6 +122,13 @@ impl Output {
                 path,
                 format!("{what} ends in '/': it needs a file name, not a directory"),
             ));
+        }
+        if names_stdout(path) {
+            return Ok(Output {
+                shown: path.to_path_buf(),
+                target: path.to_path_buf(),
+                kind: Kind::Stdout,
+            });
         }
         let target = match std::fs::symlink_metadata(path) {
             Ok(m) if m.file_type().is_symlink() => match std::fs::canonicalize(path) {
@@ -142,19 +194,7 @@ impl Output {
                 ),
             )
         })?;
-        let mut prefix = std::ffi::OsString::from(".");
-        prefix.push(&name);
-        prefix.push(".");
-        let mut builder = tempfile::Builder::new();
-        builder.prefix(&prefix).suffix(".tmp");
-        #[cfg(unix)]
-        {
-            // The mode a new file gets (less the umask), not tempfile's owner-only 0600.
-            use std::os::unix::fs::PermissionsExt;
-            builder.permissions(std::fs::Permissions::from_mode(0o666));
-        }
-        let mut list = pending();
-        let temp = builder.tempfile_in(&dir).map_err(|e| {
+        writable_directory(&dir).map_err(|e| {
             bad(
                 path,
                 format!(
@@ -164,8 +204,11 @@ impl Output {
                 ),
             )
         })?;
-        list.push(temp.path().to_path_buf());
-        drop(list);
+        let mut prefix = std::ffi::OsString::from(".");
+        prefix.push(&name);
+        prefix.push(".");
+        remove_stale_temporaries(&dir, &prefix);
+        prefix.push(format!("{}.", std::process::id()));
         let target = match std::fs::canonicalize(&dir) {
             Ok(d) => d.join(name),
             Err(_) => target,
@@ -173,7 +216,11 @@ impl Output {
         Ok(Output {
             shown: path.to_path_buf(),
             target,
-            kind: Kind::Replace(Some(temp)),
+            kind: Kind::Replace {
+                dir,
+                prefix,
+                temp: None,
+            },
         })
     }
 
@@ -192,8 +239,26 @@ impl Output {
         Ok(Output {
             shown: path.to_path_buf(),
             target,
-            kind: Kind::Stream { written: false },
+            kind: Kind::Stream,
         })
+    }
+
+    /// True when the result goes to this process's standard output, where nothing else
+    /// may then be printed.
+    pub fn is_stdout(&self) -> bool {
+        matches!(self.kind, Kind::Stdout)
+    }
+
+    /// What the output file is, to tell it from the others and from the inputs: the file
+    /// already there (device and inode), or the new path; `None` for a stream, which
+    /// replaces nothing.
+    fn identity(&self) -> Option<Identity> {
+        match self.kind {
+            Kind::Replace { .. } => Some(
+                Identity::of(&self.target).unwrap_or_else(|| Identity::Path(self.target.clone())),
+            ),
+            Kind::Stream | Kind::Stdout => None,
+        }
     }
 
     /// The file the result will be in (symbolic links and the directory resolved), to
@@ -211,21 +276,37 @@ impl Output {
         let shown = self.shown.clone();
         let io = |e: std::io::Error| Error::io(&shown, e);
         match &mut self.kind {
-            Kind::Replace(temp) => {
-                let temp = temp.as_mut().expect("not committed");
-                let mut w = std::io::BufWriter::new(temp.as_file_mut());
+            Kind::Replace { dir, prefix, temp } => {
+                assert!(temp.is_none(), "written once");
+                let mut builder = tempfile::Builder::new();
+                builder.prefix(&*prefix).suffix(".tmp");
+                #[cfg(unix)]
+                {
+                    // The mode a new file gets (less the umask), not tempfile's owner-only 0600.
+                    use std::os::unix::fs::PermissionsExt;
+                    builder.permissions(std::fs::Permissions::from_mode(0o666));
+                }
+                // Registered under the lock it is made under: a signal removes it or finds
+                // it not yet made.
+                let mut list = pending();
+                let made = builder.tempfile_in(&*dir).map_err(io)?;
+                list.push(made.path().to_path_buf());
+                drop(list);
+                let made = temp.insert(made);
+                let mut w = std::io::BufWriter::new(made.as_file_mut());
                 write(&mut w).map_err(io)?;
                 w.flush().map_err(io)?;
             }
-            Kind::Stream { written } => {
-                let file = std::fs::OpenOptions::new()
-                    .write(true)
-                    .open(&self.target)
-                    .map_err(io)?;
+            Kind::Stream => {
+                let file = open_stream(&self.target).map_err(io)?;
                 let mut w = std::io::BufWriter::new(file);
                 write(&mut w).map_err(io)?;
                 w.flush().map_err(io)?;
-                *written = true;
+            }
+            Kind::Stdout => {
+                let mut w = std::io::BufWriter::new(std::io::stdout().lock());
+                write(&mut w).map_err(io)?;
+                w.flush().map_err(io)?;
             }
         }
         Ok(())
@@ -264,10 +345,12 @@ impl Output {
     /// Renames the temporary file onto the target, unless the target has become something
     /// other than a regular file since the check (then it is left alone: an error).
     pub fn commit(mut self) -> Result<()> {
-        let Kind::Replace(temp) = &mut self.kind else {
+        let Kind::Replace { temp, .. } = &mut self.kind else {
             return Ok(());
         };
-        let temp = temp.take().expect("committed once");
+        let temp = temp
+            .take()
+            .expect("written before it is committed, committed once");
         if let Ok(m) = std::fs::symlink_metadata(&self.target) {
             if !m.is_file() {
                 let e = bad(
@@ -293,6 +376,36 @@ impl Output {
     }
 }
 
+/// Refuses (bad input, exit status 2) an output that is another output of the same run
+/// or one of its inputs: `outputs` and `inputs` are (option, value) pairs, `--json` and its
+/// path, `scene` and its file. Streams (`/dev/null`, a FIFO, standard output) replace
+/// nothing and are not compared.
+pub fn refuse_overlaps(outputs: &[(&str, &Output)], inputs: &[(&str, &Path)]) -> Result<()> {
+    for (i, (what, out)) in outputs.iter().enumerate() {
+        let Some(id) = out.identity() else { continue };
+        for (other, earlier) in &outputs[..i] {
+            if earlier.identity().as_ref() == Some(&id) {
+                return Err(bad(
+                    &out.shown,
+                    format!("{what} is the {other} file: give them different paths"),
+                ));
+            }
+        }
+        for (input, path) in inputs {
+            if Identity::of(path).as_ref() == Some(&id) {
+                return Err(bad(
+                    &out.shown,
+                    format!(
+                        "{what} is the input {input} \"{}\": an output never overwrites an input",
+                        path.display()
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Unregisters a temporary file (removed by its own drop).
 fn forget(path: &Path) {
     pending().retain(|p| p != path);
@@ -300,58 +413,13 @@ fn forget(path: &Path) {
 
 impl Drop for Output {
     fn drop(&mut self) {
-        if let Kind::Replace(Some(temp)) = &self.kind {
+        if let Kind::Replace {
+            temp: Some(temp), ..
+        } = &self.kind
+        {
             forget(temp.path());
         }
     }
-}
-
-/// What a PNG's 8-bit codes mean, told to viewers by a chunk.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Transfer {
-    /// sRGB-encoded (`encoding = "srgb"`): an sRGB chunk (no gAMA or cHRM).
-    Srgb,
-    /// Linear codes, `round(255 v)` (`encoding = "linear"`, the debug views): a gAMA chunk
-    /// of 1.0 (stored as 100000), so that viewers do not show them as sRGB.
-    Linear,
-    /// No colour chunk: what `srgb: false` writes, for callers that do not say.
-    Unmarked,
-}
-
-impl Transfer {
-    fn from_srgb(srgb: bool) -> Transfer {
-        if srgb {
-            Transfer::Srgb
-        } else {
-            Transfer::Unmarked
-        }
-    }
-}
-
-fn encode_png(
-    w: &mut dyn Write,
-    width: u32,
-    height: u32,
-    pixels: &[[u8; 3]],
-    transfer: Transfer,
-) -> std::io::Result<()> {
-    let to_io = |e: png::EncodingError| match e {
-        png::EncodingError::IoError(e) => e,
-        e => std::io::Error::other(e.to_string()),
-    };
-    let mut encoder = png::Encoder::new(w, width, height);
-    encoder.set_color(png::ColorType::Rgb);
-    encoder.set_depth(png::BitDepth::Eight);
-    match transfer {
-        Transfer::Srgb => encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual),
-        Transfer::Linear => encoder.set_source_gamma(png::ScaledFloat::from_scaled(100_000)),
-        Transfer::Unmarked => {}
-    }
-    let mut writer = encoder.write_header().map_err(to_io)?;
-    writer
-        .write_image_data(bytemuck::cast_slice(pixels))
-        .map_err(to_io)?;
-    writer.finish().map_err(to_io)
 }
 
 /// Writes a PNG to `path` whole or not at all (checked, written, renamed: [`Output`]).
@@ -365,73 +433,4 @@ pub fn write_png(
     let mut out = Output::prepare(path, "output")?;
     out.write_png(width, height, pixels, srgb)?;
     out.commit()
-}
-
-/// The PNG file bytes of an image (what [`write_png`] writes: `srgb` true gives
-/// [`Transfer::Srgb`], false [`Transfer::Unmarked`]).
-pub fn png_bytes(width: u32, height: u32, pixels: &[[u8; 3]], srgb: bool) -> Vec<u8> {
-    png_bytes_marked(width, height, pixels, Transfer::from_srgb(srgb))
-}
-
-/// The PNG file bytes of an image, marked as `transfer` says.
-pub fn png_bytes_marked(
-    width: u32,
-    height: u32,
-    pixels: &[[u8; 3]],
-    transfer: Transfer,
-) -> Vec<u8> {
-    let mut bytes = Vec::new();
-    encode_png(&mut bytes, width, height, pixels, transfer).expect("encoding into memory");
-    bytes
-}
-
-fn encode_pfm(
-    w: &mut dyn Write,
-    width: u32,
-    height: u32,
-    color: &[[f32; 3]],
-) -> std::io::Result<()> {
-    assert_eq!(
-        color.len(),
-        width as usize * height as usize,
-        "one colour per pixel"
-    );
-    // "PF": three channels; a negative scale: little-endian floats.
-    write!(w, "PF\n{width} {height}\n-1.0\n")?;
-    let mut row = Vec::with_capacity(width as usize * 12);
-    // Rows from the bottom to the top, as the format has them.
-    for y in (0..height as usize).rev() {
-        row.clear();
-        for c in &color[y * width as usize..(y + 1) * width as usize] {
-            for v in c {
-                row.extend_from_slice(&v.to_le_bytes());
-            }
-        }
-        w.write_all(&row)?;
-    }
-    Ok(())
-}
-
-/// The Portable Float Map bytes of a linear float image (`color` row-major, top row first):
-/// the header `PF\n{width} {height}\n-1.0\n` (colour, little-endian), then 32-bit floats,
-/// R G B per pixel, rows from the bottom to the top.
-pub fn pfm_bytes(width: u32, height: u32, color: &[[f32; 3]]) -> Vec<u8> {
-    let mut bytes = Vec::new();
-    encode_pfm(&mut bytes, width, height, color).expect("encoding into memory");
-    bytes
-}
-
-/// Reads an 8-bit RGB(A) PNG (golden images, textures) as RGB; known by its content, not
-/// by its name.
-pub fn read_png(path: &Path) -> Result<(u32, u32, Vec<[u8; 3]>)> {
-    let decode = |e: image::ImageError| Error::io(path, std::io::Error::other(e.to_string()));
-    let img = image::ImageReader::open(path)
-        .map_err(|e| Error::io(path, e))?
-        .with_guessed_format()
-        .map_err(|e| Error::io(path, e))?
-        .decode()
-        .map_err(decode)?
-        .to_rgb8();
-    let (w, h) = img.dimensions();
-    Ok((w, h, img.pixels().map(|p| p.0).collect()))
 }

@@ -11,6 +11,8 @@ mod common;
 // Issue 29's items, one module each under tests/reliability/.
 #[path = "reliability/far_keys.rs"]
 mod far_keys;
+#[path = "reliability/outputs.rs"]
+mod outputs;
 #[path = "reliability/textures.rs"]
 mod textures;
 #[path = "reliability/volume_light.rs"]
@@ -567,10 +569,13 @@ fn interrupt_while_writing(dir: &Path, signal: i32) -> std::process::ExitStatus 
         );
         std::thread::sleep(Duration::from_millis(2));
     };
-    assert!(temp.starts_with(".big.png."), "{temp}");
-    // The temporary file is created at the check, before rendering: the signal lands
-    // during the render or the encode; either way nothing may stay.
-    std::thread::sleep(Duration::from_millis(300));
+    assert!(
+        temp.starts_with(&format!(".big.png.{}.", child.id())),
+        "named with its process: {temp}"
+    );
+    // The temporary file is made when the encode starts (not at the check, so a kill
+    // during the render leaves nothing): the signal lands during the encode of 48 MB of
+    // pixels, and nothing may stay.
     // SAFETY: signalling a child this test started.
     assert_eq!(unsafe { libc::kill(child.id() as i32, signal) }, 0);
     let status = child.wait().unwrap();

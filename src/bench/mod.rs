@@ -190,6 +190,16 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let json = prepare(&args.json, "--json")?;
     let csv = prepare(&args.csv, "--csv")?;
     let plot = prepare(&args.plot, "--plot")?;
+    let outputs: Vec<(&str, &Output)> = [("--json", &json), ("--csv", &csv), ("--plot", &plot)]
+        .into_iter()
+        .filter_map(|(what, o)| o.as_ref().map(|o| (what, o)))
+        .collect();
+    let inputs: Vec<(&str, &Path)> = args
+        .scene
+        .iter()
+        .map(|p| ("--scene", p.as_path()))
+        .collect();
+    senka::output::refuse_overlaps(&outputs, &inputs)?;
     let frames = args.frames as usize;
 
     // The scenes, all loaded (and so checked) before the first frame.

@@ -76,11 +76,26 @@ fn keys_help() -> String {
 }
 
 pub fn run(args: ViewArgs) -> Result<()> {
+    if let Some(path) = &args.screenshot {
+        // A PNG, as `render --out` writes (it wrote a PNG under any name).
+        if !matches!(
+            crate::out_format(path, "--screenshot")?,
+            crate::OutFormat::Png
+        ) {
+            bail!(crate::BadArgs(format!(
+                "--screenshot {}: the screenshot is a .png",
+                path.display()
+            )));
+        }
+    }
     let screenshot = args
         .screenshot
         .as_ref()
         .map(|p| Output::prepare(p, "--screenshot"))
         .transpose()?;
+    if let Some(shot) = &screenshot {
+        senka::output::refuse_overlaps(&[("--screenshot", shot)], &[("scene", &args.scene)])?;
+    }
     let scene = senka::scene::load(&args.scene)?;
     let event_loop = EventLoop::new().map_err(|e| {
         anyhow!("cannot open a window ({e}): `senka view` needs X11 (DISPLAY) or Wayland (WAYLAND_DISPLAY)")
@@ -214,7 +229,12 @@ impl App {
         let frame = r.presented + 1;
         for &(at, w, h) in &self.args.resize_at {
             if at == frame {
-                let _ = r.window.request_inner_size(PhysicalSize::new(w, h));
+                // As a window manager would: no larger than the surface can be drawn at (a
+                // request past it gave a swapchain the device cannot make).
+                let (max_w, max_h) = r.frames.max_size()?;
+                let _ = r
+                    .window
+                    .request_inner_size(PhysicalSize::new(w.min(max_w), h.min(max_h)));
             }
         }
         for (at, key) in &self.args.key_at {

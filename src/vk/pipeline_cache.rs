@@ -9,7 +9,6 @@
 //! is an optimisation only: a missing, unreadable, foreign or read-only cache is at most a
 //! warning, never an error.
 
-use crate::config::MAX_PIPELINE_CACHE_BYTES;
 use ash::vk;
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
@@ -214,18 +213,16 @@ pub(crate) fn identity(p: &vk::PhysicalDeviceProperties) -> CacheIdentity {
 }
 
 /// The file's contents when its header is this device's; a missing file is silent (the
-/// first run), anything else wrong with it a warning.
+/// first run), anything else wrong with it a warning. Read as every input is
+/// (`files::read`): a regular file only, within `config::MAX_PIPELINE_CACHE_BYTES`, checked
+/// before it is opened, so a link to `/dev/zero` or a FIFO there is refused at once (the
+/// metadata's size was trusted before: 0 for a device, and the read never ended).
 fn read_valid(file: &Path, identity: &CacheIdentity) -> Option<Vec<u8>> {
-    let len = std::fs::metadata(file).ok()?.len();
-    if len > MAX_PIPELINE_CACHE_BYTES {
-        log::warn!(
-            "pipeline cache: ignoring {} ({len} bytes, more than {MAX_PIPELINE_CACHE_BYTES})",
-            file.display()
-        );
+    if matches!(std::fs::metadata(file), Err(e) if e.kind() == std::io::ErrorKind::NotFound) {
         return None;
     }
-    let data = std::fs::read(file)
-        .map_err(|e| log::warn!("pipeline cache: cannot read {}: {e}", file.display()))
+    let data = crate::files::read(file, &crate::files::PIPELINE_CACHE)
+        .map_err(|e| log::warn!("pipeline cache: ignoring {}: {e}", file.display()))
         .ok()?;
     match check_header(&data, identity) {
         Ok(()) => Some(data),
