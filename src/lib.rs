@@ -20,6 +20,7 @@ pub mod render;
 pub mod scene;
 pub mod spec;
 pub mod vk;
+pub mod wayland_log;
 #[cfg(feature = "wgpu")]
 pub mod wgpu_backend;
 pub mod window;

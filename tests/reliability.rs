@@ -11,6 +11,8 @@ mod common;
 // Issue 29's items, one module each under tests/reliability/.
 #[path = "reliability/far_keys.rs"]
 mod far_keys;
+#[path = "reliability/messages.rs"]
+mod messages;
 #[path = "reliability/outputs.rs"]
 mod outputs;
 #[path = "reliability/textures.rs"]

@@ -78,7 +78,11 @@ pub fn refuse_or_warn_unbuilt(scene: &Scene) -> Result<()> {
             scene
                 .objects
                 .iter()
-                .any(|o| scene.material_of(o).mirror && scene.mirror_plane(o).is_none()),
+                .any(|o| {
+                    // A transparent one has the warning above (mirror_plane is None for it).
+                    let m = scene.material_of(o);
+                    m.mirror && !m.is_transparent() && scene.mirror_plane(o).is_none()
+                }),
             "a mirror material on an object that is no plane is drawn as a plain surface (L1 mirrors are planar)",
         ),
     ] {

@@ -67,6 +67,26 @@ fn parse_key(s: &str) -> std::result::Result<(u64, String), String> {
     Ok((frame.parse().map_err(|_| bad())?, key.to_string()))
 }
 
+/// Why no window opened, without winit's source location (`os error at
+/// .../winit-0.30.13/src/platform_impl/linux/mod.rs:765: ...`).
+fn no_window(winit: &str) -> anyhow::Error {
+    let set = |v: &str| std::env::var_os(v).is_some_and(|s| !s.is_empty());
+    if !set("DISPLAY") && !set("WAYLAND_DISPLAY") {
+        return anyhow!(
+            "no display: set DISPLAY or WAYLAND_DISPLAY, or render headless with senka render"
+        );
+    }
+    let reason = match winit.strip_prefix("os error at ") {
+        Some(rest) => rest.split_once(": ").map_or(rest, |(_, why)| why),
+        None => winit,
+    };
+    anyhow!(
+        "cannot open a window: {reason} (DISPLAY {:?}, WAYLAND_DISPLAY {:?}; README \"Set-up\" lists the libraries a window needs)",
+        std::env::var("DISPLAY").unwrap_or_default(),
+        std::env::var("WAYLAND_DISPLAY").unwrap_or_default()
+    )
+}
+
 fn keys_help() -> String {
     let mut s = String::from("Keys in the window:\n");
     for (key, what) in KEYS {
@@ -97,9 +117,7 @@ pub fn run(args: ViewArgs) -> Result<()> {
         senka::output::refuse_overlaps(&[("--screenshot", shot)], &[("scene", &args.scene)])?;
     }
     let scene = senka::scene::load(&args.scene)?;
-    let event_loop = EventLoop::new().map_err(|e| {
-        anyhow!("cannot open a window ({e}): `senka view` needs X11 (DISPLAY) or Wayland (WAYLAND_DISPLAY)")
-    })?;
+    let event_loop = EventLoop::new().map_err(|e| no_window(&e.to_string()))?;
     let mut app = App {
         size: (
             args.width.unwrap_or(scene.render.width),
@@ -172,6 +190,8 @@ impl App {
             .with_title("senka")
             .with_inner_size(PhysicalSize::new(self.size.0, self.size.1));
         let window = el.create_window(attributes)?;
+        // A presenting instance enables VK_KHR_wayland_surface (wayland_log.rs).
+        senka::wayland_log::route();
         let ctx = Context::new(&ContextOptions {
             device: self.args.device.device.clone(),
             presentation: true,

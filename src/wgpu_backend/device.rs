@@ -53,6 +53,9 @@ pub struct Gpu {
 /// where the tests collect them: tests/common/wgpu_log.rs) only with DEBUG; with
 /// VALIDATION alone the layer prints to stdout and nothing can fail a test.
 pub fn open(device: Option<&str>, validation: bool) -> Result<Gpu> {
+    // The instance enables VK_KHR_wayland_surface: libwayland's complaint about a missing
+    // compositor goes to the log, not stderr (wayland_log.rs).
+    crate::wayland_log::route();
     let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
     desc.backends = wgpu::Backends::VULKAN;
     desc.flags = match validation {

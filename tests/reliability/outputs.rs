@@ -7,7 +7,6 @@ use super::{
     assert_fails, assert_ok, command, entries, mkfifo, s, scratch_dir, senka, senka_env, write,
     GOOD,
 };
-use std::path::Path;
 use std::process::{Output, Stdio};
 use std::time::{Duration, Instant};
 
@@ -53,12 +52,12 @@ fn a_pipeline_cache_that_is_a_device_or_fifo_is_ignored_at_once() {
             .find(|n| n.starts_with("pipelines-"))
             .unwrap(),
     );
-    let link = |p: &Path| std::os::unix::fs::symlink("/dev/zero", p).unwrap();
-    let fifo = |p: &Path| mkfifo(p);
-    let makers: [(&str, &dyn Fn(&Path)); 2] = [("a character device", &link), ("a FIFO", &fifo)];
-    for (what, make) in makers {
+    for what in ["a character device", "a FIFO"] {
         std::fs::remove_file(&file).unwrap();
-        make(&file);
+        match what {
+            "a FIFO" => mkfifo(&file),
+            _ => std::os::unix::fs::symlink("/dev/zero", &file).unwrap(),
+        }
         let o = within(
             Duration::from_secs(120),
             &["render", s(&scene), "--out", s(&out)],
