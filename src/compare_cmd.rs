@@ -26,10 +26,26 @@ pub struct CompareArgs {
     /// Writes a difference image: |A - B| per channel times 8, clamped to 255.
     #[arg(long, value_name = "D.png")]
     diff: Option<PathBuf>,
+    /// Leaves out the pixels this mask marks (white; `senka render --backend reference
+    /// --mask M.png` writes the reference's discontinuity mask).
+    #[arg(long, value_name = "M.png")]
+    mask: Option<PathBuf>,
+    /// Passes when at least PERCENT of the compared pixels are within the tolerance (default
+    /// 100: every one).
+    #[arg(long, value_name = "PERCENT", value_parser = percent)]
+    agree: Option<f64>,
+}
+
+fn percent(s: &str) -> std::result::Result<f64, String> {
+    match s.trim_end_matches('%').parse::<f64>() {
+        Ok(v) if (0.0..=100.0).contains(&v) => Ok(v),
+        _ => Err(format!("{s:?} is not a percentage in 0..=100")),
+    }
 }
 
 /// `senka compare A B`: sizes, the largest per-channel difference, the share of pixels
-/// within the tolerance; an error (exit 1) when a pixel is not.
+/// within the tolerance; an error (exit 1) when a pixel is not (with `--agree P`: when
+/// fewer than P% are). With `--mask`, the pixels it marks are left out of all of these.
 pub fn run(args: &CompareArgs) -> Result<()> {
     let mut diff = match &args.diff {
         Some(path) => {
@@ -44,7 +60,9 @@ pub fn run(args: &CompareArgs) -> Result<()> {
         None => None,
     };
     if let Some(d) = &diff {
-        senka::output::refuse_overlaps(&[("--diff", d)], &[("A", &args.a), ("B", &args.b)])?;
+        let mut inputs = vec![("A", args.a.as_path()), ("B", args.b.as_path())];
+        inputs.extend(args.mask.as_deref().map(|m| ("--mask", m)));
+        senka::output::refuse_overlaps(&[("--diff", d)], &inputs)?;
     }
     // With the difference image on standard output, the report goes to stderr.
     let to_stdout = diff.as_ref().is_some_and(Output::is_stdout);
@@ -71,12 +89,30 @@ pub fn run(args: &CompareArgs) -> Result<()> {
             args.b.display()
         )));
     }
+    let masked = match &args.mask {
+        Some(path) => {
+            let (mw, mh, m) = read(path)?;
+            if (mw, mh) != (aw, ah) {
+                bail!(BadArgs(format!(
+                    "--mask {} is {mw}x{mh} and the images {aw}x{ah}: different sizes",
+                    path.display()
+                )));
+            }
+            senka::reference::mask::from_image(&m)
+        }
+        None => vec![false; a.len()],
+    };
     let mut max = 0u8;
     let mut largest = None;
     let mut within = 0usize;
     let mut image = Vec::with_capacity(a.len());
     for (i, (p, q)) in a.iter().zip(&b).enumerate() {
         let d: [u8; 3] = std::array::from_fn(|k| p[k].abs_diff(q[k]));
+        if masked[i] {
+            // Left out: black in the difference image too.
+            image.push([0; 3]);
+            continue;
+        }
         let m = d.into_iter().max().unwrap_or(0);
         if m > max {
             max = m;
@@ -87,7 +123,15 @@ pub fn run(args: &CompareArgs) -> Result<()> {
         }
         image.push(d.map(|v| v.saturating_mul(8)));
     }
-    let total = a.len();
+    let left_out = masked.iter().filter(|&&m| m).count();
+    let total = a.len() - left_out;
+    if let Some(path) = &args.mask {
+        report!(
+            "masked by {}: {left_out} of {} pixels left out",
+            path.display(),
+            a.len()
+        );
+    }
     report!("max difference: {max} (8-bit codes, per channel)");
     if let Some(i) = largest {
         let (x, y) = (i % aw as usize, i / aw as usize);
@@ -108,12 +152,20 @@ pub fn run(args: &CompareArgs) -> Result<()> {
         out.commit()?;
         report!("difference image (|A - B| x 8): {}", path.display());
     }
-    if within < total {
-        bail!(
+    match args.agree {
+        // The share exactly, not its rounding: PERCENT of the compared pixels at least.
+        Some(agree) if (within as f64) < agree / 100.0 * total as f64 => bail!(
+            "{share:.3}% of {total} pixels within {}: fewer than --agree {agree}% ({} differ, max {max})",
+            args.tol,
+            total - within
+        ),
+        Some(_) => {}
+        None if within < total => bail!(
             "{} of {total} pixels differ by more than {} (max {max})",
             total - within,
             args.tol
-        );
+        ),
+        None => {}
     }
     Ok(())
 }

@@ -5,6 +5,7 @@ mod compare_cmd;
 mod gallery_cmd;
 mod logger;
 mod progress;
+mod stats_file;
 mod stdout;
 #[cfg(feature = "window")]
 mod view;
@@ -16,6 +17,8 @@ use senka::output::{Output, Transfer};
 use senka::render::{DebugView, RenderOptions, Renderer, Stats};
 use senka::scene::{Brdf, Encoding, Overrides, Scene, Shading, ShadowTechnique};
 use senka::vk::{Context, ContextOptions};
+use stats_file::StatsFile;
+pub(crate) use stats_file::{unique_names, InOrder};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use stdout::outln;
@@ -124,6 +127,10 @@ struct RenderArgs {
     /// default 0).
     #[arg(long, value_name = "N")]
     debug_light: Option<usize>,
+    /// With --backend reference: also writes its discontinuity mask, white where a pixel is
+    /// left out of comparisons (for `senka compare --mask`).
+    #[arg(long, value_name = "M.png")]
+    mask: Option<PathBuf>,
     #[command(flatten)]
     device: DeviceArg,
 }
@@ -274,6 +281,7 @@ impl RenderArgs {
             stats: None,
             debug: None,
             debug_light: None,
+            mask: None,
             device: DeviceArg::default(),
         })
     }
@@ -380,8 +388,22 @@ fn render(args: &RenderArgs) -> Result<()> {
         Some(path) => Some(Output::prepare(path, "--stats")?),
         None => None,
     };
+    let mut mask = match &args.mask {
+        Some(path) if args.backend != "reference" || args.debug.is_some() => {
+            bail!(BadArgs(format!(
+                "--mask {}: the discontinuity mask comes from --backend reference, without --debug",
+                path.display()
+            )))
+        }
+        Some(path) if !matches!(out_format(path, "--mask")?, OutFormat::Png) => bail!(BadArgs(
+            format!("--mask {}: the mask is a .png", path.display())
+        )),
+        Some(path) => Some(Output::prepare(path, "--mask")?),
+        None => None,
+    };
     let mut outputs = vec![("--out", &image)];
     outputs.extend(stats.as_ref().map(|s| ("--stats", s)));
+    outputs.extend(mask.as_ref().map(|m| ("--mask", m)));
     senka::output::refuse_overlaps(&outputs, &[("scene", &args.scene)])?;
     // From here on the work may take a while: loading a large mesh, rendering.
     let progress = progress::Progress::after(
@@ -422,9 +444,13 @@ fn render(args: &RenderArgs) -> Result<()> {
         }
     }
     let options = RenderOptions { debug, debug_light };
-    let (width, height, frame_stats, device) = if pfm {
+    let (width, height, frame_stats, device) = if pfm || mask.is_some() {
         let started = std::time::Instant::now();
         let frame = senka::reference::render(&scene);
+        if let Some(mask) = &mut mask {
+            let pixels = senka::reference::mask::to_image(&frame.discontinuity);
+            mask.write_png_marked(frame.width, frame.height, &pixels, Transfer::Linear)?;
+        }
         let color: Vec<[f32; 3]> = frame.color.iter().map(|c| c.to_array()).collect();
         let stats = Stats {
             cpu_ms: vec![(
@@ -433,7 +459,16 @@ fn render(args: &RenderArgs) -> Result<()> {
             )],
             ..Stats::default()
         };
-        image.write_pfm(frame.width, frame.height, &color)?;
+        if pfm {
+            image.write_pfm(frame.width, frame.height, &color)?;
+        } else {
+            let pixels = frame.encode(scene.render.tonemap, scene.render.encoding);
+            let transfer = match scene.render.encoding {
+                Encoding::Srgb => Transfer::Srgb,
+                _ => Transfer::Linear,
+            };
+            image.write_png_marked(frame.width, frame.height, &pixels, transfer)?;
+        }
         (
             frame.width,
             frame.height,
@@ -488,6 +523,9 @@ fn render(args: &RenderArgs) -> Result<()> {
     if let Some(stats) = stats {
         stats.commit()?;
     }
+    if let Some(mask) = mask {
+        mask.commit()?;
+    }
     let to_stdout = image.is_stdout();
     image.commit()?;
     drop(progress);
@@ -529,65 +567,5 @@ pub(crate) fn out_format(path: &Path, what: &str) -> Result<OutFormat> {
                 senka::config::MAX_MESSAGE_CHARS
             )
         ))),
-    }
-}
-
-/// What `--stats` writes (docs/interface.md section 7.1), keys in this order.
-#[derive(serde::Serialize)]
-struct StatsFile<'a> {
-    scene: String,
-    backend: &'a str,
-    device: &'a str,
-    width: u32,
-    height: u32,
-    gpu_ms: InOrder<'a, f64>,
-    cpu_ms: InOrder<'a, f64>,
-    counts: InOrder<'a, u64>,
-}
-
-/// Named values written as a JSON object in their order (the frame's), a name that comes
-/// again made unique by " (2)", " (3)", ...
-struct InOrder<'a, V>(&'a [(String, V)]);
-
-impl<V: serde::Serialize> serde::Serialize for InOrder<'_, V> {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
-        use serde::ser::SerializeMap;
-        let mut map = s.serialize_map(Some(self.0.len()))?;
-        for (name, value) in unique_names(self.0) {
-            map.serialize_entry(&name, value)?;
-        }
-        map.end()
-    }
-}
-
-/// `list`'s names, each one that came before given the first free " (K)", K from 2.
-pub(crate) fn unique_names<V>(list: &[(String, V)]) -> Vec<(String, &V)> {
-    let mut used = std::collections::HashSet::new();
-    list.iter()
-        .map(|(name, value)| {
-            let mut unique = name.clone();
-            let mut k = 2;
-            while !used.insert(unique.clone()) {
-                unique = format!("{name} ({k})");
-                k += 1;
-            }
-            (unique, value)
-        })
-        .collect()
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn stats_lists_are_objects_in_order_with_unique_names() {
-        let list: Vec<(String, u64)> = ["b", "a", "b", "b (2)", "b"]
-            .iter()
-            .enumerate()
-            .map(|(i, n)| (n.to_string(), i as u64))
-            .collect();
-        assert_eq!(
-            serde_json::to_string(&super::InOrder(&list)).unwrap(),
-            r#"{"b":0,"a":1,"b (2)":2,"b (2) (2)":3,"b (3)":4}"#
-        );
     }
 }

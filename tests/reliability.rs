@@ -9,6 +9,8 @@
 mod common;
 
 // Issue 29's items, one module each under tests/reliability/.
+#[path = "reliability/compare_mask.rs"]
+mod compare_mask;
 #[path = "reliability/far_keys.rs"]
 mod far_keys;
 #[path = "reliability/messages.rs"]

@@ -142,6 +142,21 @@ pub fn around(mask: &mut [bool], width: u32, soft: &[bool]) {
     }
 }
 
+/// The mask as an image for `senka render --backend reference --mask M.png` and `senka
+/// compare --mask`: white (255) where a pixel is masked, black elsewhere.
+pub fn to_image(discontinuity: &[bool]) -> Vec<[u8; 3]> {
+    discontinuity
+        .iter()
+        .map(|&m| if m { [255; 3] } else { [0; 3] })
+        .collect()
+}
+
+/// An image read back as a mask: a pixel is masked where any channel is at least 128 (so a
+/// mask drawn by hand, or saved by another tool with some rounding, reads the same).
+pub fn from_image(pixels: &[[u8; 3]]) -> Vec<bool> {
+    pixels.iter().map(|p| p.iter().any(|&c| c >= 128)).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -37,7 +37,7 @@
 //!   hit: see `refraction.rs`.
 
 mod bvh;
-mod mask;
+pub mod mask;
 mod mirror;
 mod refraction;
 mod shade;
