@@ -168,9 +168,16 @@ pub const CREASE_ANGLE_DEG: f32 = 45.0;
 /// bounding-box diagonal: enough to leave the surface in f32, far below any feature.
 pub const REFERENCE_RAY_EPSILON: f32 = 1e-4;
 
-/// The largest tessellation a primitive may ask for: a 4096 x 4096 sphere is 33M
-/// triangles, already beyond what a test render wants and still far inside the mesh limit.
+/// The largest tessellation a primitive may ask for along one direction (`segments`,
+/// `rings`); their product is bounded by `MAX_PRIMITIVE_TRIANGLES`.
 pub const MAX_PRIMITIVE_SEGMENTS: u32 = 4096;
+/// The most triangles a `sphere` or `torus` primitive may have (and `senka bench --sweep
+/// triangles` ask for): 2^22, a 2048 x 1024 sphere. Rendering one peaks at 0.78 GB, 1.25 GB
+/// under a shadow-volume light, in 12-19 s on lavapipe (docs/bench/limits.txt); 4096 x 4096
+/// (33.5 million triangles) peaked at 5.6 GB in 87 s, a torus of it under a volume light
+/// beyond 7.9 GB, and a 16-million-triangle sweep at 2.8 GB. Memory grows by about 170
+/// bytes a triangle (270 with shadow volumes); a larger mesh is an OBJ's job.
+pub const MAX_PRIMITIVE_TRIANGLES: u32 = 1 << 22;
 /// The largest side of a `primitive = "plane"` (`size`): a ground plane of 10 km in metres.
 /// Its two triangles are clipped by the rasterizer, which rounds depth by about 2^-24 of
 /// their corners' coordinates: up to this size shadow volumes and the reference agree at
@@ -327,6 +334,11 @@ pub fn glsl_macros() -> Vec<(&'static str, String)> {
 /// keeps a wrong path (a log, a disk image) from being parsed as TOML, which holds the
 /// text and its tree (about 10x the file) in memory.
 pub const MAX_SCENE_BYTES: u64 = 16 << 20;
+/// Most TOML values a scene file may hold (keys and array elements), counted before it is
+/// parsed (`scene/file/source.rs`): the parsed tree keeps some 230 bytes a value, so this
+/// bounds it near 230 MB whatever the file holds, where 16 MiB of `foo = [0, 0, ...]` took
+/// 1.3 GB. The many_objects bench scene (4,096 cubes) counts about 106,000.
+pub const MAX_SCENE_VALUES: usize = 1_000_000;
 
 /// Largest OBJ file, in bytes (`SENKA_MAX_MESH_BYTES`). OBJ is streamed line by line, so
 /// the file is never held whole, but loading peaks at about 1 byte of memory per byte of

@@ -41,10 +41,10 @@ impl Axis {
 
     /// The sizes `--sizes` may ask for: one object, light or triangle at least; at most the
     /// lights a frame holds, the objects a scene file under its size limit holds (about
-    /// 200 bytes each), and the triangles a sphere of the largest segment count has.
+    /// 200 bytes each), and the triangles a primitive may have (`MAX_PRIMITIVE_TRIANGLES`).
     pub fn range(self) -> (u32, u32) {
         match self {
-            Axis::Triangles => (8, 16_000_000),
+            Axis::Triangles => (8, senka::config::MAX_PRIMITIVE_TRIANGLES),
             Axis::Objects => (1, 65_536),
             Axis::Lights => (1, senka::config::MAX_LIGHTS),
         }
@@ -88,7 +88,8 @@ fn header(out: &mut String, what: &str, command: &str) {
 /// light: the sphere's `segments` s (even) and `rings` s/2 + 1 give 2 s (rings - 1) = s^2
 /// triangles, drawn into the shadow map and then seen.
 fn triangles(size: u32) -> String {
-    let s = (((size as f64).sqrt() / 2.0).round() as u32 * 2).clamp(4, 4096);
+    // s^2 <= MAX_PRIMITIVE_TRIANGLES (2^22) for every size in range: s <= 2048.
+    let s = (((size as f64).sqrt() / 2.0).round() as u32 * 2).clamp(4, 2048);
     let mut out = String::new();
     header(
         &mut out,

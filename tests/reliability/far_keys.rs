@@ -101,3 +101,67 @@ fn a_plane_larger_than_the_bound_is_refused_at_its_size() {
         "{e}"
     );
 }
+
+/// Items 7 and 11: the largest primitives peaked at 5.6 GB (a 4096 x 4096 sphere) and
+/// 7.9 GB (a torus under a volume light), a 16-million-triangle sweep at 2.8 GB. A sphere
+/// or torus may have at most `MAX_PRIMITIVE_TRIANGLES` (the peaks of the largest are in
+/// docs/bench/limits.txt); the sweep asks for no more.
+#[test]
+fn primitives_and_triangle_sweeps_are_bounded_at_their_keys() {
+    use senka::config::MAX_PRIMITIVE_TRIANGLES;
+    let prim = |kind: &str, segments: u32, rings: u32| {
+        format!(
+            "[camera]\nposition = [0.0, 3.0, 4.0]\ntarget = [0.0, 0.0, 0.0]\n\
+             [[object]]\nprimitive = \"{kind}\"\nsegments = {segments}\nrings = {rings}\n"
+        )
+    };
+    let e = error(&prim("sphere", 4096, 4096));
+    assert_eq!(
+        e,
+        format!(
+            "s.toml:6: object[0].segments: 4096 segments x 4096 rings make 33546240 triangles; \
+             a primitive may have at most {MAX_PRIMITIVE_TRIANGLES} (a 2048 x 1024 sphere; \
+             config.rs MAX_PRIMITIVE_TRIANGLES: memory grows by about 170 bytes a triangle)"
+        )
+    );
+    assert!(error(&prim("torus", 2048, 1025)).contains("make 4198400 triangles"));
+    // The largest of each loads: a sphere's rings - 1 bands, a torus's rings.
+    for (kind, s, r) in [
+        ("sphere", 2048, 1025),
+        ("torus", 2048, 1024),
+        ("cube", 4096, 4096),
+    ] {
+        senka::scene::parse(&prim(kind, s, r), Path::new("s.toml")).unwrap();
+    }
+    let o = super::senka(&[
+        "bench",
+        "--sweep",
+        "triangles",
+        "--sizes",
+        "16000000",
+        "--frames",
+        "1",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("16000000") && err.contains("4194304"), "{err}");
+}
+
+/// Item 12: a 16 MiB scene of `foo = [0, 0, ...]` reached 1.3-1.9 GB while parsed, before
+/// its unknown key was refused. Values are counted before the TOML is parsed.
+#[test]
+fn a_scene_of_millions_of_values_is_refused_before_it_is_parsed() {
+    let text = format!("[camera]\nfoo = [{}]\n", vec!["0"; 1_200_000].join(", "));
+    assert_eq!(
+        error(&text),
+        "s.toml:2: more than 1000000 values (keys and array elements): no scene needs that \
+         many, and parsing them would take some 230 bytes each (config.rs MAX_SCENE_VALUES)"
+    );
+    // Commas and brackets in strings and comments are not values.
+    let quoted = format!(
+        "# {}\n[camera]\nposition = [0, 2, 4]\ntarget = [0, 0, 0]\nup = [0, 1, 0] # \"{}\"\n",
+        ",".repeat(2_000_000),
+        "[".repeat(10)
+    );
+    senka::scene::parse(&quoted, Path::new("s.toml")).unwrap();
+}

@@ -28,6 +28,7 @@ mod table;
 
 use super::names::PrimitiveName;
 use super::{obj, Material, Scene};
+use crate::config::MAX_SCENE_VALUES;
 use crate::geometry::Mesh;
 use crate::{Error, Result};
 use node::Node;
@@ -54,6 +55,17 @@ pub fn load(path: &Path) -> Result<Scene> {
 /// Parses scene TOML as if read from `path` (which names it in errors and anchors relative paths).
 pub fn parse(text: &str, path: &Path) -> Result<Scene> {
     let cx = Cx::new(text, path);
+    if let Some(at) = source::too_many_values(text, MAX_SCENE_VALUES) {
+        return Err(Error::input(
+            path,
+            Some(cx.line(at)),
+            format!(
+                "more than {MAX_SCENE_VALUES} values (keys and array elements): no scene needs \
+                 that many, and parsing them would take some 230 bytes each (config.rs \
+                 MAX_SCENE_VALUES)"
+            ),
+        ));
+    }
     let doc = node::parse_document(text).map_err(|e| {
         let line = e.span().map_or(1, |s| cx.line(s.start));
         let message: Vec<&str> = e

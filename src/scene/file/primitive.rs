@@ -4,7 +4,7 @@
 use super::field::{tab_f32, tab_u32};
 use super::table::Tab;
 use super::Loader;
-use crate::config::{MAX_PLANE_SIZE, MAX_PRIMITIVE_SEGMENTS};
+use crate::config::{MAX_PLANE_SIZE, MAX_PRIMITIVE_SEGMENTS, MAX_PRIMITIVE_TRIANGLES};
 use crate::geometry::{primitives, Mesh};
 use crate::scene::names::PrimitiveName;
 use crate::Result;
@@ -48,10 +48,34 @@ impl Shape {
             }
             None => Vec2::ONE,
         };
+        let (segments, rings) = (count("segments", 64, 3)?, count("rings", 32, 2)?);
+        // The triangles of the shape the table asks for (`config::MAX_PRIMITIVE_TRIANGLES`):
+        // a sphere's rings - 1 bands of 2 triangles a segment, a torus's rings.
+        let kind = t
+            .get("primitive")
+            .map(|f| f.name::<PrimitiveName>())
+            .transpose()?;
+        let bands = match kind {
+            Some(PrimitiveName::Sphere) => rings as u64 - 1,
+            Some(PrimitiveName::Torus) => rings as u64,
+            _ => 0,
+        };
+        let triangles = 2 * segments as u64 * bands;
+        if triangles > MAX_PRIMITIVE_TRIANGLES as u64 {
+            let f = t
+                .get("segments")
+                .or_else(|| t.get("rings"))
+                .expect("one of them is past its default");
+            return Err(f.err(format!(
+                "{segments} segments x {rings} rings make {triangles} triangles; a primitive may \
+                 have at most {MAX_PRIMITIVE_TRIANGLES} (a 2048 x 1024 sphere; config.rs \
+                 MAX_PRIMITIVE_TRIANGLES: memory grows by about 170 bytes a triangle)"
+            )));
+        }
         Ok(Shape {
             size,
-            segments: count("segments", 64, 3)?,
-            rings: count("rings", 32, 2)?,
+            segments,
+            rings,
             major_radius: tab_f32(t, "major_radius", 1.0, |v| v > 0.0, "> 0")?,
             minor_radius: tab_f32(t, "minor_radius", 0.25, |v| v > 0.0, "> 0")?,
         })
