@@ -89,14 +89,6 @@ impl WindowFrames {
         }
     }
 
-    /// The largest window size that can still be drawn (the surface's largest image, and
-    /// never more than `config::MAX_RENDER_SIZE` a side): a resize asks for at most this.
-    pub fn max_size(&self) -> Result<(u32, u32)> {
-        let (w, h) = self.surface.max_image_extent(&self.ctx)?;
-        let max = crate::config::MAX_RENDER_SIZE;
-        Ok((w.min(max), h.min(max)))
-    }
-
     /// The swapchain's current size, format and present mode, once one exists.
     pub fn swapchain(&self) -> Option<&Swapchain> {
         self.swapchain.as_ref()

@@ -332,3 +332,41 @@ fn keys_change_what_is_presented() {
         "flat shading and the first BRDF, as --shading/--brdf give"
     );
 }
+
+/// Issue 29, item 20: `--resize-at 5:100000x100000` asked for a swapchain the device cannot
+/// make (VUID-VkSwapchainCreateInfoKHR-imageFormat-01778) and exited 1 with no screenshot.
+/// The request is clamped as a window manager would: to the monitor (Xvfb's screen here,
+/// 640x480), and never past the largest image senka draws.
+#[test]
+fn a_resize_past_the_largest_image_is_clamped() {
+    let x = Xvfb::start();
+    let dir = tempfile::tempdir().unwrap();
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/default.toml");
+    let shot = dir.path().join("big.png");
+    let out = view(
+        &x,
+        &[
+            scene.to_str().unwrap(),
+            "--width",
+            "160",
+            "--height",
+            "120",
+            "--frames",
+            "30",
+            "--resize-at",
+            "5:100000x100000",
+            "--screenshot",
+            shot.to_str().unwrap(),
+        ],
+    )
+    .output()
+    .expect("senka view runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "senka view failed:\n{stderr}");
+    assert!(
+        !stderr.contains("senka::vk::debug"),
+        "validation messages:\n{stderr}"
+    );
+    let (w, h, _) = screenshot(&shot);
+    assert!((w, h) > (160, 120) && w <= 640 && h <= 480, "{w}x{h}");
+}

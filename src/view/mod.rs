@@ -249,9 +249,18 @@ impl App {
         let frame = r.presented + 1;
         for &(at, w, h) in &self.args.resize_at {
             if at == frame {
-                // As a window manager would: no larger than the surface can be drawn at (a
-                // request past it gave a swapchain the device cannot make).
-                let (max_w, max_h) = r.frames.max_size()?;
+                // As a window manager would: no larger than the monitor the window is on,
+                // and never past the largest image senka draws (a request of 100000^2 gave
+                // a swapchain the device cannot make: VUID-...-imageFormat-01778). The
+                // surface's own maxImageExtent is no bound here: X11 reports the window's
+                // current size there.
+                let max = senka::config::MAX_RENDER_SIZE;
+                let (mut max_w, mut max_h) = (max, max);
+                if let Some(m) = r.window.current_monitor().map(|m| m.size()) {
+                    if m.width > 0 && m.height > 0 {
+                        (max_w, max_h) = (max_w.min(m.width), max_h.min(m.height));
+                    }
+                }
                 let _ = r
                     .window
                     .request_inner_size(PhysicalSize::new(w.min(max_w), h.min(max_h)));

@@ -25,17 +25,6 @@ pub struct Surface {
 }
 
 impl Surface {
-    /// The largest swapchain image this surface takes (`maxImageExtent`): what a window may
-    /// be resized to and still be drawn (`senka view --resize-at` clamps to it).
-    pub fn max_image_extent(&self, ctx: &Context) -> Result<(u32, u32)> {
-        // SAFETY: a query on the live physical device and this live surface.
-        let caps = check("vkGetPhysicalDeviceSurfaceCapabilitiesKHR", unsafe {
-            self.loader
-                .get_physical_device_surface_capabilities(ctx.shared.physical, self.raw)
-        })?;
-        Ok((caps.max_image_extent.width, caps.max_image_extent.height))
-    }
-
     /// # Safety
     ///
     /// `display` and `window` are valid handles of a live window that outlives the surface
