@@ -17,6 +17,8 @@ mod far_keys;
 mod messages;
 #[path = "reliability/outputs.rs"]
 mod outputs;
+#[path = "reliability/setup.rs"]
+mod setup;
 #[path = "reliability/textures.rs"]
 mod textures;
 #[path = "reliability/volume_light.rs"]
