@@ -34,8 +34,15 @@ fn the_readme_installs_exactly_the_ci_package_list() {
         .filter(|w| !w.starts_with('-'))
         .map(str::to_string)
         .collect();
-    assert_eq!(named, ci_packages(), "README.md's apt line and .ci/packages");
-    assert!(root(".ci/run").contains(".ci/packages"), ".ci/run reads the list");
+    assert_eq!(
+        named,
+        ci_packages(),
+        "README.md's apt line and .ci/packages"
+    );
+    assert!(
+        root(".ci/run").contains(".ci/packages"),
+        ".ci/run reads the list"
+    );
 }
 
 #[test]
@@ -44,9 +51,20 @@ fn the_list_holds_what_winit_and_the_gpu_tests_load() {
     // winit's X11 backend: Xlib, Xlib-xcb, Xcursor, XInput2, xkbcommon(-x11); its Wayland
     // backend: wayland-client, wayland-cursor, xkbcommon. The GPU: loader, lavapipe, layer.
     for needed in [
-        "libx11-6", "libx11-xcb1", "libxcursor1", "libxi6", "libxkbcommon0", "libxkbcommon-x11-0",
-        "libwayland-client0", "libwayland-cursor0", "xvfb", "libvulkan1", "mesa-vulkan-drivers",
-        "vulkan-validationlayers", "g++", "ca-certificates",
+        "libx11-6",
+        "libx11-xcb1",
+        "libxcursor1",
+        "libxi6",
+        "libxkbcommon0",
+        "libxkbcommon-x11-0",
+        "libwayland-client0",
+        "libwayland-cursor0",
+        "xvfb",
+        "libvulkan1",
+        "mesa-vulkan-drivers",
+        "vulkan-validationlayers",
+        "g++",
+        "ca-certificates",
     ] {
         assert!(p.contains(needed), ".ci/packages lacks {needed}");
     }
