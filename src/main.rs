@@ -3,6 +3,7 @@
 mod bench;
 mod compare_cmd;
 mod gallery_cmd;
+mod inspect_cmd;
 mod logger;
 mod progress;
 mod stats_file;
@@ -17,8 +18,8 @@ use senka::output::{Output, Transfer};
 use senka::render::{DebugView, RenderOptions, Renderer, Stats};
 use senka::scene::{Brdf, Encoding, Overrides, Scene, Shading, ShadowTechnique};
 use senka::vk::{Context, ContextOptions};
-use stats_file::StatsFile;
-pub(crate) use stats_file::{unique_names, InOrder};
+pub(crate) use stats_file::unique_names;
+use stats_file::{InOrder, StatsFile};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use stdout::outln;
@@ -57,6 +58,8 @@ enum Command {
     Gallery(gallery_cmd::GalleryArgs),
     /// Compares two PNGs pixel by pixel (exit 0 when every pixel is within --tol, 1 when not).
     Compare(compare_cmd::CompareArgs),
+    /// What a model file (OBJ, glTF, PLY) holds: triangles, parts, materials, bounds, winding.
+    Inspect(inspect_cmd::InspectArgs),
     /// Shows a scene in a window, every technique switchable live (keys: F1 or --help).
     #[cfg(feature = "window")]
     View(view::ViewArgs),
@@ -203,6 +206,7 @@ fn main() -> ExitCode {
         Some(Command::Bench(args)) => bench::run(&args),
         Some(Command::Gallery(args)) => gallery_cmd::run(&args),
         Some(Command::Compare(args)) => compare_cmd::run(&args),
+        Some(Command::Inspect(args)) => inspect_cmd::run(&args),
         #[cfg(feature = "window")]
         Some(Command::View(args)) => view::run(args),
     };
@@ -408,7 +412,7 @@ fn render(args: &RenderArgs) -> Result<()> {
     // From here on the work may take a while: loading a large mesh, rendering.
     let progress = progress::Progress::after(
         progress::progress_delay(),
-        format!("rendering {}", args.scene.display()),
+        format!("reading {}", args.scene.display()),
     );
     let overrides = Overrides {
         shading: args.shading,
@@ -418,7 +422,10 @@ fn render(args: &RenderArgs) -> Result<()> {
         width: args.width,
         height: args.height,
     };
+    let loading = std::time::Instant::now();
     let scene = load_scene(&args.scene, &overrides)?;
+    let load_ms = loading.elapsed().as_secs_f64() * 1e3;
+    progress.phase(format!("rendering {}", args.scene.display()));
     let debug = match args.debug.as_deref() {
         Some("stencil") => Some(DebugView::Stencil),
         Some("normals") => Some(DebugView::Normals),
@@ -444,7 +451,7 @@ fn render(args: &RenderArgs) -> Result<()> {
         }
     }
     let options = RenderOptions { debug, debug_light };
-    let (width, height, frame_stats, device) = if pfm || mask.is_some() {
+    let (width, height, mut frame_stats, device) = if pfm || mask.is_some() {
         let started = std::time::Instant::now();
         let frame = senka::reference::render(&scene);
         if let Some(mask) = &mut mask {
@@ -505,6 +512,7 @@ fn render(args: &RenderArgs) -> Result<()> {
         image.write_png_marked(out.width, out.height, &out.pixels, transfer)?;
         (out.width, out.height, out.stats, device)
     };
+    frame_stats.cpu_ms.insert(0, ("scene load".into(), load_ms));
     if let Some(stats) = &mut stats {
         let file = StatsFile {
             scene: args.scene.to_string_lossy().into_owned(),

@@ -1,21 +1,22 @@
-//! The `--stats` file of `senka render` (docs/interface.md section 7.1).
+//! What `senka render --stats` writes (docs/interface.md section 7.1): the file's keys in
+//! order, and the frame's named values as JSON objects in frame order.
 
 /// What `--stats` writes (docs/interface.md section 7.1), keys in this order.
 #[derive(serde::Serialize)]
 pub(crate) struct StatsFile<'a> {
-    pub scene: String,
-    pub backend: &'a str,
-    pub device: &'a str,
-    pub width: u32,
-    pub height: u32,
-    pub gpu_ms: InOrder<'a, f64>,
-    pub cpu_ms: InOrder<'a, f64>,
-    pub counts: InOrder<'a, u64>,
+    pub(crate) scene: String,
+    pub(crate) backend: &'a str,
+    pub(crate) device: &'a str,
+    pub(crate) width: u32,
+    pub(crate) height: u32,
+    pub(crate) gpu_ms: InOrder<'a, f64>,
+    pub(crate) cpu_ms: InOrder<'a, f64>,
+    pub(crate) counts: InOrder<'a, u64>,
 }
 
 /// Named values written as a JSON object in their order (the frame's), a name that comes
 /// again made unique by " (2)", " (3)", ...
-pub(crate) struct InOrder<'a, V>(pub &'a [(String, V)]);
+pub(crate) struct InOrder<'a, V>(pub(crate) &'a [(String, V)]);
 
 impl<V: serde::Serialize> serde::Serialize for InOrder<'_, V> {
     fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
