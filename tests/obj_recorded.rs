@@ -116,6 +116,59 @@ fn generated() -> Vec<(String, String)> {
     }
     cone.push_str("v 5 5 5\nf 258 258 258\nf 1 2 2\n");
     out.push(("generated/cone.obj".into(), cone));
+    // Runs longer than the loader reads in one piece (98,304 faces), with and without file
+    // normals, whose last faces name the first vertices again; one goes on after a second
+    // model under its first name.
+    for normals in [false, true] {
+        let n = 256;
+        let mut grid = String::new();
+        for y in 0..=n {
+            for x in 0..=n {
+                writeln!(grid, "v {x} {} {y}", 0.01 * noise()).unwrap();
+                writeln!(grid, "vt {} {}", x as f32 / n as f32, noise()).unwrap();
+                if normals {
+                    writeln!(grid, "vn {} 1 {}", 0.1 * noise(), 0.1 * noise()).unwrap();
+                }
+            }
+        }
+        let corner = |v: usize, t: usize| match normals {
+            true => format!("{v}/{t}/{v}"),
+            false => format!("{v}/{t}"),
+        };
+        let at = |x: usize, y: usize| y * (n + 1) + x + 1;
+        for y in 0..n {
+            for x in 0..n {
+                let (a, b, c, d) = (at(x, y), at(x + 1, y), at(x + 1, y + 1), at(x, y + 1));
+                let [ca, cb, cc, cd] = [a, b, c, d].map(|v| corner(v, v));
+                if (x + y) % 2 == 0 {
+                    writeln!(grid, "f {ca} {cd} {cc} {cb}").unwrap();
+                } else {
+                    let [sd, sc, sb] = [d, c, b].map(|v| corner(v, a));
+                    writeln!(grid, "f {ca} {sd} {sc}\nf {ca} {cc} {cb}\nf {cb} {cc} {sb}").unwrap();
+                }
+            }
+            if normals && y == n / 2 {
+                writeln!(
+                    grid,
+                    "o second\nf {} {} {}\no",
+                    corner(1, 1),
+                    corner(2, 2),
+                    corner(3, 3)
+                )
+                .unwrap();
+            }
+        }
+        writeln!(
+            grid,
+            "f {} {} {}",
+            corner(1, 1),
+            corner(2, 2),
+            corner(n + 2, 1)
+        )
+        .unwrap();
+        let name = if normals { "long_grid_vn" } else { "long_grid" };
+        out.push((format!("generated/{name}.obj"), grid));
+    }
     out
 }
 
