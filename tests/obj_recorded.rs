@@ -169,6 +169,50 @@ fn generated() -> Vec<(String, String)> {
         let name = if normals { "long_grid_vn" } else { "long_grid" };
         out.push((format!("generated/{name}.obj"), grid));
     }
+    // Statements written as exporters and hand-edited files write them, and the ones
+    // docs/interface.md section 5 refuses.
+    const QUAD: &str = "v 0 0 0\nv 1 0 0\nv 1 0 -1\nv 0 0 -1\n";
+    let cases = [
+        "\tv 0 0 0\r\n  v 1 0 0 # c\r\nv\t1 0 -1\r\nv 0 0 -1 2\r\n\tf 1 2 3 4 # quad\r\n",
+        "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 1 1 0 0 0 1\nf 1 2 3\nl 1 2\np 1\nf 3 2 1\n",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0.5\nvt 0.25 0.75 0.5\nf 1/1 2 3/2\nf 1 2 3\n",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2 3//1\nf -3//-1 -2//-1 -1//-1\n",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 0\nf 1//1 2//1 3//1\n",
+        "o  a b \nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\ng\nf 1 3 2\no a b\nf 2 3 1\n#o c\ns 1\nvp 1\n",
+        "v 1e-45 -0 +2.5e3\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n",
+        "v 0 0 0\nf 1\n",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 4\nv 0 0 1\n",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/2 3/1\n",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1/1/1 2 3\n",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nf /1 2 3\n",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/0 2 3\n",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -4\n",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3.0\n",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 # 4\nf 1 2 99999999999\n",
+        "vn 0 0 1 0\n",
+        "vn 0 0\n",
+        "vt\n",
+        "vt 0 0 0 0\n",
+        "vt inf 0\n",
+        "v 0 0 0 0\n",
+        "v 0 0 0 1 1\n",
+        "v 0 0 0 1 1 1 1\n",
+        "v 0 0 nan\n",
+        "v 1 2 3\nv 1 2 3 0 0 0\n",
+        "usemtl\n",
+        "mtllib\n",
+        "mtllib missing a.mtl\nusemtl x\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+        "v 0 0 0\n\0\n",
+        "v 0 0 0\n\u{e9}\u{301} 1\nv 1 0 0\nv 0 1 0\nf 1 2 3",
+    ];
+    for (i, case) in cases.iter().enumerate() {
+        out.push((format!("generated/case_{i:02}.obj"), case.to_string()));
+    }
+    out.push((
+        "generated/quad_lf_only.obj".into(),
+        format!("{QUAD}f 1 2 3 4"),
+    ));
     out
 }
 
