@@ -345,6 +345,13 @@ pub const MAX_TEXTURE_SIDE: u32 = 8192;
 /// "line" is binary data or a file without newlines, refused before it fills memory.
 pub const MAX_OBJ_LINE_BYTES: usize = 1 << 20;
 
+/// Faces tobj reads as one model, at most: it holds a model's faces (104 bytes each, a
+/// quad's worth of 24-byte corner indices) until the model ends, so a run of faces longer
+/// than this reaches it in pieces (joined again exactly, `scene::obj`), which keeps
+/// loading near 1 byte of memory per byte of OBJ. 65,536 faces hold some 7 MB; fewer
+/// would repeat more of each piece's border vertices.
+pub const OBJ_CHUNK_FACES: usize = 1 << 16;
+
 /// Longest error message printed, in characters (file name and message each): a 10 MB
 /// string value in a scene is shown by its start and end around an ellipsis.
 pub const MAX_MESSAGE_CHARS: usize = 400;

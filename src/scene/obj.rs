@@ -1,29 +1,37 @@
 //! OBJ + MTL meshes to objects and materials (docs/interface.md section 5, "MTL mapping").
 //!
-//! Each line is checked and built in one pass (the `parse` module), so every error names
-//! the OBJ or MTL file and its line, and the file is streamed, never held whole. A face is
-//! fanned from its first corner and its triangles record it as their polygon: flat shading
-//! (S1) evaluates the face, not each triangle. A vertex is one distinct (v, vt, vn) triple
-//! of a run of faces (as tobj's `single_index`, which senka used before, made them), so
-//! corners that share a triple share the vertex. A mesh without usable normals gets crease
-//! normals over its welded positions (the Gouraud and Phong shading of a scanned model
-//! needs smooth ones, a box flat ones). An unreadable `mtllib` file is a warning naming it:
-//! its materials become the default material and the mesh renders. The result is one
-//! [`Part`] per (model, material), each with its own [`Mesh`], whose texture coordinates
-//! are the `vt` u and v ((0, 0) where a corner names none).
+//! tobj reads the OBJ (`load_obj_buf`, single index, faces kept whole with their
+//! arities), through a check of every line (the `check` module): tobj names no line and
+//! reads some statements otherwise than section 5, so the check refuses what section 5
+//! refuses, naming the file and line, and hands tobj each statement in the form it reads
+//! as senka means it. The file is streamed through both, never held whole. A vertex is
+//! one distinct (v, vt, vn) triple of a run of faces (the faces between two model or
+//! material changes; tobj's single index), so corners that share a triple share the
+//! vertex. A face is fanned from its first corner and its triangles record it as their
+//! polygon: flat shading (S1) evaluates the face, not each triangle (the `mesh` module).
+//! A mesh without usable normals gets crease normals over its welded positions (the
+//! Gouraud and Phong shading of a scanned model needs smooth ones, a box flat ones). An
+//! unreadable `mtllib` file is a warning naming it: its materials become the default
+//! material and the mesh renders. The result is one [`Part`] per (model, material), each
+//! with its own [`Mesh`], whose texture coordinates are the `vt` u and v ((0, 0) where a
+//! corner names none).
+//!
+//! MTL files are read by senka's own parser (the `mtl` module), not tobj's: tobj panics
+//! on a one-number colour (`Kd 0.5`, which exporters write), keeps `Tf` and `Tr` (the
+//! lecture's filter colour and transmission) only as text, and names no line.
 
+mod check;
+mod mesh;
 mod mtl;
-mod parse;
-mod run;
 
 use super::{Brdf, Material, Transparency};
-use crate::config::{MAX_OBJ_LINE_BYTES, PLANE_FLATNESS_EPSILON, PLANE_NORMAL_EPSILON};
+use crate::config::{PLANE_FLATNESS_EPSILON, PLANE_NORMAL_EPSILON};
 use crate::files;
 use crate::geometry::Mesh;
 use crate::{Error, Result};
 use glam::Vec3;
 use std::collections::HashMap;
-use std::io::{BufRead, Read};
+use std::io::BufRead;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -109,56 +117,55 @@ pub fn parse_mtl(bytes: &[u8], path: &Path) -> Result<Vec<Material>> {
     Ok(mtl::parse(bytes, path)?.iter().map(map_material).collect())
 }
 
-/// Reads an OBJ from `reader`, one line at a time (each at most [`MAX_OBJ_LINE_BYTES`]),
-/// as if read from `path`.
-pub fn read(mut reader: impl BufRead, path: &Path) -> Result<ObjFile> {
-    let mut parser = parse::Parser::new(path);
-    let mut raw = Vec::new();
-    let mut line_no = 0;
-    loop {
-        raw.clear();
-        let limit = MAX_OBJ_LINE_BYTES as u64 + 1;
-        let n = Read::by_ref(&mut reader)
-            .take(limit)
-            .read_until(b'\n', &mut raw)
-            .map_err(|e| {
-                Error::input(
-                    path,
-                    None,
-                    format!("cannot read: {}", files::describe(path, &e)),
-                )
-            })?;
-        if n == 0 {
-            break;
-        }
-        line_no += 1;
-        let line = match raw.strip_suffix(b"\n") {
-            Some(r) => r,
-            None if raw.len() > MAX_OBJ_LINE_BYTES => {
-                return Err(Error::input(
-                    path,
-                    Some(line_no),
-                    format!(
-                        "a line longer than {MAX_OBJ_LINE_BYTES} bytes (binary data, not OBJ text?)"
-                    ),
-                ))
+/// Reads an OBJ from `reader`, one line at a time (each at most
+/// `config::MAX_OBJ_LINE_BYTES`), as if read from `path`.
+pub fn read(reader: impl BufRead, path: &Path) -> Result<ObjFile> {
+    let mut lines = check::Lines::new(reader, path);
+    // tobj's `merging` and `reordering` features add fields; keep their defaults.
+    #[allow(clippy::needless_update)]
+    let options = tobj::LoadOptions {
+        single_index: true,
+        triangulate: false,
+        ignore_points: true,
+        ignore_lines: true,
+        ..Default::default()
+    };
+    // The materials are the check's: tobj sees no `mtllib`.
+    let loaded = tobj::load_obj_buf(&mut lines, &options, |_| Ok(Default::default()));
+    // The check's error first: tobj only saw the stream end.
+    let check = lines.finish()?;
+    let (models, _) = loaded.map_err(|e| Error::input(path, None, format!("tobj: {e}")))?;
+    // tobj ends with an empty model where the file ends after its last face's model.
+    let mut models = models
+        .into_iter()
+        .map(|m| m.mesh)
+        .filter(|m| !m.indices.is_empty());
+    let mut keyed: Vec<((String, Option<usize>), Mesh, bool)> = vec![];
+    for run in check.runs {
+        let key = (run.name.clone(), run.material);
+        let n = run.chunks.len();
+        let (mesh, made) = mesh::of_run(run, models.by_ref().take(n)).ok_or_else(|| {
+            Error::input(path, None, "tobj read the OBJ otherwise than the check")
+        })?;
+        match keyed.iter_mut().find(|(k, _, _)| *k == key) {
+            Some((_, part, generated)) => {
+                part.append(&mesh);
+                *generated |= made;
             }
-            None => &raw[..],
-        };
-        parser.line(line_no, line)?;
+            None => keyed.push((key, mesh, made)),
+        }
     }
-    parser.end_run();
 
-    let mut materials: Vec<Material> = parser.materials.iter().map(map_material).collect();
+    let mut materials: Vec<Material> = check.materials.iter().map(map_material).collect();
     let mut default_material = None;
     let mut mirror_of: HashMap<usize, usize> = HashMap::new();
-    let mut parts = Vec::with_capacity(parser.parts.len());
-    for ((name, material_id), mesh, generated_normals) in parser.parts {
+    let mut parts = Vec::with_capacity(keyed.len());
+    for ((name, material_id), mesh, generated_normals) in keyed {
         let plane = is_plane(&mesh);
         let material = match material_id {
             Some(id) => {
                 // illum 3 / 5: a mirror when the object is a plane (docs/interface.md).
-                if plane && matches!(parser.materials[id].illum, Some(3 | 5)) {
+                if plane && matches!(check.materials[id].illum, Some(3 | 5)) {
                     *mirror_of.entry(id).or_insert_with(|| {
                         let mirrored = Material {
                             mirror: true,
