@@ -113,7 +113,17 @@ pub trait Backend {
 
 /// The CPU ray caster (`reference/`) as a backend.
 #[derive(Default)]
-pub struct ReferenceBackend;
+pub struct ReferenceBackend {
+    /// The last frame's discontinuity mask (`reference::mask`), one flag a pixel.
+    discontinuity: Vec<bool>,
+}
+
+impl ReferenceBackend {
+    /// Which pixels of the last rendered frame comparisons leave out (`senka render --mask`).
+    pub fn discontinuity(&self) -> &[bool] {
+        &self.discontinuity
+    }
+}
 
 impl Backend for ReferenceBackend {
     fn name(&self) -> &'static str {
@@ -122,7 +132,8 @@ impl Backend for ReferenceBackend {
 
     fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<RenderOutput> {
         let started = Instant::now();
-        let frame = crate::reference::render(scene);
+        let mut frame = crate::reference::render(scene);
+        self.discontinuity = std::mem::take(&mut frame.discontinuity);
         let pixels = match options.debug {
             None => frame.encode(scene.render.tonemap, scene.render.encoding),
             Some(DebugView::Normals) => frame.debug_normals(),
@@ -152,7 +163,8 @@ impl Backend for ReferenceBackend {
 
     fn render_linear(&mut self, scene: &Scene, _: &RenderOptions) -> Result<LinearOutput> {
         let started = Instant::now();
-        let frame = crate::reference::render(scene);
+        let mut frame = crate::reference::render(scene);
+        self.discontinuity = std::mem::take(&mut frame.discontinuity);
         Ok(LinearOutput {
             width: frame.width,
             height: frame.height,
@@ -205,7 +217,11 @@ pub fn refuse_or_warn_unbuilt(scene: &Scene) -> Result<()> {
             scene
                 .objects
                 .iter()
-                .any(|o| scene.material_of(o).mirror && scene.mirror_plane(o).is_none()),
+                .any(|o| {
+                    // A transparent one has the warning above (mirror_plane is None for it).
+                    let m = scene.material_of(o);
+                    m.mirror && !m.is_transparent() && scene.mirror_plane(o).is_none()
+                }),
             "a mirror material on an object that is no plane is drawn as a plain surface (L1 mirrors are planar)",
         ),
     ] {

@@ -22,6 +22,7 @@ pub mod scene;
 pub mod spec;
 pub mod text;
 pub mod vk;
+pub mod wayland_log;
 #[cfg(feature = "wgpu")]
 pub mod wgpu_backend;
 pub mod window;

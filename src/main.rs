@@ -130,6 +130,10 @@ struct RenderArgs {
     /// default 0).
     #[arg(long, value_name = "N")]
     debug_light: Option<usize>,
+    /// With --backend reference: also writes its discontinuity mask, white where a pixel is
+    /// left out of comparisons (for `senka compare --mask`).
+    #[arg(long, value_name = "M.png")]
+    mask: Option<PathBuf>,
     #[command(flatten)]
     device: DeviceArg,
 }
@@ -281,6 +285,7 @@ impl RenderArgs {
             stats: None,
             debug: None,
             debug_light: None,
+            mask: None,
             device: DeviceArg::default(),
         })
     }
@@ -378,18 +383,26 @@ fn render(args: &RenderArgs) -> Result<()> {
     }
     let mut image = Output::prepare(&args.out, "--out")?;
     let mut stats = match &args.stats {
-        Some(path) => {
-            let stats = Output::prepare(path, "--stats")?;
-            if stats.target() == image.target() {
-                bail!(BadArgs(format!(
-                    "--stats {} is the --out file: give them different paths",
-                    path.display()
-                )));
-            }
-            Some(stats)
-        }
+        Some(path) => Some(Output::prepare(path, "--stats")?),
         None => None,
     };
+    let mut mask = match &args.mask {
+        Some(path) if args.backend != "reference" || args.debug.is_some() => {
+            bail!(BadArgs(format!(
+                "--mask {}: the discontinuity mask comes from --backend reference, without --debug",
+                path.display()
+            )))
+        }
+        Some(path) if !matches!(out_format(path, "--mask")?, OutFormat::Png) => bail!(BadArgs(
+            format!("--mask {}: the mask is a .png", path.display())
+        )),
+        Some(path) => Some(Output::prepare(path, "--mask")?),
+        None => None,
+    };
+    let mut outputs = vec![("--out", &image)];
+    outputs.extend(stats.as_ref().map(|s| ("--stats", s)));
+    outputs.extend(mask.as_ref().map(|m| ("--mask", m)));
+    senka::output::refuse_overlaps(&outputs, &[("scene", &args.scene)])?;
     // From here on the work may take a while: loading a large mesh, rendering.
     let progress = progress::Progress::after(
         progress::progress_delay(),
@@ -436,14 +449,17 @@ fn render(args: &RenderArgs) -> Result<()> {
         debug_light,
         ..RenderOptions::default()
     };
+    // Keeps the discontinuity mask of the frame it renders (for --mask).
+    let mut reference = ReferenceBackend::default();
     let (width, height, mut frame_stats, device) = {
-        let (mut backend, device): (Box<dyn Backend>, String) = match args.backend.as_str() {
+        let mut gpu: Option<Box<dyn Backend>> = None;
+        let (backend, device): (&mut dyn Backend, String) = match args.backend.as_str() {
             "ash" => {
                 let ctx = args.device.context()?;
                 let name = ctx.info().name;
-                (Box::new(Renderer::new(&ctx)?), name)
+                (gpu.insert(Box::new(Renderer::new(&ctx)?)).as_mut(), name)
             }
-            "reference" => (Box::new(ReferenceBackend), REFERENCE_DEVICE.to_string()),
+            "reference" => (&mut reference, REFERENCE_DEVICE.to_string()),
             #[cfg(feature = "wgpu")]
             "wgpu" => {
                 let wanted = args
@@ -453,7 +469,7 @@ fn render(args: &RenderArgs) -> Result<()> {
                     .or_else(|| std::env::var("SENKA_DEVICE").ok());
                 let r = senka::wgpu_backend::WgpuRenderer::new(wanted.as_deref(), false)?;
                 let name = r.device_name().to_string();
-                (Box::new(r), name)
+                (gpu.insert(Box::new(r)).as_mut(), name)
             }
             other => unreachable!("the parser accepts {BACKENDS:?}, not {other}"),
         };
@@ -480,6 +496,10 @@ fn render(args: &RenderArgs) -> Result<()> {
             (out.width, out.height, out.stats, device)
         }
     };
+    if let Some(mask) = &mut mask {
+        let pixels = senka::reference::mask::to_image(reference.discontinuity());
+        mask.write_png_marked(width, height, &pixels, Transfer::Linear)?;
+    }
     frame_stats.cpu_ms.insert(0, ("scene load".into(), load_ms));
     if let Some(stats) = &mut stats {
         let file = StatsFile {
@@ -499,9 +519,16 @@ fn render(args: &RenderArgs) -> Result<()> {
     if let Some(stats) = stats {
         stats.commit()?;
     }
+    if let Some(mask) = mask {
+        mask.commit()?;
+    }
+    let to_stdout = image.is_stdout();
     image.commit()?;
     drop(progress);
-    outln!("{}", args.out.display())?;
+    // The written path, unless standard output is the image itself.
+    if !to_stdout {
+        outln!("{}", args.out.display())?;
+    }
     Ok(())
 }
 
@@ -522,7 +549,8 @@ pub(crate) enum OutFormat {
 /// PNG to a stream.
 pub(crate) fn out_format(path: &Path, what: &str) -> Result<OutFormat> {
     let special = std::fs::metadata(path).is_ok_and(|m| !m.is_file())
-        || senka::files::ends_in_separator(path);
+        || senka::files::ends_in_separator(path)
+        || senka::output::names_stdout(path);
     let ext = path
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase());

@@ -67,6 +67,26 @@ fn parse_key(s: &str) -> std::result::Result<(u64, String), String> {
     Ok((frame.parse().map_err(|_| bad())?, key.to_string()))
 }
 
+/// Why no window opened, without winit's source location (`os error at
+/// .../winit-0.30.13/src/platform_impl/linux/mod.rs:765: ...`).
+fn no_window(winit: &str) -> anyhow::Error {
+    let set = |v: &str| std::env::var_os(v).is_some_and(|s| !s.is_empty());
+    if !set("DISPLAY") && !set("WAYLAND_DISPLAY") {
+        return anyhow!(
+            "no display: set DISPLAY or WAYLAND_DISPLAY, or render headless with senka render"
+        );
+    }
+    let reason = match winit.strip_prefix("os error at ") {
+        Some(rest) => rest.split_once(": ").map_or(rest, |(_, why)| why),
+        None => winit,
+    };
+    anyhow!(
+        "cannot open a window: {reason} (DISPLAY {:?}, WAYLAND_DISPLAY {:?}; README \"Set-up\" lists the libraries a window needs)",
+        std::env::var("DISPLAY").unwrap_or_default(),
+        std::env::var("WAYLAND_DISPLAY").unwrap_or_default()
+    )
+}
+
 fn keys_help() -> String {
     let mut s = String::from("Keys in the window:\n");
     for (key, what) in KEYS {
@@ -76,15 +96,28 @@ fn keys_help() -> String {
 }
 
 pub fn run(args: ViewArgs) -> Result<()> {
+    if let Some(path) = &args.screenshot {
+        // A PNG, as `render --out` writes (it wrote a PNG under any name).
+        if !matches!(
+            crate::out_format(path, "--screenshot")?,
+            crate::OutFormat::Png
+        ) {
+            bail!(crate::BadArgs(format!(
+                "--screenshot {}: the screenshot is a .png",
+                path.display()
+            )));
+        }
+    }
     let screenshot = args
         .screenshot
         .as_ref()
         .map(|p| Output::prepare(p, "--screenshot"))
         .transpose()?;
+    if let Some(shot) = &screenshot {
+        senka::output::refuse_overlaps(&[("--screenshot", shot)], &[("scene", &args.scene)])?;
+    }
     let scene = senka::scene::load(&args.scene)?;
-    let event_loop = EventLoop::new().map_err(|e| {
-        anyhow!("cannot open a window ({e}): `senka view` needs X11 (DISPLAY) or Wayland (WAYLAND_DISPLAY)")
-    })?;
+    let event_loop = EventLoop::new().map_err(|e| no_window(&e.to_string()))?;
     let mut app = App {
         size: (
             args.width.unwrap_or(scene.render.width),
@@ -157,6 +190,8 @@ impl App {
             .with_title("senka")
             .with_inner_size(PhysicalSize::new(self.size.0, self.size.1));
         let window = el.create_window(attributes)?;
+        // A presenting instance enables VK_KHR_wayland_surface (wayland_log.rs).
+        senka::wayland_log::route();
         let ctx = Context::new(&ContextOptions {
             device: self.args.device.device.clone(),
             presentation: true,
@@ -214,7 +249,21 @@ impl App {
         let frame = r.presented + 1;
         for &(at, w, h) in &self.args.resize_at {
             if at == frame {
-                let _ = r.window.request_inner_size(PhysicalSize::new(w, h));
+                // As a window manager would: no larger than the monitor the window is on,
+                // and never past the largest image senka draws (a request of 100000^2 gave
+                // a swapchain the device cannot make: VUID-...-imageFormat-01778). The
+                // surface's own maxImageExtent is no bound here: X11 reports the window's
+                // current size there.
+                let max = senka::config::MAX_RENDER_SIZE;
+                let (mut max_w, mut max_h) = (max, max);
+                if let Some(m) = r.window.current_monitor().map(|m| m.size()) {
+                    if m.width > 0 && m.height > 0 {
+                        (max_w, max_h) = (max_w.min(m.width), max_h.min(m.height));
+                    }
+                }
+                let _ = r
+                    .window
+                    .request_inner_size(PhysicalSize::new(w.min(max_w), h.min(max_h)));
             }
         }
         for (at, key) in &self.args.key_at {
