@@ -18,11 +18,18 @@ pub const MAX_LIGHTS: u32 = 128;
 /// float depth near 1), and far caps of shadow volumes are never clipped.
 pub const INFINITE_PROJECTION_EPSILON: f32 = 1.0 / (1u32 << 20) as f32;
 
-/// Bias, in normalised depth units, added to the w = 1 vertices of shadow volumes
-/// (near caps and the near edges of walls). Near caps coincide with caster surfaces;
-/// pushing them slightly away from the camera makes every tie count as depth fail
-/// (D3), which is what keeps lit surfaces lit. 8 ULPs of depth near 1: larger than the
-/// rounding difference of a re-wound triangle, far smaller than any real gap.
+/// Bias added to the clip-space z of the w = 1 vertices of shadow volumes (near caps and
+/// the near edges of walls), times the vertex's largest clip coordinate (`volume.vert`).
+/// Near caps coincide with caster surfaces; pushing them slightly away from the camera
+/// makes every tie count as depth fail (D3), which is what keeps lit surfaces lit. For a
+/// vertex in view (|x|, |y|, |z| <= w) that is 8 ULPs of depth near 1: larger than the
+/// rounding difference of a re-wound triangle, far smaller than any real gap. Scaled by the
+/// clip coordinates rather than by w alone because the rasterizer's clipping rounds each
+/// new corner by about 2^-24 of the clip coordinates it is interpolated from: a triangle
+/// whose corners lie far outside the view (a 200 x 200 ground plane seen from 3 units up)
+/// gets depths off by hundreds of ULPs, which a bias in depth alone did not cover (issue
+/// 29: the plane was black under its own volume). The bias interpolates like the corners,
+/// so every clipped corner gets at least 8 times its rounding.
 pub const VOLUME_CAP_DEPTH_BIAS: f32 = 8.0 / (1u32 << 24) as f32;
 
 /// D3 bounded extrusion (`geometry/volume/extrusion.rs`): the far plane lies this far
@@ -174,13 +181,60 @@ pub const WELD_EPSILON: f32 = 1e-5;
 /// angle is below this, so boxes keep flat faces and scanned models stay smooth.
 pub const CREASE_ANGLE_DEG: f32 = 45.0;
 
+/// glTF's `KHR_lights_punctual` intensities (candela for point and spot lights, lux for
+/// directional ones) times this are senka's `I_p` (docs/interface.md section 5): 1/pi makes
+/// a white Lambertian surface lit head-on by 1 lux show 1/pi, its luminance in cd/m^2,
+/// the value three.js and the Khronos sample viewer show at exposure 1, so a glTF scene
+/// lit for them looks as it does there without an exposure setting.
+pub const GLTF_LIGHT_SCALE: f32 = std::f32::consts::FRAC_1_PI;
+
+/// The camera of a scene without `[camera]` (and of `senka render model.glb` where the
+/// model has none) looks at the centre of every object's bounds from the front (+z), raised
+/// by this angle so tops read as tops (docs/interface.md section 4.2).
+pub const FRAME_ELEVATION_DEG: f32 = 20.0;
+/// ... from the distance where the bounds' sphere just fits the narrower field of view,
+/// times this, so the model does not touch the image's edge.
+pub const FRAME_MARGIN: f32 = 1.1;
+/// The key light of a model rendered without lights: a directional light of this
+/// intensity travelling along `FRAME_KEY_LIGHT_DIRECTION` (from the upper left, in front),
+/// plus `FRAME_AMBIENT` ambient: a readable image of any material, no shadows.
+pub const FRAME_KEY_LIGHT: f32 = 1.0;
+pub const FRAME_KEY_LIGHT_DIRECTION: [f32; 3] = [1.0, -1.5, -2.0];
+pub const FRAME_AMBIENT: f32 = 0.1;
+
 /// Offset of shadow-ray origins in the reference backend, relative to the scene's
 /// bounding-box diagonal: enough to leave the surface in f32, far below any feature.
 pub const REFERENCE_RAY_EPSILON: f32 = 1e-4;
 
-/// The largest tessellation a primitive may ask for: a 4096 x 4096 sphere is 33M
-/// triangles, already beyond what a test render wants and still far inside the mesh limit.
+/// The largest tessellation a primitive may ask for along one direction (`segments`,
+/// `rings`); their product is bounded by `MAX_PRIMITIVE_TRIANGLES`.
 pub const MAX_PRIMITIVE_SEGMENTS: u32 = 4096;
+/// The most triangles a `sphere` or `torus` primitive may have (and `senka bench --sweep
+/// triangles` ask for): 2^22, a 2048 x 1024 sphere. Rendering one peaks at 0.78 GB, 1.25 GB
+/// under a shadow-volume light, in 12-19 s on lavapipe (docs/bench/limits.txt); 4096 x 4096
+/// (33.5 million triangles) peaked at 5.6 GB in 87 s, a torus of it under a volume light
+/// beyond 7.9 GB, and a 16-million-triangle sweep at 2.8 GB. Memory grows by about 170
+/// bytes a triangle (270 with shadow volumes); a larger mesh is an OBJ's job.
+pub const MAX_PRIMITIVE_TRIANGLES: u32 = 1 << 22;
+/// The largest side of a `primitive = "plane"` (`size`): a ground plane of 10 km in metres.
+/// Its two triangles are clipped by the rasterizer, which rounds depth by about 2^-24 of
+/// their corners' coordinates: up to this size shadow volumes and the reference agree at
+/// every light height (tests/reliability/volume_light.rs); beyond about 2e5 one column of
+/// the image goes wrong from a camera 0.2 above it, and at 2e6 the shading too.
+pub const MAX_PLANE_SIZE: f32 = 1e4;
+/// The narrowest `camera.fov_y_deg`. The shadow tests take the polygon's plane from the
+/// world positions of neighbouring pixels (the facing-away rule, D2/D3); at 1 degree a
+/// pixel of the largest image (16384 rows) still spans 16 float steps of a position as far
+/// from the origin as from the camera. Narrower, the plane loses its direction: at 1e-4
+/// degrees lit surfaces of a 64-pixel image came out shadowed, at 1e-8 a quarter of it
+/// black, and the reference's rays through neighbouring pixels became the same ray.
+pub const MIN_FOV_Y_DEG: f32 = 1.0;
+/// The farthest a point or spot light may be from the origin. Lighting squares the
+/// distance to the light (L7's d^2, the vectors of every BRDF), which overflows 32-bit
+/// floats beyond about 1.8e19: a light at [1e19, 4e19, 2e19] lit nothing in either
+/// backend. 1e15 leaves d^2 six orders of magnitude of headroom; a light that far acts as
+/// a directional one, which is the key to use for the sun.
+pub const MAX_LIGHT_DISTANCE: f32 = 1e15;
 /// The largest render width and height: Vulkan guarantees maxImageDimension2D >= 4096 and
 /// every current desktop driver (lavapipe included) gives 16384.
 pub const MAX_RENDER_SIZE: u32 = 16384;
@@ -318,6 +372,11 @@ pub fn glsl_macros() -> Vec<(&'static str, String)> {
 /// keeps a wrong path (a log, a disk image) from being parsed as TOML, which holds the
 /// text and its tree (about 10x the file) in memory.
 pub const MAX_SCENE_BYTES: u64 = 16 << 20;
+/// Most TOML values a scene file may hold (keys and array elements), counted before it is
+/// parsed (`scene/file/source.rs`): the parsed tree keeps some 230 bytes a value, so this
+/// bounds it near 230 MB whatever the file holds, where 16 MiB of `foo = [0, 0, ...]` took
+/// 1.3 GB. The many_objects bench scene (4,096 cubes) counts about 106,000.
+pub const MAX_SCENE_VALUES: usize = 1_000_000;
 
 /// Largest OBJ file, in bytes (`SENKA_MAX_MESH_BYTES`). OBJ is streamed line by line, so
 /// the file is never held whole, but loading peaks at about 1 byte of memory per byte of
@@ -334,8 +393,21 @@ pub const MAX_MTL_BYTES: u64 = 16 << 20;
 pub const MAX_TEXTURE_BYTES: u64 = 64 << 20;
 
 /// Largest texture side, in texels: the decoded image and its mip chain (4/3 of it, 4 bytes
-/// a texel) stay under 350 MiB, and every Vulkan device samples 8192^2 images.
+/// a texel) stay under 350 MiB, and every Vulkan device samples 8192^2 images. Loading one
+/// peaks at that plus its file (`scene/texture/decode.rs` widens in place, the mips are
+/// built a row at a time): docs/bench/textures.sh.
 pub const MAX_TEXTURE_SIDE: u32 = 8192;
+
+/// Most bytes the decoded textures of a scene may hold together, mip levels included
+/// (`SENKA_MAX_TEXTURE_TOTAL_BYTES`): three textures of the largest side, or 48 of 4096^2.
+/// Materials naming the same file share one (`Texture::load_shared`). The GPU backends
+/// hold each texture again on the device (lavapipe: in host memory) while it is uploaded,
+/// so a render peaks near 2-3 times this; lavapipe's device heap is 2 GiB.
+pub const MAX_TEXTURE_TOTAL_BYTES: u64 = 1 << 30;
+
+/// Largest image `senka compare` reads, in bytes (`SENKA_MAX_IMAGE_BYTES`): the largest
+/// PNG senka writes, 16384 x 16384 RGB that does not compress, is 805 MB.
+pub const MAX_IMAGE_BYTES: u64 = 1 << 30;
 
 /// Largest `[render] exposure`, in EV either way: 2^32 takes a radiance of 1e-9 to a
 /// visible value and 2^-32 a sun of 1e9 below one code, and 2^+-32 times any finite scene
@@ -379,6 +451,13 @@ pub const MAX_ENVIRONMENT_MAP_TEXELS: u64 = 8192 * 4096;
 /// Longest line of an OBJ file, in bytes: a polygon of some 60,000 corners. A longer
 /// "line" is binary data or a file without newlines, refused before it fills memory.
 pub const MAX_OBJ_LINE_BYTES: usize = 1 << 20;
+
+/// Faces tobj reads as one model, at most: it holds a model's faces (104 bytes each, a
+/// quad's worth of 24-byte corner indices) until the model ends, so a run of faces longer
+/// than this reaches it in pieces (joined again exactly, `scene::obj`), which keeps
+/// loading near 1 byte of memory per byte of OBJ. 65,536 faces hold some 7 MB; fewer
+/// would repeat more of each piece's border vertices.
+pub const OBJ_CHUNK_FACES: usize = 1 << 16;
 
 /// Longest error message printed, in characters (file name and message each): a 10 MB
 /// string value in a scene is shown by its start and end around an ellipsis.

@@ -8,7 +8,8 @@
 //! path (the scene file's `mesh = ...`, the OBJ's `mtllib` line).
 
 use crate::config::{
-    MAX_ENVIRONMENT_MAP_BYTES, MAX_MESH_BYTES, MAX_MTL_BYTES, MAX_SCENE_BYTES, MAX_TEXTURE_BYTES,
+    MAX_ENVIRONMENT_MAP_BYTES, MAX_IMAGE_BYTES, MAX_MESH_BYTES, MAX_MTL_BYTES,
+    MAX_PIPELINE_CACHE_BYTES, MAX_SCENE_BYTES, MAX_TEXTURE_BYTES, MAX_TEXTURE_TOTAL_BYTES,
 };
 use std::fs::{File, FileType, Metadata};
 use std::io::Read;
@@ -45,6 +46,26 @@ pub const TEXTURE: Limit = Limit {
     default: MAX_TEXTURE_BYTES,
 };
 
+/// An image to compare (`senka compare A B`).
+pub const IMAGE: Limit = Limit {
+    what: "image",
+    env: "SENKA_MAX_IMAGE_BYTES",
+    default: MAX_IMAGE_BYTES,
+};
+/// The pipeline cache senka keeps for itself (`vk/pipeline_cache.rs`): a file that fails
+/// is ignored with a warning, never an error.
+pub const PIPELINE_CACHE: Limit = Limit {
+    what: "pipeline cache",
+    env: "SENKA_MAX_PIPELINE_CACHE_BYTES",
+    default: MAX_PIPELINE_CACHE_BYTES,
+};
+/// Not a file's size: the decoded textures of a scene together (`Texture::load_shared`).
+pub const TEXTURES_TOTAL: Limit = Limit {
+    what: "decoded textures",
+    env: "SENKA_MAX_TEXTURE_TOTAL_BYTES",
+    default: MAX_TEXTURE_TOTAL_BYTES,
+};
+/// An equirectangular environment map (`[environment] file`).
 pub const ENVIRONMENT_MAP: Limit = Limit {
     what: "environment map",
     env: "SENKA_MAX_ENVIRONMENT_MAP_BYTES",
@@ -52,20 +73,55 @@ pub const ENVIRONMENT_MAP: Limit = Limit {
 };
 
 impl Limit {
-    /// The limit in force: the environment variable's value, or the default.
+    /// The limit in force: the environment variable's value, or the default ([`Limits`]).
     pub fn bytes(&self) -> Result<u64, String> {
+        Limits::in_force().of(self)
+    }
+
+    /// The environment variable's value, or the default.
+    fn read_env(&self) -> Result<u64, String> {
         match std::env::var(self.env) {
             Ok(v) => v.trim().parse::<u64>().map_err(|_| {
                 format!(
                     "{}={:?} is not a whole number of bytes",
                     self.env,
-                    crate::error::shorten(&v, 40)
+                    crate::text::shorten(&v, 40)
                 )
             }),
             Err(std::env::VarError::NotPresent) => Ok(self.default),
             Err(std::env::VarError::NotUnicode(_)) => {
                 Err(format!("{} is not a whole number of bytes", self.env))
             }
+        }
+    }
+}
+
+/// Every limit in force, in the order of [`Limits::ALL`]: each variable read from the
+/// environment once, when a limit is first asked for, not at every file read.
+pub struct Limits([Result<u64, String>; 8]);
+
+impl Limits {
+    pub const ALL: [Limit; 8] = [
+        SCENE,
+        MESH,
+        MTL,
+        TEXTURE,
+        IMAGE,
+        PIPELINE_CACHE,
+        TEXTURES_TOTAL,
+        ENVIRONMENT_MAP,
+    ];
+
+    pub fn in_force() -> &'static Limits {
+        static IN_FORCE: std::sync::OnceLock<Limits> = std::sync::OnceLock::new();
+        IN_FORCE.get_or_init(|| Limits(Self::ALL.map(|l| l.read_env())))
+    }
+
+    /// `limit`'s bytes (or why its variable is not a number).
+    pub fn of(&self, limit: &Limit) -> Result<u64, String> {
+        match Self::ALL.iter().position(|l| l.env == limit.env) {
+            Some(i) => self.0[i].clone(),
+            None => limit.read_env(),
         }
     }
 }

@@ -9,6 +9,7 @@ pub mod codes;
 pub mod config;
 pub mod environment;
 pub mod error;
+pub mod exr;
 pub mod files;
 pub mod gallery;
 pub mod geometry;
@@ -20,7 +21,9 @@ pub mod reference;
 pub mod render;
 pub mod scene;
 pub mod spec;
+pub mod text;
 pub mod vk;
+pub mod wayland_log;
 #[cfg(feature = "wgpu")]
 pub mod wgpu_backend;
 pub mod window;

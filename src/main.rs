@@ -3,8 +3,10 @@
 mod bench;
 mod compare_cmd;
 mod gallery_cmd;
+mod inspect_cmd;
 mod logger;
 mod progress;
+mod stats_file;
 mod stdout;
 #[cfg(feature = "window")]
 mod view;
@@ -13,9 +15,11 @@ use anyhow::{bail, Result};
 use clap::{Parser, Subcommand};
 use senka::backend::{Backend, ReferenceBackend};
 use senka::output::{Output, Transfer};
-use senka::render::{DebugView, RenderOptions, Renderer, Stats};
+use senka::render::{DebugView, RenderOptions, Renderer};
 use senka::scene::{Brdf, Encoding, Overrides, Scene, Shading, ShadowTechnique};
 use senka::vk::{Context, ContextOptions};
+pub(crate) use stats_file::unique_names;
+use stats_file::{InOrder, StatsFile};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use stdout::outln;
@@ -54,6 +58,8 @@ enum Command {
     Gallery(gallery_cmd::GalleryArgs),
     /// Compares two PNGs pixel by pixel (exit 0 when every pixel is within --tol, 1 when not).
     Compare(compare_cmd::CompareArgs),
+    /// What a model file (OBJ, glTF, PLY) holds: triangles, parts, materials, bounds, winding.
+    Inspect(inspect_cmd::InspectArgs),
     /// Shows a scene in a window, every technique switchable live (keys: F1 or --help).
     #[cfg(feature = "window")]
     View(view::ViewArgs),
@@ -124,6 +130,10 @@ struct RenderArgs {
     /// default 0).
     #[arg(long, value_name = "N")]
     debug_light: Option<usize>,
+    /// With --backend reference: also writes its discontinuity mask, white where a pixel is
+    /// left out of comparisons (for `senka compare --mask`).
+    #[arg(long, value_name = "M.png")]
+    mask: Option<PathBuf>,
     #[command(flatten)]
     device: DeviceArg,
 }
@@ -196,6 +206,7 @@ fn main() -> ExitCode {
         Some(Command::Bench(args)) => bench::run(&args),
         Some(Command::Gallery(args)) => gallery_cmd::run(&args),
         Some(Command::Compare(args)) => compare_cmd::run(&args),
+        Some(Command::Inspect(args)) => inspect_cmd::run(&args),
         #[cfg(feature = "window")]
         Some(Command::View(args)) => view::run(args),
     };
@@ -274,6 +285,7 @@ impl RenderArgs {
             stats: None,
             debug: None,
             debug_light: None,
+            mask: None,
             device: DeviceArg::default(),
         })
     }
@@ -362,37 +374,39 @@ fn render(args: &RenderArgs) -> Result<()> {
     if args.debug_light.is_some() && args.debug.is_none() {
         bail!(BadArgs("--debug-light needs --debug".into()));
     }
-    let pfm = match out_format(&args.out, "--out")? {
-        OutFormat::Pfm if args.backend != "reference" => bail!(BadArgs(format!(
-            "--out {}: the linear float image (.pfm) comes from --backend reference only; the {} backend writes .png",
-            args.out.display(),
-            args.backend
-        ))),
-        OutFormat::Pfm if args.debug.is_some() => bail!(BadArgs(format!(
+    let format = out_format(&args.out, "--out")?;
+    if format != OutFormat::Png && args.debug.is_some() {
+        bail!(BadArgs(format!(
             "--out {}: the --debug views are 8-bit images: write a .png",
             args.out.display()
-        ))),
-        OutFormat::Pfm => true,
-        OutFormat::Png => false,
-    };
+        )));
+    }
     let mut image = Output::prepare(&args.out, "--out")?;
     let mut stats = match &args.stats {
-        Some(path) => {
-            let stats = Output::prepare(path, "--stats")?;
-            if stats.target() == image.target() {
-                bail!(BadArgs(format!(
-                    "--stats {} is the --out file: give them different paths",
-                    path.display()
-                )));
-            }
-            Some(stats)
-        }
+        Some(path) => Some(Output::prepare(path, "--stats")?),
         None => None,
     };
+    let mut mask = match &args.mask {
+        Some(path) if args.backend != "reference" || args.debug.is_some() => {
+            bail!(BadArgs(format!(
+                "--mask {}: the discontinuity mask comes from --backend reference, without --debug",
+                path.display()
+            )))
+        }
+        Some(path) if !matches!(out_format(path, "--mask")?, OutFormat::Png) => bail!(BadArgs(
+            format!("--mask {}: the mask is a .png", path.display())
+        )),
+        Some(path) => Some(Output::prepare(path, "--mask")?),
+        None => None,
+    };
+    let mut outputs = vec![("--out", &image)];
+    outputs.extend(stats.as_ref().map(|s| ("--stats", s)));
+    outputs.extend(mask.as_ref().map(|m| ("--mask", m)));
+    senka::output::refuse_overlaps(&outputs, &[("scene", &args.scene)])?;
     // From here on the work may take a while: loading a large mesh, rendering.
     let progress = progress::Progress::after(
         progress::progress_delay(),
-        format!("rendering {}", args.scene.display()),
+        format!("reading {}", args.scene.display()),
     );
     let overrides = Overrides {
         shading: args.shading,
@@ -402,7 +416,10 @@ fn render(args: &RenderArgs) -> Result<()> {
         width: args.width,
         height: args.height,
     };
+    let loading = std::time::Instant::now();
     let scene = load_scene(&args.scene, &overrides)?;
+    let load_ms = loading.elapsed().as_secs_f64() * 1e3;
+    progress.phase(format!("rendering {}", args.scene.display()));
     let debug = match args.debug.as_deref() {
         Some("stencil") => Some(DebugView::Stencil),
         Some("normals") => Some(DebugView::Normals),
@@ -427,33 +444,22 @@ fn render(args: &RenderArgs) -> Result<()> {
             )));
         }
     }
-    let options = RenderOptions { debug, debug_light };
-    let (width, height, frame_stats, device) = if pfm {
-        let started = std::time::Instant::now();
-        let frame = senka::reference::render(&scene);
-        let color: Vec<[f32; 3]> = frame.color.iter().map(|c| c.to_array()).collect();
-        let stats = Stats {
-            cpu_ms: vec![(
-                "reference render".into(),
-                started.elapsed().as_secs_f64() * 1e3,
-            )],
-            ..Stats::default()
-        };
-        image.write_pfm(frame.width, frame.height, &color)?;
-        (
-            frame.width,
-            frame.height,
-            stats,
-            REFERENCE_DEVICE.to_string(),
-        )
-    } else {
-        let (mut backend, device): (Box<dyn Backend>, String) = match args.backend.as_str() {
+    let options = RenderOptions {
+        debug,
+        debug_light,
+        ..RenderOptions::default()
+    };
+    // Keeps the discontinuity mask of the frame it renders (for --mask).
+    let mut reference = ReferenceBackend::default();
+    let (width, height, mut frame_stats, device) = {
+        let mut gpu: Option<Box<dyn Backend>> = None;
+        let (backend, device): (&mut dyn Backend, String) = match args.backend.as_str() {
             "ash" => {
                 let ctx = args.device.context()?;
                 let name = ctx.info().name;
-                (Box::new(Renderer::new(&ctx)?), name)
+                (gpu.insert(Box::new(Renderer::new(&ctx)?)).as_mut(), name)
             }
-            "reference" => (Box::new(ReferenceBackend), REFERENCE_DEVICE.to_string()),
+            "reference" => (&mut reference, REFERENCE_DEVICE.to_string()),
             #[cfg(feature = "wgpu")]
             "wgpu" => {
                 let wanted = args
@@ -463,19 +469,38 @@ fn render(args: &RenderArgs) -> Result<()> {
                     .or_else(|| std::env::var("SENKA_DEVICE").ok());
                 let r = senka::wgpu_backend::WgpuRenderer::new(wanted.as_deref(), false)?;
                 let name = r.device_name().to_string();
-                (Box::new(r), name)
+                (gpu.insert(Box::new(r)).as_mut(), name)
             }
             other => unreachable!("the parser accepts {BACKENDS:?}, not {other}"),
         };
-        let out = backend.render(&scene, &options)?;
-        let transfer = if debug.is_none() && scene.render.encoding == Encoding::Srgb {
-            Transfer::Srgb
+        if format == OutFormat::Png {
+            let out = backend.render(&scene, &options)?;
+            let transfer = if debug.is_none() && scene.render.encoding == Encoding::Srgb {
+                Transfer::Srgb
+            } else {
+                Transfer::Linear
+            };
+            image.write_png_marked(out.width, out.height, &out.pixels, transfer)?;
+            (out.width, out.height, out.stats, device)
         } else {
-            Transfer::Linear
-        };
-        image.write_png_marked(out.width, out.height, &out.pixels, transfer)?;
-        (out.width, out.height, out.stats, device)
+            // The linear image before tone mapping, from any backend.
+            let out = backend.render_linear(&scene, &options)?;
+            match format {
+                OutFormat::Exr => {
+                    let bytes = senka::exr::exr_bytes(out.width, out.height, &out.color)
+                        .map_err(|e| senka::Error::io(&args.out, std::io::Error::other(e)))?;
+                    image.write_with(|w| w.write_all(&bytes))?;
+                }
+                _ => image.write_pfm(out.width, out.height, &out.color)?,
+            }
+            (out.width, out.height, out.stats, device)
+        }
     };
+    if let Some(mask) = &mut mask {
+        let pixels = senka::reference::mask::to_image(reference.discontinuity());
+        mask.write_png_marked(width, height, &pixels, Transfer::Linear)?;
+    }
+    frame_stats.cpu_ms.insert(0, ("scene load".into(), load_ms));
     if let Some(stats) = &mut stats {
         let file = StatsFile {
             scene: args.scene.to_string_lossy().into_owned(),
@@ -494,18 +519,27 @@ fn render(args: &RenderArgs) -> Result<()> {
     if let Some(stats) = stats {
         stats.commit()?;
     }
+    if let Some(mask) = mask {
+        mask.commit()?;
+    }
+    let to_stdout = image.is_stdout();
     image.commit()?;
     drop(progress);
-    outln!("{}", args.out.display())?;
+    // The written path, unless standard output is the image itself.
+    if !to_stdout {
+        outln!("{}", args.out.display())?;
+    }
     Ok(())
 }
 
 /// `device` in `--stats` for the CPU ray caster.
 const REFERENCE_DEVICE: &str = "reference (CPU)";
 
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum OutFormat {
     Png,
     Pfm,
+    Exr,
 }
 
 /// What `--out` (or `what`) asks for, by its extension (`.png` or `.pfm`, any case). A path
@@ -515,80 +549,22 @@ pub(crate) enum OutFormat {
 /// PNG to a stream.
 pub(crate) fn out_format(path: &Path, what: &str) -> Result<OutFormat> {
     let special = std::fs::metadata(path).is_ok_and(|m| !m.is_file())
-        || senka::files::ends_in_separator(path);
+        || senka::files::ends_in_separator(path)
+        || senka::output::names_stdout(path);
     let ext = path
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase());
     match ext.as_deref() {
         Some("pfm") if !special => Ok(OutFormat::Pfm),
+        Some("exr") if !special => Ok(OutFormat::Exr),
         Some("png") => Ok(OutFormat::Png),
         _ if special => Ok(OutFormat::Png),
         _ => bail!(BadArgs(format!(
-            "{what} {}: senka writes .png (or .pfm: the linear float image)",
+            "{what} {}: senka writes .png (or .pfm or .exr: the linear float image)",
             senka::error::shorten(
                 &path.display().to_string(),
                 senka::config::MAX_MESSAGE_CHARS
             )
         ))),
-    }
-}
-
-/// What `--stats` writes (docs/interface.md section 7.1), keys in this order.
-#[derive(serde::Serialize)]
-struct StatsFile<'a> {
-    scene: String,
-    backend: &'a str,
-    device: &'a str,
-    width: u32,
-    height: u32,
-    gpu_ms: InOrder<'a, f64>,
-    cpu_ms: InOrder<'a, f64>,
-    counts: InOrder<'a, u64>,
-}
-
-/// Named values written as a JSON object in their order (the frame's), a name that comes
-/// again made unique by " (2)", " (3)", ...
-struct InOrder<'a, V>(&'a [(String, V)]);
-
-impl<V: serde::Serialize> serde::Serialize for InOrder<'_, V> {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
-        use serde::ser::SerializeMap;
-        let mut map = s.serialize_map(Some(self.0.len()))?;
-        for (name, value) in unique_names(self.0) {
-            map.serialize_entry(&name, value)?;
-        }
-        map.end()
-    }
-}
-
-/// `list`'s names, each one that came before given the first free " (K)", K from 2.
-pub(crate) fn unique_names<V>(list: &[(String, V)]) -> Vec<(String, &V)> {
-    let mut used = std::collections::HashSet::new();
-    list.iter()
-        .map(|(name, value)| {
-            let mut unique = name.clone();
-            let mut k = 2;
-            while !used.insert(unique.clone()) {
-                unique = format!("{name} ({k})");
-                k += 1;
-            }
-            (unique, value)
-        })
-        .collect()
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn stats_lists_are_objects_in_order_with_unique_names() {
-        let list: Vec<(String, u64)> = ["b", "a", "b", "b (2)", "b"]
-            .iter()
-            .enumerate()
-            .map(|(i, n)| (n.to_string(), i as u64))
-            .collect();
-        assert_eq!(
-            serde_json::to_string(&super::InOrder(&list)).unwrap(),
-            r#"{"b":0,"a":1,"b (2)":2,"b (2) (2)":3,"b (3)":4}"#
-        );
     }
 }

@@ -1,4 +1,4 @@
-//! The environment light and exposure (docs/interface.md sections 1.3, 4.1, 4.8 and 6,
+//! The environment light and exposure (docs/interface.md sections 1.3, 4.1, 4.9 and 6,
 //! "Environment light"): scene keys and their errors, maps read through the `image` crate
 //! and refused when bad, the furnace through a map, exposure doubling the linear image
 //! exactly, and the GPU backends refusing what they do not draw yet.

@@ -67,7 +67,7 @@ pub fn open(
             (Box::new(Renderer::new(ctx)?), ctx.info().name)
         }
         "reference" => (
-            Box::new(senka::backend::ReferenceBackend),
+            Box::new(senka::backend::ReferenceBackend::default()),
             "reference (CPU)".into(),
         ),
         #[cfg(feature = "wgpu")]
@@ -195,7 +195,7 @@ mod tests {
             Opened {
                 name: "reference",
                 device: "reference (CPU)".into(),
-                backend: Box::new(senka::backend::ReferenceBackend),
+                backend: Box::new(senka::backend::ReferenceBackend::default()),
             },
         ];
         let timed = interleaved(&mut opened, &scene, 2, &Bar::new(1)).unwrap();

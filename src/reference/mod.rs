@@ -38,7 +38,7 @@
 
 mod bvh;
 pub mod environment;
-mod mask;
+pub mod mask;
 mod mirror;
 mod refraction;
 mod shade;

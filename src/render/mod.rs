@@ -1,8 +1,9 @@
 //! The ash backend: executes the frame plan of `plan/` on Vulkan. Resources live as long as
 //! what they hold (`resources.rs`: the scene's buffers, the targets of one output size, the
 //! shadow atlas), per-frame data lives in one of [`FRAMES_IN_FLIGHT`] slots (`frames.rs`),
-//! pipelines are built the first time a plan needs them (`pipelines.rs`), and each step of
-//! the plan is one pass (`execute.rs`, `passes/`).
+//! pipelines are built from the plan's keys the first time a plan needs them
+//! (`pipelines.rs`), and each pass of the plan is translated into a dynamic rendering
+//! (`execute.rs`).
 //!
 //! [`Renderer::render`] draws a scene and waits for its image. A caller that draws many
 //! frames of one scene prepares it once ([`Renderer::prepare`]) and submits frames
@@ -12,15 +13,16 @@ mod clip;
 mod execute;
 mod frames;
 mod layout;
-pub mod passes;
 mod pipelines;
+mod present;
 mod resources;
 mod shaders;
 mod submit;
 
-pub use crate::plan::{DebugView, RenderOptions};
+pub use crate::backend::{DebugView, LinearOutput, RenderOptions, RenderOutput, Stats};
 
-use crate::plan::{refuse_or_warn_unbuilt, AtlasDesc, FramePacket, SceneData, VolumeGeometry};
+use crate::backend::{Backend, FrontEnd};
+use crate::plan::{AtlasDesc, StepKind};
 use crate::scene::Scene;
 use crate::vk::{Context, Image, Semaphore, Swapchain};
 use crate::{Error, Result};
@@ -46,30 +48,23 @@ pub struct Presentation<'a> {
 /// Frames the CPU may record ahead of the GPU.
 pub const FRAMES_IN_FLIGHT: usize = 2;
 
-/// What one frame measured: GPU time per step (timestamps), CPU time per stage, counts.
-#[derive(Clone, Debug, Default, serde::Serialize)]
-pub struct Stats {
-    pub gpu_ms: Vec<(String, f64)>,
-    pub cpu_ms: Vec<(String, f64)>,
-    pub counts: Vec<(String, u64)>,
-    /// The plan every backend shares (packet, volume extraction), in ms: `senka bench`'s
-    /// `plan_ms`.
-    #[serde(skip)]
-    pub plan_ms: f64,
-    /// The backend's own CPU time for the frame, in ms: uploading per-frame data, building
-    /// what it lacks (pipelines, bind groups), recording and submitting, the plan excluded:
-    /// `senka bench`'s `cpu_ms`.
-    #[serde(skip)]
-    pub backend_cpu_ms: f64,
+/// What a frame copies to the host.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Read {
+    Nothing,
+    /// The encoded image (or a window's presented one).
+    Encoded,
+    /// The linear image, before tone mapping.
+    Linear,
 }
 
-/// The finished image: 8-bit RGB, row-major from the top-left (empty when the frame was
-/// not read back).
-pub struct RenderOutput {
-    pub width: u32,
-    pub height: u32,
-    pub pixels: Vec<[u8; 3]>,
-    pub stats: Stats,
+impl Read {
+    fn encoded(readback: bool) -> Read {
+        match readback {
+            true => Read::Encoded,
+            false => Read::Nothing,
+        }
+    }
 }
 
 /// A submitted frame, to [`Renderer::finish`].
@@ -92,19 +87,17 @@ pub struct Counters {
 
 /// A scene uploaded for drawing: its meshes and materials, and what its frames reuse.
 pub struct PreparedScene {
-    data: SceneData,
+    front: FrontEnd,
     buffers: Arc<SceneBuffers>,
-    volume_geometry: Option<VolumeGeometry>,
     volume_buffers: Option<Arc<VolumeBuffers>>,
     targets: Option<Arc<Targets>>,
     atlas: Option<(AtlasDesc, Arc<Image>)>,
-    packet: FramePacket,
 }
 
 impl PreparedScene {
     /// Whether `scene` can be drawn with this upload (the same meshes and materials).
     pub fn matches(&self, scene: &Scene) -> bool {
-        self.data.matches(scene)
+        self.front.matches(scene)
     }
 }
 
@@ -113,10 +106,11 @@ struct InFlight {
     frame: u64,
     width: u32,
     height: u32,
-    readback: bool,
+    read: Read,
     /// The readback holds a B8G8R8A8 swapchain image.
     bgr: bool,
     stencil: bool,
+    steps: Vec<StepKind>,
     started: Instant,
     cpu_ms: Vec<(String, f64)>,
     counts: Vec<(String, u64)>,
@@ -129,8 +123,9 @@ pub struct Renderer {
     // First, so dropping the renderer waits for every frame before anything else goes.
     slots: Vec<FrameSlot>,
     in_flight: Vec<Option<InFlight>>,
-    /// Outputs of frames whose slot was reused before `finish` asked for them.
-    finished: VecDeque<(u64, RenderOutput)>,
+    /// Outputs of frames whose slot was reused before `finish` asked for them (with the
+    /// linear image of a frame that read it).
+    finished: VecDeque<(u64, RenderOutput, Vec<[f32; 3]>)>,
     pipelines: Pipelines,
     layouts: Layouts,
     ctx: Context,
@@ -153,7 +148,7 @@ impl Renderer {
             slots,
             in_flight: (0..FRAMES_IN_FLIGHT).map(|_| None).collect(),
             finished: VecDeque::new(),
-            pipelines: Pipelines::new(ctx, &layouts.pipeline)?,
+            pipelines: Pipelines::new(ctx),
             layouts,
             ctx: ctx.clone(),
             next_frame: 0,
@@ -170,20 +165,46 @@ impl Renderer {
         self.counters
     }
 
+    /// Each image of the last rendered scene's targets and shadow atlas, with the use the
+    /// last successful submission left it in (tests/failed_submission.rs reads them).
+    #[cfg(feature = "fault-injection")]
+    pub fn tracked_uses(&self) -> Vec<(&'static str, crate::vk::ImageUse)> {
+        let Some(p) = &self.cached else {
+            return vec![];
+        };
+        let mut images: Vec<(&'static str, &Image)> = vec![];
+        if let Some(t) = &p.targets {
+            images.extend([
+                ("hdr", &t.hdr),
+                ("depth", &t.depth),
+                ("encoded", &t.encoded),
+            ]);
+            if let Some(g) = &t.gbuffer {
+                images.extend([("G-buffer a", &g.a), ("G-buffer b", &g.b)]);
+            }
+            images.extend(t.reflection.iter().map(|r| ("reflection", r)));
+            images.extend(t.peel.iter().map(|p| ("peel", p)));
+        }
+        if let Some((_, a)) = &p.atlas {
+            images.push(("atlas", a));
+        }
+        images
+            .into_iter()
+            .map(|(name, i)| (name, i.current_use()))
+            .collect()
+    }
+
     /// Uploads `scene`'s meshes and materials: done once, drawn many times.
     pub fn prepare(&mut self, scene: &Scene) -> Result<PreparedScene> {
-        refuse_or_warn_unbuilt(scene)?;
-        let data = SceneData::new(scene);
-        let buffers = Arc::new(SceneBuffers::new(&self.ctx, &self.layouts, &data)?);
+        let front = FrontEnd::new(scene)?;
+        let buffers = Arc::new(SceneBuffers::new(&self.ctx, &self.layouts, &front.data)?);
         self.counters.scene_uploads += 1;
         Ok(PreparedScene {
-            data,
+            front,
             buffers,
-            volume_geometry: None,
             volume_buffers: None,
             targets: None,
             atlas: None,
-            packet: FramePacket::default(),
         })
     }
 
@@ -191,19 +212,45 @@ impl Renderer {
     /// is reused when the scene has the same meshes and materials (only lights, camera,
     /// transforms or the output size changed).
     pub fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<RenderOutput> {
+        Ok(self.render_reading(scene, options, Read::Encoded)?.0)
+    }
+
+    /// [`Renderer::render`] into the linear image, before tone mapping (`--out FILE.pfm`).
+    pub fn render_linear(
+        &mut self,
+        scene: &Scene,
+        options: &RenderOptions,
+    ) -> Result<LinearOutput> {
+        let (out, color) = self.render_reading(scene, options, Read::Linear)?;
+        Ok(LinearOutput {
+            width: out.width,
+            height: out.height,
+            color,
+            stats: out.stats,
+        })
+    }
+
+    fn render_reading(
+        &mut self,
+        scene: &Scene,
+        options: &RenderOptions,
+        read: Read,
+    ) -> Result<(RenderOutput, Vec<[f32; 3]>)> {
         let t = Instant::now();
         let mut prepared = match self.cached.take() {
             Some(p) if p.matches(scene) => p,
             _ => self.prepare(scene)?,
         };
         let upload_ms = t.elapsed().as_secs_f64() * 1e3;
-        let out = self.draw(scene, &mut prepared, options);
+        let out = self
+            .submit_to(&mut prepared, scene, options, read, None)
+            .and_then(|ticket| self.finish_with_linear(ticket));
         self.cached = Some(prepared);
-        let mut out = out?;
+        let (mut out, linear) = out?;
         out.stats
             .cpu_ms
             .insert(0, ("scene upload".into(), upload_ms));
-        Ok(out)
+        Ok((out, linear))
     }
 
     /// Submits one frame of a prepared scene and waits for its image.
@@ -226,7 +273,7 @@ impl Renderer {
         options: &RenderOptions,
         readback: bool,
     ) -> Result<FrameTicket> {
-        self.submit_to(prepared, scene, options, readback, None)
+        self.submit_to(prepared, scene, options, Read::encoded(readback), None)
     }
 
     /// The frame slot the next submit takes.
@@ -252,12 +299,17 @@ impl Renderer {
         options: &RenderOptions,
         present: Presentation,
     ) -> Result<FrameTicket> {
-        let readback = present.screenshot;
-        self.submit_to(prepared, scene, options, readback, Some(present))
+        let read = Read::encoded(present.screenshot);
+        self.submit_to(prepared, scene, options, read, Some(present))
     }
 
     /// Waits for a submitted frame and returns its image (when it was read back) and stats.
     pub fn finish(&mut self, ticket: FrameTicket) -> Result<RenderOutput> {
+        Ok(self.finish_with_linear(ticket)?.0)
+    }
+
+    /// [`Renderer::finish`], with the linear image of a frame that read it.
+    fn finish_with_linear(&mut self, ticket: FrameTicket) -> Result<(RenderOutput, Vec<[f32; 3]>)> {
         if let Some(i) = (0..FRAMES_IN_FLIGHT).find(|&i| {
             self.in_flight[i]
                 .as_ref()
@@ -265,8 +317,9 @@ impl Renderer {
         }) {
             self.collect(i)?;
         }
-        match self.finished.iter().position(|(f, _)| *f == ticket.0) {
-            Some(k) => Ok(self.finished.remove(k).expect("found").1),
+        let kept = self.finished.iter().position(|(f, _, _)| *f == ticket.0);
+        match kept.and_then(|k| self.finished.remove(k)) {
+            Some((_, out, linear)) => Ok((out, linear)),
             None => Err(Error::Unsupported(format!(
                 "frame {} finished long ago: its output was not kept",
                 ticket.0
@@ -300,13 +353,27 @@ impl Renderer {
                         3]
                 })
                 .collect(),
-            (_, Some(b)) if f.readback => b
+            (_, Some(b)) if f.read == Read::Encoded => b
                 .mapped()
                 .chunks_exact(4)
                 .take((f.width * f.height) as usize)
                 .map(|p| match f.bgr {
                     true => [p[2], p[1], p[0]],
                     false => [p[0], p[1], p[2]],
+                })
+                .collect(),
+            _ => vec![],
+        };
+        // RGBA, 32-bit floats in the device's (little-endian) order.
+        let linear = match &slot.readback {
+            Some(b) if f.read == Read::Linear => b
+                .mapped()
+                .chunks_exact(16)
+                .take((f.width * f.height) as usize)
+                .map(|p| {
+                    let channel =
+                        |k: usize| f32::from_le_bytes([p[k], p[k + 1], p[k + 2], p[k + 3]]);
+                    [channel(0), channel(4), channel(8)]
                 })
                 .collect(),
             _ => vec![],
@@ -327,12 +394,13 @@ impl Renderer {
                 counts: f.counts,
                 plan_ms: f.plan_ms,
                 backend_cpu_ms: f.backend_cpu_ms,
+                steps: f.steps,
             },
         };
         if self.finished.len() == KEPT_OUTPUTS {
             self.finished.pop_front();
         }
-        self.finished.push_back((f.frame, output));
+        self.finished.push_back((f.frame, output, linear));
         Ok(())
     }
 }
@@ -347,42 +415,16 @@ impl Drop for Renderer {
     }
 }
 
-/// The counts `--stats` reports for a frame.
-fn frame_counts(scene: &Scene, packet: &FramePacket) -> Vec<(String, u64)> {
-    let mut counts = vec![
-        ("objects".into(), packet.objects.len() as u64),
-        ("lights".into(), scene.lights.len() as u64),
-    ];
-    let output = packet.output();
-    let full = output.width as u64 * output.height as u64;
-    for lv in &packet.volume_lights {
-        let l = lv.scene_light;
-        counts.push((
-            format!("light {l}: silhouette edges"),
-            lv.silhouette_edges as u64,
-        ));
-        counts.push((
-            format!("light {l}: volume triangles"),
-            lv.volume_triangles as u64,
-        ));
-        counts.push((
-            format!("light {l}: per-triangle baseline triangles"),
-            lv.baseline_triangles as u64,
-        ));
-        counts.push((
-            format!("light {l}: depth-pass counting"),
-            lv.depth_pass as u64,
-        ));
-        counts.push((
-            format!("light {l}: bounded extrusion"),
-            lv.far_plane.is_some() as u64,
-        ));
-        counts.push((
-            format!("light {l}: culled casters"),
-            lv.culled_casters as u64,
-        ));
-        let area = lv.scissor.map_or(full, |[_, _, w, h]| w as u64 * h as u64);
-        counts.push((format!("light {l}: stencil pixels (scissor)"), area));
+impl Backend for Renderer {
+    fn name(&self) -> &'static str {
+        "ash"
     }
-    counts
+
+    fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<RenderOutput> {
+        Renderer::render(self, scene, options)
+    }
+
+    fn render_linear(&mut self, scene: &Scene, options: &RenderOptions) -> Result<LinearOutput> {
+        Renderer::render_linear(self, scene, options)
+    }
 }

@@ -7,7 +7,7 @@
 //! - the shadow atlas: one image per atlas size and layer count.
 
 use super::layout::Layouts;
-use crate::plan::{AtlasDesc, SceneData, VolumeGeometry};
+use crate::plan::{AtlasDesc, SceneData, TargetSize, VolumeGeometry};
 use crate::vk::{formats, Buffer, BufferDesc, Context, DescriptorSet, Image, ImageDesc};
 use crate::Result;
 
@@ -66,7 +66,7 @@ impl SceneBuffers {
             .iter()
             .enumerate()
             .map(|(i, image)| {
-                let set = DescriptorSet::new(
+                let mut set = DescriptorSet::new(
                     ctx,
                     &layouts.pool,
                     &layouts.texture,
@@ -108,31 +108,10 @@ impl VolumeBuffers {
     }
 }
 
-/// What decides the targets: a change of any of these recreates them, and only them.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct TargetSize {
-    pub width: u32,
-    pub height: u32,
-    pub samples: u32,
-    /// The scene depth has stencil (a frame with stencil steps) or not (a one-pass frame).
-    pub stencil: bool,
-    pub gbuffer: bool,
-    /// A mirror's reflection is drawn (L1): a second HDR target holds it.
-    pub reflection: bool,
-    /// T4 `exact` peels transparent layers: a peel layer holds one layer's depth.
-    pub peel: bool,
-}
-
 /// The G-buffer of deferred frames (shaders-glsl/include/gbuffer.glsl).
 pub struct GBuffer {
     pub a: Image,
     pub b: Image,
-}
-
-impl GBuffer {
-    pub fn images(&self) -> [&Image; 2] {
-        [&self.a, &self.b]
-    }
 }
 
 /// The images one output size renders into, and set 2 that shaders read them through.
@@ -145,6 +124,8 @@ pub struct Targets {
     pub reflection: Option<Image>,
     /// T4 `exact`: the depth of the layer being peeled.
     pub peel: Option<Image>,
+    /// The linear readback at 4 samples: the HDR target's samples averaged.
+    pub linear: Option<Image>,
     pub encoded: Image,
     pub set: DescriptorSet,
 }
@@ -204,7 +185,11 @@ impl Targets {
             .peel
             .then(|| Image::new(ctx, ImageDesc::peel_layer(width, height), "peel layer"))
             .transpose()?;
-        let set = DescriptorSet::new(ctx, &layouts.pool, &layouts.targets, "target set")?;
+        let linear = size
+            .linear
+            .then(|| Image::new(ctx, ImageDesc::hdr_color(width, height, 1), "linear target"))
+            .transpose()?;
+        let mut set = DescriptorSet::new(ctx, &layouts.pool, &layouts.targets, "target set")?;
         set.write_texture(0, &hdr);
         if let Some(g) = &gbuffer {
             set.write_texture(1, &g.a);
@@ -224,6 +209,7 @@ impl Targets {
             gbuffer,
             reflection,
             peel,
+            linear,
             encoded,
             set,
         })

@@ -6,20 +6,6 @@ macro_rules! spirv {
     };
 }
 
-/// `plain` or, for surfaces that are flat or Gouraud shaded (`shadings` has a bit other than
-/// Phong's), the build of the same shader that reads their triangle.
-pub fn for_shadings(
-    shadings: u32,
-    plain: &'static [u8],
-    triangles: &'static [u8],
-) -> &'static [u8] {
-    if shadings & !(1 << crate::codes::Shading::Phong.gpu_code()) != 0 {
-        triangles
-    } else {
-        plain
-    }
-}
-
 pub const SCENE_VERT: &[u8] = spirv!("scene.vert");
 /// D2's casters read by instance (shadow_depth.vert says why).
 pub const SHADOW_DEPTH_VERT: &[u8] = spirv!("shadow_depth.vert.DRAW_BY_INSTANCE");
@@ -56,3 +42,5 @@ pub const DARKEN_FRAG: &[u8] = spirv!("darken.frag");
 pub const ENCODE_MS_FRAG: &[u8] = spirv!("encode_ms.frag");
 pub const COMPOSITE_MIRROR_FRAG: &[u8] = spirv!("composite_mirror.frag");
 pub const COMPOSITE_MIRROR_MULTISAMPLE_FRAG: &[u8] = spirv!("composite_mirror.frag.MULTISAMPLE");
+// The linear readback at 4 samples: their average.
+pub const RESOLVE_FRAG: &[u8] = spirv!("resolve.frag");

@@ -3,15 +3,15 @@
 //! uploaded, the plan recorded (and, in a window, the present pass) and submitted.
 
 use super::execute;
-use super::passes;
-use super::resources::{self, TargetSize, Targets, VolumeBuffers};
+use super::present;
+use super::resources::{self, Targets, VolumeBuffers};
 use super::{
-    FrameTicket, InFlight, PreparedScene, Presentation, Renderer, FRAMES_IN_FLIGHT, VULKAN_CLIP,
+    FrameTicket, InFlight, PreparedScene, Presentation, Read, Renderer, FRAMES_IN_FLIGHT,
+    VULKAN_CLIP,
 };
-use crate::lighting::encode::encode_pixel;
-use crate::plan::{DebugView, FramePlan, RenderOptions, Step, VolumeGeometry};
-use crate::render::frame_counts;
-use crate::scene::{Scene, ShadowTechnique};
+use crate::backend::RenderOptions;
+use crate::plan::Step;
+use crate::scene::Scene;
 use crate::vk::Image;
 use crate::{Error, Result};
 use std::sync::Arc;
@@ -24,7 +24,7 @@ impl Renderer {
         prepared: &mut PreparedScene,
         scene: &Scene,
         options: &RenderOptions,
-        readback: bool,
+        read: Read,
         present: Option<Presentation>,
     ) -> Result<FrameTicket> {
         let started = Instant::now();
@@ -34,68 +34,29 @@ impl Renderer {
                     .into(),
             ));
         }
-        // Multisampled images cannot be copied to a buffer: the stencil view reads 1 sample.
-        let single;
-        let scene = if options.debug == Some(DebugView::Stencil) && scene.render.msaa != 1 {
-            single = Scene {
-                render: crate::scene::RenderSettings {
-                    msaa: 1,
-                    ..scene.render.clone()
-                },
-                ..scene.clone()
-            };
-            &single
-        } else {
-            scene
-        };
         let index = (self.next_frame % FRAMES_IN_FLIGHT as u64) as usize;
         self.collect(index)?;
         let waited_ms = started.elapsed().as_secs_f64() * 1e3;
 
-        let t = Instant::now();
-        let needs_volumes = scene
-            .lights
-            .iter()
-            .any(|l| l.shadow == ShadowTechnique::Volume);
-        if needs_volumes && prepared.volume_geometry.is_none() {
-            let geometry = VolumeGeometry::new(&prepared.data);
-            prepared.volume_buffers = Some(Arc::new(VolumeBuffers::new(&self.ctx, &geometry)?));
-            prepared.volume_geometry = Some(geometry);
-            self.counters.volume_uploads += 1;
-        }
-        let volumes = prepared.volume_geometry.as_ref().filter(|_| needs_volumes);
-        prepared
-            .packet
-            .build(scene, &prepared.data, volumes, options, VULKAN_CLIP);
-        let packet = &prepared.packet;
-        let plan = FramePlan::new(packet, options);
-        let plan_ms = t.elapsed().as_secs_f64() * 1e3;
+        let linear = read == Read::Linear;
+        let planned = prepared.front.plan(scene, options, linear, VULKAN_CLIP);
+        let (plan, size) = (&planned.plan, planned.size);
+        let packet = &prepared.front.packet;
+        let works = plan.works(packet);
 
         let t = Instant::now();
         let output = packet.output();
-        let size = TargetSize {
-            width: output.width,
-            height: output.height,
-            samples: output.samples,
-            stencil: plan.needs_stencil(),
-            gbuffer: plan.needs_gbuffer(),
-            reflection: plan.needs_reflection(),
-            peel: plan.needs_peel_layer(),
-        };
-        // A G-buffer, reflection or peel target once made stays (a debug view's frame must
-        // not rebuild the targets).
-        let fits = |t: &Targets| {
-            TargetSize {
-                gbuffer: size.gbuffer,
-                reflection: size.reflection,
-                peel: size.peel,
-                ..t.size
-            } == size
-                && (t.size.gbuffer || !size.gbuffer)
-                && (t.size.reflection || !size.reflection)
-                && (t.size.peel || !size.peel)
-        };
-        if !prepared.targets.as_deref().is_some_and(fits) {
+        if let (Some(geometry), true) = (&prepared.front.volumes, prepared.volume_buffers.is_none())
+        {
+            let buffers = VolumeBuffers::new(&self.ctx, geometry)?;
+            prepared.volume_buffers = Some(Arc::new(buffers));
+            self.counters.volume_uploads += 1;
+        }
+        if !prepared
+            .targets
+            .as_ref()
+            .is_some_and(|t| t.size.holds(&size))
+        {
             prepared.targets = Some(Arc::new(Targets::new(&self.ctx, &self.layouts, size)?));
             self.counters.target_builds += 1;
         }
@@ -107,7 +68,7 @@ impl Renderer {
             }
         }
         self.pipelines
-            .prepare(&self.layouts.pipeline, &plan, packet)?;
+            .prepare(&self.layouts.pipeline, &works, packet, &size)?;
         if let Some(p) = &present {
             if (p.swapchain.width, p.swapchain.height) != (output.width, output.height) {
                 return Err(Error::Unsupported(format!(
@@ -142,8 +103,11 @@ impl Renderer {
         )?;
         let pixels = output.width as u64 * output.height as u64;
         let stencil = plan.steps.contains(&Step::ReadStencil);
-        if readback {
-            slot.readback_buffer(&self.ctx, 4 * pixels, false)?;
+        match read {
+            Read::Encoded => slot.readback_buffer(&self.ctx, 4 * pixels, false)?,
+            // RGBA, 32-bit floats.
+            Read::Linear => slot.readback_buffer(&self.ctx, 16 * pixels, false)?,
+            Read::Nothing => {}
         }
         if stencil {
             slot.readback_buffer(&self.ctx, pixels, true)?;
@@ -151,8 +115,14 @@ impl Renderer {
         let upload_ms = t.elapsed().as_secs_f64() * 1e3;
 
         let t = Instant::now();
-        let targets = prepared.targets.clone().expect("targets were made above");
-        let bg = encode_pixel(output.background, output.tonemap, output.encoding);
+        let targets = match &prepared.targets {
+            Some(t) => t.clone(),
+            None => {
+                return Err(Error::Unsupported(
+                    "the frame's targets were not made".into(),
+                ))
+            }
+        };
         let resources = execute::FrameResources {
             layout: &self.layouts.pipeline,
             frame_set: &slot.set,
@@ -164,22 +134,28 @@ impl Renderer {
             volume_indices: &slot.volume_indices,
             sorted_indices: &slot.sorted_indices,
             targets: &targets,
+            size,
             atlas,
             // A window's screenshot is copied from the presented image instead.
             readback: slot
                 .readback
                 .as_ref()
-                .filter(|_| readback && present.is_none()),
+                .filter(|_| read != Read::Nothing && present.is_none()),
             stencil_readback: slot.stencil_readback.as_ref().filter(|_| stencil),
-            background_code: [bg[0] as u32, bg[1] as u32, bg[2] as u32, 255],
         };
         let timestamps = &mut slot.timestamps;
-        let onto = present.as_ref().map(|p| {
-            let image = &p.swapchain.images[p.index as usize];
-            let pipeline = self.pipelines.present_built(p.swapchain.format);
-            let screenshot = slot.readback.as_ref().filter(|_| p.screenshot);
-            (image, pipeline, screenshot)
-        });
+        let onto = match &present {
+            Some(p) => {
+                let image = &p.swapchain.images[p.index as usize];
+                let pipeline = self
+                    .pipelines
+                    .present_built(p.swapchain.format)
+                    .ok_or_else(|| Error::Unsupported("no present pipeline".into()))?;
+                let screenshot = slot.readback.as_ref().filter(|_| p.screenshot);
+                Some((image, pipeline, screenshot))
+            }
+            None => None,
+        };
         let sync = present
             .as_ref()
             .map(|p| (p.acquired, &p.swapchain.rendered[p.index as usize]));
@@ -191,10 +167,11 @@ impl Renderer {
         // window's swapchain image and semaphores by the caller (`submit_presenting`).
         unsafe {
             slot.recorder.submit_synced(sync, |cmd| {
-                execute::record(cmd, &plan, packet, &resources, timestamps);
+                execute::record(cmd, plan, &works, packet, &resources, timestamps)?;
                 if let Some((image, pipeline, screenshot)) = onto {
-                    passes::present::record(cmd, pipeline, &targets.encoded, image, screenshot);
+                    present::record(cmd, pipeline, &targets.encoded, image, screenshot);
                 }
+                Ok(())
             })?
         };
         let record_ms = t.elapsed().as_secs_f64() * 1e3;
@@ -214,15 +191,16 @@ impl Renderer {
             frame,
             width: output.width,
             height: output.height,
-            readback,
+            read,
             bgr: present
                 .as_ref()
                 .is_some_and(|p| p.swapchain.format == crate::vk::Format::B8G8R8A8_UNORM),
             stencil,
+            steps: planned.steps,
             started,
             cpu_ms: vec![
                 ("wait for the slot".into(), waited_ms),
-                ("plan (packet + volume extraction)".into(), plan_ms),
+                ("plan (packet + volume extraction)".into(), planned.plan_ms),
                 (
                     "shadow-volume extraction".into(),
                     packet.volume_lights.iter().map(|l| l.extract_ms).sum(),
@@ -231,8 +209,8 @@ impl Renderer {
                 ("frame upload".into(), upload_ms),
                 ("record + submit".into(), record_ms),
             ],
-            counts: frame_counts(scene, packet),
-            plan_ms,
+            counts: planned.counts,
+            plan_ms: planned.plan_ms,
             backend_cpu_ms: pipelines_ms + upload_ms + record_ms,
         });
         if let Some(f) = self.in_flight[index].as_mut() {

@@ -64,7 +64,10 @@ impl ImageDesc {
             layers: 1,
             levels: 1,
             samples,
-            usage: vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED,
+            // TRANSFER_SRC: the linear image is copied out (`--out FILE.pfm`).
+            usage: vk::ImageUsageFlags::COLOR_ATTACHMENT
+                | vk::ImageUsageFlags::SAMPLED
+                | vk::ImageUsageFlags::TRANSFER_SRC,
             aspect: vk::ImageAspectFlags::COLOR,
             array: false,
         }
@@ -198,8 +201,10 @@ pub struct Image {
     /// Made by someone else (a swapchain's): only its view is destroyed here.
     external: bool,
     pub desc: ImageDesc,
-    /// The last recorded use ([`ImageUse`] as u8), for the next barrier.
-    last_use: AtomicU8,
+    /// The use the last successful submission left it in ([`ImageUse`] as u8), for the
+    /// next recording's first barrier. Shared with the recordings that use it, which set
+    /// it only once their submission has succeeded (`Recorder`).
+    pub(crate) last_use: Arc<AtomicU8>,
 }
 
 impl Image {
@@ -270,7 +275,7 @@ impl Image {
             allocation: Some(allocation),
             external: false,
             desc,
-            last_use: AtomicU8::new(ImageUse::Undefined as u8),
+            last_use: Arc::new(AtomicU8::new(ImageUse::Undefined as u8)),
         };
         // Owned from here, so a failed bind or view frees what was made in Drop.
         let a = image.allocation.as_ref().expect("just set");
@@ -305,13 +310,19 @@ impl Image {
     ) -> Result<Image> {
         assert_eq!(levels.len() as u32, desc.levels);
         let image = Image::new(ctx, desc, name)?;
-        let bytes: Vec<u8> = levels.concat();
+        // Each level straight into the staging buffer (a concatenated copy first held an
+        // 8192^2 texture a third time: 341 MiB).
+        let total: usize = levels.iter().map(|l| l.len()).sum();
         let mut staging = super::Buffer::new(
             ctx,
-            super::BufferDesc::staging(bytes.len() as u64),
+            super::BufferDesc::staging(total as u64),
             &format!("{name} staging"),
         )?;
-        staging.write(0, &bytes);
+        let mut offset = 0;
+        for level in levels {
+            staging.write(offset, level);
+            offset += level.len();
+        }
         // SAFETY: the image and the staging buffer are locals that outlive the call, which
         // waits for the copy.
         unsafe {
@@ -339,7 +350,7 @@ impl Image {
             allocation: None,
             external: true,
             desc,
-            last_use: AtomicU8::new(ImageUse::Undefined as u8),
+            last_use: Arc::new(AtomicU8::new(ImageUse::Undefined as u8)),
         };
         ctx.name(raw, name);
         image.view = image.create_view(
@@ -388,7 +399,8 @@ impl Image {
         self.range_of(0, self.desc.layers)
     }
 
-    /// The use recorded last (see [`Cmd::use_image`](super::Cmd::use_image)).
+    /// The use the last successful submission left it in (a recording in progress knows
+    /// its own: [`Cmd::image_use`](super::Cmd::image_use)).
     pub fn current_use(&self) -> ImageUse {
         ImageUse::from_u8(self.last_use.load(Ordering::Relaxed))
     }

@@ -1,15 +1,17 @@
-//! The wgpu backend (feature `wgpu`): executes the same [`FramePlan`] from the same
-//! [`FramePacket`] with the same GLSL as the ash backend (`render/`), on wgpu's Vulkan
-//! backend, so the two can be compared on identical work. It draws every step of the plan:
+//! The wgpu backend (feature `wgpu`): translates the same passes of the same [`FramePlan`]
+//! (`plan/pass.rs`: attachments, presets, pipeline keys) with the same GLSL as the ash
+//! backend (`render/`), on wgpu's Vulkan backend, so the two can be compared on identical
+//! work; frame.rs holds its targets, pipelines.rs builds its pipelines from the plan's
+//! keys, execute.rs records the passes. It draws every step of the plan:
 //! the one-pass frame, shadow maps (map, pcf and pcss), the forward multi-step path (depth +
 //! ambient, forward lighting, encode: 4-sample frames), the deferred one (G-buffer,
 //! full-screen lighting, the fused encode), D3's shadow volumes (the counts' clear,
 //! depth-fail and depth-pass each in one two-sided pipeline, the stencilled lighting steps,
 //! `--debug stencil`'s counts), D1's planar shadows and darkening, L1's mirrors (the
 //! reflected views' steps where the mirror bit is set, the composite), T1-T4's transparency
-//! (sorted objects or triangles, peeled layers) and kd textures (passes/ holds the steps
-//! beyond the forward ones). Its pipelines are specialised as the ash backend's, the
-//! constants set in the SPIR-V before naga reads it (specialize.rs).
+//! (sorted objects or triangles, peeled layers) and kd textures. Its pipelines are
+//! specialised as the ash backend's, the constants set in the SPIR-V before naga reads it
+//! (specialize.rs).
 //!
 //! Clip space: the plan's views are y up with depth in [0, 1], which is wgpu's own
 //! convention, so views are uploaded as they are (the ash backend negates y for Vulkan).
@@ -25,22 +27,17 @@ mod frame;
 mod frame_data;
 mod frame_sets;
 mod layouts;
-mod passes;
 mod pipelines;
 mod scene_buffers;
 pub mod shaders;
 pub mod specialize;
-mod stencil;
 mod timestamps;
 pub mod validation;
 
-use crate::backend::Backend;
-use crate::codes::DebugView;
+use crate::backend::{Backend, FrontEnd, LinearOutput, RenderOptions, RenderOutput, Stats};
 use crate::config::STENCIL_VOLUME_COUNT_MASK;
-use crate::lighting::encode::encode_pixel;
-use crate::plan::{refuse_or_warn_unbuilt, FramePacket, FramePlan, SceneData, VolumeGeometry};
-use crate::render::{RenderOptions, RenderOutput, Stats};
-use crate::scene::{Scene, ShadowTechnique};
+use crate::plan::Step;
+use crate::scene::Scene;
 use crate::{Error, Result};
 use frame::{Frame, SceneBuffers};
 use layouts::Layouts;
@@ -85,16 +82,22 @@ pub struct WgpuRenderer {
     draw_data: DrawData,
     layouts: Layouts,
     pipelines: Pipelines,
-    /// The last scene's upload, reused while its meshes and materials stay the same.
-    cached: Option<(SceneData, SceneBuffers)>,
-    /// D3's welded caster vertices of the cached scene and their buffer, made when a light
-    /// first casts volumes (ash: `VolumeBuffers`).
-    volumes: Option<(VolumeGeometry, wgpu::Buffer)>,
-    packet: FramePacket,
+    /// The last scene's front-end and upload, reused while its meshes and materials stay
+    /// the same.
+    cached: Option<Cached>,
     /// The last frame's buffers, targets and bind groups, written again for the next.
     frame: Option<Frame>,
     /// The step timestamps' query set and buffers, when the device takes timestamps.
     timestamps: Option<Timestamps>,
+}
+
+/// A scene as this backend keeps it between frames.
+struct Cached {
+    front: FrontEnd,
+    buffers: SceneBuffers,
+    /// D3's welded caster vertices (`FrontEnd::volumes`), uploaded when a light first casts
+    /// volumes (ash: `VolumeBuffers`).
+    volumes: Option<wgpu::Buffer>,
 }
 
 impl WgpuRenderer {
@@ -122,8 +125,6 @@ impl WgpuRenderer {
             layouts,
             pipelines: Pipelines::new(modules),
             cached: None,
-            volumes: None,
-            packet: FramePacket::default(),
             frame: None,
             timestamps: None,
         })
@@ -158,84 +159,85 @@ impl Backend for WgpuRenderer {
     }
 
     fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<RenderOutput> {
+        Ok(self.render_frame(scene, options, false)?.0)
+    }
+
+    fn render_linear(&mut self, scene: &Scene, options: &RenderOptions) -> Result<LinearOutput> {
+        let (out, color) = self.render_frame(scene, options, true)?;
+        Ok(LinearOutput {
+            width: out.width,
+            height: out.height,
+            color,
+            stats: out.stats,
+        })
+    }
+}
+
+impl WgpuRenderer {
+    /// One frame of `scene`, its encoded image read back, or (`linear`) its linear one.
+    fn render_frame(
+        &mut self,
+        scene: &Scene,
+        options: &RenderOptions,
+        linear: bool,
+    ) -> Result<(RenderOutput, Vec<[f32; 3]>)> {
         let started = Instant::now();
         let device = &self.gpu.device;
         let queue = &self.gpu.queue;
-        refuse_or_warn_unbuilt(scene)?;
-        // A multisampled depth-stencil cannot be copied: the stencil view draws 1 sample,
-        // as the ash backend's does (render/submit.rs).
-        let single;
-        let scene = match options.debug == Some(DebugView::Stencil) && scene.render.msaa != 1 {
-            true => {
-                single = Scene {
-                    render: crate::scene::RenderSettings {
-                        msaa: 1,
-                        ..scene.render.clone()
-                    },
-                    ..scene.clone()
-                };
-                &single
-            }
-            false => scene,
-        };
         // A new scene's data (the shared CPU work the ash backend does in `prepare`) and
         // its upload (this backend's).
         let (mut scene_data_ms, mut scene_upload_ms) = (0.0, 0.0);
-        let (data, buffers) = match self.cached.take() {
-            Some((d, b)) if d.matches(scene) => (d, b),
+        let mut cached = match self.cached.take() {
+            Some(c) if c.front.matches(scene) => c,
             _ => {
-                self.volumes = None;
-                let d = SceneData::new(scene);
+                let front = FrontEnd::new(scene)?;
                 scene_data_ms = started.elapsed().as_secs_f64() * 1e3;
                 let t = Instant::now();
-                let b = SceneBuffers::new(device, queue, &self.layouts, &d);
+                let buffers = SceneBuffers::new(device, queue, &self.layouts, &front.data);
                 scene_upload_ms = t.elapsed().as_secs_f64() * 1e3;
-                (d, b)
+                Cached {
+                    front,
+                    buffers,
+                    volumes: None,
+                }
             }
         };
+        let planned = cached
+            .front
+            .plan(scene, options, linear, VULKAN_SAMPLING_CLIP);
+        let (plan, plan_ms) = (&planned.plan, planned.plan_ms);
+        let cached = self.cached.insert(cached);
+        let packet = &cached.front.packet;
 
-        // As the ash backend's plan time: the packet, and D3's welded casters (with their
-        // upload) when a light first casts volumes.
         let t = Instant::now();
-        let needs_volumes = scene
-            .lights
-            .iter()
-            .any(|l| l.shadow == ShadowTechnique::Volume);
-        if needs_volumes && self.volumes.is_none() {
-            let geometry = VolumeGeometry::new(&data);
-            let vertices = scene_buffers::buffer(
+        if let (Some(geometry), true) = (&cached.front.volumes, cached.volumes.is_none()) {
+            cached.volumes = Some(scene_buffers::buffer(
                 device,
                 "shadow volume vertices",
                 bytemuck::cast_slice(&geometry.vertices),
                 wgpu::BufferUsages::VERTEX,
-            );
-            self.volumes = Some((geometry, vertices));
+            ));
         }
-        self.packet.build(
-            scene,
-            &data,
-            self.volumes
-                .as_ref()
-                .map(|(g, _)| g)
-                .filter(|_| needs_volumes),
-            options,
-            VULKAN_SAMPLING_CLIP,
-        );
-        let packet = &self.packet;
-        let plan = FramePlan::new(packet, options);
-        let cached = self.cached.insert((data, buffers));
-        let plan_ms = t.elapsed().as_secs_f64() * 1e3;
-
-        let t = Instant::now();
+        let reads_stencil = plan.steps.contains(&Step::ReadStencil);
         let frame = match self.frame.take() {
             Some(mut f) => {
-                f.update(device, queue, &self.layouts, packet, &plan);
+                f.update(device, queue, &self.layouts, packet, planned.size);
                 self.frame.insert(f)
             }
-            None => self
-                .frame
-                .insert(Frame::new(device, queue, &self.layouts, packet, &plan)),
+            None => self.frame.insert(Frame::new(
+                device,
+                queue,
+                &self.layouts,
+                packet,
+                planned.size,
+            )),
         };
+        if reads_stencil {
+            frame.stencil_readback(device);
+        }
+        if linear {
+            frame.linear_readback(device);
+        }
         // One mark per step and the start.
         let marks = plan.steps.len() as u32 + 1;
         if self.gpu.timestamps && !self.timestamps.as_ref().is_some_and(|t| t.fits(marks)) {
@@ -245,31 +247,33 @@ impl Backend for WgpuRenderer {
 
         let t = Instant::now();
         let output = packet.output();
-        let bg = encode_pixel(output.background, output.tonemap, output.encoding);
+        let works = plan.works(packet);
+        self.pipelines
+            .prepare(device, &self.layouts, &works, packet, &planned.size);
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("frame"),
         });
         let bound = execute::Bound {
             layouts: &self.layouts,
-            scene: &cached.1,
+            scene: &cached.buffers,
             frame,
             instanced: self.draw_data == DrawData::Instanced,
-            volume_vertices: self.volumes.as_ref().map(|(_, b)| b),
+            volume_vertices: cached.volumes.as_ref(),
+            size: planned.size,
         };
         if let Some(t) = self.timestamps.as_mut() {
             t.clear();
         }
         let mut timestamps = self.timestamps.as_mut();
         execute::record(
-            device,
             &mut encoder,
-            &mut self.pipelines,
+            &self.pipelines,
             &bound,
-            &plan,
+            plan,
+            &works,
             packet,
-            [bg[0] as u32, bg[1] as u32, bg[2] as u32, 255],
             timestamps.as_deref_mut(),
-        );
+        )?;
         if let Some(t) = &timestamps {
             t.resolve(&mut encoder);
         }
@@ -280,15 +284,24 @@ impl Backend for WgpuRenderer {
         if let Some(t) = &timestamps {
             t.map();
         }
-        let read = match &frame.stencil_readback {
-            Some(counts) => read_stencil(
-                &self.gpu,
-                counts,
-                frame.stencil_row,
-                output.width,
-                output.height,
-            ),
-            None => read_encoded(&self.gpu, frame, output.width, output.height),
+        let size = (output.width, output.height);
+        let read = match (
+            frame.stencil_readback.as_ref().filter(|_| reads_stencil),
+            frame.linear_readback.as_ref().filter(|_| linear),
+        ) {
+            (Some(counts), _) => {
+                read_stencil(&self.gpu, counts, frame.stencil_row, size).map(|p| (p, vec![]))
+            }
+            // RGBA, 32-bit floats in the device's (little-endian) order.
+            (_, Some(b)) => read_rows(&self.gpu, b, frame.linear_row, size, 16, |p| {
+                let channel = |k: usize| f32::from_le_bytes([p[k], p[k + 1], p[k + 2], p[k + 3]]);
+                [channel(0), channel(4), channel(8)]
+            })
+            .map(|color| (vec![], color)),
+            _ => read_rows(&self.gpu, &frame.readback, frame.padded_row, size, 4, |p| {
+                [p[0], p[1], p[2]]
+            })
+            .map(|pixels| (pixels, vec![])),
         };
         let gpu_ms = match (&read, &timestamps) {
             (Ok(_), Some(t)) => t
@@ -301,9 +314,9 @@ impl Backend for WgpuRenderer {
             self.frame = None;
             self.timestamps = None;
         }
-        let (pixels, gpu_ms) = (read?, gpu_ms?);
+        let ((pixels, color), gpu_ms) = (read?, gpu_ms?);
         let wait_ms = t.elapsed().as_secs_f64() * 1e3;
-        Ok(RenderOutput {
+        let out = RenderOutput {
             width: output.width,
             height: output.height,
             pixels,
@@ -330,22 +343,24 @@ impl Backend for WgpuRenderer {
                 ],
                 plan_ms,
                 backend_cpu_ms: scene_upload_ms + upload_ms + record_ms,
-                ..Stats::default()
+                steps: planned.steps,
+                counts: planned.counts,
             },
-        })
+        };
+        Ok((out, color))
     }
 }
 
 /// Waits for the frame, then gives `pixel` of each `bytes`-byte texel of `buffer`'s
 /// rows (`row` bytes apart), row-major from the top-left.
-fn read_rows(
+fn read_rows<T>(
     gpu: &device::Gpu,
     buffer: &wgpu::Buffer,
     row: u32,
     (width, height): (u32, u32),
     bytes: usize,
-    pixel: impl Fn(&[u8]) -> [u8; 3],
-) -> Result<Vec<[u8; 3]>> {
+    pixel: impl Fn(&[u8]) -> T,
+) -> Result<Vec<T>> {
     let slice = buffer.slice(..);
     slice.map_async(wgpu::MapMode::Read, |_| {});
     gpu.device
@@ -366,28 +381,15 @@ fn read_rows(
     Ok(pixels)
 }
 
-/// The frame's encoded image.
-fn read_encoded(gpu: &device::Gpu, frame: &Frame, width: u32, height: u32) -> Result<Vec<[u8; 3]>> {
-    read_rows(
-        gpu,
-        &frame.readback,
-        frame.padded_row,
-        (width, height),
-        4,
-        |p| [p[0], p[1], p[2]],
-    )
-}
-
 /// `--debug stencil`: each pixel's count bits as the ash backend shows them (64 a count,
 /// render/mod.rs `collect`).
 fn read_stencil(
     gpu: &device::Gpu,
     counts: &wgpu::Buffer,
     row: u32,
-    width: u32,
-    height: u32,
+    size: (u32, u32),
 ) -> Result<Vec<[u8; 3]>> {
-    read_rows(gpu, counts, row, (width, height), 1, |s| {
+    read_rows(gpu, counts, row, size, 1, |s| {
         [(64 * (s[0] as u32 & STENCIL_VOLUME_COUNT_MASK)).min(255) as u8; 3]
     })
 }
