@@ -23,7 +23,7 @@ fn objects_need_exactly_one_of_mesh_and_primitive() {
         error(&with_camera(
             "[[object]]\nprimitive = \"plane\"\nsize = [1, 0]\n"
         )),
-        "scene.toml:6: object[0].size: must be two sizes > 0 (got [1, 0])"
+        "scene.toml:6: object[0].size: must be two sizes in (0, 10000] (got [1, 0]; larger planes lose the depth precision shadows need)"
     );
     assert_eq!(
         error(&with_camera(

@@ -37,13 +37,16 @@ fn low_poly_sphere(w: u32, h: u32, shading: Shading, technique: ShadowTechnique)
     s
 }
 
-/// A point of the sphere seen by the camera on a polygon whose plane faces away from the
+/// A pixel of the sphere seen by the camera on a polygon whose plane faces away from the
 /// light while its interpolated normal there still faces it (N.L > 0.1): lit without
-/// shadows, in its own shadow with them. Chosen well inside its triangle as the pixel's
-/// centre ray meets it.
+/// shadows, in its own shadow with them. The first whose centre ray meets the polygon with
+/// every barycentric at least 0.15 (it shows that polygon and no edge); at panel sizes too
+/// small for that margin, the one deepest inside its polygon (the check may then fail, as
+/// a figure's check does, rather than the gallery stop).
 fn cut_off_point(s: &Scene) -> (u32, u32) {
     let mesh = primitives::sphere(SEGMENTS, RINGS);
     let l = TOWARD_LIGHT.normalize();
+    let mut best = ((s.render.width / 2, s.render.height / 2), f32::MIN);
     for t in 0..mesh.triangle_count() {
         let ng = mesh.face_normal(t);
         let [a, b, c] = mesh.triangle(t).map(|i| i as usize);
@@ -51,29 +54,39 @@ fn cut_off_point(s: &Scene) -> (u32, u32) {
         if ng.dot(l) > -0.05 || ng.dot((EYE - centroid).normalize()) < 0.3 {
             continue;
         }
-        // Toward the vertex whose normal faces the light most.
-        let k = [a, b, c]
-            .into_iter()
-            .max_by(|&i, &j| mesh.normals[i].dot(l).total_cmp(&mesh.normals[j].dot(l)))
-            .unwrap();
-        let others: Vec<usize> = [a, b, c].into_iter().filter(|&i| i != k).collect();
-        let weights = [(k, 0.6), (others[0], 0.2), (others[1], 0.2)];
-        let p: Vec3 = weights.iter().map(|&(i, w)| mesh.positions[i] * w).sum();
-        let n: Vec3 = weights.iter().map(|&(i, w)| mesh.normals[i] * w).sum();
-        if n.normalize().dot(l) < 0.1 {
-            continue;
-        }
-        let pixel = pixel_of(s, p);
-        if inside_margin(s, pixel, &mesh, t) {
-            return pixel;
+        // The pixels of the polygon's screen bounds.
+        let corners = [a, b, c].map(|i| pixel_of(s, mesh.positions[i]));
+        let xs = corners.map(|p| p.0);
+        let ys = corners.map(|p| p.1);
+        let (x0, x1) = (xs.iter().min().unwrap(), xs.iter().max().unwrap());
+        let (y0, y1) = (ys.iter().min().unwrap(), ys.iter().max().unwrap());
+        for y in *y0..=*y1 {
+            for x in *x0..=*x1 {
+                let bary = barycentrics(s, (x, y), &mesh, t);
+                let n: Vec3 = [a, b, c]
+                    .iter()
+                    .zip(bary)
+                    .map(|(&i, w)| mesh.normals[i] * w)
+                    .sum();
+                if n.normalize().dot(l) < 0.1 {
+                    continue;
+                }
+                let margin = bary.into_iter().fold(f32::MAX, f32::min);
+                if margin >= 0.15 {
+                    return (x, y);
+                }
+                if margin > best.1 {
+                    best = ((x, y), margin);
+                }
+            }
         }
     }
-    unreachable!("the low-polygon sphere has a polygon across its terminator in view")
+    best.0
 }
 
-/// Whether the centre ray of `pixel` meets triangle `t` of `mesh` with every barycentric
-/// at least 0.15: the pixel shows that polygon and no edge.
-fn inside_margin(s: &Scene, (x, y): (u32, u32), mesh: &Mesh, t: usize) -> bool {
+/// Where the centre ray of `pixel` meets the plane of triangle `t` of `mesh`, as the
+/// triangle's barycentric coordinates (all >= 0 inside it).
+fn barycentrics(s: &Scene, (x, y): (u32, u32), mesh: &Mesh, t: usize) -> [f32; 3] {
     let c = &s.camera;
     let d = c.ray_direction(
         Vec2::new(x as f32 + 0.5, y as f32 + 0.5),
@@ -84,12 +97,11 @@ fn inside_margin(s: &Scene, (x, y): (u32, u32), mesh: &Mesh, t: usize) -> bool {
     let n = (b - a).cross(e - a);
     let hit = c.position + d * ((a - c.position).dot(n) / d.dot(n));
     let area = n.length_squared();
-    let bary = [
+    [
         (e - b).cross(hit - b).dot(n) / area,
         (a - e).cross(hit - e).dot(n) / area,
         (b - a).cross(hit - a).dot(n) / area,
-    ];
-    bary.iter().all(|&w| w >= 0.15)
+    ]
 }
 
 pub(super) fn terminator(w: u32, h: u32) -> Figure {
