@@ -96,6 +96,24 @@ pub struct LinearOutput {
     pub stats: Stats,
 }
 
+impl LinearOutput {
+    /// A GPU frame's linear image read back from its HDR target, which holds the values
+    /// before `[render] exposure` (the encode multiplies by it on the GPU, output.glsl):
+    /// each value times 2^exposure here, the one f32 product the reference makes.
+    pub fn exposed(out: RenderOutput, mut color: Vec<[f32; 3]>, scene: &Scene) -> LinearOutput {
+        let scale = scene.render.exposure_scale();
+        if scale != 1.0 {
+            color.iter_mut().flatten().for_each(|c| *c *= scale);
+        }
+        LinearOutput {
+            width: out.width,
+            height: out.height,
+            color,
+            stats: out.stats,
+        }
+    }
+}
+
 pub trait Backend {
     fn name(&self) -> &'static str;
     /// Renders `scene` once (upload included) into 8-bit RGB, tone-mapped and encoded as
@@ -205,7 +223,6 @@ pub fn refuse_or_warn_unbuilt(scene: &Scene) -> Result<()> {
     // than drawn without it (a wrong image with exit 0).
     let environment = [
         (scene.environment.is_some(), "[environment]"),
-        (scene.render.exposure != 0.0, "render.exposure"),
         (
             scene.render.background_environment,
             "render.background = \"environment\"",
@@ -213,7 +230,7 @@ pub fn refuse_or_warn_unbuilt(scene: &Scene) -> Result<()> {
     ];
     if let Some((_, what)) = environment.iter().find(|(used, _)| *used) {
         return Err(Error::Unsupported(format!(
-            "{what}: the environment light and exposure are drawn by --backend reference only so far"
+            "{what}: the environment light is drawn by --backend reference only so far"
         )));
     }
     if scene.render.refraction {

@@ -19,8 +19,10 @@ vec3 srgb_encode(vec3 v) {
     return mix(12.92 * v, p, greaterThan(v, vec3(0.0031308)));
 }
 
+// `[render] exposure` multiplies every linear value before the tone map (frame.ambient.w:
+// 2^exposure, exactly 1 at 0 EV).
 uvec4 encode_pixel(vec3 c) {
-    c = clamp(tonemap(max(c, vec3(0.0)), OUTPUT_TONEMAP), 0.0, 1.0);
+    c = clamp(tonemap(max(c * frame.ambient.w, vec3(0.0)), OUTPUT_TONEMAP), 0.0, 1.0);
     if (OUTPUT_ENCODING == ENCODING_SRGB) c = srgb_encode(c);
     return uvec4(uvec3(round(255.0 * c)), 255u);
 }

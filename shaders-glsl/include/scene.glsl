@@ -74,7 +74,7 @@ layout(std430, set = 0, binding = 3) readonly buffer FlatPlanes { float flat_pla
 layout(std430, set = 0, binding = 4) readonly buffer Uvs { float uv_data[]; };
 
 layout(std140, set = 1, binding = 0) uniform FrameBlock {
-    vec4 ambient;               // rgb I_a (L3)
+    vec4 ambient;               // rgb I_a (L3); w 2^exposure ([render] exposure, encode.glsl)
     uvec4 info;                 // x lights, y planar_darken's bits (darken.frag)
 } frame;
 layout(std140, set = 1, binding = 1) uniform Lights { Light lights[MAX_LIGHTS]; };

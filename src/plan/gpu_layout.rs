@@ -90,7 +90,7 @@ pub struct GpuView {
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable, Debug, PartialEq)]
 pub struct GpuFrame {
-    /// rgb I_a (L3).
+    /// rgb I_a (L3); w 2^exposure, what the encode multiplies every linear value by.
     pub ambient: Vec4,
     /// x lights, y the bits of D1's `planar_darken` (darken.frag; 1.0 when the frame does
     /// not darken), z, w: the wgpu backend's debug view and tone map | encoding << 16

@@ -166,7 +166,12 @@ impl FramePacket {
         self.planar_clip = scene.render.planar_clip;
         self.planar_lift = scene.render.planar_lift;
         self.frame = Some(GpuFrame {
-            ambient: scene.ambient.extend(0.0),
+            // A debug view shows its values as they are, unexposed.
+            ambient: scene.ambient.extend(if debug {
+                1.0
+            } else {
+                scene.render.exposure_scale()
+            }),
             info: [
                 scene.lights.len() as u32,
                 self.planar_darken.unwrap_or(1.0).to_bits(),

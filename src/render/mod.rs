@@ -222,12 +222,7 @@ impl Renderer {
         options: &RenderOptions,
     ) -> Result<LinearOutput> {
         let (out, color) = self.render_reading(scene, options, Read::Linear)?;
-        Ok(LinearOutput {
-            width: out.width,
-            height: out.height,
-            color,
-            stats: out.stats,
-        })
+        Ok(LinearOutput::exposed(out, color, scene))
     }
 
     fn render_reading(

@@ -164,12 +164,7 @@ impl Backend for WgpuRenderer {
 
     fn render_linear(&mut self, scene: &Scene, options: &RenderOptions) -> Result<LinearOutput> {
         let (out, color) = self.render_frame(scene, options, true)?;
-        Ok(LinearOutput {
-            width: out.width,
-            height: out.height,
-            color,
-            stats: out.stats,
-        })
+        Ok(LinearOutput::exposed(out, color, scene))
     }
 }
 

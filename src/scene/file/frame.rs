@@ -81,6 +81,7 @@ pub fn model_scene(model: Model) -> Scene {
         lights,
         materials: model.materials,
         objects,
+        environment: None,
     }
 }
 
