@@ -5,7 +5,8 @@
 
 pub use crate::codes::DebugView;
 use crate::plan::{
-    FramePacket, FramePlan, Request, SceneData, StepKind, TargetSize, VolumeGeometry,
+    check_storage_limit, FramePacket, FramePlan, GpuObject, Request, SceneData, StepKind,
+    TargetSize, VolumeGeometry,
 };
 use crate::scene::{Scene, ShadowTechnique};
 use crate::{Error, Result};
@@ -300,10 +301,16 @@ pub struct Planned {
 }
 
 impl FrontEnd {
-    pub fn new(scene: &Scene) -> Result<FrontEnd> {
+    /// `max_storage_bytes`: the most one storage-buffer binding may span on the device.
+    pub fn new(scene: &Scene, max_storage_bytes: u64) -> Result<FrontEnd> {
         refuse_or_warn_unbuilt(scene)?;
+        let data = SceneData::new(scene);
+        let objects = scene.objects.len() * std::mem::size_of::<GpuObject>();
+        let mut buffers = data.storage_bytes().to_vec();
+        buffers.push(("objects", objects as u64));
+        check_storage_limit(&buffers, max_storage_bytes)?;
         Ok(FrontEnd {
-            data: SceneData::new(scene),
+            data,
             volumes: None,
             packet: FramePacket::default(),
         })

@@ -344,6 +344,12 @@ fn the_gpu_backends_refuse_the_environment_until_they_draw_it() {
         d.join("x.png").to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    assert!(stderr(&o).contains("[environment]: the environment light is drawn by --backend reference only so far"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains(
+            "[environment]: the environment light is drawn by --backend reference only so far"
+        ),
+        "{}",
+        stderr(&o)
+    );
     assert!(!d.join("x.png").exists());
 }

@@ -49,7 +49,9 @@ pub use preset::{
     StencilOp,
 };
 pub use request::Request;
-pub use scene_data::{Placement, SceneData, VolumeGeometry, FLOATS_PER_VERTEX};
+pub use scene_data::{
+    check_storage_limit, Placement, SceneData, VolumeGeometry, FLOATS_PER_VERTEX,
+};
 pub use steps::{FramePlan, Step, StepKind, StepName, Surfaces};
 pub use targets::{Format, Target, TargetSize};
 pub use transparency::{SortedTriangles, TransparentBlend, TransparentDraw};

@@ -10,6 +10,21 @@ use crate::scene::{Material, Scene, Texture};
 use std::collections::HashMap;
 use std::sync::Arc;
 
+/// Refuses a scene one of whose storage buffers (`buffers`: what each holds and its bytes)
+/// is larger than one binding may span on the device (`max`: Vulkan's
+/// `maxStorageBufferRange`, wgpu's `max_storage_buffer_binding_size`; 128 MiB on lavapipe):
+/// bound anyway, the shaders would read past the range (validation:
+/// VUID-VkWriteDescriptorSet-descriptorType-00333) and draw a wrong image.
+pub fn check_storage_limit(buffers: &[(&str, u64)], max: u64) -> crate::Result<()> {
+    match buffers.iter().find(|(_, bytes)| *bytes > max) {
+        Some((what, bytes)) => Err(crate::Error::Unsupported(format!(
+            "the scene's {what} take {bytes} bytes, more than one storage buffer may hold on \
+             this device ({max} bytes, maxStorageBufferRange): use fewer or smaller meshes"
+        ))),
+        None => Ok(()),
+    }
+}
+
 /// Where an object's mesh sits in the packed lists.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Placement {
@@ -108,6 +123,21 @@ impl SceneData {
     }
 
     /// 1 + the index of `m`'s kd texture in [`Self::textures`], 0 when it has none.
+    /// Set 0's storage bindings (plan/bindings.rs `SCENE_SET`) and their sizes in bytes.
+    pub fn storage_bytes(&self) -> [(&'static str, u64); 5] {
+        let bytes = |len: usize, size: usize| (len * size) as u64;
+        [
+            ("vertices", bytes(self.vertices.len(), 4)),
+            ("indices", bytes(self.indices.len(), 4)),
+            (
+                "materials",
+                bytes(self.materials.len(), size_of::<GpuMaterial>()),
+            ),
+            ("flat planes", bytes(self.flat_planes.len(), 4)),
+            ("texture coordinates", bytes(self.uvs.len(), 4)),
+        ]
+    }
+
     pub fn texture_of(&self, m: &Material) -> u32 {
         m.kd_texture.as_ref().map_or(0, |t| {
             1 + self
@@ -154,5 +184,38 @@ impl VolumeGeometry {
             })
             .collect();
         VolumeGeometry { meshes, vertices }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_buffer_past_the_device_range_is_refused_naming_it_and_the_limit() {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/default.toml");
+        let scene = crate::scene::load(&path).unwrap();
+        let data = SceneData::new(&scene);
+        let buffers = data.storage_bytes();
+        let vertices: usize = scene.objects.iter().map(|o| o.mesh.positions.len()).sum();
+        assert!(vertices > 0);
+        // Each mesh once: at most every object's vertices, 6 floats each.
+        assert!(buffers[0].1 > 0 && buffers[0].1 <= (vertices * 24) as u64);
+        assert_eq!(buffers[1].1, 4 * data.indices.len() as u64);
+        let largest = buffers.iter().map(|b| b.1).max().unwrap();
+        assert!(check_storage_limit(&buffers, largest).is_ok());
+        let err = check_storage_limit(&buffers, largest - 1)
+            .unwrap_err()
+            .to_string();
+        let (what, bytes) = buffers.iter().find(|b| b.1 == largest).unwrap();
+        assert!(
+            err.contains(&format!("the scene's {what} take {bytes} bytes")),
+            "{err}"
+        );
+        assert!(
+            err.contains(&format!("({} bytes, maxStorageBufferRange)", largest - 1)),
+            "{err}"
+        );
     }
 }

@@ -196,7 +196,7 @@ impl Renderer {
 
     /// Uploads `scene`'s meshes and materials: done once, drawn many times.
     pub fn prepare(&mut self, scene: &Scene) -> Result<PreparedScene> {
-        let front = FrontEnd::new(scene)?;
+        let front = FrontEnd::new(scene, self.ctx.max_storage_buffer_bytes())?;
         let buffers = Arc::new(SceneBuffers::new(&self.ctx, &self.layouts, &front.data)?);
         self.counters.scene_uploads += 1;
         Ok(PreparedScene {

@@ -208,6 +208,11 @@ impl Context {
             .min_uniform_buffer_offset_alignment
     }
 
+    /// The most bytes one storage-buffer binding may span (`maxStorageBufferRange`).
+    pub fn max_storage_buffer_bytes(&self) -> u64 {
+        self.shared.properties.limits.max_storage_buffer_range as u64
+    }
+
     pub fn depth_stencil_format(&self) -> vk::Format {
         self.shared.depth_stencil_format
     }

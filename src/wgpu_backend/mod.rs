@@ -185,7 +185,8 @@ impl WgpuRenderer {
         let mut cached = match self.cached.take() {
             Some(c) if c.front.matches(scene) => c,
             _ => {
-                let front = FrontEnd::new(scene)?;
+                let max_storage = device.limits().max_storage_buffer_binding_size;
+                let front = FrontEnd::new(scene, max_storage)?;
                 scene_data_ms = started.elapsed().as_secs_f64() * 1e3;
                 let t = Instant::now();
                 let buffers = SceneBuffers::new(device, queue, &self.layouts, &front.data);
