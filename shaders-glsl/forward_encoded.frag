@@ -23,6 +23,7 @@ layout(location = 2 + TERM_SLOTS) in vec3 terms_back[TERM_SLOTS];
 
 #include "light_sum.glsl"
 #include "ambient.glsl"
+#include "environment.glsl"
 #include "encode.glsl"
 
 layout(location = 0) out uvec4 out_code;
@@ -44,7 +45,13 @@ void main() {
         Surface s = make_surface(draw.object, draw.material, draw_primitive(), v_world, v_normal, gl_FrontFacing);
         apply_kd_texture(s, draw.object, draw_primitive(), dpdx, dpdy);
         total += light_sum(s, plane_normal, n_visibility, pc.first_light, pc.light_count);
+        if (OUTPUT_ENVIRONMENT) total += environment_light(s);
 #endif
+    } else if (OUTPUT_ENVIRONMENT) {
+        // The environment light with the ambient term (environment.glsl).
+        Surface s = make_surface(draw.object, draw.material, draw_primitive(), v_world, v_normal, gl_FrontFacing);
+        apply_kd_texture(s, draw.object, draw_primitive(), dpdx, dpdy);
+        total += environment_light(s);
     }
     out_code = encode_pixel(total);
 }

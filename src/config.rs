@@ -350,6 +350,8 @@ pub fn glsl_macros() -> Vec<(&'static str, String)> {
         ("PCSS_SEARCH_NEAR_FRACTION", f(PCSS_SEARCH_NEAR_FRACTION)),
         ("PCSS_MAX_RADIUS_TEXELS", f(PCSS_MAX_RADIUS_TEXELS)),
         ("MICROFACET_MIN_ROUGHNESS", f(MICROFACET_MIN_ROUGHNESS)),
+        // Plain integers: they index the environment buffer.
+        ("ENVIRONMENT_ROW", ENVIRONMENT_ROW.to_string()),
         ("OREN_NAYAR_A_DENOM", f(OREN_NAYAR_A_DENOM)),
         ("OREN_NAYAR_B_SCALE", f(OREN_NAYAR_B_SCALE)),
         ("OREN_NAYAR_B_DENOM", f(OREN_NAYAR_B_DENOM)),
@@ -418,6 +420,12 @@ pub const MAX_EXPOSURE_EV: f32 = 32.0;
 /// 1, linear between them. GGX's lobe widens smoothly with roughness, so six levels keep the
 /// interpolated lobe within the split sum's own error (tests/environment.rs).
 pub const ENVIRONMENT_LEVELS: usize = 6;
+
+/// View angles per material row of the GPU's environment term (plan/environment.rs): each
+/// material's diffuse weight and specular albedo under white light, by sqrt(N.V) uniform in
+/// [0, 1] and linear between (a uniform grid in N.V put too few nodes near grazing, where
+/// the microfacet albedo bends most; the same spacing as the energy tables').
+pub const ENVIRONMENT_ROW: u32 = 32;
 
 /// Texels across the environment's sharpest specular level (and the source every kind is
 /// drawn at before prefiltering): 512 x 256, 0.7 degrees a texel, under the blur of the

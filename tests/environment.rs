@@ -3,6 +3,8 @@
 //! and refused when bad, the furnace through a map, exposure doubling the linear image
 //! exactly, and the GPU backends refusing what they do not draw yet.
 
+mod common;
+
 use glam::Vec3;
 use senka::environment::Environment;
 use std::path::{Path, PathBuf};
@@ -38,21 +40,6 @@ fn assert_bad_input(o: &Output, expected: &str) {
         err.contains(expected),
         "{err:?} should contain {expected:?}"
     );
-}
-
-/// A Radiance .hdr of `w` x `h` texels, each `f(u, v)` at its centre.
-fn write_hdr(path: &Path, w: usize, h: usize, f: impl Fn(f32, f32) -> [f32; 3]) {
-    let mut texels = Vec::with_capacity(w * h);
-    for y in 0..h {
-        for x in 0..w {
-            let (u, v) = ((x as f32 + 0.5) / w as f32, (y as f32 + 0.5) / h as f32);
-            texels.push(image::Rgb(f(u, v)));
-        }
-    }
-    let file = std::fs::File::create(path).unwrap();
-    image::codecs::hdr::HdrEncoder::new(std::io::BufWriter::new(file))
-        .encode(&texels, w, h)
-        .unwrap();
 }
 
 /// A white Lambertian sphere (ka 0, kd 1) filling the middle of a 48 x 48 image.
@@ -92,7 +79,7 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
 fn the_furnace_through_a_map_gives_every_sphere_pixel_the_map_radiance() {
     // 0.5 is exact in RGBE; a white Lambertian under it shows 0.5 wherever it is seen.
     let d = dir("furnace");
-    write_hdr(&d.join("grey.hdr"), 64, 32, |_, _| [0.5; 3]);
+    common::write_hdr(&d.join("grey.hdr"), 64, 32, |_, _| [0.5; 3]);
     let scene = write(
         &d,
         "s.toml",
@@ -117,7 +104,7 @@ fn the_furnace_through_a_map_gives_every_sphere_pixel_the_map_radiance() {
 fn background_environment_shows_the_map_where_no_surface_is() {
     let d = dir("background");
     // u in the red channel, v in the green: the corners see the map's own radiance.
-    write_hdr(&d.join("uv.hdr"), 64, 32, |u, v| [u, v, 0.25]);
+    common::write_hdr(&d.join("uv.hdr"), 64, 32, |u, v| [u, v, 0.25]);
     let scene = write(
         &d,
         "s.toml",
@@ -330,12 +317,15 @@ fn a_key_of_another_kind_is_warned_about_once_and_unused() {
 }
 
 #[test]
-fn the_gpu_backends_refuse_the_environment_until_they_draw_it() {
+fn the_gpu_backends_refuse_the_environment_behind_the_scene_until_they_draw_it() {
     let d = dir("refuse");
     let scene = write(
         &d,
         "s.toml",
-        &sphere_scene("[environment]\nkind = \"sky\"\n", ""),
+        &sphere_scene(
+            "[environment]\nkind = \"sky\"\n",
+            "background = \"environment\"",
+        ),
     );
     let o = senka(&[
         "render",
@@ -346,7 +336,7 @@ fn the_gpu_backends_refuse_the_environment_until_they_draw_it() {
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(
         stderr(&o).contains(
-            "[environment]: the environment light is drawn by --backend reference only so far"
+            "render.background = \"environment\": the environment behind the scene is drawn by --backend reference only so far"
         ),
         "{}",
         stderr(&o)

@@ -6,3 +6,6 @@
 layout(constant_id = 6) const uint OUTPUT_DEBUG = DEBUG_NONE;
 layout(constant_id = 7) const uint OUTPUT_TONEMAP = TONEMAP_CLAMP;
 layout(constant_id = 8) const uint OUTPUT_ENCODING = ENCODING_SRGB;
+// The scene has an environment light (environment.glsl): the programs that add the ambient
+// term add it too.
+layout(constant_id = 15) const bool OUTPUT_ENVIRONMENT = false;

@@ -72,6 +72,9 @@ layout(std430, set = 0, binding = 2) readonly buffer Materials { Material materi
 layout(std430, set = 0, binding = 3) readonly buffer FlatPlanes { float flat_plane_data[]; };
 // Every mesh's texture coordinates, 2 floats a vertex indexed like vertex_data (kd_texture.glsl).
 layout(std430, set = 0, binding = 4) readonly buffer Uvs { float uv_data[]; };
+// The environment light's tables and each material's row (src/plan/environment.rs; read by
+// environment.glsl where OUTPUT_ENVIRONMENT).
+layout(std430, set = 0, binding = 5) readonly buffer EnvironmentData { vec4 environment_data[]; };
 
 layout(std140, set = 1, binding = 0) uniform FrameBlock {
     vec4 ambient;               // rgb I_a (L3); w 2^exposure ([render] exposure, encode.glsl)

@@ -48,6 +48,7 @@ vec3 barycentrics(vec3 p, Corner c0, Corner c1, Corner c2) {
 struct Surface {
     uint shading;
     Material material;
+    uint material_index;  // into `materials` (and the environment's rows)
     vec3 position;        // the fragment's world position (where visibility is taken)
     vec3 normal;          // Phong: interpolated normal; flat: the polygon's; Gouraud: interpolated
     vec3 flat_point;      // flat: the polygon's centroid
@@ -63,6 +64,7 @@ struct Surface {
 Surface make_surface(Object o, Material m, uint primitive, vec3 world, vec3 normal, bool front) {
     Surface s;
     s.material = m;
+    s.material_index = o.info.x;
     s.shading = o.info.y;
     s.casts_shadows = o.flags.y != 0u;
     s.position = world;

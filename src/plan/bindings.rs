@@ -69,6 +69,7 @@ pub const SCENE_SET: SetLayout = SetLayout {
         Binding::Storage, // 2 materials
         Binding::Storage, // 3 flat planes (per triangle)
         Binding::Storage, // 4 texture coordinates (per vertex)
+        Binding::Storage, // 5 the environment light (plan/environment.rs)
     ],
 };
 

@@ -9,6 +9,7 @@
 
 pub mod bindings;
 mod draw;
+pub mod environment;
 mod gpu_layout;
 mod lights;
 mod mirror;

@@ -46,6 +46,8 @@ pub struct Output {
     pub encoding: Encoding,
     /// The background's linear value (black under a debug view).
     pub background: Vec3,
+    /// An `[environment]` lights the surfaces (not under a debug view).
+    pub environment: bool,
 }
 
 #[derive(Default)]
@@ -140,6 +142,7 @@ impl FramePacket {
             } else {
                 scene.render.background
             },
+            environment: scene.environment.is_some() && !debug,
         });
         self.views.clear();
         self.views.push(View {

@@ -279,10 +279,19 @@ impl PassKeys<'_> {
             program: call.program,
             fixed,
             specialization,
-            triangles: call.program.has_triangle_build()
+            triangles: self.has_triangles(call.program)
                 && group.is_some_and(|g| g.shading != Shading::Phong || g.textured),
             attachments: self.attachments,
             frame_samples: self.frame_samples,
+        }
+    }
+
+    /// Whether `program` has a build that reads gl_PrimitiveID in this frame: the depth
+    /// step's only with an environment, which it evaluates per surface model.
+    fn has_triangles(&self, program: Program) -> bool {
+        match program {
+            Program::DepthAmbient => self.output.environment,
+            _ => program.has_triangle_build(),
         }
     }
 

@@ -4,6 +4,7 @@
 //! when a light first needs shadow volumes, the casters' welded volume meshes.
 
 use super::gpu_layout::GpuMaterial;
+use crate::environment::Environment;
 use crate::geometry::volume::VolumeMesh;
 use crate::geometry::{FlatPlane, Mesh};
 use crate::scene::{Material, Scene, Texture};
@@ -50,6 +51,8 @@ pub struct SceneData {
     /// Derived here so the loaded mesh keeps only a polygon index per triangle.
     pub flat_planes: Vec<f32>,
     pub materials: Vec<GpuMaterial>,
+    /// The environment light's tables and each material's row (`plan::environment`).
+    pub environment: Vec<[f32; 4]>,
     /// The unique meshes in packing order.
     pub meshes: Vec<Arc<Mesh>>,
     /// Per object of the scene.
@@ -57,6 +60,7 @@ pub struct SceneData {
     /// What `matches` compares: the scene's meshes (by identity) and materials.
     source_meshes: Vec<*const Mesh>,
     source_materials: Vec<Material>,
+    source_environment: Option<Environment>,
 }
 
 // SAFETY: the raw pointers are identities only (compared, never dereferenced); the meshes
@@ -76,10 +80,12 @@ impl SceneData {
             indices: vec![],
             flat_planes: vec![],
             materials: scene.materials.iter().map(GpuMaterial::new).collect(),
+            environment: super::environment::pack(scene),
             meshes: vec![],
             placements: vec![],
             source_meshes: scene.objects.iter().map(|o| Arc::as_ptr(&o.mesh)).collect(),
             source_materials: scene.materials.clone(),
+            source_environment: scene.environment.clone(),
         };
         let mut placed: HashMap<*const Mesh, Placement> = HashMap::new();
         for o in &scene.objects {
@@ -124,7 +130,7 @@ impl SceneData {
 
     /// 1 + the index of `m`'s kd texture in [`Self::textures`], 0 when it has none.
     /// Set 0's storage bindings (plan/bindings.rs `SCENE_SET`) and their sizes in bytes.
-    pub fn storage_bytes(&self) -> [(&'static str, u64); 5] {
+    pub fn storage_bytes(&self) -> [(&'static str, u64); 6] {
         let bytes = |len: usize, size: usize| (len * size) as u64;
         [
             ("vertices", bytes(self.vertices.len(), 4)),
@@ -135,6 +141,7 @@ impl SceneData {
             ),
             ("flat planes", bytes(self.flat_planes.len(), 4)),
             ("texture coordinates", bytes(self.uvs.len(), 4)),
+            ("environment tables", bytes(self.environment.len(), 16)),
         ]
     }
 
@@ -152,6 +159,7 @@ impl SceneData {
     /// (so only per-frame data needs uploading for it).
     pub fn matches(&self, scene: &Scene) -> bool {
         self.source_materials == scene.materials
+            && self.source_environment == scene.environment
             && self.source_meshes.len() == scene.objects.len()
             && self
                 .source_meshes

@@ -18,6 +18,9 @@ pub struct OutputVariant {
     pub debug: u32,
     pub tonemap: u32,
     pub encoding: u32,
+    /// The scene has an `[environment]` (include/environment.glsl): the programs that add
+    /// the ambient term add the environment's too.
+    pub environment: bool,
 }
 
 impl OutputVariant {
@@ -26,13 +29,15 @@ impl OutputVariant {
             debug: DebugView::code_of(output.debug),
             tonemap: output.tonemap.gpu_code(),
             encoding: output.encoding.gpu_code(),
+            environment: output.environment,
         }
     }
 
-    /// Constants 0-5, 9 and 10 (variant.glsl) unset, 6-8 this output's.
-    pub fn constants(&self) -> [u32; 12] {
-        let mut c = [0; 12];
+    /// Constants 0-5 and 9-14 (variant.glsl) unset, 6-8 and 15 this output's.
+    pub fn constants(&self) -> [u32; 16] {
+        let mut c = [0; 16];
         c[6..9].copy_from_slice(&[self.debug, self.tonemap, self.encoding]);
+        c[15] = self.environment as u32;
         c
     }
 }
@@ -117,14 +122,15 @@ impl Variant {
         let debug = [DebugView::ShadowMask, DebugView::Cascades]
             .iter()
             .any(|&d| self.output.debug == DebugView::code_of(Some(d)));
-        (slots && lights && !debug).then_some(shading)
+        // The environment is evaluated where the surface is built, in the fragment stage.
+        let environment = self.output.environment;
+        (slots && lights && !debug && !environment).then_some(shading)
     }
 
     /// The constants of variant.glsl and output.glsl, in constant_id order.
-    pub fn constants(&self) -> [u32; 15] {
+    pub fn constants(&self) -> [u32; 16] {
         let flags = [self.shadow_maps, self.shadows, self.attenuation].map(u32::from);
-        let mut c = [0; 15];
-        c[..12].copy_from_slice(&self.output.constants());
+        let mut c = self.output.constants();
         c[..6].copy_from_slice(&[
             self.brdfs,
             self.shadings,

@@ -140,7 +140,10 @@ fn program_shaders(key: &PipelineKey, fixed: &FixedFunction) -> Shaders {
     let frag = |vertex, f| (vertex, None, Some(f));
     match key.program {
         Program::ShadowDepth => (SHADOW_DEPTH_VERT, None, None),
-        Program::DepthAmbient => frag(SCENE_VERT, DEPTH_AMBIENT_FRAG),
+        Program::DepthAmbient => frag(
+            SCENE_VERT,
+            pick(DEPTH_AMBIENT_FRAG, DEPTH_AMBIENT_TRIANGLES_FRAG),
+        ),
         Program::GBuffer => frag(SCENE_VERT, pick(GBUFFER_FRAG, GBUFFER_TRIANGLES_FRAG)),
         Program::ForwardEncoded => forward(
             key,

@@ -20,6 +20,7 @@ pub struct SceneBuffers {
     _materials: Buffer,
     _flat_planes: Buffer,
     _uvs: Buffer,
+    _environment: Buffer,
     pub set: DescriptorSet,
     /// Set 4 of a draw by `Draw::texture`: [0] a 1x1 white texture (untextured draws, whose
     /// shaders never sample it but must have a set bound), then one per
@@ -43,12 +44,19 @@ impl SceneBuffers {
             "scene flat planes",
         )?;
         let uvs = Buffer::with_data(ctx, BufferDesc::storage, &data.uvs, "scene uvs")?;
+        let environment = Buffer::with_data(
+            ctx,
+            BufferDesc::storage,
+            &data.environment,
+            "scene environment",
+        )?;
         let mut set = DescriptorSet::new(ctx, &layouts.pool, &layouts.scene, "scene set")?;
         set.write_buffer(0, &vertices);
         set.write_buffer(1, &indices);
         set.write_buffer(2, &materials);
         set.write_buffer(3, &flat_planes);
         set.write_buffer(4, &uvs);
+        set.write_buffer(5, &environment);
         let white: &[u8] = &[255; 4];
         let mut textures = vec![Image::with_levels(
             ctx,
@@ -83,6 +91,7 @@ impl SceneBuffers {
             _materials: materials,
             _flat_planes: flat_planes,
             _uvs: uvs,
+            _environment: environment,
             set,
             texture_sets,
             _textures: textures,

@@ -18,6 +18,8 @@ pub const FORWARD_LIGHTING_FRAG: &[u8] = spirv!("forward_lighting.frag");
 pub const FORWARD_ENCODED_FRAG: &[u8] = spirv!("forward_encoded.frag");
 // The builds that read gl_PrimitiveID, for flat and Gouraud shading (include/primitive.glsl).
 pub const GBUFFER_TRIANGLES_FRAG: &[u8] = spirv!("gbuffer.frag.TRIANGLES");
+// The depth step with an environment light, evaluated per surface model.
+pub const DEPTH_AMBIENT_TRIANGLES_FRAG: &[u8] = spirv!("depth_ambient.frag.TRIANGLES");
 pub const FORWARD_LIGHTING_TRIANGLES_FRAG: &[u8] = spirv!("forward_lighting.frag.TRIANGLES");
 pub const FORWARD_ENCODED_TRIANGLES_FRAG: &[u8] = spirv!("forward_encoded.frag.TRIANGLES");
 // Flat and Gouraud forward steps whose terms come from before the fragment stage

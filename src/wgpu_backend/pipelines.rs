@@ -175,7 +175,10 @@ impl Pipelines {
         use shaders::*;
         match key.program {
             Program::ShadowDepth => (m.shadow_depth_vert, None),
-            Program::DepthAmbient => (m.scene_vert, Some(m.depth_ambient_frag)),
+            Program::DepthAmbient => (
+                m.scene_vert,
+                Some(pick(m.depth_ambient_frag, m.depth_ambient_triangles_frag)),
+            ),
             Program::GBuffer => (
                 m.scene_vert,
                 Some(pick(m.gbuffer_frag, m.gbuffer_triangles_frag)),

@@ -78,10 +78,16 @@ impl SceneBuffers {
             bytemuck::cast_slice(&data.uvs),
             U::STORAGE,
         );
+        let environment = buffer(
+            device,
+            "scene environment",
+            bytemuck::cast_slice(&data.environment),
+            U::STORAGE,
+        );
         let set = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("scene set"),
             layout: &layouts.scene,
-            entries: &[&vertices, &indices, &materials, &planes, &uvs]
+            entries: &[&vertices, &indices, &materials, &planes, &uvs, &environment]
                 .iter()
                 .enumerate()
                 .map(|(i, b)| bind(i as u32, b.as_entire_binding()))

@@ -37,6 +37,8 @@ pub struct SceneModules {
     pub scene_vert: Module,
     pub shadow_depth_vert: Module,
     pub depth_ambient_frag: Module,
+    /// With an environment light, for flat or Gouraud draws.
+    pub depth_ambient_triangles_frag: Module,
     pub forward_encoded_frag: Module,
     // The builds that read gl_PrimitiveID, for flat and Gouraud shading (include/primitive.glsl):
     // naga takes no geometry stage, so flat shading is evaluated per pixel here, never flat.geom.
@@ -58,6 +60,7 @@ pub const DYNAMIC_OFFSETS: SceneModules = SceneModules {
     scene_vert: wgpu_spirv!("scene.vert"),
     shadow_depth_vert: wgpu_spirv!("shadow_depth.vert"),
     depth_ambient_frag: wgpu_spirv!("depth_ambient.frag"),
+    depth_ambient_triangles_frag: wgpu_spirv!("depth_ambient.frag.TRIANGLES"),
     forward_encoded_frag: wgpu_spirv!("forward_encoded.frag"),
     forward_encoded_triangles_frag: wgpu_spirv!("forward_encoded.frag.TRIANGLES"),
     forward_lighting_frag: wgpu_spirv!("forward_lighting.frag"),
@@ -73,6 +76,7 @@ pub const INSTANCED: SceneModules = SceneModules {
     scene_vert: wgpu_instanced_spirv!("scene.vert"),
     shadow_depth_vert: wgpu_instanced_spirv!("shadow_depth.vert"),
     depth_ambient_frag: wgpu_instanced_spirv!("depth_ambient.frag"),
+    depth_ambient_triangles_frag: wgpu_instanced_spirv!("depth_ambient.frag.TRIANGLES"),
     forward_encoded_frag: wgpu_instanced_spirv!("forward_encoded.frag"),
     forward_encoded_triangles_frag: wgpu_instanced_spirv!("forward_encoded.frag.TRIANGLES"),
     forward_lighting_frag: wgpu_instanced_spirv!("forward_lighting.frag"),
@@ -84,11 +88,12 @@ pub const INSTANCED: SceneModules = SceneModules {
 };
 
 impl SceneModules {
-    pub const fn all(&self) -> [Module; 11] {
+    pub const fn all(&self) -> [Module; 12] {
         [
             self.scene_vert,
             self.shadow_depth_vert,
             self.depth_ambient_frag,
+            self.depth_ambient_triangles_frag,
             self.forward_encoded_frag,
             self.forward_encoded_triangles_frag,
             self.forward_lighting_frag,

@@ -111,3 +111,18 @@ pub fn msaa_samples(
 pub fn resolved_code(samples: &[senka::reference::Sample]) -> [u8; 3] {
     linear_codes(samples.iter().map(|s| s.color).sum::<glam::Vec3>() / samples.len() as f32)
 }
+
+/// A Radiance .hdr of `w` x `h` texels, each `f(u, v)` at its centre.
+pub fn write_hdr(path: &std::path::Path, w: usize, h: usize, f: impl Fn(f32, f32) -> [f32; 3]) {
+    let mut texels = Vec::with_capacity(w * h);
+    for y in 0..h {
+        for x in 0..w {
+            let (u, v) = ((x as f32 + 0.5) / w as f32, (y as f32 + 0.5) / h as f32);
+            texels.push(image::Rgb(f(u, v)));
+        }
+    }
+    let file = std::fs::File::create(path).unwrap();
+    image::codecs::hdr::HdrEncoder::new(std::io::BufWriter::new(file))
+        .encode(&texels, w, h)
+        .unwrap();
+}

@@ -116,7 +116,7 @@ fn a_scene_that_can_only_be_black_warns_once() {
         &format!("{CAMERA}[[object]]\nprimitive = \"cube\"\n[[object]]\nprimitive = \"sphere\"\n"),
     );
     let w = warnings_for("dark.toml");
-    assert_eq!(w, ["dark.toml:1: scene: no light, no ambient and no emissive material: the image will be the background alone; add a [[light]] or an [ambient] intensity"]);
+    assert_eq!(w, ["dark.toml:1: scene: no light, no ambient, no environment and no emissive material: the image will be the background alone; add a [[light]] or an [ambient] intensity"]);
     // Emission alone lights it.
     parse_as("glow.toml", &format!("{CAMERA}[[material]]\nname = \"g\"\nemissive = 1\n[[object]]\nprimitive = \"cube\"\nmaterial = \"g\"\n"));
     assert!(warnings_for("glow.toml").is_empty());

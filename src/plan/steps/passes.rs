@@ -154,10 +154,17 @@ impl Step {
                     true => Program::GBuffer,
                     false => Program::DepthAmbient,
                 };
+                // The environment light is added with the ambient term, evaluated as each
+                // draw's surface model places it (include/environment.glsl): a variant of
+                // no lights on the draw's group.
+                let lights = match output.environment {
+                    true => Lights::EachGroup(None),
+                    false => Lights::Output,
+                };
                 let draw = call(
                     program,
                     (Preset::Opaque, in_mirror(view)),
-                    Lights::Output,
+                    lights,
                     Geometry::Objects(DrawList::View(view)),
                     view,
                     Push::default(),

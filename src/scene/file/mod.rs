@@ -201,11 +201,12 @@ impl Loader<'_> {
             .iter()
             .any(|o| scene.materials[o.material].emissive.max_element() > 0.0);
         if scene.lights.is_empty()
+            && scene.environment.is_none()
             && scene.ambient.max_element() <= 0.0
             && !emits
             && !scene.objects.is_empty()
         {
-            self.warnings.push(self.cx.err(1, "scene", "no light, no ambient and no emissive material: the image will be the background alone; add a [[light]] or an [ambient] intensity").to_string());
+            self.warnings.push(self.cx.err(1, "scene", "no light, no ambient, no environment and no emissive material: the image will be the background alone; add a [[light]] or an [ambient] intensity").to_string());
         }
     }
 }

@@ -1,0 +1,159 @@
+//! The environment light as the GPU reads it (set 0 binding 5, shaders-glsl/include/
+//! environment.glsl): the split sum of docs/interface.md section 6, "Environment light".
+//!
+//! A pixel's environment term is (1 / pi) times the integral over the hemisphere of
+//! L(w) term(w) dw. The GPU splits it, as Karis 2013 and Filament do, into
+//!
+//!   k_d D(mu) E(n) / pi  +  S(mu) L_r(R, r),
+//!
+//! where E(n) / pi is the environment's irradiance map (`environment::prefilter`), L_r the
+//! specular level of roughness r along the mirror direction R, and D and S each material's
+//! own row: its model's term integrated under a white uniform environment at
+//! `ENVIRONMENT_ROW` view angles (mu = N.V), by the reference's own integrator, with k_d = 0
+//! for S and k_d = 1 for D + S. So a uniform environment (the furnace) is exact for every
+//! model up to that integration and the row's interpolation; a varying one carries the split
+//! sum's error. r is the model's lobe as a GGX roughness: its own for the microfacet models,
+//! Blinn-Phong's exponent s by Beckmann's alpha^2 = 2 / (s + 2), Phong's by the same with 4s
+//! (its lobe about R is Blinn-Phong's about H at four times the exponent); Lambert and
+//! Oren-Nayar have no specular row. A sky's sun is the directional light it equals,
+//! unshadowed (`Sun::equivalent_intensity`).
+//!
+//! Layout, in vec4s: a header, the material rows, the irradiance map, the specular levels.
+//!   [0]     x: first row, y: irradiance map, z: its width, w: levels (as u32 bits)
+//!   [1]     xyz: unit direction toward the sun, w: 1 with a sun, 0 without
+//!   [2]     rgb: the sun's equivalent intensity
+//!   [3 + i] x: specular level i, y: its width (u32 bits)
+//! A material's row: [0] x the lobe's roughness, then per view angle j: D_j, S_j (rgb). A map
+//! of width w is w x w/2 texels, row by row from the zenith (`EquirectMap`).
+
+use crate::config::ENVIRONMENT_ROW;
+use crate::environment::{prefilter, Environment, EquirectMap};
+use crate::reference::environment::Integrator;
+use crate::scene::{Brdf, Material, Scene};
+use glam::Vec3;
+
+/// Vec4s before the first row.
+fn header_len(levels: usize) -> usize {
+    3 + levels
+}
+
+/// The packed environment of `scene`: one zero vec4 when it has none (a binding needs a
+/// buffer; no shader reads it then, OUTPUT_ENVIRONMENT being false).
+pub fn pack(scene: &Scene) -> Vec<[f32; 4]> {
+    let Some(env) = &scene.environment else {
+        return vec![[0.0; 4]];
+    };
+    let tables = prefilter::prefilter(env);
+    log::debug!("environment prefiltered in {:?}", tables.elapsed);
+    let levels = tables.specular.len();
+    let bits = |v: usize| f32::from_bits(v as u32);
+    let mut data = vec![[0.0; 4]; header_len(levels)];
+    let rows_at = data.len();
+    for m in &scene.materials {
+        data.extend(material_row(m));
+    }
+    let irradiance_at = data.len();
+    push_map(&mut data, &tables.irradiance);
+    data[0] = [
+        bits(rows_at),
+        bits(irradiance_at),
+        bits(tables.irradiance.width as usize),
+        bits(levels),
+    ];
+    if let Some(sun) = env.sun() {
+        let d = sun.direction.normalize();
+        let i = sun.equivalent_intensity();
+        data[1] = [d.x, d.y, d.z, 1.0];
+        data[2] = [i.x, i.y, i.z, 0.0];
+    }
+    for (i, level) in tables.specular.iter().enumerate() {
+        data[3 + i] = [bits(data.len()), bits(level.width as usize), 0.0, 0.0];
+        push_map(&mut data, level);
+    }
+    data
+}
+
+fn push_map(data: &mut Vec<[f32; 4]>, map: &EquirectMap) {
+    data.extend(map.texels.iter().map(|t| [t.x, t.y, t.z, 0.0]));
+}
+
+/// The view angle of row entry `j`: sqrt(mu) uniform, mu = 0 nudged off the horizon (where
+/// the view lies in the tangent plane and every term is 0 or undefined).
+pub fn row_mu(j: u32) -> f32 {
+    let t = j as f32 / (ENVIRONMENT_ROW - 1) as f32;
+    (t * t).max(1e-3)
+}
+
+/// The lobe of `m` as a GGX roughness (module docs); 0 where it has none.
+pub fn lobe_roughness(m: &Material) -> f32 {
+    let blinn = |s: f32| (2.0 / (s + 2.0)).sqrt().sqrt();
+    match m.brdf {
+        Brdf::CookTorrance | Brdf::TorranceSparrow => m.roughness,
+        Brdf::BlinnPhong => blinn(m.shininess),
+        Brdf::Phong => blinn(4.0 * m.shininess),
+        Brdf::Lambert | Brdf::OrenNayar => 0.0,
+    }
+    .clamp(0.0, 1.0)
+}
+
+/// `m`'s row: its lobe's roughness, then D_j and S_j at each view angle.
+fn material_row(m: &Material) -> Vec<[f32; 4]> {
+    let white = Environment::Uniform {
+        radiance: Vec3::ONE,
+    };
+    let integrator = Integrator::new(&white);
+    let with_kd = |kd: Vec3| Material {
+        kd,
+        kd_texture: None,
+        ..m.clone()
+    };
+    let (diffuse, specular) = (with_kd(Vec3::ONE), with_kd(Vec3::ZERO));
+    let mut row = vec![[lobe_roughness(m), 0.0, 0.0, 0.0]];
+    for j in 0..ENVIRONMENT_ROW {
+        let mu = row_mu(j);
+        let v = Vec3::new((1.0 - mu * mu).max(0.0).sqrt(), 0.0, mu);
+        let s = integrator.term(&specular, Vec3::Z, v);
+        let d = (integrator.term(&diffuse, Vec3::Z, v) - s).max(Vec3::ZERO);
+        row.push(d.extend(0.0).to_array());
+        row.push(s.extend(0.0).to_array());
+    }
+    row
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_lambert_row_is_one_diffuse_and_no_specular() {
+        let m = Material {
+            brdf: Brdf::Lambert,
+            ..Material::default()
+        };
+        let row = material_row(&m);
+        assert_eq!(row.len(), 1 + 2 * ENVIRONMENT_ROW as usize);
+        for j in 0..ENVIRONMENT_ROW as usize {
+            let (d, s) = (row[1 + 2 * j], row[2 + 2 * j]);
+            for k in 0..3 {
+                // (1 / pi) * integral of cos = 1: the Lambert furnace, k_d L.
+                assert!((d[k] - 1.0).abs() < 2e-3, "D at {j}: {d:?}");
+                assert!(s[k].abs() < 1e-6, "S at {j}: {s:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_phong_row_integrates_its_lobe_as_two_over_s_plus_one_head_on() {
+        // Head-on, R = N: (1 / pi) * integral of (R.L)^s over the hemisphere = 2 / (s + 1).
+        let m = Material {
+            brdf: Brdf::Phong,
+            ks: Vec3::ONE,
+            shininess: 20.0,
+            ..Material::default()
+        };
+        let row = material_row(&m);
+        let head_on = row[2 * ENVIRONMENT_ROW as usize]; // S at mu = 1
+        assert!((head_on[0] - 2.0 / 21.0).abs() < 2e-3, "{head_on:?}");
+        assert!((lobe_roughness(&m) - (2.0f32 / 82.0).powf(0.25)).abs() < 1e-6);
+    }
+}
