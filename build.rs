@@ -86,6 +86,9 @@ fn main() {
     for (name, value) in codes::glsl_macros() {
         options.add_macro_definition(&name, Some(&value));
     }
+    // The energy rows' length (scene.glsl `MaterialRecord`, src/plan/gpu_layout.rs).
+    let mu_nodes = energy_tables::MU_NODES.to_string();
+    options.add_macro_definition("ENERGY_MU_NODES", Some(&mu_nodes));
     let include_dir = src.join("include");
     options.set_include_callback(move |name, _kind, from, _depth| {
         let path = include_dir.join(name);

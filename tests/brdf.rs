@@ -8,7 +8,7 @@ mod quadrature;
 use glam::{DVec3, Vec3};
 use quadrature::{integrate_theta, Frame};
 use senka::lighting::brdf::{
-    beckmann_d, f_r, f_r_conserving, ggx_d, microfacet_alpha, reflectance_term, schlick_weight,
+    beckmann_d, f_r, f_r_uncoupled, ggx_d, microfacet_alpha, reflectance_term, schlick_weight,
 };
 use senka::scene::{Brdf, Material};
 use std::f64::consts::PI;
@@ -51,7 +51,7 @@ fn helmholtz_reciprocity() {
             let m = material(brdf, roughness);
             for &(ti, pi, to, po) in PAIRS {
                 let (l, v) = (f.dir(ti, pi), f.dir(to, po));
-                for f_r in [f_r, f_r_conserving] {
+                for f_r in [f_r, f_r_uncoupled] {
                     let (a, b) = (f_r(&m, f.n, l, v), f_r(&m, f.n, v, l));
                     let scale = a.abs().max_element().max(1.0);
                     assert!(

@@ -16,7 +16,8 @@ mod quadrature;
 use glam::{DVec3, Vec3};
 use quadrature::{lobe_albedo, smooth_albedo, Frame, Steps};
 use senka::lighting::brdf::{
-    f_r, f_r_conserving, microfacet_alpha, microfacet_lobe, microfacet_parts, Microfacet,
+    f_r, f_r_uncoupled, microfacet_alpha, microfacet_lobe, microfacet_parts, reflectance_term,
+    Microfacet,
 };
 use senka::lighting::energy::{self, average, directional};
 use senka::lighting::energy_tables::{mu_node, roughness_node, MU_NODES, ROUGHNESS_NODES};
@@ -298,7 +299,8 @@ fn tables_agree_with_an_independent_integration_and_the_audit() {
 
 #[test]
 fn f_r_is_the_sum_of_its_parts() {
-    // The furnace integrates the parts; f_r_conserving is their sum.
+    // The furnace integrates the parts; the rendered f_r (the reference's, and the GLSL's
+    // line for line) is their sum, and the term is pi f_r (N.L).
     let frame = Frame::tilted();
     for model in Microfacet::ALL {
         let m = material(
@@ -314,10 +316,14 @@ fn f_r_is_the_sum_of_its_parts() {
         ] {
             let (l, v) = (frame.dir(ti, pi), frame.dir(to, po));
             let parts = microfacet_parts(&m, frame.n, l, v, model);
-            assert_eq!(f_r_conserving(&m, frame.n, l, v), parts.sum());
-            // The rendered f_r is still the uncoupled sum (the negative control's form).
+            assert_eq!(f_r(&m, frame.n, l, v), parts.sum());
             assert_eq!(
-                f_r(&m, frame.n, l, v),
+                reflectance_term(&m, frame.n, l, v),
+                std::f32::consts::PI * parts.sum() * frame.n.dot(l)
+            );
+            // The negative control's form: the lecture's uncoupled sum.
+            assert_eq!(
+                f_r_uncoupled(&m, frame.n, l, v),
                 m.kd / std::f32::consts::PI + parts.single
             );
             assert!(

@@ -1,7 +1,10 @@
 //! Expected values computed by hand from the lecture's formulas (docs/lecture.md; the
 //! exact formula of docs/interface.md "Lighting, exactly"), not through `senka::lighting`:
 //! the GLSL is otherwise checked against its Rust twin, and a formula error made in both
-//! would pass every comparison. Each case puts one point of a plane (the origin, normal
+//! would pass every comparison. The one thing taken from the library is data: L11's
+//! published energy tables (`[A, C]` by roughness and N.V, read through their documented
+//! lookup), which the microfacet cases combine by docs/interface.md section 6's formula in
+//! f64 here. Each case puts one point of a plane (the origin, normal
 //! +y) under the centre pixel of a 33 x 33 linear-encoded image, with the viewer and the
 //! light at known angles, and computes I = I_a k_a + f_att spot I_p term with plain f64
 //! arithmetic. The GPU's pixel must be within 0.75 codes of 255 * I (rounding plus the
@@ -19,6 +22,8 @@ mod common;
 use common::scenes::*;
 use glam::{Mat4, Vec2, Vec3};
 use senka::geometry::primitives;
+use senka::lighting::brdf::Microfacet;
+use senka::lighting::energy;
 use senka::scene::*;
 use std::f64::consts::PI;
 
@@ -271,10 +276,61 @@ fn schlick(f0: [f64; 3], v_dot_h: f64) -> [f64; 3] {
     f0.map(|f| f + (1.0 - f) * (1.0 - v_dot_h).powi(5))
 }
 
-/// term = pi f_r (N.L) = k_d (N.L) + pi D G F / (4 (N.V)): the microfacet frame with the
-/// light at `l` deg and the viewer at `v` deg (H halfway, at (l + v) / 2).
-fn microfacet_term(d: f64, g: f64, f: [f64; 3], n_dot_l: f64, n_dot_v: f64) -> [f64; 3] {
-    [0, 1, 2].map(|c| KD[c] * n_dot_l + PI * d * g * f[c] / (4.0 * n_dot_v))
+/// L11's energy terms at N.L = `n_dot_l`, N.V = `n_dot_v` (docs/interface.md section 6),
+/// in f64 from the published tables' `[A, C]` (read through `senka::lighting::energy`,
+/// the tables' documented bilinear lookup): the coupled diffuse factor
+/// `(1 - E_s(mu_i)) (1 - E_s(mu_o)) / (1 - E_s,avg)` and the multiple-scattering lobe's
+/// `pi f_ms = F_ms C(mu_i) C(mu_o) / C_avg`, written the plain way: `E_ss = f0 A + B` with
+/// `B = 1 - A - C`, `E_s = E_ss + F_ms C`, `F_avg = f0 + (1 - f0) / 21`,
+/// `F_ms = F_avg^2 E_avg / (1 - F_avg (1 - E_avg))` with `E_avg = 1 - C_avg`.
+struct EnergyTerms {
+    diffuse: [f64; 3],
+    multiple: [f64; 3],
+}
+
+fn energy_terms(
+    model: Microfacet,
+    roughness: f64,
+    f0: [f64; 3],
+    n_dot_l: f64,
+    n_dot_v: f64,
+) -> EnergyTerms {
+    let r = roughness as f32;
+    let pair = |p: [f32; 2]| (p[0] as f64, p[1] as f64);
+    let (a_i, c_i) = pair(energy::directional(model, r, n_dot_l as f32));
+    let (a_o, c_o) = pair(energy::directional(model, r, n_dot_v as f32));
+    let (a_avg, c_avg) = pair(energy::average(model, r));
+    let e_avg = 1.0 - c_avg;
+    let f_ms = f0.map(|f0| {
+        let f_avg = f0 + (1.0 - f0) / 21.0;
+        f_avg * f_avg * e_avg / (1.0 - f_avg * (1.0 - e_avg))
+    });
+    let e_s = |f0: f64, f_ms: f64, a: f64, c: f64| f0 * a + (1.0 - a - c) + f_ms * c;
+    EnergyTerms {
+        diffuse: [0, 1, 2].map(|k| {
+            let s = |a, c| 1.0 - e_s(f0[k], f_ms[k], a, c);
+            s(a_i, c_i) * s(a_o, c_o) / s(a_avg, c_avg)
+        }),
+        multiple: f_ms.map(|f| f * c_i * c_o / c_avg),
+    }
+}
+
+/// term = pi f_r (N.L) = k_d (N.L) diffuse + pi D G F / (4 (N.V)) + (N.L) pi f_ms: the
+/// microfacet frame with the light at `l` deg and the viewer at `v` deg (H halfway, at
+/// (l + v) / 2), and the energy terms at those angles.
+fn microfacet_term(
+    d: f64,
+    g: f64,
+    f: [f64; 3],
+    n_dot_l: f64,
+    n_dot_v: f64,
+    e: &EnergyTerms,
+) -> [f64; 3] {
+    [0, 1, 2].map(|c| {
+        KD[c] * n_dot_l * e.diffuse[c]
+            + PI * d * g * f[c] / (4.0 * n_dot_v)
+            + n_dot_l * e.multiple[c]
+    })
 }
 
 /// Cook-Torrance as pinned: GGX D = a^2 / (pi ((N.H)^2 (a^2 - 1) + 1)^2), a = roughness^2;
@@ -297,15 +353,16 @@ fn cook_torrance_by_hand() {
         let k_ue4 = (roughness + 1.0).powi(2) / 8.0;
         let g1_ue4 = |x: f64| x / (x * (1.0 - k_ue4) + k_ue4);
         let g_ue4 = g1_ue4(n_dot_l) * g1_ue4(n_dot_v);
+        let e = energy_terms(Microfacet::Ggx, roughness, f0, n_dot_l, n_dot_v);
         cases.push(Case {
             name: format!("cook-torrance, light {l}, viewer {v}, roughness {roughness}: D {d:.4}, G {g:.4}, F {f:.4?}"),
             view_deg: v,
             material: microfacet(Brdf::CookTorrance, roughness, f0),
             light: directional_from(l),
-            expected: lit(1.0, microfacet_term(d, g, f, n_dot_l, n_dot_v)),
+            expected: lit(1.0, microfacet_term(d, g, f, n_dot_l, n_dot_v, &e)),
             wrong: Some((
                 "k = (roughness + 1)^2 / 8",
-                lit(1.0, microfacet_term(d, g_ue4, f, n_dot_l, n_dot_v)),
+                lit(1.0, microfacet_term(d, g_ue4, f, n_dot_l, n_dot_v, &e)),
             )),
         });
     }
@@ -329,15 +386,16 @@ fn torrance_sparrow_by_hand() {
             .min(2.0 * n_dot_h * n_dot_v / v_dot_h)
             .min(2.0 * n_dot_h * n_dot_l / v_dot_h);
         let f = schlick(f0, v_dot_h);
+        let e = energy_terms(Microfacet::Beckmann, roughness, f0, n_dot_l, n_dot_v);
         let wrong = if g < 0.9 {
             (
                 "G = 1",
-                lit(1.0, microfacet_term(d, 1.0, f, n_dot_l, n_dot_v)),
+                lit(1.0, microfacet_term(d, 1.0, f, n_dot_l, n_dot_v, &e)),
             )
         } else {
             (
                 "F = f0",
-                lit(1.0, microfacet_term(d, g, f0, n_dot_l, n_dot_v)),
+                lit(1.0, microfacet_term(d, g, f0, n_dot_l, n_dot_v, &e)),
             )
         };
         cases.push(Case {
@@ -345,7 +403,7 @@ fn torrance_sparrow_by_hand() {
             view_deg: v,
             material: microfacet(Brdf::TorranceSparrow, roughness, f0),
             light: directional_from(l),
-            expected: lit(1.0, microfacet_term(d, g, f, n_dot_l, n_dot_v)),
+            expected: lit(1.0, microfacet_term(d, g, f, n_dot_l, n_dot_v, &e)),
             wrong: Some(wrong),
         });
     }

@@ -29,7 +29,7 @@ GSample read_gbuffer(ivec2 pixel) {
 vec3 deferred_light_sum(ivec2 pixel, uint first, uint count) {
     GSample g = read_gbuffer(pixel);
     Object o = objects[g.object];
-    Surface s = make_surface(o, materials[o.info.x], g.primitive, g.world, g.normal, g.front);
+    Surface s = make_surface(o, material_records[o.info.x].material, g.primitive, g.world, g.normal, g.front);
     vec3 n_visibility = normalize(g.normal) * (g.front ? 1.0 : -1.0);
     return light_sum(s, g.plane_normal, n_visibility, first, count);
 }

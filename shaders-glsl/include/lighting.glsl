@@ -80,8 +80,12 @@ float v_cavity_g(float n_dot_h, float n_dot_l, float n_dot_v, float v_dot_h) {
     return min(min(1.0, 2.0 * n_dot_h * n_dot_v / v_dot_h), 2.0 * n_dot_h * n_dot_l / v_dot_h);
 }
 
+float schlick_weight(float v_dot_h) {
+    return pow(clamp(1.0 - v_dot_h, 0.0, 1.0), 5.0);
+}
+
 vec3 schlick_f(vec3 f0, float v_dot_h) {
-    return f0 + (vec3(1.0) - f0) * pow(clamp(1.0 - v_dot_h, 0.0, 1.0), 5.0);
+    return f0 + (vec3(1.0) - f0) * schlick_weight(v_dot_h);
 }
 
 // D G F / (4 (N.L)(N.V)); 0 where N.L <= 0 or N.V <= 0.
@@ -100,6 +104,46 @@ vec3 microfacet_lobe(Material m, vec3 n, vec3 l, vec3 v, bool ggx) {
     float denominator = 4.0 * n_dot_l * n_dot_v;
     if (denominator < 1.17549435e-38) return vec3(0.0); // grazing on both sides: underflow
     return schlick_f(m.f0_transmission.xyz, v_dot_h) * (d * g / denominator);
+}
+
+// ---- energy conservation of the microfacet models (src/lighting/energy.rs) ----
+
+// [A, C] of material `index` at N.V = mu: its energy row (interpolated to its roughness at
+// scene upload) read by hand, linear in sqrt(mu) between nodes with a + (b - a) t, never
+// through a sampler, so the values are the reference's.
+vec2 energy_directional(uint index, float mu) {
+    float t = sqrt(clamp(mu, 0.0, 1.0)) * float(ENERGY_MU_NODES - 1); // nodes uniform in sqrt(mu)
+    uint j = min(uint(t), uint(ENERGY_MU_NODES - 2));
+    float u = t - float(j);
+    vec2 a = material_records[index].energy[j];
+    vec2 b = material_records[index].energy[j + 1u];
+    return a + (b - a) * u;
+}
+
+// f_r of a microfacet model: the coupled diffuse part, the single lobe and Kulla-Conty's
+// multiple-scattering lobe (docs/interface.md section 6), each formed without a difference
+// of nearly equal numbers; N.L > 0 here. The row holds [A, C]: the lobe's albedo f0 A + B
+// with B = 1 - A - C, C the white lobe's loss.
+vec3 microfacet_f_r(Material m, vec3 n, vec3 l, vec3 v, bool ggx) {
+    float n_dot_v = dot(n, v);
+    vec3 f0 = m.f0_transmission.xyz;
+    uint index = m.info.z;
+    vec2 ac_i = energy_directional(index, dot(n, l));
+    vec2 ac_o = energy_directional(index, n_dot_v);
+    vec2 ac_avg = material_records[index].energy[ENERGY_MU_NODES];
+    vec3 dielectric = vec3(1.0) - f0;
+    vec3 f_avg = f0 + dielectric / 21.0; // Schlick's F over the cosine-weighted hemisphere
+    vec3 denominator = vec3(1.0) - f_avg * ac_avg.y;
+    vec3 f_ms = f_avg * f_avg * (1.0 - ac_avg.y) / denominator;
+    vec3 not_f_ms = dielectric * (20.0 / 21.0) * (vec3(1.0) + f_avg * (1.0 - ac_avg.y)) / denominator;
+    vec3 share_i = dielectric * ac_i.x + not_f_ms * ac_i.y; // 1 - E_s(mu_i)
+    vec3 share_o = dielectric * ac_o.x + not_f_ms * ac_o.y;
+    vec3 share_avg = dielectric * ac_avg.x + not_f_ms * ac_avg.y;
+    vec3 ratio = share_i * share_o / (PI * share_avg);
+    vec3 diffuse = m.kd_shininess.xyz * mix(vec3(0.0), ratio, greaterThan(share_avg, vec3(0.0)));
+    vec3 multiple = vec3(0.0);
+    if (n_dot_v > 0.0 && ac_avg.y > 0.0) multiple = f_ms * (ac_i.y * ac_o.y / (PI * ac_avg.y));
+    return diffuse + microfacet_lobe(m, n, l, v, ggx) + multiple;
 }
 
 float oren_nayar_factor(float sigma, vec3 n, vec3 l, vec3 v) {
@@ -139,8 +183,8 @@ vec3 reflectance_term(Material m, vec3 n, vec3 l, vec3 v) {
         return lit ? kd * n_dot_l + ks * pow(max(dot(n, h), 0.0), s) : vec3(0.0);
     }
     if (!lit) return vec3(0.0);
-    if (is_brdf(BRDF_COOK_TORRANCE, brdf)) return PI * (kd / PI + microfacet_lobe(m, n, l, v, true)) * n_dot_l;
-    if (is_brdf(BRDF_TORRANCE_SPARROW, brdf)) return PI * (kd / PI + microfacet_lobe(m, n, l, v, false)) * n_dot_l;
+    if (is_brdf(BRDF_COOK_TORRANCE, brdf)) return PI * microfacet_f_r(m, n, l, v, true) * n_dot_l;
+    if (is_brdf(BRDF_TORRANCE_SPARROW, brdf)) return PI * microfacet_f_r(m, n, l, v, false) * n_dot_l;
     if (is_brdf(BRDF_OREN_NAYAR, brdf)) return PI * (kd / PI * oren_nayar_factor(m.ks_roughness.w, n, l, v)) * n_dot_l;
     return vec3(0.0); // a BRDF outside the variant: never drawn with it
 }

@@ -15,7 +15,7 @@
 // and the ash backend's shadow-map casters, shadow_depth.vert): the way wgpu code finds
 // per-object data without a bind group per draw, and a vertex-only pass's cheapest one (a
 // storage buffer read per vertex, not per pixel). `draw.object` is
-// `objects[i]` and `draw.material` is `materials[objects[i].info.x]`, where i is the draw's
+// `objects[i]` and `draw.material` is `material_records[objects[i].info.x].material`, where i is the draw's
 // instance (each draw is issued with instances object..object + 1), and set 3 binding 0 is
 // not read: the backend binds set 3 once per pass, for the view. The contract for a shader
 // built with the macro:
@@ -44,7 +44,18 @@ struct Material {
     vec4 f0_transmission;
     vec4 emissive_ior;
     vec4 filter_color;
-    uvec4 info;                 // x brdf, y flags (bit 0 two-sided, bit 1 mirror, bit 2 kd texture)
+    uvec4 info;                 // x brdf, y flags (bit 0 two-sided, bit 1 mirror, bit 2 kd texture),
+                                // z its index in `material_records`
+};
+
+// An element of the materials buffer: the material and, for the microfacet models, L11's
+// energy tables at its roughness (src/plan/gpu_layout.rs `GpuEnergyRow`): [A, C] at each
+// of the ENERGY_MU_NODES N.V nodes, then [A_avg, C_avg]. lighting.glsl reads the pairs it
+// needs from the buffer itself, never a copy of the row (llvmpipe would index a copy per
+// lane through memory). std430 only: the draw records hold the Material alone.
+struct MaterialRecord {
+    Material material;
+    vec2 energy[ENERGY_MU_NODES + 2];
 };
 
 struct Object {
@@ -68,7 +79,7 @@ struct ShadowLayer {
 // unit Newell normal in object space (src/plan/scene_data.rs).
 layout(std430, set = 0, binding = 0) readonly buffer Vertices { float vertex_data[]; };
 layout(std430, set = 0, binding = 1) readonly buffer Indices { uint index_data[]; };
-layout(std430, set = 0, binding = 2) readonly buffer Materials { Material materials[]; };
+layout(std430, set = 0, binding = 2) readonly buffer Materials { MaterialRecord material_records[]; };
 layout(std430, set = 0, binding = 3) readonly buffer FlatPlanes { float flat_plane_data[]; };
 // Every mesh's texture coordinates, 2 floats a vertex indexed like vertex_data (kd_texture.glsl).
 layout(std430, set = 0, binding = 4) readonly buffer Uvs { float uv_data[]; };
@@ -108,7 +119,7 @@ struct DrawRecord {
 };
 DrawRecord draw_record() {
     Object o = objects[draw_instance()];
-    return DrawRecord(o, materials[o.info.x]);
+    return DrawRecord(o, material_records[o.info.x].material);
 }
 #define draw draw_record()
 #else

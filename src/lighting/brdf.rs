@@ -38,28 +38,37 @@ pub fn reflectance_term(m: &Material, n: Vec3, l: Vec3, v: Vec3) -> Vec3 {
     }
 }
 
-/// f_r(L, V) of the physically based models (L11) as both backends render them, per colour
-/// channel: the microfacet models as the lecture's uncoupled sum k_d / pi + lobe, which is
-/// not energy conserving ([`f_r_conserving`] is).
+/// f_r(L, V) of the physically based models (L11) as every backend renders them, per
+/// colour channel: the energy-conserving microfacet models (docs/interface.md section 6:
+/// the coupled diffuse part, the single lobe and the multiple-scattering lobe) and
+/// Oren-Nayar; kd / pi for the lecture's models.
 pub fn f_r(m: &Material, n: Vec3, l: Vec3, v: Vec3) -> Vec3 {
+    match microfacet_of(m.brdf) {
+        Some(model) => microfacet_parts(m, n, l, v, model).sum(),
+        None => f_r_uncoupled(m, n, l, v),
+    }
+}
+
+/// The microfacet distribution of a microfacet model: GGX for Cook-Torrance, Beckmann for
+/// Torrance-Sparrow.
+pub fn microfacet_of(brdf: Brdf) -> Option<Microfacet> {
+    match brdf {
+        Brdf::CookTorrance => Some(Microfacet::Ggx),
+        Brdf::TorranceSparrow => Some(Microfacet::Beckmann),
+        _ => None,
+    }
+}
+
+/// The lecture's f_r with the microfacet models as the uncoupled sum k_d / pi + lobe,
+/// which reflects more than it receives (up to 1.98 of it for f0 = 1) and loses what a
+/// single bounce drops: no backend renders it; the furnace's negative control.
+pub fn f_r_uncoupled(m: &Material, n: Vec3, l: Vec3, v: Vec3) -> Vec3 {
     match m.brdf {
         Brdf::OrenNayar => m.kd / PI * oren_nayar_factor(m.roughness, n, l, v),
         Brdf::CookTorrance => m.kd / PI + microfacet_lobe(m, n, l, v, Microfacet::Ggx),
         Brdf::TorranceSparrow => m.kd / PI + microfacet_lobe(m, n, l, v, Microfacet::Beckmann),
         // The lecture's models have no f_r of their own; Lambert's is kd / pi.
         Brdf::Lambert | Brdf::Phong | Brdf::BlinnPhong => m.kd / PI,
-    }
-}
-
-/// f_r of the energy-conserving microfacet models (docs/interface.md section 6): the
-/// coupled diffuse part, the single lobe and the multiple-scattering lobe; [`f_r`] for the
-/// other models. Not rendered yet: the GPU has no way to read the energy tables without a
-/// new binding (`energy.rs`).
-pub fn f_r_conserving(m: &Material, n: Vec3, l: Vec3, v: Vec3) -> Vec3 {
-    match m.brdf {
-        Brdf::CookTorrance => microfacet_parts(m, n, l, v, Microfacet::Ggx).sum(),
-        Brdf::TorranceSparrow => microfacet_parts(m, n, l, v, Microfacet::Beckmann).sum(),
-        _ => f_r(m, n, l, v),
     }
 }
 

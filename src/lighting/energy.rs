@@ -2,8 +2,9 @@
 //! the multiple-scattering lobe of Kulla and Conty (2017) that gives back what a single
 //! bounce loses, and the diffuse part coupled to the specular one after Kelemen and
 //! Szirmay-Kalos (2001), both reciprocal. Their directional albedos come from the tables
-//! build.rs computes once (`energy_tables.rs`), read here bilinearly with the same integer
-//! arithmetic and the same `a + (b - a) t` as `include/lighting.glsl`.
+//! build.rs computes once (`energy_tables.rs`), read here bilinearly: in roughness into
+//! a material's [`EnergyRow`] (which scene upload gives the GPU), then in `N . V` with the
+//! same integer arithmetic and the same `a + (b - a) t` as `include/lighting.glsl`.
 
 use super::energy_tables::{roughness_axis, MU_NODES, ROUGHNESS_NODES};
 use super::microfacet::Microfacet;
@@ -38,15 +39,47 @@ fn lerp(a: [f32; 2], b: [f32; 2], t: f32) -> [f32; 2] {
     [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t]
 }
 
+/// One material's tables: [`DIRECTIONAL`] and [`AVERAGE`] interpolated to its roughness,
+/// `[A, C]` at every `N . V` node and `[A_avg, C_avg]`. Scene upload gives each microfacet
+/// material its row (`plan::gpu_layout::GpuEnergyRow`), so the GPU interpolates only in
+/// `N . V`, by hand; [`directional`] and [`average`] compute the same nodes the same way,
+/// so the reference reads the same `f32` values.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EnergyRow {
+    pub directional: [[f32; 2]; MU_NODES],
+    pub average: [f32; 2],
+}
+
+impl EnergyRow {
+    pub fn new(model: Microfacet, roughness: f32) -> EnergyRow {
+        let cell = roughness_cell(roughness);
+        EnergyRow {
+            directional: std::array::from_fn(|j| directional_node(model, cell, j)),
+            average: average(model, roughness),
+        }
+    }
+
+    /// `[A, C]` at `N . V = mu`: linear in `sqrt(mu)` between the row's nodes.
+    pub fn at(&self, mu: f32) -> [f32; 2] {
+        let (j, t) = mu_cell(mu);
+        lerp(self.directional[j], self.directional[j + 1], t)
+    }
+}
+
+/// N.V node `j` of `model`'s table at the roughness cell `(i, s)`.
+fn directional_node(model: Microfacet, (i, s): (usize, f32), j: usize) -> [f32; 2] {
+    let at = |i: usize| DIRECTIONAL[(model.index() * ROUGHNESS_NODES + i) * MU_NODES + j];
+    lerp(at(i), at(i + 1), s)
+}
+
 /// `[A, C]` of `model` at `roughness` and `N . V = mu`: the single-scattering lobe's
 /// directional albedo is `f0 A + B` with `B = 1 - A - C`, and `C` is what it loses for
-/// f0 = 1.
+/// f0 = 1. Bilinear, in roughness first (the material's [`EnergyRow`]), then in `N . V`.
 pub fn directional(model: Microfacet, roughness: f32, mu: f32) -> [f32; 2] {
-    let (i, s) = roughness_cell(roughness);
+    let cell = roughness_cell(roughness);
     let (j, t) = mu_cell(mu);
-    let row = |i: usize| (model.index() * ROUGHNESS_NODES + i) * MU_NODES;
-    let at = |i: usize| lerp(DIRECTIONAL[row(i) + j], DIRECTIONAL[row(i) + j + 1], t);
-    lerp(at(i), at(i + 1), s)
+    let node = |j: usize| directional_node(model, cell, j);
+    lerp(node(j), node(j + 1), t)
 }
 
 /// `[A_avg, C_avg]` of `model` at `roughness`: the cosine-weighted averages over `mu`.
@@ -134,6 +167,20 @@ mod tests {
         };
         assert_eq!(bits(&t.directional), bits(&DIRECTIONAL));
         assert_eq!(bits(&t.average), bits(&AVERAGE));
+    }
+
+    /// The reference's lookups are the uploaded row's, to the bit.
+    #[test]
+    fn the_row_is_the_lookup() {
+        for model in Microfacet::ALL {
+            for roughness in [0.0, 0.05, 0.33, 0.5, 0.77, 1.0] {
+                let row = EnergyRow::new(model, roughness);
+                assert_eq!(row.average, average(model, roughness));
+                for mu in [0.0, 1e-3, 0.1, 0.37, 0.5, 0.9, 1.0] {
+                    assert_eq!(row.at(mu), directional(model, roughness, mu));
+                }
+            }
+        }
     }
 
     /// A lookup at a node returns the node; halfway between two N.V nodes, their mean.

@@ -3,6 +3,9 @@
 //! so both rules give the same offsets), with compile-time size checks, and their packing
 //! from the scene's types. Any backend uploads these bytes as they are.
 
+use crate::lighting::brdf::microfacet_of;
+use crate::lighting::energy::EnergyRow;
+use crate::lighting::energy_tables::MU_NODES;
 use crate::scene::{Light, LightKind, Material, Object, Scene, ShadowTechnique};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec4};
@@ -34,8 +37,29 @@ pub struct GpuMaterial {
     pub f0_transmission: Vec4,
     pub emissive_ior: Vec4,
     pub filter_color: Vec4,
-    /// x brdf, y flags (bit 0 two-sided, bit 1 mirror).
+    /// x brdf, y flags (bit 0 two-sided, bit 1 mirror, bit 2 kd texture), z its own index
+    /// among the materials (where a draw's record finds its energy row).
     pub info: [u32; 4],
+}
+
+/// A microfacet material's energy tables at its roughness ([`EnergyRow`]): `[A, C]` at
+/// each of the `MU_NODES` N.V nodes, then `[A_avg, C_avg]` and 2 floats of padding; all 0
+/// for the other models, which never read it. std430 `vec2 energy[MU_NODES + 2]`.
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable, Debug, PartialEq)]
+pub struct GpuEnergyRow {
+    pub pairs: [[f32; 2]; MU_NODES + 2],
+}
+
+/// One element of the materials storage buffer (`MaterialRecord`): the material and its
+/// energy row. The row stays out of the draw records: only the microfacet models read it,
+/// a few pairs per light, from the storage buffer directly (a copy of the whole row, as a
+/// uniform or local array, is what llvmpipe indexes per lane through memory).
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable, Debug, PartialEq)]
+pub struct GpuMaterialRecord {
+    pub material: GpuMaterial,
+    pub energy: GpuEnergyRow,
 }
 
 #[repr(C)]
@@ -140,6 +164,7 @@ impl VolumePush {
 const _: () = assert!(std::mem::size_of::<VolumePush>() == 32);
 const _: () = assert!(std::mem::size_of::<GpuLight>() == 96);
 const _: () = assert!(std::mem::size_of::<GpuMaterial>() == 112);
+const _: () = assert!(std::mem::size_of::<GpuMaterialRecord>() == 384);
 const _: () = assert!(std::mem::size_of::<GpuObject>() == 160);
 const _: () = assert!(std::mem::size_of::<GpuDraw>() == 272);
 const _: () = assert!(std::mem::size_of::<GpuShadowLayer>() == 80);
@@ -188,8 +213,25 @@ impl GpuLight {
     }
 }
 
+impl GpuMaterialRecord {
+    /// Material `index` of the scene, `m`.
+    pub fn new(m: &Material, index: usize) -> GpuMaterialRecord {
+        let mut pairs = [[0.0; 2]; MU_NODES + 2];
+        if let Some(model) = microfacet_of(m.brdf) {
+            let row = EnergyRow::new(model, m.roughness);
+            pairs[..MU_NODES].copy_from_slice(&row.directional);
+            pairs[MU_NODES] = row.average;
+        }
+        GpuMaterialRecord {
+            material: GpuMaterial::new(m, index),
+            energy: GpuEnergyRow { pairs },
+        }
+    }
+}
+
 impl GpuMaterial {
-    pub fn new(m: &Material) -> GpuMaterial {
+    /// Material `index` of the scene, `m`.
+    pub fn new(m: &Material, index: usize) -> GpuMaterial {
         let flags =
             m.two_sided as u32 | (m.mirror as u32) << 1 | (m.kd_texture.is_some() as u32) << 2;
         GpuMaterial {
@@ -199,7 +241,7 @@ impl GpuMaterial {
             f0_transmission: m.f0.extend(m.transmission),
             emissive_ior: m.emissive.extend(m.ior),
             filter_color: m.filter.extend(0.0),
-            info: [m.brdf.gpu_code(), flags, 0, 0],
+            info: [m.brdf.gpu_code(), flags, index as u32, 0],
         }
     }
 }

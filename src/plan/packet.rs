@@ -392,7 +392,7 @@ impl FramePacket {
             self.objects.push(object);
             self.draw_records.push(GpuDraw {
                 object,
-                material: data.materials[o.material],
+                material: data.materials[o.material].material,
             });
             let material = scene.material_of(o);
             let group = DrawGroup {

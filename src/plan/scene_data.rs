@@ -3,7 +3,7 @@
 //! triangles and its materials; and,
 //! when a light first needs shadow volumes, the casters' welded volume meshes.
 
-use super::gpu_layout::GpuMaterial;
+use super::gpu_layout::GpuMaterialRecord;
 use crate::geometry::volume::VolumeMesh;
 use crate::geometry::{FlatPlane, Mesh};
 use crate::scene::{Material, Scene, Texture};
@@ -34,7 +34,8 @@ pub struct SceneData {
     /// in object space ([`Mesh::flat_planes`]), where flat shading (S1) evaluates it.
     /// Derived here so the loaded mesh keeps only a polygon index per triangle.
     pub flat_planes: Vec<f32>,
-    pub materials: Vec<GpuMaterial>,
+    /// The materials storage buffer: each material with its energy row.
+    pub materials: Vec<GpuMaterialRecord>,
     /// The unique meshes in packing order.
     pub meshes: Vec<Arc<Mesh>>,
     /// Per object of the scene.
@@ -60,7 +61,9 @@ impl SceneData {
             textures: vec![],
             indices: vec![],
             flat_planes: vec![],
-            materials: scene.materials.iter().map(GpuMaterial::new).collect(),
+            materials: (scene.materials.iter().enumerate())
+                .map(|(i, m)| GpuMaterialRecord::new(m, i))
+                .collect(),
             meshes: vec![],
             placements: vec![],
             source_meshes: scene.objects.iter().map(|o| Arc::as_ptr(&o.mesh)).collect(),

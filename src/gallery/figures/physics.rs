@@ -5,7 +5,7 @@
 use super::{add, camera, check, lambert, pixel_of, stage};
 use crate::gallery::{Expected, Figure, Panel};
 use crate::geometry::{primitives, Mesh};
-use crate::lighting::brdf::{f_r, f_r_conserving};
+use crate::lighting::brdf::{f_r, f_r_uncoupled};
 use crate::scene::{Brdf, Light, LightKind, Material, Scene, Shading, ShadowTechnique};
 use glam::{Mat4, Vec2, Vec3};
 use std::f32::consts::{PI, TAU};
@@ -158,8 +158,8 @@ fn albedo(m: &Material, conserving: bool, theta: f32) -> f32 {
             let phi = TAU * (j as f32 + 0.5) / phi_steps as f32;
             let l = Vec3::new(s * phi.cos(), s * phi.sin(), mu);
             let f = match conserving {
-                true => f_r_conserving(m, Vec3::Z, l, v),
-                false => f_r(m, Vec3::Z, l, v),
+                true => f_r(m, Vec3::Z, l, v),
+                false => f_r_uncoupled(m, Vec3::Z, l, v),
             };
             sum += f.x;
         }
@@ -224,7 +224,7 @@ pub(super) fn furnace(w: u32, h: u32) -> Figure {
     Figure {
         name: "furnace",
         title: "The furnace: directional albedo against the view angle",
-        caption: "L11 in a white furnace, integrated over the hemisphere from the model's f_r: Cook-Torrance with k_d = 1, f0 = 0.04, roughness 0.5 as the backends render it (red: the uncoupled k_d / pi + lobe reflects up to 1.1 of what arrives) and coupled after Kelemen and Szirmay-Kalos (green: 1 at every angle); a rough conductor (k_d = 0, f0 = 1, roughness 1) with one bounce (orange: rough metals go dark) and with Kulla and Conty's multiple scattering (blue: 1). View angle 0 to 90 degrees across, albedo 0.2 to 1.2 up, grid lines at 0.5 and 1. The energy-conserving forms are the CPU model of docs/interface.md section 6, not rendered yet.".into(),
+        caption: "L11 in a white furnace, integrated over the hemisphere from the model's f_r: Cook-Torrance with k_d = 1, f0 = 0.04, roughness 0.5 as the lecture writes it (red: the uncoupled k_d / pi + lobe reflects up to 1.1 of what arrives) and coupled after Kelemen and Szirmay-Kalos, as every backend renders it (green: 1 at every angle); a rough conductor (k_d = 0, f0 = 1, roughness 1) with one bounce (orange: rough metals go dark) and with Kulla and Conty's multiple scattering (blue: 1). View angle 0 to 90 degrees across, albedo 0.2 to 1.2 up, grid lines at 0.5 and 1. The energy-conserving forms are docs/interface.md section 6's, which the backends render.".into(),
         panels: vec![Panel::drawn("albedo against view angle", size, furnace_plot)],
         check: check(0, at, Expected::Codes(CONSERVING), "head-on the coupled model's albedo is 1: its curve crosses the grid line"),
     }
