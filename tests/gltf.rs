@@ -184,12 +184,30 @@ fn lit_quad(light: &str, light_node: &str) -> String {
     )
 }
 
+/// `term = pi f_r (N . L)` of Cook-Torrance with N = L = V = H (`k_d`, grey `f0`, roughness
+/// 1, where D G F pi / 4 = f0 / 4), by docs/interface.md section 6's formula in f64 from the
+/// published tables at `mu = 1`: `E_ss = f0 A + B` with `B = 1 - A - C`,
+/// `F_avg = f0 + (1 - f0) / 21`, `F_ms = F_avg^2 E_avg / (1 - F_avg (1 - E_avg))` with
+/// `E_avg = 1 - C_avg`, `S = 1 - E_ss - F_ms C`.
+fn head_on_cook_torrance(kd: f64, f0: f64, roughness: f32) -> f32 {
+    use senka::lighting::{brdf::Microfacet, energy};
+    let pair = |p: [f32; 2]| (p[0] as f64, p[1] as f64);
+    let (a, c) = pair(energy::directional(Microfacet::Ggx, roughness, 1.0));
+    let (a_avg, c_avg) = pair(energy::average(Microfacet::Ggx, roughness));
+    let f_avg = f0 + (1.0 - f0) / 21.0;
+    let f_ms = f_avg * f_avg * (1.0 - c_avg) / (1.0 - f_avg * c_avg);
+    let s = |a: f64, c: f64| 1.0 - (f0 * a + (1.0 - a - c)) - f_ms * c;
+    (kd * s(a, c) * s(a, c) / s(a_avg, c_avg) + f0 / 4.0 + f_ms * c * c / c_avg) as f32
+}
+
 #[test]
 fn each_light_kind_matches_the_reference_and_the_documented_conversion() {
     let dir = tempfile::tempdir().unwrap();
     // Cook-Torrance at the centre, N = L = V = H: D = 1/(pi alpha^2) with alpha = 1,
-    // G = 1, F = f0 = 0.04, so pi f_r = k_d + D G F pi / 4 = 0.5 + 0.01.
-    let term = 0.5 + 0.04 / 4.0;
+    // G = 1, F = f0 = 0.04, so the lobe's pi f_r is D G F pi / 4 = 0.01, and L11's energy
+    // terms (docs/interface.md section 6) make the term k_d S(1)^2 / S_avg + 0.01 +
+    // F_ms C(1)^2 / C_avg.
+    let term = head_on_cook_torrance(0.5, 0.04, 1.0);
     let pi = std::f32::consts::PI;
     // Straight down from above: the node's -z turned to -y.
     let down = r#""rotation": [-0.70710678, 0, 0, 0.70710678]"#;
