@@ -31,7 +31,8 @@ mod tests;
 pub use crate::codes::DebugView;
 pub use draw::{Draw, DrawClass, DrawGroup, FrontFace, SortKey, View, CAMERA_VIEW};
 pub use gpu_layout::{
-    GpuDraw, GpuEnergyRow, GpuFrame, GpuLight, GpuMaterial, GpuMaterialRecord, GpuObject, GpuShadowLayer, GpuView, Push, VolumePush,
+    GpuDraw, GpuEnergyRow, GpuFrame, GpuLight, GpuMaterial, GpuMaterialRecord, GpuObject,
+    GpuShadowLayer, GpuView, Push, VolumePush,
 };
 pub use lights::LightSet;
 pub use mirror::MirrorDraws;
