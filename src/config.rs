@@ -416,10 +416,11 @@ pub const MAX_IMAGE_BYTES: u64 = 1 << 30;
 /// value stays a finite f32.
 pub const MAX_EXPOSURE_EV: f32 = 32.0;
 
-/// The environment's specular levels (`environment/prefilter.rs`): roughness 0, 0.2, ..,
-/// 1, linear between them. GGX's lobe widens smoothly with roughness, so six levels keep the
-/// interpolated lobe within the split sum's own error (tests/environment.rs).
-pub const ENVIRONMENT_LEVELS: usize = 6;
+/// The environment's specular levels (`environment/prefilter.rs`): roughness 0, 0.1, ..,
+/// 1, linear between them. With six (steps of 0.2) the lobe between two levels, a sharp and
+/// a blurred image mixed, put the 99th percentile of a sphere grid under a map at 13/255
+/// from the reference (tests/environment_gpu.rs); steps of 0.1 halve the gap.
+pub const ENVIRONMENT_LEVELS: usize = 11;
 
 /// View angles per material row of the GPU's environment term (plan/environment.rs): each
 /// material's diffuse weight and specular albedo under white light, by sqrt(N.V) uniform in

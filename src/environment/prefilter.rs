@@ -181,7 +181,10 @@ fn specular_level(pyramid: &Pyramid, i: usize) -> EquirectMap {
     if i == 0 {
         return pyramid.at_width(ENVIRONMENT_SPECULAR_WIDTH).clone();
     }
-    let width = (ENVIRONMENT_SPECULAR_WIDTH >> i).max(16);
+    // Halved for every 0.2 of roughness, as the lobe widens (level i at roughness i / 5 when
+    // there were six levels: the same sizes at the same roughness with more levels).
+    let halvings = (level_roughness(i) * 5.0).round() as u32;
+    let width = (ENVIRONMENT_SPECULAR_WIDTH >> halvings).max(16);
     let height = width / 2;
     let alpha = microfacet_alpha(level_roughness(i));
     let samples = ENVIRONMENT_PREFILTER_SAMPLES;

@@ -3,7 +3,7 @@
 //! triangles and its materials; and,
 //! when a light first needs shadow volumes, the casters' welded volume meshes.
 
-use super::gpu_layout::GpuMaterial;
+use super::gpu_layout::GpuMaterialRecord;
 use crate::environment::Environment;
 use crate::geometry::volume::VolumeMesh;
 use crate::geometry::{FlatPlane, Mesh};
@@ -50,7 +50,8 @@ pub struct SceneData {
     /// in object space ([`Mesh::flat_planes`]), where flat shading (S1) evaluates it.
     /// Derived here so the loaded mesh keeps only a polygon index per triangle.
     pub flat_planes: Vec<f32>,
-    pub materials: Vec<GpuMaterial>,
+    /// The materials storage buffer: each material with its energy row.
+    pub materials: Vec<GpuMaterialRecord>,
     /// The environment light's tables and each material's row (`plan::environment`).
     pub environment: Vec<[f32; 4]>,
     /// The unique meshes in packing order.
@@ -79,7 +80,9 @@ impl SceneData {
             textures: vec![],
             indices: vec![],
             flat_planes: vec![],
-            materials: scene.materials.iter().map(GpuMaterial::new).collect(),
+            materials: (scene.materials.iter().enumerate())
+                .map(|(i, m)| GpuMaterialRecord::new(m, i))
+                .collect(),
             environment: super::environment::pack(scene),
             meshes: vec![],
             placements: vec![],
@@ -137,7 +140,7 @@ impl SceneData {
             ("indices", bytes(self.indices.len(), 4)),
             (
                 "materials",
-                bytes(self.materials.len(), size_of::<GpuMaterial>()),
+                bytes(self.materials.len(), size_of::<GpuMaterialRecord>()),
             ),
             ("flat planes", bytes(self.flat_planes.len(), 4)),
             ("texture coordinates", bytes(self.uvs.len(), 4)),
