@@ -417,9 +417,9 @@ pub const MAX_IMAGE_BYTES: u64 = 1 << 30;
 pub const MAX_EXPOSURE_EV: f32 = 32.0;
 
 /// The environment's specular levels (`environment/prefilter.rs`): roughness 0, 0.1, ..,
-/// 1, linear between them. With six (steps of 0.2) the lobe between two levels, a sharp and
-/// a blurred image mixed, put the 99th percentile of a sphere grid under a map at 13/255
-/// from the reference (tests/environment_gpu.rs); steps of 0.1 halve the gap.
+/// 1, linear between them. Between two levels the GPU mixes a sharper and a blurrier image
+/// of the lobe: against the reference on tests/environment_gpu.rs's sphere grids, steps of
+/// 0.2 gave a mean of 0.69/255 (sky) and 1.44/255 (map), steps of 0.1 0.58 and 1.35.
 pub const ENVIRONMENT_LEVELS: usize = 11;
 
 /// View angles per material row of the GPU's environment term (plan/environment.rs): each

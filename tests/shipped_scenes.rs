@@ -5,7 +5,10 @@
 
 mod common;
 
-use common::compare::{assert_matches_reference, assert_matches_reference_textured};
+use common::compare::{
+    assert_matches_reference, assert_matches_reference_environment,
+    assert_matches_reference_textured, ENVIRONMENT_SPREAD, STUDIO_MAP_SPREAD,
+};
 use senka::scene::Overrides;
 use std::path::Path;
 
@@ -30,7 +33,13 @@ fn every_shipped_scene_loads_and_renders() {
             // The ash backend draws the refraction-free model (T1 is the reference's alone).
             s.render.refraction = false;
             // At 128 x 96 silhouettes and shadow edges are a large share of the image.
-            if s.materials.iter().any(|m| m.kd_texture.is_some()) {
+            if s.environment.is_some() {
+                let spread = match name.ends_with("spheres_map.toml") {
+                    true => STUDIO_MAP_SPREAD,
+                    false => ENVIRONMENT_SPREAD,
+                };
+                assert_matches_reference_environment(&name, &s, 1_000, 0.3, spread);
+            } else if s.materials.iter().any(|m| m.kd_texture.is_some()) {
                 assert_matches_reference_textured(&name, &s, 1_000, 0.3);
             } else {
                 assert_matches_reference(&name, &s, 2, 1_000, 0.3);

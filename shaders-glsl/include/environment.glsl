@@ -38,18 +38,20 @@ vec3 environment_specular(vec3 r, float roughness) {
 }
 
 // The environment's term at point p of normal n seen from unit v, for material m (its kd
-// already textured) of index `material`: k_d D(mu) E(n)/pi + S(mu) L_r(R, r), plus the sun.
+// already textured) of index `material`: (k_d D(mu) + M(mu)) E(n)/pi + S(mu) L_r(R, r), plus
+// the sun.
 vec3 environment_at(Material m, uint material, vec3 n, vec3 v) {
-    uint row = environment_word(0u, 0u) + material * (1u + 2u * uint(ENVIRONMENT_ROW));
+    uint row = environment_word(0u, 0u) + material * (1u + 3u * uint(ENVIRONMENT_ROW));
     float mu = clamp(dot(n, v), 0.0, 1.0);
     float t = sqrt(mu) * float(ENVIRONMENT_ROW - 1);
     uint j = min(uint(t), uint(ENVIRONMENT_ROW - 2));
     float f = t - float(j);
-    uint at = row + 1u + 2u * j;
-    vec3 d = mix(environment_data[at].rgb, environment_data[at + 2u].rgb, f);
-    vec3 s = mix(environment_data[at + 1u].rgb, environment_data[at + 3u].rgb, f);
+    uint at = row + 1u + 3u * j;
+    vec3 d = mix(environment_data[at].rgb, environment_data[at + 3u].rgb, f);
+    vec3 s = mix(environment_data[at + 1u].rgb, environment_data[at + 4u].rgb, f);
+    vec3 broad = mix(environment_data[at + 2u].rgb, environment_data[at + 5u].rgb, f);
     vec3 irradiance = environment_map(environment_word(0u, 1u), environment_word(0u, 2u), n);
-    vec3 total = m.kd_shininess.rgb * d * irradiance;
+    vec3 total = (m.kd_shininess.rgb * d + broad) * irradiance;
     if (any(greaterThan(s, vec3(0.0)))) {
         total += s * environment_specular(reflect(-v, n), environment_data[row].x);
     }

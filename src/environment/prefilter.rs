@@ -181,8 +181,7 @@ fn specular_level(pyramid: &Pyramid, i: usize) -> EquirectMap {
     if i == 0 {
         return pyramid.at_width(ENVIRONMENT_SPECULAR_WIDTH).clone();
     }
-    // Halved for every 0.2 of roughness, as the lobe widens (level i at roughness i / 5 when
-    // there were six levels: the same sizes at the same roughness with more levels).
+    // Halved for every 0.2 of roughness, as the lobe widens.
     let halvings = (level_roughness(i) * 5.0).round() as u32;
     let width = (ENVIRONMENT_SPECULAR_WIDTH >> halvings).max(16);
     let height = width / 2;

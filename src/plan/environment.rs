@@ -4,13 +4,16 @@
 //! A pixel's environment term is (1 / pi) times the integral over the hemisphere of
 //! L(w) term(w) dw. The GPU splits it, as Karis 2013 and Filament do, into
 //!
-//!   k_d D(mu) E(n) / pi  +  S(mu) L_r(R, r),
+//!   (k_d D(mu) + M(mu)) E(n) / pi  +  S(mu) L_r(R, r),
 //!
 //! where E(n) / pi is the environment's irradiance map (`environment::prefilter`), L_r the
-//! specular level of roughness r along the mirror direction R, and D and S each material's
-//! own row: its model's term integrated under a white uniform environment at
+//! specular level of roughness r along the mirror direction R, and D, S and M each
+//! material's own row: its model's term integrated under a white uniform environment at
 //! `ENVIRONMENT_ROW` view angles (mu = N.V), by the reference's own integrator, with k_d = 0
-//! for S and k_d = 1 for D + S. So a uniform environment (the furnace) is exact for every
+//! for S + M and k_d = 1 for D + S + M; S is the microfacet lobe alone (f0 A + B of the
+//! energy tables) and M the multiple-scattering compensation, which is as broad as a diffuse
+//! lobe (for the lecture's models S is all of the k_d-free term, M = 0). So a uniform
+//! environment (the furnace) is exact for every
 //! model up to that integration and the row's interpolation; a varying one carries the split
 //! sum's error. r is the model's lobe as a GGX roughness: its own for the microfacet models,
 //! Blinn-Phong's exponent s by Beckmann's alpha^2 = 2 / (s + 2), Phong's by the same with 4s
@@ -23,11 +26,13 @@
 //!   [1]     xyz: unit direction toward the sun, w: 1 with a sun, 0 without
 //!   [2]     rgb: the sun's equivalent intensity
 //!   [3 + i] x: specular level i, y: its width (u32 bits)
-//! A material's row: [0] x the lobe's roughness, then per view angle j: D_j, S_j (rgb). A map
+//! A material's row: [0] x the lobe's roughness, then per view angle j: D_j, S_j, M_j (rgb). A map
 //! of width w is w x w/2 texels, row by row from the zenith (`EquirectMap`).
 
 use crate::config::ENVIRONMENT_ROW;
 use crate::environment::{prefilter, Environment, EquirectMap};
+use crate::lighting::brdf::microfacet_of;
+use crate::lighting::energy;
 use crate::reference::environment::Integrator;
 use crate::scene::{Brdf, Material, Scene};
 use glam::Vec3;
@@ -96,7 +101,7 @@ pub fn lobe_roughness(m: &Material) -> f32 {
     .clamp(0.0, 1.0)
 }
 
-/// `m`'s row: its lobe's roughness, then D_j and S_j at each view angle.
+/// `m`'s row: its lobe's roughness, then D_j, S_j and M_j at each view angle.
 fn material_row(m: &Material) -> Vec<[f32; 4]> {
     let white = Environment::Uniform {
         radiance: Vec3::ONE,
@@ -112,10 +117,22 @@ fn material_row(m: &Material) -> Vec<[f32; 4]> {
     for j in 0..ENVIRONMENT_ROW {
         let mu = row_mu(j);
         let v = Vec3::new((1.0 - mu * mu).max(0.0).sqrt(), 0.0, mu);
-        let s = integrator.term(&specular, Vec3::Z, v);
-        let d = (integrator.term(&diffuse, Vec3::Z, v) - s).max(Vec3::ZERO);
+        let without_kd = integrator.term(&specular, Vec3::Z, v);
+        let d = (integrator.term(&diffuse, Vec3::Z, v) - without_kd).max(Vec3::ZERO);
+        // A microfacet model's single-scattering lobe is f0 A + B of its energy tables; the
+        // rest of its k_d-free term, the multiple-scattering compensation, is as broad as a
+        // diffuse lobe and is lit by the irradiance.
+        let lobe = match microfacet_of(m.brdf) {
+            Some(model) => {
+                let [a, c] = energy::directional(model, m.roughness, mu);
+                (m.f0 * a + Vec3::splat(1.0 - a - c)).min(without_kd)
+            }
+            None => without_kd,
+        };
+        let broad = (without_kd - lobe).max(Vec3::ZERO);
         row.push(d.extend(0.0).to_array());
-        row.push(s.extend(0.0).to_array());
+        row.push(lobe.extend(0.0).to_array());
+        row.push(broad.extend(0.0).to_array());
     }
     row
 }
@@ -131,9 +148,9 @@ mod tests {
             ..Material::default()
         };
         let row = material_row(&m);
-        assert_eq!(row.len(), 1 + 2 * ENVIRONMENT_ROW as usize);
+        assert_eq!(row.len(), 1 + 3 * ENVIRONMENT_ROW as usize);
         for j in 0..ENVIRONMENT_ROW as usize {
-            let (d, s) = (row[1 + 2 * j], row[2 + 2 * j]);
+            let (d, s) = (row[1 + 3 * j], row[2 + 3 * j]);
             for k in 0..3 {
                 // (1 / pi) * integral of cos = 1: the Lambert furnace, k_d L.
                 assert!((d[k] - 1.0).abs() < 2e-3, "D at {j}: {d:?}");
@@ -152,7 +169,7 @@ mod tests {
             ..Material::default()
         };
         let row = material_row(&m);
-        let head_on = row[2 * ENVIRONMENT_ROW as usize]; // S at mu = 1
+        let head_on = row[3 * ENVIRONMENT_ROW as usize - 1]; // S at mu = 1
         assert!((head_on[0] - 2.0 / 21.0).abs() < 2e-3, "{head_on:?}");
         assert!((lobe_roughness(&m) - (2.0f32 / 82.0).powf(0.25)).abs() < 1e-6);
     }
