@@ -2,7 +2,7 @@
 //! reasonable time, and render small on the ash backend with no validation message; the
 //! 16-light scene, quick for the CPU reference, also matches it.
 
-mod common;
+use crate::common;
 
 use senka::scene::{Overrides, Scene, ShadowTechnique};
 use std::path::Path;

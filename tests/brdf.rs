@@ -3,7 +3,7 @@
 //! lecture's own L2 / L8 formulas. Energy conservation (the furnace) is tests/furnace.rs.
 //! All integrals are fixed quadratures (no random sampling), accumulated in f64.
 
-mod quadrature;
+use crate::quadrature;
 
 use glam::{DVec3, Vec3};
 use quadrature::{integrate_theta, Frame};

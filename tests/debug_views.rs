@@ -1,7 +1,7 @@
 //! The diagnostic images of `--debug` against the reference backend's, and against what
 //! they mean: the floor's normal, a light without shadows seeing everything.
 
-mod common;
+use crate::common;
 
 use common::compare::{check, Bounds};
 use common::scenes::*;

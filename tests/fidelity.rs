@@ -4,7 +4,7 @@
 //! shading once per polygon (S1), not per triangle of its triangulation, and the sum of 128
 //! stencilled lights.
 
-mod common;
+use crate::common;
 
 use common::compare::assert_matches_reference;
 use common::scenes::*;

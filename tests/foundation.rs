@@ -1,7 +1,7 @@
 //! The foundation's checks: the lecture's cosine law, ambient light, the sRGB curve,
 //! all on the ash backend with validation on.
 
-mod common;
+use crate::common;
 
 use common::scenes::*;
 use common::*;

@@ -7,7 +7,7 @@
 //! - a resize between two frames rebuilds the targets only, and gives a fresh render's image;
 //! - a second frame of the same scene uploads only per-frame data.
 
-mod common;
+use crate::common;
 
 use common::scenes::{
     add_material, add_object, moving_stage, moving_stage_at, shadow_stage, stage_light,

@@ -11,7 +11,7 @@
 //! - the tables build.rs integrated agree with this file's integration of the lobe, and
 //!   with values measured from outside (issue 26's audit of the uncoupled models).
 
-mod quadrature;
+use crate::quadrature;
 
 use glam::{DVec3, Vec3};
 use quadrature::{lobe_albedo, smooth_albedo, Frame, Steps};

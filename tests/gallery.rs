@@ -2,7 +2,7 @@
 //! passes its closed-form pixel check, is a PNG that index.html names (and nothing else),
 //! with a caption that names its equation; a figure whose check is wrong fails.
 
-mod common;
+use crate::common;
 
 use senka::gallery;
 use std::collections::BTreeSet;

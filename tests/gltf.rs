@@ -8,7 +8,7 @@
 //! assets/ are tested by tests/shipped_scenes.rs); glTF files with lights, hierarchies and
 //! bad data are written here.
 
-mod common;
+use crate::common;
 
 use base64::Engine as _;
 use glam::{Mat4, Quat, Vec3};
@@ -76,7 +76,7 @@ fn every_sample_model_matches_the_reference() {
 #[test]
 fn every_sample_model_draws_the_same_on_wgpu() {
     use senka::backend::Backend;
-    common::wgpu_log::install();
+    let _turn = common::wgpu_log::serial();
     common::enable_sync_validation();
     let mut wgpu = senka::wgpu_backend::WgpuRenderer::new(Some("llvmpipe"), true)
         .unwrap_or_else(|e| panic!("the wgpu tests need lavapipe and the validation layer: {e}"));

@@ -1,6 +1,6 @@
 //! The default scene against its golden image, and against the reference backend.
 
-mod common;
+use crate::common;
 
 use common::compare::{assert_matches_reference, output_dir, write_images};
 use std::path::Path;

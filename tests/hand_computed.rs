@@ -14,7 +14,7 @@
 //! oren-nayar), every light kind (point, spot with a hard and a smooth edge, directional)
 //! and every attenuation (none, L6, L7 with and without its clamp, L7 with c1 = 0).
 
-mod common;
+use crate::common;
 
 use common::scenes::*;
 use glam::{Mat4, Vec2, Vec3};

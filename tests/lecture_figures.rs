@@ -1,7 +1,7 @@
 //! The lecture's figures as measurements: the spot cone, L7 with its clamp, cos^s of the
 //! specular exponents, Gouraud missing a highlight, flat facets, MSAA edges.
 
-mod common;
+use crate::common;
 
 use common::compare::assert_matches_reference;
 use common::scenes::*;

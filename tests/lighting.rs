@@ -2,7 +2,7 @@
 //! backend against the reference backend (which evaluates the same equations on the CPU),
 //! plus the lecture's own figures checked against closed-form values.
 
-mod common;
+use crate::common;
 
 use common::compare::assert_matches_reference;
 use common::scenes::*;

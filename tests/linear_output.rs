@@ -12,7 +12,7 @@
 //!
 //! Validation and synchronisation validation on; any message fails.
 
-mod common;
+use crate::common;
 
 use senka::backend::Backend;
 use senka::lighting::encode::encode_pixel;
@@ -111,7 +111,7 @@ fn ash_linear_images_match_the_reference_and_their_own_pngs() {
 #[cfg(feature = "wgpu")]
 #[test]
 fn wgpu_linear_images_match_the_reference_and_their_own_pngs() {
-    common::wgpu_log::install();
+    let _turn = common::wgpu_log::serial();
     common::enable_sync_validation();
     let mut w = senka::wgpu_backend::WgpuRenderer::new(Some("llvmpipe"), true)
         .unwrap_or_else(|e| panic!("the wgpu tests need lavapipe and the validation layer: {e}"));

@@ -3,7 +3,7 @@
 //! ever in it (with a control that the same object in front is), a volume light's shadow
 //! right in the reflection, planar shadows in it, and two facing mirrors (one bounce).
 
-mod common;
+use crate::common;
 
 use common::compare::assert_matches_reference;
 use common::scenes::*;

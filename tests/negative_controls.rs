@@ -4,7 +4,7 @@
 //! by a few percent, a mask that swallows the image, a shadow that is not drawn) and asserts
 //! the check reports exactly that.
 
-mod common;
+use crate::common;
 
 use common::compare::{check, compare, Bounds};
 use common::scenes::*;

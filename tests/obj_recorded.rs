@@ -4,8 +4,9 @@
 //! polygons, texture coordinates, to the bit), its material and every error message.
 //!
 //! The recording is data (tests/data/obj_recorded.tsv), written once by the old loader with
-//! `SENKA_RECORD_OBJ=1 cargo test --release --test obj_recorded`; this test compares the
-//! loader of today with it, never with itself.
+//! `SENKA_RECORD_OBJ=1 cargo test --release --test standalone obj_recorded::` (then its own
+//! binary, `--test obj_recorded`); this test compares the loader of today with it, never
+//! with itself.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

@@ -4,7 +4,7 @@
 //! for another device, or a directory that cannot be written, is no error. Every test names
 //! its own temporary directory (never the user's cache, and no process-wide variable).
 
-mod common;
+use crate::common;
 
 use senka::render::{RenderOptions, RenderOutput, Renderer};
 use senka::scene::{Overrides, Scene};

@@ -4,7 +4,7 @@
 //! that are no receivers left unshadowed; the darken style as planar_darken^k times the lit
 //! value, in forward and deferred frames and where two planar lights' shadows overlap.
 
-mod common;
+use crate::common;
 
 use common::compare::assert_matches_reference;
 use common::scenes::*;

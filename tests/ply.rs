@@ -3,7 +3,7 @@
 //! triangle strips with -1 restarts; normals and texture coordinates from the file;
 //! hostile files refused on one line naming the file.
 
-mod common;
+use crate::common;
 
 use glam::Vec3;
 use senka::scene::ply;

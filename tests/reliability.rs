@@ -6,7 +6,7 @@
 //! The CLI runs here pin lavapipe (SENKA_DEVICE=llvmpipe) and turn validation on: any
 //! validation message would be logged to stderr, which every test checks.
 
-mod common;
+use crate::common;
 
 // Issue 29's items, one module each under tests/reliability/.
 #[path = "reliability/compare_mask.rs"]

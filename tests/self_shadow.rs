@@ -4,7 +4,7 @@
 //! include/light_sum.glsl, the reference in src/reference/visibility.rs; here the two are
 //! held to each other on the casters' own surfaces, not only on the receivers.
 
-mod common;
+use crate::common;
 
 use common::compare::assert_matches_reference;
 use common::scenes::*;

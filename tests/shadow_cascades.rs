@@ -3,7 +3,7 @@
 //! One map fitted to the whole floor loses the posts' shadows; four cascades of the same
 //! size keep them.
 
-mod common;
+use crate::common;
 
 use common::scenes::{add_material, add_object, camera, empty, lambert};
 use common::shadows::{agreement, shadow_mask, Agreement};

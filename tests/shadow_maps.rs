@@ -1,6 +1,6 @@
 //! D2: shadow maps, hard and PCF, for every light kind, against the reference's shadow rays.
 
-mod common;
+use crate::common;
 
 use common::scenes::*;
 use common::shadows::{agreement, shadow_mask};

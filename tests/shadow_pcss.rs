@@ -2,7 +2,7 @@
 //! the light's disc (src/reference/visibility.rs), compared as visibility (the shadow-mask
 //! view) on the floor under two slabs floating at different heights.
 
-mod common;
+use crate::common;
 
 use common::scenes::*;
 use common::shadows::shadow_mask;

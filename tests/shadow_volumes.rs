@@ -2,7 +2,7 @@
 //! open and non-manifold casters, the camera inside a volume, stencil counts, MSAA edges
 //! and several lights.
 
-mod common;
+use crate::common;
 
 use common::compare::assert_matches_reference;
 use common::scenes::*;

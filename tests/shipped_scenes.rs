@@ -3,7 +3,7 @@
 //! the reference is quick enough to run (every scene but the benchmark's dragon; with
 //! refraction off, which is what the ash backend draws).
 
-mod common;
+use crate::common;
 
 use common::compare::{assert_matches_reference, assert_matches_reference_textured};
 use senka::scene::Overrides;

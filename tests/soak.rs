@@ -8,7 +8,7 @@
 //! - determinism: a scene rendered twice gives the same bytes, and the last of 60 moving
 //!   frames in flight equals a fresh single render of its state.
 
-mod common;
+use crate::common;
 
 use common::assert_no_messages;
 use common::scenes::{moving_stage, moving_stage_at, shadow_stage, stage_light};

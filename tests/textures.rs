@@ -3,7 +3,7 @@
 //! reference's where a textured floor recedes to the horizon, with every shading model, and
 //! through a mirror.
 
-mod common;
+use crate::common;
 
 use common::compare::{assert_matches_reference, assert_matches_reference_textured};
 use common::scenes::{add_material, add_object, camera, empty, lambert};

@@ -4,7 +4,7 @@
 //! MSAA and self-overlapping meshes against the reference's per-ray compositing; and
 //! intersecting quads, which `sorted` gets wrong and `exact` gets right.
 
-mod common;
+use crate::common;
 
 use common::compare::{assert_matches_reference, compare};
 use common::scenes::*;

@@ -7,7 +7,7 @@
 //! reloaded and shown.
 #![cfg(feature = "window")]
 
-mod common;
+use crate::common;
 
 use senka::scene::Overrides;
 use std::io::{BufRead, BufReader};

@@ -6,7 +6,7 @@
 //!
 //! The infinite volumes are `RenderOptions::infinite_extrusion`'s.
 
-mod common;
+use crate::common;
 
 use common::scenes::*;
 use common::*;

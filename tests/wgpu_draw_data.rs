@@ -10,7 +10,7 @@
 //! caught. The per-step GPU times are named as the ash backend names its steps.
 #![cfg(feature = "wgpu")]
 
-mod common;
+use crate::common;
 
 use common::scenes::{add_material, add_object, shadow_stage, stage_light};
 use common::wgpu_log;
@@ -22,10 +22,7 @@ use senka::render::{RenderOptions, RenderOutput};
 use senka::scene::{Material, Overrides, Scene, ShadowTechnique};
 use senka::wgpu_backend::{DrawData, WgpuRenderer};
 use std::path::Path;
-use std::sync::{Mutex, MutexGuard};
-
-/// One test at a time: the messages are the process's, not a test's.
-static SERIAL: Mutex<()> = Mutex::new(());
+use std::sync::MutexGuard;
 
 fn take_messages() -> Vec<String> {
     let performance = wgpu_log::take_performance();
@@ -35,12 +32,11 @@ fn take_messages() -> Vec<String> {
     wgpu_log::take()
 }
 
-/// The test's turn, with the logger installed and no earlier test's messages left.
+/// The test's turn (`wgpu_log::serial`), with the logger installed and no earlier test's
+/// messages left.
 fn serial() -> MutexGuard<'static, ()> {
-    let guard = SERIAL.lock().unwrap_or_else(|p| p.into_inner());
-    wgpu_log::install();
+    let guard = wgpu_log::serial();
     common::enable_sync_validation();
-    take_messages();
     guard
 }
 

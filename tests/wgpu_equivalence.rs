@@ -9,7 +9,7 @@
 //! the test, as does a scene the wgpu backend refuses.
 #![cfg(feature = "wgpu")]
 
-mod common;
+use crate::common;
 
 use common::scenes::{shadow_stage, stage_light};
 use glam::{Mat4, Vec2, Vec3};
@@ -23,19 +23,16 @@ use senka::scene::{
 };
 use senka::wgpu_backend::WgpuRenderer;
 use std::path::Path;
-use std::sync::{Arc, Once};
+use std::sync::Arc;
 
 fn take_messages() -> Vec<String> {
     common::wgpu_log::take()
 }
 
-/// The log collector (once per binary: the tests share it) and a validating wgpu renderer.
+/// A validating wgpu renderer; the caller holds its turn with the log collector
+/// (`common::wgpu_log::serial`: the tests share it).
 fn renderer() -> WgpuRenderer {
-    static LOGGER: Once = Once::new();
-    LOGGER.call_once(|| {
-        common::wgpu_log::install();
-        common::enable_sync_validation();
-    });
+    common::enable_sync_validation();
     let wgpu = WgpuRenderer::new(Some("llvmpipe"), true)
         .unwrap_or_else(|e| panic!("the wgpu tests need lavapipe and the validation layer: {e}"));
     println!(
@@ -352,6 +349,7 @@ fn volume_scenes() -> Vec<(String, Scene)> {
 
 #[test]
 fn wgpu_images_equal_ash_images() {
+    let _turn = common::wgpu_log::serial();
     let mut wgpu = renderer();
     let mut tally = Tally::default();
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
@@ -386,6 +384,7 @@ fn wgpu_images_equal_ash_images() {
 /// pixel shows 64 a count, so a count off by one shows as a whole step).
 #[test]
 fn wgpu_stencil_counts_equal_ash_counts() {
+    let _turn = common::wgpu_log::serial();
     let mut wgpu = renderer();
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
     let shipped = senka::scene::load(&root.join("shadow_volumes.toml")).expect("the scene");

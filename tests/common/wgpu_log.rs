@@ -64,6 +64,19 @@ pub fn install() {
     });
 }
 
+/// A test's turn with the messages: they are the process's, not a test's, and the tests of
+/// tests/gpu.rs run at once, so a test that takes them holds this from before its first wgpu
+/// call to its last take. The logger is installed, and no earlier turn's messages are left
+/// (as in a process of its own).
+pub fn serial() -> std::sync::MutexGuard<'static, ()> {
+    static SERIAL: Mutex<()> = Mutex::new(());
+    let guard = SERIAL.lock().unwrap_or_else(|p| p.into_inner());
+    install();
+    take();
+    take_performance();
+    guard
+}
+
 /// The validation (and general) messages since the last call.
 pub fn take() -> Vec<String> {
     let mut m = MESSAGES.lock().unwrap_or_else(|p| p.into_inner());
