@@ -5,7 +5,8 @@
 
 pub use crate::codes::DebugView;
 use crate::plan::{
-    FramePacket, FramePlan, Request, SceneData, StepKind, TargetSize, VolumeGeometry,
+    check_storage_limit, FramePacket, FramePlan, GpuObject, Request, SceneData, StepKind,
+    TargetSize, VolumeGeometry,
 };
 use crate::scene::{Scene, ShadowTechnique};
 use crate::{Error, Result};
@@ -94,6 +95,24 @@ pub struct LinearOutput {
     pub height: u32,
     pub color: Vec<[f32; 3]>,
     pub stats: Stats,
+}
+
+impl LinearOutput {
+    /// A GPU frame's linear image read back from its HDR target, which holds the values
+    /// before `[render] exposure` (the encode multiplies by it on the GPU, output.glsl):
+    /// each value times 2^exposure here, the one f32 product the reference makes.
+    pub fn exposed(out: RenderOutput, mut color: Vec<[f32; 3]>, scene: &Scene) -> LinearOutput {
+        let scale = scene.render.exposure_scale();
+        if scale != 1.0 {
+            color.iter_mut().flatten().for_each(|c| *c *= scale);
+        }
+        LinearOutput {
+            width: out.width,
+            height: out.height,
+            color,
+            stats: out.stats,
+        }
+    }
 }
 
 pub trait Backend {
@@ -201,6 +220,20 @@ pub fn refuse_or_warn_unbuilt(scene: &Scene) -> Result<()> {
             "a planar light (D1) with no receiver (receives_planar_shadows = true on a plane) shadows nothing"
         );
     }
+    // Until the GPU backends draw the environment, a scene that needs it is refused rather
+    // than drawn without it (a wrong image with exit 0).
+    let environment = [
+        (scene.environment.is_some(), "[environment]"),
+        (
+            scene.render.background_environment,
+            "render.background = \"environment\"",
+        ),
+    ];
+    if let Some((_, what)) = environment.iter().find(|(used, _)| *used) {
+        return Err(Error::Unsupported(format!(
+            "{what}: the environment light is drawn by --backend reference only so far"
+        )));
+    }
     if scene.render.refraction {
         log::warn!(
             "render.refraction = true: refraction (T1) is drawn by the reference backend only; \
@@ -268,10 +301,16 @@ pub struct Planned {
 }
 
 impl FrontEnd {
-    pub fn new(scene: &Scene) -> Result<FrontEnd> {
+    /// `max_storage_bytes`: the most one storage-buffer binding may span on the device.
+    pub fn new(scene: &Scene, max_storage_bytes: u64) -> Result<FrontEnd> {
         refuse_or_warn_unbuilt(scene)?;
+        let data = SceneData::new(scene);
+        let objects = scene.objects.len() * std::mem::size_of::<GpuObject>();
+        let mut buffers = data.storage_bytes().to_vec();
+        buffers.push(("objects", objects as u64));
+        check_storage_limit(&buffers, max_storage_bytes)?;
         Ok(FrontEnd {
-            data: SceneData::new(scene),
+            data,
             volumes: None,
             packet: FramePacket::default(),
         })

@@ -8,8 +8,8 @@
 //! path (the scene file's `mesh = ...`, the OBJ's `mtllib` line).
 
 use crate::config::{
-    MAX_IMAGE_BYTES, MAX_MESH_BYTES, MAX_MTL_BYTES, MAX_PIPELINE_CACHE_BYTES, MAX_SCENE_BYTES,
-    MAX_TEXTURE_BYTES, MAX_TEXTURE_TOTAL_BYTES,
+    MAX_ENVIRONMENT_MAP_BYTES, MAX_IMAGE_BYTES, MAX_MESH_BYTES, MAX_MTL_BYTES,
+    MAX_PIPELINE_CACHE_BYTES, MAX_SCENE_BYTES, MAX_TEXTURE_BYTES, MAX_TEXTURE_TOTAL_BYTES,
 };
 use std::fs::{File, FileType, Metadata};
 use std::io::Read;
@@ -65,6 +65,12 @@ pub const TEXTURES_TOTAL: Limit = Limit {
     env: "SENKA_MAX_TEXTURE_TOTAL_BYTES",
     default: MAX_TEXTURE_TOTAL_BYTES,
 };
+/// An equirectangular environment map (`[environment] file`).
+pub const ENVIRONMENT_MAP: Limit = Limit {
+    what: "environment map",
+    env: "SENKA_MAX_ENVIRONMENT_MAP_BYTES",
+    default: MAX_ENVIRONMENT_MAP_BYTES,
+};
 
 impl Limit {
     /// The limit in force: the environment variable's value, or the default ([`Limits`]).
@@ -92,10 +98,19 @@ impl Limit {
 
 /// Every limit in force, in the order of [`Limits::ALL`]: each variable read from the
 /// environment once, when a limit is first asked for, not at every file read.
-pub struct Limits([Result<u64, String>; 4]);
+pub struct Limits([Result<u64, String>; 8]);
 
 impl Limits {
-    pub const ALL: [Limit; 4] = [SCENE, MESH, MTL, TEXTURE];
+    pub const ALL: [Limit; 8] = [
+        SCENE,
+        MESH,
+        MTL,
+        TEXTURE,
+        IMAGE,
+        PIPELINE_CACHE,
+        TEXTURES_TOTAL,
+        ENVIRONMENT_MAP,
+    ];
 
     pub fn in_force() -> &'static Limits {
         static IN_FORCE: std::sync::OnceLock<Limits> = std::sync::OnceLock::new();

@@ -9,6 +9,7 @@ mod common;
 
 mod bench_scenes;
 mod debug_views;
+mod exposure;
 mod fidelity;
 mod foundation;
 mod frames_in_flight;

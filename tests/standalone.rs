@@ -11,6 +11,7 @@ mod brdf;
 mod broken_pipe;
 mod cli;
 mod cli_ranges;
+mod environment;
 mod furnace;
 mod geometry_properties;
 mod model_cli;

@@ -196,7 +196,7 @@ impl Renderer {
 
     /// Uploads `scene`'s meshes and materials: done once, drawn many times.
     pub fn prepare(&mut self, scene: &Scene) -> Result<PreparedScene> {
-        let front = FrontEnd::new(scene)?;
+        let front = FrontEnd::new(scene, self.ctx.max_storage_buffer_bytes())?;
         let buffers = Arc::new(SceneBuffers::new(&self.ctx, &self.layouts, &front.data)?);
         self.counters.scene_uploads += 1;
         Ok(PreparedScene {
@@ -222,12 +222,7 @@ impl Renderer {
         options: &RenderOptions,
     ) -> Result<LinearOutput> {
         let (out, color) = self.render_reading(scene, options, Read::Linear)?;
-        Ok(LinearOutput {
-            width: out.width,
-            height: out.height,
-            color,
-            stats: out.stats,
-        })
+        Ok(LinearOutput::exposed(out, color, scene))
     }
 
     fn render_reading(

@@ -164,12 +164,7 @@ impl Backend for WgpuRenderer {
 
     fn render_linear(&mut self, scene: &Scene, options: &RenderOptions) -> Result<LinearOutput> {
         let (out, color) = self.render_frame(scene, options, true)?;
-        Ok(LinearOutput {
-            width: out.width,
-            height: out.height,
-            color,
-            stats: out.stats,
-        })
+        Ok(LinearOutput::exposed(out, color, scene))
     }
 }
 
@@ -190,7 +185,8 @@ impl WgpuRenderer {
         let mut cached = match self.cached.take() {
             Some(c) if c.front.matches(scene) => c,
             _ => {
-                let front = FrontEnd::new(scene)?;
+                let max_storage = device.limits().max_storage_buffer_binding_size;
+                let front = FrontEnd::new(scene, max_storage)?;
                 scene_data_ms = started.elapsed().as_secs_f64() * 1e3;
                 let t = Instant::now();
                 let buffers = SceneBuffers::new(device, queue, &self.layouts, &front.data);

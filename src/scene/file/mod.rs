@@ -16,6 +16,7 @@
 //! (`[render]`, `[camera]`, `[ambient]`), `light`, `material`, and `object`, which
 //! builds meshes through `primitive` or reads OBJ files through `scene::obj`.
 
+mod environment;
 mod field;
 pub mod frame;
 mod light;
@@ -114,7 +115,14 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene> {
 }
 
 const ROOT_KEYS: &[&str] = &[
-    "render", "camera", "ambient", "light", "material", "object", "import",
+    "render",
+    "camera",
+    "ambient",
+    "environment",
+    "light",
+    "material",
+    "object",
+    "import",
 ];
 
 /// Meshes shared between objects: primitives by their parameters, model files by file.
@@ -139,6 +147,16 @@ impl Loader<'_> {
             false => crate::scene::Camera::looking_at(glam::Vec3::Z, glam::Vec3::ZERO),
         };
         let ambient = settings::ambient(&root)?;
+        let environment = environment::environment(&root, &mut self.warnings)?;
+        if render.background_environment && environment.is_none() {
+            let t = root.sub("render", settings::RENDER_KEYS)?;
+            let line = t.and_then(|t| t.get("background")).map_or(1, |f| f.line);
+            return Err(self.cx.err(
+                line,
+                "render.background",
+                "\"environment\" needs an [environment] table",
+            ));
+        }
         let lights = light::lights(&root)?;
         let materials: Vec<Material> = material::materials(&root, &mut self.warnings)?;
         let declared = materials.len();
@@ -146,6 +164,7 @@ impl Loader<'_> {
             render,
             camera,
             ambient,
+            environment,
             lights,
             materials,
             objects: Vec::new(),
@@ -229,6 +248,8 @@ mod tests {
             planar_clip: true,
             planar_lift: true,
             refraction: false,
+            exposure: 0.0,
+            background_environment: false,
         };
         for text in [CAMERA.to_string(), format!("[render]\n{CAMERA}")] {
             let s = parse_str(&text).unwrap();
