@@ -11,7 +11,7 @@
 //!
 //! Validation and synchronisation validation on; any message fails.
 
-mod common;
+use crate::common;
 
 use senka::backend::Backend;
 use senka::lighting::encode::encode_pixel;
@@ -104,7 +104,7 @@ fn ash_exposes_before_the_tone_map_and_the_linear_image() {
 #[cfg(feature = "wgpu")]
 #[test]
 fn wgpu_exposes_before_the_tone_map_and_the_linear_image() {
-    common::wgpu_log::install();
+    let _turn = common::wgpu_log::serial();
     common::enable_sync_validation();
     let mut w = senka::wgpu_backend::WgpuRenderer::new(Some("llvmpipe"), true)
         .unwrap_or_else(|e| panic!("the wgpu tests need lavapipe and the validation layer: {e}"));
