@@ -3,7 +3,7 @@
 //! and refused when bad, the furnace through a map, exposure doubling the linear image
 //! exactly, and the GPU backends refusing what they do not draw yet.
 
-mod common;
+use crate::common;
 
 use glam::Vec3;
 use senka::environment::Environment;

@@ -13,7 +13,7 @@
 //!
 //! Validation and synchronisation validation on; any message fails.
 
-mod common;
+use crate::common;
 
 use common::compare::ENVIRONMENT_SPREAD;
 use senka::backend::Backend;
@@ -51,7 +51,7 @@ fn backends(mut each: impl FnMut(&mut dyn Backend, &mut dyn FnMut(&str))) {
     });
     #[cfg(feature = "wgpu")]
     {
-        common::wgpu_log::install();
+        let _turn = common::wgpu_log::serial();
         common::enable_sync_validation();
         let mut w =
             senka::wgpu_backend::WgpuRenderer::new(Some("llvmpipe"), true).unwrap_or_else(|e| {

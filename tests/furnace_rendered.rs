@@ -17,7 +17,7 @@
 //!
 //! tests/furnace.rs integrates the same f_r finely, on the CPU, over a wider grid.
 
-mod common;
+use crate::common;
 
 use common::scenes::*;
 use glam::{Mat4, Vec2, Vec3};

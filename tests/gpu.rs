@@ -9,10 +9,12 @@ mod common;
 
 mod bench_scenes;
 mod debug_views;
+mod environment_gpu;
 mod exposure;
 mod fidelity;
 mod foundation;
 mod frames_in_flight;
+mod furnace_rendered;
 mod gallery;
 mod gltf;
 mod golden;

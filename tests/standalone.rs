@@ -4,6 +4,7 @@
 //! Each file is a module named after it: `cargo test --release --test standalone cli::`
 //! runs tests/cli.rs.
 
+mod common;
 mod quadrature;
 
 mod bench_cli;
