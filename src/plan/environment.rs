@@ -13,9 +13,8 @@
 //! for S + M and k_d = 1 for D + S + M; S is the microfacet lobe alone (f0 A + B of the
 //! energy tables) and M the multiple-scattering compensation, which is as broad as a diffuse
 //! lobe (for the lecture's models S is all of the k_d-free term, M = 0). So a uniform
-//! environment (the furnace) is exact for every
-//! model up to that integration and the row's interpolation; a varying one carries the split
-//! sum's error. r is the model's lobe as a GGX roughness: its own for the microfacet models,
+//! environment (the furnace) is exact for every model up to that integration and the row's
+//! interpolation; a varying one carries the split sum's error. r is the model's lobe as a GGX roughness: its own for the microfacet models,
 //! Blinn-Phong's exponent s by Beckmann's alpha^2 = 2 / (s + 2), Phong's by the same with 4s
 //! (its lobe about R is Blinn-Phong's about H at four times the exponent); Lambert and
 //! Oren-Nayar have no specular row. A sky's sun is the directional light it equals,
@@ -26,8 +25,8 @@
 //!   [1]     xyz: unit direction toward the sun, w: 1 with a sun, 0 without
 //!   [2]     rgb: the sun's equivalent intensity
 //!   [3 + i] x: specular level i, y: its width (u32 bits)
-//! A material's row: [0] x the lobe's roughness, then per view angle j: D_j, S_j, M_j (rgb). A map
-//! of width w is w x w/2 texels, row by row from the zenith (`EquirectMap`).
+//! A material's row: [0] x the lobe's roughness, then per view angle j: D_j, S_j, M_j (rgb).
+//! A map of width w is w x w/2 texels, row by row from the zenith (`EquirectMap`).
 
 use crate::config::ENVIRONMENT_ROW;
 use crate::environment::{prefilter, Environment, EquirectMap};
