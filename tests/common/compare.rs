@@ -230,11 +230,11 @@ pub fn surface_error_spread(
     expected: &[[u8; 3]],
 ) -> (f64, u8) {
     let mut d: Vec<u8> = vec![];
-    for i in 0..gpu.pixels.len() {
+    for (i, (g, e)) in gpu.pixels.iter().zip(expected).enumerate() {
         if reference.discontinuity[i] || reference.hits[i].is_none() {
             continue;
         }
-        d.extend((0..3).map(|k| gpu.pixels[i][k].abs_diff(expected[i][k])));
+        d.extend((0..3).map(|k| g[k].abs_diff(e[k])));
     }
     assert!(!d.is_empty(), "no surface pixel compared");
     d.sort_unstable();
