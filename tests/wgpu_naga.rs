@@ -9,18 +9,22 @@ use senka::config::MAX_UNROLLED_LIGHTS;
 use senka::wgpu_backend::{shaders, specialize};
 
 /// Constants by constant_id (variant.glsl, output.glsl): the defaults, all 0, each one
-/// BRDF, shading and light kind alone, and every light count the shaders unroll.
+/// BRDF, shading and light kind alone (with and without the environment light, constant
+/// 15), and every light count the shaders unroll.
 fn constant_sets() -> Vec<Vec<u32>> {
-    let mut sets = vec![vec![], vec![0; 15]];
+    let mut sets = vec![vec![], vec![0; 16]];
     for id in 0..3 {
         for bit in 0..6 {
-            let mut c = vec![u32::MAX; 15];
-            c[id] = 1 << bit;
-            sets.push(c);
+            for environment in [0, 1] {
+                let mut c = vec![u32::MAX; 16];
+                c[id] = 1 << bit;
+                c[15] = environment;
+                sets.push(c);
+            }
         }
     }
     sets.extend((1..=MAX_UNROLLED_LIGHTS).map(|n| {
-        let mut c = vec![1; 15];
+        let mut c = vec![1; 16];
         c[10] = n;
         c
     }));
@@ -38,7 +42,7 @@ fn every_wgpu_module_is_read_and_validated_by_naga() {
         .collect();
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     // The full-screen modules once, the scene modules once per set.
-    assert_eq!(all.len(), 13 + 2 * 11, "modules: {:?}", names(&all));
+    assert_eq!(all.len(), 13 + 2 * 12, "modules: {:?}", names(&all));
     println!(
         "naga read and validated {} modules, each with {} sets of constants",
         all.len(),
