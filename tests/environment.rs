@@ -42,33 +42,6 @@ fn assert_bad_input(o: &Output, expected: &str) {
     );
 }
 
-/// A white Lambertian sphere (ka 0, kd 1) filling the middle of a 48 x 48 image.
-fn sphere_scene(environment: &str, render: &str) -> String {
-    format!(
-        r#"
-[render]
-width = 48
-height = 48
-encoding = "linear"
-{render}
-[camera]
-position = [0.0, 0.0, 4.0]
-target = [0.0, 0.0, 0.0]
-{environment}
-[[material]]
-name = "white"
-brdf = "lambert"
-ka = 0.0
-kd = 1.0
-[[object]]
-primitive = "sphere"
-segments = 48
-rings = 24
-material = "white"
-"#
-    )
-}
-
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
@@ -83,7 +56,7 @@ fn the_furnace_through_a_map_gives_every_sphere_pixel_the_map_radiance() {
     let scene = write(
         &d,
         "s.toml",
-        &sphere_scene("[environment]\nkind = \"map\"\nfile = \"grey.hdr\"\n", ""),
+        &common::environment_sphere("[environment]\nkind = \"map\"\nfile = \"grey.hdr\"\n", ""),
     );
     let s = senka::scene::load(&scene).unwrap();
     assert!(matches!(s.environment, Some(Environment::Map(_))));
@@ -108,7 +81,7 @@ fn background_environment_shows_the_map_where_no_surface_is() {
     let scene = write(
         &d,
         "s.toml",
-        &sphere_scene(
+        &common::environment_sphere(
             "[environment]\nkind = \"map\"\nfile = \"uv.hdr\"\n",
             "background = \"environment\"",
         ),
@@ -131,9 +104,14 @@ fn background_environment_shows_the_map_where_no_surface_is() {
 fn one_ev_doubles_the_linear_image_exactly() {
     let d = dir("exposure");
     let env = "[environment]\nkind = \"sky\"\n";
-    let base = senka::scene::load(&write(&d, "a.toml", &sphere_scene(env, ""))).unwrap();
-    let plus =
-        senka::scene::load(&write(&d, "b.toml", &sphere_scene(env, "exposure = 1.0"))).unwrap();
+    let base =
+        senka::scene::load(&write(&d, "a.toml", &common::environment_sphere(env, ""))).unwrap();
+    let plus = senka::scene::load(&write(
+        &d,
+        "b.toml",
+        &common::environment_sphere(env, "exposure = 1.0"),
+    ))
+    .unwrap();
     let (a, b) = (
         senka::reference::render(&base),
         senka::reference::render(&plus),
@@ -236,7 +214,7 @@ fn bad_maps_and_keys_are_one_line_naming_the_file_and_line() {
         ),
     ];
     for (i, (body, key, expected)) in cases.iter().enumerate() {
-        let text = sphere_scene(&format!("[environment]\n{body}\n"), "");
+        let text = common::environment_sphere(&format!("[environment]\n{body}\n"), "");
         let name = format!("case{i}.toml");
         let scene = write(&d, &name, &text);
         let o = senka(&[
@@ -271,7 +249,7 @@ fn bad_maps_and_keys_are_one_line_naming_the_file_and_line() {
             "render.background: expected [r, g, b], a number or \"environment\"",
         ),
     ] {
-        let text = sphere_scene("", render);
+        let text = common::environment_sphere("", render);
         let scene = write(&d, "render.toml", &text);
         let o = senka(&[
             "render",
@@ -295,7 +273,7 @@ fn bad_maps_and_keys_are_one_line_naming_the_file_and_line() {
 #[test]
 fn a_key_of_another_kind_is_warned_about_once_and_unused() {
     let d = dir("warn");
-    let text = sphere_scene(
+    let text = common::environment_sphere(
         "[environment]\nkind = \"uniform\"\nradiance = 0.5\nsky = 1.0\n",
         "",
     );
@@ -322,7 +300,7 @@ fn the_gpu_backends_refuse_the_environment_behind_the_scene_until_they_draw_it()
     let scene = write(
         &d,
         "s.toml",
-        &sphere_scene(
+        &common::environment_sphere(
             "[environment]\nkind = \"sky\"\n",
             "background = \"environment\"",
         ),

@@ -63,33 +63,12 @@ fn backends(mut each: impl FnMut(&mut dyn Backend, &mut dyn FnMut(&str))) {
     }
 }
 
-const SPHERE: &str = r#"
-[render]
-width = 48
-height = 48
-encoding = "linear"
-background = [0.0, 0.0, 0.0]
-[camera]
-position = [0.0, 0.0, 4.0]
-target = [0.0, 0.0, 0.0]
-[environment]
-kind = "uniform"
-radiance = 0.5
-[[material]]
-name = "white"
-brdf = "lambert"
-ka = 0.0
-kd = 1.0
-[[object]]
-primitive = "sphere"
-segments = 48
-rings = 24
-material = "white"
-"#;
-
 #[test]
 fn the_furnace_white_lambert_under_uniform_half_radiance_is_half_everywhere() {
-    let scene = scene_from(SPHERE);
+    let scene = scene_from(&common::environment_sphere(
+        "[environment]\nkind = \"uniform\"\nradiance = 0.5\n",
+        "background = [0.0, 0.0, 0.0]",
+    ));
     let reference = senka::reference::render(&scene);
     let expected = (0.5f32 * 255.0).round() as i32;
     let sphere: Vec<usize> = (0..reference.color.len())

@@ -1,12 +1,11 @@
-//! glTF 2.0 (docs/interface.md section 5, "glTF 2.0"): every shared Khronos sample model
+//! glTF 2.0 (docs/interface.md section 5, "glTF 2.0"): nine Khronos sample models
 //! rendered directly on ash (and wgpu) against the reference; the textured box's texels in
 //! the image; each KHR_lights_punctual kind against the reference and a pixel computed by
 //! hand from the documented conversion; a three-level node hierarchy placed as its
 //! matrices compose; the material mapping; hostile files refused on one line.
 //!
-//! The sample models are read from the shared folder beside the checkout (their copies in
-//! assets/ are tested by tests/shipped_scenes.rs); glTF files with lights, hierarchies and
-//! bad data are written here.
+//! The sample models are the repository's own copies (assets/models/gltf, tests/data/gltf,
+//! each with its licence); glTF files with lights, hierarchies and bad data are written here.
 
 use crate::common;
 
@@ -15,7 +14,7 @@ use glam::{Mat4, Quat, Vec3};
 use senka::scene::{Encoding, Overrides, Scene};
 use std::path::{Path, PathBuf};
 
-/// The Khronos models the shared folder holds (each renders, none is skipped).
+/// The Khronos models tested (each renders, none is skipped).
 const SAMPLES: &[&str] = &[
     "Box",
     "BoxTextured",
@@ -28,13 +27,15 @@ const SAMPLES: &[&str] = &[
     "SimpleSkin",
 ];
 
+/// A sample in the repository: the three the shipped scenes use in assets/models/gltf, the
+/// rest in tests/data/gltf (each with its LICENSE.md).
 fn sample(name: &str) -> PathBuf {
-    let shared = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/assets/gltf");
-    let local = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models/gltf");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let file = format!("{name}/{name}.gltf");
-    match shared.join(&file).is_file() {
-        true => shared.join(file),
-        false => local.join(file),
+    let shipped = root.join("assets/models/gltf").join(&file);
+    match shipped.is_file() {
+        true => shipped,
+        false => root.join("tests/data/gltf").join(file),
     }
 }
 

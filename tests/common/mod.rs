@@ -126,3 +126,32 @@ pub fn write_hdr(path: &std::path::Path, w: usize, h: usize, f: impl Fn(f32, f32
         .encode(&texels, w, h)
         .unwrap();
 }
+
+/// A scene file's text: a white Lambertian sphere (ka 0, kd 1) filling the middle of a 48 x
+/// 48 linear image, with `environment` (an `[environment]` table or nothing) and `render`
+/// (more `[render]` keys).
+pub fn environment_sphere(environment: &str, render: &str) -> String {
+    format!(
+        r#"
+[render]
+width = 48
+height = 48
+encoding = "linear"
+{render}
+[camera]
+position = [0.0, 0.0, 4.0]
+target = [0.0, 0.0, 0.0]
+{environment}
+[[material]]
+name = "white"
+brdf = "lambert"
+ka = 0.0
+kd = 1.0
+[[object]]
+primitive = "sphere"
+segments = 48
+rings = 24
+material = "white"
+"#
+    )
+}
