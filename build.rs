@@ -45,6 +45,7 @@ const WGPU_BUILDS: &[(&str, Option<&str>)] = &[
     ("peel_depth.frag", None),
     ("peel_store.frag", None),
     ("resolve.frag", None),
+    ("glass_lit.frag", None),
 ];
 
 /// Built once more with `DRAW_BY_INSTANCE` defined, into `FILE[.V].wgpu_instanced.spv`: the

@@ -2,7 +2,7 @@
 #extension GL_EXT_samplerless_texture_functions : require
 // The encoded frame onto a swapchain image: each 8-bit code c as c / 255 into a UNORM
 // target, which stores exactly c again (the window shows the bytes a PNG would hold).
-layout(set = 2, binding = 5) uniform utexture2D encoded;
+layout(set = 2, binding = 6) uniform utexture2D encoded;
 layout(location = 0) out vec4 out_color;
 
 void main() {

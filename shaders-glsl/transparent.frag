@@ -4,9 +4,11 @@
 // which the pipeline's blending composites over what lies behind it (Blend::Interpolated
 // or Blend::Filtered with the material's blend constant). Drawn far to near after the
 // opaque scene is lit, depth-tested against it, writing no depth.
-// Volume and planar lights are resolved by the stencil at the opaque surface's depth, so
-// a transparent surface takes no visibility from them (light_sum.glsl, TRANSPARENT_SURFACE);
-// map and pcf lights shadow it as they shadow any surface.
+// Map and pcf lights shadow it as they shadow any surface; volume and planar lights through
+// their stencil counts, taken against this surface before it is drawn (the glass steps of
+// plan/steps.rs) and kept per light in the glass-lit mask (light_sum.glsl,
+// TRANSPARENT_SURFACE).
+#extension GL_EXT_samplerless_texture_functions : require
 #define TRANSPARENT_SURFACE 1
 #include "scene.glsl"
 #include "primitive.glsl"
@@ -27,11 +29,39 @@ layout(location = 2) in vec3 terms_front[TERM_SLOTS];
 layout(location = 2 + TERM_SLOTS) in vec3 terms_back[TERM_SLOTS];
 #endif
 
+// Shadows on glass: 1 where a stencilled light's count was 0 at this pixel's transparent
+// surface (glass_lit.frag), one layer per stencilled light.
+layout(set = 2, binding = 5) uniform texture2DArray glass_lit_mask;
+
+float glass_lit(Light light) {
+    return texelFetch(glass_lit_mask, ivec3(ivec2(gl_FragCoord.xy), int(light.shadow.x)), 0).r;
+}
+
+// D1 `darken` (frame.info.y is planar_darken, 1.0 when the frame does not darken).
+bool planar_darkens() {
+    return uintBitsToFloat(frame.info.y) != 1.0;
+}
+
 #include "light_sum.glsl"
 #include "ambient.glsl"
 #include "environment.glsl"
 
 layout(location = 0) out vec4 out_color;
+
+// D1 `darken` on glass: planar_darken once per planar light whose count shadows this
+// surface, over its whole lit value, as the darken step does the opaque scene's.
+float glass_darkening() {
+    float factor = 1.0;
+    if (planar_darkens()) {
+        for (uint k = 0u; k < pc.light_count; ++k) {
+            Light light = lights[pc.first_light + k];
+            if (light.info.y == SHADOW_PLANAR && glass_lit(light) == 0.0) {
+                factor *= uintBitsToFloat(frame.info.y);
+            }
+        }
+    }
+    return factor;
+}
 
 void main() {
     // Where every lane of the pixel quad has the position (kd_texture.glsl says why).
@@ -55,5 +85,5 @@ void main() {
         apply_kd_texture(s, draw.object, draw_primitive(), dpdx, dpdy);
         total += environment_light(s);
     }
-    out_color = vec4(total, 0.0);
+    out_color = vec4(total * glass_darkening(), 0.0);
 }

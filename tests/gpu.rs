@@ -16,6 +16,7 @@ mod foundation;
 mod frames_in_flight;
 mod furnace_rendered;
 mod gallery;
+mod glass_shadows;
 mod gltf;
 mod golden;
 mod hand_computed;

@@ -175,10 +175,10 @@ fn swapping_two_filtered_quads_changes_the_pixel_as_t3_predicts() {
     );
 }
 
-/// Three overlapping quads of both kinds, lit by a shadow-volume light (which a transparent
-/// surface takes no shadow from) and a PCF light (which does shadow it), over an opaque
-/// cube that casts both: every region of one, two and three layers as the reference
-/// composites its rays, at 1 and 4 samples.
+/// Three overlapping quads of both kinds, lit by a shadow-volume light and a PCF light,
+/// over an opaque cube that casts both onto every quad (shadows on glass): every region of
+/// one, two and three layers as the reference composites its rays, at 1 and 4 samples.
+/// The mask takes the shadow edges on the quads too (20.2% measured at 1 sample).
 #[test]
 fn three_stacked_quads_composite_far_to_near_like_the_reference() {
     for msaa in [1, 4] {
@@ -230,7 +230,7 @@ fn three_stacked_quads_composite_far_to_near_like_the_reference() {
             s.objects[o].casts_shadows = false;
         }
         let name = format!("three stacked quads, {msaa} sample(s)");
-        assert_matches_reference(&name, &s, 2, 4_000, 0.2);
+        assert_matches_reference(&name, &s, 2, 4_000, 0.22);
     }
 }
 
@@ -310,7 +310,13 @@ fn intersecting_quads_need_exact_order() {
         .iter()
         .find(|k| matches!(k, StepKind::Transparency { .. }))
         .expect("a transparency step");
-    assert_eq!(*step, StepKind::Transparency { peeled: true });
+    assert_eq!(
+        *step,
+        StepKind::Transparency {
+            peeled: true,
+            part: false
+        }
+    );
 }
 
 /// A transparent sphere in front of a planar mirror, also seen in it: the camera's

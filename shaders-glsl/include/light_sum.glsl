@@ -21,11 +21,6 @@ vec3 facing_plane_normal(vec3 world) {
 // shadow-map lookup offsets along, `casts_shadows` the surface's object's flag.
 float light_visibility(Light light, vec3 position, vec3 plane_normal, vec3 n_visibility, bool casts_shadows) {
     uint technique = light.info.y;
-#ifdef TRANSPARENT_SURFACE
-    // The stencil counts these lights' shadows at the opaque surface behind: a transparent
-    // surface is lit by them unshadowed (transparent.frag).
-    if (technique == SHADOW_VOLUME || technique == SHADOW_PLANAR) return 1.0;
-#endif
     // D1 shadows receivers alone, through the stencil: a planar light leaves every other
     // surface unshadowed, its polygons facing away included, as the reference does.
     if (VARIANT_SHADOWS && technique != SHADOW_NONE && technique != SHADOW_PLANAR && casts_shadows
@@ -40,6 +35,14 @@ float light_visibility(Light light, vec3 position, vec3 plane_normal, vec3 n_vis
     if (VARIANT_SHADOW_MAPS && (technique == SHADOW_MAP || technique == SHADOW_PCF || technique == SHADOW_PCSS)) {
         return shadow_map_visibility(light, position, n_visibility);
     }
+#ifdef TRANSPARENT_SURFACE
+    // Shadows on glass: the light's stencil count taken against this transparent surface
+    // (its layer's depth, or its object's nearest surface), kept in the glass-lit mask. A
+    // darkened planar light lights it anyway: transparent.frag darkens (glass_darkening).
+    if (technique == SHADOW_VOLUME || (technique == SHADOW_PLANAR && !planar_darkens())) {
+        return glass_lit(light);
+    }
+#endif
     return 1.0; // volume and planar lights are masked by the stencil
 }
 

@@ -39,6 +39,8 @@ pub enum Texture {
     FrameFloat,
     /// A 1-sample float target, fetched: the peel layer.
     Float,
+    /// A 1-sample array of float layers, fetched (`texture2DArray`): the glass-lit mask.
+    FloatArray,
     /// 32-bit unsigned words, fetched (`utexture2D`): the G-buffer, the encoded image.
     Uint,
     /// A colour texture, filtered (the kd texture).
@@ -97,12 +99,13 @@ pub const TARGET_SET: SetLayout = SetLayout {
         Binding::Texture(Texture::Uint),       // 2 G-buffer b
         Binding::Texture(Texture::FrameFloat), // 3 reflection target (L1 mirrors)
         Binding::Texture(Texture::Float),      // 4 peel layer (T4 exact)
-        Binding::Texture(Texture::Uint),       // 5 encoded image (a window's present pass)
+        Binding::Texture(Texture::FloatArray), // 5 glass-lit mask (shadows on glass)
+        Binding::Texture(Texture::Uint),       // 6 encoded image (a window's present pass)
     ],
 };
 
 /// Set 2's binding the present pass reads: only a window's frames (the ash backend's) have it.
-pub const PRESENT_BINDING: usize = 5;
+pub const PRESENT_BINDING: usize = 6;
 
 pub const DRAW_SET: SetLayout = SetLayout {
     name: "draw",

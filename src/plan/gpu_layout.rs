@@ -23,8 +23,9 @@ pub struct GpuLight {
     /// x kind, y shadow technique, z attenuation mode, w the bits of the light's extra
     /// normal offset in texels (`normal_offset`, f32).
     pub info: [u32; 4],
-    /// x first shadow layer, y layers (6: a cube map), z pcf kernel, w the bits of the
-    /// light's extra shadow-map depth bias (`shadow_bias`, f32).
+    /// x first shadow layer (of the atlas for a shadow-map light, of the glass-lit mask
+    /// for a volume or planar light), y layers (6: a cube map), z pcf kernel, w the bits of
+    /// the light's extra shadow-map depth bias (`shadow_bias`, f32).
     pub shadow: [u32; 4],
 }
 
@@ -174,7 +175,8 @@ const _: () = assert!(std::mem::size_of::<GpuFrame>() == 32);
 const _: () = assert!(std::mem::size_of::<Push>() <= 32);
 
 impl GpuLight {
-    /// `first_layer` / `layers`: where the light's shadow maps sit in the atlas.
+    /// `first_layer` / `layers`: where the light's shadow maps sit in the atlas (a volume
+    /// or planar light: its layer of the glass-lit mask, and 0).
     pub fn new(l: &Light, first_layer: u32, layers: u32) -> GpuLight {
         let (position, direction, cos_cutoff, cos_inner) = match l.kind {
             LightKind::Point { position } => (position, glam::Vec3::ZERO, -1.0, -1.0),

@@ -54,7 +54,7 @@ pub use request::Request;
 pub use scene_data::{
     check_storage_limit, Placement, SceneData, VolumeGeometry, FLOATS_PER_VERTEX,
 };
-pub use steps::{FramePlan, Step, StepKind, StepName, Surfaces};
+pub use steps::{FramePlan, Stencilled, Step, StepKind, StepName, Surfaces, TransparentPart};
 pub use targets::{Format, Target, TargetSize};
 pub use transparency::{SortedTriangles, TransparentBlend, TransparentDraw};
 pub use variant::{OutputVariant, Variant};

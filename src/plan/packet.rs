@@ -12,7 +12,7 @@ use super::scene_data::{SceneData, VolumeGeometry};
 use super::transparency::{self, SortedTriangles, TransparentDraw};
 use super::volumes::{self, VolumeLightDraws};
 use crate::codes::{DebugView, Encoding, Tonemap};
-use crate::config::{SHADOW_MAP_SPOT_MAX_CUTOFF_DEG, TRANSPARENCY_PEEL_LAYERS};
+use crate::config::SHADOW_MAP_SPOT_MAX_CUTOFF_DEG;
 use crate::geometry::cascades;
 use crate::geometry::light_space::{self, ShadowView};
 use crate::scene::{LightKind, PlanarStyle, Scene, ShadowTechnique, TransparencyOrder};
@@ -241,14 +241,9 @@ impl FramePacket {
             let view = self.views[m.view as usize];
             m.transparent = transparency::sort(scene, &view, &self.casters, &mut self.sorted);
         }
-        let triangles: u32 = self
-            .transparent
-            .iter()
-            .map(|t| t.draw.index_count / 3)
-            .sum();
         self.peel_layers = match scene.render.transparency_order {
-            TransparencyOrder::Exact => triangles.min(TRANSPARENCY_PEEL_LAYERS),
-            TransparencyOrder::Sorted => 0,
+            TransparencyOrder::Exact if !debug => scene.peel_layers(),
+            _ => 0,
         };
     }
 
@@ -382,8 +377,13 @@ impl FramePacket {
                 .filter(|j| j.scene_light == i)
                 .count();
             self.gpu_light[i] = self.lights.len() as u32;
-            self.lights
-                .push(GpuLight::new(l, first.unwrap_or(0) as u32, layers as u32));
+            // A stencilled light's first layer is its glass-lit mask's (`Stencilled::
+            // glass_layer`): the plain lights come first.
+            let first = match needs_stencil(l.shadow) {
+                true => self.lights.len() as u32 - self.plain_lights,
+                false => first.unwrap_or(0) as u32,
+            };
+            self.lights.push(GpuLight::new(l, first, layers as u32));
             self.plain_lights += !needs_stencil(l.shadow) as u32;
         }
     }

@@ -115,8 +115,21 @@ pub enum Geometry {
     /// D3: one light's volumes (`FramePacket::volume_lights[volume_light]`).
     Volumes { volume_light: usize },
     /// T2-T4: the view's transparent draws, far to near, each with its blend constant and
-    /// its triangles (the mesh's or the frame's sorted list's).
-    Transparent,
+    /// its triangles (the mesh's or the frame's sorted list's); `only`: the one at that
+    /// place in that order.
+    Transparent { only: Option<usize> },
+}
+
+impl Geometry {
+    /// The transparent draws of a `Transparent` call in view `view`, far to near.
+    pub fn transparent<'a>(&self, packet: &'a FramePacket, view: u32) -> &'a [TransparentDraw] {
+        let all = packet.transparent_of(view);
+        match *self {
+            Geometry::Transparent { only: Some(i) } => &all[i..=i],
+            Geometry::Transparent { only: None } => all,
+            _ => &[],
+        }
+    }
 }
 
 /// One draw call of a pass: what it draws, seen from which view, with which push
@@ -314,9 +327,13 @@ impl PassKeys<'_> {
                         .map(|d| self.key(call, Some(&d.group), None)),
                 )
             }
-            Geometry::Transparent => Box::new(packet.transparent_of(call.view).iter().map(
-                |t: &TransparentDraw| self.key(call, Some(&t.draw.group), Some(t.blend.equation)),
-            )),
+            Geometry::Transparent { .. } => {
+                Box::new(call.geometry.transparent(packet, call.view).iter().map(
+                    |t: &TransparentDraw| {
+                        self.key(call, Some(&t.draw.group), Some(t.blend.equation))
+                    },
+                ))
+            }
         }
     }
 }

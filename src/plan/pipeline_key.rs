@@ -47,6 +47,8 @@ pub enum Program {
     PeelStore,
     /// fullscreen.vert + resolve.frag: the HDR target's 4 samples averaged.
     Resolve,
+    /// fullscreen.vert + glass_lit.frag: 1 into a light's layer of the glass-lit mask.
+    GlassLit,
 }
 
 /// A mesh's vertex layout as the vertex stage reads it: the one format of the packed
@@ -110,7 +112,8 @@ impl Program {
             | Program::Darken
             | Program::CompositeMirror
             | Program::PeelStore
-            | Program::Resolve => VertexFormat::None,
+            | Program::Resolve
+            | Program::GlassLit => VertexFormat::None,
             _ => VertexFormat::PositionNormal,
         }
     }

@@ -195,6 +195,12 @@ pub enum Preset {
     /// T4 `exact` step 2: a full-screen triangle writing the peel layer's depth as the
     /// scene's (depth ALWAYS, written), whatever was there.
     PeelStore,
+    /// Shadows on glass, `sorted`: one transparent object's nearest depth into the glass
+    /// depth (LESS, written), culled as it is shaded; no colour, no stencil.
+    GlassNearestDepth,
+    /// Shadows on glass: a full-screen triangle, no depth test, writing 1 into the light's
+    /// layer of the glass-lit mask (cleared to 0) where the count bits are 0.
+    GlassLit,
     /// D2: the casters' depth from a light, clamped so casters in front of the light's near
     /// plane still land in the map, with slope-scaled bias against acne; no culling.
     ShadowDepth,
@@ -339,6 +345,16 @@ impl Preset {
                 ..BASE
             },
             Preset::PeelStore => depth_always,
+            Preset::GlassNearestDepth => FixedFunction {
+                depth_test: Some(C::Less),
+                depth_write: true,
+                culling: Culling::BackFaces,
+                ..BASE
+            },
+            Preset::GlassLit => FixedFunction {
+                stencil: Some(COUNT_ZERO),
+                ..BASE
+            },
             Preset::ShadowDepth => FixedFunction {
                 depth_test: Some(C::Less),
                 depth_write: true,

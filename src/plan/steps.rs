@@ -25,6 +25,26 @@ pub enum Surfaces {
     Deferred,
 }
 
+/// Shadows on glass (T4 with stencilled lights): the transparent surfaces a step works on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TransparentPart {
+    /// `exact`: layer `L` peeled (0 the farthest), its depth the scene's.
+    Layer(u32),
+    /// `exact`: whatever lies nearer than the last layer peeled, in the packet's order; it
+    /// takes the last layer's counts.
+    Nearer,
+    /// `sorted`: `FramePacket::transparent_of(view)[i]`, one object, whose nearest surface
+    /// the counts of all its surfaces are taken at (a two-sided bubble's back as its front).
+    Object(usize),
+}
+
+impl TransparentPart {
+    /// Whether it is a peeled layer's (`exact`).
+    pub fn peeled(self) -> bool {
+        !matches!(self, TransparentPart::Object(_))
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Step {
     /// D2: the casters' depth into one atlas layer (`FramePacket::layer_jobs[job]`).
@@ -87,6 +107,22 @@ pub enum Step {
         view: u32,
         lights: Option<LightSet>,
         peel_layers: u32,
+        /// With stencilled lights, the part of them this step shades (its lights' counts
+        /// in the glass-lit mask); `None`: all of them, in one step.
+        part: Option<TransparentPart>,
+    },
+    /// Shadows on glass: the depth stencilled lights count against for `part`: a peeled
+    /// layer's (T4 `exact` steps 1 and 2, into the scene's depth), or one transparent
+    /// object's nearest surface (into the glass depth, cleared).
+    TransparentDepth { view: u32, part: TransparentPart },
+    /// Shadows on glass: one stencilled light's volumes (D3) or planar shadows (D1)
+    /// counted against `part`'s depth, and where its count is 0 the light's layer of the
+    /// glass-lit mask set to 1 (0 elsewhere). `clear_first` zeroes the counts first.
+    GlassShadows {
+        view: u32,
+        light: Stencilled,
+        part: TransparentPart,
+        clear_first: bool,
     },
     /// The HDR target (resolved from its samples) tone-mapped and encoded into 8-bit codes;
     /// with `lights`, those lights are first added from the G-buffer (a fused step).
@@ -111,6 +147,8 @@ impl Step {
             | Step::StencilPlanar { view, .. }
             | Step::DarkenPlanar { view, .. }
             | Step::Transparency { view, .. }
+            | Step::TransparentDepth { view, .. }
+            | Step::GlassShadows { view, .. }
             | Step::Lighting { view, .. } => Some(view),
             _ => None,
         }
@@ -119,18 +157,24 @@ impl Step {
 
 /// A light whose shadows a stencil step of its own resolves: an index into
 /// `FramePacket::volume_lights` (D3) or `planar_lights` (D1).
-#[derive(Clone, Copy)]
-enum Stencilled {
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stencilled {
     Volume(usize),
     Planar(usize),
 }
 
 impl Stencilled {
-    fn scene_light(self, packet: &FramePacket) -> usize {
+    pub fn scene_light(self, packet: &FramePacket) -> usize {
         match self {
             Stencilled::Volume(i) => packet.volume_lights[i].scene_light,
             Stencilled::Planar(i) => packet.planar_lights[i].scene_light,
         }
+    }
+
+    /// Its layer of the glass-lit mask: its place among the stencilled lights, which the
+    /// GPU's light list holds after the plain ones (`FramePacket::pack_lights`).
+    pub fn glass_layer(self, packet: &FramePacket) -> u32 {
+        packet.gpu_light[self.scene_light(packet)] - packet.plain_lights
     }
 }
 
@@ -234,6 +278,59 @@ impl ViewLights<'_> {
     }
 }
 
+/// T2-T4: `view`'s transparent surfaces over its lit opaque scene, in one step; with
+/// stencilled lights, part by part (a peeled layer, or an object), each part's depth first
+/// and every stencilled light counted against it, so that glass is shadowed by them too:
+/// exactly per layer in `exact` order, at each object's nearest surface in `sorted` order.
+fn transparency_steps(
+    packet: &FramePacket,
+    view: u32,
+    lights: Option<LightSet>,
+    steps: &mut Vec<Step>,
+) {
+    let objects = packet.transparent_of(view).len();
+    if objects == 0 {
+        return;
+    }
+    let peel_layers = packet.peel_layers;
+    let shade = |part| Step::Transparency {
+        view,
+        lights,
+        peel_layers,
+        part,
+    };
+    // Every stencilled light, darkened planar ones too: the mask says which lights reach a
+    // surface, whatever they then do there.
+    let stencilled: Vec<Stencilled> = (0..packet.volume_lights.len())
+        .map(Stencilled::Volume)
+        .chain((0..packet.planar_lights.len()).map(Stencilled::Planar))
+        .collect();
+    if stencilled.is_empty() {
+        steps.push(shade(None));
+        return;
+    }
+    let parts: Vec<TransparentPart> = match peel_layers {
+        0 => (0..objects).map(TransparentPart::Object).collect(),
+        layers => (0..layers).map(TransparentPart::Layer).collect(),
+    };
+    for part in parts {
+        steps.push(Step::TransparentDepth { view, part });
+        for (n, &light) in stencilled.iter().enumerate() {
+            steps.push(Step::GlassShadows {
+                view,
+                light,
+                part,
+                // The glass depth starts cleared; the scene's holds the last step's counts.
+                clear_first: n > 0 || matches!(part, TransparentPart::Layer(_)),
+            });
+        }
+        steps.push(shade(Some(part)));
+    }
+    if peel_layers > 0 {
+        steps.push(shade(Some(TransparentPart::Nearer)));
+    }
+}
+
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct FramePlan {
     pub steps: Vec<Step>,
@@ -320,20 +417,13 @@ impl FramePlan {
             // last, over its mirrors' reflections too.
             let all_lights = (!packet.lights.is_empty())
                 .then(|| LightSet::of(packet, 0, packet.lights.len() as u32));
-            let transparency = |view: u32| {
-                (!packet.transparent_of(view).is_empty()).then_some(Step::Transparency {
-                    view,
-                    lights: all_lights,
-                    peel_layers: packet.peel_layers,
-                })
-            };
             for (mirror, m) in packet.mirrors.iter().enumerate() {
                 steps.push(Step::MarkMirror { mirror });
                 lights.push_steps(packet, m.view, &mut steps);
-                steps.extend(transparency(m.view));
+                transparency_steps(packet, m.view, all_lights, &mut steps);
                 steps.push(Step::CompositeMirror { mirror });
             }
-            steps.extend(transparency(CAMERA_VIEW));
+            transparency_steps(packet, CAMERA_VIEW, all_lights, &mut steps);
             if options.linear {
                 steps.push(Step::ReadLinear);
                 return FramePlan::with_shadow_maps(packet, steps);
@@ -386,6 +476,23 @@ impl FramePlan {
             reflection: self.needs_reflection(),
             peel: self.needs_peel_layer(),
             linear: output.samples > 1 && self.steps.contains(&Step::ReadLinear),
+            glass_layers: match self
+                .steps
+                .iter()
+                .any(|s| matches!(s, Step::GlassShadows { .. }))
+            {
+                true => packet.lights.len() as u32 - packet.plain_lights,
+                false => 0,
+            },
+            glass_depth: self.steps.iter().any(|s| {
+                matches!(
+                    s,
+                    Step::TransparentDepth {
+                        part: TransparentPart::Object(_),
+                        ..
+                    }
+                )
+            }),
         }
     }
 

@@ -20,6 +20,13 @@ pub enum Target {
     Peel,
     /// D2: every shadow-map layer, in one array image.
     Atlas,
+    /// Shadows on glass, `sorted`: the nearest depth of the one transparent object whose
+    /// stencilled lights are being counted, and their counts (1 sample at any msaa: a
+    /// transparent fragment is shaded once, at the pixel's centre).
+    GlassDepth,
+    /// Shadows on glass: per stencilled light (a layer each, `GpuLight::shadow.x`), 1 where
+    /// its count left the transparent surface being shaded lit, else 0.
+    GlassLit,
     /// The HDR target's samples averaged (4 samples), for the linear readback.
     Linear,
 }
@@ -35,6 +42,8 @@ pub enum Format {
     Encoded,
     /// One 32-bit float.
     Peel,
+    /// One 8-bit unsigned normalised value: a stencilled light's lit mask.
+    Mask,
     /// 32-bit depth, no stencil: the one-pass frame's.
     SceneDepth,
     /// 32-bit depth and 8-bit stencil.
@@ -50,7 +59,9 @@ impl Target {
             Target::GBufferA | Target::GBufferB => Format::GBuffer,
             Target::Encoded => Format::Encoded,
             Target::Peel => Format::Peel,
+            Target::GlassLit => Format::Mask,
             Target::Depth if size.stencil => Format::DepthStencil,
+            Target::GlassDepth => Format::DepthStencil,
             Target::Depth => Format::SceneDepth,
             Target::Atlas => Format::ShadowDepth,
         }
@@ -82,6 +93,11 @@ pub struct TargetSize {
     pub peel: bool,
     /// The linear image is read back at 4 samples: a 1-sample target holds their average.
     pub linear: bool,
+    /// Shadows on glass: the layers of the glass-lit mask (one per stencilled light; 0:
+    /// none is made, and a 1-texel stand-in is bound where shaders declare it).
+    pub glass_layers: u32,
+    /// Shadows on glass in `sorted` order: the glass depth target.
+    pub glass_depth: bool,
 }
 
 impl TargetSize {
@@ -96,5 +112,7 @@ impl TargetSize {
             && has(self.reflection, needed.reflection)
             && has(self.peel, needed.peel)
             && has(self.linear, needed.linear)
+            && self.glass_layers >= needed.glass_layers
+            && has(self.glass_depth, needed.glass_depth)
     }
 }

@@ -79,7 +79,7 @@ impl Reference<'_> {
             self.reflected_ray(mirror, surface, ray, camera.position, t_max);
         match found {
             Some(h) => {
-                self.shade(&reflected, &h, eye, cos_forward, r);
+                self.shade(&reflected, &h, None, eye, cos_forward, r);
             }
             None => r.miss(self.background(reflected.dir)),
         }

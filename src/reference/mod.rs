@@ -51,7 +51,7 @@ mod world;
 
 use crate::config::REFERENCE_RAY_EPSILON;
 use crate::lighting::encode::encode_pixel;
-use crate::scene::{Encoding, Scene, Tonemap};
+use crate::scene::{Encoding, Scene, Tonemap, TransparencyOrder};
 use crate::spec::MSAA4_POSITIONS;
 use glam::{Vec2, Vec3};
 use mirror::Mirror;
@@ -77,6 +77,9 @@ pub struct Reference<'a> {
     mirrors: Vec<Option<Mirror>>,
     /// The scene's environment, ready to be integrated (`environment.rs`).
     environment: Option<environment::Integrator<'a>>,
+    /// T4 `exact`: how many layers the GPU peels (`FramePacket::peel_layers`); `None`:
+    /// `sorted`.
+    peel_layers: Option<u32>,
 }
 
 /// What the primary ray through one point of the image sees.
@@ -156,6 +159,10 @@ impl<'a> Reference<'a> {
             forward,
             mirrors: mirror::mirrors(scene),
             environment: scene.environment.as_ref().map(environment::Integrator::new),
+            peel_layers: match scene.render.transparency_order {
+                TransparencyOrder::Exact => Some(scene.peel_layers()),
+                TransparencyOrder::Sorted => None,
+            },
         }
     }
 

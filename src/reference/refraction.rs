@@ -222,7 +222,7 @@ impl Reference<'_> {
     fn seen(&self, span: &Span, found: Option<Hit>, layers: &mut Layers, bends: u32) -> Vec3 {
         let own = &mut layers.shading;
         let surface = match found {
-            Some(h) => Some(self.shade(span.ray, &h, span.eye, span.cos_forward, own)),
+            Some(h) => Some(self.shade(span.ray, &h, None, span.eye, span.cos_forward, own)),
             None => {
                 own.miss(self.background(span.ray.dir));
                 None

@@ -26,9 +26,11 @@
 //!   ray toward the light, blocked by any caster triangle (no culling), leaving from P
 //!   offset by the shadow-ray epsilon along the geometric normal, on the light's side; for
 //!   a `pcss` light of size, the fraction of its disc such rays reach (`visibility.rs`).
-//! - A transparent surface (k_t > 0) is lit unshadowed by `volume` and `planar` lights (so
-//!   never darkened either): those count at the depth of the opaque surface behind it
-//!   (docs/interface.md); `map` and `pcf` lights cast their shadow ray as anywhere else.
+//! - A transparent surface (k_t > 0) takes the visibility of `volume` and `planar` lights
+//!   where their stencil counts are taken for it (docs/interface.md, "Shadows on glass"):
+//!   at itself in `exact` order (past the last peeled layer, at that layer), at its
+//!   object's nearest surface along the ray in `sorted` order; the facing-away rule stays
+//!   its own polygon's. `map` and `pcf` lights cast their shadow ray as anywhere else.
 
 use super::bvh::{Hit, Ray, Tri, CULL_BACK, TRANSPARENT};
 use super::texture::Footprint;
@@ -125,7 +127,7 @@ impl Reference<'_> {
         }
         let surface = match hit {
             Some(h) => {
-                let surface = self.shade(&ray, &h, self.scene.camera.position, cos, s);
+                let surface = self.shade(&ray, &h, None, self.scene.camera.position, cos, s);
                 if let Some(mirror) = self.mirror(surface.object) {
                     self.add_reflection(mirror, &ray, &h, &surface, cos, s);
                 }
@@ -162,11 +164,13 @@ impl Reference<'_> {
 
     /// Shades the hit `hit` of `ray` as seen from `eye` into `s` (its key's first
     /// [`mask::stride`] words; the rest are cleared); `cos_forward` turns the hit's ray
-    /// parameter into view depth.
+    /// parameter into view depth. A transparent `hit` takes its volume and planar lights'
+    /// visibility at `counts_at` where given (shadows on glass: `transparency.rs`).
     pub(super) fn shade(
         &self,
         ray: &Ray,
         hit: &Hit,
+        counts_at: Option<&Hit>,
         eye: Vec3,
         cos_forward: f32,
         s: &mut Scratch,
@@ -236,11 +240,15 @@ impl Reference<'_> {
             // D1 shadows only receivers: on any other surface a planar light is unshadowed,
             // as the ash backend draws it (docs/interface.md, `receives_planar_shadows`).
             let planar = light.shadow == ShadowTechnique::Planar;
-            // Stencil shadows count at the opaque surface behind a transparent one.
             let stencil = planar || light.shadow == ShadowTechnique::Volume;
             let unshadowed = light.shadow == ShadowTechnique::None
-                || (planar && !object.receives_planar_shadows)
-                || (transparent && stencil);
+                || (planar && !object.receives_planar_shadows);
+            // Shadows on glass: a transparent surface's stencil counts are taken where its
+            // order says (`counts_at`), the shadow ray leaving from there.
+            let (from, from_ng) = match counts_at {
+                Some(c) if transparent && stencil => self.hit_point(c),
+                _ => (position, tri.ng),
+            };
             // 0 or 1, or for a pcss light of size the fraction of its disc the point sees
             // (visibility.rs); its penumbra is masked, where the GPU approximates it.
             // The facing-away rule decides before any ray (visibility.rs).
@@ -250,7 +258,7 @@ impl Reference<'_> {
             } else if self_shadowed(light, position, plane, object.casts_shadows) {
                 (0.0, false)
             } else {
-                self.light_visibility(position, tri.ng, light)
+                self.light_visibility(from, from_ng, light)
             };
             let visible = visibility > 0.0;
             // In the darken style a planar shadow keeps the light and darkens the whole
@@ -308,6 +316,13 @@ impl Reference<'_> {
             view_depth: hit.t * cos_forward,
             back_face,
         }
+    }
+
+    /// The world position of `hit` and its triangle's front face normal.
+    pub(super) fn hit_point(&self, hit: &Hit) -> (Vec3, Vec3) {
+        let tri = &self.world.bvh.tris[hit.index];
+        let b = hit.bary;
+        (tri.v[0] * b[0] + tri.v[1] * b[1] + tri.v[2] * b[2], tri.ng)
     }
 
     /// What a ray along `dir` that leaves the scene shows: the background colour, or with

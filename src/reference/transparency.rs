@@ -6,8 +6,8 @@
 //! - `interpolated` (T2): C = (1 - k_t) I' + k_t C;
 //! - `filtered` (T3): C = I' + k_t O_t C, per channel;
 //!
-//! with I' the surface's own lit value (`Reference::shade`, where `volume` and `planar`
-//! lights do not shadow it). Culling is the primary rays': one-sided back faces are skipped,
+//! with I' the surface's own lit value (`Reference::shade`; `volume` and `planar` lights
+//! shadow it by their counts where the order takes them: [`Reference::counts_at`]). Culling is the primary rays': one-sided back faces are skipped,
 //! two-sided surfaces count on both sides. With `render.refraction` off (the default, the
 //! lecture's model) refraction is ignored: the ray goes straight through every surface. On,
 //! the nearest surface that bends the ray (T1) ends the straight run: C below it is the
@@ -134,9 +134,17 @@ impl Reference<'_> {
             Some(turn) => (self.behind_turn(span, &turn, layers, bends), turn.index),
             None => (behind(layers), 0),
         };
-        for hit in &hits[first..] {
+        for (k, hit) in hits.iter().enumerate().skip(first) {
             let own = &mut layers.shading;
-            self.shade(span.ray, hit, span.eye, span.cos_forward, own);
+            let counts_at = self.counts_at(&hits[first..], k - first);
+            self.shade(
+                span.ray,
+                hit,
+                Some(counts_at),
+                span.eye,
+                span.cos_forward,
+                own,
+            );
             let tri = &self.world.bvh.tris[hit.index];
             let object = &self.scene.objects[tri.object as usize];
             color = over(self.scene.material_of(object), own.color, color);
@@ -145,6 +153,25 @@ impl Reference<'_> {
         }
         layers.pool.push(hits);
         color
+    }
+
+    /// Shadows on glass: where the stencil counts of `hits[k]` (far to near) are taken, as
+    /// the GPU takes them. `exact`: at each peeled layer itself, and for what lies nearer
+    /// than the last layer peeled, at that layer. `sorted`: at the nearest surface of the
+    /// same object along the ray (a two-sided bubble's back takes its front's).
+    fn counts_at<'h>(&self, hits: &'h [Hit], k: usize) -> &'h Hit {
+        match self.peel_layers {
+            Some(layers) => &hits[k.min(layers.max(1) as usize - 1)],
+            None => {
+                let object = |h: &Hit| self.world.bvh.tris[h.index].object;
+                let own = object(&hits[k]);
+                hits[k..]
+                    .iter()
+                    .rev()
+                    .find(|h| object(h) == own)
+                    .unwrap_or(&hits[k])
+            }
+        }
     }
 
     /// The transparent triangles `span` meets, far to near, one per polygon and point.

@@ -47,6 +47,8 @@ impl<'a> FrameResources<'a> {
             Target::GBufferB => t.gbuffer.as_ref().map(|g| &g.b),
             Target::Depth => Some(&t.depth),
             Target::Peel => t.peel.as_ref(),
+            Target::GlassDepth => t.glass_depth.as_ref(),
+            Target::GlassLit => Some(&t.glass_lit),
             Target::Atlas => Some(self.atlas),
             Target::Linear => t.linear.as_ref(),
         }
@@ -226,7 +228,7 @@ fn draw(
                 unsafe { cmd.draw_indexed(d.index_count, d.first_index, d.base_vertex, d.object) };
             }
         }
-        Geometry::Transparent => transparent(cmd, call, keys, packet, r)?,
+        Geometry::Transparent { .. } => transparent(cmd, call, keys, packet, r)?,
     }
     Ok(())
 }
@@ -290,7 +292,7 @@ fn transparent(
     let mut bound_indices: Option<bool> = None;
     let mut bound: Option<*const Pipeline> = None;
     let mut texture = None;
-    for t in packet.transparent_of(call.view) {
+    for t in call.geometry.transparent(packet, call.view) {
         let sorted = t.sorted_first.is_some();
         if bound_indices != Some(sorted) {
             cmd.bind_index_buffer(match sorted {

@@ -97,6 +97,7 @@ pub fn format_of(ctx: &Context, f: crate::plan::Format) -> Format {
         F::GBuffer => formats::GBUFFER,
         F::Encoded => formats::ENCODED,
         F::Peel => formats::PEEL,
+        F::Mask => formats::MASK,
         F::SceneDepth => formats::SCENE_DEPTH,
         F::DepthStencil => ctx.depth_stencil_format(),
         F::ShadowDepth => formats::SHADOW_DEPTH,
@@ -197,6 +198,7 @@ fn program_shaders(key: &PipelineKey, fixed: &FixedFunction) -> Shaders {
         Program::PeelDepth => frag(SCENE_VERT, PEEL_DEPTH_FRAG),
         Program::PeelStore => frag(FULLSCREEN_VERT, PEEL_STORE_FRAG),
         Program::Resolve => frag(FULLSCREEN_VERT, RESOLVE_FRAG),
+        Program::GlassLit => frag(FULLSCREEN_VERT, GLASS_LIT_FRAG),
     }
 }
 

@@ -7,6 +7,7 @@
 //! - the shadow atlas: one image per atlas size and layer count.
 
 use super::layout::Layouts;
+use crate::plan::bindings::PRESENT_BINDING;
 use crate::plan::{AtlasDesc, SceneData, TargetSize, VolumeGeometry};
 use crate::vk::{formats, Buffer, BufferDesc, Context, DescriptorSet, Image, ImageDesc};
 use crate::Result;
@@ -135,6 +136,11 @@ pub struct Targets {
     pub peel: Option<Image>,
     /// The linear readback at 4 samples: the HDR target's samples averaged.
     pub linear: Option<Image>,
+    /// Shadows on glass: a stencilled light's lit mask per layer (a 1-texel stand-in in a
+    /// frame without, which transparent.frag declares all the same).
+    pub glass_lit: Image,
+    /// Shadows on glass in `sorted` order: one object's nearest depth and its counts.
+    pub glass_depth: Option<Image>,
     pub encoded: Image,
     pub set: DescriptorSet,
 }
@@ -198,6 +204,24 @@ impl Targets {
             .linear
             .then(|| Image::new(ctx, ImageDesc::hdr_color(width, height, 1), "linear target"))
             .transpose()?;
+        let glass_lit = match size.glass_layers {
+            0 => Image::new(ctx, ImageDesc::glass_lit(1, 1, 1), "no glass-lit mask")?,
+            layers => Image::new(
+                ctx,
+                ImageDesc::glass_lit(width, height, layers),
+                "glass-lit mask",
+            )?,
+        };
+        let glass_depth = size
+            .glass_depth
+            .then(|| {
+                Image::new(
+                    ctx,
+                    ImageDesc::depth_stencil(width, height, 1, ctx.depth_stencil_format()),
+                    "glass depth-stencil",
+                )
+            })
+            .transpose()?;
         let mut set = DescriptorSet::new(ctx, &layouts.pool, &layouts.targets, "target set")?;
         set.write_texture(0, &hdr);
         if let Some(g) = &gbuffer {
@@ -210,7 +234,8 @@ impl Targets {
         if let Some(p) = &peel {
             set.write_texture(4, p);
         }
-        set.write_texture(5, &encoded);
+        set.write_texture(5, &glass_lit);
+        set.write_texture(PRESENT_BINDING as u32, &encoded);
         Ok(Targets {
             size,
             hdr,
@@ -219,6 +244,8 @@ impl Targets {
             reflection,
             peel,
             linear,
+            glass_lit,
+            glass_depth,
             encoded,
             set,
         })

@@ -129,6 +129,18 @@ impl Scene {
         })
     }
 
+    /// T4 `exact`: how many layers depth peeling peels, the same every frame: one per
+    /// transparent triangle, at most TRANSPARENCY_PEEL_LAYERS (config.rs says why).
+    pub fn peel_layers(&self) -> u32 {
+        let triangles: usize = self
+            .objects
+            .iter()
+            .filter(|o| self.material_of(o).is_transparent())
+            .map(|o| o.mesh.triangle_count())
+            .sum();
+        (triangles as u64).min(crate::config::TRANSPARENCY_PEEL_LAYERS as u64) as u32
+    }
+
     /// World-space bounds of the objects that cast shadows.
     pub fn caster_bounds(&self) -> Aabb {
         self.objects

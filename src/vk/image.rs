@@ -35,6 +35,8 @@ pub mod formats {
     /// T4 `exact`: one depth-peeling layer's depth per pixel, as the fragment stage saw it
     /// (32-bit float: the scene's depth takes it back bit for bit).
     pub const PEEL: Format = Format::R32_SFLOAT;
+    /// Shadows on glass: a stencilled light's lit mask, 0 or 1 per pixel.
+    pub const MASK: Format = Format::R8_UNORM;
     /// Colour textures: the sRGB bytes of `scene::texture`'s levels as they are.
     pub const TEXTURE: Format = Format::R8G8B8A8_SRGB;
 }
@@ -118,6 +120,16 @@ impl ImageDesc {
     /// T4 `exact`: one peeled layer's depth ([`formats::PEEL`]), one sample.
     pub fn peel_layer(width: u32, height: u32) -> ImageDesc {
         ImageDesc::gbuffer(width, height, formats::PEEL)
+    }
+
+    /// Shadows on glass: one lit mask ([`formats::MASK`]) per stencilled light, a layer
+    /// each, one sample.
+    pub fn glass_lit(width: u32, height: u32, layers: u32) -> ImageDesc {
+        ImageDesc {
+            layers,
+            array: true,
+            ..ImageDesc::gbuffer(width, height, formats::MASK)
+        }
     }
 
     /// The finished 8-bit image ([`formats::ENCODED`]), copied to the host or (a window's)

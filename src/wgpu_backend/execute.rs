@@ -39,6 +39,8 @@ impl Bound<'_> {
             Target::GBufferB => f.gbuffer.as_ref().map(|g| &g[1]),
             Target::Depth => Some(&f.depth),
             Target::Peel => f.peel.as_ref(),
+            Target::GlassDepth => f.glass_depth.as_ref(),
+            Target::GlassLit => Some(&f.glass_lit),
             Target::Atlas => Some(&f.atlas),
             Target::Linear => f.linear.as_ref(),
         }
@@ -72,6 +74,8 @@ impl Bound<'_> {
             &s.reflection_targets_set
         } else if reads(Target::Peel) {
             &s.peel_targets_set
+        } else if reads(Target::GlassLit) {
+            &s.glass_targets_set
         } else {
             &s.scene_targets_set
         }
@@ -213,7 +217,7 @@ fn render(
             }
             _ => (wgpu::LoadOp::Load, wgpu::LoadOp::Load),
         };
-        let has_stencil = a.target == Target::Depth && b.size.stencil;
+        let has_stencil = a.target.format(&b.size) == crate::plan::Format::DepthStencil;
         wgpu::RenderPassDepthStencilAttachment {
             view,
             depth_ops: Some(wgpu::Operations {
@@ -373,14 +377,14 @@ fn draw(
                 );
             }
         }
-        Geometry::Transparent => {
+        Geometry::Transparent { .. } => {
             // Each draw's record at its dynamic offset in both draw-data modes (the
             // transparent programs take the plain builds).
             pass.set_vertex_buffer(0, b.scene.vertices.slice(..));
             let blended = state.blend.uses_constant();
             let mut bound_indices = None;
             let mut bound: Option<&wgpu::RenderPipeline> = None;
-            for t in packet.transparent_of(call.view) {
+            for t in call.geometry.transparent(packet, call.view) {
                 let sorted = t.sorted_first.is_some();
                 if bound_indices != Some(sorted) {
                     let indices = match sorted {

@@ -66,6 +66,10 @@ pub struct Frame {
     pub peel: Option<wgpu::Texture>,
     /// The linear readback at 4 samples: the HDR target's samples averaged.
     pub linear: Option<wgpu::Texture>,
+    /// Shadows on glass: a stencilled light's lit mask per layer (1x1 in a frame without).
+    pub glass_lit: wgpu::Texture,
+    /// Shadows on glass in `sorted` order: one object's nearest depth and its counts.
+    pub glass_depth: Option<wgpu::Texture>,
     /// T4 `sort = "triangles"`: the frame's sorted index list (`SortedTriangles::indices`).
     pub sorted_indices: wgpu::Buffer,
     /// The shadow atlas (a 1x1 layer the shaders never read when the frame has no map).
@@ -92,6 +96,8 @@ pub struct Frame {
     no_gbuffer: wgpu::Texture,
     /// What set 2 binds where the frame peels no layer.
     no_peel: wgpu::Texture,
+    /// What set 2 binds but while the transparent surfaces are shaded.
+    no_glass_lit: wgpu::Texture,
     /// The shadow-map steps write the atlas, which no bind group of their pass may hold:
     /// they bind set 1 over a 1x1 stand-in.
     no_atlas: wgpu::Texture,
@@ -107,6 +113,8 @@ struct Targets {
     reflection: Option<wgpu::Texture>,
     peel: Option<wgpu::Texture>,
     linear: Option<wgpu::Texture>,
+    glass_lit: wgpu::Texture,
+    glass_depth: Option<wgpu::Texture>,
     readback: wgpu::Buffer,
     padded_row: u32,
 }
@@ -207,6 +215,26 @@ impl Targets {
                 T::RENDER_ATTACHMENT | T::COPY_SRC,
             )
         });
+        // Shadows on glass (1 sample: a transparent fragment is shaded at its centre).
+        let glass_lit = match size.glass_layers {
+            0 => stand_in(device, "no glass-lit mask", formats::MASK),
+            layers => texture(
+                device,
+                "glass-lit mask",
+                (w, h, layers),
+                formats::MASK,
+                T::RENDER_ATTACHMENT | T::TEXTURE_BINDING,
+            ),
+        };
+        let glass_depth = size.glass_depth.then(|| {
+            texture(
+                device,
+                "glass depth-stencil",
+                (w, h, 1),
+                formats::DEPTH_STENCIL,
+                T::RENDER_ATTACHMENT,
+            )
+        });
         let padded_row = (4 * w).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
         let readback = readback_buffer(device, "readback", padded_row as u64 * h as u64);
         Targets {
@@ -218,6 +246,8 @@ impl Targets {
             reflection,
             peel,
             linear,
+            glass_lit,
+            glass_depth,
             readback,
             padded_row,
         }
@@ -283,6 +313,7 @@ impl Frame {
         let no_atlas = stand_in(device, "no shadow atlas", formats::SHADOW_DEPTH);
         let no_gbuffer = stand_in(device, "no G-buffer", formats::GBUFFER);
         let no_peel = stand_in(device, "no peel layer", formats::PEEL);
+        let no_glass_lit = stand_in(device, "no glass-lit mask", formats::MASK);
         let sets = Sets::new(
             device,
             layouts,
@@ -297,6 +328,8 @@ impl Frame {
                 reflection: t.reflection.as_ref(),
                 peel: t.peel.as_ref(),
                 no_peel: &no_peel,
+                glass_lit: &t.glass_lit,
+                no_glass_lit: &no_glass_lit,
                 samples: size.samples,
             },
         );
@@ -311,6 +344,8 @@ impl Frame {
             reflection: t.reflection,
             peel: t.peel,
             linear: t.linear,
+            glass_lit: t.glass_lit,
+            glass_depth: t.glass_depth,
             sorted_indices: buffers.sorted_indices.clone(),
             atlas,
             readback: t.readback,
@@ -325,6 +360,7 @@ impl Frame {
             no_hdr: t.no_hdr,
             no_gbuffer,
             no_peel,
+            no_glass_lit,
             no_atlas,
         }
     }
@@ -353,6 +389,7 @@ impl Frame {
             (self.encoded, self.depth, self.hdr) = (t.encoded, t.depth, t.hdr);
             (self.no_hdr, self.gbuffer, self.reflection) = (t.no_hdr, t.gbuffer, t.reflection);
             (self.peel, self.linear) = (t.peel, t.linear);
+            (self.glass_lit, self.glass_depth) = (t.glass_lit, t.glass_depth);
             (self.readback, self.padded_row) = (t.readback, t.padded_row);
             (self.stencil_readback, self.linear_readback) = (None, None);
             self.size = size;
@@ -378,6 +415,8 @@ impl Frame {
                     reflection: self.reflection.as_ref(),
                     peel: self.peel.as_ref(),
                     no_peel: &self.no_peel,
+                    glass_lit: &self.glass_lit,
+                    no_glass_lit: &self.no_glass_lit,
                     samples: self.size.samples,
                 },
             );

@@ -24,6 +24,8 @@ pub struct Sets {
     pub reflection_targets_set: wgpu::BindGroup,
     /// Set 2 of T4's peel store: the peel layer, stand-ins for the rest.
     pub peel_targets_set: wgpu::BindGroup,
+    /// Set 2 of the transparent steps with stencilled lights: the glass-lit mask.
+    pub glass_targets_set: wgpu::BindGroup,
     pub draw_set: wgpu::BindGroup,
 }
 
@@ -38,6 +40,8 @@ pub struct SetImages<'a> {
     pub reflection: Option<&'a wgpu::Texture>,
     pub peel: Option<&'a wgpu::Texture>,
     pub no_peel: &'a wgpu::Texture,
+    pub glass_lit: &'a wgpu::Texture,
+    pub no_glass_lit: &'a wgpu::Texture,
     pub samples: u32,
 }
 
@@ -53,6 +57,8 @@ impl Sets {
             reflection,
             peel,
             no_peel,
+            glass_lit,
+            no_glass_lit,
             samples,
         } = i;
         let array = wgpu::TextureViewDescriptor {
@@ -79,11 +85,18 @@ impl Sets {
                 ],
             })
         };
-        // Set 2 by binding (hdr, G-buffer a, b, reflection, peel layer): a set drawn while
-        // one of them is an attachment holds its stand-in instead.
-        let targets_set = |label, hdr: &wgpu::Texture, [a, b]: [&wgpu::Texture; 2], r, peel| {
-            let views =
-                [hdr, a, b, r, peel].map(|t: &wgpu::Texture| t.create_view(&Default::default()));
+        // Set 2 by binding (hdr, G-buffer a, b, reflection, peel layer, glass-lit mask): a
+        // set drawn while one of them is an attachment holds its stand-in instead.
+        let targets_with = |label,
+                            hdr: &wgpu::Texture,
+                            [a, b]: [&wgpu::Texture; 2],
+                            r,
+                            peel,
+                            glass: &wgpu::Texture| {
+            let mut views: Vec<wgpu::TextureView> = [hdr, a, b, r, peel]
+                .map(|t: &wgpu::Texture| t.create_view(&Default::default()))
+                .into();
+            views.push(glass.create_view(&array));
             device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some(label),
                 layout: match samples {
@@ -96,6 +109,9 @@ impl Sets {
                     .map(|(i, v)| bind(i as u32, wgpu::BindingResource::TextureView(v)))
                     .collect::<Vec<_>>(),
             })
+        };
+        let targets_set = |label, hdr: &wgpu::Texture, [a, b]: [&wgpu::Texture; 2], r, peel| {
+            targets_with(label, hdr, [a, b], r, peel, no_glass_lit)
         };
         let no_gbuffer = [no_gbuffer, no_gbuffer];
         let gbuffer = gbuffer.map_or(no_gbuffer, |[a, b]| [a, b]);
@@ -143,6 +159,14 @@ impl Sets {
                 no_gbuffer,
                 no_hdr,
                 peel.unwrap_or(no_peel),
+            ),
+            glass_targets_set: targets_with(
+                "target set of the transparent steps",
+                no_hdr,
+                no_gbuffer,
+                no_hdr,
+                no_peel,
+                glass_lit,
             ),
             draw_set: device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("draw set"),

@@ -64,6 +64,7 @@ fn binding_type(b: Binding, multisampled: bool) -> BindingType {
             Texture::DepthValuesArray => texture(fetched, D::D2Array, false),
             Texture::FrameFloat => texture(fetched, D::D2, multisampled),
             Texture::Float => texture(fetched, D::D2, false),
+            Texture::FloatArray => texture(fetched, D::D2Array, false),
             Texture::Uint => texture(wgpu::TextureSampleType::Uint, D::D2, false),
             Texture::Filtered => texture(
                 wgpu::TextureSampleType::Float { filterable: true },

@@ -22,6 +22,7 @@ pub mod formats {
     pub const HDR: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
     pub const GBUFFER: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
     pub const PEEL: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
+    pub const MASK: wgpu::TextureFormat = wgpu::TextureFormat::R8Unorm;
     pub const ENCODED: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Uint;
     /// A one-pass frame's depth: no stencil.
     pub const SCENE_DEPTH: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -37,6 +38,7 @@ pub mod formats {
             F::GBuffer => GBUFFER,
             F::Encoded => ENCODED,
             F::Peel => PEEL,
+            F::Mask => MASK,
             F::SceneDepth => SCENE_DEPTH,
             F::DepthStencil => DEPTH_STENCIL,
             F::ShadowDepth => SHADOW_DEPTH,
@@ -124,8 +126,8 @@ impl Pipelines {
                             }
                         }
                     }
-                    Geometry::Transparent => {
-                        for t in packet.transparent_of(call.view) {
+                    Geometry::Transparent { .. } => {
+                        for t in call.geometry.transparent(packet, call.view) {
                             let d = Some((&t.draw, Some(t.blend.equation)));
                             want(draw_key(&keys, call, culling, front, d));
                         }
@@ -227,6 +229,7 @@ impl Pipelines {
             ),
             Program::PeelDepth => (DYNAMIC_OFFSETS.scene_vert, Some(PEEL_DEPTH_FRAG)),
             Program::PeelStore => (FULLSCREEN_VERT, Some(PEEL_STORE_FRAG)),
+            Program::GlassLit => (FULLSCREEN_VERT, Some(GLASS_LIT_FRAG)),
             Program::Resolve => (FULLSCREEN_VERT, Some(RESOLVE_FRAG)),
         }
     }

@@ -124,12 +124,13 @@ pub const TRANSPARENT_TRIANGLES_FRAG: Module = wgpu_spirv!("transparent.frag.TRI
 /// T4 `exact`: a layer's depth, and the layer's depth as the scene's.
 pub const PEEL_DEPTH_FRAG: Module = wgpu_spirv!("peel_depth.frag");
 pub const PEEL_STORE_FRAG: Module = wgpu_spirv!("peel_store.frag");
+pub const GLASS_LIT_FRAG: Module = wgpu_spirv!("glass_lit.frag");
 /// The linear readback at 4 samples: their average.
 pub const RESOLVE_FRAG: Module = wgpu_spirv!("resolve.frag");
 
 /// The modules shared by both sets: the full-screen steps', and the transparent steps'
 /// fragment stages, which read the draw's record at its dynamic offset in both.
-pub const FULL_SCREEN: [Module; 13] = [
+pub const FULL_SCREEN: [Module; 14] = [
     FULLSCREEN_VERT,
     ENCODE_FRAG,
     ENCODE_MS_FRAG,
@@ -142,6 +143,7 @@ pub const FULL_SCREEN: [Module; 13] = [
     TRANSPARENT_TRIANGLES_FRAG,
     PEEL_DEPTH_FRAG,
     PEEL_STORE_FRAG,
+    GLASS_LIT_FRAG,
     RESOLVE_FRAG,
 ];
 

@@ -1,7 +1,7 @@
 //! Step names, as `--stats` and the benchmarks print them, and step kinds, which tests,
 //! benchmarks and `Stats::steps` select steps by (a name is for people and may change).
 
-use super::Step;
+use super::{Stencilled, Step, TransparentPart};
 use crate::plan::FramePacket;
 use std::fmt;
 
@@ -71,6 +71,25 @@ impl StepName<'_> {
                 write!(f, "lighting: {} + encode", Lights(set.count))
             }
             Step::Transparency {
+                part: Some(part), ..
+            } => write!(f, "lighting: {}", Part(part)),
+            Step::TransparentDepth {
+                part: part @ TransparentPart::Object(_),
+                ..
+            } => write!(f, "{}: nearest depth", Part(part)),
+            Step::TransparentDepth { part, .. } => write!(f, "{}: peel depth", Part(part)),
+            Step::GlassShadows { light, part, .. } => {
+                let l = light.scene_light(packet);
+                match light {
+                    Stencilled::Volume(_) => {
+                        write!(f, "light {l}: stencil volumes, {}", Part(part))
+                    }
+                    Stencilled::Planar(_) => {
+                        write!(f, "light {l}: stencil planar shadows, {}", Part(part))
+                    }
+                }
+            }
+            Step::Transparency {
                 peel_layers: 0,
                 view,
                 ..
@@ -132,7 +151,16 @@ pub enum StepKind {
         stencilled: bool,
         deferred: bool,
     },
+    /// `part`: one part of the transparent surfaces (shadows on glass), not all of them.
     Transparency {
+        peeled: bool,
+        part: bool,
+    },
+    TransparentDepth {
+        peeled: bool,
+    },
+    GlassShadows {
+        scene_light: usize,
         peeled: bool,
     },
     /// `fused`: the plain lights are added from the G-buffer in the same step.
@@ -175,8 +203,18 @@ impl StepKind {
                 stencilled,
                 deferred: surfaces == super::Surfaces::Deferred,
             },
-            Step::Transparency { peel_layers, .. } => StepKind::Transparency {
+            Step::Transparency {
+                peel_layers, part, ..
+            } => StepKind::Transparency {
                 peeled: peel_layers > 0,
+                part: part.is_some(),
+            },
+            Step::TransparentDepth { part, .. } => StepKind::TransparentDepth {
+                peeled: part.peeled(),
+            },
+            Step::GlassShadows { light, part, .. } => StepKind::GlassShadows {
+                scene_light: light.scene_light(packet),
+                peeled: part.peeled(),
             },
             Step::Encode { lights } => StepKind::Encode {
                 fused: lights.is_some(),
@@ -196,6 +234,19 @@ impl StepKind {
                 | StepKind::ForwardEncoded { lights: true }
                 | StepKind::Encode { fused: true }
         )
+    }
+}
+
+/// "transparent layer 2", "transparent object 0", "transparent nearer than the layers".
+struct Part(TransparentPart);
+
+impl fmt::Display for Part {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.0 {
+            TransparentPart::Layer(l) => write!(f, "transparent layer {l}"),
+            TransparentPart::Nearer => f.write_str("transparent nearer than the layers"),
+            TransparentPart::Object(i) => write!(f, "transparent object {i}"),
+        }
     }
 }
 

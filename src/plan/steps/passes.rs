@@ -1,9 +1,9 @@
 //! Each step of the plan as the passes it records (`plan/pass.rs`): the one place that says
 //! what a step renders into, what it samples, with which preset and through which program.
 
-use super::{FramePlan, Step, Surfaces};
+use super::{FramePlan, Stencilled, Step, Surfaces, TransparentPart};
 use crate::lighting::encode::encode_pixel;
-use crate::plan::draw::CAMERA_VIEW;
+use crate::plan::draw::{Draw, CAMERA_VIEW};
 use crate::plan::gpu_layout::Push;
 use crate::plan::lights::LightSet;
 use crate::plan::packet::FramePacket;
@@ -99,6 +99,111 @@ fn clear_counts(view: u32) -> DrawCall {
     )
 }
 
+/// T4 `exact` steps 1 and 2: the next layer's (farthest) depth into the peel layer, then
+/// that depth as the scene's.
+fn peel(view: u32, in_mirror: bool) -> Vec<Work> {
+    let depth = call(
+        Program::PeelDepth,
+        (Preset::PeelDepth, in_mirror),
+        Lights::Output,
+        Geometry::Transparent { only: None },
+        view,
+        Push::default(),
+    );
+    let layer = Attachment::new(Target::Peel, Load::Color([0.0; 4]));
+    let store = full_screen(Program::PeelStore, (Preset::PeelStore, in_mirror), 0, view);
+    vec![
+        Work::Render(over_depth(vec![layer], vec![depth])),
+        Work::Render(over_depth(vec![], vec![store]).reading(&[Target::Peel])),
+    ]
+}
+
+/// D3: `volume_light`'s volumes counted in view `view` against `depth` (the scene's, or
+/// the glass depth); `clear_first` zeroes the counts first. The clear too is scissored to
+/// the light's bounds.
+fn volume_count(
+    packet: &FramePacket,
+    (volume_light, view, clear_first): (usize, u32, bool),
+    scissor: Option<[u32; 4]>,
+    depth: Target,
+) -> Pass {
+    let light = &packet.volume_lights[volume_light];
+    let preset = match light.depth_pass {
+        true => Preset::VolumeDepthPass,
+        false => Preset::VolumeDepthFail,
+    };
+    let mut draws: Vec<DrawCall> = clear_first
+        .then(|| clear_counts(view))
+        .into_iter()
+        .collect();
+    draws.push(call(
+        Program::Volume,
+        (preset, false),
+        Lights::Output,
+        Geometry::Volumes { volume_light },
+        view,
+        one_light(packet.gpu_light[light.scene_light]),
+    ));
+    Pass {
+        scissor,
+        ..Pass::new(vec![], Some(Attachment::new(depth, Load::Keep)), draws)
+    }
+}
+
+/// D1: `planar_light`'s shadows counted in view `view` against `depth`, on each of its
+/// receivers that `receiver` gives a draw for (the draw that wrote its depth there):
+/// its visible pixels marked with the planar bit, every other caster flattened onto its
+/// plane counted once where the bit is set, the bit cleared again.
+fn planar_count(
+    packet: &FramePacket,
+    (planar_light, view, clear_first): (usize, u32, bool),
+    receiver: &dyn Fn(u32) -> Option<Draw>,
+    depth: Target,
+) -> Pass {
+    let light = &packet.planar_lights[planar_light];
+    let push = one_light(packet.gpu_light[light.scene_light]);
+    let ordinal = packet.scene_view_ordinal(view);
+    let mut draws: Vec<DrawCall> = clear_first
+        .then(|| clear_counts(view))
+        .into_iter()
+        .collect();
+    let shadow = Preset::PlanarShadow {
+        clip: packet.planar_clip,
+        lift: packet.planar_lift,
+    };
+    for r in &light.receivers {
+        let Some(draw) = receiver(r.object) else {
+            continue;
+        };
+        // The receiver marked and unmarked with the culling its depth was drawn with, so
+        // exactly its visible pixels pass depth EQUAL; between them every other caster
+        // flattened onto its plane.
+        let mark = |preset| {
+            call(
+                Program::SurfaceDepthStencil,
+                (preset, false),
+                Lights::Output,
+                Geometry::Objects(DrawList::One(draw)),
+                view,
+                push,
+            )
+        };
+        draws.push(mark(Preset::PlanarMarkReceiver));
+        draws.push(call(
+            Program::PlanarShadow,
+            (shadow, false),
+            Lights::Output,
+            Geometry::Objects(DrawList::Casters {
+                except: Some(r.object),
+            }),
+            r.view(ordinal),
+            push,
+        ));
+        draws.push(mark(Preset::PlanarUnmarkReceiver));
+    }
+    Pass::new(vec![], Some(Attachment::new(depth, Load::Keep)), draws)
+}
+
 impl Step {
     /// What the step records: its passes (and copies), in order.
     pub fn works(&self, packet: &FramePacket) -> Vec<Work> {
@@ -191,79 +296,26 @@ impl Step {
                 view,
                 clear_first,
                 scissor,
-            } => {
-                let light = &packet.volume_lights[volume_light];
-                let preset = match light.depth_pass {
-                    true => Preset::VolumeDepthPass,
-                    false => Preset::VolumeDepthFail,
-                };
-                let mut draws: Vec<DrawCall> = clear_first
-                    .then(|| clear_counts(view))
-                    .into_iter()
-                    .collect();
-                draws.push(call(
-                    Program::Volume,
-                    (preset, false),
-                    Lights::Output,
-                    Geometry::Volumes { volume_light },
-                    view,
-                    one_light(packet.gpu_light[light.scene_light]),
-                ));
-                // The clear too is scissored to the light's bounds.
-                pass(Pass {
-                    scissor,
-                    ..over_depth(vec![], draws)
-                })
-            }
+            } => pass(volume_count(
+                packet,
+                (volume_light, view, clear_first),
+                scissor,
+                Target::Depth,
+            )),
             Step::StencilPlanar {
                 planar_light,
                 view,
                 clear_first,
             } => {
-                let light = &packet.planar_lights[planar_light];
-                let push = one_light(packet.gpu_light[light.scene_light]);
-                let ordinal = packet.scene_view_ordinal(view);
-                let mut draws: Vec<DrawCall> = clear_first
-                    .then(|| clear_counts(view))
-                    .into_iter()
-                    .collect();
-                let shadow = Preset::PlanarShadow {
-                    clip: packet.planar_clip,
-                    lift: packet.planar_lift,
-                };
-                for r in &light.receivers {
-                    let Some(&receiver) =
-                        packet.draws_of(view).iter().find(|d| d.object == r.object)
-                    else {
-                        continue;
-                    };
-                    // The receiver marked and unmarked with the culling the depth step drew it
-                    // with, so exactly its visible pixels pass depth EQUAL; between them every
-                    // other caster flattened onto its plane.
-                    let mark = |preset| {
-                        call(
-                            Program::SurfaceDepthStencil,
-                            (preset, false),
-                            Lights::Output,
-                            Geometry::Objects(DrawList::One(receiver)),
-                            view,
-                            push,
-                        )
-                    };
-                    draws.push(mark(Preset::PlanarMarkReceiver));
-                    draws.push(call(
-                        Program::PlanarShadow,
-                        (shadow, false),
-                        Lights::Output,
-                        Geometry::Objects(DrawList::Casters {
-                            except: Some(r.object),
-                        }),
-                        r.view(ordinal),
-                        push,
-                    ));
-                    draws.push(mark(Preset::PlanarUnmarkReceiver));
-                }
-                pass(over_depth(vec![], draws))
+                // Each receiver with the draw its depth step drew it with.
+                let draws = packet.draws_of(view);
+                let receiver = |object| draws.iter().find(|d| d.object == object).copied();
+                pass(planar_count(
+                    packet,
+                    (planar_light, view, clear_first),
+                    &receiver,
+                    Target::Depth,
+                ))
             }
             // In a reflected view the whole reflection target is darkened where counted:
             // only the mirror's pixels are composited.
@@ -372,11 +424,13 @@ impl Step {
                 view,
                 lights,
                 peel_layers,
+                part,
             } => {
                 let m = in_mirror(view);
                 let push = lights_push(lights.as_ref());
-                // Lit and blended over the view's target, each draw with its own equation.
-                let blend = |peeled| {
+                // Lit and blended over the view's target, each draw with its own equation;
+                // with stencilled lights, their counts read from the glass-lit mask.
+                let blend = |peeled, only| {
                     let draw = call(
                         Program::Transparent,
                         (
@@ -387,35 +441,93 @@ impl Step {
                             m,
                         ),
                         Lights::EachGroup(lights),
-                        Geometry::Transparent,
+                        Geometry::Transparent { only },
                         view,
                         push,
                     );
                     let hdr = Attachment::new(hdr_of(view), Load::Keep);
-                    Work::Render(over_depth(vec![hdr], vec![draw]).reading(&[Target::Atlas]))
+                    // The mask is read by every transparent draw (a stand-in without
+                    // stencilled lights), so it is declared: its layout follows.
+                    let reads = [Target::Atlas, Target::GlassLit];
+                    Work::Render(over_depth(vec![hdr], vec![draw]).reading(&reads))
                 };
-                let mut works = vec![];
-                for _ in 0..peel_layers {
-                    // 1. The layer's (farthest) depth; 2. that depth as the scene's; 3. the
-                    // layer's fragments, lit and blended.
-                    let depth = call(
-                        Program::PeelDepth,
-                        (Preset::PeelDepth, m),
-                        Lights::Output,
-                        Geometry::Transparent,
-                        view,
-                        push,
-                    );
-                    let peel = Attachment::new(Target::Peel, Load::Color([0.0; 4]));
-                    works.push(Work::Render(over_depth(vec![peel], vec![depth])));
-                    let store = full_screen(Program::PeelStore, (Preset::PeelStore, m), 0, view);
-                    let p = over_depth(vec![], vec![store]).reading(&[Target::Peel]);
-                    works.push(Work::Render(p));
-                    works.push(blend(true));
+                match part {
+                    None => {
+                        let mut works = vec![];
+                        for _ in 0..peel_layers {
+                            // 1. and 2. the layer's depth as the scene's; 3. the layer's
+                            // fragments, lit and blended.
+                            works.extend(peel(view, m));
+                            works.push(blend(true, None));
+                        }
+                        // What lies nearer than the last layer (everything, unpeeled), sorted.
+                        works.push(blend(false, None));
+                        works
+                    }
+                    Some(TransparentPart::Layer(_)) => vec![blend(true, None)],
+                    Some(TransparentPart::Nearer) => vec![blend(false, None)],
+                    Some(TransparentPart::Object(i)) => vec![blend(false, Some(i))],
                 }
-                // What lies nearer than the last layer (everything, unpeeled), sorted.
-                works.push(blend(false));
-                works
+            }
+            Step::TransparentDepth { view, part } => match part {
+                TransparentPart::Layer(_) | TransparentPart::Nearer => peel(view, in_mirror(view)),
+                TransparentPart::Object(i) => {
+                    // The object's own triangles in the mesh's order: its nearest depth is
+                    // the same in any order.
+                    let object = packet.transparent_of(view)[i].draw.object;
+                    let nearest = call(
+                        Program::SurfaceDepthStencil,
+                        (Preset::GlassNearestDepth, false),
+                        Lights::Output,
+                        Geometry::Objects(DrawList::One(packet.casters[object as usize])),
+                        view,
+                        Push::default(),
+                    );
+                    let depth = Attachment::new(Target::GlassDepth, DEPTH_CLEARED);
+                    pass(Pass::new(vec![], Some(depth), vec![nearest]))
+                }
+            },
+            Step::GlassShadows {
+                view,
+                light,
+                part,
+                clear_first,
+            } => {
+                let depth = match part {
+                    TransparentPart::Object(_) => Target::GlassDepth,
+                    TransparentPart::Layer(_) | TransparentPart::Nearer => Target::Depth,
+                };
+                let count = match light {
+                    // A range's screen bounds are the camera's: a reflection is not scissored.
+                    Stencilled::Volume(i) => {
+                        let scissor = packet.volume_lights[i].scissor.filter(|_| !in_mirror(view));
+                        volume_count(packet, (i, view, clear_first), scissor, depth)
+                    }
+                    Stencilled::Planar(i) => {
+                        // The transparent receivers of this part, each drawn as in the mesh.
+                        let all = packet.transparent_of(view);
+                        let ours: &[_] = match part {
+                            TransparentPart::Object(k) => &all[k..=k],
+                            TransparentPart::Layer(_) | TransparentPart::Nearer => all,
+                        };
+                        let receiver = |object: u32| {
+                            ours.iter()
+                                .any(|t| t.draw.object == object)
+                                .then(|| packet.casters[object as usize])
+                        };
+                        planar_count(packet, (i, view, clear_first), &receiver, depth)
+                    }
+                };
+                let mask = Attachment {
+                    layer: Some(light.glass_layer(packet)),
+                    ..Attachment::new(Target::GlassLit, Load::Color([0.0; 4]))
+                };
+                let lit = full_screen(Program::GlassLit, (Preset::GlassLit, false), 0, view);
+                let depth = Attachment::new(depth, Load::Keep);
+                vec![
+                    Work::Render(count),
+                    Work::Render(Pass::new(vec![mask], Some(depth), vec![lit])),
+                ]
             }
             Step::Encode { lights: None } => {
                 let encode =

@@ -76,7 +76,9 @@ fn agrees(ty: &str, described: Binding) -> bool {
         }
         Binding::Texture(t) => {
             let allowed: &[&str] = match t {
-                Texture::DepthArray | Texture::DepthValuesArray => &["texture2DArray"],
+                Texture::DepthArray | Texture::DepthValuesArray | Texture::FloatArray => {
+                    &["texture2DArray"]
+                }
                 Texture::FrameFloat => &["texture2D", "texture2DMS"],
                 Texture::Float | Texture::Filtered => &["texture2D"],
                 Texture::Uint => &["utexture2D"],

@@ -5,7 +5,8 @@
 use super::{light, plan, scene};
 use crate::codes::DebugView;
 use crate::geometry::primitives;
-use crate::plan::{Request, Step, TransparentBlend, CAMERA_VIEW};
+use crate::plan::steps::{Stencilled, TransparentPart};
+use crate::plan::{Request, Step, StepKind, TransparentBlend, CAMERA_VIEW};
 use crate::scene::{
     Material, Object, Scene, ShadowTechnique, SortMode, Transparency, TransparencyOrder,
 };
@@ -201,4 +202,103 @@ fn a_mirror_composites_its_own_view_s_transparency_before_its_reflection() {
     let m = &packet.mirrors[0];
     let order: Vec<u32> = m.transparent.iter().map(|t| t.draw.object).collect();
     assert_eq!(order, vec![3, 4, 2]);
+}
+
+/// Shadows on glass: with a volume and a planar light, `sorted` gives each transparent
+/// object, far to near, its nearest depth, both lights counted against it (the glass depth
+/// cleared once, so the second light zeroes the first's counts) and its own shading step;
+/// every stencilled light has its layer of the glass-lit mask.
+#[test]
+fn stencilled_lights_count_against_each_transparent_object_in_sorted_order() {
+    let mut s = with_panes();
+    s.lights = vec![
+        light(ShadowTechnique::Planar, -1.0),
+        light(ShadowTechnique::Pcf, 0.0),
+        light(ShadowTechnique::Volume, 1.0),
+    ];
+    let (packet, plan) = plan(&s, &Request::default());
+    let glass: Vec<Step> = plan
+        .steps
+        .iter()
+        .copied()
+        .skip_while(|s| !matches!(s, Step::TransparentDepth { .. }))
+        .take_while(|s| !matches!(s, Step::Encode { .. } | Step::Readback))
+        .collect();
+    // Volume lights first, then planar ones (as the opaque scene's stencilled steps).
+    let mut expected = vec![];
+    for i in 0..3 {
+        let part = TransparentPart::Object(i);
+        expected.push(Step::TransparentDepth {
+            view: CAMERA_VIEW,
+            part,
+        });
+        for (n, light) in [Stencilled::Volume(0), Stencilled::Planar(0)]
+            .into_iter()
+            .enumerate()
+        {
+            expected.push(Step::GlassShadows {
+                view: CAMERA_VIEW,
+                light,
+                part,
+                clear_first: n > 0,
+            });
+        }
+        expected.push(Step::Transparency {
+            view: CAMERA_VIEW,
+            lights: Some(crate::plan::LightSet::of(&packet, 0, 3)),
+            peel_layers: 0,
+            part: Some(part),
+        });
+    }
+    assert_eq!(glass, expected);
+    // The mask's layers: the stencilled lights after the plain one, in GPU order.
+    let size = plan.target_size(&packet);
+    assert_eq!((size.glass_layers, size.glass_depth), (2, true));
+    assert_eq!(Stencilled::Planar(0).glass_layer(&packet), 0);
+    assert_eq!(Stencilled::Volume(0).glass_layer(&packet), 1);
+    assert_eq!(packet.lights[packet.gpu_light[2] as usize].shadow[0], 1);
+}
+
+/// `exact`: each peeled layer's depth, then both lights counted against it (the scene's
+/// counts always zeroed first), then the layer; what lies nearer last, with no depth of
+/// its own. No glass depth target: the layers are the scene's depth.
+#[test]
+fn stencilled_lights_count_against_each_peeled_layer_in_exact_order() {
+    let mut s = with_panes();
+    s.render.transparency_order = TransparencyOrder::Exact;
+    s.lights = vec![light(ShadowTechnique::Volume, 1.0)];
+    let (packet, plan) = plan(&s, &Request::default());
+    let layers = packet.peel_layers;
+    assert_eq!(layers, 6, "three quads of two triangles");
+    let kinds = plan.kinds(&packet);
+    let count = |k: StepKind| kinds.iter().filter(|&&x| x == k).count() as u32;
+    assert_eq!(count(StepKind::TransparentDepth { peeled: true }), layers);
+    let glass = StepKind::GlassShadows {
+        scene_light: 0,
+        peeled: true,
+    };
+    assert_eq!(count(glass), layers);
+    let shade = StepKind::Transparency {
+        peeled: true,
+        part: true,
+    };
+    assert_eq!(count(shade), layers + 1);
+    assert!(plan.steps.iter().all(|s| match s {
+        Step::GlassShadows { clear_first, .. } => *clear_first,
+        _ => true,
+    }));
+    let size = plan.target_size(&packet);
+    assert_eq!((size.glass_layers, size.glass_depth), (1, false));
+}
+
+/// Without stencilled lights the transparent surfaces stay one step, and no mask is made.
+#[test]
+fn without_stencilled_lights_transparency_is_one_step() {
+    let (packet, plan) = plan(&with_panes(), &Request::default());
+    let kinds = plan.kinds(&packet);
+    assert!(kinds.contains(&StepKind::Transparency {
+        peeled: false,
+        part: false
+    }));
+    assert_eq!(plan.target_size(&packet).glass_layers, 0);
 }

@@ -275,7 +275,7 @@ fn a_transparent_quad_behind_an_opaque_one_adds_nothing() {
 }
 
 #[test]
-fn volume_and_planar_lights_leave_a_transparent_surface_unshadowed_map_and_pcf_do_not() {
+fn every_light_technique_shadows_a_transparent_surface() {
     // The light comes from above the camera's side; an off-screen opaque square at y = 2
     // (z in [1.25, 2.75]) shadows the whole transparent quad at z = 0, whose points reach
     // y = 2 at z = 2 - y on their way to the light.
@@ -317,13 +317,15 @@ fn volume_and_planar_lights_leave_a_transparent_surface_unshadowed_map_and_pcf_d
         .expect("the opaque quad")
         .position;
     assert!(p.z < -0.99);
-    // L4 on the quad itself: ambient alone in shadow, plus k_d I_p cos(theta) when lit.
+    // L4 on the quad itself: ambient alone in shadow, plus k_d I_p cos(theta) when lit;
+    // D1 `darken` keeps the light and halves the whole (planar_darken = 0.5). Shadows on
+    // glass: every technique shadows it (docs/interface.md).
     let shadowed = ambient * ka;
     let lit = shadowed + intensity * kd * toward_light.z;
     for (shadow, style, own) in [
-        (ShadowTechnique::Volume, PlanarStyle::Mask, lit),
-        (ShadowTechnique::Planar, PlanarStyle::Mask, lit),
-        (ShadowTechnique::Planar, PlanarStyle::Darken, lit),
+        (ShadowTechnique::Volume, PlanarStyle::Mask, shadowed),
+        (ShadowTechnique::Planar, PlanarStyle::Mask, shadowed),
+        (ShadowTechnique::Planar, PlanarStyle::Darken, 0.5 * lit),
         (ShadowTechnique::Map, PlanarStyle::Mask, shadowed),
         (ShadowTechnique::Pcf, PlanarStyle::Mask, shadowed),
     ] {
