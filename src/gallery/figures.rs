@@ -19,7 +19,7 @@ use glam::{Mat4, Vec2, Vec3};
 use physics::{furnace, terminator};
 use shadows::{planar_shadows, shadow_maps, shadow_volumes, shadows_against_rays, silhouette};
 use std::sync::Arc;
-use transparency::transparency;
+use transparency::{shadows_on_glass, transparency};
 
 /// Every figure at panels `width` pixels wide (3:4 high).
 pub fn figures(width: u32) -> Vec<Figure> {
@@ -42,6 +42,7 @@ pub fn figures(width: u32) -> Vec<Figure> {
         shadow_volumes(w, h),
         silhouette(w, h),
         transparency(w, h),
+        shadows_on_glass(w, h),
         shadows_against_rays(w, h),
         soft_shadows(w, h),
         cascades(w, h),
@@ -49,12 +50,9 @@ pub fn figures(width: u32) -> Vec<Figure> {
     ]
 }
 
-/// What the lecture shows that this build cannot draw, with the reason.
+/// What the lecture shows that this build cannot draw, with the reason: nothing now.
 pub fn missing() -> Vec<(&'static str, &'static str)> {
-    vec![(
-        "Shadows on glass under volume and planar lights",
-        "transparent surfaces are lit unshadowed by volume and planar lights (docs/interface.md); issue 26 item 4 is not built yet",
-    )]
+    vec![]
 }
 
 pub(super) fn camera(position: Vec3, target: Vec3) -> Camera {
