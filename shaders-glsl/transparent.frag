@@ -42,26 +42,16 @@ bool planar_darkens() {
     return uintBitsToFloat(frame.info.y) != 1.0;
 }
 
+// D1 `darken` on glass: planar_darken once per planar light whose count shadows this
+// surface, over its whole lit value, as the darken step does the opaque scene's
+// (light_visibility multiplies it in as it meets each such light).
+float glass_darkening = 1.0;
+
 #include "light_sum.glsl"
 #include "ambient.glsl"
 #include "environment.glsl"
 
 layout(location = 0) out vec4 out_color;
-
-// D1 `darken` on glass: planar_darken once per planar light whose count shadows this
-// surface, over its whole lit value, as the darken step does the opaque scene's.
-float glass_darkening() {
-    float factor = 1.0;
-    if (planar_darkens()) {
-        for (uint k = 0u; k < pc.light_count; ++k) {
-            Light light = lights[pc.first_light + k];
-            if (light.info.y == SHADOW_PLANAR && glass_lit(light) == 0.0) {
-                factor *= uintBitsToFloat(frame.info.y);
-            }
-        }
-    }
-    return factor;
-}
 
 void main() {
     // Where every lane of the pixel quad has the position (kd_texture.glsl says why).
@@ -85,5 +75,5 @@ void main() {
         apply_kd_texture(s, draw.object, draw_primitive(), dpdx, dpdy);
         total += environment_light(s);
     }
-    out_color = vec4(total * glass_darkening(), 0.0);
+    out_color = vec4(total * glass_darkening, 0.0);
 }

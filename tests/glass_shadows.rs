@@ -252,3 +252,16 @@ fn wgpu_shadows_glass_too() {
         }
     }
 }
+
+/// D1 `darken` on glass: the planar light lights the pane and its shadow darkens the pane's
+/// whole lit value by planar_darken, as the reference does, in both orders.
+#[test]
+fn a_darkened_planar_shadow_darkens_glass_like_the_reference() {
+    for order in [TransparencyOrder::Sorted, TransparencyOrder::Exact] {
+        let mut scene = pane_under_slab(ShadowTechnique::Planar, order);
+        scene.render.planar_style = PlanarStyle::Darken;
+        scene.render.planar_darken = 0.4;
+        let name = format!("pane under a slab, darkened planar light, {order:?}");
+        assert_matches_reference(&name, &scene, 2, 6_000, 0.12);
+    }
+}

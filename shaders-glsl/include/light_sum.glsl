@@ -37,10 +37,15 @@ float light_visibility(Light light, vec3 position, vec3 plane_normal, vec3 n_vis
     }
 #ifdef TRANSPARENT_SURFACE
     // Shadows on glass: the light's stencil count taken against this transparent surface
-    // (its layer's depth, or its object's nearest surface), kept in the glass-lit mask. A
-    // darkened planar light lights it anyway: transparent.frag darkens (glass_darkening).
-    if (technique == SHADOW_VOLUME || (technique == SHADOW_PLANAR && !planar_darkens())) {
-        return glass_lit(light);
+    // (its layer's depth, or its object's nearest surface), kept in the glass-lit mask.
+    if (technique == SHADOW_VOLUME) return glass_lit(light);
+    if (technique == SHADOW_PLANAR) {
+        float lit = glass_lit(light);
+        if (!planar_darkens()) return lit;
+        // D1 darken: the light lights it anyway, and its shadow darkens the whole lit
+        // value (transparent.frag), here where the light's index is a constant.
+        if (lit == 0.0) glass_darkening *= uintBitsToFloat(frame.info.y);
+        return 1.0;
     }
 #endif
     return 1.0; // volume and planar lights are masked by the stencil
