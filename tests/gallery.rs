@@ -1,6 +1,7 @@
 //! `senka gallery`: every figure it lists renders (ash and reference panels, validation on),
-//! passes its closed-form pixel check, is a PNG that index.html names (and nothing else),
-//! with a caption that names its equation; a figure whose check is wrong fails.
+//! passes its closed-form pixel check (the command fails otherwise), is a PNG that
+//! index.html names (and nothing else), with a caption that names its equation; a figure
+//! whose check is wrong fails.
 
 use crate::common;
 
@@ -72,26 +73,28 @@ fn the_gallery_renders_every_figure_it_lists_and_its_index_names_exactly_those()
     }
 }
 
-/// Each figure's check holds on the library path too, and is not a check that cannot fail:
-/// the 45-degree Lambert centre checked against cos 40 instead fails.
+/// The checks can fail: the 45-degree Lambert figure, rendered on the library path, passes
+/// its check and fails the same check against cos 40. (Every figure's check is verified by
+/// the `senka gallery` run above, which exits non-zero when one fails: rendering them all
+/// again here would double the test's cost and check the same renderer.)
 #[test]
-fn every_check_holds_and_a_wrong_one_fails() {
-    for f in gallery::figures(96) {
-        let r = f
-            .render(&mut |scene, options| Ok(common::render_with(scene, options)))
-            .expect("renders");
-        match f.verify(&r) {
-            Ok(line) => println!("{line}"),
-            Err(line) => panic!("{line}"),
-        }
-        if f.name == "lambert-angles" {
-            let mut wrong = f;
-            wrong.check.expected =
-                gallery::Expected::Linear(glam::Vec3::splat(0.8 * 40f32.to_radians().cos()));
-            assert!(
-                wrong.verify(&r).is_err(),
-                "a check against the wrong angle fails"
-            );
-        }
+fn a_check_holds_and_a_wrong_one_fails() {
+    let f = gallery::figures(96)
+        .into_iter()
+        .find(|f| f.name == "lambert-angles")
+        .expect("the Lambert figure");
+    let r = f
+        .render(&mut |scene, options| Ok(common::render_with(scene, options)))
+        .expect("renders");
+    match f.verify(&r) {
+        Ok(line) => println!("{line}"),
+        Err(line) => panic!("{line}"),
     }
+    let mut wrong = f;
+    wrong.check.expected =
+        gallery::Expected::Linear(glam::Vec3::splat(0.8 * 40f32.to_radians().cos()));
+    assert!(
+        wrong.verify(&r).is_err(),
+        "a check against the wrong angle fails"
+    );
 }

@@ -12,13 +12,32 @@ use common::compare::{
 use senka::scene::Overrides;
 use std::path::Path;
 
+/// Every shipped scene but the environment-lit ones (below).
 #[test]
 fn every_shipped_scene_loads_and_renders() {
+    check_shipped(false);
+}
+
+/// The environment-lit scenes: their reference integrates the environment per pixel, the
+/// costliest references here, so they are a test of their own that runs beside the rest.
+#[test]
+fn every_shipped_environment_scene_loads_and_renders() {
+    check_shipped(true);
+}
+
+/// Renders each shipped scene that has an environment (`environment`) or has none at 128 x
+/// 96 and holds it to the reference (bench scenes: rendered only).
+fn check_shipped(environment: bool) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
     let all = common::scenes::shipped(&root);
     assert!(all.len() >= 8, "{all:?}");
+    let mut checked = 0;
     for path in all {
         let mut s = senka::scene::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        if s.environment.is_some() != environment {
+            continue;
+        }
+        checked += 1;
         s.apply(&Overrides {
             width: Some(128),
             height: Some(96),
@@ -33,7 +52,7 @@ fn every_shipped_scene_loads_and_renders() {
             // The ash backend draws the refraction-free model (T1 is the reference's alone).
             s.render.refraction = false;
             // At 128 x 96 silhouettes and shadow edges are a large share of the image.
-            if s.environment.is_some() {
+            if environment {
                 let spread = match name.ends_with("spheres_map.toml") {
                     true => STUDIO_MAP_SPREAD,
                     false => ENVIRONMENT_SPREAD,
@@ -46,4 +65,9 @@ fn every_shipped_scene_loads_and_renders() {
             }
         }
     }
+    // Neither half may be empty: both kinds of scene are shipped.
+    assert!(
+        checked >= 2,
+        "{checked} shipped scenes with environment = {environment}"
+    );
 }

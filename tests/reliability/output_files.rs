@@ -197,7 +197,9 @@ fn interrupt_while_writing(dir: &Path, signal: i32) -> std::process::ExitStatus 
     let scene = write(
         dir,
         "big.toml",
-        "[render]\nwidth = 4096\nheight = 4096\n[camera]\nposition = [0.0, 2.0, 4.0]\ntarget = [0.0, 0.0, 0.0]\n[ambient]\nintensity = 0.3\n[[object]]\nprimitive = \"sphere\"\n",
+        // The camera looks away from the sphere: every ray misses it at once, so the time
+        // goes to the encode (12 MB of pixels) the signal must land in, not to the render.
+        "[render]\nwidth = 2048\nheight = 2048\n[camera]\nposition = [0.0, 2.0, 4.0]\ntarget = [0.0, 2.0, 8.0]\n[ambient]\nintensity = 0.3\n[[object]]\nprimitive = \"sphere\"\n",
     );
     let out = dir.join("big.png");
     let mut child = command(&[
@@ -229,7 +231,7 @@ fn interrupt_while_writing(dir: &Path, signal: i32) -> std::process::ExitStatus 
         "named with its process: {temp}"
     );
     // The temporary file is made when the encode starts (not at the check, so a kill
-    // during the render leaves nothing): the signal lands during the encode of 48 MB of
+    // during the render leaves nothing): the signal lands during the encode of 12 MB of
     // pixels, and nothing may stay.
     // SAFETY: signalling a child this test started.
     assert_eq!(unsafe { libc::kill(child.id() as i32, signal) }, 0);
