@@ -34,7 +34,10 @@ fn check_shipped(environment: bool) {
     let mut checked = 0;
     for path in all {
         let mut s = senka::scene::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        if s.environment.is_some() != environment {
+        let name = path.strip_prefix(&root).unwrap().display().to_string();
+        // Held by tests/environment_gpu.rs to tighter bounds (a 99th percentile of 8/255, on
+        // both backends, with a negative control): its reference is not computed twice.
+        if s.environment.is_some() != environment || name == "environment/spheres_sky.toml" {
             continue;
         }
         checked += 1;
@@ -43,7 +46,6 @@ fn check_shipped(environment: bool) {
             height: Some(96),
             ..Overrides::default()
         });
-        let name = path.strip_prefix(&root).unwrap().display().to_string();
         if name.starts_with("bench") {
             let out = common::render(&s);
             assert_eq!(out.pixels.len(), 128 * 96, "{name}");
