@@ -46,6 +46,8 @@ const WGPU_BUILDS: &[(&str, Option<&str>)] = &[
     ("peel_store.frag", None),
     ("resolve.frag", None),
     ("glass_lit.frag", None),
+    ("background.vert", None),
+    ("background.frag", None),
 ];
 
 /// Built once more with `DRAW_BY_INSTANCE` defined, into `FILE[.V].wgpu_instanced.spv`: the

@@ -220,13 +220,6 @@ pub fn refuse_or_warn_unbuilt(scene: &Scene) -> Result<()> {
             "a planar light (D1) with no receiver (receives_planar_shadows = true on a plane) shadows nothing"
         );
     }
-    // Until the GPU backends draw the environment behind the scene, a scene that asks for
-    // it is refused rather than drawn without it (a wrong image with exit 0).
-    if scene.render.background_environment {
-        return Err(Error::Unsupported(
-            "render.background = \"environment\": the environment behind the scene is drawn by --backend reference only so far".into(),
-        ));
-    }
     if scene.render.refraction {
         log::warn!(
             "render.refraction = true: refraction (T1) is drawn by the reference backend only; \

@@ -148,6 +148,16 @@ gpu_codes! {
         Aces = 2,
     }
 
+    /// `background = "environment"`: how the GPU evaluates what a ray leaving the scene
+    /// sees (the background section of `plan/environment.rs`); absent: no such background.
+    pub enum Backdrop as "BACKDROP" absent = 0 {
+        /// uniform, hemisphere and sky: `horizon + (zenith - horizon) (w . up)` above the
+        /// horizon, `ground` below, and a sun disc.
+        Gradient = 1,
+        /// An equirectangular map, bilinear, as the reference reads it.
+        Map = 2,
+    }
+
     /// Diagnostic images instead of the lit image (`--debug`); absent: the lit image.
     pub enum DebugView as "DEBUG" absent = 0 {
         /// min(64 * count, 255) grey: the shadow-volume stencil count of one light.

@@ -445,6 +445,13 @@ pub const ENVIRONMENT_IRRADIANCE_WIDTH: u32 = 64;
 /// box filter keeps the source's energy, and the cosine does not resolve finer detail.
 pub const ENVIRONMENT_IRRADIANCE_SOURCE_WIDTH: u32 = 128;
 
+/// Most texels of the map the GPU backends draw behind the scene (`background =
+/// "environment"`, plan/environment.rs), 16 bytes each: 2048 x 1024, 32 MiB, a quarter of
+/// lavapipe's 128 MiB storage-buffer range, 0.18 degrees a texel (a 1280-pixel-wide view of
+/// 60 degrees magnifies it). A larger map is halved (the prefilter's solid-angle-weighted
+/// box filter) until it fits, and is then a softer image than the reference's.
+pub const ENVIRONMENT_BACKGROUND_MAX_TEXELS: u64 = 2048 * 1024;
+
 /// Largest environment map file (`[environment] file`), in bytes
 /// (`SENKA_MAX_ENVIRONMENT_MAP_BYTES`): a 4096x2048 float EXR is about 100 MiB uncompressed.
 pub const MAX_ENVIRONMENT_MAP_BYTES: u64 = 256 << 20;

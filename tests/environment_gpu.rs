@@ -16,8 +16,7 @@
 use crate::common;
 
 use common::compare::ENVIRONMENT_SPREAD;
-use senka::backend::Backend;
-use senka::render::{RenderOptions, Renderer};
+use senka::render::RenderOptions;
 use senka::scene::{Brdf, Overrides, Scene};
 use std::path::Path;
 
@@ -42,27 +41,6 @@ fn shipped(name: &str, width: u32, height: u32) -> Scene {
     s
 }
 
-/// Each GPU backend, with a check of its validation messages after each use.
-fn backends(mut each: impl FnMut(&mut dyn Backend, &mut dyn FnMut(&str))) {
-    let ctx = common::validating_context();
-    let mut r = Renderer::new(&ctx).expect("renderer");
-    each(&mut r, &mut |what| {
-        common::assert_no_messages(ctx.take_validation_messages(), what)
-    });
-    #[cfg(feature = "wgpu")]
-    {
-        let _turn = common::wgpu_log::serial();
-        common::enable_sync_validation();
-        let mut w =
-            senka::wgpu_backend::WgpuRenderer::new(Some("llvmpipe"), true).unwrap_or_else(|e| {
-                panic!("the wgpu tests need lavapipe and the validation layer: {e}")
-            });
-        each(&mut w, &mut |what| {
-            common::assert_no_messages(common::wgpu_log::take(), what)
-        });
-    }
-}
-
 #[test]
 fn the_furnace_white_lambert_under_uniform_half_radiance_is_half_everywhere() {
     let scene = scene_from(&common::environment_sphere(
@@ -80,7 +58,7 @@ fn the_furnace_white_lambert_under_uniform_half_radiance_is_half_everywhere() {
             assert!((c - 0.5).abs() < 0.5 / 255.0, "reference {c}");
         }
     }
-    backends(|b, messages| {
+    common::each_gpu_backend(|b, messages| {
         let out = b.render(&scene, &RenderOptions::default()).unwrap();
         for &i in &sphere {
             for c in out.pixels[i] {
@@ -130,7 +108,7 @@ material = "white"
         let c = tilt.to_radians().cos();
         let exact = sky * (1.0 + c) / 2.0 + ground * (1.0 - c) / 2.0;
         let code = (exact * 255.0).round() as i32;
-        backends(|b, messages| {
+        common::each_gpu_backend(|b, messages| {
             let out = b.render(&scene, &RenderOptions::default()).unwrap();
             let centre = out.pixels[(16 * 32 + 16) as usize];
             for v in centre {
@@ -186,7 +164,7 @@ fn the_sphere_grids_under_the_sky_and_the_map_are_within_the_split_sums_error() 
         for m in &mut lambert.materials {
             m.brdf = Brdf::Lambert;
         }
-        backends(|b, messages| {
+        common::each_gpu_backend(|b, messages| {
             let out = b.render(&scene, &RenderOptions::default()).unwrap();
             let (mean, p99) = errors(&out, &reference, &scene);
             println!(

@@ -9,6 +9,7 @@ mod common;
 
 mod bench_scenes;
 mod debug_views;
+mod environment_background;
 mod environment_gpu;
 mod exposure;
 mod fidelity;

@@ -42,7 +42,7 @@ fn every_wgpu_module_is_read_and_validated_by_naga() {
         .collect();
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     // The full-screen modules once, the scene modules once per set.
-    assert_eq!(all.len(), 14 + 2 * 12, "modules: {:?}", names(&all));
+    assert_eq!(all.len(), 16 + 2 * 12, "modules: {:?}", names(&all));
     println!(
         "naga read and validated {} modules, each with {} sets of constants",
         all.len(),

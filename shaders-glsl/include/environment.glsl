@@ -4,27 +4,12 @@
 // at the polygon's centroid, Gouraud at the vertices, Phong per pixel), added once with the
 // ambient term. Needs scene.glsl, variant.glsl, lighting.glsl and shading.glsl.
 
-uint environment_word(uint i, uint k) {
-    return floatBitsToUint(environment_data[i][k]);
-}
+#include "environment_map.glsl"
 
-// An equirectangular map of width w (w x w/2 texels from vec4 `at`) toward unit d: bilinear
-// between texel centres, wrapping in u, clamped in v, as EquirectMap::bilinear_uv, with
-// u = 0.5 + atan(x, -z) / 2 pi and v = acos(y) / pi (environment/map.rs).
-vec3 environment_map(uint at, uint w, vec3 d) {
-    uint h = w / 2u;
-    float u = 0.5 + atan(d.x, -d.z) / (2.0 * PI);
-    float v = acos(clamp(d.y, -1.0, 1.0)) / PI;
-    vec2 p = vec2(u * float(w), v * float(h)) - 0.5;
-    vec2 p0 = floor(p);
-    vec2 f = p - p0;
-    int x0 = int(p0.x), y0 = int(p0.y);
-    int iw = int(w), ih = int(h);
-    uint xa = uint(((x0 % iw) + iw) % iw), xb = uint((((x0 + 1) % iw) + iw) % iw);
-    uint ya = uint(clamp(y0, 0, ih - 1)), yb = uint(clamp(y0 + 1, 0, ih - 1));
-    vec3 top = mix(environment_data[at + ya * w + xa].rgb, environment_data[at + ya * w + xb].rgb, f.x);
-    vec3 bottom = mix(environment_data[at + yb * w + xa].rgb, environment_data[at + yb * w + xb].rgb, f.x);
-    return mix(top, bottom, f.y);
+// Specular level `entry` of the header (w x w/2 texels) toward r.
+vec3 environment_level(uint entry, vec3 r) {
+    uint w = environment_word(entry, 1u);
+    return environment_map(environment_word(entry, 0u), w, w / 2u, r);
 }
 
 // The specular levels at roughness r (level i at i / (levels - 1), linear between).
@@ -32,8 +17,8 @@ vec3 environment_specular(vec3 r, float roughness) {
     uint levels = environment_word(0u, 3u);
     float t = roughness * float(levels - 1u);
     uint i = min(uint(t), levels - 2u);
-    vec3 a = environment_map(environment_word(3u + i, 0u), environment_word(3u + i, 1u), r);
-    vec3 b = environment_map(environment_word(4u + i, 0u), environment_word(4u + i, 1u), r);
+    vec3 a = environment_level(ENVIRONMENT_LEVELS_AT + i, r);
+    vec3 b = environment_level(ENVIRONMENT_LEVELS_AT + i + 1u, r);
     return mix(a, b, t - float(i));
 }
 
@@ -50,7 +35,8 @@ vec3 environment_at(Material m, uint material, vec3 n, vec3 v) {
     vec3 d = mix(environment_data[at].rgb, environment_data[at + 3u].rgb, f);
     vec3 s = mix(environment_data[at + 1u].rgb, environment_data[at + 4u].rgb, f);
     vec3 broad = mix(environment_data[at + 2u].rgb, environment_data[at + 5u].rgb, f);
-    vec3 irradiance = environment_map(environment_word(0u, 1u), environment_word(0u, 2u), n);
+    uint irradiance_width = environment_word(0u, 2u);
+    vec3 irradiance = environment_map(environment_word(0u, 1u), irradiance_width, irradiance_width / 2u, n);
     vec3 total = (m.kd_shininess.rgb * d + broad) * irradiance;
     if (any(greaterThan(s, vec3(0.0)))) {
         total += s * environment_specular(reflect(-v, n), environment_data[row].x);

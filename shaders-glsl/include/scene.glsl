@@ -138,6 +138,7 @@ layout(std140, set = 3, binding = 1) uniform ViewBlock {
     vec4 eye;                   // xyz: V points toward it
     vec4 clip_plane;            // dot(clip_plane, (p, 1)) < 0 is clipped
     vec4 clip_plane_2;          // a second one: planar-shadow views only (planar.vert)
+    mat4 clip_to_world;         // view_proj's inverse (background.vert)
 } view;
 
 // Per-step constants: the lights a lighting step loops over; per transparent draw, where

@@ -104,8 +104,9 @@ impl Pyramid {
     }
 }
 
-/// Each texel of half the size the solid-angle-weighted mean of the four below it.
-fn halve(m: &EquirectMap) -> EquirectMap {
+/// Each texel of half the size the solid-angle-weighted mean of the four below it (the
+/// pyramid's levels, and a background map over its budget: plan/environment.rs).
+pub fn halve(m: &EquirectMap) -> EquirectMap {
     let (w, h) = (m.width / 2, (m.height / 2).max(1));
     let mut texels = Vec::with_capacity((w * h) as usize);
     for y in 0..h {

@@ -34,11 +34,20 @@ impl View {
     pub const NO_CLIP: Vec4 = Vec4::new(0.0, 0.0, 0.0, 1.0);
 
     pub fn gpu(&self, clip: Mat4) -> GpuView {
+        let view_proj = clip * self.view_proj;
+        // A planar-shadow view flattens onto a plane (D1's M): it has no inverse, and no
+        // background is drawn through it.
+        let m = view_proj.as_dmat4();
+        let clip_to_world = match m.determinant() {
+            det if det != 0.0 && det.is_finite() => m.inverse().as_mat4(),
+            _ => Mat4::ZERO,
+        };
         GpuView {
-            view_proj: clip * self.view_proj,
+            view_proj,
             eye: self.eye.extend(1.0),
             clip_plane: self.clip_plane,
             clip_plane_2: self.clip_plane_2,
+            clip_to_world,
         }
     }
 }

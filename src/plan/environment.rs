@@ -20,15 +20,29 @@
 //! Oren-Nayar have no specular row. A sky's sun is the directional light it equals,
 //! unshadowed (`Sun::equivalent_intensity`).
 //!
-//! Layout, in vec4s: a header, the material rows, the irradiance map, the specular levels.
+//! Layout, in vec4s: a header, the material rows, the irradiance map, the specular levels,
+//! and with `background = "environment"` the background.
 //!   [0]     x: first row, y: irradiance map, z: its width, w: levels (as u32 bits)
 //!   [1]     xyz: unit direction toward the sun, w: 1 with a sun, 0 without
 //!   [2]     rgb: the sun's equivalent intensity
-//!   [3 + i] x: specular level i, y: its width (u32 bits)
+//!   [3]     the background: x its `Backdrop` code (0: none), y its first vec4, z, w: its
+//!           map's width and height (u32 bits)
+//!   [4 + i] x: specular level i, y: its width (u32 bits)
 //! A material's row: [0] x the lobe's roughness, then per view angle j: D_j, S_j, M_j (rgb).
 //! A map of width w is w x w/2 texels, row by row from the zenith (`EquirectMap`).
+//!
+//! The background is what a ray leaving the scene sees, `Environment::seen`, evaluated as
+//! the reference evaluates it (background.frag), so it is sharp: the prefiltered levels are
+//! drawn at 512 x 256 and a map's own texels are not among them.
+//! - `Backdrop::Gradient` (uniform, hemisphere, sky: each is exactly the sky's formula with
+//!   zenith = horizon for the first two): 6 vec4s, zenith, horizon, ground, up, the sun's
+//!   direction with the cosine of its radius in w, its radiance with w 1 (0: no sun).
+//! - `Backdrop::Map`: 1 vec4, x sin and y cos of -rotate_deg, z intensity; then the map's
+//!   own W x H texels (16 bytes each, so W H x 16 bytes: 8 MiB for a 1024 x 512 map),
+//!   halved until within `ENVIRONMENT_BACKGROUND_MAX_TEXELS`.
 
-use crate::config::ENVIRONMENT_ROW;
+use crate::codes::Backdrop;
+use crate::config::{ENVIRONMENT_BACKGROUND_MAX_TEXELS, ENVIRONMENT_ROW};
 use crate::environment::{prefilter, Environment, EquirectMap};
 use crate::lighting::brdf::microfacet_of;
 use crate::lighting::energy;
@@ -38,8 +52,12 @@ use glam::Vec3;
 
 /// Vec4s before the first row.
 fn header_len(levels: usize) -> usize {
-    3 + levels
+    LEVELS_AT + levels
 }
+
+/// The header's vec4 of the background, and of specular level 0.
+const BACKGROUND_AT: usize = 3;
+const LEVELS_AT: usize = 4;
 
 /// The packed environment of `scene`: one zero vec4 when it has none (a binding needs a
 /// buffer; no shader reads it then, OUTPUT_ENVIRONMENT being false).
@@ -71,10 +89,52 @@ pub fn pack(scene: &Scene) -> Vec<[f32; 4]> {
         data[2] = [i.x, i.y, i.z, 0.0];
     }
     for (i, level) in tables.specular.iter().enumerate() {
-        data[3 + i] = [bits(data.len()), bits(level.width as usize), 0.0, 0.0];
+        data[LEVELS_AT + i] = [bits(data.len()), bits(level.width as usize), 0.0, 0.0];
         push_map(&mut data, level);
     }
+    if scene.render.background_environment {
+        push_background(&mut data, env);
+    }
     data
+}
+
+/// The background section (module docs) after what `data` holds, and its header entry.
+fn push_background(data: &mut Vec<[f32; 4]>, env: &Environment) {
+    let bits = |v: u32| f32::from_bits(v);
+    let at = data.len() as u32;
+    let header = match env {
+        Environment::Map(m) => {
+            let mut map = m.map.clone();
+            while u64::from(map.width) * u64::from(map.height) > ENVIRONMENT_BACKGROUND_MAX_TEXELS {
+                map = std::sync::Arc::new(prefilter::halve(&map));
+            }
+            // The same f32 turn as MapLight::map_direction's.
+            let (s, c) = (-m.rotate_deg.to_radians()).sin_cos();
+            data.push([s, c, m.intensity, 0.0]);
+            push_map(data, &map);
+            [Backdrop::Map.gpu_code(), at, map.width, map.height]
+        }
+        _ => {
+            let (zenith, horizon, ground, up) = match env {
+                Environment::Uniform { radiance: r } => (*r, *r, *r, Vec3::Y),
+                Environment::Hemisphere { sky, ground, up } => (*sky, *sky, *ground, *up),
+                Environment::Sky(s) => (s.zenith, s.horizon, s.ground, s.up),
+                Environment::Map(_) => unreachable!("matched above"),
+            };
+            let v = |c: Vec3, w: f32| [c.x, c.y, c.z, w];
+            data.extend([v(zenith, 0.0), v(horizon, 0.0), v(ground, 0.0), v(up, 0.0)]);
+            match env.sun() {
+                // The same f32 cosine as Sun::contains's.
+                Some(sun) => data.extend([
+                    v(sun.direction, sun.angular_radius_deg.to_radians().cos()),
+                    v(sun.radiance, 1.0),
+                ]),
+                None => data.extend([[0.0; 4]; 2]),
+            }
+            [Backdrop::Gradient.gpu_code(), at, 0, 0]
+        }
+    };
+    data[BACKGROUND_AT] = header.map(bits);
 }
 
 fn push_map(data: &mut Vec<[f32; 4]>, map: &EquirectMap) {

@@ -109,6 +109,8 @@ pub struct GpuView {
     /// A second such plane: only a planar-shadow view (D1) uses it, to keep caster points
     /// no farther from the receiver plane than a point light is (planar.vert).
     pub clip_plane_2: Vec4,
+    /// `view_proj`'s inverse, made in f64: the background's rays (background.vert).
+    pub clip_to_world: Mat4,
 }
 
 /// The std140 `FrameBlock`.
@@ -169,7 +171,7 @@ const _: () = assert!(std::mem::size_of::<GpuMaterialRecord>() == 384);
 const _: () = assert!(std::mem::size_of::<GpuObject>() == 160);
 const _: () = assert!(std::mem::size_of::<GpuDraw>() == 272);
 const _: () = assert!(std::mem::size_of::<GpuShadowLayer>() == 80);
-const _: () = assert!(std::mem::size_of::<GpuView>() == 112);
+const _: () = assert!(std::mem::size_of::<GpuView>() == 176);
 const _: () = assert!(std::mem::size_of::<GpuFrame>() == 32);
 // Vulkan guarantees at least 128 bytes of push constants, wgpu's immediates 128 too.
 const _: () = assert!(std::mem::size_of::<Push>() <= 32);

@@ -48,6 +48,9 @@ pub struct Output {
     pub background: Vec3,
     /// An `[environment]` lights the surfaces (not under a debug view).
     pub environment: bool,
+    /// `background = "environment"`: the environment is drawn where no surface is (not
+    /// under a debug view, whose background is black).
+    pub background_environment: bool,
 }
 
 #[derive(Default)]
@@ -143,6 +146,9 @@ impl FramePacket {
                 scene.render.background
             },
             environment: scene.environment.is_some() && !debug,
+            background_environment: scene.environment.is_some()
+                && scene.render.background_environment
+                && !debug,
         });
         self.views.clear();
         self.views.push(View {

@@ -49,6 +49,8 @@ pub enum Program {
     Resolve,
     /// fullscreen.vert + glass_lit.frag: 1 into a light's layer of the glass-lit mask.
     GlassLit,
+    /// background.vert + background.frag: the environment a view's rays see.
+    Background,
 }
 
 /// A mesh's vertex layout as the vertex stage reads it: the one format of the packed
@@ -113,7 +115,8 @@ impl Program {
             | Program::CompositeMirror
             | Program::PeelStore
             | Program::Resolve
-            | Program::GlassLit => VertexFormat::None,
+            | Program::GlassLit
+            | Program::Background => VertexFormat::None,
             _ => VertexFormat::PositionNormal,
         }
     }

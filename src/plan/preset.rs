@@ -181,6 +181,10 @@ pub enum Preset {
     EncodeOverSurfaces,
     /// A full-screen triangle with no depth and no blending: encode, resolve, present.
     FullScreen,
+    /// `background = "environment"`: a full-screen triangle at depth 1 tested EQUAL
+    /// against the scene's depth, so exactly the pixels no surface covers (still at the
+    /// cleared, or in a mirror reset, 1.0) are overwritten; no depth writes.
+    Background,
     /// T2-T4: a transparent surface over the lit opaque scene, depth-tested LESS against it
     /// (a surface behind an opaque one adds nothing) and writing no depth, so every
     /// transparent surface in front is blended with its material's constant; `peeled`:
@@ -329,6 +333,10 @@ impl Preset {
             },
             Preset::EncodeOverSurfaces => over_surfaces,
             Preset::FullScreen => BASE,
+            Preset::Background => FixedFunction {
+                depth_test: Some(C::Equal),
+                ..BASE
+            },
             Preset::Transparent { equation, peeled } => FixedFunction {
                 depth_test: Some(if peeled { C::Equal } else { C::Less }),
                 blend: match equation {

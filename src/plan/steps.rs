@@ -14,6 +14,7 @@ use crate::codes::DebugView;
 
 mod names;
 mod passes;
+mod stencil_counts;
 pub use names::{StepKind, StepName};
 
 /// Where a lighting step finds the surfaces it lights.
@@ -54,6 +55,10 @@ pub enum Step {
     /// deferred lighting steps read. Clears depth and stencil; a mirror's reflected view
     /// instead draws over the marked pixels alone, into the reflection target.
     DepthAmbient { view: u32, gbuffer: bool },
+    /// `background = "environment"`: what `view`'s rays see of the environment written
+    /// into its HDR (or reflection) target wherever its depth step left the far plane,
+    /// before any transparent surface is composited over it.
+    Background { view: u32 },
     /// 1 sample and no stencilled light: depth, emissive + ambient and `lights`, encoded to
     /// 8-bit codes in the same pass (no HDR target, no separate encode).
     ForwardEncoded { view: u32, lights: Option<LightSet> },
@@ -142,6 +147,7 @@ impl Step {
     pub fn view(&self) -> Option<u32> {
         match *self {
             Step::DepthAmbient { view, .. }
+            | Step::Background { view }
             | Step::ForwardEncoded { view, .. }
             | Step::StencilVolumes { view, .. }
             | Step::StencilPlanar { view, .. }
@@ -200,6 +206,11 @@ impl ViewLights<'_> {
             view,
             gbuffer: self.gbuffer,
         });
+        // No later step of the view writes where its depth is the far plane's: the mirror
+        // marks come after, and the lighting steps test depth against the surfaces.
+        if packet.output().background_environment {
+            steps.push(Step::Background { view });
+        }
         if let Some(set) = self.plain {
             steps.push(Step::Lighting {
                 view,
@@ -379,7 +390,9 @@ impl FramePlan {
         let transparent = packet.has_transparency();
         // T2-T4 need the opaque scene's value in the HDR target to composite over.
         // A linear frame reads the HDR target back: every light must be in it.
-        let one_pass = !(stencil_view || mirrors || transparent || options.linear);
+        // The environment behind the scene is shaded into the HDR target too.
+        let background = packet.output().background_environment;
+        let one_pass = !(stencil_view || mirrors || transparent || options.linear || background);
         if samples == 1 && stencilled.is_empty() && darkened.is_empty() && one_pass {
             steps.push(Step::ForwardEncoded {
                 view: CAMERA_VIEW,
@@ -391,8 +404,13 @@ impl FramePlan {
             // must multiply them first (the product is of the whole lit value) or a mirror's
             // reflection overwrites the G-buffer where it shows.
             // Nor may transparency composite before the plain lights are added.
-            let fuse =
-                deferred && darkened.is_empty() && !mirrors && !transparent && !options.linear;
+            // Nor may the background's pixels keep the cleared code.
+            let fuse = deferred
+                && darkened.is_empty()
+                && !mirrors
+                && !transparent
+                && !options.linear
+                && !background;
             let lights = ViewLights {
                 plain: plain.filter(|_| !fuse),
                 stencilled: &stencilled,

@@ -9,6 +9,7 @@ use crate::scene::{
 use glam::{Mat4, Vec2, Vec3};
 use std::sync::Arc;
 
+mod background;
 mod bindings;
 mod mirror;
 mod passes;

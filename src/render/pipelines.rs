@@ -199,6 +199,7 @@ fn program_shaders(key: &PipelineKey, fixed: &FixedFunction) -> Shaders {
         Program::PeelStore => frag(FULLSCREEN_VERT, PEEL_STORE_FRAG),
         Program::Resolve => frag(FULLSCREEN_VERT, RESOLVE_FRAG),
         Program::GlassLit => frag(FULLSCREEN_VERT, GLASS_LIT_FRAG),
+        Program::Background => frag(BACKGROUND_VERT, BACKGROUND_FRAG),
     }
 }
 

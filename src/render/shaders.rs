@@ -35,6 +35,9 @@ pub const TRANSPARENT_PER_VERTEX_FRAG: &[u8] = spirv!("transparent.frag.PER_VERT
 // T4 `exact`: a layer's farthest depth, and that depth stored as the scene's.
 pub const PEEL_DEPTH_FRAG: &[u8] = spirv!("peel_depth.frag");
 pub const PEEL_STORE_FRAG: &[u8] = spirv!("peel_store.frag");
+// `background = "environment"`: the environment each pixel's ray sees.
+pub const BACKGROUND_VERT: &[u8] = spirv!("background.vert");
+pub const BACKGROUND_FRAG: &[u8] = spirv!("background.frag");
 // Shadows on glass: 1 where a stencilled light's count is 0.
 pub const GLASS_LIT_FRAG: &[u8] = spirv!("glass_lit.frag");
 // A window's present pass: the encoded codes onto a UNORM swapchain image.

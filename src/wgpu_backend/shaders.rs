@@ -125,12 +125,15 @@ pub const TRANSPARENT_TRIANGLES_FRAG: Module = wgpu_spirv!("transparent.frag.TRI
 pub const PEEL_DEPTH_FRAG: Module = wgpu_spirv!("peel_depth.frag");
 pub const PEEL_STORE_FRAG: Module = wgpu_spirv!("peel_store.frag");
 pub const GLASS_LIT_FRAG: Module = wgpu_spirv!("glass_lit.frag");
+/// `background = "environment"`: the environment each pixel's ray sees.
+pub const BACKGROUND_VERT: Module = wgpu_spirv!("background.vert");
+pub const BACKGROUND_FRAG: Module = wgpu_spirv!("background.frag");
 /// The linear readback at 4 samples: their average.
 pub const RESOLVE_FRAG: Module = wgpu_spirv!("resolve.frag");
 
 /// The modules shared by both sets: the full-screen steps', and the transparent steps'
 /// fragment stages, which read the draw's record at its dynamic offset in both.
-pub const FULL_SCREEN: [Module; 14] = [
+pub const FULL_SCREEN: [Module; 16] = [
     FULLSCREEN_VERT,
     ENCODE_FRAG,
     ENCODE_MS_FRAG,
@@ -145,6 +148,8 @@ pub const FULL_SCREEN: [Module; 14] = [
     PEEL_STORE_FRAG,
     GLASS_LIT_FRAG,
     RESOLVE_FRAG,
+    BACKGROUND_VERT,
+    BACKGROUND_FRAG,
 ];
 
 /// Every module of both sets, for the CPU test that runs each through naga

@@ -53,6 +53,30 @@ pub fn assert_no_messages(messages: Vec<String>, what: &str) {
     );
 }
 
+/// Each GPU backend (ash, and wgpu where built) made afresh with validation on, with a
+/// check of its validation messages (`what` names the use) to call after each use.
+pub fn each_gpu_backend(
+    mut each: impl FnMut(&mut dyn senka::backend::Backend, &mut dyn FnMut(&str)),
+) {
+    let ctx = validating_context();
+    let mut r = Renderer::new(&ctx).expect("renderer");
+    each(&mut r, &mut |what| {
+        assert_no_messages(ctx.take_validation_messages(), what)
+    });
+    #[cfg(feature = "wgpu")]
+    {
+        let _turn = wgpu_log::serial();
+        enable_sync_validation();
+        let mut w =
+            senka::wgpu_backend::WgpuRenderer::new(Some("llvmpipe"), true).unwrap_or_else(|e| {
+                panic!("the wgpu tests need lavapipe and the validation layer: {e}")
+            });
+        each(&mut w, &mut |what| {
+            assert_no_messages(wgpu_log::take(), what)
+        });
+    }
+}
+
 /// The test binary's renderer.
 fn renderer() -> &'static Mutex<Renderer> {
     RENDERER.get_or_init(|| Mutex::new(Renderer::new(&validating_context()).expect("renderer")))

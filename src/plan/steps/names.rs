@@ -35,6 +35,7 @@ impl StepName<'_> {
             }
             Step::DepthAmbient { gbuffer: false, .. } => f.write_str("depth + ambient"),
             Step::DepthAmbient { gbuffer: true, .. } => f.write_str("depth + ambient + G-buffer"),
+            Step::Background { .. } => f.write_str("background: environment"),
             Step::ForwardEncoded {
                 lights: Some(set), ..
             } => write!(f, "lighting: ambient + {} + encode", Lights(set.count)),
@@ -129,6 +130,7 @@ pub enum StepKind {
     DepthAmbient {
         gbuffer: bool,
     },
+    Background,
     /// `lights`: the step adds lights (named "lighting: ambient + ..."), not the ambient
     /// term alone.
     ForwardEncoded {
@@ -179,6 +181,7 @@ impl StepKind {
                 scene_light: packet.layer_jobs[job].scene_light,
             },
             Step::DepthAmbient { gbuffer, .. } => StepKind::DepthAmbient { gbuffer },
+            Step::Background { .. } => StepKind::Background,
             Step::ForwardEncoded { lights, .. } => StepKind::ForwardEncoded {
                 lights: lights.is_some(),
             },

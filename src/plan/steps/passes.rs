@@ -1,9 +1,10 @@
 //! Each step of the plan as the passes it records (`plan/pass.rs`): the one place that says
 //! what a step renders into, what it samples, with which preset and through which program.
 
+use super::stencil_counts::{planar_count, volume_count};
 use super::{FramePlan, Stencilled, Step, Surfaces, TransparentPart};
 use crate::lighting::encode::encode_pixel;
-use crate::plan::draw::{Draw, CAMERA_VIEW};
+use crate::plan::draw::CAMERA_VIEW;
 use crate::plan::gpu_layout::Push;
 use crate::plan::lights::LightSet;
 use crate::plan::packet::FramePacket;
@@ -31,7 +32,7 @@ impl FramePlan {
 }
 
 /// A draw call.
-fn call(
+pub(super) fn call(
     program: Program,
     (preset, in_mirror): (Preset, bool),
     lights: Lights,
@@ -71,7 +72,7 @@ fn lights_push(lights: Option<&LightSet>) -> Push {
 }
 
 /// The push constants of a step of one light (GPU index `gpu_light`).
-fn one_light(gpu_light: u32) -> Push {
+pub(super) fn one_light(gpu_light: u32) -> Push {
     Push {
         first_light: gpu_light,
         light_count: 1,
@@ -90,7 +91,7 @@ fn over_depth(colors: Vec<Attachment>, draws: Vec<DrawCall>) -> Pass {
 
 /// Zeroes the count bits, keeping the planar and mirror bits (a clear of the attachment
 /// would take them too).
-fn clear_counts(view: u32) -> DrawCall {
+pub(super) fn clear_counts(view: u32) -> DrawCall {
     full_screen(
         Program::FullScreenDepthStencil,
         (Preset::StencilClearCounts, false),
@@ -116,92 +117,6 @@ fn peel(view: u32, in_mirror: bool) -> Vec<Work> {
         Work::Render(over_depth(vec![layer], vec![depth])),
         Work::Render(over_depth(vec![], vec![store]).reading(&[Target::Peel])),
     ]
-}
-
-/// D3: `volume_light`'s volumes counted in view `view` against `depth` (the scene's, or
-/// the glass depth); `clear_first` zeroes the counts first. The clear too is scissored to
-/// the light's bounds.
-fn volume_count(
-    packet: &FramePacket,
-    (volume_light, view, clear_first): (usize, u32, bool),
-    scissor: Option<[u32; 4]>,
-    depth: Target,
-) -> Pass {
-    let light = &packet.volume_lights[volume_light];
-    let preset = match light.depth_pass {
-        true => Preset::VolumeDepthPass,
-        false => Preset::VolumeDepthFail,
-    };
-    let mut draws: Vec<DrawCall> = clear_first
-        .then(|| clear_counts(view))
-        .into_iter()
-        .collect();
-    draws.push(call(
-        Program::Volume,
-        (preset, false),
-        Lights::Output,
-        Geometry::Volumes { volume_light },
-        view,
-        one_light(packet.gpu_light[light.scene_light]),
-    ));
-    Pass {
-        scissor,
-        ..Pass::new(vec![], Some(Attachment::new(depth, Load::Keep)), draws)
-    }
-}
-
-/// D1: `planar_light`'s shadows counted in view `view` against `depth`, on each of its
-/// receivers that `receiver` gives a draw for (the draw that wrote its depth there):
-/// its visible pixels marked with the planar bit, every other caster flattened onto its
-/// plane counted once where the bit is set, the bit cleared again.
-fn planar_count(
-    packet: &FramePacket,
-    (planar_light, view, clear_first): (usize, u32, bool),
-    receiver: &dyn Fn(u32) -> Option<Draw>,
-    depth: Target,
-) -> Pass {
-    let light = &packet.planar_lights[planar_light];
-    let push = one_light(packet.gpu_light[light.scene_light]);
-    let ordinal = packet.scene_view_ordinal(view);
-    let mut draws: Vec<DrawCall> = clear_first
-        .then(|| clear_counts(view))
-        .into_iter()
-        .collect();
-    let shadow = Preset::PlanarShadow {
-        clip: packet.planar_clip,
-        lift: packet.planar_lift,
-    };
-    for r in &light.receivers {
-        let Some(draw) = receiver(r.object) else {
-            continue;
-        };
-        // The receiver marked and unmarked with the culling its depth was drawn with, so
-        // exactly its visible pixels pass depth EQUAL; between them every other caster
-        // flattened onto its plane.
-        let mark = |preset| {
-            call(
-                Program::SurfaceDepthStencil,
-                (preset, false),
-                Lights::Output,
-                Geometry::Objects(DrawList::One(draw)),
-                view,
-                push,
-            )
-        };
-        draws.push(mark(Preset::PlanarMarkReceiver));
-        draws.push(call(
-            Program::PlanarShadow,
-            (shadow, false),
-            Lights::Output,
-            Geometry::Objects(DrawList::Casters {
-                except: Some(r.object),
-            }),
-            r.view(ordinal),
-            push,
-        ));
-        draws.push(mark(Preset::PlanarUnmarkReceiver));
-    }
-    Pass::new(vec![], Some(Attachment::new(depth, Load::Keep)), draws)
 }
 
 impl Step {
@@ -276,6 +191,19 @@ impl Step {
                 );
                 let depth = Attachment::new(Target::Depth, depth);
                 pass(Pass::new(colors, Some(depth), vec![draw]))
+            }
+            // Over the view's depth step: where its depth is still the far plane's 1, what
+            // the view's rays see of the environment (in a reflected view, the mirror's
+            // marked pixels alone).
+            Step::Background { view } => {
+                let seen = full_screen(
+                    Program::Background,
+                    (Preset::Background, in_mirror(view)),
+                    0,
+                    view,
+                );
+                let hdr = Attachment::new(hdr_of(view), Load::Keep);
+                pass(over_depth(vec![hdr], vec![seen]))
             }
             Step::ForwardEncoded { view, lights } => {
                 let draw = call(
