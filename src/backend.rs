@@ -287,6 +287,18 @@ pub struct Planned {
 }
 
 impl FrontEnd {
+    /// `--stats`' `environment prefilter` entry (docs/interface.md section 7): the CPU time
+    /// the environment's GPU tables took when this frame packed the scene (`new_scene`), 0
+    /// when it reused them; none without an environment.
+    pub fn prefilter_stat(&self, new_scene: bool) -> Option<(String, f64)> {
+        let elapsed = self.data.environment_prefilter?;
+        let ms = match new_scene {
+            true => elapsed.as_secs_f64() * 1e3,
+            false => 0.0,
+        };
+        Some(("environment prefilter".into(), ms))
+    }
+
     /// `max_storage_bytes`: the most one storage-buffer binding may span on the device.
     pub fn new(scene: &Scene, max_storage_bytes: u64) -> Result<FrontEnd> {
         refuse_or_warn_unbuilt(scene)?;

@@ -9,7 +9,8 @@
 //!   most 8/255 (10/255 under the map: the 8 is not met there) over the pixels the
 //!   reference's mask keeps, on ash and wgpu; and a negative control,
 //!   the same GPU frame with every material drawn as Lambert (no specular term), fails those
-//!   bounds.
+//!   bounds;
+//! - the prefiltering's CPU time is `--stats`' `environment prefilter`.
 //!
 //! Validation and synchronisation validation on; any message fails.
 
@@ -198,4 +199,41 @@ fn the_sphere_grids_under_the_sky_and_the_map_are_within_the_split_sums_error() 
             messages(name);
         });
     }
+}
+
+/// `--stats`' `environment prefilter` (docs/interface.md section 7): on each GPU backend,
+/// positive on the frame that packs a scene with an environment, right after the scene's
+/// own upload entry, 0 on the next frame of the same scene (its tables reused), and absent
+/// from a scene without one.
+#[test]
+fn the_prefiltering_is_a_named_cpu_time_of_the_frame_that_packs_the_environment() {
+    let lit = scene_from(&common::environment_sphere(
+        "[environment]\nkind = \"sky\"\n",
+        "background = [0.0, 0.0, 0.0]",
+    ));
+    let plain = scene_from(&common::environment_sphere(
+        "[ambient]\nintensity = 0.5\n",
+        "background = [0.0, 0.0, 0.0]",
+    ));
+    const KEY: &str = "environment prefilter";
+    let entry = |out: &senka::render::RenderOutput| {
+        let at = out.stats.cpu_ms.iter().position(|(k, _)| k == KEY)?;
+        Some((at, out.stats.cpu_ms[at].1))
+    };
+    common::each_gpu_backend(|b, messages| {
+        let first = b.render(&lit, &RenderOptions::default()).unwrap();
+        let (at, ms) = entry(&first).unwrap_or_else(|| panic!("{}: no {KEY}", b.name()));
+        assert!(ms > 0.0, "{}: {ms} ms", b.name());
+        // After the entry of the scene's own data or upload, of which it is a part.
+        assert!(
+            first.stats.cpu_ms[at - 1].0.starts_with("scene "),
+            "{}",
+            b.name()
+        );
+        let again = b.render(&lit, &RenderOptions::default()).unwrap();
+        assert_eq!(entry(&again).map(|e| e.1), Some(0.0), "{}", b.name());
+        let none = b.render(&plain, &RenderOptions::default()).unwrap();
+        assert_eq!(entry(&none), None, "{}", b.name());
+        messages("prefilter stats");
+    });
 }

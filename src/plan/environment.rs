@@ -59,11 +59,12 @@ fn header_len(levels: usize) -> usize {
 const BACKGROUND_AT: usize = 3;
 const LEVELS_AT: usize = 4;
 
-/// The packed environment of `scene`: one zero vec4 when it has none (a binding needs a
+/// The packed environment of `scene`, and how long its prefiltering took (`--stats`'
+/// `environment prefilter`); one zero vec4 and `None` when it has none (a binding needs a
 /// buffer; no shader reads it then, OUTPUT_ENVIRONMENT being false).
-pub fn pack(scene: &Scene) -> Vec<[f32; 4]> {
+pub fn pack(scene: &Scene) -> (Vec<[f32; 4]>, Option<std::time::Duration>) {
     let Some(env) = &scene.environment else {
-        return vec![[0.0; 4]];
+        return (vec![[0.0; 4]], None);
     };
     let tables = prefilter::prefilter(env);
     log::debug!("environment prefiltered in {:?}", tables.elapsed);
@@ -95,7 +96,7 @@ pub fn pack(scene: &Scene) -> Vec<[f32; 4]> {
     if scene.render.background_environment {
         push_background(&mut data, env);
     }
-    data
+    (data, Some(tables.elapsed))
 }
 
 /// The background section (module docs) after what `data` holds, and its header entry.

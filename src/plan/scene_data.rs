@@ -54,6 +54,8 @@ pub struct SceneData {
     pub materials: Vec<GpuMaterialRecord>,
     /// The environment light's tables and each material's row (`plan::environment`).
     pub environment: Vec<[f32; 4]>,
+    /// How long the environment's prefiltering took (`None`: the scene has none).
+    pub environment_prefilter: Option<std::time::Duration>,
     /// The unique meshes in packing order.
     pub meshes: Vec<Arc<Mesh>>,
     /// Per object of the scene.
@@ -74,6 +76,7 @@ pub const FLOATS_PER_VERTEX: usize = 6;
 
 impl SceneData {
     pub fn new(scene: &Scene) -> SceneData {
+        let (environment, environment_prefilter) = super::environment::pack(scene);
         let mut data = SceneData {
             vertices: vec![],
             uvs: vec![],
@@ -83,7 +86,8 @@ impl SceneData {
             materials: (scene.materials.iter().enumerate())
                 .map(|(i, m)| GpuMaterialRecord::new(m, i))
                 .collect(),
-            environment: super::environment::pack(scene),
+            environment,
+            environment_prefilter,
             meshes: vec![],
             placements: vec![],
             source_meshes: scene.objects.iter().map(|o| Arc::as_ptr(&o.mesh)).collect(),

@@ -232,11 +232,12 @@ impl Renderer {
         read: Read,
     ) -> Result<(RenderOutput, Vec<[f32; 3]>)> {
         let t = Instant::now();
-        let mut prepared = match self.cached.take() {
-            Some(p) if p.matches(scene) => p,
-            _ => self.prepare(scene)?,
+        let (mut prepared, new_scene) = match self.cached.take() {
+            Some(p) if p.matches(scene) => (p, false),
+            _ => (self.prepare(scene)?, true),
         };
         let upload_ms = t.elapsed().as_secs_f64() * 1e3;
+        let prefilter = prepared.front.prefilter_stat(new_scene);
         let out = self
             .submit_to(&mut prepared, scene, options, read, None)
             .and_then(|ticket| self.finish_with_linear(ticket));
@@ -245,6 +246,10 @@ impl Renderer {
         out.stats
             .cpu_ms
             .insert(0, ("scene upload".into(), upload_ms));
+        // Part of the scene upload, named apart.
+        if let Some(entry) = prefilter {
+            out.stats.cpu_ms.insert(1, entry);
+        }
         Ok((out, linear))
     }
 

@@ -182,9 +182,11 @@ impl WgpuRenderer {
         // A new scene's data (the shared CPU work the ash backend does in `prepare`) and
         // its upload (this backend's).
         let (mut scene_data_ms, mut scene_upload_ms) = (0.0, 0.0);
+        let mut new_scene = false;
         let mut cached = match self.cached.take() {
             Some(c) if c.front.matches(scene) => c,
             _ => {
+                new_scene = true;
                 let max_storage = device.limits().max_storage_buffer_binding_size;
                 let front = FrontEnd::new(scene, max_storage)?;
                 scene_data_ms = started.elapsed().as_secs_f64() * 1e3;
@@ -198,6 +200,7 @@ impl WgpuRenderer {
                 }
             }
         };
+        let prefilter = cached.front.prefilter_stat(new_scene);
         let planned = cached
             .front
             .plan(scene, options, linear, VULKAN_SAMPLING_CLIP);
@@ -318,25 +321,29 @@ impl WgpuRenderer {
             pixels,
             stats: Stats {
                 gpu_ms,
-                cpu_ms: vec![
-                    ("scene data (a new scene)".into(), scene_data_ms),
-                    ("scene upload (a new scene)".into(), scene_upload_ms),
-                    ("plan (packet + volume extraction)".into(), plan_ms),
-                    (
-                        "frame upload + what the frame lacks (buffers, targets, bind groups)"
-                            .into(),
-                        upload_ms,
-                    ),
-                    (
-                        "record (pipelines built on first use) + submit".into(),
-                        record_ms,
-                    ),
-                    ("wait + readback".into(), wait_ms),
-                    (
-                        "frame (all of it)".into(),
-                        started.elapsed().as_secs_f64() * 1e3,
-                    ),
-                ],
+                // The environment's prefiltering, part of the scene data, named apart.
+                cpu_ms: [("scene data (a new scene)".into(), scene_data_ms)]
+                    .into_iter()
+                    .chain(prefilter)
+                    .chain([
+                        ("scene upload (a new scene)".into(), scene_upload_ms),
+                        ("plan (packet + volume extraction)".into(), plan_ms),
+                        (
+                            "frame upload + what the frame lacks (buffers, targets, bind groups)"
+                                .into(),
+                            upload_ms,
+                        ),
+                        (
+                            "record (pipelines built on first use) + submit".into(),
+                            record_ms,
+                        ),
+                        ("wait + readback".into(), wait_ms),
+                        (
+                            "frame (all of it)".into(),
+                            started.elapsed().as_secs_f64() * 1e3,
+                        ),
+                    ])
+                    .collect(),
                 plan_ms,
                 backend_cpu_ms: scene_upload_ms + upload_ms + record_ms,
                 steps: planned.steps,
