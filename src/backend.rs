@@ -4,6 +4,7 @@
 //! backend adds is only its translation of the plan (`render/` for ash, `wgpu_backend/`).
 
 pub use crate::codes::DebugView;
+use crate::codes::{Encoding, Tonemap};
 use crate::plan::{
     check_storage_limit, FramePacket, FramePlan, GpuObject, Request, SceneData, StepKind,
     TargetSize, VolumeGeometry,
@@ -151,12 +152,22 @@ impl Backend for ReferenceBackend {
 
     fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<RenderOutput> {
         let started = Instant::now();
-        let mut frame = crate::reference::render(scene);
+        let environment_only;
+        let rendered = match options.debug {
+            Some(DebugView::Environment) => {
+                environment_only = crate::reference::debug_environment::environment_only(scene);
+                &environment_only
+            }
+            _ => scene,
+        };
+        let mut frame = crate::reference::render(rendered);
         self.discontinuity = std::mem::take(&mut frame.discontinuity);
         let pixels = match options.debug {
             None => frame.encode(scene.render.tonemap, scene.render.encoding),
             Some(DebugView::Normals) => frame.debug_normals(),
             Some(DebugView::ShadowMask) => frame.debug_shadow_mask(options.debug_light),
+            // Linear and clamped, as every debug view.
+            Some(DebugView::Environment) => frame.encode(Tonemap::Clamp, Encoding::Linear),
             Some(DebugView::Stencil) => {
                 return Err(Error::input(
                     "--debug",

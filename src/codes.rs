@@ -169,6 +169,9 @@ gpu_codes! {
         /// The cascade a directional light's shadow lookup reads, for one light: red, green,
         /// blue, yellow for cascades 0-3, black where none covers the point.
         Cascades = 4,
+        /// round(255 * clamp(E)): what the environment light adds to the surface seen,
+        /// linear, unexposed; no ambient, emissive or other light (0 where none is seen).
+        Environment = 5,
     }
 }
 

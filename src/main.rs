@@ -124,7 +124,7 @@ struct RenderArgs {
     #[arg(long, value_name = "FILE.json")]
     stats: Option<PathBuf>,
     /// A diagnostic image instead of the lit image (written linear).
-    #[arg(long, value_parser = ["stencil", "normals", "shadow-mask", "cascades"])]
+    #[arg(long, value_parser = ["stencil", "normals", "shadow-mask", "cascades", "environment"])]
     debug: Option<String>,
     /// With --debug: the light the stencil and shadow-mask views show (scene order, from 0;
     /// default 0).
@@ -425,8 +425,15 @@ fn render(args: &RenderArgs) -> Result<()> {
         Some("normals") => Some(DebugView::Normals),
         Some("shadow-mask") => Some(DebugView::ShadowMask),
         Some("cascades") => Some(DebugView::Cascades),
+        Some("environment") => Some(DebugView::Environment),
         _ => None,
     };
+    if debug == Some(DebugView::Environment) && scene.environment.is_none() {
+        bail!(BadArgs(format!(
+            "--debug environment: {} has no [environment] to show",
+            args.scene.display()
+        )));
+    }
     let debug_light = args.debug_light.unwrap_or(0);
     if debug.is_some() && debug_light >= scene.lights.len().max(1) {
         bail!(BadArgs(format!(

@@ -1,11 +1,13 @@
 //! The diagnostic images of `--debug` against the reference backend's, and against what
-//! they mean: the floor's normal, a light without shadows seeing everything.
+//! they mean: the floor's normal, a light without shadows seeing everything, the
+//! environment's term alone under a uniform radiance (k_d L).
 
 use crate::common;
 
 use common::compare::{check, Bounds};
 use common::scenes::*;
 use glam::{Mat4, Vec3};
+use senka::backend::Backend;
 use senka::geometry::primitives;
 use senka::render::{DebugView, RenderOptions};
 use senka::scene::*;
@@ -118,4 +120,128 @@ fn shadow_mask_of_an_unshadowed_light_is_255_on_the_whole_sphere() {
     }
     println!("unshadowed light: {sphere} sphere px all 255, {background} background px all 0");
     assert!(sphere > 300 && background > 300, "{sphere}, {background}");
+}
+
+/// A sky-lit stage: a Lambertian sphere on a floor with a point light, ambient and an
+/// emissive ball, which the environment view must all leave out.
+fn environment_stage(environment: &str) -> Scene {
+    let text = format!(
+        r#"
+[render]
+width = 64
+height = 48
+[camera]
+position = [0.0, 1.2, 4.0]
+target = [0.0, 0.5, 0.0]
+[ambient]
+intensity = 0.3
+{environment}
+[[light]]
+kind = "point"
+position = [1.0, 3.0, 2.0]
+intensity = 1.0
+[[material]]
+name = "white"
+brdf = "lambert"
+ka = 1.0
+kd = 1.0
+[[material]]
+name = "glow"
+brdf = "lambert"
+kd = 0.5
+emissive = 0.4
+[[object]]
+primitive = "plane"
+size = [6.0, 6.0]
+material = "white"
+[[object]]
+primitive = "sphere"
+segments = 32
+rings = 16
+scale = 0.5
+translate = [-0.4, 0.5, 0.0]
+material = "white"
+[[object]]
+primitive = "sphere"
+segments = 24
+rings = 12
+scale = 0.3
+translate = [0.8, 0.3, 0.5]
+material = "glow"
+"#
+    );
+    let dir = std::env::temp_dir().join(format!("senka-debugenv-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("s{}.toml", environment.len()));
+    std::fs::write(&path, text).unwrap();
+    senka::scene::load(&path).unwrap()
+}
+
+const ENVIRONMENT_VIEW: RenderOptions = RenderOptions {
+    debug: Some(DebugView::Environment),
+    debug_light: 0,
+    infinite_extrusion: false,
+};
+
+/// environment = round(255 clamp(E)), E the environment's term alone: under a uniform
+/// radiance L a Lambertian k_d shows k_d L whatever the lights, ambient and emission (the
+/// furnace's closed form: 1.0 * 0.4 and 0.5 * 0.4), on both GPU backends and the
+/// reference; and under a sky the GPU's view agrees with the reference's within 2/255
+/// outside the mask. The lit image is far from it (the control).
+#[test]
+fn environment_view_shows_the_environments_term_alone() {
+    let uniform = environment_stage("[environment]\nkind = \"uniform\"\nradiance = 0.4\n");
+    let reference = senka::reference::render(
+        &senka::reference::debug_environment::environment_only(&uniform),
+    );
+    let mut ours = senka::backend::ReferenceBackend::default();
+    let from_backend = ours.render(&uniform, &ENVIRONMENT_VIEW).unwrap();
+    let (white, glow) = (
+        (0.4f32 * 255.0).round() as i32,
+        (0.2f32 * 255.0).round() as i32,
+    );
+    let surfaces: Vec<usize> = (0..reference.hits.len())
+        .filter(|&i| reference.hits[i].is_some() && !reference.discontinuity[i])
+        .collect();
+    assert!(surfaces.len() > 1200, "{} surface px", surfaces.len());
+    let sky = environment_stage("[environment]\nkind = \"sky\"\nsun_radiance = 0.0\n");
+    let sky_reference =
+        senka::reference::render(&senka::reference::debug_environment::environment_only(&sky));
+    let sky_expected = sky_reference.encode(Tonemap::Clamp, Encoding::Linear);
+    common::each_gpu_backend(|b, messages| {
+        let gpu = b.render(&uniform, &ENVIRONMENT_VIEW).unwrap();
+        for (name, out) in [("reference", &from_backend), (b.name(), &gpu)] {
+            for &i in &surfaces {
+                let v = out.pixels[i][0] as i32;
+                assert!(
+                    (v - white).abs() <= 1 || (v - glow).abs() <= 1,
+                    "{name}: pixel {i} is {v}, not {white} (white) or {glow} (glow)"
+                );
+                assert!(out.pixels[i].iter().all(|&c| c as i32 == v), "{name}: grey");
+            }
+        }
+        // The lit image of the same frame is not the environment alone.
+        let lit = b.render(&uniform, &RenderOptions::default()).unwrap();
+        let brighter = surfaces
+            .iter()
+            .filter(|&&i| lit.pixels[i][0] as i32 > white + 20)
+            .count();
+        assert!(brighter * 2 > surfaces.len(), "{}: the control", b.name());
+        let gpu = b.render(&sky, &ENVIRONMENT_VIEW).unwrap();
+        let bounds = Bounds {
+            tolerance: 2,
+            min_surface: 1200,
+            max_masked: 0.2,
+        };
+        let c = check(
+            &format!("environment view on {}", b.name()),
+            &gpu,
+            &sky_reference,
+            &sky_expected,
+            bounds,
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+        println!("environment view on {}: {c}", b.name());
+        messages("environment view");
+    });
 }

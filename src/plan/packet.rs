@@ -46,7 +46,7 @@ pub struct Output {
     pub encoding: Encoding,
     /// The background's linear value (black under a debug view).
     pub background: Vec3,
-    /// An `[environment]` lights the surfaces (not under a debug view).
+    /// An `[environment]` lights the surfaces (not under a debug view but the environment's).
     pub environment: bool,
     /// `background = "environment"`: the environment is drawn where no surface is (not
     /// under a debug view, whose background is black).
@@ -145,7 +145,8 @@ impl FramePacket {
             } else {
                 scene.render.background
             },
-            environment: scene.environment.is_some() && !debug,
+            environment: scene.environment.is_some()
+                && matches!(options.debug, None | Some(DebugView::Environment)),
             background_environment: scene.environment.is_some()
                 && scene.render.background_environment
                 && !debug,

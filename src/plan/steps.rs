@@ -354,7 +354,7 @@ impl FramePlan {
         // Which lights this frame evaluates: all, or the one a debug view shows.
         let shows = |gpu_light: u32| match options.debug {
             None => true,
-            Some(DebugView::Normals) => false,
+            Some(DebugView::Normals | DebugView::Environment) => false,
             Some(DebugView::ShadowMask | DebugView::Cascades | DebugView::Stencil) => {
                 Some(gpu_light) == debug_gpu_light
             }

@@ -37,6 +37,7 @@
 //!   hit: see `refraction.rs`.
 
 mod bvh;
+pub mod debug_environment;
 pub mod environment;
 pub mod mask;
 mod mirror;

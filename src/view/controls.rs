@@ -198,6 +198,7 @@ impl Controls {
                 DebugView::Normals,
                 DebugView::ShadowMask,
                 DebugView::Cascades,
+                DebugView::Environment,
             ],
             self.debug,
         );
@@ -263,12 +264,15 @@ impl Controls {
         if let Some(order) = self.transparency {
             s.render.transparency_order = order;
         }
-        // The stencil view shows a volume light's counts: another light shows none.
-        let debug = self.debug.filter(|&d| {
-            d != DebugView::Stencil
-                || s.lights
-                    .get(self.light)
-                    .is_some_and(|l| l.shadow == ShadowTechnique::Volume)
+        // The stencil view shows a volume light's counts: another light shows none; the
+        // environment view needs an environment.
+        let debug = self.debug.filter(|&d| match d {
+            DebugView::Stencil => s
+                .lights
+                .get(self.light)
+                .is_some_and(|l| l.shadow == ShadowTechnique::Volume),
+            DebugView::Environment => s.environment.is_some(),
+            _ => true,
         });
         let options = RenderOptions {
             debug,
@@ -298,6 +302,7 @@ impl Controls {
             Some(DebugView::Normals) => " · debug: normals".into(),
             Some(DebugView::ShadowMask) => " · debug: shadow mask".into(),
             Some(DebugView::Cascades) => " · debug: cascades".into(),
+            Some(DebugView::Environment) => " · debug: environment".into(),
         };
         format!(
             "{light} · {shading} · {brdf} · {}{debug}",
