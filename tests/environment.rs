@@ -294,9 +294,13 @@ fn a_key_of_another_kind_is_warned_about_once_and_unused() {
     assert_eq!(err.matches(&warning).count(), 1, "{err}");
 }
 
+/// The command line draws `background = "environment"` on every backend: exit 0, and the
+/// GPU's PNG within 2/255 of the reference's outside its mask (`senka compare --mask`),
+/// the sky around the sphere included (tests/environment_background.rs holds it pixel by
+/// pixel, in mirrors and through glass too).
 #[test]
-fn the_gpu_backends_refuse_the_environment_behind_the_scene_until_they_draw_it() {
-    let d = dir("refuse");
+fn every_backend_draws_the_environment_behind_the_scene() {
+    let d = dir("behind");
     let scene = write(
         &d,
         "s.toml",
@@ -305,19 +309,38 @@ fn the_gpu_backends_refuse_the_environment_behind_the_scene_until_they_draw_it()
             "background = \"environment\"",
         ),
     );
-    let o = senka(&[
-        "render",
-        scene.to_str().unwrap(),
-        "--out",
-        d.join("x.png").to_str().unwrap(),
-    ]);
-    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains(
-            "render.background = \"environment\": the environment behind the scene is drawn by --backend reference only so far"
-        ),
-        "{}",
-        stderr(&o)
-    );
-    assert!(!d.join("x.png").exists());
+    let render = |backend: &str, extra: &[&str]| {
+        let out = d.join(format!("{backend}.png"));
+        let mut args = vec![
+            "render",
+            scene.to_str().unwrap(),
+            "--backend",
+            backend,
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let o = senka(&args);
+        assert_eq!(o.status.code(), Some(0), "{backend}: {}", stderr(&o));
+        out
+    };
+    let mask = d.join("mask.png");
+    let reference = render("reference", &["--mask", mask.to_str().unwrap()]);
+    let mut backends = vec!["ash"];
+    if cfg!(feature = "wgpu") {
+        backends.push("wgpu");
+    }
+    for backend in backends {
+        let gpu = render(backend, &[]);
+        let o = senka(&[
+            "compare",
+            gpu.to_str().unwrap(),
+            reference.to_str().unwrap(),
+            "--tol",
+            "2",
+            "--mask",
+            mask.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{backend}: {}", stderr(&o));
+    }
 }
