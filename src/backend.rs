@@ -4,6 +4,7 @@
 //! backend adds is only its translation of the plan (`render/` for ash, `wgpu_backend/`).
 
 pub use crate::codes::DebugView;
+use crate::codes::{Encoding, Tonemap};
 use crate::plan::{
     check_storage_limit, FramePacket, FramePlan, GpuObject, Request, SceneData, StepKind,
     TargetSize, VolumeGeometry,
@@ -151,12 +152,22 @@ impl Backend for ReferenceBackend {
 
     fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<RenderOutput> {
         let started = Instant::now();
-        let mut frame = crate::reference::render(scene);
+        let environment_only;
+        let rendered = match options.debug {
+            Some(DebugView::Environment) => {
+                environment_only = crate::reference::debug_environment::environment_only(scene);
+                &environment_only
+            }
+            _ => scene,
+        };
+        let mut frame = crate::reference::render(rendered);
         self.discontinuity = std::mem::take(&mut frame.discontinuity);
         let pixels = match options.debug {
             None => frame.encode(scene.render.tonemap, scene.render.encoding),
             Some(DebugView::Normals) => frame.debug_normals(),
             Some(DebugView::ShadowMask) => frame.debug_shadow_mask(options.debug_light),
+            // Linear and clamped, as every debug view.
+            Some(DebugView::Environment) => frame.encode(Tonemap::Clamp, Encoding::Linear),
             Some(DebugView::Stencil) => {
                 return Err(Error::input(
                     "--debug",
@@ -219,13 +230,6 @@ pub fn refuse_or_warn_unbuilt(scene: &Scene) -> Result<()> {
         log::warn!(
             "a planar light (D1) with no receiver (receives_planar_shadows = true on a plane) shadows nothing"
         );
-    }
-    // Until the GPU backends draw the environment behind the scene, a scene that asks for
-    // it is refused rather than drawn without it (a wrong image with exit 0).
-    if scene.render.background_environment {
-        return Err(Error::Unsupported(
-            "render.background = \"environment\": the environment behind the scene is drawn by --backend reference only so far".into(),
-        ));
     }
     if scene.render.refraction {
         log::warn!(
@@ -294,6 +298,18 @@ pub struct Planned {
 }
 
 impl FrontEnd {
+    /// `--stats`' `environment prefilter` entry (docs/interface.md section 7): the CPU time
+    /// the environment's GPU tables took when this frame packed the scene (`new_scene`), 0
+    /// when it reused them; none without an environment.
+    pub fn prefilter_stat(&self, new_scene: bool) -> Option<(String, f64)> {
+        let elapsed = self.data.environment_prefilter?;
+        let ms = match new_scene {
+            true => elapsed.as_secs_f64() * 1e3,
+            false => 0.0,
+        };
+        Some(("environment prefilter".into(), ms))
+    }
+
     /// `max_storage_bytes`: the most one storage-buffer binding may span on the device.
     pub fn new(scene: &Scene, max_storage_bytes: u64) -> Result<FrontEnd> {
         refuse_or_warn_unbuilt(scene)?;

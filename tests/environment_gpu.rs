@@ -9,15 +9,15 @@
 //!   most 8/255 (10/255 under the map: the 8 is not met there) over the pixels the
 //!   reference's mask keeps, on ash and wgpu; and a negative control,
 //!   the same GPU frame with every material drawn as Lambert (no specular term), fails those
-//!   bounds.
+//!   bounds;
+//! - the prefiltering's CPU time is `--stats`' `environment prefilter`.
 //!
 //! Validation and synchronisation validation on; any message fails.
 
 use crate::common;
 
 use common::compare::ENVIRONMENT_SPREAD;
-use senka::backend::Backend;
-use senka::render::{RenderOptions, Renderer};
+use senka::render::RenderOptions;
 use senka::scene::{Brdf, Overrides, Scene};
 use std::path::Path;
 
@@ -42,27 +42,6 @@ fn shipped(name: &str, width: u32, height: u32) -> Scene {
     s
 }
 
-/// Each GPU backend, with a check of its validation messages after each use.
-fn backends(mut each: impl FnMut(&mut dyn Backend, &mut dyn FnMut(&str))) {
-    let ctx = common::validating_context();
-    let mut r = Renderer::new(&ctx).expect("renderer");
-    each(&mut r, &mut |what| {
-        common::assert_no_messages(ctx.take_validation_messages(), what)
-    });
-    #[cfg(feature = "wgpu")]
-    {
-        let _turn = common::wgpu_log::serial();
-        common::enable_sync_validation();
-        let mut w =
-            senka::wgpu_backend::WgpuRenderer::new(Some("llvmpipe"), true).unwrap_or_else(|e| {
-                panic!("the wgpu tests need lavapipe and the validation layer: {e}")
-            });
-        each(&mut w, &mut |what| {
-            common::assert_no_messages(common::wgpu_log::take(), what)
-        });
-    }
-}
-
 #[test]
 fn the_furnace_white_lambert_under_uniform_half_radiance_is_half_everywhere() {
     let scene = scene_from(&common::environment_sphere(
@@ -80,7 +59,7 @@ fn the_furnace_white_lambert_under_uniform_half_radiance_is_half_everywhere() {
             assert!((c - 0.5).abs() < 0.5 / 255.0, "reference {c}");
         }
     }
-    backends(|b, messages| {
+    common::each_gpu_backend(|b, messages| {
         let out = b.render(&scene, &RenderOptions::default()).unwrap();
         for &i in &sphere {
             for c in out.pixels[i] {
@@ -130,7 +109,7 @@ material = "white"
         let c = tilt.to_radians().cos();
         let exact = sky * (1.0 + c) / 2.0 + ground * (1.0 - c) / 2.0;
         let code = (exact * 255.0).round() as i32;
-        backends(|b, messages| {
+        common::each_gpu_backend(|b, messages| {
             let out = b.render(&scene, &RenderOptions::default()).unwrap();
             let centre = out.pixels[(16 * 32 + 16) as usize];
             for v in centre {
@@ -186,7 +165,7 @@ fn the_sphere_grids_under_the_sky_and_the_map_are_within_the_split_sums_error() 
         for m in &mut lambert.materials {
             m.brdf = Brdf::Lambert;
         }
-        backends(|b, messages| {
+        common::each_gpu_backend(|b, messages| {
             let out = b.render(&scene, &RenderOptions::default()).unwrap();
             let (mean, p99) = errors(&out, &reference, &scene);
             println!(
@@ -220,4 +199,41 @@ fn the_sphere_grids_under_the_sky_and_the_map_are_within_the_split_sums_error() 
             messages(name);
         });
     }
+}
+
+/// `--stats`' `environment prefilter` (docs/interface.md section 7): on each GPU backend,
+/// positive on the frame that packs a scene with an environment, right after the scene's
+/// own upload entry, 0 on the next frame of the same scene (its tables reused), and absent
+/// from a scene without one.
+#[test]
+fn the_prefiltering_is_a_named_cpu_time_of_the_frame_that_packs_the_environment() {
+    let lit = scene_from(&common::environment_sphere(
+        "[environment]\nkind = \"sky\"\n",
+        "background = [0.0, 0.0, 0.0]",
+    ));
+    let plain = scene_from(&common::environment_sphere(
+        "[ambient]\nintensity = 0.5\n",
+        "background = [0.0, 0.0, 0.0]",
+    ));
+    const KEY: &str = "environment prefilter";
+    let entry = |out: &senka::render::RenderOutput| {
+        let at = out.stats.cpu_ms.iter().position(|(k, _)| k == KEY)?;
+        Some((at, out.stats.cpu_ms[at].1))
+    };
+    common::each_gpu_backend(|b, messages| {
+        let first = b.render(&lit, &RenderOptions::default()).unwrap();
+        let (at, ms) = entry(&first).unwrap_or_else(|| panic!("{}: no {KEY}", b.name()));
+        assert!(ms > 0.0, "{}: {ms} ms", b.name());
+        // After the entry of the scene's own data or upload, of which it is a part.
+        assert!(
+            first.stats.cpu_ms[at - 1].0.starts_with("scene "),
+            "{}",
+            b.name()
+        );
+        let again = b.render(&lit, &RenderOptions::default()).unwrap();
+        assert_eq!(entry(&again).map(|e| e.1), Some(0.0), "{}", b.name());
+        let none = b.render(&plain, &RenderOptions::default()).unwrap();
+        assert_eq!(entry(&none), None, "{}", b.name());
+        messages("prefilter stats");
+    });
 }
