@@ -105,9 +105,7 @@ fn ash_exposes_before_the_tone_map_and_the_linear_image() {
 #[test]
 fn wgpu_exposes_before_the_tone_map_and_the_linear_image() {
     let _turn = common::wgpu_log::serial();
-    common::enable_sync_validation();
-    let mut w = senka::wgpu_backend::WgpuRenderer::new(Some("llvmpipe"), true)
-        .unwrap_or_else(|e| panic!("the wgpu tests need lavapipe and the validation layer: {e}"));
+    let mut w = common::wgpu_log::renderer();
     check(&mut w, &mut |what| {
         common::assert_no_messages(common::wgpu_log::take(), what)
     });

@@ -225,9 +225,7 @@ fn a_glass_bubble_takes_its_nearest_surfaces_counts() {
 fn wgpu_shadows_glass_too() {
     use senka::backend::Backend;
     let _turn = common::wgpu_log::serial();
-    common::enable_sync_validation();
-    let mut wgpu = senka::wgpu_backend::WgpuRenderer::new(Some("llvmpipe"), true)
-        .unwrap_or_else(|e| panic!("the wgpu tests need lavapipe and the validation layer: {e}"));
+    let mut wgpu = common::wgpu_log::renderer();
     for order in [TransparencyOrder::Sorted, TransparencyOrder::Exact] {
         for shadow in [ShadowTechnique::Volume, ShadowTechnique::Planar] {
             let scene = pane_under_slab(shadow, order);

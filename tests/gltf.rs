@@ -78,9 +78,7 @@ fn every_sample_model_matches_the_reference() {
 fn every_sample_model_draws_the_same_on_wgpu() {
     use senka::backend::Backend;
     let _turn = common::wgpu_log::serial();
-    common::enable_sync_validation();
-    let mut wgpu = senka::wgpu_backend::WgpuRenderer::new(Some("llvmpipe"), true)
-        .unwrap_or_else(|e| panic!("the wgpu tests need lavapipe and the validation layer: {e}"));
+    let mut wgpu = common::wgpu_log::renderer();
     for name in SAMPLES {
         let scene = small(senka::scene::load(&sample(name)).unwrap(), 128, 96);
         let options = senka::render::RenderOptions::default();

@@ -112,9 +112,7 @@ fn ash_linear_images_match_the_reference_and_their_own_pngs() {
 #[test]
 fn wgpu_linear_images_match_the_reference_and_their_own_pngs() {
     let _turn = common::wgpu_log::serial();
-    common::enable_sync_validation();
-    let mut w = senka::wgpu_backend::WgpuRenderer::new(Some("llvmpipe"), true)
-        .unwrap_or_else(|e| panic!("the wgpu tests need lavapipe and the validation layer: {e}"));
+    let mut w = common::wgpu_log::renderer();
     for (name, scene) in scenes() {
         check(&mut w, &name, &scene, scene.render.msaa == 1);
         common::assert_no_messages(common::wgpu_log::take(), &name);

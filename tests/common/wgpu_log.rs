@@ -88,3 +88,12 @@ pub fn take_performance() -> Vec<String> {
     let mut m = MESSAGES.lock().unwrap_or_else(|p| p.into_inner());
     std::mem::take(&mut m.performance)
 }
+
+/// A wgpu renderer on lavapipe with the validation layer (and synchronisation validation)
+/// on, for a test that holds its turn ([`serial`]).
+#[cfg(feature = "wgpu")]
+pub fn renderer() -> senka::wgpu_backend::WgpuRenderer {
+    super::enable_sync_validation();
+    senka::wgpu_backend::WgpuRenderer::new(Some("llvmpipe"), true)
+        .unwrap_or_else(|e| panic!("the wgpu tests need lavapipe and the validation layer: {e}"))
+}
