@@ -66,11 +66,7 @@ pub fn each_gpu_backend(
     #[cfg(feature = "wgpu")]
     {
         let _turn = wgpu_log::serial();
-        enable_sync_validation();
-        let mut w =
-            senka::wgpu_backend::WgpuRenderer::new(Some("llvmpipe"), true).unwrap_or_else(|e| {
-                panic!("the wgpu tests need lavapipe and the validation layer: {e}")
-            });
+        let mut w = wgpu_log::renderer();
         each(&mut w, &mut |what| {
             assert_no_messages(wgpu_log::take(), what)
         });
