@@ -37,9 +37,9 @@ float glass_lit(Light light) {
     return texelFetch(glass_lit_mask, ivec3(ivec2(gl_FragCoord.xy), int(light.shadow.x)), 0).r;
 }
 
-// D1 `darken` (frame.info.y is planar_darken, 1.0 when the frame does not darken).
+// D1 `darken` (frame.info.y is planar_darken, -1 when the frame does not darken).
 bool planar_darkens() {
-    return uintBitsToFloat(frame.info.y) != 1.0;
+    return uintBitsToFloat(frame.info.y) >= 0.0;
 }
 
 // D1 `darken` on glass: planar_darken once per planar light whose count shadows this

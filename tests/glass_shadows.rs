@@ -252,14 +252,19 @@ fn wgpu_shadows_glass_too() {
 }
 
 /// D1 `darken` on glass: the planar light lights the pane and its shadow darkens the pane's
-/// whole lit value by planar_darken, as the reference does, in both orders.
+/// whole lit value by planar_darken, as the reference does, in both orders; a factor of 1
+/// darkens nothing (the light is not taken away either).
 #[test]
 fn a_darkened_planar_shadow_darkens_glass_like_the_reference() {
-    for order in [TransparencyOrder::Sorted, TransparencyOrder::Exact] {
+    for (order, darken) in [
+        (TransparencyOrder::Sorted, 0.4),
+        (TransparencyOrder::Exact, 0.4),
+        (TransparencyOrder::Sorted, 1.0),
+    ] {
         let mut scene = pane_under_slab(ShadowTechnique::Planar, order);
         scene.render.planar_style = PlanarStyle::Darken;
-        scene.render.planar_darken = 0.4;
-        let name = format!("pane under a slab, darkened planar light, {order:?}");
+        scene.render.planar_darken = darken;
+        let name = format!("pane under a slab, planar light darkening by {darken}, {order:?}");
         assert_matches_reference(&name, &scene, 2, 6_000, 0.12);
     }
 }

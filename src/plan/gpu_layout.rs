@@ -119,8 +119,8 @@ pub struct GpuView {
 pub struct GpuFrame {
     /// rgb I_a (L3); w 2^exposure, what the encode multiplies every linear value by.
     pub ambient: Vec4,
-    /// x lights, y the bits of D1's `planar_darken` (darken.frag; 1.0 when the frame does
-    /// not darken), z, w: the wgpu backend's debug view and tone map | encoding << 16
+    /// x lights, y the bits of D1's `planar_darken` (darken.frag; -1 when the frame does
+    /// not darken: 1 is a factor `darken` may have, which glass must tell apart), z, w: the wgpu backend's debug view and tone map | encoding << 16
     /// (output.glsl's WGPU build; the ash backend specialises its pipelines instead).
     pub info: [u32; 4],
 }

@@ -184,7 +184,7 @@ impl FramePacket {
             }),
             info: [
                 scene.lights.len() as u32,
-                self.planar_darken.unwrap_or(1.0).to_bits(),
+                self.planar_darken.unwrap_or(-1.0).to_bits(),
                 0,
                 0,
             ],
