@@ -101,6 +101,16 @@ pub struct TargetSize {
 }
 
 impl TargetSize {
+    /// The glass-lit mask's width, height and layers, and its name: a 1-texel stand-in in
+    /// a frame without stencilled lights on glass, since transparent.frag declares the mask
+    /// in every frame.
+    pub fn glass_lit(&self) -> ((u32, u32, u32), &'static str) {
+        match self.glass_layers {
+            0 => ((1, 1, 1), "no glass-lit mask"),
+            layers => ((self.width, self.height, layers), "glass-lit mask"),
+        }
+    }
+
     /// Whether targets made for `self` serve a frame that needs `needed`: the same size,
     /// samples and depth format, and every optional target it needs (one made once stays,
     /// so that a debug view's frame does not make them all again).

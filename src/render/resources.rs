@@ -204,14 +204,8 @@ impl Targets {
             .linear
             .then(|| Image::new(ctx, ImageDesc::hdr_color(width, height, 1), "linear target"))
             .transpose()?;
-        let glass_lit = match size.glass_layers {
-            0 => Image::new(ctx, ImageDesc::glass_lit(1, 1, 1), "no glass-lit mask")?,
-            layers => Image::new(
-                ctx,
-                ImageDesc::glass_lit(width, height, layers),
-                "glass-lit mask",
-            )?,
-        };
+        let ((w, h, layers), name) = size.glass_lit();
+        let glass_lit = Image::new(ctx, ImageDesc::glass_lit(w, h, layers), name)?;
         let glass_depth = size
             .glass_depth
             .then(|| {

@@ -216,16 +216,14 @@ impl Targets {
             )
         });
         // Shadows on glass (1 sample: a transparent fragment is shaded at its centre).
-        let glass_lit = match size.glass_layers {
-            0 => stand_in(device, "no glass-lit mask", formats::MASK),
-            layers => texture(
-                device,
-                "glass-lit mask",
-                (w, h, layers),
-                formats::MASK,
-                T::RENDER_ATTACHMENT | T::TEXTURE_BINDING,
-            ),
-        };
+        let (extent, name) = size.glass_lit();
+        let glass_lit = texture(
+            device,
+            name,
+            extent,
+            formats::MASK,
+            T::RENDER_ATTACHMENT | T::TEXTURE_BINDING,
+        );
         let glass_depth = size.glass_depth.then(|| {
             texture(
                 device,
