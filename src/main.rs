@@ -146,6 +146,8 @@ const BACKENDS: &[&str] = &[
     "reference",
     #[cfg(feature = "wgpu")]
     "wgpu",
+    #[cfg(feature = "wgpu")]
+    "wgpu-passthrough",
 ];
 
 /// `--backend`: one of [`BACKENDS`], which `--help` lists; `wgpu` in a build without the
@@ -162,9 +164,11 @@ impl clap::builder::TypedValueParser for BackendParser {
         arg: Option<&clap::Arg>,
         value: &std::ffi::OsStr,
     ) -> std::result::Result<String, clap::Error> {
-        if value == "wgpu" && !BACKENDS.contains(&"wgpu") {
+        let wgpu = value == "wgpu" || value == "wgpu-passthrough";
+        if wgpu && !BACKENDS.contains(&"wgpu") {
             let message = format!(
-                "--backend wgpu: this build lacks the wgpu backend (rebuild with cargo build --release --features wgpu) [possible values: {}]\n",
+                "--backend {}: this build lacks the wgpu backend (rebuild with cargo build --release --features wgpu) [possible values: {}]\n",
+                value.to_string_lossy(),
                 BACKENDS.join(", ")
             );
             return Err(
@@ -468,13 +472,19 @@ fn render(args: &RenderArgs) -> Result<()> {
             }
             "reference" => (&mut reference, REFERENCE_DEVICE.to_string()),
             #[cfg(feature = "wgpu")]
-            "wgpu" => {
+            name @ ("wgpu" | "wgpu-passthrough") => {
+                use senka::wgpu_backend::{DrawData, ShaderPath, WgpuRenderer};
                 let wanted = args
                     .device
                     .device
                     .clone()
                     .or_else(|| std::env::var("SENKA_DEVICE").ok());
-                let r = senka::wgpu_backend::WgpuRenderer::new(wanted.as_deref(), false)?;
+                let path = match name {
+                    "wgpu" => ShaderPath::Naga,
+                    _ => ShaderPath::Passthrough,
+                };
+                let r =
+                    WgpuRenderer::with_modes(wanted.as_deref(), false, DrawData::Instanced, path)?;
                 let name = r.device_name().to_string();
                 (gpu.insert(Box::new(r)).as_mut(), name)
             }

@@ -18,10 +18,12 @@ pub const NAMES: &[&str] = &[
     "wgpu",
     #[cfg(feature = "wgpu")]
     "wgpu-dynamic-offsets",
+    #[cfg(feature = "wgpu")]
+    "wgpu-passthrough",
 ];
 
 /// The wgpu backends: the ratios are ash's figures over each of these.
-pub const WGPU_NAMES: &[&str] = &["wgpu", "wgpu-dynamic-offsets"];
+pub const WGPU_NAMES: &[&str] = &["wgpu", "wgpu-dynamic-offsets", "wgpu-passthrough"];
 
 /// One timed frame.
 #[derive(Clone, Debug, Default)]
@@ -71,14 +73,14 @@ pub fn open(
             "reference (CPU)".into(),
         ),
         #[cfg(feature = "wgpu")]
-        "wgpu" | "wgpu-dynamic-offsets" => {
-            use senka::wgpu_backend::{DrawData, WgpuRenderer};
-            let draw = if name == "wgpu" {
-                DrawData::Instanced
-            } else {
-                DrawData::DynamicOffsets
+        "wgpu" | "wgpu-dynamic-offsets" | "wgpu-passthrough" => {
+            use senka::wgpu_backend::{DrawData, ShaderPath, WgpuRenderer};
+            let (draw, path) = match name {
+                "wgpu" => (DrawData::Instanced, ShaderPath::Naga),
+                "wgpu-dynamic-offsets" => (DrawData::DynamicOffsets, ShaderPath::Naga),
+                _ => (DrawData::Instanced, ShaderPath::Passthrough),
             };
-            let r = WgpuRenderer::with_draw_data(wanted, super::validation_asked(), draw)?;
+            let r = WgpuRenderer::with_modes(wanted, super::validation_asked(), draw, path)?;
             let device = r.device_name().to_string();
             (Box::new(r), device)
         }

@@ -47,12 +47,14 @@ pub struct Gpu {
     pub timestamps: bool,
 }
 
+/// `passthrough`: `Features::PASSTHROUGH_SHADERS` too (`ShaderPath::Passthrough`), a
+/// missing feature by name when the adapter lacks it.
 /// `device`: part of an adapter's name (`llvmpipe`, any case), or the first Vulkan adapter.
 /// `validation`: the Vulkan validation layer on, and `InstanceFlags::DEBUG` with it:
 /// wgpu-hal installs its debug messenger (which logs the layer's messages through `log`,
 /// where the tests collect them: tests/common/wgpu_log.rs) only with DEBUG; with
 /// VALIDATION alone the layer prints to stdout and nothing can fail a test.
-pub fn open(device: Option<&str>, validation: bool) -> Result<Gpu> {
+pub fn open(device: Option<&str>, validation: bool, passthrough: bool) -> Result<Gpu> {
     // The instance enables VK_KHR_wayland_surface: libwayland's complaint about a missing
     // compositor goes to the log, not stderr (wayland_log.rs).
     crate::wayland_log::route();
@@ -78,8 +80,11 @@ pub fn open(device: Option<&str>, validation: bool) -> Result<Gpu> {
             None => Error::NoDevice("wgpu found no Vulkan adapter".into()),
         })?;
     let has = adapter.features();
+    let passthrough =
+        passthrough.then_some((wgpu::Features::PASSTHROUGH_SHADERS, "PASSTHROUGH_SHADERS"));
     let missing: Vec<&str> = REQUIRED
         .iter()
+        .chain(passthrough.iter())
         .filter(|(f, _)| !has.contains(*f))
         .map(|(_, n)| *n)
         .collect();
@@ -103,6 +108,7 @@ pub fn open(device: Option<&str>, validation: bool) -> Result<Gpu> {
     };
     let required = REQUIRED
         .iter()
+        .chain(passthrough.iter())
         .fold(wgpu::Features::empty(), |a, (f, _)| a | *f);
     let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
         label: Some("senka wgpu device"),

@@ -42,6 +42,7 @@ use crate::{Error, Result};
 use frame::{Frame, SceneBuffers};
 use layouts::Layouts;
 use pipelines::Pipelines;
+pub use shaders::ShaderPath;
 use std::time::Instant;
 use timestamps::Timestamps;
 
@@ -80,6 +81,7 @@ impl DrawData {
 pub struct WgpuRenderer {
     gpu: device::Gpu,
     draw_data: DrawData,
+    path: ShaderPath,
     layouts: Layouts,
     pipelines: Pipelines,
     /// The last scene's front-end and upload, reused while its meshes and materials stay
@@ -113,7 +115,17 @@ impl WgpuRenderer {
         validation: bool,
         draw_data: DrawData,
     ) -> Result<WgpuRenderer> {
-        let gpu = device::open(device, validation)?;
+        Self::with_modes(device, validation, draw_data, ShaderPath::Naga)
+    }
+
+    /// As `with_draw_data`, its modules handed to wgpu by `path`.
+    pub fn with_modes(
+        device: Option<&str>,
+        validation: bool,
+        draw_data: DrawData,
+        path: ShaderPath,
+    ) -> Result<WgpuRenderer> {
+        let gpu = device::open(device, validation, path == ShaderPath::Passthrough)?;
         let layouts = Layouts::new(&gpu.device);
         let modules = match draw_data {
             DrawData::Instanced => &shaders::INSTANCED,
@@ -122,8 +134,9 @@ impl WgpuRenderer {
         Ok(WgpuRenderer {
             gpu,
             draw_data,
+            path,
             layouts,
-            pipelines: Pipelines::new(modules),
+            pipelines: Pipelines::new(modules, path),
             cached: None,
             frame: None,
             timestamps: None,
@@ -133,6 +146,11 @@ impl WgpuRenderer {
     /// How this renderer's draws find their records.
     pub fn draw_data(&self) -> DrawData {
         self.draw_data
+    }
+
+    /// How this renderer hands wgpu its modules.
+    pub fn shader_path(&self) -> ShaderPath {
+        self.path
     }
 
     /// The wgpu device, for a test that calls it directly (tests/wgpu_draw_data.rs's

@@ -8,7 +8,7 @@
 
 use super::execute::draw_key;
 use super::layouts::Layouts;
-use super::shaders::{self, Module};
+use super::shaders::{self, Module, ShaderPath};
 use super::specialize;
 use crate::plan::{
     Blend, Compare, FixedFunction, FramePacket, Geometry, PassKeys, PipelineKey, Program,
@@ -59,16 +59,20 @@ pub struct Key {
 pub struct Pipelines {
     /// The scene steps' builds: how a draw finds its record (`DrawData`).
     scene: &'static shaders::SceneModules,
+    /// Through naga, or to the driver as they are.
+    path: ShaderPath,
     /// By name and constants (none for a module without specialisation constants).
     modules: HashMap<(&'static str, Vec<u32>), wgpu::ShaderModule>,
     built: HashMap<Key, wgpu::RenderPipeline>,
 }
 
 impl Pipelines {
-    /// None built yet; the scene steps' pipelines from `scene`'s modules.
-    pub fn new(scene: &'static shaders::SceneModules) -> Pipelines {
+    /// None built yet; the scene steps' pipelines from `scene`'s modules, handed to wgpu
+    /// by `path`.
+    pub fn new(scene: &'static shaders::SceneModules, path: ShaderPath) -> Pipelines {
         Pipelines {
             scene,
+            path,
             modules: HashMap::new(),
             built: HashMap::new(),
         }
@@ -149,6 +153,7 @@ impl Pipelines {
             true => constants.to_vec(),
             false => vec![],
         };
+        let path = self.path;
         self.modules
             .entry((name, constants))
             .or_insert_with_key(|(_, constants)| {
@@ -156,10 +161,33 @@ impl Pipelines {
                 // (tests/wgpu_naga.rs specialises every module).
                 let words = specialize::specialize(&words, constants)
                     .unwrap_or_else(|e| panic!("{name}: {e}"));
-                device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                    label: Some(name),
-                    source: wgpu::ShaderSource::SpirV(words.into()),
-                })
+                match path {
+                    ShaderPath::Naga => device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                        label: Some(name),
+                        source: wgpu::ShaderSource::SpirV(words.into()),
+                    }),
+                    // SAFETY: the duty is valid SPIR-V whose interface matches the pipeline
+                    // layouts (layouts.rs) and vertex buffers (below): these are build.rs's
+                    // modules of the GLSL the naga path draws with, specialised as there;
+                    // naga reads and validates every one of them, specialised
+                    // (tests/wgpu_naga.rs), the Vulkan validation layer checks each module
+                    // and pipeline on a validating device, and their images equal the
+                    // naga path's and ash's (tests/wgpu_draw_data.rs).
+                    ShaderPath::Passthrough => unsafe {
+                        device.create_shader_module_passthrough(
+                            wgpu::ShaderModuleDescriptorPassthrough {
+                                label: Some(name),
+                                entry_points: vec![wgpu::PassthroughShaderEntryPoint {
+                                    name: "main".into(),
+                                    workgroup_size: (0, 0, 0),
+                                }]
+                                .into(),
+                                spirv: Some(words.into()),
+                                ..Default::default()
+                            },
+                        )
+                    },
+                }
             })
             .clone()
     }

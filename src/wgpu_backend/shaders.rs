@@ -28,6 +28,21 @@ macro_rules! wgpu_instanced_spirv {
 /// (`senka bench` reports it in its machine block).
 pub const NAGA_BOUNDS_CHECKS: bool = true;
 
+/// How the backend hands wgpu its SPIR-V (`senka bench`'s `wgpu` and `wgpu-passthrough`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ShaderPath {
+    /// `create_shader_module`: naga reads each specialised module, validates it and writes
+    /// the SPIR-V the driver gets (with its bounds checks): wgpu as its users run it.
+    #[default]
+    Naga,
+    /// `create_shader_module_passthrough` (`Features::PASSTHROUGH_SHADERS`): the driver
+    /// gets the specialised module itself, as the ash backend gives the driver its own, so
+    /// ash against this is the API's cost alone and this against `Naga` naga's. (naga
+    /// reads SPIR-V without adjusting its coordinate space: the frame's views are already
+    /// in wgpu's clip space, so the same modules serve both paths.)
+    Passthrough,
+}
+
 /// A module's name (its file, build variant and set) and its SPIR-V words as bytes.
 pub type Module = (&'static str, &'static [u8]);
 
