@@ -104,7 +104,7 @@ fn ash_exposes_before_the_tone_map_and_the_linear_image() {
 #[cfg(feature = "wgpu")]
 #[test]
 fn wgpu_exposes_before_the_tone_map_and_the_linear_image() {
-    let _turn = common::wgpu_log::serial();
+    let _mine = common::wgpu_log::own_messages();
     let mut w = common::wgpu_log::renderer();
     check(&mut w, &mut |what| {
         common::assert_no_messages(common::wgpu_log::take(), what)

@@ -224,7 +224,7 @@ fn a_glass_bubble_takes_its_nearest_surfaces_counts() {
 #[test]
 fn wgpu_shadows_glass_too() {
     use senka::backend::Backend;
-    let _turn = common::wgpu_log::serial();
+    let _mine = common::wgpu_log::own_messages();
     let mut wgpu = common::wgpu_log::renderer();
     for order in [TransparencyOrder::Sorted, TransparencyOrder::Exact] {
         for shadow in [ShadowTechnique::Volume, ShadowTechnique::Planar] {

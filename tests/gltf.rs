@@ -77,7 +77,7 @@ fn every_sample_model_matches_the_reference() {
 #[test]
 fn every_sample_model_draws_the_same_on_wgpu() {
     use senka::backend::Backend;
-    let _turn = common::wgpu_log::serial();
+    let _mine = common::wgpu_log::own_messages();
     let mut wgpu = common::wgpu_log::renderer();
     for name in SAMPLES {
         let scene = small(senka::scene::load(&sample(name)).unwrap(), 128, 96);
@@ -338,7 +338,10 @@ fn refused(path: &Path) -> String {
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr).into_owned();
     assert_eq!(out.status.code(), Some(2), "{}: {err}", path.display());
-    let lines: Vec<&str> = err.lines().filter(|l| !l.contains(" WARN ")).collect();
+    let lines: Vec<&str> = err
+        .lines()
+        .filter(|l| !(l.starts_with('[') && l.contains("WARN")))
+        .collect();
     assert_eq!(lines.len(), 1, "{err}");
     let name = path.file_name().unwrap().to_string_lossy();
     assert!(lines[0].contains(&*name), "{err}");

@@ -2,8 +2,8 @@
 //! all of them and they share tests/common's one validating renderer (and its pipelines)
 //! while the test harness runs them on every core. Each file is a module named after it:
 //! `cargo test --release --features wgpu --test gpu lighting::` runs tests/lighting.rs.
-//! Tests that take the wgpu backend's messages (process-wide) take their turn through
-//! `common::wgpu_log::serial`.
+//! Tests that take the wgpu backend's messages (logged process-wide, kept by the thread that
+//! logged them) claim their own through `common::wgpu_log::own_messages`.
 
 mod common;
 

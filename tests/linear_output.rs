@@ -111,7 +111,7 @@ fn ash_linear_images_match_the_reference_and_their_own_pngs() {
 #[cfg(feature = "wgpu")]
 #[test]
 fn wgpu_linear_images_match_the_reference_and_their_own_pngs() {
-    let _turn = common::wgpu_log::serial();
+    let _mine = common::wgpu_log::own_messages();
     let mut w = common::wgpu_log::renderer();
     for (name, scene) in scenes() {
         check(&mut w, &name, &scene, scene.render.msaa == 1);

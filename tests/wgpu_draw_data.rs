@@ -2,8 +2,9 @@
 //! draw the same image, and the same as the ash backend: for every shipped scene whose
 //! steps the wgpu backend draws, and scenes built here with an object (and a material) per
 //! draw in an order other than the objects' (so a wrong instance shows), at 128 x 96,
-//! Instanced against DynamicOffsets and Instanced against ash agree within 1/255 per
-//! channel on at least 99.9% of the pixels. One renderer of each kind draws every scene in
+//! Instanced against DynamicOffsets (every scene) and Instanced against ash (the built ones;
+//! the shipped ones are tests/wgpu_equivalence.rs's) agree within 1/255 per channel on at
+//! least 99.9% of the pixels. One renderer of each kind draws every scene in
 //! turn, so the frame it keeps between frames (grown, its targets made again) is under
 //! test too; a scene drawn again after the others gives the same image. The validation
 //! layer is on and any message fails a test; a negative control shows that a message is
@@ -12,7 +13,7 @@
 
 use crate::common;
 
-use common::scenes::{add_material, add_object, shadow_stage, stage_light};
+use common::scenes::{add_material, add_object, shadow_stage, stage_light, Shipped};
 use common::wgpu_log;
 use glam::{Mat4, Vec3};
 use senka::backend::Backend;
@@ -22,7 +23,6 @@ use senka::render::{RenderOptions, RenderOutput};
 use senka::scene::{Material, Overrides, Scene, ShadowTechnique};
 use senka::wgpu_backend::{DrawData, WgpuRenderer};
 use std::path::Path;
-use std::sync::MutexGuard;
 
 fn take_messages() -> Vec<String> {
     let performance = wgpu_log::take_performance();
@@ -32,10 +32,10 @@ fn take_messages() -> Vec<String> {
     wgpu_log::take()
 }
 
-/// The test's turn (`wgpu_log::serial`), with the logger installed and no earlier test's
-/// messages left.
-fn serial() -> MutexGuard<'static, ()> {
-    let guard = wgpu_log::serial();
+/// The test's claim on its thread's messages (`wgpu_log::own_messages`), with the logger
+/// installed and none left from before.
+fn own_messages() -> wgpu_log::OwnMessages {
+    let guard = wgpu_log::own_messages();
     common::enable_sync_validation();
     guard
 }
@@ -168,12 +168,13 @@ fn built_scenes() -> Vec<(String, Scene)> {
     out
 }
 
-/// Every shipped scene, bench/many_objects.toml's 4,096 draws included (before the wgpu
-/// shaders were specialised, its draws at dynamic offsets took lavapipe's JIT past 10 GB).
-fn shipped_scenes() -> Vec<(String, Scene)> {
+/// The shipped scenes of `part`, bench/many_objects.toml's 4,096 draws among them (before
+/// the wgpu shaders were specialised, its draws at dynamic offsets took lavapipe's JIT past
+/// 10 GB).
+fn shipped_scenes(part: Shipped) -> Vec<(String, Scene)> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
     let mut out = vec![];
-    for path in common::scenes::shipped(&root) {
+    for path in common::scenes::shipped_part(&root, part) {
         let mut s = senka::scene::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         s.render.refraction = false;
         let name = path.strip_prefix(&root).unwrap().display().to_string();
@@ -182,28 +183,28 @@ fn shipped_scenes() -> Vec<(String, Scene)> {
     out
 }
 
-#[test]
-fn instanced_images_equal_dynamic_offset_and_ash_images() {
-    let _turn = serial();
+/// Each of `scenes` drawn by instance and at dynamic offsets; with `ash`, also against the
+/// ash backend. Then the first again, after the kept frame grew and was made again for the
+/// others. Returns the names compared.
+fn instanced_agree(scenes: Vec<(String, Scene)>, ash: bool) -> Vec<String> {
+    let _mine = own_messages();
     let mut instanced = renderer(DrawData::Instanced);
     let mut dynamic = renderer(DrawData::DynamicOffsets);
-    let (mut compared, mut shipped) = (vec![], 0);
+    let mut compared = vec![];
     let mut first: Option<(String, Scene, RenderOutput)> = None;
-    let scenes = shipped_scenes();
-    let shipped_count = scenes.len();
-    for (i, (name, scene)) in scenes.into_iter().chain(built_scenes()).enumerate() {
+    for (name, scene) in scenes {
         let a = render(&mut instanced, &name, &scene);
         let b = render(&mut dynamic, &name, &scene);
         agreement(&a, &b).check(&format!("{name}: instanced vs dynamic offsets"));
-        let ash = common::render_with(&scene, &RenderOptions::default());
-        agreement(&a, &ash).check(&format!("{name}: instanced vs ash"));
-        shipped += (i < shipped_count) as usize;
+        if ash {
+            let ash = common::render_with(&scene, &RenderOptions::default());
+            agreement(&a, &ash).check(&format!("{name}: instanced vs ash"));
+        }
         compared.push(name.clone());
         if first.is_none() {
             first = Some((name, scene, a));
         }
     }
-    // The first scene again, after the kept frame grew and was made again for the others.
     let (name, scene, image) = first.expect("a scene compared");
     let again = render(&mut instanced, &name, &scene);
     assert!(
@@ -212,15 +213,44 @@ fn instanced_images_equal_dynamic_offset_and_ash_images() {
         compared.len() - 1,
         agreement(&again, &image).pixels - agreement(&again, &image).equal
     );
-    println!("compared {} scenes ({shipped} shipped)", compared.len());
-    // Every shipped scene, and the 4 built ones.
-    assert!(shipped >= 20, "shipped scenes compared: {compared:?}");
-    assert!(compared.len() >= shipped + 4, "compared: {compared:?}");
+    compared
+}
+
+/// The shipped scenes of `part`, instanced against dynamic offsets. (Instanced, the
+/// default, against ash on each is tests/wgpu_equivalence.rs's.)
+fn shipped_agree(part: Shipped) {
+    let compared = instanced_agree(shipped_scenes(part), false);
+    assert!(
+        compared.len() >= common::scenes::shipped_at_least(part),
+        "{part:?}: compared {compared:?}"
+    );
+}
+
+#[test]
+fn instanced_images_equal_dynamic_offset_images_of_the_shipped_lecture_scenes() {
+    shipped_agree(Shipped::Lecture);
+}
+
+#[test]
+fn instanced_images_equal_dynamic_offset_images_of_the_shipped_bench_scenes() {
+    shipped_agree(Shipped::Bench);
+}
+
+#[test]
+fn instanced_images_equal_dynamic_offset_images_of_the_shipped_environment_scenes() {
+    shipped_agree(Shipped::Environment);
+}
+
+/// The 4 built scenes of many objects, instanced against dynamic offsets and ash.
+#[test]
+fn instanced_images_equal_dynamic_offset_and_ash_images_of_many_objects() {
+    let compared = instanced_agree(built_scenes(), true);
+    assert_eq!(compared.len(), 4, "compared: {compared:?}");
 }
 
 #[test]
 fn gpu_times_name_the_ash_backends_steps() {
-    let _turn = serial();
+    let _mine = own_messages();
     let mut wgpu = renderer(DrawData::Instanced);
     assert!(
         wgpu.missing_features().is_empty(),
@@ -258,7 +288,7 @@ fn gpu_times_name_the_ash_backends_steps() {
 
 #[test]
 fn backend_cpu_time_excludes_the_plan() {
-    let _turn = serial();
+    let _mine = own_messages();
     let mut wgpu = renderer(DrawData::Instanced);
     let (name, scene) = built_scenes().remove(0);
     for _ in 0..2 {
@@ -288,7 +318,7 @@ fn backend_cpu_time_excludes_the_plan() {
 /// on the wgpu renderer's own device under wgpu, is logged by wgpu-hal and collected.
 #[test]
 fn an_invalid_vulkan_call_on_the_wgpu_device_is_caught() {
-    let _turn = serial();
+    let _mine = own_messages();
     let wgpu = renderer(DrawData::Instanced);
     // SAFETY: the raw device is wgpu's Vulkan device (the renderer opens only Vulkan), used
     // for one buffer that is destroyed before anything else runs on it.

@@ -11,7 +11,7 @@
 
 use crate::common;
 
-use common::scenes::{shadow_stage, stage_light};
+use common::scenes::{shadow_stage, stage_light, Shipped};
 use glam::{Mat4, Vec2, Vec3};
 use senka::backend::Backend;
 use senka::codes::{Brdf, DebugView, Shading};
@@ -29,8 +29,8 @@ fn take_messages() -> Vec<String> {
     common::wgpu_log::take()
 }
 
-/// A validating wgpu renderer; the caller holds its turn with the log collector
-/// (`common::wgpu_log::serial`: the tests share it).
+/// A validating wgpu renderer; the caller owns its thread's messages
+/// (`common::wgpu_log::own_messages`).
 fn renderer() -> WgpuRenderer {
     common::enable_sync_validation();
     let wgpu = WgpuRenderer::new(Some("llvmpipe"), true)
@@ -99,10 +99,11 @@ fn compare(wgpu: &mut WgpuRenderer, tally: &mut Tally, name: &str, scene: &Scene
     tally.compared.push(name.into());
 }
 
-/// The coverage scenes: the shadow stage lit by each light kind unshadowed, with map, pcf
-/// and pcss shadows (a light of size: the blocker search reads the atlas's depths); and
-/// every BRDF under each shading model.
-fn built_scenes() -> Vec<(String, Scene)> {
+/// The coverage scenes of the light kinds: the shadow stage lit by each light kind
+/// unshadowed, with map, pcf and pcss shadows (a light of size: the blocker search reads
+/// the atlas's depths); and the forward steps (depth + ambient, lighting with depth EQUAL,
+/// encode of the samples' mean): 4 samples take them, flat and Gouraud per pixel there.
+fn light_scenes() -> Vec<(String, Scene)> {
     let mut out = vec![];
     for kind in ["directional", "spot", "point"] {
         for shadow in [
@@ -119,6 +120,23 @@ fn built_scenes() -> Vec<(String, Scene)> {
             out.push((format!("stage, {kind} light, shadows {shadow:?}"), small(s)));
         }
     }
+    for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
+        let mut s = shadow_stage(128, true);
+        s.lights.push(stage_light("spot", ShadowTechnique::Pcf));
+        s.lights.push(stage_light("point", ShadowTechnique::None));
+        s.render.msaa = 4;
+        s.apply(&Overrides {
+            shading: Some(shading),
+            ..Overrides::default()
+        });
+        out.push((format!("stage, 4 samples, {shading:?}"), small(s)));
+    }
+    out
+}
+
+/// Every BRDF under each shading model.
+fn brdf_scenes() -> Vec<(String, Scene)> {
+    let mut out = vec![];
     for &brdf in Brdf::ALL {
         for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
             let mut s = shadow_stage(128, true);
@@ -133,23 +151,6 @@ fn built_scenes() -> Vec<(String, Scene)> {
             out.push((format!("stage, {brdf:?} {shading:?}"), small(s)));
         }
     }
-    // The forward steps (depth + ambient, lighting with depth EQUAL, encode of the
-    // samples' mean): 4 samples take them, flat and Gouraud per pixel there.
-    for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
-        let mut s = shadow_stage(128, true);
-        s.lights.push(stage_light("spot", ShadowTechnique::Pcf));
-        s.lights.push(stage_light("point", ShadowTechnique::None));
-        s.render.msaa = 4;
-        s.apply(&Overrides {
-            shading: Some(shading),
-            ..Overrides::default()
-        });
-        out.push((format!("stage, 4 samples, {shading:?}"), small(s)));
-    }
-    out.extend(volume_scenes());
-    out.extend(planar_scenes());
-    out.extend(mirror_scenes());
-    out.extend(transparent_scenes());
     out
 }
 
@@ -347,51 +348,100 @@ fn volume_scenes() -> Vec<(String, Scene)> {
     out
 }
 
-#[test]
-fn wgpu_images_equal_ash_images() {
-    let _turn = common::wgpu_log::serial();
+/// Compares each of `scenes` on both backends (module docs): `expected` of them, so that a
+/// list that lost scenes fails.
+fn all_agree(scenes: Vec<(String, Scene)>, expected: usize) {
+    let _mine = common::wgpu_log::own_messages();
     let mut wgpu = renderer();
     let mut tally = Tally::default();
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
-    for path in common::scenes::shipped(&root) {
-        let mut s = senka::scene::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        s.render.refraction = false;
-        let name = path.strip_prefix(&root).unwrap().display().to_string();
-        compare(&mut wgpu, &mut tally, &name, &small(s));
+    for (name, s) in &scenes {
+        compare(&mut wgpu, &mut tally, name, s);
     }
-    let shipped = tally.compared.len();
-    for (name, s) in built_scenes() {
-        compare(&mut wgpu, &mut tally, &name, &s);
-    }
-    println!(
-        "compared {} scenes ({shipped} shipped)",
-        tally.compared.len()
-    );
-    // Every shipped scene (20), and the 64 built ones.
-    assert!(
-        shipped >= 20,
-        "shipped scenes compared: {:?}",
-        tally.compared
-    );
-    assert!(
-        tally.compared.len() >= 20 + 64,
+    assert_eq!(
+        tally.compared.len(),
+        expected,
         "compared: {:?}",
         tally.compared
     );
 }
 
+/// The shipped scenes of `part`, refraction off (the wgpu backend goes straight, as ash
+/// does).
+fn shipped_agree(part: Shipped) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
+    let scenes: Vec<_> = common::scenes::shipped_part(&root, part)
+        .into_iter()
+        .map(|path| {
+            let mut s =
+                senka::scene::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            s.render.refraction = false;
+            let name = path.strip_prefix(&root).unwrap().display().to_string();
+            (name, small(s))
+        })
+        .collect();
+    let n = scenes.len();
+    assert!(
+        n >= common::scenes::shipped_at_least(part),
+        "{part:?}: {n} scenes"
+    );
+    all_agree(scenes, n);
+}
+
+#[test]
+fn wgpu_images_equal_ash_images_of_the_shipped_lecture_scenes() {
+    shipped_agree(Shipped::Lecture);
+}
+
+#[test]
+fn wgpu_images_equal_ash_images_of_the_shipped_bench_scenes() {
+    shipped_agree(Shipped::Bench);
+}
+
+#[test]
+fn wgpu_images_equal_ash_images_of_the_shipped_environment_scenes() {
+    shipped_agree(Shipped::Environment);
+}
+
+/// Each light kind unshadowed and with each shadow map, and the forward steps.
+#[test]
+fn wgpu_images_equal_ash_images_of_each_light_and_shadow_map() {
+    all_agree(light_scenes(), 15);
+}
+
+/// Every BRDF under each shading model.
+#[test]
+fn wgpu_images_equal_ash_images_of_every_brdf_and_shading_model() {
+    all_agree(brdf_scenes(), 3 * Brdf::ALL.len());
+}
+
+/// Shadow volumes (D3).
+#[test]
+fn wgpu_images_equal_ash_images_with_shadow_volumes() {
+    all_agree(volume_scenes(), 11);
+}
+
+/// Planar shadows (D1) and planar mirrors (L1).
+#[test]
+fn wgpu_images_equal_ash_images_with_planar_shadows_and_mirrors() {
+    let mut scenes = planar_scenes();
+    scenes.extend(mirror_scenes());
+    all_agree(scenes, 15);
+}
+
+/// Transparency (T1-T4).
+#[test]
+fn wgpu_images_equal_ash_images_with_transparency() {
+    all_agree(transparent_scenes(), 5);
+}
+
 /// `--debug stencil`: the counts each volume light leaves equal ash's at every pixel (each
 /// pixel shows 64 a count, so a count off by one shows as a whole step).
-#[test]
-fn wgpu_stencil_counts_equal_ash_counts() {
-    let _turn = common::wgpu_log::serial();
+/// Returns how many lights' counts were compared.
+fn counts_agree(scenes: &[(String, Scene)]) -> usize {
+    let _mine = common::wgpu_log::own_messages();
     let mut wgpu = renderer();
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
-    let shipped = senka::scene::load(&root.join("shadow_volumes.toml")).expect("the scene");
-    let mut scenes = vec![("shadow_volumes.toml".to_string(), small(shipped))];
-    scenes.extend(volume_scenes());
     let mut lights = 0;
-    for (name, scene) in &scenes {
+    for (name, scene) in scenes {
         for (i, _) in scene
             .lights
             .iter()
@@ -432,5 +482,25 @@ fn wgpu_stencil_counts_equal_ash_counts() {
             lights += 1;
         }
     }
-    assert!(lights >= 15, "{lights} lights' counts compared");
+    lights
+}
+
+/// Each light kind counted depth-fail and depth-pass.
+#[test]
+fn wgpu_stencil_counts_equal_ash_counts_of_each_light_and_method() {
+    let mut scenes = volume_scenes();
+    scenes.truncate(6);
+    assert_eq!(counts_agree(&scenes), 6);
+}
+
+/// The shipped shadow-volume scene, and the stage at 4 samples, coarse (forward), ranged
+/// (scissored), with a mirrored caster and with two volume lights.
+#[test]
+fn wgpu_stencil_counts_equal_ash_counts_of_the_other_volume_scenes() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
+    let shipped = senka::scene::load(&root.join("shadow_volumes.toml")).expect("the scene");
+    let mut scenes = vec![("shadow_volumes.toml".to_string(), small(shipped))];
+    scenes.extend(volume_scenes().into_iter().skip(6));
+    let lights = counts_agree(&scenes);
+    assert!(lights >= 9, "{lights} lights' counts compared");
 }

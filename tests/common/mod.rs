@@ -65,7 +65,7 @@ pub fn each_gpu_backend(
     });
     #[cfg(feature = "wgpu")]
     {
-        let _turn = wgpu_log::serial();
+        let _mine = wgpu_log::own_messages();
         let mut w = wgpu_log::renderer();
         each(&mut w, &mut |what| {
             assert_no_messages(wgpu_log::take(), what)

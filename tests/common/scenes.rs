@@ -222,6 +222,44 @@ pub fn shipped(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
     out
 }
 
+/// A part of the shipped scenes, for a test that renders each of them: in three parts the
+/// tests run at once on the harness's threads instead of one after the other.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Shipped {
+    /// `bench/`: the benchmark's scenes (the dragon, 4,096 objects, 16 lights, ...).
+    Bench,
+    /// `environment/`: the environment-lit scenes.
+    Environment,
+    /// The rest: the lecture's scenes, `gltf/` and `mcguire/`.
+    Lecture,
+}
+
+/// The shipped scenes under `dir` in `part`, sorted.
+pub fn shipped_part(dir: &std::path::Path, part: Shipped) -> Vec<std::path::PathBuf> {
+    shipped(dir)
+        .into_iter()
+        .filter(|p| {
+            let top = p.strip_prefix(dir).ok().and_then(|r| r.components().next());
+            let folder = top.map(|c| c.as_os_str().to_string_lossy().into_owned());
+            let of = match folder.as_deref() {
+                Some("bench") => Shipped::Bench,
+                Some("environment") => Shipped::Environment,
+                _ => Shipped::Lecture,
+            };
+            of == part
+        })
+        .collect()
+}
+
+/// At least how many scenes each part ships (a part that lost scenes fails its test).
+pub fn shipped_at_least(part: Shipped) -> usize {
+    match part {
+        Shipped::Bench => 6,
+        Shipped::Environment => 4,
+        Shipped::Lecture => 18,
+    }
+}
+
 /// The mirror's material: nearly black and glossy, so the image in it is mostly the
 /// reflection, with the mirror's own highlight on top.
 pub fn mirror_material() -> Material {

@@ -6,7 +6,9 @@
 //! takes only validation and general messages.
 
 use senka::wgpu_backend::validation::is_line_width_misreading;
+use std::collections::HashMap;
 use std::sync::Mutex;
+use std::thread::ThreadId;
 
 #[derive(Default)]
 struct Messages {
@@ -20,12 +22,39 @@ struct Messages {
     last_ignored: bool,
 }
 
-static MESSAGES: Mutex<Messages> = Mutex::new(Messages {
-    validation: vec![],
-    performance: vec![],
-    last_performance: false,
-    last_ignored: false,
-});
+impl Messages {
+    fn add(&mut self, text: String, body: &str) {
+        if !body.starts_with('\t') {
+            // wgpu-hal writes the message's types first (`PERFORMANCE [VUID ...]`).
+            self.last_performance = body.starts_with("PERFORMANCE ");
+            self.last_ignored = is_line_width_misreading(body);
+        }
+        match (self.last_ignored, self.last_performance) {
+            (true, _) => {}
+            (false, true) => self.performance.push(text),
+            (false, false) => self.validation.push(text),
+        }
+    }
+}
+
+/// The messages by the thread that logged them. The validation layer calls wgpu-hal's
+/// messenger inside the Vulkan call that it checks, on the calling thread, and a test makes
+/// all of its wgpu calls on its own thread, so a thread's messages are its test's: the tests
+/// of tests/gpu.rs run at once and each takes only its own. A message from a thread that no
+/// test owns (none is expected: wgpu makes no threads of its own) goes to `orphans`, which
+/// every take also drains, so that no message is lost: some test fails on it.
+#[derive(Default)]
+struct Collector {
+    by_thread: HashMap<ThreadId, Messages>,
+    orphans: Messages,
+}
+
+static MESSAGES: Mutex<Option<Collector>> = Mutex::new(None);
+
+fn with_collector<T>(f: impl FnOnce(&mut Collector) -> T) -> T {
+    let mut m = MESSAGES.lock().unwrap_or_else(|p| p.into_inner());
+    f(m.get_or_insert_with(Collector::default))
+}
 
 struct Collect;
 
@@ -38,18 +67,12 @@ impl log::Log for Collect {
             return;
         }
         let text = format!("{}: {}", r.target(), r.args());
-        let mut m = MESSAGES.lock().unwrap_or_else(|p| p.into_inner());
         let body = r.args().to_string();
-        if !body.starts_with('\t') {
-            // wgpu-hal writes the message's types first (`PERFORMANCE [VUID ...]`).
-            m.last_performance = body.starts_with("PERFORMANCE ");
-            m.last_ignored = is_line_width_misreading(&body);
-        }
-        match (m.last_ignored, m.last_performance) {
-            (true, _) => {}
-            (false, true) => m.performance.push(text),
-            (false, false) => m.validation.push(text),
-        }
+        let thread = std::thread::current().id();
+        with_collector(|c| match c.by_thread.get_mut(&thread) {
+            Some(mine) => mine.add(text, &body),
+            None => c.orphans.add(text, &body),
+        });
     }
     fn flush(&self) {}
 }
@@ -64,33 +87,54 @@ pub fn install() {
     });
 }
 
-/// A test's turn with the messages: they are the process's, not a test's, and the tests of
-/// tests/gpu.rs run at once, so a test that takes them holds this from before its first wgpu
-/// call to its last take. The logger is installed, and no earlier turn's messages are left
-/// (as in a process of its own).
-pub fn serial() -> std::sync::MutexGuard<'static, ()> {
-    static SERIAL: Mutex<()> = Mutex::new(());
-    let guard = SERIAL.lock().unwrap_or_else(|p| p.into_inner());
+/// The calling test's claim on the messages its thread logs, from before its first wgpu
+/// call to its last take: the logger is installed and the thread starts with none (as in a
+/// process of its own). Dropped, the claim ends; what the thread logs after it is an
+/// orphan's.
+pub struct OwnMessages {
+    thread: ThreadId,
+}
+
+pub fn own_messages() -> OwnMessages {
     install();
-    take();
-    take_performance();
-    guard
+    let thread = std::thread::current().id();
+    with_collector(|c| c.by_thread.insert(thread, Messages::default()));
+    OwnMessages { thread }
 }
 
-/// The validation (and general) messages since the last call.
+impl Drop for OwnMessages {
+    fn drop(&mut self) {
+        with_collector(|c| c.by_thread.remove(&self.thread));
+    }
+}
+
+/// The calling thread's validation (and general) messages since the last call, and every
+/// orphan.
 pub fn take() -> Vec<String> {
-    let mut m = MESSAGES.lock().unwrap_or_else(|p| p.into_inner());
-    std::mem::take(&mut m.validation)
+    let thread = std::thread::current().id();
+    with_collector(|c| {
+        let mut out = std::mem::take(&mut c.orphans.validation);
+        if let Some(mine) = c.by_thread.get_mut(&thread) {
+            out.append(&mut mine.validation);
+        }
+        out
+    })
 }
 
-/// The performance warnings since the last call.
+/// The calling thread's performance warnings since the last call, and every orphan.
 pub fn take_performance() -> Vec<String> {
-    let mut m = MESSAGES.lock().unwrap_or_else(|p| p.into_inner());
-    std::mem::take(&mut m.performance)
+    let thread = std::thread::current().id();
+    with_collector(|c| {
+        let mut out = std::mem::take(&mut c.orphans.performance);
+        if let Some(mine) = c.by_thread.get_mut(&thread) {
+            out.append(&mut mine.performance);
+        }
+        out
+    })
 }
 
 /// A wgpu renderer on lavapipe with the validation layer (and synchronisation validation)
-/// on, for a test that holds its turn ([`serial`]).
+/// on, for a test that owns its messages ([`own_messages`]).
 #[cfg(feature = "wgpu")]
 pub fn renderer() -> senka::wgpu_backend::WgpuRenderer {
     super::enable_sync_validation();
