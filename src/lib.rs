@@ -7,6 +7,7 @@
 pub mod backend;
 pub mod codes;
 pub mod config;
+pub mod driver_notes;
 pub mod environment;
 pub mod error;
 pub mod exr;

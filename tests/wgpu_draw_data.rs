@@ -8,7 +8,8 @@
 //! turn, so the frame it keeps between frames (grown, its targets made again) is under
 //! test too; a scene drawn again after the others gives the same image. The validation
 //! layer is on and any message fails a test; a negative control shows that a message is
-//! caught. The per-step GPU times are named as the ash backend names its steps.
+//! caught. The specialised modules handed to the driver untranslated (`wgpu-passthrough`)
+//! draw ash's images too. The per-step GPU times are named as the ash backend names its steps.
 #![cfg(feature = "wgpu")]
 
 use crate::common;
@@ -21,7 +22,7 @@ use senka::codes::{Brdf, Shading};
 use senka::geometry::primitives;
 use senka::render::{RenderOptions, RenderOutput};
 use senka::scene::{Material, Overrides, Scene, ShadowTechnique};
-use senka::wgpu_backend::{DrawData, WgpuRenderer};
+use senka::wgpu_backend::{DrawData, ShaderPath, WgpuRenderer};
 use std::path::Path;
 
 fn take_messages() -> Vec<String> {
@@ -239,6 +240,34 @@ fn instanced_images_equal_dynamic_offset_images_of_the_shipped_bench_scenes() {
 #[test]
 fn instanced_images_equal_dynamic_offset_images_of_the_shipped_environment_scenes() {
     shipped_agree(Shipped::Environment);
+}
+
+/// Every shipped scene of the lecture's (every program, each shading model, mirrors, glass,
+/// every shadow technique), the specialised SPIR-V handed to the driver untranslated
+/// (`ShaderPath::Passthrough`, `wgpu-passthrough`) against ash (the naga path against ash
+/// is tests/wgpu_equivalence.rs's; the draw records are found as the naga path's are).
+#[test]
+fn passthrough_images_equal_ash_images() {
+    let _mine = own_messages();
+    let mut passthrough = WgpuRenderer::with_modes(
+        Some("llvmpipe"),
+        true,
+        DrawData::Instanced,
+        ShaderPath::Passthrough,
+    )
+    .unwrap_or_else(|e| panic!("the wgpu tests need lavapipe and the validation layer: {e}"));
+    assert_eq!(passthrough.shader_path(), ShaderPath::Passthrough);
+    let scenes = shipped_scenes(Shipped::Lecture);
+    let n = scenes.len();
+    for (name, scene) in scenes {
+        let p = render(&mut passthrough, &name, &scene);
+        let ash = common::render_with(&scene, &RenderOptions::default());
+        agreement(&p, &ash).check(&format!("{name}: passthrough vs ash"));
+    }
+    assert!(
+        n >= common::scenes::shipped_at_least(Shipped::Lecture),
+        "{n} scenes compared"
+    );
 }
 
 /// The 4 built scenes of many objects, instanced against dynamic offsets and ash.

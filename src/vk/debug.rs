@@ -74,15 +74,6 @@ impl Drop for Messenger {
     }
 }
 
-/// Notes a driver (not the validation layer) sends through the messenger as GENERAL
-/// messages about valid SPIR-V, each with the reason it is not a defect:
-/// - Mesa 22.3's SPIR-V front end (lavapipe) says it ignores `Invariant` on the
-///   gl_PerVertex member that glslang decorates for `invariant gl_Position`. The decoration
-///   is valid SPIR-V (and honoured by other drivers); llvmpipe compiles the shared position
-///   function identically in every pass, which the depth-EQUAL tests check pixel by pixel.
-const KNOWN_DRIVER_NOTES: &[&str] =
-    &["Decoration not allowed on struct members: SpvDecorationInvariant"];
-
 unsafe extern "system" fn callback(
     severity: vk::DebugUtilsMessageSeverityFlagsEXT,
     types: vk::DebugUtilsMessageTypeFlagsEXT,
@@ -100,9 +91,7 @@ unsafe extern "system" fn callback(
             .to_string_lossy()
             .into_owned()
     };
-    if types == vk::DebugUtilsMessageTypeFlagsEXT::GENERAL
-        && KNOWN_DRIVER_NOTES.iter().any(|n| text.contains(n))
-    {
+    if types == vk::DebugUtilsMessageTypeFlagsEXT::GENERAL && crate::driver_notes::is_known(&text) {
         log::debug!("driver note: {text}");
         return vk::FALSE;
     }

@@ -15,7 +15,8 @@ struct Messages {
     validation: Vec<String>,
     performance: Vec<String>,
     /// Whether the last message was a performance one, or the layer's one misreading
-    /// (`senka::wgpu_backend::validation::is_line_width_misreading`, which says why): wgpu-hal
+    /// (`senka::wgpu_backend::validation::is_line_width_misreading`, which says why) or a
+    /// driver's known note (`senka::driver_notes`): wgpu-hal
     /// logs a message's queues, command buffers and objects as records of their own after
     /// it (a tab first), which go where the message went.
     last_performance: bool,
@@ -27,7 +28,9 @@ impl Messages {
         if !body.starts_with('\t') {
             // wgpu-hal writes the message's types first (`PERFORMANCE [VUID ...]`).
             self.last_performance = body.starts_with("PERFORMANCE ");
-            self.last_ignored = is_line_width_misreading(body);
+            // The driver's known notes (senka::driver_notes) come as GENERAL messages.
+            self.last_ignored = is_line_width_misreading(body)
+                || (body.starts_with("GENERAL ") && senka::driver_notes::is_known(body));
         }
         match (self.last_ignored, self.last_performance) {
             (true, _) => {}
