@@ -90,18 +90,33 @@ impl Pyramid {
             .unwrap_or(&self.levels[0])
     }
 
-    /// Bilinear at level `lod` (fractional: between two levels).
-    fn sample(&self, d: Vec3, lod: f32) -> Vec3 {
-        let (u, v) = direction_to_uv(d);
+    /// Where a read at level `lod` (fractional: between two levels) lands.
+    fn lod(&self, lod: f32) -> Lod {
         let top = (self.levels.len() - 1) as f32;
         let lod = lod.clamp(0.0, top);
-        let (i, f) = (lod.floor() as usize, lod.fract());
+        Lod {
+            level: lod.floor() as usize,
+            blend: lod.fract(),
+        }
+    }
+
+    /// Bilinear at `lod`, between its two levels.
+    fn sample(&self, d: Vec3, lod: Lod) -> Vec3 {
+        let (u, v) = direction_to_uv(d);
+        let (i, f) = (lod.level, lod.blend);
         let a = self.levels[i].bilinear_uv(u, v);
         if f == 0.0 || i + 1 >= self.levels.len() {
             return a;
         }
         a.lerp(self.levels[i + 1].bilinear_uv(u, v), f)
     }
+}
+
+/// A pyramid level and the weight of the next one up.
+#[derive(Clone, Copy)]
+struct Lod {
+    level: usize,
+    blend: f32,
 }
 
 /// Each texel of half the size the solid-angle-weighted mean of the four below it (the
@@ -186,11 +201,8 @@ fn specular_level(pyramid: &Pyramid, i: usize) -> EquirectMap {
     let halvings = (level_roughness(i) * 5.0).round() as u32;
     let width = (ENVIRONMENT_SPECULAR_WIDTH >> halvings).max(16);
     let height = width / 2;
-    let alpha = microfacet_alpha(level_roughness(i));
-    let samples = ENVIRONMENT_PREFILTER_SAMPLES;
+    let lobe = lobe_samples(pyramid, microfacet_alpha(level_roughness(i)));
     let source = &pyramid.levels[0];
-    // The solid angle of one source texel at the equator, for the level each sample reads.
-    let texel_omega = 4.0 * PI / (source.width * source.height) as f32;
     let rows = parallel(height, |y| {
         (0..width)
             .map(|x| {
@@ -201,24 +213,14 @@ fn specular_level(pyramid: &Pyramid, i: usize) -> EquirectMap {
                 let r = uv_to_direction(u, v);
                 let (t, b) = r.any_orthonormal_pair();
                 let (mut sum, mut weight) = (Vec3::ZERO, 0.0);
-                for k in 0..samples {
-                    let (u1, u2) = hammersley(k, samples);
-                    let ct = ((1.0 - u1) / (1.0 + (alpha * alpha - 1.0) * u1))
-                        .max(0.0)
-                        .sqrt();
-                    let st = (1.0 - ct * ct).max(0.0).sqrt();
-                    let phi = 2.0 * PI * u2;
-                    let h = t * (st * phi.cos()) + b * (st * phi.sin()) + r * ct;
+                for s in &lobe {
+                    let h = t * s.tangent + b * s.bitangent + r * s.ct;
                     let l = 2.0 * r.dot(h) * h - r;
                     let n_dot_l = r.dot(l);
                     if n_dot_l <= 0.0 {
                         continue;
                     }
-                    // pdf(l) = D (n.h) / (4 v.h) with n = v = r: D / 4.
-                    let pdf = ggx_d(ct, alpha) / 4.0;
-                    let sample_omega = 1.0 / (samples as f32 * pdf.max(1e-12));
-                    let lod = 0.5 * (sample_omega / texel_omega).max(1.0).log2() + 1.0;
-                    sum += pyramid.sample(l, lod) * n_dot_l;
+                    sum += pyramid.sample(l, s.lod) * n_dot_l;
                     weight += n_dot_l;
                 }
                 sum / weight.max(f32::MIN_POSITIVE)
@@ -231,6 +233,45 @@ fn specular_level(pyramid: &Pyramid, i: usize) -> EquirectMap {
         texels: rows.into_iter().flatten().collect(),
         path: source.path.clone(),
     }
+}
+
+/// One of a level's `PREFILTER_SAMPLES` half vectors in the frame (t, b, r) of the texel's
+/// direction r, with the pyramid level it reads: the same for every texel of the level, so
+/// made once.
+struct LobeSample {
+    /// sin theta_h cos phi, sin theta_h sin phi and cos theta_h.
+    tangent: f32,
+    bitangent: f32,
+    ct: f32,
+    lod: Lod,
+}
+
+/// The Hammersley half vectors of the GGX lobe of `alpha`, importance sampled.
+fn lobe_samples(pyramid: &Pyramid, alpha: f32) -> Vec<LobeSample> {
+    let samples = ENVIRONMENT_PREFILTER_SAMPLES;
+    let source = &pyramid.levels[0];
+    // The solid angle of one source texel at the equator, for the level each sample reads.
+    let texel_omega = 4.0 * PI / (source.width * source.height) as f32;
+    (0..samples)
+        .map(|k| {
+            let (u1, u2) = hammersley(k, samples);
+            let ct = ((1.0 - u1) / (1.0 + (alpha * alpha - 1.0) * u1))
+                .max(0.0)
+                .sqrt();
+            let st = (1.0 - ct * ct).max(0.0).sqrt();
+            let phi = 2.0 * PI * u2;
+            // pdf(l) = D (n.h) / (4 v.h) with n = v = r: D / 4.
+            let pdf = ggx_d(ct, alpha) / 4.0;
+            let sample_omega = 1.0 / (samples as f32 * pdf.max(1e-12));
+            let lod = 0.5 * (sample_omega / texel_omega).max(1.0).log2() + 1.0;
+            LobeSample {
+                tangent: st * phi.cos(),
+                bitangent: st * phi.sin(),
+                ct,
+                lod: pyramid.lod(lod),
+            }
+        })
+        .collect()
 }
 
 /// The k-th of n points of the Hammersley set.
