@@ -44,13 +44,20 @@ impl MapLight {
 
     /// The direction in the map's own frame: `toward` turned by -rotate_deg about +y.
     pub fn map_direction(&self, toward: Vec3) -> Vec3 {
-        let (s, c) = (-self.rotate_deg.to_radians()).sin_cos();
-        Vec3::new(
-            toward.x * c + toward.z * s,
-            toward.y,
-            -toward.x * s + toward.z * c,
-        )
+        turn(toward, self.into_map())
     }
+
+    /// The sine and cosine of -rotate_deg, the turn of [`MapLight::map_direction`] (made once
+    /// by those who turn many directions, the same f32s).
+    pub fn into_map(&self) -> (f32, f32) {
+        (-self.rotate_deg.to_radians()).sin_cos()
+    }
+}
+
+/// `d` turned about +y by the angle of sine `s` and cosine `c` (counter-clockwise seen from
+/// above for a positive angle).
+pub fn turn(d: Vec3, (s, c): (f32, f32)) -> Vec3 {
+    Vec3::new(d.x * c + d.z * s, d.y, -d.x * s + d.z * c)
 }
 
 /// (u, v) in [0, 1] of the map-frame direction `d` (unit).
@@ -106,9 +113,20 @@ impl EquirectMap {
         let (w, h) = (self.width as i64, self.height as i64);
         let px = u * self.width as f32 - 0.5;
         let py = v * self.height as f32 - 0.5;
-        let (x0, y0) = (px.floor(), py.floor());
+        let (x0, y0) = (floor(px), floor(py));
         let (fx, fy) = (px - x0, py - y0);
-        let wrap = |x: i64| x.rem_euclid(w) as u32;
+        // A u in [0, 1] reaches one column past either edge: wrapped without a division.
+        let wrap = |x: i64| {
+            (if (0..w).contains(&x) {
+                x
+            } else if (-w..0).contains(&x) {
+                x + w
+            } else if (w..2 * w).contains(&x) {
+                x - w
+            } else {
+                x.rem_euclid(w)
+            }) as u32
+        };
         let clamp = |y: i64| y.clamp(0, h - 1) as u32;
         let (x0, y0) = (x0 as i64, y0 as i64);
         let (xa, xb, ya, yb) = (wrap(x0), wrap(x0 + 1), clamp(y0), clamp(y0 + 1));
@@ -179,6 +197,19 @@ impl EquirectMap {
     }
 }
 
+/// `x.floor()` to the bit, inline: on x86-64's baseline (no SSE4.1 `roundss`) `f32::floor`
+/// is a libm call, a tenth of the prefilter's time. Below 2^23 truncation toward zero is
+/// exact, and one less where that rounded a negative x up; above, every f32 is whole. The
+/// sign of a zero result is x's, as floor's is (floor(-0.0) = -0.0); NaN stays NaN.
+fn floor(x: f32) -> f32 {
+    if x.abs() < 8_388_608.0 {
+        let t = x as i32 as f32;
+        (if t > x { t - 1.0 } else { t }).copysign(x)
+    } else {
+        x
+    }
+}
+
 fn check_size(width: u32, height: u32) -> Result<(), String> {
     if width < 2 || height < 1 {
         return Err(format!(
@@ -214,6 +245,29 @@ mod tests {
         for (u, v) in [(0.1, 0.2), (0.5, 0.5), (0.9, 0.7), (0.3, 0.95)] {
             let back = direction_to_uv(uv_to_direction(u, v));
             assert!(close(back, (u, v)), "({u}, {v}) -> {back:?}");
+        }
+    }
+
+    #[test]
+    fn the_inline_floor_is_f32_floor_to_the_bit() {
+        // Around every whole number the fast path meets, its end, zeros and the specials...
+        let edges = [
+            0.0,
+            0.5,
+            1.0,
+            8_388_607.5,
+            8_388_608.0,
+            f32::INFINITY,
+            f32::NAN,
+        ];
+        let near = edges
+            .into_iter()
+            .flat_map(|x| [x, -x])
+            .flat_map(|x| [x.to_bits().wrapping_sub(1), x.to_bits(), x.to_bits() + 1]);
+        // ...and a million f32s spread over every exponent, either sign and NaN.
+        let spread = (0..=u32::MAX).step_by(4099);
+        for x in near.chain(spread).map(f32::from_bits) {
+            assert_eq!(floor(x).to_bits(), x.floor().to_bits(), "{x:e}");
         }
     }
 

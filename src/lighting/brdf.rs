@@ -3,7 +3,7 @@
 //! white Lambertian f_r = kd / pi agrees with the lecture's Lambert exactly.
 //! All vectors are unit length: `n` the normal, `l` toward the light, `v` toward the viewer.
 
-use super::energy::Energy;
+use super::energy::EnergyView;
 pub use super::microfacet::{
     beckmann_d, ggx_d, microfacet_alpha, schlick_weight, smith_schlick_ggx_g, v_cavity_g,
     Microfacet,
@@ -15,25 +15,74 @@ use std::f32::consts::PI;
 
 /// The "term" of docs/interface.md: what I_p * f_att * spot multiplies.
 pub fn reflectance_term(m: &Material, n: Vec3, l: Vec3, v: Vec3) -> Vec3 {
-    let n_dot_l = n.dot(l);
-    if n_dot_l <= 0.0 {
-        return Vec3::ZERO; // light from behind: no diffuse, and spec = 0 where N.L <= 0
+    let [term] = Viewed::new(m, n, v).terms(l, [m.kd]);
+    term
+}
+
+/// One material at one normal `n` seen along `v`, for the many light directions of an
+/// integral over them (the reference's environment, the material rows of
+/// `plan::environment`): what depends on the material and the view alone (a microfacet
+/// model's energy terms at N.V) is made once, and per light direction what k_d does not
+/// multiply is formed once for every k_d asked for. [`reflectance_term`] is this for one
+/// light and the material's own k_d, so each term is the same f32s as its.
+pub struct Viewed<'a> {
+    m: &'a Material,
+    n: Vec3,
+    v: Vec3,
+    energy: Option<EnergyView>,
+}
+
+impl<'a> Viewed<'a> {
+    pub fn new(m: &'a Material, n: Vec3, v: Vec3) -> Viewed<'a> {
+        let energy =
+            microfacet_of(m.brdf).map(|model| EnergyView::new(model, m.roughness, m.f0, n.dot(v)));
+        Viewed { m, n, v, energy }
     }
-    match m.brdf {
-        // L2
-        Brdf::Lambert => m.kd * n_dot_l,
-        // L9: R = 2 (N.L) N - L (L1 applied to the light direction).
-        Brdf::Phong => {
-            let r = 2.0 * n_dot_l * n - l;
-            m.kd * n_dot_l + m.ks * r.dot(v).max(0.0).powf(m.shininess)
+
+    /// The term for a light along `l` with each of `kds` as the material's k_d.
+    pub fn terms<const N: usize>(&self, l: Vec3, kds: [Vec3; N]) -> [Vec3; N] {
+        let (m, n, v) = (self.m, self.n, self.v);
+        let n_dot_l = n.dot(l);
+        if n_dot_l <= 0.0 {
+            return [Vec3::ZERO; N]; // light from behind: no diffuse, and spec = 0 where N.L <= 0
         }
-        // L10
-        Brdf::BlinnPhong => {
-            let h = (l + v).normalize_or_zero();
-            m.kd * n_dot_l + m.ks * n.dot(h).max(0.0).powf(m.shininess)
-        }
-        Brdf::CookTorrance | Brdf::TorranceSparrow | Brdf::OrenNayar => {
-            PI * f_r(m, n, l, v) * n_dot_l
+        match m.brdf {
+            // L2
+            Brdf::Lambert => kds.map(|kd| kd * n_dot_l),
+            // L9: R = 2 (N.L) N - L (L1 applied to the light direction).
+            Brdf::Phong => {
+                let r = 2.0 * n_dot_l * n - l;
+                let specular = m.ks * r.dot(v).max(0.0).powf(m.shininess);
+                kds.map(|kd| kd * n_dot_l + specular)
+            }
+            // L10
+            Brdf::BlinnPhong => {
+                let h = (l + v).normalize_or_zero();
+                let specular = m.ks * n.dot(h).max(0.0).powf(m.shininess);
+                kds.map(|kd| kd * n_dot_l + specular)
+            }
+            // pi f_r (N.L), f_r = k_d / pi times Oren-Nayar's factor.
+            Brdf::OrenNayar => {
+                let factor = oren_nayar_factor(m.roughness, n, l, v);
+                kds.map(|kd| PI * (kd / PI * factor) * n_dot_l)
+            }
+            // pi f_r (N.L), f_r the sum of the microfacet parts.
+            Brdf::CookTorrance | Brdf::TorranceSparrow => {
+                let view = self
+                    .energy
+                    .as_ref()
+                    .expect("made for the microfacet models");
+                let model = microfacet_of(m.brdf).expect("a microfacet model");
+                let (share, single, multiple) = microfacet_split(m, n, l, v, model, view);
+                kds.map(|kd| {
+                    let parts = MicrofacetParts {
+                        diffuse: kd * share,
+                        single,
+                        multiple,
+                    };
+                    PI * parts.sum() * n_dot_l
+                })
+            }
         }
     }
 }
@@ -108,17 +157,36 @@ pub fn microfacet_parts(
             multiple: Vec3::ZERO,
         };
     }
-    let energy = Energy::new(model, m.roughness, m.f0, n_dot_l, n_dot_v);
-    let specular = n_dot_v > 0.0;
+    let view = EnergyView::new(model, m.roughness, m.f0, n_dot_v);
+    let (share, single, multiple) = microfacet_split(m, n, l, v, model, &view);
     MicrofacetParts {
-        diffuse: energy.diffuse(m.kd),
-        single: microfacet_lobe(m, n, l, v, model),
-        multiple: if specular {
-            energy.multiple_scattering()
-        } else {
-            Vec3::ZERO
-        },
+        diffuse: m.kd * share,
+        single,
+        multiple,
     }
+}
+
+/// The microfacet parts where N.L > 0, the diffuse one as what k_d multiplies:
+/// (`Energy::diffuse_share`, single, multiple).
+fn microfacet_split(
+    m: &Material,
+    n: Vec3,
+    l: Vec3,
+    v: Vec3,
+    model: Microfacet,
+    view: &EnergyView,
+) -> (Vec3, Vec3, Vec3) {
+    let energy = view.at(n.dot(l));
+    let multiple = if n.dot(v) > 0.0 {
+        energy.multiple_scattering()
+    } else {
+        Vec3::ZERO
+    };
+    (
+        energy.diffuse_share(),
+        microfacet_lobe(m, n, l, v, model),
+        multiple,
+    )
 }
 
 /// D * G * F / (4 (N.L)(N.V)); 0 where N.L <= 0 or N.V <= 0 (no division at silhouettes).

@@ -76,7 +76,11 @@ fn directional_node(model: Microfacet, (i, s): (usize, f32), j: usize) -> [f32; 
 /// directional albedo is `f0 A + B` with `B = 1 - A - C`, and `C` is what it loses for
 /// f0 = 1. Bilinear, in roughness first (the material's [`EnergyRow`]), then in `N . V`.
 pub fn directional(model: Microfacet, roughness: f32, mu: f32) -> [f32; 2] {
-    let cell = roughness_cell(roughness);
+    directional_in(model, roughness_cell(roughness), mu)
+}
+
+/// [`directional`] in the roughness cell `cell`.
+fn directional_in(model: Microfacet, cell: (usize, f32), mu: f32) -> [f32; 2] {
     let (j, t) = mu_cell(mu);
     let node = |j: usize| directional_node(model, cell, j);
     lerp(node(j), node(j + 1), t)
@@ -110,26 +114,7 @@ impl Energy {
     /// The terms for `model` at `roughness` and `f0`, light at `N . L = mu_i`, viewer at
     /// `N . V = mu_o` (both clamped to the tables' range).
     pub fn new(model: Microfacet, roughness: f32, f0: Vec3, mu_i: f32, mu_o: f32) -> Energy {
-        let [a_i, loss_i] = directional(model, roughness, mu_i);
-        let [a_o, loss_o] = directional(model, roughness, mu_o);
-        let [a_avg, loss_avg] = average(model, roughness);
-        // Schlick's F averaged over the cosine-weighted hemisphere: f0 + (1 - f0) / 21.
-        let dielectric = Vec3::ONE - f0;
-        let f_avg = f0 + dielectric / 21.0;
-        let denominator = Vec3::ONE - f_avg * loss_avg;
-        let f_ms = f_avg * f_avg * (1.0 - loss_avg) / denominator;
-        // 1 - F_ms = (1 - F_avg)(1 + F_avg E_avg) / (1 - F_avg C_avg), 1 - F_avg = 20 (1 - f0) / 21.
-        let not_f_ms =
-            dielectric * (20.0 / 21.0) * (Vec3::ONE + f_avg * (1.0 - loss_avg)) / denominator;
-        Energy {
-            loss_i,
-            loss_o,
-            loss_avg,
-            f_ms,
-            share_i: dielectric * a_i + not_f_ms * loss_i,
-            share_o: dielectric * a_o + not_f_ms * loss_o,
-            share_avg: dielectric * a_avg + not_f_ms * loss_avg,
-        }
+        EnergyView::new(model, roughness, f0, mu_o).at(mu_i)
     }
 
     /// Kulla-Conty's multiple-scattering lobe `F_ms C(mu_i) C(mu_o) / (pi C_avg)`; 0 where
@@ -145,8 +130,72 @@ impl Energy {
     /// `k_d (1 - E_s(mu_i)) (1 - E_s(mu_o)) / (pi (1 - E_s,avg))` per channel; 0 where the
     /// specular part keeps everything (f0 = 1).
     pub fn diffuse(&self, kd: Vec3) -> Vec3 {
+        kd * self.diffuse_share()
+    }
+
+    /// What [`Energy::diffuse`] multiplies k_d by.
+    pub fn diffuse_share(&self) -> Vec3 {
         let ratio = self.share_i * self.share_o / (PI * self.share_avg);
-        kd * Vec3::select(self.share_avg.cmpgt(Vec3::ZERO), ratio, Vec3::ZERO)
+        Vec3::select(self.share_avg.cmpgt(Vec3::ZERO), ratio, Vec3::ZERO)
+    }
+}
+
+/// What [`Energy`] needs of the material and the viewer alone, made once for the many light
+/// directions of an integral (`lighting::brdf::Viewed`); [`EnergyView::at`] adds the light's.
+#[derive(Clone, Copy)]
+pub struct EnergyView {
+    model: Microfacet,
+    /// Where the roughness lies between the table's nodes.
+    cell: (usize, f32),
+    loss_o: f32,
+    loss_avg: f32,
+    f_ms: Vec3,
+    dielectric: Vec3,
+    /// 1 - F_ms.
+    not_f_ms: Vec3,
+    share_o: Vec3,
+    share_avg: Vec3,
+}
+
+impl EnergyView {
+    /// `model` at `roughness` and `f0`, viewer at `N . V = mu_o`.
+    pub fn new(model: Microfacet, roughness: f32, f0: Vec3, mu_o: f32) -> EnergyView {
+        let cell = roughness_cell(roughness);
+        let [a_o, loss_o] = directional_in(model, cell, mu_o);
+        let [a_avg, loss_avg] = average(model, roughness);
+        // Schlick's F averaged over the cosine-weighted hemisphere: f0 + (1 - f0) / 21.
+        let dielectric = Vec3::ONE - f0;
+        let f_avg = f0 + dielectric / 21.0;
+        let denominator = Vec3::ONE - f_avg * loss_avg;
+        let f_ms = f_avg * f_avg * (1.0 - loss_avg) / denominator;
+        // 1 - F_ms = (1 - F_avg)(1 + F_avg E_avg) / (1 - F_avg C_avg), 1 - F_avg = 20 (1 - f0) / 21.
+        let not_f_ms =
+            dielectric * (20.0 / 21.0) * (Vec3::ONE + f_avg * (1.0 - loss_avg)) / denominator;
+        EnergyView {
+            model,
+            cell,
+            loss_o,
+            loss_avg,
+            f_ms,
+            dielectric,
+            not_f_ms,
+            share_o: dielectric * a_o + not_f_ms * loss_o,
+            share_avg: dielectric * a_avg + not_f_ms * loss_avg,
+        }
+    }
+
+    /// The terms with the light at `N . L = mu_i`.
+    pub fn at(&self, mu_i: f32) -> Energy {
+        let [a_i, loss_i] = directional_in(self.model, self.cell, mu_i);
+        Energy {
+            loss_i,
+            loss_o: self.loss_o,
+            loss_avg: self.loss_avg,
+            f_ms: self.f_ms,
+            share_i: self.dielectric * a_i + self.not_f_ms * loss_i,
+            share_o: self.share_o,
+            share_avg: self.share_avg,
+        }
     }
 }
 

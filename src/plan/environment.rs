@@ -110,7 +110,7 @@ fn push_background(data: &mut Vec<[f32; 4]>, env: &Environment) {
                 map = std::sync::Arc::new(prefilter::halve(&map));
             }
             // The same f32 turn as MapLight::map_direction's.
-            let (s, c) = (-m.rotate_deg.to_radians()).sin_cos();
+            let (s, c) = m.into_map();
             data.push([s, c, m.intensity, 0.0]);
             push_map(data, &map);
             [Backdrop::Map.gpu_code(), at, map.width, map.height]
@@ -167,18 +167,12 @@ fn material_row(m: &Material) -> Vec<[f32; 4]> {
         radiance: Vec3::ONE,
     };
     let integrator = Integrator::new(&white);
-    let with_kd = |kd: Vec3| Material {
-        kd,
-        kd_texture: None,
-        ..m.clone()
-    };
-    let (diffuse, specular) = (with_kd(Vec3::ONE), with_kd(Vec3::ZERO));
     let mut row = vec![[lobe_roughness(m), 0.0, 0.0, 0.0]];
     for j in 0..ENVIRONMENT_ROW {
         let mu = row_mu(j);
         let v = Vec3::new((1.0 - mu * mu).max(0.0).sqrt(), 0.0, mu);
-        let without_kd = integrator.term(&specular, Vec3::Z, v);
-        let d = (integrator.term(&diffuse, Vec3::Z, v) - without_kd).max(Vec3::ZERO);
+        let [without_kd, with_kd] = integrator.terms(m, [Vec3::ZERO, Vec3::ONE], Vec3::Z, v);
+        let d = (with_kd - without_kd).max(Vec3::ZERO);
         // A microfacet model's single-scattering lobe is f0 A + B of its energy tables; the
         // rest of its k_d-free term, the multiple-scattering compensation, is as broad as a
         // diffuse lobe and is lit by the irradiance.

@@ -21,10 +21,10 @@
 use crate::config::{
     REFERENCE_ENVIRONMENT_STRATA, REFERENCE_MAP_DISTRIBUTION_WIDTH, REFERENCE_SUN_STRATA,
 };
-use crate::environment::map::{direction_to_uv, uv_to_direction};
+use crate::environment::map::{direction_to_uv, turn, uv_to_direction};
 use crate::environment::{Environment, MapLight};
+use crate::lighting::brdf::Viewed;
 use crate::lighting::brdf::{beckmann_d, ggx_d, microfacet_alpha};
-use crate::lighting::reflectance_term;
 use crate::scene::{Brdf, Material};
 use glam::{DVec3, Vec3};
 use std::f32::consts::PI;
@@ -60,26 +60,47 @@ impl<'a> Integrator<'a> {
     /// E(n, v): what the environment adds at a surface point of unit shading normal `n`
     /// seen along the unit direction `v` (toward the viewer). Unshadowed: no visibility term.
     pub fn term(&self, m: &Material, n: Vec3, v: Vec3) -> Vec3 {
+        let [e] = self.terms(m, [m.kd], n, v);
+        e
+    }
+
+    /// [`Integrator::term`] of `m` with each of `kds` as its k_d (the material rows' with
+    /// and without it): one set of directions, and per direction one evaluation of what k_d
+    /// does not multiply (`lighting::brdf::Viewed`), serve all, each estimate the same bits
+    /// as `term` of the material with that k_d.
+    pub fn terms<const N: usize>(
+        &self,
+        m: &Material,
+        kds: [Vec3; N],
+        n: Vec3,
+        v: Vec3,
+    ) -> [Vec3; N] {
         let k = self.strata;
         let per = (k * k) as f32;
         let lobe = Lobe::of(m, n, v);
+        let viewed = Viewed::new(m, n, v);
         let mut rng = Rng::seeded(n, v);
         // In f64: 3 x 48^2 terms summed in f32 drift by 1e-5 of the whole.
-        let mut sum = DVec3::ZERO;
+        let mut sums = [DVec3::ZERO; N];
         let mut add = |w: Vec3| {
             if w.dot(n) <= 0.0 {
                 return;
             }
+            // A map's density and radiance both at w's texel coordinates, found once.
+            let on_map = self.map.as_ref().map(|d| d.at(w));
             let pdf_sum = per * cosine_pdf(n, w)
                 + lobe.as_ref().map_or(0.0, |l| per * l.pdf(w))
-                + self.map.as_ref().map_or(0.0, |d| per * d.pdf(w));
+                + on_map.map_or(0.0, |(pdf, _)| per * pdf);
             if pdf_sum > 0.0 {
-                let l = self.env.radiance(w);
-                sum += (l * reflectance_term(m, n, w, v) / (PI * pdf_sum)).as_dvec3();
+                let l = on_map.map_or_else(|| self.env.radiance(w), |(_, l)| l);
+                for (sum, term) in sums.iter_mut().zip(viewed.terms(w, kds)) {
+                    *sum += (l * term / (PI * pdf_sum)).as_dvec3();
+                }
             }
         };
+        let frame = Frame::around(n);
         for (u1, u2) in strata(k, &mut rng) {
-            add(cosine_sample(n, u1, u2));
+            add(frame.at((1.0 - u1).sqrt(), 2.0 * PI * u2));
         }
         if let Some(lobe) = &lobe {
             for (u1, u2) in strata(k, &mut rng) {
@@ -97,18 +118,19 @@ impl<'a> Integrator<'a> {
             let s = self.sun_strata;
             let cos_max = sun.angular_radius_deg.to_radians().cos();
             let d_omega = sun.solid_angle() / (s * s) as f32;
-            let (t, b) = sun.direction.any_orthonormal_pair();
+            let frame = Frame::around(sun.direction);
             for (u1, u2) in strata(s, &mut rng) {
                 // Uniform in the cone: cos theta uniform in [cos_max, 1].
                 let ct = 1.0 - u1 * (1.0 - cos_max);
-                let w = around(sun.direction, t, b, ct, 2.0 * PI * u2);
+                let w = frame.at(ct, 2.0 * PI * u2);
                 if w.dot(n) > 0.0 {
-                    let e = sun.radiance * reflectance_term(m, n, w, v) * (d_omega / PI);
-                    sum += e.as_dvec3();
+                    for (sum, term) in sums.iter_mut().zip(viewed.terms(w, kds)) {
+                        *sum += (sun.radiance * term * (d_omega / PI)).as_dvec3();
+                    }
                 }
             }
         }
-        sum.as_vec3()
+        sums.map(DVec3::as_vec3)
     }
 }
 
@@ -118,6 +140,9 @@ impl<'a> Integrator<'a> {
 /// rows by their marginal, columns within a row by its conditional.
 struct MapDensity<'a> {
     light: &'a MapLight,
+    /// The sine and cosine of -rotate_deg (into the map's frame) and of +rotate_deg (back).
+    into_map: (f32, f32),
+    out_of_map: (f32, f32),
     width: u32,
     height: u32,
     /// Cumulative row weights, ending in 1.
@@ -170,6 +195,8 @@ impl<'a> MapDensity<'a> {
         *rows.last_mut().unwrap() = 1.0;
         MapDensity {
             light,
+            into_map: light.into_map(),
+            out_of_map: light.rotate_deg.to_radians().sin_cos(),
             width,
             height,
             rows,
@@ -189,19 +216,22 @@ impl<'a> MapDensity<'a> {
         let (c0, c1) = row_cosines(y as u32, self.height);
         let cos_theta = c0 + (c1 - c0) * fy;
         let v = cos_theta.clamp(-1.0, 1.0).acos() / PI;
-        let d = uv_to_direction(u, v);
         // Back from the map's frame: turned by +rotate_deg about +y.
-        let (s, c) = self.light.rotate_deg.to_radians().sin_cos();
-        Vec3::new(d.x * c + d.z * s, d.y, -d.x * s + d.z * c)
+        turn(uv_to_direction(u, v), self.out_of_map)
     }
 
-    /// The density per steradian of [`MapDensity::sample`] at the world direction `w`.
-    fn pdf(&self, w: Vec3) -> f32 {
-        let (u, v) = direction_to_uv(self.light.map_direction(w));
+    /// At the world direction `w`: the density per steradian of [`MapDensity::sample`], and
+    /// the radiance (`MapLight::radiance`, from the same texel coordinates).
+    fn at(&self, w: Vec3) -> (f32, Vec3) {
+        let (u, v) = direction_to_uv(turn(w, self.into_map));
         let x = ((u * self.width as f32) as u32).min(self.width - 1);
         let y = ((v * self.height as f32) as u32).min(self.height - 1);
         let cell_omega = row_band(y, self.height) as f32 * 2.0 * PI / self.width as f32;
-        self.cell[(y * self.width + x) as usize] / cell_omega
+        let radiance = self.light.map.bilinear_uv(u, v) * self.light.intensity;
+        (
+            self.cell[(y * self.width + x) as usize] / cell_omega,
+            radiance,
+        )
     }
 }
 
@@ -229,10 +259,10 @@ fn pick(cdf: &[f32], u: f32) -> (usize, f32) {
 /// A reflection model's specular lobe, as a distribution of light directions.
 enum Lobe {
     /// (w . axis)^s around the mirrored view (Phong, L8).
-    Power { axis: Vec3, s: f32 },
+    Power { axis: Frame, s: f32 },
     /// Half vectors from a density about n, reflected about them (Blinn-Phong's
     /// (n . h)^s, L10; the microfacet models' D(h) (n . h), L11).
-    HalfVector { n: Vec3, v: Vec3, d: HalfDensity },
+    HalfVector { n: Frame, v: Vec3, d: HalfDensity },
 }
 
 #[derive(Clone, Copy)]
@@ -245,43 +275,34 @@ enum HalfDensity {
 impl Lobe {
     fn of(m: &Material, n: Vec3, v: Vec3) -> Option<Lobe> {
         let specular = m.ks.max_element() > 0.0;
+        let half_vector = |d| Lobe::HalfVector {
+            n: Frame::around(n),
+            v,
+            d,
+        };
         match m.brdf {
             Brdf::Phong if specular => Some(Lobe::Power {
-                axis: (2.0 * n.dot(v) * n - v).normalize_or(n),
+                axis: Frame::around((2.0 * n.dot(v) * n - v).normalize_or(n)),
                 s: m.shininess,
             }),
-            Brdf::BlinnPhong if specular => Some(Lobe::HalfVector {
-                n,
-                v,
-                d: HalfDensity::Power(m.shininess),
-            }),
-            Brdf::CookTorrance => Some(Lobe::HalfVector {
-                n,
-                v,
-                d: HalfDensity::Ggx(microfacet_alpha(m.roughness)),
-            }),
-            Brdf::TorranceSparrow => Some(Lobe::HalfVector {
-                n,
-                v,
-                d: HalfDensity::Beckmann(microfacet_alpha(m.roughness)),
-            }),
+            Brdf::BlinnPhong if specular => Some(half_vector(HalfDensity::Power(m.shininess))),
+            Brdf::CookTorrance => {
+                Some(half_vector(HalfDensity::Ggx(microfacet_alpha(m.roughness))))
+            }
+            Brdf::TorranceSparrow => Some(half_vector(HalfDensity::Beckmann(microfacet_alpha(
+                m.roughness,
+            )))),
             _ => None,
         }
     }
 
     fn sample(&self, u1: f32, u2: f32) -> Option<Vec3> {
-        match *self {
-            Lobe::Power { axis, s } => {
-                let ct = u1.powf(1.0 / (s + 1.0));
-                let (t, b) = axis.any_orthonormal_pair();
-                Some(around(axis, t, b, ct, 2.0 * PI * u2))
-            }
+        match self {
+            Lobe::Power { axis, s } => Some(axis.at(u1.powf(1.0 / (s + 1.0)), 2.0 * PI * u2)),
             Lobe::HalfVector { n, v, d } => {
-                let ct = d.sample_cos(u1);
-                let (t, b) = n.any_orthonormal_pair();
-                let h = around(n, t, b, ct, 2.0 * PI * u2);
+                let h = n.at(d.sample_cos(u1), 2.0 * PI * u2);
                 let v_dot_h = v.dot(h);
-                (v_dot_h > 0.0).then(|| (2.0 * v_dot_h * h - v).normalize())
+                (v_dot_h > 0.0).then(|| (2.0 * v_dot_h * h - *v).normalize())
             }
         }
     }
@@ -290,7 +311,7 @@ impl Lobe {
     fn pdf(&self, w: Vec3) -> f32 {
         match *self {
             Lobe::Power { axis, s } => {
-                let c = w.dot(axis);
+                let c = w.dot(axis.axis);
                 if c <= 0.0 {
                     0.0
                 } else {
@@ -299,7 +320,7 @@ impl Lobe {
             }
             Lobe::HalfVector { n, v, d } => {
                 let h = (w + v).normalize_or_zero();
-                let (n_dot_h, v_dot_h) = (n.dot(h), v.dot(h));
+                let (n_dot_h, v_dot_h) = (n.axis.dot(h), v.dot(h));
                 if n_dot_h <= 0.0 || v_dot_h <= 0.0 {
                     return 0.0;
                 }
@@ -336,16 +357,27 @@ fn cosine_pdf(n: Vec3, w: Vec3) -> f32 {
     n.dot(w).max(0.0) / PI
 }
 
-fn cosine_sample(n: Vec3, u1: f32, u2: f32) -> Vec3 {
-    let (t, b) = n.any_orthonormal_pair();
-    around(n, t, b, (1.0 - u1).sqrt(), 2.0 * PI * u2)
+/// A unit axis and two unit vectors completing its frame (made once per axis: every
+/// direction drawn about it reuses them).
+#[derive(Clone, Copy)]
+struct Frame {
+    axis: Vec3,
+    t: Vec3,
+    b: Vec3,
 }
 
-/// The unit direction at polar cosine `ct` and azimuth `phi` about `axis` (with `t`, `b`
-/// completing its frame).
-fn around(axis: Vec3, t: Vec3, b: Vec3, ct: f32, phi: f32) -> Vec3 {
-    let st = (1.0 - ct * ct).max(0.0).sqrt();
-    (t * (st * phi.cos()) + b * (st * phi.sin()) + axis * ct).normalize()
+impl Frame {
+    fn around(axis: Vec3) -> Frame {
+        let (t, b) = axis.any_orthonormal_pair();
+        Frame { axis, t, b }
+    }
+
+    /// The unit direction at polar cosine `ct` and azimuth `phi` about the axis (the cosine
+    /// lobe's at ct = sqrt(1 - u1)).
+    fn at(&self, ct: f32, phi: f32) -> Vec3 {
+        let st = (1.0 - ct * ct).max(0.0).sqrt();
+        (self.t * (st * phi.cos()) + self.b * (st * phi.sin()) + self.axis * ct).normalize()
+    }
 }
 
 /// k x k jittered strata of the unit square.
