@@ -16,6 +16,7 @@ pub mod geometry;
 pub mod lighting;
 pub mod measure;
 pub mod output;
+pub mod parallel;
 pub mod plan;
 pub mod reference;
 pub mod render;

@@ -110,28 +110,16 @@ impl EquirectMap {
 
     /// Bilinear at (u, v): wrapping in u, clamped in v, between texel centres.
     pub fn bilinear_uv(&self, u: f32, v: f32) -> Vec3 {
-        let (w, h) = (self.width as i64, self.height as i64);
         let px = u * self.width as f32 - 0.5;
         let py = v * self.height as f32 - 0.5;
         let (x0, y0) = (floor(px), floor(py));
         let (fx, fy) = (px - x0, py - y0);
-        // A u in [0, 1] reaches one column past either edge: wrapped without a division.
-        let wrap = |x: i64| {
-            (if (0..w).contains(&x) {
-                x
-            } else if (-w..0).contains(&x) {
-                x + w
-            } else if (w..2 * w).contains(&x) {
-                x - w
-            } else {
-                x.rem_euclid(w)
-            }) as u32
-        };
-        let clamp = |y: i64| y.clamp(0, h - 1) as u32;
-        let (x0, y0) = (x0 as i64, y0 as i64);
-        let (xa, xb, ya, yb) = (wrap(x0), wrap(x0 + 1), clamp(y0), clamp(y0 + 1));
-        let top = self.texel(xa, ya).lerp(self.texel(xb, ya), fx);
-        let bottom = self.texel(xa, yb).lerp(self.texel(xb, yb), fx);
+        let (xa, xb) = neighbours(x0, self.width, |x, w| x.rem_euclid(w));
+        let (ya, yb) = neighbours(y0, self.height, |y, h| y.clamp(0, h - 1));
+        let row = |y: usize| &self.texels[y * self.width as usize..][..self.width as usize];
+        let (above, below) = (row(ya), row(yb));
+        let top = above[xa].lerp(above[xb], fx);
+        let bottom = below[xa].lerp(below[xb], fx);
         top.lerp(bottom, fy)
     }
 
@@ -195,6 +183,17 @@ impl EquirectMap {
             path: path.to_path_buf(),
         })
     }
+}
+
+/// The texel index `i0` (a whole number) and the next, each where `fold` puts it within
+/// `0..n` when outside (wrapped or clamped): most reads lie inside, and are two comparisons.
+fn neighbours(i0: f32, n: u32, fold: impl Fn(i64, i64) -> i64) -> (usize, usize) {
+    let i = i0 as i64;
+    let n = i64::from(n);
+    if 0 <= i && i + 1 < n {
+        return (i as usize, i as usize + 1);
+    }
+    (fold(i, n) as usize, fold(i + 1, n) as usize)
 }
 
 /// `x.floor()` to the bit, inline: on x86-64's baseline (no SSE4.1 `roundss`) `f32::floor`

@@ -165,7 +165,7 @@ fn irradiance(source: &EquirectMap) -> EquirectMap {
         })
         .collect();
     let width = ENVIRONMENT_IRRADIANCE_WIDTH;
-    let rows = parallel(width / 2, |y| {
+    let rows = crate::parallel::each(width / 2, |y| {
         (0..width)
             .map(|x| {
                 let (u, v) = (
@@ -203,7 +203,7 @@ fn specular_level(pyramid: &Pyramid, i: usize) -> EquirectMap {
     let height = width / 2;
     let lobe = lobe_samples(pyramid, microfacet_alpha(level_roughness(i)));
     let source = &pyramid.levels[0];
-    let rows = parallel(height, |y| {
+    let rows = crate::parallel::each(height, |y| {
         (0..width)
             .map(|x| {
                 let (u, v) = (
@@ -280,37 +280,6 @@ fn hammersley(k: u32, n: u32) -> (f32, f32) {
         (k as f32 + 0.5) / n as f32,
         k.reverse_bits() as f32 / 4_294_967_296.0,
     )
-}
-
-/// `f(y)` for each row, on the machine's cores.
-fn parallel<T: Send>(rows: u32, f: impl Fn(u32) -> T + Sync) -> Vec<T> {
-    let threads = std::thread::available_parallelism()
-        .map_or(1, |n| n.get())
-        .min(rows as usize)
-        .max(1);
-    let next = std::sync::atomic::AtomicU32::new(0);
-    let mut done: Vec<(u32, T)> = std::thread::scope(|s| {
-        let handles: Vec<_> = (0..threads)
-            .map(|_| {
-                s.spawn(|| {
-                    let mut mine = vec![];
-                    loop {
-                        let y = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                        if y >= rows {
-                            return mine;
-                        }
-                        mine.push((y, f(y)));
-                    }
-                })
-            })
-            .collect();
-        handles
-            .into_iter()
-            .flat_map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
-            .collect()
-    });
-    done.sort_unstable_by_key(|d| d.0);
-    done.into_iter().map(|d| d.1).collect()
 }
 
 #[cfg(test)]

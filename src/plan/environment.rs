@@ -72,9 +72,11 @@ pub fn pack(scene: &Scene) -> (Vec<[f32; 4]>, Option<std::time::Duration>) {
     let bits = |v: usize| f32::from_bits(v as u32);
     let mut data = vec![[0.0; 4]; header_len(levels)];
     let rows_at = data.len();
-    for m in &scene.materials {
-        data.extend(material_row(m));
-    }
+    // Each material's row alone, on the machine's cores.
+    let rows = crate::parallel::each(scene.materials.len() as u32, |i| {
+        material_row(&scene.materials[i as usize])
+    });
+    data.extend(rows.into_iter().flatten());
     let irradiance_at = data.len();
     push_map(&mut data, &tables.irradiance);
     data[0] = [

@@ -57,7 +57,6 @@ use crate::spec::MSAA4_POSITIONS;
 use glam::{Vec2, Vec3};
 use mirror::Mirror;
 use shade::{Scratch, Surface};
-use std::sync::atomic::{AtomicU32, Ordering};
 use world::World;
 
 /// Renders the whole frame of `scene` at `render.width` x `render.height`.
@@ -201,7 +200,7 @@ impl<'a> Reference<'a> {
         let msaa4 = self.scene.render.msaa == 4;
         // Every linear value, the background's too, before tone mapping (`[render] exposure`).
         let exposure = self.scene.render.exposure_scale();
-        let rows = parallel_rows(height, |y| {
+        let rows = crate::parallel::each(height, |y| {
             let mut row = Row::default();
             let (mut centre, mut sub) = (self.scratch(), self.scratch());
             for x in 0..width {
@@ -287,34 +286,6 @@ struct Row {
     keys: Vec<u32>,
     disagree: Vec<bool>,
     penumbra: Vec<bool>,
-}
-
-/// `f(y)` for every row, on all available cores; rows are handed out one at a time.
-fn parallel_rows<T: Send>(height: u32, f: impl Fn(u32) -> T + Sync) -> Vec<T> {
-    let threads = std::thread::available_parallelism()
-        .map_or(1, |n| n.get())
-        .min(height as usize)
-        .max(1);
-    let next = AtomicU32::new(0);
-    let work = || {
-        let mut done = vec![];
-        loop {
-            let y = next.fetch_add(1, Ordering::Relaxed);
-            if y >= height {
-                return done;
-            }
-            done.push((y, f(y)));
-        }
-    };
-    let mut rows: Vec<(u32, T)> = std::thread::scope(|s| {
-        let handles: Vec<_> = (0..threads).map(|_| s.spawn(work)).collect();
-        handles
-            .into_iter()
-            .flat_map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
-            .collect()
-    });
-    rows.sort_unstable_by_key(|r| r.0);
-    rows.into_iter().map(|r| r.1).collect()
 }
 
 impl Frame {
