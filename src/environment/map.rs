@@ -39,7 +39,12 @@ pub struct MapLight {
 impl MapLight {
     /// L(d): docs/interface.md section 7's radiance function.
     pub fn radiance(&self, toward: Vec3) -> Vec3 {
-        self.map.bilinear(self.map_direction(toward)) * self.intensity
+        self.radiance_uv(direction_to_uv(self.map_direction(toward)))
+    }
+
+    /// L at the map coordinates (u, v) of a direction.
+    pub fn radiance_uv(&self, (u, v): (f32, f32)) -> Vec3 {
+        self.map.bilinear_uv(u, v) * self.intensity
     }
 
     /// The direction in the map's own frame: `toward` turned by -rotate_deg about +y.

@@ -24,7 +24,7 @@ pub fn reflectance_term(m: &Material, n: Vec3, l: Vec3, v: Vec3) -> Vec3 {
 /// `plan::environment`): what depends on the material and the view alone (a microfacet
 /// model's energy terms at N.V) is made once, and per light direction what k_d does not
 /// multiply is formed once for every k_d asked for. [`reflectance_term`] is this for one
-/// light and the material's own k_d, so each term is the same f32s as its.
+/// light and the material's own k_d: one formula, so the terms are the same f32s either way.
 pub struct Viewed<'a> {
     m: &'a Material,
     n: Vec3,
@@ -68,12 +68,10 @@ impl<'a> Viewed<'a> {
             }
             // pi f_r (N.L), f_r the sum of the microfacet parts.
             Brdf::CookTorrance | Brdf::TorranceSparrow => {
-                let view = self
-                    .energy
-                    .as_ref()
-                    .expect("made for the microfacet models");
-                let model = microfacet_of(m.brdf).expect("a microfacet model");
-                let (share, single, multiple) = microfacet_split(m, n, l, v, model, view);
+                let Some(view) = &self.energy else {
+                    unreachable!("Viewed::new makes every microfacet model's energy view")
+                };
+                let (share, single, multiple) = microfacet_split(m, n, l, v, view);
                 kds.map(|kd| {
                     let parts = MicrofacetParts {
                         diffuse: kd * share,
@@ -158,7 +156,7 @@ pub fn microfacet_parts(
         };
     }
     let view = EnergyView::new(model, m.roughness, m.f0, n_dot_v);
-    let (share, single, multiple) = microfacet_split(m, n, l, v, model, &view);
+    let (share, single, multiple) = microfacet_split(m, n, l, v, &view);
     MicrofacetParts {
         diffuse: m.kd * share,
         single,
@@ -173,7 +171,6 @@ fn microfacet_split(
     n: Vec3,
     l: Vec3,
     v: Vec3,
-    model: Microfacet,
     view: &EnergyView,
 ) -> (Vec3, Vec3, Vec3) {
     let energy = view.at(n.dot(l));
@@ -184,7 +181,7 @@ fn microfacet_split(
     };
     (
         energy.diffuse_share(),
-        microfacet_lobe(m, n, l, v, model),
+        microfacet_lobe(m, n, l, v, view.model()),
         multiple,
     )
 }

@@ -184,6 +184,10 @@ impl EnergyView {
         }
     }
 
+    pub fn model(&self) -> Microfacet {
+        self.model
+    }
+
     /// The terms with the light at `N . L = mu_i`.
     pub fn at(&self, mu_i: f32) -> Energy {
         let [a_i, loss_i] = directional_in(self.model, self.cell, mu_i);

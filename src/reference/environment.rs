@@ -23,8 +23,7 @@ use crate::config::{
 };
 use crate::environment::map::{direction_to_uv, turn, uv_to_direction};
 use crate::environment::{Environment, MapLight};
-use crate::lighting::brdf::Viewed;
-use crate::lighting::brdf::{beckmann_d, ggx_d, microfacet_alpha};
+use crate::lighting::brdf::{beckmann_d, ggx_d, microfacet_alpha, Viewed};
 use crate::scene::{Brdf, Material};
 use glam::{DVec3, Vec3};
 use std::f32::consts::PI;
@@ -98,9 +97,9 @@ impl<'a> Integrator<'a> {
                 }
             }
         };
-        let frame = Frame::around(n);
+        let basis = Basis::around(n);
         for (u1, u2) in strata(k, &mut rng) {
-            add(frame.at((1.0 - u1).sqrt(), 2.0 * PI * u2));
+            add(basis.at((1.0 - u1).sqrt(), 2.0 * PI * u2));
         }
         if let Some(lobe) = &lobe {
             for (u1, u2) in strata(k, &mut rng) {
@@ -118,11 +117,11 @@ impl<'a> Integrator<'a> {
             let s = self.sun_strata;
             let cos_max = sun.angular_radius_deg.to_radians().cos();
             let d_omega = sun.solid_angle() / (s * s) as f32;
-            let frame = Frame::around(sun.direction);
+            let basis = Basis::around(sun.direction);
             for (u1, u2) in strata(s, &mut rng) {
                 // Uniform in the cone: cos theta uniform in [cos_max, 1].
                 let ct = 1.0 - u1 * (1.0 - cos_max);
-                let w = frame.at(ct, 2.0 * PI * u2);
+                let w = basis.at(ct, 2.0 * PI * u2);
                 if w.dot(n) > 0.0 {
                     for (sum, term) in sums.iter_mut().zip(viewed.terms(w, kds)) {
                         *sum += (sun.radiance * term * (d_omega / PI)).as_dvec3();
@@ -227,10 +226,9 @@ impl<'a> MapDensity<'a> {
         let x = ((u * self.width as f32) as u32).min(self.width - 1);
         let y = ((v * self.height as f32) as u32).min(self.height - 1);
         let cell_omega = row_band(y, self.height) as f32 * 2.0 * PI / self.width as f32;
-        let radiance = self.light.map.bilinear_uv(u, v) * self.light.intensity;
         (
             self.cell[(y * self.width + x) as usize] / cell_omega,
-            radiance,
+            self.light.radiance_uv((u, v)),
         )
     }
 }
@@ -259,10 +257,10 @@ fn pick(cdf: &[f32], u: f32) -> (usize, f32) {
 /// A reflection model's specular lobe, as a distribution of light directions.
 enum Lobe {
     /// (w . axis)^s around the mirrored view (Phong, L8).
-    Power { axis: Frame, s: f32 },
+    Power { axis: Basis, s: f32 },
     /// Half vectors from a density about n, reflected about them (Blinn-Phong's
     /// (n . h)^s, L10; the microfacet models' D(h) (n . h), L11).
-    HalfVector { n: Frame, v: Vec3, d: HalfDensity },
+    HalfVector { n: Basis, v: Vec3, d: HalfDensity },
 }
 
 #[derive(Clone, Copy)]
@@ -276,13 +274,13 @@ impl Lobe {
     fn of(m: &Material, n: Vec3, v: Vec3) -> Option<Lobe> {
         let specular = m.ks.max_element() > 0.0;
         let half_vector = |d| Lobe::HalfVector {
-            n: Frame::around(n),
+            n: Basis::around(n),
             v,
             d,
         };
         match m.brdf {
             Brdf::Phong if specular => Some(Lobe::Power {
-                axis: Frame::around((2.0 * n.dot(v) * n - v).normalize_or(n)),
+                axis: Basis::around((2.0 * n.dot(v) * n - v).normalize_or(n)),
                 s: m.shininess,
             }),
             Brdf::BlinnPhong if specular => Some(half_vector(HalfDensity::Power(m.shininess))),
@@ -357,19 +355,19 @@ fn cosine_pdf(n: Vec3, w: Vec3) -> f32 {
     n.dot(w).max(0.0) / PI
 }
 
-/// A unit axis and two unit vectors completing its frame (made once per axis: every
+/// A unit axis and two unit vectors completing its orthonormal basis (made once per axis: every
 /// direction drawn about it reuses them).
 #[derive(Clone, Copy)]
-struct Frame {
+struct Basis {
     axis: Vec3,
     t: Vec3,
     b: Vec3,
 }
 
-impl Frame {
-    fn around(axis: Vec3) -> Frame {
+impl Basis {
+    fn around(axis: Vec3) -> Basis {
         let (t, b) = axis.any_orthonormal_pair();
-        Frame { axis, t, b }
+        Basis { axis, t, b }
     }
 
     /// The unit direction at polar cosine `ct` and azimuth `phi` about the axis (the cosine
