@@ -121,7 +121,7 @@ primitive = "cube"
 translate = [0.0, 0.5, 0.0]
 "#;
 
-const WGPU: &[&str] = &["wgpu", "wgpu-dynamic-offsets"];
+const WGPU: &[&str] = &["wgpu", "wgpu-dynamic-offsets", "wgpu-passthrough"];
 
 fn summary(v: &Value, what: &str) -> (f64, f64, f64) {
     let (median, min, max) = (v["median"].as_f64(), v["min"].as_f64(), v["max"].as_f64());
@@ -176,7 +176,7 @@ fn json_has_the_schema_and_consistent_values() {
     std::fs::write(&pcss_mirror, PCSS_MIRROR_SCENE).unwrap();
     let json = dir.join("b.json");
     let backends = if cfg!(feature = "wgpu") {
-        "ash,wgpu,wgpu-dynamic-offsets,reference"
+        "ash,wgpu,wgpu-dynamic-offsets,wgpu-passthrough,reference"
     } else {
         "ash,reference"
     };
@@ -259,7 +259,11 @@ fn json_has_the_schema_and_consistent_values() {
                 "{r}"
             );
         }
-        assert_eq!(ratios.as_object().map(|r| r.len()), Some(2), "{ratios}");
+        assert_eq!(
+            ratios.as_object().map(|r| r.len()),
+            Some(WGPU.len()),
+            "{ratios}"
+        );
     }
     if cfg!(feature = "wgpu") {
         assert!(!table.contains("unsupported: "), "{table}");

@@ -6,7 +6,7 @@ use std::process::{Command, Output};
 
 /// The `--backend` values `--help` lists in this build.
 const BACKENDS: &str = if cfg!(feature = "wgpu") {
-    "[possible values: ash, reference, wgpu]"
+    "[possible values: ash, reference, wgpu, wgpu-passthrough]"
 } else {
     "[possible values: ash, reference]"
 };

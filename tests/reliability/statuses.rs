@@ -67,7 +67,7 @@ fn bench_arguments_are_checked_before_anything_runs() {
         (
             "bogus",
             if cfg!(feature = "wgpu") {
-                "--backends: unknown backend \"bogus\" (this build has ash, reference, wgpu, wgpu-dynamic-offsets)"
+                "--backends: unknown backend \"bogus\" (this build has ash, reference, wgpu, wgpu-dynamic-offsets, wgpu-passthrough)"
             } else {
                 "--backends: unknown backend \"bogus\" (this build has ash, reference)"
             },
