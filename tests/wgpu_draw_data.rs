@@ -2,9 +2,9 @@
 //! draw the same image, and the same as the ash backend: for every shipped scene whose
 //! steps the wgpu backend draws, and scenes built here with an object (and a material) per
 //! draw in an order other than the objects' (so a wrong instance shows), at 128 x 96,
-//! Instanced against DynamicOffsets (every scene) and Instanced against ash (the built ones;
-//! the shipped ones are tests/wgpu_equivalence.rs's) agree within 1/255 per channel on at
-//! least 99.9% of the pixels. One renderer of each kind draws every scene in
+//! Instanced against DynamicOffsets and Instanced against ash agree within 1/255 per
+//! channel on at least 99.9% of the pixels (for the shipped scenes, this is also
+//! tests/wgpu_equivalence.rs's comparison with ash). One renderer of each kind draws every scene in
 //! turn, so the frame it keeps between frames (grown, its targets made again) is under
 //! test too; a scene drawn again after the others gives the same image. The validation
 //! layer is on and any message fails a test; a negative control shows that a message is
@@ -217,10 +217,11 @@ fn instanced_agree(scenes: Vec<(String, Scene)>, ash: bool) -> Vec<String> {
     compared
 }
 
-/// The shipped scenes of `part`, instanced against dynamic offsets. (Instanced, the
-/// default, against ash on each is tests/wgpu_equivalence.rs's.)
+/// The shipped scenes of `part`, instanced (the default) against dynamic offsets and ash:
+/// tests/wgpu_equivalence.rs's comparison of the wgpu backend with ash for the shipped
+/// scenes, made here with the instanced images this test draws anyway.
 fn shipped_agree(part: Shipped) {
-    let compared = instanced_agree(shipped_scenes(part), false);
+    let compared = instanced_agree(shipped_scenes(part), true);
     assert!(
         compared.len() >= common::scenes::shipped_at_least(part),
         "{part:?}: compared {compared:?}"
@@ -245,7 +246,7 @@ fn instanced_images_equal_dynamic_offset_images_of_the_shipped_environment_scene
 /// Every shipped scene of the lecture's (every program, each shading model, mirrors, glass,
 /// every shadow technique), the specialised SPIR-V handed to the driver untranslated
 /// (`ShaderPath::Passthrough`, `wgpu-passthrough`) against ash (the naga path against ash
-/// is tests/wgpu_equivalence.rs's; the draw records are found as the naga path's are).
+/// is above; the draw records are found as the naga path's are).
 #[test]
 fn passthrough_images_equal_ash_images() {
     let _mine = own_messages();

@@ -1,5 +1,6 @@
-//! The wgpu backend draws the same image as the ash backend: for every shipped scene whose
-//! steps it draws, and scenes built here for coverage (every BRDF, each shading model, each
+//! The wgpu backend draws the same image as the ash backend: for every shipped scene
+//! (tests/wgpu_draw_data.rs compares those, with the images it draws of them anyway), and
+//! here for scenes built for coverage (every BRDF, each shading model, each
 //! light kind, map, pcf and pcss shadows, the forward steps at 4 samples, shadow volumes (D3) of
 //! each light kind counted depth-fail and depth-pass, deferred and forward, scissored,
 //! mirrored casters, several volume lights; kd textures come with spot.toml), at 128 x 96
@@ -11,7 +12,7 @@
 
 use crate::common;
 
-use common::scenes::{shadow_stage, stage_light, Shipped};
+use common::scenes::{shadow_stage, stage_light};
 use glam::{Mat4, Vec2, Vec3};
 use senka::backend::Backend;
 use senka::codes::{Brdf, DebugView, Shading};
@@ -363,43 +364,6 @@ fn all_agree(scenes: Vec<(String, Scene)>, expected: usize) {
         "compared: {:?}",
         tally.compared
     );
-}
-
-/// The shipped scenes of `part`, refraction off (the wgpu backend goes straight, as ash
-/// does).
-fn shipped_agree(part: Shipped) {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
-    let scenes: Vec<_> = common::scenes::shipped_part(&root, part)
-        .into_iter()
-        .map(|path| {
-            let mut s =
-                senka::scene::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-            s.render.refraction = false;
-            let name = path.strip_prefix(&root).unwrap().display().to_string();
-            (name, small(s))
-        })
-        .collect();
-    let n = scenes.len();
-    assert!(
-        n >= common::scenes::shipped_at_least(part),
-        "{part:?}: {n} scenes"
-    );
-    all_agree(scenes, n);
-}
-
-#[test]
-fn wgpu_images_equal_ash_images_of_the_shipped_lecture_scenes() {
-    shipped_agree(Shipped::Lecture);
-}
-
-#[test]
-fn wgpu_images_equal_ash_images_of_the_shipped_bench_scenes() {
-    shipped_agree(Shipped::Bench);
-}
-
-#[test]
-fn wgpu_images_equal_ash_images_of_the_shipped_environment_scenes() {
-    shipped_agree(Shipped::Environment);
 }
 
 /// Each light kind unshadowed and with each shadow map, and the forward steps.
