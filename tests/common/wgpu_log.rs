@@ -114,23 +114,21 @@ impl Drop for OwnMessages {
 /// The calling thread's validation (and general) messages since the last call, and every
 /// orphan.
 pub fn take() -> Vec<String> {
-    let thread = std::thread::current().id();
-    with_collector(|c| {
-        let mut out = std::mem::take(&mut c.orphans.validation);
-        if let Some(mine) = c.by_thread.get_mut(&thread) {
-            out.append(&mut mine.validation);
-        }
-        out
-    })
+    take_kind(|m| &mut m.validation)
 }
 
 /// The calling thread's performance warnings since the last call, and every orphan.
 pub fn take_performance() -> Vec<String> {
+    take_kind(|m| &mut m.performance)
+}
+
+/// One kind of the calling thread's messages (`kind` picks it), and every orphan of it.
+fn take_kind(kind: impl Fn(&mut Messages) -> &mut Vec<String>) -> Vec<String> {
     let thread = std::thread::current().id();
     with_collector(|c| {
-        let mut out = std::mem::take(&mut c.orphans.performance);
+        let mut out = std::mem::take(kind(&mut c.orphans));
         if let Some(mine) = c.by_thread.get_mut(&thread) {
-            out.append(&mut mine.performance);
+            out.append(kind(mine));
         }
         out
     })
