@@ -181,7 +181,18 @@ fn hostile_ply_files_are_refused_on_one_line() {
             "count.ply",
             good.replace("element face 6", "element face 600000000")
                 .into_bytes(),
-            "",
+            "element face: 600000000 records need at least",
+        ),
+        // The fuzzer's find (a 343-byte file that took 9 GB): a face element of no
+        // property, so of records of no bytes, 10^14 of them, refused at the header.
+        (
+            "empty_records.ply",
+            b"ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 111111111111111\nend_header\n"
+                .iter()
+                .copied()
+                .chain([0u8; 36])
+                .collect(),
+            "element face: 111111111111111 records need at least 111111111111111 bytes, and the data after the header has 37",
         ),
         (
             "index.ply",

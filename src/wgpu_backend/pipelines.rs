@@ -4,7 +4,8 @@
 //! frame draws with is built before it is recorded ([`Pipelines::prepare`], from the same
 //! keys the recording looks up); the fixed-function state is its preset's
 //! (`plan/preset.rs`), translated here, the shaders its program's, specialised as the ash
-//! backend's (the constants set in the SPIR-V before naga reads it, specialize.rs).
+//! backend's (the constants set in the SPIR-V before naga reads it, specialize.rs, or
+//! before the driver does, `ShaderPath::Passthrough`).
 
 use super::execute::draw_key;
 use super::layouts::Layouts;
@@ -171,8 +172,8 @@ impl Pipelines {
                     // modules of the GLSL the naga path draws with, specialised as there;
                     // naga reads and validates every one of them, specialised
                     // (tests/wgpu_naga.rs), the Vulkan validation layer checks each module
-                    // and pipeline on a validating device, and their images equal the
-                    // naga path's and ash's (tests/wgpu_draw_data.rs).
+                    // and pipeline on a validating device, and their images equal ash's
+                    // (tests/wgpu_draw_data.rs).
                     ShaderPath::Passthrough => unsafe {
                         device.create_shader_module_passthrough(
                             wgpu::ShaderModuleDescriptorPassthrough {

@@ -124,6 +124,55 @@ fn crate_error(path: &Path, e: ply_rs_bw::parser::ParseError) -> Error {
     Error::input(path, e.line(), one.join("; "))
 }
 
+/// The least bytes one record of `def` takes: in binary its scalars' sizes and each list's
+/// count, in ASCII a character per property (a digit, or a list's count) and the line's
+/// end; at least 1, so that a record of no property (which the crate reads as taking no
+/// bytes at all) still counts against the file.
+fn least_record_bytes(def: &ply_rs_bw::ply::ElementDef, ascii: bool) -> u64 {
+    use ply_rs_bw::ply::{PropertyType, ScalarType};
+    let size = |t: &ScalarType| match t {
+        ScalarType::Char | ScalarType::UChar => 1,
+        ScalarType::Short | ScalarType::UShort => 2,
+        ScalarType::Int | ScalarType::UInt | ScalarType::Float => 4,
+        ScalarType::Double => 8,
+    };
+    let bytes: u64 = def
+        .properties
+        .values()
+        .map(|p| match (&p.data_type, ascii) {
+            (_, true) => 2,
+            (PropertyType::Scalar(t), false) => size(t),
+            (PropertyType::List(count, _), false) => size(count),
+        })
+        .sum();
+    bytes.max(1)
+}
+
+/// Every element's record count against the bytes after the header: a header that
+/// promises more records than the file could hold is refused before anything is read
+/// (the crate would loop over, and keep, each one: a 343-byte file with 10^14 records of
+/// no property took 9 GB under the fuzzer).
+fn check_counts(header: &ply_rs_bw::ply::Header, bytes: &[u8]) -> std::result::Result<(), String> {
+    const END: &[u8] = b"end_header";
+    let after = bytes
+        .windows(END.len())
+        .position(|w| w == END)
+        .map_or(0, |at| bytes.len() - at - END.len());
+    let ascii = header.encoding == ply_rs_bw::ply::Encoding::Ascii;
+    let mut need: u64 = 0;
+    for (name, def) in &header.elements {
+        let least = (def.count as u64).saturating_mul(least_record_bytes(def, ascii));
+        need = need.saturating_add(least);
+        if need > after as u64 {
+            return Err(format!(
+                "element {name}: {} records need at least {least} bytes, and the data after the header has {after}",
+                def.count
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Reads PLY bytes as if from `path`.
 pub fn parse(bytes: &[u8], path: &Path) -> Result<Model> {
     let err = |m: String| Error::input(path, None, m);
@@ -140,6 +189,7 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<Model> {
     if !has("vertex", &["x", "y", "z"]) {
         return Err(err("no vertex element with x, y and z".into()));
     }
+    check_counts(&header, bytes).map_err(err)?;
     let mut notes = Notes::default();
     let mut vertices: Vec<Vertex> = Vec::new();
     let mut faces: Vec<Corners> = Vec::new();
