@@ -42,7 +42,13 @@ fn own_messages() -> wgpu_log::OwnMessages {
 }
 
 fn renderer(draw_data: DrawData) -> WgpuRenderer {
-    WgpuRenderer::with_draw_data(Some("llvmpipe"), true, draw_data)
+    renderer_with(draw_data, ShaderPath::Naga)
+}
+
+/// A validating wgpu renderer on lavapipe whose draws find their records by `draw_data`
+/// and whose modules reach the driver by `path`.
+fn renderer_with(draw_data: DrawData, path: ShaderPath) -> WgpuRenderer {
+    WgpuRenderer::with_modes(Some("llvmpipe"), true, draw_data, path)
         .unwrap_or_else(|e| panic!("the wgpu tests need lavapipe and the validation layer: {e}"))
 }
 
@@ -250,13 +256,7 @@ fn instanced_images_equal_dynamic_offset_images_of_the_shipped_environment_scene
 #[test]
 fn passthrough_images_equal_ash_images() {
     let _mine = own_messages();
-    let mut passthrough = WgpuRenderer::with_modes(
-        Some("llvmpipe"),
-        true,
-        DrawData::Instanced,
-        ShaderPath::Passthrough,
-    )
-    .unwrap_or_else(|e| panic!("the wgpu tests need lavapipe and the validation layer: {e}"));
+    let mut passthrough = renderer_with(DrawData::Instanced, ShaderPath::Passthrough);
     assert_eq!(passthrough.shader_path(), ShaderPath::Passthrough);
     let scenes = shipped_scenes(Shipped::Lecture);
     let n = scenes.len();
