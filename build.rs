@@ -44,6 +44,7 @@ const WGPU_BUILDS: &[(&str, Option<&str>)] = &[
     ("transparent.frag", Some("TRIANGLES")),
     ("peel_depth.frag", None),
     ("peel_store.frag", None),
+    ("layer_count.frag", None),
     ("resolve.frag", None),
     ("glass_lit.frag", None),
     ("background.vert", None),

@@ -6,8 +6,8 @@
 pub use crate::codes::DebugView;
 use crate::codes::{Encoding, Tonemap};
 use crate::plan::{
-    check_storage_limit, FramePacket, FramePlan, GpuObject, Request, SceneData, StepKind,
-    TargetSize, VolumeGeometry,
+    check_storage_limit, FramePacket, FramePlan, GpuObject, PeelCounts, Request, SceneData,
+    StepKind, TargetSize, VolumeGeometry,
 };
 use crate::scene::{Scene, ShadowTechnique};
 use crate::{Error, Result};
@@ -295,6 +295,8 @@ pub struct Planned {
     pub plan_ms: f64,
     pub steps: Vec<StepKind>,
     pub counts: Vec<(String, u64)>,
+    /// What the plan was made for, to make it again (`FrontEnd::peeled`).
+    request: Request,
 }
 
 impl FrontEnd {
@@ -361,7 +363,35 @@ impl FrontEnd {
             counts: frame_counts(&scene, &self.packet),
             plan,
             plan_ms,
+            request,
         }
+    }
+
+    /// T4 `exact`: the frame's plan made again once `view`'s layer-count step has been
+    /// read back (`counts`: its rows of one byte a pixel, `row_bytes` apart): it peels as
+    /// many layers as the view has. The steps up to that count step are the same as
+    /// before (the counts change only what follows it), so a backend goes on recording
+    /// after it; the targets and pipelines made for the first plan serve this one.
+    pub fn peeled(&mut self, planned: &mut Planned, view: u32, counts: &[u8], row_bytes: usize) {
+        let t = Instant::now();
+        let output = self.packet.output();
+        let cap = self.packet.peel_layers;
+        let measured = PeelCounts::measure(counts, row_bytes, output.width, output.height, cap);
+        self.packet.set_peel_counts(view, measured);
+        let plan = FramePlan::new(&self.packet, &planned.request);
+        debug_assert!(planned.size.holds(&plan.target_size(&self.packet)));
+        planned.steps = plan.kinds(&self.packet);
+        let layers = self.packet.peel_counts(view).map_or(0, |c| c.layers.len());
+        let name = match self.packet.views[view as usize].in_mirror {
+            false => "transparent layers peeled".to_string(),
+            true => format!(
+                "transparent layers peeled in mirror {}",
+                self.packet.scene_view_ordinal(view) - 1
+            ),
+        };
+        planned.counts.push((name, layers as u64));
+        planned.plan = plan;
+        planned.plan_ms += t.elapsed().as_secs_f64() * 1e3;
     }
 }
 

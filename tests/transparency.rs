@@ -317,6 +317,15 @@ fn intersecting_quads_need_exact_order() {
             part: false
         }
     );
+    // Two two-sided quads: where they cross a pixel has two fragments, nowhere more, so
+    // two layers are peeled (of the cap's four: two triangles each).
+    let peeled = out
+        .stats
+        .counts
+        .iter()
+        .find(|(name, _)| name == "transparent layers peeled")
+        .map(|&(_, n)| n);
+    assert_eq!(peeled, Some(2));
 }
 
 /// A transparent sphere in front of a planar mirror, also seen in it: the camera's

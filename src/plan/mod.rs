@@ -15,6 +15,7 @@ mod lights;
 mod mirror;
 mod packet;
 mod pass;
+mod peel;
 mod pipeline_key;
 mod planar;
 mod preset;
@@ -42,6 +43,7 @@ pub use pass::{
     derive_accesses, Access, Attachment, DrawCall, DrawList, Geometry, Lights, Load, Pass,
     PassKeys, Readback, Use, Work,
 };
+pub use peel::{Bounds, PeelCounts};
 pub use pipeline_key::{
     Attachments, PipelineKey, Program, Specialization, VertexAttribute, VertexFormat,
 };

@@ -6,6 +6,7 @@
 use super::draw::{Draw, DrawClass, DrawGroup, FrontFace, SortKey, View, CAMERA_VIEW};
 use super::gpu_layout::{GpuDraw, GpuFrame, GpuLight, GpuObject, GpuShadowLayer, GpuView};
 use super::mirror::{self, MirrorDraws};
+use super::peel::PeelCounts;
 use super::planar::{self, PlanarLightDraws};
 use super::request::Request;
 use super::scene_data::{SceneData, VolumeGeometry};
@@ -80,6 +81,9 @@ pub struct FramePacket {
     /// `transparency_order = "exact"`: how many layers are peeled per pixel before the rest
     /// is composited in sorted order (0: `sorted`, or nothing transparent).
     pub peel_layers: u32,
+    /// T4 `exact`, per scene view: what its layer-count step measured, once the frame has
+    /// read it back ([`Self::set_peel_counts`]); until then the plan peels to the cap.
+    pub peel_counts: Vec<(u32, PeelCounts)>,
     /// The distinct groups of the opaque draws, in draw order.
     pub draw_groups: Vec<DrawGroup>,
     pub shadow_layers: Vec<GpuShadowLayer>,
@@ -252,6 +256,22 @@ impl FramePacket {
             TransparencyOrder::Exact if !debug => scene.peel_layers(),
             _ => 0,
         };
+        self.peel_counts.clear();
+    }
+
+    /// What `view`'s layer-count step measured, once it has been read back.
+    pub fn peel_counts(&self, view: u32) -> Option<&PeelCounts> {
+        self.peel_counts
+            .iter()
+            .find(|(v, _)| *v == view)
+            .map(|(_, c)| c)
+    }
+
+    /// Records what `view`'s layer-count step measured: the frame's plan, made again,
+    /// peels as many layers as it found ([`crate::plan::FramePlan::new`]).
+    pub fn set_peel_counts(&mut self, view: u32, counts: PeelCounts) {
+        self.peel_counts.retain(|(v, _)| *v != view);
+        self.peel_counts.push((view, counts));
     }
 
     /// Whether any scene view composites transparent surfaces.

@@ -169,6 +169,9 @@ pub enum Readback {
     Stencil,
     /// The linear image, RGBA in 32-bit floats.
     Linear,
+    /// T4 `exact`'s layer counts, a byte a pixel, read before the frame goes on
+    /// (`Step::CountLayers`).
+    LayerCounts,
 }
 
 #[derive(Clone, Debug, PartialEq)]

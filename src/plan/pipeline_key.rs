@@ -45,6 +45,8 @@ pub enum Program {
     PeelDepth,
     /// fullscreen.vert + peel_store.frag.
     PeelStore,
+    /// scene.vert + layer_count.frag: T4 `exact`'s transparent fragments counted per pixel.
+    LayerCount,
     /// fullscreen.vert + resolve.frag: the HDR target's 4 samples averaged.
     Resolve,
     /// fullscreen.vert + glass_lit.frag: 1 into a light's layer of the glass-lit mask.

@@ -196,6 +196,10 @@ pub enum Preset {
     /// T4 `exact` step 1: transparent surfaces nearer than the scene's depth (LESS, no
     /// writes) keep their farthest depth in the peel layer (MAX).
     PeelDepth,
+    /// T4 `exact`, before the first layer: the transparent surfaces as step 1 draws them
+    /// (LESS, no writes, culled alike), each fragment adding one to its pixel's count, so
+    /// the count is how many fragments the peeling can find there (`plan/peel.rs`).
+    LayerCount,
     /// T4 `exact` step 2: a full-screen triangle writing the peel layer's depth as the
     /// scene's (depth ALWAYS, written), whatever was there.
     PeelStore,
@@ -351,6 +355,10 @@ impl Preset {
                 blend: Blend::Max,
                 culling: Culling::BackFaces,
                 ..BASE
+            },
+            Preset::LayerCount => FixedFunction {
+                blend: Blend::Additive,
+                ..Preset::PeelDepth.state()
             },
             Preset::PeelStore => depth_always,
             Preset::GlassNearestDepth => FixedFunction {

@@ -116,6 +116,12 @@ pub enum Step {
         /// in the glass-lit mask); `None`: all of them, in one step.
         part: Option<TransparentPart>,
     },
+    /// T4 `exact`, before `view`'s first layer: its transparent fragments in front of the
+    /// opaque scene counted per pixel and copied to the host, where the frame stops until
+    /// they are read: the plan made again from what they say (`FramePacket::peel_counts`)
+    /// peels as many layers as the view has, each in the bounds of the pixels that have it
+    /// (`plan/peel.rs`). Until then the plan holds every layer to the cap.
+    CountLayers { view: u32 },
     /// Shadows on glass: the depth stencilled lights count against for `part`: a peeled
     /// layer's (T4 `exact` steps 1 and 2, into the scene's depth), or one transparent
     /// object's nearest surface (into the glass depth, cleared).
@@ -154,6 +160,7 @@ impl Step {
             | Step::DarkenPlanar { view, .. }
             | Step::Transparency { view, .. }
             | Step::TransparentDepth { view, .. }
+            | Step::CountLayers { view }
             | Step::GlassShadows { view, .. }
             | Step::Lighting { view, .. } => Some(view),
             _ => None,
@@ -303,7 +310,20 @@ fn transparency_steps(
     if objects == 0 {
         return;
     }
-    let peel_layers = packet.peel_layers;
+    // T4 `exact`: the layers counted first; as many peeled as the view has once the
+    // counts are read (every layer to the cap before), none when no fragment is in front.
+    let measured = packet.peel_counts(view);
+    let peel_layers = match measured {
+        Some(m) => m.layers.len() as u32,
+        None => packet.peel_layers,
+    };
+    let nearer = measured.is_none_or(|m| m.nearer.is_some());
+    if packet.peel_layers > 0 {
+        steps.push(Step::CountLayers { view });
+        if peel_layers == 0 && !nearer {
+            return;
+        }
+    }
     let shade = |part| Step::Transparency {
         view,
         lights,
@@ -320,9 +340,9 @@ fn transparency_steps(
         steps.push(shade(None));
         return;
     }
-    let parts: Vec<TransparentPart> = match peel_layers {
+    let parts: Vec<TransparentPart> = match packet.peel_layers {
         0 => (0..objects).map(TransparentPart::Object).collect(),
-        layers => (0..layers).map(TransparentPart::Layer).collect(),
+        _ => (0..peel_layers).map(TransparentPart::Layer).collect(),
     };
     for part in parts {
         steps.push(Step::TransparentDepth { view, part });
@@ -337,7 +357,7 @@ fn transparency_steps(
         }
         steps.push(shade(Some(part)));
     }
-    if peel_layers > 0 {
+    if packet.peel_layers > 0 && nearer {
         steps.push(shade(Some(TransparentPart::Nearer)));
     }
 }
@@ -529,11 +549,21 @@ impl FramePlan {
             .any(|s| matches!(s, Step::MarkMirror { .. }))
     }
 
-    /// Whether transparency is peeled (the targets must have a peel layer).
+    /// Whether transparency is peeled (the targets must have a peel layer and the layer
+    /// counts).
     pub fn needs_peel_layer(&self) -> bool {
         self.steps
             .iter()
-            .any(|s| matches!(s, Step::Transparency { peel_layers, .. } if *peel_layers > 0))
+            .any(|s| matches!(s, Step::CountLayers { .. }))
+    }
+
+    /// The first layer-count step at or after step `from`, and its view: where a frame's
+    /// recording stops until the counts are read back.
+    pub fn next_count(&self, from: usize) -> Option<(usize, u32)> {
+        (from..self.steps.len()).find_map(|i| match self.steps[i] {
+            Step::CountLayers { view } => Some((i, view)),
+            _ => None,
+        })
     }
 
     /// Whether a step reads the G-buffer (the targets must have one).

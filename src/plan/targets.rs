@@ -18,6 +18,10 @@ pub enum Target {
     Depth,
     /// T4 `exact`: the depth of the layer being peeled.
     Peel,
+    /// T4 `exact`: per pixel, how many transparent fragments lie in front of the opaque
+    /// scene (a count in codes of the 8-bit value, `plan/peel.rs`), read back before the
+    /// view's first layer is peeled.
+    LayerCount,
     /// D2: every shadow-map layer, in one array image.
     Atlas,
     /// Shadows on glass, `sorted`: the nearest depth of the one transparent object whose
@@ -42,7 +46,8 @@ pub enum Format {
     Encoded,
     /// One 32-bit float.
     Peel,
-    /// One 8-bit unsigned normalised value: a stencilled light's lit mask.
+    /// One 8-bit unsigned normalised value: a stencilled light's lit mask, T4's layer
+    /// counts (one code a fragment).
     Mask,
     /// 32-bit depth, no stencil: the one-pass frame's.
     SceneDepth,
@@ -59,7 +64,7 @@ impl Target {
             Target::GBufferA | Target::GBufferB => Format::GBuffer,
             Target::Encoded => Format::Encoded,
             Target::Peel => Format::Peel,
-            Target::GlassLit => Format::Mask,
+            Target::GlassLit | Target::LayerCount => Format::Mask,
             Target::Depth if size.stencil => Format::DepthStencil,
             Target::GlassDepth => Format::DepthStencil,
             Target::Depth => Format::SceneDepth,
@@ -89,7 +94,8 @@ pub struct TargetSize {
     pub gbuffer: bool,
     /// A mirror's reflection is drawn (L1): a second HDR target holds it.
     pub reflection: bool,
-    /// T4 `exact` peels transparent layers: a peel layer holds one layer's depth.
+    /// T4 `exact` peels transparent layers: a peel layer holds one layer's depth, and the
+    /// layer counts how many layers there are.
     pub peel: bool,
     /// The linear image is read back at 4 samples: a 1-sample target holds their average.
     pub linear: bool,

@@ -16,6 +16,7 @@ use crate::vk::{
     Rendering, Timestamps,
 };
 use crate::{Error, Result};
+use std::ops::Range;
 
 /// What a recorded frame draws with.
 pub struct FrameResources<'a> {
@@ -33,6 +34,8 @@ pub struct FrameResources<'a> {
     pub atlas: &'a Image,
     pub readback: Option<&'a Buffer>,
     pub stencil_readback: Option<&'a Buffer>,
+    /// T4 `exact`: where a layer-count step's counts land.
+    pub count_readback: Option<&'a Buffer>,
 }
 
 impl<'a> FrameResources<'a> {
@@ -47,6 +50,7 @@ impl<'a> FrameResources<'a> {
             Target::GBufferB => t.gbuffer.as_ref().map(|g| &g.b),
             Target::Depth => Some(&t.depth),
             Target::Peel => t.peel.as_ref(),
+            Target::LayerCount => t.layer_counts.as_ref(),
             Target::GlassDepth => t.glass_depth.as_ref(),
             Target::GlassLit => Some(&t.glass_lit),
             Target::Atlas => Some(self.atlas),
@@ -69,23 +73,28 @@ impl<'a> FrameResources<'a> {
     }
 }
 
-/// Records `works` (the plan's, step by step) into `cmd`, with a timestamp before the
-/// first step and after each.
+/// Records the works of `steps` (the plan's, step by step) into `cmd`, with a timestamp
+/// after each, and before the first step of the frame (its timestamps start there).
 pub fn record(
     cmd: &Cmd,
     plan: &FramePlan,
-    works: &[Vec<Work>],
+    (works, steps): (&[Vec<Work>], Range<usize>),
     packet: &FramePacket,
     r: &FrameResources,
     timestamps: &mut Timestamps,
 ) -> Result<()> {
-    timestamps.reset(cmd);
-    timestamps.mark(cmd, "start");
+    match steps.start {
+        0 => {
+            timestamps.reset(cmd);
+            timestamps.mark(cmd, "start");
+        }
+        _ => timestamps.go_on_in(cmd),
+    }
     cmd.bind_sets(r.layout, &[&r.scene.set, r.frame_set, &r.targets.set]);
     // Untextured: every pipeline's layout has set 4, and a set its shaders may use must be
     // bound even where they never sample it. Textured draws rebind it.
     r.bind_texture(cmd, 0);
-    for (step, works) in plan.steps.iter().zip(works) {
+    for (step, works) in plan.steps[steps.clone()].iter().zip(&works[steps]) {
         for work in works {
             match work {
                 Work::Render(pass) => render(cmd, pass, packet, r)?,
@@ -94,6 +103,7 @@ pub fn record(
                     let buffer = match to {
                         Readback::Encoded | Readback::Linear => r.readback,
                         Readback::Stencil => r.stencil_readback,
+                        Readback::LayerCounts => r.count_readback,
                     };
                     let Some(buffer) = buffer else { continue };
                     let image = r.image(*from)?;

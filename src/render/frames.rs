@@ -7,7 +7,7 @@
 
 use super::layout::Layouts;
 use crate::config::MAX_LIGHTS;
-use crate::plan::{FramePacket, GpuDraw, GpuLight, GpuView};
+use crate::plan::{FramePacket, GpuDraw, GpuLight, GpuView, Readback};
 use crate::vk::{Buffer, BufferDesc, Context, DescriptorSet, Image, Recorder, Timestamps};
 use crate::Result;
 use std::any::Any;
@@ -32,6 +32,8 @@ pub struct FrameSlot {
     sorted_triangles: Buffer,
     pub readback: Option<Buffer>,
     pub stencil_readback: Option<Buffer>,
+    /// T4 `exact`: a layer-count step's counts, a byte a pixel.
+    pub count_readback: Option<Buffer>,
     /// Shared resources the frame in this slot uses: dropped after its fence.
     keep_alive: Vec<Arc<dyn Any + Send + Sync>>,
 }
@@ -122,6 +124,7 @@ impl FrameSlot {
             sorted_triangles: storage("sorted triangles")?,
             readback: None,
             stencil_readback: None,
+            count_readback: None,
             keep_alive: vec![],
         })
     }
@@ -222,23 +225,16 @@ impl FrameSlot {
         }
     }
 
-    /// A readback buffer of at least `bytes` (`stencil`: the stencil view's).
-    pub fn readback_buffer(&mut self, ctx: &Context, bytes: u64, stencil: bool) -> Result<()> {
-        let slot = if stencil {
-            &mut self.stencil_readback
-        } else {
-            &mut self.readback
+    /// A readback buffer of `bytes` for what `to` copies (the encoded and the linear image
+    /// share one).
+    pub fn readback_buffer(&mut self, ctx: &Context, bytes: u64, to: Readback) -> Result<()> {
+        let (slot, name) = match to {
+            Readback::Encoded | Readback::Linear => (&mut self.readback, "readback"),
+            Readback::Stencil => (&mut self.stencil_readback, "stencil readback"),
+            Readback::LayerCounts => (&mut self.count_readback, "layer-count readback"),
         };
         if slot.as_ref().is_none_or(|b| b.size != bytes) {
-            *slot = Some(Buffer::new(
-                ctx,
-                BufferDesc::readback(bytes),
-                if stencil {
-                    "stencil readback"
-                } else {
-                    "readback"
-                },
-            )?);
+            *slot = Some(Buffer::new(ctx, BufferDesc::readback(bytes), name)?);
         }
         Ok(())
     }

@@ -197,6 +197,7 @@ fn program_shaders(key: &PipelineKey, fixed: &FixedFunction) -> Shaders {
         ),
         Program::PeelDepth => frag(SCENE_VERT, PEEL_DEPTH_FRAG),
         Program::PeelStore => frag(FULLSCREEN_VERT, PEEL_STORE_FRAG),
+        Program::LayerCount => frag(SCENE_VERT, LAYER_COUNT_FRAG),
         Program::Resolve => frag(FULLSCREEN_VERT, RESOLVE_FRAG),
         Program::GlassLit => frag(FULLSCREEN_VERT, GLASS_LIT_FRAG),
         Program::Background => frag(BACKGROUND_VERT, BACKGROUND_FRAG),

@@ -134,6 +134,8 @@ pub struct Targets {
     pub reflection: Option<Image>,
     /// T4 `exact`: the depth of the layer being peeled.
     pub peel: Option<Image>,
+    /// T4 `exact`: the layer counts, made with the peel layer.
+    pub layer_counts: Option<Image>,
     /// The linear readback at 4 samples: the HDR target's samples averaged.
     pub linear: Option<Image>,
     /// Shadows on glass: a stencilled light's lit mask per layer (a 1-texel stand-in in a
@@ -200,6 +202,10 @@ impl Targets {
             .peel
             .then(|| Image::new(ctx, ImageDesc::peel_layer(width, height), "peel layer"))
             .transpose()?;
+        let layer_counts = size
+            .peel
+            .then(|| Image::new(ctx, ImageDesc::layer_counts(width, height), "layer counts"))
+            .transpose()?;
         let linear = size
             .linear
             .then(|| Image::new(ctx, ImageDesc::hdr_color(width, height, 1), "linear target"))
@@ -237,6 +243,7 @@ impl Targets {
             gbuffer,
             reflection,
             peel,
+            layer_counts,
             linear,
             glass_lit,
             glass_depth,

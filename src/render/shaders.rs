@@ -35,6 +35,8 @@ pub const TRANSPARENT_PER_VERTEX_FRAG: &[u8] = spirv!("transparent.frag.PER_VERT
 // T4 `exact`: a layer's farthest depth, and that depth stored as the scene's.
 pub const PEEL_DEPTH_FRAG: &[u8] = spirv!("peel_depth.frag");
 pub const PEEL_STORE_FRAG: &[u8] = spirv!("peel_store.frag");
+// T4 `exact`: one code a transparent fragment, into the layer counts.
+pub const LAYER_COUNT_FRAG: &[u8] = spirv!("layer_count.frag");
 // `background = "environment"`: the environment each pixel's ray sees.
 pub const BACKGROUND_VERT: &[u8] = spirv!("background.vert");
 pub const BACKGROUND_FRAG: &[u8] = spirv!("background.frag");

@@ -10,7 +10,7 @@ use super::{
     VULKAN_CLIP,
 };
 use crate::backend::RenderOptions;
-use crate::plan::Step;
+use crate::plan::{Readback, Step};
 use crate::scene::Scene;
 use crate::vk::Image;
 use crate::{Error, Result};
@@ -39,9 +39,10 @@ impl Renderer {
         let waited_ms = started.elapsed().as_secs_f64() * 1e3;
 
         let linear = read == Read::Linear;
-        let planned = prepared.front.plan(scene, options, linear, VULKAN_CLIP);
-        let (plan, size) = (&planned.plan, planned.size);
+        let mut planned = prepared.front.plan(scene, options, linear, VULKAN_CLIP);
+        let size = planned.size;
         let packet = &prepared.front.packet;
+        let plan = &planned.plan;
         let works = plan.works(packet);
 
         let t = Instant::now();
@@ -104,13 +105,17 @@ impl Renderer {
         let pixels = output.width as u64 * output.height as u64;
         let stencil = plan.steps.contains(&Step::ReadStencil);
         match read {
-            Read::Encoded => slot.readback_buffer(&self.ctx, 4 * pixels, false)?,
+            Read::Encoded => slot.readback_buffer(&self.ctx, 4 * pixels, Readback::Encoded)?,
             // RGBA, 32-bit floats.
-            Read::Linear => slot.readback_buffer(&self.ctx, 16 * pixels, false)?,
+            Read::Linear => slot.readback_buffer(&self.ctx, 16 * pixels, Readback::Linear)?,
             Read::Nothing => {}
         }
         if stencil {
-            slot.readback_buffer(&self.ctx, pixels, true)?;
+            slot.readback_buffer(&self.ctx, pixels, Readback::Stencil)?;
+        }
+        let counts_layers = plan.next_count(0).is_some();
+        if counts_layers {
+            slot.readback_buffer(&self.ctx, pixels, Readback::LayerCounts)?;
         }
         let upload_ms = t.elapsed().as_secs_f64() * 1e3;
 
@@ -142,6 +147,7 @@ impl Renderer {
                 .as_ref()
                 .filter(|_| read != Read::Nothing && present.is_none()),
             stencil_readback: slot.stencil_readback.as_ref().filter(|_| stencil),
+            count_readback: slot.count_readback.as_ref().filter(|_| counts_layers),
         };
         let timestamps = &mut slot.timestamps;
         let onto = match &present {
@@ -159,6 +165,40 @@ impl Renderer {
         let sync = present
             .as_ref()
             .map(|p| (p.acquired, &p.swapchain.rendered[p.index as usize]));
+        // T4 `exact`: the frame stops after each view's layer-count step until its counts
+        // are read, and goes on with the plan made again from them (the same steps up to
+        // there: `FrontEnd::peeled`).
+        let mut from = 0;
+        let mut works = works;
+        while let Some((count, view)) = planned.plan.next_count(from) {
+            let steps = from..count + 1;
+            let packet = &prepared.front.packet;
+            // SAFETY: the submission is waited for before this returns, and what it
+            // records outlives it (borrowed from outside the closure).
+            unsafe {
+                slot.recorder.submit_and_wait(|cmd| {
+                    execute::record(
+                        cmd,
+                        &planned.plan,
+                        (&works, steps),
+                        packet,
+                        &resources,
+                        timestamps,
+                    )
+                })??
+            };
+            let counts = resources
+                .count_readback
+                .ok_or_else(|| Error::Unsupported("no layer-count readback".into()))?;
+            let row = output.width as usize;
+            prepared
+                .front
+                .peeled(&mut planned, view, counts.mapped(), row);
+            works = planned.plan.works(&prepared.front.packet);
+            from = count + 1;
+        }
+        let packet = &prepared.front.packet;
+        let steps = from..planned.plan.steps.len();
         // SAFETY: what the frame records is kept until the slot's fence: the scene buffers,
         // targets, atlas and volume buffers by the `slot.keep` calls just below (before the
         // slot can be waited for again), the slot's own buffers, sets and query pool by the
@@ -167,7 +207,8 @@ impl Renderer {
         // window's swapchain image and semaphores by the caller (`submit_presenting`).
         unsafe {
             slot.recorder.submit_synced(sync, |cmd| {
-                execute::record(cmd, plan, &works, packet, &resources, timestamps)?;
+                let plan = &planned.plan;
+                execute::record(cmd, plan, (&works, steps), packet, &resources, timestamps)?;
                 if let Some((image, pipeline, screenshot)) = onto {
                     present::record(cmd, pipeline, &targets.encoded, image, screenshot);
                 }

@@ -122,6 +122,15 @@ impl ImageDesc {
         ImageDesc::gbuffer(width, height, formats::PEEL)
     }
 
+    /// T4 `exact`: the layer counts ([`formats::MASK`], a code a fragment), copied to the
+    /// host.
+    pub fn layer_counts(width: u32, height: u32) -> ImageDesc {
+        ImageDesc {
+            usage: vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+            ..ImageDesc::gbuffer(width, height, formats::MASK)
+        }
+    }
+
     /// Shadows on glass: one lit mask ([`formats::MASK`]) per stencilled light, a layer
     /// each, one sample.
     pub fn glass_lit(width: u32, height: u32, layers: u32) -> ImageDesc {

@@ -47,6 +47,13 @@ impl Timestamps {
         };
     }
 
+    /// The frame's marks go on in `cmd`, a recording submitted after the one that reset
+    /// the pool (a frame that stopped to read what it drew so far): queue order puts the
+    /// reset before every mark of `cmd`, and the labels keep counting from the reset.
+    pub fn go_on_in(&mut self, cmd: &Cmd) {
+        self.reset_in = cmd.recording;
+    }
+
     /// Marks the moment all earlier commands finished; marks beyond capacity are dropped.
     pub fn mark(&mut self, cmd: &Cmd, label: impl Into<String>) {
         let index = self.labels.len() as u32;

@@ -13,6 +13,7 @@ use crate::plan::{
     Load, Pass, PassKeys, Push, Readback, StepName, Target, TargetSize, VolumePush, Work,
 };
 use crate::{Error, Result};
+use std::ops::Range;
 
 /// What every pass of a frame binds.
 pub struct Bound<'a> {
@@ -39,6 +40,7 @@ impl Bound<'_> {
             Target::GBufferB => f.gbuffer.as_ref().map(|g| &g[1]),
             Target::Depth => Some(&f.depth),
             Target::Peel => f.peel.as_ref(),
+            Target::LayerCount => f.layer_counts.as_ref(),
             Target::GlassDepth => f.glass_depth.as_ref(),
             Target::GlassLit => Some(&f.glass_lit),
             Target::Atlas => Some(&f.atlas),
@@ -96,21 +98,21 @@ fn store(keep: bool) -> wgpu::StoreOp {
     }
 }
 
-/// Records every step of `plan` (its `works`) into `encoder`, with a timestamp before the
-/// first and after each (named as the step) into `timestamps`.
+/// Records the steps `steps` of `plan` (their `works`) into `encoder`, with a timestamp
+/// after each (named as the step), and before the frame's first, into `timestamps`.
 pub fn record(
     encoder: &mut wgpu::CommandEncoder,
     pipelines: &Pipelines,
     b: &Bound,
     plan: &FramePlan,
-    works: &[Vec<Work>],
+    (works, steps): (&[Vec<Work>], Range<usize>),
     packet: &FramePacket,
     mut timestamps: Option<&mut Timestamps>,
 ) -> Result<()> {
-    if let Some(t) = timestamps.as_deref_mut() {
+    if let (Some(t), 0) = (timestamps.as_deref_mut(), steps.start) {
         t.mark(encoder, "start");
     }
-    for (step, works) in plan.steps.iter().zip(works) {
+    for (step, works) in plan.steps[steps.clone()].iter().zip(&works[steps]) {
         let label = StepName(step, packet).to_string();
         for work in works {
             match work {
@@ -138,6 +140,13 @@ fn copy(encoder: &mut wgpu::CommandEncoder, b: &Bound, from: Target, to: Readbac
                 .ok_or_else(|| Error::Unsupported("no stencil readback buffer".into()))?,
             f.stencil_row,
             wgpu::TextureAspect::StencilOnly,
+        ),
+        Readback::LayerCounts => (
+            f.count_readback
+                .as_ref()
+                .ok_or_else(|| Error::Unsupported("no layer-count readback buffer".into()))?,
+            f.count_row,
+            wgpu::TextureAspect::All,
         ),
         Readback::Linear => (
             f.linear_readback

@@ -64,6 +64,11 @@ pub struct Frame {
     pub reflection: Option<wgpu::Texture>,
     /// T4 `exact`: the depth of the layer being peeled.
     pub peel: Option<wgpu::Texture>,
+    /// T4 `exact`: the layer counts, and where they are copied (a byte a pixel, rows of
+    /// `count_row` bytes, 256-byte aligned; made by the first frame that peels).
+    pub layer_counts: Option<wgpu::Texture>,
+    pub count_readback: Option<wgpu::Buffer>,
+    pub count_row: u32,
     /// The linear readback at 4 samples: the HDR target's samples averaged.
     pub linear: Option<wgpu::Texture>,
     /// Shadows on glass: a stencilled light's lit mask per layer (1x1 in a frame without).
@@ -112,6 +117,7 @@ struct Targets {
     gbuffer: Option<[wgpu::Texture; 2]>,
     reflection: Option<wgpu::Texture>,
     peel: Option<wgpu::Texture>,
+    layer_counts: Option<wgpu::Texture>,
     linear: Option<wgpu::Texture>,
     glass_lit: wgpu::Texture,
     glass_depth: Option<wgpu::Texture>,
@@ -206,6 +212,16 @@ impl Targets {
                 T::RENDER_ATTACHMENT | T::TEXTURE_BINDING,
             )
         });
+        // T4 `exact`: the layer counts, copied to the host.
+        let layer_counts = size.peel.then(|| {
+            texture(
+                device,
+                "layer counts",
+                (w, h, 1),
+                formats::MASK,
+                T::RENDER_ATTACHMENT | T::COPY_SRC,
+            )
+        });
         let linear = size.linear.then(|| {
             texture(
                 device,
@@ -243,6 +259,7 @@ impl Targets {
             gbuffer,
             reflection,
             peel,
+            layer_counts,
             linear,
             glass_lit,
             glass_depth,
@@ -341,6 +358,9 @@ impl Frame {
             gbuffer: t.gbuffer,
             reflection: t.reflection,
             peel: t.peel,
+            layer_counts: t.layer_counts,
+            count_readback: None,
+            count_row: 0,
             linear: t.linear,
             glass_lit: t.glass_lit,
             glass_depth: t.glass_depth,
@@ -386,10 +406,11 @@ impl Frame {
             let t = Targets::new(device, size);
             (self.encoded, self.depth, self.hdr) = (t.encoded, t.depth, t.hdr);
             (self.no_hdr, self.gbuffer, self.reflection) = (t.no_hdr, t.gbuffer, t.reflection);
-            (self.peel, self.linear) = (t.peel, t.linear);
+            (self.peel, self.layer_counts, self.linear) = (t.peel, t.layer_counts, t.linear);
             (self.glass_lit, self.glass_depth) = (t.glass_lit, t.glass_depth);
             (self.readback, self.padded_row) = (t.readback, t.padded_row);
             (self.stencil_readback, self.linear_readback) = (None, None);
+            self.count_readback = None;
             self.size = size;
             made = true;
         }
@@ -430,6 +451,13 @@ impl Frame {
         let size = (self.size.width, self.size.height);
         let (slot, row) = (&mut self.stencil_readback, &mut self.stencil_row);
         rows_readback(device, "stencil readback", size, 1, slot, row);
+    }
+
+    /// Makes the layer counts' readback buffer when the frame has none (T4 `exact`).
+    pub fn count_readback(&mut self, device: &wgpu::Device) {
+        let size = (self.size.width, self.size.height);
+        let (slot, row) = (&mut self.count_readback, &mut self.count_row);
+        rows_readback(device, "layer-count readback", size, 1, slot, row);
     }
 
     /// Makes the linear image's readback buffer when the frame has none (RGBA in floats).

@@ -219,10 +219,10 @@ impl WgpuRenderer {
             }
         };
         let prefilter = cached.front.prefilter_stat(new_scene);
-        let planned = cached
+        let mut planned = cached
             .front
             .plan(scene, options, linear, VULKAN_SAMPLING_CLIP);
-        let (plan, plan_ms) = (&planned.plan, planned.plan_ms);
+        let plan = &planned.plan;
         let cached = self.cached.insert(cached);
         let packet = &cached.front.packet;
 
@@ -255,6 +255,9 @@ impl WgpuRenderer {
         if linear {
             frame.linear_readback(device);
         }
+        if plan.next_count(0).is_some() {
+            frame.count_readback(device);
+        }
         // One mark per step and the start.
         let marks = plan.steps.len() as u32 + 1;
         if self.gpu.timestamps && !self.timestamps.as_ref().is_some_and(|t| t.fits(marks)) {
@@ -267,9 +270,6 @@ impl WgpuRenderer {
         let works = plan.works(packet);
         self.pipelines
             .prepare(device, &self.layouts, &works, packet, &planned.size);
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("frame"),
-        });
         let bound = execute::Bound {
             layouts: &self.layouts,
             scene: &cached.buffers,
@@ -282,19 +282,61 @@ impl WgpuRenderer {
             t.clear();
         }
         let mut timestamps = self.timestamps.as_mut();
+        let encoder = || {
+            device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("frame"),
+            })
+        };
+        // T4 `exact`: the frame stops after each view's layer-count step until its counts
+        // are read, and goes on with the plan made again from them (the same steps up to
+        // there: `FrontEnd::peeled`).
+        let (mut works, mut from) = (works, 0);
+        while let Some((count, view)) = planned.plan.next_count(from) {
+            let mut part = encoder();
+            let packet = &cached.front.packet;
+            let steps = (&works[..], from..count + 1);
+            let marks = timestamps.as_deref_mut();
+            let plan = &planned.plan;
+            execute::record(
+                &mut part,
+                &self.pipelines,
+                &bound,
+                plan,
+                steps,
+                packet,
+                marks,
+            )?;
+            queue.submit([part.finish()]);
+            let buffer = frame_count_readback(bound.frame)?;
+            let row = bound.frame.count_row;
+            let size = (output.width, output.height);
+            // The rows as they are copied (padded): `peeled` reads `row` bytes apart.
+            let counts = read_rows(&self.gpu, buffer, row, (row, size.1), 1, |p| p[0])?;
+            cached
+                .front
+                .peeled(&mut planned, view, &counts, row as usize);
+            works = planned.plan.works(&cached.front.packet);
+            from = count + 1;
+        }
+        let packet = &cached.front.packet;
+        let mut last = encoder();
+        let steps = (&works[..], from..planned.plan.steps.len());
+        let marks = timestamps.as_deref_mut();
+        let plan = &planned.plan;
         execute::record(
-            &mut encoder,
+            &mut last,
             &self.pipelines,
             &bound,
             plan,
-            &works,
+            steps,
             packet,
-            timestamps.as_deref_mut(),
+            marks,
         )?;
         if let Some(t) = &timestamps {
-            t.resolve(&mut encoder);
+            t.resolve(&mut last);
         }
-        queue.submit([encoder.finish()]);
+        queue.submit([last.finish()]);
+        let plan_ms = planned.plan_ms;
         let record_ms = t.elapsed().as_secs_f64() * 1e3;
 
         let t = Instant::now();
@@ -370,6 +412,14 @@ impl WgpuRenderer {
         };
         Ok((out, color))
     }
+}
+
+/// The layer counts' readback buffer (made before the frame when its plan counts layers).
+fn frame_count_readback(frame: &Frame) -> Result<&wgpu::Buffer> {
+    frame
+        .count_readback
+        .as_ref()
+        .ok_or_else(|| Error::Unsupported("no layer-count readback buffer".into()))
 }
 
 /// Waits for the frame, then gives `pixel` of each `bytes`-byte texel of `buffer`'s

@@ -258,6 +258,7 @@ impl Pipelines {
             ),
             Program::PeelDepth => (DYNAMIC_OFFSETS.scene_vert, Some(PEEL_DEPTH_FRAG)),
             Program::PeelStore => (FULLSCREEN_VERT, Some(PEEL_STORE_FRAG)),
+            Program::LayerCount => (DYNAMIC_OFFSETS.scene_vert, Some(LAYER_COUNT_FRAG)),
             Program::GlassLit => (FULLSCREEN_VERT, Some(GLASS_LIT_FRAG)),
             Program::Background => (BACKGROUND_VERT, Some(BACKGROUND_FRAG)),
             Program::Resolve => (FULLSCREEN_VERT, Some(RESOLVE_FRAG)),

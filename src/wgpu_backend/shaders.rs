@@ -139,6 +139,8 @@ pub const TRANSPARENT_TRIANGLES_FRAG: Module = wgpu_spirv!("transparent.frag.TRI
 /// T4 `exact`: a layer's depth, and the layer's depth as the scene's.
 pub const PEEL_DEPTH_FRAG: Module = wgpu_spirv!("peel_depth.frag");
 pub const PEEL_STORE_FRAG: Module = wgpu_spirv!("peel_store.frag");
+/// T4 `exact`: one code a transparent fragment, into the layer counts.
+pub const LAYER_COUNT_FRAG: Module = wgpu_spirv!("layer_count.frag");
 pub const GLASS_LIT_FRAG: Module = wgpu_spirv!("glass_lit.frag");
 /// `background = "environment"`: the environment each pixel's ray sees.
 pub const BACKGROUND_VERT: Module = wgpu_spirv!("background.vert");
@@ -148,7 +150,7 @@ pub const RESOLVE_FRAG: Module = wgpu_spirv!("resolve.frag");
 
 /// The modules shared by both sets: the full-screen steps', and the transparent steps'
 /// fragment stages, which read the draw's record at its dynamic offset in both.
-pub const FULL_SCREEN: [Module; 16] = [
+pub const FULL_SCREEN: [Module; 17] = [
     FULLSCREEN_VERT,
     ENCODE_FRAG,
     ENCODE_MS_FRAG,
@@ -161,6 +163,7 @@ pub const FULL_SCREEN: [Module; 16] = [
     TRANSPARENT_TRIANGLES_FRAG,
     PEEL_DEPTH_FRAG,
     PEEL_STORE_FRAG,
+    LAYER_COUNT_FRAG,
     GLASS_LIT_FRAG,
     RESOLVE_FRAG,
     BACKGROUND_VERT,

@@ -79,6 +79,7 @@ impl StepName<'_> {
                 ..
             } => write!(f, "{}: nearest depth", Part(part)),
             Step::TransparentDepth { part, .. } => write!(f, "{}: peel depth", Part(part)),
+            Step::CountLayers { .. } => f.write_str("transparent layers: count + readback copy"),
             Step::GlassShadows { light, part, .. } => {
                 let l = light.scene_light(packet);
                 match light {
@@ -161,6 +162,7 @@ pub enum StepKind {
     TransparentDepth {
         peeled: bool,
     },
+    CountLayers,
     GlassShadows {
         scene_light: usize,
         peeled: bool,
@@ -215,6 +217,7 @@ impl StepKind {
             Step::TransparentDepth { part, .. } => StepKind::TransparentDepth {
                 peeled: part.peeled(),
             },
+            Step::CountLayers { .. } => StepKind::CountLayers,
             Step::GlassShadows { light, part, .. } => StepKind::GlassShadows {
                 scene_light: light.scene_light(packet),
                 peeled: part.peeled(),

@@ -101,8 +101,10 @@ pub(super) fn clear_counts(view: u32) -> DrawCall {
 }
 
 /// T4 `exact` steps 1 and 2: the next layer's (farthest) depth into the peel layer, then
-/// that depth as the scene's.
-fn peel(view: u32, in_mirror: bool) -> Vec<Work> {
+/// that depth as the scene's, inside `scissor` (the pixels that have the layer, once the
+/// view's layers are counted: elsewhere the depth stays the last layer's, past which
+/// nothing is left).
+fn peel(view: u32, in_mirror: bool, scissor: Option<[u32; 4]>) -> Vec<Work> {
     let depth = call(
         Program::PeelDepth,
         (Preset::PeelDepth, in_mirror),
@@ -114,8 +116,36 @@ fn peel(view: u32, in_mirror: bool) -> Vec<Work> {
     let layer = Attachment::new(Target::Peel, Load::Color([0.0; 4]));
     let store = full_screen(Program::PeelStore, (Preset::PeelStore, in_mirror), 0, view);
     vec![
-        Work::Render(over_depth(vec![layer], vec![depth])),
-        Work::Render(over_depth(vec![], vec![store]).reading(&[Target::Peel])),
+        Work::Render(Pass {
+            scissor,
+            ..over_depth(vec![layer], vec![depth])
+        }),
+        Work::Render(Pass {
+            scissor,
+            ..over_depth(vec![], vec![store]).reading(&[Target::Peel])
+        }),
+    ]
+}
+
+/// T4 `exact`, before the first layer: the view's transparent fragments in front of the
+/// opaque scene counted per pixel, and the counts copied to the host.
+fn count_layers(view: u32, in_mirror: bool) -> Vec<Work> {
+    let count = call(
+        Program::LayerCount,
+        (Preset::LayerCount, in_mirror),
+        Lights::Output,
+        Geometry::Transparent { only: None },
+        view,
+        Push::default(),
+    );
+    let counts = Attachment::new(Target::LayerCount, Load::Color([0.0; 4]));
+    vec![
+        Work::Render(over_depth(vec![counts], vec![count])),
+        Work::Copy {
+            from: Target::LayerCount,
+            to: Readback::LayerCounts,
+            accesses: vec![],
+        },
     ]
 }
 
@@ -356,9 +386,14 @@ impl Step {
             } => {
                 let m = in_mirror(view);
                 let push = lights_push(lights.as_ref());
+                // Once the view's layers are counted, each layer draws where it is, and
+                // what lies nearer than the last where there is more.
+                let counts = packet.peel_counts(view);
+                let layer_bounds = |layer: u32| counts.and_then(|c| c.layer(layer));
+                let nearer_bounds = counts.and_then(|c| c.nearer);
                 // Lit and blended over the view's target, each draw with its own equation;
                 // with stencilled lights, their counts read from the glass-lit mask.
-                let blend = |peeled, only| {
+                let blend = |peeled, only, scissor| {
                     let draw = call(
                         Program::Transparent,
                         (
@@ -377,28 +412,42 @@ impl Step {
                     // The mask is read by every transparent draw (a stand-in without
                     // stencilled lights), so it is declared: its layout follows.
                     let reads = [Target::Atlas, Target::GlassLit];
-                    Work::Render(over_depth(vec![hdr], vec![draw]).reading(&reads))
+                    Work::Render(Pass {
+                        scissor,
+                        ..over_depth(vec![hdr], vec![draw]).reading(&reads)
+                    })
                 };
                 match part {
                     None => {
                         let mut works = vec![];
-                        for _ in 0..peel_layers {
+                        for layer in 0..peel_layers {
                             // 1. and 2. the layer's depth as the scene's; 3. the layer's
                             // fragments, lit and blended.
-                            works.extend(peel(view, m));
-                            works.push(blend(true, None));
+                            let scissor = layer_bounds(layer);
+                            works.extend(peel(view, m, scissor));
+                            works.push(blend(true, None, scissor));
                         }
-                        // What lies nearer than the last layer (everything, unpeeled), sorted.
-                        works.push(blend(false, None));
+                        // What lies nearer than the last layer (everything, unpeeled),
+                        // sorted, unless the counts found nothing there.
+                        if peel_layers == 0 || counts.is_none_or(|c| c.nearer.is_some()) {
+                            works.push(blend(false, None, nearer_bounds));
+                        }
                         works
                     }
-                    Some(TransparentPart::Layer(_)) => vec![blend(true, None)],
-                    Some(TransparentPart::Nearer) => vec![blend(false, None)],
-                    Some(TransparentPart::Object(i)) => vec![blend(false, Some(i))],
+                    Some(TransparentPart::Layer(layer)) => {
+                        vec![blend(true, None, layer_bounds(layer))]
+                    }
+                    Some(TransparentPart::Nearer) => vec![blend(false, None, nearer_bounds)],
+                    Some(TransparentPart::Object(i)) => vec![blend(false, Some(i), None)],
                 }
             }
+            Step::CountLayers { view } => count_layers(view, in_mirror(view)),
             Step::TransparentDepth { view, part } => match part {
-                TransparentPart::Layer(_) | TransparentPart::Nearer => peel(view, in_mirror(view)),
+                TransparentPart::Layer(layer) => {
+                    let scissor = packet.peel_counts(view).and_then(|c| c.layer(layer));
+                    peel(view, in_mirror(view), scissor)
+                }
+                TransparentPart::Nearer => peel(view, in_mirror(view), None),
                 TransparentPart::Object(i) => {
                     // The object's own triangles in the mesh's order: its nearest depth is
                     // the same in any order.

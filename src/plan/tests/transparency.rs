@@ -6,7 +6,7 @@ use super::{light, plan, scene};
 use crate::codes::DebugView;
 use crate::geometry::primitives;
 use crate::plan::steps::{Stencilled, TransparentPart};
-use crate::plan::{Request, Step, StepKind, TransparentBlend, CAMERA_VIEW};
+use crate::plan::{FramePlan, Request, Step, StepKind, TransparentBlend, CAMERA_VIEW};
 use crate::scene::{
     Material, Object, Scene, ShadowTechnique, SortMode, Transparency, TransparencyOrder,
 };
@@ -301,4 +301,126 @@ fn without_stencilled_lights_transparency_is_one_step() {
         part: false
     }));
     assert_eq!(plan.target_size(&packet).glass_layers, 0);
+}
+
+/// The scissors of a step's passes that draw `program`, in order.
+fn scissors_of(
+    works: &[crate::plan::Work],
+    program: crate::plan::Program,
+) -> Vec<Option<[u32; 4]>> {
+    works
+        .iter()
+        .filter_map(|w| match w {
+            crate::plan::Work::Render(p) if p.draws.iter().any(|d| d.program == program) => {
+                Some(p.scissor)
+            }
+            _ => None,
+        })
+        .collect()
+}
+
+/// T4 `exact` stops when the layers do: a layer-count step before the first layer, every
+/// layer to the cap until its counts are read, then as many as the deepest pixel has,
+/// each drawn inside the bounds of the pixels that have it; the steps before the count are
+/// those of the first plan, so a backend goes on recording after it.
+#[test]
+fn exact_peels_as_many_layers_as_the_counts_found_each_where_it_is() {
+    use crate::plan::{PeelCounts, Program};
+    let mut s = with_panes();
+    s.render.transparency_order = TransparencyOrder::Exact;
+    let (mut packet, first) = plan(&s, &Request::default());
+    let (count, view) = first.next_count(0).expect("a layer-count step");
+    assert_eq!(view, CAMERA_VIEW);
+    let transparency = first
+        .steps
+        .iter()
+        .position(|s| matches!(s, Step::Transparency { .. }))
+        .expect("a transparency step");
+    assert_eq!(count + 1, transparency, "counted just before the layers");
+    assert_eq!(
+        first.steps[transparency],
+        Step::Transparency {
+            view,
+            lights: Some(crate::plan::LightSet::of(&packet, 0, 1)),
+            peel_layers: 6,
+            part: None,
+        }
+    );
+    let (b0, b1) = ([10, 20, 30, 40], [15, 25, 5, 5]);
+    packet.set_peel_counts(
+        view,
+        PeelCounts {
+            layers: vec![b0, b1],
+            nearer: None,
+        },
+    );
+    let second = FramePlan::new(&packet, &Request::default());
+    assert_eq!(second.steps[..=count], first.steps[..=count]);
+    assert!(second.next_count(count + 1).is_none());
+    let works = second.works(&packet);
+    let step = &works[transparency];
+    // Two layers, each peeled and shaded in its bounds; nothing nearer is left.
+    assert_eq!(scissors_of(step, Program::PeelDepth), [Some(b0), Some(b1)]);
+    assert_eq!(scissors_of(step, Program::PeelStore), [Some(b0), Some(b1)]);
+    assert_eq!(
+        scissors_of(step, Program::Transparent),
+        [Some(b0), Some(b1)]
+    );
+    assert!(second
+        .names(&packet)
+        .any(|n| n == "lighting: 3 transparent, 2 layers peeled"));
+    // More fragments than the cap somewhere: the nearer ones composited there, sorted.
+    let deep = PeelCounts {
+        layers: vec![b0; 6],
+        nearer: Some(b1),
+    };
+    packet.set_peel_counts(view, deep);
+    let works = FramePlan::new(&packet, &Request::default()).works(&packet);
+    let shaded = scissors_of(&works[transparency], Program::Transparent);
+    assert_eq!(shaded.len(), 7);
+    assert_eq!(shaded[6], Some(b1));
+    // No transparent fragment in front of the opaque scene: nothing after the count.
+    packet.set_peel_counts(view, PeelCounts::default());
+    let none = FramePlan::new(&packet, &Request::default());
+    assert!(!none
+        .kinds(&packet)
+        .iter()
+        .any(|k| matches!(k, StepKind::Transparency { .. })));
+    assert_eq!(none.steps[count], Step::CountLayers { view });
+}
+
+/// With stencilled lights (shadows on glass) the layers are steps of their own: as many
+/// as were counted, each depth peeled in its bounds, and the step for what lies nearer
+/// only where something does.
+#[test]
+fn counted_layers_bound_the_shadows_on_glass_steps_too() {
+    use crate::plan::{PeelCounts, Program};
+    let mut s = with_panes();
+    s.render.transparency_order = TransparencyOrder::Exact;
+    s.lights = vec![light(ShadowTechnique::Volume, 1.0)];
+    let (mut packet, _) = plan(&s, &Request::default());
+    let b = [1, 2, 3, 4];
+    packet.set_peel_counts(
+        CAMERA_VIEW,
+        PeelCounts {
+            layers: vec![b; 3],
+            nearer: None,
+        },
+    );
+    let plan = FramePlan::new(&packet, &Request::default());
+    let kinds = plan.kinds(&packet);
+    let count = |k: StepKind| kinds.iter().filter(|&&x| x == k).count();
+    assert_eq!(count(StepKind::CountLayers), 1);
+    assert_eq!(count(StepKind::TransparentDepth { peeled: true }), 3);
+    let shade = StepKind::Transparency {
+        peeled: true,
+        part: true,
+    };
+    assert_eq!(count(shade), 3, "no step for what lies nearer");
+    let works = plan.works(&packet);
+    for (step, works) in plan.steps.iter().zip(&works) {
+        if let Step::TransparentDepth { .. } = step {
+            assert_eq!(scissors_of(works, Program::PeelDepth), [Some(b)]);
+        }
+    }
 }

@@ -42,6 +42,7 @@ pub(super) fn color_texel_bytes(format: vk::Format) -> u64 {
         | vk::Format::B8G8R8A8_UNORM
         | vk::Format::B8G8R8A8_SRGB
         | vk::Format::R32_SFLOAT => 4,
+        vk::Format::R8_UNORM => 1,
         vk::Format::R16G16B16A16_SFLOAT => 8,
         vk::Format::R32G32B32A32_UINT | vk::Format::R32G32B32A32_SFLOAT => 16,
         f => panic!("no texel size for {f:?}: add it"),
