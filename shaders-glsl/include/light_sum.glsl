@@ -51,16 +51,30 @@ float light_visibility(Light light, vec3 position, vec3 plane_normal, vec3 n_vis
     return 1.0; // volume and planar lights are masked by the stencil
 }
 
+// Whether `light`'s visibility must be looked up where its term is `term`: a shadow map's
+// lookup (a filter costs far more than a term) only where the light adds something, since
+// where the term is 0 (the surface faces away, outside a spot's cone, past a range)
+// visibility times it is 0. The stencil's lights always: D1 darken on glass darkens the
+// whole value whatever this light adds (light_visibility).
+bool needs_visibility(Light light, vec3 term) {
+    uint t = light.info.y;
+    bool mapped = t == SHADOW_MAP || t == SHADOW_PCF || t == SHADOW_PCSS;
+    return !mapped || any(notEqual(term, vec3(0.0)));
+}
+
 // One light at surface s, added into `total`.
 void add_light(inout vec3 total, Surface s, vec3 plane_normal, vec3 n_visibility, vec3 v, uint i) {
     Light light = lights[i];
-    float visibility = light_visibility(light, s.position, plane_normal, n_visibility, s.casts_shadows);
     if (OUTPUT_DEBUG == DEBUG_SHADOW_MASK) {
-        total += vec3(visibility);
+        total += vec3(light_visibility(light, s.position, plane_normal, n_visibility, s.casts_shadows));
     } else if (OUTPUT_DEBUG == DEBUG_CASCADES) {
         total += cascade_colour(light, s.position);
-    } else if (visibility > 0.0) {
-        total += visibility * shade(s, light, v);
+    } else {
+        vec3 term = shade(s, light, v);
+        if (needs_visibility(light, term)) {
+            float visibility = light_visibility(light, s.position, plane_normal, n_visibility, s.casts_shadows);
+            if (visibility > 0.0) total += visibility * term;
+        }
     }
 }
 
@@ -98,7 +112,9 @@ vec3 per_vertex_light_sum(vec3 world, vec3 plane_normal, vec3 n_visibility, bool
             uint slot = min(1u + k, uint(TERM_SLOTS - 1));
             vec3 term = front ? terms_front[slot] : terms_back[slot];
             Light light = lights[pc.first_light + k];
-            total += light_visibility(light, world, plane_normal, n_visibility, casts_shadows) * term;
+            if (needs_visibility(light, term)) {
+                total += light_visibility(light, world, plane_normal, n_visibility, casts_shadows) * term;
+            }
         }
     }
     return total;

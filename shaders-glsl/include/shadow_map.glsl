@@ -97,31 +97,46 @@ float layer_visibility(Light light, uint first_layer, vec3 p, vec3 n) {
     if (light.info.y == SHADOW_MAP) {
         return texture(sampler2DArrayShadow(shadow_atlas, shadow_nearest), vec4(uv * scale, float(layer), depth));
     }
-    // PCF: the average of a kernel x kernel grid of bilinear compare taps, one texel apart,
-    // each compared at the receiver plane's depth under it.
-    // Taps stay inside this light's part of the atlas (clamped half a texel from its rim). A
-    // cube map's tap beyond its face's rim is the receiver-plane point under it, projected
-    // into the face it lies in, so the kernel crosses seams (as pcss's taps do, pcss.glsl);
-    // a 2D map's repeats its edge texels.
+    // PCF: the average of a kernel x kernel grid of bilinear compare taps one texel apart,
+    // read as what they add up to: each texel of the (kernel + 1)^2 around the lookup point
+    // with a separable weight (1, but 1 - f and f at the first and last column and row, f
+    // the point's fraction of a texel), a 2 x 2 block of them per textureGather (four
+    // comparisons a fetch), each block compared at the receiver plane's depth at its centre.
+    // Blocks stay inside this light's part of the atlas (their centre clamped a texel from
+    // its rim; a 2D map's edge texels repeat). A cube map's block beyond its face's rim is
+    // the receiver-plane point under its centre, projected into the face it lies in, so the
+    // kernel crosses seams (as pcss's taps do, pcss.glsl).
     int radius = int(light.shadow.z) / 2;
     vec2 gradient = receiver_plane_gradient(s, p, n, ndc, texel);
-    vec2 half_texel = vec2(0.5 / size);
+    vec2 at = uv * size - 0.5; // texel centres at whole numbers
+    vec2 base = floor(at);
+    vec2 f = at - base;
     float sum = 0.0;
-    for (int j = -radius; j <= radius; ++j) {
-        for (int i = -radius; i <= radius; ++i) {
-            vec2 t = uv + vec2(i, j) / size;
-            vec3 tap = vec3(clamp(t, half_texel, 1.0 - half_texel) * scale, float(layer));
-            float tap_depth = max(depth + dot(gradient, vec2(i, j) * (2.0 / size)), 0.0);
+    for (int by = 0; by <= radius; ++by) {
+        for (int bx = 0; bx <= radius; ++bx) {
+            // The block's texels: base + k and base + k + 1 in each direction.
+            ivec2 k = ivec2(2 * bx - radius, 2 * by - radius);
+            vec2 first = vec2(k.x == -radius ? 1.0 - f.x : 1.0, k.y == -radius ? 1.0 - f.y : 1.0);
+            vec2 second = vec2(k.x + 1 == radius + 1 ? f.x : 1.0, k.y + 1 == radius + 1 ? f.y : 1.0);
+            // The corner between the block's four texel centres, and its offset from the
+            // lookup point in texels.
+            vec2 corner = base + vec2(k) + 0.5;
+            vec2 t = (corner + 0.5) / size;
+            vec2 offset = corner - at;
+            vec3 tap = vec3(clamp(t, vec2(1.0 / size), vec2(1.0 - 1.0 / size)) * scale, float(layer));
+            float tap_depth = max(depth + dot(gradient, offset * (2.0 / size)), 0.0);
             if (variant_map(MAP_CUBE_SEAMS) && cube && (any(lessThan(t, vec2(0.0))) || any(greaterThan(t, vec2(1.0))))) {
                 vec4 q = on_receiver_plane(s.view_proj, t * 2.0 - 1.0, n, p);
                 if (q.w > 0.0) {
                     uint face = light.shadow.x + cube_face(q.xyz - light.position_range.xyz);
                     vec4 c = shadow_layers[face].view_proj * vec4(q.xyz, 1.0);
-                    tap = vec3(clamp(c.xy / c.w * 0.5 + 0.5, half_texel, 1.0 - half_texel) * scale, float(face));
+                    tap = vec3(clamp(c.xy / c.w * 0.5 + 0.5, vec2(1.0 / size), vec2(1.0 - 1.0 / size)) * scale, float(face));
                     tap_depth = max(c.z / c.w - bias, 0.0);
                 }
             }
-            sum += texture(sampler2DArrayShadow(shadow_atlas, shadow_linear), vec4(tap, tap_depth));
+            // x: (u0, v1), y: (u1, v1), z: (u1, v0), w: (u0, v0).
+            vec4 lit = textureGather(sampler2DArrayShadow(shadow_atlas, shadow_linear), tap, tap_depth);
+            sum += dot(lit, vec4(first.x * second.y, second.x * second.y, second.x * first.y, first.x * first.y));
         }
     }
     float taps = float((2 * radius + 1) * (2 * radius + 1));
