@@ -107,14 +107,15 @@ pub const SHADOW_MAP_NORMAL_OFFSET_TEXELS: f32 = 1.5;
 /// its disc as a disc one unit away of radius tan(angle), which stays a fair picture of
 /// a cone up to 45 degrees (the sun is 0.27); wider is a sky, not a light.
 pub const MAX_PCSS_ANGULAR_RADIUS_DEG: f32 = 45.0;
-/// `pcss`, D2 with a light of size: taps of the blocker search (a Vogel disc, below). The
-/// search only estimates the blockers' mean depth, so fewer taps than the filter suffice.
-pub const PCSS_BLOCKER_TAPS: u32 = 16;
-/// `pcss`: taps of the penumbra filter, each a bilinear of four depth tests. 32 keep the
-/// banding of a wide penumbra under the noise of the per-pixel rotation (mean error 0.03
-/// against the disc truth, tests/shadow_pcss.rs); with the search, a pcss light costs about
-/// twice a 5 x 5 pcf one on llvmpipe (assets/scenes/pcss.toml at 1280x720: 0.39 s a frame,
-/// 0.17-0.19 s with pcf 5).
+/// `pcss`, D2 with a light of size: taps of the blocker search (a Vogel disc, below), each
+/// a gather of the 2x2 depths around it (4 samples a fetch). The search only estimates the
+/// blockers' mean depth, so fewer taps than the filter suffice.
+pub const PCSS_BLOCKER_TAPS: u32 = 8;
+/// `pcss`: taps of the penumbra filter, each a gather of the four depth tests of the 2x2
+/// texels around it, weighted alike (4 samples of the disc a fetch). 32 keep the banding of
+/// a wide penumbra under the noise of the per-pixel rotation (mean error 0.021-0.028 against
+/// the disc and cone truths, tests/shadow_pcss.rs, as with 32 bilinear taps; 16 gathers
+/// gave 0.031-0.038).
 pub const PCSS_FILTER_TAPS: u32 = 32;
 /// `pcss` of a point or spot light: the blocker search covers blockers no nearer the
 /// light than this fraction of the receiver's distance (the search's "near plane", which

@@ -71,7 +71,8 @@ PcssTap pcss_tap(Light light, ShadowLayer s, mat4 faces[6], uint first_layer, bo
     }
     vec4 clip = view_proj * vec4(q, 1.0);
     float size = s.params.y;
-    vec2 uv = clamp(clip.xy / clip.w * 0.5 + 0.5, vec2(0.5 / size), vec2(1.0 - 0.5 / size));
+    // A texel from the rim: the 2x2 block a gather reads stays in the light's part.
+    vec2 uv = clamp(clip.xy / clip.w * 0.5 + 0.5, vec2(1.0 / size), vec2(1.0 - 1.0 / size));
     PcssTap tap;
     tap.atlas = vec3(uv * s.params.x, float(layer));
     tap.depth = max(clip.z / clip.w - bias, 0.0);
@@ -118,15 +119,19 @@ float pcss_visibility(Light light, vec3 p, vec3 n, ShadowLayer s, uint map, floa
     search = min(search, max_radius);
     float blockers = 0.0;
     float blocker_sum = 0.0; // distance from the light, or the depth gap (orthographic)
+    // Each tap gathers the 2x2 depths around its point: four samples a fetch.
     for (int k = 0; k < PCSS_BLOCKER_TAPS; ++k) {
         vec2 d = vogel_disc(k, PCSS_BLOCKER_TAPS, rotation) * search;
         PcssTap tap = pcss_tap(light, s, faces, first_layer, cube, directional, p, n, axis, p + t1 * d.x + t2 * d.y, bias);
-        float stored = textureLod(sampler2DArray(shadow_atlas_depth, shadow_depth_nearest), tap.atlas, 0.0).r;
-        if (stored < tap.depth) {
-            blockers += 1.0;
-            blocker_sum += directional
-                ? (tap.depth - stored) / depth_per_unit
-                : beta / (stored - alpha) * tap.dist_scale;
+        vec4 stored4 = textureGather(sampler2DArray(shadow_atlas_depth, shadow_depth_nearest), tap.atlas, 0);
+        for (int c = 0; c < 4; ++c) {
+            float stored = stored4[c];
+            if (stored < tap.depth) {
+                blockers += 1.0;
+                blocker_sum += directional
+                    ? (tap.depth - stored) / depth_per_unit
+                    : beta / (stored - alpha) * tap.dist_scale;
+            }
         }
     }
     if (blockers == 0.0) return 1.0;
@@ -136,11 +141,14 @@ float pcss_visibility(Light light, vec3 p, vec3 n, ShadowLayer s, uint map, floa
         ? light_size * mean
         : light_size * max(receiver_dist - mean, 0.0) / max(mean, 1e-6);
     width = min(width, max_radius);
+    // Each tap gathers the four depth tests of the 2x2 texels around its point, weighted
+    // alike: four samples of the disc a fetch.
     float sum = 0.0;
     for (int k = 0; k < PCSS_FILTER_TAPS; ++k) {
         vec2 d = vogel_disc(k, PCSS_FILTER_TAPS, rotation) * width;
         PcssTap tap = pcss_tap(light, s, faces, first_layer, cube, directional, p, n, axis, p + t1 * d.x + t2 * d.y, bias);
-        sum += texture(sampler2DArrayShadow(shadow_atlas, shadow_linear), vec4(tap.atlas, tap.depth));
+        vec4 lit = textureGather(sampler2DArrayShadow(shadow_atlas, shadow_linear), tap.atlas, tap.depth);
+        sum += lit.x + lit.y + lit.z + lit.w;
     }
-    return sum / float(PCSS_FILTER_TAPS);
+    return sum / float(4 * PCSS_FILTER_TAPS);
 }
