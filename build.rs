@@ -49,6 +49,10 @@ const WGPU_BUILDS: &[(&str, Option<&str>)] = &[
     ("glass_lit.frag", None),
     ("background.vert", None),
     ("background.frag", None),
+    ("alpha_mask.frag", None),
+    ("alpha_mask.frag", Some("CASTER")),
+    ("peel_depth.frag", Some("MASKED")),
+    ("layer_count.frag", Some("MASKED")),
 ];
 
 /// Built once more with `DRAW_BY_INSTANCE` defined, into `FILE[.V].wgpu_instanced.spv`: the
@@ -68,6 +72,8 @@ const WGPU_BY_INSTANCE_BUILDS: &[(&str, Option<&str>)] = &[
     ("gbuffer.frag", None),
     ("gbuffer.frag", Some("TRIANGLES")),
     ("planar.vert", None),
+    ("alpha_mask.frag", None),
+    ("alpha_mask.frag", Some("CASTER")),
 ];
 
 fn main() {

@@ -34,6 +34,7 @@ void main() {
     // Only shadowed lights look at the polygon's plane (the derivatives are taken in uniform
     // control flow: the condition is a specialisation constant).
     vec3 plane_normal = VARIANT_SHADOWS ? facing_plane_normal(v_world) : vec3(0.0);
+    alpha_cut(draw.object, draw.material, draw_primitive(), v_world, dpdx, dpdy);
     vec3 total = ambient_term(draw.material, v_normal, gl_FrontFacing);
     // A step without lights has a variant without light kinds: the loop is compiled out.
     if (VARIANT_LIGHT_KINDS != 0u) {

@@ -28,6 +28,7 @@ void main() {
     if (dot(plane, view.eye.xyz - v_world) < 0.0) plane = -plane;
     // Where every lane of the pixel quad has the position (kd_texture.glsl says why).
     vec3 dpdx = dFdx(v_world), dpdy = dFdy(v_world);
+    alpha_cut(draw.object, draw.material, draw_primitive(), v_world, dpdx, dpdy);
     vec3 total = ambient_term(draw.material, v_normal, gl_FrontFacing);
     if (OUTPUT_ENVIRONMENT) {
         // The environment light with the ambient term (environment.glsl).

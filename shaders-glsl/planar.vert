@@ -12,11 +12,17 @@
 
 layout(location = 0) in vec3 a_position;
 
+// The caster's own world point, for a masked caster's cut-off (alpha_mask.frag): clip space
+// is linear in it, so the perspective-correct interpolation gives the caster's point of
+// every flattened pixel.
+layout(location = 0) out vec3 v_world;
+
 out float gl_ClipDistance[2];
 
 void main() {
     write_draw_instance();
     vec4 world = object_to_world(draw.object.model, a_position);
+    v_world = world.xyz;
     gl_Position = world_to_clip(world);
     gl_ClipDistance[0] = dot(view.clip_plane, world);
     gl_ClipDistance[1] = dot(view.clip_plane_2, world);

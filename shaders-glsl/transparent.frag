@@ -2,7 +2,8 @@
 // build variants: TRIANGLES PER_VERTEX
 // T2/T3: a transparent surface's own lit intensity I' (ambient, emissive and every light),
 // which the pipeline's blending composites over what lies behind it (Blend::Interpolated
-// or Blend::Filtered with the material's blend constant). Drawn far to near after the
+// or Blend::Filtered with the material's blend constant, Blend::InterpolatedAlpha with the
+// coverage this shader writes as alpha). Drawn far to near after the
 // opaque scene is lit, depth-tested against it, writing no depth.
 // Map and pcf lights shadow it as they shadow any surface; volume and planar lights through
 // their stencil counts, taken against this surface before it is drawn (the glass steps of
@@ -57,6 +58,7 @@ void main() {
     // Where every lane of the pixel quad has the position (kd_texture.glsl says why).
     vec3 dpdx = dFdx(v_world), dpdy = dFdy(v_world);
     vec3 plane_normal = VARIANT_SHADOWS ? facing_plane_normal(v_world) : vec3(0.0);
+    alpha_cut(draw.object, draw.material, draw_primitive(), v_world, dpdx, dpdy);
     vec3 total = ambient_term(draw.material, v_normal, gl_FrontFacing);
     if (VARIANT_LIGHT_KINDS != 0u) {
         vec3 n_visibility = VARIANT_SHADOW_MAPS ? normalize(v_normal) * (gl_FrontFacing ? 1.0 : -1.0) : vec3(0.0);
@@ -75,5 +77,11 @@ void main() {
         apply_kd_texture(s, draw.object, draw_primitive(), dpdx, dpdy);
         total += environment_light(s);
     }
-    out_color = vec4(total * glass_darkening, 0.0);
+    // Blend::InterpolatedAlpha (glTF BLEND with a texture): the coverage is 1 - k_t, the
+    // blend's source factor; every other blend keeps the target's alpha.
+    float alpha = 0.0;
+    if ((ALPHA_MODES & ALPHA_PER_PIXEL) != 0u) {
+        alpha = coverage(draw.object, draw.material, draw_primitive(), v_world, dpdx, dpdy);
+    }
+    out_color = vec4(total * glass_darkening, alpha);
 }

@@ -396,3 +396,278 @@ fn hostile_gltf_files_are_refused_on_one_line() {
     std::fs::write(d.join("cut.glb"), &glb[..glb.len() - 8]).unwrap();
     refused(&d.join("cut.glb"));
 }
+
+// ---- alphaMode MASK and BLEND (docs/interface.md section 5, "glTF materials") ----
+
+/// A PNG of `side` x `side` RGBA texels, `alpha(x, y)` each (white), as a data URI.
+fn alpha_png(side: u32, alpha: impl Fn(u32, u32) -> u8) -> String {
+    let mut bytes = Vec::new();
+    {
+        let mut e = png::Encoder::new(&mut bytes, side, side);
+        e.set_color(png::ColorType::Rgba);
+        e.set_depth(png::BitDepth::Eight);
+        let mut w = e.write_header().unwrap();
+        let texels: Vec<u8> = (0..side * side)
+            .flat_map(|i| [255, 255, 255, alpha(i % side, i / side)])
+            .collect();
+        w.write_image_data(&texels).unwrap();
+    }
+    let b64 = base64::engine::general_purpose::STANDARD.encode(bytes);
+    format!("data:image/png;base64,{b64}")
+}
+
+/// The 2 x 2 quad of [`quad_buffer`] with texture coordinates (u = (x + 1) / 2,
+/// v = (1 - z) / 2: the image's first row at z = -1) after its indices.
+fn textured_quad_buffer() -> Vec<u8> {
+    let mut b = quad_buffer();
+    for uv in [[0.0f32, 1.0], [0.0, 0.0], [1.0, 0.0], [1.0, 1.0]] {
+        b.extend(uv.iter().flat_map(|v| v.to_le_bytes()));
+    }
+    b
+}
+
+/// A glTF of the textured quad whose material is `material` (JSON), its base colour
+/// texture `png` (a data URI).
+fn textured_quad(material: &str, png: &str) -> String {
+    let accessors = QUAD_ACCESSORS
+        .replace(
+            r#"{"buffer": 0, "byteOffset": 96, "byteLength": 12}]"#,
+            r#"{"buffer": 0, "byteOffset": 96, "byteLength": 12}, {"buffer": 0, "byteOffset": 108, "byteLength": 32}]"#,
+        )
+        .replace(
+            r#"{"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}]"#,
+            r#"{"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}, {"bufferView": 3, "componentType": 5126, "count": 4, "type": "VEC2"}]"#,
+        )
+        .replace(
+            r#""attributes": {"POSITION": 0, "NORMAL": 1}"#,
+            r#""attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 3}"#,
+        );
+    gltf_text(
+        &textured_quad_buffer(),
+        &format!(
+            r#"{accessors},
+ "images": [{{"uri": "{png}"}}], "textures": [{{"source": 0}}],
+ "materials": [{material}],
+ "nodes": [{{"mesh": 0}}], "scenes": [{{"nodes": [0]}}]"#
+        ),
+    )
+}
+
+/// The wgpu backend draws `scene` as ash does (validation on): every pixel within 1 code.
+#[cfg(feature = "wgpu")]
+fn assert_wgpu_matches_ash(name: &str, scene: &Scene, ash: &senka::render::RenderOutput) {
+    use senka::backend::Backend;
+    let _mine = common::wgpu_log::own_messages();
+    let mut wgpu = common::wgpu_log::renderer();
+    common::wgpu_log::take();
+    let w = wgpu
+        .render(scene, &senka::render::RenderOptions::default())
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    let messages = common::wgpu_log::take();
+    assert!(messages.is_empty(), "{name}: {}", messages.join("\n"));
+    let worst = w
+        .pixels
+        .iter()
+        .zip(&ash.pixels)
+        .flat_map(|(p, q)| p.iter().zip(q.iter()).map(|(x, y)| x.abs_diff(*y)))
+        .max()
+        .unwrap();
+    println!("{name}: wgpu against ash, max diff {worst}/255");
+    assert!(worst <= 1, "{name}: wgpu differs from ash by {worst}/255");
+}
+
+#[cfg(not(feature = "wgpu"))]
+fn assert_wgpu_matches_ash(_: &str, _: &Scene, _: &senka::render::RenderOutput) {}
+
+/// A 4 x 4 checker of alpha 0 and 255 on the quad at height 1 (glTF MASK, cut-off 0.5),
+/// over a Lambert floor at 0, lit straight down by a PCF directional light and seen from
+/// above: where a ray meets the quad at an alpha-0 texel it goes on to the floor, and the
+/// floor is lit where the shadow ray straight up meets an alpha-0 texel or misses the quad.
+/// Each pixel is classified from the camera's rays alone (points within 0.1 of a texel
+/// edge skipped) and its colour checked against the closed form; then the whole image
+/// against the reference, and wgpu against ash.
+#[test]
+fn alpha_mask_cuts_the_surface_and_its_shadow() {
+    let dir = tempfile::tempdir().unwrap();
+    // Texel (x, y), rows from z = -1: alpha 255 where x + y is odd.
+    let png = alpha_png(4, |x, y| if (x + y) % 2 == 1 { 255 } else { 0 });
+    let material = r#"{"pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 1], "metallicFactor": 0, "roughnessFactor": 1, "baseColorTexture": {"index": 0}}, "alphaMode": "MASK", "doubleSided": true}"#;
+    write(dir.path(), "mask.gltf", &textured_quad(material, &png));
+    let scene_text = r#"
+[render]
+width = 96
+height = 96
+background = [0.0, 0.0, 1.0]
+encoding = "linear"
+
+[camera]
+position = [0.0, 4.0, 0.8]
+target = [0.0, 0.0, 0.0]
+fov_y_deg = 55.0
+
+[ambient]
+intensity = 0.2
+
+[[light]]
+kind = "directional"
+direction = [0.0, -1.0, 0.0]
+intensity = 0.6
+shadow = "pcf"
+
+[[material]]
+name = "floor"
+brdf = "lambert"
+kd = 0.5
+
+[[import]]
+gltf = "mask.gltf"
+translate = [0.0, 1.0, 0.0]
+
+[[object]]
+primitive = "plane"
+size = [8.0, 8.0]
+material = "floor"
+"#;
+    let path = write(dir.path(), "mask.toml", scene_text);
+    let scene = senka::scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let m = &scene.materials[scene.objects[0].material];
+    assert_eq!(m.alpha_cutoff, Some(0.5));
+    assert!(!m.is_transparent() && scene.objects[0].casts_shadows);
+
+    // Which texel of the quad (x, z in [-1, 1]) a point is over, and whether it is
+    // opaque; None within 0.1 of a texel edge.
+    let opaque_at = |x: f32, z: f32| -> Option<Option<bool>> {
+        if x.abs() >= 1.0 || z.abs() >= 1.0 {
+            return ((x.abs() - 1.0).abs() > 0.1 && (z.abs() - 1.0).abs() > 0.1).then_some(None);
+        }
+        let (u, t) = ((x + 1.0) * 2.0, (z + 1.0) * 2.0);
+        let near_edge = |c: f32| (c - c.round()).abs() < 0.2;
+        if near_edge(u) || near_edge(t) {
+            return None;
+        }
+        Some(Some((u as u32 + t as u32) % 2 == 1))
+    };
+    let out = common::render(&scene);
+    // Lambert: I_a k_a + I_p k_d (N . L), k_a = k_d for the floor.
+    let shadowed = common::linear_code(0.2 * 0.5);
+    let lit = common::linear_code(0.2 * 0.5 + 0.6 * 0.5);
+    let (mut quad, mut holes, mut shade, mut through_lit, mut through_shadow) = (0, 0, 0, 0, 0);
+    let cam = &scene.camera;
+    for y in 0..96 {
+        for x in 0..96 {
+            let d = cam.ray_direction(glam::Vec2::new(x as f32 + 0.5, y as f32 + 0.5), 96, 96);
+            let at = |h: f32| cam.position + d * ((h - cam.position.y) / d.y);
+            let (q, f) = (at(1.0), at(0.0));
+            let (Some(over_quad), Some(over_floor)) = (opaque_at(q.x, q.z), opaque_at(f.x, f.z))
+            else {
+                continue;
+            };
+            if f.x.abs() > 3.9 || f.z.abs() > 3.9 {
+                continue;
+            }
+            let got = common::pixel(&out, x, y);
+            if over_quad == Some(true) {
+                // The surface: brighter than any floor pixel.
+                quad += 1;
+                assert!(got[0] > lit + 10, "({x}, {y}): quad {got:?}");
+                continue;
+            }
+            if over_quad == Some(false) {
+                holes += 1;
+            }
+            // The floor, through a hole or beside the quad: lit unless the texel straight
+            // above is opaque.
+            let want = match over_floor {
+                Some(true) => {
+                    shade += 1;
+                    through_shadow += (over_quad == Some(false)) as u32;
+                    shadowed
+                }
+                _ => {
+                    through_lit += (over_quad == Some(false)) as u32;
+                    lit
+                }
+            };
+            common::assert_close(got, [want; 3], 1, &format!("floor at ({x}, {y})"));
+        }
+    }
+    println!(
+        "mask: {quad} quad px, {holes} through holes ({through_lit} lit, {through_shadow} in shadow), {shade} shadowed"
+    );
+    assert!(quad > 200 && holes > 200 && through_lit > 50 && through_shadow > 50 && shade > 200);
+
+    common::compare::assert_matches_reference_textured("gltf mask", &scene, 2000, 0.25);
+    assert_wgpu_matches_ash("gltf mask", &scene, &out);
+}
+
+/// glTF BLEND with a texture of alpha 64/255 (about 0.25) over a 2 x 2 alpha-255 region:
+/// T2 with k_t = 1 - alpha per pixel, I = a I' + (1 - a) I'' with I' the quad's own value
+/// (its emission alone: no light, no ambient) and I'' the background. At alpha 255 the quad
+/// hides the background (k_t = 0) though the material's factor alpha is 1: a constant k_t
+/// would have made it opaque everywhere.
+#[test]
+fn alpha_blend_takes_k_t_from_the_texture_per_pixel() {
+    let dir = tempfile::tempdir().unwrap();
+    // Left half of the texture alpha 64, right half 255.
+    let png = alpha_png(4, |x, _| if x < 2 { 64 } else { 255 });
+    let material = r#"{"pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 1], "metallicFactor": 0, "roughnessFactor": 1, "baseColorTexture": {"index": 0}}, "emissiveFactor": [0.8, 0.6, 0.4], "alphaMode": "BLEND"}"#;
+    write(dir.path(), "blend.gltf", &textured_quad(material, &png));
+    let scene_text = r#"
+[render]
+width = 64
+height = 64
+background = [0.1, 0.3, 0.9]
+encoding = "linear"
+
+[camera]
+position = [0.0, 3.0, 0.0]
+target = [0.0, 0.0, 0.0]
+up = [0.0, 0.0, -1.0]
+fov_y_deg = 60.0
+
+[ambient]
+intensity = 0.0
+
+[[import]]
+gltf = "blend.gltf"
+"#;
+    let path = write(dir.path(), "blend.toml", scene_text);
+    let scene = senka::scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let m = &scene.materials[scene.objects[0].material];
+    assert!(m.alpha_blend && m.is_transparent());
+    assert_eq!((m.alpha, m.transmission), (1.0, 0.0));
+    let out = common::render(&scene);
+    let (own, behind) = (Vec3::new(0.8, 0.6, 0.4), Vec3::new(0.1, 0.3, 0.9));
+    // T2 (lecture): I = (1 - k_t) I' + k_t I''.
+    let t2 = |k_t: f32| own * (1.0 - k_t) + behind * k_t;
+    let cam = &scene.camera;
+    let (mut quarter, mut opaque) = (0, 0);
+    for y in 0..64 {
+        for x in 0..64 {
+            let d = cam.ray_direction(glam::Vec2::new(x as f32 + 0.5, y as f32 + 0.5), 64, 64);
+            let p = cam.position + d * (-cam.position.y / d.y);
+            // Texel columns: u = (x + 1) / 2; alpha 64 for u < 0.5. Away from the edges and
+            // the alpha step (bilinear blends the two across a texel's width).
+            let u = (p.x + 1.0) / 2.0;
+            if p.z.abs() > 0.9 || !(0.05..0.95).contains(&u) || (u - 0.5).abs() < 0.2 {
+                continue;
+            }
+            let a = if u < 0.5 { 64.0 / 255.0 } else { 1.0 };
+            let want = common::linear_codes(t2(1.0 - a));
+            let got = common::pixel(&out, x, y);
+            common::assert_close(got, want, 1, &format!("({x}, {y}), alpha {a}"));
+            match u < 0.5 {
+                true => quarter += 1,
+                false => opaque += 1,
+            }
+        }
+    }
+    println!("blend: {quarter} px at alpha 64/255, {opaque} at 1");
+    assert!(quarter > 200 && opaque > 200);
+    // At alpha 64/255, k_t = 0.749: the background shows three quarters through.
+    let k = common::linear_codes(t2(1.0 - 64.0 / 255.0));
+    assert!((k[2] as i32 - common::linear_code(0.251 * 0.4 + 0.749 * 0.9) as i32).abs() <= 1);
+
+    common::compare::assert_matches_reference_textured("gltf blend", &scene, 1000, 0.25);
+    assert_wgpu_matches_ash("gltf blend", &scene, &out);
+}

@@ -43,9 +43,10 @@ struct Material {
     vec4 ks_roughness;
     vec4 f0_transmission;
     vec4 emissive_ior;
-    vec4 filter_color;
-    uvec4 info;                 // x brdf, y flags (bit 0 two-sided, bit 1 mirror, bit 2 kd texture),
-                                // z its index in `material_records`
+    vec4 filter_color;          // rgb O_t (T3); w the coverage factor (glTF's alpha)
+    uvec4 info;                 // x brdf, y flags (bit 0 two-sided, bit 1 mirror, bit 2 kd texture,
+                                // bit 3 an alpha cut-off, bit 4 k_t from the texture's alpha),
+                                // z its index in `material_records`, w the cut-off's bits (f32)
 };
 
 // An element of the materials buffer: the material and, for the microfacet models, L11's

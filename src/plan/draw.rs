@@ -73,6 +73,9 @@ pub struct DrawGroup {
     /// Its materials have a kd texture: the texel is known per pixel only, so flat and
     /// Gouraud evaluate their corners per pixel too.
     pub textured: bool,
+    /// Its materials have an alpha cut-off (glTF MASK): every pass that draws them takes
+    /// a pipeline that discards what is cut off (`PipelineKey::masked`).
+    pub masked: bool,
 }
 
 /// The order draws are issued in: opaque before transparent; opaque grouped by shader
@@ -91,6 +94,7 @@ impl SortKey {
                     | (group.shading.gpu_code() as u64) << 36
                     | (group.two_sided as u64) << 35
                     | (group.textured as u64) << 34
+                    | (group.masked as u64) << 33
                     | depth
             }
             DrawClass::Transparent => u32::MAX as u64 - depth,

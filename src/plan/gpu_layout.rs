@@ -37,9 +37,11 @@ pub struct GpuMaterial {
     pub ks_roughness: Vec4,
     pub f0_transmission: Vec4,
     pub emissive_ior: Vec4,
+    /// rgb O_t; w the coverage factor (`Material::alpha`).
     pub filter_color: Vec4,
-    /// x brdf, y flags (bit 0 two-sided, bit 1 mirror, bit 2 kd texture), z its own index
-    /// among the materials (where a draw's record finds its energy row).
+    /// x brdf, y flags (bit 0 two-sided, bit 1 mirror, bit 2 kd texture, bit 3 an alpha
+    /// cut-off, bit 4 k_t from the texture's alpha), z its own index among the materials
+    /// (where a draw's record finds its energy row), w the bits of the alpha cut-off (f32).
     pub info: [u32; 4],
 }
 
@@ -236,16 +238,24 @@ impl GpuMaterialRecord {
 impl GpuMaterial {
     /// Material `index` of the scene, `m`.
     pub fn new(m: &Material, index: usize) -> GpuMaterial {
-        let flags =
-            m.two_sided as u32 | (m.mirror as u32) << 1 | (m.kd_texture.is_some() as u32) << 2;
+        let flags = m.two_sided as u32
+            | (m.mirror as u32) << 1
+            | (m.kd_texture.is_some() as u32) << 2
+            | (m.alpha_cutoff.is_some() as u32) << 3
+            | (m.alpha_blend as u32) << 4;
         GpuMaterial {
             ka: m.ka.extend(0.0),
             kd_shininess: m.kd.extend(m.shininess),
             ks_roughness: m.ks.extend(m.roughness),
             f0_transmission: m.f0.extend(m.transmission),
             emissive_ior: m.emissive.extend(m.ior),
-            filter_color: m.filter.extend(0.0),
-            info: [m.brdf.gpu_code(), flags, index as u32, 0],
+            filter_color: m.filter.extend(m.alpha),
+            info: [
+                m.brdf.gpu_code(),
+                flags,
+                index as u32,
+                m.alpha_cutoff.unwrap_or(0.0).to_bits(),
+            ],
         }
     }
 }

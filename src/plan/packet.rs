@@ -435,6 +435,7 @@ impl FramePacket {
                 shading: scene.shading_of(o),
                 two_sided: material.two_sided,
                 textured: material.kd_texture.is_some(),
+                masked: material.alpha_cutoff.is_some(),
             };
             // The view depth of the object's centre: enough to order whole objects.
             let centre = o.mesh.bounds().transformed(&o.model).center();

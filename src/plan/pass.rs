@@ -19,10 +19,9 @@ use super::packet::FramePacket;
 use super::pipeline_key::{Attachments, PipelineKey, Program, Specialization};
 use super::preset::{Fixed, Preset};
 use super::targets::{Target, TargetSize};
-use super::transparency::TransparentDraw;
+use super::transparency::{TransparentBlend, TransparentDraw};
 use super::variant::{OutputVariant, Variant};
 use crate::codes::Shading;
-use crate::scene::Transparency;
 
 /// How an attachment starts its pass.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -266,12 +265,12 @@ impl PassKeys<'_> {
     }
 
     /// The pipeline of `call`'s draws of `group` (none: a full-screen or volume call's),
-    /// `equation` the transparent draw's own (T2/T3).
+    /// `blend` the transparent draw's own (T2/T3, k_t constant or per pixel).
     pub fn key(
         &self,
         call: &DrawCall,
         group: Option<&DrawGroup>,
-        equation: Option<Transparency>,
+        blend: Option<&TransparentBlend>,
     ) -> PipelineKey {
         let specialization = match call.lights {
             Lights::Output => Specialization::Output(self.output),
@@ -284,21 +283,36 @@ impl PassKeys<'_> {
                 Specialization::Lit(Variant::new(Some(&lights), self.groups, self.output))
             }
         };
-        let fixed = match (call.fixed.preset, equation) {
-            (Preset::Transparent { peeled, .. }, Some(equation)) => Fixed {
-                preset: Preset::Transparent { equation, peeled },
+        let fixed = match (call.fixed.preset, blend) {
+            (Preset::Transparent { peeled, .. }, Some(b)) => Fixed {
+                preset: Preset::Transparent {
+                    equation: b.equation,
+                    peeled,
+                    per_pixel: b.per_pixel,
+                },
                 ..call.fixed
             },
             _ => call.fixed,
+        };
+        let masked = group.is_some_and(|g| g.masked) && call.program.maskable();
+        // A per-pixel alpha (a cut-off, or T2's k_t) reads the triangle's texture
+        // coordinates wherever the program has a build that can.
+        let alpha = masked || blend.is_some_and(|b| b.per_pixel);
+        let triangles = match alpha {
+            true => call.program.has_triangle_build() || call.program == Program::DepthAmbient,
+            false => {
+                self.has_triangles(call.program)
+                    && group.is_some_and(|g| g.shading != Shading::Phong || g.textured)
+            }
         };
         PipelineKey {
             program: call.program,
             fixed,
             specialization,
-            triangles: self.has_triangles(call.program)
-                && group.is_some_and(|g| g.shading != Shading::Phong || g.textured),
+            triangles,
             attachments: self.attachments,
             frame_samples: self.frame_samples,
+            masked,
         }
     }
 
@@ -333,7 +347,7 @@ impl PassKeys<'_> {
             Geometry::Transparent { .. } => {
                 Box::new(call.geometry.transparent(packet, call.view).iter().map(
                     |t: &TransparentDraw| {
-                        self.key(call, Some(&t.draw.group), Some(t.blend.equation))
+                        self.key(call, Some(&t.draw.group), Some(&t.blend))
                     },
                 ))
             }

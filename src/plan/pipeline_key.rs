@@ -123,6 +123,25 @@ impl Program {
         }
     }
 
+    /// Whether a draw of a masked surface (glTF MASK) through it takes its cut-off: every
+    /// program that draws the scene's surfaces. D3's volumes cannot (a caster's volume
+    /// is built from its silhouette, docs/interface.md "glTF materials").
+    pub fn maskable(self) -> bool {
+        matches!(
+            self,
+            Program::ShadowDepth
+                | Program::DepthAmbient
+                | Program::GBuffer
+                | Program::ForwardEncoded
+                | Program::ForwardLighting
+                | Program::SurfaceDepthStencil
+                | Program::PlanarShadow
+                | Program::Transparent
+                | Program::PeelDepth
+                | Program::LayerCount
+        )
+    }
+
     /// Whether it has a build that reads gl_PrimitiveID, which flat and Gouraud surfaces
     /// (their triangle's corners, include/primitive.glsl) and textured ones (their
     /// triangle's texture coordinates) take.
@@ -182,4 +201,24 @@ pub struct PipelineKey {
     pub attachments: Attachments,
     /// The frame's samples: its HDR and reflection targets' (set 2 reads them so).
     pub frame_samples: u32,
+    /// It draws surfaces with an alpha cut-off (glTF MASK, `DrawGroup::masked`): its
+    /// fragment stage discards what is cut off (a program without a fragment stage of
+    /// its own takes alpha_mask.frag's), so every other pipeline keeps its fast path.
+    pub masked: bool,
+}
+
+impl PipelineKey {
+    /// kd_texture.glsl's `ALPHA_MODES`: bit 0 the cut-off, bit 1 T2's k_t per pixel.
+    pub fn alpha_modes(&self) -> u32 {
+        let per_pixel = self.fixed.state().blend == super::preset::Blend::InterpolatedAlpha;
+        self.masked as u32 | (per_pixel as u32) << 1
+    }
+
+    /// Its specialisation constants in constant_id order: the specialisation's (0-15),
+    /// then `ALPHA_MODES` (16).
+    pub fn constants(&self) -> Vec<u32> {
+        let mut c = self.specialization.constants();
+        c.push(self.alpha_modes());
+        c
+    }
 }

@@ -96,6 +96,8 @@ pub enum Blend {
     Multiply,
     /// T2 with the blend constant C = k_t: src (1 - C) + dst C.
     Interpolated,
+    /// T2 with k_t per pixel, the shader's alpha a = 1 - k_t: src a + dst (1 - a).
+    InterpolatedAlpha,
     /// T3 with the blend constant C = k_t O_t: src + dst C.
     Filtered,
     /// max(src, dst): T4's depth peeling keeps the farthest depth of a layer.
@@ -188,10 +190,13 @@ pub enum Preset {
     /// T2-T4: a transparent surface over the lit opaque scene, depth-tested LESS against it
     /// (a surface behind an opaque one adds nothing) and writing no depth, so every
     /// transparent surface in front is blended with its material's constant; `peeled`:
-    /// EQUAL to the depth the peeling step stored for the layer instead.
+    /// EQUAL to the depth the peeling step stored for the layer instead; `per_pixel`: T2
+    /// with the shader's alpha for 1 - k_t (`Blend::InterpolatedAlpha`) instead of the
+    /// constant.
     Transparent {
         equation: Transparency,
         peeled: bool,
+        per_pixel: bool,
     },
     /// T4 `exact` step 1: transparent surfaces nearer than the scene's depth (LESS, no
     /// writes) keep their farthest depth in the peel layer (MAX).
@@ -341,9 +346,14 @@ impl Preset {
                 depth_test: Some(C::Equal),
                 ..BASE
             },
-            Preset::Transparent { equation, peeled } => FixedFunction {
+            Preset::Transparent {
+                equation,
+                peeled,
+                per_pixel,
+            } => FixedFunction {
                 depth_test: Some(if peeled { C::Equal } else { C::Less }),
                 blend: match equation {
+                    Transparency::Interpolated if per_pixel => Blend::InterpolatedAlpha,
                     Transparency::Interpolated => Blend::Interpolated,
                     Transparency::Filtered => Blend::Filtered,
                 },

@@ -275,6 +275,7 @@ fn views_and_sort_keys() {
 fn group(brdf: crate::codes::Brdf, shading: crate::codes::Shading) -> super::DrawGroup {
     super::DrawGroup {
         textured: false,
+        masked: false,
         brdf,
         shading,
         two_sided: false,

@@ -15,12 +15,15 @@ use crate::scene::{Scene, SortMode, Transparency};
 use glam::Vec3;
 
 /// T2 or T3 as blending: `dst = src * (1 - C) + dst * C` or `dst = src + dst * C`, with `C`
-/// the blend constant.
+/// the blend constant; T2 `per_pixel`: `dst = src * a + dst * (1 - a)` with `a = 1 - k_t`
+/// the shader's alpha (glTF BLEND with a texture: the coverage, per pixel).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TransparentBlend {
     pub equation: Transparency,
     /// T2: k_t in every channel; T3: k_t O_t.
     pub constant: [f32; 4],
+    /// T2 with k_t from the shader (`Material::alpha_blend`): `Blend::InterpolatedAlpha`.
+    pub per_pixel: bool,
 }
 
 impl TransparentBlend {
@@ -32,6 +35,15 @@ impl TransparentBlend {
         TransparentBlend {
             equation,
             constant: [c.x, c.y, c.z, 0.0],
+            per_pixel: false,
+        }
+    }
+
+    /// The blend of material `m`.
+    pub fn of_material(m: &crate::scene::Material) -> TransparentBlend {
+        TransparentBlend {
+            per_pixel: m.alpha_blend && m.transparency == Transparency::Interpolated,
+            ..TransparentBlend::of(m.transmission, m.filter, m.transparency)
         }
     }
 }
@@ -90,7 +102,7 @@ pub fn sort(
                     ..*d
                 },
                 sorted_first: None,
-                blend: TransparentBlend::of(m.transmission, m.filter, m.transparency),
+                blend: TransparentBlend::of_material(m),
             }
         })
         .collect();

@@ -33,7 +33,7 @@ pub struct Tri {
     pub object: u32,
     /// Triangle index within the object's mesh.
     pub triangle: u32,
-    /// [`CULL_BACK`] | [`CASTS_SHADOWS`] | [`TRANSPARENT`].
+    /// [`CULL_BACK`] | [`CASTS_SHADOWS`] | [`TRANSPARENT`] | [`MASKED`].
     pub flags: u32,
 }
 
@@ -43,6 +43,9 @@ pub const CULL_BACK: u32 = 1;
 pub const CASTS_SHADOWS: u32 = 2;
 /// The material is transparent (T2, T3): composited over the opaque hit, never the hit.
 pub const TRANSPARENT: u32 = 4;
+/// The material has an alpha cut-off (glTF MASK): a hit counts only where the surface
+/// covers it (the `covers` filter of the `_covered` traversals).
+pub const MASKED: u32 = 8;
 
 /// A ray prepared for the watertight test: the axis of the largest direction component
 /// becomes z, and the shear that maps the direction onto +z is precomputed.
@@ -244,12 +247,26 @@ impl Bvh {
     }
 
     /// The nearest triangle with t in (t_min, t_max) that `accept` lets through.
+    #[cfg(test)]
     pub fn closest(
+        &self,
+        ray: &Ray,
+        t_min: f32,
+        t_max: f32,
+        accept: impl Fn(&Tri) -> bool,
+    ) -> Option<Hit> {
+        self.closest_covered(ray, t_min, t_max, accept, |_, _| true)
+    }
+
+    /// [`Self::closest`] where a [`MASKED`] triangle's hit counts only if
+    /// `covers(triangle, barycentrics)` (an alpha cut-off's holes let the ray on).
+    pub fn closest_covered(
         &self,
         ray: &Ray,
         t_min: f32,
         mut t_max: f32,
         accept: impl Fn(&Tri) -> bool,
+        covers: impl Fn(&Tri, [f32; 3]) -> bool,
     ) -> Option<Hit> {
         let root = self.nodes.first()?;
         enter(root.min, root.max, ray, t_min, t_max)?;
@@ -264,6 +281,9 @@ impl Bvh {
                         continue;
                     }
                     if let Some((t, bary)) = intersect(ray, &tri.v, t_min, t_max) {
+                        if tri.flags & MASKED != 0 && !covers(tri, bary) {
+                            continue;
+                        }
                         t_max = t;
                         best = Some(Hit { t, bary, index: i });
                     }
@@ -300,15 +320,32 @@ impl Bvh {
     }
 
     /// Whether any triangle that `accept` lets through meets the ray in (t_min, t_max).
+    #[cfg(test)]
     pub fn any(&self, ray: &Ray, t_min: f32, t_max: f32, accept: impl Fn(&Tri) -> bool) -> bool {
+        self.any_covered(ray, t_min, t_max, accept, |_, _| true)
+    }
+
+    /// [`Self::any`] with [`Self::closest_covered`]'s `covers`.
+    pub fn any_covered(
+        &self,
+        ray: &Ray,
+        t_min: f32,
+        t_max: f32,
+        accept: impl Fn(&Tri) -> bool,
+        covers: impl Fn(&Tri, [f32; 3]) -> bool,
+    ) -> bool {
         self.leaves(ray, t_min, t_max, |_, tris| {
-            tris.iter()
-                .any(|tri| accept(tri) && intersect(ray, &tri.v, t_min, t_max).is_some())
+            tris.iter().any(|tri| {
+                accept(tri)
+                    && intersect(ray, &tri.v, t_min, t_max)
+                        .is_some_and(|(_, b)| tri.flags & MASKED == 0 || covers(tri, b))
+            })
         })
     }
 
     /// Appends to `out` every triangle that `accept` lets through and the ray meets in
     /// (t_min, t_max), in no particular order.
+    #[cfg(test)]
     pub fn all_hits(
         &self,
         ray: &Ray,
@@ -317,12 +354,28 @@ impl Bvh {
         accept: impl Fn(&Tri) -> bool,
         out: &mut Vec<Hit>,
     ) {
+        self.all_hits_covered(ray, t_min, t_max, accept, |_, _| true, out)
+    }
+
+    /// [`Self::all_hits`] with [`Self::closest_covered`]'s `covers`.
+    pub fn all_hits_covered(
+        &self,
+        ray: &Ray,
+        t_min: f32,
+        t_max: f32,
+        accept: impl Fn(&Tri) -> bool,
+        covers: impl Fn(&Tri, [f32; 3]) -> bool,
+        out: &mut Vec<Hit>,
+    ) {
         self.leaves(ray, t_min, t_max, |start, tris| {
             for (i, tri) in tris.iter().enumerate() {
                 if !accept(tri) {
                     continue;
                 }
                 if let Some((t, bary)) = intersect(ray, &tri.v, t_min, t_max) {
+                    if tri.flags & MASKED != 0 && !covers(tri, bary) {
+                        continue;
+                    }
                     out.push(Hit {
                         t,
                         bary,

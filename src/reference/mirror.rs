@@ -121,9 +121,13 @@ impl Reference<'_> {
         let footprint = ray.footprint.map(|f| f.reflected(mirror.plane));
         let reflected = Ray::new(surface.position, dir).with_footprint(footprint);
         let own = surface.object as u32;
-        let found = self.world.bvh.closest(&reflected, 0.0, t_max, |t| {
-            t.object != own && opaque(t) && facing(t, dir)
-        });
+        let found = self.world.bvh.closest_covered(
+            &reflected,
+            0.0,
+            t_max,
+            |t| t.object != own && opaque(t) && facing(t, dir),
+            |t, b| self.covers(&reflected, t, b),
+        );
         (reflected, eye, found)
     }
 }

@@ -198,9 +198,13 @@ impl Reference<'_> {
         let ray = Ray::new(p, dir);
         // The surfaces at P were composited with the turn: leave them behind.
         let t_min = self.epsilon;
-        let found = self.world.bvh.closest(&ray, t_min, f32::INFINITY, |t| {
-            opaque(t) && facing(t, dir) && Some(t.object) != span.exclude
-        });
+        let found = self.world.bvh.closest_covered(
+            &ray,
+            t_min,
+            f32::INFINITY,
+            |t| opaque(t) && facing(t, dir) && Some(t.object) != span.exclude,
+            |t, b| self.covers(&ray, t, b),
+        );
         let behind = Span {
             ray: &ray,
             t: (t_min, found.map_or(f32::INFINITY, |h| h.t)),

@@ -117,10 +117,13 @@ impl Reference<'_> {
             return None;
         };
         let dir = ray.dir;
-        let hit = self
-            .world
-            .bvh
-            .closest(&ray, t_min, t_max, |t| opaque(t) && facing(t, dir));
+        let hit = self.world.bvh.closest_covered(
+            &ray,
+            t_min,
+            t_max,
+            |t| opaque(t) && facing(t, dir),
+            |t, b| self.covers(&ray, t, b),
+        );
         // Before the mirror's reflected ray, whose transparent surfaces count for the pixel.
         if let Some(layers) = s.layers.as_deref_mut() {
             layers.begin();

@@ -59,6 +59,40 @@ impl Footprint {
 impl Reference<'_> {
     /// The linear colour of `texture` where `ray` hit `tri` with barycentrics `b`.
     pub(super) fn texel(&self, texture: &Texture, ray: &Ray, tri: &Tri, b: [f32; 3]) -> Vec3 {
+        let (uv, lod) = self.texture_coordinates(texture, ray, tri, b);
+        texture.sample(uv, lod)
+    }
+
+    /// The coverage where `ray` hit `tri` at `b`: the material's alpha factor times its kd
+    /// texture's alpha, filtered as the colour is (kd_texture.glsl `coverage`); a ray
+    /// without a footprint (a shadow ray) reads level 0, as the GPU's casters do.
+    pub(super) fn coverage(&self, ray: &Ray, tri: &Tri, b: [f32; 3]) -> f32 {
+        let m = self.scene.material_of(&self.scene.objects[tri.object as usize]);
+        match &m.kd_texture {
+            Some(t) => {
+                let (uv, lod) = self.texture_coordinates(t, ray, tri, b);
+                m.alpha * t.sample_alpha(uv, lod)
+            }
+            None => m.alpha,
+        }
+    }
+
+    /// Whether a masked triangle's hit is there: its coverage is at least its cut-off
+    /// (glTF MASK, the fragment the GPU keeps).
+    pub(super) fn covers(&self, ray: &Ray, tri: &Tri, b: [f32; 3]) -> bool {
+        let m = self.scene.material_of(&self.scene.objects[tri.object as usize]);
+        m.alpha_cutoff
+            .is_none_or(|cutoff| self.coverage(ray, tri, b) >= cutoff)
+    }
+
+    /// The texture coordinates of the hit and its level of detail in `texture`.
+    fn texture_coordinates(
+        &self,
+        texture: &Texture,
+        ray: &Ray,
+        tri: &Tri,
+        b: [f32; 3],
+    ) -> (Vec2, f32) {
         let mesh = &self.scene.objects[tri.object as usize].mesh;
         let corners = mesh.triangle(tri.triangle as usize);
         let uv_of = |w: [f32; 3]| {
@@ -81,7 +115,7 @@ impl Reference<'_> {
                 .map(|d| uv_of(barycentrics(&tri.v, plane_hit(tri, f.origin, d))));
             texture.lod(right - left, bottom - top)
         });
-        texture.sample(uv_of(b), lod)
+        (uv_of(b), lod)
     }
 }
 

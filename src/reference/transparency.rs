@@ -147,7 +147,13 @@ impl Reference<'_> {
             );
             let tri = &self.world.bvh.tris[hit.index];
             let object = &self.scene.objects[tri.object as usize];
-            color = over(self.scene.material_of(object), own.color, color);
+            let material = self.scene.material_of(object);
+            // glTF BLEND with a texture: k_t = 1 - coverage at the hit.
+            let k_t = match material.alpha_blend {
+                true => 1.0 - self.coverage(span.ray, tri, hit.bary),
+                false => material.transmission,
+            };
+            color = over(material, k_t, own.color, color);
             layers.hash = Some(mask::hash_layer(layers.hash, &own.key));
             layers.fragile |= own.fragile;
         }
@@ -185,9 +191,10 @@ impl Reference<'_> {
                 && Some((t.object, t.triangle)) != span.skip
         };
         let (t_min, t_max) = span.t;
+        let covers = |t: &Tri, b| self.covers(span.ray, t, b);
         self.world
             .bvh
-            .all_hits(span.ray, t_min, t_max, accept, hits);
+            .all_hits_covered(span.ray, t_min, t_max, accept, covers, hits);
         if hits.len() < 2 {
             return;
         }
@@ -215,9 +222,9 @@ impl Reference<'_> {
     }
 }
 
-/// One transparent surface of `material`, lit value `own`, over the colour `behind`.
-fn over(material: &Material, own: Vec3, behind: Vec3) -> Vec3 {
-    let k_t = material.transmission;
+/// One transparent surface of `material` with transmission `k_t`, lit value `own`, over
+/// the colour `behind`.
+fn over(material: &Material, k_t: f32, own: Vec3, behind: Vec3) -> Vec3 {
     match material.transparency {
         // T2
         Transparency::Interpolated => (1.0 - k_t) * own + k_t * behind,

@@ -55,11 +55,15 @@ impl Rays {
         } else {
             (self.centre + lateral - self.origin, 1.0)
         };
-        !r.world
-            .bvh
-            .any(&Ray::new(self.origin, dir), 0.0, t_max, |t| {
-                t.flags & CASTS_SHADOWS != 0
-            })
+        // A masked caster blocks only where it covers the ray (level 0: no footprint).
+        let ray = Ray::new(self.origin, dir);
+        !r.world.bvh.any_covered(
+            &ray,
+            0.0,
+            t_max,
+            |t| t.flags & CASTS_SHADOWS != 0,
+            |t, b| r.covers(&ray, t, b),
+        )
     }
 }
 

@@ -3,7 +3,7 @@
 //! Newell normal of the placed vertices), and one BVH over all triangles, flagged by their
 //! material and object (culling, shadow casting, transparency).
 
-use super::bvh::{Bvh, Tri, CASTS_SHADOWS, CULL_BACK, TRANSPARENT};
+use super::bvh::{Bvh, Tri, CASTS_SHADOWS, CULL_BACK, MASKED, TRANSPARENT};
 use crate::geometry::FlatPlane;
 use crate::scene::{Scene, Shading};
 use glam::{Mat3, Vec3};
@@ -66,6 +66,11 @@ impl World {
                 }
                 | if material.is_transparent() {
                     TRANSPARENT
+                } else {
+                    0
+                }
+                | if material.alpha_cutoff.is_some() {
+                    MASKED
                 } else {
                     0
                 };

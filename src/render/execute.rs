@@ -259,6 +259,8 @@ fn draw_objects<'p>(
     let mut bound: Option<(DrawGroup, &Pipeline)> = None;
     let mut texture = None;
     for d in draws {
+        // A masked caster reads its record and texture per draw (its cut-off's pipeline).
+        let by_instance = by_instance && !d.group.masked;
         if !by_instance && texture != Some(d.texture) {
             r.bind_texture(cmd, d.texture);
             texture = Some(d.texture);
@@ -297,7 +299,6 @@ fn transparent(
     r: &FrameResources,
 ) -> Result<()> {
     let view_front = packet.views[call.view as usize].front_face;
-    let blended = call.fixed.state().blend.uses_constant();
     cmd.bind_vertex_buffer(&r.scene.vertices);
     let mut bound_indices: Option<bool> = None;
     let mut bound: Option<*const Pipeline> = None;
@@ -312,9 +313,10 @@ fn transparent(
             bound_indices = Some(sorted);
         }
         let d = &t.draw;
-        let pipeline = r
-            .pipelines
-            .get(&keys.key(call, Some(&d.group), Some(t.blend.equation)))?;
+        let key = keys.key(call, Some(&d.group), Some(&t.blend));
+        // The constant only where the draw's blend reads it (not T2 per pixel).
+        let blended = key.fixed.state().blend.uses_constant();
+        let pipeline = r.pipelines.get(&key)?;
         if bound != Some(pipeline as *const Pipeline) {
             cmd.bind_pipeline(pipeline);
             bound = Some(pipeline);

@@ -120,7 +120,7 @@ fn build(ctx: &Context, layout: &PipelineLayout, key: &PipelineKey) -> Result<Pi
     let mut desc = PipelineDesc::new(fixed, key.program.vertex_format())
         .named(format!("{:?} {:?}", key.program, key.fixed))
         .shaders(vertex, fragment)
-        .specialized(&key.specialization.constants())
+        .specialized(&key.constants())
         .targets(&colors, a.depth.map(|f| format_of(ctx, f)), a.samples);
     if let Some(g) = geometry {
         desc = desc.geometry(g);
@@ -139,6 +139,18 @@ fn program_shaders(key: &PipelineKey, fixed: &FixedFunction) -> Shaders {
         false => plain,
     };
     let frag = |vertex, f| (vertex, None, Some(f));
+    // glTF MASK: the programs without a fragment stage of their own take alpha_mask.frag's
+    // (a masked caster reads its record per draw: scene.vert, not the instanced build).
+    if key.masked {
+        match key.program {
+            Program::ShadowDepth => return frag(SCENE_VERT, ALPHA_MASK_CASTER_FRAG),
+            Program::PlanarShadow => return frag(PLANAR_VERT, ALPHA_MASK_CASTER_FRAG),
+            Program::SurfaceDepthStencil => return frag(SCENE_VERT, ALPHA_MASK_FRAG),
+            Program::PeelDepth => return frag(SCENE_VERT, PEEL_DEPTH_MASKED_FRAG),
+            Program::LayerCount => return frag(SCENE_VERT, LAYER_COUNT_MASKED_FRAG),
+            _ => {}
+        }
+    }
     match key.program {
         Program::ShadowDepth => (SHADOW_DEPTH_VERT, None, None),
         Program::DepthAmbient => frag(
@@ -217,6 +229,8 @@ fn program_shaders(key: &PipelineKey, fixed: &FixedFunction) -> Shaders {
 fn forward(key: &PipelineKey, fixed: &FixedFunction, fragment: [&'static [u8]; 3]) -> Shaders {
     let equal = fixed.depth_test == Some(Compare::Equal);
     let per_vertex = match key.specialization {
+        // A per-pixel alpha reads the triangle's coordinates per pixel.
+        _ if key.alpha_modes() != 0 => None,
         Specialization::Lit(v) => v.per_vertex(),
         Specialization::Output(_) => None,
     };

@@ -37,6 +37,12 @@ pub const PEEL_DEPTH_FRAG: &[u8] = spirv!("peel_depth.frag");
 pub const PEEL_STORE_FRAG: &[u8] = spirv!("peel_store.frag");
 // T4 `exact`: one code a transparent fragment, into the layer counts.
 pub const LAYER_COUNT_FRAG: &[u8] = spirv!("layer_count.frag");
+// glTF MASK (include/kd_texture.glsl): the cut-off where a program has no fragment stage of
+// its own (the camera's derivatives, or level 0 for casters), and T4's masked surfaces.
+pub const ALPHA_MASK_FRAG: &[u8] = spirv!("alpha_mask.frag");
+pub const ALPHA_MASK_CASTER_FRAG: &[u8] = spirv!("alpha_mask.frag.CASTER");
+pub const PEEL_DEPTH_MASKED_FRAG: &[u8] = spirv!("peel_depth.frag.MASKED");
+pub const LAYER_COUNT_MASKED_FRAG: &[u8] = spirv!("layer_count.frag.MASKED");
 // `background = "environment"`: the environment each pixel's ray sees.
 pub const BACKGROUND_VERT: &[u8] = spirv!("background.vert");
 pub const BACKGROUND_FRAG: &[u8] = spirv!("background.frag");

@@ -3,7 +3,9 @@
 //! samples it with, which is the one the ash backend's sampler applies (docs/interface.md
 //! "Textures").
 //!
-//! Every level is kept as 8-bit sRGB, the form the GPU holds it in (`R8G8B8A8_SRGB`): the
+//! Every level is kept as 8-bit sRGB, the form the GPU holds it in (`R8G8B8A8_SRGB`; its
+//! alpha, linear, is the file's, and a smaller level's is the box filter of the codes, so a
+//! material that reads alpha costs no memory more than one that does not): the
 //! ash backend uploads these bytes and the reference decodes the same bytes, so both filter
 //! the same numbers. A level is the box filter of the one above it in linear light (decoded,
 //! averaged, encoded again); averaging the sRGB codes themselves would darken every edge
@@ -180,6 +182,24 @@ impl Texture {
         a.lerp(b, lod - d)
     }
 
+    /// The alpha at `uv` and level of detail `lod`, filtered as [`Self::sample`] filters
+    /// colour (alpha is stored linear: code / 255).
+    pub fn sample_alpha(&self, uv: Vec2, lod: f32) -> f32 {
+        let top = (self.levels.len() - 1) as f32;
+        let lod = if lod.is_nan() {
+            0.0
+        } else {
+            lod.clamp(0.0, top)
+        };
+        let d = lod.floor();
+        let a = self.levels[d as usize].bilinear_alpha(uv);
+        if lod == d {
+            return a;
+        }
+        let b = self.levels[d as usize + 1].bilinear_alpha(uv);
+        a + (b - a) * (lod - d)
+    }
+
     /// The level of detail of a pixel whose texture coordinates change by `du_dx` one pixel
     /// right and `du_dy` one pixel down: log2 of the longer of the two steps in level-0
     /// texels (the Vulkan specification's rho, without its optional approximations).
@@ -252,6 +272,26 @@ impl Level {
         top.lerp(bottom, fy)
     }
 
+    /// Texel (x, y)'s alpha in [0, 1].
+    pub fn alpha(&self, x: u32, y: u32) -> f32 {
+        self.srgb[4 * (y as usize * self.width as usize + x as usize) + 3] as f32 / 255.0
+    }
+
+    /// [`Self::bilinear`] of the alpha channel.
+    fn bilinear_alpha(&self, uv: Vec2) -> f32 {
+        let x = uv.x * self.width as f32 - 0.5;
+        let y = (1.0 - uv.y) * self.height as f32 - 0.5;
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = (x - x0, y - y0);
+        let wrap = |i: f32, n: u32| (i as i64).rem_euclid(n as i64) as u32;
+        let (xa, xb) = (wrap(x0, self.width), wrap(x0 + 1.0, self.width));
+        let (ya, yb) = (wrap(y0, self.height), wrap(y0 + 1.0, self.height));
+        let lerp = |a: f32, b: f32, t: f32| a + (b - a) * t;
+        let top = lerp(self.alpha(xa, ya), self.alpha(xb, ya), fx);
+        let bottom = lerp(self.alpha(xa, yb), self.alpha(xb, yb), fx);
+        lerp(top, bottom, fy)
+    }
+
     /// The next level (each side halved, rounded down, at least 1; none below 1x1): every
     /// texel the average in linear light of the area of this level it covers, fractional
     /// texels weighted by their share where a side is odd.
@@ -266,24 +306,27 @@ impl Level {
         let wx = box_weights(self.width, w);
         let wy = box_weights(self.height, h);
         let mut srgb = Vec::with_capacity(4 * (w * h) as usize);
-        let mut sums = vec![[0.0f32; 3]; w as usize];
+        // Colour in linear light; alpha (linear already, as the `_SRGB` formats hold it)
+        // averaged as it is: what a material's cut-off or per-pixel k_t reads.
+        let mut sums = vec![[0.0f32; 4]; w as usize];
         let stride = 4 * self.width as usize;
         for rows in &wy {
-            sums.fill([0.0; 3]);
+            sums.fill([0.0; 4]);
             for &(sy, ky) in rows {
                 let row = &self.srgb[sy as usize * stride..][..stride];
                 for (sum, cols) in sums.iter_mut().zip(&wx) {
                     for &(sx, kx) in cols {
-                        let t = &row[4 * sx as usize..4 * sx as usize + 3];
+                        let t = &row[4 * sx as usize..4 * sx as usize + 4];
                         for c in 0..3 {
                             sum[c] += ky * kx * linear[t[c] as usize];
                         }
+                        sum[3] += ky * kx * t[3] as f32;
                     }
                 }
             }
             for sum in &sums {
-                srgb.extend(sum.map(encode));
-                srgb.push(255);
+                srgb.extend(sum[..3].iter().map(|&c| encode(c)));
+                srgb.push((sum[3] + 0.5).clamp(0.0, 255.0) as u8);
             }
         }
         Some(Level {
@@ -357,6 +400,28 @@ mod tests {
         assert_eq!([t.levels[2].width, t.levels[2].height], [1, 1]);
         assert_eq!(t.levels[2].srgb[..3], [188, 188, 188]);
         assert!((t.levels[2].texel(0, 0).x - 0.5).abs() < 0.003);
+    }
+
+    #[test]
+    fn alpha_is_averaged_as_it_is_and_filtered_like_colour() {
+        // Alpha 0 and 255 in a checker: the 1x1 level holds the mean code, 128 (not the
+        // 188 of colour, which averages in light), and bilinear between two texel centres
+        // is their mean.
+        let srgb = (0..16)
+            .flat_map(|i| {
+                let a = if (i % 4 + i / 4) % 2 == 0 { 0 } else { 255 };
+                [255, 255, 255, a]
+            })
+            .collect();
+        let t = Texture::from_srgb8("alpha".into(), 4, 4, srgb);
+        assert_eq!(t.levels[2].srgb[3], 128);
+        assert_eq!(t.levels[1].srgb[3], 128);
+        assert_eq!(t.sample_alpha(Vec2::new(0.125, 0.875), 0.0), 0.0);
+        assert_eq!(t.sample_alpha(Vec2::new(0.375, 0.875), 0.0), 1.0);
+        assert!((t.sample_alpha(Vec2::new(0.25, 0.875), 0.0) - 0.5).abs() < 1e-6);
+        assert!((t.sample_alpha(Vec2::new(0.25, 0.875), 2.0) - 128.0 / 255.0).abs() < 1e-6);
+        // Colour is untouched by alpha.
+        assert_eq!(t.levels[2].srgb[..3], [255, 255, 255]);
     }
 
     #[test]

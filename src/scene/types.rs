@@ -241,12 +241,28 @@ pub struct Material {
     /// map_Kd (or the scene file's `kd_texture`): an sRGB texture whose linear colour
     /// multiplies kd at every surface point (trilinear, mipmapped; `scene::texture`).
     pub kd_texture: Option<std::sync::Arc<super::Texture>>,
+    /// glTF's coverage: the base colour factor's alpha, times the kd texture's alpha at each
+    /// surface point where the material has one (the texture's alpha is read only where
+    /// `alpha_cutoff` or `alpha_blend` asks for it). 1 elsewhere.
+    pub alpha: f32,
+    /// glTF `MASK`: a surface point whose coverage (`alpha` times the texel's alpha) is
+    /// below this is not there, in every pass that draws the surface and for every ray
+    /// (docs/interface.md "glTF materials").
+    pub alpha_cutoff: Option<f32>,
+    /// glTF `BLEND` with a kd texture: T2's k_t is `1 - coverage` per surface point
+    /// (`transmission` holds `1 - alpha`, the factor's part alone).
+    pub alpha_blend: bool,
 }
 
 impl Material {
     /// T2/T3: composited over what lies behind it instead of hiding it.
     pub fn is_transparent(&self) -> bool {
-        self.transmission > 0.0
+        self.transmission > 0.0 || self.alpha_blend
+    }
+
+    /// Whether the kd texture's alpha is read (an alpha cut-off or a per-pixel k_t).
+    pub fn texture_alpha(&self) -> bool {
+        self.kd_texture.is_some() && (self.alpha_cutoff.is_some() || self.alpha_blend)
     }
 }
 
@@ -269,6 +285,9 @@ impl Default for Material {
             two_sided: false,
             mirror: false,
             kd_texture: None,
+            alpha: 1.0,
+            alpha_cutoff: None,
+            alpha_blend: false,
         }
     }
 }

@@ -277,11 +277,11 @@ pub(super) fn draw_key(
     call: &DrawCall,
     culling: Culling,
     view_front: FrontFace,
-    d: Option<(&Draw, Option<crate::scene::Transparency>)>,
+    d: Option<(&Draw, Option<&crate::plan::TransparentBlend>)>,
 ) -> Key {
     match d {
-        Some((d, equation)) => Key {
-            plan: keys.key(call, Some(&d.group), equation),
+        Some((d, blend)) => Key {
+            plan: keys.key(call, Some(&d.group), blend),
             cull: culling == Culling::BackFaces && !d.group.two_sided,
             clockwise: d.mirrored != (view_front == FrontFace::Clockwise),
         },
@@ -409,7 +409,7 @@ fn draw(
                     call,
                     state.culling,
                     view_front,
-                    Some((d, Some(t.blend.equation))),
+                    Some((d, Some(&t.blend))),
                 );
                 let pipeline = pipelines.get(&key)?;
                 if bound != Some(pipeline) {

@@ -133,7 +133,7 @@ impl Pipelines {
                     }
                     Geometry::Transparent { .. } => {
                         for t in call.geometry.transparent(packet, call.view) {
-                            let d = Some((&t.draw, Some(t.blend.equation)));
+                            let d = Some((&t.draw, Some(&t.blend)));
                             want(draw_key(&keys, call, culling, front, d));
                         }
                     }
@@ -204,6 +204,21 @@ impl Pipelines {
             false => plain,
         };
         use shaders::*;
+        // glTF MASK: the programs without a fragment stage of their own take alpha_mask.frag's.
+        if key.masked {
+            match key.program {
+                Program::ShadowDepth => return (m.scene_vert, Some(m.alpha_mask_caster_frag)),
+                Program::PlanarShadow => return (m.planar_vert, Some(m.alpha_mask_caster_frag)),
+                Program::SurfaceDepthStencil => return (m.scene_vert, Some(m.alpha_mask_frag)),
+                Program::PeelDepth => {
+                    return (DYNAMIC_OFFSETS.scene_vert, Some(PEEL_DEPTH_MASKED_FRAG))
+                }
+                Program::LayerCount => {
+                    return (DYNAMIC_OFFSETS.scene_vert, Some(LAYER_COUNT_MASKED_FRAG))
+                }
+                _ => {}
+            }
+        }
         match key.program {
             Program::ShadowDepth => (m.shadow_depth_vert, None),
             Program::DepthAmbient => (
@@ -274,7 +289,7 @@ impl Pipelines {
         let k = &key.plan;
         let fixed = k.fixed.state();
         let (vertex, fragment) = self.modules(k);
-        let constants = k.specialization.constants();
+        let constants = k.constants();
         let vertex_module = self.module(device, vertex, &constants);
         let fragment_module = fragment.map(|f| self.module(device, f, &constants));
         // The preset's blend is the first attachment's; the G-buffer's are overwritten.
@@ -297,7 +312,7 @@ impl Pipelines {
             // Shadow depth reads the position only (the layer warns of an attribute its
             // vertex shader does not consume).
             .take(match k.program {
-                Program::ShadowDepth => 1,
+                Program::ShadowDepth if !k.masked => 1,
                 _ => usize::MAX,
             })
             .map(|a| wgpu::VertexAttribute {
@@ -371,6 +386,8 @@ fn blend(b: Blend) -> Option<wgpu::BlendState> {
         Blend::Multiply => (F::Dst, F::Zero, wgpu::BlendOperation::Add),
         // T2: I' (1 - C) + I'' C; T3: I' + I'' C, C the draw's blend constant.
         Blend::Interpolated => (F::OneMinusConstant, F::Constant, wgpu::BlendOperation::Add),
+        // T2 per pixel: I' a + I'' (1 - a), a = 1 - k_t the shader's alpha.
+        Blend::InterpolatedAlpha => (F::SrcAlpha, F::OneMinusSrcAlpha, wgpu::BlendOperation::Add),
         Blend::Filtered => (F::One, F::Constant, wgpu::BlendOperation::Add),
         Blend::Max => (F::One, F::One, wgpu::BlendOperation::Max),
     };

@@ -68,6 +68,10 @@ pub struct SceneModules {
     pub gbuffer_triangles_frag: Module,
     /// D1: the flattened casters.
     pub planar_vert: Module,
+    /// glTF MASK where a program has no fragment stage of its own: the camera's surfaces,
+    /// and casters (level 0).
+    pub alpha_mask_frag: Module,
+    pub alpha_mask_caster_frag: Module,
 }
 
 /// Each draw binds its record at a dynamic offset of set 3 (`DrawData::DynamicOffsets`).
@@ -84,6 +88,8 @@ pub const DYNAMIC_OFFSETS: SceneModules = SceneModules {
     gbuffer_frag: wgpu_spirv!("gbuffer.frag"),
     gbuffer_triangles_frag: wgpu_spirv!("gbuffer.frag.TRIANGLES"),
     planar_vert: wgpu_spirv!("planar.vert"),
+    alpha_mask_frag: wgpu_spirv!("alpha_mask.frag"),
+    alpha_mask_caster_frag: wgpu_spirv!("alpha_mask.frag.CASTER"),
 };
 
 /// Each draw's record read from the storage buffers by its instance (`DrawData::Instanced`).
@@ -100,10 +106,12 @@ pub const INSTANCED: SceneModules = SceneModules {
     gbuffer_frag: wgpu_instanced_spirv!("gbuffer.frag"),
     gbuffer_triangles_frag: wgpu_instanced_spirv!("gbuffer.frag.TRIANGLES"),
     planar_vert: wgpu_instanced_spirv!("planar.vert"),
+    alpha_mask_frag: wgpu_instanced_spirv!("alpha_mask.frag"),
+    alpha_mask_caster_frag: wgpu_instanced_spirv!("alpha_mask.frag.CASTER"),
 };
 
 impl SceneModules {
-    pub const fn all(&self) -> [Module; 12] {
+    pub const fn all(&self) -> [Module; 14] {
         [
             self.scene_vert,
             self.shadow_depth_vert,
@@ -117,6 +125,8 @@ impl SceneModules {
             self.gbuffer_frag,
             self.gbuffer_triangles_frag,
             self.planar_vert,
+            self.alpha_mask_frag,
+            self.alpha_mask_caster_frag,
         ]
     }
 }
@@ -141,6 +151,9 @@ pub const PEEL_DEPTH_FRAG: Module = wgpu_spirv!("peel_depth.frag");
 pub const PEEL_STORE_FRAG: Module = wgpu_spirv!("peel_store.frag");
 /// T4 `exact`: one code a transparent fragment, into the layer counts.
 pub const LAYER_COUNT_FRAG: Module = wgpu_spirv!("layer_count.frag");
+/// The two with glTF MASK's cut-off.
+pub const PEEL_DEPTH_MASKED_FRAG: Module = wgpu_spirv!("peel_depth.frag.MASKED");
+pub const LAYER_COUNT_MASKED_FRAG: Module = wgpu_spirv!("layer_count.frag.MASKED");
 pub const GLASS_LIT_FRAG: Module = wgpu_spirv!("glass_lit.frag");
 /// `background = "environment"`: the environment each pixel's ray sees.
 pub const BACKGROUND_VERT: Module = wgpu_spirv!("background.vert");
@@ -150,7 +163,7 @@ pub const RESOLVE_FRAG: Module = wgpu_spirv!("resolve.frag");
 
 /// The modules shared by both sets: the full-screen steps', and the transparent steps'
 /// fragment stages, which read the draw's record at its dynamic offset in both.
-pub const FULL_SCREEN: [Module; 17] = [
+pub const FULL_SCREEN: [Module; 19] = [
     FULLSCREEN_VERT,
     ENCODE_FRAG,
     ENCODE_MS_FRAG,
@@ -164,6 +177,8 @@ pub const FULL_SCREEN: [Module; 17] = [
     PEEL_DEPTH_FRAG,
     PEEL_STORE_FRAG,
     LAYER_COUNT_FRAG,
+    PEEL_DEPTH_MASKED_FRAG,
+    LAYER_COUNT_MASKED_FRAG,
     GLASS_LIT_FRAG,
     RESOLVE_FRAG,
     BACKGROUND_VERT,

@@ -105,6 +105,9 @@ fn defaults_are_the_interface_defaults() {
             two_sided: false,
             mirror: false,
             kd_texture: None,
+            alpha: 1.0,
+            alpha_cutoff: None,
+            alpha_blend: false,
         }
     );
     // ka = kd.

@@ -223,6 +223,9 @@ fn a_scene_with_every_key_reads_every_value() {
             two_sided: true,
             mirror: true,
             kd_texture: None,
+            alpha: 1.0,
+            alpha_cutoff: None,
+            alpha_blend: false,
         }
     );
 

@@ -400,6 +400,7 @@ impl Step {
                             Preset::Transparent {
                                 equation: Transparency::Interpolated,
                                 peeled,
+                                per_pixel: false,
                             },
                             m,
                         ),

@@ -61,7 +61,8 @@ fn transparent_draws_leave_the_opaque_ones_and_go_far_to_near() {
         packet.transparent[0].blend,
         TransparentBlend {
             equation: Transparency::Interpolated,
-            constant: [0.5, 0.5, 0.5, 0.0]
+            constant: [0.5, 0.5, 0.5, 0.0],
+            per_pixel: false,
         }
     );
     assert_eq!(

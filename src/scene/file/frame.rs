@@ -70,7 +70,7 @@ pub fn model_scene(model: Model) -> Scene {
                 false => format!("{}/{}", p.node, p.name),
             };
             let mut o = Object::new(name, p.mesh.clone(), p.transform, p.material);
-            o.casts_shadows = model.materials[p.material].transmission <= 0.0;
+            o.casts_shadows = !model.materials[p.material].is_transparent();
             o
         })
         .collect();

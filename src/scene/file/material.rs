@@ -121,6 +121,8 @@ fn material(t: &Tab, index: usize, warnings: &mut Vec<String>) -> Result<Materia
         two_sided: t.bool("two_sided")?.unwrap_or(d.two_sided),
         mirror: t.bool("mirror")?.unwrap_or(d.mirror),
         kd_texture: texture(t)?,
+        // glTF's alpha modes come from glTF files alone.
+        ..d
     })
 }
 

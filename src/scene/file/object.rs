@@ -225,7 +225,7 @@ impl Loader<'_> {
             )
         })?;
         for (mesh, material, plane, part_name, node) in parts {
-            let casts_shadows = casts.unwrap_or(scene.materials[material].transmission <= 0.0);
+            let casts_shadows = casts.unwrap_or(!scene.materials[material].is_transparent());
             if !scene.materials[material].two_sided {
                 self.check_winding(t, &part_name, &mesh);
             }

@@ -70,12 +70,13 @@ pub(super) fn materials(
             notes.once(path, format!("material \"{name}\": metallic {metallic} with a baseColorTexture is drawn as metallic 0 (senka's textures tint the diffuse colour alone)"));
             metallic = 0.0;
         }
-        if texture.is_some() && m.alpha_mode() == AlphaMode::Blend {
-            notes.once(path, format!("material \"{name}\": BLEND takes the base colour's alpha factor alone; the texture's alpha is not applied yet"));
-        }
+        let mapped = map(&m, name, metallic, notes, path);
         let material = Material {
+            // BLEND's k_t per pixel where the texture's alpha varies it; without a texture
+            // it is the constant 1 - alpha (`transmission`).
+            alpha_blend: mapped.alpha_blend && texture.is_some(),
             kd_texture: texture,
-            ..map(&m, name, metallic, notes, path)
+            ..mapped
         };
         out.push(material);
     }
@@ -118,20 +119,31 @@ fn map(
         ..map_factors(base, metallic, pbr.roughness_factor())
     };
     out.emissive = Vec3::from(m.emissive_factor()) * m.emissive_strength().unwrap_or(1.0);
+    let alpha = base.w.clamp(0.0, 1.0);
     match m.alpha_mode() {
         AlphaMode::Opaque => {}
-        // T2 with k_t = 1 - alpha.
-        AlphaMode::Blend => out.transmission = (1.0 - base.w).clamp(0.0, 1.0),
-        AlphaMode::Mask => notes.once(
-            path,
-            format!("material \"{name}\": alphaMode MASK is drawn opaque (the cut-off is not built yet)"),
-        ),
+        // T2 with k_t = 1 - alpha, alpha the factor's times the texture's per pixel.
+        AlphaMode::Blend => {
+            out.alpha = alpha;
+            out.transmission = 1.0 - alpha;
+            out.alpha_blend = true;
+        }
+        // glTF's alphaCutoff, 0.5 where it is absent.
+        AlphaMode::Mask => {
+            out.alpha = alpha;
+            out.alpha_cutoff = Some(m.alpha_cutoff().unwrap_or(0.5));
+        }
     }
     if let Some(t) = m.transmission() {
         // Light through the surface is tinted by the base colour (T3, O_t = baseColor),
         // and the diffuse part gives way to it.
         let k_t = t.transmission_factor().clamp(0.0, 1.0);
         if k_t > 0.0 {
+            if out.alpha_blend {
+                // T3 has no per-pixel k_t: transmission's factor decides alone.
+                notes.once(path, format!("material \"{name}\": BLEND with KHR_materials_transmission is drawn as transmission (T3, k_t the transmission factor); its alpha is not used"));
+                out.alpha_blend = false;
+            }
             out.transmission = k_t;
             out.transparency = Transparency::Filtered;
             out.filter = base.truncate().clamp(Vec3::ZERO, Vec3::ONE);
