@@ -23,12 +23,14 @@ layout(location = 0) out vec4 out_color;
 void main() {
     // Where every lane of the pixel quad has the position (kd_texture.glsl says why).
     vec3 dpdx = dFdx(v_world), dpdy = dFdy(v_world);
-    alpha_cut(draw.object, draw.material, draw_primitive(), v_world, dpdx, dpdy);
     vec3 total = ambient_term(draw.material, v_normal, gl_FrontFacing);
     if (OUTPUT_ENVIRONMENT) {
         Surface s = make_surface(draw.object, draw.material, draw_primitive(), v_world, v_normal, gl_FrontFacing);
         apply_kd_texture(s, draw.object, draw_primitive(), dpdx, dpdy);
         total += environment_light(s);
     }
+    // Last: a discarded lane's quad neighbours would take implicit derivatives (the shadow
+    // atlas's lookups) from a lane that no longer runs.
+    alpha_cut(draw.object, draw.material, draw_primitive(), v_world, dpdx, dpdy);
     out_color = vec4(total, 1.0);
 }

@@ -34,7 +34,6 @@ void main() {
     // Only shadowed lights look at the polygon's plane (the derivatives are taken in uniform
     // control flow: the condition is a specialisation constant).
     vec3 plane_normal = VARIANT_SHADOWS ? facing_plane_normal(v_world) : vec3(0.0);
-    alpha_cut(draw.object, draw.material, draw_primitive(), v_world, dpdx, dpdy);
     vec3 total = ambient_term(draw.material, v_normal, gl_FrontFacing);
     // A step without lights has a variant without light kinds: the loop is compiled out.
     if (VARIANT_LIGHT_KINDS != 0u) {
@@ -54,5 +53,8 @@ void main() {
         apply_kd_texture(s, draw.object, draw_primitive(), dpdx, dpdy);
         total += environment_light(s);
     }
+    // Last: a discarded lane's quad neighbours would take implicit derivatives (the shadow
+    // atlas's lookups) from a lane that no longer runs.
+    alpha_cut(draw.object, draw.material, draw_primitive(), v_world, dpdx, dpdy);
     out_code = encode_pixel(total);
 }

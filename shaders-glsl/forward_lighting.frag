@@ -31,7 +31,6 @@ void main() {
     // Only shadowed lights look at the polygon's plane (the derivatives are taken in uniform
     // control flow: the condition is a specialisation constant).
     vec3 plane_normal = VARIANT_SHADOWS ? facing_plane_normal(v_world) : vec3(0.0);
-    alpha_cut(draw.object, draw.material, draw_primitive(), v_world, dpdx, dpdy);
     vec3 n_visibility = VARIANT_SHADOW_MAPS ? normalize(v_normal) * (gl_FrontFacing ? 1.0 : -1.0) : vec3(0.0);
 #ifdef PER_VERTEX
     bool casts_shadows = draw.object.flags.y != 0u;
@@ -41,5 +40,8 @@ void main() {
     apply_kd_texture(s, draw.object, draw_primitive(), dpdx, dpdy);
     vec3 total = light_sum(s, plane_normal, n_visibility, pc.first_light, pc.light_count);
 #endif
+    // Last: a discarded lane's quad neighbours would take implicit derivatives (the shadow
+    // atlas's lookups) from a lane that no longer runs.
+    alpha_cut(draw.object, draw.material, draw_primitive(), v_world, dpdx, dpdy);
     out_color = vec4(total, 0.0);
 }

@@ -28,7 +28,6 @@ void main() {
     if (dot(plane, view.eye.xyz - v_world) < 0.0) plane = -plane;
     // Where every lane of the pixel quad has the position (kd_texture.glsl says why).
     vec3 dpdx = dFdx(v_world), dpdy = dFdy(v_world);
-    alpha_cut(draw.object, draw.material, draw_primitive(), v_world, dpdx, dpdy);
     vec3 total = ambient_term(draw.material, v_normal, gl_FrontFacing);
     if (OUTPUT_ENVIRONMENT) {
         // The environment light with the ambient term (environment.glsl).
@@ -36,6 +35,9 @@ void main() {
         apply_kd_texture(s, draw.object, draw_primitive(), dpdx, dpdy);
         total += environment_light(s);
     }
+    // Last: a discarded lane's quad neighbours would take implicit derivatives (the shadow
+    // atlas's lookups) from a lane that no longer runs.
+    alpha_cut(draw.object, draw.material, draw_primitive(), v_world, dpdx, dpdy);
     out_color = vec4(total, 1.0);
     // include/gbuffer.glsl has the layout.
     out_surface_a = uvec4(floatBitsToUint(v_world), draw.object.flags.z | (gl_FrontFacing ? 1u << 31 : 0u));

@@ -58,7 +58,6 @@ void main() {
     // Where every lane of the pixel quad has the position (kd_texture.glsl says why).
     vec3 dpdx = dFdx(v_world), dpdy = dFdy(v_world);
     vec3 plane_normal = VARIANT_SHADOWS ? facing_plane_normal(v_world) : vec3(0.0);
-    alpha_cut(draw.object, draw.material, draw_primitive(), v_world, dpdx, dpdy);
     vec3 total = ambient_term(draw.material, v_normal, gl_FrontFacing);
     if (VARIANT_LIGHT_KINDS != 0u) {
         vec3 n_visibility = VARIANT_SHADOW_MAPS ? normalize(v_normal) * (gl_FrontFacing ? 1.0 : -1.0) : vec3(0.0);
@@ -83,5 +82,8 @@ void main() {
     if ((ALPHA_MODES & ALPHA_PER_PIXEL) != 0u) {
         alpha = coverage(draw.object, draw.material, draw_primitive(), v_world, dpdx, dpdy);
     }
+    // Last: a discarded lane's quad neighbours would take implicit derivatives (the shadow
+    // atlas's lookups) from a lane that no longer runs.
+    alpha_cut(draw.object, draw.material, draw_primitive(), v_world, dpdx, dpdy);
     out_color = vec4(total * glass_darkening, alpha);
 }

@@ -77,7 +77,10 @@ float coverage(Object o, Material m, uint primitive, vec3 p, vec3 dpdx, vec3 dpd
 
 // glTF MASK: the fragment is not there where its coverage is below the cut-off, in every
 // pass that draws the surface (each with the same derivatives, so equal-depth passes see
-// the same fragments). Called after every derivative of the shader is taken.
+// the same fragments). Called at the end of main, after every derivative the shader takes,
+// implicit ones (a texture lookup's level of detail) too: a lane that has stopped leaves its
+// quad neighbours' derivatives undefined (llvmpipe: shadow-atlas lookups at a cut-off's
+// edge read as shadowed).
 void alpha_cut(Object o, Material m, uint primitive, vec3 p, vec3 dpdx, vec3 dpdy) {
     if ((ALPHA_MODES & ALPHA_CUTOFF) != 0u && (m.info.y & 8u) != 0u
         && coverage(o, m, primitive, p, dpdx, dpdy) < uintBitsToFloat(m.info.w)) {

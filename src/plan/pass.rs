@@ -344,13 +344,12 @@ impl PassKeys<'_> {
                         .map(|d| self.key(call, Some(&d.group), None)),
                 )
             }
-            Geometry::Transparent { .. } => {
-                Box::new(call.geometry.transparent(packet, call.view).iter().map(
-                    |t: &TransparentDraw| {
-                        self.key(call, Some(&t.draw.group), Some(&t.blend))
-                    },
-                ))
-            }
+            Geometry::Transparent { .. } => Box::new(
+                call.geometry
+                    .transparent(packet, call.view)
+                    .iter()
+                    .map(|t: &TransparentDraw| self.key(call, Some(&t.draw.group), Some(&t.blend))),
+            ),
         }
     }
 }

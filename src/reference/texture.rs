@@ -67,7 +67,9 @@ impl Reference<'_> {
     /// texture's alpha, filtered as the colour is (kd_texture.glsl `coverage`); a ray
     /// without a footprint (a shadow ray) reads level 0, as the GPU's casters do.
     pub(super) fn coverage(&self, ray: &Ray, tri: &Tri, b: [f32; 3]) -> f32 {
-        let m = self.scene.material_of(&self.scene.objects[tri.object as usize]);
+        let m = self
+            .scene
+            .material_of(&self.scene.objects[tri.object as usize]);
         match &m.kd_texture {
             Some(t) => {
                 let (uv, lod) = self.texture_coordinates(t, ray, tri, b);
@@ -80,7 +82,9 @@ impl Reference<'_> {
     /// Whether a masked triangle's hit is there: its coverage is at least its cut-off
     /// (glTF MASK, the fragment the GPU keeps).
     pub(super) fn covers(&self, ray: &Ray, tri: &Tri, b: [f32; 3]) -> bool {
-        let m = self.scene.material_of(&self.scene.objects[tri.object as usize]);
+        let m = self
+            .scene
+            .material_of(&self.scene.objects[tri.object as usize]);
         m.alpha_cutoff
             .is_none_or(|cutoff| self.coverage(ray, tri, b) >= cutoff)
     }

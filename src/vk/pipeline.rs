@@ -346,11 +346,9 @@ fn build(
                     vk::BlendOp::ADD,
                 ),
                 // T2 per pixel: I' a + I'' (1 - a), a = 1 - k_t the shader's alpha.
-                Blend::InterpolatedAlpha => (
-                    F::SRC_ALPHA,
-                    F::ONE_MINUS_SRC_ALPHA,
-                    vk::BlendOp::ADD,
-                ),
+                Blend::InterpolatedAlpha => {
+                    (F::SRC_ALPHA, F::ONE_MINUS_SRC_ALPHA, vk::BlendOp::ADD)
+                }
                 Blend::Filtered => (F::ONE, F::CONSTANT_COLOR, vk::BlendOp::ADD),
                 Blend::Max => (F::ONE, F::ONE, vk::BlendOp::MAX),
             };
