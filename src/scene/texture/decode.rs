@@ -5,7 +5,8 @@
 //! rounded to 8 bits as image rounds them, `(v + 128) / 257`, and 1-, 2- and 4-bit grey
 //! is scaled to 0..255. A palette index past the end of the palette is an error (the png
 //! crate's own expansion makes it opaque black without a word). Alpha is kept where the
-//! image has it (no renderer reads it: kd is a colour); tRNS colour keys are not applied.
+//! image has it (read where a glTF alpha mode asks for it: `Material::texture_alpha`);
+//! tRNS colour keys are not applied.
 
 use crate::config::MAX_TEXTURE_SIDE;
 use png::{BitDepth, ColorType, Decoder, Transformations};
