@@ -259,7 +259,14 @@ fn describe(path: &Path, text: Option<&str>) -> String {
             }
             let mut h = Fnv::new();
             for m in &obj.materials {
-                h.bytes(format!("{m:?}").as_bytes());
+                // The fields recorded: those before glTF's alpha modes, which an OBJ never
+                // sets (held to their defaults here).
+                let gltf_only = ", alpha: 1.0, alpha_cutoff: None, alpha_blend: false }";
+                let shown = format!("{m:?}");
+                let recorded = shown
+                    .strip_suffix(gltf_only)
+                    .unwrap_or_else(|| panic!("an OBJ material with an alpha mode: {shown}"));
+                h.bytes(format!("{recorded} }}").as_bytes());
             }
             writeln!(
                 out,

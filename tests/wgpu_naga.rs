@@ -10,7 +10,7 @@ use senka::wgpu_backend::{shaders, specialize};
 
 /// Constants by constant_id (variant.glsl, output.glsl): the defaults, all 0, each one
 /// BRDF, shading and light kind alone (with and without the environment light, constant
-/// 15), and every light count the shaders unroll.
+/// 15), every light count the shaders unroll, and each alpha mode (constant 16).
 fn constant_sets() -> Vec<Vec<u32>> {
     let mut sets = vec![vec![], vec![0; 16]];
     for id in 0..3 {
@@ -28,6 +28,12 @@ fn constant_sets() -> Vec<Vec<u32>> {
         c[10] = n;
         c
     }));
+    // kd_texture.glsl's ALPHA_MODES (constant 16): the cut-off, T2's k_t per pixel, both.
+    sets.extend((1..=3).map(|alpha| {
+        let mut c = vec![u32::MAX; 17];
+        c[16] = alpha;
+        c
+    }));
     sets
 }
 
@@ -42,7 +48,7 @@ fn every_wgpu_module_is_read_and_validated_by_naga() {
         .collect();
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     // The full-screen modules once, the scene modules once per set.
-    assert_eq!(all.len(), 16 + 2 * 12, "modules: {:?}", names(&all));
+    assert_eq!(all.len(), 19 + 2 * 14, "modules: {:?}", names(&all));
     println!(
         "naga read and validated {} modules, each with {} sets of constants",
         all.len(),
