@@ -29,5 +29,8 @@ void main() {
         apply_kd_texture(s, draw.object, draw_primitive(), dpdx, dpdy);
         total += environment_light(s);
     }
+    // Last: a discarded lane's quad neighbours would take implicit derivatives (the shadow
+    // atlas's lookups) from a lane that no longer runs.
+    alpha_cut(draw.object, draw.material, draw_primitive(), v_world, dpdx, dpdy);
     out_color = vec4(total, 1.0);
 }
