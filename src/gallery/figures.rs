@@ -4,6 +4,7 @@
 //! `senka::lighting`, which the renderer itself uses.
 
 mod beyond;
+mod environment;
 mod physics;
 mod shadows;
 mod transparency;
@@ -15,6 +16,7 @@ use crate::scene::{
     Tonemap,
 };
 use beyond::{cascades, soft_shadows};
+use environment::environment_light;
 use glam::{Mat4, Vec2, Vec3};
 use physics::{furnace, terminator};
 use shadows::{planar_shadows, shadow_maps, shadow_volumes, shadows_against_rays, silhouette};
@@ -47,6 +49,7 @@ pub fn figures(width: u32) -> Vec<Figure> {
         soft_shadows(w, h),
         cascades(w, h),
         furnace(w, h),
+        environment_light(w, h),
     ]
 }
 
@@ -145,7 +148,7 @@ fn plane_hit(s: &Scene, x: u32, y: u32, height: f32) -> Vec3 {
 }
 
 /// Where the centre ray of pixel (x, y) first meets a sphere, and its outward normal.
-fn sphere_hit(s: &Scene, x: u32, y: u32, centre: Vec3, r: f32) -> (Vec3, Vec3) {
+pub(super) fn sphere_hit(s: &Scene, x: u32, y: u32, centre: Vec3, r: f32) -> (Vec3, Vec3) {
     let c = &s.camera;
     let d = c.ray_direction(
         Vec2::new(x as f32 + 0.5, y as f32 + 0.5),
