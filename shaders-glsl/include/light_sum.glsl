@@ -62,18 +62,24 @@ bool needs_visibility(Light light, vec3 term) {
     return !mapped || any(notEqual(term, vec3(0.0)));
 }
 
-// One light at surface s, added into `total`.
+// One light at surface s, added into `total`. light_visibility is called at one place: the
+// driver inlines each call of it (the filters are most of the shader) before the output's
+// constants drop the branches they leave unused, so two calls cost twice the pipeline
+// build (measured: 0.73 s against 0.46 s for glass.toml's pipelines on lavapipe).
 void add_light(inout vec3 total, Surface s, vec3 plane_normal, vec3 n_visibility, vec3 v, uint i) {
     Light light = lights[i];
-    if (OUTPUT_DEBUG == DEBUG_SHADOW_MASK) {
-        total += vec3(light_visibility(light, s.position, plane_normal, n_visibility, s.casts_shadows));
-    } else if (OUTPUT_DEBUG == DEBUG_CASCADES) {
+    if (OUTPUT_DEBUG == DEBUG_CASCADES) {
         total += cascade_colour(light, s.position);
-    } else {
-        vec3 term = shade(s, light, v);
-        if (needs_visibility(light, term)) {
-            float visibility = light_visibility(light, s.position, plane_normal, n_visibility, s.casts_shadows);
-            if (visibility > 0.0) total += visibility * term;
+        return;
+    }
+    bool mask = OUTPUT_DEBUG == DEBUG_SHADOW_MASK;
+    vec3 term = mask ? vec3(1.0) : shade(s, light, v);
+    if (needs_visibility(light, term)) {
+        float visibility = light_visibility(light, s.position, plane_normal, n_visibility, s.casts_shadows);
+        if (mask) {
+            total += vec3(visibility);
+        } else if (visibility > 0.0) {
+            total += visibility * term;
         }
     }
 }

@@ -167,24 +167,29 @@ impl Texture {
     /// spans at level 0): trilinear, as Vulkan filters with LINEAR min, mag and mipmap
     /// modes: at lod <= 0 level 0 bilinear, else the two levels around lod blended.
     pub fn sample(&self, uv: Vec2, lod: f32) -> Vec3 {
-        let top = (self.levels.len() - 1) as f32;
-        let lod = if lod.is_nan() {
-            0.0
-        } else {
-            lod.clamp(0.0, top)
-        };
-        let d = lod.floor();
-        let a = self.levels[d as usize].bilinear(uv);
-        if lod == d {
-            return a;
-        }
-        let b = self.levels[d as usize + 1].bilinear(uv);
-        a.lerp(b, lod - d)
+        self.trilinear(
+            uv,
+            lod,
+            |l, uv| l.bilinear(uv, Level::texel, Vec3::lerp),
+            Vec3::lerp,
+        )
     }
 
     /// The alpha at `uv` and level of detail `lod`, filtered as [`Self::sample`] filters
     /// colour (alpha is stored linear: code / 255).
     pub fn sample_alpha(&self, uv: Vec2, lod: f32) -> f32 {
+        self.trilinear(uv, lod, |l, uv| l.bilinear(uv, Level::alpha, lerp), lerp)
+    }
+
+    /// What `at` filters of a level at `uv`, at lod <= 0 level 0's, else the two levels
+    /// around lod blended by `mix`.
+    fn trilinear<T>(
+        &self,
+        uv: Vec2,
+        lod: f32,
+        at: impl Fn(&Level, Vec2) -> T,
+        mix: impl Fn(T, T, f32) -> T,
+    ) -> T {
         let top = (self.levels.len() - 1) as f32;
         let lod = if lod.is_nan() {
             0.0
@@ -192,12 +197,12 @@ impl Texture {
             lod.clamp(0.0, top)
         };
         let d = lod.floor();
-        let a = self.levels[d as usize].bilinear_alpha(uv);
+        let a = at(&self.levels[d as usize], uv);
         if lod == d {
             return a;
         }
-        let b = self.levels[d as usize + 1].bilinear_alpha(uv);
-        a + (b - a) * (lod - d)
+        let b = at(&self.levels[d as usize + 1], uv);
+        mix(a, b, lod - d)
     }
 
     /// The level of detail of a pixel whose texture coordinates change by `du_dx` one pixel
@@ -257,8 +262,14 @@ impl Level {
         )
     }
 
-    /// Bilinear between the four texel centres around `uv`, coordinates repeating.
-    fn bilinear(&self, uv: Vec2) -> Vec3 {
+    /// Bilinear between the four texel centres around `uv` of what `texel` reads (the
+    /// colour, or the alpha), blended by `mix`, coordinates repeating.
+    fn bilinear<T: Copy>(
+        &self,
+        uv: Vec2,
+        texel: impl Fn(&Level, u32, u32) -> T,
+        mix: impl Fn(T, T, f32) -> T,
+    ) -> T {
         // The file's first row is v = 1: image row coordinate t = 1 - v.
         let x = uv.x * self.width as f32 - 0.5;
         let y = (1.0 - uv.y) * self.height as f32 - 0.5;
@@ -267,29 +278,14 @@ impl Level {
         let wrap = |i: f32, n: u32| (i as i64).rem_euclid(n as i64) as u32;
         let (xa, xb) = (wrap(x0, self.width), wrap(x0 + 1.0, self.width));
         let (ya, yb) = (wrap(y0, self.height), wrap(y0 + 1.0, self.height));
-        let top = self.texel(xa, ya).lerp(self.texel(xb, ya), fx);
-        let bottom = self.texel(xa, yb).lerp(self.texel(xb, yb), fx);
-        top.lerp(bottom, fy)
+        let top = mix(texel(self, xa, ya), texel(self, xb, ya), fx);
+        let bottom = mix(texel(self, xa, yb), texel(self, xb, yb), fx);
+        mix(top, bottom, fy)
     }
 
     /// Texel (x, y)'s alpha in [0, 1].
     pub fn alpha(&self, x: u32, y: u32) -> f32 {
         self.srgb[4 * (y as usize * self.width as usize + x as usize) + 3] as f32 / 255.0
-    }
-
-    /// [`Self::bilinear`] of the alpha channel.
-    fn bilinear_alpha(&self, uv: Vec2) -> f32 {
-        let x = uv.x * self.width as f32 - 0.5;
-        let y = (1.0 - uv.y) * self.height as f32 - 0.5;
-        let (x0, y0) = (x.floor(), y.floor());
-        let (fx, fy) = (x - x0, y - y0);
-        let wrap = |i: f32, n: u32| (i as i64).rem_euclid(n as i64) as u32;
-        let (xa, xb) = (wrap(x0, self.width), wrap(x0 + 1.0, self.width));
-        let (ya, yb) = (wrap(y0, self.height), wrap(y0 + 1.0, self.height));
-        let lerp = |a: f32, b: f32, t: f32| a + (b - a) * t;
-        let top = lerp(self.alpha(xa, ya), self.alpha(xb, ya), fx);
-        let bottom = lerp(self.alpha(xa, yb), self.alpha(xb, yb), fx);
-        lerp(top, bottom, fy)
     }
 
     /// The next level (each side halved, rounded down, at least 1; none below 1x1): every
@@ -375,6 +371,11 @@ pub fn encode(linear: f32) -> u8 {
         1.055 * l.powf(1.0 / 2.4) - 0.055
     };
     (c * 255.0 + 0.5) as u8
+}
+
+/// `a` to `b` by `t`, as the colour's lerp does per channel.
+fn lerp(a: f32, b: f32, t: f32) -> f32 {
+    a + (b - a) * t
 }
 
 #[cfg(test)]

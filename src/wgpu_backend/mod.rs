@@ -291,51 +291,39 @@ impl WgpuRenderer {
         // are read, and goes on with the plan made again from them (the same steps up to
         // there: `FrontEnd::peeled`).
         let (mut works, mut from) = (works, 0);
-        while let Some((count, view)) = planned.plan.next_count(from) {
+        loop {
+            let count = planned.plan.next_count(from);
+            let end = count.map_or(planned.plan.steps.len(), |(step, _)| step + 1);
             let mut part = encoder();
-            let packet = &cached.front.packet;
-            let steps = (&works[..], from..count + 1);
             let marks = timestamps.as_deref_mut();
-            let plan = &planned.plan;
             execute::record(
                 &mut part,
                 &self.pipelines,
                 &bound,
-                plan,
-                steps,
-                packet,
+                &planned.plan,
+                (&works[..], from..end),
+                &cached.front.packet,
                 marks,
             )?;
+            let Some((_, view)) = count else {
+                if let Some(t) = &timestamps {
+                    t.resolve(&mut part);
+                }
+                queue.submit([part.finish()]);
+                break;
+            };
             queue.submit([part.finish()]);
             let buffer = frame_count_readback(bound.frame)?;
             let row = bound.frame.count_row;
-            let size = (output.width, output.height);
             // The rows as they are copied (padded): `peeled` reads `row` bytes apart.
-            let counts = read_rows(&self.gpu, buffer, row, (row, size.1), 1, |p| p[0])?;
+            let rows = (row, output.height);
+            let counts = read_rows(&self.gpu, buffer, row, rows, 1, |p| p[0])?;
             cached
                 .front
                 .peeled(&mut planned, view, &counts, row as usize);
             works = planned.plan.works(&cached.front.packet);
-            from = count + 1;
+            from = end;
         }
-        let packet = &cached.front.packet;
-        let mut last = encoder();
-        let steps = (&works[..], from..planned.plan.steps.len());
-        let marks = timestamps.as_deref_mut();
-        let plan = &planned.plan;
-        execute::record(
-            &mut last,
-            &self.pipelines,
-            &bound,
-            plan,
-            steps,
-            packet,
-            marks,
-        )?;
-        if let Some(t) = &timestamps {
-            t.resolve(&mut last);
-        }
-        queue.submit([last.finish()]);
         let plan_ms = planned.plan_ms;
         let record_ms = t.elapsed().as_secs_f64() * 1e3;
 
