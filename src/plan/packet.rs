@@ -267,6 +267,16 @@ impl FramePacket {
             .map(|(_, c)| c)
     }
 
+    /// T4: how many layers `view` peels (the cap until its counts are read; 0 when
+    /// `sorted`) and whether anything is left nearer than the last of them to composite in
+    /// sorted order (all of it when `sorted`).
+    pub fn peeling(&self, view: u32) -> (u32, bool) {
+        match self.peel_counts(view) {
+            Some(m) => (m.layers.len() as u32, m.nearer.is_some()),
+            None => (self.peel_layers, true),
+        }
+    }
+
     /// Records what `view`'s layer-count step measured: the frame's plan, made again,
     /// peels as many layers as it found ([`crate::plan::FramePlan::new`]).
     pub fn set_peel_counts(&mut self, view: u32, counts: PeelCounts) {

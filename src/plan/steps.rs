@@ -312,12 +312,7 @@ fn transparency_steps(
     }
     // T4 `exact`: the layers counted first; as many peeled as the view has once the
     // counts are read (every layer to the cap before), none when no fragment is in front.
-    let measured = packet.peel_counts(view);
-    let peel_layers = match measured {
-        Some(m) => m.layers.len() as u32,
-        None => packet.peel_layers,
-    };
-    let nearer = measured.is_none_or(|m| m.nearer.is_some());
+    let (peel_layers, nearer) = packet.peeling(view);
     if packet.peel_layers > 0 {
         steps.push(Step::CountLayers { view });
         if peel_layers == 0 && !nearer {

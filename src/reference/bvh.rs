@@ -47,6 +47,12 @@ pub const TRANSPARENT: u32 = 4;
 /// covers it (the `covers` filter of the `_covered` traversals).
 pub const MASKED: u32 = 8;
 
+/// Whether a hit at barycentrics `b` of `tri` counts: always, but on a [`MASKED`] triangle
+/// only where `covers` says its alpha passes the cut-off.
+fn covered(tri: &Tri, b: [f32; 3], covers: &impl Fn(&Tri, [f32; 3]) -> bool) -> bool {
+    tri.flags & MASKED == 0 || covers(tri, b)
+}
+
 /// A ray prepared for the watertight test: the axis of the largest direction component
 /// becomes z, and the shear that maps the direction onto +z is precomputed.
 #[derive(Clone, Copy, Debug)]
@@ -281,7 +287,7 @@ impl Bvh {
                         continue;
                     }
                     if let Some((t, bary)) = intersect(ray, &tri.v, t_min, t_max) {
-                        if tri.flags & MASKED != 0 && !covers(tri, bary) {
+                        if !covered(tri, bary, &covers) {
                             continue;
                         }
                         t_max = t;
@@ -338,7 +344,7 @@ impl Bvh {
             tris.iter().any(|tri| {
                 accept(tri)
                     && intersect(ray, &tri.v, t_min, t_max)
-                        .is_some_and(|(_, b)| tri.flags & MASKED == 0 || covers(tri, b))
+                        .is_some_and(|(_, b)| covered(tri, b, &covers))
             })
         })
     }
@@ -373,7 +379,7 @@ impl Bvh {
                     continue;
                 }
                 if let Some((t, bary)) = intersect(ray, &tri.v, t_min, t_max) {
-                    if tri.flags & MASKED != 0 && !covers(tri, bary) {
+                    if !covered(tri, bary, &covers) {
                         continue;
                     }
                     out.push(Hit {

@@ -430,7 +430,7 @@ impl Step {
                         }
                         // What lies nearer than the last layer (everything, unpeeled),
                         // sorted, unless the counts found nothing there.
-                        if peel_layers == 0 || counts.is_none_or(|c| c.nearer.is_some()) {
+                        if packet.peeling(view).1 {
                             works.push(blend(false, None, nearer_bounds));
                         }
                         works
